@@ -1,0 +1,96 @@
+// One interface for every terrain level-of-detail method (DESIGN.md):
+//   build(heightfield, config)           once: the method's own structure and any static mesh
+//   select(view, errorPx, drawList)      every frame: what to draw, as plain data
+//   stats()                              vertices, triangles, bytes, time
+// The same DrawList feeds the GL layer and `krajina mesh`, so what is tested is what is drawn.
+//
+// The reference method (reference_lod.cpp) is the ground truth: every heightmap sample is a vertex.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "krajina/core/camera.h"
+#include "krajina/core/heightfield.h"
+#include "krajina/core/result.h"
+
+namespace krajina {
+
+// What a method needs to know about the camera for one frame.
+struct View {
+  glm::dvec3 position_m{0.0};
+  glm::mat4 viewProjectionRelative{1.0f};  // of (world − position_m)
+  Frustum frustumRelative;                 // in the same camera-relative space
+  float fovY_rad = 1.0f;
+  int viewportWidth_px = 1;
+  int viewportHeight_px = 1;
+  bool cull = true;  // false: select as if everything were visible (`--no-cull`)
+
+  static View fromCamera(const Camera& camera, int viewport_width_px, int viewport_height_px, bool cull = true);
+};
+
+struct LodConfig {
+  int tileQuads = 64;  // reference: quads per culling tile side
+};
+
+// A contiguous run of the method's static index buffer.
+struct DrawRange {
+  std::uint32_t firstIndex = 0;
+  std::uint32_t indexCount = 0;
+};
+
+// Plain data, rebuilt each frame by select().
+struct DrawList {
+  std::vector<DrawRange> ranges;  // into LodMethod::staticMesh()->indices, triangles
+  std::uint64_t triangles = 0;
+  std::uint64_t vertices = 0;     // distinct vertices referenced (upper bound for partial tiles)
+  void clear() {
+    ranges.clear();
+    triangles = vertices = 0;
+  }
+};
+
+// Geometry uploaded to the GPU once. Positions in world metres (x, height, z); triangles wind counter-clockwise
+// seen from above (+y).
+struct StaticMesh {
+  std::vector<glm::vec3> positions;
+  std::vector<std::uint32_t> indices;
+  std::size_t bytes() const { return positions.size() * sizeof(glm::vec3) + indices.size() * sizeof(std::uint32_t); }
+};
+
+struct LodStats {
+  std::uint64_t vertices = 0;   // in the built structure
+  std::uint64_t triangles = 0;
+  std::uint64_t normals = 0;    // per-vertex normals stored (0 when normals come from the height texture)
+  std::uint64_t texcoords = 0;  // per-vertex texture coordinates stored
+  std::uint64_t meshBytes = 0;  // vertex + index + per-method structure bytes
+  double buildMs = 0.0;
+  double lastSelectMs = 0.0;
+};
+
+class LodMethod {
+ public:
+  virtual ~LodMethod() = default;
+  virtual std::string_view name() const = 0;
+  // Builds for `field`, which must outlive the method.
+  virtual Status build(const Heightfield& field, const LodConfig& config) = 0;
+  virtual void select(const View& view, float error_px, DrawList& out) = 0;
+  virtual const StaticMesh* staticMesh() const = 0;
+  virtual LodStats stats() const = 0;
+};
+
+// "reference" (more methods arrive with the LOD issue). Unknown name -> Error listing the known ones.
+Result<std::unique_ptr<LodMethod>> makeLodMethod(std::string_view name);
+std::vector<std::string> lodMethodNames();
+
+// Writes the selected triangles as Wavefront OBJ: world-space positions, one shared vertex per position (only
+// the vertices the draw list uses), faces 1-based.
+Status writeObj(const std::string& path, const StaticMesh& mesh, const DrawList& list);
+
+}  // namespace krajina

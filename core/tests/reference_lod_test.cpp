@@ -1,0 +1,114 @@
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "krajina/core/lod.h"
+#include "krajina/core/views.h"
+
+namespace krajina {
+namespace {
+
+Heightfield bumpy(int n) {
+  Heightfield f(n, n, 2.0f);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) f.at(i, j) = float((i * 7 + j * 13) % 11);
+  f.updateRange();
+  return f;
+}
+
+TEST(ReferenceLodTest, EverySampleIsAVertexAndEveryQuadTwoTriangles) {
+  const Heightfield f = bumpy(70);  // not a multiple of the tile size
+  auto m = makeLodMethod("reference");
+  ASSERT_TRUE(m.ok());
+  LodConfig cfg;
+  cfg.tileQuads = 16;
+  ASSERT_TRUE((*m)->build(f, cfg).ok());
+  const StaticMesh* mesh = (*m)->staticMesh();
+  ASSERT_NE(mesh, nullptr);
+  EXPECT_EQ(mesh->positions.size(), 70u * 70u);
+  EXPECT_EQ(mesh->indices.size(), 69u * 69u * 6u);
+  EXPECT_EQ(mesh->positions[71], glm::vec3(2.0f, f.at(1, 1), 2.0f));
+
+  Camera cam;
+  View view = View::fromCamera(cam, 320, 180, /*cull=*/false);
+  DrawList list;
+  (*m)->select(view, 1.0f, list);
+  EXPECT_EQ(list.triangles, 69u * 69u * 2u);
+  ASSERT_EQ(list.ranges.size(), 1u);  // all tiles merge into one contiguous range
+  EXPECT_EQ((*m)->stats().triangles, 69u * 69u * 2u);
+}
+
+TEST(ReferenceLodTest, TrianglesFaceUp) {
+  const Heightfield f(5, 5, 1.0f);
+  auto m = makeLodMethod("reference");
+  ASSERT_TRUE((*m)->build(f, {}).ok());
+  const StaticMesh& mesh = *(*m)->staticMesh();
+  for (std::size_t k = 0; k < mesh.indices.size(); k += 3) {
+    const glm::vec3 a = mesh.positions[mesh.indices[k]], b = mesh.positions[mesh.indices[k + 1]],
+                    c = mesh.positions[mesh.indices[k + 2]];
+    EXPECT_GT(glm::cross(b - a, c - a).y, 0.0f) << "triangle " << k / 3;
+  }
+}
+
+TEST(ReferenceLodTest, CullingDropsTilesBehindTheCamera) {
+  const Heightfield f = bumpy(129);
+  auto m = makeLodMethod("reference");
+  LodConfig cfg;
+  cfg.tileQuads = 16;
+  ASSERT_TRUE((*m)->build(f, cfg).ok());
+  Camera cam;
+  cam.position_m = {128.0, 50.0, 128.0};  // the centre, looking north
+  cam.pitch_deg = -30;
+  DrawList culled, all;
+  (*m)->select(View::fromCamera(cam, 320, 180, true), 1.0f, culled);
+  (*m)->select(View::fromCamera(cam, 320, 180, false), 1.0f, all);
+  EXPECT_GT(culled.triangles, 0u);
+  EXPECT_LT(culled.triangles, all.triangles * 6 / 10);  // the southern half is behind the camera
+}
+
+TEST(ReferenceLodTest, UnknownMethodListsTheKnownOnes) {
+  auto m = makeLodMethod("roam9000");
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.error().message.find("reference"), std::string::npos);
+}
+
+TEST(MeshExportTest, ObjHasSharedVerticesAndTheDrawnFaces) {
+  const Heightfield f = bumpy(9);
+  auto m = makeLodMethod("reference");
+  ASSERT_TRUE((*m)->build(f, {}).ok());
+  DrawList list;
+  (*m)->select(View::fromCamera(Camera{}, 64, 64, false), 1.0f, list);
+  const auto path = std::filesystem::temp_directory_path() / "krajina_mesh_export_test.obj";
+  ASSERT_TRUE(writeObj(path.string(), *(*m)->staticMesh(), list).ok());
+  std::ifstream in(path);
+  std::string line;
+  int v = 0, faces = 0;
+  std::map<std::tuple<float, float, float>, int> seen;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "v") {
+      float x, y, z;
+      ls >> x >> y >> z;
+      EXPECT_EQ(seen[std::make_tuple(x, y, z)]++, 0) << "duplicate vertex " << line;
+      ++v;
+    } else if (tag == "f") {
+      int a, b, c;
+      ls >> a >> b >> c;
+      EXPECT_GE(std::min({a, b, c}), 1);
+      EXPECT_LE(std::max({a, b, c}), v);
+      ++faces;
+    }
+  }
+  EXPECT_EQ(v, 81);
+  EXPECT_EQ(faces, 128);
+  EXPECT_FALSE(writeObj("/nonexistent-dir/x.obj", *(*m)->staticMesh(), list).ok());
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace krajina
