@@ -1,5 +1,6 @@
 # Turns the shader files into one C++ source with a name -> text table, so the program runs from any
-# directory. Invoked in script mode: cmake -DOUT=... -DFILES="a;b" -P EmbedShaders.cmake
+# directory. Invoked in script mode: cmake -DOUT=... -DFILES="a|b" -P EmbedShaders.cmake
+string(REPLACE "|" ";" FILES "${FILES}")
 set(body "")
 set(table "")
 foreach(f IN LISTS FILES)

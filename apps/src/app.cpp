@@ -1,0 +1,171 @@
+#include "app.h"
+
+#include <stb/stb_image_write.h>
+
+#include <charconv>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "krajina/core/generator.h"
+#include "krajina/core/sky_gradient.h"
+#include "krajina/core/views.h"
+
+namespace krajina::app {
+
+void AppContext::loadSettings() {
+  if (config_path.empty()) return;
+  std::vector<std::string> warnings;
+  settings = orUsageError(krajina::loadSettings(config_path, warnings));
+  for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+}
+
+void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional) {
+  if (positional)
+    cmd.add_option("heightmap", opt.path, "Heightmap file (PNG, RAW, .hgt, GeoTIFF, ...); none = built-in landscape");
+  cmd.add_option("--format", opt.format, "auto|png|terrain-rgb|terrarium|raw|hgt|gdal")->default_val("auto");
+  cmd.add_option("--raw-size", opt.raw_size, "RAW width and height, WxH (default: square from the byte count)");
+  cmd.add_option("--raw-bits", opt.raw_bits, "RAW sample bits: 8, 16 (unsigned) or 32 (float)")->default_val(16);
+  cmd.add_flag("--big-endian", opt.big_endian, "RAW samples are big endian");
+  cmd.add_flag("--flip", opt.flip, "Flip the heightmap vertically");
+  cmd.add_option("--spacing", opt.spacing_m, "Metres per sample (overrides the file's)");
+  cmd.add_option("--height-range", opt.height_range_m,
+                 "Metres spanned by the full code range of 8/16-bit images; the generator's relief");
+  cmd.add_option("--height-scale", opt.height_scale, "Multiplies every height");
+  cmd.add_option("--seed", opt.seed, "Generator seed (built-in landscape)");
+  cmd.add_option("--terrain-size", opt.size, "Generator samples per side (built-in landscape)");
+  cmd.add_option("--max-gib", opt.max_gib, "Refuse heightmaps whose heights exceed this many GiB")->default_val(1.0);
+}
+
+std::pair<int, int> parseSize(const std::string& text, const char* option) {
+  const auto x = text.find_first_of("xX");
+  int w = 0, h = 0;
+  const char* b = text.data();
+  const char* e = text.data() + text.size();
+  if (x == std::string::npos || std::from_chars(b, b + x, w).ptr != b + x ||
+      std::from_chars(b + x + 1, e, h).ptr != e || w <= 0 || h <= 0 || w > 16384 || h > 16384)
+    throw UsageError(fmt::format("{}: expected WxH with 1..16384 each, got '{}'", option, text));
+  return {w, h};
+}
+
+std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt, std::string* format_out,
+                                               std::size_t* voids_out) {
+  const Settings::Terrain& st = app.settings.terrain;
+  const std::string path = !opt.path.empty() ? opt.path : st.source;
+  const float scale = opt.height_scale.value_or(st.height_scale);
+  const float range = opt.height_range_m.value_or(st.height_range_m);
+  const std::optional<float> spacing = opt.spacing_m ? opt.spacing_m : st.spacing_m;
+  if (scale <= 0 || !std::isfinite(scale)) throw UsageError("--height-scale: must be a positive number");
+  if (range <= 0 || !std::isfinite(range)) throw UsageError("--height-range: must be a positive number");
+  if (spacing && (*spacing <= 0 || !std::isfinite(*spacing))) throw UsageError("--spacing: must be positive");
+  if (!(opt.max_gib > 0)) throw UsageError("--max-gib: must be positive");
+
+  if (path.empty()) {
+    GeneratorOptions g;
+    g.size = opt.size.value_or(st.generator_size);
+    g.seed = opt.seed.value_or(st.seed);
+    g.heightRange_m = range;
+    if (spacing) g.spacing_m = *spacing;
+    if (double(g.size) * g.size * 4 > opt.max_gib * double(1u << 30))
+      throw UsageError(fmt::format("generator size {}: the heights would exceed --max-gib {}", g.size, opt.max_gib));
+    const std::string variant = fmt::format("size={} seed={} range={} spacing={} scale={}", g.size, g.seed,
+                                            g.heightRange_m, g.spacing_m, scale);
+    if (format_out) *format_out = "procedural";
+    if (voids_out) *voids_out = 0;
+    auto field = app.cache.acquire<Heightfield>({"procedural", variant}, [&]() -> Result<Heightfield> {
+      auto made = generateTerrain(g);
+      if (!made) return made.error();
+      if (scale != 1.0f) {
+        for (float& h : made->heights()) h *= scale;
+        made->updateRange();
+      }
+      return made;
+    });
+    return orUsageError(std::move(field));
+  }
+
+  LoadOptions lo;
+  bool ok = true;
+  lo.format = parseHeightmapFormat(opt.format, &ok);
+  if (!ok) throw UsageError(fmt::format("--format: unknown format '{}'", opt.format));
+  if (!opt.raw_size.empty()) std::tie(lo.raw.width, lo.raw.height) = parseSize(opt.raw_size, "--raw-size");
+  if (opt.raw_bits != 8 && opt.raw_bits != 16 && opt.raw_bits != 32)
+    throw UsageError(fmt::format("--raw-bits: expected 8, 16 or 32, got {}", opt.raw_bits));
+  lo.raw.bits = opt.raw_bits;
+  lo.raw.bigEndian = opt.big_endian;
+  lo.flipVertical = opt.flip;
+  lo.spacing_m = spacing;
+  lo.heightRange_m = range;
+  lo.heightScale = scale;
+  lo.maxBytes = std::size_t(opt.max_gib * double(1u << 30));
+  const std::string variant = fmt::format("fmt={} raw={}x{}:{}:{} flip={} spacing={} range={} scale={}", opt.format,
+                                          lo.raw.width, lo.raw.height, lo.raw.bits, lo.raw.bigEndian, lo.flipVertical,
+                                          spacing.value_or(0.0f), range, scale);
+  std::string format;
+  std::size_t voids = 0;
+  auto field = app.cache.acquire<Heightfield>({path, variant}, [&]() -> Result<Heightfield> {
+    auto loaded = loadHeightmap(path, lo);
+    if (!loaded) return loaded.error();
+    format = loaded->format;
+    voids = loaded->voidCount;
+    return std::move(loaded->field);
+  });
+  if (format_out) *format_out = format;
+  if (voids_out) *voids_out = voids;
+  return orUsageError(std::move(field));
+}
+
+void addCameraOptions(CLI::App& cmd, CameraOptions& opt) {
+  cmd.add_option("--camera", opt.position, "Camera position X,Y,Z in metres (default: the default view)");
+  cmd.add_option("--yaw", opt.yaw_deg, "Camera heading in degrees, 0 = north, 90 = east");
+  cmd.add_option("--pitch", opt.pitch_deg, "Camera pitch in degrees, positive up")->check(CLI::Range(-90.0, 90.0));
+  cmd.add_option("--fov", opt.fov_deg, "Vertical field of view in degrees")->check(CLI::Range(1.0, 179.0));
+  cmd.add_option("--sun-azimuth", opt.sun_azimuth_deg, "Sun azimuth in degrees from north, eastward");
+  cmd.add_option("--sun-elevation", opt.sun_elevation_deg, "Sun elevation in degrees")
+      ->check(CLI::Range(-90.0, 90.0));
+}
+
+Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field) {
+  Camera cam = defaultCamera(field);
+  const Settings::Camera& sc = app.settings.camera;
+  if (!app.config_path.empty()) {
+    if (sc.position) cam.position_m = *sc.position;
+    cam.fovY_deg = sc.fov_deg;
+    if (sc.position) cam.yaw_deg = sc.yaw_deg, cam.pitch_deg = sc.pitch_deg;
+  }
+  if (!opt.position.empty()) {
+    double v[3];
+    std::size_t start = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t end = k < 2 ? opt.position.find(',', start) : opt.position.size();
+      if (end == std::string::npos)
+        throw UsageError(fmt::format("--camera: expected X,Y,Z in metres, got '{}'", opt.position));
+      const char* b = opt.position.data() + start;
+      const char* e = opt.position.data() + end;
+      auto [ptr, ec] = std::from_chars(b, e, v[k]);
+      if (ec != std::errc() || ptr != e || !std::isfinite(v[k]))
+        throw UsageError(fmt::format("--camera: expected X,Y,Z in metres, got '{}'", opt.position));
+      start = end + 1;
+    }
+    cam.position_m = {v[0], v[1], v[2]};
+  }
+  if (opt.yaw_deg) cam.yaw_deg = *opt.yaw_deg;
+  if (opt.pitch_deg) cam.pitch_deg = *opt.pitch_deg;
+  if (opt.fov_deg) cam.fovY_deg = *opt.fov_deg;
+  if (!std::isfinite(cam.yaw_deg)) throw UsageError("--yaw: must be finite");
+  return cam;
+}
+
+glm::vec3 resolveSunDirection(const AppContext& app, const CameraOptions& opt) {
+  const double az = opt.sun_azimuth_deg.value_or(app.settings.sun.azimuth_deg);
+  const double el = opt.sun_elevation_deg.value_or(app.settings.sun.elevation_deg);
+  if (!std::isfinite(az)) throw UsageError("--sun-azimuth: must be finite");
+  return directionFromAzimuthElevation(az, el);
+}
+
+void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
+  if (!stbi_write_png(path.c_str(), width, height, 3, rgb.data(), width * 3))
+    throw UsageError(fmt::format("{}: cannot write the PNG", path));
+}
+
+}  // namespace krajina::app

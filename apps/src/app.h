@@ -1,0 +1,89 @@
+// Shared by the subcommands: the app-boundary error, terrain source options, camera and sun options.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "krajina/core/camera.h"
+#include "krajina/core/heightfield.h"
+#include "krajina/core/heightmap_io.h"
+#include "krajina/core/resource_cache.h"
+#include "krajina/core/result.h"
+#include "krajina/core/settings.h"
+
+namespace krajina::app {
+
+// Thrown by subcommands for bad input or usage: main prints the one line and exits with code 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// For internal failures (GL context, write errors): exit code 1.
+struct InternalError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+template <typename T>
+T orUsageError(Result<T> r) {
+  if (!r) throw UsageError(r.error().message);
+  return std::move(r).value();
+}
+
+// Options every command that reads a terrain shares.
+struct TerrainOptions {
+  std::string path;  // empty: the built-in generator
+  std::string format = "auto";
+  std::string raw_size;  // "WxH"
+  int raw_bits = 16;
+  bool big_endian = false;
+  bool flip = false;
+  std::optional<float> spacing_m;
+  std::optional<float> height_range_m;
+  std::optional<float> height_scale;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> size;
+  double max_gib = 1.0;
+};
+
+// Common state: the settings file (global --config) and the resource cache.
+struct AppContext {
+  std::string config_path;
+  Settings settings;
+  ResourceCache cache;
+  bool quiet = false;
+  // Reads the settings file once, if --config was given.
+  void loadSettings();
+};
+
+void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional = true);
+// Loads (or generates) through the cache; throws UsageError with the loader's message on bad input.
+std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
+                                               std::string* format_out = nullptr, std::size_t* voids_out = nullptr);
+
+struct CameraOptions {
+  std::string position;  // "X,Y,Z"
+  std::optional<double> yaw_deg, pitch_deg, fov_deg;
+  std::optional<double> sun_azimuth_deg, sun_elevation_deg;
+};
+void addCameraOptions(CLI::App& cmd, CameraOptions& opt);
+// The default view for `field`, then settings, then the command line on top.
+Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field);
+glm::vec3 resolveSunDirection(const AppContext& app, const CameraOptions& opt);
+
+// "WxH" -> (w, h); throws UsageError naming the option.
+std::pair<int, int> parseSize(const std::string& text, const char* option);
+
+// RGB8, top row first.
+void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
+
+void registerRender(CLI::App& root, AppContext& app);
+void registerInfo(CLI::App& root, AppContext& app);
+void registerGenerate(CLI::App& root, AppContext& app);
+void registerMesh(CLI::App& root, AppContext& app);
+void registerView(CLI::App& root, AppContext& app);
+void registerBench(CLI::App& root, AppContext& app);
+
+}  // namespace krajina::app

@@ -1,0 +1,41 @@
+// `krajina info HEIGHTMAP`: format, dimensions, spacing, min/max/mean height, void count.
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app.h"
+
+namespace krajina::app {
+
+void registerInfo(CLI::App& root, AppContext& app) {
+  auto opt = std::make_shared<TerrainOptions>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* cmd = root.add_subcommand("info", "Describe a heightmap: format, size, spacing, heights, voids");
+  addTerrainOptions(*cmd, *opt);
+  cmd->add_flag("--json", *json, "Print JSON");
+  cmd->callback([&app, opt, json] {
+    app.loadSettings();
+    std::string format;
+    std::size_t voids = 0;
+    auto field = loadTerrain(app, *opt, &format, &voids);
+    const HeightStats s = computeStats(*field);
+    const std::string name = opt->path.empty() ? "(built-in landscape)" : opt->path;
+    if (*json) {
+      const nlohmann::json j = {{"file", name},         {"format", format},
+                                {"width", field->width()}, {"height", field->height()},
+                                {"spacing_m", field->spacing()}, {"extent_m", {field->extentX(), field->extentZ()}},
+                                {"min_m", s.min_m},     {"max_m", s.max_m},
+                                {"mean_m", s.mean_m},   {"voids", voids}};
+      fmt::print("{}\n", j.dump());
+      return;
+    }
+    fmt::print("file:       {}\n", name);
+    fmt::print("format:     {}\n", format);
+    fmt::print("dimensions: {} x {} samples\n", field->width(), field->height());
+    fmt::print("spacing:    {} m per sample ({:.1f} x {:.1f} m)\n", field->spacing(), field->extentX(),
+               field->extentZ());
+    fmt::print("height:     min {:.3f} m, max {:.3f} m, mean {:.3f} m\n", s.min_m, s.max_m, s.mean_m);
+    fmt::print("voids:      {} (filled by interpolation)\n", voids);
+  });
+}
+
+}  // namespace krajina::app

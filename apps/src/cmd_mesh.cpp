@@ -1,0 +1,44 @@
+// `krajina mesh`: the mesh exactly as the method draws it for a camera, as OBJ (world-space positions, one shared
+// vertex per position). Needs no GL.
+#include <fmt/format.h>
+
+#include "render_common.h"
+
+namespace krajina::app {
+namespace {
+
+struct MeshOptions {
+  TerrainOptions terrain;
+  CameraOptions camera;
+  MethodOptions method;
+  std::string output;
+  std::string size = "1280x720";
+  bool no_cull = false;
+};
+
+}  // namespace
+
+void registerMesh(CLI::App& root, AppContext& app) {
+  auto opt = std::make_shared<MeshOptions>();
+  CLI::App* cmd = root.add_subcommand("mesh", "Write the mesh a LOD method draws for a camera as Wavefront OBJ");
+  addTerrainOptions(*cmd, opt->terrain);
+  cmd->add_option("-o,--output", opt->output, "Output .obj")->required();
+  cmd->add_option("--size", opt->size, "Viewport WxH the selection is made for")->default_val("1280x720");
+  addCameraOptions(*cmd, opt->camera);
+  addMethodOptions(*cmd, opt->method);
+  cmd->add_flag("--no-cull", opt->no_cull, "Keep what is outside the view frustum");
+  cmd->callback([&app, opt] {
+    app.loadSettings();
+    const auto [w, h] = parseSize(opt->size, "--size");
+    PreparedTerrain terrain = prepareTerrain(app, opt->terrain, opt->method);
+    const Camera cam = resolveCamera(app, opt->camera, *terrain.field);
+    DrawList list;
+    terrain.method->select(View::fromCamera(cam, w, h, !opt->no_cull), terrain.error_px, list);
+    const StaticMesh* mesh = terrain.method->staticMesh();
+    if (!mesh) throw InternalError("method has no mesh");
+    if (auto st = writeObj(opt->output, *mesh, list); !st) throw UsageError(st.error().message);
+    if (!app.quiet) fmt::print("wrote {} ({} triangles)\n", opt->output, list.triangles);
+  });
+}
+
+}  // namespace krajina::app

@@ -1,0 +1,113 @@
+// `krajina render`: one frame, headless (EGL surfaceless), to a PNG plus a JSON stats sidecar.
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "render_common.h"
+#include "krajina/gl/context.h"
+#include "krajina/gl/render_target.h"
+#include "krajina/gl/renderer.h"
+
+namespace krajina::app {
+namespace {
+
+struct RenderOptions {
+  TerrainOptions terrain;
+  CameraOptions camera;
+  MethodOptions method;
+  std::string output = "krajina.png";
+  std::string size = "1280x720";
+  bool wireframe = false;
+  bool no_cull = false;
+  std::optional<double> fog;
+};
+
+void runRender(AppContext& app, const RenderOptions& o) {
+  app.loadSettings();
+  const auto [w, h] = parseSize(o.size, "--size");
+  const auto t_total = std::chrono::steady_clock::now();
+  auto t0 = std::chrono::steady_clock::now();
+  auto ctx = gl::HeadlessContext::create();
+  if (!ctx) throw InternalError(ctx.error().message);
+  const double context_ms = msSince(t0);
+
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  gl::FrameSettings fs;
+  fs.camera = resolveCamera(app, o.camera, *terrain.field);
+  fs.width_px = w;
+  fs.height_px = h;
+  fs.sunDirection = resolveSunDirection(app, o.camera);
+  fs.fogDensity_per_m = o.fog.value_or(app.settings.fog.density);
+  fs.wireframe = o.wireframe;
+
+  t0 = std::chrono::steady_clock::now();
+  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method);
+  if (!renderer) throw InternalError(renderer.error().message);
+  const double upload_ms = msSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  DrawList list;
+  terrain.method->select(View::fromCamera(fs.camera, w, h, !o.no_cull), terrain.error_px, list);
+  const double select_ms = msSince(t0);
+
+  gl::RenderTarget target(w, h);
+  target.bind();
+  t0 = std::chrono::steady_clock::now();
+  const gl::GpuTimings gpu = (*renderer)->render(fs, list, true);
+  const double draw_ms = msSince(t0);
+  t0 = std::chrono::steady_clock::now();
+  const auto rgb = target.readRgb();
+  const double readback_ms = msSince(t0);
+  t0 = std::chrono::steady_clock::now();
+  writePngRgb(o.output, w, h, rgb);
+  const double write_ms = msSince(t0);
+  if ((*ctx)->debug().errorCount() != 0)
+    throw InternalError(fmt::format("{} OpenGL errors while rendering", (*ctx)->debug().errorCount()));
+
+  const LodStats stats = terrain.method->stats();
+  nlohmann::json j;
+  j["image"] = o.output;
+  j["size"] = {w, h};
+  j["renderer"] = (*ctx)->info().renderer;
+  j["method"] = std::string(terrain.method->name());
+  j["error_px"] = terrain.error_px;
+  j["camera"] = {{"position_m", {fs.camera.position_m.x, fs.camera.position_m.y, fs.camera.position_m.z}},
+                 {"yaw_deg", fs.camera.yaw_deg},
+                 {"pitch_deg", fs.camera.pitch_deg},
+                 {"fov_deg", fs.camera.fovY_deg}};
+  j["terrain"] = {{"width", terrain.field->width()},
+                  {"height", terrain.field->height()},
+                  {"spacing_m", terrain.field->spacing()}};
+  j["triangles"] = list.triangles;
+  j["vertices"] = list.vertices;
+  j["mesh_bytes"] = stats.meshBytes;
+  j["gpu_bytes"] = (*renderer)->gpuBytes();
+  j["ms"] = {{"context", context_ms}, {"load", terrain.load_ms},   {"lod_build", terrain.build_ms},
+             {"upload", upload_ms},   {"lod_select", select_ms},   {"draw_cpu", draw_ms},
+             {"gpu_terrain", gpu.terrain_ms}, {"gpu_sky", gpu.sky_ms}, {"readback", readback_ms},
+             {"png_write", write_ms}, {"total", msSince(t_total)}};
+  const std::string json_path = std::filesystem::path(o.output).replace_extension(".json").string();
+  std::ofstream(json_path) << j.dump(2) << "\n";
+  if (!app.quiet) fmt::print("wrote {} ({}x{}, {} triangles) and {}\n", o.output, w, h, list.triangles, json_path);
+}
+
+}  // namespace
+
+void registerRender(CLI::App& root, AppContext& app) {
+  auto opt = std::make_shared<RenderOptions>();
+  CLI::App* cmd = root.add_subcommand("render", "Render one frame headless (no display needed) to a PNG");
+  addTerrainOptions(*cmd, opt->terrain);
+  cmd->add_option("-o,--output", opt->output, "Output PNG (a .json stats sidecar is written beside it)")
+      ->default_val("krajina.png");
+  cmd->add_option("--size", opt->size, "Image size WxH")->default_val("1280x720");
+  addCameraOptions(*cmd, opt->camera);
+  addMethodOptions(*cmd, opt->method);
+  cmd->add_option("--fog", opt->fog, "Fog density per metre (0 = none)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--wireframe", opt->wireframe, "Draw the terrain as lines");
+  cmd->add_flag("--no-cull", opt->no_cull, "Draw what is outside the view frustum too");
+  cmd->callback([&app, opt] { runRender(app, *opt); });
+}
+
+}  // namespace krajina::app

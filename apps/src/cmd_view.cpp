@@ -1,0 +1,299 @@
+// `krajina view`: the interactive viewer (SDL2 window, OpenGL 4.5 core, Dear ImGui panel). The only file that
+// touches SDL2 and ImGui. Without a display (no DISPLAY or WAYLAND_DISPLAY) it renders the default view headless
+// to krajina.png instead and says so.
+//
+// Controls: hold the right mouse button to look, WASD move, Q/E down/up, Shift fast, Ctrl slow, wheel sets the
+// speed, G toggles walk mode (camera kept at eye height on the terrain), R resets the view, F1 the panel, F2
+// wireframe, F12 saves a screenshot, Esc quits.
+#include <SDL.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <backends/imgui_impl_sdl.h>
+#include <imgui.h>
+
+#include <array>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+
+#include <epoxy/gl.h>
+#include <fmt/format.h>
+
+#include "render_common.h"
+#include "krajina/core/scene.h"
+#include "krajina/core/sky_gradient.h"
+#include "krajina/core/views.h"
+#include "krajina/gl/context.h"
+#include "krajina/gl/render_target.h"
+#include "krajina/gl/renderer.h"
+
+namespace krajina::app {
+namespace {
+
+struct ViewOptions {
+  TerrainOptions terrain;
+  CameraOptions camera;
+  MethodOptions method;
+  std::string size;
+  int frames = 0;  // 0: until closed
+  std::string screenshot_dir = ".";
+};
+
+bool haveDisplay() {
+  const char* x = std::getenv("DISPLAY");
+  const char* w = std::getenv("WAYLAND_DISPLAY");
+  return (x && *x) || (w && *w);
+}
+
+// Owns SDL, the window, the GL context and ImGui; tears them down in order.
+class Window {
+ public:
+  Window(int w, int h, bool vsync) {
+    if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_TIMER) != 0)
+      throw InternalError(fmt::format("SDL_Init failed: {}", SDL_GetError()));
+    SDL_GL_SetAttribute(SDL_GL_CONTEXT_MAJOR_VERSION, 4);
+    SDL_GL_SetAttribute(SDL_GL_CONTEXT_MINOR_VERSION, 5);
+    SDL_GL_SetAttribute(SDL_GL_CONTEXT_PROFILE_MASK, SDL_GL_CONTEXT_PROFILE_CORE);
+    SDL_GL_SetAttribute(SDL_GL_CONTEXT_FLAGS, SDL_GL_CONTEXT_DEBUG_FLAG);
+    SDL_GL_SetAttribute(SDL_GL_DOUBLEBUFFER, 1);
+    window_ = SDL_CreateWindow("krajina", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, w, h,
+                               SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI);
+    if (!window_) throw InternalError(fmt::format("SDL_CreateWindow failed: {}", SDL_GetError()));
+    context_ = SDL_GL_CreateContext(window_);
+    if (!context_) throw InternalError(fmt::format("OpenGL 4.5 core context: {}", SDL_GetError()));
+    SDL_GL_SetSwapInterval(vsync ? 1 : 0);
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;
+    ImGui::StyleColorsDark();
+    ImGui_ImplSDL2_InitForOpenGL(window_, context_);
+    ImGui_ImplOpenGL3_Init("#version 450");
+  }
+  ~Window() {
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplSDL2_Shutdown();
+    ImGui::DestroyContext();
+    SDL_GL_DeleteContext(context_);
+    SDL_DestroyWindow(window_);
+    SDL_Quit();
+  }
+  Window(const Window&) = delete;
+  Window& operator=(const Window&) = delete;
+  SDL_Window* sdl() const { return window_; }
+  std::pair<int, int> drawableSize() const {
+    int w = 0, h = 0;
+    SDL_GL_GetDrawableSize(window_, &w, &h);
+    return {std::max(w, 1), std::max(h, 1)};
+  }
+
+ private:
+  SDL_Window* window_ = nullptr;
+  SDL_GLContext context_ = nullptr;
+};
+
+struct FlyState {
+  bool walk = false;
+  bool looking = false;
+  double speed_mps = 50.0;
+  bool wireframe = false;
+  bool panel = true;
+  float sun_azimuth_deg = 135, sun_elevation_deg = 35;
+};
+
+// Moves the camera by the held keys over dt seconds; in walk mode keeps it at eye height on the ground.
+void moveCamera(Camera& cam, const FlyState& fly, const Heightfield& field, double eye_height_m, double dt) {
+  const Uint8* keys = SDL_GetKeyboardState(nullptr);
+  const SDL_Keymod mod = SDL_GetModState();
+  double speed = fly.speed_mps * ((mod & KMOD_SHIFT) ? 5.0 : 1.0) * ((mod & KMOD_CTRL) ? 0.2 : 1.0);
+  glm::dvec3 fwd = cam.forward(), right = cam.right();
+  if (fly.walk) fwd = glm::normalize(glm::dvec3(fwd.x, 0.0, fwd.z));
+  glm::dvec3 move(0.0);
+  if (keys[SDL_SCANCODE_W]) move += fwd;
+  if (keys[SDL_SCANCODE_S]) move -= fwd;
+  if (keys[SDL_SCANCODE_D]) move += right;
+  if (keys[SDL_SCANCODE_A]) move -= right;
+  if (!fly.walk && keys[SDL_SCANCODE_E]) move.y += 1.0;
+  if (!fly.walk && keys[SDL_SCANCODE_Q]) move.y -= 1.0;
+  if (glm::length(move) > 0) cam.position_m += glm::normalize(move) * speed * dt;
+  const double ground = field.sampleBilinear(float(cam.position_m.x), float(cam.position_m.z));
+  if (fly.walk)
+    cam.position_m.y = ground + eye_height_m;
+  else
+    cam.position_m.y = std::max(cam.position_m.y, ground + 0.5);  // never fly into the ground
+}
+
+void runHeadlessFallback(AppContext& app, const ViewOptions& o);
+
+void runView(AppContext& app, const ViewOptions& o) {
+  app.loadSettings();
+  if (!haveDisplay()) {
+    runHeadlessFallback(app, o);
+    return;
+  }
+  int w = app.settings.window.width, h = app.settings.window.height;
+  if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--size");
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  Window window(w, h, app.settings.window.vsync && o.frames == 0);
+  gl::DebugMessenger debug;
+  debug.install();
+  const gl::ContextInfo info = gl::queryContextInfo();
+  auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method);
+  if (!renderer_or) throw InternalError(renderer_or.error().message);
+  auto renderer = std::move(*renderer_or);
+
+  const Camera start = resolveCamera(app, o.camera, *terrain.field);
+  Camera cam = start;
+  FlyState fly;
+  fly.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
+  const glm::vec3 sun0 = resolveSunDirection(app, o.camera);
+  fly.sun_azimuth_deg = float(std::fmod(std::atan2(sun0.x, -sun0.z) * 180.0 / 3.14159265358979 + 360.0, 360.0));
+  fly.sun_elevation_deg = float(std::asin(sun0.y) * 180.0 / 3.14159265358979);
+  Scene scene("default", SceneTime(app.settings.time.start_hour, app.settings.time.speed));
+
+  std::unique_ptr<gl::RenderTarget> target;
+  DrawList list;
+  std::array<float, 240> frame_times{};
+  int frame = 0, screenshot_index = 0;
+  bool running = true;
+  auto last = std::chrono::steady_clock::now();
+  double last_frame_s = 0.0;
+  while (running && (o.frames == 0 || frame < o.frames)) {
+    bool screenshot = false;
+    SDL_Event e;
+    while (SDL_PollEvent(&e)) {
+      ImGui_ImplSDL2_ProcessEvent(&e);
+      const bool ui_mouse = ImGui::GetIO().WantCaptureMouse;
+      if (e.type == SDL_QUIT) running = false;
+      if (e.type == SDL_KEYDOWN && !ImGui::GetIO().WantCaptureKeyboard) {
+        switch (e.key.keysym.sym) {
+          case SDLK_ESCAPE: running = false; break;
+          case SDLK_r: cam = start; break;
+          case SDLK_g: fly.walk = !fly.walk; break;
+          case SDLK_F1: fly.panel = !fly.panel; break;
+          case SDLK_F2: fly.wireframe = !fly.wireframe; break;
+          case SDLK_F12: screenshot = true; break;
+          default: break;
+        }
+      }
+      if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_RIGHT && !ui_mouse) {
+        fly.looking = true;
+        SDL_SetRelativeMouseMode(SDL_TRUE);
+      }
+      if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_RIGHT) {
+        fly.looking = false;
+        SDL_SetRelativeMouseMode(SDL_FALSE);
+      }
+      if (e.type == SDL_MOUSEMOTION && fly.looking) cam.turn(e.motion.xrel * 0.15, -e.motion.yrel * 0.15);
+      if (e.type == SDL_MOUSEWHEEL && !ui_mouse)
+        fly.speed_mps = std::clamp(fly.speed_mps * std::pow(1.25, e.wheel.y), 0.5, 20000.0);
+    }
+    const auto now = std::chrono::steady_clock::now();
+    last_frame_s = std::chrono::duration<double>(now - last).count();
+    last = now;
+    scene.update(last_frame_s);
+    moveCamera(cam, fly, *terrain.field, app.settings.camera.eye_height_m, std::min(last_frame_s, 0.25));
+
+    const auto [dw, dh] = window.drawableSize();
+    if (!target || target->width() != dw || target->height() != dh) target = std::make_unique<gl::RenderTarget>(dw, dh);
+    gl::FrameSettings fs;
+    fs.camera = cam;
+    fs.width_px = dw;
+    fs.height_px = dh;
+    fs.sunDirection = directionFromAzimuthElevation(fly.sun_azimuth_deg, fly.sun_elevation_deg);
+    fs.fogDensity_per_m = app.settings.fog.density;
+    fs.wireframe = fly.wireframe;
+    const auto t_select = std::chrono::steady_clock::now();
+    terrain.method->select(View::fromCamera(cam, dw, dh), terrain.error_px, list);
+    const double select_ms = msSince(t_select);
+    target->bind();
+    const gl::GpuTimings gpu = renderer->render(fs, list);
+    glBlitNamedFramebuffer(target->framebuffer(), 0, 0, 0, dw, dh, 0, 0, dw, dh, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, dw, dh);
+    if (screenshot) {
+      const std::string path =
+          (std::filesystem::path(o.screenshot_dir) / fmt::format("krajina-{:03}.png", screenshot_index++)).string();
+      writePngRgb(path, dw, dh, target->readRgb());
+      fmt::print("screenshot: {}\n", path);
+    }
+
+    frame_times[std::size_t(frame) % frame_times.size()] = float(last_frame_s * 1000.0);
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplSDL2_NewFrame();
+    ImGui::NewFrame();
+    if (fly.panel) {
+      ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+      ImGui::Begin("krajina", &fly.panel, ImGuiWindowFlags_AlwaysAutoResize);
+      ImGui::Text("%.1f fps  (%.2f ms)", last_frame_s > 0 ? 1.0 / last_frame_s : 0.0, last_frame_s * 1000.0);
+      ImGui::PlotLines("frame ms", frame_times.data(), int(frame_times.size()), frame % int(frame_times.size()),
+                       nullptr, 0.0f, 100.0f, ImVec2(240, 60));
+      ImGui::Text("%s", info.renderer.c_str());
+      ImGui::Text("method %s: %llu triangles", std::string(terrain.method->name()).c_str(),
+                  static_cast<unsigned long long>(list.triangles));
+      ImGui::Text("LOD select %.3f ms, GPU terrain %.2f ms, sky %.2f ms", select_ms, gpu.terrain_ms, gpu.sky_ms);
+      ImGui::Text("camera %.1f, %.1f, %.1f m", cam.position_m.x, cam.position_m.y, cam.position_m.z);
+      ImGui::Text("yaw %.1f  pitch %.1f  speed %.1f m/s", cam.yaw_deg, cam.pitch_deg, fly.speed_mps);
+      ImGui::Text("scene time %05.2f h (x%.0f)", scene.time().timeOfDayHours(), scene.time().speed());
+      ImGui::Checkbox("walk (G)", &fly.walk);
+      ImGui::SameLine();
+      ImGui::Checkbox("wireframe (F2)", &fly.wireframe);
+      ImGui::SliderFloat("sun azimuth", &fly.sun_azimuth_deg, 0.0f, 360.0f, "%.1f deg");
+      ImGui::SliderFloat("sun elevation", &fly.sun_elevation_deg, -20.0f, 90.0f, "%.1f deg");
+      ImGui::End();
+    }
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    SDL_GL_SwapWindow(window.sdl());
+    if (app.settings.window.fps_limit > 0) {
+      const double budget = 1.0 / app.settings.window.fps_limit;
+      const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
+      if (spent < budget) SDL_Delay(Uint32((budget - spent) * 1000.0));
+    }
+    ++frame;
+  }
+  if (debug.errorCount() != 0) throw InternalError(fmt::format("{} OpenGL errors in the viewer", debug.errorCount()));
+  if (o.frames > 0 && !app.quiet)
+    fmt::print("viewer: {} frames on {}, last frame {:.1f} ms, {} triangles\n", frame, info.renderer,
+               last_frame_s * 1000.0, list.triangles);
+}
+
+void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
+  int w = app.settings.window.width, h = app.settings.window.height;
+  if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--size");
+  auto ctx = gl::HeadlessContext::create();
+  if (!ctx) throw InternalError(ctx.error().message);
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method);
+  if (!renderer) throw InternalError(renderer.error().message);
+  gl::FrameSettings fs;
+  fs.camera = resolveCamera(app, o.camera, *terrain.field);
+  fs.width_px = w;
+  fs.height_px = h;
+  fs.sunDirection = resolveSunDirection(app, o.camera);
+  fs.fogDensity_per_m = app.settings.fog.density;
+  DrawList list;
+  terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);
+  gl::RenderTarget target(w, h);
+  target.bind();
+  (*renderer)->render(fs, list, true);
+  const std::string path = "krajina.png";
+  writePngRgb(path, w, h, target.readRgb());
+  fmt::print("No display (DISPLAY and WAYLAND_DISPLAY are unset): rendered the default view headless to {}\n",
+             std::filesystem::absolute(path).string());
+}
+
+}  // namespace
+
+void registerView(CLI::App& root, AppContext& app) {
+  auto opt = std::make_shared<ViewOptions>();
+  CLI::App* cmd = root.add_subcommand("view", "Open the interactive viewer (the default command)");
+  addTerrainOptions(*cmd, opt->terrain);
+  addCameraOptions(*cmd, opt->camera);
+  addMethodOptions(*cmd, opt->method);
+  cmd->add_option("--window", opt->size, "Window size WxH (default: settings, 1280x720)");
+  cmd->add_option("--frames", opt->frames, "Render this many frames, then exit (for tests)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--screenshot-dir", opt->screenshot_dir, "Where F12 saves screenshots")->default_val(".");
+  cmd->callback([&app, opt] { runView(app, *opt); });
+}
+
+}  // namespace krajina::app

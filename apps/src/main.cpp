@@ -1,0 +1,53 @@
+// krajina: one program, subcommands (README "Command line"). Exit codes: 0 success, 2 bad input or usage (one
+// line on stderr), 1 internal error.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "app.h"
+
+int main(int argc, char** argv) {
+  using namespace krajina::app;
+  AppContext app;
+  CLI::App root{"krajina — a real-time 3D landscape renderer and a lab for terrain level-of-detail methods"};
+  root.set_version_flag("--version", std::string("krajina ") + KRAJINA_VERSION);
+  root.add_option("--config", app.config_path, "Settings file (TOML, see docs/settings.md)");
+  root.require_subcommand(0, 1);
+  registerView(root, app);
+  registerRender(root, app);
+  registerInfo(root, app);
+  registerGenerate(root, app);
+  registerMesh(root, app);
+  registerBench(root, app);
+  root.fallthrough();  // root options (--config) may follow the subcommand
+  // `krajina [options] [HEIGHTMAP]` without a subcommand is `krajina view ...`.
+  std::vector<std::string> args(argv + 1, argv + argc);
+  bool has_command = false;
+  for (const std::string& a : args) {
+    if (a == "-h" || a == "--help" || a == "--version") has_command = true;
+    for (const CLI::App* sub : root.get_subcommands({})) has_command |= (a == sub->get_name());
+  }
+  if (!has_command) args.insert(args.begin(), "view");
+  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments reversed
+  try {
+    root.parse(args);
+  } catch (const CLI::Success& e) {
+    return root.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "krajina: {}\n", e.what());
+    if (e.get_exit_code() != 0) fmt::print(stderr, "Run 'krajina --help' for usage.\n");
+    return e.get_exit_code() == 0 ? 0 : 2;
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "krajina: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "krajina: internal error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

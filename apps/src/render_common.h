@@ -1,0 +1,31 @@
+// Shared by render, mesh and bench: a terrain, a LOD method built for it, and the per-phase timings.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "app.h"
+#include "krajina/core/lod.h"
+
+namespace krajina::app {
+
+inline double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct MethodOptions {
+  std::string method;  // empty: settings (terrain.method)
+  float error_px = 0;  // 0: settings (terrain.error_px)
+};
+void addMethodOptions(CLI::App& cmd, MethodOptions& opt);
+
+struct PreparedTerrain {
+  std::shared_ptr<const Heightfield> field;
+  std::unique_ptr<LodMethod> method;
+  float error_px = 1.0f;
+  double load_ms = 0, build_ms = 0;
+};
+PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method);
+
+}  // namespace krajina::app

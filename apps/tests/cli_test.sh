@@ -1,0 +1,136 @@
+#!/usr/bin/env bash
+# CLI tests: run the real `krajina` as a user would. Usage: cli_test.sh <path-to-krajina> <test-name>
+set -uo pipefail
+krajina="$1"
+name="$2"
+work=$(mktemp -d "${TMPDIR:-/tmp}/krajina-cli-$name.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+failures=0
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# expect_exit CODE DESCRIPTION -- command...: runs it, checks the exit code, keeps stderr in $work/err.
+expect_exit() {
+  local want=$1 what=$2
+  shift 3
+  "$@" >"$work/out" 2>"$work/err"
+  local got=$?
+  if [ "$got" != "$want" ]; then
+    fail "$what: exit $got, expected $want"; sed 's/^/    /' "$work/err" | head -5
+  fi
+}
+# One line of stderr that mentions the given text.
+expect_err_mentions() {
+  grep -q -- "$1" "$work/err" || { fail "stderr does not mention '$1':"; sed 's/^/    /' "$work/err" | head -5; }
+}
+png_size() { python3 -c "import struct,sys; d=open(sys.argv[1],'rb').read(24); print(*struct.unpack('>II', d[16:24]))" "$1"; }
+small=(--terrain-size 129)
+
+case "$name" in
+  render_default)
+    expect_exit 0 "render" -- "$krajina" render "${small[@]}" --size 320x180 -o out.png
+    [ -f out.png ] || fail "no out.png"
+    [ "$(png_size out.png)" = "320 180" ] || fail "out.png is $(png_size out.png), expected 320 180"
+    [ -f out.json ] || fail "no out.json sidecar"
+    python3 - out.json <<'PY' || fail "sidecar content"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["triangles"] > 0 and j["vertices"] > 0, j
+for k in ("load", "lod_build", "lod_select", "gpu_terrain", "gpu_sky", "total"):
+    assert k in j["ms"], k
+assert j["size"] == [320, 180]
+PY
+    ;;
+  render_options)
+    expect_exit 0 "render with camera" -- "$krajina" render "${small[@]}" --size 160x90 -o a.png --camera 640,400,1200 \
+      --yaw 30 --pitch -20 --fov 50 --sun-azimuth 270 --sun-elevation 5 --wireframe --fog 0.0002
+    python3 - a.json <<'PY' || fail "camera not applied"
+import json, sys
+c = json.load(open(sys.argv[1]))["camera"]
+assert c["position_m"] == [640, 400, 1200] and c["yaw_deg"] == 30 and c["pitch_deg"] == -20 and c["fov_deg"] == 50, c
+PY
+    expect_exit 0 "render no-cull" -- "$krajina" render "${small[@]}" --size 160x90 -o b.png --no-cull
+    python3 -c "import json; a=json.load(open('b.json')); assert a['triangles'] == 128*128*2, a['triangles']" ||
+      fail "--no-cull should draw the full grid"
+    ;;
+  info)
+    "$krajina" generate --size 65 --seed 3 -o g.png >/dev/null || fail "generate"
+    expect_exit 0 "info" -- "$krajina" info g.png
+    grep -q "65 x 65" "$work/out" || fail "info does not show the dimensions: $(cat "$work/out")"
+    grep -q "png16" "$work/out" || fail "info does not show the format"
+    expect_exit 0 "info --json" -- "$krajina" info g.png --json
+    python3 -c "import json,sys; j=json.load(open('$work/out')); assert j['width']==65 and j['voids']==0 and j['max_m']>j['min_m']" ||
+      fail "info --json"
+    ;;
+  generate_roundtrip)
+    expect_exit 0 "generate" -- "$krajina" generate --size 129 --seed 7 --spacing 12.5 -o t.png
+    [ "$(png_size t.png)" = "129 129" ] || fail "generated PNG is $(png_size t.png)"
+    # Loading it back gives the generator's spacing and height range.
+    "$krajina" info t.png --json >info.json || fail "info on generated file"
+    "$krajina" info --terrain-size 129 --seed 7 --spacing 12.5 --json >gen.json || fail "info on generator"
+    python3 - info.json gen.json <<'PY' || fail "round trip differs"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a["spacing_m"] == 12.5, a
+step = (b["max_m"] - b["min_m"]) / 65535
+assert abs(a["min_m"] - b["min_m"]) <= step and abs(a["max_m"] - b["max_m"]) <= step, (a, b)
+assert abs(a["mean_m"] - b["mean_m"]) <= step, (a, b)
+PY
+    ;;
+  mesh_obj)
+    expect_exit 0 "mesh" -- "$krajina" mesh --terrain-size 33 --no-cull -o m.obj
+    v=$(grep -c '^v ' m.obj); f=$(grep -c '^f ' m.obj)
+    [ "$v" = 1089 ] || fail "expected 33*33 vertices, got $v"
+    [ "$f" = 2048 ] || fail "expected 32*32*2 faces, got $f"
+    ;;
+  bad_input_exit_codes)
+    expect_exit 2 "missing file" -- "$krajina" info does-not-exist.png
+    expect_err_mentions "does-not-exist.png"
+    [ "$(wc -l <"$work/err")" -le 2 ] || fail "more than one line of error: $(cat "$work/err")"
+    head -c 1000 /dev/urandom >junk.xyz
+    expect_exit 2 "unknown format" -- "$krajina" info junk.xyz
+    expect_err_mentions "junk.xyz"
+    printf 'not a png' >fake.png
+    expect_exit 2 "fake png" -- "$krajina" render fake.png -o x.png --size 32x32
+    expect_err_mentions "fake.png"
+    head -c 1001 /dev/zero >odd.r16
+    expect_exit 2 "wrong-size raw" -- "$krajina" info odd.r16
+    expect_exit 2 "bad size" -- "$krajina" render --size 0x10 -o x.png
+    expect_err_mentions "--size"
+    expect_exit 2 "bad camera" -- "$krajina" render --camera 1,2 -o x.png
+    expect_err_mentions "--camera"
+    expect_exit 2 "unknown option" -- "$krajina" render --frobnicate
+    expect_exit 2 "unknown method" -- "$krajina" render "${small[@]}" --method roam9000 -o x.png --size 32x32
+    expect_err_mentions "roam9000"
+    expect_exit 2 "unknown subcommand option" -- "$krajina" bench flight --frames 0 "${small[@]}"
+    expect_exit 2 "absurd generator size" -- "$krajina" info --terrain-size 1000000
+    printf '[window]\nwidth = "wide"\n' >bad.toml
+    expect_exit 2 "bad settings" -- "$krajina" --config bad.toml render "${small[@]}" -o x.png --size 32x32
+    expect_err_mentions "bad.toml:2:"
+    [ ! -f x.png ] || fail "a failed command left an output image"
+    ;;
+  bench_flight)
+    expect_exit 0 "bench flight" -- "$krajina" bench flight "${small[@]}" --frames 5 --size 160x90 --csv f.csv
+    grep -q "fps mean" "$work/out" || fail "no summary: $(cat "$work/out")"
+    [ "$(wc -l <f.csv)" = 6 ] || fail "expected a header and 5 rows in f.csv"
+    head -1 f.csv | grep -q "gpu_terrain_ms" || fail "csv header"
+    ;;
+  settings_file)
+    printf '[sun]\nelevation_deg = 60\n[fog]\ndensity = 0.0\n[terrain]\ngenerator_size = 65\n[window]\nwidht = 3\n' >s.toml
+    expect_exit 0 "render with settings" -- "$krajina" --config s.toml render -o s.png --size 64x36
+    expect_err_mentions "unknown key"
+    python3 -c "import json; j=json.load(open('s.json')); assert j['terrain']['width']==65, j['terrain']" ||
+      fail "settings not applied"
+    ;;
+  help)
+    for sub in "" view render info generate mesh "bench flight"; do
+      # shellcheck disable=SC2086
+      expect_exit 0 "help $sub" -- "$krajina" $sub --help
+      grep -qi "usage" "$work/out" || fail "'krajina $sub --help' prints no usage"
+    done
+    ;;
+  *) echo "unknown test $name"; exit 1 ;;
+esac
+
+if [ "$failures" -ne 0 ]; then echo "$name: $failures failure(s)"; exit 1; fi
+echo "$name: ok"

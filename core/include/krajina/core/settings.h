@@ -1,0 +1,88 @@
+// The settings file (SPEC §4): one TOML file, read once at start-up into plain structs that the apps and the
+// library read. Every key, its default and unit is documented in docs/settings.md; examples/krajina.toml
+// lists them all with their defaults.
+//
+// Errors (Error, the file is not used): a TOML syntax error, a value of the wrong type, a value out of range
+// — each message is "<file>:<line>:<column>: <key>: <what was wrong>". Warnings (the key is ignored): an
+// unknown table or key, "<file>:<line>:<column>: unknown key 'window.widht' (did you mean 'window.width'?)".
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "krajina/core/result.h"
+
+namespace krajina {
+
+struct Settings {
+  struct Window {
+    int width = 1280;  // pixels, 1..16384
+    int height = 720;  // pixels, 1..16384
+    bool vsync = true;
+    int fps_limit = 0;  // frames per second, 0 = no limit
+    bool fullscreen = false;
+    bool operator==(const Window&) const = default;
+  } window;
+
+  struct Sky {
+    int detail = 32;  // dome segments around the horizon (360°), >= 3
+    int rings = 16;   // rings of vertices from 0° to 90° elevation, >= 1
+    bool operator==(const Sky&) const = default;
+  } sky;
+
+  struct Terrain {
+    std::string source;                // heightmap path; empty = the built-in procedural generator
+    int generator_size = 1025;         // generator samples per side, 17..16385
+    std::uint64_t seed = 1;            // generator seed, 0..2^63-1 (TOML integers are signed 64-bit)
+    std::optional<float> spacing_m;    // metres per sample; unset = the source's own (or the generator's)
+    float height_scale = 1.0f;         // multiplies every height, > 0
+    float height_range_m = 1000.0f;    // generator: lowest valley to highest peak, > 0
+    std::string method = "reference";  // LOD method name; the LOD module checks that it exists
+    float error_px = 2.0f;             // allowed screen-space error τ in pixels, > 0
+    bool operator==(const Terrain&) const = default;
+  } terrain;
+
+  struct Camera {
+    std::optional<glm::dvec3> position;  // metres, world; unset = above the terrain's centre
+    double yaw_deg = 0.0;                // degrees, any finite value
+    double pitch_deg = 0.0;              // degrees, -90..90
+    double fov_deg = 60.0;               // vertical field of view in degrees, (1, 179)
+    double eye_height_m = 1.8;           // walking eye height above the ground, >= 0
+    double speed_mps = 50.0;             // flying speed in metres per second, > 0
+    bool operator==(const Camera&) const = default;
+  } camera;
+
+  struct Time {
+    double start_hour = 10.0;  // scene time of day at start, hours, [0, 24)
+    double speed = 1.0;        // scene seconds per real second; 0 stops, negative runs backwards
+    bool operator==(const Time&) const = default;
+  } time;
+
+  struct Sun {
+    double azimuth_deg = 135.0;   // degrees clockwise from north, any finite value
+    double elevation_deg = 35.0;  // degrees above the horizon, -90..90
+    bool operator==(const Sun&) const = default;
+  } sun;
+
+  struct Fog {
+    double density = 0.00008;  // exponential fog coefficient per metre, >= 0
+    bool operator==(const Fog&) const = default;
+  } fog;
+
+  bool operator==(const Settings&) const = default;
+};
+
+// Parses TOML text. source_name names the text in messages (usually its path). Unknown keys and tables are
+// appended to warnings and otherwise ignored; keys not given keep their defaults.
+Result<Settings> parseSettings(std::string_view toml_text, std::string_view source_name,
+                               std::vector<std::string>& warnings);
+
+// Reads and parses a file; a missing or unreadable file is an Error.
+Result<Settings> loadSettings(const std::string& path, std::vector<std::string>& warnings);
+
+}  // namespace krajina

@@ -1,0 +1,205 @@
+// The built-in procedural landscape (generator.h).
+//
+// Sources: F. K. Musgrave's ridged multifractal and fBm (Ebert et al., "Texturing & Modeling: A Procedural
+// Approach", 3rd ed., ch. 16); domain warping (I. Quilez, "Domain warping", 2002); stb_perlin for the
+// gradient noise; droplet hydraulic erosion after H. T. Beyer 2015 (erosion.cpp).
+//
+// The recipe, tuned by looking at hillshaded 1025² previews:
+//   height = 0.6 · hills + mask · ridges, evaluated at a domain-warped position,
+//   hills  = 6-octave fBm, 9 km wavelength (the rolling ground the mountains stand on, tilting the basins),
+//   ridges = 7-octave ridged multifractal, 4 km wavelength (crests, spurs, basins between them),
+//   mask   = smoothstep of a 4-octave fBm, 8 km wavelength (where the mountains rise: most of the map),
+// normalised to [0, heightRange_m], then eroded coarse-to-fine: droplets on a 4× coarser grid carve the
+// valleys and spurs of the flanks, a lighter full-resolution pass adds gullies.
+//
+// Sections: [validation] [noise layers] [height synthesis] [erosion] [entry point]
+#include "krajina/core/generator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "generator/erosion.h"
+#include "generator/noise.h"
+#include "generator/parallel.h"
+#include "generator/random.h"
+#include "generator/resample.h"
+
+namespace krajina {
+namespace {
+
+using generator::OctaveNoise;
+using generator::parallelFor;
+
+// ---- [validation] ----------------------------------------------------------------------------------------
+
+constexpr int kMinSize = 17;
+constexpr int kMaxSize = 16385;
+
+Status validate(const GeneratorOptions& o) {
+  if (o.size < kMinSize || o.size > kMaxSize) {
+    return Error{"generator: size = " + std::to_string(o.size) + ": must be between " +
+                 std::to_string(kMinSize) + " and " + std::to_string(kMaxSize) + " samples per side"};
+  }
+  if (!std::isfinite(o.spacing_m) || o.spacing_m <= 0.0f) {
+    return Error{"generator: spacing_m = " + std::to_string(o.spacing_m) + ": must be a finite number > 0"};
+  }
+  if (!std::isfinite(o.heightRange_m) || o.heightRange_m <= 0.0f) {
+    return Error{"generator: heightRange_m = " + std::to_string(o.heightRange_m) +
+                 ": must be a finite number > 0"};
+  }
+  if (o.threads < 0) {
+    return Error{"generator: threads = " + std::to_string(o.threads) + ": must be >= 0 (0 = all cores)"};
+  }
+  return Ok{};
+}
+
+// ---- [noise layers] --------------------------------------------------------------------------------------
+
+// Feature sizes are in metres, so a finer spacing gives the same mountains in more detail.
+constexpr float kRidgeWavelength_m = 4000.0f;
+constexpr float kHillWavelength_m = 9000.0f;
+constexpr float kMaskWavelength_m = 8000.0f;
+constexpr float kWarpWavelength_m = 6000.0f;
+// The warp must stay well below a Jacobian of 1, or it folds the ridges into combed streaks: with 3 octaves
+// at gain 0.4 and perlin's gradients, 1 km of displacement over 6 km keeps it near 0.4.
+constexpr float kWarpAmplitude_m = 1000.0f;
+constexpr float kWarpGain = 0.4f;
+constexpr float kHillWeight = 0.6f;
+constexpr float kMaskLow = -0.8f, kMaskHigh = 0.2f;  // fBm values where mountains start and are full
+
+// The warp and the mask have no detail below ~1 km: they are evaluated every kCoarseStep samples and
+// interpolated (Catmull-Rom), which saves ~40 % of the noise evaluations.
+constexpr int kCoarseStep = 4;
+
+struct Layers {
+  explicit Layers(std::uint64_t seed)
+      : ridges(generator::mixSeed(seed, 1), 7),
+        hills(generator::mixSeed(seed, 2), 6),
+        mask(generator::mixSeed(seed, 3), 4),
+        warp_x(generator::mixSeed(seed, 4), 3),
+        warp_z(generator::mixSeed(seed, 5), 3) {}
+  OctaveNoise ridges, hills, mask, warp_x, warp_z;
+};
+
+float smoothstep(float edge0, float edge1, float x) {
+  const float t = std::clamp((x - edge0) / (edge1 - edge0), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+
+// ---- [height synthesis] ----------------------------------------------------------------------------------
+
+struct Coarse {
+  float warp_x_m, warp_z_m, mask;
+};
+
+Coarse coarseAt(const Layers& layers, float x_m, float z_m) {
+  const float wx = x_m / kWarpWavelength_m, wz = z_m / kWarpWavelength_m;
+  const float mx = x_m / kMaskWavelength_m, mz = z_m / kMaskWavelength_m;
+  return {kWarpAmplitude_m * layers.warp_x.fbm(wx, wz, kWarpGain),
+          kWarpAmplitude_m * layers.warp_z.fbm(wx, wz, kWarpGain),
+          smoothstep(kMaskLow, kMaskHigh, layers.mask.fbm(mx, mz))};
+}
+
+// Unscaled height at a (warped) position; the caller normalises the whole map to heightRange_m.
+float heightAt(const Layers& layers, float x_m, float z_m, float mask) {
+  const float ridges = layers.ridges.ridged(x_m / kRidgeWavelength_m, z_m / kRidgeWavelength_m);
+  const float hills = layers.hills.fbm(x_m / kHillWavelength_m, z_m / kHillWavelength_m);
+  return kHillWeight * hills + mask * ridges;
+}
+
+std::vector<float> synthesise(const GeneratorOptions& o, int threads) {
+  const Layers layers(o.seed);
+  const int n = o.size;
+
+  // Coarse node c sits on sample c·kCoarseStep; one node before and two after the map feed the cubic.
+  const int coarse_n = (n - 1) / kCoarseStep + 4;
+  const auto coarse_index = [&](int ci, int cj) {
+    return std::size_t(cj + 1) * std::size_t(coarse_n) + std::size_t(ci + 1);
+  };
+  std::vector<Coarse> coarse(std::size_t(coarse_n) * std::size_t(coarse_n));
+  parallelFor(coarse_n, threads, [&](int row) {
+    for (int col = 0; col < coarse_n; ++col) {
+      coarse[std::size_t(row) * std::size_t(coarse_n) + std::size_t(col)] = coarseAt(
+          layers, float((col - 1) * kCoarseStep) * o.spacing_m, float((row - 1) * kCoarseStep) * o.spacing_m);
+    }
+  });
+
+  std::vector<float> heights(std::size_t(n) * std::size_t(n));
+  parallelFor(n, threads, [&](int j) {
+    const int cj = j / kCoarseStep;
+    float wz[4];
+    generator::catmullRomWeights(float(j - cj * kCoarseStep) / float(kCoarseStep), wz);
+    for (int i = 0; i < n; ++i) {
+      const int ci = i / kCoarseStep;
+      float wx[4];
+      generator::catmullRomWeights(float(i - ci * kCoarseStep) / float(kCoarseStep), wx);
+      Coarse c{0.0f, 0.0f, 0.0f};
+      for (int b = 0; b < 4; ++b) {
+        for (int a = 0; a < 4; ++a) {
+          const Coarse& node = coarse[coarse_index(ci + a - 1, cj + b - 1)];
+          const float w = wx[a] * wz[b];
+          c.warp_x_m += w * node.warp_x_m;
+          c.warp_z_m += w * node.warp_z_m;
+          c.mask += w * node.mask;
+        }
+      }
+      const float x_m = float(i) * o.spacing_m + c.warp_x_m;
+      const float z_m = float(j) * o.spacing_m + c.warp_z_m;
+      heights[std::size_t(j) * std::size_t(n) + std::size_t(i)] =
+          heightAt(layers, x_m, z_m, std::clamp(c.mask, 0.0f, 1.0f));
+    }
+  });
+
+  // Normalise to [0, heightRange_m]. Min and max are exact, so this does not depend on the thread count.
+  const auto [lo, hi] = std::minmax_element(heights.begin(), heights.end());
+  const float low = *lo;
+  const float scale = *hi > low ? o.heightRange_m / (*hi - low) : 0.0f;
+  for (float& h : heights) h = (h - low) * scale;
+  return heights;
+}
+
+// ---- [erosion] -------------------------------------------------------------------------------------------
+
+// Gentler than Beyer's published set (capacity 4, erosion and deposition 0.3, gravity 4): his heights are a
+// fraction of the map width, ours are in grid cells (slopes near 1 on the flanks), where his values strip
+// the ridges and fill every basin flat within a droplet per cell.
+generator::DropletErosionParams erosionParams(float droplets_per_cell) {
+  generator::DropletErosionParams p;
+  p.dropletsPerCell = droplets_per_cell;
+  p.capacity = 1.0f;
+  p.erodeRate = 0.1f;
+  p.depositRate = 0.1f;
+  p.gravity = 1.0f;
+  return p;
+}
+
+void erode(std::vector<float>& heights, const GeneratorOptions& o, int threads) {
+  // 2 droplets per coarse cell are 1/8 droplet per sample; with 0.3 per sample at full resolution that is
+  // ~0.43 M droplets for a 1025² map.
+  generator::erodeAtScale(heights, o.size, o.size, o.spacing_m, 4, erosionParams(2.0f),
+                          generator::mixSeed(o.seed, 100), threads);
+  generator::erodeAtScale(heights, o.size, o.size, o.spacing_m, 1, erosionParams(0.3f),
+                          generator::mixSeed(o.seed, 101), threads);
+}
+
+}  // namespace
+
+// ---- [entry point] ---------------------------------------------------------------------------------------
+
+Result<Heightfield> generateTerrain(const GeneratorOptions& options) {
+  if (Status status = validate(options); !status) return status.error();
+  const int threads =
+      options.threads > 0 ? options.threads : std::max(1, int(std::thread::hardware_concurrency()));
+
+  std::vector<float> heights = synthesise(options, threads);
+  if (options.erosion) erode(heights, options, threads);
+
+  Heightfield field(options.size, options.size, options.spacing_m, std::move(heights));
+  field.updateRange();
+  return field;
+}
+
+}  // namespace krajina

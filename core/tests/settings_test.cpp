@@ -1,0 +1,241 @@
+#include "krajina/core/settings.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace krajina {
+namespace {
+
+Result<Settings> parse(std::string_view text, std::vector<std::string>& warnings) {
+  return parseSettings(text, "test.toml", warnings);
+}
+
+std::string parseError(std::string_view text) {
+  std::vector<std::string> warnings;
+  Result<Settings> settings = parse(text, warnings);
+  EXPECT_FALSE(settings.ok()) << text;
+  return settings.ok() ? std::string() : settings.error().message;
+}
+
+TEST(SettingsTest, EmptyTextGivesDefaults) {
+  std::vector<std::string> warnings;
+  Result<Settings> settings = parse("", warnings);
+  ASSERT_TRUE(settings.ok()) << settings.error().message;
+  EXPECT_EQ(*settings, Settings{});
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_EQ(settings->window.width, 1280);
+  EXPECT_EQ(settings->window.height, 720);
+  EXPECT_EQ(settings->sky.detail, 32);
+  EXPECT_EQ(settings->terrain.method, "reference");
+  EXPECT_FALSE(settings->terrain.spacing_m.has_value());
+  EXPECT_FALSE(settings->camera.position.has_value());
+  EXPECT_DOUBLE_EQ(settings->time.start_hour, 10.0);
+  EXPECT_DOUBLE_EQ(settings->fog.density, 0.00008);
+}
+
+TEST(SettingsTest, EveryKeyIsParsed) {
+  const char* text = R"(
+[window]
+width = 1920
+height = 1080
+vsync = false
+fps_limit = 30
+fullscreen = true
+
+[sky]
+detail = 64
+rings = 8
+
+[terrain]
+source = "data/alps.hgt"
+generator_size = 513
+seed = 42
+spacing_m = 30
+height_scale = 1.5
+height_range_m = 2500.5
+method = "cdlod"
+error_px = 0.75
+
+[camera]
+position = [100, 200.5, -300]
+yaw_deg = -45.5
+pitch_deg = -10
+fov_deg = 75
+eye_height_m = 1.6
+speed_mps = 12.5
+
+[time]
+start_hour = 18.25
+speed = -60
+
+[sun]
+azimuth_deg = 270
+elevation_deg = -5.5
+
+[fog]
+density = 0.0002
+)";
+  std::vector<std::string> warnings;
+  Result<Settings> s = parse(text, warnings);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_EQ(s->window.width, 1920);
+  EXPECT_EQ(s->window.height, 1080);
+  EXPECT_FALSE(s->window.vsync);
+  EXPECT_EQ(s->window.fps_limit, 30);
+  EXPECT_TRUE(s->window.fullscreen);
+  EXPECT_EQ(s->sky.detail, 64);
+  EXPECT_EQ(s->sky.rings, 8);
+  EXPECT_EQ(s->terrain.source, "data/alps.hgt");
+  EXPECT_EQ(s->terrain.generator_size, 513);
+  EXPECT_EQ(s->terrain.seed, 42u);
+  ASSERT_TRUE(s->terrain.spacing_m.has_value());
+  EXPECT_FLOAT_EQ(*s->terrain.spacing_m, 30.0f);  // an integer where a float is expected
+  EXPECT_FLOAT_EQ(s->terrain.height_scale, 1.5f);
+  EXPECT_FLOAT_EQ(s->terrain.height_range_m, 2500.5f);
+  EXPECT_EQ(s->terrain.method, "cdlod");
+  EXPECT_FLOAT_EQ(s->terrain.error_px, 0.75f);
+  ASSERT_TRUE(s->camera.position.has_value());
+  EXPECT_EQ(*s->camera.position, glm::dvec3(100.0, 200.5, -300.0));
+  EXPECT_DOUBLE_EQ(s->camera.yaw_deg, -45.5);
+  EXPECT_DOUBLE_EQ(s->camera.pitch_deg, -10.0);
+  EXPECT_DOUBLE_EQ(s->camera.fov_deg, 75.0);
+  EXPECT_DOUBLE_EQ(s->camera.eye_height_m, 1.6);
+  EXPECT_DOUBLE_EQ(s->camera.speed_mps, 12.5);
+  EXPECT_DOUBLE_EQ(s->time.start_hour, 18.25);
+  EXPECT_DOUBLE_EQ(s->time.speed, -60.0);
+  EXPECT_DOUBLE_EQ(s->sun.azimuth_deg, 270.0);
+  EXPECT_DOUBLE_EQ(s->sun.elevation_deg, -5.5);
+  EXPECT_DOUBLE_EQ(s->fog.density, 0.0002);
+}
+
+TEST(SettingsTest, InlineAndDottedTablesAreAccepted) {
+  std::vector<std::string> warnings;
+  Result<Settings> s = parse("window = { width = 800 }\nsky.detail = 12\n", warnings);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->window.width, 800);
+  EXPECT_EQ(s->window.height, 720);
+  EXPECT_EQ(s->sky.detail, 12);
+}
+
+TEST(SettingsTest, WrongTypeNamesLineColumnAndKey) {
+  EXPECT_EQ(parseError("[window]\nheight = 720\nwidth = \"wide\"\n"),
+            "test.toml:3:9: window.width: expected an integer, got a string");
+  EXPECT_EQ(parseError("[window]\nwidth = 12.5\n"),
+            "test.toml:2:9: window.width: expected an integer, got a float");
+  EXPECT_EQ(parseError("[window]\n  vsync = 1\n"),
+            "test.toml:2:11: window.vsync: expected a boolean, got an integer");
+  EXPECT_EQ(parseError("[camera]\nfov_deg = \"wide\"\n"),
+            "test.toml:2:11: camera.fov_deg: expected a number, got a string");
+  EXPECT_EQ(parseError("[terrain]\nmethod = 3\n"),
+            "test.toml:2:10: terrain.method: expected a string, got an integer");
+  EXPECT_EQ(parseError("sky = 3\n"), "test.toml:1:7: sky: expected a table, got an integer");
+  EXPECT_EQ(parseError("[camera]\nposition = [1, \"two\", 3]\n"),
+            "test.toml:2:16: camera.position[1]: expected a number, got a string");
+  EXPECT_EQ(parseError("[camera]\nposition = [1, 2]\n"),
+            "test.toml:2:12: camera.position: expected an array of 3 numbers, got 2 elements");
+  EXPECT_EQ(parseError("[camera]\nposition = 5\n"),
+            "test.toml:2:12: camera.position: expected an array of 3 numbers, got an integer");
+}
+
+TEST(SettingsTest, SyntaxErrorHasLineAndColumn) {
+  const std::string message = parseError("[window]\nwidth = 1280\nheight = = 3\n");
+  EXPECT_EQ(message.rfind("test.toml:3:", 0), 0u) << message;
+  const std::string unclosed = parseError("[window\nwidth = 1\n");
+  EXPECT_EQ(unclosed.rfind("test.toml:1:", 0), 0u) << unclosed;
+}
+
+TEST(SettingsTest, OutOfRangeIsAnErrorWithPosition) {
+  EXPECT_EQ(parseError("[window]\nwidth = 0\n"),
+            "test.toml:2:9: window.width: expected an integer in [1, 16384], got 0");
+  EXPECT_EQ(parseError("[window]\nheight = 16385\n"),
+            "test.toml:2:10: window.height: expected an integer in [1, 16384], got 16385");
+  EXPECT_EQ(parseError("[camera]\nfov_deg = 179\n"),
+            "test.toml:2:11: camera.fov_deg: expected a value in (1, 179), got 179");
+  EXPECT_EQ(parseError("[camera]\nfov_deg = 1\n"),
+            "test.toml:2:11: camera.fov_deg: expected a value in (1, 179), got 1");
+  EXPECT_EQ(parseError("[sky]\ndetail = 2\n"),
+            "test.toml:2:10: sky.detail: expected an integer in [3, 4096], got 2");
+  EXPECT_EQ(parseError("[fog]\ndensity = -0.1\n"),
+            "test.toml:2:11: fog.density: expected a value >= 0, got -0.1");
+  EXPECT_EQ(parseError("[camera]\nyaw_deg = nan\n"),
+            "test.toml:2:11: camera.yaw_deg: expected a finite number, got nan");
+  EXPECT_EQ(parseError("[camera]\npitch_deg = inf\n"),
+            "test.toml:2:13: camera.pitch_deg: expected a value in [-90, 90], got inf");
+  EXPECT_EQ(parseError("[time]\nstart_hour = 24\n"),
+            "test.toml:2:14: time.start_hour: expected a value in [0, 24), got 24");
+  EXPECT_EQ(parseError("[terrain]\nspacing_m = 0\n"),
+            "test.toml:2:13: terrain.spacing_m: expected a value > 0, got 0");
+  EXPECT_EQ(parseError("[terrain]\nseed = -1\n"),
+            "test.toml:2:8: terrain.seed: expected an integer in [0, 9223372036854775807], got -1");
+  EXPECT_EQ(parseError("[terrain]\nmethod = \"\"\n"),
+            "test.toml:2:10: terrain.method: expected a non-empty string");
+  EXPECT_EQ(parseError("[terrain]\nheight_scale = 1e300\n"),
+            "test.toml:2:16: terrain.height_scale: 1e+300 does not fit a 32-bit float");
+  EXPECT_EQ(parseError("[camera]\nposition = [0, inf, 0]\n"),
+            "test.toml:2:16: camera.position[1]: expected a finite number, got inf");
+}
+
+TEST(SettingsTest, UnknownKeysWarnWithPositionAndSuggestion) {
+  std::vector<std::string> warnings;
+  Result<Settings> s =
+      parse("[window]\nwidht = 100\nheight = 600\n\n[skyy]\ndetail = 5\n[fog]\ncolour = 1\n", warnings);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->window.width, 1280);  // the misspelt key is ignored
+  EXPECT_EQ(s->window.height, 600);
+  EXPECT_EQ(s->sky.detail, 32);
+  ASSERT_EQ(warnings.size(), 3u);
+  EXPECT_EQ(warnings[0], "test.toml:2:1: unknown key 'window.widht' (did you mean 'window.width'?)");
+  EXPECT_EQ(warnings[1], "test.toml:5:2: unknown key 'skyy' (did you mean 'sky'?)");
+  EXPECT_EQ(warnings[2], "test.toml:8:1: unknown key 'fog.colour'");  // too far from 'density'
+}
+
+TEST(SettingsTest, WarningsAreAppendedNotReplaced) {
+  std::vector<std::string> warnings = {"earlier"};
+  Result<Settings> s = parse("nonsense = 1\n", warnings);
+  ASSERT_TRUE(s.ok());
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_EQ(warnings[0], "earlier");
+  EXPECT_EQ(warnings[1], "test.toml:1:1: unknown key 'nonsense'");
+}
+
+TEST(SettingsTest, ExampleFileEqualsDefaults) {
+  // core/tests/data may not exist, so resolve the ".." lexically rather than through the file system.
+  const std::filesystem::path example =
+      (std::filesystem::path(KRAJINA_TEST_DATA_DIR) / ".." / ".." / ".." / "examples" / "krajina.toml")
+          .lexically_normal();
+  std::vector<std::string> warnings;
+  Result<Settings> s = loadSettings(example.string(), warnings);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_EQ(*s, Settings{});
+}
+
+TEST(SettingsTest, LoadFromFileAndMissingFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "krajina_SettingsTest_Load";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "k.toml").string();
+  {
+    std::ofstream out(path);
+    out << "[sky]\nrings = 4\nring = 5\n";
+  }
+  std::vector<std::string> warnings;
+  Result<Settings> s = loadSettings(path, warnings);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->sky.rings, 4);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], path + ":3:1: unknown key 'sky.ring' (did you mean 'sky.rings'?)");
+
+  Result<Settings> missing = loadSettings((dir / "absent.toml").string(), warnings);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("absent.toml"), std::string::npos) << missing.error().message;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace krajina

@@ -1,0 +1,63 @@
+// The frame: terrain (any LOD method's DrawList over its static mesh) with per-pixel sun lighting, colour by
+// height and slope and exponential height fog, then the sky gradient behind it. Draws into whatever framebuffer
+// is bound (a RenderTarget headless, the window in the viewer).
+#pragma once
+
+#include <array>
+#include <memory>
+
+#include <glm/vec3.hpp>
+
+#include "krajina/core/camera.h"
+#include "krajina/core/heightfield.h"
+#include "krajina/core/lod.h"
+#include "krajina/core/result.h"
+#include "krajina/gl/objects.h"
+
+namespace krajina::gl {
+
+struct FrameSettings {
+  Camera camera;
+  int width_px = 320;
+  int height_px = 180;
+  glm::vec3 sunDirection{0.0f, 1.0f, 0.0f};  // unit, towards the sun
+  double fogDensity_per_m = 8e-5;            // at the terrain's mean height
+  double exposure = 1.0;
+  bool wireframe = false;
+};
+
+struct GpuTimings {
+  double terrain_ms = 0.0;
+  double sky_ms = 0.0;
+  bool valid = false;  // false until a query's result arrived
+};
+
+class Renderer {
+ public:
+  // Uploads the heightfield as an R32F texture and the method's static mesh. `field` must outlive the renderer.
+  static Result<std::unique_ptr<Renderer>> create(const Heightfield& field, const LodMethod& method);
+
+  // Clears and draws one frame into the bound framebuffer. wait_for_timings: block until this frame's GPU
+  // timer queries are done (headless renders); otherwise the newest finished frame's timings are returned.
+  GpuTimings render(const FrameSettings& settings, const DrawList& list, bool wait_for_timings = false);
+
+  std::size_t gpuBytes() const { return gpu_bytes_; }
+
+ private:
+  Renderer() = default;
+  const Heightfield* field_ = nullptr;
+  Program terrain_program_, sky_program_;
+  Buffer vertices_, indices_, frame_ubo_;
+  VertexArray terrain_vao_, empty_vao_;
+  Texture height_texture_;
+  std::size_t gpu_bytes_ = 0;
+  static constexpr int kQueryRing = 4;
+  std::array<std::array<Query, 2>, kQueryRing> queries_;
+  std::array<bool, kQueryRing> query_pending_{};
+  int frame_index_ = 0;
+  GpuTimings last_timings_;
+  std::vector<GLsizei> counts_;
+  std::vector<const void*> offsets_;
+};
+
+}  // namespace krajina::gl

@@ -1,0 +1,62 @@
+#version 450 core
+#include "frame.glsl"
+#include "sky_common.glsl"
+
+layout(binding = KRAJINA_TEX_HEIGHT) uniform sampler2D u_height;  // R32F, metres, one texel per sample
+
+in vec3 v_world;
+out vec4 out_color;
+
+float heightAt(vec2 sample_pos) {
+  return textureLod(u_height, (sample_pos + 0.5) / frame.terrainParams.yz, 0.0).r;
+}
+
+// Per-pixel normal from central differences of the bilinearly filtered heightmap.
+vec3 terrainNormal(vec2 sample_pos) {
+  float s = frame.terrainParams.x;
+  float dx = heightAt(sample_pos + vec2(1, 0)) - heightAt(sample_pos - vec2(1, 0));
+  float dz = heightAt(sample_pos + vec2(0, 1)) - heightAt(sample_pos - vec2(0, 1));
+  return normalize(vec3(-dx, 2.0 * s, -dz));
+}
+
+// Colour by height and slope: grass in the valleys, dry grass and scree higher up, rock on steep slopes, snow on
+// the flatter parts of the peaks.
+vec3 albedo(float height01, float slope, float jitter) {
+  vec3 grass = vec3(0.16, 0.24, 0.07), dry = vec3(0.33, 0.30, 0.17), rock = vec3(0.30, 0.28, 0.26);
+  vec3 snow = vec3(0.85, 0.87, 0.90);
+  vec3 c = mix(grass, dry, smoothstep(0.25, 0.55, height01 + jitter));
+  c = mix(c, rock, smoothstep(0.45, 0.75, slope));
+  float snow_line = 0.72 + jitter;
+  c = mix(c, snow, smoothstep(snow_line, snow_line + 0.06, height01) * (1.0 - smoothstep(0.5, 0.7, slope)));
+  return c;
+}
+
+void main() {
+  vec2 sample_pos = v_world.xz / frame.terrainParams.x;
+  vec3 n = terrainNormal(sample_pos);
+  float range = max(frame.terrainParams2.x - frame.terrainParams.w, 1e-3);
+  float height01 = (v_world.y - frame.terrainParams.w) / range;
+  float slope = 1.0 - n.y;
+  float jitter = 0.04 * sin(v_world.x * 0.013 + 1.7 * sin(v_world.z * 0.009));
+  vec3 base = albedo(height01, slope * 2.2, jitter);
+
+  // Sun as a directional light; the sky as a hemisphere light from above (the thesis's "second diffuse light
+  // from straight above" keeps hills shaded at night).
+  vec3 l = frame.sunDirection.xyz;
+  float n_dot_l = max(dot(n, l), 0.0);
+  vec3 sky_light = frame.ambientColor.rgb * (0.55 + 0.45 * n.y);
+  vec3 lit = base * (frame.sunColor.rgb * n_dot_l + sky_light);
+
+  // Analytic exponential height fog: density(y) = a·exp(−b·(y − y0)), integrated along the view ray.
+  vec3 ray = v_world - frame.cameraPos.xyz;
+  float dist = length(ray);
+  vec3 dir = ray / max(dist, 1e-4);
+  float a = frame.fogParams.x, b = frame.fogParams.y;
+  float start = a * exp(-b * (frame.cameraPos.y - frame.fogParams.z));
+  float dy = dir.y * b * dist;
+  float optical = abs(dy) > 1e-4 ? start * dist * (1.0 - exp(-dy)) / dy : start * dist;
+  float fog = 1.0 - exp(-max(optical, 0.0));
+  vec3 color = mix(lit, skyColor(dir, false), fog);
+
+  out_color = vec4(toDisplay(color, gl_FragCoord.xy), 1.0);
+}

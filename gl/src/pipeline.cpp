@@ -1,0 +1,22 @@
+#include "krajina/gl/pipeline.h"
+
+namespace krajina::gl {
+
+void applyPipeline(const PipelineState& s) {
+  glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  if (s.depthTest) glEnable(GL_DEPTH_TEST); else glDisable(GL_DEPTH_TEST);
+  glDepthFunc(s.depthFunc);
+  glDepthMask(s.depthWrite ? GL_TRUE : GL_FALSE);
+  if (s.cullBackFaces) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
+  if (s.blend) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  } else {
+    glDisable(GL_BLEND);
+  }
+  glPolygonMode(GL_FRONT_AND_BACK, s.wireframe ? GL_LINE : GL_FILL);
+}
+
+}  // namespace krajina::gl

@@ -1,0 +1,140 @@
+#include "krajina/gl/renderer.h"
+
+#include <cmath>
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/matrix.hpp>
+
+#include "bindings.h"
+#include "frame_uniforms.h"
+#include "krajina/core/sky_gradient.h"
+#include "krajina/gl/pipeline.h"
+#include "krajina/gl/shaders.h"
+
+namespace krajina::gl {
+
+Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, const LodMethod& method) {
+  const StaticMesh* mesh = method.staticMesh();
+  if (!mesh || mesh->positions.empty()) return Error{"renderer: the LOD method has no mesh to draw"};
+  std::unique_ptr<Renderer> r(new Renderer());
+  r->field_ = &field;
+  auto terrain = buildProgram({"terrain.vert", "terrain.frag"});
+  if (!terrain) return terrain.error();
+  auto sky = buildProgram({"sky.vert", "sky.frag"});
+  if (!sky) return sky.error();
+  r->terrain_program_ = std::move(*terrain);
+  r->sky_program_ = std::move(*sky);
+
+  const auto vbytes = GLsizeiptr(mesh->positions.size() * sizeof(glm::vec3));
+  const auto ibytes = GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t));
+  r->vertices_ = createBuffer(vbytes, mesh->positions.data(), 0);
+  r->indices_ = createBuffer(ibytes, mesh->indices.data(), 0);
+  r->frame_ubo_ = createBuffer(sizeof(FrameUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  r->terrain_vao_ = createVertexArray();
+  const GLuint vao = r->terrain_vao_.id();
+  glVertexArrayVertexBuffer(vao, 0, r->vertices_.id(), 0, sizeof(glm::vec3));
+  glVertexArrayElementBuffer(vao, r->indices_.id());
+  glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_POSITION);
+  glVertexArrayAttribFormat(vao, KRAJINA_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao, KRAJINA_ATTR_POSITION, 0);
+  r->empty_vao_ = createVertexArray();
+
+  r->height_texture_ = createTexture(GL_TEXTURE_2D);
+  const GLuint tex = r->height_texture_.id();
+  glTextureStorage2D(tex, 1, GL_R32F, field.width(), field.height());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(tex, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT, field.heights().data());
+  glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  r->gpu_bytes_ = std::size_t(vbytes + ibytes) + field.bytes() + sizeof(FrameUniforms);
+
+  for (auto& pair : r->queries_)
+    for (auto& q : pair) q = createQuery(GL_TIME_ELAPSED);
+  return r;
+}
+
+GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool wait_for_timings) {
+  const float aspect = float(s.width_px) / float(std::max(1, s.height_px));
+  const SkyGradient sky = skyGradientForSun(s.sunDirection);
+
+  FrameUniforms u{};
+  u.viewProjRel = s.camera.viewProjectionRelative(aspect);
+  u.invViewProjRel = glm::inverse(u.viewProjRel);
+  u.cameraPos = glm::vec4(glm::vec3(s.camera.position_m), 1.0f);
+  // The sun disc: 0.533° across (cos of its angular radius in w).
+  u.sunDirection = glm::vec4(s.sunDirection, float(std::cos(0.2665 * 3.14159265358979 / 180.0)));
+  u.sunColor = glm::vec4(sky.sunColor, 1.0f);
+  u.skyZenith = glm::vec4(sky.zenith, 1.0f);
+  u.skyHorizon = glm::vec4(sky.horizon, 1.0f);
+  u.ambientColor = glm::vec4(sky.ambient, 1.0f);
+  const float mean_height = 0.5f * (field_->minHeight() + field_->maxHeight());
+  const float relief = std::max(field_->maxHeight() - field_->minHeight(), 1.0f);
+  // Fog thins with height over a scale of half the terrain's relief.
+  u.fogParams = glm::vec4(float(s.fogDensity_per_m), 2.0f / relief, mean_height, float(s.exposure));
+  u.terrainParams = glm::vec4(field_->spacing(), float(field_->width()), float(field_->height()), field_->minHeight());
+  u.terrainParams2 = glm::vec4(field_->maxHeight(), 0.0f, 0.0f, 0.0f);
+  u.viewport = glm::vec4(float(s.width_px), float(s.height_px), 1.0f / float(s.width_px), 1.0f / float(s.height_px));
+  glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
+  glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_FRAME, frame_ubo_.id());
+
+  // Collect the previous use of this ring slot before reusing its queries.
+  const int slot = frame_index_ % kQueryRing;
+  auto collect = [&](int k, bool wait) {
+    if (!query_pending_[k]) return;
+    GLint available = 0;
+    glGetQueryObjectiv(queries_[k][1].id(), GL_QUERY_RESULT_AVAILABLE, &available);
+    if (!available && !wait) return;
+    GLuint64 terrain_ns = 0, sky_ns = 0;
+    glGetQueryObjectui64v(queries_[k][0].id(), GL_QUERY_RESULT, &terrain_ns);
+    glGetQueryObjectui64v(queries_[k][1].id(), GL_QUERY_RESULT, &sky_ns);
+    last_timings_ = {double(terrain_ns) * 1e-6, double(sky_ns) * 1e-6, true};
+    query_pending_[k] = false;
+  };
+  for (int k = 1; k < kQueryRing; ++k) collect((slot + k) % kQueryRing, false);
+  collect(slot, true);
+
+  glDepthMask(GL_TRUE);
+  glClearDepthf(0.0f);  // reversed-Z: 0 is infinitely far
+  glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  glBeginQuery(GL_TIME_ELAPSED, queries_[slot][0].id());
+  PipelineState terrain_state;
+  terrain_state.wireframe = s.wireframe;
+  applyPipeline(terrain_state);
+  glUseProgram(terrain_program_.id());
+  glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
+  glBindVertexArray(terrain_vao_.id());
+  counts_.clear();
+  offsets_.clear();
+  for (const DrawRange& range : list.ranges) {
+    counts_.push_back(GLsizei(range.indexCount));
+    offsets_.push_back(reinterpret_cast<const void*>(std::uintptr_t(range.firstIndex) * sizeof(std::uint32_t)));
+  }
+  if (!counts_.empty())
+    glMultiDrawElements(GL_TRIANGLES, counts_.data(), GL_UNSIGNED_INT, offsets_.data(), GLsizei(counts_.size()));
+  glEndQuery(GL_TIME_ELAPSED);
+
+  // The sky only where no terrain was drawn: its triangle sits at depth 0, the cleared value.
+  glBeginQuery(GL_TIME_ELAPSED, queries_[slot][1].id());
+  PipelineState sky_state;
+  sky_state.depthFunc = GL_GEQUAL;
+  sky_state.depthWrite = false;
+  sky_state.cullBackFaces = false;
+  applyPipeline(sky_state);
+  glUseProgram(sky_program_.id());
+  glBindVertexArray(empty_vao_.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEndQuery(GL_TIME_ELAPSED);
+  query_pending_[slot] = true;
+  ++frame_index_;
+
+  glBindVertexArray(0);
+  glUseProgram(0);
+  if (wait_for_timings) collect(slot, true);
+  return last_timings_;
+}
+
+}  // namespace krajina::gl
