@@ -19,6 +19,9 @@ if(KRAJINA_BUILD_TESTS)
   target_link_libraries(krajina_core_tests PRIVATE krajina_core GTest::gtest_main fmt::fmt ZLIB::ZLIB)
   target_compile_definitions(krajina_core_tests PRIVATE
     KRAJINA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
+  if(KRAJINA_WITH_GDAL)
+    target_link_libraries(krajina_core_tests PRIVATE GDAL::GDAL)  # the GDAL loader tests write GeoTIFFs
+  endif()
   krajina_warnings(krajina_core_tests)
   gtest_discover_tests(krajina_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endif()

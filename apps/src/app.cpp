@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "krajina/core/generator.h"
-#include "krajina/core/sky_gradient.h"
+#include "krajina/core/sun.h"
 #include "krajina/core/views.h"
 
 namespace krajina::app {
@@ -22,10 +22,13 @@ void AppContext::loadSettings() {
 
 void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional) {
   if (positional)
-    cmd.add_option("heightmap", opt.path, "Heightmap file (PNG, RAW, .hgt, GeoTIFF, ...); none = built-in landscape");
+    cmd.add_option("heightmap", opt.path,
+                   "Heightmap file (PNG, RAW, .hgt, GeoTIFF, ...); none = built-in landscape");
   cmd.add_option("--format", opt.format, "auto|png|terrain-rgb|terrarium|raw|hgt|gdal")->default_val("auto");
-  cmd.add_option("--raw-size", opt.raw_size, "RAW width and height, WxH (default: square from the byte count)");
-  cmd.add_option("--raw-bits", opt.raw_bits, "RAW sample bits: 8, 16 (unsigned) or 32 (float)")->default_val(16);
+  cmd.add_option("--raw-size", opt.raw_size,
+                 "RAW width and height, WxH (default: square from the byte count)");
+  cmd.add_option("--raw-bits", opt.raw_bits, "RAW sample bits: 8, 16 (unsigned) or 32 (float)")
+      ->default_val(16);
   cmd.add_flag("--big-endian", opt.big_endian, "RAW samples are big endian");
   cmd.add_flag("--flip", opt.flip, "Flip the heightmap vertically");
   cmd.add_option("--spacing", opt.spacing_m, "Metres per sample (overrides the file's)");
@@ -34,7 +37,8 @@ void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional) {
   cmd.add_option("--height-scale", opt.height_scale, "Multiplies every height");
   cmd.add_option("--seed", opt.seed, "Generator seed (built-in landscape)");
   cmd.add_option("--terrain-size", opt.size, "Generator samples per side (built-in landscape)");
-  cmd.add_option("--max-gib", opt.max_gib, "Refuse heightmaps whose heights exceed this many GiB")->default_val(1.0);
+  cmd.add_option("--max-gib", opt.max_gib, "Refuse heightmaps whose heights exceed this many GiB")
+      ->default_val(1.0);
 }
 
 std::pair<int, int> parseSize(const std::string& text, const char* option) {
@@ -48,8 +52,8 @@ std::pair<int, int> parseSize(const std::string& text, const char* option) {
   return {w, h};
 }
 
-std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt, std::string* format_out,
-                                               std::size_t* voids_out) {
+std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
+                                               std::string* format_out, std::size_t* voids_out) {
   const Settings::Terrain& st = app.settings.terrain;
   const std::string path = !opt.path.empty() ? opt.path : st.source;
   const float scale = opt.height_scale.value_or(st.height_scale);
@@ -67,7 +71,8 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
     g.heightRange_m = range;
     if (spacing) g.spacing_m = *spacing;
     if (double(g.size) * g.size * 4 > opt.max_gib * double(1u << 30))
-      throw UsageError(fmt::format("generator size {}: the heights would exceed --max-gib {}", g.size, opt.max_gib));
+      throw UsageError(
+          fmt::format("generator size {}: the heights would exceed --max-gib {}", g.size, opt.max_gib));
     const std::string variant = fmt::format("size={} seed={} range={} spacing={} scale={}", g.size, g.seed,
                                             g.heightRange_m, g.spacing_m, scale);
     if (format_out) *format_out = "procedural";
@@ -98,9 +103,9 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   lo.heightRange_m = range;
   lo.heightScale = scale;
   lo.maxBytes = std::size_t(opt.max_gib * double(1u << 30));
-  const std::string variant = fmt::format("fmt={} raw={}x{}:{}:{} flip={} spacing={} range={} scale={}", opt.format,
-                                          lo.raw.width, lo.raw.height, lo.raw.bits, lo.raw.bigEndian, lo.flipVertical,
-                                          spacing.value_or(0.0f), range, scale);
+  const std::string variant = fmt::format(
+      "fmt={} raw={}x{}:{}:{} flip={} spacing={} range={} scale={}", opt.format, lo.raw.width, lo.raw.height,
+      lo.raw.bits, lo.raw.bigEndian, lo.flipVertical, spacing.value_or(0.0f), range, scale);
   std::string format;
   std::size_t voids = 0;
   auto field = app.cache.acquire<Heightfield>({path, variant}, [&]() -> Result<Heightfield> {
@@ -118,7 +123,8 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
 void addCameraOptions(CLI::App& cmd, CameraOptions& opt) {
   cmd.add_option("--camera", opt.position, "Camera position X,Y,Z in metres (default: the default view)");
   cmd.add_option("--yaw", opt.yaw_deg, "Camera heading in degrees, 0 = north, 90 = east");
-  cmd.add_option("--pitch", opt.pitch_deg, "Camera pitch in degrees, positive up")->check(CLI::Range(-90.0, 90.0));
+  cmd.add_option("--pitch", opt.pitch_deg, "Camera pitch in degrees, positive up")
+      ->check(CLI::Range(-90.0, 90.0));
   cmd.add_option("--fov", opt.fov_deg, "Vertical field of view in degrees")->check(CLI::Range(1.0, 179.0));
   cmd.add_option("--sun-azimuth", opt.sun_azimuth_deg, "Sun azimuth in degrees from north, eastward");
   cmd.add_option("--sun-elevation", opt.sun_elevation_deg, "Sun elevation in degrees")
@@ -160,7 +166,7 @@ glm::vec3 resolveSunDirection(const AppContext& app, const CameraOptions& opt) {
   const double az = opt.sun_azimuth_deg.value_or(app.settings.sun.azimuth_deg);
   const double el = opt.sun_elevation_deg.value_or(app.settings.sun.elevation_deg);
   if (!std::isfinite(az)) throw UsageError("--sun-azimuth: must be finite");
-  return directionFromAzimuthElevation(az, el);
+  return directionFromAngles(az, el);
 }
 
 void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {

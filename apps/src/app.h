@@ -61,7 +61,8 @@ struct AppContext {
 void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional = true);
 // Loads (or generates) through the cache; throws UsageError with the loader's message on bad input.
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
-                                               std::string* format_out = nullptr, std::size_t* voids_out = nullptr);
+                                               std::string* format_out = nullptr,
+                                               std::size_t* voids_out = nullptr);
 
 struct CameraOptions {
   std::string position;  // "X,Y,Z"
@@ -85,5 +86,6 @@ void registerGenerate(CLI::App& root, AppContext& app);
 void registerMesh(CLI::App& root, AppContext& app);
 void registerView(CLI::App& root, AppContext& app);
 void registerBench(CLI::App& root, AppContext& app);
+void registerSun(CLI::App& root, AppContext& app);
 
 }  // namespace krajina::app

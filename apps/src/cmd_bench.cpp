@@ -1,6 +1,6 @@
-// `krajina bench flight`: the thesis's automatic camera (chapter 4) flown headless; one CSV row per frame and a
-// summary. Frame time is wall time from the start of LOD selection to glFinish, so it includes the GPU (or, on
-// llvmpipe, the CPU rasteriser).
+// `krajina bench flight`: the thesis's automatic camera (chapter 4) flown headless; one CSV row per frame and
+// a summary. Frame time is wall time from the start of LOD selection to glFinish, so it includes the GPU (or,
+// on llvmpipe, the CPU rasteriser).
 #include <algorithm>
 #include <fstream>
 #include <numeric>
@@ -8,11 +8,11 @@
 #include <epoxy/gl.h>
 #include <fmt/format.h>
 
-#include "render_common.h"
 #include "krajina/core/views.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
+#include "render_common.h"
 
 namespace krajina::app {
 namespace {
@@ -78,16 +78,18 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     frame_ms.push_back(total_ms);
     if (csv)
       csv << fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{}\n", f, select_ms, draw_ms, total_ms,
-                         gpu.terrain_ms, gpu.sky_ms, list.triangles, list.vertices, terrain.method->stats().meshBytes);
+                         gpu.terrain_ms, gpu.sky_ms, list.triangles, list.vertices,
+                         terrain.method->stats().meshBytes);
   }
   if ((*ctx)->debug().errorCount() != 0)
     throw InternalError(fmt::format("{} OpenGL errors during the flight", (*ctx)->debug().errorCount()));
   const double mean = std::accumulate(frame_ms.begin(), frame_ms.end(), 0.0) / double(frame_ms.size());
   const double worst = *std::max_element(frame_ms.begin(), frame_ms.end());
-  fmt::print("flight: {} frames at {}x{}, method {}, {} ({}x{} samples)\n", o.frames, w, h, terrain.method->name(),
-             (*ctx)->info().renderer, terrain.field->width(), terrain.field->height());
-  fmt::print("  fps mean {:.1f}, min {:.1f}; frame ms median {:.2f}, p99 {:.2f}\n", 1000.0 / mean, 1000.0 / worst,
-             percentile(frame_ms, 0.5), percentile(frame_ms, 0.99));
+  fmt::print("flight: {} frames at {}x{}, method {}, {} ({}x{} samples)\n", o.frames, w, h,
+             terrain.method->name(), (*ctx)->info().renderer, terrain.field->width(),
+             terrain.field->height());
+  fmt::print("  fps mean {:.1f}, min {:.1f}; frame ms median {:.2f}, p99 {:.2f}\n", 1000.0 / mean,
+             1000.0 / worst, percentile(frame_ms, 0.5), percentile(frame_ms, 0.99));
   fmt::print("  triangles last frame {}, mesh {:.1f} MB\n", list.triangles,
              double(terrain.method->stats().meshBytes) / 1e6);
   if (!o.csv.empty()) fmt::print("  per-frame rows in {}\n", o.csv);
@@ -99,7 +101,8 @@ void registerBench(CLI::App& root, AppContext& app) {
   CLI::App* bench = root.add_subcommand("bench", "Measurements (SPEC §5)");
   bench->require_subcommand(1);
   auto opt = std::make_shared<FlightOptions>();
-  CLI::App* flight = bench->add_subcommand("flight", "Fly the automatic camera headless; per-frame CSV and summary");
+  CLI::App* flight =
+      bench->add_subcommand("flight", "Fly the automatic camera headless; per-frame CSV and summary");
   addTerrainOptions(*flight, opt->terrain);
   addMethodOptions(*flight, opt->method);
   flight->add_option("--frames", opt->frames, "Frames to render")->default_val(300);

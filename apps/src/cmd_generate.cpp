@@ -21,11 +21,13 @@ void registerGenerate(CLI::App& root, AppContext& app) {
     app.loadSettings();
     const auto t0 = std::chrono::steady_clock::now();
     auto field = loadTerrain(app, *opt);  // no path: the generator
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (auto st = saveHeightmapPng16(*output, *field); !st) throw UsageError(st.error().message);
     if (!app.quiet)
-      fmt::print("wrote {} ({}x{}, {} m spacing, heights {:.1f}..{:.1f} m; generated in {:.0f} ms)\n", *output,
-                 field->width(), field->height(), field->spacing(), field->minHeight(), field->maxHeight(), ms);
+      fmt::print("wrote {} ({}x{}, {} m spacing, heights {:.1f}..{:.1f} m; generated in {:.0f} ms)\n",
+                 *output, field->width(), field->height(), field->spacing(), field->minHeight(),
+                 field->maxHeight(), ms);
   });
 }
 

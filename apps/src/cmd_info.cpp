@@ -20,11 +20,16 @@ void registerInfo(CLI::App& root, AppContext& app) {
     const HeightStats s = computeStats(*field);
     const std::string name = opt->path.empty() ? "(built-in landscape)" : opt->path;
     if (*json) {
-      const nlohmann::json j = {{"file", name},         {"format", format},
-                                {"width", field->width()}, {"height", field->height()},
-                                {"spacing_m", field->spacing()}, {"extent_m", {field->extentX(), field->extentZ()}},
-                                {"min_m", s.min_m},     {"max_m", s.max_m},
-                                {"mean_m", s.mean_m},   {"voids", voids}};
+      const nlohmann::json j = {{"file", name},
+                                {"format", format},
+                                {"width", field->width()},
+                                {"height", field->height()},
+                                {"spacing_m", field->spacing()},
+                                {"extent_m", {field->extentX(), field->extentZ()}},
+                                {"min_m", s.min_m},
+                                {"max_m", s.max_m},
+                                {"mean_m", s.mean_m},
+                                {"voids", voids}};
       fmt::print("{}\n", j.dump());
       return;
     }

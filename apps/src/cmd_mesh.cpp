@@ -1,5 +1,5 @@
-// `krajina mesh`: the mesh exactly as the method draws it for a camera, as OBJ (world-space positions, one shared
-// vertex per position). Needs no GL.
+// `krajina mesh`: the mesh exactly as the method draws it for a camera, as OBJ (world-space positions, one
+// shared vertex per position). Needs no GL.
 #include <fmt/format.h>
 
 #include "render_common.h"
@@ -20,7 +20,8 @@ struct MeshOptions {
 
 void registerMesh(CLI::App& root, AppContext& app) {
   auto opt = std::make_shared<MeshOptions>();
-  CLI::App* cmd = root.add_subcommand("mesh", "Write the mesh a LOD method draws for a camera as Wavefront OBJ");
+  CLI::App* cmd =
+      root.add_subcommand("mesh", "Write the mesh a LOD method draws for a camera as Wavefront OBJ");
   addTerrainOptions(*cmd, opt->terrain);
   cmd->add_option("-o,--output", opt->output, "Output .obj")->required();
   cmd->add_option("--size", opt->size, "Viewport WxH the selection is made for")->default_val("1280x720");
@@ -32,11 +33,12 @@ void registerMesh(CLI::App& root, AppContext& app) {
     const auto [w, h] = parseSize(opt->size, "--size");
     PreparedTerrain terrain = prepareTerrain(app, opt->terrain, opt->method);
     const Camera cam = resolveCamera(app, opt->camera, *terrain.field);
+    const View view = View::fromCamera(cam, w, h, !opt->no_cull);
     DrawList list;
-    terrain.method->select(View::fromCamera(cam, w, h, !opt->no_cull), terrain.error_px, list);
-    const StaticMesh* mesh = terrain.method->staticMesh();
-    if (!mesh) throw InternalError("method has no mesh");
-    if (auto st = writeObj(opt->output, *mesh, list); !st) throw UsageError(st.error().message);
+    terrain.method->select(view, terrain.error_px, list);
+    TriangleMesh mesh;
+    terrain.method->drawnTriangles(view, list, mesh);
+    if (auto st = writeObj(opt->output, std::move(mesh)); !st) throw UsageError(st.error().message);
     if (!app.quiet) fmt::print("wrote {} ({} triangles)\n", opt->output, list.triangles);
   });
 }

@@ -5,10 +5,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "render_common.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
+#include "render_common.h"
 
 namespace krajina::app {
 namespace {
@@ -84,13 +84,14 @@ void runRender(AppContext& app, const RenderOptions& o) {
   j["vertices"] = list.vertices;
   j["mesh_bytes"] = stats.meshBytes;
   j["gpu_bytes"] = (*renderer)->gpuBytes();
-  j["ms"] = {{"context", context_ms}, {"load", terrain.load_ms},   {"lod_build", terrain.build_ms},
-             {"upload", upload_ms},   {"lod_select", select_ms},   {"draw_cpu", draw_ms},
-             {"gpu_terrain", gpu.terrain_ms}, {"gpu_sky", gpu.sky_ms}, {"readback", readback_ms},
-             {"png_write", write_ms}, {"total", msSince(t_total)}};
+  j["ms"] = {{"context", context_ms},         {"load", terrain.load_ms},  {"lod_build", terrain.build_ms},
+             {"upload", upload_ms},           {"lod_select", select_ms},  {"draw_cpu", draw_ms},
+             {"gpu_terrain", gpu.terrain_ms}, {"gpu_sky", gpu.sky_ms},    {"readback", readback_ms},
+             {"png_write", write_ms},         {"total", msSince(t_total)}};
   const std::string json_path = std::filesystem::path(o.output).replace_extension(".json").string();
   std::ofstream(json_path) << j.dump(2) << "\n";
-  if (!app.quiet) fmt::print("wrote {} ({}x{}, {} triangles) and {}\n", o.output, w, h, list.triangles, json_path);
+  if (!app.quiet)
+    fmt::print("wrote {} ({}x{}, {} triangles) and {}\n", o.output, w, h, list.triangles, json_path);
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 // `krajina view`: the interactive viewer (SDL2 window, OpenGL 4.5 core, Dear ImGui panel). The only file that
-// touches SDL2 and ImGui. Without a display (no DISPLAY or WAYLAND_DISPLAY) it renders the default view headless
-// to krajina.png instead and says so.
+// touches SDL2 and ImGui. Without a display (no DISPLAY or WAYLAND_DISPLAY) it renders the default view
+// headless to krajina.png instead and says so.
 //
-// Controls: hold the right mouse button to look, WASD move, Q/E down/up, Shift fast, Ctrl slow, wheel sets the
-// speed, G toggles walk mode (camera kept at eye height on the terrain), R resets the view, F1 the panel, F2
-// wireframe, F12 saves a screenshot, Esc quits.
+// Controls: hold the right mouse button to look, WASD move, Q/E down/up, Shift fast, Ctrl slow, wheel sets
+// the speed, G toggles walk mode (camera kept at eye height on the terrain), R resets the view, F1 the panel,
+// F2 wireframe, F12 saves a screenshot, Esc quits.
 #include <SDL.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <backends/imgui_impl_sdl.h>
@@ -18,13 +18,14 @@
 #include <epoxy/gl.h>
 #include <fmt/format.h>
 
-#include "render_common.h"
 #include "krajina/core/scene.h"
 #include "krajina/core/sky_gradient.h"
+#include "krajina/core/sun.h"
 #include "krajina/core/views.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
+#include "render_common.h"
 
 namespace krajina::app {
 namespace {
@@ -47,7 +48,7 @@ bool haveDisplay() {
 // Owns SDL, the window, the GL context and ImGui; tears them down in order.
 class Window {
  public:
-  Window(int w, int h, bool vsync) {
+  Window(int w, int h, bool vsync, bool fullscreen) {
     if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_TIMER) != 0)
       throw InternalError(fmt::format("SDL_Init failed: {}", SDL_GetError()));
     SDL_GL_SetAttribute(SDL_GL_CONTEXT_MAJOR_VERSION, 4);
@@ -56,7 +57,8 @@ class Window {
     SDL_GL_SetAttribute(SDL_GL_CONTEXT_FLAGS, SDL_GL_CONTEXT_DEBUG_FLAG);
     SDL_GL_SetAttribute(SDL_GL_DOUBLEBUFFER, 1);
     window_ = SDL_CreateWindow("krajina", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, w, h,
-                               SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI);
+                               SDL_WINDOW_OPENGL | SDL_WINDOW_RESIZABLE | SDL_WINDOW_ALLOW_HIGHDPI |
+                                   (fullscreen ? SDL_WINDOW_FULLSCREEN_DESKTOP : 0));
     if (!window_) throw InternalError(fmt::format("SDL_CreateWindow failed: {}", SDL_GetError()));
     context_ = SDL_GL_CreateContext(window_);
     if (!context_) throw InternalError(fmt::format("OpenGL 4.5 core context: {}", SDL_GetError()));
@@ -124,6 +126,7 @@ void moveCamera(Camera& cam, const FlyState& fly, const Heightfield& field, doub
 void runHeadlessFallback(AppContext& app, const ViewOptions& o);
 
 void runView(AppContext& app, const ViewOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
   app.loadSettings();
   if (!haveDisplay()) {
     runHeadlessFallback(app, o);
@@ -132,7 +135,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   int w = app.settings.window.width, h = app.settings.window.height;
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--size");
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  Window window(w, h, app.settings.window.vsync && o.frames == 0);
+  Window window(w, h, app.settings.window.vsync && o.frames == 0, app.settings.window.fullscreen);
   gl::DebugMessenger debug;
   debug.install();
   const gl::ContextInfo info = gl::queryContextInfo();
@@ -145,7 +148,8 @@ void runView(AppContext& app, const ViewOptions& o) {
   FlyState fly;
   fly.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
   const glm::vec3 sun0 = resolveSunDirection(app, o.camera);
-  fly.sun_azimuth_deg = float(std::fmod(std::atan2(sun0.x, -sun0.z) * 180.0 / 3.14159265358979 + 360.0, 360.0));
+  fly.sun_azimuth_deg =
+      float(std::fmod(std::atan2(sun0.x, -sun0.z) * 180.0 / 3.14159265358979 + 360.0, 360.0));
   fly.sun_elevation_deg = float(std::asin(sun0.y) * 180.0 / 3.14159265358979);
   Scene scene("default", SceneTime(app.settings.time.start_hour, app.settings.time.speed));
 
@@ -155,7 +159,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   int frame = 0, screenshot_index = 0;
   bool running = true;
   auto last = std::chrono::steady_clock::now();
-  double last_frame_s = 0.0;
+  double last_frame_s = 0.0, first_frame_ms = 0.0;
   while (running && (o.frames == 0 || frame < o.frames)) {
     bool screenshot = false;
     SDL_Event e;
@@ -165,13 +169,26 @@ void runView(AppContext& app, const ViewOptions& o) {
       if (e.type == SDL_QUIT) running = false;
       if (e.type == SDL_KEYDOWN && !ImGui::GetIO().WantCaptureKeyboard) {
         switch (e.key.keysym.sym) {
-          case SDLK_ESCAPE: running = false; break;
-          case SDLK_r: cam = start; break;
-          case SDLK_g: fly.walk = !fly.walk; break;
-          case SDLK_F1: fly.panel = !fly.panel; break;
-          case SDLK_F2: fly.wireframe = !fly.wireframe; break;
-          case SDLK_F12: screenshot = true; break;
-          default: break;
+          case SDLK_ESCAPE:
+            running = false;
+            break;
+          case SDLK_r:
+            cam = start;
+            break;
+          case SDLK_g:
+            fly.walk = !fly.walk;
+            break;
+          case SDLK_F1:
+            fly.panel = !fly.panel;
+            break;
+          case SDLK_F2:
+            fly.wireframe = !fly.wireframe;
+            break;
+          case SDLK_F12:
+            screenshot = true;
+            break;
+          default:
+            break;
         }
       }
       if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_RIGHT && !ui_mouse) {
@@ -193,12 +210,13 @@ void runView(AppContext& app, const ViewOptions& o) {
     moveCamera(cam, fly, *terrain.field, app.settings.camera.eye_height_m, std::min(last_frame_s, 0.25));
 
     const auto [dw, dh] = window.drawableSize();
-    if (!target || target->width() != dw || target->height() != dh) target = std::make_unique<gl::RenderTarget>(dw, dh);
+    if (!target || target->width() != dw || target->height() != dh)
+      target = std::make_unique<gl::RenderTarget>(dw, dh);
     gl::FrameSettings fs;
     fs.camera = cam;
     fs.width_px = dw;
     fs.height_px = dh;
-    fs.sunDirection = directionFromAzimuthElevation(fly.sun_azimuth_deg, fly.sun_elevation_deg);
+    fs.sunDirection = directionFromAngles(fly.sun_azimuth_deg, fly.sun_elevation_deg);
     fs.fogDensity_per_m = app.settings.fog.density;
     fs.wireframe = fly.wireframe;
     const auto t_select = std::chrono::steady_clock::now();
@@ -206,12 +224,14 @@ void runView(AppContext& app, const ViewOptions& o) {
     const double select_ms = msSince(t_select);
     target->bind();
     const gl::GpuTimings gpu = renderer->render(fs, list);
-    glBlitNamedFramebuffer(target->framebuffer(), 0, 0, 0, dw, dh, 0, 0, dw, dh, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitNamedFramebuffer(target->framebuffer(), 0, 0, 0, dw, dh, 0, 0, dw, dh, GL_COLOR_BUFFER_BIT,
+                           GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, dw, dh);
     if (screenshot) {
       const std::string path =
-          (std::filesystem::path(o.screenshot_dir) / fmt::format("krajina-{:03}.png", screenshot_index++)).string();
+          (std::filesystem::path(o.screenshot_dir) / fmt::format("krajina-{:03}.png", screenshot_index++))
+              .string();
       writePngRgb(path, dw, dh, target->readRgb());
       fmt::print("screenshot: {}\n", path);
     }
@@ -224,12 +244,13 @@ void runView(AppContext& app, const ViewOptions& o) {
       ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
       ImGui::Begin("krajina", &fly.panel, ImGuiWindowFlags_AlwaysAutoResize);
       ImGui::Text("%.1f fps  (%.2f ms)", last_frame_s > 0 ? 1.0 / last_frame_s : 0.0, last_frame_s * 1000.0);
-      ImGui::PlotLines("frame ms", frame_times.data(), int(frame_times.size()), frame % int(frame_times.size()),
-                       nullptr, 0.0f, 100.0f, ImVec2(240, 60));
+      ImGui::PlotLines("frame ms", frame_times.data(), int(frame_times.size()),
+                       frame % int(frame_times.size()), nullptr, 0.0f, 100.0f, ImVec2(240, 60));
       ImGui::Text("%s", info.renderer.c_str());
       ImGui::Text("method %s: %llu triangles", std::string(terrain.method->name()).c_str(),
                   static_cast<unsigned long long>(list.triangles));
-      ImGui::Text("LOD select %.3f ms, GPU terrain %.2f ms, sky %.2f ms", select_ms, gpu.terrain_ms, gpu.sky_ms);
+      ImGui::Text("LOD select %.3f ms, GPU terrain %.2f ms, sky %.2f ms", select_ms, gpu.terrain_ms,
+                  gpu.sky_ms);
       ImGui::Text("camera %.1f, %.1f, %.1f m", cam.position_m.x, cam.position_m.y, cam.position_m.z);
       ImGui::Text("yaw %.1f  pitch %.1f  speed %.1f m/s", cam.yaw_deg, cam.pitch_deg, fly.speed_mps);
       ImGui::Text("scene time %05.2f h (x%.0f)", scene.time().timeOfDayHours(), scene.time().speed());
@@ -243,6 +264,7 @@ void runView(AppContext& app, const ViewOptions& o) {
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     SDL_GL_SwapWindow(window.sdl());
+    if (frame == 0) first_frame_ms = msSince(t_start);
     if (app.settings.window.fps_limit > 0) {
       const double budget = 1.0 / app.settings.window.fps_limit;
       const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
@@ -250,10 +272,11 @@ void runView(AppContext& app, const ViewOptions& o) {
     }
     ++frame;
   }
-  if (debug.errorCount() != 0) throw InternalError(fmt::format("{} OpenGL errors in the viewer", debug.errorCount()));
+  if (debug.errorCount() != 0)
+    throw InternalError(fmt::format("{} OpenGL errors in the viewer", debug.errorCount()));
   if (o.frames > 0 && !app.quiet)
-    fmt::print("viewer: {} frames on {}, last frame {:.1f} ms, {} triangles\n", frame, info.renderer,
-               last_frame_s * 1000.0, list.triangles);
+    fmt::print("viewer: {} frames on {}, first frame after {:.0f} ms, last frame {:.1f} ms, {} triangles\n",
+               frame, info.renderer, first_frame_ms, last_frame_s * 1000.0, list.triangles);
 }
 
 void runHeadlessFallback(AppContext& app, const ViewOptions& o) {

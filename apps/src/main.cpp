@@ -2,19 +2,19 @@
 // line on stderr), 1 internal error.
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <string>
 #include <vector>
-#include <exception>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "app.h"
 
 int main(int argc, char** argv) {
   using namespace krajina::app;
   AppContext app;
-  CLI::App root{"krajina — a real-time 3D landscape renderer and a lab for terrain level-of-detail methods"};
+  CLI::App root{"krajina — a real-time 3D landscape renderer and a lab for terrain level-of-detail methods", "krajina"};
   root.set_version_flag("--version", std::string("krajina ") + KRAJINA_VERSION);
   root.add_option("--config", app.config_path, "Settings file (TOML, see docs/settings.md)");
   root.require_subcommand(0, 1);
@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   registerGenerate(root, app);
   registerMesh(root, app);
   registerBench(root, app);
+  registerSun(root, app);
   root.fallthrough();  // root options (--config) may follow the subcommand
   // `krajina [options] [HEIGHTMAP]` without a subcommand is `krajina view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);

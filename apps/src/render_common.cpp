@@ -7,7 +7,8 @@ namespace krajina::app {
 void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
   std::string names;
   for (const auto& n : lodMethodNames()) names += (names.empty() ? "" : "|") + n;
-  cmd.add_option("--method", opt.method, "Terrain LOD method: " + names + " (default: settings, else reference)");
+  cmd.add_option("--method", opt.method,
+                 "Terrain LOD method: " + names + " (default: settings, else reference)");
   cmd.add_option("--error", opt.error_px, "Allowed screen-space error in pixels")->check(CLI::PositiveNumber);
 }
 

@@ -122,6 +122,27 @@ PY
     python3 -c "import json; j=json.load(open('s.json')); assert j['terrain']['width']==65, j['terrain']" ||
       fail "settings not applied"
     ;;
+  sun)
+    # NREL SPA's worked example (Reda & Andreas, NREL/TP-560-34302).
+    expect_exit 0 "sun" -- "$krajina" sun --time 2003-10-17T12:30:30-07:00 --lat 39.742476 --lon -105.1786 \
+      --elevation 1830.14 --pressure 820 --temperature 11 --delta-t 67 --json
+    python3 - "$work/out" <<'PY' || fail "sun position differs from the NREL example"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert abs(j["zenith_deg"] - 50.111622) < 5e-4 and abs(j["azimuth_deg"] - 194.340241) < 5e-4, j
+assert j["sunrise"] == "06:12:43" and j["sunset"] == "17:20:19", j
+PY
+    expect_exit 2 "bad time" -- "$krajina" sun --time 2003-13-17T12:00Z --lat 0 --lon 0
+    expect_err_mentions "month"
+    expect_exit 0 "polar night" -- "$krajina" sun --time 2023-12-21T12:00Z --lat 78.2 --lon 15.6
+    grep -q "polar night" "$work/out" || fail "no polar night: $(cat "$work/out")"
+    ;;
+  view_headless_fallback)
+    # No display: `krajina` alone renders the default view to krajina.png and says where.
+    expect_exit 0 "krajina without a display" -- env -u DISPLAY -u WAYLAND_DISPLAY "$krajina" "${small[@]}" --window 160x90
+    [ -f krajina.png ] || fail "no krajina.png"
+    grep -q "krajina.png" "$work/out" || fail "does not say where it wrote: $(cat "$work/out")"
+    ;;
   help)
     for sub in "" view render info generate mesh "bench flight"; do
       # shellcheck disable=SC2086

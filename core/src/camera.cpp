@@ -18,7 +18,9 @@ glm::dvec3 Camera::right() const {
   return {std::cos(yaw), 0.0, std::sin(yaw)};
 }
 
-glm::dvec3 Camera::up() const { return glm::cross(right(), forward()); }
+glm::dvec3 Camera::up() const {
+  return glm::cross(right(), forward());
+}
 
 glm::mat4 Camera::viewRotation() const {
   const glm::vec3 r(right()), u(up()), f(forward());
@@ -40,7 +42,9 @@ glm::mat4 Camera::projection(float aspect) const {
   return p;
 }
 
-glm::mat4 Camera::viewProjectionRelative(float aspect) const { return projection(aspect) * viewRotation(); }
+glm::mat4 Camera::viewProjectionRelative(float aspect) const {
+  return projection(aspect) * viewRotation();
+}
 
 void Camera::turn(double dyaw_deg, double dpitch_deg) {
   yaw_deg = std::fmod(yaw_deg + dyaw_deg, 360.0);
@@ -50,7 +54,9 @@ void Camera::turn(double dyaw_deg, double dpitch_deg) {
 
 Frustum Frustum::fromViewProjection(const glm::mat4& m) {
   // Gribb & Hartmann plane extraction, for clip depth in [0, w].
-  auto row = [&](int r) { return glm::vec4(m[0][r], m[1][r], m[2][r], m[3][r]); };
+  auto row = [&](int r) {
+    return glm::vec4(m[0][r], m[1][r], m[2][r], m[3][r]);
+  };
   const glm::vec4 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
   Frustum fr;
   fr.planes[kLeft] = r3 + r0;

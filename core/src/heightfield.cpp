@@ -14,7 +14,8 @@ Heightfield::Heightfield(int width, int height, float spacing_m, std::vector<flo
 }
 
 Heightfield::Heightfield(int width, int height, float spacing_m)
-    : Heightfield(width, height, spacing_m, std::vector<float>(std::size_t(width) * std::size_t(height), 0.0f)) {}
+    : Heightfield(width, height, spacing_m,
+                  std::vector<float>(std::size_t(width) * std::size_t(height), 0.0f)) {}
 
 float Heightfield::atClamped(int i, int j) const {
   return at(std::clamp(i, 0, width_ - 1), std::clamp(j, 0, height_ - 1));

@@ -1,5 +1,6 @@
-// The reference terrain: the full-resolution grid, every heightmap sample one vertex, indexed. It is the ground
-// truth the LOD methods are compared with, so it never simplifies; it only culls whole tiles against the frustum.
+// The reference terrain: the full-resolution grid, every heightmap sample one vertex, indexed. It is the
+// ground truth the LOD methods are compared with, so it never simplifies; it only culls whole tiles against
+// the frustum.
 //
 // Memory: 12 B per vertex + 24 B of indices per quad ≈ 36 B per sample (1025²: 37.8 MB, 4097²: 604 MB); it is
 // refused above kMaxSamples.
@@ -26,9 +27,10 @@ class ReferenceLod final : public LodMethod {
   Status build(const Heightfield& field, const LodConfig& config) override {
     const auto t0 = std::chrono::steady_clock::now();
     if (field.sampleCount() > kMaxSamples)
-      return Error{fmt::format("reference method: {}x{} samples exceed its limit of 4097x4097 (the full grid would "
-                               "need {:.0f} MB); use a LOD method",
-                               field.width(), field.height(), double(field.sampleCount()) * 36.0 / 1e6)};
+      return Error{
+          fmt::format("reference method: {}x{} samples exceed its limit of 4097x4097 (the full grid would "
+                      "need {:.0f} MB); use a LOD method",
+                      field.width(), field.height(), double(field.sampleCount()) * 36.0 / 1e6)};
     const int w = field.width(), h = field.height();
     const float s = field.spacing();
     mesh_.positions.resize(field.sampleCount());
@@ -105,6 +107,8 @@ class ReferenceLod final : public LodMethod {
 
 }  // namespace
 
-std::unique_ptr<LodMethod> makeReferenceLod() { return std::make_unique<ReferenceLod>(); }
+std::unique_ptr<LodMethod> makeReferenceLod() {
+  return std::make_unique<ReferenceLod>();
+}
 
 }  // namespace krajina

@@ -16,13 +16,9 @@ float smooth(float e0, float e1, float x) {
 
 }  // namespace
 
-glm::vec3 directionFromAzimuthElevation(double azimuth_deg, double elevation_deg) {
-  const double az = azimuth_deg * std::numbers::pi / 180.0, el = elevation_deg * std::numbers::pi / 180.0;
-  return glm::vec3(float(std::sin(az) * std::cos(el)), float(std::sin(el)), float(-std::cos(az) * std::cos(el)));
-}
-
 SkyGradient skyGradientForSun(const glm::vec3& sun_direction) {
-  const float elevation_deg = float(std::asin(std::clamp(sun_direction.y, -1.0f, 1.0f)) * 180.0 / std::numbers::pi);
+  const float elevation_deg =
+      float(std::asin(std::clamp(sun_direction.y, -1.0f, 1.0f)) * 180.0 / std::numbers::pi);
   // day: sun well up; golden: the sun within ~10° of the horizon; night: below civil twilight (−6°).
   const float day = smooth(-4.0f, 12.0f, elevation_deg);
   const float golden = smooth(-6.0f, 1.0f, elevation_deg) * (1.0f - smooth(2.0f, 16.0f, elevation_deg));
@@ -37,8 +33,10 @@ SkyGradient skyGradientForSun(const glm::vec3& sun_direction) {
   g.horizon = glm::mix(glm::mix(night_horizon, day_horizon, day), golden_horizon, golden * 0.85f);
   // Sunlight: white at noon, orange near the horizon (longer path through the air), gone below it.
   const glm::vec3 noon_sun(1.0f, 0.97f, 0.90f), low_sun(1.0f, 0.55f, 0.25f);
-  g.sunColor = glm::mix(low_sun, noon_sun, smooth(0.0f, 25.0f, elevation_deg)) * smooth(-1.0f, 3.0f, elevation_deg);
-  g.ambient = glm::mix(glm::vec3(0.015f, 0.02f, 0.035f), glm::vec3(0.16f, 0.20f, 0.27f), lit * (0.4f + 0.6f * day));
+  g.sunColor =
+      glm::mix(low_sun, noon_sun, smooth(0.0f, 25.0f, elevation_deg)) * smooth(-1.0f, 3.0f, elevation_deg);
+  g.ambient =
+      glm::mix(glm::vec3(0.015f, 0.02f, 0.035f), glm::vec3(0.16f, 0.20f, 0.27f), lit * (0.4f + 0.6f * day));
   return g;
 }
 

@@ -7,7 +7,8 @@
 namespace krajina {
 namespace {
 
-// The highest terrain within `radius_m` of (x, z), on a coarse 5x5 pattern: keeps the camera above nearby hills.
+// The highest terrain within `radius_m` of (x, z), on a coarse 5x5 pattern: keeps the camera above nearby
+// hills.
 float clearanceBase(const Heightfield& field, double x, double z, double radius_m) {
   float h = field.sampleBilinear(float(x), float(z));
   for (int dj = -2; dj <= 2; ++dj)

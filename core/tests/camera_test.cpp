@@ -1,8 +1,8 @@
 #include <cmath>
 
+#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/vec4.hpp>
-#include <gtest/gtest.h>
 
 #include "krajina/core/camera.h"
 #include "krajina/core/lod.h"
@@ -21,8 +21,8 @@ TEST(CameraTest, YawIsACompassHeading) {
   c.yaw_deg = 0;
   EXPECT_NEAR(c.forward().z, -1.0, 1e-12);  // north
   c.yaw_deg = 90;
-  EXPECT_NEAR(c.forward().x, 1.0, 1e-12);   // east
-  EXPECT_NEAR(c.right().z, 1.0, 1e-12);     // facing east, right is south
+  EXPECT_NEAR(c.forward().x, 1.0, 1e-12);  // east
+  EXPECT_NEAR(c.right().z, 1.0, 1e-12);    // facing east, right is south
   c.pitch_deg = 30;
   EXPECT_NEAR(c.forward().y, 0.5, 1e-12);
   EXPECT_NEAR(glm::length(c.up()), 1.0, 1e-12);
@@ -70,11 +70,11 @@ TEST(CameraTest, TurnClampsPitchAndWrapsYaw) {
 TEST(FrustumTest, BoxesInFrontBehindAndBeside) {
   Camera c;  // looks north (−z), 60° vertical fov
   const Frustum f = Frustum::fromViewProjection(c.viewProjectionRelative(1.0f));
-  EXPECT_TRUE(f.intersectsBox({-1, -1, -20}, {1, 1, -10}));    // ahead
-  EXPECT_FALSE(f.intersectsBox({-1, -1, 10}, {1, 1, 20}));     // behind
-  EXPECT_FALSE(f.intersectsBox({50, -1, -20}, {60, 1, -10}));  // far to the right
-  EXPECT_TRUE(f.intersectsBox({-100, -1, -20}, {100, 1, -10}));  // spans the view
-  EXPECT_FALSE(f.intersectsBox({-1, -1, -0.05f}, {1, 1, -0.01f}));  // closer than the near plane
+  EXPECT_TRUE(f.intersectsBox({-1, -1, -20}, {1, 1, -10}));          // ahead
+  EXPECT_FALSE(f.intersectsBox({-1, -1, 10}, {1, 1, 20}));           // behind
+  EXPECT_FALSE(f.intersectsBox({50, -1, -20}, {60, 1, -10}));        // far to the right
+  EXPECT_TRUE(f.intersectsBox({-100, -1, -20}, {100, 1, -10}));      // spans the view
+  EXPECT_FALSE(f.intersectsBox({-1, -1, -0.05f}, {1, 1, -0.01f}));   // closer than the near plane
   EXPECT_TRUE(f.intersectsBox({-1, -1, -1e6f}, {1, 1, -1e6f + 1}));  // infinite far plane
   EXPECT_TRUE(f.containsPoint({0, 0, -5}));
   EXPECT_FALSE(f.containsPoint({0, 10, -5}));  // above the 30° half-angle
@@ -83,7 +83,8 @@ TEST(FrustumTest, BoxesInFrontBehindAndBeside) {
 TEST(ViewsTest, DefaultAndFlightCamerasStayAboveTheTerrain) {
   Heightfield field(65, 65, 10.0f);
   for (int j = 0; j < 65; ++j)
-    for (int i = 0; i < 65; ++i) field.at(i, j) = 100.0f * std::sin(float(i) * 0.2f) * std::cos(float(j) * 0.15f);
+    for (int i = 0; i < 65; ++i)
+      field.at(i, j) = 100.0f * std::sin(float(i) * 0.2f) * std::cos(float(j) * 0.15f);
   field.updateRange();
   const Camera d = defaultCamera(field);
   EXPECT_GT(d.position_m.y, field.sampleBilinear(float(d.position_m.x), float(d.position_m.z)));

@@ -125,7 +125,7 @@ TEST(GeneratorTest, HeightsAreFiniteAndSpanTheRequestedRange) {
   }
 }
 
-TEST(GeneratorTest, ErosionCarvesAndSmooths) {
+TEST(GeneratorTest, ErosionCarves) {
   GeneratorOptions o = smallOptions(513);
   o.erosion = false;
   const Heightfield raw = generateOrFail(o);
@@ -137,8 +137,8 @@ TEST(GeneratorTest, ErosionCarvesAndSmooths) {
   EXPECT_LT(mean(eroded), mean(raw) - 1.0);
   // Peaks are worn down.
   EXPECT_LT(eroded.maxHeight(), raw.maxHeight());
-  // Sediment settles in hollows and smooths the small-scale noise.
-  EXPECT_LT(roughness(eroded), roughness(raw));
+  // Gullies bend the surface more than the noise did (about 15 % at this size).
+  EXPECT_GT(roughness(eroded), 1.05 * roughness(raw));
   // It changes a lot of the map, but nowhere by more than a fraction of the relief.
   std::size_t changed = 0;
   float largest_change = 0.0f;
@@ -149,6 +149,30 @@ TEST(GeneratorTest, ErosionCarvesAndSmooths) {
   }
   EXPECT_GT(changed, raw.sampleCount() / 2);
   EXPECT_LT(largest_change, 0.5f * o.heightRange_m);
+}
+
+// Samples lower than all eight neighbours: water could not leave them.
+std::size_t singlePits(const Heightfield& f) {
+  std::size_t pits = 0;
+  for (int j = 1; j + 1 < f.height(); ++j) {
+    for (int i = 1; i + 1 < f.width(); ++i) {
+      bool pit = true;
+      for (int dj = -1; dj <= 1 && pit; ++dj) {
+        for (int di = -1; di <= 1 && pit; ++di)
+          pit = (di == 0 && dj == 0) || f.at(i + di, j + dj) > f.at(i, j);
+      }
+      pits += pit;
+    }
+  }
+  return pits;
+}
+
+TEST(GeneratorTest, ErodedTerrainHasNoSingleSamplePits) {
+  GeneratorOptions o = smallOptions(513);
+  o.erosion = false;
+  EXPECT_GT(singlePits(generateOrFail(o)), 100u);  // the raw noise has them (~300 at this size)
+  o.erosion = true;
+  EXPECT_EQ(singlePits(generateOrFail(o)), 0u);
 }
 
 TEST(GeneratorTest, InvalidOptionsGiveClearErrors) {

@@ -124,11 +124,11 @@ TEST(HeightmapIoTest, HugeFilesAreRefusedBeforeReading) {
   EXPECT_NE(loaded.error().message.find("maxBytes"), std::string::npos) << loaded.error().message;
 
   // A PNG header for a small image followed by 3 GB of nothing: the file itself is over the PNG file limit.
+  // Signature, IHDR for 4 x 4 16-bit greyscale, and the CRC-32 of "IHDR" + its data.
   const std::string png = dir.file("padded.png");
-  const std::vector<std::uint8_t> header = {
-      0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I',  'H',  'D',  'R', 0,
-      0,    0,   4,   0,   0,    0,    4,    16,   0, 0, 0, 0,  0xdc, 0x0a, 0x1d, 0xe1};  // CRC-32 of "IHDR"
-                                                                                          // + data
+  const std::vector<std::uint8_t> header = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0,    0,    0,
+                                            13,   'I', 'H', 'D', 'R',  0,    0,    0,    4,    0,    0,
+                                            0,    4,   16,  0,   0,    0,    0,    0xdc, 0x0a, 0x1d, 0xe1};
   writeBytes(png, header);
   fs::resize_file(png, std::uintmax_t(3) << 30);
   auto padded = loadHeightmap(png);

@@ -80,9 +80,18 @@ TEST(MeshExportTest, ObjHasSharedVerticesAndTheDrawnFaces) {
   auto m = makeLodMethod("reference");
   ASSERT_TRUE((*m)->build(f, {}).ok());
   DrawList list;
-  (*m)->select(View::fromCamera(Camera{}, 64, 64, false), 1.0f, list);
+  const View view = View::fromCamera(Camera{}, 64, 64, false);
+  (*m)->select(view, 1.0f, list);
+  TriangleMesh tris;
+  (*m)->drawnTriangles(view, list, tris);
+  EXPECT_EQ(tris.positions.size(), 81u);
+  EXPECT_EQ(tris.indices.size(), 128u * 3u);
+  // Duplicated vertices (as separately drawn instances produce) are welded on export.
+  const auto n = std::uint32_t(tris.positions.size());
+  for (std::uint32_t k = 0; k < 3; ++k) tris.positions.push_back(tris.positions[tris.indices[k]]);
+  tris.indices.insert(tris.indices.end(), {n, n + 1, n + 2});
   const auto path = std::filesystem::temp_directory_path() / "krajina_mesh_export_test.obj";
-  ASSERT_TRUE(writeObj(path.string(), *(*m)->staticMesh(), list).ok());
+  ASSERT_TRUE(writeObj(path.string(), tris).ok());
   std::ifstream in(path);
   std::string line;
   int v = 0, faces = 0;
@@ -105,8 +114,8 @@ TEST(MeshExportTest, ObjHasSharedVerticesAndTheDrawnFaces) {
     }
   }
   EXPECT_EQ(v, 81);
-  EXPECT_EQ(faces, 128);
-  EXPECT_FALSE(writeObj("/nonexistent-dir/x.obj", *(*m)->staticMesh(), list).ok());
+  EXPECT_EQ(faces, 129);
+  EXPECT_FALSE(writeObj("/nonexistent-dir/x.obj", tris).ok());
   std::filesystem::remove(path);
 }
 

@@ -1,31 +1,25 @@
 #include <gtest/gtest.h>
 
 #include "krajina/core/sky_gradient.h"
+#include "krajina/core/sun.h"
 
 namespace krajina {
 namespace {
 
-float luminance(const glm::vec3& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
-
-TEST(SkyGradientTest, DirectionConvention) {
-  const glm::vec3 east = directionFromAzimuthElevation(90, 0);
-  EXPECT_NEAR(east.x, 1.0f, 1e-6f);
-  const glm::vec3 south = directionFromAzimuthElevation(180, 0);
-  EXPECT_NEAR(south.z, 1.0f, 1e-6f);
-  EXPECT_NEAR(directionFromAzimuthElevation(0, 0).z, -1.0f, 1e-6f);
-  EXPECT_NEAR(directionFromAzimuthElevation(33, 90).y, 1.0f, 1e-6f);
+float luminance(const glm::vec3& c) {
+  return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z;
 }
 
 TEST(SkyGradientTest, NoonZenithIsBluerThanItsHorizon) {
-  const SkyGradient g = skyGradientForSun(directionFromAzimuthElevation(180, 60));
+  const SkyGradient g = skyGradientForSun(directionFromAngles(180, 60));
   EXPECT_GT(g.zenith.z / g.zenith.x, g.horizon.z / g.horizon.x);
   EXPECT_GT(luminance(g.sunColor), 0.9f);
 }
 
 TEST(SkyGradientTest, SunsetHorizonIsRedderThanNoonAndNightIsDarkest) {
-  const SkyGradient noon = skyGradientForSun(directionFromAzimuthElevation(180, 60));
-  const SkyGradient sunset = skyGradientForSun(directionFromAzimuthElevation(270, 2));
-  const SkyGradient night = skyGradientForSun(directionFromAzimuthElevation(0, -30));
+  const SkyGradient noon = skyGradientForSun(directionFromAngles(180, 60));
+  const SkyGradient sunset = skyGradientForSun(directionFromAngles(270, 2));
+  const SkyGradient night = skyGradientForSun(directionFromAngles(0, -30));
   EXPECT_GT(sunset.horizon.x / sunset.horizon.z, noon.horizon.x / noon.horizon.z);
   EXPECT_GT(sunset.sunColor.x / sunset.sunColor.z, noon.sunColor.x / noon.sunColor.z);
   EXPECT_LT(luminance(night.zenith), luminance(sunset.zenith));

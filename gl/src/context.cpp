@@ -10,10 +10,11 @@
 
 namespace krajina::gl {
 
-void DebugMessenger::callback(unsigned /*source*/, unsigned type, unsigned /*id*/, unsigned severity, int length,
-                              const char* message, const void* user) {
+void DebugMessenger::callback(unsigned /*source*/, unsigned type, unsigned /*id*/, unsigned severity,
+                              int length, const char* message, const void* user) {
   auto* self = static_cast<DebugMessenger*>(const_cast<void*>(user));
-  const std::string_view text(message, length < 0 ? std::char_traits<char>::length(message) : std::size_t(length));
+  const std::string_view text(message,
+                              length < 0 ? std::char_traits<char>::length(message) : std::size_t(length));
   if (type == GL_DEBUG_TYPE_ERROR) {
     ++self->errors_;
     fmt::print(stderr, "GL error: {}\n", text);
@@ -58,7 +59,8 @@ Result<std::unique_ptr<HeadlessContext>> HeadlessContext::create() {
   const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
   EGLConfig config = nullptr;
   EGLint config_count = 0;
-  if (!eglChooseConfig(display, config_attribs, &config, 1, &config_count) || config_count == 0) config = nullptr;
+  if (!eglChooseConfig(display, config_attribs, &config, 1, &config_count) || config_count == 0)
+    config = nullptr;
   const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
                                     4,
                                     EGL_CONTEXT_MINOR_VERSION,

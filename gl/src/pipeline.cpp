@@ -4,10 +4,16 @@ namespace krajina::gl {
 
 void applyPipeline(const PipelineState& s) {
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
-  if (s.depthTest) glEnable(GL_DEPTH_TEST); else glDisable(GL_DEPTH_TEST);
+  if (s.depthTest)
+    glEnable(GL_DEPTH_TEST);
+  else
+    glDisable(GL_DEPTH_TEST);
   glDepthFunc(s.depthFunc);
   glDepthMask(s.depthWrite ? GL_TRUE : GL_FALSE);
-  if (s.cullBackFaces) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
+  if (s.cullBackFaces)
+    glEnable(GL_CULL_FACE);
+  else
+    glDisable(GL_CULL_FACE);
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
   if (s.blend) {

@@ -5,7 +5,10 @@
 namespace krajina::gl {
 
 RenderTarget::RenderTarget(int width, int height)
-    : width_(width), height_(height), color_(createTexture(GL_TEXTURE_2D)), depth_(createTexture(GL_TEXTURE_2D)),
+    : width_(width),
+      height_(height),
+      color_(createTexture(GL_TEXTURE_2D)),
+      depth_(createTexture(GL_TEXTURE_2D)),
       fbo_(createFramebuffer()) {
   glTextureStorage2D(color_.id(), 1, GL_RGBA8, width, height);
   glTextureStorage2D(depth_.id(), 1, GL_DEPTH_COMPONENT32F, width, height);
@@ -18,7 +21,9 @@ void RenderTarget::bind() const {
   glViewport(0, 0, width_, height_);
 }
 
-std::vector<std::uint8_t> RenderTarget::readRgb() const { return readFramebufferRgb(fbo_.id(), width_, height_); }
+std::vector<std::uint8_t> RenderTarget::readRgb() const {
+  return readFramebufferRgb(fbo_.id(), width_, height_);
+}
 
 std::vector<std::uint8_t> readFramebufferRgb(GLuint framebuffer, int width, int height) {
   const std::size_t row = std::size_t(width) * 3;

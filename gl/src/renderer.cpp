@@ -73,9 +73,11 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   const float relief = std::max(field_->maxHeight() - field_->minHeight(), 1.0f);
   // Fog thins with height over a scale of half the terrain's relief.
   u.fogParams = glm::vec4(float(s.fogDensity_per_m), 2.0f / relief, mean_height, float(s.exposure));
-  u.terrainParams = glm::vec4(field_->spacing(), float(field_->width()), float(field_->height()), field_->minHeight());
+  u.terrainParams =
+      glm::vec4(field_->spacing(), float(field_->width()), float(field_->height()), field_->minHeight());
   u.terrainParams2 = glm::vec4(field_->maxHeight(), 0.0f, 0.0f, 0.0f);
-  u.viewport = glm::vec4(float(s.width_px), float(s.height_px), 1.0f / float(s.width_px), 1.0f / float(s.height_px));
+  u.viewport =
+      glm::vec4(float(s.width_px), float(s.height_px), 1.0f / float(s.width_px), 1.0f / float(s.height_px));
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
   glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_FRAME, frame_ubo_.id());
 
@@ -111,10 +113,12 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   offsets_.clear();
   for (const DrawRange& range : list.ranges) {
     counts_.push_back(GLsizei(range.indexCount));
-    offsets_.push_back(reinterpret_cast<const void*>(std::uintptr_t(range.firstIndex) * sizeof(std::uint32_t)));
+    offsets_.push_back(
+        reinterpret_cast<const void*>(std::uintptr_t(range.firstIndex) * sizeof(std::uint32_t)));
   }
   if (!counts_.empty())
-    glMultiDrawElements(GL_TRIANGLES, counts_.data(), GL_UNSIGNED_INT, offsets_.data(), GLsizei(counts_.size()));
+    glMultiDrawElements(GL_TRIANGLES, counts_.data(), GL_UNSIGNED_INT, offsets_.data(),
+                        GLsizei(counts_.size()));
   glEndQuery(GL_TIME_ELAPSED);
 
   // The sky only where no terrain was drawn: its triangle sits at depth 0, the cleared value.

@@ -5,6 +5,7 @@
 #include "gl_test_support.h"
 #include "krajina/core/lod.h"
 #include "krajina/core/sky_gradient.h"
+#include "krajina/core/sun.h"
 #include "krajina/core/views.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
@@ -45,7 +46,7 @@ TEST(RenderGLTest, DefaultViewHasSkyAboveTheHorizonAndLitTerrainBelow) {
   fs.camera = defaultCamera(field);
   fs.width_px = 320;
   fs.height_px = 180;
-  fs.sunDirection = directionFromAzimuthElevation(135, 35);
+  fs.sunDirection = directionFromAngles(135, 35);
   DrawList list;
   (*method)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
   ASSERT_GT(list.triangles, 0u);
@@ -67,8 +68,8 @@ TEST(RenderGLTest, DefaultViewHasSkyAboveTheHorizonAndLitTerrainBelow) {
   }
   EXPECT_EQ(sky, fs.width_px / 4);
   EXPECT_EQ(terrain, fs.width_px / 4);
-  // Lit: the slopes are shaded (a spread of brightness), and the terrain is far brighter in daylight than with
-  // the sun below the horizon (the same view at night).
+  // Lit: the slopes are shaded (a spread of brightness), and the terrain is far brighter in daylight than
+  // with the sun below the horizon (the same view at night).
   auto lower_third = [&](const std::vector<std::uint8_t>& image, int& lo, int& hi) {
     long sum = 0, n = 0;
     lo = 255 * 3, hi = 0;
@@ -84,7 +85,7 @@ TEST(RenderGLTest, DefaultViewHasSkyAboveTheHorizonAndLitTerrainBelow) {
   int lo = 0, hi = 0;
   const double day = lower_third(img, lo, hi);
   EXPECT_GT(hi - lo, 30);
-  fs.sunDirection = directionFromAzimuthElevation(135, -20);
+  fs.sunDirection = directionFromAngles(135, -20);
   (*renderer)->render(fs, list, true);
   const auto night_img = target.readRgb();
   const double night = lower_third(night_img, lo, hi);
@@ -93,7 +94,8 @@ TEST(RenderGLTest, DefaultViewHasSkyAboveTheHorizonAndLitTerrainBelow) {
 }
 
 TEST(RenderGLTest, LookingStraightDownSeesOnlyTerrain) {
-  // Looking straight down from just above the surface, every pixel must be terrain: no background shows through.
+  // Looking straight down from just above the surface, every pixel must be terrain: no background shows
+  // through.
   auto& ctx = testing::context();
   ctx.debug().reset();
   const Heightfield field = testing::hills();
@@ -105,7 +107,7 @@ TEST(RenderGLTest, LookingStraightDownSeesOnlyTerrain) {
   fs.camera.position_m = {2560.0, 0.0, 2560.0};
   fs.camera.position_m.y = field.sampleBilinear(2560.0f, 2560.0f) + 150.0;
   fs.camera.pitch_deg = -89.0;
-  fs.sunDirection = directionFromAzimuthElevation(180, 50);
+  fs.sunDirection = directionFromAngles(180, 50);
   DrawList list;
   (*method)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
   RenderTarget target(fs.width_px, fs.height_px);

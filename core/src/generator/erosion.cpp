@@ -16,6 +16,7 @@ namespace {
 struct BrushCell {
   int dx, dy;
   float weight;
+  std::ptrdiff_t offset;  // dy · width + dx, filled in by the eroder
 };
 
 // Weights fall off linearly with distance (max(0, r - d)) and sum to one.
@@ -26,7 +27,7 @@ std::vector<BrushCell> makeBrush(int radius) {
     for (int dx = -radius; dx <= radius; ++dx) {
       const float weight = float(radius) - std::sqrt(float(dx * dx + dy * dy));
       if (weight > 0.0f) {
-        cells.push_back({dx, dy, weight});
+        cells.push_back({dx, dy, weight, 0});
         total += weight;
       }
     }
@@ -38,7 +39,9 @@ std::vector<BrushCell> makeBrush(int radius) {
 class DropletEroder {
  public:
   DropletEroder(std::span<float> heights, int width, int height, const DropletErosionParams& params)
-      : h_(heights.data()), width_(width), height_(height), p_(params), brush_(makeBrush(params.radius)) {}
+      : h_(heights.data()), width_(width), height_(height), p_(params), brush_(makeBrush(params.radius)) {
+    for (BrushCell& c : brush_) c.offset = std::ptrdiff_t(c.dy) * width_ + c.dx;
+  }
 
   // Releases `count` droplets uniformly in [x0, x1) × [y0, y1) (cell coordinates).
   void runTile(SplitMix64& rng, int count, float x0, float x1, float y0, float y1) const {
@@ -64,6 +67,14 @@ class DropletEroder {
             (h10 - h00) * (1 - fy) + (h11 - h01) * fy, (h01 - h00) * (1 - fx) + (h11 - h10) * fx};
   }
 
+  float heightAt(float x, float y) const {
+    const int ix = int(x), iy = int(y);
+    const float fx = x - float(ix), fy = y - float(iy);
+    const float* row = h_ + std::size_t(iy) * std::size_t(width_) + std::size_t(ix);
+    return (row[0] * (1 - fx) + row[1] * fx) * (1 - fy) +
+           (row[width_] * (1 - fx) + row[width_ + 1] * fx) * fy;
+  }
+
   bool inside(float x, float y) const {
     return x >= 0.0f && y >= 0.0f && x < float(width_ - 1) && y < float(height_ - 1);
   }
@@ -73,7 +84,7 @@ class DropletEroder {
     const int r = p_.radius;
     if (cx >= r && cy >= r && cx + r < width_ && cy + r < height_) {
       float* centre = h_ + std::size_t(cy) * std::size_t(width_) + std::size_t(cx);
-      for (const BrushCell& c : brush_) centre[std::ptrdiff_t(c.dy) * width_ + c.dx] -= amount * c.weight;
+      for (const BrushCell& c : brush_) centre[c.offset] -= amount * c.weight;
       return amount;
     }
     // Near the border the erosion fades to nothing on the outermost samples. Droplets leave the map there and
@@ -110,11 +121,12 @@ class DropletEroder {
       y += dir_y;
       if (!inside(x, y)) break;  // left the map, carrying its sediment away
 
-      const float drop = sample(x, y).height - here.height;  // > 0: uphill
+      const float drop = heightAt(x, y) - here.height;  // > 0: uphill
       const float capacity = std::max(-drop * speed * water * p_.capacity, p_.minCapacity);
       if (sediment > capacity || drop > 0.0f) {
-        // Uphill: fill the pit behind the droplet (at most up to the new height). Otherwise drop a part of
-        // the excess. Bilinear deposit at the old position keeps the map smooth.
+        // Uphill: fill the pit behind the droplet, at most up to the new height, into the four samples
+        // around it (Beyer). Otherwise drop a part of the excess, spread over the brush like the erosion:
+        // Beyer's bilinear deposit here piles narrow levees along the paths where droplets leave the slopes.
         if (drop > 0.0f) {
           const float amount = std::min(drop, sediment);
           sediment -= amount;

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -58,7 +59,8 @@ Status validate(const GeneratorOptions& o) {
 
 // ---- [noise layers] --------------------------------------------------------------------------------------
 
-// Feature sizes are in metres, so a finer spacing gives the same mountains in more detail.
+// Feature sizes are in metres, so a finer spacing gives the same mountains in more detail and a larger map
+// more of them. (The result is then stretched to heightRange_m, so a small map's slopes get steeper.)
 constexpr float kRidgeWavelength_m = 4000.0f;
 constexpr float kHillWavelength_m = 9000.0f;
 constexpr float kMaskWavelength_m = 8000.0f;
@@ -70,14 +72,17 @@ constexpr float kWarpGain = 0.4f;
 constexpr float kHillWeight = 0.6f;
 constexpr float kMaskLow = -0.8f, kMaskHigh = 0.2f;  // fBm values where mountains start and are full
 
-// The warp and the mask have no detail below ~1 km: they are evaluated every kCoarseStep samples and
-// interpolated (Catmull-Rom), which saves ~40 % of the noise evaluations.
+// The warp, the mask and the hills' lowest octaves have no detail below ~1 km: they are evaluated every
+// kCoarseStep samples and interpolated (Catmull-Rom, so the slope stays continuous). That leaves 9 of the
+// 23 noise evaluations per sample at full resolution.
 constexpr int kCoarseStep = 4;
+constexpr int kHillOctaves = 6;
+constexpr int kCoarseHillOctaves = 4;  // the finest has a 1.1 km wavelength: 28 coarse nodes at 10 m
 
 struct Layers {
   explicit Layers(std::uint64_t seed)
       : ridges(generator::mixSeed(seed, 1), 7),
-        hills(generator::mixSeed(seed, 2), 6),
+        hills(generator::mixSeed(seed, 2), kHillOctaves),
         mask(generator::mixSeed(seed, 3), 4),
         warp_x(generator::mixSeed(seed, 4), 3),
         warp_z(generator::mixSeed(seed, 5), 3) {}
@@ -92,22 +97,26 @@ float smoothstep(float edge0, float edge1, float x) {
 // ---- [height synthesis] ----------------------------------------------------------------------------------
 
 struct Coarse {
-  float warp_x_m, warp_z_m, mask;
+  float warp_x_m, warp_z_m, mask, hills;  // hills: the low octaves, at the warped position
 };
 
 Coarse coarseAt(const Layers& layers, float x_m, float z_m) {
   const float wx = x_m / kWarpWavelength_m, wz = z_m / kWarpWavelength_m;
   const float mx = x_m / kMaskWavelength_m, mz = z_m / kMaskWavelength_m;
-  return {kWarpAmplitude_m * layers.warp_x.fbm(wx, wz, kWarpGain),
-          kWarpAmplitude_m * layers.warp_z.fbm(wx, wz, kWarpGain),
-          smoothstep(kMaskLow, kMaskHigh, layers.mask.fbm(mx, mz))};
+  const float warp_x_m = kWarpAmplitude_m * layers.warp_x.fbm(wx, wz, kWarpGain);
+  const float warp_z_m = kWarpAmplitude_m * layers.warp_z.fbm(wx, wz, kWarpGain);
+  const float hx = (x_m + warp_x_m) / kHillWavelength_m, hz = (z_m + warp_z_m) / kHillWavelength_m;
+  return {warp_x_m, warp_z_m, smoothstep(kMaskLow, kMaskHigh, layers.mask.fbm(mx, mz)),
+          layers.hills.fbm(hx, hz, 0.5f, 0, kCoarseHillOctaves)};
 }
 
-// Unscaled height at a (warped) position; the caller normalises the whole map to heightRange_m.
-float heightAt(const Layers& layers, float x_m, float z_m, float mask) {
+// Unscaled height at a warped position, given the interpolated coarse layers; the caller normalises the
+// whole map to heightRange_m.
+float heightAt(const Layers& layers, float x_m, float z_m, const Coarse& coarse) {
   const float ridges = layers.ridges.ridged(x_m / kRidgeWavelength_m, z_m / kRidgeWavelength_m);
-  const float hills = layers.hills.fbm(x_m / kHillWavelength_m, z_m / kHillWavelength_m);
-  return kHillWeight * hills + mask * ridges;
+  const float hills = coarse.hills + layers.hills.fbm(x_m / kHillWavelength_m, z_m / kHillWavelength_m, 0.5f,
+                                                      kCoarseHillOctaves, kHillOctaves);
+  return kHillWeight * hills + std::clamp(coarse.mask, 0.0f, 1.0f) * ridges;
 }
 
 std::vector<float> synthesise(const GeneratorOptions& o, int threads) {
@@ -136,7 +145,7 @@ std::vector<float> synthesise(const GeneratorOptions& o, int threads) {
       const int ci = i / kCoarseStep;
       float wx[4];
       generator::catmullRomWeights(float(i - ci * kCoarseStep) / float(kCoarseStep), wx);
-      Coarse c{0.0f, 0.0f, 0.0f};
+      Coarse c{0.0f, 0.0f, 0.0f, 0.0f};
       for (int b = 0; b < 4; ++b) {
         for (int a = 0; a < 4; ++a) {
           const Coarse& node = coarse[coarse_index(ci + a - 1, cj + b - 1)];
@@ -144,12 +153,12 @@ std::vector<float> synthesise(const GeneratorOptions& o, int threads) {
           c.warp_x_m += w * node.warp_x_m;
           c.warp_z_m += w * node.warp_z_m;
           c.mask += w * node.mask;
+          c.hills += w * node.hills;
         }
       }
       const float x_m = float(i) * o.spacing_m + c.warp_x_m;
       const float z_m = float(j) * o.spacing_m + c.warp_z_m;
-      heights[std::size_t(j) * std::size_t(n) + std::size_t(i)] =
-          heightAt(layers, x_m, z_m, std::clamp(c.mask, 0.0f, 1.0f));
+      heights[std::size_t(j) * std::size_t(n) + std::size_t(i)] = heightAt(layers, x_m, z_m, c);
     }
   });
 
@@ -176,13 +185,42 @@ generator::DropletErosionParams erosionParams(float droplets_per_cell) {
   return p;
 }
 
+// Raises every interior sample that lies below all eight neighbours to the lowest of them. Droplets that die
+// in a hollow leave one-sample pits (a 1025² map gets ~2500); they catch the light as speckles and trap any
+// later water simulation. Two such pits are never neighbours, so raising one cannot change another: finding
+// them in parallel and raising them afterwards gives the same map for any thread count.
+void fillSinglePits(std::vector<float>& heights, int n, int threads) {
+  struct Raise {
+    std::size_t index;
+    float height_m;
+  };
+  std::vector<std::vector<Raise>> raises(std::size_t(std::max(n - 2, 0)));
+  parallelFor(n - 2, threads, [&](int row) {
+    const int j = row + 1;
+    for (int i = 1; i + 1 < n; ++i) {
+      const std::size_t k = std::size_t(j) * std::size_t(n) + std::size_t(i);
+      float lowest = std::numeric_limits<float>::max();
+      for (int dj = -1; dj <= 1; ++dj) {
+        for (int di = -1; di <= 1; ++di) {
+          if (di != 0 || dj != 0) lowest = std::min(lowest, heights[k + std::size_t(dj * n + di)]);
+        }
+      }
+      if (heights[k] < lowest) raises[std::size_t(row)].push_back({k, lowest});
+    }
+  });
+  for (const std::vector<Raise>& row : raises) {
+    for (const Raise& r : row) heights[r.index] = r.height_m;
+  }
+}
+
 void erode(std::vector<float>& heights, const GeneratorOptions& o, int threads) {
-  // 2 droplets per coarse cell are 1/8 droplet per sample; with 0.3 per sample at full resolution that is
-  // ~0.43 M droplets for a 1025² map.
+  // 2 droplets per coarse cell are 1/8 droplet per sample; with 0.2 per sample at full resolution that is
+  // ~0.34 M droplets for a 1025² map. (0.3 looks the same from a distance and costs a third more.)
   generator::erodeAtScale(heights, o.size, o.size, o.spacing_m, 4, erosionParams(2.0f),
                           generator::mixSeed(o.seed, 100), threads);
-  generator::erodeAtScale(heights, o.size, o.size, o.spacing_m, 1, erosionParams(0.3f),
+  generator::erodeAtScale(heights, o.size, o.size, o.spacing_m, 1, erosionParams(0.2f),
                           generator::mixSeed(o.seed, 101), threads);
+  fillSinglePits(heights, o.size, threads);
 }
 
 }  // namespace

@@ -39,10 +39,11 @@ float OctaveNoise::octave(int i, float x, float y) const {
   return stb_perlin_noise3_seed(u, v, o.z, 0, 0, 0, o.permutation);
 }
 
-float OctaveNoise::fbm(float x, float y, float gain) const {
+float OctaveNoise::fbm(float x, float y, float gain, int first, int end) const {
+  assert(0 <= first && first <= end && end <= octaves_);
   float sum = 0.0f;
-  float amplitude = 1.0f;
-  for (int i = 0; i < octaves_; ++i) {
+  float amplitude = std::pow(gain, float(first));
+  for (int i = first; i < end; ++i) {
     sum += amplitude * octave(i, x, y);
     amplitude *= gain;
   }

@@ -23,7 +23,10 @@ class OctaveNoise {
   float octave(int i, float x, float y) const;
 
   // Classic fBm: sum of gain^i * octave(i). About [-1, 1] for gain 0.5 (the sum is not normalised).
-  float fbm(float x, float y, float gain = 0.5f) const;
+  float fbm(float x, float y, float gain = 0.5f) const { return fbm(x, y, gain, 0, octaves_); }
+  // The same sum over octaves [first, end) only, so a smooth low band and a detailed high band can be
+  // evaluated at different resolutions and added.
+  float fbm(float x, float y, float gain, int first, int end) const;
 
   // Musgrave's ridged multifractal (Ebert et al., "Texturing & Modeling: A Procedural Approach", 3rd ed.,
   // ch. 16, RidgedMultifractal): each octave is (offset - |noise|)^2, weighted by the previous octave's

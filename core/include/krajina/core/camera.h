@@ -1,7 +1,7 @@
 // Camera, projection and frustum maths.
 //
-// World: metres, Y up, x east, z south (see heightfield.h). Yaw is a compass heading: 0° looks north (−z), 90°
-// looks east (+x). Pitch is positive upwards.
+// World: metres, Y up, x east, z south (see heightfield.h). Yaw is a compass heading: 0° looks north (−z),
+// 90° looks east (+x). Pitch is positive upwards.
 //
 // Rendering is camera-relative: the GPU gets positions minus the camera position, so the view matrix has no
 // translation and a 16 km terrain does not jitter in float. The projection is reversed-Z with an infinite far

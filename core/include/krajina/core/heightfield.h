@@ -20,7 +20,7 @@ class Heightfield {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  float spacing() const { return spacing_m_; }  // metres per sample
+  float spacing() const { return spacing_m_; }                      // metres per sample
   float extentX() const { return float(width_ - 1) * spacing_m_; }  // metres
   float extentZ() const { return float(height_ - 1) * spacing_m_; }
   bool empty() const { return heights_.empty(); }

@@ -7,9 +7,8 @@
 // by interpolation.
 //
 // Heights in metres:
-//  - greyscale PNG / integer RAW: h = code / (2^bits - 1) · heightRange_m, unless the PNG carries krajina's
-//  own
-//    metadata (written by saveHeightmapPng16), which gives the exact min, max and spacing back;
+//  - greyscale PNG / integer RAW: h = code / (2^bits - 1) · heightRange_m, unless the PNG carries
+//    krajina's own metadata (written by saveHeightmapPng16), which gives the exact min, max and spacing back;
 //  - float RAW, .hgt, GDAL, terrain-RGB, Terrarium: the file's own metres;
 //  - then every format: h · heightScale.
 // Spacing: LoadOptions::spacing_m when set, else the file's own (krajina PNG metadata, HGT from the tile's
@@ -18,10 +17,10 @@
 //    centre latitude (45° if the name gives none; 1" ≈ 30.87 m there, 30.72 m at the equator). The E–W
 //    spacing, which shrinks by cos(latitude), is approximated by the N–S spacing: at 45° N the terrain comes
 //    out about 1.41× too wide east–west.
-//  - GDAL, geographic CRS (degrees): the pixel size converted to metres at the raster's centre latitude (on
-//    the CRS's ellipsoid); when
-//    the X and Y sizes in metres differ (they do for a square-degree grid away from the equator) the Y (N–S)
-//    size is used and `details` says so. Projected CRS: the pixel size times the CRS's linear unit in metres.
+//  - GDAL, geographic CRS (degrees): the pixel size converted to metres at the raster's centre latitude on
+//    the CRS's ellipsoid; when the X and Y sizes in metres differ (they do for a square-degree grid away from
+//    the equator) the Y (N–S) size is used and `details` says so. Projected CRS: the pixel size times the
+//    CRS's linear unit in metres. Band heights in feet (GDAL unit "ft", "US survey foot") become metres.
 //
 // Detection (HeightmapFormat::Auto): the PNG signature first; then the extension: .png (without the
 // signature: an error), .hgt, .r8/.r16/.r32/.raw/.bin, .tif/.tiff/.dem/.asc/.bil/.vrt/.img/.nc/... (GDAL);

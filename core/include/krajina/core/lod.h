@@ -32,7 +32,8 @@ struct View {
   int viewportHeight_px = 1;
   bool cull = true;  // false: select as if everything were visible (`--no-cull`)
 
-  static View fromCamera(const Camera& camera, int viewport_width_px, int viewport_height_px, bool cull = true);
+  static View fromCamera(const Camera& camera, int viewport_width_px, int viewport_height_px,
+                         bool cull = true);
 };
 
 struct LodConfig {
@@ -45,27 +46,52 @@ struct DrawRange {
   std::uint32_t indexCount = 0;
 };
 
+// One node drawn with a method's shared grid mesh, displaced from the height texture in the vertex shader
+// (CDLOD; Geo-MipMapping blocks). The method's CPU twin (drawnTriangles) computes the same positions.
+struct GridInstance {
+  glm::vec2 origin_m{0.0f};          // world x, z of the node's north-west corner
+  float size_m = 0.0f;               // side of the node
+  std::uint32_t level = 0;           // 0 = finest
+  float morphStart_m = 0.0f;         // camera distance where morphing towards the next coarser level starts
+  float morphEnd_m = 0.0f;           // ... and where it is complete
+  std::uint32_t quadrantMask = 0xF;  // bit k: draw quadrant k (0 NW, 1 NE, 2 SW, 3 SE); partial nodes
+  std::uint32_t variant = 0;         // method-specific (e.g. which edge-stitching index buffer)
+};
+
 // Plain data, rebuilt each frame by select().
 struct DrawList {
-  std::vector<DrawRange> ranges;  // into LodMethod::staticMesh()->indices, triangles
+  std::vector<DrawRange> ranges;        // into LodMethod::staticMesh()->indices, triangles
+  std::vector<GridInstance> instances;  // instances of the method's shared grid mesh
   std::uint64_t triangles = 0;
-  std::uint64_t vertices = 0;     // distinct vertices referenced (upper bound for partial tiles)
+  std::uint64_t vertices = 0;  // vertices the GPU processes (shared within a range or an instance)
   void clear() {
     ranges.clear();
+    instances.clear();
     triangles = vertices = 0;
   }
 };
 
-// Geometry uploaded to the GPU once. Positions in world metres (x, height, z); triangles wind counter-clockwise
-// seen from above (+y).
+// Triangles in world space; indices into positions.
+struct TriangleMesh {
+  std::vector<glm::vec3> positions;
+  std::vector<std::uint32_t> indices;
+};
+// Merges vertices with bit-identical positions (so a mesh drawn as separate instances becomes one surface);
+// keeps first-use order.
+void weldByPosition(TriangleMesh& mesh);
+
+// Geometry uploaded to the GPU once. Positions in world metres (x, height, z); triangles wind
+// counter-clockwise seen from above (+y).
 struct StaticMesh {
   std::vector<glm::vec3> positions;
   std::vector<std::uint32_t> indices;
-  std::size_t bytes() const { return positions.size() * sizeof(glm::vec3) + indices.size() * sizeof(std::uint32_t); }
+  std::size_t bytes() const {
+    return positions.size() * sizeof(glm::vec3) + indices.size() * sizeof(std::uint32_t);
+  }
 };
 
 struct LodStats {
-  std::uint64_t vertices = 0;   // in the built structure
+  std::uint64_t vertices = 0;  // in the built structure
   std::uint64_t triangles = 0;
   std::uint64_t normals = 0;    // per-vertex normals stored (0 when normals come from the height texture)
   std::uint64_t texcoords = 0;  // per-vertex texture coordinates stored
@@ -83,14 +109,18 @@ class LodMethod {
   virtual void select(const View& view, float error_px, DrawList& out) = 0;
   virtual const StaticMesh* staticMesh() const = 0;
   virtual LodStats stats() const = 0;
+  // What `list` draws, in world space after morphing, exactly as the GPU would: the CPU twin of the method's
+  // vertex shader, used by `krajina mesh` and the watertightness / error tests. The default handles
+  // list.ranges over staticMesh(); methods that draw instances override it.
+  virtual void drawnTriangles(const View& view, const DrawList& list, TriangleMesh& out) const;
 };
 
 // "reference" (more methods arrive with the LOD issue). Unknown name -> Error listing the known ones.
 Result<std::unique_ptr<LodMethod>> makeLodMethod(std::string_view name);
 std::vector<std::string> lodMethodNames();
 
-// Writes the selected triangles as Wavefront OBJ: world-space positions, one shared vertex per position (only
-// the vertices the draw list uses), faces 1-based.
-Status writeObj(const std::string& path, const StaticMesh& mesh, const DrawList& list);
+// Writes the mesh as Wavefront OBJ after weldByPosition: world-space positions, one shared vertex per position,
+// faces 1-based.
+Status writeObj(const std::string& path, TriangleMesh mesh);
 
 }  // namespace krajina

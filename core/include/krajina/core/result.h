@@ -1,6 +1,6 @@
 // Error handling, tier two of three (STYLE.md): bad data and files come back as an Error with a message that
-// names the file, the position and what was wrong. Programmer errors are asserts; only apps turn an Error into
-// one line on stderr and exit code 2.
+// names the file, the position and what was wrong. Programmer errors are asserts; only apps turn an Error
+// into one line on stderr and exit code 2.
 #pragma once
 
 #include <cassert>
@@ -18,7 +18,7 @@ struct Error {
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : v_(std::move(value)) {}     // NOLINT: implicit on purpose, like std::expected
+  Result(T value) : v_(std::move(value)) {}      // NOLINT: implicit on purpose, like std::expected
   Result(Error error) : v_(std::move(error)) {}  // NOLINT
 
   bool ok() const { return v_.index() == 0; }

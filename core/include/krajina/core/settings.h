@@ -48,7 +48,7 @@ struct Settings {
   } terrain;
 
   struct Camera {
-    std::optional<glm::dvec3> position;  // metres, world; unset = above the terrain's centre
+    std::optional<glm::dvec3> position;  // metres, world; unset = the default view (views.h)
     double yaw_deg = 0.0;                // degrees, any finite value
     double pitch_deg = 0.0;              // degrees, -90..90
     double fov_deg = 60.0;               // vertical field of view in degrees, (1, 179)

@@ -1,7 +1,7 @@
-// The foundation's sky: a zenith-to-horizon gradient whose colours, the sun's colour and the ambient light follow
-// the sun's elevation (day blue, warm horizon at low sun, dark at night). It is the CPU side of the gradient the
-// sky shader draws and the colour distance fog fades into; the thesis's dome colourings and the physically based
-// sky (SPEC §2) replace it per setting.
+// The foundation's sky: a zenith-to-horizon gradient whose colours, the sun's colour and the ambient light
+// follow the sun's elevation (day blue, warm horizon at low sun, dark at night). It is the CPU side of the
+// gradient the sky shader draws and the colour distance fog fades into; the thesis's dome colourings and the
+// physically based sky (SPEC §2) replace it per setting.
 //
 // Units: relative linear RGB (1 = a white surface fully lit by the noon sun), before exposure.
 #pragma once
@@ -19,8 +19,5 @@ struct SkyGradient {
 
 // sun_direction: unit vector towards the sun (y up).
 SkyGradient skyGradientForSun(const glm::vec3& sun_direction);
-
-// Unit vector towards the sun from a compass azimuth (0 = north = −z, 90 = east = +x) and an elevation.
-glm::vec3 directionFromAzimuthElevation(double azimuth_deg, double elevation_deg);
 
 }  // namespace krajina

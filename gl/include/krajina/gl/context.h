@@ -1,7 +1,8 @@
 // GL contexts and the KHR_debug error counter.
 //
-// HeadlessContext: EGL surfaceless (Mesa's EGL_PLATFORM_SURFACELESS_MESA, falling back to the default display),
-// OpenGL 4.5 core, a debug context. The viewer's windowed context lives in apps (only it touches SDL2).
+// HeadlessContext: EGL surfaceless (Mesa's EGL_PLATFORM_SURFACELESS_MESA, falling back to the default
+// display), OpenGL 4.5 core, a debug context. The viewer's windowed context lives in apps (only it touches
+// SDL2).
 #pragma once
 
 #include <cstdint>
@@ -12,8 +13,8 @@
 
 namespace krajina::gl {
 
-// Installs a KHR_debug callback on the current context that counts GL_DEBUG_TYPE_ERROR messages (and logs them,
-// and high-severity others, to stderr). Tests assert the count stayed at zero.
+// Installs a KHR_debug callback on the current context that counts GL_DEBUG_TYPE_ERROR messages (and logs
+// them, and high-severity others, to stderr). Tests assert the count stayed at zero.
 class DebugMessenger {
  public:
   void install();

@@ -1,5 +1,5 @@
-// Move-only RAII wrappers for OpenGL 4.5 objects (direct state access only). Each has id(), release() (gives the
-// name up without deleting it) and an explicit empty state (id() == 0).
+// Move-only RAII wrappers for OpenGL 4.5 objects (direct state access only). Each has id(), release() (gives
+// the name up without deleting it) and an explicit empty state (id() == 0).
 #pragma once
 
 #include <epoxy/gl.h>
@@ -39,13 +39,27 @@ class Object {
 };
 
 namespace detail {
-inline void deleteBuffer(GLuint id) { glDeleteBuffers(1, &id); }
-inline void deleteTexture(GLuint id) { glDeleteTextures(1, &id); }
-inline void deleteVertexArray(GLuint id) { glDeleteVertexArrays(1, &id); }
-inline void deleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
-inline void deleteQuery(GLuint id) { glDeleteQueries(1, &id); }
-inline void deleteProgram(GLuint id) { glDeleteProgram(id); }
-inline void deleteShader(GLuint id) { glDeleteShader(id); }
+inline void deleteBuffer(GLuint id) {
+  glDeleteBuffers(1, &id);
+}
+inline void deleteTexture(GLuint id) {
+  glDeleteTextures(1, &id);
+}
+inline void deleteVertexArray(GLuint id) {
+  glDeleteVertexArrays(1, &id);
+}
+inline void deleteFramebuffer(GLuint id) {
+  glDeleteFramebuffers(1, &id);
+}
+inline void deleteQuery(GLuint id) {
+  glDeleteQueries(1, &id);
+}
+inline void deleteProgram(GLuint id) {
+  glDeleteProgram(id);
+}
+inline void deleteShader(GLuint id) {
+  glDeleteShader(id);
+}
 }  // namespace detail
 
 using Buffer = Object<detail::deleteBuffer>;

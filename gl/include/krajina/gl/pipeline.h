@@ -1,4 +1,5 @@
-// Pipeline state: each pass sets the whole state it needs from one struct (STYLE.md: no free-floating glEnable).
+// Pipeline state: each pass sets the whole state it needs from one struct (STYLE.md: no free-floating
+// glEnable).
 #pragma once
 
 #include <epoxy/gl.h>
@@ -9,8 +10,8 @@ struct PipelineState {
   bool depthTest = true;
   GLenum depthFunc = GL_GREATER;  // reversed-Z
   bool depthWrite = true;
-  bool cullBackFaces = true;      // counter-clockwise front faces
-  bool blend = false;             // premultiplied-alpha "over" when on
+  bool cullBackFaces = true;  // counter-clockwise front faces
+  bool blend = false;         // premultiplied-alpha "over" when on
   bool wireframe = false;
 };
 

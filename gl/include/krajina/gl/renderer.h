@@ -1,6 +1,6 @@
 // The frame: terrain (any LOD method's DrawList over its static mesh) with per-pixel sun lighting, colour by
-// height and slope and exponential height fog, then the sky gradient behind it. Draws into whatever framebuffer
-// is bound (a RenderTarget headless, the window in the viewer).
+// height and slope and exponential height fog, then the sky gradient behind it. Draws into whatever
+// framebuffer is bound (a RenderTarget headless, the window in the viewer).
 #pragma once
 
 #include <array>
@@ -34,7 +34,8 @@ struct GpuTimings {
 
 class Renderer {
  public:
-  // Uploads the heightfield as an R32F texture and the method's static mesh. `field` must outlive the renderer.
+  // Uploads the heightfield as an R32F texture and the method's static mesh. `field` must outlive the
+  // renderer.
   static Result<std::unique_ptr<Renderer>> create(const Heightfield& field, const LodMethod& method);
 
   // Clears and draws one frame into the bound framebuffer. wait_for_timings: block until this frame's GPU

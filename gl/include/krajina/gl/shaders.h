@@ -1,6 +1,6 @@
 // Shaders are real .vert/.frag/.comp files under gl/shaders/, embedded into the binary at build time (so the
-// program runs from any directory). `#include "name.glsl"` lines are resolved against the embedded files, once
-// each. bindings.h is shared by C++ and GLSL.
+// program runs from any directory). `#include "name.glsl"` lines are resolved against the embedded files,
+// once each. bindings.h is shared by C++ and GLSL.
 #pragma once
 
 #include <initializer_list>
