@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cstdint>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -23,17 +24,22 @@ View View::fromCamera(const Camera& camera, int viewport_width_px, int viewport_
 void LodMethod::drawnTriangles(const View& /*view*/, const DrawList& list, TriangleMesh& out) const {
   const StaticMesh* mesh = staticMesh();
   if (!mesh) return;
-  // Copy only the vertices the ranges use, in first-use order.
-  std::vector<std::uint32_t> remap(mesh->positions.size(), UINT32_MAX);
-  for (const DrawRange& r : list.ranges)
+  // Copy the vertices each range uses, once per range (ranges may morph the same vertex differently; weld by
+  // position afterwards where one surface is wanted).
+  std::unordered_map<std::uint32_t, std::uint32_t> remap;
+  for (const DrawRange& r : list.ranges) {
+    remap.clear();
     for (std::uint32_t k = r.firstIndex; k < r.firstIndex + r.indexCount; ++k) {
-      std::uint32_t& slot = remap[mesh->indices[k]];
-      if (slot == UINT32_MAX) {
-        slot = std::uint32_t(out.positions.size());
-        out.positions.push_back(mesh->positions[mesh->indices[k]]);
+      const auto v = std::uint32_t(std::int64_t(mesh->indices[k]) + r.baseVertex);
+      const auto [it, added] = remap.try_emplace(v, std::uint32_t(out.positions.size()));
+      if (added) {
+        glm::vec3 pos = mesh->positions[v];
+        if (!mesh->morphDelta_m.empty()) pos.y -= r.morph * mesh->morphDelta_m[v];
+        out.positions.push_back(pos);
       }
-      out.indices.push_back(slot);
+      out.indices.push_back(it->second);
     }
+  }
 }
 
 std::vector<std::string> lodMethodNames() {

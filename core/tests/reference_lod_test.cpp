@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -6,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "krajina/core/lod.h"
+#include "krajina/core/lod_checks.h"
 #include "krajina/core/views.h"
 
 namespace krajina {
@@ -117,6 +119,43 @@ TEST(MeshExportTest, ObjHasSharedVerticesAndTheDrawnFaces) {
   EXPECT_EQ(faces, 129);
   EXPECT_FALSE(writeObj("/nonexistent-dir/x.obj", tris).ok());
   std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace krajina
+
+namespace krajina {
+namespace {
+
+TEST(ReferenceLodTest, IsWatertightAndHasNoScreenSpaceError) {
+  const Heightfield f = [] {
+    Heightfield h(65, 65, 5.0f);
+    for (int j = 0; j < 65; ++j)
+      for (int i = 0; i < 65; ++i) h.at(i, j) = 30.0f * std::sin(float(i) * 0.3f) * std::cos(float(j) * 0.2f);
+    h.updateRange();
+    return h;
+  }();
+  auto m = makeLodMethod("reference");
+  LodConfig cfg;
+  cfg.tileQuads = 16;
+  ASSERT_TRUE((*m)->build(f, cfg).ok());
+  Camera cam;
+  cam.position_m = {160.0, 80.0, 330.0};
+  cam.pitch_deg = -25.0;
+  for (bool cull : {false, true}) {
+    const View view = View::fromCamera(cam, 320, 180, cull);
+    DrawList list;
+    (*m)->select(view, 1.0f, list);
+    TriangleMesh tris;
+    (*m)->drawnTriangles(view, list, tris);
+    const WatertightReport w = checkWatertight(tris, f, cull);
+    EXPECT_TRUE(w.watertight()) << "open " << w.openEdges << " non-manifold " << w.nonManifoldEdges << " T "
+                                << w.tJunctions;
+    const ScreenErrorReport e = measureScreenSpaceError(f, tris, view);
+    EXPECT_GT(e.samples, 100u);
+    EXPECT_LT(e.maxErrorPx, 1e-2);
+    EXPECT_EQ(e.uncovered, 0u);
+  }
 }
 
 }  // namespace

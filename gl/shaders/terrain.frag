@@ -2,30 +2,26 @@
 #include "frame.glsl"
 #include "sky_common.glsl"
 
-layout(binding = KRAJINA_TEX_HEIGHT) uniform sampler2D u_height;  // R32F, metres, one texel per sample
+#include "height.glsl"
 
 in vec3 v_world;
 out vec4 out_color;
 
-float heightAt(vec2 sample_pos) {
-  return textureLod(u_height, (sample_pos + 0.5) / frame.terrainParams.yz, 0.0).r;
-}
-
 // Per-pixel normal from central differences of the bilinearly filtered heightmap.
 vec3 terrainNormal(vec2 sample_pos) {
   float s = frame.terrainParams.x;
-  float dx = heightAt(sample_pos + vec2(1, 0)) - heightAt(sample_pos - vec2(1, 0));
-  float dz = heightAt(sample_pos + vec2(0, 1)) - heightAt(sample_pos - vec2(0, 1));
+  float dx = heightAtSample(sample_pos + vec2(1, 0)) - heightAtSample(sample_pos - vec2(1, 0));
+  float dz = heightAtSample(sample_pos + vec2(0, 1)) - heightAtSample(sample_pos - vec2(0, 1));
   return normalize(vec3(-dx, 2.0 * s, -dz));
 }
 
 // Colour by height and slope: grass in the valleys, dry grass and scree higher up, rock on steep slopes, snow on
 // the flatter parts of the peaks.
 vec3 albedo(float height01, float slope, float jitter) {
-  vec3 grass = vec3(0.16, 0.24, 0.07), dry = vec3(0.33, 0.30, 0.17), rock = vec3(0.30, 0.28, 0.26);
+  vec3 grass = vec3(0.10, 0.20, 0.05), dry = vec3(0.27, 0.26, 0.14), rock = vec3(0.28, 0.26, 0.24);
   vec3 snow = vec3(0.85, 0.87, 0.90);
-  vec3 c = mix(grass, dry, smoothstep(0.25, 0.55, height01 + jitter));
-  c = mix(c, rock, smoothstep(0.45, 0.75, slope));
+  vec3 c = mix(grass, dry, smoothstep(0.35, 0.65, height01 + jitter));
+  c = mix(c, rock, smoothstep(0.55, 0.85, slope));
   float snow_line = 0.72 + jitter;
   c = mix(c, snow, smoothstep(snow_line, snow_line + 0.06, height01) * (1.0 - smoothstep(0.5, 0.7, slope)));
   return c;

@@ -1,5 +1,6 @@
 #include "krajina/gl/renderer.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -18,7 +19,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   if (!mesh || mesh->positions.empty()) return Error{"renderer: the LOD method has no mesh to draw"};
   std::unique_ptr<Renderer> r(new Renderer());
   r->field_ = &field;
-  auto terrain = buildProgram({"terrain.vert", "terrain.frag"});
+  r->kind_ = method.drawKind();
+  auto terrain = buildProgram({r->kind_ == DrawKind::GridInstances ? "terrain_grid.vert" : "terrain_static.vert",
+                               "terrain.frag"});
   if (!terrain) return terrain.error();
   auto sky = buildProgram({"sky.vert", "sky.frag"});
   if (!sky) return sky.error();
@@ -37,6 +40,24 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_POSITION);
   glVertexArrayAttribFormat(vao, KRAJINA_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, 0);
   glVertexArrayAttribBinding(vao, KRAJINA_ATTR_POSITION, 0);
+  GLsizeiptr morph_bytes = 0;
+  if (!mesh->morphDelta_m.empty()) {
+    morph_bytes = GLsizeiptr(mesh->morphDelta_m.size() * sizeof(float));
+    r->morph_deltas_ = createBuffer(morph_bytes, mesh->morphDelta_m.data(), 0);
+    glVertexArrayVertexBuffer(vao, 1, r->morph_deltas_.id(), 0, sizeof(float));
+    glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_MORPH_DELTA);
+    glVertexArrayAttribFormat(vao, KRAJINA_ATTR_MORPH_DELTA, 1, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(vao, KRAJINA_ATTR_MORPH_DELTA, 1);
+  }
+  // Binding 2: per-draw data, one record per indirect command (divisor 1, selected by baseInstance).
+  for (GLuint attr : {GLuint(KRAJINA_ATTR_DRAW_A), GLuint(KRAJINA_ATTR_DRAW_B)}) {
+    glEnableVertexArrayAttrib(vao, attr);
+    glVertexArrayAttribFormat(vao, attr, 4, GL_FLOAT, GL_FALSE,
+                              attr == KRAJINA_ATTR_DRAW_A ? 0 : GLuint(sizeof(glm::vec4)));
+    glVertexArrayAttribBinding(vao, attr, 2);
+  }
+  glVertexArrayBindingDivisor(vao, 2, 1);
+  r->mesh_index_count_ = std::uint32_t(mesh->indices.size());
   r->empty_vao_ = createVertexArray();
 
   r->height_texture_ = createTexture(GL_TEXTURE_2D);
@@ -48,7 +69,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  r->gpu_bytes_ = std::size_t(vbytes + ibytes) + field.bytes() + sizeof(FrameUniforms);
+  r->gpu_bytes_ = std::size_t(vbytes + ibytes + morph_bytes) + field.bytes() + sizeof(FrameUniforms);
 
   for (auto& pair : r->queries_)
     for (auto& q : pair) q = createQuery(GL_TIME_ELAPSED);
@@ -109,16 +130,11 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   glUseProgram(terrain_program_.id());
   glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
   glBindVertexArray(terrain_vao_.id());
-  counts_.clear();
-  offsets_.clear();
-  for (const DrawRange& range : list.ranges) {
-    counts_.push_back(GLsizei(range.indexCount));
-    offsets_.push_back(
-        reinterpret_cast<const void*>(std::uintptr_t(range.firstIndex) * sizeof(std::uint32_t)));
+  if (const GLsizei draws = buildDraws(list); draws > 0) {
+    glBindBuffer(GL_DRAW_INDIRECT_BUFFER, commands_.id());
+    glMultiDrawElementsIndirect(GL_TRIANGLES, GL_UNSIGNED_INT, nullptr, draws, 0);
+    glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
   }
-  if (!counts_.empty())
-    glMultiDrawElements(GL_TRIANGLES, counts_.data(), GL_UNSIGNED_INT, offsets_.data(),
-                        GLsizei(counts_.size()));
   glEndQuery(GL_TIME_ELAPSED);
 
   // The sky only where no terrain was drawn: its triangle sits at depth 0, the cleared value.
@@ -139,6 +155,47 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   glUseProgram(0);
   if (wait_for_timings) collect(slot, true);
   return last_timings_;
+}
+
+GLsizei Renderer::buildDraws(const DrawList& list) {
+  command_list_.clear();
+  draw_list_.clear();
+  auto add = [&](GLuint first, GLuint count, GLint base_vertex, const DrawData& data) {
+    command_list_.push_back({count, 1, first, base_vertex, GLuint(draw_list_.size())});
+    draw_list_.push_back(data);
+  };
+  if (kind_ == DrawKind::StaticRanges) {
+    for (const DrawRange& r : list.ranges)
+      add(r.firstIndex, r.indexCount, r.baseVertex, {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0)});
+  } else {
+    // The grid's indices are four equal quadrant runs (NW, NE, SW, SE): a whole node is one draw, a partial
+    // node one draw per quadrant it keeps.
+    const GLuint quarter = mesh_index_count_ / 4;
+    const float n = std::sqrt(float(mesh_index_count_ / 6));
+    for (const GridInstance& g : list.instances) {
+      const DrawData data{glm::vec4(g.origin_m.x, g.origin_m.y, g.size_m, float(g.level)),
+                          glm::vec4(g.morphStart_m, g.morphEnd_m, n, 0.0f)};
+      if ((g.quadrantMask & 0xF) == 0xF) {
+        add(0, mesh_index_count_, 0, data);
+        continue;
+      }
+      for (GLuint q = 0; q < 4; ++q)
+        if (g.quadrantMask & (1u << q)) add(q * quarter, quarter, 0, data);
+    }
+  }
+  if (command_list_.empty()) return 0;
+  // Grow the two dynamic buffers geometrically; they are rewritten whole each frame.
+  auto upload = [](Buffer& buffer, std::size_t& capacity, const void* data, std::size_t bytes) {
+    if (bytes > capacity) {
+      capacity = std::max(bytes, capacity * 2);
+      buffer = createBuffer(GLsizeiptr(capacity), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    }
+    glNamedBufferSubData(buffer.id(), 0, GLsizeiptr(bytes), data);
+  };
+  upload(commands_, commands_capacity_, command_list_.data(), command_list_.size() * sizeof(DrawCommand));
+  upload(draw_data_, draw_data_capacity_, draw_list_.data(), draw_list_.size() * sizeof(DrawData));
+  glVertexArrayVertexBuffer(terrain_vao_.id(), 2, draw_data_.id(), 0, sizeof(DrawData));
+  return GLsizei(command_list_.size());
 }
 
 }  // namespace krajina::gl

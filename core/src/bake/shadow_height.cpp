@@ -179,13 +179,13 @@ void sweepBand(const Sweep& s, const float* __restrict heights, const float* dro
       emit<kHard, kSoft>(c, heights[off], off, out);
     }
     // The border texels have one line outside the grid; take the other one.
-    if (r_lo == 0) {
+    if (r_lo == 0 && r_hi >= 0) {
       const int mb = -r0;  // line B is at 0 + f, inside
       float c[K];
       for (int e = 0; e < K; ++e) c[e] = C[e][mb];
       emit<kHard, kSoft>(c, heights[step_off], step_off, out);
     }
-    if (r_hi == R - 1) {
+    if (r_hi == R - 1 && r_lo <= r_hi) {
       const int m = f > 0.0f ? R - 2 - r0 : R - 1 - r0;  // A at R − 2 + f, or B exactly on R − 1
       float c[K];
       for (int e = 0; e < K; ++e) c[e] = C[e][m];
@@ -228,8 +228,10 @@ void runMarch(const Heightfield& field, double azimuth_deg, const double* tans,
   const int w = field.width(), h = field.height();
   const float* heights = field.heights().data();
   const double az = azimuth_deg * (std::numbers::pi / 180.0);
-  const float dx = float(std::sin(az)) * march.step_texels;  // towards the sun, texels per sample
-  const float dz = float(-std::cos(az)) * march.step_texels;
+  // Towards the sun, texels per sample; an axis-aligned sun must not drift off the border row by cos(90°) = 6e-17.
+  const auto snap = [](double v) { return std::abs(v) < 1e-12 ? 0.0 : v; };
+  const float dx = float(snap(std::sin(az))) * march.step_texels;
+  const float dz = float(snap(-std::cos(az))) * march.step_texels;
   float drop[K];  // per sample, metres
   for (int e = 0; e < K; ++e) drop[e] = float(double(march.step_texels) * field.spacing() * tans[e]);
   const float x_max = float(w - 1), z_max = float(h - 1);

@@ -36,14 +36,30 @@ struct View {
                          bool cull = true);
 };
 
+// Build parameters of every method, each in its own section (settings and CLI options fill them).
 struct LodConfig {
-  int tileQuads = 64;  // reference: quads per culling tile side
+  // reference
+  int tileQuads = 64;  // quads per culling tile side
+
+  // Geo-MipMapping
+  int blockSize = 33;  // vertices per block side, 2^n + 1: 17, 33, 65 or 129
+
+  // CDLOD
+  int cdlodGridQuads = 32;      // quads per side of the shared node grid: 16..128, a power of two
+  float cdlodMorphFraction = 0.3f;  // part of each LOD range over which vertices morph to the coarser level
+
+  // nested rings (the thesis's method)
+  int ringDuplicateVariant = 3;  // duplicate-vertex elimination: 0 none, 1, 2, 3, 12 (= 1+2), 13 (= 1+3)
 };
 
-// A contiguous run of the method's static index buffer.
+// A contiguous run of the method's static index buffer, drawn with a base vertex (glDrawElementsBaseVertex: the
+// indices are relative to it) and, for methods that geomorph, the level and morph factor of that draw.
 struct DrawRange {
   std::uint32_t firstIndex = 0;
   std::uint32_t indexCount = 0;
+  std::int32_t baseVertex = 0;
+  std::uint32_t level = 0;
+  float morph = 0.0f;  // 0..1 (thesis eq. 5); 0 = no morph
 };
 
 // One node drawn with a method's shared grid mesh, displaced from the height texture in the vertex shader
@@ -85,8 +101,12 @@ void weldByPosition(TriangleMesh& mesh);
 struct StaticMesh {
   std::vector<glm::vec3> positions;
   std::vector<std::uint32_t> indices;
+  // Optional, one per position: the height offset δv a geomorphing vertex sheds as its draw's morph goes
+  // 0 -> 1 (thesis eq. 6: v' = v − t·δv). Empty when the method does not geomorph this way.
+  std::vector<float> morphDelta_m;
   std::size_t bytes() const {
-    return positions.size() * sizeof(glm::vec3) + indices.size() * sizeof(std::uint32_t);
+    return positions.size() * sizeof(glm::vec3) + indices.size() * sizeof(std::uint32_t) +
+           morphDelta_m.size() * sizeof(float);
   }
 };
 
@@ -100,6 +120,11 @@ struct LodStats {
   double lastSelectMs = 0.0;
 };
 
+// How the GPU turns a DrawList into vertices (each kind has its vertex shader in gl/shaders/):
+//  StaticRanges   — list.ranges over staticMesh(): y = position.y − range.morph · morphDelta_m[vertex];
+//  GridInstances  — list.instances of staticMesh()'s unit grid, displaced and morphed per Strugar (cdlod.h).
+enum class DrawKind { StaticRanges, GridInstances };
+
 class LodMethod {
  public:
   virtual ~LodMethod() = default;
@@ -109,6 +134,7 @@ class LodMethod {
   virtual void select(const View& view, float error_px, DrawList& out) = 0;
   virtual const StaticMesh* staticMesh() const = 0;
   virtual LodStats stats() const = 0;
+  virtual DrawKind drawKind() const { return DrawKind::StaticRanges; }
   // What `list` draws, in world space after morphing, exactly as the GPU would: the CPU twin of the method's
   // vertex shader, used by `krajina mesh` and the watertightness / error tests. The default handles
   // list.ranges over staticMesh(); methods that draw instances override it.

@@ -5,6 +5,9 @@
 
 #include <array>
 #include <memory>
+#include <vector>
+
+#include <glm/vec4.hpp>
 
 #include <glm/vec3.hpp>
 
@@ -46,9 +49,16 @@ class Renderer {
 
  private:
   Renderer() = default;
+  // Turns the DrawList into indirect draw commands and per-draw attributes; returns the command count.
+  GLsizei buildDraws(const DrawList& list);
+
   const Heightfield* field_ = nullptr;
+  DrawKind kind_ = DrawKind::StaticRanges;
+  std::uint32_t mesh_index_count_ = 0;
   Program terrain_program_, sky_program_;
-  Buffer vertices_, indices_, frame_ubo_;
+  Buffer vertices_, indices_, morph_deltas_, frame_ubo_;
+  Buffer commands_, draw_data_;  // grown as needed
+  std::size_t commands_capacity_ = 0, draw_data_capacity_ = 0;
   VertexArray terrain_vao_, empty_vao_;
   Texture height_texture_;
   std::size_t gpu_bytes_ = 0;
@@ -57,8 +67,16 @@ class Renderer {
   std::array<bool, kQueryRing> query_pending_{};
   int frame_index_ = 0;
   GpuTimings last_timings_;
-  std::vector<GLsizei> counts_;
-  std::vector<const void*> offsets_;
+  struct DrawCommand {  // GL's DrawElementsIndirectCommand
+    GLuint count, instanceCount, firstIndex;
+    GLint baseVertex;
+    GLuint baseInstance;
+  };
+  struct DrawData {  // per draw, read as instanced attributes (divisor 1, indexed by baseInstance)
+    glm::vec4 a, b;
+  };
+  std::vector<DrawCommand> command_list_;
+  std::vector<DrawData> draw_list_;
 };
 
 }  // namespace krajina::gl
