@@ -10,6 +10,7 @@
 #include <backends/imgui_impl_sdl.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdlib>
@@ -98,6 +99,8 @@ struct FlyState {
   double speed_mps = 50.0;
   bool wireframe = false;
   bool panel = true;
+  bool freeze_lod = false;  // keep the last selection while flying around it
+  bool color_by_level = false;
   float sun_azimuth_deg = 135, sun_elevation_deg = 35;
 };
 
@@ -142,6 +145,22 @@ void runView(AppContext& app, const ViewOptions& o) {
   auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method);
   if (!renderer_or) throw InternalError(renderer_or.error().message);
   auto renderer = std::move(*renderer_or);
+  const std::vector<std::string> method_names = lodMethodNames();
+  int method_index = int(std::find(method_names.begin(), method_names.end(), terrain.method->name()) -
+                         method_names.begin());
+  std::string method_status;
+  // Switches the LOD method live: builds it, then a renderer for its mesh; keeps the old one on failure.
+  auto switch_method = [&](int index) {
+    auto made = makeLodMethod(method_names[std::size_t(index)]);
+    if (!made) return void(method_status = made.error().message);
+    if (auto st = (*made)->build(*terrain.field, LodConfig{}); !st) return void(method_status = st.error().message);
+    auto r = gl::Renderer::create(*terrain.field, **made);
+    if (!r) return void(method_status = r.error().message);
+    terrain.method = std::move(*made);
+    renderer = std::move(*r);
+    method_index = index;
+    method_status = fmt::format("built in {:.1f} ms", terrain.method->stats().buildMs);
+  };
 
   const Camera start = resolveCamera(app, o.camera, *terrain.field);
   Camera cam = start;
@@ -219,8 +238,9 @@ void runView(AppContext& app, const ViewOptions& o) {
     fs.sunDirection = directionFromAngles(fly.sun_azimuth_deg, fly.sun_elevation_deg);
     fs.fogDensity_per_m = app.settings.fog.density;
     fs.wireframe = fly.wireframe;
+    fs.colorByLevel = fly.color_by_level;
     const auto t_select = std::chrono::steady_clock::now();
-    terrain.method->select(View::fromCamera(cam, dw, dh), terrain.error_px, list);
+    if (!fly.freeze_lod) terrain.method->select(View::fromCamera(cam, dw, dh), terrain.error_px, list);
     const double select_ms = msSince(t_select);
     target->bind();
     const gl::GpuTimings gpu = renderer->render(fs, list);
@@ -257,6 +277,17 @@ void runView(AppContext& app, const ViewOptions& o) {
       ImGui::Checkbox("walk (G)", &fly.walk);
       ImGui::SameLine();
       ImGui::Checkbox("wireframe (F2)", &fly.wireframe);
+      if (ImGui::BeginCombo("LOD method", method_names[std::size_t(method_index)].c_str())) {
+        for (int k = 0; k < int(method_names.size()); ++k)
+          if (ImGui::Selectable(method_names[std::size_t(k)].c_str(), k == method_index) && k != method_index)
+            switch_method(k);
+        ImGui::EndCombo();
+      }
+      if (!method_status.empty()) ImGui::TextWrapped("%s", method_status.c_str());
+      ImGui::SliderFloat("error (px)", &terrain.error_px, 0.25f, 16.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+      ImGui::Checkbox("colour by level (F3)", &fly.color_by_level);
+      ImGui::SameLine();
+      ImGui::Checkbox("freeze LOD (F4)", &fly.freeze_lod);
       ImGui::SliderFloat("sun azimuth", &fly.sun_azimuth_deg, 0.0f, 360.0f, "%.1f deg");
       ImGui::SliderFloat("sun elevation", &fly.sun_elevation_deg, -20.0f, 90.0f, "%.1f deg");
       ImGui::End();

@@ -12,6 +12,6 @@ layout(std140, binding = KRAJINA_UBO_FRAME) uniform Frame {
   vec4 ambientColor;    // rgb: sky hemisphere light
   vec4 fogParams;       // x: density at height z (1/m), y: height falloff (1/m), z: reference height (m), w: exposure
   vec4 terrainParams;   // x: spacing (m), y: width (samples), z: height (samples), w: min height (m)
-  vec4 terrainParams2;  // x: max height (m), y: wireframe overlay (0/1), zw: unused
+  vec4 terrainParams2;  // x: max height (m), y: colour by LOD level (0/1), zw: unused
   vec4 viewport;        // xy: size in pixels, zw: 1 / size
 } frame;

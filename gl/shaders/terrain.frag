@@ -5,6 +5,7 @@
 #include "height.glsl"
 
 in vec3 v_world;
+flat in float v_level;
 out vec4 out_color;
 
 // Per-pixel normal from central differences of the bilinearly filtered heightmap.
@@ -35,6 +36,12 @@ void main() {
   float slope = 1.0 - n.y;
   float jitter = 0.04 * sin(v_world.x * 0.013 + 1.7 * sin(v_world.z * 0.009));
   vec3 base = albedo(height01, slope * 2.2, jitter);
+  if (frame.terrainParams2.y > 0.5) {
+    // Colour by LOD level (viewer): a hue per level, 0 = finest.
+    vec3 hues[6] = vec3[](vec3(0.9, 0.2, 0.2), vec3(0.9, 0.7, 0.1), vec3(0.2, 0.8, 0.2), vec3(0.1, 0.7, 0.8),
+                          vec3(0.3, 0.3, 0.9), vec3(0.8, 0.3, 0.8));
+    base = hues[int(v_level) % 6] * 0.5;
+  }
 
   // Sun as a directional light; the sky as a hemisphere light from above (the thesis's "second diffuse light
   // from straight above" keeps hills shaded at night).

@@ -10,6 +10,7 @@ layout(location = KRAJINA_ATTR_DRAW_A) in vec4 draw_a;      // per draw: origin 
 layout(location = KRAJINA_ATTR_DRAW_B) in vec4 draw_b;      // per draw: morph start, morph end, N, unused
 
 out vec3 v_world;
+flat out float v_level;
 
 void main() {
   vec2 g = grid_pos.xz;
@@ -21,5 +22,6 @@ void main() {
   xz -= frac * draw_a.z * k;
   vec3 p = vec3(xz.x, heightAtWorld(xz), xz.y);
   v_world = p;
+  v_level = draw_a.w;
   gl_Position = frame.viewProjRel * vec4(p - frame.cameraPos.xyz, 1.0);
 }

@@ -5,13 +5,15 @@
 
 layout(location = KRAJINA_ATTR_POSITION) in vec3 position_m;
 layout(location = KRAJINA_ATTR_MORPH_DELTA) in float morph_delta_m;
-layout(location = KRAJINA_ATTR_DRAW_A) in vec4 draw_a;  // per draw: x = morph factor t
+layout(location = KRAJINA_ATTR_DRAW_A) in vec4 draw_a;  // per draw: x = morph factor t, y = level
 
 out vec3 v_world;
+flat out float v_level;
 
 void main() {
   vec3 p = position_m;
   p.y -= draw_a.x * morph_delta_m;
   v_world = p;
+  v_level = draw_a.y;
   gl_Position = frame.viewProjRel * vec4(p - frame.cameraPos.xyz, 1.0);
 }

@@ -96,7 +96,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   u.fogParams = glm::vec4(float(s.fogDensity_per_m), 2.0f / relief, mean_height, float(s.exposure));
   u.terrainParams =
       glm::vec4(field_->spacing(), float(field_->width()), float(field_->height()), field_->minHeight());
-  u.terrainParams2 = glm::vec4(field_->maxHeight(), 0.0f, 0.0f, 0.0f);
+  u.terrainParams2 = glm::vec4(field_->maxHeight(), s.colorByLevel ? 1.0f : 0.0f, 0.0f, 0.0f);
   u.viewport =
       glm::vec4(float(s.width_px), float(s.height_px), 1.0f / float(s.width_px), 1.0f / float(s.height_px));
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
@@ -120,7 +120,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
 
   glDepthMask(GL_TRUE);
   glClearDepthf(0.0f);  // reversed-Z: 0 is infinitely far
-  glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+  glClearColor(s.clearColor.x, s.clearColor.y, s.clearColor.z, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][0].id());
@@ -139,6 +139,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
 
   // The sky only where no terrain was drawn: its triangle sits at depth 0, the cleared value.
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][1].id());
+  if (s.drawSky) {
   PipelineState sky_state;
   sky_state.depthFunc = GL_GEQUAL;
   sky_state.depthWrite = false;
@@ -147,6 +148,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   glUseProgram(sky_program_.id());
   glBindVertexArray(empty_vao_.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
   glEndQuery(GL_TIME_ELAPSED);
   query_pending_[slot] = true;
   ++frame_index_;

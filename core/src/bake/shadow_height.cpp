@@ -149,7 +149,9 @@ void sweepBand(const Sweep& s, const float* __restrict heights, const float* dro
     // Advance every line of the band that is inside the grid at this step.
     const auto update = [&](int m, float hl) {
       for (int e = 0; e < K; ++e) {
-        const float u = L[e][m] - D[e];
+        // A line entering the grid has nothing upstream; give it the clearance of flat ground (−Δ·tan e)
+        // rather than −∞, so that interpolating with its neighbour stays meaningful.
+        const float u = (L[e][m] == kNoTerrain ? hl : L[e][m]) - D[e];
         C[e][m] = u - hl;
         L[e][m] = std::max(hl, u);
       }
@@ -178,17 +180,21 @@ void sweepBand(const Sweep& s, const float* __restrict heights, const float* dro
       const std::ptrdiff_t off = step_off + std::ptrdiff_t(r) * cs;
       emit<kHard, kSoft>(c, heights[off], off, out);
     }
-    // The border texels have one line outside the grid; take the other one.
+    // The border texels. On the edge the lines enter through (r = 0 for t > 0, r = R − 1 for t < 0) a texel's
+    // way to the sun leaves the grid at once: it is lit, exactly. On the other edges one of its lines is off
+    // the grid; take the other one.
+    float lit[K];
+    for (int e = 0; e < K; ++e) lit[e] = kNoTerrain;
     if (r_lo == 0 && r_hi >= 0) {
       const int mb = -r0;  // line B is at 0 + f, inside
       float c[K];
-      for (int e = 0; e < K; ++e) c[e] = C[e][mb];
+      for (int e = 0; e < K; ++e) c[e] = s.slope > 0.0 ? lit[e] : C[e][mb];
       emit<kHard, kSoft>(c, heights[step_off], step_off, out);
     }
     if (r_hi == R - 1 && r_lo <= r_hi) {
       const int m = f > 0.0f ? R - 2 - r0 : R - 1 - r0;  // A at R − 2 + f, or B exactly on R − 1
       float c[K];
-      for (int e = 0; e < K; ++e) c[e] = C[e][m];
+      for (int e = 0; e < K; ++e) c[e] = s.slope < 0.0 ? lit[e] : C[e][m];
       const std::ptrdiff_t off = step_off + std::ptrdiff_t(R - 1) * cs;
       emit<kHard, kSoft>(c, heights[off], off, out);
     }
@@ -228,8 +234,11 @@ void runMarch(const Heightfield& field, double azimuth_deg, const double* tans,
   const int w = field.width(), h = field.height();
   const float* heights = field.heights().data();
   const double az = azimuth_deg * (std::numbers::pi / 180.0);
-  // Towards the sun, texels per sample; an axis-aligned sun must not drift off the border row by cos(90°) = 6e-17.
-  const auto snap = [](double v) { return std::abs(v) < 1e-12 ? 0.0 : v; };
+  // Towards the sun, texels per sample; an axis-aligned sun must not drift off the border row by cos(90°) =
+  // 6e-17.
+  const auto snap = [](double v) {
+    return std::abs(v) < 1e-12 ? 0.0 : v;
+  };
   const float dx = float(snap(std::sin(az))) * march.step_texels;
   const float dz = float(snap(-std::cos(az))) * march.step_texels;
   float drop[K];  // per sample, metres

@@ -27,6 +27,9 @@ struct FrameSettings {
   double fogDensity_per_m = 8e-5;            // at the terrain's mean height
   double exposure = 1.0;
   bool wireframe = false;
+  bool colorByLevel = false;             // tint the terrain by each draw's LOD level
+  bool drawSky = true;                   // false: the clear colour shows where no terrain is (tests)
+  glm::vec3 clearColor{0.0f};            // linear, written as is
 };
 
 struct GpuTimings {

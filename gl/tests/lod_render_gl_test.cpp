@@ -1,0 +1,88 @@
+// Every LOD method, rendered headless with a magenta background and no sky, camera low over the terrain: no
+// magenta pixel may show inside the terrain's footprint (the reference's terrain pixels, shrunk by 2 px so
+// silhouettes that legitimately differ between levels of detail don't count). A crack or a hole would show.
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "gl_test_support.h"
+#include "krajina/core/lod.h"
+#include "krajina/core/sun.h"
+#include "krajina/gl/render_target.h"
+#include "krajina/gl/renderer.h"
+
+namespace krajina::gl {
+namespace {
+
+constexpr int kW = 320, kH = 180;
+
+std::vector<bool> magentaMask(const std::vector<std::uint8_t>& rgb) {
+  std::vector<bool> m(std::size_t(kW) * kH);
+  for (std::size_t k = 0; k < m.size(); ++k)
+    m[k] = rgb[3 * k] > 200 && rgb[3 * k + 1] < 60 && rgb[3 * k + 2] > 200;
+  return m;
+}
+
+std::vector<std::uint8_t> renderWith(const Heightfield& field, LodMethod& method, const Camera& cam) {
+  auto renderer = Renderer::create(field, method);
+  EXPECT_TRUE(renderer.ok()) << (renderer.ok() ? "" : renderer.error().message);
+  if (!renderer.ok()) return {};
+  FrameSettings fs;
+  fs.camera = cam;
+  fs.width_px = kW;
+  fs.height_px = kH;
+  fs.sunDirection = directionFromAngles(135, 40);
+  fs.drawSky = false;
+  fs.clearColor = {1.0f, 0.0f, 1.0f};  // toDisplay is not applied to the clear colour: it stays pure magenta
+  fs.fogDensity_per_m = 0.0;
+  DrawList list;
+  method.select(View::fromCamera(cam, kW, kH), 1.0f, list);
+  RenderTarget target(kW, kH);
+  target.bind();
+  (*renderer)->render(fs, list, true);
+  return target.readRgb();
+}
+
+TEST(LodRenderGLTest, NoBackgroundShowsThroughAnyMethod) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  Camera cam;
+  cam.position_m = {2560.0, 0.0, 4600.0};
+  cam.position_m.y = field.sampleBilinear(2560.0f, 4600.0f) + 40.0;
+  cam.yaw_deg = 10.0;
+  cam.pitch_deg = -8.0;
+
+  auto reference = makeLodMethod("reference");
+  ASSERT_TRUE((*reference)->build(field, {}).ok());
+  const auto ref_img = renderWith(field, **reference, cam);
+  const std::vector<bool> ref_bg = magentaMask(ref_img);
+  // The footprint: reference terrain pixels whose 5x5 neighbourhood is all terrain.
+  std::vector<bool> footprint(ref_bg.size(), false);
+  std::size_t footprint_px = 0;
+  for (int y = 2; y < kH - 2; ++y)
+    for (int x = 2; x < kW - 2; ++x) {
+      bool all = true;
+      for (int dy = -2; dy <= 2 && all; ++dy)
+        for (int dx = -2; dx <= 2 && all; ++dx) all = !ref_bg[std::size_t(y + dy) * kW + x + dx];
+      footprint[std::size_t(y) * kW + x] = all;
+      footprint_px += all;
+    }
+  ASSERT_GT(footprint_px, std::size_t(kW * kH / 4)) << "the camera should see mostly terrain";
+  ASSERT_GT(std::count(ref_bg.begin(), ref_bg.end(), true), 0) << "and some background above the horizon";
+
+  for (const std::string& name : lodMethodNames()) {
+    SCOPED_TRACE(name);
+    auto method = makeLodMethod(name);
+    ASSERT_TRUE(method.ok());
+    ASSERT_TRUE((*method)->build(field, {}).ok());
+    const std::vector<bool> bg = magentaMask(renderWith(field, **method, cam));
+    std::size_t holes = 0;
+    for (std::size_t k = 0; k < bg.size(); ++k) holes += footprint[k] && bg[k];
+    EXPECT_EQ(holes, 0u) << name << ": background pixels inside the terrain";
+  }
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+}  // namespace
+}  // namespace krajina::gl
