@@ -8,6 +8,7 @@
 #include <epoxy/gl.h>
 #include <fmt/format.h>
 
+#include "krajina/core/lod_checks.h"
 #include "krajina/core/views.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/render_target.h"
@@ -95,6 +96,75 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   if (!o.csv.empty()) fmt::print("  per-frame rows in {}\n", o.csv);
 }
 
+struct LodBenchOptions {
+  TerrainOptions terrain;
+  std::vector<std::string> methods;
+  std::vector<float> errors{1.0f, 2.0f, 4.0f};
+  int frames = 200;
+  int error_every = 20;  // measure the screen-space error on every n-th frame (it costs a mesh walk)
+  int error_stride = 4;  // ... at every k-th heightmap sample
+  std::string size = "1024x768";
+  std::string csv;
+};
+
+// `krajina bench lod`: per method and τ, along the flight path (CPU only, no GL): LOD update time, what is
+// drawn, memory, and the screen-space error measured against the true surface.
+void runLodBench(AppContext& app, const LodBenchOptions& o) {
+  app.loadSettings();
+  if (o.frames < 1) throw UsageError("--frames: expected at least 1");
+  const auto [w, h] = parseSize(o.size, "--size");
+  const auto field = loadTerrain(app, o.terrain);
+  const std::vector<std::string> methods = o.methods.empty() ? lodMethodNames() : o.methods;
+  std::ofstream csv;
+  if (!o.csv.empty()) {
+    csv.open(o.csv);
+    if (!csv) throw UsageError(fmt::format("{}: cannot open for writing", o.csv));
+    csv << "method,error_px,build_ms,select_median_ms,select_max_ms,triangles_median,vertices_median,mesh_bytes,"
+           "measured_error_max_px,measured_error_mean_px\n";
+  }
+  fmt::print("bench lod: {}x{} samples, {} frames at {}x{}, error measured every {} frames\n", field->width(),
+             field->height(), o.frames, w, h, o.error_every);
+  fmt::print("{:<10} {:>5} {:>9} {:>10} {:>9} {:>10} {:>10} {:>10} {:>9} {:>9}\n", "method", "τ px", "build ms",
+             "select med", "max ms", "triangles", "vertices", "MB", "err max", "err mean");
+  for (const std::string& name : methods) {
+    for (float tau : o.errors) {
+      if (!(tau > 0)) throw UsageError("--errors: each must be positive");
+      auto method = orUsageError(makeLodMethod(name));
+      if (auto st = method->build(*field, LodConfig{}); !st) throw UsageError(st.error().message);
+      std::vector<double> select_ms, tris, verts;
+      double err_max = 0, err_sum = 0;
+      int err_n = 0;
+      DrawList list;
+      for (int f = 0; f < o.frames; ++f) {
+        const View view = View::fromCamera(flightCamera(*field, f, o.frames), w, h);
+        const auto t0 = std::chrono::steady_clock::now();
+        method->select(view, tau, list);
+        select_ms.push_back(msSince(t0));
+        tris.push_back(double(list.triangles));
+        verts.push_back(double(list.vertices));
+        if (f % std::max(o.error_every, 1) == 0) {
+          TriangleMesh mesh;
+          method->drawnTriangles(view, list, mesh);
+          const ScreenErrorReport e = measureScreenSpaceError(*field, mesh, view, o.error_stride);
+          err_max = std::max(err_max, e.maxErrorPx);
+          err_sum += e.meanErrorPx;
+          ++err_n;
+        }
+      }
+      const LodStats st = method->stats();
+      const double mb = double(st.meshBytes) / 1e6;
+      fmt::print("{:<10} {:>5} {:>9.1f} {:>10.4f} {:>9.4f} {:>10.0f} {:>10.0f} {:>10.1f} {:>9.3f} {:>9.3f}\n", name,
+                 tau, st.buildMs, percentile(select_ms, 0.5), *std::max_element(select_ms.begin(), select_ms.end()),
+                 percentile(tris, 0.5), percentile(verts, 0.5), mb, err_max, err_n ? err_sum / err_n : 0.0);
+      if (csv)
+        csv << fmt::format("{},{},{:.3f},{:.5f},{:.5f},{:.0f},{:.0f},{},{:.4f},{:.4f}\n", name, tau, st.buildMs,
+                           percentile(select_ms, 0.5), *std::max_element(select_ms.begin(), select_ms.end()),
+                           percentile(tris, 0.5), percentile(verts, 0.5), st.meshBytes, err_max,
+                           err_n ? err_sum / err_n : 0.0);
+    }
+  }
+}
+
 }  // namespace
 
 void registerBench(CLI::App& root, AppContext& app) {
@@ -111,6 +181,18 @@ void registerBench(CLI::App& root, AppContext& app) {
   flight->add_option("--sun-azimuth", opt->sun_azimuth_deg, "Sun azimuth in degrees from north");
   flight->add_option("--sun-elevation", opt->sun_elevation_deg, "Sun elevation in degrees");
   flight->callback([&app, opt] { runFlight(app, *opt); });
+
+  auto lod = std::make_shared<LodBenchOptions>();
+  CLI::App* lod_cmd = bench->add_subcommand("lod", "Per LOD method and error: update time, triangles, memory, measured error");
+  addTerrainOptions(*lod_cmd, lod->terrain);
+  lod_cmd->add_option("--methods", lod->methods, "Methods (default: all)")->delimiter(',');
+  lod_cmd->add_option("--errors", lod->errors, "Screen-space errors τ in pixels")->delimiter(',')->default_str("1,2,4");
+  lod_cmd->add_option("--frames", lod->frames, "Frames of the flight path")->default_val(200);
+  lod_cmd->add_option("--size", lod->size, "Viewport WxH")->default_val("1024x768");
+  lod_cmd->add_option("--error-every", lod->error_every, "Measure the error every N frames")->default_val(20);
+  lod_cmd->add_option("--error-stride", lod->error_stride, "... at every K-th sample")->default_val(4);
+  lod_cmd->add_option("--csv", lod->csv, "Write one row per method and error to this CSV file");
+  lod_cmd->callback([&app, lod] { runLodBench(app, *lod); });
 }
 
 }  // namespace krajina::app

@@ -20,7 +20,6 @@
 #include <fmt/format.h>
 
 #include "krajina/core/scene.h"
-#include "krajina/core/sky_gradient.h"
 #include "krajina/core/sun.h"
 #include "krajina/core/views.h"
 #include "krajina/gl/context.h"
@@ -104,6 +103,39 @@ struct FlyState {
   float sun_azimuth_deg = 135, sun_elevation_deg = 35;
 };
 
+// The day cycle: which sun, and where and when for the real one. Time of day comes from the scene time.
+struct DayCycle {
+  enum Model { kManual, kThesis, kReal };
+  int model = kManual;
+  int year = 2026, month = 6, day = 21;
+  float latitude_deg = 49.2f, longitude_deg = 16.6f, utc_offset_h = 2.0f;  // Brno, summer time
+  float speed = 60.0f;  // scene seconds per second
+};
+
+// The sun for this frame; updates the manual sliders so switching back keeps the position.
+SunState daySun(const DayCycle& dc, double hours, FlyState& fly) {
+  SunState sun = sunStateFromAngles(fly.sun_azimuth_deg, fly.sun_elevation_deg);
+  if (dc.model == DayCycle::kThesis) {
+    sun = thesisSun(hours * 3600.0);
+  } else if (dc.model == DayCycle::kReal) {
+    SpaInput in;
+    in.time.year = dc.year, in.time.month = dc.month, in.time.day = dc.day;
+    const double s = std::clamp(hours, 0.0, 24.0 - 1e-6) * 3600.0;
+    in.time.hour = int(s / 3600.0), in.time.minute = int(std::fmod(s, 3600.0) / 60.0);
+    in.time.second = std::fmod(s, 60.0);
+    in.time.utc_offset_h = dc.utc_offset_h;
+    in.latitude_deg = dc.latitude_deg, in.longitude_deg = dc.longitude_deg;
+    if (validateDateTime(in.time)) {
+      if (auto pos = spaSunPosition(in)) sun = sunStateFromSpa(*pos);
+    }
+  }
+  if (dc.model != DayCycle::kManual) {
+    fly.sun_azimuth_deg = float(sun.azimuth_deg);
+    fly.sun_elevation_deg = float(sun.elevation_deg);
+  }
+  return sun;
+}
+
 // Moves the camera by the held keys over dt seconds; in walk mode keeps it at eye height on the ground.
 void moveCamera(Camera& cam, const FlyState& fly, const Heightfield& field, double eye_height_m, double dt) {
   const Uint8* keys = SDL_GetKeyboardState(nullptr);
@@ -171,6 +203,8 @@ void runView(AppContext& app, const ViewOptions& o) {
       float(std::fmod(std::atan2(sun0.x, -sun0.z) * 180.0 / 3.14159265358979 + 360.0, 360.0));
   fly.sun_elevation_deg = float(std::asin(sun0.y) * 180.0 / 3.14159265358979);
   Scene scene("default", SceneTime(app.settings.time.start_hour, app.settings.time.speed));
+  DayCycle day_cycle;
+  day_cycle.speed = float(app.settings.time.speed);
 
   std::unique_ptr<gl::RenderTarget> target;
   DrawList list;
@@ -235,7 +269,9 @@ void runView(AppContext& app, const ViewOptions& o) {
     fs.camera = cam;
     fs.width_px = dw;
     fs.height_px = dh;
-    fs.sunDirection = directionFromAngles(fly.sun_azimuth_deg, fly.sun_elevation_deg);
+    const SunState sun = daySun(day_cycle, scene.time().timeOfDayHours(), fly);
+    fs.sunDirection = sun.direction;
+    if (day_cycle.model == DayCycle::kThesis) fs.sunColor = sun.color;
     fs.fogDensity_per_m = app.settings.fog.density;
     fs.wireframe = fly.wireframe;
     fs.colorByLevel = fly.color_by_level;
@@ -288,8 +324,27 @@ void runView(AppContext& app, const ViewOptions& o) {
       ImGui::Checkbox("colour by level (F3)", &fly.color_by_level);
       ImGui::SameLine();
       ImGui::Checkbox("freeze LOD (F4)", &fly.freeze_lod);
-      ImGui::SliderFloat("sun azimuth", &fly.sun_azimuth_deg, 0.0f, 360.0f, "%.1f deg");
-      ImGui::SliderFloat("sun elevation", &fly.sun_elevation_deg, -20.0f, 90.0f, "%.1f deg");
+      ImGui::Separator();
+      ImGui::Combo("sun", &day_cycle.model, "manual\0thesis circle (12 colours)\0real sun (NREL SPA)\0");
+      if (day_cycle.model == DayCycle::kManual) {
+        ImGui::SliderFloat("sun azimuth", &fly.sun_azimuth_deg, 0.0f, 360.0f, "%.1f deg");
+        ImGui::SliderFloat("sun elevation", &fly.sun_elevation_deg, -20.0f, 90.0f, "%.1f deg");
+      } else {
+        float hours = float(scene.time().timeOfDayHours());
+        if (ImGui::SliderFloat("time of day", &hours, 0.0f, 23.99f, "%.2f h"))
+          scene.time() = SceneTime(hours, scene.time().speed());
+        if (ImGui::SliderFloat("speed", &day_cycle.speed, 0.0f, 10000.0f, "x%.0f", ImGuiSliderFlags_Logarithmic))
+          scene.time().setSpeed(day_cycle.speed);
+        ImGui::Text("sun azimuth %.1f, elevation %.1f deg", fly.sun_azimuth_deg, fly.sun_elevation_deg);
+      }
+      if (day_cycle.model == DayCycle::kReal) {
+        ImGui::InputInt("year", &day_cycle.year);
+        ImGui::SliderInt("month", &day_cycle.month, 1, 12);
+        ImGui::SliderInt("day", &day_cycle.day, 1, 31);
+        ImGui::SliderFloat("latitude", &day_cycle.latitude_deg, -90.0f, 90.0f, "%.3f deg");
+        ImGui::SliderFloat("longitude", &day_cycle.longitude_deg, -180.0f, 180.0f, "%.3f deg");
+        ImGui::SliderFloat("UTC offset", &day_cycle.utc_offset_h, -12.0f, 14.0f, "%.1f h");
+      }
       ImGui::End();
     }
     ImGui::Render();

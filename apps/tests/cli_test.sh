@@ -115,6 +115,17 @@ PY
     [ "$(wc -l <f.csv)" = 6 ] || fail "expected a header and 5 rows in f.csv"
     head -1 f.csv | grep -q "gpu_terrain_ms" || fail "csv header"
     ;;
+  bench_lod)
+    expect_exit 0 "bench lod" -- "$krajina" bench lod "${small[@]}" --frames 4 --errors 1,2 --size 160x90 --csv l.csv
+    grep -q "^reference" "$work/out" || fail "no reference row: $(cat "$work/out")"
+    # The reference draws the full grid: its measured error is zero.
+    python3 - l.csv <<'PY' || fail "bench lod csv"
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["method"] == "reference"]
+assert len(rows) == 2, rows
+assert all(float(r["measured_error_max_px"]) < 0.01 for r in rows), rows
+PY
+    ;;
   settings_file)
     printf '[sun]\nelevation_deg = 60\n[fog]\ndensity = 0.0\n[terrain]\ngenerator_size = 65\n[window]\nwidht = 3\n' >s.toml
     expect_exit 0 "render with settings" -- "$krajina" --config s.toml render -o s.png --size 64x36

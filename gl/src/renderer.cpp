@@ -86,7 +86,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   u.cameraPos = glm::vec4(glm::vec3(s.camera.position_m), 1.0f);
   // The sun disc: 0.533° across (cos of its angular radius in w).
   u.sunDirection = glm::vec4(s.sunDirection, float(std::cos(0.2665 * 3.14159265358979 / 180.0)));
-  u.sunColor = glm::vec4(sky.sunColor, 1.0f);
+  u.sunColor = glm::vec4(s.sunColor.value_or(sky.sunColor), 1.0f);
   u.skyZenith = glm::vec4(sky.zenith, 1.0f);
   u.skyHorizon = glm::vec4(sky.horizon, 1.0f);
   u.ambientColor = glm::vec4(sky.ambient, 1.0f);

@@ -2,6 +2,11 @@
 // light from straight above and soft shadows from a shadow intensity. One pass, texels split between threads;
 // the per-texel code is branch-free (selects), so the compiler vectorises it; the specular power is by
 // repeated squaring over the exponent's 8 bits (no pow, no trigonometry).
+// std::sqrt may set errno, which keeps GCC from vectorising the loops that call it; nothing here reads errno.
+// (Better as -fno-math-errno on the target: see the note to the maintainers.)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-math-errno")
+#endif
 #include "krajina/core/light_map.h"
 
 #include <algorithm>

@@ -1,6 +1,11 @@
 // Normals from the mesh (thesis eq. 7–9) and the normal map from central differences (thesis §2.1.2,
 // "Normálová mapa"). The normal map is one pass over the heights, rows split between threads; the inner loop
 // has no branch, no allocation and no trigonometry, so the compiler vectorises it.
+// std::sqrt may set errno, which keeps GCC from vectorising the loops that call it; nothing here reads errno.
+// (Better as -fno-math-errno on the target: see the note to the maintainers.)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-math-errno")
+#endif
 #include "krajina/core/normal_map.h"
 
 #include <algorithm>

@@ -19,6 +19,11 @@
 // Memory traffic: when the cross coordinate is the row (a z-dominant light, north or south) a band reads and
 // writes contiguous row segments and the loops vectorise; for an x-dominant light a band of 32 lines walks 33
 // rows side by side, one sample each per step, which stays in L1 but is scalar.
+// std::sqrt may set errno, which keeps GCC from vectorising the loops that call it; nothing here reads errno.
+// (Better as -fno-math-errno on the target: see the note to the maintainers.)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-math-errno")
+#endif
 #include "krajina/core/shadow_height.h"
 
 #include <algorithm>

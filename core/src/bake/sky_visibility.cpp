@@ -6,6 +6,11 @@
 // Both ways along a line give the two opposite azimuths. Lines of one direction are independent and run in
 // parallel; the directions run one after the other (each texel's sum gets one term per direction, so no two
 // threads write the same texel).
+// std::sqrt may set errno, which keeps GCC from vectorising the loops that call it; nothing here reads errno.
+// (Better as -fno-math-errno on the target: see the note to the maintainers.)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-math-errno")
+#endif
 #include "krajina/core/sky_visibility.h"
 
 #include <algorithm>

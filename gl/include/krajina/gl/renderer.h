@@ -5,6 +5,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -24,6 +25,7 @@ struct FrameSettings {
   int width_px = 320;
   int height_px = 180;
   glm::vec3 sunDirection{0.0f, 1.0f, 0.0f};  // unit, towards the sun
+  std::optional<glm::vec3> sunColor;         // replaces the sky gradient's sunlight (the thesis's 12 colours)
   double fogDensity_per_m = 8e-5;            // at the terrain's mean height
   double exposure = 1.0;
   bool wireframe = false;

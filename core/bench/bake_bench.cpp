@@ -1,0 +1,215 @@
+// The bakes of issue 4 at 1025² and 4097², each beside a memcpy of the bytes it writes (the floor: no bake
+// that writes its map can beat copying it). Multi-threaded, so wall-clock time is what counts (UseRealTime).
+// The thesis measured 351 ms (normal map), 127 ms (light map) and 184 ms (shadow-volume map) at 1025² on an
+// E5200.
+//
+// Terrain: the built-in landscape at 1025² (erosion on); 4097² is the same landscape upsampled 4× bilinearly
+// (generating it with erosion would take minutes, and the bakes' cost does not depend on the relief, except
+// sky visibility's a little). Run with
+//   krajina_core_benchmarks --benchmark_filter=Bake --benchmark_repetitions=15
+//   --benchmark_report_aggregates_only
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+#include <map>
+#include <vector>
+
+#include "krajina/core/generator.h"
+#include "krajina/core/light_map.h"
+#include "krajina/core/lod.h"
+#include "krajina/core/normal_map.h"
+#include "krajina/core/shadow_height.h"
+#include "krajina/core/sky_visibility.h"
+
+namespace krajina {
+namespace {
+
+const Heightfield& terrain(int size) {
+  static std::map<int, Heightfield> cache;
+  auto it = cache.find(size);
+  if (it != cache.end()) return it->second;
+  GeneratorOptions o;
+  o.size = 1025;
+  Heightfield base = std::move(generateTerrain(o).value());
+  if (size == 1025) return cache.emplace(size, std::move(base)).first->second;
+  const float scale = float(base.width() - 1) / float(size - 1);
+  Heightfield f(size, size, base.spacing() * scale);
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i < size; ++i)
+      f.at(i, j) = base.sampleBilinear(float(i) * scale * base.spacing(), float(j) * scale * base.spacing());
+  f.updateRange();
+  return cache.emplace(size, std::move(f)).first->second;
+}
+
+template <typename T>
+std::vector<T> touched(std::size_t n) {
+  return std::vector<T>(n, T(1));  // page-faulted before timing
+}
+
+void setBytes(benchmark::State& state, std::size_t bytes_per_iteration) {
+  state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(bytes_per_iteration));
+}
+
+// The floor: copy as many bytes as the bake writes (range(1) bytes per texel).
+void BM_BakeMemcpyFloor(benchmark::State& state) {
+  const std::size_t n =
+      std::size_t(state.range(0)) * std::size_t(state.range(0)) * std::size_t(state.range(1));
+  std::vector<char> src = touched<char>(n), dst = touched<char>(n);
+  for (auto _ : state) {
+    std::memcpy(dst.data(), src.data(), n);
+    benchmark::ClobberMemory();
+  }
+  setBytes(state, n);
+}
+BENCHMARK(BM_BakeMemcpyFloor)
+    ->ArgNames({"size", "bytes_per_texel"})
+    ->Args({1025, 4})
+    ->Args({1025, 8})
+    ->Args({4097, 4})
+    ->Args({4097, 8})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_BakeNormalMap(benchmark::State& state) {
+  const Heightfield& f = terrain(int(state.range(0)));
+  std::vector<PackedNormal> out = touched<PackedNormal>(f.sampleCount());
+  NormalMapParams p;
+  p.plasticity = 1.5f;
+  for (auto _ : state) {
+    computeNormalMap(f, p, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  setBytes(state, out.size() * sizeof(PackedNormal));
+}
+BENCHMARK(BM_BakeNormalMap)
+    ->ArgName("size")
+    ->Arg(1025)
+    ->Arg(4097)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Sun visibility in, RGBA8 out (the matte default, and with the specular term).
+void BM_BakeLightMap(benchmark::State& state) {
+  const Heightfield& f = terrain(int(state.range(0)));
+  std::vector<PackedNormal> normals(f.sampleCount());
+  computeNormalMap(f, {}, normals);
+  std::vector<float> sun(f.sampleCount());
+  (void)computeSunShadows(f, {}, {{}, sun});
+  std::vector<std::uint32_t> out = touched<std::uint32_t>(f.sampleCount());
+  LightMapParams p;
+  p.sunDirection = glm::vec3(0.6124f, 0.5f, 0.6124f);  // azimuth 135°, elevation 30°
+  p.specularReflectance = state.range(1) ? 0.2f : 0.0f;
+  for (auto _ : state) {
+    computeLightMap(normals, sun, {}, p, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  setBytes(state, out.size() * sizeof(std::uint32_t));
+}
+BENCHMARK(BM_BakeLightMap)
+    ->ArgNames({"size", "specular"})
+    ->Args({1025, 0})
+    ->Args({1025, 1})
+    ->Args({4097, 0})
+    ->Args({4097, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The exact shadow-height map alone. Azimuth 200° runs its lines down the columns (rows contiguous, vector
+// loops); 110° runs them along the rows (strided).
+void BM_BakeShadowHeight(benchmark::State& state) {
+  const Heightfield& f = terrain(int(state.range(0)));
+  std::vector<float> out = touched<float>(f.sampleCount());
+  SunShadowParams p;
+  p.sunAzimuth_deg = double(state.range(1));
+  p.sunElevation_deg = 20.0;
+  for (auto _ : state) {
+    (void)computeSunShadows(f, p, {out, {}});
+    benchmark::DoNotOptimize(out.data());
+  }
+  setBytes(state, out.size() * sizeof(float));
+}
+BENCHMARK(BM_BakeShadowHeight)
+    ->ArgNames({"size", "azimuth"})
+    ->Args({1025, 200})
+    ->Args({1025, 110})
+    ->Args({4097, 200})
+    ->Args({4097, 110})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Shadow height and soft sun visibility (three elevations, two maps): what a relight needs.
+void BM_BakeSunShadows(benchmark::State& state) {
+  const Heightfield& f = terrain(int(state.range(0)));
+  std::vector<float> s = touched<float>(f.sampleCount()), v = touched<float>(f.sampleCount());
+  SunShadowParams p;
+  p.sunAzimuth_deg = double(state.range(1));
+  p.sunElevation_deg = 20.0;
+  for (auto _ : state) {
+    (void)computeSunShadows(f, p, {s, v});
+    benchmark::DoNotOptimize(s.data());
+  }
+  setBytes(state, 2 * s.size() * sizeof(float));
+}
+BENCHMARK(BM_BakeSunShadows)
+    ->ArgNames({"size", "azimuth"})
+    ->Args({1025, 200})
+    ->Args({1025, 110})
+    ->Args({4097, 200})
+    ->Args({4097, 110})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The thesis's march, 64 samples 2 texels apart (reach 128 texels), shadow height only.
+void BM_BakeShadowMarch(benchmark::State& state) {
+  const Heightfield& f = terrain(int(state.range(0)));
+  std::vector<float> out = touched<float>(f.sampleCount());
+  SunShadowParams p;
+  p.sunAzimuth_deg = 200.0;
+  p.sunElevation_deg = 20.0;
+  for (auto _ : state) {
+    (void)computeSunShadowsMarch(f, p, {64, 2.0f}, {out, {}});
+    benchmark::DoNotOptimize(out.data());
+  }
+  setBytes(state, out.size() * sizeof(float));
+}
+BENCHMARK(BM_BakeShadowMarch)->ArgName("size")->Arg(1025)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_BakeSkyVisibility(benchmark::State& state) {
+  const Heightfield& f = terrain(int(state.range(0)));
+  std::vector<float> out = touched<float>(f.sampleCount());
+  SkyVisibilityParams p;
+  p.directions = int(state.range(1));
+  for (auto _ : state) {
+    computeSkyVisibility(f, p, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  setBytes(state, out.size() * sizeof(float));
+}
+BENCHMARK(BM_BakeSkyVisibility)
+    ->ArgNames({"size", "directions"})
+    ->Args({1025, 8})
+    ->Args({1025, 16})
+    ->Args({4097, 16})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Per-vertex normals of the reference mesh (every sample a vertex, two triangles per quad).
+void BM_BakeMeshNormals(benchmark::State& state) {
+  const Heightfield& f = terrain(int(state.range(0)));
+  auto method = makeLodMethod("reference");
+  if (!method.ok() || !(*method)->build(f, LodConfig{}).ok()) {
+    state.SkipWithError("reference mesh");
+    return;
+  }
+  const StaticMesh& mesh = *(*method)->staticMesh();
+  std::vector<glm::vec3> out = touched<glm::vec3>(mesh.positions.size());
+  for (auto _ : state) {
+    computeMeshNormals(mesh, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  setBytes(state, out.size() * sizeof(glm::vec3));
+}
+BENCHMARK(BM_BakeMeshNormals)->ArgName("size")->Arg(1025)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace krajina
