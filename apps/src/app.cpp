@@ -4,14 +4,53 @@
 
 #include <charconv>
 #include <cstdio>
+#include <limits>
 
 #include <fmt/format.h>
 
+#include "krajina/core/file_io.h"
 #include "krajina/core/generator.h"
 #include "krajina/core/sun.h"
 #include "krajina/core/views.h"
 
 namespace krajina::app {
+
+CLI::Validator finiteRange(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0;
+        const char* b = text.data();
+        const auto [ptr, ec] = std::from_chars(b, b + text.size(), v);
+        if (ec != std::errc() || ptr != b + text.size() || !std::isfinite(v))
+          return fmt::format("'{}' is not a finite number", text);
+        if (v < lo || v > hi) return fmt::format("{} is outside {}..{}", text, lo, hi);
+        return {};
+      },
+      fmt::format("in {}..{}", lo, hi));
+}
+
+CLI::Validator positiveFinite() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0;
+        const char* b = text.data();
+        const auto [ptr, ec] = std::from_chars(b, b + text.size(), v);
+        if (ec != std::errc() || ptr != b + text.size() || !std::isfinite(v) || v <= 0)
+          return fmt::format("'{}' is not a positive finite number", text);
+        return {};
+      },
+      "positive");
+}
+
+CLI::Validator nonNegativeFinite() { return finiteRange(0.0, 1e300); }
+
+void checkOutput(const std::string& path) {
+  if (auto st = checkOutputPath(path); !st) throw UsageError(st.error().message);
+}
+
+void writeTextFile(const std::string& path, std::string_view text) {
+  if (auto st = writeWholeFile(path, text); !st) throw UsageError(st.error().message);
+}
 
 void AppContext::loadSettings() {
   if (config_path.empty()) return;
@@ -22,23 +61,30 @@ void AppContext::loadSettings() {
 
 void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional) {
   if (positional)
-    cmd.add_option("heightmap", opt.path,
-                   "Heightmap file (PNG, RAW, .hgt, GeoTIFF, ...); none = built-in landscape");
+    cmd.add_option("heightmap", opt.path, "Heightmap file (PNG, RAW, .hgt, GeoTIFF, ...); none = built-in landscape");
   cmd.add_option("--format", opt.format, "auto|png|terrain-rgb|terrarium|raw|hgt|gdal")->default_val("auto");
-  cmd.add_option("--raw-size", opt.raw_size,
-                 "RAW width and height, WxH (default: square from the byte count)");
-  cmd.add_option("--raw-bits", opt.raw_bits, "RAW sample bits: 8, 16 (unsigned) or 32 (float)")
-      ->default_val(16);
+  cmd.add_option("--raw-size", opt.raw_size, "RAW width and height, WxH (default: square from the byte count)");
+  cmd.add_option("--raw-bits", opt.raw_bits,
+                 "RAW sample bits: 8, 16 (unsigned) or 32 (float); default from the extension (.r8, .r16, .r32), "
+                 "else 16");
   cmd.add_flag("--big-endian", opt.big_endian, "RAW samples are big endian");
   cmd.add_flag("--flip", opt.flip, "Flip the heightmap vertically");
-  cmd.add_option("--spacing", opt.spacing_m, "Metres per sample (overrides the file's)");
+  cmd.add_option("--spacing", opt.spacing_m, "Metres per sample (overrides the file's)")
+      ->check(finiteRange(1e-3, 1e5));
   cmd.add_option("--height-range", opt.height_range_m,
-                 "Metres spanned by the full code range of 8/16-bit images; the generator's relief");
-  cmd.add_option("--height-scale", opt.height_scale, "Multiplies every height");
-  cmd.add_option("--seed", opt.seed, "Generator seed (built-in landscape)");
+                 "Metres spanned by the full code range of 8/16-bit images; the generator's relief")
+      ->check(finiteRange(1e-3, 1e6));
+  cmd.add_option("--height-scale", opt.height_scale, "Multiplies every height")->check(finiteRange(1e-6, 1e6));
+  cmd.add_option("--seed", opt.seed, "Generator seed (built-in landscape), 0..2^63-1")
+      ->check(CLI::Range(std::int64_t(0), std::numeric_limits<std::int64_t>::max()));
   cmd.add_option("--terrain-size", opt.size, "Generator samples per side (built-in landscape)");
+  addMaxGibOption(cmd, opt);
+}
+
+void addMaxGibOption(CLI::App& cmd, TerrainOptions& opt) {
   cmd.add_option("--max-gib", opt.max_gib, "Refuse heightmaps whose heights exceed this many GiB")
-      ->default_val(1.0);
+      ->default_val(1.0)
+      ->check(finiteRange(1e-6, 1024.0));
 }
 
 std::pair<int, int> parseSize(const std::string& text, const char* option) {
@@ -52,6 +98,14 @@ std::pair<int, int> parseSize(const std::string& text, const char* option) {
   return {w, h};
 }
 
+namespace {
+// Every terrain, loaded or generated, must stay in the range the maths is built for.
+std::shared_ptr<const Heightfield> checkedTerrain(std::shared_ptr<const Heightfield> field, const std::string& name) {
+  if (auto st = checkPhysicalRange(*field, name); !st) throw UsageError(st.error().message);
+  return field;
+}
+}  // namespace
+
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
                                                std::string* format_out, std::size_t* voids_out) {
   const Settings::Terrain& st = app.settings.terrain;
@@ -59,15 +113,15 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   const float scale = opt.height_scale.value_or(st.height_scale);
   const float range = opt.height_range_m.value_or(st.height_range_m);
   const std::optional<float> spacing = opt.spacing_m ? opt.spacing_m : st.spacing_m;
-  if (scale <= 0 || !std::isfinite(scale)) throw UsageError("--height-scale: must be a positive number");
-  if (range <= 0 || !std::isfinite(range)) throw UsageError("--height-range: must be a positive number");
-  if (spacing && (*spacing <= 0 || !std::isfinite(*spacing))) throw UsageError("--spacing: must be positive");
-  if (!(opt.max_gib > 0)) throw UsageError("--max-gib: must be positive");
+  if (!(scale > 0) || !std::isfinite(scale)) throw UsageError("--height-scale: must be a positive number");
+  if (!(range > 0) || !std::isfinite(range)) throw UsageError("--height-range: must be a positive number");
+  if (spacing && (!(*spacing > 0) || !std::isfinite(*spacing))) throw UsageError("--spacing: must be positive");
+  if (!(opt.max_gib > 0) || opt.max_gib > 1024) throw UsageError("--max-gib: expected 0..1024");
 
   if (path.empty()) {
     GeneratorOptions g;
     g.size = opt.size.value_or(st.generator_size);
-    g.seed = opt.seed.value_or(st.seed);
+    g.seed = opt.seed ? std::uint64_t(*opt.seed) : st.seed;
     g.heightRange_m = range;
     if (spacing) g.spacing_m = *spacing;
     if (double(g.size) * g.size * 4 > opt.max_gib * double(1u << 30))
@@ -86,7 +140,7 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
       }
       return made;
     });
-    return orUsageError(std::move(field));
+    return checkedTerrain(orUsageError(std::move(field)), "built-in landscape");
   }
 
   LoadOptions lo;
@@ -94,9 +148,12 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   lo.format = parseHeightmapFormat(opt.format, &ok);
   if (!ok) throw UsageError(fmt::format("--format: unknown format '{}'", opt.format));
   if (!opt.raw_size.empty()) std::tie(lo.raw.width, lo.raw.height) = parseSize(opt.raw_size, "--raw-size");
-  if (opt.raw_bits != 8 && opt.raw_bits != 16 && opt.raw_bits != 32)
-    throw UsageError(fmt::format("--raw-bits: expected 8, 16 or 32, got {}", opt.raw_bits));
-  lo.raw.bits = opt.raw_bits;
+  if (opt.raw_bits) {
+    if (*opt.raw_bits != 8 && *opt.raw_bits != 16 && *opt.raw_bits != 32)
+      throw UsageError(fmt::format("--raw-bits: expected 8, 16 or 32, got {}", *opt.raw_bits));
+    lo.raw.bits = *opt.raw_bits;
+    lo.raw.bitsFromExtension = false;  // the user said so
+  }
   lo.raw.bigEndian = opt.big_endian;
   lo.flipVertical = opt.flip;
   lo.spacing_m = spacing;
@@ -117,18 +174,22 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   });
   if (format_out) *format_out = format;
   if (voids_out) *voids_out = voids;
-  return orUsageError(std::move(field));
+  return checkedTerrain(orUsageError(std::move(field)), path);
 }
 
 void addCameraOptions(CLI::App& cmd, CameraOptions& opt) {
   cmd.add_option("--camera", opt.position, "Camera position X,Y,Z in metres (default: the default view)");
-  cmd.add_option("--yaw", opt.yaw_deg, "Camera heading in degrees, 0 = north, 90 = east");
-  cmd.add_option("--pitch", opt.pitch_deg, "Camera pitch in degrees, positive up")
-      ->check(CLI::Range(-90.0, 90.0));
-  cmd.add_option("--fov", opt.fov_deg, "Vertical field of view in degrees")->check(CLI::Range(1.0, 179.0));
-  cmd.add_option("--sun-azimuth", opt.sun_azimuth_deg, "Sun azimuth in degrees from north, eastward");
-  cmd.add_option("--sun-elevation", opt.sun_elevation_deg, "Sun elevation in degrees")
-      ->check(CLI::Range(-90.0, 90.0));
+  cmd.add_option("--yaw", opt.yaw_deg, "Camera heading in degrees, 0 = north, 90 = east")
+      ->check(finiteRange(-1e6, 1e6));
+  cmd.add_option("--pitch", opt.pitch_deg, "Camera pitch in degrees, positive up")->check(finiteRange(-90, 90));
+  cmd.add_option("--fov", opt.fov_deg, "Vertical field of view in degrees")->check(finiteRange(1, 179));
+  addSunOptions(cmd, opt.sun_azimuth_deg, opt.sun_elevation_deg);
+}
+
+void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optional<double>& elevation_deg) {
+  cmd.add_option("--sun-azimuth", azimuth_deg, "Sun azimuth in degrees from north, eastward")
+      ->check(finiteRange(-1e6, 1e6));
+  cmd.add_option("--sun-elevation", elevation_deg, "Sun elevation in degrees")->check(finiteRange(-90, 90));
 }
 
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field) {
@@ -170,8 +231,17 @@ glm::vec3 resolveSunDirection(const AppContext& app, const CameraOptions& opt) {
 }
 
 void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
-  if (!stbi_write_png(path.c_str(), width, height, 3, rgb.data(), width * 3))
-    throw UsageError(fmt::format("{}: cannot write the PNG", path));
+  checkOutput(path);
+  // Encode in memory, then write through writeWholeFile so a failed write (full disk) is reported.
+  std::vector<std::uint8_t> png;
+  auto append = [](void* ctx, void* data, int size) {
+    auto* out = static_cast<std::vector<std::uint8_t>*>(ctx);
+    const auto* bytes = static_cast<const std::uint8_t*>(data);
+    out->insert(out->end(), bytes, bytes + size);
+  };
+  if (!stbi_write_png_to_func(append, &png, width, height, 3, rgb.data(), width * 3))
+    throw InternalError(fmt::format("{}: PNG encoding failed", path));
+  if (auto st = writeWholeFile(path, png); !st) throw UsageError(st.error().message);
 }
 
 }  // namespace krajina::app

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
@@ -37,13 +38,13 @@ struct TerrainOptions {
   std::string path;  // empty: the built-in generator
   std::string format = "auto";
   std::string raw_size;  // "WxH"
-  int raw_bits = 16;
+  std::optional<int> raw_bits;  // unset: from the extension (.r8/.r16/.r32), else 16
   bool big_endian = false;
   bool flip = false;
   std::optional<float> spacing_m;
   std::optional<float> height_range_m;
   std::optional<float> height_scale;
-  std::optional<std::uint64_t> seed;
+  std::optional<std::int64_t> seed;
   std::optional<int> size;
   double max_gib = 1.0;
 };
@@ -59,6 +60,8 @@ struct AppContext {
 };
 
 void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional = true);
+void addMaxGibOption(CLI::App& cmd, TerrainOptions& opt);
+void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optional<double>& elevation_deg);
 // Loads (or generates) through the cache; throws UsageError with the loader's message on bad input.
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
                                                std::string* format_out = nullptr,
@@ -74,6 +77,16 @@ void addCameraOptions(CLI::App& cmd, CameraOptions& opt);
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field);
 glm::vec3 resolveSunDirection(const AppContext& app, const CameraOptions& opt);
 
+// CLI11 validators that also refuse NaN and infinity (CLI11's Range lets NaN through), with short messages.
+CLI::Validator finiteRange(double lo, double hi);
+CLI::Validator positiveFinite();
+CLI::Validator nonNegativeFinite();
+
+// Refuses (UsageError) an output path that is a directory, FIFO or device, before any work is done.
+void checkOutput(const std::string& path);
+// Writes text to a file whole; throws UsageError naming the file on failure.
+void writeTextFile(const std::string& path, std::string_view text);
+
 // "WxH" -> (w, h); throws UsageError naming the option.
 std::pair<int, int> parseSize(const std::string& text, const char* option);
 
@@ -87,5 +100,8 @@ void registerMesh(CLI::App& root, AppContext& app);
 void registerView(CLI::App& root, AppContext& app);
 void registerBench(CLI::App& root, AppContext& app);
 void registerSun(CLI::App& root, AppContext& app);
+void registerBake(CLI::App& root, AppContext& app);
+// Adds `bake` under the existing `bench` subcommand.
+void registerBenchBake(CLI::App& bench, AppContext& app);
 
 }  // namespace krajina::app

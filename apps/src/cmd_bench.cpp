@@ -2,7 +2,6 @@
 // a summary. Frame time is wall time from the start of LOD selection to glFinish, so it includes the GPU (or,
 // on llvmpipe, the CPU rasteriser).
 #include <algorithm>
-#include <fstream>
 #include <numeric>
 
 #include <epoxy/gl.h>
@@ -54,11 +53,10 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   fs.fogDensity_per_m = app.settings.fog.density;
   gl::RenderTarget target(w, h);
 
-  std::ofstream csv;
+  if (!o.csv.empty()) checkOutput(o.csv);
+  std::string csv;
   if (!o.csv.empty()) {
-    csv.open(o.csv);
-    if (!csv) throw UsageError(fmt::format("{}: cannot open for writing", o.csv));
-    csv << "frame,select_ms,draw_cpu_ms,frame_ms,gpu_terrain_ms,gpu_sky_ms,triangles,vertices,mesh_bytes\n";
+    csv = "frame,select_ms,draw_ms,frame_ms,gpu_terrain_ms,gpu_sky_ms,triangles,vertices,mesh_bytes\n";
   }
   std::vector<double> frame_ms;
   frame_ms.reserve(std::size_t(o.frames));
@@ -77,8 +75,8 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     const double total_ms = msSince(t0);
     if (f < 0) continue;
     frame_ms.push_back(total_ms);
-    if (csv)
-      csv << fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{}\n", f, select_ms, draw_ms, total_ms,
+    if (!o.csv.empty())
+      csv += fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{}\n", f, select_ms, draw_ms, total_ms,
                          gpu.terrain_ms, gpu.sky_ms, list.triangles, list.vertices,
                          terrain.method->stats().meshBytes);
   }
@@ -93,7 +91,10 @@ void runFlight(AppContext& app, const FlightOptions& o) {
              1000.0 / worst, percentile(frame_ms, 0.5), percentile(frame_ms, 0.99));
   fmt::print("  triangles last frame {}, mesh {:.1f} MB\n", list.triangles,
              double(terrain.method->stats().meshBytes) / 1e6);
-  if (!o.csv.empty()) fmt::print("  per-frame rows in {}\n", o.csv);
+  if (!o.csv.empty()) {
+    writeTextFile(o.csv, csv);
+    fmt::print("  per-frame rows in {}\n", o.csv);
+  }
 }
 
 struct LodBenchOptions {
@@ -111,15 +112,17 @@ struct LodBenchOptions {
 // drawn, memory, and the screen-space error measured against the true surface.
 void runLodBench(AppContext& app, const LodBenchOptions& o) {
   app.loadSettings();
-  if (o.frames < 1) throw UsageError("--frames: expected at least 1");
+  if (o.frames < 1 || o.frames > 1000000) throw UsageError("--frames: expected 1..1000000");
+  for (float tau : o.errors)
+    if (!(tau > 0) || !std::isfinite(tau)) throw UsageError(fmt::format("--errors: {} is not a positive number", tau));
   const auto [w, h] = parseSize(o.size, "--size");
-  const auto field = loadTerrain(app, o.terrain);
   const std::vector<std::string> methods = o.methods.empty() ? lodMethodNames() : o.methods;
-  std::ofstream csv;
+  for (const std::string& name : methods) orUsageError(makeLodMethod(name));  // unknown names fail up front
+  if (!o.csv.empty()) checkOutput(o.csv);
+  const auto field = loadTerrain(app, o.terrain);
+  std::string csv;
   if (!o.csv.empty()) {
-    csv.open(o.csv);
-    if (!csv) throw UsageError(fmt::format("{}: cannot open for writing", o.csv));
-    csv << "method,error_px,build_ms,select_median_ms,select_max_ms,triangles_median,vertices_median,mesh_bytes,"
+    csv = "method,error_px,build_ms,select_median_ms,select_max_ms,triangles_median,vertices_median,mesh_bytes,"
            "measured_error_max_px,measured_error_mean_px\n";
   }
   fmt::print("bench lod: {}x{} samples, {} frames at {}x{}, error measured every {} frames\n", field->width(),
@@ -128,7 +131,6 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
              "select med", "max ms", "triangles", "vertices", "MB", "err max", "err mean");
   for (const std::string& name : methods) {
     for (float tau : o.errors) {
-      if (!(tau > 0)) throw UsageError("--errors: each must be positive");
       auto method = orUsageError(makeLodMethod(name));
       if (auto st = method->build(*field, LodConfig{}); !st) throw UsageError(st.error().message);
       std::vector<double> select_ms, tris, verts;
@@ -156,13 +158,14 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
       fmt::print("{:<10} {:>5} {:>9.1f} {:>10.4f} {:>9.4f} {:>10.0f} {:>10.0f} {:>10.1f} {:>9.3f} {:>9.3f}\n", name,
                  tau, st.buildMs, percentile(select_ms, 0.5), *std::max_element(select_ms.begin(), select_ms.end()),
                  percentile(tris, 0.5), percentile(verts, 0.5), mb, err_max, err_n ? err_sum / err_n : 0.0);
-      if (csv)
-        csv << fmt::format("{},{},{:.3f},{:.5f},{:.5f},{:.0f},{:.0f},{},{:.4f},{:.4f}\n", name, tau, st.buildMs,
+      if (!o.csv.empty())
+        csv += fmt::format("{},{},{:.3f},{:.5f},{:.5f},{:.0f},{:.0f},{},{:.4f},{:.4f}\n", name, tau, st.buildMs,
                            percentile(select_ms, 0.5), *std::max_element(select_ms.begin(), select_ms.end()),
                            percentile(tris, 0.5), percentile(verts, 0.5), st.meshBytes, err_max,
                            err_n ? err_sum / err_n : 0.0);
     }
   }
+  if (!o.csv.empty()) writeTextFile(o.csv, csv);
 }
 
 }  // namespace
@@ -178,8 +181,7 @@ void registerBench(CLI::App& root, AppContext& app) {
   flight->add_option("--frames", opt->frames, "Frames to render")->default_val(300);
   flight->add_option("--size", opt->size, "Image size WxH")->default_val("1024x768");
   flight->add_option("--csv", opt->csv, "Write one row per frame to this CSV file");
-  flight->add_option("--sun-azimuth", opt->sun_azimuth_deg, "Sun azimuth in degrees from north");
-  flight->add_option("--sun-elevation", opt->sun_elevation_deg, "Sun elevation in degrees");
+  addSunOptions(*flight, opt->sun_azimuth_deg, opt->sun_elevation_deg);
   flight->callback([&app, opt] { runFlight(app, *opt); });
 
   auto lod = std::make_shared<LodBenchOptions>();

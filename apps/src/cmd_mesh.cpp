@@ -31,6 +31,7 @@ void registerMesh(CLI::App& root, AppContext& app) {
   cmd->callback([&app, opt] {
     app.loadSettings();
     const auto [w, h] = parseSize(opt->size, "--size");
+    checkOutput(opt->output);
     PreparedTerrain terrain = prepareTerrain(app, opt->terrain, opt->method);
     const Camera cam = resolveCamera(app, opt->camera, *terrain.field);
     const View view = View::fromCamera(cam, w, h, !opt->no_cull);

@@ -1,6 +1,5 @@
 // `krajina render`: one frame, headless (EGL surfaceless), to a PNG plus a JSON stats sidecar.
 #include <filesystem>
-#include <fstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -27,6 +26,11 @@ struct RenderOptions {
 void runRender(AppContext& app, const RenderOptions& o) {
   app.loadSettings();
   const auto [w, h] = parseSize(o.size, "--size");
+  // The sidecar sits beside the image: out.png -> out.json (out.json -> out.json.json, never the image itself).
+  std::string json_path = std::filesystem::path(o.output).replace_extension(".json").string();
+  if (json_path == o.output) json_path += ".json";
+  checkOutput(o.output);
+  checkOutput(json_path);
   const auto t_total = std::chrono::steady_clock::now();
   auto t0 = std::chrono::steady_clock::now();
   auto ctx = gl::HeadlessContext::create();
@@ -88,8 +92,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
              {"upload", upload_ms},           {"lod_select", select_ms},  {"draw_cpu", draw_ms},
              {"gpu_terrain", gpu.terrain_ms}, {"gpu_sky", gpu.sky_ms},    {"readback", readback_ms},
              {"png_write", write_ms},         {"total", msSince(t_total)}};
-  const std::string json_path = std::filesystem::path(o.output).replace_extension(".json").string();
-  std::ofstream(json_path) << j.dump(2) << "\n";
+  writeTextFile(json_path, j.dump(2) + "\n");
   if (!app.quiet)
     fmt::print("wrote {} ({}x{}, {} triangles) and {}\n", o.output, w, h, list.triangles, json_path);
 }
@@ -105,7 +108,7 @@ void registerRender(CLI::App& root, AppContext& app) {
   cmd->add_option("--size", opt->size, "Image size WxH")->default_val("1280x720");
   addCameraOptions(*cmd, opt->camera);
   addMethodOptions(*cmd, opt->method);
-  cmd->add_option("--fog", opt->fog, "Fog density per metre (0 = none)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--fog", opt->fog, "Fog density per metre (0 = none)")->check(finiteRange(0, 1));
   cmd->add_flag("--wireframe", opt->wireframe, "Draw the terrain as lines");
   cmd->add_flag("--no-cull", opt->no_cull, "Draw what is outside the view frustum too");
   cmd->callback([&app, opt] { runRender(app, *opt); });

@@ -168,7 +168,7 @@ void runView(AppContext& app, const ViewOptions& o) {
     return;
   }
   int w = app.settings.window.width, h = app.settings.window.height;
-  if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--size");
+  if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
   Window window(w, h, app.settings.window.vsync && o.frames == 0, app.settings.window.fullscreen);
   gl::DebugMessenger debug;
@@ -367,7 +367,7 @@ void runView(AppContext& app, const ViewOptions& o) {
 
 void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
   int w = app.settings.window.width, h = app.settings.window.height;
-  if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--size");
+  if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
@@ -400,7 +400,7 @@ void registerView(CLI::App& root, AppContext& app) {
   addMethodOptions(*cmd, opt->method);
   cmd->add_option("--window", opt->size, "Window size WxH (default: settings, 1280x720)");
   cmd->add_option("--frames", opt->frames, "Render this many frames, then exit (for tests)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 100000000));
   cmd->add_option("--screenshot-dir", opt->screenshot_dir, "Where F12 saves screenshots")->default_val(".");
   cmd->callback([&app, opt] { runView(app, *opt); });
 }

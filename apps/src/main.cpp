@@ -16,7 +16,9 @@ int main(int argc, char** argv) {
   AppContext app;
   CLI::App root{"krajina — a real-time 3D landscape renderer and a lab for terrain level-of-detail methods", "krajina"};
   root.set_version_flag("--version", std::string("krajina ") + KRAJINA_VERSION);
-  root.add_option("--config", app.config_path, "Settings file (TOML, see docs/settings.md)");
+  root.add_option("--config", app.config_path, "Settings file (TOML, see docs/settings.md)")
+      ->check(CLI::ExistingFile);
+  root.fallthrough();  // root options (--config) may follow the subcommand: subcommands inherit this
   root.require_subcommand(0, 1);
   registerView(root, app);
   registerRender(root, app);
@@ -25,7 +27,8 @@ int main(int argc, char** argv) {
   registerMesh(root, app);
   registerBench(root, app);
   registerSun(root, app);
-  root.fallthrough();  // root options (--config) may follow the subcommand
+  registerBake(root, app);
+  registerBenchBake(*root.get_subcommand("bench"), app);
   // `krajina [options] [HEIGHTMAP]` without a subcommand is `krajina view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);
   bool has_command = false;
@@ -34,9 +37,10 @@ int main(int argc, char** argv) {
     for (const CLI::App* sub : root.get_subcommands({})) has_command |= (a == sub->get_name());
   }
   if (!has_command) args.insert(args.begin(), "view");
-  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments reversed
+  std::vector<char*> argv2{argv[0]};
+  for (std::string& a : args) argv2.push_back(a.data());
   try {
-    root.parse(args);
+    root.parse(int(argv2.size()), argv2.data());
   } catch (const CLI::Success& e) {
     return root.exit(e);
   } catch (const CLI::ParseError& e) {

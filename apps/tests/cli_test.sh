@@ -49,6 +49,10 @@ import json, sys
 c = json.load(open(sys.argv[1]))["camera"]
 assert c["position_m"] == [640, 400, 1200] and c["yaw_deg"] == 30 and c["pitch_deg"] == -20 and c["fov_deg"] == 50, c
 PY
+    # The sidecar never overwrites the image.
+    expect_exit 0 "render to .json" -- "$krajina" render "${small[@]}" --size 32x32 -o same.json
+    [ "$(head -c 4 same.json | tail -c 3)" = "PNG" ] || fail "same.json is not the PNG"
+    [ -f same.json.json ] || fail "no same.json.json sidecar"
     expect_exit 0 "render no-cull" -- "$krajina" render "${small[@]}" --size 160x90 -o b.png --no-cull
     python3 -c "import json; a=json.load(open('b.json')); assert a['triangles'] == 128*128*2, a['triangles']" ||
       fail "--no-cull should draw the full grid"
@@ -104,8 +108,28 @@ PY
     expect_err_mentions "roam9000"
     expect_exit 2 "unknown subcommand option" -- "$krajina" bench flight --frames 0 "${small[@]}"
     expect_exit 2 "absurd generator size" -- "$krajina" info --terrain-size 1000000
+    # Found by a bad-input hunt: each crashed, hung, destroyed a file or succeeded on garbage before.
+    expect_exit 2 "huge spacing" -- "$krajina" mesh --terrain-size 17 --spacing 3e37 -o m.obj
+    expect_err_mentions "--spacing"
+    expect_exit 2 "NaN pitch" -- "$krajina" render "${small[@]}" --pitch nan -o x.png --size 32x32
+    expect_exit 2 "NaN error" -- "$krajina" render "${small[@]}" --error nan -o x.png --size 32x32
+    expect_exit 2 "height NaN from a huge range" -- "$krajina" info --terrain-size 65 --height-scale 1e38
+    mkfifo fifo
+    expect_exit 2 "output to a FIFO" -- timeout 20 "$krajina" generate --size 17 -o fifo
+    [ -p fifo ] || fail "the FIFO was replaced"
+    expect_exit 2 "settings from /dev/zero" -- timeout 20 "$krajina" --config /dev/zero info --terrain-size 17
+    expect_exit 2 "settings from a FIFO" -- timeout 20 "$krajina" --config fifo info --terrain-size 17
+    expect_exit 2 "settings directory" -- "$krajina" --config . info --terrain-size 17
+    expect_exit 2 "bench lod frames" -- "$krajina" bench lod --terrain-size 17 --frames 2000000000
+    expect_exit 2 "negative seed" -- "$krajina" info --seed -1
+    expect_exit 2 "max-gib inf" -- "$krajina" info --terrain-size 17 --max-gib inf
+    mkdir o.json
+    expect_exit 2 "unwritable sidecar" -- "$krajina" render "${small[@]}" --size 32x32 -o o.png
+    expect_err_mentions "o.json"
     printf '[window]\nwidth = "wide"\n' >bad.toml
     expect_exit 2 "bad settings" -- "$krajina" --config bad.toml render "${small[@]}" -o x.png --size 32x32
+    expect_err_mentions "bad.toml:2:"
+    expect_exit 2 "bad settings after the command" -- "$krajina" render "${small[@]}" -o x.png --size 32x32 --config bad.toml
     expect_err_mentions "bad.toml:2:"
     [ ! -f x.png ] || fail "a failed command left an output image"
     ;;

@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include <fmt/format.h>
+
 namespace krajina {
 
 Heightfield::Heightfield(int width, int height, float spacing_m, std::vector<float> heights_m)
@@ -21,15 +23,20 @@ float Heightfield::atClamped(int i, int j) const {
   return at(std::clamp(i, 0, width_ - 1), std::clamp(j, 0, height_ - 1));
 }
 
+namespace {
+// Sample coordinate clamped to [0, hi]; NaN maps to 0 (std::clamp would pass it through to an int cast).
+float clampCoord(float v, float hi) { return v >= 0.0f ? (v <= hi ? v : hi) : 0.0f; }
+}  // namespace
+
 float Heightfield::sampleNearest(float x_m, float z_m) const {
-  const int i = int(std::lround(x_m / spacing_m_));
-  const int j = int(std::lround(z_m / spacing_m_));
-  return atClamped(i, j);
+  const int i = int(std::lround(clampCoord(x_m / spacing_m_, float(width_ - 1))));
+  const int j = int(std::lround(clampCoord(z_m / spacing_m_, float(height_ - 1))));
+  return at(i, j);
 }
 
 float Heightfield::sampleBilinear(float x_m, float z_m) const {
-  const float u = std::clamp(x_m / spacing_m_, 0.0f, float(width_ - 1));
-  const float v = std::clamp(z_m / spacing_m_, 0.0f, float(height_ - 1));
+  const float u = clampCoord(x_m / spacing_m_, float(width_ - 1));
+  const float v = clampCoord(z_m / spacing_m_, float(height_ - 1));
   const int i = std::min(int(u), width_ - 2);
   const int j = std::min(int(v), height_ - 2);
   const float fu = u - float(i);
@@ -46,6 +53,20 @@ void Heightfield::updateRange() {
   const auto [lo, hi] = std::minmax_element(heights_.begin(), heights_.end());
   min_m_ = *lo;
   max_m_ = *hi;
+}
+
+Status checkPhysicalRange(const Heightfield& field, std::string_view source) {
+  const float s = field.spacing();
+  if (!(s >= 1e-3f && s <= 1e5f))
+    return Error{fmt::format("{}: spacing {} m per sample is outside 0.001..100000 m", source, s)};
+  for (std::size_t k = 0; k < field.sampleCount(); ++k) {
+    const float h = field.heights()[k];
+    if (!(std::abs(h) <= 1e6f))
+      return Error{fmt::format("{}: sample ({}, {}): height {} m is not finite or beyond ±1000 km (check the "
+                               "height scale or range)",
+                               source, k % std::size_t(field.width()), k / std::size_t(field.width()), h)};
+  }
+  return Ok{};
 }
 
 }  // namespace krajina

@@ -43,11 +43,14 @@ void LodMethod::drawnTriangles(const View& /*view*/, const DrawList& list, Trian
 }
 
 std::vector<std::string> lodMethodNames() {
-  return {"reference"};
+  return {"reference", "geomipmap", "cdlod", "rings"};
 }
 
 Result<std::unique_ptr<LodMethod>> makeLodMethod(std::string_view name) {
   if (name == "reference") return makeReferenceLod();
+  if (name == "geomipmap") return makeGeoMipMapLod();
+  if (name == "cdlod") return makeCdlodLod();
+  if (name == "rings") return makeRingsLod();
   std::string known;
   for (const auto& n : lodMethodNames()) known += (known.empty() ? "" : ", ") + n;
   return Error{fmt::format("unknown LOD method '{}' (known: {})", name, known)};

@@ -8,5 +8,8 @@
 namespace krajina {
 
 std::unique_ptr<LodMethod> makeReferenceLod();
+std::unique_ptr<LodMethod> makeCdlodLod();
+std::unique_ptr<LodMethod> makeGeoMipMapLod();
+std::unique_ptr<LodMethod> makeRingsLod();
 
 }  // namespace krajina

@@ -1,12 +1,12 @@
 // Welding and Wavefront OBJ export of exactly what a LOD method draws (`krajina mesh`).
 #include <array>
 #include <cstring>
-#include <fstream>
 #include <unordered_map>
 #include <iterator>
 
 #include <fmt/format.h>
 
+#include "krajina/core/file_io.h"
 #include "krajina/core/lod.h"
 
 namespace krajina {
@@ -40,18 +40,15 @@ void weldByPosition(TriangleMesh& mesh) {
 }
 
 Status writeObj(const std::string& path, TriangleMesh mesh) {
+  if (auto st = checkOutputPath(path); !st) return st;
   weldByPosition(mesh);
-  std::ofstream out(path, std::ios::binary);
-  if (!out) return Error{fmt::format("{}: cannot open for writing", path)};
   std::string buf =
       fmt::format("# krajina mesh: {} vertices, {} triangles\n", mesh.positions.size(), mesh.indices.size() / 3);
   for (const glm::vec3& p : mesh.positions) fmt::format_to(std::back_inserter(buf), "v {} {} {}\n", p.x, p.y, p.z);
   for (std::size_t k = 0; k + 2 < mesh.indices.size(); k += 3)
     fmt::format_to(std::back_inserter(buf), "f {} {} {}\n", mesh.indices[k] + 1, mesh.indices[k + 1] + 1,
                    mesh.indices[k + 2] + 1);
-  out.write(buf.data(), std::streamsize(buf.size()));
-  if (!out) return Error{fmt::format("{}: write failed", path)};
-  return Ok{};
+  return writeWholeFile(path, buf);
 }
 
 }  // namespace krajina

@@ -3,6 +3,8 @@
 // reads that remember which keys they were asked for, [schema] the keys of each table, [api].
 #include "krajina/core/settings.h"
 
+#include "krajina/core/file_io.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -418,12 +420,11 @@ Result<Settings> parseSettings(std::string_view toml_text, std::string_view sour
 }
 
 Result<Settings> loadSettings(const std::string& path, std::vector<std::string>& warnings) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{fmt::format("{}: cannot open the settings file: {}", path, std::strerror(errno))};
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return Error{fmt::format("{}: cannot read the settings file", path)};
-  return parseSettings(text.str(), path, warnings);
+  // A settings file is small: 16 MiB is far beyond any real one and keeps /dev/zero or a FIFO from being read
+  // forever.
+  auto text = readSmallTextFile(path, std::size_t(16) << 20, "settings file");
+  if (!text) return text.error();
+  return parseSettings(*text, path, warnings);
 }
 
 }  // namespace krajina

@@ -362,6 +362,40 @@ TEST(ShadowHeightTest, OutputsAreIndependentAndThreadCountDoesNotMatter) {
   }
 }
 
+// A metamorphic check of the bands, tiles and long sweeps: embed a terrain in a much larger grid of deep low
+// ground, which casts no shadow on it. With t = ±1/2 and even offsets along the sweep the lines pass the
+// terrain's texels at the same fractions, so away from its border (where the edge rules apply) the shadows
+// must not change: the large grid splits its lines into several bands and tiles where the small one has one.
+TEST(ShadowHeightTest, PaddingWithLowGroundDoesNotChangeTheInterior) {
+  const Heightfield small = randomTerrain(67, 59, 10);
+  const int left = 120, right = 150, top = 78, bottom = 200;  // even, so the lines keep their fractions
+  const int w = small.width() + left + right, h = small.height() + top + bottom;
+  std::vector<float> heights(std::size_t(w) * std::size_t(h), -10000.0f);
+  for (int j = 0; j < small.height(); ++j)
+    for (int i = 0; i < small.width(); ++i)
+      heights[std::size_t(j + top) * std::size_t(w) + std::size_t(i + left)] = small.at(i, j);
+  Heightfield big(w, h, small.spacing(), std::move(heights));
+  big.updateRange();
+  const double half = std::atan(0.5) / kDeg;  // 26.57°: tan = 1/2 off the z axis; 90° − it off the x axis
+  for (const double az :
+       {half, 90 - half, 90 + half, 180 - half, 180 + half, 270 - half, 270 + half, 360 - half}) {
+    for (const double el : {3.0, 20.0}) {
+      const Maps a = exact(small, az, el, 0.5), b = exact(big, az, el, 0.5, 2);
+      double worst = 0;
+      int visibility_off = 0;
+      for (int j = 2; j < small.height() - 2; ++j)
+        for (int i = 2; i < small.width() - 2; ++i) {
+          const std::size_t ks = std::size_t(j) * std::size_t(small.width()) + std::size_t(i);
+          const std::size_t kb = std::size_t(j + top) * std::size_t(w) + std::size_t(i + left);
+          worst = std::max(worst, double(std::abs(a.shadow[ks] - b.shadow[kb])));
+          visibility_off += std::abs(a.visibility[ks] - b.visibility[kb]) > 1e-3f;
+        }
+      EXPECT_LE(worst, kRoundingTolerance_m) << "azimuth " << az << ", elevation " << el;
+      EXPECT_EQ(visibility_off, 0) << "azimuth " << az << ", elevation " << el;
+    }
+  }
+}
+
 TEST(ShadowHeightTest, ThinAndTinyFieldsAtEveryOctant) {
   for (const auto& [w, h] : {std::pair{2, 2}, std::pair{2, 37}, std::pair{41, 2}, std::pair{3, 5}}) {
     const Heightfield f = randomTerrain(w, h, unsigned(w * 100 + h));

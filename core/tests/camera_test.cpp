@@ -100,3 +100,30 @@ TEST(ViewsTest, DefaultAndFlightCamerasStayAboveTheTerrain) {
 
 }  // namespace
 }  // namespace krajina
+
+namespace krajina {
+namespace {
+
+TEST(HeightfieldTest, SamplingClampsAndSurvivesNaNCoordinates) {
+  Heightfield f(3, 3, 2.0f, {0, 1, 2, 3, 4, 5, 6, 7, 8});
+  EXPECT_FLOAT_EQ(f.sampleBilinear(1.0f, 1.0f), 2.0f);  // between 0, 1, 3, 4
+  EXPECT_FLOAT_EQ(f.sampleBilinear(-50.0f, 100.0f), 6.0f);
+  EXPECT_FLOAT_EQ(f.sampleBilinear(std::nanf(""), std::nanf("")), 0.0f);
+  EXPECT_FLOAT_EQ(f.sampleNearest(std::nanf(""), 4.0f), 6.0f);
+  EXPECT_FLOAT_EQ(f.sampleNearest(3.1f, 0.0f), 2.0f);
+}
+
+TEST(HeightfieldTest, PhysicalRangeRefusesAbsurdSpacingAndHeights) {
+  Heightfield ok(2, 2, 10.0f, {0, 1, 2, 8848});
+  EXPECT_TRUE(checkPhysicalRange(ok, "t").ok());
+  Heightfield wide(2, 2, 3e37f, {0, 0, 0, 0});
+  ASSERT_FALSE(checkPhysicalRange(wide, "wide.png").ok());
+  EXPECT_NE(checkPhysicalRange(wide, "wide.png").error().message.find("wide.png: spacing"), std::string::npos);
+  Heightfield tall(2, 2, 1.0f, {0, 0, 0, 3e38f});
+  EXPECT_NE(checkPhysicalRange(tall, "t").error().message.find("sample (1, 1)"), std::string::npos);
+  Heightfield nan(2, 2, 1.0f, {0, std::nanf(""), 0, 0});
+  EXPECT_FALSE(checkPhysicalRange(nan, "t").ok());
+}
+
+}  // namespace
+}  // namespace krajina

@@ -1,7 +1,8 @@
 #version 450 core
 // DrawKind::GridInstances (CDLOD, Strugar 2009): one shared N×N grid per selected node, displaced from the
 // height texture; odd vertices slide onto their even neighbours as the camera distance crosses the node's
-// morph range, so a node meets its coarser neighbour without seams. The CPU twin is in core/src/cdlod/.
+// morph range, so a node meets its coarser neighbour without seams. This is step for step the formula in
+// core/include/krajina/core/cdlod.h ("The vertex position"), whose CPU twin is cdlodGridVertex.
 #include "frame.glsl"
 #include "height.glsl"
 
@@ -13,15 +14,21 @@ out vec3 v_world;
 flat out float v_level;
 
 void main() {
-  vec2 g = grid_pos.xz;
-  vec2 xz = draw_a.xy + g * draw_a.z;
-  float d = distance(vec3(xz.x, heightAtWorld(xz), xz.y), frame.cameraPos.xyz);
-  float k = clamp((d - draw_b.x) / max(draw_b.y - draw_b.x, 1e-6), 0.0, 1.0);
   float n = draw_b.z;
-  vec2 frac = fract(g * n * 0.5) * 2.0 / n;
-  xz -= frac * draw_a.z * k;
-  vec3 p = vec3(xz.x, heightAtWorld(xz), xz.y);
-  v_world = p;
+  vec2 o = draw_a.xy;
+  vec2 ij = round(grid_pos.xz * n);                          // 1. grid indices
+  float q = draw_a.z / n;                                    // 2. quad size
+  vec2 p = o + ij * q;                                       // 3. unmorphed vertex
+  vec2 f = ij - 2.0 * floor(ij / 2.0);                       // 4. 1 on odd grid lines
+  vec2 extent = (frame.terrainParams.yz - 1.0) * frame.terrainParams.x;
+  vec2 beyond = step(extent, p);                             // p >= E, per component
+  vec2 t = mix(o + (ij - f) * q, extent, beyond);            // 5. the even vertex it slides onto
+  float d = length(vec3(t.x, heightAtWorld(t), t.y) - frame.cameraPos.xyz);  // 6.
+  float k = clamp((d - draw_b.x) / (draw_b.y - draw_b.x), 0.0, 1.0);        // 7.
+  if (k >= 0.995) k = 1.0;
+  vec2 xz = mix(o + (ij - f * k) * q, extent, beyond);       // 8.
+  vec3 world = vec3(xz.x, heightAtWorld(xz), xz.y);          // 9.
+  v_world = world;
   v_level = draw_a.w;
-  gl_Position = frame.viewProjRel * vec4(p - frame.cameraPos.xyz, 1.0);
+  gl_Position = frame.viewProjRel * vec4(world - frame.cameraPos.xyz, 1.0);
 }

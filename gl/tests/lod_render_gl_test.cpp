@@ -76,7 +76,9 @@ TEST(LodRenderGLTest, NoBackgroundShowsThroughAnyMethod) {
     auto method = makeLodMethod(name);
     ASSERT_TRUE(method.ok());
     ASSERT_TRUE((*method)->build(field, {}).ok());
-    const std::vector<bool> bg = magentaMask(renderWith(field, **method, cam));
+    const auto img = renderWith(field, **method, cam);
+    testing::saveForInspection("lod_" + name, img, kW, kH);
+    const std::vector<bool> bg = magentaMask(img);
     std::size_t holes = 0;
     for (std::size_t k = 0; k < bg.size(); ++k) holes += footprint[k] && bg[k];
     EXPECT_EQ(holes, 0u) << name << ": background pixels inside the terrain";

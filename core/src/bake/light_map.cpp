@@ -2,14 +2,16 @@
 // light from straight above and soft shadows from a shadow intensity. One pass, texels split between threads;
 // the per-texel code is branch-free (selects), so the compiler vectorises it; the specular power is by
 // repeated squaring over the exponent's 8 bits (no pow, no trigonometry).
-// std::sqrt may set errno, which keeps GCC from vectorising the loops that call it; nothing here reads errno.
-// (Better as -fno-math-errno on the target: see the note to the maintainers.)
+// Without this GCC keeps the clamps (std::max) as branches and will not run the arithmetic behind them on
+// every lane, as an FP operation "could trap"; nothing here enables FP traps. (Better as -fno-trapping-math
+// on the target.)
 #if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("no-math-errno")
+#pragma GCC optimize("no-trapping-math")
 #endif
 #include "krajina/core/light_map.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <thread>
@@ -19,8 +21,30 @@
 namespace krajina {
 namespace {
 
-int resolveThreads(int threads) {
-  return threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
+// 1/√x for finite x >= 0 with a relative error under 5e-6 (below PackedNormal's 1.5e-5 step): the bit-level
+// first guess (Lomont's 0x5f375a86) and two Newton steps. std::sqrt would do, but it may set errno, and that
+// keeps GCC (without -fno-math-errno) from vectorising the loop around it; this vectorises.
+inline float inverseSqrt(float x) {
+  float y = std::bit_cast<float>(0x5f375a86u - (std::bit_cast<std::uint32_t>(x) >> 1));
+  y = y * (1.5f - 0.5f * x * y * y);
+  y = y * (1.5f - 0.5f * x * y * y);
+  return y;
+}
+
+// The per-texel loops are compiled for AVX-512, AVX2 and baseline x86-64 and picked at run time (GCC function
+// multiversioning); results may differ in the last bit between them (the AVX clones contract a·b + c to FMA).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define KRAJINA_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define KRAJINA_VECTOR_CLONES
+#endif
+
+// threads > 0: that many. 0: every core, but at least 65536 texels each: starting a thread costs tens of
+// microseconds, and on a busy machine a whole time slice.
+int resolveThreads(int threads, std::size_t texels) {
+  if (threads > 0) return threads;
+  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
+  return int(std::clamp<std::size_t>(texels / 65536, 1, std::size_t(cores)));
 }
 
 // The loop-invariant part of the model, premultiplied.
@@ -67,7 +91,9 @@ inline void shade(float nx, float ny, float nz, float sun, float sky, const Coef
   if constexpr (kSpecular) {
     const float vr =
         2.0f * nl * (nx * c.vx + ny * c.vy + nz * c.vz) - c.lv;  // V·R, R = 2 (N·L) N − L (eq. 14)
-    spec = nl > 0.0f ? powBits(std::max(vr, 0.0f), c.exponentBit) * sun : 0.0f;
+    // Only where the sun is in front (N·L > 0); a 0/1 factor rather than a branch keeps the loop vectorised.
+    const float front = float(nl > 0.0f);
+    spec = powBits(std::max(vr, 0.0f), c.exponentBit) * front * sun;
   }
   for (int k = 0; k < 3; ++k) {
     out[k] = c.ambient[k] * up + c.diffuse[k] * diffuse;
@@ -81,17 +107,39 @@ inline std::uint32_t toByte(float v) {
 }
 
 template <bool kSpecular, bool kSun, bool kSky>
-void lightRange(const PackedNormal* __restrict normals, const float* __restrict sun,
-                const float* __restrict sky, const Coefficients& c, std::size_t begin, std::size_t end,
-                std::uint32_t* __restrict out) {
+inline __attribute__((always_inline)) void lightBlock(const PackedNormal* __restrict normals,
+                                                      const float* __restrict sun,
+                                                      const float* __restrict sky, const Coefficients& c,
+                                                      std::size_t begin, std::size_t end,
+                                                      std::uint32_t* __restrict out) {
   for (std::size_t t = begin; t < end; ++t) {
     const PackedNormal p = normals[t];
     const float nx = float(std::int16_t(std::uint16_t(p & 0xFFFFu))) * (1.0f / 32767.0f);
     const float nz = float(std::int16_t(std::uint16_t(p >> 16))) * (1.0f / 32767.0f);
-    const float ny = std::sqrt(std::max(1.0f - nx * nx - nz * nz, 0.0f));
+    const float yy = std::max(1.0f - nx * nx - nz * nz, 0.0f);
+    const float ny = yy * inverseSqrt(yy);
     float rgb[3];
     shade<kSpecular>(nx, ny, nz, kSun ? sun[t] : 1.0f, kSky ? sky[t] : 1.0f, c, rgb);
     out[t] = toByte(rgb[0]) | (toByte(rgb[1]) << 8) | (toByte(rgb[2]) << 16) | 0xFF000000u;
+  }
+}
+
+template <bool kSpecular, bool kSun, bool kSky>
+KRAJINA_VECTOR_CLONES void lightRange(const PackedNormal* __restrict normals, const float* __restrict sun,
+                                      const float* __restrict sky, const Coefficients& c, std::size_t begin,
+                                      std::size_t end, std::uint32_t* __restrict out) {
+  // In blocks of one 4 KB page per stream, prefetching two pages ahead: the hardware prefetcher stops at page
+  // boundaries, and at 4097² every map is far larger than the caches.
+  constexpr std::size_t kBlock = 1024, kAhead = 2 * kBlock, kLine = 16;
+  for (std::size_t b = begin; b < end; b += kBlock) {
+    if (b + kAhead + kBlock <= end)
+      for (std::size_t t = b + kAhead; t < b + kAhead + kBlock; t += kLine) {
+        __builtin_prefetch(normals + t, 0, 3);
+        if constexpr (kSun) __builtin_prefetch(sun + t, 0, 3);
+        if constexpr (kSky) __builtin_prefetch(sky + t, 0, 3);
+        __builtin_prefetch(out + t, 1, 3);
+      }
+    lightBlock<kSpecular, kSun, kSky>(normals, sun, sky, c, b, std::min(end, b + kBlock), out);
   }
 }
 
@@ -126,7 +174,7 @@ void computeLightMap(std::span<const PackedNormal> normals, std::span<const floa
   const RangeFn fn = specular ? pickRange<true>(!sun_visibility.empty(), !sky_visibility.empty())
                               : pickRange<false>(!sun_visibility.empty(), !sky_visibility.empty());
   const std::size_t n = normals.size();
-  const int threads = resolveThreads(params.threads);
+  const int threads = resolveThreads(params.threads, n);
   constexpr std::size_t kChunk = 1 << 16;  // texels; 256 KB of output, several chunks per thread
   const int chunks = int((n + kChunk - 1) / kChunk);
   generator::parallelFor(chunks, threads, [&](int k) {

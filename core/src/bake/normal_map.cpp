@@ -1,14 +1,10 @@
 // Normals from the mesh (thesis eq. 7–9) and the normal map from central differences (thesis §2.1.2,
 // "Normálová mapa"). The normal map is one pass over the heights, rows split between threads; the inner loop
 // has no branch, no allocation and no trigonometry, so the compiler vectorises it.
-// std::sqrt may set errno, which keeps GCC from vectorising the loops that call it; nothing here reads errno.
-// (Better as -fno-math-errno on the target: see the note to the maintainers.)
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("no-math-errno")
-#endif
 #include "krajina/core/normal_map.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <thread>
@@ -19,19 +15,42 @@
 namespace krajina {
 namespace {
 
-int resolveThreads(int threads) {
-  return threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
+// 1/√x for finite x >= 0 with a relative error under 5e-6 (below PackedNormal's 1.5e-5 step): the bit-level
+// first guess (Lomont's 0x5f375a86) and two Newton steps. std::sqrt would do, but it may set errno, and that
+// keeps GCC (without -fno-math-errno) from vectorising the loop around it; this vectorises.
+inline float inverseSqrt(float x) {
+  float y = std::bit_cast<float>(0x5f375a86u - (std::bit_cast<std::uint32_t>(x) >> 1));
+  y = y * (1.5f - 0.5f * x * y * y);
+  y = y * (1.5f - 0.5f * x * y * y);
+  return y;
+}
+
+// The per-texel loops are compiled for AVX-512, AVX2 and baseline x86-64 and picked at run time (GCC function
+// multiversioning); results may differ in the last bit between them (the AVX clones contract a·b + c to FMA).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define KRAJINA_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define KRAJINA_VECTOR_CLONES
+#endif
+
+// threads > 0: that many. 0: every core, but at least 65536 texels each: starting a thread costs tens of
+// microseconds, and on a busy machine a whole time slice.
+int resolveThreads(int threads, std::size_t texels) {
+  if (threads > 0) return threads;
+  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
+  return int(std::clamp<std::size_t>(texels / 65536, 1, std::size_t(cores)));
 }
 
 // Gradients are already multiplied by the plasticity and divided by the difference's run (2s or s).
 inline PackedNormal normalFromGradient(float gx, float gz) {
-  const float inv = 1.0f / std::sqrt(1.0f + gx * gx + gz * gz);
+  const float inv = inverseSqrt(1.0f + gx * gx + gz * gz);
   return packNormal(-gx * inv, -gz * inv);
 }
 
 // One row: `north` and `south` are the rows used for ∂h/∂z (the row itself at the borders), kz their factor.
-void normalRow(const float* __restrict north, const float* __restrict row, const float* __restrict south,
-               int width, float kx_central, float kx_border, float kz, PackedNormal* __restrict out) {
+KRAJINA_VECTOR_CLONES void normalRow(const float* __restrict north, const float* __restrict row,
+                                     const float* __restrict south, int width, float kx_central,
+                                     float kx_border, float kz, PackedNormal* __restrict out) {
   out[0] = normalFromGradient((row[1] - row[0]) * kx_border, (south[0] - north[0]) * kz);
   for (int i = 1; i < width - 1; ++i)
     out[i] = normalFromGradient((row[i + 1] - row[i - 1]) * kx_central, (south[i] - north[i]) * kz);
@@ -51,7 +70,7 @@ void computeNormalMap(const Heightfield& field, const NormalMapParams& params, s
   const float central = params.plasticity / (2.0f * field.spacing());
   const float border = params.plasticity / field.spacing();
   // Chunks of rows, several per thread so a thread slowed by another process does not hold everyone up.
-  const int threads = resolveThreads(params.threads);
+  const int threads = resolveThreads(params.threads, field.sampleCount());
   const int chunk_rows = std::max(8, h / (8 * threads));
   const int chunks = (h + chunk_rows - 1) / chunk_rows;
   generator::parallelFor(chunks, threads, [&](int c) {
@@ -72,8 +91,9 @@ void computeMeshNormals(const StaticMesh& mesh, std::span<glm::vec3> out, int th
   assert(mesh.indices.size() % 3 == 0);
   const std::size_t vertices = mesh.positions.size();
   const std::size_t triangles = mesh.indices.size() / 3;
-  const int threads = int(std::min<std::size_t>(std::size_t(resolveThreads(threads_requested)),
-                                                std::max<std::size_t>(1, triangles / 65536)));
+  const int threads =
+      int(std::min<std::size_t>(std::size_t(resolveThreads(threads_requested, mesh.positions.size())),
+                                std::max<std::size_t>(1, triangles / 65536)));
   // Thread 0 accumulates into `out`, the others into their own slice of `scratch`; summed afterwards.
   // Splitting by triangle keeps every thread's reads sequential; splitting by vertex would make each read all
   // indices.

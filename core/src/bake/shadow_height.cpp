@@ -16,19 +16,16 @@
 // two lines; S = h + max(c, 0). The lines are split into bands that run in parallel; a band also carries the
 // line just below its first (computed twice), so no band reads another's state.
 //
-// Memory traffic: when the cross coordinate is the row (a z-dominant light, north or south) a band reads and
-// writes contiguous row segments and the loops vectorise; for an x-dominant light a band of 32 lines walks 33
-// rows side by side, one sample each per step, which stays in L1 but is scalar.
-// std::sqrt may set errno, which keeps GCC from vectorising the loops that call it; nothing here reads errno.
-// (Better as -fno-math-errno on the target: see the note to the maintainers.)
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("no-math-errno")
-#endif
+// Memory traffic: when the cross coordinate is the column (a z-dominant light, north or south) a band reads
+// and writes contiguous row segments and the loops vectorise. For an x-dominant light a step needs one sample
+// from each row, so a band copies tiles of 32 columns into column-major scratch, runs the same loops on them
+// and copies its texels back (two extra passes over L1/L2-resident tiles).
 #include "krajina/core/shadow_height.h"
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <thread>
@@ -41,11 +38,25 @@
 namespace krajina {
 namespace {
 
+// The per-line arrays of a band are distinct; with three elevations GCC has too many pointer pairs to check
+// at run time and would give up vectorising without being told.
+#if defined(__clang__)
+#define KRAJINA_IVDEP _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define KRAJINA_IVDEP _Pragma("GCC ivdep")
+#else
+#define KRAJINA_IVDEP
+#endif
+
 constexpr float kNoTerrain =
     -1e30f;  // a line's running maximum before it enters the grid (finite: 0 · it = 0)
 
-int resolveThreads(int threads) {
-  return threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
+// threads > 0: that many. 0: every core, but at least 65536 texels each: starting a thread costs tens of
+// microseconds, and on a busy machine a whole time slice.
+int resolveThreads(int threads, std::size_t texels) {
+  if (threads > 0) return threads;
+  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
+  return int(std::clamp<std::size_t>(texels / 65536, 1, std::size_t(cores)));
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -104,127 +115,339 @@ struct Outputs {
   float* visibility = nullptr;
 };
 
-// Writes one texel from its clearances c[] (> 0: that far below the shadow volume).
+// Writes one texel from its clearances c[] (> 0: that far below the shadow volume) to shadow[i] and/or
+// visibility[i].
 template <bool kHard, bool kSoft>
-inline void emit(const float* c, float h, std::ptrdiff_t off, const Outputs& out) {
+inline void emit(const float* c, float h, float* __restrict shadow, float* __restrict visibility,
+                 std::ptrdiff_t i) {
   using Li = Limbs<kHard, kSoft>;
-  if constexpr (kHard) out.shadowHeight[off] = h + std::max(c[0], 0.0f);
+  if constexpr (kHard) shadow[i] = h + std::max(c[0], 0.0f);
   if constexpr (kSoft) {
     const float top = c[Li::kTop], bottom = c[Li::kBottom];  // top <= bottom: the upper limb is easier to see
     // Visible fraction −top / (bottom − top): 1 when even the lower limb clears (bottom <= 0), 0 when the
     // upper limb is hidden too (top >= 0).
     const float ramp = std::min(std::max(-top / (bottom - top), 0.0f), 1.0f);
-    out.visibility[off] = bottom <= 0.0f ? 1.0f : ramp;
+    visibility[i] = bottom <= 0.0f ? 1.0f : ramp;
   }
 }
 
 // ---------------------------------------------------------------------------------------------------------------
 // [SECTION] Exact sweep
 
-// Lines whose "upper" line index lies in [kb_begin, kb_end): the band owns the texels r with
-// r − ⌊t·q⌋ in that range. Slot m holds line kb_begin − 1 + m.
-template <bool kContiguous, bool kHard, bool kSoft>
-void sweepBand(const Sweep& s, const float* __restrict heights, const float* drops, int kb_begin, int kb_end,
-               const Outputs& out) {
-  using Li = Limbs<kHard, kSoft>;
-  constexpr int K = Li::kCount;
-  const int slots = kb_end - kb_begin + 1;
-  const int R = s.cross;
-  const std::ptrdiff_t cs = kContiguous ? 1 : s.crossStride;
-  std::vector<float> scratch(std::size_t(2 * K * slots));
+// The per-step loops are compiled for AVX-512, AVX2 and baseline x86-64 and picked at run time (GCC function
+// multiversioning); results may differ in the last bit between them (the AVX clones contract a·b + c to FMA).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define KRAJINA_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define KRAJINA_VECTOR_CLONES
+#endif
+
+// A band: the lines whose "upper" index kB lies in [kbBegin, kbEnd); it owns the texels r with r − ⌊t·q⌋ in
+// that range. Slot m holds line kbBegin − 1 + m (the line below the first is computed by two bands).
+template <int K>
+struct Band {
+  int kbBegin = 0, kbEnd = 0, slots = 0;
+  float drop[K];  // Δ·tan e' per elevation
+  std::vector<float> storage;
+  float* L[K];  // running maxima
+  float* C[K];  // clearances at the current step
+
+  Band(int kb_begin, int kb_end, const float* drops)
+      : kbBegin(kb_begin), kbEnd(kb_end), slots(kb_end - kb_begin + 1) {
+    storage.resize(std::size_t(2 * K * slots));
+    for (int e = 0; e < K; ++e) {
+      drop[e] = drops[e];
+      L[e] = storage.data() + std::size_t(e * slots);
+      C[e] = storage.data() + std::size_t((K + e) * slots);
+      std::fill(L[e], L[e] + slots, kNoTerrain);
+      std::fill(C[e], C[e] + slots, 0.0f);
+    }
+  }
+};
+
+// ⌊t·q⌋ and t·q − ⌊t·q⌋, in double so that long sweeps do not drift. A shift within 1e-9 of a whole number is
+// taken as whole: t = tan(atan(1/2)) comes out as 0.49999999999999994, and a line 1e-16 short of the first
+// row would count as off the grid and skip that row.
+inline void shiftAt(double slope, int q, int& n, float& f) {
+  const double tq = slope * double(q);
+  const double whole = std::round(tq);
+  if (std::abs(tq - whole) < 1e-9) {
+    n = int(whole);
+    f = 0.0f;
+    return;
+  }
+  const double fl = std::floor(tq);
+  n = int(fl);
+  f = float(tq - fl);
+}
+
+// One step q of a band. Cross coordinate r is at index r − base of hq (the samples), shadow and visibility
+// (the band's texels); hq must hold every r in [max(0, r0), min(R − 1, r0 + slots)], r0 = kbBegin − 1 +
+// ⌊t·q⌋.
+template <bool kHard, bool kSoft>
+KRAJINA_VECTOR_CLONES void bandStep(Band<Limbs<kHard, kSoft>::kCount>& band, int R, double slope, int q,
+                                    const float* __restrict hq, float* __restrict shadow,
+                                    float* __restrict visibility, int base) {
+  constexpr int K = Limbs<kHard, kSoft>::kCount;
+  int nq;
+  float f;
+  shiftAt(slope, q, nq, f);
+  const int slots = band.slots;
+  const int r0 = band.kbBegin - 1 + nq;  // the sample just before slot 0's line
   float* L[K];
   float* C[K];
   float D[K];
-  for (int e = 0; e < K; ++e) {
-    L[e] = scratch.data() + std::size_t(e * slots);
-    C[e] = scratch.data() + std::size_t((K + e) * slots);
-    std::fill(L[e], L[e] + slots, kNoTerrain);
-    std::fill(C[e], C[e] + slots, 0.0f);
-    D[e] = drops[e];
+  for (int e = 0; e < K; ++e) L[e] = band.L[e], C[e] = band.C[e], D[e] = band.drop[e];
+
+  // Advance every line of the band that is inside the grid at this step.
+  const auto update = [&](int m, float hl) {
+    for (int e = 0; e < K; ++e) {
+      // A line entering the grid has nothing upstream; give it the clearance of flat ground (−Δ·tan e) rather
+      // than −∞, so that interpolating with its neighbour stays meaningful.
+      const float u = (L[e][m] == kNoTerrain ? hl : L[e][m]) - D[e];
+      C[e][m] = u - hl;
+      L[e][m] = std::max(hl, u);
+    }
+  };
+  const int m_lo = std::max(0, -r0);
+  const int m_hi = std::min(slots - 1, R - 2 - r0);  // the line lies between samples r0 + m and r0 + m + 1
+  const float* __restrict h0 = hq + (r0 - base);     // h0[m] is sample r0 + m
+  KRAJINA_IVDEP
+  for (int m = m_lo; m <= m_hi; ++m) update(m, h0[m] + f * (h0[m + 1] - h0[m]));
+  if (f == 0.0f) {  // a line exactly on the last sample
+    const int m = R - 1 - r0;
+    if (m >= 0 && m < slots) update(m, h0[m]);
   }
+
+  // Texels r owned by the band: between line A (slot r − r0 − 1, weight f) and line B (slot r − r0, 1 − f).
+  const int r_lo = std::max(0, band.kbBegin + nq);
+  const int r_hi = std::min(R - 1, band.kbEnd - 1 + nq);
+  const float wa = f, wb = 1.0f - f;
+  const int i_lo = std::max(r_lo, 1), i_hi = std::min(r_hi, R - 2);
+  KRAJINA_IVDEP
+  for (int r = i_lo; r <= i_hi; ++r) {
+    const int mb = r - r0;
+    float c[K];
+    for (int e = 0; e < K; ++e) c[e] = wa * C[e][mb - 1] + wb * C[e][mb];
+    emit<kHard, kSoft>(c, hq[r - base], shadow, visibility, r - base);
+  }
+  // The border texels. On the edge the lines enter through (r = 0 for t > 0, r = R − 1 for t < 0) a texel's
+  // way to the sun leaves the grid at once: it is lit, exactly. On the other edges one of its lines is off
+  // the grid; take the other one.
+  if (r_lo == 0 && r_hi >= 0) {
+    float c[K];
+    for (int e = 0; e < K; ++e) c[e] = slope > 0.0 ? kNoTerrain : C[e][-r0];  // line B, at 0 + f
+    emit<kHard, kSoft>(c, hq[-base], shadow, visibility, -base);
+  }
+  if (r_hi == R - 1 && r_lo <= r_hi) {
+    const int m = f > 0.0f ? R - 2 - r0 : R - 1 - r0;  // A at R − 2 + f, or B exactly on R − 1
+    float c[K];
+    for (int e = 0; e < K; ++e) c[e] = slope < 0.0 ? kNoTerrain : C[e][m];
+    emit<kHard, kSoft>(c, hq[R - 1 - base], shadow, visibility, R - 1 - base);
+  }
+}
+
+// A band whose cross coordinate is contiguous in memory (z-dominant light: r is the column): straight from
+// the heightfield's rows to the outputs' rows.
+template <bool kHard, bool kSoft>
+void sweepContiguous(const Sweep& s, const float* heights, const Outputs& out,
+                     Band<Limbs<kHard, kSoft>::kCount>& band) {
+  // The band's part of each row: its lines' samples and texels lie within [kbBegin − 1 + ⌊t·q⌋, + slots].
+  const int reach = band.slots + 2;
   for (int q = 0; q < s.steps; ++q) {
-    const double tq = s.slope * double(q);
-    const double floor_tq = std::floor(tq);
-    const int nq = int(floor_tq);
-    const float f = float(tq - floor_tq);
     const std::ptrdiff_t step_off = s.origin + std::ptrdiff_t(q) * s.stepStride;
-    const float* __restrict hq = heights + step_off;
-    const int r0 = kb_begin - 1 + nq;  // the sample just before slot 0's line
-
-    // Advance every line of the band that is inside the grid at this step.
-    const auto update = [&](int m, float hl) {
-      for (int e = 0; e < K; ++e) {
-        // A line entering the grid has nothing upstream; give it the clearance of flat ground (−Δ·tan e)
-        // rather than −∞, so that interpolating with its neighbour stays meaningful.
-        const float u = (L[e][m] == kNoTerrain ? hl : L[e][m]) - D[e];
-        C[e][m] = u - hl;
-        L[e][m] = std::max(hl, u);
+    // The next step's row segments: the hardware prefetcher stops at every 4 KB page, and a 4097-sample row
+    // is four pages.
+    if (q + 1 < s.steps) {
+      int n;
+      float f;
+      shiftAt(s.slope, q + 1, n, f);
+      const int lo = std::clamp(band.kbBegin - 1 + n, 0, s.cross - 1);
+      const int hi = std::clamp(band.kbBegin - 1 + n + reach, 0, s.cross - 1);
+      const std::ptrdiff_t next = step_off + s.stepStride;
+      for (int r = lo; r <= hi; r += 16) {
+        __builtin_prefetch(heights + next + r, 0, 3);
+        if constexpr (kHard) __builtin_prefetch(out.shadowHeight + next + r, 1, 3);
+        if constexpr (kSoft) __builtin_prefetch(out.visibility + next + r, 1, 3);
       }
-    };
-    const int m_lo = std::max(0, -r0);
-    const int m_hi = std::min(slots - 1, R - 2 - r0);  // the line lies between samples r0 + m and r0 + m + 1
-    for (int m = m_lo; m <= m_hi; ++m) {
-      const float a = hq[std::ptrdiff_t(r0 + m) * cs];
-      const float b = hq[std::ptrdiff_t(r0 + m + 1) * cs];
-      update(m, a + f * (b - a));
     }
-    if (f == 0.0f) {  // a line exactly on the last sample
-      const int m = R - 1 - r0;
-      if (m >= 0 && m < slots) update(m, hq[std::ptrdiff_t(R - 1) * cs]);
-    }
+    bandStep<kHard, kSoft>(band, s.cross, s.slope, q, heights + step_off,
+                           kHard ? out.shadowHeight + step_off : nullptr,
+                           kSoft ? out.visibility + step_off : nullptr, 0);
+  }
+}
 
-    // Texels r owned by the band: between line A (slot r − r0 − 1, weight f) and line B (slot r − r0, 1 − f).
-    const int r_lo = std::max(0, kb_begin + nq);
-    const int r_hi = std::min(R - 1, kb_end - 1 + nq);
-    const float wa = f, wb = 1.0f - f;
-    const int i_lo = std::max(r_lo, 1), i_hi = std::min(r_hi, R - 2);
-    for (int r = i_lo; r <= i_hi; ++r) {
-      const int mb = r - r0;
-      float c[K];
-      for (int e = 0; e < K; ++e) c[e] = wa * C[e][mb - 1] + wb * C[e][mb];
-      const std::ptrdiff_t off = step_off + std::ptrdiff_t(r) * cs;
-      emit<kHard, kSoft>(c, heights[off], off, out);
+// [8×8 transposes] for the x-dominant sweep. GCC/clang vector extensions: in the AVX clones a transpose is 24
+// shuffles, in the baseline one twice as many SSE ones.
+using V8 = float __attribute__((vector_size(32)));
+
+inline __attribute__((always_inline)) void transpose8(V8* a) {
+  V8 t[8], u[8];
+  for (int i = 0; i < 8; i += 2) {
+    t[i] = __builtin_shufflevector(a[i], a[i + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+    t[i + 1] = __builtin_shufflevector(a[i], a[i + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+  }
+  for (int i = 0; i < 8; i += 4) {
+    u[i] = __builtin_shufflevector(t[i], t[i + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+    u[i + 1] = __builtin_shufflevector(t[i], t[i + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+    u[i + 2] = __builtin_shufflevector(t[i + 1], t[i + 3], 0, 1, 8, 9, 4, 5, 12, 13);
+    u[i + 3] = __builtin_shufflevector(t[i + 1], t[i + 3], 2, 3, 10, 11, 6, 7, 14, 15);
+  }
+  for (int i = 0; i < 4; ++i) {
+    a[i] = __builtin_shufflevector(u[i], u[i + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+    a[i + 4] = __builtin_shufflevector(u[i], u[i + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+  }
+}
+
+// A tile: steps [q0, q1) × cross [rMin, rMax] of a map, stored column-major (one step after the other).
+struct Tile {
+  int q0, q1, rMin, rMax, pitch;
+  std::size_t at(int q, int r) const {
+    return std::size_t(q - q0) * std::size_t(pitch) + std::size_t(r - rMin);
+  }
+};
+
+// Map element of (q, r): origin + q·ss + r·cs. Eight steps q..q+7 start, in ascending addresses, at step
+// `first` and go the other way when ss < 0.
+inline int firstStep(int q, std::ptrdiff_t ss) {
+  return ss > 0 ? q : q + 7;
+}
+inline int stepAt(int q, int j, std::ptrdiff_t ss) {
+  return ss > 0 ? q + j : q + 7 - j;
+}
+
+// tile(q, r) = map(q, r) over the whole tile.
+KRAJINA_VECTOR_CLONES void gatherTile(const float* __restrict map, std::ptrdiff_t origin, std::ptrdiff_t ss,
+                                      std::ptrdiff_t cs, const Tile& t, float* __restrict tile) {
+  int r = t.rMin;
+  for (; r + 8 <= t.rMax + 1; r += 8) {
+    int q = t.q0;
+    for (; q + 8 <= t.q1; q += 8) {
+      V8 a[8];
+      const float* src = map + origin + std::ptrdiff_t(firstStep(q, ss)) * ss + std::ptrdiff_t(r) * cs;
+      for (int i = 0; i < 8; ++i) std::memcpy(&a[i], src + std::ptrdiff_t(i) * cs, sizeof(V8));
+      transpose8(a);  // a[j]: rows r..r + 7 at the j-th address
+      for (int j = 0; j < 8; ++j) std::memcpy(tile + t.at(stepAt(q, j, ss), r), &a[j], sizeof(V8));
     }
-    // The border texels. On the edge the lines enter through (r = 0 for t > 0, r = R − 1 for t < 0) a texel's
-    // way to the sun leaves the grid at once: it is lit, exactly. On the other edges one of its lines is off
-    // the grid; take the other one.
-    float lit[K];
-    for (int e = 0; e < K; ++e) lit[e] = kNoTerrain;
-    if (r_lo == 0 && r_hi >= 0) {
-      const int mb = -r0;  // line B is at 0 + f, inside
-      float c[K];
-      for (int e = 0; e < K; ++e) c[e] = s.slope > 0.0 ? lit[e] : C[e][mb];
-      emit<kHard, kSoft>(c, heights[step_off], step_off, out);
+    for (; q < t.q1; ++q)
+      for (int i = 0; i < 8; ++i) tile[t.at(q, r + i)] = map[origin + q * ss + std::ptrdiff_t(r + i) * cs];
+  }
+  for (; r <= t.rMax; ++r)
+    for (int q = t.q0; q < t.q1; ++q) tile[t.at(q, r)] = map[origin + q * ss + std::ptrdiff_t(r) * cs];
+}
+
+// map(q, r) = tile(q, r) where the band owns (q, r): kbBegin <= r − shift[q − q0] < kbEnd.
+KRAJINA_VECTOR_CLONES void scatterTile(const float* __restrict tile, const Tile& t, const int* shift,
+                                       int kb_begin, int kb_end, float* __restrict map, std::ptrdiff_t origin,
+                                       std::ptrdiff_t ss, std::ptrdiff_t cs) {
+  const auto owned = [&](int q, int r) {
+    const int kb = r - shift[q - t.q0];
+    return kb >= kb_begin && kb < kb_end;
+  };
+  const auto one = [&](int q, int r) {
+    if (owned(q, r)) map[origin + q * ss + std::ptrdiff_t(r) * cs] = tile[t.at(q, r)];
+  };
+  int r = t.rMin;
+  for (; r + 8 <= t.rMax + 1; r += 8) {
+    int q = t.q0;
+    for (; q + 8 <= t.q1; q += 8) {
+      // ⌊t·q⌋ is monotonic, so the block is wholly the band's when its corners are.
+      if (owned(q, r) && owned(q, r + 7) && owned(q + 7, r) && owned(q + 7, r + 7)) {
+        V8 a[8];
+        for (int j = 0; j < 8; ++j) std::memcpy(&a[j], tile + t.at(stepAt(q, j, ss), r), sizeof(V8));
+        transpose8(a);  // a[i]: row r + i at the 8 steps, in ascending addresses
+        float* dst = map + origin + std::ptrdiff_t(firstStep(q, ss)) * ss + std::ptrdiff_t(r) * cs;
+        for (int i = 0; i < 8; ++i) std::memcpy(dst + std::ptrdiff_t(i) * cs, &a[i], sizeof(V8));
+      } else {
+        for (int i = 0; i < 8; ++i)
+          for (int j = 0; j < 8; ++j) one(q + j, r + i);
+      }
     }
-    if (r_hi == R - 1 && r_lo <= r_hi) {
-      const int m = f > 0.0f ? R - 2 - r0 : R - 1 - r0;  // A at R − 2 + f, or B exactly on R − 1
-      float c[K];
-      for (int e = 0; e < K; ++e) c[e] = s.slope < 0.0 ? lit[e] : C[e][m];
-      const std::ptrdiff_t off = step_off + std::ptrdiff_t(R - 1) * cs;
-      emit<kHard, kSoft>(c, heights[off], off, out);
+    for (; q < t.q1; ++q)
+      for (int i = 0; i < 8; ++i) one(q, r + i);
+  }
+  for (; r <= t.rMax; ++r)
+    for (int q = t.q0; q < t.q1; ++q) one(q, r);
+}
+
+// A band whose cross coordinate is the row (x-dominant light): a step reads one sample from each of the
+// band's rows, so the band works on tiles of kTileSteps columns copied into column-major scratch (8×8
+// transposes), runs the same vector loops on them, and copies its texels back.
+template <bool kHard, bool kSoft>
+void sweepTransposed(const Sweep& s, const float* heights, const Outputs& out,
+                     Band<Limbs<kHard, kSoft>::kCount>& band) {
+  constexpr int kTileSteps = 32;
+  const int R = s.cross;
+  const std::ptrdiff_t ss = s.stepStride, cs = s.crossStride;
+  std::vector<float> tile_h, tile_s, tile_v;
+  int shift[kTileSteps];
+  for (int q0 = 0; q0 < s.steps; q0 += kTileSteps) {
+    const int q1 = std::min(s.steps, q0 + kTileSteps);
+    float f_unused;
+    for (int q = q0; q < q1; ++q) shiftAt(s.slope, q, shift[q - q0], f_unused);
+    const int n_min = std::min(shift[0], shift[q1 - 1 - q0]), n_max = std::max(shift[0], shift[q1 - 1 - q0]);
+    Tile t{q0, q1, std::max(0, band.kbBegin - 1 + n_min),
+           std::min(R - 1, band.kbBegin - 1 + n_max + band.slots), 0};
+    if (t.rMin > t.rMax) continue;  // the whole band is off the grid in these columns
+    t.pitch = t.rMax - t.rMin + 1;
+    const std::size_t size = std::size_t(t.pitch) * std::size_t(q1 - q0);
+    tile_h.resize(size);
+    if (kHard) tile_s.resize(size);
+    if (kSoft) tile_v.resize(size);
+    gatherTile(heights, s.origin, ss, cs, t, tile_h.data());
+    // The next tile's rows, into L2: a row is visited 128 bytes at a time, too little for the hardware
+    // prefetcher to see a stream, and this tile's work hides the latency. Spread over the tile's steps, a few
+    // rows each, so as not to flood the miss queues. (Not into L1: at widths of 2^n + 1 one column of every
+    // row falls into the same few L1 sets.)
+    const bool prefetch = q1 + kTileSteps <= s.steps;
+    const int rows_per_step = (t.pitch + 2) / kTileSteps + 2;  // the next tile may reach a row or two further
+    for (int q = q0; q < q1; ++q) {
+      if (prefetch) {
+        const int r_begin = t.rMin + (q - q0) * rows_per_step;
+        const int r_end = std::min(R - 1, r_begin + rows_per_step - 1);
+        for (int r = r_begin; r <= r_end; ++r)
+          for (const int qn : {q1, q1 + kTileSteps / 2, q1 + kTileSteps - 1}) {  // 128 bytes span 3 lines
+            const std::ptrdiff_t e = s.origin + std::ptrdiff_t(qn) * ss + std::ptrdiff_t(r) * cs;
+            __builtin_prefetch(heights + e, 0, 2);
+            if constexpr (kHard) __builtin_prefetch(out.shadowHeight + e, 1, 2);
+            if constexpr (kSoft) __builtin_prefetch(out.visibility + e, 1, 2);
+          }
+      }
+      const std::size_t col = t.at(q, t.rMin);
+      bandStep<kHard, kSoft>(band, R, s.slope, q, tile_h.data() + col, kHard ? tile_s.data() + col : nullptr,
+                             kSoft ? tile_v.data() + col : nullptr, t.rMin);
     }
+    if constexpr (kHard)
+      scatterTile(tile_s.data(), t, shift, band.kbBegin, band.kbEnd, out.shadowHeight, s.origin, ss, cs);
+    if constexpr (kSoft)
+      scatterTile(tile_v.data(), t, shift, band.kbBegin, band.kbEnd, out.visibility, s.origin, ss, cs);
   }
 }
 
 template <bool kHard, bool kSoft>
 void runSweep(const Heightfield& field, const Sweep& s, const float* drops, int threads, const Outputs& out) {
-  const double t_end = s.slope * double(s.steps - 1);
-  const int nq_min = std::min(0, int(std::floor(t_end)));
-  const int nq_max = std::max(0, int(std::floor(t_end)));
+  int n_end;
+  float f_end;
+  shiftAt(s.slope, s.steps - 1, n_end, f_end);  // ⌊t·q⌋ is monotonic: its extremes are at the ends
+  const int nq_min = std::min(0, n_end);
+  const int nq_max = std::max(0, n_end);
   const int kb_first = -nq_max;
   const int kb_count = (s.cross - 1 - nq_min) - kb_first + 1;
   const bool contiguous = s.crossStride == 1;
-  // Contiguous bands are long (vector loops); strided bands are 32 lines, 33 sample streams that stay in L1.
-  const int band = contiguous ? std::clamp(kb_count / (4 * threads), 256, 4096) : 32;
-  const int bands = (kb_count + band - 1) / band;
+  // Contiguous bands: one per thread. Each band walks every row of the maps, so more bands would mean more
+  // passes over memory (and, at 4097², more TLB misses: a 67 MB map is 16 K pages); a band's state is 2·K
+  // floats per line (K elevations), 98 KB for 4097 lines and three elevations, within L2. Transposed bands
+  // are 128 lines, so that a tile (128 + 2 + 32 rows × 32 columns per map) stays in L1/L2.
+  const int band_lines = contiguous ? std::max(256, (kb_count + threads - 1) / threads) : 128;
+  const int bands = (kb_count + band_lines - 1) / band_lines;
   const float* heights = field.heights().data();
   generator::parallelFor(bands, threads, [&](int b) {
-    const int begin = kb_first + b * band;
-    const int end = std::min(kb_first + kb_count, begin + band);
+    const int begin = kb_first + b * band_lines;
+    Band<Limbs<kHard, kSoft>::kCount> band(begin, std::min(kb_first + kb_count, begin + band_lines), drops);
     if (contiguous)
-      sweepBand<true, kHard, kSoft>(s, heights, drops, begin, end, out);
+      sweepContiguous<kHard, kSoft>(s, heights, out, band);
     else
-      sweepBand<false, kHard, kSoft>(s, heights, drops, begin, end, out);
+      sweepTransposed<kHard, kSoft>(s, heights, out, band);
   });
 }
 
@@ -268,7 +491,7 @@ void runMarch(const Heightfield& field, double azimuth_deg, const double* tans,
       }
       float c[K];
       for (int e = 0; e < K; ++e) c[e] = u[e] - h0;
-      emit<kHard, kSoft>(c, h0, off, out);
+      emit<kHard, kSoft>(c, h0, out.shadowHeight, out.visibility, off);
     }
   });
 }
@@ -321,7 +544,7 @@ Status dispatch([[maybe_unused]] const Heightfield& field, const SunShadowParams
 }  // namespace
 
 Status computeSunShadows(const Heightfield& field, const SunShadowParams& params, const SunShadowMaps& out) {
-  const int threads = resolveThreads(params.threads);
+  const int threads = resolveThreads(params.threads, field.sampleCount());
   return dispatch(field, params, out, [&]<bool kHard, bool kSoft>(const double* tans, const Outputs& o) {
     const Sweep s = makeSweep(field, params.sunAzimuth_deg);
     float drops[3];
@@ -335,7 +558,7 @@ Status computeSunShadowsMarch(const Heightfield& field, const SunShadowParams& p
   if (march.samples < 1) return Error{fmt::format("shadow march: {} samples, expected >= 1", march.samples)};
   if (!std::isfinite(march.step_texels) || !(march.step_texels > 0.0f))
     return Error{fmt::format("shadow march: step {} texels, expected > 0", march.step_texels)};
-  const int threads = resolveThreads(params.threads);
+  const int threads = resolveThreads(params.threads, field.sampleCount());
   return dispatch(field, params, out, [&]<bool kHard, bool kSoft>(const double* tans, const Outputs& o) {
     runMarch<kHard, kSoft>(field, params.sunAzimuth_deg, tans, march, threads, o);
   });

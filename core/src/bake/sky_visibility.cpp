@@ -6,11 +6,6 @@
 // Both ways along a line give the two opposite azimuths. Lines of one direction are independent and run in
 // parallel; the directions run one after the other (each texel's sum gets one term per direction, so no two
 // threads write the same texel).
-// std::sqrt may set errno, which keeps GCC from vectorising the loops that call it; nothing here reads errno.
-// (Better as -fno-math-errno on the target: see the note to the maintainers.)
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("no-math-errno")
-#endif
 #include "krajina/core/sky_visibility.h"
 
 #include <algorithm>
@@ -26,8 +21,12 @@
 namespace krajina {
 namespace {
 
-int resolveThreads(int threads) {
-  return threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()));
+// threads > 0: that many. 0: every core, but at least 4096 texels each: starting a thread costs tens of
+// microseconds, and on a busy machine a whole time slice.
+int resolveThreads(int threads, std::size_t texels) {
+  if (threads > 0) return threads;
+  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
+  return int(std::clamp<std::size_t>(texels / 4096, 1, std::size_t(cores)));
 }
 
 struct Direction {
@@ -123,7 +122,7 @@ void computeSkyVisibility(const Heightfield& field, const SkyVisibilityParams& p
   assert(params.directions == 8 || params.directions == 16);
   const int w = field.width(), h = field.height();
   const float* heights = field.heights().data();
-  const int threads = resolveThreads(params.threads);
+  const int threads = resolveThreads(params.threads, field.sampleCount());
   std::fill(out.begin(), out.end(), 0.0f);
   const std::size_t longest = std::size_t(std::max(w, h));
   for (const Direction& d : directions(params.directions)) {

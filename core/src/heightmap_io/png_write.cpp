@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "heightmap_io/heightmap_io_internal.h"
+#include "krajina/core/file_io.h"
 #include "heightmap_io/png_format.h"
 #include "krajina/core/heightmap_io.h"
 
@@ -183,13 +184,20 @@ Status saveHeightmapPng16(const std::string& path, const Heightfield& field) {
     }
   }
 
+  if (auto st = checkOutputPath(path); !st) return st;
   namespace fs = std::filesystem;
+  // Write beside the target and rename over it, so a failed write never leaves a half file under its name.
+  // checkOutputPath has refused directories, FIFOs and devices (the rename would replace them).
   const std::string temp = path + ".krajina-tmp";
   Status written = Ok{};
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     if (!out) return fileError(path, "cannot open '" + temp + "' for writing");
     written = writePng(out, path, field, lo, hi);
+    if (written) {
+      out.close();
+      if (!out) written = fileError(path, "write failed (disk full?)");
+    }
   }
   std::error_code ec;
   if (written) {

@@ -7,7 +7,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string_view>
 #include <vector>
+
+#include "krajina/core/result.h"
 
 namespace krajina {
 
@@ -32,7 +35,7 @@ class Heightfield {
   // Clamped to the border.
   float atClamped(int i, int j) const;
 
-  // World x/z in metres; outside the grid the border is extended.
+  // World x/z in metres; outside the grid the border is extended (NaN coordinates read sample 0).
   float sampleNearest(float x_m, float z_m) const;
   float sampleBilinear(float x_m, float z_m) const;
 
@@ -54,5 +57,10 @@ class Heightfield {
   float max_m_ = 0.0f;
   std::vector<float> heights_;
 };
+
+// The range krajina's maths is built for: spacing in [1 mm, 100 km], every height finite and within ±1000 km
+// (Earth's relief spans ±11 km; the margin allows any vertical exaggeration), so extents, camera placement and
+// float positions stay finite. `source` names the terrain in the message.
+Status checkPhysicalRange(const Heightfield& field, std::string_view source);
 
 }  // namespace krajina

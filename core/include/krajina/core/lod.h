@@ -45,11 +45,16 @@ struct LodConfig {
   int blockSize = 33;  // vertices per block side, 2^n + 1: 17, 33, 65 or 129
 
   // CDLOD
-  int cdlodGridQuads = 32;      // quads per side of the shared node grid: 16..128, a power of two
+  int cdlodGridQuads = 64;  // quads per side of the shared node grid: 16..128, a power of two (64 meets 0.1 ms at 16385²)
   float cdlodMorphFraction = 0.3f;  // part of each LOD range over which vertices morph to the coarser level
 
   // nested rings (the thesis's method)
   int ringDuplicateVariant = 3;  // duplicate-vertex elimination: 0 none, 1, 2, 3, 12 (= 1+2), 13 (= 1+3)
+  // Ring extents (rings.h): from τ = ringErrorPx when > 0, else the smallest τ whose layout fits ringTriangles,
+  // and ringTriangles = 0 takes the thesis's own layout (6 levels of 32 steps, 39 552 triangles).
+  float ringErrorPx = 0.0f;
+  int ringTriangles = 262144;
+  float ringProjectionScale_px = 935.3f;  // viewport height / (2·tan(fovY/2)) they assume: 1080 px at 60°
 };
 
 // A contiguous run of the method's static index buffer, drawn with a base vertex (glDrawElementsBaseVertex: the

@@ -1,0 +1,381 @@
+// `krajina bake`: the CPU bakes of issue 4 for one sun — normal map, sky visibility, shadow height and sun
+// visibility, light map — written as images (normals.png, light.png, ao.png) and a float map
+// (shadow-height.pfm).
+// `krajina bench bake`: per map, the median time at 1025² and 4097² (or one given size / heightmap), a memcpy
+// of the bytes the map writes in the same run (the floor), their ratio, and the thesis's time on its E5200.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "app.h"
+#include "krajina/core/light_map.h"
+#include "krajina/core/normal_map.h"
+#include "krajina/core/shadow_height.h"
+#include "krajina/core/sky_gradient.h"
+#include "krajina/core/sky_visibility.h"
+#include "krajina/core/sun.h"
+
+namespace krajina::app {
+namespace {
+
+// ---------------------------------------------------------------------------------------------------------------
+// Options shared by the two commands
+
+struct BakeParams {
+  std::optional<double> sun_azimuth_deg, sun_elevation_deg;
+  std::string method = "exact";
+  float plasticity = 1.0f;
+  double sun_radius_deg = 0.2665;
+  int march_samples = 64;
+  float march_step_texels = 2.0f;
+  int ao_directions = 16;
+  bool no_ao = false;
+  int threads = 0;
+};
+
+void addBakeParams(CLI::App& cmd, BakeParams& p) {
+  cmd.add_option("--sun-azimuth", p.sun_azimuth_deg,
+                 "Sun azimuth in degrees from north, eastward (default: settings)");
+  cmd.add_option("--sun-elevation", p.sun_elevation_deg, "Sun elevation in degrees (default: settings)")
+      ->check(CLI::Range(-90.0, 90.0));
+  cmd.add_option("--method", p.method, "Shadow height: exact (running maximum) or march (the thesis's)")
+      ->check(CLI::IsMember({"exact", "march"}))
+      ->default_val("exact");
+  cmd.add_option("--plasticity", p.plasticity, "Normal map relief exaggeration (1 = true normals)")
+      ->default_val(1.0f);
+  cmd.add_option("--sun-radius", p.sun_radius_deg,
+                 "Sun's angular radius for the soft shadow, degrees (0..45)")
+      ->default_val(0.2665);
+  cmd.add_option("--march-samples", p.march_samples, "Thesis march: samples per texel")->default_val(64);
+  cmd.add_option("--march-step", p.march_step_texels, "Thesis march: texels between samples")
+      ->default_val(2.0f);
+  cmd.add_option("--ao-directions", p.ao_directions, "Sky visibility: 8 or 16 horizon directions")
+      ->check(CLI::IsMember({8, 16}))
+      ->default_val(16);
+  cmd.add_flag("--no-ao", p.no_ao,
+               "Skip sky visibility (ao.png; the light map's ambient is then unoccluded)");
+  cmd.add_option("--threads", p.threads, "Threads (0 = all cores)")->default_val(0);
+}
+
+struct Sun {
+  double azimuth_deg, elevation_deg;
+};
+
+Sun resolveSun(const AppContext& app, const BakeParams& p) {
+  const Sun sun{p.sun_azimuth_deg.value_or(app.settings.sun.azimuth_deg),
+                p.sun_elevation_deg.value_or(app.settings.sun.elevation_deg)};
+  if (!std::isfinite(sun.azimuth_deg)) throw UsageError("--sun-azimuth: must be finite");
+  if (!std::isfinite(sun.elevation_deg) || std::abs(sun.elevation_deg) > 90.0)
+    throw UsageError("--sun-elevation: expected -90..90 degrees");
+  return sun;
+}
+
+void checkParams(const BakeParams& p) {
+  if (!std::isfinite(p.plasticity) || !(p.plasticity > 0.0f))
+    throw UsageError(fmt::format("--plasticity: expected a positive number, got {}", p.plasticity));
+  if (!std::isfinite(p.sun_radius_deg) || p.sun_radius_deg < 0.0 || p.sun_radius_deg > 45.0)
+    throw UsageError(fmt::format("--sun-radius: expected 0..45 degrees, got {}", p.sun_radius_deg));
+  if (p.march_samples < 1)
+    throw UsageError(fmt::format("--march-samples: expected >= 1, got {}", p.march_samples));
+  if (!std::isfinite(p.march_step_texels) || !(p.march_step_texels > 0.0f))
+    throw UsageError(fmt::format("--march-step: expected a positive number, got {}", p.march_step_texels));
+  if (p.threads < 0) throw UsageError(fmt::format("--threads: expected >= 0, got {}", p.threads));
+}
+
+SunShadowParams shadowParams(const Sun& sun, const BakeParams& p) {
+  SunShadowParams s;
+  s.sunAzimuth_deg = sun.azimuth_deg;
+  s.sunElevation_deg = sun.elevation_deg;
+  s.sunAngularRadius_deg = p.sun_radius_deg;
+  s.threads = p.threads;
+  return s;
+}
+
+// The light of the foundation's sky for this sun (sky_gradient.h), Phong with a matte surface.
+LightMapParams lightParams(const Sun& sun, int threads) {
+  LightMapParams l;
+  l.sunDirection = directionFromAngles(sun.azimuth_deg, sun.elevation_deg);
+  const SkyGradient sky = skyGradientForSun(l.sunDirection);
+  l.sunColor = sky.sunColor;
+  l.ambientColor = sky.ambient;
+  l.threads = threads;
+  return l;
+}
+
+Status computeShadows(const Heightfield& field, const SunShadowParams& s, const BakeParams& p,
+                      const SunShadowMaps& maps) {
+  if (p.method == "march")
+    return computeSunShadowsMarch(field, s, {p.march_samples, p.march_step_texels}, maps);
+  return computeSunShadows(field, s, maps);
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// krajina bake
+
+// Portable float map: "Pf", width height, −1 (little endian), then rows bottom to top. Our row 0 is the
+// northern edge, so it is written last and a PFM viewer shows north up.
+void writePfm(const std::string& path, const Heightfield& field, const std::vector<float>& values) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw UsageError(fmt::format("{}: cannot open for writing", path));
+  out << "Pf\n" << field.width() << " " << field.height() << "\n-1\n";
+  const std::size_t w = std::size_t(field.width());
+  std::vector<char> row(w * 4);
+  for (int j = field.height() - 1; j >= 0; --j) {
+    for (std::size_t i = 0; i < w; ++i) {
+      std::uint32_t bits;
+      std::memcpy(&bits, &values[std::size_t(j) * w + i], 4);
+      for (int b = 0; b < 4; ++b)
+        row[i * 4 + std::size_t(b)] = char((bits >> (8 * b)) & 0xFFu);  // little endian
+    }
+    out.write(row.data(), std::streamsize(row.size()));
+  }
+  if (!out) throw UsageError(fmt::format("{}: write failed", path));
+}
+
+std::uint8_t unitToByte(float v) {
+  return std::uint8_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+}
+
+void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p,
+             const std::string& out_dir) {
+  app.loadSettings();
+  checkParams(p);
+  const Sun sun = resolveSun(app, p);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec || !std::filesystem::is_directory(out_dir))
+    throw UsageError(fmt::format("{}: cannot create the output directory ({})", out_dir, ec.message()));
+  auto field = loadTerrain(app, terrain);
+  const std::size_t n = field->sampleCount();
+  const int w = field->width(), h = field->height();
+  const auto path = [&](const char* name) {
+    return (std::filesystem::path(out_dir) / name).string();
+  };
+  const auto report = [&](const char* what, double ms, std::size_t bytes) {
+    if (!app.quiet) fmt::print("  {:<28} {:8.2f} ms  {:7.1f} MB\n", what, ms, double(bytes) / 1e6);
+  };
+  if (!app.quiet)
+    fmt::print("bake: {}x{} samples, sun azimuth {}°, elevation {}°, shadow method {}\n", w, h,
+               sun.azimuth_deg, sun.elevation_deg, p.method);
+
+  std::vector<PackedNormal> normals(n);
+  auto t0 = std::chrono::steady_clock::now();
+  computeNormalMap(*field, {p.plasticity, p.threads}, normals);
+  report("normal map", msSince(t0), n * sizeof(PackedNormal));
+
+  std::vector<float> sky;
+  if (!p.no_ao) {
+    sky.resize(n);
+    t0 = std::chrono::steady_clock::now();
+    computeSkyVisibility(*field, {p.ao_directions, p.threads}, sky);
+    report("sky visibility", msSince(t0), n * sizeof(float));
+  }
+
+  std::vector<float> shadow(n), sun_visibility(n);
+  t0 = std::chrono::steady_clock::now();
+  if (auto st = computeShadows(*field, shadowParams(sun, p), p, {shadow, sun_visibility}); !st)
+    throw UsageError(st.error().message);
+  report("shadow height + visibility", msSince(t0), 2 * n * sizeof(float));
+
+  std::vector<std::uint32_t> light(n);
+  t0 = std::chrono::steady_clock::now();
+  computeLightMap(normals, sun_visibility, sky, lightParams(sun, p.threads), light);
+  report("light map", msSince(t0), n * sizeof(std::uint32_t));
+
+  std::vector<std::uint8_t> rgb(n * 3);
+  for (std::size_t k = 0; k < n;
+       ++k) {  // normal (x, y, z) in [−1, 1] → RGB, y up: flat ground is (128, 255, 128)
+    const glm::vec3 v = unpackNormal(normals[k]);
+    for (int c = 0; c < 3; ++c) rgb[3 * k + std::size_t(c)] = unitToByte(0.5f * v[c] + 0.5f);
+  }
+  writePngRgb(path("normals.png"), w, h, rgb);
+  for (std::size_t k = 0; k < n; ++k) {
+    rgb[3 * k] = lightRed(light[k]);
+    rgb[3 * k + 1] = lightGreen(light[k]);
+    rgb[3 * k + 2] = lightBlue(light[k]);
+  }
+  writePngRgb(path("light.png"), w, h, rgb);
+  writePfm(path("shadow-height.pfm"), *field, shadow);
+  if (!p.no_ao) {
+    for (std::size_t k = 0; k < n; ++k) rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = unitToByte(sky[k]);
+    writePngRgb(path("ao.png"), w, h, rgb);
+  }
+  if (!app.quiet) {
+    std::size_t lit = 0;
+    for (std::size_t k = 0; k < n; ++k) lit += sun_visibility[k] >= 0.5f;
+    fmt::print("  {:.1f} % of the terrain in sunlight\n", 100.0 * double(lit) / double(n));
+    fmt::print("wrote normals.png, light.png, shadow-height.pfm{} in {}\n", p.no_ao ? "" : ", ao.png",
+               out_dir);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// krajina bench bake
+
+struct BenchOptions {
+  TerrainOptions terrain;
+  BakeParams params;
+  std::optional<int> size;
+  int repetitions = 11;
+};
+
+// The same landscape at another resolution: bilinear resampling of `base` (generating 4097² with erosion
+// would take minutes; the bakes' cost does not depend on the relief, sky visibility's a little).
+Heightfield resampled(const Heightfield& base, int size) {
+  const float scale_x = float(base.width() - 1) / float(size - 1);
+  const float scale_z = float(base.height() - 1) / float(size - 1);
+  Heightfield f(size, size, base.spacing() * scale_x);
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i < size; ++i)
+      f.at(i, j) =
+          base.sampleBilinear(float(i) * scale_x * base.spacing(), float(j) * scale_z * base.spacing());
+  f.updateRange();
+  return f;
+}
+
+struct Row {
+  std::string map;
+  std::size_t bytes = 0;  // written per run
+  double median_ms = 0, memcpy_ms = 0;
+  double thesis_ms = 0;  // 0: the thesis did not measure it
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Runs `bake` and a memcpy of `bytes` alternately, so both see the same machine state; one warm-up each.
+Row measure(const std::string& map, std::size_t bytes, double thesis_ms, int repetitions,
+            const std::function<void()>& bake) {
+  std::vector<char> src(bytes, 1), dst(bytes, 2);
+  std::vector<double> bake_ms, copy_ms;
+  for (int r = -1; r < repetitions; ++r) {
+    auto t0 = std::chrono::steady_clock::now();
+    bake();
+    const double b = msSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    std::memcpy(dst.data(), src.data(), bytes);
+    const double c = msSince(t0);
+    if (dst[bytes / 2] != 1) throw InternalError("memcpy check");
+    if (r < 0) continue;
+    bake_ms.push_back(b);
+    copy_ms.push_back(c);
+  }
+  return {map, bytes, median(bake_ms), median(copy_ms), thesis_ms};
+}
+
+void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, const Sun& sun) {
+  const std::size_t n = field.sampleCount();
+  const bool thesis_size = field.width() == 1025 && field.height() == 1025;
+  const auto thesis = [&](double ms) {
+    return thesis_size ? ms : 0.0;
+  };
+  std::vector<PackedNormal> normals(n);
+  std::vector<float> shadow(n), visibility(n), sky(n);
+  std::vector<std::uint32_t> light(n);
+  const SunShadowParams sp = shadowParams(sun, p);
+  const LightMapParams lp = lightParams(sun, p.threads);
+  computeNormalMap(field, {p.plasticity, p.threads}, normals);
+  (void)computeSunShadows(field, sp, {shadow, visibility});
+  const auto check = [](Status st) {
+    if (!st) throw UsageError(st.error().message);
+  };
+
+  std::vector<Row> rows;
+  rows.push_back(measure("normal map", n * 4, thesis(351), repetitions, [&] {
+    computeNormalMap(field, {p.plasticity, p.threads}, normals);
+  }));
+  rows.push_back(measure("light map", n * 4, thesis(127), repetitions,
+                         [&] { computeLightMap(normals, visibility, {}, lp, light); }));
+  rows.push_back(measure("shadow height (exact)", n * 4, thesis(184), repetitions, [&] {
+    check(computeSunShadows(field, sp, {shadow, {}}));
+  }));
+  rows.push_back(measure("shadow height + soft (exact)", n * 8, 0, repetitions, [&] {
+    check(computeSunShadows(field, sp, {shadow, visibility}));
+  }));
+  rows.push_back(measure("relight: soft shadow + light", n * 12, 0, repetitions, [&] {
+    check(computeSunShadows(field, sp, {shadow, visibility}));
+    computeLightMap(normals, visibility, {}, lp, light);
+  }));
+  // The thesis's march and sky visibility are tens to thousands of times slower; fewer runs.
+  const int slow = std::max(1, std::min(repetitions, field.width() > 2048 ? 1 : 3));
+  rows.push_back(measure(
+      fmt::format("shadow height (march {}x{})", p.march_samples, p.march_step_texels), n * 4, thesis(184),
+      slow, [&] {
+        check(computeSunShadowsMarch(field, sp, {p.march_samples, p.march_step_texels}, {shadow, {}}));
+      }));
+  rows.push_back(measure(fmt::format("sky visibility ({} dirs)", p.ao_directions), n * 4, 0, slow, [&] {
+    computeSkyVisibility(field, {p.ao_directions, p.threads}, sky);
+  }));
+
+  fmt::print("\n{}x{} samples, sun azimuth {}°, elevation {}°, {} runs (median)\n", field.width(),
+             field.height(), sun.azimuth_deg, sun.elevation_deg, repetitions);
+  fmt::print("  {:<32} {:>9} {:>10} {:>11} {:>7} {:>16}\n", "map", "MB out", "median ms", "memcpy ms",
+             "ratio", "thesis ms (E5200)");
+  for (const Row& r : rows) {
+    const std::string thesis_col =
+        r.thesis_ms > 0 ? fmt::format("{:.0f} ({:.0f}x)", r.thesis_ms, r.thesis_ms / r.median_ms) : "-";
+    fmt::print("  {:<32} {:>9.1f} {:>10.3f} {:>11.3f} {:>7.2f} {:>16}\n", r.map, double(r.bytes) / 1e6,
+               r.median_ms, r.memcpy_ms, r.median_ms / r.memcpy_ms, thesis_col);
+  }
+}
+
+}  // namespace
+
+void registerBake(CLI::App& root, AppContext& app) {
+  auto terrain = std::make_shared<TerrainOptions>();
+  auto params = std::make_shared<BakeParams>();
+  auto out_dir = std::make_shared<std::string>();
+  CLI::App* cmd = root.add_subcommand(
+      "bake", "Bake the normal map, shadow height, sun and sky visibility and the light map for one sun");
+  addTerrainOptions(*cmd, *terrain);
+  cmd->add_option("--out-dir", *out_dir, "Directory for normals.png, light.png, shadow-height.pfm, ao.png")
+      ->required();
+  addBakeParams(*cmd, *params);
+  cmd->callback([&app, terrain, params, out_dir] { runBake(app, *terrain, *params, *out_dir); });
+}
+
+void registerBenchBake(CLI::App& bench, AppContext& app) {
+  auto opt = std::make_shared<BenchOptions>();
+  CLI::App* cmd = bench.add_subcommand(
+      "bake",
+      "Time the bakes at 1025² and 4097² (or one size or heightmap) against a memcpy of their output");
+  addTerrainOptions(*cmd, opt->terrain);
+  cmd->add_option("--size", opt->size, "Only this size (the built-in landscape, resampled)");
+  cmd->add_option("--repetitions", opt->repetitions, "Runs per map (median)")->default_val(11);
+  addBakeParams(*cmd, opt->params);
+  cmd->callback([&app, opt] {
+    app.loadSettings();
+    checkParams(opt->params);
+    if (opt->repetitions < 1) throw UsageError("--repetitions: expected >= 1");
+    if (opt->size && (*opt->size < 17 || *opt->size > 16385))
+      throw UsageError(fmt::format("--size: expected 17..16385, got {}", *opt->size));
+    const Sun sun = resolveSun(app, opt->params);
+    if (!opt->terrain.path.empty()) {  // a heightmap: its own size only
+      benchOne(*loadTerrain(app, opt->terrain), opt->params, opt->repetitions, sun);
+      return;
+    }
+    auto base = loadTerrain(app, opt->terrain);  // the built-in landscape
+    std::vector<int> sizes = opt->size ? std::vector<int>{*opt->size} : std::vector<int>{1025, 4097};
+    for (const int size : sizes) {
+      if (size == base->width() && size == base->height())
+        benchOne(*base, opt->params, opt->repetitions, sun);
+      else
+        benchOne(resampled(*base, size), opt->params, opt->repetitions, sun);
+    }
+  });
+}
+
+}  // namespace krajina::app

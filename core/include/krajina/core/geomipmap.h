@@ -1,0 +1,191 @@
+// Geo-MipMapping: W. de Boer, "Fast Terrain Rendering Using Geometrical MipMapping" (2000); the thesis's
+// section on it, equations 1–6.
+//
+// Blocks. The terrain is cut into square blocks of (2^n + 1)² samples (LodConfig::blockSize 17, 33, 65, 129;
+// side S = 2^n quads), neighbours sharing their edge samples. Level L of a block keeps the samples whose
+// block-local coordinates are multiples of 2^L (level 0 = every sample, level n = the four corners). A
+// terrain whose size is not k·S + 1 gets narrower blocks in its last column / row (S × r quads, r < S): they
+// are real blocks with their own index patterns, limited to the levels whose step divides r (a 1000² map has
+// a last column and row 7 quads wide that stay at level 0). Nothing is refused for its size.
+//
+// Triangulation. Every level-L cell (2^L quads square) is split by one diagonal, "union jack" style: cell
+// (cx, cz) of its block uses the diagonal NW–SE when cx + cz is even and NE–SW when odd, except that the
+// four corner cells of a block use the diagonal towards the block's centre. The cells of level L therefore
+// refine the triangles of level L + 1 — what geomorphing needs (below).
+//
+// Error and distances (eq. 1–4). δ_L of a block = the largest |h − S_L| over its samples, S_L the level-L
+// surface. For a sample dropped exactly at level L this is de Boer's difference between the vertex and the
+// average of the two vertices it lay between; the samples dropped at finer levels are measured against the
+// same surface, so δ_L bounds the drawn error (de Boer's per-level maximum alone does not: errors of
+// successive levels add). δ is made monotonic (running maximum over levels ≤ L). Then
+//     D_L = |δ_L| · C,  C = A / T,  A = n / |t|,  T = 2·τ / v_res                        (eq. 1–4)
+// with n the near-plane distance, t the top of the near plane (t = n·tan(fovY/2), so A = 1 / tan(fovY/2))
+// and v_res the viewport height in pixels: the distance at which an error δ projects to τ pixels. The D_L
+// are recomputed when τ, the viewport height or the field of view change, not per frame. Level L may be
+// used at camera distances d ≥ D_L; the comparisons are squared (d² ≥ D_L²). For geomorphing the switch
+// distances are spread to D'_L = max(D_L, 1.1·D'_{L−1}), so every level has a morph range to morph over.
+// d is the 3-D distance from the camera to the nearest point of the block's bounding box (min/max height):
+// no sample of the block is nearer, so its projected error is ≤ τ along the view axis.
+//
+// Continuous level and neighbours. Each block gets λ = L + t, t = (d − D'_L) / (D'_{L+1} − D'_L) (eq. 5,
+// one square root per block for it), capped at its coarsest level. A pass then lowers coarser blocks so that
+// every two edge neighbours have |λ_a − λ_b| ≤ 1 (λ_b = min over blocks c of λ_c + grid distance; the two
+// sweeps of an L1 distance transform): neighbours are at most one level apart, the result does not depend on
+// culling, and λ stays continuous in the camera position, so nothing pops.
+//
+// Crack fixing. The FINER block adapts its edge to a coarser neighbour: for each level and each combination
+// of edges that border a coarser block (16), one index pattern is precomputed; on such an edge the block's
+// row of cells is replaced by fans onto every second edge vertex. Patterns are in block-local vertex
+// numbering with row stride = the heightfield width, so one static vertex buffer of ALL samples serves every
+// block through DrawRange::baseVertex.
+//
+// Geomorphing (eq. 5–6). A vertex that the next coarser level drops moves, as t goes 0 → 1, from its height
+// towards the level-(L+1) surface: v' = v − t·δv, δv = its height minus the average of its two neighbours at
+// that level (along the edge it lies on, or along the coarse cell's diagonal for a cell centre). A sample is
+// dropped at exactly one level (1 + min(ctz(i), ctz(j)) of its block-local coordinates (i, j)), so δv is one
+// float per sample: StaticMesh::morphDelta_m. At t = 1 a level-L block is exactly its level-(L+1) surface.
+// A vertex on a block edge is drawn by both blocks, so both must move it alike: an edge uses the level
+// λ_e = max(λ_a, λ_b) of its two blocks — coarser than the finer block's level exactly when it is stitched —
+// and its vertices morph with frac(λ_e), which both blocks put in their draw (quantized to 1/63, identically
+// on both sides; the interior uses the exact t).
+//
+// ---- The DrawList contract (what the GPU draws) ----
+// StaticMesh: positions[j·W + i] = (i·spacing, h(i, j), j·spacing) for every sample (W = heightfield width);
+// morphDelta_m[j·W + i] = δv (0 for samples no level drops); indices = all patterns.
+// One DrawRange per selected block: glDrawElementsBaseVertex(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT,
+// firstIndex·4, baseVertex), baseVertex = the block's north-west sample z0·W + x0; morph = t (exact);
+// level = a GeoMipDrawCode packed by encodeGeoMipDrawCode: bits 0–3 the level L, bits 4–7 the coarser-edge
+// mask (bit k: edge k = 0 N, 1 E, 2 S, 3 W is stitched to level L + 1), bits 8 + 6k .. 13 + 6k the edge-k
+// morph q_k in 0..63. Colour by LOD with (level & 15). The vertex shader, with S = blockSize − 1:
+//     uint local = uint(gl_VertexID - baseVertex);      // = the pattern's index value = j·W + i
+//     int i = int(local % W), j = int(local / W);
+//     uint L = code & 15u, coarser = (code >> 4) & 15u;
+//     int k = j == 0 ? 0 : i == S ? 1 : j == S ? 2 : i == 0 ? 3 : -1;   // block edge of the vertex, or none
+//     float m = k < 0 ? morph : float((code >> (8 + 6 * k)) & 63u) / 63.0;
+//     uint levelHere = k < 0 ? L : L + ((coarser >> k) & 1u);
+//     if (findLSB(uint(i | j)) != int(levelHere)) m = 0.0;               // only what level + 1 drops morphs
+//     vec3 world = vec3(position.x, position.y - m * morphDelta, position.z);   // then − camera position
+// (gl_VertexID includes the base vertex; baseVertex reaches the shader as gl_BaseVertex
+// (ARB_shader_draw_parameters / GL 4.6) or a per-draw uniform.) Heights come from the vertex buffer, not a
+// texture. geoMipVertexMorph below is this formula in C++; drawnTriangles uses it.
+//
+// Memory: 16 B per sample (12 B position + 4 B δv) + ~(72 + 48·levels) B per block (1 per 1024 samples at
+// S = 32) + the patterns, independent of the terrain size: ≈ 128·S² indices per block shape (0.5 MB for
+// S = 32, 8 MB for S = 128).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "krajina/core/lod.h"
+
+namespace krajina {
+
+inline constexpr int kGeoMipMaxLevel = 7;  // 129-sample blocks: levels 0..7
+// The measured screen-space error stays within τ·(1 + this): block edges morph up to half a level ahead of
+// their blocks (see above), so an edge vertex can carry (1 − t')δ_L + t'δ_{L+1} with t' = min(1, 2t) at a
+// distance that allows only (1 − t)δ_L + tδ_{L+1}: at most 4/3 of τ where δ doubles per level.
+inline constexpr double kGeoMipMorphTolerance = 1.0 / 3.0;
+
+// Eq. 2–4: C = A / T, A = n / |t|, T = 2·τ / v_res. Multiply a block's δ by it for D (eq. 1).
+double geoMipDistanceFactor(double near_m, double nearTop_m, double errorPx, int viewportHeightPx);
+// How much more than on the view axis of a level camera a vertical error can cover anywhere on the screen:
+// sqrt(1 + t²)·sqrt(1 + t²(1 + aspect²)), t = tan(fovY/2) (the camera's pitch; the distance to a screen
+// corner against its depth). 1.78 for 60° at 16:9. The switch distances are D_L times it.
+double geoMipOffAxisFactor(double tan_half_fov_y, double aspect);
+
+// DrawRange::level of a geomipmap draw.
+struct GeoMipDrawCode {
+  std::uint32_t level = 0;                   // 0..7, 0 = finest
+  std::uint32_t coarserEdges = 0;            // bit k: edge k (0 N, 1 E, 2 S, 3 W) stitched to level + 1
+  std::array<std::uint32_t, 4> edgeMorph{};  // 0..63: the morph of edge k's vertices, × 63
+};
+std::uint32_t encodeGeoMipDrawCode(const GeoMipDrawCode& code);
+GeoMipDrawCode decodeGeoMipDrawCode(std::uint32_t level_field);
+
+// The morph factor of one vertex in one draw: the header's shader formula. local_index = the pattern's index
+// value (j·width + i), width = the heightfield width, side = blockSize − 1.
+float geoMipVertexMorph(std::uint32_t level_field, float morph, std::uint32_t local_index,
+                        std::uint32_t width, std::uint32_t side);
+
+struct GeoMipBlock {
+  int x0 = 0, z0 = 0;                            // north-west sample
+  int quadsX = 0, quadsZ = 0;                    // blockSize − 1, less in the terrain's last column / row
+  int maxLevel = 0;                              // coarsest level: n, or what divides a narrower block
+  int shape = 0;                                 // pattern set: bit 0 narrower in x, bit 1 narrower in z
+  glm::vec3 lo{0.0f}, hi{0.0f};                  // bounding box, world metres
+  std::array<int, 4> neighbour{-1, -1, -1, -1};  // block index across edge N, E, S, W; −1 at the border
+  std::array<float, kGeoMipMaxLevel + 1> delta_m{};  // δ_L (monotonic), δ_0 = 0
+};
+
+class GeoMipMapLod final : public LodMethod {
+ public:
+  std::string_view name() const override { return "geomipmap"; }
+  // Errors: blockSize not 17, 33, 65 or 129; more than 16385² samples.
+  Status build(const Heightfield& field, const LodConfig& config) override;
+  void select(const View& view, float error_px, DrawList& out) override;
+  const StaticMesh* staticMesh() const override { return &mesh_; }
+  LodStats stats() const override { return stats_; }
+  void drawnTriangles(const View& view, const DrawList& list, TriangleMesh& out) const override;
+
+  // Introspection (tests, tools). Valid after build().
+  int blockQuads() const { return side_; }
+  int blocksX() const { return blocks_x_; }
+  int blocksZ() const { return blocks_z_; }
+  const std::vector<GeoMipBlock>& blocks() const { return blocks_; }
+  // For the τ and viewport of the last select(): D_L of eq. 1, and the switch distance D'_L used.
+  float minDistance_m(int block, int level) const { return dist_[std::size_t(block) * stride_ + level]; }
+  float switchDistance_m(int block, int level) const { return switch_[std::size_t(block) * stride_ + level]; }
+  // The continuous level λ = L + t of each block after the last selection (block index z·blocksX() + x).
+  std::span<const float> lambdas() const { return lambda_; }
+  // Draws every visible block at the given λ (capped at its coarsest level), after the neighbour pass: what
+  // select() does after computing λ from the distances. For tests of crack fixing and morphing.
+  void selectLevels(const View& view, std::span<const float> lambda, DrawList& out);
+
+ private:
+  static constexpr int kGroupBlocks = 8;  // culling groups of 8 x 8 blocks
+  // Groups around the visible ones whose levels are computed: the neighbour pass reaches 2·levels ≤ 14
+  // blocks (λ ≤ levels, 0.5 per block), ≤ 2 groups.
+  static constexpr int kGroupMargin = 2;
+  struct Rect {
+    int x0, z0, x1, z1;  // blocks [x0, x1) x [z0, z1)
+  };
+  struct Pattern {
+    std::uint32_t firstIndex = 0, indexCount = 0, vertexCount = 0;  // indexCount 0: not a valid combination
+  };
+  struct Group {
+    int x0, z0, x1, z1;  // blocks [x0, x1) x [z0, z1)
+    glm::vec3 lo, hi;
+  };
+  void updateDistances(const View& view, float error_px);
+  void limitNeighbourLevels();            // then (L, t) of every block from λ
+  void classifyGroups(const View& view);  // group_side_, group_active_, active_
+  void emit(const View& view, DrawList& out) const;
+  void emitBlock(std::size_t block, DrawList& out) const;
+
+  const Heightfield* field_ = nullptr;
+  int width_ = 0, side_ = 32, levels_ = 5, blocks_x_ = 0, blocks_z_ = 0;
+  std::size_t stride_ = 6;  // levels_ + 1: per-block entries of the distance tables
+  StaticMesh mesh_;
+  std::vector<GeoMipBlock> blocks_;
+  std::vector<float> boxes_;  // lo, hi per block
+  std::vector<Group> groups_;
+  int groups_x_ = 0;
+  std::vector<std::uint8_t> group_side_, group_active_;        // per frame
+  Rect active_{0, 0, 0, 0};                                    // blocks whose λ this frame computed
+  std::array<std::vector<Pattern>, 4> patterns_;               // [shape][level·16 + coarser-edge mask]
+  std::vector<float> dist_, switch_, switch_sq_;               // stride_ per block, for dist_key_
+  std::array<float, 4> dist_key_{-1.0f, -1.0f, -1.0f, -1.0f};  // τ, viewport height and width, fovY
+  std::vector<float> lambda_, morph_;
+  std::vector<std::uint8_t> level_;
+  LodStats stats_;
+};
+
+}  // namespace krajina

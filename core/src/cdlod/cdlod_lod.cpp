@@ -1,0 +1,290 @@
+// CDLOD (F. Strugar, "Continuous Distance-Dependent Level of Detail for Rendering Heightmaps", JGT 2009):
+// LOD ranges from the screen-space error, quadtree selection with frustum culling and partial nodes
+// (§2.2–2.3), the shared grid mesh and the CPU twin of the morphing vertex shader (§2.4). The formulas and
+// the reasoning behind the ranges are in krajina/core/cdlod.h.
+//
+// Sections: [ranges and morph] [vertex] [build] [select] [drawn triangles]
+#include "krajina/core/cdlod.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+
+#include "lod_methods.h"
+
+namespace krajina {
+namespace {
+
+constexpr float kMorphEndOfRange = 0.99f;  // morphEnd_L / R_L: float slack so boundary vertices reach k = 1
+constexpr float kDiagonalMargin = 1.01f;   // on D_L in R_L >= D_L / (1 − f)
+constexpr float kMorphSnap = 0.995f;       // k at or above it is 1: collapses complete exactly, no slivers
+// Morph band >= 2.1 × the 3-D spacing of neighbouring targets: their k differ by < 0.48 (+ the snap).
+constexpr double kBandPerTargetStep = 2.1;
+constexpr float kNoMorphStart_m = 1e30f, kNoMorphEnd_m = 2e30f;  // the top level: k = 0 at any distance
+constexpr int kMaxLevels = 32;
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+// ---- [ranges and morph] ---------------------------------------------------------------------------------
+
+float cdlodPixelsPerMetre(const View& view) {
+  const double t = std::tan(0.5 * double(view.fovY_rad));
+  const double aspect = double(view.viewportWidth_px) / double(view.viewportHeight_px);
+  const double off_axis = std::sqrt(1.0 + t * t) * std::sqrt(1.0 + t * t * (1.0 + aspect * aspect));
+  return float(0.5 * double(view.viewportHeight_px) / t * off_axis);
+}
+
+CdlodRanges cdlodRanges(std::span<const CdlodLevel> levels, float pixels_per_metre, float error_px,
+                        float morph_fraction) {
+  assert(!levels.empty());
+  const std::size_t count = levels.size();
+  const double f = morph_fraction, tau = std::max(error_px, 1e-4f);
+  double r0 = 0.0;
+  for (std::size_t l = 0; l + 1 < count; ++l) {
+    const double start_of_range = l == 0 ? 1.0 - f : 1.0 - 0.5 * f;  // morphStart_L / R_L
+    const double for_error = double(levels[l + 1].error_m) * pixels_per_metre / (tau * kMorphEndOfRange);
+    const double for_cracks = kDiagonalMargin * double(levels[l].nodeDiagonal_m) / (1.0 - f);
+    // Targets two quads apart (at most this far apart in 3-D) differ in k by at most 1/kBandPerTargetStep.
+    const double target_step = std::hypot(2.0 * double(levels[l].quad_m), double(levels[l + 1].rise_m));
+    const double for_folds = kBandPerTargetStep * target_step / (double(kMorphEndOfRange) - start_of_range);
+    r0 = std::max(r0, std::max({for_error, for_cracks, for_folds}) / std::ldexp(1.0, int(l)));
+  }
+  CdlodRanges r;
+  r.range_m.resize(count), r.morphStart_m.resize(count), r.morphEnd_m.resize(count);
+  for (std::size_t l = 0; l + 1 < count; ++l) {
+    const double range = r0 * std::ldexp(1.0, int(l)), previous = l == 0 ? 0.0 : 0.5 * range;
+    r.range_m[l] = float(range);
+    r.morphStart_m[l] = float(range - f * (range - previous));
+    r.morphEnd_m[l] = float(kMorphEndOfRange * range);
+  }
+  r.range_m[count - 1] = std::numeric_limits<float>::infinity();
+  r.morphStart_m[count - 1] = kNoMorphStart_m;
+  r.morphEnd_m[count - 1] = kNoMorphEnd_m;
+  return r;
+}
+
+float cdlodMorphK(float distance_m, float morph_start_m, float morph_end_m) {
+  const float k = std::clamp((distance_m - morph_start_m) / (morph_end_m - morph_start_m), 0.0f, 1.0f);
+  return k >= kMorphSnap ? 1.0f : k;
+}
+
+// ---- [vertex] -------------------------------------------------------------------------------------------
+
+glm::vec3 cdlodGridVertex(const Heightfield& field, const GridInstance& node, int grid_quads, int i, int j,
+                          const glm::vec3& camera_m, float* morph_k) {
+  const float q = node.size_m / float(grid_quads);
+  const float ex = field.extentX(), ez = field.extentZ();
+  const float fi = float(i), fj = float(j), odd_i = float(i & 1), odd_j = float(j & 1);
+  const float px = node.origin_m.x + fi * q, pz = node.origin_m.y + fj * q;
+  // The even vertex this one slides onto; a vertex on or beyond the terrain's edge stays on the edge.
+  const float tx = px >= ex ? ex : node.origin_m.x + (fi - odd_i) * q;
+  const float tz = pz >= ez ? ez : node.origin_m.y + (fj - odd_j) * q;
+  const float d = glm::length(glm::vec3(tx, field.sampleBilinear(tx, tz), tz) - camera_m);
+  const float k = cdlodMorphK(d, node.morphStart_m, node.morphEnd_m);
+  if (morph_k) *morph_k = k;
+  const float x = px >= ex ? ex : node.origin_m.x + (fi - odd_i * k) * q;
+  const float z = pz >= ez ? ez : node.origin_m.y + (fj - odd_j * k) * q;
+  return {x, field.sampleBilinear(x, z), z};
+}
+
+// ---- [build] --------------------------------------------------------------------------------------------
+
+Status CdlodLod::build(const Heightfield& field, const LodConfig& config) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = config.cdlodGridQuads;
+  if (n < 4 || n > 256 || !std::has_single_bit(unsigned(n)))
+    return Error{fmt::format("cdlod: cdlodGridQuads = {} is not a power of two in [4, 256]", n)};
+  if (!(config.cdlodMorphFraction >= 0.05f && config.cdlodMorphFraction <= 0.95f))
+    return Error{
+        fmt::format("cdlod: cdlodMorphFraction = {} is outside [0.05, 0.95]", config.cdlodMorphFraction)};
+  if (field.empty()) return Error{"cdlod: the heightfield is empty"};
+  field_ = &field;
+  grid_quads_ = n;
+  morph_fraction_ = config.cdlodMorphFraction;
+
+  tree_.build(field, n);
+  if (tree_.levelCount() > kMaxLevels) return Error{"cdlod: the terrain needs more than 32 quadtree levels"};
+  level_error_m_ = cdlodLevelErrors(field, tree_.levelCount());
+  const std::vector<float> rise = cdlodLevelRises(field, tree_.levelCount());
+  levels_.resize(std::size_t(tree_.levelCount()));
+  for (int l = 0; l < tree_.levelCount(); ++l) {
+    CdlodLevel& level = levels_[std::size_t(l)];
+    const double side = double(tree_.nodeQuads(l)) * field.spacing(), dh = tree_.maxHeightRange(l);
+    level.error_m = level_error_m_[std::size_t(l)];
+    level.nodeDiagonal_m = float(std::sqrt(2.0 * side * side + dh * dh));
+    level.quad_m = float(std::ldexp(double(field.spacing()), l));
+    level.rise_m = rise[std::size_t(l)];
+  }
+
+  // The shared grid, quadrant by quadrant (see the header for the layout).
+  mesh_ = {};
+  const auto side = std::uint32_t(n + 1);
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) mesh_.positions.emplace_back(float(i) / float(n), 0.0f, float(j) / float(n));
+  const int half = n / 2;
+  for (int quadrant = 0; quadrant < 4; ++quadrant) {
+    const int i0 = (quadrant & 1) * half, j0 = (quadrant >> 1) * half;
+    for (int j = j0; j < j0 + half; ++j)
+      for (int i = i0; i < i0 + half; ++i) {
+        const std::uint32_t a = std::uint32_t(j) * side + std::uint32_t(i), b = a + 1, c = a + side,
+                            d = c + 1;
+        mesh_.indices.insert(mesh_.indices.end(), {a, c, b, b, c, d});
+      }
+  }
+  for (std::uint32_t mask = 0; mask < 16; ++mask) {
+    std::uint32_t count = 0;
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        bool used = false;
+        for (int quadrant = 0; quadrant < 4; ++quadrant) {
+          const int i0 = (quadrant & 1) * half, j0 = (quadrant >> 1) * half;
+          used |= (mask >> quadrant & 1) && i >= i0 && i <= i0 + half && j >= j0 && j <= j0 + half;
+        }
+        count += used;
+      }
+    mask_vertices_[mask] = count;
+  }
+
+  stats_ = {};
+  stats_.vertices = mesh_.positions.size();
+  stats_.triangles = mesh_.indices.size() / 3;
+  stats_.meshBytes = mesh_.bytes() + tree_.bytes() + levels_.size() * sizeof(CdlodLevel);
+  stats_.buildMs = msSince(t0);
+  return Ok{};
+}
+
+CdlodRanges CdlodLod::ranges(const View& view, float error_px) const {
+  return cdlodRanges(levels_, cdlodPixelsPerMetre(view), error_px, morph_fraction_);
+}
+
+// ---- [select] -------------------------------------------------------------------------------------------
+
+struct CdlodLod::Frame {
+  glm::dvec3 camera{0.0};
+  const Frustum* frustum = nullptr;
+  double extentX = 0.0, extentZ = 0.0;
+  int top = 0;
+  std::uint32_t trianglesPerQuadrant = 0;
+  std::array<float, kMaxLevels> rangeSq{};
+  std::array<double, kMaxLevels> nodeSize_m{};
+};
+
+void CdlodLod::select(const View& view, float error_px, DrawList& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  out.clear();
+  if (!field_) return;
+  ranges_ = ranges(view, error_px);
+  Frame frame;
+  frame.camera = view.position_m;
+  frame.frustum = &view.frustumRelative;
+  frame.extentX = field_->extentX(), frame.extentZ = field_->extentZ();
+  frame.top = tree_.levelCount() - 1;
+  frame.trianglesPerQuadrant = std::uint32_t(grid_quads_ * grid_quads_ / 2);
+  for (int l = 0; l <= frame.top; ++l) {
+    const float r = ranges_.range_m[std::size_t(l)];
+    frame.rangeSq[std::size_t(l)] = r * r;
+    frame.nodeSize_m[std::size_t(l)] = double(tree_.nodeQuads(l)) * field_->spacing();
+  }
+  selectNode(frame, frame.top, 0, 0, !view.cull, out);
+  stats_.lastSelectMs = msSince(t0);
+}
+
+// Strugar's LODSelect. Returns false when the node lies beyond its range, so its parent draws that quadrant;
+// true when the node's area is taken care of (drawn here or deeper, or outside the frustum). The frustum test
+// comes first (Strugar tests the range first): a node outside the frustum needs no quadrant from its parent.
+bool CdlodLod::selectNode(const Frame& frame, int level, int x, int z, bool inside, DrawList& out) const {
+  const double size = frame.nodeSize_m[std::size_t(level)];
+  const double x0 = double(x) * size, z0 = double(z) * size;
+  const glm::dvec3& c = frame.camera;
+  const glm::vec3 lo(float(x0 - c.x), float(double(tree_.minHeight(level, x, z)) - c.y), float(z0 - c.z));
+  const glm::vec3 hi(float(std::min(x0 + size, frame.extentX) - c.x),
+                     float(double(tree_.maxHeight(level, x, z)) - c.y),
+                     float(std::min(z0 + size, frame.extentZ) - c.z));
+  if (!inside) {
+    bool all_in = true;
+    for (const glm::vec4& p : frame.frustum->planes) {
+      const glm::vec3 far_corner(p.x >= 0 ? hi.x : lo.x, p.y >= 0 ? hi.y : lo.y, p.z >= 0 ? hi.z : lo.z);
+      if (glm::dot(glm::vec3(p), far_corner) + p.w < 0.0f) return true;  // outside: nothing to draw
+      const glm::vec3 near_corner(p.x >= 0 ? lo.x : hi.x, p.y >= 0 ? lo.y : hi.y, p.z >= 0 ? lo.z : hi.z);
+      all_in &= glm::dot(glm::vec3(p), near_corner) + p.w >= 0.0f;
+    }
+    inside = all_in;  // the children need no test
+  }
+  // Squared distance from the camera (the origin here) to the box.
+  const glm::vec3 gap = glm::max(glm::max(lo, -hi), glm::vec3(0.0f));
+  const float distance_sq = glm::dot(gap, gap);
+  if (level < frame.top && distance_sq > frame.rangeSq[std::size_t(level)]) return false;
+
+  std::uint32_t mask = 0xF;
+  if (level > 0 && distance_sq <= frame.rangeSq[std::size_t(level - 1)]) {
+    mask = 0;
+    const int nx = tree_.nodesX(level - 1), nz = tree_.nodesZ(level - 1);
+    for (std::uint32_t quadrant = 0; quadrant < 4; ++quadrant) {
+      const int cx = 2 * x + int(quadrant & 1), cz = 2 * z + int(quadrant >> 1);
+      if (cx >= nx || cz >= nz) continue;  // beyond the terrain
+      if (!selectNode(frame, level - 1, cx, cz, inside, out)) mask |= 1u << quadrant;
+    }
+    if (mask == 0) return true;
+  }
+  GridInstance node;
+  node.origin_m = glm::vec2(float(x0), float(z0));
+  node.size_m = float(size);
+  node.level = std::uint32_t(level);
+  node.morphStart_m = ranges_.morphStart_m[std::size_t(level)];
+  node.morphEnd_m = ranges_.morphEnd_m[std::size_t(level)];
+  node.quadrantMask = mask;
+  out.instances.push_back(node);
+  out.triangles += std::uint64_t(std::popcount(mask)) * frame.trianglesPerQuadrant;
+  out.vertices += mask_vertices_[mask];
+  return true;
+}
+
+// ---- [drawn triangles] ----------------------------------------------------------------------------------
+
+void CdlodLod::drawnTriangles(const View& view, const DrawList& list, TriangleMesh& out) const {
+  if (!field_) return;
+  const int n = grid_quads_;
+  const glm::vec3 camera(view.position_m);
+  const std::uint32_t per_quadrant = std::uint32_t(mesh_.indices.size() / 4);
+  std::vector<std::uint32_t> slot(mesh_.positions.size());
+  for (const GridInstance& node : list.instances) {
+    std::fill(slot.begin(), slot.end(), UINT32_MAX);
+    auto vertex = [&](std::uint32_t v) {
+      if (slot[v] == UINT32_MAX) {
+        slot[v] = std::uint32_t(out.positions.size());
+        // Step 1 of the vertex formula: the grid indices from the shared mesh's position.
+        const int i = int(mesh_.positions[v].x * float(n)), j = int(mesh_.positions[v].z * float(n));
+        out.positions.push_back(cdlodGridVertex(*field_, node, n, i, j, camera));
+      }
+      return slot[v];
+    };
+    for (std::uint32_t quadrant = 0; quadrant < 4; ++quadrant) {
+      if (!(node.quadrantMask >> quadrant & 1)) continue;
+      for (std::uint32_t k = quadrant * per_quadrant; k < (quadrant + 1) * per_quadrant; k += 3) {
+        const std::uint32_t a = vertex(mesh_.indices[k]), b = vertex(mesh_.indices[k + 1]),
+                            c = vertex(mesh_.indices[k + 2]);
+        const auto& p = out.positions;
+        if (p[a] == p[b] || p[b] == p[c] || p[c] == p[a]) continue;  // collapsed: covers no pixel
+        out.indices.insert(out.indices.end(), {a, b, c});
+      }
+    }
+  }
+}
+
+std::unique_ptr<LodMethod> makeCdlodLod() {
+  return std::make_unique<CdlodLod>();
+}
+
+}  // namespace krajina
