@@ -75,6 +75,7 @@ void BM_BakeNormalMap(benchmark::State& state) {
   std::vector<PackedNormal> out = touched<PackedNormal>(f.sampleCount());
   NormalMapParams p;
   p.plasticity = 1.5f;
+  p.threads = int(state.range(1));
   for (auto _ : state) {
     computeNormalMap(f, p, out);
     benchmark::DoNotOptimize(out.data());
@@ -82,9 +83,8 @@ void BM_BakeNormalMap(benchmark::State& state) {
   setBytes(state, out.size() * sizeof(PackedNormal));
 }
 BENCHMARK(BM_BakeNormalMap)
-    ->ArgName("size")
-    ->Arg(1025)
-    ->Arg(4097)
+    ->ArgNames({"size", "threads"})
+    ->ArgsProduct({{1025, 4097}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -99,6 +99,7 @@ void BM_BakeLightMap(benchmark::State& state) {
   LightMapParams p;
   p.sunDirection = glm::vec3(0.6124f, 0.5f, 0.6124f);  // azimuth 135°, elevation 30°
   p.specularReflectance = state.range(1) ? 0.2f : 0.0f;
+  p.threads = int(state.range(2));
   for (auto _ : state) {
     computeLightMap(normals, sun, {}, p, out);
     benchmark::DoNotOptimize(out.data());
@@ -106,11 +107,8 @@ void BM_BakeLightMap(benchmark::State& state) {
   setBytes(state, out.size() * sizeof(std::uint32_t));
 }
 BENCHMARK(BM_BakeLightMap)
-    ->ArgNames({"size", "specular"})
-    ->Args({1025, 0})
-    ->Args({1025, 1})
-    ->Args({4097, 0})
-    ->Args({4097, 1})
+    ->ArgNames({"size", "specular", "threads"})
+    ->ArgsProduct({{1025, 4097}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -122,6 +120,7 @@ void BM_BakeShadowHeight(benchmark::State& state) {
   SunShadowParams p;
   p.sunAzimuth_deg = double(state.range(1));
   p.sunElevation_deg = 20.0;
+  p.threads = int(state.range(2));
   for (auto _ : state) {
     (void)computeSunShadows(f, p, {out, {}});
     benchmark::DoNotOptimize(out.data());
@@ -129,11 +128,8 @@ void BM_BakeShadowHeight(benchmark::State& state) {
   setBytes(state, out.size() * sizeof(float));
 }
 BENCHMARK(BM_BakeShadowHeight)
-    ->ArgNames({"size", "azimuth"})
-    ->Args({1025, 200})
-    ->Args({1025, 110})
-    ->Args({4097, 200})
-    ->Args({4097, 110})
+    ->ArgNames({"size", "azimuth", "threads"})
+    ->ArgsProduct({{1025, 4097}, {200, 110}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -144,6 +140,7 @@ void BM_BakeSunShadows(benchmark::State& state) {
   SunShadowParams p;
   p.sunAzimuth_deg = double(state.range(1));
   p.sunElevation_deg = 20.0;
+  p.threads = int(state.range(2));
   for (auto _ : state) {
     (void)computeSunShadows(f, p, {s, v});
     benchmark::DoNotOptimize(s.data());
@@ -151,11 +148,8 @@ void BM_BakeSunShadows(benchmark::State& state) {
   setBytes(state, 2 * s.size() * sizeof(float));
 }
 BENCHMARK(BM_BakeSunShadows)
-    ->ArgNames({"size", "azimuth"})
-    ->Args({1025, 200})
-    ->Args({1025, 110})
-    ->Args({4097, 200})
-    ->Args({4097, 110})
+    ->ArgNames({"size", "azimuth", "threads"})
+    ->ArgsProduct({{1025, 4097}, {200, 110}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

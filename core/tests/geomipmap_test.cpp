@@ -574,25 +574,41 @@ TEST(GeoMipMapTest, ASmallCameraStepMovesNoVertexFar) {
 
 TEST(GeoMipMapTest, CullingDrawsASubsetOfTheSameBlocks) {
   const Heightfield& f = landscape();
-  GeoMipMapLod m;
-  ASSERT_TRUE(m.build(f, blockConfig(33)).ok());
   Camera cam;
   cam.position_m = {1280.0, 600.0, 1280.0};  // the centre, looking north
   cam.pitch_deg = -20;
-  DrawList culled, all;
-  m.select(View::fromCamera(cam, 640, 360, true), 2.0f, culled);
-  m.select(View::fromCamera(cam, 640, 360, false), 2.0f, all);
-  EXPECT_GT(culled.ranges.size(), 0u);
-  EXPECT_LT(culled.ranges.size(), all.ranges.size() * 6 / 10);
-  EXPECT_EQ(all.ranges.size(), m.blocks().size());
-  // Levels do not depend on culling: each drawn block is drawn exactly as without culling.
-  std::map<std::int32_t, DrawRange> by_base;
-  for (const DrawRange& r : all.ranges) by_base[r.baseVertex] = r;
-  for (const DrawRange& r : culled.ranges) {
-    const DrawRange& o = by_base.at(r.baseVertex);
-    EXPECT_EQ(r.firstIndex, o.firstIndex);
-    EXPECT_EQ(r.level, o.level);
-    EXPECT_EQ(r.morph, o.morph);
+  std::mt19937 rng(99);
+  for (int block_size : {17, 33}) {
+    GeoMipMapLod m;
+    ASSERT_TRUE(m.build(f, blockConfig(block_size)).ok());
+    for (int n = 0; n < 12; ++n) {
+      DrawList culled, all;
+      m.select(View::fromCamera(cam, 640, 360, true), 2.0f, culled);
+      m.select(View::fromCamera(cam, 640, 360, false), 2.0f, all);
+      EXPECT_EQ(all.ranges.size(), m.blocks().size());
+      if (n == 0) {
+        EXPECT_GT(culled.ranges.size(), 0u);
+        EXPECT_LT(culled.ranges.size(), all.ranges.size() * 6 / 10);  // the southern half is behind
+      }
+      // Levels do not depend on culling (only blocks near the visible ones get their levels computed, and
+      // that must not matter): each drawn block is drawn exactly as without culling.
+      std::map<std::int32_t, DrawRange> by_base;
+      for (const DrawRange& r : all.ranges) by_base[r.baseVertex] = r;
+      for (const DrawRange& r : culled.ranges) {
+        const DrawRange& o = by_base.at(r.baseVertex);
+        EXPECT_EQ(r.firstIndex, o.firstIndex);
+        EXPECT_EQ(r.level, o.level);
+        EXPECT_EQ(r.morph, o.morph);
+      }
+      cam = randomCamera(f, rng);
+      if (n == 5) {
+        // Just east of the boundary between groups of 8 x 8 17-blocks (1280 m), low, looking east: the
+        // blocks right behind the camera are out of view but decide the levels of those in front of it.
+        cam.position_m = {1281.0, double(f.sampleBilinear(1281.0f, 600.0f)) + 2.0, 600.0};
+        cam.yaw_deg = 90.0;
+        cam.pitch_deg = 0.0;
+      }
+    }
   }
 }
 

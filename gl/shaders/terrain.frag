@@ -4,6 +4,9 @@
 
 #include "height.glsl"
 
+// Fraction of the sun's disc visible from the surface (core/shadow_height.h), one texel per sample.
+layout(binding = KRAJINA_TEX_SUN_VISIBILITY) uniform sampler2D u_sun_visibility;
+
 in vec3 v_world;
 flat in float v_level;
 out vec4 out_color;
@@ -46,7 +49,8 @@ void main() {
   // Sun as a directional light; the sky as a hemisphere light from above (the thesis's "second diffuse light
   // from straight above" keeps hills shaded at night).
   vec3 l = frame.sunDirection.xyz;
-  float n_dot_l = max(dot(n, l), 0.0);
+  float sun_visible = textureLod(u_sun_visibility, (sample_pos + 0.5) / frame.terrainParams.yz, 0.0).r;
+  float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
   vec3 sky_light = frame.ambientColor.rgb * (0.55 + 0.45 * n.y);
   vec3 lit = base * (frame.sunColor.rgb * n_dot_l + sky_light);
 

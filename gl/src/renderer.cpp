@@ -1,6 +1,7 @@
 #include "krajina/gl/renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -8,6 +9,7 @@
 
 #include "bindings.h"
 #include "frame_uniforms.h"
+#include "krajina/core/shadow_height.h"
 #include "krajina/core/sky_gradient.h"
 #include "krajina/gl/pipeline.h"
 #include "krajina/gl/shaders.h"
@@ -69,14 +71,47 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  r->gpu_bytes_ = std::size_t(vbytes + ibytes + morph_bytes) + field.bytes() + sizeof(FrameUniforms);
+  r->sun_visibility_texture_ = createTexture(GL_TEXTURE_2D);
+  const GLuint vis = r->sun_visibility_texture_.id();
+  glTextureStorage2D(vis, 1, GL_R32F, field.width(), field.height());
+  glTextureParameteri(vis, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(vis, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(vis, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(vis, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  r->sun_visibility_.assign(field.sampleCount(), 1.0f);  // until the first shadow update: all in sunlight
+  glTextureSubImage2D(vis, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT, r->sun_visibility_.data());
+  r->gpu_bytes_ = std::size_t(vbytes + ibytes + morph_bytes) + 2 * field.bytes() + sizeof(FrameUniforms);
 
   for (auto& pair : r->queries_)
     for (auto& q : pair) q = createQuery(GL_TIME_ELAPSED);
   return r;
 }
 
+double Renderer::updateShadows(const glm::vec3& sun) {
+  if (shadows_valid_ && sun == shadow_sun_) return 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  SunShadowParams params;
+  params.sunAzimuth_deg = std::atan2(double(sun.x), double(-sun.z)) * 180.0 / 3.14159265358979323846;
+  params.sunElevation_deg = std::asin(std::clamp(double(sun.y), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+  if (!computeSunShadows(*field_, params, {{}, sun_visibility_})) std::fill(sun_visibility_.begin(), sun_visibility_.end(), 1.0f);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(sun_visibility_texture_.id(), 0, 0, 0, field_->width(), field_->height(), GL_RED, GL_FLOAT,
+                      sun_visibility_.data());
+  shadow_sun_ = sun;
+  shadows_valid_ = true;
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool wait_for_timings) {
+  double shadow_ms = 0.0;
+  if (s.terrainShadows) {
+    shadow_ms = updateShadows(s.sunDirection);
+  } else if (shadows_valid_) {
+    std::fill(sun_visibility_.begin(), sun_visibility_.end(), 1.0f);
+    glTextureSubImage2D(sun_visibility_texture_.id(), 0, 0, 0, field_->width(), field_->height(), GL_RED,
+                        GL_FLOAT, sun_visibility_.data());
+    shadows_valid_ = false;
+  }
   const float aspect = float(s.width_px) / float(std::max(1, s.height_px));
   const SkyGradient sky = skyGradientForSun(s.sunDirection);
 
@@ -129,6 +164,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   applyPipeline(terrain_state);
   glUseProgram(terrain_program_.id());
   glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
+  glBindTextureUnit(KRAJINA_TEX_SUN_VISIBILITY, sun_visibility_texture_.id());
   glBindVertexArray(terrain_vao_.id());
   if (const GLsizei draws = buildDraws(list); draws > 0) {
     glBindBuffer(GL_DRAW_INDIRECT_BUFFER, commands_.id());
@@ -156,7 +192,9 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   glBindVertexArray(0);
   glUseProgram(0);
   if (wait_for_timings) collect(slot, true);
-  return last_timings_;
+  GpuTimings t = last_timings_;
+  t.shadowUpdate_ms = shadow_ms;
+  return t;
 }
 
 GLsizei Renderer::buildDraws(const DrawList& list) {

@@ -16,10 +16,16 @@
 // two lines; S = h + max(c, 0). The lines are split into bands that run in parallel; a band also carries the
 // line just below its first (computed twice), so no band reads another's state.
 //
+// Edges: a line entering the grid has nothing upstream and starts with the clearance of flat ground; texels
+// on the edge the lines enter through are lit (their way to the sun leaves the grid at once); texels on the
+// other edges take their one line inside the grid.
+//
 // Memory traffic: when the cross coordinate is the column (a z-dominant light, north or south) a band reads
 // and writes contiguous row segments and the loops vectorise. For an x-dominant light a step needs one sample
-// from each row, so a band copies tiles of 32 columns into column-major scratch, runs the same loops on them
-// and copies its texels back (two extra passes over L1/L2-resident tiles).
+// from each row, so a band copies tiles of 32 columns into column-major scratch (8×8 register transposes),
+// runs the same loops on them and copies its texels back; that costs about twice the z-dominant sweep. Both
+// prefetch the next rows by hand: the hardware prefetcher stops at 4 KB pages, and rows of 2^n + 1 floats put
+// one column of every row into the same few L1 sets.
 #include "krajina/core/shadow_height.h"
 
 #include <algorithm>
@@ -48,8 +54,8 @@ namespace {
 #define KRAJINA_IVDEP
 #endif
 
-constexpr float kNoTerrain =
-    -1e30f;  // a line's running maximum before it enters the grid (finite: 0 · it = 0)
+// A line's running maximum before it enters the grid; finite, so that 0 · it = 0.
+constexpr float kNoTerrain = -1e30f;
 
 // threads > 0: that many. 0: every core, but at least 65536 texels each: starting a thread costs tens of
 // microseconds, and on a busy machine a whole time slice.

@@ -162,7 +162,6 @@ Status GeoMipMapLod::build(const Heightfield& field, const LodConfig& config) {
   if (field.sampleCount() > kMaxSamples)
     return Error{fmt::format("geomipmap: {}x{} samples exceed its limit of 16385x16385 (16 B per sample)",
                              field.width(), field.height())};
-  field_ = &field;
   width_ = field.width();
   const int w = field.width(), h = field.height();
   const float sp = field.spacing();
@@ -240,6 +239,7 @@ Status GeoMipMapLod::build(const Heightfield& field, const LodConfig& config) {
   }
   groups_.clear();
   groups_x_ = (blocks_x_ + kGroupBlocks - 1) / kGroupBlocks;
+  group_margin_ = (int(std::ceil(float(levels_) / kMaxLevelGap)) + kGroupBlocks - 1) / kGroupBlocks;
   for (int gz = 0; gz < blocks_z_; gz += kGroupBlocks)
     for (int gx = 0; gx < blocks_x_; gx += kGroupBlocks) {
       Group g{gx,
@@ -354,9 +354,9 @@ void GeoMipMapLod::classifyGroups(const View& view) {
   for (std::size_t g = 0; g < groups_.size(); ++g)
     group_side_[g] = std::uint8_t(
         view.cull ? classify(view.frustumRelative, groups_[g].lo - eye, groups_[g].hi - eye) : Side::kInside);
-  // Active: within kGroupMargin groups of one not outside. A block of an active group's neighbour... the
-  // margin exceeds the reach of the neighbour pass (λ ≤ levels, kMaxLevelGap per block), so blocks beyond
-  // it cannot change the levels of visible blocks or their neighbours.
+  // Active: within group_margin_ groups of one not outside. The margin exceeds the reach of the neighbour
+  // pass (λ ≤ levels, kMaxLevelGap per block: 2·levels blocks), so blocks beyond it cannot change the levels
+  // of the visible blocks or of their neighbours.
   const int gx = groups_x_, gz = int(groups_.size()) / std::max(groups_x_, 1);
   int x0 = gx, x1 = -1, z0 = gz, z1 = -1;
   for (int z = 0; z < gz; ++z)
@@ -371,12 +371,12 @@ void GeoMipMapLod::classifyGroups(const View& view) {
   for (int z = 0; z < gz; ++z)
     for (int x = 0; x < gx; ++x) {
       if (group_side_[std::size_t(z) * gx + x] == std::uint8_t(Side::kOutside)) continue;
-      for (int dz = std::max(0, z - kGroupMargin); dz <= std::min(gz - 1, z + kGroupMargin); ++dz)
-        for (int dx = std::max(0, x - kGroupMargin); dx <= std::min(gx - 1, x + kGroupMargin); ++dx)
+      for (int dz = std::max(0, z - group_margin_); dz <= std::min(gz - 1, z + group_margin_); ++dz)
+        for (int dx = std::max(0, x - group_margin_); dx <= std::min(gx - 1, x + group_margin_); ++dx)
           group_active_[std::size_t(dz) * gx + dx] = 1;
     }
-  x0 = std::max(0, x0 - kGroupMargin), x1 = std::min(gx - 1, x1 + kGroupMargin);
-  z0 = std::max(0, z0 - kGroupMargin), z1 = std::min(gz - 1, z1 + kGroupMargin);
+  x0 = std::max(0, x0 - group_margin_), x1 = std::min(gx - 1, x1 + group_margin_);
+  z0 = std::max(0, z0 - group_margin_), z1 = std::min(gz - 1, z1 + group_margin_);
   active_ = {x0 * kGroupBlocks, z0 * kGroupBlocks, std::min((x1 + 1) * kGroupBlocks, blocks_x_),
              std::min((z1 + 1) * kGroupBlocks, blocks_z_)};
 }

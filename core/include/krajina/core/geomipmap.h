@@ -4,54 +4,62 @@
 // Blocks. The terrain is cut into square blocks of (2^n + 1)² samples (LodConfig::blockSize 17, 33, 65, 129;
 // side S = 2^n quads), neighbours sharing their edge samples. Level L of a block keeps the samples whose
 // block-local coordinates are multiples of 2^L (level 0 = every sample, level n = the four corners). A
-// terrain whose size is not k·S + 1 gets narrower blocks in its last column / row (S × r quads, r < S): they
-// are real blocks with their own index patterns, limited to the levels whose step divides r (a 1000² map has
-// a last column and row 7 quads wide that stay at level 0). Nothing is refused for its size.
+// terrain whose size is not k·S + 1 is not refused: its last column / row of blocks is narrower (r < S quads)
+// — real blocks with their own index patterns, limited to the levels whose step divides r (a 1000² map has a
+// last column and row 7 quads wide that stay at level 0; 1201² with S = 32 gets 16 quads, levels 0..4).
 //
-// Triangulation. Every level-L cell (2^L quads square) is split by one diagonal, "union jack" style: cell
-// (cx, cz) of its block uses the diagonal NW–SE when cx + cz is even and NE–SW when odd, except that the
-// four corner cells of a block use the diagonal towards the block's centre. The cells of level L therefore
-// refine the triangles of level L + 1 — what geomorphing needs (below).
+// Triangulation. Every level-L cell (2^L quads square) is split by one diagonal, "union jack": cell (cx, cz)
+// of its block uses NW–SE when cx + cz is even and NE–SW when odd (pointing at its parent cell's centre),
+// except that a block's four corner cells point at the block's centre. So level L refines the triangles of
+// level L + 1, which geomorphing needs.
 //
 // Error and distances (eq. 1–4). δ_L of a block = the largest |h − S_L| over its samples, S_L the level-L
-// surface. For a sample dropped exactly at level L this is de Boer's difference between the vertex and the
+// surface. For a sample dropped exactly at level L that is de Boer's difference between the vertex and the
 // average of the two vertices it lay between; the samples dropped at finer levels are measured against the
-// same surface, so δ_L bounds the drawn error (de Boer's per-level maximum alone does not: errors of
+// same surface, so δ_L bounds the drawn error (de Boer's per-level maximum alone does not: the errors of
 // successive levels add). δ is made monotonic (running maximum over levels ≤ L). Then
 //     D_L = |δ_L| · C,  C = A / T,  A = n / |t|,  T = 2·τ / v_res                        (eq. 1–4)
 // with n the near-plane distance, t the top of the near plane (t = n·tan(fovY/2), so A = 1 / tan(fovY/2))
-// and v_res the viewport height in pixels: the distance at which an error δ projects to τ pixels. The D_L
-// are recomputed when τ, the viewport height or the field of view change, not per frame. Level L may be
-// used at camera distances d ≥ D_L; the comparisons are squared (d² ≥ D_L²). For geomorphing the switch
-// distances are spread to D'_L = max(D_L, 1.1·D'_{L−1}), so every level has a morph range to morph over.
+// and v_res the viewport height in pixels: where an error δ covers τ pixels on the view axis of a level
+// camera (the thesis's assumption). Anywhere on the screen and at any pitch it can cover up to
+// geoMipOffAxisFactor (1.78 for 60° at 16:9) times more, so a level L is used from the switch distance
+// D'_L = max(k·D_L, 1.1·D'_{L−1}) on (the 1.1 keeps a morph range where δ does not grow; the same factor as
+// CDLOD's, so τ means the same for both). The D'_L are recomputed when τ or the viewport (size, field of
+// view) change, not per frame, and compared squared: level = the number of L ≥ 1 with d² ≥ D'_L².
 // d is the 3-D distance from the camera to the nearest point of the block's bounding box (min/max height):
-// no sample of the block is nearer, so its projected error is ≤ τ along the view axis.
+// no sample of the block is nearer, which the error bound needs.
 //
-// Continuous level and neighbours. Each block gets λ = L + t, t = (d − D'_L) / (D'_{L+1} − D'_L) (eq. 5,
-// one square root per block for it), capped at its coarsest level. A pass then lowers coarser blocks so that
-// every two edge neighbours have |λ_a − λ_b| ≤ 1 (λ_b = min over blocks c of λ_c + grid distance; the two
-// sweeps of an L1 distance transform): neighbours are at most one level apart, the result does not depend on
-// culling, and λ stays continuous in the camera position, so nothing pops.
+// Continuous level and neighbours. Each block gets λ = L + t, t = (d − D'_L) / (D'_{L+1} − D'_L) (eq. 5; the
+// one square root per block is for t), capped at its coarsest level. A pass then lowers coarser blocks until
+// edge neighbours differ by |λ_a − λ_b| ≤ 0.5 (λ_b = min over blocks c of λ_c + 0.5·grid distance: the two
+// sweeps of an L1 distance transform). So neighbours are at most one level apart, and λ stays continuous in
+// the camera position. Why 0.5 and not 1: see the edges below. Only blocks within reach of the pass (2n
+// blocks) of a visible 8 × 8 group are computed; the levels do not depend on culling.
 //
-// Crack fixing. The FINER block adapts its edge to a coarser neighbour: for each level and each combination
-// of edges that border a coarser block (16), one index pattern is precomputed; on such an edge the block's
-// row of cells is replaced by fans onto every second edge vertex. Patterns are in block-local vertex
-// numbering with row stride = the heightfield width, so one static vertex buffer of ALL samples serves every
-// block through DrawRange::baseVertex.
+// Crack fixing. The FINER block adapts its edge to a coarser neighbour: per block shape, level and
+// combination of edges that border a coarser block (16), one index pattern is precomputed; on such an edge
+// the block leaves out its level-L edge vertices, and the cells along it become fans onto every second edge
+// vertex (each inside one level-(L+1) triangle). Patterns are in block-local vertex numbering with row stride
+// = the heightfield width, so one static vertex buffer of ALL samples serves every block through
+// DrawRange::baseVertex.
 //
 // Geomorphing (eq. 5–6). A vertex that the next coarser level drops moves, as t goes 0 → 1, from its height
-// towards the level-(L+1) surface: v' = v − t·δv, δv = its height minus the average of its two neighbours at
-// that level (along the edge it lies on, or along the coarse cell's diagonal for a cell centre). A sample is
-// dropped at exactly one level (1 + min(ctz(i), ctz(j)) of its block-local coordinates (i, j)), so δv is one
-// float per sample: StaticMesh::morphDelta_m. At t = 1 a level-L block is exactly its level-(L+1) surface.
-// A vertex on a block edge is drawn by both blocks, so both must move it alike: an edge uses the level
-// λ_e = max(λ_a, λ_b) of its two blocks — coarser than the finer block's level exactly when it is stitched —
-// and its vertices morph with frac(λ_e), which both blocks put in their draw (quantized to 1/63, identically
-// on both sides; the interior uses the exact t).
+// to the level-(L+1) surface: v' = v − t·δv, δv = its height minus the average of its two neighbours at that
+// level (along the coarse cell edge it halves, or the coarse cell's diagonal for a cell centre). A sample is
+// dropped at exactly one level (1 + min(ctz(i), ctz(j)) of its block-local coordinates (i, j), the same in
+// both blocks of a shared edge), so δv is one float per sample: StaticMesh::morphDelta_m. At t = 1 a level-L
+// block is exactly its level-(L+1) surface.
+// Edges. A vertex on a block edge is drawn by both blocks, so both move it alike, with an edge morph both
+// compute the same way: 0 between blocks of different levels (the stitched edge is frozen), and
+// min(1, 2·min(t_a, t_b)) between blocks of the same level. Frozen stitched edges keep the finer block's
+// morph targets (static heights of its coarse neighbours) true; and with |λ_a − λ_b| ≤ 0.5 a block that
+// switches level always finds its same-level edges at morph 1 (the other block is at least half-way) and its
+// new stitched edges at 0, so nothing pops. The price: a same-level edge runs up to half a level ahead of its
+// blocks (kGeoMipMorphTolerance). Edge morphs are quantized to 1/63: steps of δv/63, a few % of τ on screen.
 //
 // ---- The DrawList contract (what the GPU draws) ----
 // StaticMesh: positions[j·W + i] = (i·spacing, h(i, j), j·spacing) for every sample (W = heightfield width);
-// morphDelta_m[j·W + i] = δv (0 for samples no level drops); indices = all patterns.
+// morphDelta_m[j·W + i] = δv (0 for block corners and samples no level drops); indices = all patterns.
 // One DrawRange per selected block: glDrawElementsBaseVertex(GL_TRIANGLES, indexCount, GL_UNSIGNED_INT,
 // firstIndex·4, baseVertex), baseVertex = the block's north-west sample z0·W + x0; morph = t (exact);
 // level = a GeoMipDrawCode packed by encodeGeoMipDrawCode: bits 0–3 the level L, bits 4–7 the coarser-edge
@@ -66,20 +74,19 @@
 //     if (findLSB(uint(i | j)) != int(levelHere)) m = 0.0;               // only what level + 1 drops morphs
 //     vec3 world = vec3(position.x, position.y - m * morphDelta, position.z);   // then − camera position
 // (gl_VertexID includes the base vertex; baseVertex reaches the shader as gl_BaseVertex
-// (ARB_shader_draw_parameters / GL 4.6) or a per-draw uniform.) Heights come from the vertex buffer, not a
+// (ARB_shader_draw_parameters / GL 4.6) or a per-draw uniform. A narrower last block's own outer edge,
+// i < S or j < S, counts as inside: only that block draws it.) Heights come from the vertex buffer, not a
 // texture. geoMipVertexMorph below is this formula in C++; drawnTriangles uses it.
 //
-// Memory: 16 B per sample (12 B position + 4 B δv) + ~(72 + 48·levels) B per block (1 per 1024 samples at
-// S = 32) + the patterns, independent of the terrain size: ≈ 128·S² indices per block shape (0.5 MB for
-// S = 32, 8 MB for S = 128).
+// Memory: 16 B per sample (12 B position + 4 B δv) + ~200 B per block (0.2 B per sample at S = 32) + the
+// patterns, whatever the terrain size: 0.12, 0.51, 2.1, 8.3 MB for S = 16, 32, 64, 128 (up to 4 times that
+// with narrower last blocks). 4097² at S = 32: 16.2 B per sample, 272 MB; 16385²: 4.3 GB.
 #pragma once
 
 #include <array>
 #include <cstdint>
-#include <memory>
 #include <span>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -143,7 +150,8 @@ class GeoMipMapLod final : public LodMethod {
   // For the τ and viewport of the last select(): D_L of eq. 1, and the switch distance D'_L used.
   float minDistance_m(int block, int level) const { return dist_[std::size_t(block) * stride_ + level]; }
   float switchDistance_m(int block, int level) const { return switch_[std::size_t(block) * stride_ + level]; }
-  // The continuous level λ = L + t of each block after the last selection (block index z·blocksX() + x).
+  // The continuous level λ = L + t of each block after the last selection (block index z·blocksX() + x); with
+  // culling, blocks beyond reach of every visible one hold their coarsest level instead.
   std::span<const float> lambdas() const { return lambda_; }
   // Draws every visible block at the given λ (capped at its coarsest level), after the neighbour pass: what
   // select() does after computing λ from the distances. For tests of crack fixing and morphing.
@@ -151,9 +159,6 @@ class GeoMipMapLod final : public LodMethod {
 
  private:
   static constexpr int kGroupBlocks = 8;  // culling groups of 8 x 8 blocks
-  // Groups around the visible ones whose levels are computed: the neighbour pass reaches 2·levels ≤ 14
-  // blocks (λ ≤ levels, 0.5 per block), ≤ 2 groups.
-  static constexpr int kGroupMargin = 2;
   struct Rect {
     int x0, z0, x1, z1;  // blocks [x0, x1) x [z0, z1)
   };
@@ -170,14 +175,13 @@ class GeoMipMapLod final : public LodMethod {
   void emit(const View& view, DrawList& out) const;
   void emitBlock(std::size_t block, DrawList& out) const;
 
-  const Heightfield* field_ = nullptr;
   int width_ = 0, side_ = 32, levels_ = 5, blocks_x_ = 0, blocks_z_ = 0;
   std::size_t stride_ = 6;  // levels_ + 1: per-block entries of the distance tables
   StaticMesh mesh_;
   std::vector<GeoMipBlock> blocks_;
   std::vector<float> boxes_;  // lo, hi per block
   std::vector<Group> groups_;
-  int groups_x_ = 0;
+  int groups_x_ = 0, group_margin_ = 2;  // groups around the visible ones whose levels are computed
   std::vector<std::uint8_t> group_side_, group_active_;        // per frame
   Rect active_{0, 0, 0, 0};                                    // blocks whose λ this frame computed
   std::array<std::vector<Pattern>, 4> patterns_;               // [shape][level·16 + coarser-edge mask]

@@ -29,6 +29,7 @@ struct FrameSettings {
   double fogDensity_per_m = 8e-5;            // at the terrain's mean height
   double exposure = 1.0;
   bool wireframe = false;
+  bool terrainShadows = true;            // shadows the terrain casts on itself (soft, from the sun's disc)
   bool colorByLevel = false;             // tint the terrain by each draw's LOD level
   bool drawSky = true;                   // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};            // linear, written as is
@@ -38,6 +39,7 @@ struct GpuTimings {
   double terrain_ms = 0.0;
   double sky_ms = 0.0;
   bool valid = false;  // false until a query's result arrived
+  double shadowUpdate_ms = 0.0;  // CPU: recomputing and uploading the sun-visibility map (0 when unchanged)
 };
 
 class Renderer {
@@ -66,6 +68,12 @@ class Renderer {
   std::size_t commands_capacity_ = 0, draw_data_capacity_ = 0;
   VertexArray terrain_vao_, empty_vao_;
   Texture height_texture_;
+  Texture sun_visibility_texture_;  // R32F, one texel per sample: fraction of the sun's disc visible
+  std::vector<float> sun_visibility_;
+  glm::vec3 shadow_sun_{0.0f};  // the sun direction sun_visibility_ was computed for
+  bool shadows_valid_ = false;
+  // Recomputes the sun-visibility map (core/shadow_height.h, exact running-maximum sweep) when the sun moved.
+  double updateShadows(const glm::vec3& sun_direction);
   std::size_t gpu_bytes_ = 0;
   static constexpr int kQueryRing = 4;
   std::array<std::array<Query, 2>, kQueryRing> queries_;

@@ -1,0 +1,77 @@
+// A ridge at low sun shades the valley behind it (issue 4): flat ground north of an east-west ridge, with the sun
+// low in the south, is clearly darker than the same flat ground south of it; with terrain shadows off, both sides
+// are lit alike.
+#include <cmath>
+#include <utility>
+
+#include <gtest/gtest.h>
+
+#include "gl_test_support.h"
+#include "krajina/core/lod.h"
+#include "krajina/core/sun.h"
+#include "krajina/gl/render_target.h"
+#include "krajina/gl/renderer.h"
+
+namespace krajina::gl {
+namespace {
+
+TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const int n = 129;
+  Heightfield field(n, n, 10.0f);  // 1.28 km square, flat at 0 with a 150 m ridge along z = 640 m
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const float dz = float(j - 64) / 4.0f;
+      field.at(i, j) = 150.0f * std::exp(-dz * dz);
+    }
+  field.updateRange();
+  auto method = makeLodMethod("reference");
+  ASSERT_TRUE((*method)->build(field, {}).ok());
+  auto renderer = Renderer::create(field, **method);
+  ASSERT_TRUE(renderer.ok()) << renderer.error().message;
+
+  FrameSettings fs;
+  fs.camera.position_m = {640.0, 1500.0, 640.0};
+  fs.camera.pitch_deg = -89.0;  // looking down, north at the top of the image
+  fs.width_px = 160;
+  fs.height_px = 160;
+  fs.fogDensity_per_m = 0.0;
+  fs.sunDirection = directionFromAngles(180.0, 12.0);  // low in the south
+  fs.sunColor = glm::vec3(3.0f);  // strong direct light, so its absence in the shadow is plain to measure
+  DrawList list;
+  (*method)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  RenderTarget target(fs.width_px, fs.height_px);
+
+  // Mean brightness of a band of flat ground: north of the ridge (image rows ~20%) and south (~80%).
+  auto bands = [&](bool shadows) {
+    fs.terrainShadows = shadows;
+    target.bind();
+    (*renderer)->render(fs, list, true);
+    const auto img = target.readRgb();
+    testing::saveForInspection(shadows ? "ridge_shadows" : "ridge_no_shadows", img, fs.width_px, fs.height_px);
+    auto mean = [&](int y0, int y1) {
+      double sum = 0;
+      int count = 0;
+      for (int y = y0; y < y1; ++y)
+        for (int x = 40; x < 120; ++x, ++count) {
+          const std::size_t k = (std::size_t(y) * fs.width_px + x) * 3;
+          sum += img[k] + img[k + 1] + img[k + 2];
+        }
+      return sum / count;
+    };
+    // The ridge's shadow at 12° reaches 150 m / tan 12° ≈ 700 m north of its crest (z = 640 m); the northern
+    // band, rows 25..35 % (z ≈ 320..450 m), lies inside it; the southern band is open to the sun.
+    return std::pair(mean(fs.height_px * 25 / 100, fs.height_px * 35 / 100),
+                     mean(fs.height_px * 70 / 100, fs.height_px * 80 / 100));
+  };
+  const auto [north_lit, south_lit] = bands(false);
+  const auto [north_shadowed, south_sunny] = bands(true);
+  EXPECT_NEAR(north_lit / south_lit, 1.0, 0.1);     // flat ground both sides, same light without shadows
+  EXPECT_NEAR(south_sunny / south_lit, 1.0, 0.03);  // the sunny side is untouched by shadowing
+  EXPECT_LT(north_shadowed, 0.75 * north_lit);      // the valley behind the ridge is in its shadow
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+}  // namespace
+}  // namespace krajina::gl
