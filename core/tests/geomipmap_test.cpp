@@ -306,7 +306,7 @@ void expectMorphedEqualsCoarser(const Heightfield& f, int block_size, unsigned s
   float max_delta = 0.0f;
   for (float d : m.staticMesh()->morphDelta_m) max_delta = std::max(max_delta, std::abs(d));
   for (int round = 0; round < 4; ++round) {
-    // Random integer levels k (neighbours one apart after the pass), below each block's coarsest.
+    // Random integer levels k below each block's coarsest (the pass then spaces neighbours ≤ 0.5 apart).
     std::vector<float> k(m.blocks().size());
     for (std::size_t b = 0; b < k.size(); ++b) {
       const int top = std::max(0, m.blocks()[b].maxLevel - 1);

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/matrix.hpp>
+#include <glm/vec4.hpp>
 
 #include "bindings.h"
 #include "frame_uniforms.h"
@@ -22,8 +23,12 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   std::unique_ptr<Renderer> r(new Renderer());
   r->field_ = &field;
   r->kind_ = method.drawKind();
-  auto terrain = buildProgram({r->kind_ == DrawKind::GridInstances ? "terrain_grid.vert" : "terrain_static.vert",
-                               "terrain.frag"});
+  r->draw_parameter_ = method.drawParameter();
+  const char* vertex_shader = r->kind_ == DrawKind::GridInstances  ? "terrain_grid.vert"
+                              : r->kind_ == DrawKind::GeoMipBlocks ? "terrain_geomip.vert"
+                              : r->kind_ == DrawKind::Rings        ? "terrain_rings.vert"
+                                                                   : "terrain_static.vert";
+  auto terrain = buildProgram({vertex_shader, "terrain.frag"});
   if (!terrain) return terrain.error();
   auto sky = buildProgram({"sky.vert", "sky.frag"});
   if (!sky) return sky.error();
@@ -58,6 +63,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
                               attr == KRAJINA_ATTR_DRAW_A ? 0 : GLuint(sizeof(glm::vec4)));
     glVertexArrayAttribBinding(vao, attr, 2);
   }
+  glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_DRAW_I);
+  glVertexArrayAttribIFormat(vao, KRAJINA_ATTR_DRAW_I, 4, GL_UNSIGNED_INT, GLuint(2 * sizeof(glm::vec4)));
+  glVertexArrayAttribBinding(vao, KRAJINA_ATTR_DRAW_I, 2);
   glVertexArrayBindingDivisor(vao, 2, 1);
   r->mesh_index_count_ = std::uint32_t(mesh->indices.size());
   r->empty_vao_ = createVertexArray();
@@ -204,9 +212,15 @@ GLsizei Renderer::buildDraws(const DrawList& list) {
     command_list_.push_back({count, 1, first, base_vertex, GLuint(draw_list_.size())});
     draw_list_.push_back(data);
   };
-  if (kind_ == DrawKind::StaticRanges) {
+  if (kind_ == DrawKind::StaticRanges || kind_ == DrawKind::Rings) {
     for (const DrawRange& r : list.ranges)
-      add(r.firstIndex, r.indexCount, r.baseVertex, {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0)});
+      add(r.firstIndex, r.indexCount, r.baseVertex,
+          {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0), glm::uvec4(0)});
+  } else if (kind_ == DrawKind::GeoMipBlocks) {
+    for (const DrawRange& r : list.ranges)
+      add(r.firstIndex, r.indexCount, r.baseVertex,
+          {glm::vec4(r.morph, 0, 0, 0), glm::vec4(0),
+           glm::uvec4(std::uint32_t(r.baseVertex), r.level, draw_parameter_, 0)});
   } else {
     // The grid's indices are four equal quadrant runs (NW, NE, SW, SE): a whole node is one draw, a partial
     // node one draw per quadrant it keeps.
@@ -214,7 +228,7 @@ GLsizei Renderer::buildDraws(const DrawList& list) {
     const float n = std::sqrt(float(mesh_index_count_ / 6));
     for (const GridInstance& g : list.instances) {
       const DrawData data{glm::vec4(g.origin_m.x, g.origin_m.y, g.size_m, float(g.level)),
-                          glm::vec4(g.morphStart_m, g.morphEnd_m, n, 0.0f)};
+                          glm::vec4(g.morphStart_m, g.morphEnd_m, n, 0.0f), glm::uvec4(0)};
       if ((g.quadrantMask & 0xF) == 0xF) {
         add(0, mesh_index_count_, 0, data);
         continue;
@@ -235,6 +249,16 @@ GLsizei Renderer::buildDraws(const DrawList& list) {
   upload(commands_, commands_capacity_, command_list_.data(), command_list_.size() * sizeof(DrawCommand));
   upload(draw_data_, draw_data_capacity_, draw_list_.data(), draw_list_.size() * sizeof(DrawData));
   glVertexArrayVertexBuffer(terrain_vao_.id(), 2, draw_data_.id(), 0, sizeof(DrawData));
+  if (kind_ == DrawKind::Rings) {
+    // The per-level table the ring vertex shader looks its level up in (instances are not draws here).
+    ring_level_list_.clear();
+    for (const GridInstance& g : list.instances) {
+      ring_level_list_.emplace_back(g.origin_m.x, g.origin_m.y, g.size_m, 0.0f);
+      ring_level_list_.emplace_back(g.morphStart_m, g.morphEnd_m, 0.0f, 0.0f);
+    }
+    upload(ring_levels_, ring_levels_capacity_, ring_level_list_.data(), ring_level_list_.size() * sizeof(glm::vec4));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, KRAJINA_SSBO_RING_LEVELS, ring_levels_.id());
+  }
   return GLsizei(command_list_.size());
 }
 

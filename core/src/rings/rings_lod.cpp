@@ -104,7 +104,9 @@ Status RingsLod::build(const Heightfield& field, const LodConfig& config) {
   } else if (config.ringTriangles > 0) {
     profile_ = analyseRingErrors(field, max_level);
     layout_ = ringLayoutForTriangles(profile_, field, std::uint64_t(config.ringTriangles),
-                                     config.ringProjectionScale_px, &layout_error_px_);
+                                     config.ringProjectionScale_px);
+    // What the layout achieves (when not even the coarsest pop-free layout fits the budget, that one's).
+    layout_error_px_ = ringErrorBoundPx(layout_, profile_, field.spacing(), config.ringProjectionScale_px);
   } else {
     layout_ = thesisRingLayout();
     layout_error_px_ = 0.0f;

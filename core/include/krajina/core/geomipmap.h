@@ -141,6 +141,8 @@ class GeoMipMapLod final : public LodMethod {
   const StaticMesh* staticMesh() const override { return &mesh_; }
   LodStats stats() const override { return stats_; }
   void drawnTriangles(const View& view, const DrawList& list, TriangleMesh& out) const override;
+  DrawKind drawKind() const override { return DrawKind::GeoMipBlocks; }
+  std::uint32_t drawParameter() const override { return std::uint32_t(side_); }
 
   // Introspection (tests, tools). Valid after build().
   int blockQuads() const { return side_; }

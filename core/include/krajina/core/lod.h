@@ -127,8 +127,12 @@ struct LodStats {
 
 // How the GPU turns a DrawList into vertices (each kind has its vertex shader in gl/shaders/):
 //  StaticRanges   — list.ranges over staticMesh(): y = position.y − range.morph · morphDelta_m[vertex];
-//  GridInstances  — list.instances of staticMesh()'s unit grid, displaced and morphed per Strugar (cdlod.h).
-enum class DrawKind { StaticRanges, GridInstances };
+//  GridInstances  — list.instances of staticMesh()'s unit grid, displaced and morphed per Strugar (cdlod.h);
+//  GeoMipBlocks   — list.ranges over staticMesh() with the geomorph rule of geomipmap.h (per-edge morphs packed
+//                   into DrawRange::level; drawParameter() = the block side in quads);
+//  Rings          — list.ranges over staticMesh() in camera-snapped local metres, list.instances a per-level
+//                   table (not draws), heights from the texture with the ring morph of rings.h.
+enum class DrawKind { StaticRanges, GridInstances, GeoMipBlocks, Rings };
 
 class LodMethod {
  public:
@@ -140,6 +144,8 @@ class LodMethod {
   virtual const StaticMesh* staticMesh() const = 0;
   virtual LodStats stats() const = 0;
   virtual DrawKind drawKind() const { return DrawKind::StaticRanges; }
+  // A method-wide constant its vertex shader needs (see DrawKind); 0 when none.
+  virtual std::uint32_t drawParameter() const { return 0; }
   // What `list` draws, in world space after morphing, exactly as the GPU would: the CPU twin of the method's
   // vertex shader, used by `krajina mesh` and the watertightness / error tests. The default handles
   // list.ranges over staticMesh(); methods that draw instances override it.

@@ -14,7 +14,7 @@
 // row of coarse cells along a ring's inner edge splits its triangle on that edge at the fine midpoint (the
 // thesis's "special triangles", Figure 3.3): no holes, no T-junctions.
 //
-// What the GPU computes (drawKind() is StaticRanges, but the rings need a vertex shader of their own)
+// What the GPU computes (drawKind() is Rings: gl/shaders/terrain_rings.vert)
 // -----------------------------------------------------------------------------------------------------
 // staticMesh()->positions[v] = (lx, k, lz): the offset from the mesh centre in metres (x, z; multiples of
 // s_k·Δ) and, in y, the vertex's level k (a small integer stored as float). The DrawList carries
@@ -132,8 +132,8 @@ struct RingErrorProfile {
   std::vector<float> morphDelta_m;
   double ms = 0.0;
 };
-// Levels 0..max_level (max_level >= 0). Cost ~(4/3)·samples·(5 height reads); no extra memory beyond the
-// per-level cell bounds (first level: samples/4 × 8 B).
+// Levels 0..max_level (max_level >= 0). Cost: 9 height reads per cell of every level, ~(3/4)·samples·9 in
+// all (1025²: ~10 ms, 16385²: ~5 s here); memory: the cell bounds of two levels, at most samples/4 × 8 B.
 RingErrorProfile analyseRingErrors(const Heightfield& field, int max_level);
 
 // Screen-space error in pixels of a vertical error δ at distance d: δ·projectionScale_px / d, with
@@ -144,8 +144,10 @@ float projectionScalePx(const View& view);
 // camera d ≥ a_{k−1} − S/2 (whatever the snap), where δ_k·K/d ≤ τ; a band starts where (δ_k + ε_{k+1})·K/d
 // ≤ τ (a morphing level strays at most δ_k + ε_{k+1}); a band is at least two coarser steps wide and lies
 // between the zones a snap jump can touch. The horizontal Chebyshev distance never exceeds the true one, so
-// the error at every sample is ≤ τ but for the projection's off-axis stretch. The coarsest level reaches the
-// far side of the terrain from anywhere on it. Of the level counts, the one with fewest triangles. Pop-free.
+// the error at every sample is ≤ τ but for the projection's off-axis stretch (depth < distance off the view
+// axis: at most ~1.8× in the corners of a 60°, 16:9 view), which the whole-map worst-case δ covers in
+// practice (RingsTest measures it). The coarsest level reaches the far side of the terrain from anywhere on
+// it. Of the level counts, the one with fewest triangles. Always pop-free.
 RingLayout ringLayoutForError(const RingErrorProfile& profile, const Heightfield& field, float error_px,
                               float projection_scale_px);
 
@@ -242,11 +244,13 @@ class RingsLod final : public LodMethod {
   const StaticMesh* staticMesh() const override { return &static_mesh_; }
   LodStats stats() const override { return stats_; }
   void drawnTriangles(const View& view, const DrawList& list, TriangleMesh& out) const override;
+  DrawKind drawKind() const override { return DrawKind::Rings; }
 
   const RingLayout& layout() const { return layout_; }
   const RingMesh& ringMesh() const { return mesh_; }
   const RingErrorProfile& errorProfile() const { return profile_; }
-  // The τ the layout was made for (ringErrorPx, or the one the triangle budget allowed); 0 for the thesis's.
+  // The τ the layout was made for (ringErrorPx, or the bound the triangle budget achieved, for
+  // ringProjectionScale_px); 0 for the thesis's layout.
   float layoutErrorPx() const { return layout_error_px_; }
   float errorBoundPx(const View& view) const;
   // The largest change of any drawn height when the camera moves `step_m` horizontally (the morph's slope).

@@ -10,8 +10,11 @@
 // the horizon is below the horizontal; the result is the weighted mean, in [0, 1]: 1 on a plane or a peak,
 // lower in pits and valleys.
 //
-// Memory: the output is 4 bytes per texel (float): 4.2 MB at 1025², 67 MB at 4097². Scratch: 16 bytes per
-// sample of the longest line, per thread.
+// Memory: the output is 4 bytes per texel (float): 4.2 MB at 1025², 67 MB at 4097². Scratch: 24 bytes per
+// sample of the longest line for each thread's batch of lines (100 KB at 4097²).
+//
+// Cost: 16 directions are 16 sweeps with a data-dependent hull walk each, some hundred times a shadow sweep
+// (bake_bench.cpp); the map does not depend on the sun, so it is baked once per terrain.
 #pragma once
 
 #include <span>

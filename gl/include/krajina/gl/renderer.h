@@ -62,10 +62,12 @@ class Renderer {
   const Heightfield* field_ = nullptr;
   DrawKind kind_ = DrawKind::StaticRanges;
   std::uint32_t mesh_index_count_ = 0;
+  std::uint32_t draw_parameter_ = 0;
   Program terrain_program_, sky_program_;
   Buffer vertices_, indices_, morph_deltas_, frame_ubo_;
-  Buffer commands_, draw_data_;  // grown as needed
-  std::size_t commands_capacity_ = 0, draw_data_capacity_ = 0;
+  Buffer commands_, draw_data_, ring_levels_;  // grown as needed
+  std::size_t commands_capacity_ = 0, draw_data_capacity_ = 0, ring_levels_capacity_ = 0;
+  std::vector<glm::vec4> ring_level_list_;
   VertexArray terrain_vao_, empty_vao_;
   Texture height_texture_;
   Texture sun_visibility_texture_;  // R32F, one texel per sample: fraction of the sun's disc visible
@@ -87,6 +89,7 @@ class Renderer {
   };
   struct DrawData {  // per draw, read as instanced attributes (divisor 1, indexed by baseInstance)
     glm::vec4 a, b;
+    glm::uvec4 i;
   };
   std::vector<DrawCommand> command_list_;
   std::vector<DrawData> draw_list_;
