@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "krajina/core/lod_checks.h"
+#include "krajina/core/rings.h"
 #include "krajina/core/views.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/render_target.h"
@@ -168,6 +169,23 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
   if (!o.csv.empty()) writeTextFile(o.csv, csv);
 }
 
+struct RingsBenchOptions {
+  TerrainOptions terrain;
+  int repetitions = 9;
+};
+
+// `krajina bench rings`: the thesis's Table 2 — its nested-rings mesh (~40 000 triangles) built with each of the
+// six duplicate-vertex searches, timed with its height update, beside the thesis's E5200 numbers.
+void runRingsBench(AppContext& app, const RingsBenchOptions& o) {
+  app.loadSettings();
+  if (o.repetitions < 1 || o.repetitions > 1000) throw UsageError("--repetitions: expected 1..1000");
+  const auto field = loadTerrain(app, o.terrain);
+  fmt::print("bench rings: thesis Table 2 on {}x{} samples, medians of {} runs (thesis: 1025², E5200)\n\n",
+             field->width(), field->height(), o.repetitions);
+  const std::vector<RingTable2Row> rows = measureRingTable2(*field, o.repetitions);
+  fmt::print("{}", ringTable2Markdown(rows));
+}
+
 }  // namespace
 
 void registerBench(CLI::App& root, AppContext& app) {
@@ -195,6 +213,13 @@ void registerBench(CLI::App& root, AppContext& app) {
   lod_cmd->add_option("--error-stride", lod->error_stride, "... at every K-th sample")->default_val(4);
   lod_cmd->add_option("--csv", lod->csv, "Write one row per method and error to this CSV file");
   lod_cmd->callback([&app, lod] { runLodBench(app, *lod); });
+
+  auto rings = std::make_shared<RingsBenchOptions>();
+  CLI::App* rings_cmd =
+      bench->add_subcommand("rings", "The thesis's Table 2: nested rings per duplicate-vertex variant");
+  addTerrainOptions(*rings_cmd, rings->terrain);
+  rings_cmd->add_option("--repetitions", rings->repetitions, "Runs per variant (median)")->default_val(9);
+  rings_cmd->callback([&app, rings] { runRingsBench(app, *rings); });
 }
 
 }  // namespace krajina::app

@@ -150,6 +150,11 @@ assert len(rows) == 2, rows
 assert all(float(r["measured_error_max_px"]) < 0.01 for r in rows), rows
 PY
     ;;
+  bench_rings)
+    expect_exit 0 "bench rings" -- "$krajina" bench rings --terrain-size 257 --repetitions 1
+    # Table 2's vertex counts depend only on the thesis's layout and the search: 118656 without a search.
+    grep -q "118656" "$work/out" || fail "no 'none' row with 118656 vertices: $(cat "$work/out")"
+    ;;
   settings_file)
     printf '[sun]\nelevation_deg = 60\n[fog]\ndensity = 0.0\n[terrain]\ngenerator_size = 65\n[window]\nwidht = 3\n' >s.toml
     expect_exit 0 "render with settings" -- "$krajina" --config s.toml render -o s.png --size 64x36

@@ -102,8 +102,9 @@ inline void shade(float nx, float ny, float nz, float sun, float sky, const Coef
 }
 
 inline std::uint32_t toByte(float v) {
-  // Clamp to [0, 1] and round; the +0.5 then truncation is a rounding the compiler vectorises.
-  return std::uint32_t(int(std::min(std::max(v, 0.0f), 1.0f) * 255.0f + 0.5f));
+  // Round (+0.5, truncate), then clamp as integers: one min and one max instruction, where a float clamp with
+  // std::min/max keeps their NaN rules and costs a compare and a blend each. |v| stays far below 2^31 / 255.
+  return std::uint32_t(std::clamp(int(v * 255.0f + 0.5f), 0, 255));
 }
 
 template <bool kSpecular, bool kSun, bool kSky>
