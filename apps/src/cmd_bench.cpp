@@ -133,7 +133,12 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
   for (const std::string& name : methods) {
     for (float tau : o.errors) {
       auto method = orUsageError(makeLodMethod(name));
-      if (auto st = method->build(*field, LodConfig{}); !st) throw UsageError(st.error().message);
+      // Every method is held to τ: the rings (whose extents are fixed at build time) are built for this τ and
+      // viewport rather than for their default triangle budget.
+      LodConfig config;
+      config.ringErrorPx = tau;
+      config.ringProjectionScale_px = projectionScalePx(View::fromCamera(flightCamera(*field, 0, o.frames), w, h));
+      if (auto st = method->build(*field, config); !st) throw UsageError(st.error().message);
       std::vector<double> select_ms, tris, verts;
       double err_max = 0, err_sum = 0;
       int err_n = 0;
