@@ -42,7 +42,9 @@ CLI::Validator positiveFinite() {
       "positive");
 }
 
-CLI::Validator nonNegativeFinite() { return finiteRange(0.0, 1e300); }
+CLI::Validator nonNegativeFinite() {
+  return finiteRange(0.0, 1e300);
+}
 
 void checkOutput(const std::string& path) {
   if (auto st = checkOutputPath(path); !st) throw UsageError(st.error().message);
@@ -61,12 +63,15 @@ void AppContext::loadSettings() {
 
 void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional) {
   if (positional)
-    cmd.add_option("heightmap", opt.path, "Heightmap file (PNG, RAW, .hgt, GeoTIFF, ...); none = built-in landscape");
+    cmd.add_option("heightmap", opt.path,
+                   "Heightmap file (PNG, RAW, .hgt, GeoTIFF, ...); none = built-in landscape");
   cmd.add_option("--format", opt.format, "auto|png|terrain-rgb|terrarium|raw|hgt|gdal")->default_val("auto");
-  cmd.add_option("--raw-size", opt.raw_size, "RAW width and height, WxH (default: square from the byte count)");
-  cmd.add_option("--raw-bits", opt.raw_bits,
-                 "RAW sample bits: 8, 16 (unsigned) or 32 (float); default from the extension (.r8, .r16, .r32), "
-                 "else 16");
+  cmd.add_option("--raw-size", opt.raw_size,
+                 "RAW width and height, WxH (default: square from the byte count)");
+  cmd.add_option(
+      "--raw-bits", opt.raw_bits,
+      "RAW sample bits: 8, 16 (unsigned) or 32 (float); default from the extension (.r8, .r16, .r32), "
+      "else 16");
   cmd.add_flag("--big-endian", opt.big_endian, "RAW samples are big endian");
   cmd.add_flag("--flip", opt.flip, "Flip the heightmap vertically");
   cmd.add_option("--spacing", opt.spacing_m, "Metres per sample (overrides the file's)")
@@ -74,7 +79,8 @@ void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional) {
   cmd.add_option("--height-range", opt.height_range_m,
                  "Metres spanned by the full code range of 8/16-bit images; the generator's relief")
       ->check(finiteRange(1e-3, 1e6));
-  cmd.add_option("--height-scale", opt.height_scale, "Multiplies every height")->check(finiteRange(1e-6, 1e6));
+  cmd.add_option("--height-scale", opt.height_scale, "Multiplies every height")
+      ->check(finiteRange(1e-6, 1e6));
   cmd.add_option("--seed", opt.seed, "Generator seed (built-in landscape), 0..2^63-1")
       ->check(CLI::Range(std::int64_t(0), std::numeric_limits<std::int64_t>::max()));
   cmd.add_option("--terrain-size", opt.size, "Generator samples per side (built-in landscape)");
@@ -100,7 +106,8 @@ std::pair<int, int> parseSize(const std::string& text, const char* option) {
 
 namespace {
 // Every terrain, loaded or generated, must stay in the range the maths is built for.
-std::shared_ptr<const Heightfield> checkedTerrain(std::shared_ptr<const Heightfield> field, const std::string& name) {
+std::shared_ptr<const Heightfield> checkedTerrain(std::shared_ptr<const Heightfield> field,
+                                                  const std::string& name) {
   if (auto st = checkPhysicalRange(*field, name); !st) throw UsageError(st.error().message);
   return field;
 }
@@ -115,7 +122,8 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   const std::optional<float> spacing = opt.spacing_m ? opt.spacing_m : st.spacing_m;
   if (!(scale > 0) || !std::isfinite(scale)) throw UsageError("--height-scale: must be a positive number");
   if (!(range > 0) || !std::isfinite(range)) throw UsageError("--height-range: must be a positive number");
-  if (spacing && (!(*spacing > 0) || !std::isfinite(*spacing))) throw UsageError("--spacing: must be positive");
+  if (spacing && (!(*spacing > 0) || !std::isfinite(*spacing)))
+    throw UsageError("--spacing: must be positive");
   if (!(opt.max_gib > 0) || opt.max_gib > 1024) throw UsageError("--max-gib: expected 0..1024");
 
   if (path.empty()) {
@@ -181,7 +189,8 @@ void addCameraOptions(CLI::App& cmd, CameraOptions& opt) {
   cmd.add_option("--camera", opt.position, "Camera position X,Y,Z in metres (default: the default view)");
   cmd.add_option("--yaw", opt.yaw_deg, "Camera heading in degrees, 0 = north, 90 = east")
       ->check(finiteRange(-1e6, 1e6));
-  cmd.add_option("--pitch", opt.pitch_deg, "Camera pitch in degrees, positive up")->check(finiteRange(-90, 90));
+  cmd.add_option("--pitch", opt.pitch_deg, "Camera pitch in degrees, positive up")
+      ->check(finiteRange(-90, 90));
   cmd.add_option("--fov", opt.fov_deg, "Vertical field of view in degrees")->check(finiteRange(1, 179));
   addSunOptions(cmd, opt.sun_azimuth_deg, opt.sun_elevation_deg);
 }

@@ -37,7 +37,7 @@ T orUsageError(Result<T> r) {
 struct TerrainOptions {
   std::string path;  // empty: the built-in generator
   std::string format = "auto";
-  std::string raw_size;  // "WxH"
+  std::string raw_size;         // "WxH"
   std::optional<int> raw_bits;  // unset: from the extension (.r8/.r16/.r32), else 16
   bool big_endian = false;
   bool flip = false;

@@ -276,7 +276,8 @@ Row measure(const std::string& map, std::size_t bytes, double thesis_ms, int rep
   return {map, bytes, median(bake_ms), median(copy_ms), thesis_ms};
 }
 
-void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, const Sun& sun) {
+void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, const Sun& sun,
+              const std::string& source) {
   const std::size_t n = field.sampleCount();
   const bool thesis_size = field.width() == 1025 && field.height() == 1025;
   const auto thesis = [&](double ms) {
@@ -299,9 +300,16 @@ void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, co
   }));
   rows.push_back(measure("light map", n * 4, thesis(127), repetitions,
                          [&] { computeLightMap(normals, visibility, {}, lp, light); }));
-  rows.push_back(measure("shadow height (exact)", n * 4, thesis(184), repetitions, [&] {
-    check(computeSunShadows(field, sp, {shadow, {}}));
-  }));
+  // The exact sweep has two kernels: lines down the columns (a sun nearer north or south: rows stay
+  // contiguous) and lines along the rows (nearer east or west: tiles are transposed). One azimuth each.
+  for (const double az : {200.0, 110.0}) {
+    SunShadowParams axis = sp;
+    axis.sunAzimuth_deg = az;
+    rows.push_back(
+        measure(fmt::format("shadow height (exact, az {:.0f})", az), n * 4, thesis(184), repetitions, [&] {
+          check(computeSunShadows(field, axis, {shadow, {}}));
+        }));
+  }
   rows.push_back(measure("shadow height + soft (exact)", n * 8, 0, repetitions, [&] {
     check(computeSunShadows(field, sp, {shadow, visibility}));
   }));
@@ -320,14 +328,18 @@ void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, co
     computeSkyVisibility(field, {p.ao_directions, p.threads}, sky);
   }));
 
-  fmt::print("\n{}x{} samples, sun azimuth {}°, elevation {}°, {} runs (median)\n", field.width(),
-             field.height(), sun.azimuth_deg, sun.elevation_deg, repetitions);
-  fmt::print("  {:<32} {:>9} {:>10} {:>11} {:>7} {:>16}\n", "map", "MB out", "median ms", "memcpy ms",
-             "ratio", "thesis ms (E5200)");
+  fmt::print("\n{}x{} samples ({}), sun azimuth {}°, elevation {}°, {} runs (median), {} threads\n",
+             field.width(), field.height(), source, sun.azimuth_deg, sun.elevation_deg, repetitions,
+             p.threads > 0 ? fmt::format("{}", p.threads) : std::string("all"));
+  fmt::print("  {:<32} {:>9} {:>10} {:>11} {:>7}  {}\n", "map", "MB out", "median ms", "memcpy ms", "ratio",
+             "thesis ms (E5200, 1025²)");
   for (const Row& r : rows) {
-    const std::string thesis_col =
-        r.thesis_ms > 0 ? fmt::format("{:.0f} ({:.0f}x)", r.thesis_ms, r.thesis_ms / r.median_ms) : "-";
-    fmt::print("  {:<32} {:>9.1f} {:>10.3f} {:>11.3f} {:>7.2f} {:>16}\n", r.map, double(r.bytes) / 1e6,
+    const double speedup = r.thesis_ms / r.median_ms;
+    const std::string thesis_col = r.thesis_ms <= 0 ? "-"
+                                   : speedup >= 10
+                                       ? fmt::format("{:.0f} ({:.0f}x faster)", r.thesis_ms, speedup)
+                                       : fmt::format("{:.0f} ({:.2f}x)", r.thesis_ms, speedup);
+    fmt::print("  {:<32} {:>9.1f} {:>10.3f} {:>11.3f} {:>7.2f}  {}\n", r.map, double(r.bytes) / 1e6,
                r.median_ms, r.memcpy_ms, r.median_ms / r.memcpy_ms, thesis_col);
   }
 }
@@ -364,16 +376,17 @@ void registerBenchBake(CLI::App& bench, AppContext& app) {
       throw UsageError(fmt::format("--size: expected 17..16385, got {}", *opt->size));
     const Sun sun = resolveSun(app, opt->params);
     if (!opt->terrain.path.empty()) {  // a heightmap: its own size only
-      benchOne(*loadTerrain(app, opt->terrain), opt->params, opt->repetitions, sun);
+      benchOne(*loadTerrain(app, opt->terrain), opt->params, opt->repetitions, sun, opt->terrain.path);
       return;
     }
     auto base = loadTerrain(app, opt->terrain);  // the built-in landscape
     std::vector<int> sizes = opt->size ? std::vector<int>{*opt->size} : std::vector<int>{1025, 4097};
     for (const int size : sizes) {
       if (size == base->width() && size == base->height())
-        benchOne(*base, opt->params, opt->repetitions, sun);
+        benchOne(*base, opt->params, opt->repetitions, sun, "built-in landscape");
       else
-        benchOne(resampled(*base, size), opt->params, opt->repetitions, sun);
+        benchOne(resampled(*base, size), opt->params, opt->repetitions, sun,
+                 fmt::format("built-in landscape, resampled from {}x{}", base->width(), base->height()));
     }
   });
 }

@@ -115,7 +115,8 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
   app.loadSettings();
   if (o.frames < 1 || o.frames > 1000000) throw UsageError("--frames: expected 1..1000000");
   for (float tau : o.errors)
-    if (!(tau > 0) || !std::isfinite(tau)) throw UsageError(fmt::format("--errors: {} is not a positive number", tau));
+    if (!(tau > 0) || !std::isfinite(tau))
+      throw UsageError(fmt::format("--errors: {} is not a positive number", tau));
   const auto [w, h] = parseSize(o.size, "--size");
   const std::vector<std::string> methods = o.methods.empty() ? lodMethodNames() : o.methods;
   for (const std::string& name : methods) orUsageError(makeLodMethod(name));  // unknown names fail up front
@@ -123,13 +124,14 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
   const auto field = loadTerrain(app, o.terrain);
   std::string csv;
   if (!o.csv.empty()) {
-    csv = "method,error_px,build_ms,select_median_ms,select_max_ms,triangles_median,vertices_median,mesh_bytes,"
-           "measured_error_max_px,measured_error_mean_px\n";
+    csv =
+        "method,error_px,build_ms,select_median_ms,select_max_ms,triangles_median,vertices_median,mesh_bytes,"
+        "measured_error_max_px,measured_error_mean_px\n";
   }
   fmt::print("bench lod: {}x{} samples, {} frames at {}x{}, error measured every {} frames\n", field->width(),
              field->height(), o.frames, w, h, o.error_every);
-  fmt::print("{:<10} {:>5} {:>9} {:>10} {:>9} {:>10} {:>10} {:>10} {:>9} {:>9}\n", "method", "τ px", "build ms",
-             "select med", "max ms", "triangles", "vertices", "MB", "err max", "err mean");
+  fmt::print("{:<10} {:>5} {:>9} {:>10} {:>9} {:>10} {:>10} {:>10} {:>9} {:>9}\n", "method", "τ px",
+             "build ms", "select med", "max ms", "triangles", "vertices", "MB", "err max", "err mean");
   for (const std::string& name : methods) {
     for (float tau : o.errors) {
       auto method = orUsageError(makeLodMethod(name));
@@ -137,7 +139,8 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
       // viewport rather than for their default triangle budget.
       LodConfig config;
       config.ringErrorPx = tau;
-      config.ringProjectionScale_px = projectionScalePx(View::fromCamera(flightCamera(*field, 0, o.frames), w, h));
+      config.ringProjectionScale_px =
+          projectionScalePx(View::fromCamera(flightCamera(*field, 0, o.frames), w, h));
       if (auto st = method->build(*field, config); !st) throw UsageError(st.error().message);
       std::vector<double> select_ms, tris, verts;
       double err_max = 0, err_sum = 0;
@@ -161,14 +164,15 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
       }
       const LodStats st = method->stats();
       const double mb = double(st.meshBytes) / 1e6;
-      fmt::print("{:<10} {:>5} {:>9.1f} {:>10.4f} {:>9.4f} {:>10.0f} {:>10.0f} {:>10.1f} {:>9.3f} {:>9.3f}\n", name,
-                 tau, st.buildMs, percentile(select_ms, 0.5), *std::max_element(select_ms.begin(), select_ms.end()),
-                 percentile(tris, 0.5), percentile(verts, 0.5), mb, err_max, err_n ? err_sum / err_n : 0.0);
+      fmt::print("{:<10} {:>5} {:>9.1f} {:>10.4f} {:>9.4f} {:>10.0f} {:>10.0f} {:>10.1f} {:>9.3f} {:>9.3f}\n",
+                 name, tau, st.buildMs, percentile(select_ms, 0.5),
+                 *std::max_element(select_ms.begin(), select_ms.end()), percentile(tris, 0.5),
+                 percentile(verts, 0.5), mb, err_max, err_n ? err_sum / err_n : 0.0);
       if (!o.csv.empty())
-        csv += fmt::format("{},{},{:.3f},{:.5f},{:.5f},{:.0f},{:.0f},{},{:.4f},{:.4f}\n", name, tau, st.buildMs,
-                           percentile(select_ms, 0.5), *std::max_element(select_ms.begin(), select_ms.end()),
-                           percentile(tris, 0.5), percentile(verts, 0.5), st.meshBytes, err_max,
-                           err_n ? err_sum / err_n : 0.0);
+        csv += fmt::format("{},{},{:.3f},{:.5f},{:.5f},{:.0f},{:.0f},{},{:.4f},{:.4f}\n", name, tau,
+                           st.buildMs, percentile(select_ms, 0.5),
+                           *std::max_element(select_ms.begin(), select_ms.end()), percentile(tris, 0.5),
+                           percentile(verts, 0.5), st.meshBytes, err_max, err_n ? err_sum / err_n : 0.0);
     }
   }
   if (!o.csv.empty()) writeTextFile(o.csv, csv);
@@ -179,8 +183,8 @@ struct RingsBenchOptions {
   int repetitions = 9;
 };
 
-// `krajina bench rings`: the thesis's Table 2 — its nested-rings mesh (~40 000 triangles) built with each of the
-// six duplicate-vertex searches, timed with its height update, beside the thesis's E5200 numbers.
+// `krajina bench rings`: the thesis's Table 2 — its nested-rings mesh (~40 000 triangles) built with each of
+// the six duplicate-vertex searches, timed with its height update, beside the thesis's E5200 numbers.
 void runRingsBench(AppContext& app, const RingsBenchOptions& o) {
   app.loadSettings();
   if (o.repetitions < 1 || o.repetitions > 1000) throw UsageError("--repetitions: expected 1..1000");
@@ -208,10 +212,13 @@ void registerBench(CLI::App& root, AppContext& app) {
   flight->callback([&app, opt] { runFlight(app, *opt); });
 
   auto lod = std::make_shared<LodBenchOptions>();
-  CLI::App* lod_cmd = bench->add_subcommand("lod", "Per LOD method and error: update time, triangles, memory, measured error");
+  CLI::App* lod_cmd = bench->add_subcommand(
+      "lod", "Per LOD method and error: update time, triangles, memory, measured error");
   addTerrainOptions(*lod_cmd, lod->terrain);
   lod_cmd->add_option("--methods", lod->methods, "Methods (default: all)")->delimiter(',');
-  lod_cmd->add_option("--errors", lod->errors, "Screen-space errors τ in pixels")->delimiter(',')->default_str("1,2,4");
+  lod_cmd->add_option("--errors", lod->errors, "Screen-space errors τ in pixels")
+      ->delimiter(',')
+      ->default_str("1,2,4");
   lod_cmd->add_option("--frames", lod->frames, "Frames of the flight path")->default_val(200);
   lod_cmd->add_option("--size", lod->size, "Viewport WxH")->default_val("1024x768");
   lod_cmd->add_option("--error-every", lod->error_every, "Measure the error every N frames")->default_val(20);

@@ -17,7 +17,8 @@ void registerGenerate(CLI::App& root, AppContext& app) {
   cmd->add_option("--size", opt->size, "Samples per side (17..16385; default 1025)");
   cmd->add_option("--seed", opt->seed, "Seed (default 1), 0..2^63-1")
       ->check(CLI::Range(std::int64_t(0), std::numeric_limits<std::int64_t>::max()));
-  cmd->add_option("--spacing", opt->spacing_m, "Metres per sample (default 10)")->check(finiteRange(1e-3, 1e5));
+  cmd->add_option("--spacing", opt->spacing_m, "Metres per sample (default 10)")
+      ->check(finiteRange(1e-3, 1e5));
   cmd->add_option("--height-range", opt->height_range_m, "Relief in metres (default 1000)")
       ->check(finiteRange(1e-3, 1e6));
   addMaxGibOption(*cmd, *opt);

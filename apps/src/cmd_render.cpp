@@ -26,7 +26,8 @@ struct RenderOptions {
 void runRender(AppContext& app, const RenderOptions& o) {
   app.loadSettings();
   const auto [w, h] = parseSize(o.size, "--size");
-  // The sidecar sits beside the image: out.png -> out.json (out.json -> out.json.json, never the image itself).
+  // The sidecar sits beside the image: out.png -> out.json (out.json -> out.json.json, never the image
+  // itself).
   std::string json_path = std::filesystem::path(o.output).replace_extension(".json").string();
   if (json_path == o.output) json_path += ".json";
   checkOutput(o.output);

@@ -109,7 +109,7 @@ struct DayCycle {
   int model = kManual;
   int year = 2026, month = 6, day = 21;
   float latitude_deg = 49.2f, longitude_deg = 16.6f, utc_offset_h = 2.0f;  // Brno, summer time
-  float speed = 60.0f;  // scene seconds per second
+  float speed = 60.0f;                                                     // scene seconds per second
 };
 
 // The sun for this frame; updates the manual sliders so switching back keeps the position.
@@ -178,14 +178,15 @@ void runView(AppContext& app, const ViewOptions& o) {
   if (!renderer_or) throw InternalError(renderer_or.error().message);
   auto renderer = std::move(*renderer_or);
   const std::vector<std::string> method_names = lodMethodNames();
-  int method_index = int(std::find(method_names.begin(), method_names.end(), terrain.method->name()) -
-                         method_names.begin());
+  int method_index =
+      int(std::find(method_names.begin(), method_names.end(), terrain.method->name()) - method_names.begin());
   std::string method_status;
   // Switches the LOD method live: builds it, then a renderer for its mesh; keeps the old one on failure.
   auto switch_method = [&](int index) {
     auto made = makeLodMethod(method_names[std::size_t(index)]);
     if (!made) return void(method_status = made.error().message);
-    if (auto st = (*made)->build(*terrain.field, LodConfig{}); !st) return void(method_status = st.error().message);
+    if (auto st = (*made)->build(*terrain.field, LodConfig{}); !st)
+      return void(method_status = st.error().message);
     auto r = gl::Renderer::create(*terrain.field, **made);
     if (!r) return void(method_status = r.error().message);
     terrain.method = std::move(*made);
@@ -333,7 +334,8 @@ void runView(AppContext& app, const ViewOptions& o) {
         float hours = float(scene.time().timeOfDayHours());
         if (ImGui::SliderFloat("time of day", &hours, 0.0f, 23.99f, "%.2f h"))
           scene.time() = SceneTime(hours, scene.time().speed());
-        if (ImGui::SliderFloat("speed", &day_cycle.speed, 0.0f, 10000.0f, "x%.0f", ImGuiSliderFlags_Logarithmic))
+        if (ImGui::SliderFloat("speed", &day_cycle.speed, 0.0f, 10000.0f, "x%.0f",
+                               ImGuiSliderFlags_Logarithmic))
           scene.time().setSpeed(day_cycle.speed);
         ImGui::Text("sun azimuth %.1f, elevation %.1f deg", fly.sun_azimuth_deg, fly.sun_elevation_deg);
       }

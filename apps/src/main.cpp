@@ -14,7 +14,8 @@
 int main(int argc, char** argv) {
   using namespace krajina::app;
   AppContext app;
-  CLI::App root{"krajina — a real-time 3D landscape renderer and a lab for terrain level-of-detail methods", "krajina"};
+  CLI::App root{"krajina — a real-time 3D landscape renderer and a lab for terrain level-of-detail methods",
+                "krajina"};
   root.set_version_flag("--version", std::string("krajina ") + KRAJINA_VERSION);
   root.add_option("--config", app.config_path, "Settings file (TOML, see docs/settings.md)")
       ->check(CLI::ExistingFile);

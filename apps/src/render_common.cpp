@@ -9,7 +9,8 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
   for (const auto& n : lodMethodNames()) names += (names.empty() ? "" : "|") + n;
   cmd.add_option("--method", opt.method,
                  "Terrain LOD method: " + names + " (default: settings, else reference)");
-  cmd.add_option("--error", opt.error_px, "Allowed screen-space error in pixels")->check(finiteRange(1e-3, 1e3));
+  cmd.add_option("--error", opt.error_px, "Allowed screen-space error in pixels")
+      ->check(finiteRange(1e-3, 1e3));
 }
 
 PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method) {

@@ -19,7 +19,8 @@ Status checkOutputPath(const std::string& path) {
   if (ec) return Error{fmt::format("{}: cannot access: {}", path, ec.message())};
   if (st.type() == fs::file_type::directory) return Error{fmt::format("{}: is a directory", path)};
   if (st.type() != fs::file_type::regular)
-    return Error{fmt::format("{}: not a regular file (device, FIFO or socket); refusing to write to it", path)};
+    return Error{
+        fmt::format("{}: not a regular file (device, FIFO or socket); refusing to write to it", path)};
   return Ok{};
 }
 
@@ -49,12 +50,15 @@ Result<std::string> readSmallTextFile(const std::string& path, std::size_t max_b
   const fs::file_status st = fs::status(path, ec);
   if (st.type() == fs::file_type::not_found) return Error{fmt::format("{}: no such {}", path, what)};
   if (ec) return Error{fmt::format("{}: cannot access the {}: {}", path, what, ec.message())};
-  if (st.type() == fs::file_type::directory) return Error{fmt::format("{}: is a directory, not a {}", path, what)};
-  if (st.type() != fs::file_type::regular) return Error{fmt::format("{}: the {} is not a regular file", path, what)};
+  if (st.type() == fs::file_type::directory)
+    return Error{fmt::format("{}: is a directory, not a {}", path, what)};
+  if (st.type() != fs::file_type::regular)
+    return Error{fmt::format("{}: the {} is not a regular file", path, what)};
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) return Error{fmt::format("{}: cannot read the size of the {}: {}", path, what, ec.message())};
   if (size > max_bytes)
-    return Error{fmt::format("{}: the {} is {} bytes, more than the {} allowed", path, what, size, max_bytes)};
+    return Error{
+        fmt::format("{}: the {} is {} bytes, more than the {} allowed", path, what, size, max_bytes)};
   errno = 0;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) return Error{fmt::format("{}: cannot open the {}: {}", path, what, std::strerror(errno))};

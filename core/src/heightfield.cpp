@@ -25,7 +25,9 @@ float Heightfield::atClamped(int i, int j) const {
 
 namespace {
 // Sample coordinate clamped to [0, hi]; NaN maps to 0 (std::clamp would pass it through to an int cast).
-float clampCoord(float v, float hi) { return v >= 0.0f ? (v <= hi ? v : hi) : 0.0f; }
+float clampCoord(float v, float hi) {
+  return v >= 0.0f ? (v <= hi ? v : hi) : 0.0f;
+}
 }  // namespace
 
 float Heightfield::sampleNearest(float x_m, float z_m) const {
@@ -62,9 +64,10 @@ Status checkPhysicalRange(const Heightfield& field, std::string_view source) {
   for (std::size_t k = 0; k < field.sampleCount(); ++k) {
     const float h = field.heights()[k];
     if (!(std::abs(h) <= 1e6f))
-      return Error{fmt::format("{}: sample ({}, {}): height {} m is not finite or beyond ±1000 km (check the "
-                               "height scale or range)",
-                               source, k % std::size_t(field.width()), k / std::size_t(field.width()), h)};
+      return Error{
+          fmt::format("{}: sample ({}, {}): height {} m is not finite or beyond ±1000 km (check the "
+                      "height scale or range)",
+                      source, k % std::size_t(field.width()), k / std::size_t(field.width()), h)};
   }
   return Ok{};
 }

@@ -26,7 +26,9 @@ class XzGrid {
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) cells_[std::size_t(j) * n_ + i].push_back(item);
   }
-  const std::vector<std::uint32_t>& at(float x, float z) const { return cells_[std::size_t(cz(z)) * n_ + cx(x)]; }
+  const std::vector<std::uint32_t>& at(float x, float z) const {
+    return cells_[std::size_t(cz(z)) * n_ + cx(x)];
+  }
 
  private:
   int cx(float x) const { return std::clamp(int((x - lo_x_) / cell_x_), 0, n_ - 1); }
@@ -39,11 +41,14 @@ class XzGrid {
 struct Bounds {
   float lo_x = 1e30f, lo_z = 1e30f, hi_x = -1e30f, hi_z = -1e30f;
   void add(const glm::vec3& p) {
-    lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_z = std::min(lo_z, p.z), hi_z = std::max(hi_z, p.z);
+    lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_z = std::min(lo_z, p.z),
+    hi_z = std::max(hi_z, p.z);
   }
 };
 
-float cross2(float ax, float az, float bx, float bz) { return ax * bz - az * bx; }
+float cross2(float ax, float az, float bx, float bz) {
+  return ax * bz - az * bx;
+}
 
 }  // namespace
 
@@ -109,8 +114,8 @@ WatertightReport checkWatertight(TriangleMesh mesh, const Heightfield& field, bo
   return r;
 }
 
-ScreenErrorReport measureScreenSpaceError(const Heightfield& field, const TriangleMesh& mesh, const View& view,
-                                          int stride) {
+ScreenErrorReport measureScreenSpaceError(const Heightfield& field, const TriangleMesh& mesh,
+                                          const View& view, int stride) {
   ScreenErrorReport r;
   const auto& p = mesh.positions;
   Bounds bounds;
@@ -126,7 +131,8 @@ ScreenErrorReport measureScreenSpaceError(const Heightfield& field, const Triang
   const glm::dvec3 eye = view.position_m;
   const float half_h = 0.5f * float(view.viewportHeight_px);
   auto project = [&](double x, double y, double z, glm::vec3& ndc) {
-    const glm::vec4 c = view.viewProjectionRelative * glm::vec4(float(x - eye.x), float(y - eye.y), float(z - eye.z), 1);
+    const glm::vec4 c =
+        view.viewProjectionRelative * glm::vec4(float(x - eye.x), float(y - eye.y), float(z - eye.z), 1);
     if (c.w <= 1e-4f) return false;
     ndc = glm::vec3(c) / c.w;
     return true;
@@ -137,13 +143,15 @@ ScreenErrorReport measureScreenSpaceError(const Heightfield& field, const Triang
     for (int i = 0; i < field.width(); i += stride) {
       const float x = float(i) * field.spacing(), z = float(j) * field.spacing(), h = field.at(i, j);
       glm::vec3 ndc_true;
-      if (!project(x, h, z, ndc_true) || std::abs(ndc_true.x) > 1 || std::abs(ndc_true.y) > 1 || ndc_true.z > 1)
+      if (!project(x, h, z, ndc_true) || std::abs(ndc_true.x) > 1 || std::abs(ndc_true.y) > 1 ||
+          ndc_true.z > 1)
         continue;
       // The mesh height under (x, z): barycentric interpolation in the triangle that contains it.
       bool found = false;
       float mesh_h = 0.0f;
       for (std::uint32_t t : grid.at(x, z)) {
-        const glm::vec3 &a = p[mesh.indices[3 * t]], &b = p[mesh.indices[3 * t + 1]], &c = p[mesh.indices[3 * t + 2]];
+        const glm::vec3 &a = p[mesh.indices[3 * t]], &b = p[mesh.indices[3 * t + 1]],
+                        &c = p[mesh.indices[3 * t + 2]];
         const float d = cross2(b.x - a.x, b.z - a.z, c.x - a.x, c.z - a.z);
         if (std::abs(d) < 1e-12f) continue;
         const float u = cross2(x - a.x, z - a.z, c.x - a.x, c.z - a.z) / d;

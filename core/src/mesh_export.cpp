@@ -1,8 +1,8 @@
 // Welding and Wavefront OBJ export of exactly what a LOD method draws (`krajina mesh`).
 #include <array>
 #include <cstring>
-#include <unordered_map>
 #include <iterator>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -19,7 +19,8 @@ std::array<std::uint32_t, 3> bitsOf(const glm::vec3& p) {
 }
 struct PositionHash {
   std::size_t operator()(const std::array<std::uint32_t, 3>& b) const {
-    return (std::size_t(b[0]) * 73856093u) ^ (std::size_t(b[1]) * 19349663u) ^ (std::size_t(b[2]) * 83492791u);
+    return (std::size_t(b[0]) * 73856093u) ^ (std::size_t(b[1]) * 19349663u) ^
+           (std::size_t(b[2]) * 83492791u);
   }
 };
 
@@ -42,9 +43,10 @@ void weldByPosition(TriangleMesh& mesh) {
 Status writeObj(const std::string& path, TriangleMesh mesh) {
   if (auto st = checkOutputPath(path); !st) return st;
   weldByPosition(mesh);
-  std::string buf =
-      fmt::format("# krajina mesh: {} vertices, {} triangles\n", mesh.positions.size(), mesh.indices.size() / 3);
-  for (const glm::vec3& p : mesh.positions) fmt::format_to(std::back_inserter(buf), "v {} {} {}\n", p.x, p.y, p.z);
+  std::string buf = fmt::format("# krajina mesh: {} vertices, {} triangles\n", mesh.positions.size(),
+                                mesh.indices.size() / 3);
+  for (const glm::vec3& p : mesh.positions)
+    fmt::format_to(std::back_inserter(buf), "v {} {} {}\n", p.x, p.y, p.z);
   for (std::size_t k = 0; k + 2 < mesh.indices.size(); k += 3)
     fmt::format_to(std::back_inserter(buf), "f {} {} {}\n", mesh.indices[k] + 1, mesh.indices[k + 1] + 1,
                    mesh.indices[k + 2] + 1);

@@ -118,7 +118,8 @@ TEST(HeightfieldTest, PhysicalRangeRefusesAbsurdSpacingAndHeights) {
   EXPECT_TRUE(checkPhysicalRange(ok, "t").ok());
   Heightfield wide(2, 2, 3e37f, {0, 0, 0, 0});
   ASSERT_FALSE(checkPhysicalRange(wide, "wide.png").ok());
-  EXPECT_NE(checkPhysicalRange(wide, "wide.png").error().message.find("wide.png: spacing"), std::string::npos);
+  EXPECT_NE(checkPhysicalRange(wide, "wide.png").error().message.find("wide.png: spacing"),
+            std::string::npos);
   Heightfield tall(2, 2, 1.0f, {0, 0, 0, 3e38f});
   EXPECT_NE(checkPhysicalRange(tall, "t").error().message.find("sample (1, 1)"), std::string::npos);
   Heightfield nan(2, 2, 1.0f, {0, std::nanf(""), 0, 0});

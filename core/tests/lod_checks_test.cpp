@@ -40,8 +40,8 @@ TEST(LodChecksTest, AMissingTriangleIsAHoleOnlyInsideTheTerrain) {
 
 TEST(LodChecksTest, FindsATJunction) {
   const Heightfield f(3, 3, 1.0f);
-  // A coarse triangle whose edge x = 0 (z from 0 to 2) meets two finer triangles on the other side, which share
-  // a vertex at (0, 0, 1) in the middle of that edge: a T-junction.
+  // A coarse triangle whose edge x = 0 (z from 0 to 2) meets two finer triangles on the other side, which
+  // share a vertex at (0, 0, 1) in the middle of that edge: a T-junction.
   TriangleMesh t;
   t.positions = {{0, 0, 0}, {0, 0, 2}, {2, 0, 0}, {-1, 0, 1}, {0, 0, 1}};
   t.indices = {0, 1, 2, 0, 3, 4, 4, 3, 1};

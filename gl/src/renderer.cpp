@@ -87,7 +87,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   glTextureParameteri(vis, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(vis, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   r->sun_visibility_.assign(field.sampleCount(), 1.0f);  // until the first shadow update: all in sunlight
-  glTextureSubImage2D(vis, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT, r->sun_visibility_.data());
+  glTextureSubImage2D(vis, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT,
+                      r->sun_visibility_.data());
   r->gpu_bytes_ = std::size_t(vbytes + ibytes + morph_bytes) + 2 * field.bytes() + sizeof(FrameUniforms);
 
   for (auto& pair : r->queries_)
@@ -101,10 +102,11 @@ double Renderer::updateShadows(const glm::vec3& sun) {
   SunShadowParams params;
   params.sunAzimuth_deg = std::atan2(double(sun.x), double(-sun.z)) * 180.0 / 3.14159265358979323846;
   params.sunElevation_deg = std::asin(std::clamp(double(sun.y), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
-  if (!computeSunShadows(*field_, params, {{}, sun_visibility_})) std::fill(sun_visibility_.begin(), sun_visibility_.end(), 1.0f);
+  if (!computeSunShadows(*field_, params, {{}, sun_visibility_}))
+    std::fill(sun_visibility_.begin(), sun_visibility_.end(), 1.0f);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureSubImage2D(sun_visibility_texture_.id(), 0, 0, 0, field_->width(), field_->height(), GL_RED, GL_FLOAT,
-                      sun_visibility_.data());
+  glTextureSubImage2D(sun_visibility_texture_.id(), 0, 0, 0, field_->width(), field_->height(), GL_RED,
+                      GL_FLOAT, sun_visibility_.data());
   shadow_sun_ = sun;
   shadows_valid_ = true;
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -184,14 +186,14 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   // The sky only where no terrain was drawn: its triangle sits at depth 0, the cleared value.
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][1].id());
   if (s.drawSky) {
-  PipelineState sky_state;
-  sky_state.depthFunc = GL_GEQUAL;
-  sky_state.depthWrite = false;
-  sky_state.cullBackFaces = false;
-  applyPipeline(sky_state);
-  glUseProgram(sky_program_.id());
-  glBindVertexArray(empty_vao_.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+    PipelineState sky_state;
+    sky_state.depthFunc = GL_GEQUAL;
+    sky_state.depthWrite = false;
+    sky_state.cullBackFaces = false;
+    applyPipeline(sky_state);
+    glUseProgram(sky_program_.id());
+    glBindVertexArray(empty_vao_.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
   }
   glEndQuery(GL_TIME_ELAPSED);
   query_pending_[slot] = true;
@@ -256,7 +258,8 @@ GLsizei Renderer::buildDraws(const DrawList& list) {
       ring_level_list_.emplace_back(g.origin_m.x, g.origin_m.y, g.size_m, 0.0f);
       ring_level_list_.emplace_back(g.morphStart_m, g.morphEnd_m, 0.0f, 0.0f);
     }
-    upload(ring_levels_, ring_levels_capacity_, ring_level_list_.data(), ring_level_list_.size() * sizeof(glm::vec4));
+    upload(ring_levels_, ring_levels_capacity_, ring_level_list_.data(),
+           ring_level_list_.size() * sizeof(glm::vec4));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, KRAJINA_SSBO_RING_LEVELS, ring_levels_.id());
   }
   return GLsizei(command_list_.size());

@@ -1,6 +1,6 @@
-// A ridge at low sun shades the valley behind it (issue 4): flat ground north of an east-west ridge, with the sun
-// low in the south, is clearly darker than the same flat ground south of it; with terrain shadows off, both sides
-// are lit alike.
+// A ridge at low sun shades the valley behind it (issue 4): flat ground north of an east-west ridge, with the
+// sun low in the south, is clearly darker than the same flat ground south of it; with terrain shadows off,
+// both sides are lit alike.
 #include <cmath>
 #include <utility>
 
@@ -49,7 +49,8 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
     target.bind();
     (*renderer)->render(fs, list, true);
     const auto img = target.readRgb();
-    testing::saveForInspection(shadows ? "ridge_shadows" : "ridge_no_shadows", img, fs.width_px, fs.height_px);
+    testing::saveForInspection(shadows ? "ridge_shadows" : "ridge_no_shadows", img, fs.width_px,
+                               fs.height_px);
     auto mean = [&](int y0, int y1) {
       double sum = 0;
       int count = 0;

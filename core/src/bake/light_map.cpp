@@ -14,9 +14,8 @@
 #include <bit>
 #include <cassert>
 #include <cmath>
-#include <thread>
 
-#include "generator/parallel.h"
+#include "bake/parallel_items.h"
 
 namespace krajina {
 namespace {
@@ -33,19 +32,12 @@ inline float inverseSqrt(float x) {
 
 // The per-texel loops are compiled for AVX-512, AVX2 and baseline x86-64 and picked at run time (GCC function
 // multiversioning); results may differ in the last bit between them (the AVX clones contract a·b + c to FMA).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// Not under ThreadSanitizer, whose runtime is not up yet when the dynamic loader runs the clones' resolvers.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
 #define KRAJINA_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define KRAJINA_VECTOR_CLONES
 #endif
-
-// threads > 0: that many. 0: every core, but at least 65536 texels each: starting a thread costs tens of
-// microseconds, and on a busy machine a whole time slice.
-int resolveThreads(int threads, std::size_t texels) {
-  if (threads > 0) return threads;
-  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
-  return int(std::clamp<std::size_t>(texels / 65536, 1, std::size_t(cores)));
-}
 
 // The loop-invariant part of the model, premultiplied.
 struct Coefficients {
@@ -175,10 +167,10 @@ void computeLightMap(std::span<const PackedNormal> normals, std::span<const floa
   const RangeFn fn = specular ? pickRange<true>(!sun_visibility.empty(), !sky_visibility.empty())
                               : pickRange<false>(!sun_visibility.empty(), !sky_visibility.empty());
   const std::size_t n = normals.size();
-  const int threads = resolveThreads(params.threads, n);
+  const int threads = bake::resolveThreads(params.threads, n);
   constexpr std::size_t kChunk = 1 << 16;  // texels; 256 KB of output, several chunks per thread
   const int chunks = int((n + kChunk - 1) / kChunk);
-  generator::parallelFor(chunks, threads, [&](int k) {
+  bake::parallelItems(chunks, threads, [&](int k) {
     const std::size_t begin = std::size_t(k) * kChunk;
     fn(normals.data(), sun_visibility.data(), sky_visibility.data(), c, begin, std::min(n, begin + kChunk),
        out_rgba8.data());

@@ -7,10 +7,9 @@
 #include <bit>
 #include <cassert>
 #include <cmath>
-#include <thread>
 #include <vector>
 
-#include "generator/parallel.h"
+#include "bake/parallel_items.h"
 
 namespace krajina {
 namespace {
@@ -27,19 +26,12 @@ inline float inverseSqrt(float x) {
 
 // The per-texel loops are compiled for AVX-512, AVX2 and baseline x86-64 and picked at run time (GCC function
 // multiversioning); results may differ in the last bit between them (the AVX clones contract a·b + c to FMA).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// Not under ThreadSanitizer, whose runtime is not up yet when the dynamic loader runs the clones' resolvers.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
 #define KRAJINA_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define KRAJINA_VECTOR_CLONES
 #endif
-
-// threads > 0: that many. 0: every core, but at least 65536 texels each: starting a thread costs tens of
-// microseconds, and on a busy machine a whole time slice.
-int resolveThreads(int threads, std::size_t texels) {
-  if (threads > 0) return threads;
-  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
-  return int(std::clamp<std::size_t>(texels / 65536, 1, std::size_t(cores)));
-}
 
 // Gradients are already multiplied by the plasticity and divided by the difference's run (2s or s).
 inline PackedNormal normalFromGradient(float gx, float gz) {
@@ -70,10 +62,10 @@ void computeNormalMap(const Heightfield& field, const NormalMapParams& params, s
   const float central = params.plasticity / (2.0f * field.spacing());
   const float border = params.plasticity / field.spacing();
   // Chunks of rows, several per thread so a thread slowed by another process does not hold everyone up.
-  const int threads = resolveThreads(params.threads, field.sampleCount());
+  const int threads = bake::resolveThreads(params.threads, field.sampleCount());
   const int chunk_rows = std::max(8, h / (8 * threads));
   const int chunks = (h + chunk_rows - 1) / chunk_rows;
-  generator::parallelFor(chunks, threads, [&](int c) {
+  bake::parallelItems(chunks, threads, [&](int c) {
     const int j_end = std::min(h, (c + 1) * chunk_rows);
     for (int j = c * chunk_rows; j < j_end; ++j) {
       const float* row = heights + std::size_t(j) * std::size_t(w);
@@ -92,7 +84,7 @@ void computeMeshNormals(const StaticMesh& mesh, std::span<glm::vec3> out, int th
   const std::size_t vertices = mesh.positions.size();
   const std::size_t triangles = mesh.indices.size() / 3;
   const int threads =
-      int(std::min<std::size_t>(std::size_t(resolveThreads(threads_requested, mesh.positions.size())),
+      int(std::min<std::size_t>(std::size_t(bake::resolveThreads(threads_requested, mesh.positions.size())),
                                 std::max<std::size_t>(1, triangles / 65536)));
   // Thread 0 accumulates into `out`, the others into their own slice of `scratch`; summed afterwards.
   // Splitting by triangle keeps every thread's reads sequential; splitting by vertex would make each read all
@@ -100,7 +92,7 @@ void computeMeshNormals(const StaticMesh& mesh, std::span<glm::vec3> out, int th
   std::vector<glm::vec3> scratch(std::size_t(threads - 1) * vertices);
   const glm::vec3* p = mesh.positions.data();
   const std::uint32_t* idx = mesh.indices.data();
-  generator::parallelFor(threads, threads, [&](int t) {
+  bake::parallelItems(threads, threads, [&](int t) {
     glm::vec3* acc = t == 0 ? out.data() : scratch.data() + std::size_t(t - 1) * vertices;
     std::fill(acc, acc + vertices, glm::vec3(0.0f));
     const std::size_t begin = triangles * std::size_t(t) / std::size_t(threads);
@@ -117,7 +109,7 @@ void computeMeshNormals(const StaticMesh& mesh, std::span<glm::vec3> out, int th
     }
   });
   const int chunks = int(std::min<std::size_t>(64, std::max<std::size_t>(1, vertices / 4096)));
-  generator::parallelFor(chunks, threads, [&](int c) {
+  bake::parallelItems(chunks, threads, [&](int c) {
     const std::size_t begin = vertices * std::size_t(c) / std::size_t(chunks);
     const std::size_t end = vertices * std::size_t(c + 1) / std::size_t(chunks);
     for (std::size_t v = begin; v < end; ++v) {

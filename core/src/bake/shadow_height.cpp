@@ -34,12 +34,11 @@
 #include <cstring>
 #include <limits>
 #include <numbers>
-#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
 
-#include "generator/parallel.h"
+#include "bake/parallel_items.h"
 
 namespace krajina {
 namespace {
@@ -56,14 +55,6 @@ namespace {
 
 // A line's running maximum before it enters the grid; finite, so that 0 · it = 0.
 constexpr float kNoTerrain = -1e30f;
-
-// threads > 0: that many. 0: every core, but at least 65536 texels each: starting a thread costs tens of
-// microseconds, and on a busy machine a whole time slice.
-int resolveThreads(int threads, std::size_t texels) {
-  if (threads > 0) return threads;
-  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
-  return int(std::clamp<std::size_t>(texels / 65536, 1, std::size_t(cores)));
-}
 
 // ---------------------------------------------------------------------------------------------------------------
 // [SECTION] Sweep geometry
@@ -142,7 +133,8 @@ inline void emit(const float* c, float h, float* __restrict shadow, float* __res
 
 // The per-step loops are compiled for AVX-512, AVX2 and baseline x86-64 and picked at run time (GCC function
 // multiversioning); results may differ in the last bit between them (the AVX clones contract a·b + c to FMA).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// Not under ThreadSanitizer, whose runtime is not up yet when the dynamic loader runs the clones' resolvers.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
 #define KRAJINA_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define KRAJINA_VECTOR_CLONES
@@ -447,7 +439,7 @@ void runSweep(const Heightfield& field, const Sweep& s, const float* drops, int 
   const int band_lines = contiguous ? std::max(256, (kb_count + threads - 1) / threads) : 128;
   const int bands = (kb_count + band_lines - 1) / band_lines;
   const float* heights = field.heights().data();
-  generator::parallelFor(bands, threads, [&](int b) {
+  bake::parallelItems(bands, threads, [&](int b) {
     const int begin = kb_first + b * band_lines;
     Band<Limbs<kHard, kSoft>::kCount> band(begin, std::min(kb_first + kb_count, begin + band_lines), drops);
     if (contiguous)
@@ -478,7 +470,7 @@ void runMarch(const Heightfield& field, double azimuth_deg, const double* tans,
   float drop[K];  // per sample, metres
   for (int e = 0; e < K; ++e) drop[e] = float(double(march.step_texels) * field.spacing() * tans[e]);
   const float x_max = float(w - 1), z_max = float(h - 1);
-  generator::parallelFor(h, threads, [&](int j) {
+  bake::parallelItems(h, threads, [&](int j) {
     for (int i = 0; i < w; ++i) {
       const std::ptrdiff_t off = std::ptrdiff_t(j) * w + i;
       const float h0 = heights[off];
@@ -550,7 +542,7 @@ Status dispatch([[maybe_unused]] const Heightfield& field, const SunShadowParams
 }  // namespace
 
 Status computeSunShadows(const Heightfield& field, const SunShadowParams& params, const SunShadowMaps& out) {
-  const int threads = resolveThreads(params.threads, field.sampleCount());
+  const int threads = bake::resolveThreads(params.threads, field.sampleCount());
   return dispatch(field, params, out, [&]<bool kHard, bool kSoft>(const double* tans, const Outputs& o) {
     const Sweep s = makeSweep(field, params.sunAzimuth_deg);
     float drops[3];
@@ -564,7 +556,7 @@ Status computeSunShadowsMarch(const Heightfield& field, const SunShadowParams& p
   if (march.samples < 1) return Error{fmt::format("shadow march: {} samples, expected >= 1", march.samples)};
   if (!std::isfinite(march.step_texels) || !(march.step_texels > 0.0f))
     return Error{fmt::format("shadow march: step {} texels, expected > 0", march.step_texels)};
-  const int threads = resolveThreads(params.threads, field.sampleCount());
+  const int threads = bake::resolveThreads(params.threads, field.sampleCount());
   return dispatch(field, params, out, [&]<bool kHard, bool kSoft>(const double* tans, const Outputs& o) {
     runMarch<kHard, kSoft>(field, params.sunAzimuth_deg, tans, march, threads, o);
   });

@@ -13,21 +13,12 @@
 #include <cassert>
 #include <cmath>
 #include <numbers>
-#include <thread>
 #include <vector>
 
-#include "generator/parallel.h"
+#include "bake/parallel_items.h"
 
 namespace krajina {
 namespace {
-
-// threads > 0: that many. 0: every core, but at least 4096 texels each: starting a thread costs tens of
-// microseconds, and on a busy machine a whole time slice.
-int resolveThreads(int threads, std::size_t texels) {
-  if (threads > 0) return threads;
-  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
-  return int(std::clamp<std::size_t>(texels / 4096, 1, std::size_t(cores)));
-}
 
 struct Direction {
   int a, b;       // lattice step (x, z), b >= 0, coprime
@@ -122,7 +113,7 @@ void computeSkyVisibility(const Heightfield& field, const SkyVisibilityParams& p
   assert(params.directions == 8 || params.directions == 16);
   const int w = field.width(), h = field.height();
   const float* heights = field.heights().data();
-  const int threads = resolveThreads(params.threads, field.sampleCount());
+  const int threads = bake::resolveThreads(params.threads, field.sampleCount(), 4096);
   std::fill(out.begin(), out.end(), 0.0f);
   const std::size_t longest = std::size_t(std::max(w, h));
   for (const Direction& d : directions(params.directions)) {
@@ -143,7 +134,7 @@ void computeSkyVisibility(const Heightfield& field, const SkyVisibilityParams& p
     const float weight = float(d.weight);
     constexpr int kLinesPerChunk = 32;
     const int chunks = int((starts.size() + kLinesPerChunk - 1) / kLinesPerChunk);
-    generator::parallelFor(chunks, threads, [&](int c) {
+    bake::parallelItems(chunks, threads, [&](int c) {
       LineScratch sc(longest);
       const std::size_t end = std::min(starts.size(), std::size_t(c + 1) * kLinesPerChunk);
       for (std::size_t l = std::size_t(c) * kLinesPerChunk; l < end; ++l) {

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "heightmap_io/heightmap_io_internal.h"
-#include "krajina/core/file_io.h"
 #include "heightmap_io/png_format.h"
+#include "krajina/core/file_io.h"
 #include "krajina/core/heightmap_io.h"
 
 namespace krajina {

@@ -1,6 +1,6 @@
 // Safe whole-file reads and writes for everything krajina writes (images, meshes, CSV, JSON) and small text
-// inputs (settings). Targets that are not regular files — directories, FIFOs, devices (also through a symlink)
-// — are refused instead of written into, replaced, or read forever.
+// inputs (settings). Targets that are not regular files — directories, FIFOs, devices (also through a
+// symlink) — are refused instead of written into, replaced, or read forever.
 #pragma once
 
 #include <cstddef>
@@ -21,7 +21,8 @@ Status checkOutputPath(const std::string& path);
 Status writeWholeFile(const std::string& path, std::span<const std::uint8_t> bytes);
 Status writeWholeFile(const std::string& path, std::string_view text);
 
-// A regular file of at most max_bytes, read whole; `what` names the file's role in messages ("settings file").
+// A regular file of at most max_bytes, read whole; `what` names the file's role in messages ("settings
+// file").
 Result<std::string> readSmallTextFile(const std::string& path, std::size_t max_bytes, std::string_view what);
 
 }  // namespace krajina

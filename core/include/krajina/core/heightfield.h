@@ -59,8 +59,8 @@ class Heightfield {
 };
 
 // The range krajina's maths is built for: spacing in [1 mm, 100 km], every height finite and within ±1000 km
-// (Earth's relief spans ±11 km; the margin allows any vertical exaggeration), so extents, camera placement and
-// float positions stay finite. `source` names the terrain in the message.
+// (Earth's relief spans ±11 km; the margin allows any vertical exaggeration), so extents, camera placement
+// and float positions stay finite. `source` names the terrain in the message.
 Status checkPhysicalRange(const Heightfield& field, std::string_view source);
 
 }  // namespace krajina

@@ -45,20 +45,22 @@ struct LodConfig {
   int blockSize = 33;  // vertices per block side, 2^n + 1: 17, 33, 65 or 129
 
   // CDLOD
-  int cdlodGridQuads = 64;  // quads per side of the shared node grid: 16..128, a power of two (64 meets 0.1 ms at 16385²)
+  int cdlodGridQuads =
+      64;  // quads per side of the shared node grid: 16..128, a power of two (64 meets 0.1 ms at 16385²)
   float cdlodMorphFraction = 0.3f;  // part of each LOD range over which vertices morph to the coarser level
 
   // nested rings (the thesis's method)
   int ringDuplicateVariant = 3;  // duplicate-vertex elimination: 0 none, 1, 2, 3, 12 (= 1+2), 13 (= 1+3)
-  // Ring extents (rings.h): from τ = ringErrorPx when > 0, else the smallest τ whose layout fits ringTriangles,
-  // and ringTriangles = 0 takes the thesis's own layout (6 levels of 32 steps, 39 552 triangles).
+  // Ring extents (rings.h): from τ = ringErrorPx when > 0, else the smallest τ whose layout fits
+  // ringTriangles, and ringTriangles = 0 takes the thesis's own layout (6 levels of 32 steps, 39 552
+  // triangles).
   float ringErrorPx = 0.0f;
   int ringTriangles = 262144;
   float ringProjectionScale_px = 935.3f;  // viewport height / (2·tan(fovY/2)) they assume: 1080 px at 60°
 };
 
-// A contiguous run of the method's static index buffer, drawn with a base vertex (glDrawElementsBaseVertex: the
-// indices are relative to it) and, for methods that geomorph, the level and morph factor of that draw.
+// A contiguous run of the method's static index buffer, drawn with a base vertex (glDrawElementsBaseVertex:
+// the indices are relative to it) and, for methods that geomorph, the level and morph factor of that draw.
 struct DrawRange {
   std::uint32_t firstIndex = 0;
   std::uint32_t indexCount = 0;
@@ -128,7 +130,8 @@ struct LodStats {
 // How the GPU turns a DrawList into vertices (each kind has its vertex shader in gl/shaders/):
 //  StaticRanges   — list.ranges over staticMesh(): y = position.y − range.morph · morphDelta_m[vertex];
 //  GridInstances  — list.instances of staticMesh()'s unit grid, displaced and morphed per Strugar (cdlod.h);
-//  GeoMipBlocks   — list.ranges over staticMesh() with the geomorph rule of geomipmap.h (per-edge morphs packed
+//  GeoMipBlocks   — list.ranges over staticMesh() with the geomorph rule of geomipmap.h (per-edge morphs
+//  packed
 //                   into DrawRange::level; drawParameter() = the block side in quads);
 //  Rings          — list.ranges over staticMesh() in camera-snapped local metres, list.instances a per-level
 //                   table (not draws), heights from the texture with the ring morph of rings.h.
@@ -156,8 +159,8 @@ class LodMethod {
 Result<std::unique_ptr<LodMethod>> makeLodMethod(std::string_view name);
 std::vector<std::string> lodMethodNames();
 
-// Writes the mesh as Wavefront OBJ after weldByPosition: world-space positions, one shared vertex per position,
-// faces 1-based.
+// Writes the mesh as Wavefront OBJ after weldByPosition: world-space positions, one shared vertex per
+// position, faces 1-based.
 Status writeObj(const std::string& path, TriangleMesh mesh);
 
 }  // namespace krajina

@@ -29,16 +29,16 @@ struct FrameSettings {
   double fogDensity_per_m = 8e-5;            // at the terrain's mean height
   double exposure = 1.0;
   bool wireframe = false;
-  bool terrainShadows = true;            // shadows the terrain casts on itself (soft, from the sun's disc)
-  bool colorByLevel = false;             // tint the terrain by each draw's LOD level
-  bool drawSky = true;                   // false: the clear colour shows where no terrain is (tests)
-  glm::vec3 clearColor{0.0f};            // linear, written as is
+  bool terrainShadows = true;  // shadows the terrain casts on itself (soft, from the sun's disc)
+  bool colorByLevel = false;   // tint the terrain by each draw's LOD level
+  bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
+  glm::vec3 clearColor{0.0f};  // linear, written as is
 };
 
 struct GpuTimings {
   double terrain_ms = 0.0;
   double sky_ms = 0.0;
-  bool valid = false;  // false until a query's result arrived
+  bool valid = false;            // false until a query's result arrived
   double shadowUpdate_ms = 0.0;  // CPU: recomputing and uploading the sun-visibility map (0 when unchanged)
 };
 
