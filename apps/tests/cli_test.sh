@@ -155,6 +155,14 @@ PY
     # Table 2's vertex counts depend only on the thesis's layout and the search: 118656 without a search.
     grep -q "118656" "$work/out" || fail "no 'none' row with 118656 vertices: $(cat "$work/out")"
     ;;
+  bake)
+    expect_exit 0 "bake" -- "$krajina" bake --terrain-size 65 --sun-azimuth 250 --sun-elevation 10 --out-dir maps
+    for f in normals.png light.png shadow-height.pfm ao.png; do [ -s "maps/$f" ] || fail "no maps/$f"; done
+    [ "$(head -c 2 maps/shadow-height.pfm)" = "Pf" ] || fail "shadow-height.pfm is not a greyscale PFM"
+    [ "$(png_size maps/normals.png)" = "65 65" ] || fail "normals.png is $(png_size maps/normals.png)"
+    expect_exit 0 "bake march" -- "$krajina" bake --terrain-size 65 --method march --out-dir maps2
+    expect_exit 2 "bake bad method" -- "$krajina" bake --terrain-size 65 --method guess --out-dir maps3
+    ;;
   settings_file)
     printf '[sun]\nelevation_deg = 60\n[fog]\ndensity = 0.0\n[terrain]\ngenerator_size = 65\n[window]\nwidht = 3\n' >s.toml
     expect_exit 0 "render with settings" -- "$krajina" --config s.toml render -o s.png --size 64x36
