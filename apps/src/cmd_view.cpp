@@ -185,7 +185,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   auto switch_method = [&](int index) {
     auto made = makeLodMethod(method_names[std::size_t(index)]);
     if (!made) return void(method_status = made.error().message);
-    if (auto st = (*made)->build(*terrain.field, LodConfig{}); !st)
+    if (auto st = (*made)->build(*terrain.field, terrain.config); !st)
       return void(method_status = st.error().message);
     auto r = gl::Renderer::create(*terrain.field, **made);
     if (!r) return void(method_status = r.error().message);

@@ -11,6 +11,17 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
                  "Terrain LOD method: " + names + " (default: settings, else reference)");
   cmd.add_option("--error", opt.error_px, "Allowed screen-space error in pixels")
       ->check(finiteRange(1e-3, 1e3));
+  cmd.add_option("--block-size", opt.config.blockSize,
+                 "Geo-MipMapping block side in vertices: 17, 33, 65 or 129")
+      ->default_val(opt.config.blockSize)
+      ->check(CLI::IsMember({17, 33, 65, 129}));
+  cmd.add_option("--cdlod-grid", opt.config.cdlodGridQuads, "CDLOD node grid in quads per side")
+      ->default_val(opt.config.cdlodGridQuads)
+      ->check(CLI::IsMember({16, 32, 64, 128}));
+  cmd.add_option("--ring-variant", opt.config.ringDuplicateVariant,
+                 "Nested rings duplicate-vertex search: 0 none, 1, 2, 3, 12 (1+2), 13 (1+3)")
+      ->default_val(opt.config.ringDuplicateVariant)
+      ->check(CLI::IsMember({0, 1, 2, 3, 12, 13}));
 }
 
 PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method) {
@@ -22,7 +33,8 @@ PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, c
   p.error_px = method.error_px > 0 ? method.error_px : app.settings.terrain.error_px;
   p.method = orUsageError(makeLodMethod(name));
   t0 = std::chrono::steady_clock::now();
-  if (auto st = p.method->build(*p.field, LodConfig{}); !st) throw UsageError(st.error().message);
+  p.config = method.config;
+  if (auto st = p.method->build(*p.field, p.config); !st) throw UsageError(st.error().message);
   p.build_ms = msSince(t0);
   return p;
 }

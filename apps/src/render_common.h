@@ -17,6 +17,7 @@ inline double msSince(std::chrono::steady_clock::time_point t0) {
 struct MethodOptions {
   std::string method;  // empty: settings (terrain.method)
   float error_px = 0;  // 0: settings (terrain.error_px)
+  LodConfig config;    // per-method build parameters (--block-size, --cdlod-grid, --ring-variant)
 };
 void addMethodOptions(CLI::App& cmd, MethodOptions& opt);
 
@@ -24,6 +25,7 @@ struct PreparedTerrain {
   std::shared_ptr<const Heightfield> field;
   std::unique_ptr<LodMethod> method;
   float error_px = 1.0f;
+  LodConfig config;
   double load_ms = 0, build_ms = 0;
 };
 PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method);

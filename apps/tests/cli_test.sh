@@ -82,6 +82,12 @@ assert abs(a["mean_m"] - b["mean_m"]) <= step, (a, b)
 PY
     ;;
   mesh_obj)
+    # Every method, with its build parameters from the command line: a mesh that covers the terrain.
+    for m in "geomipmap --block-size 17" "cdlod --cdlod-grid 16" "rings --ring-variant 13"; do
+      # shellcheck disable=SC2086
+      expect_exit 0 "mesh $m" -- "$krajina" mesh --terrain-size 129 --no-cull --method $m -o lod.obj
+      [ "$(grep -c '^f ' lod.obj)" -gt 100 ] || fail "mesh $m: too few faces"
+    done
     expect_exit 0 "mesh" -- "$krajina" mesh --terrain-size 33 --no-cull -o m.obj
     v=$(grep -c '^v ' m.obj); f=$(grep -c '^f ' m.obj)
     [ "$v" = 1089 ] || fail "expected 33*33 vertices, got $v"
@@ -106,6 +112,8 @@ PY
     expect_exit 2 "unknown option" -- "$krajina" render --frobnicate
     expect_exit 2 "unknown method" -- "$krajina" render "${small[@]}" --method roam9000 -o x.png --size 32x32
     expect_err_mentions "roam9000"
+    expect_exit 2 "bad block size" -- "$krajina" mesh --terrain-size 65 --method geomipmap --block-size 20 -o m.obj
+    expect_err_mentions "--block-size"
     expect_exit 2 "unknown subcommand option" -- "$krajina" bench flight --frames 0 "${small[@]}"
     expect_exit 2 "absurd generator size" -- "$krajina" info --terrain-size 1000000
     # Found by a bad-input hunt: each crashed, hung, destroyed a file or succeeded on garbage before.
