@@ -39,6 +39,7 @@
 #include <fmt/format.h>
 
 #include "bake/parallel_items.h"
+#include "bake/vector_math.h"
 
 namespace krajina {
 namespace {
@@ -130,15 +131,6 @@ inline void emit(const float* c, float h, float* __restrict shadow, float* __res
 
 // ---------------------------------------------------------------------------------------------------------------
 // [SECTION] Exact sweep
-
-// The per-step loops are compiled for AVX-512, AVX2 and baseline x86-64 and picked at run time (GCC function
-// multiversioning); results may differ in the last bit between them (the AVX clones contract a·b + c to FMA).
-// Not under ThreadSanitizer, whose runtime is not up yet when the dynamic loader runs the clones' resolvers.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
-#define KRAJINA_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define KRAJINA_VECTOR_CLONES
-#endif
 
 // A band: the lines whose "upper" index kB lies in [kbBegin, kbEnd); it owns the texels r with r − ⌊t·q⌋ in
 // that range. Slot m holds line kbBegin − 1 + m (the line below the first is computed by two bands).
