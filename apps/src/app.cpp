@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include <fmt/format.h>
@@ -237,6 +238,23 @@ glm::vec3 resolveSunDirection(const AppContext& app, const CameraOptions& opt) {
   const double el = opt.sun_elevation_deg.value_or(app.settings.sun.elevation_deg);
   if (!std::isfinite(az)) throw UsageError("--sun-azimuth: must be finite");
   return directionFromAngles(az, el);
+}
+
+void writePfm(const std::string& path, int width, int height, int channels,
+              const std::vector<float>& values) {
+  checkOutput(path);
+  const std::string header = fmt::format("{}\n{} {}\n-1\n", channels == 3 ? "PF" : "Pf", width, height);
+  const std::size_t row = std::size_t(width) * std::size_t(channels);
+  std::vector<std::uint8_t> bytes(header.begin(), header.end());
+  bytes.reserve(header.size() + row * std::size_t(height) * 4);
+  for (int y = height - 1; y >= 0; --y) {
+    for (std::size_t k = 0; k < row; ++k) {
+      std::uint32_t bits;
+      std::memcpy(&bits, &values[std::size_t(y) * row + k], 4);
+      for (int b = 0; b < 4; ++b) bytes.push_back(std::uint8_t((bits >> (8 * b)) & 0xFFu));  // little endian
+    }
+  }
+  if (auto st = writeWholeFile(path, bytes); !st) throw UsageError(st.error().message);
 }
 
 void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {

@@ -90,6 +90,11 @@ void writeTextFile(const std::string& path, std::string_view text);
 // "WxH" -> (w, h); throws UsageError naming the option.
 std::pair<int, int> parseSize(const std::string& text, const char* option);
 
+// Portable float map: `channels` 1 ("Pf") or 3 ("PF"), little endian (scale −1), rows written bottom to top
+// as the format wants; `values` holds width·height·channels floats, top row first (so a PFM viewer shows the
+// image as a PNG of the same data would). Through checkOutput and writeWholeFile; throws UsageError.
+void writePfm(const std::string& path, int width, int height, int channels, const std::vector<float>& values);
+
 // RGB8, top row first.
 void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
 
@@ -100,6 +105,7 @@ void registerMesh(CLI::App& root, AppContext& app);
 void registerView(CLI::App& root, AppContext& app);
 void registerBench(CLI::App& root, AppContext& app);
 void registerSun(CLI::App& root, AppContext& app);
+void registerSky(CLI::App& root, AppContext& app);
 void registerBake(CLI::App& root, AppContext& app);
 // Adds `bake` under the existing `bench` subcommand.
 void registerBenchBake(CLI::App& bench, AppContext& app);

@@ -123,26 +123,6 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 // ---------------------------------------------------------------------------------------------------------------
 // krajina bake
 
-// Portable float map: "Pf", width height, −1 (little endian), then rows bottom to top. Our row 0 is the
-// northern edge, so it is written last and a PFM viewer shows north up.
-void writePfm(const std::string& path, const Heightfield& field, const std::vector<float>& values) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw UsageError(fmt::format("{}: cannot open for writing", path));
-  out << "Pf\n" << field.width() << " " << field.height() << "\n-1\n";
-  const std::size_t w = std::size_t(field.width());
-  std::vector<char> row(w * 4);
-  for (int j = field.height() - 1; j >= 0; --j) {
-    for (std::size_t i = 0; i < w; ++i) {
-      std::uint32_t bits;
-      std::memcpy(&bits, &values[std::size_t(j) * w + i], 4);
-      for (int b = 0; b < 4; ++b)
-        row[i * 4 + std::size_t(b)] = char((bits >> (8 * b)) & 0xFFu);  // little endian
-    }
-    out.write(row.data(), std::streamsize(row.size()));
-  }
-  if (!out) throw UsageError(fmt::format("{}: write failed", path));
-}
-
 std::uint8_t unitToByte(float v) {
   return std::uint8_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
 }
@@ -206,7 +186,7 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
     rgb[3 * k + 2] = lightBlue(light[k]);
   }
   writePngRgb(path("light.png"), w, h, rgb);
-  writePfm(path("shadow-height.pfm"), *field, shadow);
+  writePfm(path("shadow-height.pfm"), field->width(), field->height(), 1, shadow);
   if (!p.no_ao) {
     for (std::size_t k = 0; k < n; ++k) rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = unitToByte(sky[k]);
     writePngRgb(path("ao.png"), w, h, rgb);

@@ -4,16 +4,20 @@
 #include <algorithm>
 #include <numeric>
 
+#include <glm/matrix.hpp>
+
 #include <epoxy/gl.h>
 #include <fmt/format.h>
 
 #include "krajina/core/lod_checks.h"
 #include "krajina/core/rings.h"
+#include "krajina/core/sun.h"
 #include "krajina/core/views.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
 #include "render_common.h"
+#include "sky_options.h"
 
 namespace krajina::app {
 namespace {
@@ -25,6 +29,7 @@ struct FlightOptions {
   std::string size = "1024x768";  // the thesis's resolution
   std::string csv;
   std::optional<double> sun_azimuth_deg, sun_elevation_deg;
+  SkyOptions sky;
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -42,7 +47,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method);
+  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
   if (!renderer) throw InternalError(renderer.error().message);
   CameraOptions sun;
   sun.sun_azimuth_deg = o.sun_azimuth_deg;
@@ -52,6 +57,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   fs.height_px = h;
   fs.sunDirection = resolveSunDirection(app, sun);
   fs.fogDensity_per_m = app.settings.fog.density;
+  fs.sky = resolveSky(app, o.sky);
   gl::RenderTarget target(w, h);
 
   if (!o.csv.empty()) checkOutput(o.csv);
@@ -85,9 +91,9 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     throw InternalError(fmt::format("{} OpenGL errors during the flight", (*ctx)->debug().errorCount()));
   const double mean = std::accumulate(frame_ms.begin(), frame_ms.end(), 0.0) / double(frame_ms.size());
   const double worst = *std::max_element(frame_ms.begin(), frame_ms.end());
-  fmt::print("flight: {} frames at {}x{}, method {}, {} ({}x{} samples)\n", o.frames, w, h,
-             terrain.method->name(), (*ctx)->info().renderer, terrain.field->width(),
-             terrain.field->height());
+  fmt::print("flight: {} frames at {}x{}, method {}, sky {} ({} tier), {} ({}x{} samples)\n", o.frames, w, h,
+             terrain.method->name(), skyModelName(fs.sky.model), skyTierName((*renderer)->sky().tier()),
+             (*ctx)->info().renderer, terrain.field->width(), terrain.field->height());
   fmt::print("  fps mean {:.1f}, min {:.1f}; frame ms median {:.2f}, p99 {:.2f}\n", 1000.0 / mean,
              1000.0 / worst, percentile(frame_ms, 0.5), percentile(frame_ms, 0.99));
   fmt::print("  triangles last frame {}, mesh {:.1f} MB\n", list.triangles,
@@ -195,6 +201,107 @@ void runRingsBench(AppContext& app, const RingsBenchOptions& o) {
   fmt::print("{}", ringTable2Markdown(rows));
 }
 
+struct SkyBenchOptions {
+  TerrainOptions terrain;
+  MethodOptions method;
+  int frames = 20;
+  std::vector<std::string> sizes{"640x360", "1280x720"};
+};
+
+// Per sky model and tier on the default view: the sky pass's GPU time, the terrain's in the same frames, and
+// the whole frame (wall time to glFinish) with the sun still and with the sun moving 0.05° a frame (so the
+// physical sky rebuilds its sky-view LUT and aerial volume every frame); medians. Baseline: no sky drawn,
+// gradient lighting. Then the physical model's LUT passes, each timed alone.
+void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
+  app.loadSettings();
+  if (o.frames < 1 || o.frames > 100000) throw UsageError("--frames: expected 1..100000");
+  auto ctx = gl::HeadlessContext::create();
+  if (!ctx) throw InternalError(ctx.error().message);
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
+  if (!renderer) throw InternalError(renderer.error().message);
+  const Camera camera = defaultCamera(*terrain.field);
+  fmt::print("bench sky: default view of {}x{} samples, method {}, {} frames per row, {}\n\n",
+             terrain.field->width(), terrain.field->height(), terrain.method->name(), o.frames,
+             (*ctx)->info().renderer);
+  fmt::print(
+      "| size | sky | tier | sky pass ms | terrain ms | frame ms, sun still | frame ms, sun moving | "
+      "frame / no-sky frame |\n|---|---|---|---|---|---|---|---|\n");
+  struct Row {
+    SkyModel model;
+    SkyTier tier;
+    bool draw;
+  };
+  const std::vector<Row> rows = {
+      {SkyModel::Gradient, SkyTier::Vertex, false}, {SkyModel::Gradient, SkyTier::Pixel, true},
+      {SkyModel::Thesis3, SkyTier::Vertex, true},   {SkyModel::Thesis3, SkyTier::Pixel, true},
+      {SkyModel::Physical, SkyTier::Vertex, true},  {SkyModel::Physical, SkyTier::Pixel, true}};
+  for (const std::string& size : o.sizes) {
+    const auto [w, h] = parseSize(size, "--sizes");
+    gl::RenderTarget target(w, h);
+    DrawList list;
+    terrain.method->select(View::fromCamera(camera, w, h), terrain.error_px, list);
+    double baseline_ms = 0.0;
+    for (const Row& row : rows) {
+      gl::FrameSettings fs;
+      fs.camera = camera;
+      fs.width_px = w;
+      fs.height_px = h;
+      fs.fogDensity_per_m = app.settings.fog.density;
+      fs.sky = resolveSky(app, {});
+      fs.sky.model = row.model;
+      fs.sky.tier = row.tier;
+      fs.drawSky = row.draw;
+      std::vector<double> sky_ms, terrain_ms, still_ms, moving_ms;
+      for (int pass = 0; pass < 2; ++pass) {
+        for (int f = -1; f < o.frames; ++f) {  // one warm-up frame each
+          const double elevation = pass == 0 ? 20.0 : 20.0 + 0.05 * double(f + 2);
+          fs.sunDirection = directionFromAngles(135.0, elevation);
+          target.bind();
+          const auto t0 = std::chrono::steady_clock::now();
+          const gl::GpuTimings gpu = (*renderer)->render(fs, list, true);
+          glFinish();
+          const double ms = msSince(t0);
+          if (f < 0) continue;
+          (pass == 0 ? still_ms : moving_ms).push_back(ms);
+          if (pass == 0) sky_ms.push_back(gpu.sky_ms), terrain_ms.push_back(gpu.terrain_ms);
+        }
+      }
+      const double still = percentile(still_ms, 0.5);
+      if (!row.draw) baseline_ms = still;
+      fmt::print("| {}x{} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", w, h,
+                 row.draw ? skyModelName(row.model) : "none (baseline)",
+                 row.draw ? skyTierName(row.tier) : "-", percentile(sky_ms, 0.5), percentile(terrain_ms, 0.5),
+                 still, percentile(moving_ms, 0.5), baseline_ms > 0 ? still / baseline_ms : 0.0);
+    }
+  }
+  fmt::print("\nPhysical sky LUT passes (GPU timer queries, medians of {} rebuilds):\n\n", o.frames);
+  fmt::print(
+      "| tier | transmittance 256x64 | multiple scattering 32x32 | sky view | irradiance | "
+      "aerial 32^3 |\n|---|---|---|---|---|---|\n");
+  for (SkyTier tier : {SkyTier::Vertex, SkyTier::Pixel}) {
+    gl::SkySettings st = resolveSky(app, {});
+    st.model = SkyModel::Physical;
+    st.tier = tier;
+    gl::SkyFrame frame;
+    frame.sunDirection = directionFromAngles(135.0, 20.0);
+    frame.viewerAltitude_m = camera.position_m.y;
+    frame.invViewProjRel = glm::inverse(camera.viewProjectionRelative(16.0f / 9.0f));
+    std::vector<double> t[5];
+    for (int k = 0; k < o.frames; ++k) {
+      const gl::SkyLutTimings lt = (*renderer)->sky().profileLuts(st, frame);
+      t[0].push_back(lt.transmittance_ms), t[1].push_back(lt.multiScattering_ms),
+          t[2].push_back(lt.skyView_ms);
+      t[3].push_back(lt.irradiance_ms), t[4].push_back(lt.aerial_ms);
+    }
+    fmt::print("| {} | {:.2f} ms | {:.2f} ms | {:.2f} ms | {:.3f} ms | {:.2f} ms |\n", skyTierName(tier),
+               percentile(t[0], 0.5), percentile(t[1], 0.5), percentile(t[2], 0.5), percentile(t[3], 0.5),
+               percentile(t[4], 0.5));
+  }
+  if ((*ctx)->debug().errorCount() != 0)
+    throw InternalError(fmt::format("{} OpenGL errors during the sky bench", (*ctx)->debug().errorCount()));
+}
+
 }  // namespace
 
 void registerBench(CLI::App& root, AppContext& app) {
@@ -209,7 +316,19 @@ void registerBench(CLI::App& root, AppContext& app) {
   flight->add_option("--size", opt->size, "Image size WxH")->default_val("1024x768");
   flight->add_option("--csv", opt->csv, "Write one row per frame to this CSV file");
   addSunOptions(*flight, opt->sun_azimuth_deg, opt->sun_elevation_deg);
+  addSkyOptions(*flight, opt->sky);
   flight->callback([&app, opt] { runFlight(app, *opt); });
+
+  auto sky = std::make_shared<SkyBenchOptions>();
+  CLI::App* sky_cmd =
+      bench->add_subcommand("sky", "Per sky model and tier: sky pass, frame cost and the LUT passes");
+  addTerrainOptions(*sky_cmd, sky->terrain);
+  addMethodOptions(*sky_cmd, sky->method);
+  sky_cmd->add_option("--frames", sky->frames, "Frames per row (and LUT rebuilds)")->default_val(20);
+  sky_cmd->add_option("--sizes", sky->sizes, "Image sizes WxH")
+      ->delimiter(',')
+      ->default_str("640x360,1280x720");
+  sky_cmd->callback([&app, sky] { runSkyBench(app, *sky); });
 
   auto lod = std::make_shared<LodBenchOptions>();
   CLI::App* lod_cmd = bench->add_subcommand(

@@ -8,6 +8,7 @@
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
 #include "render_common.h"
+#include "sky_options.h"
 
 namespace krajina::app {
 namespace {
@@ -21,6 +22,7 @@ struct RenderOptions {
   bool wireframe = false;
   bool no_cull = false;
   std::optional<double> fog;
+  SkyOptions sky;
 };
 
 void runRender(AppContext& app, const RenderOptions& o) {
@@ -46,9 +48,10 @@ void runRender(AppContext& app, const RenderOptions& o) {
   fs.sunDirection = resolveSunDirection(app, o.camera);
   fs.fogDensity_per_m = o.fog.value_or(app.settings.fog.density);
   fs.wireframe = o.wireframe;
+  fs.sky = resolveSky(app, o.sky);
 
   t0 = std::chrono::steady_clock::now();
-  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method);
+  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
   if (!renderer) throw InternalError(renderer.error().message);
   const double upload_ms = msSince(t0);
 
@@ -76,6 +79,8 @@ void runRender(AppContext& app, const RenderOptions& o) {
   j["image"] = o.output;
   j["size"] = {w, h};
   j["renderer"] = (*ctx)->info().renderer;
+  j["sky"] = {{"model", std::string(skyModelName(fs.sky.model))},
+              {"tier", std::string(skyTierName((*renderer)->sky().tier()))}};
   j["method"] = std::string(terrain.method->name());
   j["error_px"] = terrain.error_px;
   j["camera"] = {{"position_m", {fs.camera.position_m.x, fs.camera.position_m.y, fs.camera.position_m.z}},
@@ -109,7 +114,8 @@ void registerRender(CLI::App& root, AppContext& app) {
   cmd->add_option("--size", opt->size, "Image size WxH")->default_val("1280x720");
   addCameraOptions(*cmd, opt->camera);
   addMethodOptions(*cmd, opt->method);
-  cmd->add_option("--fog", opt->fog, "Fog density per metre (0 = none)")->check(finiteRange(0, 1));
+  cmd->add_option("--fog", opt->fog, "Height fog density per metre (0 = none)")->check(finiteRange(0, 1));
+  addSkyOptions(*cmd, opt->sky);
   cmd->add_flag("--wireframe", opt->wireframe, "Draw the terrain as lines");
   cmd->add_flag("--no-cull", opt->no_cull, "Draw what is outside the view frustum too");
   cmd->callback([&app, opt] { runRender(app, *opt); });

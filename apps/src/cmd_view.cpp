@@ -15,6 +15,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <span>
+#include <type_traits>
 
 #include <epoxy/gl.h>
 #include <fmt/format.h>
@@ -26,6 +28,7 @@
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
 #include "render_common.h"
+#include "sky_options.h"
 
 namespace krajina::app {
 namespace {
@@ -34,6 +37,7 @@ struct ViewOptions {
   TerrainOptions terrain;
   CameraOptions camera;
   MethodOptions method;
+  SkyOptions sky;
   std::string size;
   int frames = 0;  // 0: until closed
   std::string screenshot_dir = ".";
@@ -160,6 +164,40 @@ void moveCamera(Camera& cam, const FlyState& fly, const Heightfield& field, doub
 
 void runHeadlessFallback(AppContext& app, const ViewOptions& o);
 
+// The viewer's sky panel: model (with the thesis's colouring variants), tier, sun, fog and exposure.
+void skyPanel(gl::SkySettings& sky, float& fog_density, SkyTier resolved_tier) {
+  ImGui::Separator();
+  const auto combo = [](const char* label, auto& value, std::span<const std::string_view> names) {
+    int index = int(value);
+    if (ImGui::BeginCombo(label, std::string(names[std::size_t(index)]).c_str())) {
+      for (int k = 0; k < int(names.size()); ++k)
+        if (ImGui::Selectable(std::string(names[std::size_t(k)]).c_str(), k == index))
+          value = std::remove_reference_t<decltype(value)>(k);
+      ImGui::EndCombo();
+    }
+  };
+  combo("sky", sky.model, skyModelNames());
+  combo("sky tier", sky.tier, skyTierNames());
+  if (sky.tier == SkyTier::Auto) {
+    ImGui::SameLine();
+    ImGui::Text("(%s)", std::string(skyTierName(resolved_tier)).c_str());
+  }
+  if (isThesisSky(sky.model)) {
+    bool add = sky.thesis.sun_term == ThesisSunTerm::Add;
+    if (ImGui::Checkbox("eq. 15: sun term added", &add))
+      sky.thesis.sun_term = add ? ThesisSunTerm::Add : ThesisSunTerm::Multiply;
+    ImGui::ColorEdit3("AttColor", &sky.thesis.att_color.x);
+  }
+  if (sky.model == SkyModel::Physical) ImGui::Checkbox("aerial perspective", &sky.aerialPerspective);
+  combo("sun shape", sky.sunShape, sunShapeNames());
+  float size = float(sky.sunSize_deg), exposure = float(sky.exposure);
+  if (ImGui::SliderFloat("sun size", &size, 0.1f, 10.0f, "%.3f deg", ImGuiSliderFlags_Logarithmic))
+    sky.sunSize_deg = size;
+  ImGui::SliderFloat("fog density", &fog_density, 0.0f, 1e-3f, "%.2e /m", ImGuiSliderFlags_Logarithmic);
+  if (ImGui::SliderFloat("exposure", &exposure, 0.05f, 20.0f, "%.2f", ImGuiSliderFlags_Logarithmic))
+    sky.exposure = exposure;
+}
+
 void runView(AppContext& app, const ViewOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   app.loadSettings();
@@ -174,7 +212,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   gl::DebugMessenger debug;
   debug.install();
   const gl::ContextInfo info = gl::queryContextInfo();
-  auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method);
+  auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
   if (!renderer_or) throw InternalError(renderer_or.error().message);
   auto renderer = std::move(*renderer_or);
   const std::vector<std::string> method_names = lodMethodNames();
@@ -187,7 +225,7 @@ void runView(AppContext& app, const ViewOptions& o) {
     if (!made) return void(method_status = made.error().message);
     if (auto st = (*made)->build(*terrain.field, terrain.config); !st)
       return void(method_status = st.error().message);
-    auto r = gl::Renderer::create(*terrain.field, **made);
+    auto r = gl::Renderer::create(*terrain.field, **made, rendererOptions(app));
     if (!r) return void(method_status = r.error().message);
     terrain.method = std::move(*made);
     renderer = std::move(*r);
@@ -206,6 +244,8 @@ void runView(AppContext& app, const ViewOptions& o) {
   Scene scene("default", SceneTime(app.settings.time.start_hour, app.settings.time.speed));
   DayCycle day_cycle;
   day_cycle.speed = float(app.settings.time.speed);
+  gl::SkySettings sky = resolveSky(app, o.sky);
+  float fog_density = float(app.settings.fog.density);
 
   std::unique_ptr<gl::RenderTarget> target;
   DrawList list;
@@ -273,7 +313,8 @@ void runView(AppContext& app, const ViewOptions& o) {
     const SunState sun = daySun(day_cycle, scene.time().timeOfDayHours(), fly);
     fs.sunDirection = sun.direction;
     if (day_cycle.model == DayCycle::kThesis) fs.sunColor = sun.color;
-    fs.fogDensity_per_m = app.settings.fog.density;
+    fs.fogDensity_per_m = fog_density;
+    fs.sky = sky;
     fs.wireframe = fly.wireframe;
     fs.colorByLevel = fly.color_by_level;
     const auto t_select = std::chrono::steady_clock::now();
@@ -347,6 +388,7 @@ void runView(AppContext& app, const ViewOptions& o) {
         ImGui::SliderFloat("longitude", &day_cycle.longitude_deg, -180.0f, 180.0f, "%.3f deg");
         ImGui::SliderFloat("UTC offset", &day_cycle.utc_offset_h, -12.0f, 14.0f, "%.1f h");
       }
+      skyPanel(sky, fog_density, renderer->sky().tier());
       ImGui::End();
     }
     ImGui::Render();
@@ -373,7 +415,7 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method);
+  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
   if (!renderer) throw InternalError(renderer.error().message);
   gl::FrameSettings fs;
   fs.camera = resolveCamera(app, o.camera, *terrain.field);
@@ -381,6 +423,7 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
   fs.height_px = h;
   fs.sunDirection = resolveSunDirection(app, o.camera);
   fs.fogDensity_per_m = app.settings.fog.density;
+  fs.sky = resolveSky(app, o.sky);
   DrawList list;
   terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);
   gl::RenderTarget target(w, h);
@@ -400,6 +443,7 @@ void registerView(CLI::App& root, AppContext& app) {
   addTerrainOptions(*cmd, opt->terrain);
   addCameraOptions(*cmd, opt->camera);
   addMethodOptions(*cmd, opt->method);
+  addSkyOptions(*cmd, opt->sky);
   cmd->add_option("--window", opt->size, "Window size WxH (default: settings, 1280x720)");
   cmd->add_option("--frames", opt->frames, "Render this many frames, then exit (for tests)")
       ->check(CLI::Range(0, 100000000));

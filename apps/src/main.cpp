@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   registerMesh(root, app);
   registerBench(root, app);
   registerSun(root, app);
+  registerSky(root, app);
   registerBake(root, app);
   registerBenchBake(*root.get_subcommand("bench"), app);
   // `krajina [options] [HEIGHTMAP]` without a subcommand is `krajina view ...`.

@@ -193,6 +193,51 @@ PY
     expect_exit 0 "polar night" -- "$krajina" sun --time 2023-12-21T12:00Z --lat 78.2 --lon 15.6
     grep -q "polar night" "$work/out" || fail "no polar night: $(cat "$work/out")"
     ;;
+  sky_panorama)
+    expect_exit 0 "sky png" -- "$krajina" sky --sun-elevation 30 --sun-azimuth 120 --size 128x64 -o noon.png
+    [ "$(png_size noon.png)" = "128 64" ] || fail "noon.png is $(png_size noon.png)"
+    for e in 40 -20; do
+      expect_exit 0 "sky pfm at $e" -- "$krajina" sky --sun-elevation "$e" --size 64x32 -o "sky$e.pfm"
+    done
+    python3 - sky40.pfm sky-20.pfm <<'PY' || fail "pfm content"
+import struct, sys
+def read(path):
+    d = open(path, "rb").read()
+    head = d.split(b"\n", 3)
+    assert head[0] == b"PF" and head[1] == b"64 32" and head[2] == b"-1", head[:3]
+    v = struct.unpack("<%df" % (64 * 32 * 3), head[3])
+    assert all(x == x and x >= 0 for x in v), "NaN or negative radiance"
+    return v
+day, night = read(sys.argv[1]), read(sys.argv[2])
+# Rows are stored bottom to top: the last row in the file is the zenith. Blue sky by day, dark at night.
+zen = day[-64 * 3:]
+assert sum(zen[2::3]) > sum(zen[0::3]), "zenith not blue"
+assert sum(night) < 0.01 * sum(day), (sum(night), sum(day))
+PY
+    for m in gradient thesis1 thesis2 thesis3; do
+      expect_exit 0 "sky $m" -- "$krajina" sky --model "$m" --sun-elevation 10 --size 32x16 -o "$m.png"
+    done
+    expect_exit 2 "sky to .jpg" -- "$krajina" sky -o sky.jpg
+    expect_err_mentions "sky.jpg"
+    expect_exit 2 "unknown sky model" -- "$krajina" sky --model thesis9 -o s.png
+    expect_err_mentions "thesis9"
+    expect_exit 2 "sun above the zenith" -- "$krajina" sky --sun-elevation 95 -o s.png
+    expect_exit 2 "sky size" -- "$krajina" sky --size 0x16 -o s.png
+    expect_exit 2 "NaN sun size" -- "$krajina" sky --sun-size nan -o s.png
+    [ ! -f s.png ] || fail "a failed sky left an output image"
+    expect_exit 0 "render with a thesis sky" -- "$krajina" render "${small[@]}" --size 96x54 -o t.png --sky thesis2 \
+      --sky-tier pixel --sun-shape disc --sun-size 2 --exposure 1.5 --fog 0
+    python3 -c "import json; s=json.load(open('t.json'))['sky']; assert s == {'model': 'thesis2', 'tier': 'pixel'}, s" ||
+      fail "render sidecar does not name the sky"
+    expect_exit 0 "render, physical sky, auto tier" -- "$krajina" render "${small[@]}" --size 96x54 -o p.png
+    python3 -c "import json; s=json.load(open('p.json'))['sky']; assert s == {'model': 'physical', 'tier': 'vertex'}, s" ||
+      fail "auto tier on llvmpipe should be vertex"
+    ;;
+  bench_sky)
+    expect_exit 0 "bench sky" -- "$krajina" bench sky "${small[@]}" --frames 2 --sizes 160x90
+    grep -q "| 160x90 | physical | vertex |" "$work/out" || fail "no physical vertex row: $(cat "$work/out")"
+    grep -q "transmittance 256x64" "$work/out" || fail "no LUT table"
+    ;;
   view_headless_fallback)
     # No display: `krajina` alone renders the default view to krajina.png and says where.
     expect_exit 0 "krajina without a display" -- env -u DISPLAY -u WAYLAND_DISPLAY "$krajina" "${small[@]}" --window 160x90
@@ -200,7 +245,7 @@ PY
     grep -q "krajina.png" "$work/out" || fail "does not say where it wrote: $(cat "$work/out")"
     ;;
   help)
-    for sub in "" view render info generate mesh "bench flight"; do
+    for sub in "" view render info generate mesh sky "bench flight" "bench sky"; do
       # shellcheck disable=SC2086
       expect_exit 0 "help $sub" -- "$krajina" $sub --help
       grep -qi "usage" "$work/out" || fail "'krajina $sub --help' prints no usage"

@@ -4,6 +4,7 @@
 #include "krajina/core/settings.h"
 
 #include "krajina/core/file_io.h"
+#include "krajina/core/sky.h"
 
 #include <fmt/format.h>
 
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <span>
 #include <sstream>
 #include <utility>
 
@@ -221,6 +223,21 @@ class TableReader {
     out = v->get();
   }
 
+  // A string that must be one of `choices` (core/sky.h's names and the like).
+  void readChoice(std::string_view key, std::string& out, std::span<const std::string_view> choices) {
+    const toml::node* node = find(key);
+    if (!node) return;
+    const auto* v = node->as_string();
+    if (!v) return reader_.failType(*node, fullName(key), "a string");
+    if (std::find(choices.begin(), choices.end(), v->get()) == choices.end()) {
+      std::string list;
+      for (std::string_view c : choices) list += (list.empty() ? "" : ", ") + std::string(c);
+      return reader_.fail(node->source(), fullName(key),
+                          fmt::format("expected one of {}, got '{}'", list, v->get()));
+    }
+    out = v->get();
+  }
+
   template <typename Float>
   void readFloat(std::string_view key, Float& out, const Range& range) {
     const toml::node* node = find(key);
@@ -336,6 +353,12 @@ void readWindow(TableReader& t, Settings::Window& w) {
 void readSky(TableReader& t, Settings::Sky& s) {
   t.readInt("detail", s.detail, 3, 4096);
   t.readInt("rings", s.rings, 1, 1024);
+  t.readChoice("model", s.model, skyModelNames());
+  t.readChoice("tier", s.tier, skyTierNames());
+  t.readChoice("sun_shape", s.sun_shape, sunShapeNames());
+  t.readFloat("sun_size_deg", s.sun_size_deg, Range{0.0, 30.0, true, false});
+  t.readBool("aerial_perspective", s.aerial_perspective);
+  t.readFloat("exposure", s.exposure, above(0.0));
 }
 
 void readTerrain(TableReader& t, Settings::Terrain& s) {

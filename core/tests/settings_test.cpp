@@ -49,6 +49,12 @@ fullscreen = true
 [sky]
 detail = 64
 rings = 8
+model = "thesis2"
+tier = "pixel"
+sun_shape = "disc"
+sun_size_deg = 2.5
+aerial_perspective = false
+exposure = 3.5
 
 [terrain]
 source = "data/alps.hgt"
@@ -90,6 +96,12 @@ density = 0.0002
   EXPECT_TRUE(s->window.fullscreen);
   EXPECT_EQ(s->sky.detail, 64);
   EXPECT_EQ(s->sky.rings, 8);
+  EXPECT_EQ(s->sky.model, "thesis2");
+  EXPECT_EQ(s->sky.tier, "pixel");
+  EXPECT_EQ(s->sky.sun_shape, "disc");
+  EXPECT_EQ(s->sky.sun_size_deg, 2.5);
+  EXPECT_FALSE(s->sky.aerial_perspective);
+  EXPECT_EQ(s->sky.exposure, 3.5);
   EXPECT_EQ(s->terrain.source, "data/alps.hgt");
   EXPECT_EQ(s->terrain.generator_size, 513);
   EXPECT_EQ(s->terrain.seed, 42u);
@@ -160,6 +172,13 @@ TEST(SettingsTest, OutOfRangeIsAnErrorWithPosition) {
             "test.toml:2:11: camera.fov_deg: expected a value in (1, 179), got 1");
   EXPECT_EQ(parseError("[sky]\ndetail = 2\n"),
             "test.toml:2:10: sky.detail: expected an integer in [3, 4096], got 2");
+  EXPECT_EQ(parseError("[sky]\nmodel = \"bruneton\"\n"),
+            "test.toml:2:9: sky.model: expected one of gradient, thesis1, thesis2, thesis3, physical, got "
+            "'bruneton'");
+  EXPECT_EQ(parseError("[sky]\ntier = 3\n"), "test.toml:2:8: sky.tier: expected a string, got an integer");
+  EXPECT_EQ(parseError("[sky]\nsun_size_deg = 0\n"),
+            "test.toml:2:16: sky.sun_size_deg: expected a value in (0, 30], got 0");
+  EXPECT_EQ(parseError("[sky]\nexposure = 0\n"), "test.toml:2:12: sky.exposure: expected a value > 0, got 0");
   EXPECT_EQ(parseError("[fog]\ndensity = -0.1\n"),
             "test.toml:2:11: fog.density: expected a value >= 0, got -0.1");
   EXPECT_EQ(parseError("[camera]\nyaw_deg = nan\n"),

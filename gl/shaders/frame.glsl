@@ -5,12 +5,7 @@ layout(std140, binding = KRAJINA_UBO_FRAME) uniform Frame {
   mat4 viewProjRel;     // (world - camera) -> clip
   mat4 invViewProjRel;  // clip -> (world - camera)
   vec4 cameraPos;       // xyz: camera position, world metres
-  vec4 sunDirection;    // xyz: unit vector towards the sun; w: cos of the sun disc's angular radius
-  vec4 sunColor;        // rgb: direct sunlight, relative linear units
-  vec4 skyZenith;       // rgb
-  vec4 skyHorizon;      // rgb
-  vec4 ambientColor;    // rgb: sky hemisphere light
-  vec4 fogParams;       // x: density at height z (1/m), y: height falloff (1/m), z: reference height (m), w: exposure
+  vec4 fogParams;       // x: density at height z (1/m), y: height falloff (1/m), z: reference height (m), w: unused
   vec4 terrainParams;   // x: spacing (m), y: width (samples), z: height (samples), w: min height (m)
   vec4 terrainParams2;  // x: max height (m), y: colour by LOD level (0/1), zw: unused
   vec4 viewport;        // xy: size in pixels, zw: 1 / size

@@ -6,6 +6,9 @@
 
 // Fraction of the sun's disc visible from the surface (core/shadow_height.h), one texel per sample.
 layout(binding = KRAJINA_TEX_SUN_VISIBILITY) uniform sampler2D u_sun_visibility;
+// The physical sky's aerial perspective (atmo_aerial.comp): camera froxels, rgb in-scattered radiance, a the
+// mean transmittance, slice k at (k + 1)/N of the depth in sky.sunSprite.w.
+layout(binding = KRAJINA_TEX_AERIAL) uniform sampler3D u_aerial;
 
 in vec3 v_world;
 flat in float v_level;
@@ -48,22 +51,32 @@ void main() {
 
   // Sun as a directional light; the sky as a hemisphere light from above (the thesis's "second diffuse light
   // from straight above" keeps hills shaded at night).
-  vec3 l = frame.sunDirection.xyz;
+  vec3 l = sky.sunDirection.xyz;
   float sun_visible = textureLod(u_sun_visibility, (sample_pos + 0.5) / frame.terrainParams.yz, 0.0).r;
   float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
-  vec3 sky_light = frame.ambientColor.rgb * (0.55 + 0.45 * n.y);
-  vec3 lit = base * (frame.sunColor.rgb * n_dot_l + sky_light);
+  vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y);
+  vec3 lit = base * (sky.sunColor.rgb * n_dot_l + sky_light);
 
   // Analytic exponential height fog: density(y) = a·exp(−b·(y − y0)), integrated along the view ray.
   vec3 ray = v_world - frame.cameraPos.xyz;
   float dist = length(ray);
   vec3 dir = ray / max(dist, 1e-4);
+  // ∫₀^dist a·exp(−b·(y(t) − y0)) dt = a·dist·(e_camera − e_point) / (b·Δy), each exponent clamped so a
+  // point far below y0 cannot overflow to inf·0.
   float a = frame.fogParams.x, b = frame.fogParams.y;
-  float start = a * exp(-b * (frame.cameraPos.y - frame.fogParams.z));
-  float dy = dir.y * b * dist;
-  float optical = abs(dy) > 1e-4 ? start * dist * (1.0 - exp(-dy)) / dy : start * dist;
+  float e_camera = exp(min(-b * (frame.cameraPos.y - frame.fogParams.z), 80.0));
+  float e_point = exp(min(-b * (v_world.y - frame.fogParams.z), 80.0));
+  float dy = b * (v_world.y - frame.cameraPos.y);
+  float optical = abs(dy) > 1e-4 ? a * dist * (e_camera - e_point) / dy : a * dist * e_camera;
   float fog = 1.0 - exp(-max(optical, 0.0));
-  vec3 color = mix(lit, skyColor(dir, false), fog);
+  if (skyModel() == kSkyPhysical && sky.sunSprite.z > 0.5) {
+    // Aerial perspective: seen = surface·T + π·L_in; the first slice fades in from the viewer.
+    float slices = float(textureSize(u_aerial, 0).z);
+    float w = dist * 0.001 / sky.sunSprite.w;
+    vec4 ap = textureLod(u_aerial, vec3(gl_FragCoord.xy * frame.viewport.zw, w - 0.5 / slices), 0.0);
+    lit = mix(lit, lit * ap.a + kPi * ap.rgb, clamp(w * slices, 0.0, 1.0));
+  }
+  vec3 color = mix(lit, skyColor(dir), fog);
 
   out_color = vec4(toDisplay(color, gl_FragCoord.xy), 1.0);
 }

@@ -10,16 +10,11 @@ struct FrameUniforms {
   glm::mat4 viewProjRel;
   glm::mat4 invViewProjRel;
   glm::vec4 cameraPos;
-  glm::vec4 sunDirection;
-  glm::vec4 sunColor;
-  glm::vec4 skyZenith;
-  glm::vec4 skyHorizon;
-  glm::vec4 ambientColor;
   glm::vec4 fogParams;
   glm::vec4 terrainParams;
   glm::vec4 terrainParams2;
   glm::vec4 viewport;
 };
-static_assert(sizeof(FrameUniforms) == 2 * 64 + 10 * 16, "must match frame.glsl");
+static_assert(sizeof(FrameUniforms) == 2 * 64 + 5 * 16, "must match frame.glsl");
 
 }  // namespace krajina::gl

@@ -11,13 +11,14 @@
 #include "bindings.h"
 #include "frame_uniforms.h"
 #include "krajina/core/shadow_height.h"
-#include "krajina/core/sky_gradient.h"
+#include "krajina/gl/context.h"
 #include "krajina/gl/pipeline.h"
 #include "krajina/gl/shaders.h"
 
 namespace krajina::gl {
 
-Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, const LodMethod& method) {
+Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, const LodMethod& method,
+                                                   const RendererOptions& options) {
   const StaticMesh* mesh = method.staticMesh();
   if (!mesh || mesh->positions.empty()) return Error{"renderer: the LOD method has no mesh to draw"};
   std::unique_ptr<Renderer> r(new Renderer());
@@ -30,10 +31,11 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
                                                                    : "terrain_static.vert";
   auto terrain = buildProgram({vertex_shader, "terrain.frag"});
   if (!terrain) return terrain.error();
-  auto sky = buildProgram({"sky.vert", "sky.frag"});
-  if (!sky) return sky.error();
   r->terrain_program_ = std::move(*terrain);
-  r->sky_program_ = std::move(*sky);
+  auto sky =
+      Sky::create(options.atmosphere, options.skyDetail, options.skyRings, queryContextInfo().renderer);
+  if (!sky) return sky.error();
+  r->sky_ = std::move(*sky);
 
   const auto vbytes = GLsizeiptr(mesh->positions.size() * sizeof(glm::vec3));
   const auto ibytes = GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t));
@@ -68,7 +70,6 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   glVertexArrayAttribBinding(vao, KRAJINA_ATTR_DRAW_I, 2);
   glVertexArrayBindingDivisor(vao, 2, 1);
   r->mesh_index_count_ = std::uint32_t(mesh->indices.size());
-  r->empty_vao_ = createVertexArray();
 
   r->height_texture_ = createTexture(GL_TEXTURE_2D);
   const GLuint tex = r->height_texture_.id();
@@ -123,22 +124,16 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     shadows_valid_ = false;
   }
   const float aspect = float(s.width_px) / float(std::max(1, s.height_px));
-  const SkyGradient sky = skyGradientForSun(s.sunDirection);
 
   FrameUniforms u{};
   u.viewProjRel = s.camera.viewProjectionRelative(aspect);
   u.invViewProjRel = glm::inverse(u.viewProjRel);
   u.cameraPos = glm::vec4(glm::vec3(s.camera.position_m), 1.0f);
-  // The sun disc: 0.533° across (cos of its angular radius in w).
-  u.sunDirection = glm::vec4(s.sunDirection, float(std::cos(0.2665 * 3.14159265358979 / 180.0)));
-  u.sunColor = glm::vec4(s.sunColor.value_or(sky.sunColor), 1.0f);
-  u.skyZenith = glm::vec4(sky.zenith, 1.0f);
-  u.skyHorizon = glm::vec4(sky.horizon, 1.0f);
-  u.ambientColor = glm::vec4(sky.ambient, 1.0f);
   const float mean_height = 0.5f * (field_->minHeight() + field_->maxHeight());
-  const float relief = std::max(field_->maxHeight() - field_->minHeight(), 1.0f);
-  // Fog thins with height over a scale of half the terrain's relief.
-  u.fogParams = glm::vec4(float(s.fogDensity_per_m), 2.0f / relief, mean_height, float(s.exposure));
+  // Fog thins with height over a scale of half the terrain's relief (at least 100 m, so a flat terrain's
+  // fog does not vanish a metre above it).
+  const float relief = std::max(field_->maxHeight() - field_->minHeight(), 200.0f);
+  u.fogParams = glm::vec4(float(s.fogDensity_per_m), 2.0f / relief, mean_height, 0.0f);
   u.terrainParams =
       glm::vec4(field_->spacing(), float(field_->width()), float(field_->height()), field_->minHeight());
   u.terrainParams2 = glm::vec4(field_->maxHeight(), s.colorByLevel ? 1.0f : 0.0f, 0.0f, 0.0f);
@@ -146,6 +141,22 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
       glm::vec4(float(s.width_px), float(s.height_px), 1.0f / float(s.width_px), 1.0f / float(s.height_px));
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
   glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_FRAME, frame_ubo_.id());
+
+  // The sky first: its uniforms, LUTs and aerial volume feed the terrain's lighting and fog.
+  SkyFrame sky_frame;
+  sky_frame.sunDirection = s.sunDirection;
+  sky_frame.sunColor = s.sunColor;
+  sky_frame.viewerAltitude_m = s.camera.position_m.y;
+  sky_frame.invViewProjRel = u.invViewProjRel;
+  // Deep enough for the farthest corner of the terrain, in whole kilometres so small moves keep it.
+  double farthest = 0.0;
+  const double extent_x = double(field_->width() - 1) * field_->spacing();
+  const double extent_z = double(field_->height() - 1) * field_->spacing();
+  for (double cx : {0.0, extent_x})
+    for (double cz : {0.0, extent_z})
+      farthest = std::max(farthest, std::hypot(cx - s.camera.position_m.x, cz - s.camera.position_m.z));
+  sky_frame.aerialDepth_m = std::max(2000.0, std::ceil(farthest / 1000.0) * 1000.0);
+  sky_->update(s.sky, sky_frame);
 
   // Collect the previous use of this ring slot before reusing its queries.
   const int slot = frame_index_ % kQueryRing;
@@ -185,16 +196,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
 
   // The sky only where no terrain was drawn: its triangle sits at depth 0, the cleared value.
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][1].id());
-  if (s.drawSky) {
-    PipelineState sky_state;
-    sky_state.depthFunc = GL_GEQUAL;
-    sky_state.depthWrite = false;
-    sky_state.cullBackFaces = false;
-    applyPipeline(sky_state);
-    glUseProgram(sky_program_.id());
-    glBindVertexArray(empty_vao_.id());
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-  }
+  if (s.drawSky) sky_->draw();
   glEndQuery(GL_TIME_ELAPSED);
   query_pending_[slot] = true;
   ++frame_index_;

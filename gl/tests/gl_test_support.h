@@ -12,7 +12,9 @@
 #include <gtest/gtest.h>
 
 #include "krajina/core/heightfield.h"
+#include "krajina/core/lod.h"
 #include "krajina/gl/context.h"
+#include "krajina/gl/renderer.h"
 
 namespace krajina::gl::testing {
 
@@ -41,6 +43,39 @@ inline Heightfield hills() {
   f.updateRange();
   return f;
 }
+
+// A terrain, the reference LOD method built for it and a renderer (members in that order, so the field
+// outlives what points into it). Failures are reported to gtest; check ok() before drawing.
+struct ReferenceScene {
+  Heightfield field;
+  std::unique_ptr<LodMethod> method;
+  std::unique_ptr<Renderer> renderer;
+
+  explicit ReferenceScene(Heightfield f) : field(std::move(f)) {
+    auto made = makeLodMethod("reference");
+    if (!made) {
+      ADD_FAILURE() << made.error().message;
+      return;
+    }
+    if (auto st = (*made)->build(field, {}); !st) {
+      ADD_FAILURE() << st.error().message;
+      return;
+    }
+    method = std::move(*made);
+    auto r = Renderer::create(field, *method);
+    if (!r) {
+      ADD_FAILURE() << r.error().message;
+      return;
+    }
+    renderer = std::move(*r);
+  }
+  bool ok() const { return renderer != nullptr; }
+  DrawList select(const FrameSettings& fs) const {
+    DrawList list;
+    method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+    return list;
+  }
+};
 
 // With KRAJINA_TEST_OUTPUT_DIR set, writes a test's render there as <name>.png, to look at.
 inline void saveForInspection(const std::string& name, const std::vector<std::uint8_t>& rgb, int w, int h) {

@@ -35,12 +35,9 @@ TEST(ShaderGLTest, EmbeddedShadersResolveIncludesAndReportMissingOnes) {
 TEST(RenderGLTest, DefaultViewHasSkyAboveTheHorizonAndLitTerrainBelow) {
   auto& ctx = testing::context();
   ctx.debug().reset();
-  const Heightfield field = testing::hills();
-  auto method = makeLodMethod("reference");
-  ASSERT_TRUE(method.ok());
-  ASSERT_TRUE((*method)->build(field, {}).ok());
-  auto renderer = Renderer::create(field, **method);
-  ASSERT_TRUE(renderer.ok()) << renderer.error().message;
+  testing::ReferenceScene scene(testing::hills());
+  ASSERT_TRUE(scene.ok());
+  const Heightfield& field = scene.field;
 
   FrameSettings fs;
   fs.camera = defaultCamera(field);
@@ -48,11 +45,11 @@ TEST(RenderGLTest, DefaultViewHasSkyAboveTheHorizonAndLitTerrainBelow) {
   fs.height_px = 180;
   fs.sunDirection = directionFromAngles(135, 35);
   DrawList list;
-  (*method)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
   ASSERT_GT(list.triangles, 0u);
   RenderTarget target(fs.width_px, fs.height_px);
   target.bind();
-  const GpuTimings t = (*renderer)->render(fs, list, true);
+  const GpuTimings t = scene.renderer->render(fs, list, true);
   EXPECT_TRUE(t.valid);
   const auto img = target.readRgb();
   testing::saveForInspection("default_view", img, fs.width_px, fs.height_px);
@@ -86,7 +83,7 @@ TEST(RenderGLTest, DefaultViewHasSkyAboveTheHorizonAndLitTerrainBelow) {
   const double day = lower_third(img, lo, hi);
   EXPECT_GT(hi - lo, 30);
   fs.sunDirection = directionFromAngles(135, -20);
-  (*renderer)->render(fs, list, true);
+  scene.renderer->render(fs, list, true);
   const auto night_img = target.readRgb();
   const double night = lower_third(night_img, lo, hi);
   EXPECT_GT(day, 1.8 * night);
@@ -98,21 +95,19 @@ TEST(RenderGLTest, LookingStraightDownSeesOnlyTerrain) {
   // through.
   auto& ctx = testing::context();
   ctx.debug().reset();
-  const Heightfield field = testing::hills();
-  auto method = makeLodMethod("reference");
-  ASSERT_TRUE((*method)->build(field, {}).ok());
-  auto renderer = Renderer::create(field, **method);
-  ASSERT_TRUE(renderer.ok());
+  testing::ReferenceScene scene(testing::hills());
+  ASSERT_TRUE(scene.ok());
+  const Heightfield& field = scene.field;
   FrameSettings fs;
   fs.camera.position_m = {2560.0, 0.0, 2560.0};
   fs.camera.position_m.y = field.sampleBilinear(2560.0f, 2560.0f) + 150.0;
   fs.camera.pitch_deg = -89.0;
   fs.sunDirection = directionFromAngles(180, 50);
   DrawList list;
-  (*method)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
   RenderTarget target(fs.width_px, fs.height_px);
   target.bind();
-  (*renderer)->render(fs, list, true);
+  scene.renderer->render(fs, list, true);
   const auto img = target.readRgb();
   testing::saveForInspection("straight_down", img, fs.width_px, fs.height_px);
   int bluish = 0;

@@ -38,6 +38,7 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
   fs.height_px = 160;
   fs.fogDensity_per_m = 0.0;
   fs.sunDirection = directionFromAngles(180.0, 12.0);  // low in the south
+  fs.sky.model = SkyModel::Gradient;                   // whose sun colour can be overridden:
   fs.sunColor = glm::vec3(3.0f);  // strong direct light, so its absence in the shadow is plain to measure
   DrawList list;
   (*method)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);

@@ -32,6 +32,12 @@ struct Settings {
   struct Sky {
     int detail = 32;  // dome segments around the horizon (360°), >= 3
     int rings = 16;   // rings of vertices from 0° to 90° elevation, >= 1
+    std::string model = "physical";  // sky.h: gradient, thesis1, thesis2, thesis3, physical
+    std::string tier = "auto";       // sky.h: auto, vertex, pixel
+    std::string sun_shape = "quad";  // sky.h: quad, disc, none
+    double sun_size_deg = 0.533;     // the drawn sun's angular diameter, (0, 30]
+    bool aerial_perspective = true;  // the physical sky's haze over distant terrain
+    double exposure = 1.0;           // multiplies the linear image before the tone curve, > 0
     bool operator==(const Sky&) const = default;
   } sky;
 

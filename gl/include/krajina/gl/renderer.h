@@ -17,6 +17,7 @@
 #include "krajina/core/lod.h"
 #include "krajina/core/result.h"
 #include "krajina/gl/objects.h"
+#include "krajina/gl/sky.h"
 
 namespace krajina::gl {
 
@@ -25,9 +26,10 @@ struct FrameSettings {
   int width_px = 320;
   int height_px = 180;
   glm::vec3 sunDirection{0.0f, 1.0f, 0.0f};  // unit, towards the sun
-  std::optional<glm::vec3> sunColor;         // replaces the sky gradient's sunlight (the thesis's 12 colours)
-  double fogDensity_per_m = 8e-5;            // at the terrain's mean height
-  double exposure = 1.0;
+  // The day cycle's sun colour (the thesis's 12 colours) for the gradient and thesis skies (SkyFrame).
+  std::optional<glm::vec3> sunColor;
+  SkySettings sky;                 // model, tier, sun shape and size, aerial perspective, exposure
+  double fogDensity_per_m = 8e-5;  // analytic height fog at the terrain's mean height, any sky; 0 = none
   bool wireframe = false;
   bool terrainShadows = true;  // shadows the terrain casts on itself (soft, from the sun's disc)
   bool colorByLevel = false;   // tint the terrain by each draw's LOD level
@@ -42,17 +44,25 @@ struct GpuTimings {
   double shadowUpdate_ms = 0.0;  // CPU: recomputing and uploading the sun-visibility map (0 when unchanged)
 };
 
+struct RendererOptions {
+  int skyDetail = 32;  // the vertex tier's skydome (settings [sky] detail, rings)
+  int skyRings = 16;
+  AtmosphereParams atmosphere;
+};
+
 class Renderer {
  public:
-  // Uploads the heightfield as an R32F texture and the method's static mesh. `field` must outlive the
-  // renderer.
-  static Result<std::unique_ptr<Renderer>> create(const Heightfield& field, const LodMethod& method);
+  // Uploads the heightfield as an R32F texture and the method's static mesh, and creates the sky. `field`
+  // must outlive the renderer.
+  static Result<std::unique_ptr<Renderer>> create(const Heightfield& field, const LodMethod& method,
+                                                  const RendererOptions& options = {});
 
   // Clears and draws one frame into the bound framebuffer. wait_for_timings: block until this frame's GPU
   // timer queries are done (headless renders); otherwise the newest finished frame's timings are returned.
   GpuTimings render(const FrameSettings& settings, const DrawList& list, bool wait_for_timings = false);
 
-  std::size_t gpuBytes() const { return gpu_bytes_; }
+  std::size_t gpuBytes() const { return gpu_bytes_ + sky_->gpuBytes(); }
+  Sky& sky() { return *sky_; }
 
  private:
   Renderer() = default;
@@ -63,12 +73,13 @@ class Renderer {
   DrawKind kind_ = DrawKind::StaticRanges;
   std::uint32_t mesh_index_count_ = 0;
   std::uint32_t draw_parameter_ = 0;
-  Program terrain_program_, sky_program_;
+  std::unique_ptr<Sky> sky_;
+  Program terrain_program_;
   Buffer vertices_, indices_, morph_deltas_, frame_ubo_;
   Buffer commands_, draw_data_, ring_levels_;  // grown as needed
   std::size_t commands_capacity_ = 0, draw_data_capacity_ = 0, ring_levels_capacity_ = 0;
   std::vector<glm::vec4> ring_level_list_;
-  VertexArray terrain_vao_, empty_vao_;
+  VertexArray terrain_vao_;
   Texture height_texture_;
   Texture sun_visibility_texture_;  // R32F, one texel per sample: fraction of the sun's disc visible
   std::vector<float> sun_visibility_;

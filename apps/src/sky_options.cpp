@@ -1,0 +1,48 @@
+#include "sky_options.h"
+
+#include <span>
+#include <vector>
+
+namespace krajina::app {
+namespace {
+
+CLI::Validator oneOf(std::span<const std::string_view> names) {
+  return CLI::IsMember(std::vector<std::string>(names.begin(), names.end()));
+}
+
+}  // namespace
+
+void addSkyOptions(CLI::App& cmd, SkyOptions& opt, const std::string& model_flag) {
+  cmd.add_option(model_flag, opt.model, "Sky model: gradient, thesis1, thesis2, thesis3, physical")
+      ->check(oneOf(skyModelNames()));
+  cmd.add_option("--sky-tier", opt.tier, "Sky colour per dome vertex or per pixel: auto, vertex, pixel")
+      ->check(oneOf(skyTierNames()));
+  cmd.add_option("--sun-shape", opt.sun_shape, "Sun: quad (textured sprite), disc, none")
+      ->check(oneOf(sunShapeNames()));
+  cmd.add_option("--sun-size", opt.sun_size_deg, "Drawn sun's angular diameter in degrees (real: 0.533)")
+      ->check(finiteRange(1e-3, 30));
+  cmd.add_option("--exposure", opt.exposure, "Exposure before the tone curve")->check(finiteRange(1e-6, 1e6));
+  cmd.add_flag("--no-aerial", opt.no_aerial, "Physical sky: no aerial perspective over the terrain");
+}
+
+gl::SkySettings resolveSky(const AppContext& app, const SkyOptions& opt) {
+  const Settings::Sky& s = app.settings.sky;
+  gl::SkySettings out;
+  // The settings file's values were checked when it was read, the command line's by CLI11.
+  out.model = parseSkyModel(opt.model.value_or(s.model)).value_or(SkyModel::Physical);
+  out.tier = parseSkyTier(opt.tier.value_or(s.tier)).value_or(SkyTier::Auto);
+  out.sunShape = parseSunShape(opt.sun_shape.value_or(s.sun_shape)).value_or(SunShape::Quad);
+  out.sunSize_deg = opt.sun_size_deg.value_or(s.sun_size_deg);
+  out.exposure = opt.exposure.value_or(s.exposure);
+  out.aerialPerspective = s.aerial_perspective && !opt.no_aerial;
+  return out;
+}
+
+gl::RendererOptions rendererOptions(const AppContext& app) {
+  gl::RendererOptions o;
+  o.skyDetail = app.settings.sky.detail;
+  o.skyRings = app.settings.sky.rings;
+  return o;
+}
+
+}  // namespace krajina::app

@@ -1,0 +1,61 @@
+#include "krajina/core/sky.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace krajina {
+namespace {
+
+TEST(SkyChoicesTest, NamesRoundTripAndUnknownNamesAreRefused) {
+  for (std::string_view name : skyModelNames()) EXPECT_EQ(skyModelName(*parseSkyModel(name)), name);
+  for (std::string_view name : skyTierNames()) EXPECT_EQ(skyTierName(*parseSkyTier(name)), name);
+  for (std::string_view name : sunShapeNames()) EXPECT_EQ(sunShapeName(*parseSunShape(name)), name);
+  EXPECT_EQ(parseSkyModel("thesis3"), SkyModel::Thesis3);
+  EXPECT_FALSE(parseSkyModel("Physical"));  // names are exact, lower case
+  EXPECT_FALSE(parseSkyModel("thesis4"));
+  EXPECT_FALSE(parseSkyTier(""));
+  EXPECT_FALSE(parseSunShape("sphere"));
+  EXPECT_TRUE(isThesisSky(SkyModel::Thesis1));
+  EXPECT_FALSE(isThesisSky(SkyModel::Physical));
+}
+
+TEST(SkyChoicesTest, AutoTierIsVertexOnSoftwareRenderersOnly) {
+  EXPECT_TRUE(isSoftwareRenderer("llvmpipe (LLVM 15.0.6, 256 bits)"));
+  EXPECT_TRUE(isSoftwareRenderer("Google SwiftShader"));
+  EXPECT_TRUE(isSoftwareRenderer("softpipe"));
+  EXPECT_FALSE(isSoftwareRenderer("NVIDIA H100 80GB HBM3/PCIe/SSE2"));
+  EXPECT_FALSE(isSoftwareRenderer("AMD Radeon RX 7900 XTX (radeonsi, navi31, LLVM 15.0.7, DRM 3.54)"));
+  EXPECT_EQ(resolveSkyTier(SkyTier::Auto, "llvmpipe (LLVM 15.0.6, 256 bits)"), SkyTier::Vertex);
+  EXPECT_EQ(resolveSkyTier(SkyTier::Auto, "NVIDIA GeForce RTX 4090/PCIe/SSE2"), SkyTier::Pixel);
+  EXPECT_EQ(resolveSkyTier(SkyTier::Pixel, "llvmpipe"), SkyTier::Pixel);
+  EXPECT_EQ(resolveSkyTier(SkyTier::Vertex, "NVIDIA"), SkyTier::Vertex);
+}
+
+TEST(SunSpriteTest, OpaqueLimbDarkenedDiscInsideATransparentGlow) {
+  const int n = 64;
+  const auto rgba = makeSunSprite(n, 0.25f);
+  ASSERT_EQ(rgba.size(), std::size_t(n * n * 4));
+  auto texel = [&](int x, int y, int c) {
+    return int(rgba[(std::size_t(y) * n + std::size_t(x)) * 4 + c]);
+  };
+  // Centre: opaque and full brightness; inside the disc near its edge: opaque, darker (limb darkening).
+  EXPECT_EQ(texel(31, 31, 3), 255);
+  EXPECT_GE(texel(31, 31, 0), 250);
+  EXPECT_EQ(texel(31 + 6, 31, 3), 255);
+  EXPECT_LT(texel(31 + 6, 31, 0), texel(31, 31, 0) - 20);
+  // Glow: translucent and falling outwards, zero at the corners.
+  EXPECT_LT(texel(31 + 12, 31, 3), 128);
+  EXPECT_GT(texel(31 + 12, 31, 3), texel(31 + 20, 31, 3));
+  EXPECT_EQ(texel(0, 0, 3), 0);
+  // Premultiplied: colour never exceeds alpha; radially symmetric.
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      ASSERT_LE(texel(x, y, 0), texel(x, y, 3));
+      ASSERT_EQ(texel(x, y, 3), texel(n - 1 - x, y, 3));
+      ASSERT_EQ(texel(x, y, 3), texel(y, x, 3));
+    }
+}
+
+}  // namespace
+}  // namespace krajina

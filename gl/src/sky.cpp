@@ -1,0 +1,384 @@
+#include "krajina/gl/sky.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+#include <glm/vec4.hpp>
+
+#include "bindings.h"
+#include "krajina/core/sky_gradient.h"
+#include "krajina/gl/pipeline.h"
+#include "krajina/gl/shaders.h"
+
+namespace krajina::gl {
+namespace {
+
+// The C++ sides of atmosphere.glsl's AtmosphereBlock and sky_common.glsl's SkyBlock (std140, vec4 only).
+struct AtmosphereUniforms {
+  glm::vec4 radii, rayleigh, mie, ozone, ozoneLayer, groundAlbedo;
+};
+struct SkyUniforms {
+  glm::vec4 sunDirection, sunColor, zenith, horizon, ambient, thesisLight, thesisFar, thesisZenith, params,
+      sunSprite;
+};
+static_assert(sizeof(AtmosphereUniforms) == 6 * 16 && sizeof(SkyUniforms) == 10 * 16);
+
+constexpr int kTransmittanceW = 256, kTransmittanceH = 64, kMultiN = 32, kAerialN = 32, kSpriteSize = 64;
+// The drawn sun's brightness per unit sunColor: enough that the tone curve saturates the disc at any sun
+// colour above dusk, while the sprite's glow (alpha 0.35·(r_d/r)³) fades into the sky.
+constexpr float kSunBrightness = 50.0f;
+
+AtmosphereUniforms atmosphereUniforms(const AtmosphereParams& p) {
+  const auto per_km = [](double per_m) {
+    return float(per_m * 1000.0);
+  };
+  AtmosphereUniforms u{};
+  u.radii =
+      glm::vec4(float(p.bottom_radius_m / 1000.0), float(p.top_radius_m / 1000.0), float(p.mie_g), 0.0f);
+  u.rayleigh = glm::vec4(per_km(p.rayleigh_scattering_per_m.x), per_km(p.rayleigh_scattering_per_m.y),
+                         per_km(p.rayleigh_scattering_per_m.z), float(p.rayleigh_scale_height_m / 1000.0));
+  u.mie = glm::vec4(per_km(p.mie_scattering_per_m), per_km(p.mie_extinction_per_m),
+                    float(p.mie_scale_height_m / 1000.0), 0.0f);
+  u.ozone = glm::vec4(per_km(p.ozone_absorption_per_m.x), per_km(p.ozone_absorption_per_m.y),
+                      per_km(p.ozone_absorption_per_m.z), 0.0f);
+  u.ozoneLayer = glm::vec4(float(p.ozone_bottom_m / 1000.0), float(p.ozone_peak_m / 1000.0),
+                           float(p.ozone_top_m / 1000.0), 0.0f);
+  u.groundAlbedo = glm::vec4(glm::vec3(p.ground_albedo), 0.0f);
+  return u;
+}
+
+Texture lutTexture(GLenum target, GLenum format, int w, int h, int d = 1) {
+  Texture t = createTexture(target);
+  if (target == GL_TEXTURE_3D) {
+    glTextureStorage3D(t.id(), 1, format, w, h, d);
+    glTextureParameteri(t.id(), GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+  } else {
+    glTextureStorage2D(t.id(), 1, format, w, h);
+  }
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  // Zeros until computed, so a read-back before the first update is defined.
+  const float zero[4] = {0, 0, 0, 0};
+  glClearTexImage(t.id(), 0, GL_RGBA, GL_FLOAT, zero);
+  return t;
+}
+
+// Runs a compute pass writing `out` (level 0) over a w×h grid of 8×8 groups (or `groups` when given).
+void dispatch(const Program& program, const Texture& out, GLenum format, int w, int h, bool layered = false) {
+  glUseProgram(program.id());
+  glBindImageTexture(KRAJINA_IMAGE_OUT, out.id(), 0, layered ? GL_TRUE : GL_FALSE, 0, GL_WRITE_ONLY, format);
+  glDispatchCompute(GLuint((w + 7) / 8), GLuint((h + 7) / 8), 1);
+  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Sky>> Sky::create(const AtmosphereParams& params, int dome_detail, int dome_rings,
+                                         std::string gl_renderer) {
+  std::unique_ptr<Sky> s(new Sky());
+  s->params_ = params;
+  s->gl_renderer_ = std::move(gl_renderer);
+  struct Build {
+    Program* program;
+    std::initializer_list<std::string_view> files;
+  };
+  for (const Build& b : {Build{&s->dome_program_, {"sky_dome.vert", "sky_dome.frag"}},
+                         Build{&s->pixel_program_, {"sky.vert", "sky.frag"}},
+                         Build{&s->sun_program_, {"sun.vert", "sun.frag"}},
+                         Build{&s->panorama_program_, {"sky.vert", "sky_panorama.frag"}},
+                         Build{&s->transmittance_program_, {"atmo_transmittance.comp"}},
+                         Build{&s->multi_program_, {"atmo_multiscatter.comp"}},
+                         Build{&s->sky_view_program_, {"atmo_skyview.comp"}},
+                         Build{&s->irradiance_program_, {"atmo_irradiance.comp"}},
+                         Build{&s->aerial_program_, {"atmo_aerial.comp"}}}) {
+    auto built = buildProgram(b.files);
+    if (!built) return built.error();
+    *b.program = std::move(*built);
+  }
+
+  const AtmosphereUniforms au = atmosphereUniforms(params);
+  s->atmosphere_ubo_ = createBuffer(sizeof(au), &au, 0);
+  s->sky_ubo_ = createBuffer(sizeof(SkyUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
+
+  const SkyMesh dome = buildSkydome(dome_detail, dome_rings);
+  s->dome_vertices_ =
+      createBuffer(GLsizeiptr(dome.positions.size() * sizeof(glm::vec3)), dome.positions.data(), 0);
+  s->dome_indices_ =
+      createBuffer(GLsizeiptr(dome.indices.size() * sizeof(std::uint32_t)), dome.indices.data(), 0);
+  s->dome_index_count_ = GLsizei(dome.indices.size());
+  s->dome_vao_ = createVertexArray();
+  const GLuint vao = s->dome_vao_.id();
+  glVertexArrayVertexBuffer(vao, 0, s->dome_vertices_.id(), 0, sizeof(glm::vec3));
+  glVertexArrayElementBuffer(vao, s->dome_indices_.id());
+  glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_SKY_DIRECTION);
+  glVertexArrayAttribFormat(vao, KRAJINA_ATTR_SKY_DIRECTION, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao, KRAJINA_ATTR_SKY_DIRECTION, 0);
+  s->empty_vao_ = createVertexArray();
+
+  s->transmittance_ = lutTexture(GL_TEXTURE_2D, GL_RGBA32F, kTransmittanceW, kTransmittanceH);
+  s->multi_scattering_ = lutTexture(GL_TEXTURE_2D, GL_RGBA32F, kMultiN, kMultiN);
+  s->irradiance_ = lutTexture(GL_TEXTURE_2D, GL_RGBA32F, 1, 1);
+  s->aerial_ = lutTexture(GL_TEXTURE_3D, GL_RGBA16F, kAerialN, kAerialN, kAerialN);
+
+  s->sun_sprite_ = createTexture(GL_TEXTURE_2D);
+  const std::vector<std::uint8_t> sprite = makeSunSprite(kSpriteSize, kSunSpriteDiscFraction);
+  glTextureStorage2D(s->sun_sprite_.id(), 7, GL_RGBA8, kSpriteSize, kSpriteSize);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(s->sun_sprite_.id(), 0, 0, 0, kSpriteSize, kSpriteSize, GL_RGBA, GL_UNSIGNED_BYTE,
+                      sprite.data());
+  glGenerateTextureMipmap(s->sun_sprite_.id());
+  glTextureParameteri(s->sun_sprite_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(s->sun_sprite_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(s->sun_sprite_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(s->sun_sprite_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return s;
+}
+
+void Sky::buildStaticLuts() {
+  glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_ATMOSPHERE, atmosphere_ubo_.id());
+  dispatch(transmittance_program_, transmittance_, GL_RGBA32F, kTransmittanceW, kTransmittanceH);
+  glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
+  dispatch(multi_program_, multi_scattering_, GL_RGBA32F, kMultiN, kMultiN);
+  static_luts_ = true;
+}
+
+void Sky::buildSkyView(float altitude_km, float sun_zenith_cos) {
+  const bool pixel = tier_ == SkyTier::Pixel;
+  const int w = pixel ? 192 : 96, h = pixel ? 108 : 54, steps = pixel ? 30 : 20;
+  if (w != sky_view_width_ || h != sky_view_height_) {
+    sky_view_ = lutTexture(GL_TEXTURE_2D, GL_RGBA32F, w, h);
+    sky_view_width_ = w, sky_view_height_ = h;
+  }
+  sky_view_steps_ = steps;
+  glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
+  glBindTextureUnit(KRAJINA_TEX_MULTI_SCATTERING, multi_scattering_.id());
+  glUseProgram(sky_view_program_.id());
+  glUniform4f(0, altitude_km, sun_zenith_cos, float(steps), 0.0f);
+  dispatch(sky_view_program_, sky_view_, GL_RGBA32F, w, h);
+  glBindTextureUnit(KRAJINA_TEX_SKY_VIEW, sky_view_.id());
+  glUseProgram(irradiance_program_.id());
+  glUniform4f(0, altitude_km, 0.0f, 0.0f, 0.0f);
+  glBindImageTexture(KRAJINA_IMAGE_OUT, irradiance_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+  glDispatchCompute(1, 1, 1);
+  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  sky_view_altitude_km_ = altitude_km;
+  sky_view_sun_cos_ = sun_zenith_cos;
+}
+
+void Sky::buildAerial(const SkyFrame& f, float altitude_km) {
+  glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
+  glBindTextureUnit(KRAJINA_TEX_MULTI_SCATTERING, multi_scattering_.id());
+  glUseProgram(aerial_program_.id());
+  aerial_depth_km_ = float(std::max(f.aerialDepth_m, 1.0) / 1000.0);
+  glUniform4f(0, altitude_km, aerial_depth_km_, 0.0f, 0.0f);
+  glUniformMatrix4fv(1, 1, GL_FALSE, &f.invViewProjRel[0][0]);
+  glUniform3f(2, f.sunDirection.x, f.sunDirection.y, f.sunDirection.z);
+  dispatch(aerial_program_, aerial_, GL_RGBA16F, kAerialN, kAerialN, /*layered=*/true);
+  aerial_inv_view_proj_ = f.invViewProjRel;
+  aerial_sun_ = f.sunDirection;
+  aerial_altitude_km_ = altitude_km;
+}
+
+void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitude_km) {
+  const glm::vec3 sun = glm::normalize(f.sunDirection);
+  const SkyGradient gradient = skyGradientForSun(sun);
+  const double elevation_deg = std::asin(std::clamp(double(sun.y), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+  if (st.model == SkyModel::Physical) {
+    light_.sunColor = sunColorFromTransmittance(params_, elevation_deg, double(altitude_km) * 1000.0);
+    light_.ambient = glm::vec3(0.0f);
+  } else {
+    light_.sunColor = f.sunColor.value_or(gradient.sunColor);
+    light_.ambient = gradient.ambient;
+  }
+  SkyUniforms u{};
+  const double radius_rad = 0.5 * std::clamp(st.sunSize_deg, 1e-3, 30.0) * std::numbers::pi / 180.0;
+  u.sunDirection = glm::vec4(sun, float(std::cos(radius_rad)));
+  u.sunColor = glm::vec4(light_.sunColor, kSunBrightness);
+  u.zenith = glm::vec4(gradient.zenith, 1.0f);
+  u.horizon = glm::vec4(gradient.horizon, 1.0f);
+  u.ambient = glm::vec4(light_.ambient, 1.0f);
+  // The thesis's LightAmbiColor is the light's colour: the day cycle's sun colour.
+  const ThesisSkyColors thesis = thesisSkyColors(light_.sunColor, st.thesis.att_color);
+  u.thesisLight = glm::vec4(light_.sunColor, st.thesis.sun_floor);
+  u.thesisFar = glm::vec4(thesis.far_color, 1.0f);
+  u.thesisZenith = glm::vec4(thesis.sky_color, 1.0f);
+  u.params = glm::vec4(float(int(st.model)), st.thesis.sun_term == ThesisSunTerm::Add ? 1.0f : 0.0f,
+                       float(st.exposure), altitude_km);
+  const float shape = st.sunShape == SunShape::Quad ? 0.0f : st.sunShape == SunShape::Disc ? 1.0f : 2.0f;
+  u.sunSprite = glm::vec4(float(std::tan(radius_rad / double(kSunSpriteDiscFraction))), shape,
+                          st.aerialPerspective ? 1.0f : 0.0f, aerial_depth_km_);
+  glNamedBufferSubData(sky_ubo_.id(), 0, sizeof(u), &u);
+}
+
+void Sky::update(const SkySettings& st, const SkyFrame& f) {
+  tier_ = resolveSkyTier(st.tier, gl_renderer_);
+  sun_shape_ = st.sunShape;
+  const float altitude_km = float(
+      std::clamp(f.viewerAltitude_m, 0.0, params_.top_radius_m - params_.bottom_radius_m - 1000.0) / 1000.0);
+  glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_ATMOSPHERE, atmosphere_ubo_.id());
+  if (st.model == SkyModel::Physical) {
+    if (!static_luts_) buildStaticLuts();
+    const float sun_cos = std::clamp(glm::normalize(f.sunDirection).y, -1.0f, 1.0f);
+    const int want_w = tier_ == SkyTier::Pixel ? 192 : 96;
+    // 1e-4 in cos θ_s is 0.006° at the horizon; 5 m of altitude moves the horizon's haze imperceptibly.
+    if (want_w != sky_view_width_ || std::abs(sun_cos - sky_view_sun_cos_) > 1e-4f ||
+        std::abs(altitude_km - sky_view_altitude_km_) > 0.005f)
+      buildSkyView(altitude_km, sun_cos);
+    const float depth_km = float(std::max(f.aerialDepth_m, 1.0) / 1000.0);
+    if (st.aerialPerspective && (f.invViewProjRel != aerial_inv_view_proj_ || f.sunDirection != aerial_sun_ ||
+                                 altitude_km != aerial_altitude_km_ || depth_km != aerial_depth_km_))
+      buildAerial(f, altitude_km);
+  }
+  uploadUniforms(st, f, altitude_km);
+  glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_SKY, sky_ubo_.id());
+  glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
+  glBindTextureUnit(KRAJINA_TEX_MULTI_SCATTERING, multi_scattering_.id());
+  glBindTextureUnit(KRAJINA_TEX_SKY_VIEW, sky_view_ ? sky_view_.id() : transmittance_.id());
+  glBindTextureUnit(KRAJINA_TEX_SKY_IRRADIANCE, irradiance_.id());
+  glBindTextureUnit(KRAJINA_TEX_AERIAL, aerial_.id());
+  glBindTextureUnit(KRAJINA_TEX_SUN_SPRITE, sun_sprite_.id());
+}
+
+void Sky::draw() {
+  PipelineState state;
+  state.depthFunc = GL_GEQUAL;  // only where the depth is still the cleared 0 (reversed-Z: infinitely far)
+  state.depthWrite = false;
+  state.cullBackFaces = false;
+  applyPipeline(state);
+  if (tier_ == SkyTier::Pixel) {
+    glUseProgram(pixel_program_.id());
+    glBindVertexArray(empty_vao_.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  } else {
+    glUseProgram(dome_program_.id());
+    glBindVertexArray(dome_vao_.id());
+    glDrawElementsInstanced(GL_TRIANGLES, dome_index_count_, GL_UNSIGNED_INT, nullptr, 2);
+  }
+  // Sun shape "none" keeps only the sky's own glow.
+  if (sun_shape_ != SunShape::None) {
+    state.blend = true;
+    applyPipeline(state);
+    glUseProgram(sun_program_.id());
+    glUniform1f(0, kSunSpriteDiscFraction);
+    glBindVertexArray(empty_vao_.id());
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  }
+  glBindVertexArray(0);
+}
+
+std::vector<float> Sky::renderPanorama(int width, int height, bool linear) {
+  Texture color = createTexture(GL_TEXTURE_2D);
+  glTextureStorage2D(color.id(), 1, GL_RGBA32F, width, height);
+  Framebuffer fbo = createFramebuffer();
+  glNamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
+  GLint previous = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
+  GLint viewport[4];
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo.id());
+  glViewport(0, 0, width, height);
+  PipelineState state;
+  state.depthTest = false;
+  state.depthWrite = false;
+  state.cullBackFaces = false;
+  applyPipeline(state);
+  glUseProgram(panorama_program_.id());
+  glUniform1i(0, linear ? 1 : 0);
+  glUniform2f(1, float(width), float(height));
+  glBindVertexArray(empty_vao_.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  std::vector<float> pixels(std::size_t(width) * std::size_t(height) * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo.id());
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels.data());
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(previous));
+  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  // GL's rows run bottom-up: flip to top row first.
+  const std::size_t row = std::size_t(width) * 4;
+  for (int y = 0; y < height / 2; ++y)
+    std::swap_ranges(pixels.begin() + std::ptrdiff_t(std::size_t(y) * row),
+                     pixels.begin() + std::ptrdiff_t(std::size_t(y + 1) * row),
+                     pixels.begin() + std::ptrdiff_t(std::size_t(height - 1 - y) * row));
+  return pixels;
+}
+
+std::vector<float> Sky::readLut(Lut which, int& w, int& h, int& d) const {
+  const Texture* t = nullptr;
+  d = 1;
+  switch (which) {
+    case Lut::Transmittance:
+      t = &transmittance_, w = kTransmittanceW, h = kTransmittanceH;
+      break;
+    case Lut::MultiScattering:
+      t = &multi_scattering_, w = h = kMultiN;
+      break;
+    case Lut::SkyView:
+      t = &sky_view_, w = sky_view_width_, h = sky_view_height_;
+      break;
+    case Lut::Irradiance:
+      t = &irradiance_, w = h = 1;
+      break;
+    case Lut::Aerial:
+      t = &aerial_, w = h = d = kAerialN;
+      break;
+  }
+  std::vector<float> out(std::size_t(w) * std::size_t(h) * std::size_t(d) * 4);
+  if (!*t || out.empty()) return out;
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glGetTextureImage(t->id(), 0, GL_RGBA, GL_FLOAT, GLsizei(out.size() * sizeof(float)), out.data());
+  return out;
+}
+
+SkyLutTimings Sky::profileLuts(const SkySettings& st, const SkyFrame& f) {
+  tier_ = resolveSkyTier(st.tier, gl_renderer_);
+  const float altitude_km = float(
+      std::clamp(f.viewerAltitude_m, 0.0, params_.top_radius_m - params_.bottom_radius_m - 1000.0) / 1000.0);
+  Query q = createQuery(GL_TIME_ELAPSED);
+  const auto timed = [&](auto&& pass) {
+    glBeginQuery(GL_TIME_ELAPSED, q.id());
+    pass();
+    glEndQuery(GL_TIME_ELAPSED);
+    GLuint64 ns = 0;
+    glGetQueryObjectui64v(q.id(), GL_QUERY_RESULT, &ns);
+    return double(ns) * 1e-6;
+  };
+  SkyLutTimings t;
+  glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_ATMOSPHERE, atmosphere_ubo_.id());
+  t.transmittance_ms = timed([&] {
+    dispatch(transmittance_program_, transmittance_, GL_RGBA32F, kTransmittanceW, kTransmittanceH);
+  });
+  glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
+  t.multiScattering_ms =
+      timed([&] { dispatch(multi_program_, multi_scattering_, GL_RGBA32F, kMultiN, kMultiN); });
+  static_luts_ = true;
+  const float sun_cos = std::clamp(glm::normalize(f.sunDirection).y, -1.0f, 1.0f);
+  // The sky view and the irradiance are one call; time them together, then the irradiance alone.
+  const double both = timed([&] { buildSkyView(altitude_km, sun_cos); });
+  t.irradiance_ms = timed([&] {
+    glUseProgram(irradiance_program_.id());
+    glUniform4f(0, altitude_km, 0.0f, 0.0f, 0.0f);
+    glBindImageTexture(KRAJINA_IMAGE_OUT, irradiance_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+    glDispatchCompute(1, 1, 1);
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
+  });
+  t.skyView_ms = std::max(0.0, both - t.irradiance_ms);
+  t.aerial_ms = timed([&] { buildAerial(f, altitude_km); });
+  update(st, f);
+  return t;
+}
+
+std::size_t Sky::gpuBytes() const {
+  const std::size_t rgba32 = 16;
+  return rgba32 * (std::size_t(kTransmittanceW) * kTransmittanceH + kMultiN * kMultiN + 1 +
+                   std::size_t(sky_view_width_) * std::size_t(sky_view_height_)) +
+         8 * std::size_t(kAerialN) * kAerialN * kAerialN +
+         std::size_t(kSpriteSize) * kSpriteSize * 4 * 4 / 3 + std::size_t(dome_index_count_) * 4;
+}
+
+}  // namespace krajina::gl
