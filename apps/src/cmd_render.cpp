@@ -80,7 +80,8 @@ void runRender(AppContext& app, const RenderOptions& o) {
   j["size"] = {w, h};
   j["renderer"] = (*ctx)->info().renderer;
   j["sky"] = {{"model", std::string(skyModelName(fs.sky.model))},
-              {"tier", std::string(skyTierName((*renderer)->sky().tier()))}};
+              {"tier", std::string(skyTierName((*renderer)->sky().tier()))},
+              {"exposure", (*renderer)->sky().exposure()}};
   j["method"] = std::string(terrain.method->name());
   j["error_px"] = terrain.error_px;
   j["camera"] = {{"position_m", {fs.camera.position_m.x, fs.camera.position_m.y, fs.camera.position_m.z}},

@@ -22,6 +22,8 @@ void addSkyOptions(CLI::App& cmd, SkyOptions& opt, const std::string& model_flag
   cmd.add_option("--sun-size", opt.sun_size_deg, "Drawn sun's angular diameter in degrees (real: 0.533)")
       ->check(finiteRange(1e-3, 30));
   cmd.add_option("--exposure", opt.exposure, "Exposure before the tone curve")->check(finiteRange(1e-6, 1e6));
+  cmd.add_flag("--fixed-exposure", opt.fixed_exposure,
+               "Physical sky: do not adjust the exposure to the sun (--exposure alone)");
   cmd.add_flag("--no-aerial", opt.no_aerial, "Physical sky: no aerial perspective over the terrain");
 }
 
@@ -34,6 +36,7 @@ gl::SkySettings resolveSky(const AppContext& app, const SkyOptions& opt) {
   out.sunShape = parseSunShape(opt.sun_shape.value_or(s.sun_shape)).value_or(SunShape::Quad);
   out.sunSize_deg = opt.sun_size_deg.value_or(s.sun_size_deg);
   out.exposure = opt.exposure.value_or(s.exposure);
+  out.autoExposure = s.auto_exposure && !opt.fixed_exposure;
   out.aerialPerspective = s.aerial_perspective && !opt.no_aerial;
   return out;
 }

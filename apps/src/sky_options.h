@@ -14,6 +14,7 @@ struct SkyOptions {
   std::optional<std::string> model, tier, sun_shape;
   std::optional<double> sun_size_deg, exposure;
   bool no_aerial = false;
+  bool fixed_exposure = false;
 };
 // model_flag: "--sky" (render, view, bench) or "--model" (the sky command).
 void addSkyOptions(CLI::App& cmd, SkyOptions& opt, const std::string& model_flag = "--sky");

@@ -227,10 +227,10 @@ PY
     [ ! -f s.png ] || fail "a failed sky left an output image"
     expect_exit 0 "render with a thesis sky" -- "$krajina" render "${small[@]}" --size 96x54 -o t.png --sky thesis2 \
       --sky-tier pixel --sun-shape disc --sun-size 2 --exposure 1.5 --fog 0
-    python3 -c "import json; s=json.load(open('t.json'))['sky']; assert s == {'model': 'thesis2', 'tier': 'pixel'}, s" ||
+    python3 -c "import json; s=json.load(open('t.json'))['sky']; assert s == {'model': 'thesis2', 'tier': 'pixel', 'exposure': 1.5}, s" ||
       fail "render sidecar does not name the sky"
     expect_exit 0 "render, physical sky, auto tier" -- "$krajina" render "${small[@]}" --size 96x54 -o p.png
-    python3 -c "import json; s=json.load(open('p.json'))['sky']; assert s == {'model': 'physical', 'tier': 'vertex'}, s" ||
+    python3 -c "import json; s=json.load(open('p.json'))['sky']; assert s['model'] == 'physical' and s['tier'] == 'vertex', s" ||
       fail "auto tier on llvmpipe should be vertex"
     ;;
   bench_sky)

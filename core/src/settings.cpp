@@ -359,6 +359,7 @@ void readSky(TableReader& t, Settings::Sky& s) {
   t.readFloat("sun_size_deg", s.sun_size_deg, Range{0.0, 30.0, true, false});
   t.readBool("aerial_perspective", s.aerial_perspective);
   t.readFloat("exposure", s.exposure, above(0.0));
+  t.readBool("auto_exposure", s.auto_exposure);
 }
 
 void readTerrain(TableReader& t, Settings::Terrain& s) {

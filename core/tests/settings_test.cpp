@@ -55,6 +55,7 @@ sun_shape = "disc"
 sun_size_deg = 2.5
 aerial_perspective = false
 exposure = 3.5
+auto_exposure = false
 
 [terrain]
 source = "data/alps.hgt"
@@ -102,6 +103,7 @@ density = 0.0002
   EXPECT_EQ(s->sky.sun_size_deg, 2.5);
   EXPECT_FALSE(s->sky.aerial_perspective);
   EXPECT_EQ(s->sky.exposure, 3.5);
+  EXPECT_FALSE(s->sky.auto_exposure);
   EXPECT_EQ(s->terrain.source, "data/alps.hgt");
   EXPECT_EQ(s->terrain.generator_size, 513);
   EXPECT_EQ(s->terrain.seed, 42u);

@@ -32,6 +32,22 @@ TEST(SkyChoicesTest, AutoTierIsVertexOnSoftwareRenderersOnly) {
   EXPECT_EQ(resolveSkyTier(SkyTier::Vertex, "NVIDIA"), SkyTier::Vertex);
 }
 
+TEST(AutoExposureTest, BrighterForALowerSunWithinItsLimits) {
+  const glm::vec3 noon(0.85f, 0.80f, 0.70f);
+  EXPECT_NEAR(autoExposure(noon, std::sin(50.0 * 3.14159265 / 180.0)), 1.09, 0.05);
+  double previous = 0.0;
+  for (double e = 90.0; e >= -10.0; e -= 5.0) {
+    const double x = autoExposure(noon * float(std::max(0.1, std::sin(e * 3.14159265 / 180.0))),
+                                  std::sin(e * 3.14159265 / 180.0));
+    EXPECT_GE(x, previous) << e;
+    EXPECT_GE(x, 0.5);
+    EXPECT_LE(x, 5.0);
+    previous = x;
+  }
+  EXPECT_EQ(autoExposure(glm::vec3(0.0f), -0.5), 5.0);   // night: the upper limit
+  EXPECT_EQ(autoExposure(glm::vec3(100.0f), 1.0), 0.5);  // a sun brighter than the real one: the lower limit
+}
+
 TEST(SunSpriteTest, OpaqueLimbDarkenedDiscInsideATransparentGlow) {
   const int n = 64;
   const auto rgba = makeSunSprite(n, 0.25f);

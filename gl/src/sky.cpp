@@ -207,8 +207,10 @@ void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitud
   u.thesisLight = glm::vec4(light_.sunColor, st.thesis.sun_floor);
   u.thesisFar = glm::vec4(thesis.far_color, 1.0f);
   u.thesisZenith = glm::vec4(thesis.sky_color, 1.0f);
+  exposure_ = st.exposure;
+  if (st.model == SkyModel::Physical && st.autoExposure) exposure_ *= autoExposure(light_.sunColor, sun.y);
   u.params = glm::vec4(float(int(st.model)), st.thesis.sun_term == ThesisSunTerm::Add ? 1.0f : 0.0f,
-                       float(st.exposure), altitude_km);
+                       float(exposure_), altitude_km);
   const float shape = st.sunShape == SunShape::Quad ? 0.0f : st.sunShape == SunShape::Disc ? 1.0f : 2.0f;
   u.sunSprite = glm::vec4(float(std::tan(radius_rad / double(kSunSpriteDiscFraction))), shape,
                           st.aerialPerspective ? 1.0f : 0.0f, aerial_depth_km_);

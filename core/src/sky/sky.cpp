@@ -78,6 +78,14 @@ SkyTier resolveSkyTier(SkyTier requested, std::string_view gl_renderer) {
   return isSoftwareRenderer(gl_renderer) ? SkyTier::Vertex : SkyTier::Pixel;
 }
 
+// ------------------------------------------------------------------------------------------ [Exposure]
+
+double autoExposure(const glm::vec3& c, double sun_elevation_sin) {
+  const double luminance = 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
+  const double e = std::max(luminance, 0.0) * std::max(sun_elevation_sin, 0.0);
+  return std::clamp(std::pow(0.75 / (e + 0.05), 0.6), 0.5, 5.0);
+}
+
 // ---------------------------------------------------------------------------------------- [Sun sprite]
 
 std::vector<std::uint8_t> makeSunSprite(int size, float disc_fraction) {

@@ -38,6 +38,7 @@ struct Settings {
     double sun_size_deg = 0.533;     // the drawn sun's angular diameter, (0, 30]
     bool aerial_perspective = true;  // the physical sky's haze over distant terrain
     double exposure = 1.0;           // multiplies the linear image before the tone curve, > 0
+    bool auto_exposure = true;       // physical sky: exposure follows the sun (sky.h autoExposure)
     bool operator==(const Sky&) const = default;
   } sky;
 

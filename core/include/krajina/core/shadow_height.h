@@ -65,17 +65,18 @@ struct SunShadowMaps {
 // the horizon); when the upper limb is down too (e + δ <= 0) sunVisibility is 0 everywhere.
 //
 // Exact method, the interpolation it makes: lines run along the dominant axis of the light direction (x when
-// |sin azimuth| >= |cos azimuth|, else z), one step per column (row), shifted across by t = tan(angle off the
-// axis) <= 1 per step; line heights are linearly interpolated between the two samples they pass between (the
-// bilinear surface at that column), and a texel takes its clearance S − h linearly interpolated between the
-// two lines passing either side of it (< 1 texel apart). Interpolating the clearance rather than S keeps lit
-// texels exactly lit: a texel between two lit lines is lit. Terrain outside the grid is taken as absent (the
-// sun shines in over the edges). Axis-aligned and diagonal suns (azimuth a multiple of 45°) put every texel
-// on a line: then S is exact for the sampled terrain, equal to a brute-force march up to float rounding (a
-// few ulps of the heights per line). Otherwise the error is a fraction of the terrain's relief over one
-// texel: against a fine (1/8 texel) march of the bilinear surface on a deliberately rough random terrain the
-// largest error was 0.91 and the mean 0.03 of the largest height step between neighbouring texels (0.69 away
-// from the two outermost rows and columns); bake_shadow_test.cpp holds it to 1 and 0.05.
+// |sin azimuth| > |cos azimuth|, else z: diagonal suns run along z), one step per column (row), shifted
+// across by t = tan(angle off the axis) <= 1 per step; line heights are linearly interpolated between the two
+// samples they pass between (the bilinear surface at that column), and a texel takes its clearance S − h
+// linearly interpolated between the two lines passing either side of it (< 1 texel apart). Interpolating the
+// clearance rather than S keeps lit texels exactly lit: a texel between two lit lines is lit. Terrain outside
+// the grid is taken as absent (the sun shines in over the edges). Axis-aligned and diagonal suns (azimuth a
+// multiple of 45°) put every texel on a line: then S is exact for the sampled terrain, equal to a brute-force
+// march up to float rounding (a few ulps of the heights per line). Otherwise the error is a fraction of the
+// terrain's relief over one texel: against a fine (1/8 texel) march of the bilinear surface on a deliberately
+// rough random terrain the largest error was 0.91 and the mean 0.03 of the largest height step between
+// neighbouring texels (0.69 away from the two outermost rows and columns); bake_shadow_test.cpp holds it to 1
+// and 0.05.
 //
 // Preconditions: !field.empty(); each non-empty output has field.sampleCount() elements.
 Status computeSunShadows(const Heightfield& field, const SunShadowParams& params, const SunShadowMaps& out);

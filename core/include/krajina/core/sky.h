@@ -14,7 +14,7 @@
 //   pixel      colour per pixel (the sky-view LUT sampled per pixel for the physical model)
 //   auto       vertex on a software renderer (llvmpipe, softpipe, SwiftShader), pixel otherwise
 //
-// Sections: [Choices] [Sun sprite]
+// Sections: [Choices] [Exposure] [Sun sprite]
 #pragma once
 
 #include <cstdint>
@@ -22,6 +22,8 @@
 #include <span>
 #include <string_view>
 #include <vector>
+
+#include <glm/vec3.hpp>
 
 namespace krajina {
 
@@ -50,6 +52,16 @@ bool isThesisSky(SkyModel model);
 bool isSoftwareRenderer(std::string_view gl_renderer);
 // Auto → Vertex on a software renderer, Pixel otherwise; Vertex and Pixel stay.
 SkyTier resolveSkyTier(SkyTier requested, std::string_view gl_renderer);
+
+// ---------------------------------------------------------------------------------------------------------
+// [Exposure]
+// ---------------------------------------------------------------------------------------------------------
+// An exposure for the physical sky that follows the day (a camera's rule of thumb, not a metering of the
+// image): from the sun's illuminance on level ground E = luminance(sun_color)·max(sin e, 0) (sun_color the
+// transmitted sunlight, ≤ 1), exposure = clamp((0.75 / (E + 0.05))^0.6, 0.5, 5): ~1.1 at a 50° sun, ~2.4 at
+// 14°, ~5 at sunset and at night. The compression (0.6) keeps a low sun looking low instead of metering it up
+// to noon's brightness.
+double autoExposure(const glm::vec3& sun_color, double sun_elevation_sin);
 
 // ---------------------------------------------------------------------------------------------------------
 // [Sun sprite] The thesis draws the sun as a camera-facing quad with a transparent texture. krajina makes the

@@ -40,6 +40,7 @@ struct SkySettings {
   double sunSize_deg = 0.533;     // the drawn disc's angular diameter (the real sun's 0.533°), (0, 30]
   bool aerialPerspective = true;  // physical model: haze over distant terrain from the atmosphere
   double exposure = 1.0;          // multiplies display units before the tone curve
+  bool autoExposure = true;       // physical model: times autoExposure() of core/sky.h for the sun
   // The thesis colouring's constants; its variant comes from `model`.
   ThesisSkyParams thesis;
   bool operator==(const SkySettings&) const = default;
@@ -83,6 +84,7 @@ class Sky {
 
   SkyTier tier() const { return tier_; }  // resolved in the last update()
   const SkyLight& light() const { return light_; }
+  double exposure() const { return exposure_; }  // the exposure applied in the last update()
 
   // An equirectangular panorama (sky_panorama.frag's layout) of the last update()'s sky, RGBA32F, top row
   // first. linear: display units; otherwise after exposure, tone curve and sRGB (0..1).
@@ -110,6 +112,7 @@ class Sky {
   SkyTier tier_ = SkyTier::Vertex;
   SunShape sun_shape_ = SunShape::Quad;
   SkyLight light_;
+  double exposure_ = 1.0;
   Program dome_program_, pixel_program_, sun_program_, panorama_program_;
   Program transmittance_program_, multi_program_, sky_view_program_, irradiance_program_, aerial_program_;
   Buffer atmosphere_ubo_, sky_ubo_, dome_vertices_, dome_indices_;
