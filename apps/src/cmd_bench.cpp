@@ -208,25 +208,24 @@ struct SkyBenchOptions {
   std::vector<std::string> sizes{"640x360", "1280x720"};
 };
 
-// Per sky model and tier on the default view: the sky pass's GPU time, the terrain's in the same frames, and
-// the whole frame (wall time to glFinish) with the sun still and with the sun moving 0.05° a frame (so the
-// physical sky rebuilds its sky-view LUT and aerial volume every frame); medians. Baseline: no sky drawn,
-// gradient lighting. Then the physical model's LUT passes, each timed alone.
+// Per sky model and tier on the default view: the whole frame (wall time to glFinish) with the sun still and
+// with the sun moving 0.05° a frame (so the physical sky rebuilds its sky-view LUT and aerial volume every
+// frame), against a baseline that draws no sky, medians. The rows take turns frame by frame, each with its
+// own renderer, so the machine's noise falls on all of them alike; the sky's cost is the median of the
+// per-frame differences to the baseline. Then the physical model's LUT passes, each timed alone.
 void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
   app.loadSettings();
   if (o.frames < 1 || o.frames > 100000) throw UsageError("--frames: expected 1..100000");
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
-  if (!renderer) throw InternalError(renderer.error().message);
   const Camera camera = defaultCamera(*terrain.field);
   fmt::print("bench sky: default view of {}x{} samples, method {}, {} frames per row, {}\n\n",
              terrain.field->width(), terrain.field->height(), terrain.method->name(), o.frames,
              (*ctx)->info().renderer);
   fmt::print(
-      "| size | sky | tier | sky pass ms | terrain ms | frame ms, sun still | frame ms, sun moving | "
-      "frame / no-sky frame |\n|---|---|---|---|---|---|---|---|\n");
+      "| size | sky | tier | frame ms, sun still | frame ms, sun moving | sky cost ms, still | "
+      "sky cost ms, moving | frame / no-sky frame |\n|---|---|---|---|---|---|---|---|\n");
   struct Row {
     SkyModel model;
     SkyTier tier;
@@ -236,46 +235,59 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
       {SkyModel::Gradient, SkyTier::Vertex, false}, {SkyModel::Gradient, SkyTier::Pixel, true},
       {SkyModel::Thesis3, SkyTier::Vertex, true},   {SkyModel::Thesis3, SkyTier::Pixel, true},
       {SkyModel::Physical, SkyTier::Vertex, true},  {SkyModel::Physical, SkyTier::Pixel, true}};
+  std::vector<std::unique_ptr<gl::Renderer>> renderers;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    auto r = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
+    if (!r) throw InternalError(r.error().message);
+    renderers.push_back(std::move(*r));
+  }
   for (const std::string& size : o.sizes) {
     const auto [w, h] = parseSize(size, "--sizes");
     gl::RenderTarget target(w, h);
     DrawList list;
     terrain.method->select(View::fromCamera(camera, w, h), terrain.error_px, list);
-    double baseline_ms = 0.0;
-    for (const Row& row : rows) {
-      gl::FrameSettings fs;
-      fs.camera = camera;
-      fs.width_px = w;
-      fs.height_px = h;
-      fs.fogDensity_per_m = app.settings.fog.density;
-      fs.sky = resolveSky(app, {});
-      fs.sky.model = row.model;
-      fs.sky.tier = row.tier;
-      fs.drawSky = row.draw;
-      std::vector<double> sky_ms, terrain_ms, still_ms, moving_ms;
-      for (int pass = 0; pass < 2; ++pass) {
-        for (int f = -1; f < o.frames; ++f) {  // one warm-up frame each
-          const double elevation = pass == 0 ? 20.0 : 20.0 + 0.05 * double(f + 2);
-          fs.sunDirection = directionFromAngles(135.0, elevation);
+    // ms[pass][row][frame]
+    std::vector<std::vector<std::vector<double>>> ms(2, std::vector<std::vector<double>>(rows.size()));
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int f = -1; f < o.frames; ++f) {  // one warm-up frame
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+          gl::FrameSettings fs;
+          fs.camera = camera;
+          fs.width_px = w;
+          fs.height_px = h;
+          fs.fogDensity_per_m = app.settings.fog.density;
+          fs.sky = resolveSky(app, {});
+          fs.sky.model = rows[k].model;
+          fs.sky.tier = rows[k].tier;
+          fs.drawSky = rows[k].draw;
+          fs.sunDirection = directionFromAngles(135.0, pass == 0 ? 20.0 : 20.0 + 0.05 * double(f + 2));
           target.bind();
-          const auto t0 = std::chrono::steady_clock::now();
-          const gl::GpuTimings gpu = (*renderer)->render(fs, list, true);
           glFinish();
-          const double ms = msSince(t0);
-          if (f < 0) continue;
-          (pass == 0 ? still_ms : moving_ms).push_back(ms);
-          if (pass == 0) sky_ms.push_back(gpu.sky_ms), terrain_ms.push_back(gpu.terrain_ms);
+          const auto t0 = std::chrono::steady_clock::now();
+          renderers[k]->render(fs, list, false);
+          glFinish();
+          if (f >= 0) ms[std::size_t(pass)][k].push_back(msSince(t0));
         }
       }
-      const double still = percentile(still_ms, 0.5);
-      if (!row.draw) baseline_ms = still;
-      fmt::print("| {}x{} | {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", w, h,
-                 row.draw ? skyModelName(row.model) : "none (baseline)",
-                 row.draw ? skyTierName(row.tier) : "-", percentile(sky_ms, 0.5), percentile(terrain_ms, 0.5),
-                 still, percentile(moving_ms, 0.5), baseline_ms > 0 ? still / baseline_ms : 0.0);
+    }
+    auto cost = [&](int pass, std::size_t k) {
+      std::vector<double> d;
+      for (std::size_t f = 0; f < ms[std::size_t(pass)][k].size(); ++f)
+        d.push_back(ms[std::size_t(pass)][k][f] - ms[std::size_t(pass)][0][f]);
+      return percentile(d, 0.5);
+    };
+    const double baseline = percentile(ms[0][0], 0.5);
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const double still = percentile(ms[0][k], 0.5);
+      fmt::print("| {}x{} | {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.2f} |\n", w, h,
+                 rows[k].draw ? skyModelName(rows[k].model) : "none (baseline)",
+                 rows[k].draw ? skyTierName(rows[k].tier) : "-", still, percentile(ms[1][k], 0.5), cost(0, k),
+                 cost(1, k), still / baseline);
     }
   }
-  fmt::print("\nPhysical sky LUT passes (GPU timer queries, medians of {} rebuilds):\n\n", o.frames);
+  gl::Renderer& renderer = *renderers.back();
+  fmt::print("\nPhysical sky LUT passes (wall time, glFinish to glFinish, medians of {} rebuilds):\n\n",
+             o.frames);
   fmt::print(
       "| tier | transmittance 256x64 | multiple scattering 32x32 | sky view | irradiance | "
       "aerial 32^3 |\n|---|---|---|---|---|---|\n");
@@ -289,7 +301,7 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
     frame.invViewProjRel = glm::inverse(camera.viewProjectionRelative(16.0f / 9.0f));
     std::vector<double> t[5];
     for (int k = 0; k < o.frames; ++k) {
-      const gl::SkyLutTimings lt = (*renderer)->sky().profileLuts(st, frame);
+      const gl::SkyLutTimings lt = renderer.sky().profileLuts(st, frame);
       t[0].push_back(lt.transmittance_ms), t[1].push_back(lt.multiScattering_ms),
           t[2].push_back(lt.skyView_ms);
       t[3].push_back(lt.irradiance_ms), t[4].push_back(lt.aerial_ms);

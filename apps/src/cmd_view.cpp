@@ -104,6 +104,7 @@ struct FlyState {
   bool panel = true;
   bool freeze_lod = false;  // keep the last selection while flying around it
   bool color_by_level = false;
+  bool ambient_occlusion = true;
   float sun_azimuth_deg = 135, sun_elevation_deg = 35;
 };
 
@@ -317,6 +318,7 @@ void runView(AppContext& app, const ViewOptions& o) {
     fs.sky = sky;
     fs.wireframe = fly.wireframe;
     fs.colorByLevel = fly.color_by_level;
+    fs.ambientOcclusion = fly.ambient_occlusion;
     const auto t_select = std::chrono::steady_clock::now();
     if (!fly.freeze_lod) terrain.method->select(View::fromCamera(cam, dw, dh), terrain.error_px, list);
     const double select_ms = msSince(t_select);
@@ -367,6 +369,7 @@ void runView(AppContext& app, const ViewOptions& o) {
       ImGui::SameLine();
       ImGui::Checkbox("freeze LOD (F4)", &fly.freeze_lod);
       ImGui::Separator();
+      ImGui::Checkbox("ambient occlusion", &fly.ambient_occlusion);
       ImGui::Combo("sun", &day_cycle.model, "manual\0thesis circle (12 colours)\0real sun (NREL SPA)\0");
       if (day_cycle.model == DayCycle::kManual) {
         ImGui::SliderFloat("sun azimuth", &fly.sun_azimuth_deg, 0.0f, 360.0f, "%.1f deg");

@@ -7,6 +7,6 @@ layout(std140, binding = KRAJINA_UBO_FRAME) uniform Frame {
   vec4 cameraPos;       // xyz: camera position, world metres
   vec4 fogParams;       // x: density at height z (1/m), y: height falloff (1/m), z: reference height (m), w: unused
   vec4 terrainParams;   // x: spacing (m), y: width (samples), z: height (samples), w: min height (m)
-  vec4 terrainParams2;  // x: max height (m), y: colour by LOD level (0/1), zw: unused
+  vec4 terrainParams2;  // x: max height (m), y: colour by LOD level (0/1), z: ambient occlusion (0/1), w: unused
   vec4 viewport;        // xy: size in pixels, zw: 1 / size
 } frame;

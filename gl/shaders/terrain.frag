@@ -6,6 +6,8 @@
 
 // Fraction of the sun's disc visible from the surface (core/shadow_height.h), one texel per sample.
 layout(binding = KRAJINA_TEX_SUN_VISIBILITY) uniform sampler2D u_sun_visibility;
+// Fraction of the sky visible from the surface (core/sky_visibility.h, baked once), 1 without AO.
+layout(binding = KRAJINA_TEX_SKY_VISIBILITY) uniform sampler2D u_sky_visibility;
 // The physical sky's aerial perspective (atmo_aerial.comp): camera froxels, rgb in-scattered radiance, a the
 // mean transmittance, slice k at (k + 1)/N of the depth in sky.sunSprite.w.
 layout(binding = KRAJINA_TEX_AERIAL) uniform sampler3D u_aerial;
@@ -52,9 +54,11 @@ void main() {
   // Sun as a directional light; the sky as a hemisphere light from above (the thesis's "second diffuse light
   // from straight above" keeps hills shaded at night).
   vec3 l = sky.sunDirection.xyz;
-  float sun_visible = textureLod(u_sun_visibility, (sample_pos + 0.5) / frame.terrainParams.yz, 0.0).r;
+  vec2 map_uv = (sample_pos + 0.5) / frame.terrainParams.yz;
+  float sun_visible = textureLod(u_sun_visibility, map_uv, 0.0).r;
   float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
-  vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y);
+  float sky_visible = frame.terrainParams2.z > 0.5 ? textureLod(u_sky_visibility, map_uv, 0.0).r : 1.0;
+  vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y) * sky_visible;
   vec3 lit = base * (sky.sunColor.rgb * n_dot_l + sky_light);
 
   // Analytic exponential height fog: density(y) = a·exp(−b·(y − y0)), integrated along the view ray.

@@ -11,6 +11,7 @@
 #include "bindings.h"
 #include "frame_uniforms.h"
 #include "krajina/core/shadow_height.h"
+#include "krajina/core/sky_visibility.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/pipeline.h"
 #include "krajina/gl/shaders.h"
@@ -90,7 +91,21 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   r->sun_visibility_.assign(field.sampleCount(), 1.0f);  // until the first shadow update: all in sunlight
   glTextureSubImage2D(vis, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT,
                       r->sun_visibility_.data());
-  r->gpu_bytes_ = std::size_t(vbytes + ibytes + morph_bytes) + 2 * field.bytes() + sizeof(FrameUniforms);
+  r->sky_visibility_texture_ = createTexture(GL_TEXTURE_2D);
+  const GLuint sky_vis = r->sky_visibility_texture_.id();
+  glTextureStorage2D(sky_vis, 1, GL_R32F, field.width(), field.height());
+  glTextureParameteri(sky_vis, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(sky_vis, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(sky_vis, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(sky_vis, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  std::vector<float> sky_visibility(field.sampleCount(), 1.0f);
+  if (options.ambientOcclusion) {
+    const int directions = std::max(field.width(), field.height()) <= 2049 ? 16 : 8;
+    computeSkyVisibility(field, {directions, 0}, sky_visibility);
+  }
+  glTextureSubImage2D(sky_vis, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT,
+                      sky_visibility.data());
+  r->gpu_bytes_ = std::size_t(vbytes + ibytes + morph_bytes) + 3 * field.bytes() + sizeof(FrameUniforms);
 
   for (auto& pair : r->queries_)
     for (auto& q : pair) q = createQuery(GL_TIME_ELAPSED);
@@ -136,7 +151,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   u.fogParams = glm::vec4(float(s.fogDensity_per_m), 2.0f / relief, mean_height, 0.0f);
   u.terrainParams =
       glm::vec4(field_->spacing(), float(field_->width()), float(field_->height()), field_->minHeight());
-  u.terrainParams2 = glm::vec4(field_->maxHeight(), s.colorByLevel ? 1.0f : 0.0f, 0.0f, 0.0f);
+  u.terrainParams2 =
+      glm::vec4(field_->maxHeight(), s.colorByLevel ? 1.0f : 0.0f, s.ambientOcclusion ? 1.0f : 0.0f, 0.0f);
   u.viewport =
       glm::vec4(float(s.width_px), float(s.height_px), 1.0f / float(s.width_px), 1.0f / float(s.height_px));
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
@@ -186,6 +202,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   glUseProgram(terrain_program_.id());
   glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
   glBindTextureUnit(KRAJINA_TEX_SUN_VISIBILITY, sun_visibility_texture_.id());
+  glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id());
   glBindVertexArray(terrain_vao_.id());
   if (const GLsizei draws = buildDraws(list); draws > 0) {
     glBindBuffer(GL_DRAW_INDIRECT_BUFFER, commands_.id());

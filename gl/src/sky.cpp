@@ -1,6 +1,7 @@
 #include "krajina/gl/sky.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -341,14 +342,14 @@ SkyLutTimings Sky::profileLuts(const SkySettings& st, const SkyFrame& f) {
   tier_ = resolveSkyTier(st.tier, gl_renderer_);
   const float altitude_km = float(
       std::clamp(f.viewerAltitude_m, 0.0, params_.top_radius_m - params_.bottom_radius_m - 1000.0) / 1000.0);
-  Query q = createQuery(GL_TIME_ELAPSED);
+  // Wall time from glFinish to glFinish: llvmpipe's timer queries read 0 for compute dispatches, and on a GPU
+  // this adds only the submission latency.
   const auto timed = [&](auto&& pass) {
-    glBeginQuery(GL_TIME_ELAPSED, q.id());
+    glFinish();
+    const auto t0 = std::chrono::steady_clock::now();
     pass();
-    glEndQuery(GL_TIME_ELAPSED);
-    GLuint64 ns = 0;
-    glGetQueryObjectui64v(q.id(), GL_QUERY_RESULT, &ns);
-    return double(ns) * 1e-6;
+    glFinish();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   };
   SkyLutTimings t;
   glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_ATMOSPHERE, atmosphere_ubo_.id());

@@ -120,5 +120,49 @@ TEST(RenderGLTest, LookingStraightDownSeesOnlyTerrain) {
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
+// The baked sky visibility darkens the sky light where the terrain hides the sky: with the sun under the
+// horizon (sky light only) the terrain is darker with ambient occlusion, most of all in the valleys, but not
+// black.
+TEST(RenderGLTest, AmbientOcclusionDarkensTheSkyLightInValleys) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  testing::ReferenceScene scene(testing::hills());
+  ASSERT_TRUE(scene.ok());
+  FrameSettings fs;
+  fs.camera.position_m = {2560.0, 2600.0, 2560.0};
+  fs.camera.pitch_deg = -89.0;
+  fs.sunDirection = directionFromAngles(180, -2);
+  fs.sky.model = SkyModel::Gradient;  // a fixed exposure and a sky light that does not vanish at dusk
+  fs.sky.exposure = 6.0;              // dusk's sky light into the tone curve's middle
+  fs.fogDensity_per_m = 0.0;
+  const DrawList list = scene.select(fs);
+  RenderTarget target(fs.width_px, fs.height_px);
+  auto brightness = [&](bool ao) {
+    fs.ambientOcclusion = ao;
+    target.bind();
+    scene.renderer->render(fs, list, true);
+    const auto img = target.readRgb();
+    testing::saveForInspection(ao ? "ao_on" : "ao_off", img, fs.width_px, fs.height_px);
+    std::vector<int> v;
+    for (int y = 0; y < fs.height_px; ++y)
+      for (int x = 0; x < fs.width_px; ++x) {
+        const Rgb p = pixel(img, fs.width_px, x, y);
+        v.push_back(p.r + p.g + p.b);
+      }
+    return v;
+  };
+  const std::vector<int> on = brightness(true), off = brightness(false);
+  long sum_on = 0, sum_off = 0, darker = 0;
+  for (std::size_t k = 0; k < on.size(); ++k) {
+    sum_on += on[k], sum_off += off[k];
+    ASSERT_LE(on[k], off[k] + 3) << "occlusion never brightens";
+    if (on[k] < off[k] - 6) ++darker;
+  }
+  EXPECT_LT(sum_on, sum_off);
+  EXPECT_GT(sum_on, sum_off / 3);
+  EXPECT_GT(darker, long(on.size()) / 20);  // the valleys, a good part of the image
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
 }  // namespace
 }  // namespace krajina::gl

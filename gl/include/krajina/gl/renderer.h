@@ -32,6 +32,8 @@ struct FrameSettings {
   double fogDensity_per_m = 8e-5;  // analytic height fog at the terrain's mean height, any sky; 0 = none
   bool wireframe = false;
   bool terrainShadows = true;  // shadows the terrain casts on itself (soft, from the sun's disc)
+  bool ambientOcclusion =
+      true;                    // the sky light reaches valleys less (needs RendererOptions::ambientOcclusion)
   bool colorByLevel = false;   // tint the terrain by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};  // linear, written as is
@@ -48,6 +50,9 @@ struct RendererOptions {
   int skyDetail = 32;  // the vertex tier's skydome (settings [sky] detail, rings)
   int skyRings = 16;
   AtmosphereParams atmosphere;
+  // Bake the terrain's sky visibility (core/sky_visibility.h: 16 horizon sweeps up to 2049² samples, 8
+  // beyond) once at creation; the ambient light is multiplied by it. ~0.15 s at 1025² on 2 cores.
+  bool ambientOcclusion = true;
 };
 
 class Renderer {
@@ -82,6 +87,7 @@ class Renderer {
   VertexArray terrain_vao_;
   Texture height_texture_;
   Texture sun_visibility_texture_;  // R32F, one texel per sample: fraction of the sun's disc visible
+  Texture sky_visibility_texture_;  // R32F, one texel per sample: fraction of the sky visible (1 without AO)
   std::vector<float> sun_visibility_;
   glm::vec3 shadow_sun_{0.0f};  // the sun direction sun_visibility_ was computed for
   bool shadows_valid_ = false;

@@ -62,7 +62,7 @@ struct SkyLight {
   glm::vec3 ambient{0.0f};  // the physical model's comes from the GPU (sky irradiance); this is 0 then
 };
 
-// GPU time of each LUT pass, measured with timer queries (profileLuts()).
+// Time of each LUT pass, wall clock from glFinish to glFinish (profileLuts()).
 struct SkyLutTimings {
   double transmittance_ms = 0.0, multiScattering_ms = 0.0, skyView_ms = 0.0, irradiance_ms = 0.0,
          aerial_ms = 0.0;
@@ -95,7 +95,7 @@ class Sky {
   enum class Lut { Transmittance, MultiScattering, SkyView, Irradiance, Aerial };
   std::vector<float> readLut(Lut which, int& width, int& height, int& depth) const;
 
-  // Rebuilds every LUT for `frame` with a timer query around each pass and waits for the results.
+  // Rebuilds every LUT for `frame`, timing each pass alone (it waits for the GPU before and after each).
   SkyLutTimings profileLuts(const SkySettings& settings, const SkyFrame& frame);
 
   std::size_t gpuBytes() const;
