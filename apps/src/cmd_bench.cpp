@@ -30,6 +30,7 @@ struct FlightOptions {
   std::string csv;
   std::optional<double> sun_azimuth_deg, sun_elevation_deg;
   SkyOptions sky;
+  LightingOptions lighting;
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -58,6 +59,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   fs.sunDirection = resolveSunDirection(app, sun);
   fs.fogDensity_per_m = app.settings.fog.density;
   fs.sky = resolveSky(app, o.sky);
+  applyLighting(o.lighting, fs);
   gl::RenderTarget target(w, h);
 
   if (!o.csv.empty()) checkOutput(o.csv);
@@ -329,6 +331,7 @@ void registerBench(CLI::App& root, AppContext& app) {
   flight->add_option("--csv", opt->csv, "Write one row per frame to this CSV file");
   addSunOptions(*flight, opt->sun_azimuth_deg, opt->sun_elevation_deg);
   addSkyOptions(*flight, opt->sky);
+  addLightingOptions(*flight, opt->lighting);
   flight->callback([&app, opt] { runFlight(app, *opt); });
 
   auto sky = std::make_shared<SkyBenchOptions>();

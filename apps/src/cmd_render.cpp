@@ -23,6 +23,7 @@ struct RenderOptions {
   bool no_cull = false;
   std::optional<double> fog;
   SkyOptions sky;
+  LightingOptions lighting;
 };
 
 void runRender(AppContext& app, const RenderOptions& o) {
@@ -49,6 +50,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
   fs.fogDensity_per_m = o.fog.value_or(app.settings.fog.density);
   fs.wireframe = o.wireframe;
   fs.sky = resolveSky(app, o.sky);
+  applyLighting(o.lighting, fs);
 
   t0 = std::chrono::steady_clock::now();
   auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
@@ -95,10 +97,18 @@ void runRender(AppContext& app, const RenderOptions& o) {
   j["vertices"] = list.vertices;
   j["mesh_bytes"] = stats.meshBytes;
   j["gpu_bytes"] = (*renderer)->gpuBytes();
-  j["ms"] = {{"context", context_ms},         {"load", terrain.load_ms},  {"lod_build", terrain.build_ms},
-             {"upload", upload_ms},           {"lod_select", select_ms},  {"draw_cpu", draw_ms},
-             {"gpu_terrain", gpu.terrain_ms}, {"gpu_sky", gpu.sky_ms},    {"readback", readback_ms},
-             {"png_write", write_ms},         {"total", msSince(t_total)}};
+  j["ms"] = {{"context", context_ms},
+             {"load", terrain.load_ms},
+             {"lod_build", terrain.build_ms},
+             {"upload", upload_ms},
+             {"lod_select", select_ms},
+             {"draw_cpu", draw_ms},
+             {"shadow_update", gpu.shadowUpdate_ms},
+             {"gpu_terrain", gpu.terrain_ms},
+             {"gpu_sky", gpu.sky_ms},
+             {"readback", readback_ms},
+             {"png_write", write_ms},
+             {"total", msSince(t_total)}};
   writeTextFile(json_path, j.dump(2) + "\n");
   if (!app.quiet)
     fmt::print("wrote {} ({}x{}, {} triangles) and {}\n", o.output, w, h, list.triangles, json_path);
@@ -117,6 +127,7 @@ void registerRender(CLI::App& root, AppContext& app) {
   addMethodOptions(*cmd, opt->method);
   cmd->add_option("--fog", opt->fog, "Height fog density per metre (0 = none)")->check(finiteRange(0, 1));
   addSkyOptions(*cmd, opt->sky);
+  addLightingOptions(*cmd, opt->lighting);
   cmd->add_flag("--wireframe", opt->wireframe, "Draw the terrain as lines");
   cmd->add_flag("--no-cull", opt->no_cull, "Draw what is outside the view frustum too");
   cmd->callback([&app, opt] { runRender(app, *opt); });

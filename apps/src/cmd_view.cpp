@@ -38,6 +38,7 @@ struct ViewOptions {
   CameraOptions camera;
   MethodOptions method;
   SkyOptions sky;
+  LightingOptions lighting;
   std::string size;
   int frames = 0;  // 0: until closed
   std::string screenshot_dir = ".";
@@ -105,6 +106,7 @@ struct FlyState {
   bool freeze_lod = false;  // keep the last selection while flying around it
   bool color_by_level = false;
   bool ambient_occlusion = true;
+  int shadows = 0;  // 0 exact (CPU sweep), 1 GPU shadow map, 2 off
   float sun_azimuth_deg = 135, sun_elevation_deg = 35;
 };
 
@@ -237,6 +239,8 @@ void runView(AppContext& app, const ViewOptions& o) {
   const Camera start = resolveCamera(app, o.camera, *terrain.field);
   Camera cam = start;
   FlyState fly;
+  fly.shadows = o.lighting.shadows == "map" ? 1 : o.lighting.shadows == "off" ? 2 : 0;
+  fly.ambient_occlusion = !o.lighting.no_ao;
   fly.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
   const glm::vec3 sun0 = resolveSunDirection(app, o.camera);
   fly.sun_azimuth_deg =
@@ -318,6 +322,8 @@ void runView(AppContext& app, const ViewOptions& o) {
     fs.sky = sky;
     fs.wireframe = fly.wireframe;
     fs.colorByLevel = fly.color_by_level;
+    fs.terrainShadows = fly.shadows != 2;
+    fs.shadowMap = fly.shadows == 1;
     fs.ambientOcclusion = fly.ambient_occlusion;
     const auto t_select = std::chrono::steady_clock::now();
     if (!fly.freeze_lod) terrain.method->select(View::fromCamera(cam, dw, dh), terrain.error_px, list);
@@ -369,6 +375,7 @@ void runView(AppContext& app, const ViewOptions& o) {
       ImGui::SameLine();
       ImGui::Checkbox("freeze LOD (F4)", &fly.freeze_lod);
       ImGui::Separator();
+      ImGui::Combo("shadows", &fly.shadows, "exact (CPU sweep)\0shadow map (GPU)\0off\0");
       ImGui::Checkbox("ambient occlusion", &fly.ambient_occlusion);
       ImGui::Combo("sun", &day_cycle.model, "manual\0thesis circle (12 colours)\0real sun (NREL SPA)\0");
       if (day_cycle.model == DayCycle::kManual) {
@@ -427,6 +434,7 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
   fs.sunDirection = resolveSunDirection(app, o.camera);
   fs.fogDensity_per_m = app.settings.fog.density;
   fs.sky = resolveSky(app, o.sky);
+  applyLighting(o.lighting, fs);
   DrawList list;
   terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);
   gl::RenderTarget target(w, h);
@@ -447,6 +455,7 @@ void registerView(CLI::App& root, AppContext& app) {
   addCameraOptions(*cmd, opt->camera);
   addMethodOptions(*cmd, opt->method);
   addSkyOptions(*cmd, opt->sky);
+  addLightingOptions(*cmd, opt->lighting);
   cmd->add_option("--window", opt->size, "Window size WxH (default: settings, 1280x720)");
   cmd->add_option("--frames", opt->frames, "Render this many frames, then exit (for tests)")
       ->check(CLI::Range(0, 100000000));

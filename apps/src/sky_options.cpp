@@ -41,6 +41,20 @@ gl::SkySettings resolveSky(const AppContext& app, const SkyOptions& opt) {
   return out;
 }
 
+void addLightingOptions(CLI::App& cmd, LightingOptions& opt) {
+  cmd.add_option("--shadows", opt.shadows,
+                 "Terrain shadows: exact (CPU running-maximum sweep, soft), map (GPU shadow map), off")
+      ->check(CLI::IsMember({"exact", "map", "off"}))
+      ->default_val("exact");
+  cmd.add_flag("--no-ao", opt.no_ao, "No ambient occlusion (sky visibility) on the sky light");
+}
+
+void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs) {
+  fs.terrainShadows = opt.shadows != "off";
+  fs.shadowMap = opt.shadows == "map";
+  fs.ambientOcclusion = !opt.no_ao;
+}
+
 gl::RendererOptions rendererOptions(const AppContext& app) {
   gl::RendererOptions o;
   o.skyDetail = app.settings.sky.detail;

@@ -20,6 +20,14 @@ struct SkyOptions {
 void addSkyOptions(CLI::App& cmd, SkyOptions& opt, const std::string& model_flag = "--sky");
 // Settings [sky], then the command line on top.
 gl::SkySettings resolveSky(const AppContext& app, const SkyOptions& opt);
+// Terrain shadows and ambient occlusion (render, view, bench flight).
+struct LightingOptions {
+  std::string shadows = "exact";  // exact (CPU sweep), map (GPU depth pass), off
+  bool no_ao = false;
+};
+void addLightingOptions(CLI::App& cmd, LightingOptions& opt);
+void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs);
+
 // The renderer's construction options from the settings (the skydome's detail and rings).
 gl::RendererOptions rendererOptions(const AppContext& app);
 

@@ -229,6 +229,9 @@ PY
       --sky-tier pixel --sun-shape disc --sun-size 2 --exposure 1.5 --fog 0
     python3 -c "import json; s=json.load(open('t.json'))['sky']; assert s == {'model': 'thesis2', 'tier': 'pixel', 'exposure': 1.5}, s" ||
       fail "render sidecar does not name the sky"
+    expect_exit 0 "render with the GPU shadow map" -- "$krajina" render "${small[@]}" --size 96x54 -o sm.png --shadows map --no-ao
+    expect_exit 2 "unknown shadow method" -- "$krajina" render "${small[@]}" --size 96x54 -o sm.png --shadows soft
+    expect_err_mentions "soft"
     expect_exit 0 "render, physical sky, auto tier" -- "$krajina" render "${small[@]}" --size 96x54 -o p.png
     python3 -c "import json; s=json.load(open('p.json'))['sky']; assert s['model'] == 'physical' and s['tier'] == 'vertex', s" ||
       fail "auto tier on llvmpipe should be vertex"

@@ -9,4 +9,6 @@ layout(std140, binding = KRAJINA_UBO_FRAME) uniform Frame {
   vec4 terrainParams;   // x: spacing (m), y: width (samples), z: height (samples), w: min height (m)
   vec4 terrainParams2;  // x: max height (m), y: colour by LOD level (0/1), z: ambient occlusion (0/1), w: unused
   vec4 viewport;        // xy: size in pixels, zw: 1 / size
+  mat4 lightViewProj;   // world metres -> the sun's shadow map (gl/shadow_map.h)
+  vec4 shadowParams;    // x: shadows from the map (1) or the CPU sweep's visibility (0), y: depth bias (0..1 units), z: normal offset (m), w: 1 / map size
 } frame;

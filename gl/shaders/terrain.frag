@@ -8,6 +8,8 @@
 layout(binding = KRAJINA_TEX_SUN_VISIBILITY) uniform sampler2D u_sun_visibility;
 // Fraction of the sky visible from the surface (core/sky_visibility.h, baked once), 1 without AO.
 layout(binding = KRAJINA_TEX_SKY_VISIBILITY) uniform sampler2D u_sky_visibility;
+// The sun's depth map (gl/shadow_map.h), compared in hardware; used when frame.shadowParams.x is 1.
+layout(binding = KRAJINA_TEX_SHADOW_MAP) uniform sampler2DShadow u_shadow_map;
 // The physical sky's aerial perspective (atmo_aerial.comp): camera froxels, rgb in-scattered radiance, a the
 // mean transmittance, slice k at (k + 1)/N of the depth in sky.sunSprite.w.
 layout(binding = KRAJINA_TEX_AERIAL) uniform sampler3D u_aerial;
@@ -36,6 +38,19 @@ vec3 albedo(float height01, float slope, float jitter) {
   return c;
 }
 
+// Fraction of a 3×3 texel neighbourhood of the shadow map that sees the sun (PCF), from a point moved off
+// the surface along its normal so the surface does not shadow itself.
+float shadowMapVisibility(vec3 world, vec3 n) {
+  vec4 ls = frame.lightViewProj * vec4(world + n * frame.shadowParams.z, 1.0);
+  vec3 q = ls.xyz / ls.w;
+  vec2 uv = q.xy * 0.5 + 0.5;
+  float sum = 0.0;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx)
+      sum += texture(u_shadow_map, vec3(uv + vec2(dx, dy) * frame.shadowParams.w, q.z - frame.shadowParams.y));
+  return sum / 9.0;
+}
+
 void main() {
   vec2 sample_pos = v_world.xz / frame.terrainParams.x;
   vec3 n = terrainNormal(sample_pos);
@@ -55,7 +70,8 @@ void main() {
   // from straight above" keeps hills shaded at night).
   vec3 l = sky.sunDirection.xyz;
   vec2 map_uv = (sample_pos + 0.5) / frame.terrainParams.yz;
-  float sun_visible = textureLod(u_sun_visibility, map_uv, 0.0).r;
+  float sun_visible = frame.shadowParams.x > 0.5 ? shadowMapVisibility(v_world, n)
+                                                : textureLod(u_sun_visibility, map_uv, 0.0).r;
   float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
   float sky_visible = frame.terrainParams2.z > 0.5 ? textureLod(u_sky_visibility, map_uv, 0.0).r : 1.0;
   vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y) * sky_visible;

@@ -14,7 +14,9 @@ struct FrameUniforms {
   glm::vec4 terrainParams;
   glm::vec4 terrainParams2;
   glm::vec4 viewport;
+  glm::mat4 lightViewProj;
+  glm::vec4 shadowParams;
 };
-static_assert(sizeof(FrameUniforms) == 2 * 64 + 5 * 16, "must match frame.glsl");
+static_assert(sizeof(FrameUniforms) == 3 * 64 + 6 * 16, "must match frame.glsl");
 
 }  // namespace krajina::gl

@@ -130,7 +130,10 @@ double Renderer::updateShadows(const glm::vec3& sun) {
 
 GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool wait_for_timings) {
   double shadow_ms = 0.0;
-  if (s.terrainShadows) {
+  const bool use_map = s.terrainShadows && s.shadowMap;
+  if (use_map) {
+    // The CPU map is not read; the depth pass runs below, once the frame's uniforms are bound.
+  } else if (s.terrainShadows) {
     shadow_ms = updateShadows(s.sunDirection);
   } else if (shadows_valid_) {
     std::fill(sun_visibility_.begin(), sun_visibility_.end(), 1.0f);
@@ -155,6 +158,24 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
       glm::vec4(field_->maxHeight(), s.colorByLevel ? 1.0f : 0.0f, s.ambientOcclusion ? 1.0f : 0.0f, 0.0f);
   u.viewport =
       glm::vec4(float(s.width_px), float(s.height_px), 1.0f / float(s.width_px), 1.0f / float(s.height_px));
+  if (use_map) {
+    if (!shadow_map_) {
+      auto made = SunShadowMap::create(*field_);
+      if (made) shadow_map_ = std::move(*made);
+    }
+    if (shadow_map_) {
+      glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);  // the caster reads the terrain parameters
+      glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_FRAME, frame_ubo_.id());
+      glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
+      const auto t0 = std::chrono::steady_clock::now();
+      if (shadow_map_->update(s.sunDirection))
+        shadow_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      u.lightViewProj = shadow_map_->lightViewProj();
+      // Normal offset 1.5 texels; depth bias one texel of ground width in depth units.
+      u.shadowParams = glm::vec4(1.0f, shadow_map_->texelWorld_m() / shadow_map_->depthRange_m(),
+                                 1.5f * shadow_map_->texelWorld_m(), 1.0f / float(shadow_map_->size()));
+    }
+  }
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
   glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_FRAME, frame_ubo_.id());
 
@@ -203,6 +224,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
   glBindTextureUnit(KRAJINA_TEX_SUN_VISIBILITY, sun_visibility_texture_.id());
   glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id());
+  if (shadow_map_) glBindTextureUnit(KRAJINA_TEX_SHADOW_MAP, shadow_map_->texture());
   glBindVertexArray(terrain_vao_.id());
   if (const GLsizei draws = buildDraws(list); draws > 0) {
     glBindBuffer(GL_DRAW_INDIRECT_BUFFER, commands_.id());

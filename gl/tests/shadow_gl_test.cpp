@@ -45,13 +45,18 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
   RenderTarget target(fs.width_px, fs.height_px);
 
   // Mean brightness of a band of flat ground: north of the ridge (image rows ~20%) and south (~80%).
-  auto bands = [&](bool shadows) {
+  std::vector<std::uint8_t> exact_img, map_img;
+  auto bands = [&](bool shadows, bool map = false) {
     fs.terrainShadows = shadows;
+    fs.shadowMap = map;
     target.bind();
     (*renderer)->render(fs, list, true);
     const auto img = target.readRgb();
-    testing::saveForInspection(shadows ? "ridge_shadows" : "ridge_no_shadows", img, fs.width_px,
-                               fs.height_px);
+    testing::saveForInspection(map       ? "ridge_shadow_map"
+                               : shadows ? "ridge_shadows"
+                                         : "ridge_no_shadows",
+                               img, fs.width_px, fs.height_px);
+    if (shadows) (map ? map_img : exact_img) = img;
     auto mean = [&](int y0, int y1) {
       double sum = 0;
       int count = 0;
@@ -72,6 +77,19 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
   EXPECT_NEAR(north_lit / south_lit, 1.0, 0.1);     // flat ground both sides, same light without shadows
   EXPECT_NEAR(south_sunny / south_lit, 1.0, 0.03);  // the sunny side is untouched by shadowing
   EXPECT_LT(north_shadowed, 0.75 * north_lit);      // the valley behind the ridge is in its shadow
+
+  // The GPU's shadow map against the exact CPU sweep: the same bands, and nearly every pixel alike (they
+  // differ within a few texels of the shadow's edge: PCF's and the soft sun's penumbrae are not the same).
+  const auto [north_map, south_map] = bands(true, true);
+  EXPECT_NEAR(north_map / north_shadowed, 1.0, 0.15);
+  EXPECT_NEAR(south_map / south_sunny, 1.0, 0.03);
+  std::size_t alike = 0;
+  for (std::size_t k = 0; k < exact_img.size(); k += 3) {
+    const int a = exact_img[k] + exact_img[k + 1] + exact_img[k + 2];
+    const int b = map_img[k] + map_img[k + 1] + map_img[k + 2];
+    if (std::abs(a - b) <= 24) ++alike;
+  }
+  EXPECT_GT(double(alike) / double(exact_img.size() / 3), 0.95);
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

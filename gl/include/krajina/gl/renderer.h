@@ -17,6 +17,7 @@
 #include "krajina/core/lod.h"
 #include "krajina/core/result.h"
 #include "krajina/gl/objects.h"
+#include "krajina/gl/shadow_map.h"
 #include "krajina/gl/sky.h"
 
 namespace krajina::gl {
@@ -32,8 +33,10 @@ struct FrameSettings {
   double fogDensity_per_m = 8e-5;  // analytic height fog at the terrain's mean height, any sky; 0 = none
   bool wireframe = false;
   bool terrainShadows = true;  // shadows the terrain casts on itself (soft, from the sun's disc)
-  bool ambientOcclusion =
-      true;                    // the sky light reaches valleys less (needs RendererOptions::ambientOcclusion)
+  // The sky light reaches valleys less (needs RendererOptions::ambientOcclusion).
+  bool ambientOcclusion = true;
+  // terrainShadows from the GPU's depth pass from the sun (gl/shadow_map.h) instead of the CPU sweep.
+  bool shadowMap = false;
   bool colorByLevel = false;   // tint the terrain by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};  // linear, written as is
@@ -42,8 +45,10 @@ struct FrameSettings {
 struct GpuTimings {
   double terrain_ms = 0.0;
   double sky_ms = 0.0;
-  bool valid = false;            // false until a query's result arrived
-  double shadowUpdate_ms = 0.0;  // CPU: recomputing and uploading the sun-visibility map (0 when unchanged)
+  bool valid = false;  // false until a query's result arrived
+  // CPU: recomputing and uploading the sun-visibility map, or issuing the shadow map's depth pass (0 when
+  // unchanged).
+  double shadowUpdate_ms = 0.0;
 };
 
 struct RendererOptions {
@@ -66,7 +71,9 @@ class Renderer {
   // timer queries are done (headless renders); otherwise the newest finished frame's timings are returned.
   GpuTimings render(const FrameSettings& settings, const DrawList& list, bool wait_for_timings = false);
 
-  std::size_t gpuBytes() const { return gpu_bytes_ + sky_->gpuBytes(); }
+  std::size_t gpuBytes() const {
+    return gpu_bytes_ + sky_->gpuBytes() + (shadow_map_ ? shadow_map_->gpuBytes() : 0);
+  }
   Sky& sky() { return *sky_; }
 
  private:
@@ -91,6 +98,7 @@ class Renderer {
   std::vector<float> sun_visibility_;
   glm::vec3 shadow_sun_{0.0f};  // the sun direction sun_visibility_ was computed for
   bool shadows_valid_ = false;
+  std::unique_ptr<SunShadowMap> shadow_map_;  // created on first use
   // Recomputes the sun-visibility map (core/shadow_height.h, exact running-maximum sweep) when the sun moved.
   double updateShadows(const glm::vec3& sun_direction);
   std::size_t gpu_bytes_ = 0;
