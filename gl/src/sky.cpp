@@ -203,9 +203,10 @@ void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitud
   u.zenith = glm::vec4(gradient.zenith, 1.0f);
   u.horizon = glm::vec4(gradient.horizon, 1.0f);
   u.ambient = glm::vec4(light_.ambient, 1.0f);
-  // The thesis's LightAmbiColor is the light's colour: the day cycle's sun colour.
-  const ThesisSkyColors thesis = thesisSkyColors(light_.sunColor, st.thesis.att_color);
-  u.thesisLight = glm::vec4(light_.sunColor, st.thesis.sun_floor);
+  // The thesis's LightAmbiColor: the light's ambient component, a fraction of the day cycle's sun colour.
+  const glm::vec3 light_ambient = light_.sunColor * st.thesis.ambient_fraction;
+  const ThesisSkyColors thesis = thesisSkyColors(light_ambient, st.thesis.att_color);
+  u.thesisLight = glm::vec4(light_ambient, st.thesis.sun_floor);
   u.thesisFar = glm::vec4(thesis.far_color, 1.0f);
   u.thesisZenith = glm::vec4(thesis.sky_color, 1.0f);
   exposure_ = st.exposure;

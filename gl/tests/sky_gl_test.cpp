@@ -234,8 +234,8 @@ TEST(SkyGLTest, ThesisPanoramaMatchesEquation15OnTheCpu) {
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
           const double az = (x + 0.5) / w * 360.0, el = 90.0 - (y + 0.5) / h * 180.0;
-          const glm::vec3 want =
-              thesisSkyColor(directionFromAngles(az, el), frame.sunDirection, *frame.sunColor, s.thesis);
+          const glm::vec3 want = thesisSkyColor(directionFromAngles(az, el), frame.sunDirection,
+                                                *frame.sunColor * s.thesis.ambient_fraction, s.thesis);
           worst = std::max(worst, relativeError(texel(gpu, std::size_t(y * w + x)), glm::dvec3(want), 1e-3));
         }
       EXPECT_LT(worst, 1e-3) << skyModelName(model);

@@ -83,6 +83,9 @@ struct ThesisSkyParams {
   glm::vec3 att_color{0.35f, 0.60f, 1.00f};
   ThesisSunTerm sun_term = ThesisSunTerm::Multiply;
   float sun_floor = 0.25f;  // Multiply only: s = max(N·D, sun_floor), so the anti-sun side keeps a quarter
+  // The renderer's LightAmbiColor: the ambient component of the light, as a fraction of the day cycle's sun
+  // colour (the thesis does not list its light's ambient; with the whole sun colour the haze is white).
+  float ambient_fraction = 0.6f;
 };
 
 struct ThesisSkyColors {
