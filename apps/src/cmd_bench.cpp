@@ -31,6 +31,8 @@ struct FlightOptions {
   std::optional<double> sun_azimuth_deg, sun_elevation_deg;
   SkyOptions sky;
   LightingOptions lighting;
+  double sun_step_deg =
+      0.0;  // the sun's azimuth moves this much per frame (relighting off the render thread)
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -67,12 +69,18 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   if (!o.csv.empty()) {
     csv = "frame,select_ms,draw_ms,frame_ms,gpu_terrain_ms,gpu_sky_ms,triangles,vertices,mesh_bytes\n";
   }
-  std::vector<double> frame_ms;
+  std::vector<double> frame_ms, shadow_ms;
   frame_ms.reserve(std::size_t(o.frames));
+  const double azimuth0 =
+      std::atan2(double(fs.sunDirection.x), double(-fs.sunDirection.z)) * 180.0 / 3.14159265358979;
+  const double elevation0 = std::asin(double(fs.sunDirection.y)) * 180.0 / 3.14159265358979;
+  fs.waitForShadows = o.sun_step_deg == 0.0;
   DrawList list;
   // One warm-up frame (shader compilation on first use is not part of the flight).
   for (int f = -1; f < o.frames; ++f) {
     fs.camera = flightCamera(*terrain.field, std::max(f, 0), o.frames);
+    if (o.sun_step_deg != 0.0)
+      fs.sunDirection = directionFromAngles(azimuth0 + o.sun_step_deg * double(std::max(f, 0)), elevation0);
     const auto t0 = std::chrono::steady_clock::now();
     terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);
     const double select_ms = msSince(t0);
@@ -84,6 +92,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     const double total_ms = msSince(t0);
     if (f < 0) continue;
     frame_ms.push_back(total_ms);
+    shadow_ms.push_back(gpu.shadowUpdate_ms);
     if (!o.csv.empty())
       csv += fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{}\n", f, select_ms, draw_ms, total_ms,
                          gpu.terrain_ms, gpu.sky_ms, list.triangles, list.vertices,
@@ -98,6 +107,11 @@ void runFlight(AppContext& app, const FlightOptions& o) {
              (*ctx)->info().renderer, terrain.field->width(), terrain.field->height());
   fmt::print("  fps mean {:.1f}, min {:.1f}; frame ms median {:.2f}, p99 {:.2f}\n", 1000.0 / mean,
              1000.0 / worst, percentile(frame_ms, 0.5), percentile(frame_ms, 0.99));
+  fmt::print("  terrain shadows on the render thread ({}): median {:.2f} ms, max {:.2f} ms per frame\n",
+             o.sun_step_deg != 0.0
+                 ? fmt::format("sun moving {}° a frame, relit off the thread", o.sun_step_deg)
+                 : std::string("sun still"),
+             percentile(shadow_ms, 0.5), *std::max_element(shadow_ms.begin(), shadow_ms.end()));
   fmt::print("  triangles last frame {}, mesh {:.1f} MB\n", list.triangles,
              double(terrain.method->stats().meshBytes) / 1e6);
   if (!o.csv.empty()) {
@@ -332,6 +346,10 @@ void registerBench(CLI::App& root, AppContext& app) {
   addSunOptions(*flight, opt->sun_azimuth_deg, opt->sun_elevation_deg);
   addSkyOptions(*flight, opt->sky);
   addLightingOptions(*flight, opt->lighting);
+  flight
+      ->add_option("--sun-step", opt->sun_step_deg,
+                   "Move the sun's azimuth this many degrees per frame (shadows relit off the render thread)")
+      ->check(finiteRange(-360, 360));
   flight->callback([&app, opt] { runFlight(app, *opt); });
 
   auto sky = std::make_shared<SkyBenchOptions>();

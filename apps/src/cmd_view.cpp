@@ -323,6 +323,7 @@ void runView(AppContext& app, const ViewOptions& o) {
     fs.wireframe = fly.wireframe;
     fs.colorByLevel = fly.color_by_level;
     fs.terrainShadows = fly.shadows != 2;
+    fs.waitForShadows = false;  // relight off the render thread: a moving sun never stalls a frame
     fs.shadowMap = fly.shadows == 1;
     fs.ambientOcclusion = fly.ambient_occlusion;
     const auto t_select = std::chrono::steady_clock::now();

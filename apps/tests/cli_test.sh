@@ -143,6 +143,8 @@ PY
     ;;
   bench_flight)
     expect_exit 0 "bench flight" -- "$krajina" bench flight "${small[@]}" --frames 5 --size 160x90 --csv f.csv
+    expect_exit 0 "bench flight, moving sun" -- "$krajina" bench flight "${small[@]}" --frames 5 --size 160x90 --sun-step 2
+    grep -q "relit off the thread" "$work/out" || fail "no shadow line: $(cat "$work/out")"
     grep -q "fps mean" "$work/out" || fail "no summary: $(cat "$work/out")"
     [ "$(wc -l <f.csv)" = 6 ] || fail "expected a header and 5 rows in f.csv"
     head -1 f.csv | grep -q "gpu_terrain_ms" || fail "csv header"

@@ -10,6 +10,8 @@
 //   --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <map>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "krajina/core/light_map.h"
 #include "krajina/core/lod.h"
 #include "krajina/core/normal_map.h"
+#include "krajina/core/relight.h"
 #include "krajina/core/shadow_height.h"
 #include "krajina/core/sky_visibility.h"
 
@@ -99,8 +102,8 @@ BENCHMARK(BM_BakeLightMap)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The exact shadow-height map alone. Azimuth 200° runs its lines down the columns (rows contiguous, vector
-// loops); 110° runs them along the rows (strided).
+// The exact shadow-height map alone. Azimuths 200° and 135° run their lines down the columns (rows
+// contiguous, vector loops); 110°, 90° and 250° run them along the rows (strided: tiles are transposed).
 void BM_BakeShadowHeight(benchmark::State& state) {
   const Heightfield& f = terrain(int(state.range(0)));
   std::vector<float> out = touched<float>(f.sampleCount());
@@ -116,7 +119,7 @@ void BM_BakeShadowHeight(benchmark::State& state) {
 }
 BENCHMARK(BM_BakeShadowHeight)
     ->ArgNames({"size", "azimuth", "threads"})
-    ->ArgsProduct({{1025, 4097}, {200, 110}, {0, 1}})
+    ->ArgsProduct({{1025, 4097}, {200, 135, 110, 90, 250}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -136,7 +139,59 @@ void BM_BakeSunShadows(benchmark::State& state) {
 }
 BENCHMARK(BM_BakeSunShadows)
     ->ArgNames({"size", "azimuth", "threads"})
-    ->ArgsProduct({{1025, 4097}, {200, 110}, {0, 1}})
+    ->ArgsProduct({{1025, 4097}, {200, 135, 110, 90, 250}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Soft sun visibility alone (two elevations, one map): what the renderer recomputes when the sun moves.
+void BM_BakeSunVisibility(benchmark::State& state) {
+  const Heightfield& f = terrain(int(state.range(0)));
+  std::vector<float> v = touched<float>(f.sampleCount());
+  SunShadowParams p;
+  p.sunAzimuth_deg = double(state.range(1));
+  p.sunElevation_deg = 20.0;
+  p.threads = int(state.range(2));
+  for (auto _ : state) {
+    (void)computeSunShadows(f, p, {{}, v});
+    benchmark::DoNotOptimize(v.data());
+  }
+  setBytes(state, v.size() * sizeof(float));
+}
+BENCHMARK(BM_BakeSunVisibility)
+    ->ArgNames({"size", "azimuth", "threads"})
+    ->ArgsProduct({{1025, 4097}, {200, 135, 110, 90, 250}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// A relight through SunRelighter: request a new sun, wait for its map, take it. The time is the latency from
+// request to map; render_thread_us is what the render thread itself spends per relight in request() and
+// poll() (it never waits for the computation).
+void BM_BakeRelighter(benchmark::State& state) {
+  const Heightfield& f = terrain(int(state.range(0)));
+  SunShadowParams p;
+  p.threads = int(state.range(1));
+  SunRelighter relighter(f, p);
+  RelitSunVisibility map;
+  double render_thread_s = 0.0;
+  int k = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    relighter.request(90.0 + 0.37 * (k++ % 100), 20.0);  // east: the transposed sweep
+    const auto t1 = std::chrono::steady_clock::now();
+    (void)relighter.waitIdle();
+    const auto t2 = std::chrono::steady_clock::now();
+    if (!relighter.poll(map)) state.SkipWithError("no map");
+    const auto t3 = std::chrono::steady_clock::now();
+    render_thread_s += std::chrono::duration<double>((t1 - t0) + (t3 - t2)).count();
+    benchmark::DoNotOptimize(map.sunVisibility.data());
+  }
+  state.counters["render_thread_us"] =
+      benchmark::Counter(1e6 * render_thread_s / double(std::max<std::int64_t>(1, state.iterations())));
+  setBytes(state, f.sampleCount() * sizeof(float));
+}
+BENCHMARK(BM_BakeRelighter)
+    ->ArgNames({"size", "threads"})
+    ->ArgsProduct({{1025, 4097}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -396,6 +396,33 @@ TEST(ShadowHeightTest, PaddingWithLowGroundDoesNotChangeTheInterior) {
   }
 }
 
+// The two kernels against each other: transposing the terrain (x <-> z) and the sun (azimuth a -> 270° − a)
+// turns an x-dominant sweep (tiles transposed) into a z-dominant one (rows contiguous) with the same lines,
+// so the maps must be each other's transposes. The sines and cosines of a and 270° − a may differ in the last
+// bit, so the slopes may too: the rounding tolerance, and visibilities within 1e-4.
+TEST(ShadowHeightTest, TransposedTerrainAndSunGiveTheTransposedMaps) {
+  const Heightfield f = randomTerrain(203, 141, 11);
+  std::vector<float> transposed(f.sampleCount());
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i)
+      transposed[std::size_t(i) * std::size_t(f.height()) + std::size_t(j)] = f.at(i, j);
+  Heightfield ft(f.height(), f.width(), f.spacing(), std::move(transposed));
+  ft.updateRange();
+  for (const double az : {45.0, 63.0, 90.0, 110.0, 135.0, 200.0, 250.0, 277.0, 315.0, 340.0}) {
+    const Maps a = exact(f, az, 9.0, 0.5, 3), b = exact(ft, 270.0 - az, 9.0, 0.5, 2);
+    double worst_m = 0, worst_visibility = 0;
+    for (int j = 0; j < f.height(); ++j)
+      for (int i = 0; i < f.width(); ++i) {
+        const std::size_t ka = std::size_t(j) * std::size_t(f.width()) + std::size_t(i);
+        const std::size_t kb = std::size_t(i) * std::size_t(f.height()) + std::size_t(j);
+        worst_m = std::max(worst_m, double(std::abs(a.shadow[ka] - b.shadow[kb])));
+        worst_visibility = std::max(worst_visibility, double(std::abs(a.visibility[ka] - b.visibility[kb])));
+      }
+    EXPECT_LE(worst_m, kRoundingTolerance_m) << "azimuth " << az;
+    EXPECT_LE(worst_visibility, 1e-4) << "azimuth " << az;
+  }
+}
+
 TEST(ShadowHeightTest, ThinAndTinyFieldsAtEveryOctant) {
   for (const auto& [w, h] : {std::pair{2, 2}, std::pair{2, 37}, std::pair{41, 2}, std::pair{3, 5}}) {
     const Heightfield f = randomTerrain(w, h, unsigned(w * 100 + h));

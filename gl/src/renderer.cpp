@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/matrix.hpp>
@@ -88,9 +89,13 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   glTextureParameteri(vis, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTextureParameteri(vis, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(vis, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  r->sun_visibility_.assign(field.sampleCount(), 1.0f);  // until the first shadow update: all in sunlight
-  glTextureSubImage2D(vis, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT,
-                      r->sun_visibility_.data());
+  // Until the first map arrives: all in sunlight.
+  const std::vector<float> all_lit(field.sampleCount(), 1.0f);
+  glTextureSubImage2D(vis, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT, all_lit.data());
+  SunShadowParams relight;
+  // Leave the render thread a core.
+  relight.threads = int(std::max(2u, std::thread::hardware_concurrency()) - 1);
+  r->relighter_ = std::make_unique<SunRelighter>(field, relight);
   r->sky_visibility_texture_ = createTexture(GL_TEXTURE_2D);
   const GLuint sky_vis = r->sky_visibility_texture_.id();
   glTextureStorage2D(sky_vis, 1, GL_R32F, field.width(), field.height());
@@ -112,19 +117,25 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   return r;
 }
 
-double Renderer::updateShadows(const glm::vec3& sun) {
-  if (shadows_valid_ && sun == shadow_sun_) return 0.0;
+double Renderer::updateShadows(const glm::vec3& sun, bool wait) {
   const auto t0 = std::chrono::steady_clock::now();
-  SunShadowParams params;
-  params.sunAzimuth_deg = std::atan2(double(sun.x), double(-sun.z)) * 180.0 / 3.14159265358979323846;
-  params.sunElevation_deg = std::asin(std::clamp(double(sun.y), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
-  if (!computeSunShadows(*field_, params, {{}, sun_visibility_}))
-    std::fill(sun_visibility_.begin(), sun_visibility_.end(), 1.0f);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureSubImage2D(sun_visibility_texture_.id(), 0, 0, 0, field_->width(), field_->height(), GL_RED,
-                      GL_FLOAT, sun_visibility_.data());
-  shadow_sun_ = sun;
-  shadows_valid_ = true;
+  if (!shadows_requested_ || sun != shadow_sun_) {
+    const double azimuth = std::atan2(double(sun.x), double(-sun.z)) * 180.0 / 3.14159265358979323846;
+    const double elevation = std::asin(std::clamp(double(sun.y), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+    relighter_->request(azimuth, elevation);
+    shadow_sun_ = sun;
+    shadows_requested_ = true;
+  }
+  // Always wait for the very first map, so no frame shows an unshadowed terrain at start.
+  // A sun the sweep refuses (none for a unit direction) publishes no map: the last one stays.
+  if (wait || !shadows_shown_) (void)relighter_->waitIdle();
+  RelitSunVisibility map;
+  if (relighter_->poll(map)) {
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(sun_visibility_texture_.id(), 0, 0, 0, field_->width(), field_->height(), GL_RED,
+                        GL_FLOAT, map.sunVisibility.data());
+    shadows_shown_ = true;
+  }
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -134,12 +145,11 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   if (use_map) {
     // The CPU map is not read; the depth pass runs below, once the frame's uniforms are bound.
   } else if (s.terrainShadows) {
-    shadow_ms = updateShadows(s.sunDirection);
-  } else if (shadows_valid_) {
-    std::fill(sun_visibility_.begin(), sun_visibility_.end(), 1.0f);
-    glTextureSubImage2D(sun_visibility_texture_.id(), 0, 0, 0, field_->width(), field_->height(), GL_RED,
-                        GL_FLOAT, sun_visibility_.data());
-    shadows_valid_ = false;
+    shadow_ms = updateShadows(s.sunDirection, s.waitForShadows);
+  } else if (shadows_shown_) {
+    const float one = 1.0f;
+    glClearTexImage(sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
+    shadows_shown_ = shadows_requested_ = false;
   }
   const float aspect = float(s.width_px) / float(std::max(1, s.height_px));
 

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <utility>
 
+#include <chrono>
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include "gl_test_support.h"
@@ -15,21 +18,24 @@
 namespace krajina::gl {
 namespace {
 
-TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
-  auto& ctx = testing::context();
-  ctx.debug().reset();
+// 1.28 km square, flat at 0 with a 150 m ridge along z = 640 m.
+Heightfield ridgeField() {
   const int n = 129;
-  Heightfield field(n, n, 10.0f);  // 1.28 km square, flat at 0 with a 150 m ridge along z = 640 m
+  Heightfield field(n, n, 10.0f);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const float dz = float(j - 64) / 4.0f;
       field.at(i, j) = 150.0f * std::exp(-dz * dz);
     }
   field.updateRange();
-  auto method = makeLodMethod("reference");
-  ASSERT_TRUE((*method)->build(field, {}).ok());
-  auto renderer = Renderer::create(field, **method);
-  ASSERT_TRUE(renderer.ok()) << renderer.error().message;
+  return field;
+}
+
+TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  testing::ReferenceScene scene(ridgeField());
+  ASSERT_TRUE(scene.ok());
 
   FrameSettings fs;
   fs.camera.position_m = {640.0, 1500.0, 640.0};
@@ -41,7 +47,7 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
   fs.sky.model = SkyModel::Gradient;                   // whose sun colour can be overridden:
   fs.sunColor = glm::vec3(3.0f);  // strong direct light, so its absence in the shadow is plain to measure
   DrawList list;
-  (*method)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
   RenderTarget target(fs.width_px, fs.height_px);
 
   // Mean brightness of a band of flat ground: north of the ridge (image rows ~20%) and south (~80%).
@@ -50,7 +56,7 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
     fs.terrainShadows = shadows;
     fs.shadowMap = map;
     target.bind();
-    (*renderer)->render(fs, list, true);
+    scene.renderer->render(fs, list, true);
     const auto img = target.readRgb();
     testing::saveForInspection(map       ? "ridge_shadow_map"
                                : shadows ? "ridge_shadows"
@@ -90,6 +96,39 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
     if (std::abs(a - b) <= 24) ++alike;
   }
   EXPECT_GT(double(alike) / double(exact_img.size() / 3), 0.95);
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// The viewer's way: waitForShadows = false never waits for the sweep; frame after frame the newest finished
+// map is shown, so the image settles on what a waiting render shows for the new sun.
+TEST(ShadowGLTest, ShadowsRelitOffTheRenderThreadSettleOnTheNewSun) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  testing::ReferenceScene scene(ridgeField());
+  ASSERT_TRUE(scene.ok());
+  FrameSettings fs;
+  fs.camera.position_m = {640.0, 1500.0, 640.0};
+  fs.camera.pitch_deg = -89.0;
+  fs.width_px = fs.height_px = 96;
+  fs.fogDensity_per_m = 0.0;
+  const DrawList list = scene.select(fs);
+  RenderTarget target(fs.width_px, fs.height_px);
+  auto frame = [&](double azimuth, bool wait) {
+    fs.sunDirection = directionFromAngles(azimuth, 12.0);
+    fs.waitForShadows = wait;
+    target.bind();
+    scene.renderer->render(fs, list, true);
+    return target.readRgb();
+  };
+  const auto north_sun = frame(0.0, true);  // the reference for the new sun
+  const auto south_sun = frame(180.0, true);
+  ASSERT_NE(north_sun, south_sun);
+  bool settled = false;
+  for (int k = 0; k < 400 && !settled; ++k) {
+    settled = frame(0.0, false) == north_sun;
+    if (!settled) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(settled);
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

@@ -77,7 +77,10 @@ Sweep makeSweep(const Heightfield& field, double azimuth_deg) {
   const double wz = std::cos(az);
   const int w = field.width(), h = field.height();
   Sweep s;
-  if (std::abs(wx) >= std::abs(wz)) {  // x-dominant: one step per column, lines across the rows
+  // A diagonal sun (|wx| = |wz| up to rounding: sin 135° and cos 135° differ in the last bit) has t = ±1 on
+  // either axis; it takes the z-dominant sweep, whose rows are contiguous, at half the x-dominant's cost.
+  const bool diagonal = std::abs(std::abs(wx) - std::abs(wz)) < 1e-12;
+  if (!diagonal && std::abs(wx) > std::abs(wz)) {  // x-dominant: one step per column, lines across the rows
     s.steps = w;
     s.cross = h;
     s.stepStride = wx < 0 ? -1 : 1;

@@ -15,6 +15,7 @@
 #include "krajina/core/camera.h"
 #include "krajina/core/heightfield.h"
 #include "krajina/core/lod.h"
+#include "krajina/core/relight.h"
 #include "krajina/core/result.h"
 #include "krajina/gl/objects.h"
 #include "krajina/gl/shadow_map.h"
@@ -33,6 +34,10 @@ struct FrameSettings {
   double fogDensity_per_m = 8e-5;  // analytic height fog at the terrain's mean height, any sky; 0 = none
   bool wireframe = false;
   bool terrainShadows = true;  // shadows the terrain casts on itself (soft, from the sun's disc)
+  // The CPU sweep runs off the render thread. true: this frame waits for the map of this frame's sun
+  // (headless renders, tests); false (the viewer): it shows the newest finished map, at most two sweeps
+  // behind a sun that moves every frame, and never stalls.
+  bool waitForShadows = true;
   // The sky light reaches valleys less (needs RendererOptions::ambientOcclusion).
   bool ambientOcclusion = true;
   // terrainShadows from the GPU's depth pass from the sun (gl/shadow_map.h) instead of the CPU sweep.
@@ -95,12 +100,14 @@ class Renderer {
   Texture height_texture_;
   Texture sun_visibility_texture_;  // R32F, one texel per sample: fraction of the sun's disc visible
   Texture sky_visibility_texture_;  // R32F, one texel per sample: fraction of the sky visible (1 without AO)
-  std::vector<float> sun_visibility_;
-  glm::vec3 shadow_sun_{0.0f};  // the sun direction sun_visibility_ was computed for
-  bool shadows_valid_ = false;
+  // The exact sweep runs on the relighter's worker thread (core/relight.h); the texture shows its newest map.
+  std::unique_ptr<SunRelighter> relighter_;
+  glm::vec3 shadow_sun_{0.0f};  // the sun direction last requested
+  bool shadows_requested_ = false, shadows_shown_ = false;
   std::unique_ptr<SunShadowMap> shadow_map_;  // created on first use
-  // Recomputes the sun-visibility map (core/shadow_height.h, exact running-maximum sweep) when the sun moved.
-  double updateShadows(const glm::vec3& sun_direction);
+  // Requests the sun-visibility map (core/shadow_height.h, exact running-maximum sweep) for a sun that moved
+  // and uploads the newest finished one; wait: until the map for this sun is shown. Returns its CPU ms.
+  double updateShadows(const glm::vec3& sun_direction, bool wait);
   std::size_t gpu_bytes_ = 0;
   static constexpr int kQueryRing = 4;
   std::array<std::array<Query, 2>, kQueryRing> queries_;
