@@ -241,7 +241,7 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
              (*ctx)->info().renderer);
   fmt::print(
       "| size | sky | tier | frame ms, sun still | frame ms, sun moving | sky cost ms, still | "
-      "sky cost ms, moving | frame / no-sky frame |\n|---|---|---|---|---|---|---|---|\n");
+      "sky cost ms, moving | frame / no-sky frame | sky alone ms |\n|---|---|---|---|---|---|---|---|---|\n");
   struct Row {
     SkyModel model;
     SkyTier tier;
@@ -263,8 +263,11 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
     DrawList list;
     terrain.method->select(View::fromCamera(camera, w, h), terrain.error_px, list);
     // ms[pass][row][frame]
-    std::vector<std::vector<std::vector<double>>> ms(2, std::vector<std::vector<double>>(rows.size()));
-    for (int pass = 0; pass < 2; ++pass) {
+    // Pass 0: sun still; 1: sun moving; 2: sun still, no terrain (the sky alone, or a clear for the
+    // baseline).
+    std::vector<std::vector<std::vector<double>>> ms(3, std::vector<std::vector<double>>(rows.size()));
+    const DrawList nothing;
+    for (int pass = 0; pass < 3; ++pass) {
       for (int f = -1; f < o.frames; ++f) {  // one warm-up frame
         for (std::size_t k = 0; k < rows.size(); ++k) {
           gl::FrameSettings fs;
@@ -276,11 +279,12 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
           fs.sky.model = rows[k].model;
           fs.sky.tier = rows[k].tier;
           fs.drawSky = rows[k].draw;
-          fs.sunDirection = directionFromAngles(135.0, pass == 0 ? 20.0 : 20.0 + 0.05 * double(f + 2));
+          fs.sunDirection = directionFromAngles(135.0, pass == 1 ? 20.0 + 0.05 * double(f + 2) : 20.0);
+          fs.waitForShadows = false;  // the sky's cost, not the shadow sweep's
           target.bind();
           glFinish();
           const auto t0 = std::chrono::steady_clock::now();
-          renderers[k]->render(fs, list, false);
+          renderers[k]->render(fs, pass == 2 ? nothing : list, false);
           glFinish();
           if (f >= 0) ms[std::size_t(pass)][k].push_back(msSince(t0));
         }
@@ -295,10 +299,10 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
     const double baseline = percentile(ms[0][0], 0.5);
     for (std::size_t k = 0; k < rows.size(); ++k) {
       const double still = percentile(ms[0][k], 0.5);
-      fmt::print("| {}x{} | {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.2f} |\n", w, h,
+      fmt::print("| {}x{} | {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.2f} | {:.1f} |\n", w, h,
                  rows[k].draw ? skyModelName(rows[k].model) : "none (baseline)",
                  rows[k].draw ? skyTierName(rows[k].tier) : "-", still, percentile(ms[1][k], 0.5), cost(0, k),
-                 cost(1, k), still / baseline);
+                 cost(1, k), still / baseline, percentile(ms[2][k], 0.5));
     }
   }
   gl::Renderer& renderer = *renderers.back();
