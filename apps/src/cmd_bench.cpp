@@ -250,7 +250,8 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
   const std::vector<Row> rows = {
       {SkyModel::Gradient, SkyTier::Vertex, false}, {SkyModel::Gradient, SkyTier::Pixel, true},
       {SkyModel::Thesis3, SkyTier::Vertex, true},   {SkyModel::Thesis3, SkyTier::Pixel, true},
-      {SkyModel::Physical, SkyTier::Vertex, true},  {SkyModel::Physical, SkyTier::Pixel, true}};
+      {SkyModel::Physical, SkyTier::Vertex, true},  {SkyModel::Physical, SkyTier::Pixel, true},
+      {SkyModel::Thesis3, SkyTier::Box, true},      {SkyModel::Physical, SkyTier::Cubemap, true}};
   std::vector<std::unique_ptr<gl::Renderer>> renderers;
   for (std::size_t k = 0; k < rows.size(); ++k) {
     auto r = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));

@@ -15,7 +15,8 @@ CLI::Validator oneOf(std::span<const std::string_view> names) {
 void addSkyOptions(CLI::App& cmd, SkyOptions& opt, const std::string& model_flag) {
   cmd.add_option(model_flag, opt.model, "Sky model: gradient, thesis1, thesis2, thesis3, physical")
       ->check(oneOf(skyModelNames()));
-  cmd.add_option("--sky-tier", opt.tier, "Sky colour per dome vertex or per pixel: auto, vertex, pixel")
+  cmd.add_option("--sky-tier", opt.tier,
+                 "How the sky is drawn: auto, vertex (dome), pixel, box (vertex-coloured skybox), cubemap")
       ->check(oneOf(skyTierNames()));
   cmd.add_option("--sun-shape", opt.sun_shape, "Sun: quad (textured sprite), disc, none")
       ->check(oneOf(sunShapeNames()));

@@ -27,6 +27,7 @@ struct SkyUniforms {
 };
 static_assert(sizeof(AtmosphereUniforms) == 6 * 16 && sizeof(SkyUniforms) == 10 * 16);
 
+constexpr int kCubeSize = 128;
 constexpr int kTransmittanceW = 256, kTransmittanceH = 64, kMultiN = 32, kAerialN = 32, kSpriteSize = 64;
 // The drawn sun's brightness per unit sunColor: enough that the tone curve saturates the disc at any sun
 // colour above dusk, while the sprite's glow (alpha 0.35·(r_d/r)³) fades into the sky.
@@ -92,6 +93,8 @@ Result<std::unique_ptr<Sky>> Sky::create(const AtmosphereParams& params, int dom
                          Build{&s->pixel_program_, {"sky.vert", "sky.frag"}},
                          Build{&s->sun_program_, {"sun.vert", "sun.frag"}},
                          Build{&s->panorama_program_, {"sky.vert", "sky_panorama.frag"}},
+                         Build{&s->box_program_, {"sky_box.vert", "sky_box.frag"}},
+                         Build{&s->cube_face_program_, {"sky.vert", "sky_cubemap.frag"}},
                          Build{&s->transmittance_program_, {"atmo_transmittance.comp"}},
                          Build{&s->multi_program_, {"atmo_multiscatter.comp"}},
                          Build{&s->sky_view_program_, {"atmo_skyview.comp"}},
@@ -119,7 +122,26 @@ Result<std::unique_ptr<Sky>> Sky::create(const AtmosphereParams& params, int dom
   glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_SKY_DIRECTION);
   glVertexArrayAttribFormat(vao, KRAJINA_ATTR_SKY_DIRECTION, 3, GL_FLOAT, GL_FALSE, 0);
   glVertexArrayAttribBinding(vao, KRAJINA_ATTR_SKY_DIRECTION, 0);
+  const SkyMesh box = buildSkybox();
+  s->box_vertices_ =
+      createBuffer(GLsizeiptr(box.positions.size() * sizeof(glm::vec3)), box.positions.data(), 0);
+  s->box_indices_ =
+      createBuffer(GLsizeiptr(box.indices.size() * sizeof(std::uint32_t)), box.indices.data(), 0);
+  s->box_index_count_ = GLsizei(box.indices.size());
+  s->box_vao_ = createVertexArray();
+  glVertexArrayVertexBuffer(s->box_vao_.id(), 0, s->box_vertices_.id(), 0, sizeof(glm::vec3));
+  glVertexArrayElementBuffer(s->box_vao_.id(), s->box_indices_.id());
+  glEnableVertexArrayAttrib(s->box_vao_.id(), KRAJINA_ATTR_SKY_DIRECTION);
+  glVertexArrayAttribFormat(s->box_vao_.id(), KRAJINA_ATTR_SKY_DIRECTION, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(s->box_vao_.id(), KRAJINA_ATTR_SKY_DIRECTION, 0);
   s->empty_vao_ = createVertexArray();
+  s->sky_cube_ = createTexture(GL_TEXTURE_CUBE_MAP);
+  glTextureStorage2D(s->sky_cube_.id(), 1, GL_RGBA16F, kCubeSize, kCubeSize);
+  glTextureParameteri(s->sky_cube_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(s->sky_cube_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(s->sky_cube_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(s->sky_cube_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  s->cube_fbo_ = createFramebuffer();
 
   s->transmittance_ = lutTexture(GL_TEXTURE_2D, GL_RGBA32F, kTransmittanceW, kTransmittanceH);
   s->multi_scattering_ = lutTexture(GL_TEXTURE_2D, GL_RGBA32F, kMultiN, kMultiN);
@@ -149,7 +171,8 @@ void Sky::buildStaticLuts() {
 }
 
 void Sky::buildSkyView(float altitude_km, float sun_zenith_cos) {
-  const bool pixel = tier_ == SkyTier::Pixel;
+  // The per-pixel tiers (the cube map's texels are per pixel too) take the full-size LUT.
+  const bool pixel = tier_ == SkyTier::Pixel || tier_ == SkyTier::Cubemap;
   const int w = pixel ? 192 : 96, h = pixel ? 108 : 54, steps = pixel ? 30 : 20;
   if (w != sky_view_width_ || h != sky_view_height_) {
     sky_view_ = lutTexture(GL_TEXTURE_2D, GL_RGBA32F, w, h);
@@ -228,7 +251,7 @@ void Sky::update(const SkySettings& st, const SkyFrame& f) {
   if (st.model == SkyModel::Physical) {
     if (!static_luts_) buildStaticLuts();
     const float sun_cos = std::clamp(glm::normalize(f.sunDirection).y, -1.0f, 1.0f);
-    const int want_w = tier_ == SkyTier::Pixel ? 192 : 96;
+    const int want_w = tier_ == SkyTier::Pixel || tier_ == SkyTier::Cubemap ? 192 : 96;
     // 1e-4 in cos θ_s is 0.006° at the horizon; 5 m of altitude moves the horizon's haze imperceptibly.
     if (want_w != sky_view_width_ || std::abs(sun_cos - sky_view_sun_cos_) > 1e-4f ||
         std::abs(altitude_km - sky_view_altitude_km_) > 0.005f)
@@ -240,12 +263,39 @@ void Sky::update(const SkySettings& st, const SkyFrame& f) {
   }
   uploadUniforms(st, f, altitude_km);
   glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_SKY, sky_ubo_.id());
+  glBindTextureUnit(KRAJINA_TEX_SKY_VIEW, sky_view_ ? sky_view_.id() : transmittance_.id());
+  glBindTextureUnit(KRAJINA_TEX_SKY_IRRADIANCE, irradiance_.id());
+  if (tier_ == SkyTier::Cubemap) renderCubemap();
   glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
   glBindTextureUnit(KRAJINA_TEX_MULTI_SCATTERING, multi_scattering_.id());
   glBindTextureUnit(KRAJINA_TEX_SKY_VIEW, sky_view_ ? sky_view_.id() : transmittance_.id());
   glBindTextureUnit(KRAJINA_TEX_SKY_IRRADIANCE, irradiance_.id());
   glBindTextureUnit(KRAJINA_TEX_AERIAL, aerial_.id());
   glBindTextureUnit(KRAJINA_TEX_SUN_SPRITE, sun_sprite_.id());
+}
+
+void Sky::renderCubemap() {
+  GLint previous = 0, viewport[4];
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, cube_fbo_.id());
+  glViewport(0, 0, kCubeSize, kCubeSize);
+  PipelineState state;
+  state.depthTest = false;
+  state.depthWrite = false;
+  state.cullBackFaces = false;
+  applyPipeline(state);
+  glUseProgram(cube_face_program_.id());
+  glUniform1f(1, float(kCubeSize));
+  glBindVertexArray(empty_vao_.id());
+  for (int face = 0; face < 6; ++face) {
+    glNamedFramebufferTextureLayer(cube_fbo_.id(), GL_COLOR_ATTACHMENT0, sky_cube_.id(), 0, face);
+    glUniform1i(0, face);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  glBindVertexArray(0);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(previous));
+  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
 }
 
 void Sky::draw() {
@@ -258,6 +308,12 @@ void Sky::draw() {
     glUseProgram(pixel_program_.id());
     glBindVertexArray(empty_vao_.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
+  } else if (tier_ == SkyTier::Box || tier_ == SkyTier::Cubemap) {
+    glUseProgram(box_program_.id());
+    glUniform1i(0, tier_ == SkyTier::Cubemap ? 1 : 0);
+    glBindTextureUnit(KRAJINA_TEX_SKY_CUBE, sky_cube_.id());
+    glBindVertexArray(box_vao_.id());
+    glDrawElements(GL_TRIANGLES, box_index_count_, GL_UNSIGNED_INT, nullptr);
   } else {
     glUseProgram(dome_program_.id());
     glBindVertexArray(dome_vao_.id());
@@ -382,7 +438,8 @@ std::size_t Sky::gpuBytes() const {
   return rgba32 * (std::size_t(kTransmittanceW) * kTransmittanceH + kMultiN * kMultiN + 1 +
                    std::size_t(sky_view_width_) * std::size_t(sky_view_height_)) +
          8 * std::size_t(kAerialN) * kAerialN * kAerialN +
-         std::size_t(kSpriteSize) * kSpriteSize * 4 * 4 / 3 + std::size_t(dome_index_count_) * 4;
+         std::size_t(kSpriteSize) * kSpriteSize * 4 * 4 / 3 + std::size_t(dome_index_count_) * 4 +
+         6 * std::size_t(kCubeSize) * kCubeSize * 8;
 }
 
 }  // namespace krajina::gl

@@ -271,7 +271,7 @@ TEST(SkyGLTest, EveryModelAndTierCoversTheBackground) {
     DrawList list;
     scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
     for (int m = 0; m < 5; ++m)
-      for (SkyTier tier : {SkyTier::Vertex, SkyTier::Pixel}) {
+      for (SkyTier tier : {SkyTier::Vertex, SkyTier::Pixel, SkyTier::Box, SkyTier::Cubemap}) {
         fs.sky.model = SkyModel(m);
         fs.sky.tier = tier;
         target.bind();
@@ -285,6 +285,51 @@ TEST(SkyGLTest, EveryModelAndTierCoversTheBackground) {
           }
         EXPECT_EQ(magenta, 0) << skyModelName(SkyModel(m)) << " " << skyTierName(tier) << " pitch " << pitch;
       }
+  }
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// The textured skybox samples a cube map of the same model the pixel tier evaluates per pixel: the two skies
+// agree to a few levels (the cube map's 128² texels are bilinearly filtered), for every model.
+TEST(SkyGLTest, CubemapSkyboxMatchesThePerPixelSky) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  testing::ReferenceScene scene(testing::hills());
+  ASSERT_TRUE(scene.ok());
+  FrameSettings fs;
+  fs.width_px = 160;
+  fs.height_px = 90;
+  fs.camera.position_m = {2560.0, 3000.0, 2560.0};
+  fs.camera.yaw_deg = 30.0;
+  fs.camera.pitch_deg = 40.0;  // up, so the sky fills the view; a wide view crosses cube faces
+  fs.camera.fovY_deg = 90.0;
+  fs.sunDirection = directionFromAngles(60, 30);
+  fs.sky.sunShape = SunShape::None;
+  const DrawList nothing;
+  RenderTarget target(fs.width_px, fs.height_px);
+  auto sky = [&](SkyTier tier) {
+    fs.sky.tier = tier;
+    target.bind();
+    scene.renderer->render(fs, nothing, true);
+    return target.readRgb();
+  };
+  for (SkyModel model : {SkyModel::Gradient, SkyModel::Thesis3, SkyModel::Physical}) {
+    fs.sky.model = model;
+    const auto pixel = sky(SkyTier::Pixel), cube = sky(SkyTier::Cubemap), box = sky(SkyTier::Box);
+    testing::saveForInspection(std::string("cube_pixel_") + std::string(skyModelName(model)), pixel, 160, 90);
+    testing::saveForInspection(std::string("cube_cube_") + std::string(skyModelName(model)), cube, 160, 90);
+    long cube_differs = 0, box_differs = 0;
+    for (std::size_t k = 0; k < pixel.size(); ++k) {
+      cube_differs += std::abs(int(pixel[k]) - int(cube[k])) > 6;
+      box_differs += std::abs(int(pixel[k]) - int(box[k])) > 6;
+    }
+    // All but the horizon's line, where the physical sky steps from haze to the dark ground within one cube
+    // texel (0.7°), which filtering spreads over a pixel or two.
+    EXPECT_LT(cube_differs, long(pixel.size()) / 100) << skyModelName(model);
+    // The 8-colour box is the thesis's counter-example: visibly different from the true sky.
+    if (model != SkyModel::Gradient) {
+      EXPECT_GT(box_differs, long(pixel.size()) / 20) << skyModelName(model);
+    }
   }
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }

@@ -16,7 +16,7 @@ namespace {
 
 constexpr std::array<std::string_view, 5> kModelNames = {"gradient", "thesis1", "thesis2", "thesis3",
                                                          "physical"};
-constexpr std::array<std::string_view, 3> kTierNames = {"auto", "vertex", "pixel"};
+constexpr std::array<std::string_view, 5> kTierNames = {"auto", "vertex", "pixel", "box", "cubemap"};
 constexpr std::array<std::string_view, 3> kShapeNames = {"quad", "disc", "none"};
 
 template <typename Enum, std::size_t N>

@@ -9,9 +9,13 @@
 //   thesis3    the thesis's dome colouring, the sun angle over the dome  (eq. 15, the thesis's choice)
 //   physical   Hillaire 2020 with Rayleigh, Mie and ozone, multiple scattering and aerial perspective
 //              (atmosphere.h); the sun's light from the transmittance
-// Tiers:
+// Tiers (how the sky is drawn):
 //   vertex     colour per skydome vertex (the thesis's way, and the cheap tier: a few thousand evaluations)
 //   pixel      colour per pixel (the sky-view LUT sampled per pixel for the physical model)
+//   box        the thesis's vertex-coloured skybox: a cube with a colour per corner (8 colours, which is why
+//              the thesis preferred the dome)
+//   cubemap    a textured skybox: the model rendered into a 6×128² cube map per texel whenever the sky is
+//              updated, sampled per pixel on a cube
 //   auto       vertex on a software renderer (llvmpipe, softpipe, SwiftShader), pixel otherwise
 //
 // Sections: [Choices] [Exposure] [Sun sprite]
@@ -31,7 +35,7 @@ namespace krajina {
 // [Choices] Names are the lower-case words above; parse* returns nullopt for anything else.
 // ---------------------------------------------------------------------------------------------------------
 enum class SkyModel { Gradient, Thesis1, Thesis2, Thesis3, Physical };
-enum class SkyTier { Auto, Vertex, Pixel };
+enum class SkyTier { Auto, Vertex, Pixel, Box, Cubemap };
 enum class SunShape { Quad, Disc, None };  // None: no sun drawn (the sky's glow around it stays)
 
 std::string_view skyModelName(SkyModel model);

@@ -10,11 +10,12 @@
 // LUTs (physical model only, each rebuilt only when what it depends on changed):
 //   transmittance       256×64 RGBA32F, 40 steps              once
 //   multiple scattering  32×32 RGBA32F, 64 directions × 20     once
-//   sky view            192×108 × 30 steps (pixel tier), 96×54 × 20 (vertex tier)
+//   sky view            192×108 × 30 steps (pixel, cubemap tiers), 96×54 × 20 (vertex, box tiers)
 //                                                             when the sun's elevation or the viewer's
 //                                                             altitude moved
 //   sky irradiance        1×1, 16×32 cells of the sky view    with the sky view
 //   aerial perspective   32×32×32 RGBA16F, one march per column  when the camera or the sun moved
+// The cubemap tier's 6×128² RGBA16F cube map is rendered from the model in every update() (98 304 texels).
 #pragma once
 
 #include <memory>
@@ -113,11 +114,15 @@ class Sky {
   SunShape sun_shape_ = SunShape::Quad;
   SkyLight light_;
   double exposure_ = 1.0;
-  Program dome_program_, pixel_program_, sun_program_, panorama_program_;
+  Program dome_program_, pixel_program_, sun_program_, panorama_program_, box_program_, cube_face_program_;
   Program transmittance_program_, multi_program_, sky_view_program_, irradiance_program_, aerial_program_;
   Buffer atmosphere_ubo_, sky_ubo_, dome_vertices_, dome_indices_;
-  VertexArray dome_vao_, empty_vao_;
-  GLsizei dome_index_count_ = 0;
+  Buffer box_vertices_, box_indices_;
+  VertexArray dome_vao_, box_vao_, empty_vao_;
+  GLsizei dome_index_count_ = 0, box_index_count_ = 0;
+  Texture sky_cube_;  // SkyTier::Cubemap: 6 × kCubeSize² RGBA16F, re-rendered in each update()
+  Framebuffer cube_fbo_;
+  void renderCubemap();
   Texture transmittance_, multi_scattering_, sky_view_, irradiance_, aerial_, sun_sprite_;
   int sky_view_width_ = 0, sky_view_height_ = 0, sky_view_steps_ = 0;
   bool static_luts_ = false;
