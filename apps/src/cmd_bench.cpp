@@ -50,7 +50,8 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
+  auto renderer =
+      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, !o.lighting.no_ao));
   if (!renderer) throw InternalError(renderer.error().message);
   CameraOptions sun;
   sun.sun_azimuth_deg = o.sun_azimuth_deg;
@@ -73,7 +74,8 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   frame_ms.reserve(std::size_t(o.frames));
   const double azimuth0 =
       std::atan2(double(fs.sunDirection.x), double(-fs.sunDirection.z)) * 180.0 / 3.14159265358979;
-  const double elevation0 = std::asin(double(fs.sunDirection.y)) * 180.0 / 3.14159265358979;
+  const double elevation0 =
+      std::asin(std::clamp(double(fs.sunDirection.y), -1.0, 1.0)) * 180.0 / 3.14159265358979;
   fs.waitForShadows = o.sun_step_deg == 0.0;
   DrawList list;
   // One warm-up frame (shader compilation on first use is not part of the flight).
@@ -108,9 +110,12 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   fmt::print("  fps mean {:.1f}, min {:.1f}; frame ms median {:.2f}, p99 {:.2f}\n", 1000.0 / mean,
              1000.0 / worst, percentile(frame_ms, 0.5), percentile(frame_ms, 0.99));
   fmt::print("  terrain shadows on the render thread ({}): median {:.2f} ms, max {:.2f} ms per frame\n",
-             o.sun_step_deg != 0.0
-                 ? fmt::format("sun moving {}° a frame, relit off the thread", o.sun_step_deg)
-                 : std::string("sun still"),
+             fmt::format("{}, {}",
+                         o.sun_step_deg != 0.0 ? fmt::format("sun moving {}° a frame", o.sun_step_deg)
+                                               : std::string("sun still"),
+                         !fs.terrainShadows ? "shadows off"
+                         : fs.shadowMap     ? "GPU shadow map"
+                                            : "CPU sweep relit off the thread"),
              percentile(shadow_ms, 0.5), *std::max_element(shadow_ms.begin(), shadow_ms.end()));
   fmt::print("  triangles last frame {}, mesh {:.1f} MB\n", list.triangles,
              double(terrain.method->stats().meshBytes) / 1e6);
@@ -258,8 +263,9 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
     if (!r) throw InternalError(r.error().message);
     renderers.push_back(std::move(*r));
   }
-  for (const std::string& size : o.sizes) {
-    const auto [w, h] = parseSize(size, "--sizes");
+  std::vector<std::pair<int, int>> sizes;
+  for (const std::string& size : o.sizes) sizes.push_back(parseSize(size, "--sizes"));  // all before any work
+  for (const auto& [w, h] : sizes) {
     gl::RenderTarget target(w, h);
     DrawList list;
     terrain.method->select(View::fromCamera(camera, w, h), terrain.error_px, list);

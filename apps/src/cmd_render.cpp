@@ -53,7 +53,8 @@ void runRender(AppContext& app, const RenderOptions& o) {
   applyLighting(o.lighting, fs);
 
   t0 = std::chrono::steady_clock::now();
-  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
+  auto renderer =
+      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, !o.lighting.no_ao));
   if (!renderer) throw InternalError(renderer.error().message);
   const double upload_ms = msSince(t0);
 

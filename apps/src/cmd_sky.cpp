@@ -1,6 +1,10 @@
 // `krajina sky`: the sky alone as an equirectangular panorama (usable as a skybox elsewhere), rendered by the
 // GPU passes of gl/sky.h headless: .png after exposure and the tone curve, .pfm in linear display units
 // (HDR).
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
 #include <fmt/format.h>
 
 #include "krajina/core/sun.h"
@@ -23,8 +27,13 @@ struct SkyCommandOptions {
 void runSky(AppContext& app, const SkyCommandOptions& o) {
   app.loadSettings();
   const auto [w, h] = parseSize(o.size, "--size");
-  const bool pfm = o.output.size() >= 4 && o.output.compare(o.output.size() - 4, 4, ".pfm") == 0;
-  const bool png = o.output.size() >= 4 && o.output.compare(o.output.size() - 4, 4, ".png") == 0;
+  // 32 M pixels (8192×4096) in RGBA32F are 512 MB on the GPU and as much again on the host.
+  if (std::int64_t(w) * h > std::int64_t(8192) * 4096)
+    throw UsageError(fmt::format("--size {}x{}: at most 8192x4096 pixels (33.5 M)", w, h));
+  std::string extension = std::filesystem::path(o.output).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  const bool pfm = extension == ".pfm", png = extension == ".png";
   if (!pfm && !png) throw UsageError(fmt::format("-o {}: expected a .png or .pfm file name", o.output));
   checkOutput(o.output);
   CameraOptions sun;
@@ -80,8 +89,9 @@ void registerSky(CLI::App& root, AppContext& app) {
   cmd->add_option("--size", opt->size, "Panorama size WxH (2:1 for a full sphere)")->default_val("1024x512");
   cmd->add_option("-o,--output", opt->output, "Output .png (tone-mapped) or .pfm (linear, HDR)")
       ->default_val("sky.png");
-  cmd->add_option("--altitude", opt->altitude_m, "Viewer altitude above sea level in metres")
-      ->check(finiteRange(0, 100000));
+  cmd->add_option("--altitude", opt->altitude_m,
+                  "Viewer altitude above sea level in metres, up to 59 km (1 km below the atmosphere's top)")
+      ->check(finiteRange(0, 59000));
   cmd->callback([&app, opt] { runSky(app, *opt); });
 }
 

@@ -215,7 +215,8 @@ void runView(AppContext& app, const ViewOptions& o) {
   gl::DebugMessenger debug;
   debug.install();
   const gl::ContextInfo info = gl::queryContextInfo();
-  auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
+  auto renderer_or =
+      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, !o.lighting.no_ao));
   if (!renderer_or) throw InternalError(renderer_or.error().message);
   auto renderer = std::move(*renderer_or);
   const std::vector<std::string> method_names = lodMethodNames();
@@ -228,7 +229,7 @@ void runView(AppContext& app, const ViewOptions& o) {
     if (!made) return void(method_status = made.error().message);
     if (auto st = (*made)->build(*terrain.field, terrain.config); !st)
       return void(method_status = st.error().message);
-    auto r = gl::Renderer::create(*terrain.field, **made, rendererOptions(app));
+    auto r = gl::Renderer::create(*terrain.field, **made, rendererOptions(app, !o.lighting.no_ao));
     if (!r) return void(method_status = r.error().message);
     terrain.method = std::move(*made);
     renderer = std::move(*r);
@@ -426,7 +427,8 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
+  auto renderer =
+      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, !o.lighting.no_ao));
   if (!renderer) throw InternalError(renderer.error().message);
   gl::FrameSettings fs;
   fs.camera = resolveCamera(app, o.camera, *terrain.field);

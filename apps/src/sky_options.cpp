@@ -56,8 +56,9 @@ void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs) {
   fs.ambientOcclusion = !opt.no_ao;
 }
 
-gl::RendererOptions rendererOptions(const AppContext& app) {
+gl::RendererOptions rendererOptions(const AppContext& app, bool ambient_occlusion) {
   gl::RendererOptions o;
+  o.ambientOcclusion = ambient_occlusion;
   o.skyDetail = app.settings.sky.detail;
   o.skyRings = app.settings.sky.rings;
   return o;

@@ -29,6 +29,7 @@ void addLightingOptions(CLI::App& cmd, LightingOptions& opt);
 void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs);
 
 // The renderer's construction options from the settings (the skydome's detail and rings).
-gl::RendererOptions rendererOptions(const AppContext& app);
+// ambient_occlusion false: skip the sky-visibility bake (--no-ao).
+gl::RendererOptions rendererOptions(const AppContext& app, bool ambient_occlusion = true);
 
 }  // namespace krajina::app

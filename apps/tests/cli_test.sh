@@ -226,7 +226,13 @@ PY
     expect_exit 2 "sun above the zenith" -- "$krajina" sky --sun-elevation 95 -o s.png
     expect_exit 2 "sky size" -- "$krajina" sky --size 0x16 -o s.png
     expect_exit 2 "NaN sun size" -- "$krajina" sky --sun-size nan -o s.png
+    expect_exit 2 "altitude above the LUTs' range" -- "$krajina" sky --altitude 100000 -o s.png
+    expect_exit 2 "absurd panorama" -- "$krajina" sky --size 16384x16384 -o s.pfm
+    expect_err_mentions "--size"
     [ ! -f s.png ] || fail "a failed sky left an output image"
+    expect_exit 0 "upper-case extension" -- "$krajina" sky --size 32x16 -o UPPER.PNG
+    expect_exit 2 "bench sky, one bad size among good" -- "$krajina" bench sky "${small[@]}" --frames 1 --sizes 32x18,abc
+    grep -q "| 32x18 |" "$work/out" && fail "bench sky measured before refusing a bad size"
     expect_exit 0 "render with a thesis sky" -- "$krajina" render "${small[@]}" --size 96x54 -o t.png --sky thesis2 \
       --sky-tier pixel --sun-shape disc --sun-size 2 --exposure 1.5 --fog 0
     python3 -c "import json; s=json.load(open('t.json'))['sky']; assert s == {'model': 'thesis2', 'tier': 'pixel', 'exposure': 1.5}, s" ||

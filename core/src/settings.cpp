@@ -356,9 +356,9 @@ void readSky(TableReader& t, Settings::Sky& s) {
   t.readChoice("model", s.model, skyModelNames());
   t.readChoice("tier", s.tier, skyTierNames());
   t.readChoice("sun_shape", s.sun_shape, sunShapeNames());
-  t.readFloat("sun_size_deg", s.sun_size_deg, Range{0.0, 30.0, true, false});
+  t.readFloat("sun_size_deg", s.sun_size_deg, closed(0.001, 30.0));
   t.readBool("aerial_perspective", s.aerial_perspective);
-  t.readFloat("exposure", s.exposure, above(0.0));
+  t.readFloat("exposure", s.exposure, closed(1e-6, 1e6));
   t.readBool("auto_exposure", s.auto_exposure);
 }
 

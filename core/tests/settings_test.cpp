@@ -179,8 +179,11 @@ TEST(SettingsTest, OutOfRangeIsAnErrorWithPosition) {
             "'bruneton'");
   EXPECT_EQ(parseError("[sky]\ntier = 3\n"), "test.toml:2:8: sky.tier: expected a string, got an integer");
   EXPECT_EQ(parseError("[sky]\nsun_size_deg = 0\n"),
-            "test.toml:2:16: sky.sun_size_deg: expected a value in (0, 30], got 0");
-  EXPECT_EQ(parseError("[sky]\nexposure = 0\n"), "test.toml:2:12: sky.exposure: expected a value > 0, got 0");
+            "test.toml:2:16: sky.sun_size_deg: expected a value in [0.001, 30], got 0");
+  EXPECT_EQ(parseError("[sky]\nexposure = 0\n"),
+            "test.toml:2:12: sky.exposure: expected a value in [1e-06, 1000000], got 0");
+  EXPECT_EQ(parseError("[sky]\nexposure = 1e38\n"),
+            "test.toml:2:12: sky.exposure: expected a value in [1e-06, 1000000], got 1e+38");
   EXPECT_EQ(parseError("[fog]\ndensity = -0.1\n"),
             "test.toml:2:11: fog.density: expected a value >= 0, got -0.1");
   EXPECT_EQ(parseError("[camera]\nyaw_deg = nan\n"),

@@ -38,9 +38,22 @@ vec3 albedo(float height01, float slope, float jitter) {
   return c;
 }
 
-// Fraction of a 3×3 texel neighbourhood of the shadow map that sees the sun (PCF), from a point moved off
-// the surface along its normal so the surface does not shadow itself.
+// The shadow caster's surface at xz: its grid triangulated along the (i+1, j)–(i, j+1) diagonal.
+float casterHeight(vec2 xz) {
+  vec2 step = frame.shadowParams2.xy;
+  vec2 g = xz / step;
+  vec2 i0 = floor(g), f = g - i0;
+  float h00 = heightAtWorld(i0 * step), h10 = heightAtWorld((i0 + vec2(1, 0)) * step);
+  float h01 = heightAtWorld((i0 + vec2(0, 1)) * step), h11 = heightAtWorld((i0 + vec2(1, 1)) * step);
+  return f.x + f.y <= 1.0 ? h00 + f.x * (h10 - h00) + f.y * (h01 - h00)
+                          : h11 + (1.0 - f.x) * (h01 - h11) + (1.0 - f.y) * (h10 - h11);
+}
+
+// Fraction of a 3×3 texel neighbourhood of the shadow map that sees the sun (PCF). The receiver is put on the
+// caster's own surface (a coarser LOD mesh or a coarser caster would otherwise shadow or lift itself) and
+// moved off it along its normal, so the surface does not shadow itself.
 float shadowMapVisibility(vec3 world, vec3 n) {
+  world.y = casterHeight(world.xz);
   vec4 ls = frame.lightViewProj * vec4(world + n * frame.shadowParams.z, 1.0);
   vec3 q = ls.xyz / ls.w;
   vec2 uv = q.xy * 0.5 + 0.5;

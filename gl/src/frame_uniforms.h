@@ -16,7 +16,8 @@ struct FrameUniforms {
   glm::vec4 viewport;
   glm::mat4 lightViewProj;
   glm::vec4 shadowParams;
+  glm::vec4 shadowParams2;
 };
-static_assert(sizeof(FrameUniforms) == 3 * 64 + 6 * 16, "must match frame.glsl");
+static_assert(sizeof(FrameUniforms) == 3 * 64 + 7 * 16, "must match frame.glsl");
 
 }  // namespace krajina::gl

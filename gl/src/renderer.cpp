@@ -184,6 +184,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
       // Normal offset 1.5 texels; depth bias one texel of ground width in depth units.
       u.shadowParams = glm::vec4(1.0f, shadow_map_->texelWorld_m() / shadow_map_->depthRange_m(),
                                  1.5f * shadow_map_->texelWorld_m(), 1.0f / float(shadow_map_->size()));
+      u.shadowParams2 = glm::vec4(shadow_map_->casterStep_m(), 0.0f, 0.0f);
     }
   }
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);

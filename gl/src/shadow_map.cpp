@@ -49,8 +49,10 @@ Result<std::unique_ptr<SunShadowMap>> SunShadowMap::create(const Heightfield& fi
       const auto v = [n](int a, int b) {
         return std::uint32_t(b * n + a);
       };
+      // The reference mesh's diagonal, (i+1, j)–(i, j+1) (core/src/reference_lod.cpp), so at full resolution
+      // the caster is the drawn surface.
       indices.insert(indices.end(),
-                     {v(i, j), v(i, j + 1), v(i + 1, j + 1), v(i, j), v(i + 1, j + 1), v(i + 1, j)});
+                     {v(i, j), v(i, j + 1), v(i + 1, j), v(i + 1, j), v(i, j + 1), v(i + 1, j + 1)});
     }
   m->index_count_ = GLsizei(indices.size());
   m->indices_ = createBuffer(GLsizeiptr(indices.size() * sizeof(std::uint32_t)), indices.data(), 0);
@@ -105,6 +107,12 @@ bool SunShadowMap::update(const glm::vec3& sun_direction) {
   sun_ = sun;
   valid_ = true;
   return true;
+}
+
+glm::vec2 SunShadowMap::casterStep_m() const {
+  const Heightfield& f = *field_;
+  return {float(f.width() - 1) * f.spacing() / float(caster_n_ - 1),
+          float(f.height() - 1) * f.spacing() / float(caster_n_ - 1)};
 }
 
 std::size_t SunShadowMap::gpuBytes() const {

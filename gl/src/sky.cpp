@@ -28,6 +28,9 @@ struct SkyUniforms {
 static_assert(sizeof(AtmosphereUniforms) == 6 * 16 && sizeof(SkyUniforms) == 10 * 16);
 
 constexpr int kCubeSize = 128;
+// After a LUT pass: sampled by later passes, written again by image stores, read back by glGetTextureImage.
+constexpr GLbitfield kLutBarriers =
+    GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT;
 constexpr int kTransmittanceW = 256, kTransmittanceH = 64, kMultiN = 32, kAerialN = 32, kSpriteSize = 64;
 // The drawn sun's brightness per unit sunColor: enough that the tone curve saturates the disc at any sun
 // colour above dusk, while the sprite's glow (alpha 0.35·(r_d/r)³) fades into the sky.
@@ -75,7 +78,7 @@ void dispatch(const Program& program, const Texture& out, GLenum format, int w, 
   glUseProgram(program.id());
   glBindImageTexture(KRAJINA_IMAGE_OUT, out.id(), 0, layered ? GL_TRUE : GL_FALSE, 0, GL_WRITE_ONLY, format);
   glDispatchCompute(GLuint((w + 7) / 8), GLuint((h + 7) / 8), 1);
-  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  glMemoryBarrier(kLutBarriers);
 }
 
 }  // namespace
@@ -189,7 +192,7 @@ void Sky::buildSkyView(float altitude_km, float sun_zenith_cos) {
   glUniform4f(0, altitude_km, 0.0f, 0.0f, 0.0f);
   glBindImageTexture(KRAJINA_IMAGE_OUT, irradiance_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glDispatchCompute(1, 1, 1);
-  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  glMemoryBarrier(kLutBarriers);
   sky_view_altitude_km_ = altitude_km;
   sky_view_sun_cos_ = sun_zenith_cos;
 }
@@ -319,8 +322,9 @@ void Sky::draw() {
     glBindVertexArray(dome_vao_.id());
     glDrawElementsInstanced(GL_TRIANGLES, dome_index_count_, GL_UNSIGNED_INT, nullptr, 2);
   }
-  // Sun shape "none" keeps only the sky's own glow.
-  if (sun_shape_ != SunShape::None) {
+  // Sun shape "none" keeps only the sky's own glow; a set sun (no light left) is not drawn, as its sprite
+  // would cover the sky with a dark disc.
+  if (sun_shape_ != SunShape::None && rec709Luminance(light_.sunColor) > 1e-4f) {
     state.blend = true;
     applyPipeline(state);
     glUseProgram(sun_program_.id());
@@ -425,7 +429,7 @@ SkyLutTimings Sky::profileLuts(const SkySettings& st, const SkyFrame& f) {
     glUniform4f(0, altitude_km, 0.0f, 0.0f, 0.0f);
     glBindImageTexture(KRAJINA_IMAGE_OUT, irradiance_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
     glDispatchCompute(1, 1, 1);
-    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
+    glMemoryBarrier(kLutBarriers);
   });
   t.skyView_ms = std::max(0.0, both - t.irradiance_ms);
   t.aerial_ms = timed([&] { buildAerial(f, altitude_km); });

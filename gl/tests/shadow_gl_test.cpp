@@ -12,6 +12,7 @@
 #include "gl_test_support.h"
 #include "krajina/core/lod.h"
 #include "krajina/core/sun.h"
+#include "krajina/core/views.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
 
@@ -129,6 +130,46 @@ TEST(ShadowGLTest, ShadowsRelitOffTheRenderThreadSettleOnTheNewSun) {
     if (!settled) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_TRUE(settled);
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// Found in review: the shadow map shadowed fully lit terrain (acne) where the caster's triangulation or a
+// coarser LOD mesh differed from the drawn surface. With the sun overhead nothing is in shadow: the map must
+// darken no pixel against shadows off, for the full grid and for a simplified mesh.
+TEST(ShadowGLTest, ShadowMapHasNoAcneUnderAnOverheadSun) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  for (const char* name : {"reference", "geomipmap"}) {
+    SCOPED_TRACE(name);
+    auto method = makeLodMethod(name);
+    ASSERT_TRUE(method.ok());
+    ASSERT_TRUE((*method)->build(field, {}).ok());
+    auto renderer = Renderer::create(field, **method);
+    ASSERT_TRUE(renderer.ok()) << renderer.error().message;
+    FrameSettings fs;
+    fs.camera = defaultCamera(field);
+    fs.width_px = 320;
+    fs.height_px = 180;
+    fs.fogDensity_per_m = 0.0;
+    fs.sky.model = SkyModel::Gradient;
+    fs.sunDirection = directionFromAngles(0.0, 90.0);
+    DrawList list;
+    (*method)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 2.0f, list);
+    RenderTarget target(fs.width_px, fs.height_px);
+    auto frame = [&](bool shadows, bool map) {
+      fs.terrainShadows = shadows;
+      fs.shadowMap = map;
+      target.bind();
+      (*renderer)->render(fs, list, true);
+      return target.readRgb();
+    };
+    const auto off = frame(false, false), mapped = frame(true, true);
+    int darker = 0;
+    for (std::size_t k = 0; k < off.size(); k += 3)
+      darker += int(off[k]) + off[k + 1] + off[k + 2] - (int(mapped[k]) + mapped[k + 1] + mapped[k + 2]) > 12;
+    EXPECT_LE(darker, int(off.size() / 3) / 1000);
+  }
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

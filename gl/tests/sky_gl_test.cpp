@@ -212,6 +212,44 @@ TEST(SkyGLTest, PhysicalPanoramasAtNoonSunsetAndNight) {
   EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }
 
+// Found in review: the panorama's sun was point-sampled, so its energy depended on the image size (or it
+// vanished). Now the disc carries the sun's irradiance whatever the size: Σ L·Ω over the panorama with the
+// sun minus without it is π·T (display units) for a small and a large panorama.
+TEST(SkyGLTest, PanoramaSunCarriesTheSunsIrradianceAtAnySize) {
+  testing::context().debug().reset();
+  auto sky = makeSky();
+  ASSERT_TRUE(sky);
+  SkyFrame frame;
+  frame.sunDirection = directionFromAngles(100, 30);
+  struct Case {
+    int w, h;
+    double
+        sun_size_deg;  // the real 0.533° falls into one pixel at both sizes; 4° spans several (antialiased)
+  };
+  for (const Case c : {Case{160, 80, 0.533}, Case{1024, 512, 0.533}, Case{512, 256, 4.0}}) {
+    const int w = c.w, h = c.h;
+    SCOPED_TRACE(::testing::Message() << w << "x" << h << ", sun " << c.sun_size_deg << " deg");
+    auto energy = [&](SunShape shape) {
+      SkySettings s = physical(SkyTier::Pixel);
+      s.sunShape = shape;
+      s.sunSize_deg = c.sun_size_deg;
+      sky->update(s, frame);
+      const std::vector<float> p = sky->renderPanorama(w, h, true);
+      double sum = 0.0;
+      for (int y = 0; y < h; ++y) {
+        const double elevation = (0.5 - (y + 0.5) / h) * 3.14159265358979;
+        const double omega = (2.0 * 3.14159265358979 / w) * (3.14159265358979 / h) * std::cos(elevation);
+        for (int x = 0; x < w; ++x) sum += p[(std::size_t(y) * w + std::size_t(x)) * 4 + 1] * omega;
+      }
+      return sum;
+    };
+    const double sun = energy(SunShape::Disc) - energy(SunShape::None);
+    const double want = 3.14159265358979 * double(sky->light().sunColor.y);
+    EXPECT_NEAR(sun / want, 1.0, 0.05);
+  }
+  EXPECT_EQ(testing::context().debug().errorCount(), 0u);
+}
+
 // The GPU's eq. (15) per pixel against thesisSkyColor for each variant and both sun terms.
 TEST(SkyGLTest, ThesisPanoramaMatchesEquation15OnTheCpu) {
   testing::context().debug().reset();

@@ -16,6 +16,7 @@
 #include <memory>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "krajina/core/heightfield.h"
@@ -39,6 +40,8 @@ class SunShadowMap {
   int size() const { return size_; }
   float texelWorld_m() const { return texel_m_; }        // one shadow texel's width on the ground, metres
   float depthRange_m() const { return depth_range_m_; }  // the depth texture's 0..1 in metres
+  // The caster grid's step in x and z, metres: the terrain shader puts the receiver on the caster's surface.
+  glm::vec2 casterStep_m() const;
   std::size_t gpuBytes() const;
 
  private:
