@@ -176,7 +176,7 @@ void BM_BakeRelighter(benchmark::State& state) {
   int k = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    relighter.request(90.0 + 0.37 * (k++ % 100), 20.0);  // east: the transposed sweep
+    relighter.request(90.0 + 0.37 * (k++ % 100), 20.0);  // east: x-dominant, the transposed terrain
     const auto t1 = std::chrono::steady_clock::now();
     (void)relighter.waitIdle();
     const auto t2 = std::chrono::steady_clock::now();

@@ -3,6 +3,7 @@
 // shutdown with work outstanding ends.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -42,8 +43,24 @@ std::vector<float> direct(const Heightfield& f, double azimuth_deg, double eleva
   return v;
 }
 
-std::vector<float> copy(const RelitSunVisibility& m) {
-  return {m.sunVisibility.begin(), m.sunVisibility.end()};
+// The map in the field's own layout (a transposed one, from an east–west sun, transposed back).
+std::vector<float> copy(const RelitSunVisibility& m, const Heightfield& f) {
+  if (!m.transposed) return {m.sunVisibility.begin(), m.sunVisibility.end()};
+  std::vector<float> out(m.sunVisibility.size());
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i)
+      out[std::size_t(j) * std::size_t(f.width()) + std::size_t(i)] =
+          m.sunVisibility[std::size_t(i) * std::size_t(f.height()) + std::size_t(j)];
+  return out;
+}
+
+// The transposed sweep interpolates the same terrain along mirrored lines: equal to the direct computation up
+// to rounding (bake_shadow_test.cpp's transposition test holds the two kernels to 1e-4 in visibility).
+void expectSameMap(const std::vector<float>& got, const std::vector<float>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  float worst = 0.0f;
+  for (std::size_t k = 0; k < got.size(); ++k) worst = std::max(worst, std::abs(got[k] - want[k]));
+  EXPECT_LE(worst, 1e-4f);
 }
 
 TEST(SunRelighterTest, MapEqualsADirectComputation) {
@@ -58,10 +75,25 @@ TEST(SunRelighterTest, MapEqualsADirectComputation) {
     EXPECT_EQ(m.sunElevation_deg, el);
     ASSERT_EQ(m.sunVisibility.size(), f.sampleCount());
     const std::vector<float> want = direct(f, az, el);
-    EXPECT_EQ(copy(m), want) << "azimuth " << az;
+    expectSameMap(copy(m, f), want);
     int penumbra = 0;
     for (const float v : want) penumbra += v > 0.0f && v < 1.0f;
     EXPECT_GT(penumbra, 0) << "azimuth " << az;
+  }
+}
+
+TEST(SunRelighterTest, EastWestSunsSweepTheTransposedTerrain) {
+  const Heightfield f = hills(97, 61, 4);  // not square: rows and columns must not be mixed up
+  SunRelighter relighter(f, baseParams());
+  for (const auto& [az, transposed] :
+       {std::pair{90.0, true}, std::pair{250.0, true}, std::pair{110.0, true}, std::pair{200.0, false},
+        std::pair{10.0, false}, std::pair{135.0, false}}) {
+    relighter.request(az, 7.0);
+    ASSERT_TRUE(relighter.waitIdle().ok());
+    RelitSunVisibility m;
+    ASSERT_TRUE(relighter.poll(m));
+    EXPECT_EQ(m.transposed, transposed) << "azimuth " << az;
+    expectSameMap(copy(m, f), direct(f, az, 7.0));
   }
 }
 
@@ -85,7 +117,7 @@ TEST(SunRelighterTest, RapidRequestsEndWithTheNewestSun) {
   ASSERT_TRUE(relighter.poll(m));
   EXPECT_EQ(m.request, std::uint64_t(kRequests));
   EXPECT_EQ(m.sunAzimuth_deg, 3.0 * kRequests);
-  EXPECT_EQ(copy(m), direct(f, 3.0 * kRequests, 2.0 + 0.5 * kRequests));
+  expectSameMap(copy(m, f), direct(f, 3.0 * kRequests, 2.0 + 0.5 * kRequests));
   // Nothing new since: poll() says so rather than handing out the same map again or waiting.
   RelitSunVisibility untouched;
   EXPECT_FALSE(relighter.poll(untouched));
@@ -105,19 +137,19 @@ TEST(SunRelighterTest, PollReturnsOnlyFinishedMapsAndTheHeldMapStaysIntact) {
   ASSERT_TRUE(relighter.waitIdle().ok());
   ASSERT_TRUE(relighter.poll(held));
   const std::vector<float> first = direct(f, 90.0, 6.0);
-  ASSERT_EQ(copy(held), first);
+  expectSameMap(copy(held, f), first);
   // The worker computes two more maps while the caller still holds the first: neither is written over it.
   relighter.request(200.0, 9.0);
   ASSERT_TRUE(relighter.waitIdle().ok());
   relighter.request(300.0, 15.0);
   ASSERT_TRUE(relighter.waitIdle().ok());
-  EXPECT_EQ(copy(held), first);
+  expectSameMap(copy(held, f), first);
   EXPECT_NE(first, direct(f, 300.0, 15.0));  // else the check above could not tell the maps apart
   // The next poll hands out the newest of them, and the one finished between is skipped.
   RelitSunVisibility next;
   ASSERT_TRUE(relighter.poll(next));
   EXPECT_EQ(next.request, 3u);
-  EXPECT_EQ(copy(next), direct(f, 300.0, 15.0));
+  expectSameMap(copy(next, f), direct(f, 300.0, 15.0));
   EXPECT_NE(next.sunVisibility.data(), held.sunVisibility.data());
 }
 
@@ -140,11 +172,11 @@ TEST(SunRelighterTest, BadParametersGiveTheErrorAndNoMap) {
   EXPECT_TRUE(relighter.waitIdle().ok());
   EXPECT_TRUE(relighter.status().ok());
   ASSERT_TRUE(relighter.poll(m));
-  EXPECT_EQ(copy(m), direct(f, 45.0, 20.0));
+  expectSameMap(copy(m, f), direct(f, 45.0, 20.0));
   // A bad request after a good map leaves that map to be held; only the status changes.
   relighter.request(0.0, std::numeric_limits<double>::quiet_NaN());
   EXPECT_FALSE(relighter.waitIdle().ok());
-  EXPECT_EQ(copy(m), direct(f, 45.0, 20.0));
+  expectSameMap(copy(m, f), direct(f, 45.0, 20.0));
 }
 
 TEST(SunRelighterTest, DestructorWithWorkOutstandingReturns) {

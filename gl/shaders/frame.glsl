@@ -7,7 +7,7 @@ layout(std140, binding = KRAJINA_UBO_FRAME) uniform Frame {
   vec4 cameraPos;       // xyz: camera position, world metres
   vec4 fogParams;       // x: density at height z (1/m), y: height falloff (1/m), z: reference height (m), w: unused
   vec4 terrainParams;   // x: spacing (m), y: width (samples), z: height (samples), w: min height (m)
-  vec4 terrainParams2;  // x: max height (m), y: colour by LOD level (0/1), z: ambient occlusion (0/1), w: unused
+  vec4 terrainParams2;  // x: max height (m), y: colour by LOD level (0/1), z: ambient occlusion (0/1), w: the sun visibility is transposed (0/1)
   vec4 viewport;        // xy: size in pixels, zw: 1 / size
   mat4 lightViewProj;   // world metres -> the sun's shadow map (gl/shadow_map.h)
   vec4 shadowParams;    // x: shadows from the map (1) or the CPU sweep's visibility (0), y: depth bias (0..1 units), z: normal offset (m), w: 1 / map size

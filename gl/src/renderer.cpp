@@ -131,9 +131,23 @@ double Renderer::updateShadows(const glm::vec3& sun, bool wait) {
   if (wait || !shadows_shown_) (void)relighter_->waitIdle();
   RelitSunVisibility map;
   if (relighter_->poll(map)) {
+    const int w = field_->width(), h = field_->height();
+    GLuint target = sun_visibility_texture_.id();
+    if (map.transposed && w != h) {
+      if (!sun_visibility_t_texture_) {
+        sun_visibility_t_texture_ = createTexture(GL_TEXTURE_2D);
+        glTextureStorage2D(sun_visibility_t_texture_.id(), 1, GL_R32F, h, w);
+        for (GLenum p : {GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER})
+          glTextureParameteri(sun_visibility_t_texture_.id(), p, GL_LINEAR);
+        for (GLenum p : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T})
+          glTextureParameteri(sun_visibility_t_texture_.id(), p, GL_CLAMP_TO_EDGE);
+      }
+      target = sun_visibility_t_texture_.id();
+    }
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTextureSubImage2D(sun_visibility_texture_.id(), 0, 0, 0, field_->width(), field_->height(), GL_RED,
-                        GL_FLOAT, map.sunVisibility.data());
+    glTextureSubImage2D(target, 0, 0, 0, map.transposed ? h : w, map.transposed ? w : h, GL_RED, GL_FLOAT,
+                        map.sunVisibility.data());
+    shadows_transposed_ = map.transposed;
     shadows_shown_ = true;
   }
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -149,7 +163,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   } else if (shadows_shown_) {
     const float one = 1.0f;
     glClearTexImage(sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
-    shadows_shown_ = shadows_requested_ = false;
+    shadows_shown_ = shadows_requested_ = shadows_transposed_ = false;
   }
   const float aspect = float(s.width_px) / float(std::max(1, s.height_px));
 
@@ -165,7 +179,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   u.terrainParams =
       glm::vec4(field_->spacing(), float(field_->width()), float(field_->height()), field_->minHeight());
   u.terrainParams2 =
-      glm::vec4(field_->maxHeight(), s.colorByLevel ? 1.0f : 0.0f, s.ambientOcclusion ? 1.0f : 0.0f, 0.0f);
+      glm::vec4(field_->maxHeight(), s.colorByLevel ? 1.0f : 0.0f, s.ambientOcclusion ? 1.0f : 0.0f,
+                shadows_transposed_ && !use_map ? 1.0f : 0.0f);
   u.viewport =
       glm::vec4(float(s.width_px), float(s.height_px), 1.0f / float(s.width_px), 1.0f / float(s.height_px));
   if (use_map) {
@@ -234,6 +249,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   glUseProgram(terrain_program_.id());
   glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
   glBindTextureUnit(KRAJINA_TEX_SUN_VISIBILITY, sun_visibility_texture_.id());
+  glBindTextureUnit(KRAJINA_TEX_SUN_VISIBILITY_T, sun_visibility_t_texture_ ? sun_visibility_t_texture_.id()
+                                                                            : sun_visibility_texture_.id());
   glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id());
   if (shadow_map_) glBindTextureUnit(KRAJINA_TEX_SHADOW_MAP, shadow_map_->texture());
   glBindVertexArray(terrain_vao_.id());

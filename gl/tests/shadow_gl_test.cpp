@@ -173,5 +173,51 @@ TEST(ShadowGLTest, ShadowMapHasNoAcneUnderAnOverheadSun) {
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
+// East–west suns come from the relighter transposed (core/relight.h) and are sampled with swapped
+// coordinates: on a square and on an oblong terrain with a north–south ridge and the sun low in the east, the
+// exact sweep's shadows lie where the GPU shadow map's do (an independent method), west of the ridge.
+TEST(ShadowGLTest, EastWestSunShadowsLandWhereTheShadowMapPutsThem) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  for (const auto& [w, h] : {std::pair(129, 129), std::pair(161, 97)}) {
+    SCOPED_TRACE(::testing::Message() << w << "x" << h);
+    Heightfield field(w, h, 10.0f);  // flat with a 150 m ridge along x = 800 m
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        const float dx = float(i - 80) / 4.0f;
+        field.at(i, j) = 150.0f * std::exp(-dx * dx);
+      }
+    field.updateRange();
+    testing::ReferenceScene scene(std::move(field));
+    ASSERT_TRUE(scene.ok());
+    FrameSettings fs;
+    fs.camera.position_m = {0.5 * (w - 1) * 10.0, 2500.0, 0.5 * (h - 1) * 10.0};
+    fs.camera.pitch_deg = -89.0;
+    fs.width_px = fs.height_px = 96;
+    fs.fogDensity_per_m = 0.0;
+    fs.sky.model = SkyModel::Gradient;
+    fs.sunColor = glm::vec3(3.0f);
+    fs.sunDirection = directionFromAngles(95.0, 10.0);  // low in the east, x-dominant
+    const DrawList list = scene.select(fs);
+    RenderTarget target(fs.width_px, fs.height_px);
+    auto frame = [&](bool map) {
+      fs.shadowMap = map;
+      target.bind();
+      scene.renderer->render(fs, list, true);
+      return target.readRgb();
+    };
+    const auto exact = frame(false), mapped = frame(true);
+    std::size_t alike = 0, dark = 0;
+    for (std::size_t k = 0; k < exact.size(); k += 3) {
+      const int a = exact[k] + exact[k + 1] + exact[k + 2], b = mapped[k] + mapped[k + 1] + mapped[k + 2];
+      alike += std::abs(a - b) <= 24;
+      dark += a < 150;
+    }
+    EXPECT_GT(double(alike) / double(exact.size() / 3), 0.95);
+    EXPECT_GT(dark, exact.size() / 3 / 20) << "the ridge's shadow must cover a good part of the view";
+  }
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
 }  // namespace
 }  // namespace krajina::gl

@@ -3,10 +3,33 @@
 // poll() took the lock, so the mutex orders every write of a map before its reads.
 #include "krajina/core/relight.h"
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
+#include <numbers>
 #include <utility>
 
 namespace krajina {
+namespace {
+
+// Sample (i, j) of `field` at (j, i): rows become columns. Blocked so both sides stay in cache.
+Heightfield transposedCopy(const Heightfield& field) {
+  const int w = field.width(), h = field.height();
+  std::vector<float> out(field.sampleCount());
+  const std::span<const float> in = field.heights();
+  constexpr int kBlock = 64;
+  for (int j0 = 0; j0 < h; j0 += kBlock)
+    for (int i0 = 0; i0 < w; i0 += kBlock)
+      for (int j = j0; j < std::min(j0 + kBlock, h); ++j)
+        for (int i = i0; i < std::min(i0 + kBlock, w); ++i)
+          out[std::size_t(i) * std::size_t(h) + std::size_t(j)] =
+              in[std::size_t(j) * std::size_t(w) + std::size_t(i)];
+  Heightfield t(h, w, field.spacing(), std::move(out));
+  t.updateRange();
+  return t;
+}
+
+}  // namespace
 
 SunRelighter::SunRelighter(const Heightfield& field, const SunShadowParams& params)
     : field_(field), params_(params) {
@@ -42,6 +65,7 @@ bool SunRelighter::poll(RelitSunVisibility& out) {
   out.sunAzimuth_deg = readyRequest_.azimuth_deg;
   out.sunElevation_deg = readyRequest_.elevation_deg;
   out.request = readyRequest_.id;
+  out.transposed = transposed_[front_];
   return true;
 }
 
@@ -74,10 +98,17 @@ void SunRelighter::run() {
     SunShadowParams p = params_;
     p.sunAzimuth_deg = r.azimuth_deg;
     p.sunElevation_deg = r.elevation_deg;
-    Status st = computeSunShadows(field_, p, {{}, back});
+    // An x-dominant sun sweeps the transposed terrain with the mirrored azimuth (relight.h); a non-finite
+    // azimuth goes to computeSunShadows as it is, for its error.
+    const double a = r.azimuth_deg * std::numbers::pi / 180.0;
+    const bool transpose = std::isfinite(a) && std::abs(std::sin(a)) > std::abs(std::cos(a)) + 1e-12;
+    if (transpose && transposed_field_.empty()) transposed_field_ = transposedCopy(field_);
+    if (transpose) p.sunAzimuth_deg = 270.0 - r.azimuth_deg;
+    Status st = computeSunShadows(transpose ? transposed_field_ : field_, p, {{}, back});
 
     lock.lock();
     if (st.ok()) {
+      transposed_[back_] = transpose;
       ready_ = back_;  // a published map never polled is dropped: its buffer is free again
       readyRequest_ = r;
     }

@@ -12,8 +12,17 @@
 // out on the first call after it finished. At 4097² on two cores a computation takes tens of milliseconds;
 // at 1000× the sun moves 4.2°/s, so the shown sun is a fraction of a degree behind.
 //
+// East–west suns: the exact sweep runs its lines along the light's dominant axis, and for an x-dominant sun
+// (|sin azimuth| > |cos azimuth|) those are columns, whose strided writes make it 2–3× slower than a
+// z-dominant one. The terrain does not change, so the relighter keeps a transposed copy of it (made once, on
+// the first such sun) and sweeps that with the mirrored azimuth 270° − a, which is z-dominant: every sun
+// takes the fast path, and the map comes out transposed (RelitSunVisibility::transposed) — the renderer
+// samples it with its coordinates swapped instead of transposing 67 MB back. Diagonal suns (|sin| = |cos|)
+// stay untransposed.
+//
 // Memory: three maps of 4 bytes per texel — the one the render thread holds, the newest finished one and the
-// one being computed — 12.6 MB at 1025², 201 MB at 4097². Three so that the worker never waits for the
+// one being computed — 12.6 MB at 1025², 201 MB at 4097² — and, once an east–west sun came, the transposed
+// terrain (4 bytes per sample: 4.2 MB, 67 MB). Three so that the worker never waits for the
 // render thread to take a map; with two it would idle until the next poll().
 //
 // Threads: one worker, started by the constructor and joined by the destructor, for the relighter's
@@ -42,6 +51,9 @@ struct RelitSunVisibility {
   double sunAzimuth_deg = 0.0;           // the sun it was computed for
   double sunElevation_deg = 0.0;
   std::uint64_t request = 0;  // request() calls before and including the one it answers, from 1
+  // True: the map is of the transposed terrain, field.width() rows of field.height() values — the value for
+  // sample (i, j) is at index i·height + j — for an x-dominant sun (see above).
+  bool transposed = false;
 };
 
 class SunRelighter {
@@ -85,6 +97,8 @@ class SunRelighter {
   const Heightfield& field_;
   const SunShadowParams params_;
   std::vector<float> buffers_[kBuffers];
+  bool transposed_[kBuffers] = {};  // what each buffer holds
+  Heightfield transposed_field_;    // the worker's, made on the first x-dominant sun
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;  // the worker: a request or stop

@@ -102,6 +102,10 @@ class Renderer {
   Texture sky_visibility_texture_;  // R32F, one texel per sample: fraction of the sky visible (1 without AO)
   // The exact sweep runs on the relighter's worker thread (core/relight.h); the texture shows its newest map.
   std::unique_ptr<SunRelighter> relighter_;
+  // An east–west sun's map comes transposed (relight.h): uploaded as it is, sampled with swapped coordinates;
+  // into this texture (height × width) when the field is not square, else into sun_visibility_texture_.
+  Texture sun_visibility_t_texture_;
+  bool shadows_transposed_ = false;
   glm::vec3 shadow_sun_{0.0f};  // the sun direction last requested
   bool shadows_requested_ = false, shadows_shown_ = false;
   std::unique_ptr<SunShadowMap> shadow_map_;  // created on first use
