@@ -266,13 +266,13 @@ void Sky::update(const SkySettings& st, const SkyFrame& f) {
   }
   uploadUniforms(st, f, altitude_km);
   glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_SKY, sky_ubo_.id());
+  // What the sky's colour reads (the cube map's faces too); a placeholder sky view until the physical model
+  // runs.
   glBindTextureUnit(KRAJINA_TEX_SKY_VIEW, sky_view_ ? sky_view_.id() : transmittance_.id());
   glBindTextureUnit(KRAJINA_TEX_SKY_IRRADIANCE, irradiance_.id());
   if (tier_ == SkyTier::Cubemap) renderCubemap();
   glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
   glBindTextureUnit(KRAJINA_TEX_MULTI_SCATTERING, multi_scattering_.id());
-  glBindTextureUnit(KRAJINA_TEX_SKY_VIEW, sky_view_ ? sky_view_.id() : transmittance_.id());
-  glBindTextureUnit(KRAJINA_TEX_SKY_IRRADIANCE, irradiance_.id());
   glBindTextureUnit(KRAJINA_TEX_AERIAL, aerial_.id());
   glBindTextureUnit(KRAJINA_TEX_SUN_SPRITE, sun_sprite_.id());
 }
