@@ -287,7 +287,8 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
           fs.sky.tier = rows[k].tier;
           fs.drawSky = rows[k].draw;
           fs.sunDirection = directionFromAngles(135.0, pass == 1 ? 20.0 + 0.05 * double(f + 2) : 20.0);
-          fs.waitForShadows = false;  // the sky's cost, not the shadow sweep's
+          fs.terrainShadows =
+              false;  // the sky's cost, not the shadow sweep's (it would relight as the sun moves)
           target.bind();
           glFinish();
           const auto t0 = std::chrono::steady_clock::now();

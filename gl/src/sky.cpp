@@ -182,6 +182,7 @@ void Sky::buildSkyView(float altitude_km, float sun_zenith_cos) {
     sky_view_width_ = w, sky_view_height_ = h;
   }
   sky_view_steps_ = steps;
+  ++sky_view_version_;
   glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
   glBindTextureUnit(KRAJINA_TEX_MULTI_SCATTERING, multi_scattering_.id());
   glUseProgram(sky_view_program_.id());
@@ -243,6 +244,11 @@ void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitud
   u.sunSprite = glm::vec4(float(std::tan(radius_rad / double(kSunSpriteDiscFraction))), shape,
                           st.aerialPerspective ? 1.0f : 0.0f, aerial_depth_km_);
   glNamedBufferSubData(sky_ubo_.id(), 0, sizeof(u), &u);
+  // What the cube map depends on: these uniforms (the model, its colours, the sun) and the sky-view LUT.
+  std::vector<unsigned char> key(sizeof(u) + sizeof(sky_view_version_));
+  std::memcpy(key.data(), &u, sizeof(u));
+  std::memcpy(key.data() + sizeof(u), &sky_view_version_, sizeof(sky_view_version_));
+  sky_key_ = std::move(key);
 }
 
 void Sky::update(const SkySettings& st, const SkyFrame& f) {
@@ -270,7 +276,12 @@ void Sky::update(const SkySettings& st, const SkyFrame& f) {
   // runs.
   glBindTextureUnit(KRAJINA_TEX_SKY_VIEW, sky_view_ ? sky_view_.id() : transmittance_.id());
   glBindTextureUnit(KRAJINA_TEX_SKY_IRRADIANCE, irradiance_.id());
-  if (tier_ == SkyTier::Cubemap) renderCubemap();
+  // Only when the sky changed. (On llvmpipe a re-render costs ~0.2–0.3 s in a frame that also draws the
+  // terrain, though 2 ms alone — see the README's sky measurements; `auto` never picks this tier there.)
+  if (tier_ == SkyTier::Cubemap && sky_key_ != cube_key_) {
+    renderCubemap();
+    cube_key_ = sky_key_;
+  }
   glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
   glBindTextureUnit(KRAJINA_TEX_MULTI_SCATTERING, multi_scattering_.id());
   glBindTextureUnit(KRAJINA_TEX_AERIAL, aerial_.id());
@@ -317,6 +328,7 @@ void Sky::draw() {
     glBindTextureUnit(KRAJINA_TEX_SKY_CUBE, sky_cube_.id());
     glBindVertexArray(box_vao_.id());
     glDrawElements(GL_TRIANGLES, box_index_count_, GL_UNSIGNED_INT, nullptr);
+    glBindTextureUnit(KRAJINA_TEX_SKY_CUBE, 0);
   } else {
     glUseProgram(dome_program_.id());
     glBindVertexArray(dome_vao_.id());

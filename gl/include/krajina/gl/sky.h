@@ -15,7 +15,7 @@
 //                                                             altitude moved
 //   sky irradiance        1×1, 16×32 cells of the sky view    with the sky view
 //   aerial perspective   32×32×32 RGBA16F, one march per column  when the camera or the sun moved
-// The cubemap tier's 6×128² RGBA16F cube map is rendered from the model in every update() (98 304 texels).
+// The cubemap tier's 6×128² RGBA16F cube map is rendered from the model (98 304 texels) when the sky changed.
 #pragma once
 
 #include <memory>
@@ -120,7 +120,10 @@ class Sky {
   Buffer box_vertices_, box_indices_;
   VertexArray dome_vao_, box_vao_, empty_vao_;
   GLsizei dome_index_count_ = 0, box_index_count_ = 0;
-  Texture sky_cube_;  // SkyTier::Cubemap: 6 × kCubeSize² RGBA16F, re-rendered in each update()
+  Texture sky_cube_;  // SkyTier::Cubemap: 6 × kCubeSize² RGBA16F, re-rendered when the sky changed
+  // The sky uniforms and sky-view version of this update (sky_key_) and of the cube map (cube_key_).
+  std::vector<unsigned char> sky_key_, cube_key_;
+  unsigned sky_view_version_ = 0;
   Framebuffer cube_fbo_;
   void renderCubemap();
   Texture transmittance_, multi_scattering_, sky_view_, irradiance_, aerial_, sun_sprite_;
