@@ -18,7 +18,7 @@ void addSkyOptions(CLI::App& cmd, SkyOptions& opt, const std::string& model_flag
   cmd.add_option("--sky-tier", opt.tier,
                  "How the sky is drawn: auto, vertex (dome), pixel, box (vertex-coloured skybox), cubemap")
       ->check(oneOf(skyTierNames()));
-  cmd.add_option("--sun-shape", opt.sun_shape, "Sun: quad (textured sprite), disc, none")
+  cmd.add_option("--sun-shape", opt.sun_shape, "Sun: quad (textured sprite), disc, sphere, none")
       ->check(oneOf(sunShapeNames()));
   cmd.add_option("--sun-size", opt.sun_size_deg, "Drawn sun's angular diameter in degrees (real: 0.533)")
       ->check(finiteRange(1e-3, 30));

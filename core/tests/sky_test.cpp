@@ -15,7 +15,8 @@ TEST(SkyChoicesTest, NamesRoundTripAndUnknownNamesAreRefused) {
   EXPECT_FALSE(parseSkyModel("Physical"));  // names are exact, lower case
   EXPECT_FALSE(parseSkyModel("thesis4"));
   EXPECT_FALSE(parseSkyTier(""));
-  EXPECT_FALSE(parseSunShape("sphere"));
+  EXPECT_FALSE(parseSunShape("cube"));
+  EXPECT_EQ(parseSunShape("sphere"), SunShape::Sphere);
   EXPECT_TRUE(isThesisSky(SkyModel::Thesis1));
   EXPECT_FALSE(isThesisSky(SkyModel::Physical));
 }

@@ -19,7 +19,7 @@ layout(std140, binding = KRAJINA_UBO_SKY) uniform SkyBlock {
   vec4 thesisFar;     // rgb: FarColor (horizon)
   vec4 thesisZenith;  // rgb: SkyColor (zenith)
   vec4 params;        // x: model (sky.h order), y: thesis sun term (0 multiply, 1 add), z: exposure, w: viewer altitude (km)
-  vec4 sunSprite;     // x: tan of the sun quad's half size, y: shape (0 quad, 1 disc, 2 none), z: aerial perspective (0/1), w: its depth (km)
+  vec4 sunSprite;     // x: tan of the sun quad's half size, y: shape (0 quad, 1 disc, 2 none, 3 sphere), z: aerial perspective (0/1), w: its depth (km)
 } sky;
 
 layout(binding = KRAJINA_TEX_SKY_VIEW) uniform sampler2D u_sky_view;

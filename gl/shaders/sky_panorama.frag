@@ -16,7 +16,7 @@ void main() {
   float elevation = (0.5 - (size.y - gl_FragCoord.y) / size.y) * kPi;
   vec3 dir = vec3(cos(elevation) * sin(azimuth), sin(elevation), -cos(elevation) * cos(azimuth));
   vec3 c = skyColor(dir);
-  if (sky.sunSprite.y < 1.5) {
+  if (int(sky.sunSprite.y + 0.5) != 2) {  // every shape but none: the disc
     // The sun's disc with its real energy: irradiance sunColor (display units: π·T) spread over the drawn
     // disc's solid angle. A disc under two pixels in radius puts all of it into the pixel holding its centre,
     // a larger one is antialiased, so the panorama's total sunlight does not depend on its size.

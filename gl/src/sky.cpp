@@ -95,6 +95,7 @@ Result<std::unique_ptr<Sky>> Sky::create(const AtmosphereParams& params, int dom
   for (const Build& b : {Build{&s->dome_program_, {"sky_dome.vert", "sky_dome.frag"}},
                          Build{&s->pixel_program_, {"sky.vert", "sky.frag"}},
                          Build{&s->sun_program_, {"sun.vert", "sun.frag"}},
+                         Build{&s->sun_sphere_program_, {"sun_sphere.vert", "sun_sphere.frag"}},
                          Build{&s->panorama_program_, {"sky.vert", "sky_panorama.frag"}},
                          Build{&s->box_program_, {"sky_box.vert", "sky_box.frag"}},
                          Build{&s->cube_face_program_, {"sky.vert", "sky_cubemap.frag"}},
@@ -240,7 +241,11 @@ void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitud
   if (st.model == SkyModel::Physical && st.autoExposure) exposure_ *= autoExposure(light_.sunColor, sun.y);
   u.params = glm::vec4(float(int(st.model)), st.thesis.sun_term == ThesisSunTerm::Add ? 1.0f : 0.0f,
                        float(exposure_), altitude_km);
-  const float shape = st.sunShape == SunShape::Quad ? 0.0f : st.sunShape == SunShape::Disc ? 1.0f : 2.0f;
+  // sky_common.glsl's codes: 0 quad, 1 disc, 2 none, 3 sphere.
+  const float shape = st.sunShape == SunShape::Quad   ? 0.0f
+                      : st.sunShape == SunShape::Disc ? 1.0f
+                      : st.sunShape == SunShape::None ? 2.0f
+                                                      : 3.0f;
   u.sunSprite = glm::vec4(float(std::tan(radius_rad / double(kSunSpriteDiscFraction))), shape,
                           st.aerialPerspective ? 1.0f : 0.0f, aerial_depth_km_);
   glNamedBufferSubData(sky_ubo_.id(), 0, sizeof(u), &u);
@@ -339,10 +344,19 @@ void Sky::draw() {
   if (sun_shape_ != SunShape::None && rec709Luminance(light_.sunColor) > 1e-4f) {
     state.blend = true;
     applyPipeline(state);
-    glUseProgram(sun_program_.id());
-    glUniform1f(0, kSunSpriteDiscFraction);
-    glBindVertexArray(empty_vao_.id());
-    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    if (sun_shape_ == SunShape::Sphere) {
+      // The skydome's mesh and its mirror make the sphere (opaque: no blending).
+      state.blend = false;
+      applyPipeline(state);
+      glUseProgram(sun_sphere_program_.id());
+      glBindVertexArray(dome_vao_.id());
+      glDrawElementsInstanced(GL_TRIANGLES, dome_index_count_, GL_UNSIGNED_INT, nullptr, 2);
+    } else {
+      glUseProgram(sun_program_.id());
+      glUniform1f(0, kSunSpriteDiscFraction);
+      glBindVertexArray(empty_vao_.id());
+      glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    }
   }
   glBindVertexArray(0);
 }

@@ -372,7 +372,8 @@ TEST(SkyGLTest, CubemapSkyboxMatchesThePerPixelSky) {
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
-// Looking straight at the sun: its quad and its disc make the centre white-hot, shape none leaves the sky.
+// Looking straight at the sun: its quad, sphere and disc make the centre white-hot, shape none leaves the
+// sky.
 TEST(SkyGLTest, SunIsDrawnAlongTheLightDirection) {
   auto& ctx = testing::context();
   ctx.debug().reset();
@@ -400,8 +401,10 @@ TEST(SkyGLTest, SunIsDrawnAlongTheLightDirection) {
     centre = c.r + c.g + c.b;
     corner = k.r + k.g + k.b;
   };
-  int quad = 0, disc = 0, none = 0, corner = 0, corner_none = 0;
+  int quad = 0, disc = 0, sphere = 0, none = 0, corner = 0, corner_none = 0;
   centre_and_corner(SunShape::Quad, quad, corner);
+  centre_and_corner(SunShape::Sphere, sphere, corner);
+  EXPECT_GT(sphere, 720);
   centre_and_corner(SunShape::Disc, disc, corner);
   centre_and_corner(SunShape::None, none, corner_none);
   EXPECT_GT(quad, 720);

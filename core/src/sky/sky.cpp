@@ -17,7 +17,7 @@ namespace {
 constexpr std::array<std::string_view, 5> kModelNames = {"gradient", "thesis1", "thesis2", "thesis3",
                                                          "physical"};
 constexpr std::array<std::string_view, 5> kTierNames = {"auto", "vertex", "pixel", "box", "cubemap"};
-constexpr std::array<std::string_view, 3> kShapeNames = {"quad", "disc", "none"};
+constexpr std::array<std::string_view, 4> kShapeNames = {"quad", "disc", "sphere", "none"};
 
 template <typename Enum, std::size_t N>
 std::optional<Enum> parseName(std::string_view name, const std::array<std::string_view, N>& names) {

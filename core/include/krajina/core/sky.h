@@ -36,7 +36,9 @@ namespace krajina {
 // ---------------------------------------------------------------------------------------------------------
 enum class SkyModel { Gradient, Thesis1, Thesis2, Thesis3, Physical };
 enum class SkyTier { Auto, Vertex, Pixel, Box, Cubemap };
-enum class SunShape { Quad, Disc, None };  // None: no sun drawn (the sky's glow around it stays)
+// Quad: the thesis's camera-facing sprite; Disc: an analytic disc; Sphere: a sphere mesh along the light
+// direction, limb-darkened by its normal; None: no sun drawn (the sky's glow around it stays).
+enum class SunShape { Quad, Disc, Sphere, None };
 
 std::string_view skyModelName(SkyModel model);
 std::string_view skyTierName(SkyTier tier);

@@ -114,7 +114,8 @@ class Sky {
   SunShape sun_shape_ = SunShape::Quad;
   SkyLight light_;
   double exposure_ = 1.0;
-  Program dome_program_, pixel_program_, sun_program_, panorama_program_, box_program_, cube_face_program_;
+  Program dome_program_, pixel_program_, sun_program_, sun_sphere_program_, panorama_program_, box_program_,
+      cube_face_program_;
   Program transmittance_program_, multi_program_, sky_view_program_, irradiance_program_, aerial_program_;
   Buffer atmosphere_ubo_, sky_ubo_, dome_vertices_, dome_indices_;
   Buffer box_vertices_, box_indices_;
