@@ -174,17 +174,14 @@ inline void shiftAt(double slope, int q, int& n, float& f) {
   f = float(tq - fl);
 }
 
-// One step q of a band. Cross coordinate r is at index r − base of hq (the samples), shadow and visibility
-// (the band's texels); hq must hold every r in [max(0, r0), min(R − 1, r0 + slots)], r0 = kbBegin − 1 +
-// ⌊t·q⌋.
+// One step q of a band, with nq, f = shiftAt(slope, q). Cross coordinate r is at index r − base of hq (the
+// samples), shadow and visibility (the band's texels); hq must hold every r in [max(0, r0), min(R − 1, r0 +
+// slots)], r0 = kbBegin − 1 + ⌊t·q⌋.
 template <bool kHard, bool kSoft>
-KRAJINA_VECTOR_CLONES void bandStep(Band<Limbs<kHard, kSoft>::kCount>& band, int R, double slope, int q,
-                                    const float* __restrict hq, float* __restrict shadow,
+KRAJINA_VECTOR_CLONES void bandStep(Band<Limbs<kHard, kSoft>::kCount>& band, int R, double slope, int nq,
+                                    float f, const float* __restrict hq, float* __restrict shadow,
                                     float* __restrict visibility, int base) {
   constexpr int K = Limbs<kHard, kSoft>::kCount;
-  int nq;
-  float f;
-  shiftAt(slope, q, nq, f);
   const int slots = band.slots;
   const int r0 = band.kbBegin - 1 + nq;  // the sample just before slot 0's line
   float* L[K];
@@ -264,7 +261,10 @@ void sweepContiguous(const Sweep& s, const float* heights, const Outputs& out,
         if constexpr (kSoft) __builtin_prefetch(out.visibility + next + r, 1, 3);
       }
     }
-    bandStep<kHard, kSoft>(band, s.cross, s.slope, q, heights + step_off,
+    int nq;
+    float f;
+    shiftAt(s.slope, q, nq, f);
+    bandStep<kHard, kSoft>(band, s.cross, s.slope, nq, f, heights + step_off,
                            kHard ? out.shadowHeight + step_off : nullptr,
                            kSoft ? out.visibility + step_off : nullptr, 0);
   }
@@ -309,11 +309,18 @@ inline int stepAt(int q, int j, std::ptrdiff_t ss) {
   return ss > 0 ? q + j : q + 7 - j;
 }
 
-// tile(q, r) = map(q, r) over the whole tile.
+// tile(q, r) = map(q, r) over the whole tile. A tile at least 8 rows high ends on a block that overlaps the
+// one before it rather than on single rows (the overlap is copied twice, to the same values).
 KRAJINA_VECTOR_CLONES void gatherTile(const float* __restrict map, std::ptrdiff_t origin, std::ptrdiff_t ss,
                                       std::ptrdiff_t cs, const Tile& t, float* __restrict tile) {
-  int r = t.rMin;
-  for (; r + 8 <= t.rMax + 1; r += 8) {
+  const int rows = t.rMax - t.rMin + 1;
+  if (rows < 8) {
+    for (int r = t.rMin; r <= t.rMax; ++r)
+      for (int q = t.q0; q < t.q1; ++q) tile[t.at(q, r)] = map[origin + q * ss + std::ptrdiff_t(r) * cs];
+    return;
+  }
+  for (int rb = t.rMin;; rb += 8) {
+    const int r = std::min(rb, t.rMax - 7);
     int q = t.q0;
     for (; q + 8 <= t.q1; q += 8) {
       V8 a[8];
@@ -324,12 +331,13 @@ KRAJINA_VECTOR_CLONES void gatherTile(const float* __restrict map, std::ptrdiff_
     }
     for (; q < t.q1; ++q)
       for (int i = 0; i < 8; ++i) tile[t.at(q, r + i)] = map[origin + q * ss + std::ptrdiff_t(r + i) * cs];
+    if (r == t.rMax - 7) break;
   }
-  for (; r <= t.rMax; ++r)
-    for (int q = t.q0; q < t.q1; ++q) tile[t.at(q, r)] = map[origin + q * ss + std::ptrdiff_t(r) * cs];
 }
 
-// map(q, r) = tile(q, r) where the band owns (q, r): kbBegin <= r − shift[q − q0] < kbEnd.
+// map(q, r) = tile(q, r) where the band owns (q, r): kbBegin <= r − shift[q − q0] < kbEnd. Blocks of 8×8 are
+// transposed whole; a row of a block is stored whole when the band owns both its ends (⌊t·q⌋ is monotonic, so
+// then all of it), else element by element.
 KRAJINA_VECTOR_CLONES void scatterTile(const float* __restrict tile, const Tile& t, const int* shift,
                                        int kb_begin, int kb_end, float* __restrict map, std::ptrdiff_t origin,
                                        std::ptrdiff_t ss, std::ptrdiff_t cs) {
@@ -340,27 +348,36 @@ KRAJINA_VECTOR_CLONES void scatterTile(const float* __restrict tile, const Tile&
   const auto one = [&](int q, int r) {
     if (owned(q, r)) map[origin + q * ss + std::ptrdiff_t(r) * cs] = tile[t.at(q, r)];
   };
-  int r = t.rMin;
-  for (; r + 8 <= t.rMax + 1; r += 8) {
+  const int rows = t.rMax - t.rMin + 1;
+  if (rows < 8) {
+    for (int r = t.rMin; r <= t.rMax; ++r)
+      for (int q = t.q0; q < t.q1; ++q) one(q, r);
+    return;
+  }
+  for (int rb = t.rMin;; rb += 8) {
+    const int r = std::min(rb, t.rMax - 7);
     int q = t.q0;
     for (; q + 8 <= t.q1; q += 8) {
-      // ⌊t·q⌋ is monotonic, so the block is wholly the band's when its corners are.
-      if (owned(q, r) && owned(q, r + 7) && owned(q + 7, r) && owned(q + 7, r + 7)) {
-        V8 a[8];
-        for (int j = 0; j < 8; ++j) std::memcpy(&a[j], tile + t.at(stepAt(q, j, ss), r), sizeof(V8));
-        transpose8(a);  // a[i]: row r + i at the 8 steps, in ascending addresses
-        float* dst = map + origin + std::ptrdiff_t(firstStep(q, ss)) * ss + std::ptrdiff_t(r) * cs;
-        for (int i = 0; i < 8; ++i) std::memcpy(dst + std::ptrdiff_t(i) * cs, &a[i], sizeof(V8));
-      } else {
-        for (int i = 0; i < 8; ++i)
-          for (int j = 0; j < 8; ++j) one(q + j, r + i);
+      const int qa = firstStep(q, ss),
+                qz = ss > 0 ? q + 7 : q;  // the steps at the lowest and highest address
+      V8 a[8];
+      for (int j = 0; j < 8; ++j) std::memcpy(&a[j], tile + t.at(stepAt(q, j, ss), r), sizeof(V8));
+      transpose8(a);  // a[i]: row r + i at the 8 steps, in ascending addresses
+      float* dst = map + origin + std::ptrdiff_t(qa) * ss + std::ptrdiff_t(r) * cs;
+      for (int i = 0; i < 8; ++i) {
+        float* row = dst + std::ptrdiff_t(i) * cs;
+        if (owned(qa, r + i) && owned(qz, r + i)) {
+          std::memcpy(row, &a[i], sizeof(V8));
+        } else {
+          for (int j = 0; j < 8; ++j)
+            if (owned(stepAt(q, j, ss), r + i)) row[j] = a[i][j];
+        }
       }
     }
     for (; q < t.q1; ++q)
       for (int i = 0; i < 8; ++i) one(q, r + i);
+    if (r == t.rMax - 7) break;
   }
-  for (; r <= t.rMax; ++r)
-    for (int q = t.q0; q < t.q1; ++q) one(q, r);
 }
 
 // A band whose cross coordinate is the row (x-dominant light): a step reads one sample from each of the
@@ -374,10 +391,10 @@ void sweepTransposed(const Sweep& s, const float* heights, const Outputs& out,
   const std::ptrdiff_t ss = s.stepStride, cs = s.crossStride;
   std::vector<float> tile_h, tile_s, tile_v;
   int shift[kTileSteps];
+  float frac[kTileSteps];
   for (int q0 = 0; q0 < s.steps; q0 += kTileSteps) {
     const int q1 = std::min(s.steps, q0 + kTileSteps);
-    float f_unused;
-    for (int q = q0; q < q1; ++q) shiftAt(s.slope, q, shift[q - q0], f_unused);
+    for (int q = q0; q < q1; ++q) shiftAt(s.slope, q, shift[q - q0], frac[q - q0]);
     const int n_min = std::min(shift[0], shift[q1 - 1 - q0]), n_max = std::max(shift[0], shift[q1 - 1 - q0]);
     Tile t{q0, q1, std::max(0, band.kbBegin - 1 + n_min),
            std::min(R - 1, band.kbBegin - 1 + n_max + band.slots), 0};
@@ -407,8 +424,9 @@ void sweepTransposed(const Sweep& s, const float* heights, const Outputs& out,
           }
       }
       const std::size_t col = t.at(q, t.rMin);
-      bandStep<kHard, kSoft>(band, R, s.slope, q, tile_h.data() + col, kHard ? tile_s.data() + col : nullptr,
-                             kSoft ? tile_v.data() + col : nullptr, t.rMin);
+      bandStep<kHard, kSoft>(band, R, s.slope, shift[q - q0], frac[q - q0], tile_h.data() + col,
+                             kHard ? tile_s.data() + col : nullptr, kSoft ? tile_v.data() + col : nullptr,
+                             t.rMin);
     }
     if constexpr (kHard)
       scatterTile(tile_s.data(), t, shift, band.kbBegin, band.kbEnd, out.shadowHeight, s.origin, ss, cs);
@@ -430,8 +448,11 @@ void runSweep(const Heightfield& field, const Sweep& s, const float* drops, int 
   // Contiguous bands: one per thread. Each band walks every row of the maps, so more bands would mean more
   // passes over memory (and, at 4097², more TLB misses: a 67 MB map is 16 K pages); a band's state is 2·K
   // floats per line (K elevations), 98 KB for 4097 lines and three elevations, within L2. Transposed bands
-  // are 128 lines, so that a tile (128 + 2 + 32 rows × 32 columns per map) stays in L1/L2.
-  const int band_lines = contiguous ? std::max(256, (kb_count + threads - 1) / threads) : 128;
+  // are 128 to 256 lines, so that a tile (up to 256 + 2 + 32 rows × 32 columns per map, 37 KB) stays in L2;
+  // the longer bands pay less in per-step and per-tile overheads and re-read border rows, and are taken
+  // while there are still four bands per thread.
+  const int band_lines = contiguous ? std::max(256, (kb_count + threads - 1) / threads)
+                                    : std::clamp(kb_count / (4 * threads), 128, 256);
   const int bands = (kb_count + band_lines - 1) / band_lines;
   const float* heights = field.heights().data();
   bake::parallelItems(bands, threads, [&](int b) {
