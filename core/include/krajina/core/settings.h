@@ -30,8 +30,8 @@ struct Settings {
   } window;
 
   struct Sky {
-    int detail = 32;  // dome segments around the horizon (360°), >= 3
-    int rings = 16;   // rings of vertices from 0° to 90° elevation, >= 1
+    int detail = 32;                 // dome segments around the horizon (360°), >= 3
+    int rings = 16;                  // rings of vertices from 0° to 90° elevation, >= 1
     std::string model = "physical";  // sky.h: gradient, thesis1, thesis2, thesis3, physical
     std::string tier = "auto";       // sky.h: auto, vertex, pixel
     std::string sun_shape = "quad";  // sky.h: quad, disc, none
