@@ -25,6 +25,18 @@ std::vector<std::uint8_t> RenderTarget::readRgb() const {
   return readFramebufferRgb(fbo_.id(), width_, height_);
 }
 
+ScopedDrawTarget::ScopedDrawTarget(GLuint framebuffer, int width, int height) {
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_);
+  glGetIntegerv(GL_VIEWPORT, viewport_);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
+  glViewport(0, 0, width, height);
+}
+
+ScopedDrawTarget::~ScopedDrawTarget() {
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(previous_));
+  glViewport(viewport_[0], viewport_[1], viewport_[2], viewport_[3]);
+}
+
 std::vector<std::uint8_t> readFramebufferRgb(GLuint framebuffer, int width, int height) {
   const std::size_t row = std::size_t(width) * 3;
   std::vector<std::uint8_t> pixels(row * std::size_t(height));

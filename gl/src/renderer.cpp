@@ -73,43 +73,28 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   glVertexArrayBindingDivisor(vao, 2, 1);
   r->mesh_index_count_ = std::uint32_t(mesh->indices.size());
 
-  r->height_texture_ = createTexture(GL_TEXTURE_2D);
-  const GLuint tex = r->height_texture_.id();
-  glTextureStorage2D(tex, 1, GL_R32F, field.width(), field.height());
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureSubImage2D(tex, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT, field.heights().data());
-  glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  r->sun_visibility_texture_ = createTexture(GL_TEXTURE_2D);
-  const GLuint vis = r->sun_visibility_texture_.id();
-  glTextureStorage2D(vis, 1, GL_R32F, field.width(), field.height());
-  glTextureParameteri(vis, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(vis, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTextureParameteri(vis, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(vis, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  // Per-sample maps: R32F, one texel per sample.
+  const auto upload = [&](const Texture& t, const float* values) {
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(t.id(), 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT, values);
+  };
+  r->height_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field.width(), field.height());
+  upload(r->height_texture_, field.heights().data());
+  r->sun_visibility_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field.width(), field.height());
   // Until the first map arrives: all in sunlight.
   const std::vector<float> all_lit(field.sampleCount(), 1.0f);
-  glTextureSubImage2D(vis, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT, all_lit.data());
+  upload(r->sun_visibility_texture_, all_lit.data());
   SunShadowParams relight;
   // Leave the render thread a core.
   relight.threads = int(std::max(2u, std::thread::hardware_concurrency()) - 1);
   r->relighter_ = std::make_unique<SunRelighter>(field, relight);
-  r->sky_visibility_texture_ = createTexture(GL_TEXTURE_2D);
-  const GLuint sky_vis = r->sky_visibility_texture_.id();
-  glTextureStorage2D(sky_vis, 1, GL_R32F, field.width(), field.height());
-  glTextureParameteri(sky_vis, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(sky_vis, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTextureParameteri(sky_vis, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(sky_vis, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  r->sky_visibility_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field.width(), field.height());
   std::vector<float> sky_visibility(field.sampleCount(), 1.0f);
   if (options.ambientOcclusion) {
     const int directions = std::max(field.width(), field.height()) <= 2049 ? 16 : 8;
     computeSkyVisibility(field, {directions, 0}, sky_visibility);
   }
-  glTextureSubImage2D(sky_vis, 0, 0, 0, field.width(), field.height(), GL_RED, GL_FLOAT,
-                      sky_visibility.data());
+  upload(r->sky_visibility_texture_, sky_visibility.data());
   r->gpu_bytes_ = std::size_t(vbytes + ibytes + morph_bytes) + 3 * field.bytes() + sizeof(FrameUniforms);
 
   for (auto& pair : r->queries_)
@@ -134,14 +119,8 @@ double Renderer::updateShadows(const glm::vec3& sun, bool wait) {
     const int w = field_->width(), h = field_->height();
     GLuint target = sun_visibility_texture_.id();
     if (map.transposed && w != h) {
-      if (!sun_visibility_t_texture_) {
-        sun_visibility_t_texture_ = createTexture(GL_TEXTURE_2D);
-        glTextureStorage2D(sun_visibility_t_texture_.id(), 1, GL_R32F, h, w);
-        for (GLenum p : {GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER})
-          glTextureParameteri(sun_visibility_t_texture_.id(), p, GL_LINEAR);
-        for (GLenum p : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T})
-          glTextureParameteri(sun_visibility_t_texture_.id(), p, GL_CLAMP_TO_EDGE);
-      }
+      if (!sun_visibility_t_texture_)
+        sun_visibility_t_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, h, w);
       target = sun_visibility_t_texture_.id();
     }
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);

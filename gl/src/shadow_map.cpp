@@ -10,6 +10,7 @@
 #include <glm/vec4.hpp>
 
 #include "krajina/gl/pipeline.h"
+#include "krajina/gl/render_target.h"
 #include "krajina/gl/shaders.h"
 
 namespace krajina::gl {
@@ -84,11 +85,7 @@ bool SunShadowMap::update(const glm::vec3& sun_direction) {
   texel_m_ = std::max(bmax.x - bmin.x, bmax.y - bmin.y) / float(size_);
   depth_range_m_ = (bmax.z - bmin.z) + 2.0f;
 
-  GLint previous = 0, viewport[4];
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
-  glGetIntegerv(GL_VIEWPORT, viewport);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_.id());
-  glViewport(0, 0, size_, size_);
+  const ScopedDrawTarget target(fbo_.id(), size_, size_);
   PipelineState state;
   state.depthFunc = GL_LESS;
   state.cullBackFaces = false;  // the terrain is a height field: both faces may face the sun at grazing light
@@ -101,8 +98,6 @@ bool SunShadowMap::update(const glm::vec3& sun_direction) {
   glBindVertexArray(vao_.id());
   glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(previous));
-  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
   glClearDepthf(0.0f);  // reversed-Z, as everywhere else
   sun_ = sun;
   valid_ = true;

@@ -12,6 +12,7 @@
 #include "bindings.h"
 #include "krajina/core/sky_gradient.h"
 #include "krajina/gl/pipeline.h"
+#include "krajina/gl/render_target.h"
 #include "krajina/gl/shaders.h"
 
 namespace krajina::gl {
@@ -56,21 +57,29 @@ AtmosphereUniforms atmosphereUniforms(const AtmosphereParams& p) {
 }
 
 Texture lutTexture(GLenum target, GLenum format, int w, int h, int d = 1) {
-  Texture t = createTexture(target);
+  Texture t;
   if (target == GL_TEXTURE_3D) {
+    t = createTexture(target);
     glTextureStorage3D(t.id(), 1, format, w, h, d);
-    glTextureParameteri(t.id(), GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+    setLinearClamp(t.id());
   } else {
-    glTextureStorage2D(t.id(), 1, format, w, h);
+    t = createTexture2D(target, format, w, h);
   }
-  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   // Zeros until computed, so a read-back before the first update is defined.
   const float zero[4] = {0, 0, 0, 0};
   glClearTexImage(t.id(), 0, GL_RGBA, GL_FLOAT, zero);
   return t;
+}
+
+// A vertex array of unit directions (KRAJINA_ATTR_SKY_DIRECTION) and a triangle list: the dome and the box.
+VertexArray directionVao(const Buffer& vertices, const Buffer& indices) {
+  VertexArray vao = createVertexArray();
+  glVertexArrayVertexBuffer(vao.id(), 0, vertices.id(), 0, sizeof(glm::vec3));
+  glVertexArrayElementBuffer(vao.id(), indices.id());
+  glEnableVertexArrayAttrib(vao.id(), KRAJINA_ATTR_SKY_DIRECTION);
+  glVertexArrayAttribFormat(vao.id(), KRAJINA_ATTR_SKY_DIRECTION, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao.id(), KRAJINA_ATTR_SKY_DIRECTION, 0);
+  return vao;
 }
 
 // Runs a compute pass writing `out` (level 0) over a w×h grid of 8×8 groups (or `groups` when given).
@@ -119,32 +128,16 @@ Result<std::unique_ptr<Sky>> Sky::create(const AtmosphereParams& params, int dom
   s->dome_indices_ =
       createBuffer(GLsizeiptr(dome.indices.size() * sizeof(std::uint32_t)), dome.indices.data(), 0);
   s->dome_index_count_ = GLsizei(dome.indices.size());
-  s->dome_vao_ = createVertexArray();
-  const GLuint vao = s->dome_vao_.id();
-  glVertexArrayVertexBuffer(vao, 0, s->dome_vertices_.id(), 0, sizeof(glm::vec3));
-  glVertexArrayElementBuffer(vao, s->dome_indices_.id());
-  glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_SKY_DIRECTION);
-  glVertexArrayAttribFormat(vao, KRAJINA_ATTR_SKY_DIRECTION, 3, GL_FLOAT, GL_FALSE, 0);
-  glVertexArrayAttribBinding(vao, KRAJINA_ATTR_SKY_DIRECTION, 0);
+  s->dome_vao_ = directionVao(s->dome_vertices_, s->dome_indices_);
   const SkyMesh box = buildSkybox();
   s->box_vertices_ =
       createBuffer(GLsizeiptr(box.positions.size() * sizeof(glm::vec3)), box.positions.data(), 0);
   s->box_indices_ =
       createBuffer(GLsizeiptr(box.indices.size() * sizeof(std::uint32_t)), box.indices.data(), 0);
   s->box_index_count_ = GLsizei(box.indices.size());
-  s->box_vao_ = createVertexArray();
-  glVertexArrayVertexBuffer(s->box_vao_.id(), 0, s->box_vertices_.id(), 0, sizeof(glm::vec3));
-  glVertexArrayElementBuffer(s->box_vao_.id(), s->box_indices_.id());
-  glEnableVertexArrayAttrib(s->box_vao_.id(), KRAJINA_ATTR_SKY_DIRECTION);
-  glVertexArrayAttribFormat(s->box_vao_.id(), KRAJINA_ATTR_SKY_DIRECTION, 3, GL_FLOAT, GL_FALSE, 0);
-  glVertexArrayAttribBinding(s->box_vao_.id(), KRAJINA_ATTR_SKY_DIRECTION, 0);
+  s->box_vao_ = directionVao(s->box_vertices_, s->box_indices_);
   s->empty_vao_ = createVertexArray();
-  s->sky_cube_ = createTexture(GL_TEXTURE_CUBE_MAP);
-  glTextureStorage2D(s->sky_cube_.id(), 1, GL_RGBA16F, kCubeSize, kCubeSize);
-  glTextureParameteri(s->sky_cube_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(s->sky_cube_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTextureParameteri(s->sky_cube_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(s->sky_cube_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  s->sky_cube_ = createTexture2D(GL_TEXTURE_CUBE_MAP, GL_RGBA16F, kCubeSize, kCubeSize);
   s->cube_fbo_ = createFramebuffer();
 
   s->transmittance_ = lutTexture(GL_TEXTURE_2D, GL_RGBA32F, kTransmittanceW, kTransmittanceH);
@@ -152,17 +145,12 @@ Result<std::unique_ptr<Sky>> Sky::create(const AtmosphereParams& params, int dom
   s->irradiance_ = lutTexture(GL_TEXTURE_2D, GL_RGBA32F, 1, 1);
   s->aerial_ = lutTexture(GL_TEXTURE_3D, GL_RGBA16F, kAerialN, kAerialN, kAerialN);
 
-  s->sun_sprite_ = createTexture(GL_TEXTURE_2D);
   const std::vector<std::uint8_t> sprite = makeSunSprite(kSpriteSize, kSunSpriteDiscFraction);
-  glTextureStorage2D(s->sun_sprite_.id(), 7, GL_RGBA8, kSpriteSize, kSpriteSize);
+  s->sun_sprite_ = createTexture2D(GL_TEXTURE_2D, GL_RGBA8, kSpriteSize, kSpriteSize, 7);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureSubImage2D(s->sun_sprite_.id(), 0, 0, 0, kSpriteSize, kSpriteSize, GL_RGBA, GL_UNSIGNED_BYTE,
                       sprite.data());
   glGenerateTextureMipmap(s->sun_sprite_.id());
-  glTextureParameteri(s->sun_sprite_.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTextureParameteri(s->sun_sprite_.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTextureParameteri(s->sun_sprite_.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(s->sun_sprite_.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   return s;
 }
 
@@ -294,11 +282,7 @@ void Sky::update(const SkySettings& st, const SkyFrame& f) {
 }
 
 void Sky::renderCubemap() {
-  GLint previous = 0, viewport[4];
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
-  glGetIntegerv(GL_VIEWPORT, viewport);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, cube_fbo_.id());
-  glViewport(0, 0, kCubeSize, kCubeSize);
+  const ScopedDrawTarget target(cube_fbo_.id(), kCubeSize, kCubeSize);
   PipelineState state;
   state.depthTest = false;
   state.depthWrite = false;
@@ -313,8 +297,6 @@ void Sky::renderCubemap() {
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
   glBindVertexArray(0);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(previous));
-  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
 }
 
 void Sky::draw() {
@@ -366,12 +348,7 @@ std::vector<float> Sky::renderPanorama(int width, int height, bool linear) {
   glTextureStorage2D(color.id(), 1, GL_RGBA32F, width, height);
   Framebuffer fbo = createFramebuffer();
   glNamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
-  GLint previous = 0;
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
-  GLint viewport[4];
-  glGetIntegerv(GL_VIEWPORT, viewport);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo.id());
-  glViewport(0, 0, width, height);
+  const ScopedDrawTarget target(fbo.id(), width, height);
   PipelineState state;
   state.depthTest = false;
   state.depthWrite = false;
@@ -387,8 +364,6 @@ std::vector<float> Sky::renderPanorama(int width, int height, bool linear) {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo.id());
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels.data());
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(previous));
-  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
   // GL's rows run bottom-up: flip to top row first.
   const std::size_t row = std::size_t(width) * 4;
   for (int y = 0; y < height / 2; ++y)

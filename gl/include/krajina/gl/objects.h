@@ -91,6 +91,21 @@ inline Framebuffer createFramebuffer() {
   glCreateFramebuffers(1, &id);
   return Framebuffer(id);
 }
+// Linear filtering (min_filter for a mipmapped texture) and clamp to edge in every direction: how the maps
+// and LUTs of the renderer are sampled.
+inline void setLinearClamp(GLuint texture, GLenum min_filter = GL_LINEAR) {
+  glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GLint(min_filter));
+  glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+    glTextureParameteri(texture, wrap, GL_CLAMP_TO_EDGE);
+}
+// Immutable storage of width × height (each face for a cube map), linear and clamped.
+inline Texture createTexture2D(GLenum target, GLenum format, int width, int height, int levels = 1) {
+  Texture t = createTexture(target);
+  glTextureStorage2D(t.id(), levels, format, width, height);
+  setLinearClamp(t.id(), levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+  return t;
+}
 inline Query createQuery(GLenum target) {
   GLuint id = 0;
   glCreateQueries(target, 1, &id);

@@ -24,6 +24,21 @@ class RenderTarget {
   Framebuffer fbo_;
 };
 
+// For an offscreen pass inside a frame (a LUT face, the shadow map, a panorama): binds `framebuffer` as the
+// draw framebuffer with a width × height viewport, and restores the previous draw framebuffer and viewport
+// when it goes out of scope.
+class ScopedDrawTarget {
+ public:
+  ScopedDrawTarget(GLuint framebuffer, int width, int height);
+  ~ScopedDrawTarget();
+  ScopedDrawTarget(const ScopedDrawTarget&) = delete;
+  ScopedDrawTarget& operator=(const ScopedDrawTarget&) = delete;
+
+ private:
+  GLint previous_ = 0;
+  GLint viewport_[4] = {0, 0, 0, 0};
+};
+
 // Reads the currently bound read framebuffer (e.g. the window's) as RGB8, top row first.
 std::vector<std::uint8_t> readFramebufferRgb(GLuint framebuffer, int width, int height);
 
