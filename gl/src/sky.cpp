@@ -244,11 +244,15 @@ void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitud
   sky_key_ = std::move(key);
 }
 
+float Sky::lutAltitudeKm(double altitude_m) const {
+  // The LUTs hold the sky from sea level up to 1 km below the atmosphere's top.
+  return float(std::clamp(altitude_m, 0.0, params_.top_radius_m - params_.bottom_radius_m - 1000.0) / 1000.0);
+}
+
 void Sky::update(const SkySettings& st, const SkyFrame& f) {
   tier_ = resolveSkyTier(st.tier, gl_renderer_);
   sun_shape_ = st.sunShape;
-  const float altitude_km = float(
-      std::clamp(f.viewerAltitude_m, 0.0, params_.top_radius_m - params_.bottom_radius_m - 1000.0) / 1000.0);
+  const float altitude_km = lutAltitudeKm(f.viewerAltitude_m);
   glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_ATMOSPHERE, atmosphere_ubo_.id());
   if (st.model == SkyModel::Physical) {
     if (!static_luts_) buildStaticLuts();
@@ -402,8 +406,7 @@ std::vector<float> Sky::readLut(Lut which, int& w, int& h, int& d) const {
 
 SkyLutTimings Sky::profileLuts(const SkySettings& st, const SkyFrame& f) {
   tier_ = resolveSkyTier(st.tier, gl_renderer_);
-  const float altitude_km = float(
-      std::clamp(f.viewerAltitude_m, 0.0, params_.top_radius_m - params_.bottom_radius_m - 1000.0) / 1000.0);
+  const float altitude_km = lutAltitudeKm(f.viewerAltitude_m);
   // Wall time from glFinish to glFinish: llvmpipe's timer queries read 0 for compute dispatches, and on a GPU
   // this adds only the submission latency.
   const auto timed = [&](auto&& pass) {

@@ -106,6 +106,7 @@ class Sky {
   void buildStaticLuts();
   void buildSkyView(float altitude_km, float sun_zenith_cos);
   void buildAerial(const SkyFrame& frame, float altitude_km);
+  float lutAltitudeKm(double altitude_m) const;
   void uploadUniforms(const SkySettings& settings, const SkyFrame& frame, float altitude_km);
 
   std::string gl_renderer_;
