@@ -400,15 +400,14 @@ TEST(ShadowHeightTest, PaddingWithLowGroundDoesNotChangeTheInterior) {
 // turns an x-dominant sweep (tiles transposed) into a z-dominant one (rows contiguous) with the same lines,
 // so the maps must be each other's transposes. The sines and cosines of a and 270° − a may differ in the last
 // bit, so the slopes may too: the rounding tolerance, and visibilities within 1e-4.
-TEST(ShadowHeightTest, TransposedTerrainAndSunGiveTheTransposedMaps) {
-  const Heightfield f = randomTerrain(203, 141, 11);
+void expectTransposedMaps(const Heightfield& f, std::initializer_list<double> azimuths) {
   std::vector<float> transposed(f.sampleCount());
   for (int j = 0; j < f.height(); ++j)
     for (int i = 0; i < f.width(); ++i)
       transposed[std::size_t(i) * std::size_t(f.height()) + std::size_t(j)] = f.at(i, j);
   Heightfield ft(f.height(), f.width(), f.spacing(), std::move(transposed));
   ft.updateRange();
-  for (const double az : {45.0, 63.0, 90.0, 110.0, 135.0, 200.0, 250.0, 277.0, 315.0, 340.0}) {
+  for (const double az : azimuths) {
     const Maps a = exact(f, az, 9.0, 0.5, 3), b = exact(ft, 270.0 - az, 9.0, 0.5, 2);
     double worst_m = 0, worst_visibility = 0;
     for (int j = 0; j < f.height(); ++j)
@@ -418,9 +417,21 @@ TEST(ShadowHeightTest, TransposedTerrainAndSunGiveTheTransposedMaps) {
         worst_m = std::max(worst_m, double(std::abs(a.shadow[ka] - b.shadow[kb])));
         worst_visibility = std::max(worst_visibility, double(std::abs(a.visibility[ka] - b.visibility[kb])));
       }
-    EXPECT_LE(worst_m, kRoundingTolerance_m) << "azimuth " << az;
-    EXPECT_LE(worst_visibility, 1e-4) << "azimuth " << az;
+    EXPECT_LE(worst_m, kRoundingTolerance_m) << f.width() << "x" << f.height() << " azimuth " << az;
+    EXPECT_LE(worst_visibility, 1e-4) << f.width() << "x" << f.height() << " azimuth " << az;
   }
+}
+
+TEST(ShadowHeightTest, TransposedTerrainAndSunGiveTheTransposedMaps) {
+  expectTransposedMaps(randomTerrain(203, 141, 11),
+                       {45.0, 63.0, 90.0, 110.0, 135.0, 200.0, 250.0, 277.0, 315.0, 340.0});
+  // A field this tall has several bands of lines (one per thread or 128 to 256 lines), and lines crossing
+  // their seams.
+  expectTransposedMaps(randomTerrain(150, 700, 12), {50.0, 70.0, 93.0, 101.0, 128.0, 233.0, 260.0, 301.0});
+  // Every x-dominant azimuth (|sin a| > |cos a|: tiles transposed) on a field whose width is not a multiple
+  // of the tiles' 32 steps nor of the 8×8 blocks.
+  const Heightfield small = randomTerrain(61, 37, 13);
+  for (int az = 46; az < 135; ++az) expectTransposedMaps(small, {double(az), double(az + 180)});
 }
 
 TEST(ShadowHeightTest, ThinAndTinyFieldsAtEveryOctant) {
