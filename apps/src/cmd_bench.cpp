@@ -113,9 +113,9 @@ void runFlight(AppContext& app, const FlightOptions& o) {
              fmt::format("{}, {}",
                          o.sun_step_deg != 0.0 ? fmt::format("sun moving {}° a frame", o.sun_step_deg)
                                                : std::string("sun still"),
-                         !fs.terrainShadows ? "shadows off"
-                         : fs.shadowMap     ? "GPU shadow map"
-                                            : "CPU sweep relit off the thread"),
+                         fs.terrainShadows == gl::TerrainShadows::Off   ? "shadows off"
+                         : fs.terrainShadows == gl::TerrainShadows::Map ? "GPU shadow map"
+                                                                        : "CPU sweep relit off the thread"),
              percentile(shadow_ms, 0.5), *std::max_element(shadow_ms.begin(), shadow_ms.end()));
   fmt::print("  triangles last frame {}, mesh {:.1f} MB\n", list.triangles,
              double(terrain.method->stats().meshBytes) / 1e6);
@@ -287,8 +287,8 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
           fs.sky.tier = rows[k].tier;
           fs.drawSky = rows[k].draw;
           fs.sunDirection = directionFromAngles(135.0, pass == 1 ? 20.0 + 0.05 * double(f + 2) : 20.0);
-          fs.terrainShadows =
-              false;  // the sky's cost, not the shadow sweep's (it would relight as the sun moves)
+          // The sky's cost, not the shadow sweep's (it would relight as the sun moves).
+          fs.terrainShadows = gl::TerrainShadows::Off;
           target.bind();
           glFinish();
           const auto t0 = std::chrono::steady_clock::now();

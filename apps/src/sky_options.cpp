@@ -51,8 +51,9 @@ void addLightingOptions(CLI::App& cmd, LightingOptions& opt) {
 }
 
 void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs) {
-  fs.terrainShadows = opt.shadows != "off";
-  fs.shadowMap = opt.shadows == "map";
+  fs.terrainShadows = opt.shadows == "map"   ? gl::TerrainShadows::Map
+                      : opt.shadows == "off" ? gl::TerrainShadows::Off
+                                             : gl::TerrainShadows::Exact;
   fs.ambientOcclusion = !opt.no_ao;
 }
 

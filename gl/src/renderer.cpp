@@ -134,10 +134,10 @@ double Renderer::updateShadows(const glm::vec3& sun, bool wait) {
 
 GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool wait_for_timings) {
   double shadow_ms = 0.0;
-  const bool use_map = s.terrainShadows && s.shadowMap;
+  const bool use_map = s.terrainShadows == TerrainShadows::Map;
   if (use_map) {
     // The CPU map is not read; the depth pass runs below, once the frame's uniforms are bound.
-  } else if (s.terrainShadows) {
+  } else if (s.terrainShadows == TerrainShadows::Exact) {
     shadow_ms = updateShadows(s.sunDirection, s.waitForShadows);
   } else if (shadows_shown_) {
     const float one = 1.0f;

@@ -53,17 +53,17 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
 
   // Mean brightness of a band of flat ground: north of the ridge (image rows ~20%) and south (~80%).
   std::vector<std::uint8_t> exact_img, map_img;
-  auto bands = [&](bool shadows, bool map = false) {
+  auto bands = [&](TerrainShadows shadows) {
     fs.terrainShadows = shadows;
-    fs.shadowMap = map;
     target.bind();
     scene.renderer->render(fs, list, true);
     const auto img = target.readRgb();
-    testing::saveForInspection(map       ? "ridge_shadow_map"
-                               : shadows ? "ridge_shadows"
-                                         : "ridge_no_shadows",
+    testing::saveForInspection(shadows == TerrainShadows::Map     ? "ridge_shadow_map"
+                               : shadows == TerrainShadows::Exact ? "ridge_shadows"
+                                                                  : "ridge_no_shadows",
                                img, fs.width_px, fs.height_px);
-    if (shadows) (map ? map_img : exact_img) = img;
+    if (shadows == TerrainShadows::Map) map_img = img;
+    if (shadows == TerrainShadows::Exact) exact_img = img;
     auto mean = [&](int y0, int y1) {
       double sum = 0;
       int count = 0;
@@ -79,15 +79,15 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
     return std::pair(mean(fs.height_px * 25 / 100, fs.height_px * 35 / 100),
                      mean(fs.height_px * 70 / 100, fs.height_px * 80 / 100));
   };
-  const auto [north_lit, south_lit] = bands(false);
-  const auto [north_shadowed, south_sunny] = bands(true);
+  const auto [north_lit, south_lit] = bands(TerrainShadows::Off);
+  const auto [north_shadowed, south_sunny] = bands(TerrainShadows::Exact);
   EXPECT_NEAR(north_lit / south_lit, 1.0, 0.1);     // flat ground both sides, same light without shadows
   EXPECT_NEAR(south_sunny / south_lit, 1.0, 0.03);  // the sunny side is untouched by shadowing
   EXPECT_LT(north_shadowed, 0.75 * north_lit);      // the valley behind the ridge is in its shadow
 
   // The GPU's shadow map against the exact CPU sweep: the same bands, and nearly every pixel alike (they
   // differ within a few texels of the shadow's edge: PCF's and the soft sun's penumbrae are not the same).
-  const auto [north_map, south_map] = bands(true, true);
+  const auto [north_map, south_map] = bands(TerrainShadows::Map);
   EXPECT_NEAR(north_map / north_shadowed, 1.0, 0.15);
   EXPECT_NEAR(south_map / south_sunny, 1.0, 0.03);
   std::size_t alike = 0;
@@ -157,14 +157,13 @@ TEST(ShadowGLTest, ShadowMapHasNoAcneUnderAnOverheadSun) {
     DrawList list;
     (*method)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 2.0f, list);
     RenderTarget target(fs.width_px, fs.height_px);
-    auto frame = [&](bool shadows, bool map) {
+    auto frame = [&](TerrainShadows shadows) {
       fs.terrainShadows = shadows;
-      fs.shadowMap = map;
       target.bind();
       (*renderer)->render(fs, list, true);
       return target.readRgb();
     };
-    const auto off = frame(false, false), mapped = frame(true, true);
+    const auto off = frame(TerrainShadows::Off), mapped = frame(TerrainShadows::Map);
     int darker = 0;
     for (std::size_t k = 0; k < off.size(); k += 3)
       darker += int(off[k]) + off[k + 1] + off[k + 2] - (int(mapped[k]) + mapped[k + 1] + mapped[k + 2]) > 12;
@@ -200,13 +199,13 @@ TEST(ShadowGLTest, EastWestSunShadowsLandWhereTheShadowMapPutsThem) {
     fs.sunDirection = directionFromAngles(95.0, 10.0);  // low in the east, x-dominant
     const DrawList list = scene.select(fs);
     RenderTarget target(fs.width_px, fs.height_px);
-    auto frame = [&](bool map) {
-      fs.shadowMap = map;
+    auto frame = [&](TerrainShadows shadows) {
+      fs.terrainShadows = shadows;
       target.bind();
       scene.renderer->render(fs, list, true);
       return target.readRgb();
     };
-    const auto exact = frame(false), mapped = frame(true);
+    const auto exact = frame(TerrainShadows::Exact), mapped = frame(TerrainShadows::Map);
     std::size_t alike = 0, dark = 0;
     for (std::size_t k = 0; k < exact.size(); k += 3) {
       const int a = exact[k] + exact[k + 1] + exact[k + 2], b = mapped[k] + mapped[k + 1] + mapped[k + 2];

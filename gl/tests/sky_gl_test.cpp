@@ -434,7 +434,7 @@ TEST(SkyGLTest, FogAndAerialPerspectiveGrowWithDistance) {
   fs.camera.pitch_deg = -10.0;
   fs.camera.fovY_deg = 40.0;
   fs.sunDirection = directionFromAngles(90, 40);
-  fs.terrainShadows = false;
+  fs.terrainShadows = TerrainShadows::Off;
   DrawList list;
   scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
   RenderTarget target(fs.width_px, fs.height_px);

@@ -23,6 +23,14 @@
 
 namespace krajina::gl {
 
+// The shadows the terrain casts on itself.
+enum class TerrainShadows {
+  Exact,  // the CPU's exact sweep (core/shadow_height.h), soft from the sun's disc, relit off the render
+          // thread
+  Map,    // the GPU's depth pass from the sun (gl/shadow_map.h)
+  Off,
+};
+
 struct FrameSettings {
   Camera camera;
   int width_px = 320;
@@ -33,15 +41,13 @@ struct FrameSettings {
   SkySettings sky;                 // model, tier, sun shape and size, aerial perspective, exposure
   double fogDensity_per_m = 8e-5;  // analytic height fog at the terrain's mean height, any sky; 0 = none
   bool wireframe = false;
-  bool terrainShadows = true;  // shadows the terrain casts on itself (soft, from the sun's disc)
+  TerrainShadows terrainShadows = TerrainShadows::Exact;  // the shadows the terrain casts on itself
   // The CPU sweep runs off the render thread. true: this frame waits for the map of this frame's sun
   // (headless renders, tests); false (the viewer): it shows the newest finished map, at most two sweeps
   // behind a sun that moves every frame, and never stalls.
   bool waitForShadows = true;
   // The sky light reaches valleys less (needs RendererOptions::ambientOcclusion).
   bool ambientOcclusion = true;
-  // terrainShadows from the GPU's depth pass from the sun (gl/shadow_map.h) instead of the CPU sweep.
-  bool shadowMap = false;
   bool colorByLevel = false;   // tint the terrain by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};  // linear, written as is
