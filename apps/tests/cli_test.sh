@@ -173,6 +173,35 @@ PY
     expect_exit 0 "bake march" -- "$krajina" bake --terrain-size 65 --method march --out-dir maps2
     expect_exit 2 "bake bad method" -- "$krajina" bake --terrain-size 65 --method guess --out-dir maps3
     ;;
+  bench_bake)
+    # The issue's table: every map, its median, the same run's memcpy of the same bytes, their ratio.
+    expect_exit 0 "bench bake" -- "$krajina" bench bake --size 65 --repetitions 3 --threads 1
+    for row in "normal map" "light map" "shadow height (exact, az 200)" "shadow height (exact, az 110)" \
+        "relight: soft shadow + light" "shadow height (march" "sky visibility"; do
+      grep -qF "$row" "$work/out" || fail "bench bake has no '$row' row: $(cat "$work/out")"
+    done
+    grep -q "memcpy ms.*ratio" "$work/out" || fail "bench bake has no memcpy and ratio columns"
+    python3 - "$work/out" <<'PY' || fail "bench bake numbers"
+import re, sys
+rows = [l for l in open(sys.argv[1]) if re.match(r"\s+(normal|light|shadow|relight|sky)", l)]
+assert len(rows) == 8, rows
+for l in rows:
+    mb, median, memcpy, ratio = (float(x) for x in re.findall(r"\s(\d+\.\d+)", l)[:4])
+    assert median > 0 and memcpy >= 0 and ratio > 0, l
+PY
+    # A heightmap file instead of the built-in landscape.
+    "$krajina" generate --size 65 --seed 5 -o h.png >/dev/null || fail "generate"
+    expect_exit 0 "bench bake a file" -- "$krajina" bench bake h.png --repetitions 1
+    grep -q "65x65 samples (h.png" "$work/out" || fail "bench bake does not name the file: $(head -3 "$work/out")"
+    expect_exit 2 "bench bake size too small" -- "$krajina" bench bake --size 1
+    expect_err_mentions "--size: expected 17..16385, got 1"
+    expect_exit 2 "bench bake size too large" -- "$krajina" bench bake --size 100000
+    expect_err_mentions "got 100000"
+    expect_exit 2 "bench bake no repetitions" -- "$krajina" bench bake --size 65 --repetitions 0
+    expect_err_mentions "--repetitions: expected >= 1"
+    expect_exit 2 "bench bake missing file" -- "$krajina" bench bake missing.png
+    expect_err_mentions "missing.png: no such file"
+    ;;
   settings_file)
     printf '[sun]\nelevation_deg = 60\n[fog]\ndensity = 0.0\n[terrain]\ngenerator_size = 65\n[window]\nwidht = 3\n' >s.toml
     expect_exit 0 "render with settings" -- "$krajina" --config s.toml render -o s.png --size 64x36
@@ -256,7 +285,7 @@ PY
     grep -q "krajina.png" "$work/out" || fail "does not say where it wrote: $(cat "$work/out")"
     ;;
   help)
-    for sub in "" view render info generate mesh sky "bench flight" "bench sky"; do
+    for sub in "" view render info generate mesh sky bake sun "bench flight" "bench sky" "bench bake"; do
       # shellcheck disable=SC2086
       expect_exit 0 "help $sub" -- "$krajina" $sub --help
       grep -qi "usage" "$work/out" || fail "'krajina $sub --help' prints no usage"
