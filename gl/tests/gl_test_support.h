@@ -14,6 +14,7 @@
 #include "krajina/core/heightfield.h"
 #include "krajina/core/lod.h"
 #include "krajina/gl/context.h"
+#include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
 
 namespace krajina::gl::testing {
@@ -76,6 +77,14 @@ struct ReferenceScene {
     return list;
   }
 };
+
+// One frame of `list` into `target`, waited for, read back as RGB8 (RenderTarget::readRgb).
+inline std::vector<std::uint8_t> renderRgb(Renderer& renderer, RenderTarget& target, const FrameSettings& fs,
+                                           const DrawList& list) {
+  target.bind();
+  renderer.render(fs, list, true);
+  return target.readRgb();
+}
 
 // With KRAJINA_TEST_OUTPUT_DIR set, writes a test's render there as <name>.png, to look at.
 inline void saveForInspection(const std::string& name, const std::vector<std::uint8_t>& rgb, int w, int h) {

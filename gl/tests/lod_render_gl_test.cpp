@@ -38,9 +38,7 @@ std::vector<std::uint8_t> renderWith(const Heightfield& field, LodMethod& method
   DrawList list;
   method.select(View::fromCamera(cam, kW, kH), 1.0f, list);
   RenderTarget target(kW, kH);
-  target.bind();
-  (*renderer)->render(fs, list, true);
-  return target.readRgb();
+  return testing::renderRgb(**renderer, target, fs, list);
 }
 
 TEST(LodRenderGLTest, NoBackgroundShowsThroughAnyMethod) {

@@ -44,8 +44,7 @@ TEST(RenderGLTest, DefaultViewHasSkyAboveTheHorizonAndLitTerrainBelow) {
   fs.width_px = 320;
   fs.height_px = 180;
   fs.sunDirection = directionFromAngles(135, 35);
-  DrawList list;
-  scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  const DrawList list = scene.select(fs);
   ASSERT_GT(list.triangles, 0u);
   RenderTarget target(fs.width_px, fs.height_px);
   target.bind();
@@ -103,12 +102,9 @@ TEST(RenderGLTest, LookingStraightDownSeesOnlyTerrain) {
   fs.camera.position_m.y = field.sampleBilinear(2560.0f, 2560.0f) + 150.0;
   fs.camera.pitch_deg = -89.0;
   fs.sunDirection = directionFromAngles(180, 50);
-  DrawList list;
-  scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  const DrawList list = scene.select(fs);
   RenderTarget target(fs.width_px, fs.height_px);
-  target.bind();
-  scene.renderer->render(fs, list, true);
-  const auto img = target.readRgb();
+  const auto img = testing::renderRgb(*scene.renderer, target, fs, list);
   testing::saveForInspection("straight_down", img, fs.width_px, fs.height_px);
   int bluish = 0;
   for (int y = 0; y < fs.height_px; ++y)
@@ -139,9 +135,7 @@ TEST(RenderGLTest, AmbientOcclusionDarkensTheSkyLightInValleys) {
   RenderTarget target(fs.width_px, fs.height_px);
   auto brightness = [&](bool ao) {
     fs.ambientOcclusion = ao;
-    target.bind();
-    scene.renderer->render(fs, list, true);
-    const auto img = target.readRgb();
+    const auto img = testing::renderRgb(*scene.renderer, target, fs, list);
     testing::saveForInspection(ao ? "ao_on" : "ao_off", img, fs.width_px, fs.height_px);
     std::vector<int> v;
     for (int y = 0; y < fs.height_px; ++y)

@@ -47,17 +47,14 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
   fs.sunDirection = directionFromAngles(180.0, 12.0);  // low in the south
   fs.sky.model = SkyModel::Gradient;                   // whose sun colour can be overridden:
   fs.sunColor = glm::vec3(3.0f);  // strong direct light, so its absence in the shadow is plain to measure
-  DrawList list;
-  scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  const DrawList list = scene.select(fs);
   RenderTarget target(fs.width_px, fs.height_px);
 
   // Mean brightness of a band of flat ground: north of the ridge (image rows ~20%) and south (~80%).
   std::vector<std::uint8_t> exact_img, map_img;
   auto bands = [&](TerrainShadows shadows) {
     fs.terrainShadows = shadows;
-    target.bind();
-    scene.renderer->render(fs, list, true);
-    const auto img = target.readRgb();
+    const auto img = testing::renderRgb(*scene.renderer, target, fs, list);
     testing::saveForInspection(shadows == TerrainShadows::Map     ? "ridge_shadow_map"
                                : shadows == TerrainShadows::Exact ? "ridge_shadows"
                                                                   : "ridge_no_shadows",
@@ -117,9 +114,7 @@ TEST(ShadowGLTest, ShadowsRelitOffTheRenderThreadSettleOnTheNewSun) {
   auto frame = [&](double azimuth, bool wait) {
     fs.sunDirection = directionFromAngles(azimuth, 12.0);
     fs.waitForShadows = wait;
-    target.bind();
-    scene.renderer->render(fs, list, true);
-    return target.readRgb();
+    return testing::renderRgb(*scene.renderer, target, fs, list);
   };
   const auto north_sun = frame(0.0, true);  // the reference for the new sun
   const auto south_sun = frame(180.0, true);
@@ -159,9 +154,7 @@ TEST(ShadowGLTest, ShadowMapHasNoAcneUnderAnOverheadSun) {
     RenderTarget target(fs.width_px, fs.height_px);
     auto frame = [&](TerrainShadows shadows) {
       fs.terrainShadows = shadows;
-      target.bind();
-      (*renderer)->render(fs, list, true);
-      return target.readRgb();
+      return testing::renderRgb(**renderer, target, fs, list);
     };
     const auto off = frame(TerrainShadows::Off), mapped = frame(TerrainShadows::Map);
     int darker = 0;
@@ -201,9 +194,7 @@ TEST(ShadowGLTest, EastWestSunShadowsLandWhereTheShadowMapPutsThem) {
     RenderTarget target(fs.width_px, fs.height_px);
     auto frame = [&](TerrainShadows shadows) {
       fs.terrainShadows = shadows;
-      target.bind();
-      scene.renderer->render(fs, list, true);
-      return target.readRgb();
+      return testing::renderRgb(*scene.renderer, target, fs, list);
     };
     const auto exact = frame(TerrainShadows::Exact), mapped = frame(TerrainShadows::Map);
     std::size_t alike = 0, dark = 0;

@@ -306,15 +306,12 @@ TEST(SkyGLTest, EveryModelAndTierCoversTheBackground) {
     fs.camera.pitch_deg = pitch;
     fs.sunDirection = directionFromAngles(300, 20);
     fs.clearColor = glm::vec3(1.0f, 0.0f, 1.0f);
-    DrawList list;
-    scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+    const DrawList list = scene.select(fs);
     for (int m = 0; m < 5; ++m)
       for (SkyTier tier : {SkyTier::Vertex, SkyTier::Pixel, SkyTier::Box, SkyTier::Cubemap}) {
         fs.sky.model = SkyModel(m);
         fs.sky.tier = tier;
-        target.bind();
-        scene.renderer->render(fs, list, true);
-        const auto img = target.readRgb();
+        const auto img = testing::renderRgb(*scene.renderer, target, fs, list);
         int magenta = 0;
         for (int y = 0; y < fs.height_px; ++y)
           for (int x = 0; x < fs.width_px; ++x) {
@@ -347,9 +344,7 @@ TEST(SkyGLTest, CubemapSkyboxMatchesThePerPixelSky) {
   RenderTarget target(fs.width_px, fs.height_px);
   auto sky = [&](SkyTier tier) {
     fs.sky.tier = tier;
-    target.bind();
-    scene.renderer->render(fs, nothing, true);
-    return target.readRgb();
+    return testing::renderRgb(*scene.renderer, target, fs, nothing);
   };
   for (SkyModel model : {SkyModel::Gradient, SkyModel::Thesis3, SkyModel::Physical}) {
     fs.sky.model = model;
@@ -388,14 +383,11 @@ TEST(SkyGLTest, SunIsDrawnAlongTheLightDirection) {
   fs.camera.fovY_deg = 10.0;
   fs.sunDirection = directionFromAngles(120, 30);
   fs.sky.sunSize_deg = 1.0;  // 16 px across at this field of view
-  DrawList list;
-  scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  const DrawList list = scene.select(fs);
   RenderTarget target(fs.width_px, fs.height_px);
   auto centre_and_corner = [&](SunShape shape, int& centre, int& corner) {
     fs.sky.sunShape = shape;
-    target.bind();
-    scene.renderer->render(fs, list, true);
-    const auto img = target.readRgb();
+    const auto img = testing::renderRgb(*scene.renderer, target, fs, list);
     testing::saveForInspection(std::string("sun_") + std::string(sunShapeName(shape)), img, 160, 160);
     const Rgb8 c = at(img, 160, 80, 80), k = at(img, 160, 10, 10);
     centre = c.r + c.g + c.b;
@@ -435,8 +427,7 @@ TEST(SkyGLTest, FogAndAerialPerspectiveGrowWithDistance) {
   fs.camera.fovY_deg = 40.0;
   fs.sunDirection = directionFromAngles(90, 40);
   fs.terrainShadows = TerrainShadows::Off;
-  DrawList list;
-  scene.method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  const DrawList list = scene.select(fs);
   RenderTarget target(fs.width_px, fs.height_px);
   struct Case {
     SkyModel model;
@@ -447,9 +438,7 @@ TEST(SkyGLTest, FogAndAerialPerspectiveGrowWithDistance) {
     fs.sky.model = c.model;
     fs.sky.sunShape = SunShape::None;
     fs.fogDensity_per_m = c.fog;
-    target.bind();
-    scene.renderer->render(fs, list, true);
-    const auto img = target.readRgb();
+    const auto img = testing::renderRgb(*scene.renderer, target, fs, list);
     testing::saveForInspection(std::string("fog_") + std::string(skyModelName(c.model)), img, fs.width_px,
                                fs.height_px);
     // The horizon is at row ~25, the terrain's far edge at row ~32: rows 34 and below are ground, nearer
