@@ -287,11 +287,7 @@ void Sky::update(const SkySettings& st, const SkyFrame& f) {
 
 void Sky::renderCubemap() {
   const ScopedDrawTarget target(cube_fbo_.id(), kCubeSize, kCubeSize);
-  PipelineState state;
-  state.depthTest = false;
-  state.depthWrite = false;
-  state.cullBackFaces = false;
-  applyPipeline(state);
+  applyPipeline(PipelineState::fullScreen());
   glUseProgram(cube_face_program_.id());
   glUniform1f(1, float(kCubeSize));
   glBindVertexArray(empty_vao_.id());
@@ -353,11 +349,7 @@ std::vector<float> Sky::renderPanorama(int width, int height, bool linear) {
   Framebuffer fbo = createFramebuffer();
   glNamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
   const ScopedDrawTarget target(fbo.id(), width, height);
-  PipelineState state;
-  state.depthTest = false;
-  state.depthWrite = false;
-  state.cullBackFaces = false;
-  applyPipeline(state);
+  applyPipeline(PipelineState::fullScreen());
   glUseProgram(panorama_program_.id());
   glUniform1i(0, linear ? 1 : 0);
   glUniform2f(1, float(width), float(height));
