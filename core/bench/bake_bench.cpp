@@ -102,31 +102,12 @@ BENCHMARK(BM_BakeLightMap)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The exact shadow-height map alone. Azimuths 200° and 135° run their lines down the columns (rows
-// contiguous, vector loops); 110°, 90° and 250° run them along the rows (strided: tiles are transposed).
-void BM_BakeShadowHeight(benchmark::State& state) {
+// The exact sweep (computeSunShadows) for the sun at azimuth range(1), elevation 20°, on range(2) threads,
+// computing the shadow-height map, the sun-visibility map or both.
+void benchSunShadows(benchmark::State& state, bool shadow_height, bool visibility) {
   const Heightfield& f = terrain(int(state.range(0)));
-  std::vector<float> out = touched<float>(f.sampleCount());
-  SunShadowParams p;
-  p.sunAzimuth_deg = double(state.range(1));
-  p.sunElevation_deg = 20.0;
-  p.threads = int(state.range(2));
-  for (auto _ : state) {
-    (void)computeSunShadows(f, p, {out, {}});
-    benchmark::DoNotOptimize(out.data());
-  }
-  setBytes(state, out.size() * sizeof(float));
-}
-BENCHMARK(BM_BakeShadowHeight)
-    ->ArgNames({"size", "azimuth", "threads"})
-    ->ArgsProduct({{1025, 4097}, {200, 135, 110, 90, 250}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-
-// Shadow height and soft sun visibility (three elevations, two maps): what a relight needs.
-void BM_BakeSunShadows(benchmark::State& state) {
-  const Heightfield& f = terrain(int(state.range(0)));
-  std::vector<float> s = touched<float>(f.sampleCount()), v = touched<float>(f.sampleCount());
+  std::vector<float> s = touched<float>(shadow_height ? f.sampleCount() : 0),
+                     v = touched<float>(visibility ? f.sampleCount() : 0);
   SunShadowParams p;
   p.sunAzimuth_deg = double(state.range(1));
   p.sunElevation_deg = 20.0;
@@ -134,34 +115,34 @@ void BM_BakeSunShadows(benchmark::State& state) {
   for (auto _ : state) {
     (void)computeSunShadows(f, p, {s, v});
     benchmark::DoNotOptimize(s.data());
-  }
-  setBytes(state, 2 * s.size() * sizeof(float));
-}
-BENCHMARK(BM_BakeSunShadows)
-    ->ArgNames({"size", "azimuth", "threads"})
-    ->ArgsProduct({{1025, 4097}, {200, 135, 110, 90, 250}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-
-// Soft sun visibility alone (two elevations, one map): what the renderer recomputes when the sun moves.
-void BM_BakeSunVisibility(benchmark::State& state) {
-  const Heightfield& f = terrain(int(state.range(0)));
-  std::vector<float> v = touched<float>(f.sampleCount());
-  SunShadowParams p;
-  p.sunAzimuth_deg = double(state.range(1));
-  p.sunElevation_deg = 20.0;
-  p.threads = int(state.range(2));
-  for (auto _ : state) {
-    (void)computeSunShadows(f, p, {{}, v});
     benchmark::DoNotOptimize(v.data());
   }
-  setBytes(state, v.size() * sizeof(float));
+  setBytes(state, (s.size() + v.size()) * sizeof(float));
 }
-BENCHMARK(BM_BakeSunVisibility)
-    ->ArgNames({"size", "azimuth", "threads"})
-    ->ArgsProduct({{1025, 4097}, {200, 135, 110, 90, 250}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+
+// The exact shadow-height map alone. Azimuths 200° and 135° run their lines down the columns (rows
+// contiguous, vector loops); 110°, 90° and 250° run them along the rows (strided: tiles are transposed).
+void BM_BakeShadowHeight(benchmark::State& state) {
+  benchSunShadows(state, true, false);
+}
+// Shadow height and soft sun visibility (three elevations, two maps): what a relight needs.
+void BM_BakeSunShadows(benchmark::State& state) {
+  benchSunShadows(state, true, true);
+}
+// Soft sun visibility alone (two elevations, one map): what the renderer recomputes when the sun moves.
+void BM_BakeSunVisibility(benchmark::State& state) {
+  benchSunShadows(state, false, true);
+}
+// Sizes, the five azimuths above, all cores and one.
+void sunShadowArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"size", "azimuth", "threads"})
+      ->ArgsProduct({{1025, 4097}, {200, 135, 110, 90, 250}, {0, 1}})
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+}
+BENCHMARK(BM_BakeShadowHeight)->Apply(sunShadowArgs);
+BENCHMARK(BM_BakeSunShadows)->Apply(sunShadowArgs);
+BENCHMARK(BM_BakeSunVisibility)->Apply(sunShadowArgs);
 
 // A relight through SunRelighter: request a new sun, wait for its map, take it. The time is the latency from
 // request to map; render_thread_us is what the render thread itself spends per relight in request() and
