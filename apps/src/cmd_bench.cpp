@@ -259,7 +259,9 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
       {SkyModel::Thesis3, SkyTier::Box, true},      {SkyModel::Physical, SkyTier::Cubemap, true}};
   std::vector<std::unique_ptr<gl::Renderer>> renderers;
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    auto r = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app));
+    // No ambient-occlusion bake: eight of them would only slow the start; the sky's cost does not depend on
+    // it.
+    auto r = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, false));
     if (!r) throw InternalError(r.error().message);
     renderers.push_back(std::move(*r));
   }

@@ -10,6 +10,6 @@ layout(std140, binding = KRAJINA_UBO_FRAME) uniform Frame {
   vec4 terrainParams2;  // x: max height (m), y: colour by LOD level (0/1), z: ambient occlusion (0/1), w: the sun visibility is transposed (0/1)
   vec4 viewport;        // xy: size in pixels, zw: 1 / size
   mat4 lightViewProj;   // world metres -> the sun's shadow map (gl/shadow_map.h)
-  vec4 shadowParams;    // x: shadows from the map (1) or the CPU sweep's visibility (0), y: depth bias (0..1 units), z: normal offset (m), w: 1 / map size
+  vec4 shadowParams;    // x: shadows from the map (1), the CPU sweep's visibility (0) or none (2), y: depth bias (0..1 units), z: normal offset (m), w: 1 / map size
   vec4 shadowParams2;   // xy: the shadow caster grid's step in x and z (m), zw: unused
 } frame;

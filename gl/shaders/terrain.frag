@@ -6,7 +6,8 @@
 
 // Fraction of the sun's disc visible from the surface (core/shadow_height.h), one texel per sample.
 layout(binding = KRAJINA_TEX_SUN_VISIBILITY) uniform sampler2D u_sun_visibility;
-// The same for an east–west sun, transposed (core/relight.h); the square field's is u_sun_visibility itself.
+// The same for an east–west sun, transposed (core/relight.h); for a square field the renderer binds
+// u_sun_visibility's texture here too.
 layout(binding = KRAJINA_TEX_SUN_VISIBILITY_T) uniform sampler2D u_sun_visibility_t;
 // Fraction of the sky visible from the surface (core/sky_visibility.h, baked once), 1 without AO.
 layout(binding = KRAJINA_TEX_SKY_VISIBILITY) uniform sampler2D u_sky_visibility;
@@ -86,13 +87,13 @@ void main() {
   vec3 l = sky.sunDirection.xyz;
   vec2 map_uv = (sample_pos + 0.5) / frame.terrainParams.yz;
   float sun_visible;
-  if (frame.shadowParams.x > 0.5)
+  if (frame.shadowParams.x > 1.5)
+    sun_visible = 1.0;  // terrain shadows off
+  else if (frame.shadowParams.x > 0.5)
     sun_visible = shadowMapVisibility(v_world, n);
   else if (frame.terrainParams2.w < 0.5)
     sun_visible = textureLod(u_sun_visibility, map_uv, 0.0).r;
-  else if (frame.terrainParams.y == frame.terrainParams.z)  // square: transposed into the same texture
-    sun_visible = textureLod(u_sun_visibility, map_uv.yx, 0.0).r;
-  else
+  else  // transposed; a square field's is u_sun_visibility itself, bound to both units
     sun_visible = textureLod(u_sun_visibility_t, map_uv.yx, 0.0).r;
   float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
   float sky_visible = frame.terrainParams2.z > 0.5 ? textureLod(u_sky_visibility, map_uv, 0.0).r : 1.0;

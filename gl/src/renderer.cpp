@@ -80,21 +80,18 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   };
   r->height_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field.width(), field.height());
   upload(r->height_texture_, field.heights().data());
+  const float one = 1.0f;
   r->sun_visibility_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field.width(), field.height());
-  // Until the first map arrives: all in sunlight.
-  const std::vector<float> all_lit(field.sampleCount(), 1.0f);
-  upload(r->sun_visibility_texture_, all_lit.data());
-  SunShadowParams relight;
-  // Leave the render thread a core.
-  relight.threads = int(std::max(2u, std::thread::hardware_concurrency()) - 1);
-  r->relighter_ = std::make_unique<SunRelighter>(field, relight);
+  glClearTexImage(r->sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);  // all lit until a map comes
   r->sky_visibility_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field.width(), field.height());
-  std::vector<float> sky_visibility(field.sampleCount(), 1.0f);
   if (options.ambientOcclusion) {
+    std::vector<float> sky_visibility(field.sampleCount());
     const int directions = std::max(field.width(), field.height()) <= 2049 ? 16 : 8;
     computeSkyVisibility(field, {directions, 0}, sky_visibility);
+    upload(r->sky_visibility_texture_, sky_visibility.data());
+  } else {
+    glClearTexImage(r->sky_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
   }
-  upload(r->sky_visibility_texture_, sky_visibility.data());
   r->gpu_bytes_ = std::size_t(vbytes + ibytes + morph_bytes) + 3 * field.bytes() + sizeof(FrameUniforms);
 
   for (auto& pair : r->queries_)
@@ -104,6 +101,12 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
 
 double Renderer::updateShadows(const glm::vec3& sun, bool wait) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (!relighter_) {  // on the first frame with exact shadows: its worker and maps cost nothing before
+    SunShadowParams relight;
+    relight.threads =
+        int(std::max(2u, std::thread::hardware_concurrency()) - 1);  // leave the render thread a core
+    relighter_ = std::make_unique<SunRelighter>(*field_, relight);
+  }
   if (!shadows_requested_ || sun != shadow_sun_) {
     const double azimuth = std::atan2(double(sun.x), double(-sun.z)) * 180.0 / 3.14159265358979323846;
     const double elevation = std::asin(std::clamp(double(sun.y), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
@@ -139,11 +142,9 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     // The CPU map is not read; the depth pass runs below, once the frame's uniforms are bound.
   } else if (s.terrainShadows == TerrainShadows::Exact) {
     shadow_ms = updateShadows(s.sunDirection, s.waitForShadows);
-  } else if (shadows_shown_) {
-    const float one = 1.0f;
-    glClearTexImage(sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
-    shadows_shown_ = shadows_requested_ = shadows_transposed_ = false;
   }
+  // Off is the shader's choice (shadowParams.x = 2): the CPU map stays, so switching back shows it at once
+  // and relights from there without waiting.
   const float aspect = float(s.width_px) / float(std::max(1, s.height_px));
 
   FrameUniforms u{};
@@ -160,6 +161,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   u.terrainParams2 =
       glm::vec4(field_->maxHeight(), s.colorByLevel ? 1.0f : 0.0f, s.ambientOcclusion ? 1.0f : 0.0f,
                 shadows_transposed_ && !use_map ? 1.0f : 0.0f);
+  if (s.terrainShadows == TerrainShadows::Off) u.shadowParams.x = 2.0f;
   u.viewport =
       glm::vec4(float(s.width_px), float(s.height_px), 1.0f / float(s.width_px), 1.0f / float(s.height_px));
   if (use_map) {

@@ -81,6 +81,16 @@ TEST(ShadowGLTest, RidgeShadesTheValleyBehindItAtLowSun) {
   EXPECT_NEAR(north_lit / south_lit, 1.0, 0.1);     // flat ground both sides, same light without shadows
   EXPECT_NEAR(south_sunny / south_lit, 1.0, 0.03);  // the sunny side is untouched by shadowing
   EXPECT_LT(north_shadowed, 0.75 * north_lit);      // the valley behind the ridge is in its shadow
+  // Off again, then exact again the viewer's way (not waiting): off lights the valley without dropping the
+  // map, which is back in the very next frame for the unchanged sun.
+  const auto [north_off, south_off] = bands(TerrainShadows::Off);
+  EXPECT_NEAR(north_off / north_lit, 1.0, 0.02);
+  EXPECT_NEAR(south_off / south_lit, 1.0, 0.02);
+  fs.waitForShadows = false;
+  const auto [north_back, south_back] = bands(TerrainShadows::Exact);
+  fs.waitForShadows = true;
+  EXPECT_NEAR(north_back / north_shadowed, 1.0, 0.02);
+  EXPECT_NEAR(south_back / south_sunny, 1.0, 0.02);
 
   // The GPU's shadow map against the exact CPU sweep: the same bands, and nearly every pixel alike (they
   // differ within a few texels of the shadow's edge: PCF's and the soft sun's penumbrae are not the same).
