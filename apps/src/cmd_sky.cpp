@@ -1,12 +1,10 @@
 // `krajina sky`: the sky alone as an equirectangular panorama (usable as a skybox elsewhere), rendered by the
 // GPU passes of gl/sky.h headless: .png after exposure and the tone curve, .pfm in linear display units
 // (HDR).
-#include <algorithm>
-#include <cctype>
-#include <filesystem>
 
 #include <fmt/format.h>
 
+#include "krajina/core/file_io.h"
 #include "krajina/core/sun.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/sky.h"
@@ -30,9 +28,7 @@ void runSky(AppContext& app, const SkyCommandOptions& o) {
   // 32 M pixels (8192×4096) in RGBA32F are 512 MB on the GPU and as much again on the host.
   if (std::int64_t(w) * h > std::int64_t(8192) * 4096)
     throw UsageError(fmt::format("--size {}x{}: at most 8192x4096 pixels (33.5 M)", w, h));
-  std::string extension = std::filesystem::path(o.output).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string extension = lowerExtension(o.output);
   const bool pfm = extension == ".pfm", png = extension == ".png";
   if (!pfm && !png) throw UsageError(fmt::format("-o {}: expected a .png or .pfm file name", o.output));
   checkOutput(o.output);

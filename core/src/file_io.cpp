@@ -1,5 +1,7 @@
 #include "krajina/core/file_io.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +12,12 @@
 
 namespace krajina {
 namespace fs = std::filesystem;
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
 
 Status checkOutputPath(const std::string& path) {
   if (path.empty()) return Error{"(empty path): no output file name given"};

@@ -42,12 +42,6 @@ Result<FileInfo> statFile(const std::string& path) {
   return FileInfo{path, size};
 }
 
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
-
 namespace {
 
 Result<std::ifstream> openForReading(const FileInfo& file) {

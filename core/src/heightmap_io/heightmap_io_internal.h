@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "krajina/core/file_io.h"
 #include "krajina/core/heightmap_io.h"
 #include "krajina/core/result.h"
 
@@ -67,9 +68,6 @@ Error fileError(const std::string& path, const std::string& what);
 
 // Refuses missing files, directories and anything that is not a regular file, naming the file.
 Result<FileInfo> statFile(const std::string& path);
-
-// Lower-case extension with the dot (".png"), or "" when there is none.
-std::string lowerExtension(const std::string& path);
 
 // Reads up to prefix.size() bytes from the start; returns how many were read.
 Result<std::size_t> readPrefix(const FileInfo& file, std::span<std::uint8_t> prefix);

@@ -55,7 +55,7 @@ Result<Raster> decode(const FileInfo& file, const LoadOptions& options) {
   if (!head_size) return head_size.error();
   const bool png_signature = *head_size == head.size() &&
                              std::memcmp(head.data(), heightmap_io::png::kSignature.data(), head.size()) == 0;
-  const std::string ext = heightmap_io::lowerExtension(file.path);
+  const std::string ext = lowerExtension(file.path);
 
   switch (options.format) {
     case HeightmapFormat::Png:

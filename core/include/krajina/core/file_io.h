@@ -13,6 +13,9 @@
 
 namespace krajina {
 
+// The file name's extension in lower case, with the dot (".png"), or "" when there is none.
+std::string lowerExtension(const std::string& path);
+
 // Ok when `path` is missing (it will be created) or a regular file; an Error naming it otherwise.
 Status checkOutputPath(const std::string& path);
 
