@@ -72,10 +72,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   }
   std::vector<double> frame_ms, shadow_ms;
   frame_ms.reserve(std::size_t(o.frames));
-  const double azimuth0 =
-      std::atan2(double(fs.sunDirection.x), double(-fs.sunDirection.z)) * 180.0 / 3.14159265358979;
-  const double elevation0 =
-      std::asin(std::clamp(double(fs.sunDirection.y), -1.0, 1.0)) * 180.0 / 3.14159265358979;
+  const auto [azimuth0, elevation0] = anglesFromDirection(fs.sunDirection);
   fs.waitForShadows = o.sun_step_deg == 0.0;
   DrawList list;
   // One warm-up frame (shader compilation on first use is not part of the flight).

@@ -253,9 +253,9 @@ void runView(AppContext& app, const ViewOptions& o) {
   fly.ambient_occlusion = !o.lighting.no_ao;
   fly.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
   const glm::vec3 sun0 = resolveSunDirection(app, o.camera);
-  fly.sun_azimuth_deg =
-      float(std::fmod(std::atan2(sun0.x, -sun0.z) * 180.0 / 3.14159265358979 + 360.0, 360.0));
-  fly.sun_elevation_deg = float(std::asin(sun0.y) * 180.0 / 3.14159265358979);
+  const SunAngles angles0 = anglesFromDirection(sun0);
+  fly.sun_azimuth_deg = float(angles0.azimuth_deg);
+  fly.sun_elevation_deg = float(angles0.elevation_deg);
   Scene scene("default", SceneTime(app.settings.time.start_hour, app.settings.time.speed));
   DayCycle day_cycle;
   day_cycle.speed = float(app.settings.time.speed);

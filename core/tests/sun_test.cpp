@@ -338,6 +338,19 @@ TEST(ThesisSunTest, ColourWrapsFromLastEntryToMidnight) {
   EXPECT_FLOAT_EQ(thesisSunColor(-1.0 * kHour_s, colors).x, 5.5f);  // −1 h is 23:00
 }
 
+// anglesFromDirection inverts directionFromAngles, azimuth in [0, 360).
+TEST(SunStateTest, AnglesFromDirectionInvertsDirectionFromAngles) {
+  for (double az = 0.0; az < 360.0; az += 7.5)
+    for (double el : {-60.0, -5.0, 0.0, 12.0, 45.0, 89.0}) {
+      const SunAngles a = anglesFromDirection(glm::dvec3(directionFromAngles(az, el)));
+      EXPECT_NEAR(a.azimuth_deg, az, 1e-4) << az << ", " << el;
+      EXPECT_NEAR(a.elevation_deg, el, 1e-4) << az << ", " << el;
+    }
+  const SunAngles nw = anglesFromDirection({-1.0, 0.0, -1.0});  // atan2 gives −45°: wrapped to 315°
+  EXPECT_NEAR(nw.azimuth_deg, 315.0, 1e-9);
+  EXPECT_NEAR(anglesFromDirection({0.0, 1.0, 0.0}).elevation_deg, 90.0, 1e-9);
+}
+
 TEST(ThesisSunTest, DirectionIsQuantisedToWholeMinutes) {
   const double noon = 12.0 * kHour_s;
   const SunState a = thesisSun(noon);

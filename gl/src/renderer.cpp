@@ -13,6 +13,7 @@
 #include "frame_uniforms.h"
 #include "krajina/core/shadow_height.h"
 #include "krajina/core/sky_visibility.h"
+#include "krajina/core/sun.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/pipeline.h"
 #include "krajina/gl/shaders.h"
@@ -108,9 +109,8 @@ double Renderer::updateShadows(const glm::vec3& sun, bool wait) {
     relighter_ = std::make_unique<SunRelighter>(*field_, relight);
   }
   if (!shadows_requested_ || sun != shadow_sun_) {
-    const double azimuth = std::atan2(double(sun.x), double(-sun.z)) * 180.0 / 3.14159265358979323846;
-    const double elevation = std::asin(std::clamp(double(sun.y), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
-    relighter_->request(azimuth, elevation);
+    const SunAngles angles = anglesFromDirection(sun);
+    relighter_->request(angles.azimuth_deg, angles.elevation_deg);
     shadow_sun_ = sun;
     shadows_requested_ = true;
   }

@@ -27,6 +27,15 @@ double wrapDay(double time_of_day_s) {
 
 }  // namespace
 
+SunAngles anglesFromDirection(const glm::dvec3& d) {
+  SunAngles a;
+  a.elevation_deg = std::asin(std::clamp(d.y, -1.0, 1.0)) * (180.0 / kPi);
+  double azimuth_deg = std::atan2(d.x, -d.z) * (180.0 / kPi);  // north −z, east +x
+  if (azimuth_deg < 0.0) azimuth_deg += 360.0;
+  a.azimuth_deg = azimuth_deg >= 360.0 ? 0.0 : azimuth_deg;
+  return a;
+}
+
 glm::vec3 directionFromAngles(double azimuth_deg, double elevation_deg) {
   const double azimuth = azimuth_deg * (kPi / 180.0);
   const double elevation = elevation_deg * (kPi / 180.0);
@@ -75,10 +84,9 @@ SunState thesisSun(double time_of_day_s, const ThesisSunParams& params) {
   SunState state;
   state.direction = glm::vec3(float(x), float(y), float(z));
   state.color = thesisSunColor(time_of_day_s, params.colors);
-  state.elevation_deg = std::asin(std::clamp(y, -1.0, 1.0)) * (180.0 / kPi);
-  double azimuth_deg = std::atan2(x, -z) * (180.0 / kPi);
-  if (azimuth_deg < 0.0) azimuth_deg += 360.0;
-  state.azimuth_deg = azimuth_deg >= 360.0 ? 0.0 : azimuth_deg;
+  const SunAngles angles = anglesFromDirection({x, y, z});
+  state.elevation_deg = angles.elevation_deg;
+  state.azimuth_deg = angles.azimuth_deg;
   return state;
 }
 

@@ -74,6 +74,12 @@ struct SunState {
 // Unit vector for an azimuth (from north, eastward) and elevation: azimuth 90°, elevation 0° → +x (east);
 // azimuth 180° → +z (south); elevation 90° → +y.
 glm::vec3 directionFromAngles(double azimuth_deg, double elevation_deg);
+// The inverse for a unit direction: azimuth in [0, 360) (0 straight up or down), elevation in [−90, 90].
+struct SunAngles {
+  double azimuth_deg = 0.0;
+  double elevation_deg = 0.0;
+};
+SunAngles anglesFromDirection(const glm::dvec3& direction);
 SunState sunStateFromAngles(double azimuth_deg, double elevation_deg, glm::vec3 color = glm::vec3(1.0f));
 
 // ---------------------------------------------------------------------------------------------------------
