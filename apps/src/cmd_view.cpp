@@ -33,10 +33,6 @@
 namespace krajina::app {
 namespace {
 
-// The panel's shadow choices, in the combo's order.
-constexpr std::array kShadowChoices{gl::TerrainShadows::Exact, gl::TerrainShadows::Map,
-                                    gl::TerrainShadows::Off};
-
 struct ViewOptions {
   TerrainOptions terrain;
   CameraOptions camera;
@@ -110,7 +106,7 @@ struct FlyState {
   bool freeze_lod = false;  // keep the last selection while flying around it
   bool color_by_level = false;
   bool ambient_occlusion = true;
-  int shadows = 0;  // index into kShadowChoices (the panel's combo)
+  int shadows = 0;  // gl::TerrainShadows, the panel's combo index
   float sun_azimuth_deg = 135, sun_elevation_deg = 35;
 };
 
@@ -244,12 +240,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   const Camera start = resolveCamera(app, o.camera, *terrain.field);
   Camera cam = start;
   FlyState fly;
-  {
-    gl::FrameSettings initial;
-    applyLighting(o.lighting, initial);
-    fly.shadows = int(std::find(kShadowChoices.begin(), kShadowChoices.end(), initial.terrainShadows) -
-                      kShadowChoices.begin());
-  }
+  fly.shadows = int(terrainShadows(o.lighting));
   fly.ambient_occlusion = !o.lighting.no_ao;
   fly.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
   const glm::vec3 sun0 = resolveSunDirection(app, o.camera);
@@ -332,7 +323,7 @@ void runView(AppContext& app, const ViewOptions& o) {
     fs.sky = sky;
     fs.wireframe = fly.wireframe;
     fs.colorByLevel = fly.color_by_level;
-    fs.terrainShadows = kShadowChoices[std::size_t(fly.shadows)];
+    fs.terrainShadows = gl::TerrainShadows(fly.shadows);
     fs.waitForShadows = false;  // relight off the render thread: a moving sun never stalls a frame
     fs.ambientOcclusion = fly.ambient_occlusion;
     const auto t_select = std::chrono::steady_clock::now();

@@ -1,5 +1,8 @@
 #include "sky_options.h"
 
+#include <algorithm>
+#include <array>
+#include <cassert>
 #include <span>
 #include <vector>
 
@@ -9,6 +12,9 @@ namespace {
 CLI::Validator oneOf(std::span<const std::string_view> names) {
   return CLI::IsMember(std::vector<std::string>(names.begin(), names.end()));
 }
+
+// --shadows, in gl::TerrainShadows's order.
+constexpr std::array<std::string_view, 3> kTerrainShadowNames{"exact", "map", "off"};
 
 }  // namespace
 
@@ -45,15 +51,19 @@ gl::SkySettings resolveSky(const AppContext& app, const SkyOptions& opt) {
 void addLightingOptions(CLI::App& cmd, LightingOptions& opt) {
   cmd.add_option("--shadows", opt.shadows,
                  "Terrain shadows: exact (CPU running-maximum sweep, soft), map (GPU shadow map), off")
-      ->check(CLI::IsMember({"exact", "map", "off"}))
-      ->default_val("exact");
+      ->check(oneOf(kTerrainShadowNames))
+      ->default_val(std::string(kTerrainShadowNames[0]));
   cmd.add_flag("--no-ao", opt.no_ao, "No ambient occlusion (sky visibility) on the sky light");
 }
 
+gl::TerrainShadows terrainShadows(const LightingOptions& opt) {
+  const auto named = std::find(kTerrainShadowNames.begin(), kTerrainShadowNames.end(), opt.shadows);
+  assert(named != kTerrainShadowNames.end());  // the option's check
+  return gl::TerrainShadows(named - kTerrainShadowNames.begin());
+}
+
 void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs) {
-  fs.terrainShadows = opt.shadows == "map"   ? gl::TerrainShadows::Map
-                      : opt.shadows == "off" ? gl::TerrainShadows::Off
-                                             : gl::TerrainShadows::Exact;
+  fs.terrainShadows = terrainShadows(opt);
   fs.ambientOcclusion = !opt.no_ao;
 }
 

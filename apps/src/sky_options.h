@@ -26,6 +26,7 @@ struct LightingOptions {
   bool no_ao = false;
 };
 void addLightingOptions(CLI::App& cmd, LightingOptions& opt);
+gl::TerrainShadows terrainShadows(const LightingOptions& opt);
 void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs);
 
 // The renderer's construction options from the settings (the skydome's detail and rings).

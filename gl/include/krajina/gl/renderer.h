@@ -23,7 +23,7 @@
 
 namespace krajina::gl {
 
-// The shadows the terrain casts on itself.
+// The shadows the terrain casts on itself. The order is the CLI's and the viewer's (exact, map, off).
 enum class TerrainShadows {
   Exact,  // the CPU's exact sweep (core/shadow_height.h), soft from the sun's disc, relit off the render
           // thread
