@@ -89,10 +89,10 @@ void SunRelighter::run() {
     pending_.reset();
     busy_ = true;
     // With three buffers one is always free: at most one is the front and one published.
-    back_ = 0;
-    while (back_ == front_ || back_ == ready_) ++back_;
-    assert(back_ < kBuffers);
-    const std::span<float> back = buffers_[back_];
+    int back_index = 0;
+    while (back_index == front_ || back_index == ready_) ++back_index;
+    assert(back_index < kBuffers);
+    const std::span<float> back = buffers_[back_index];
     lock.unlock();
 
     SunShadowParams p = params_;
@@ -108,11 +108,10 @@ void SunRelighter::run() {
 
     lock.lock();
     if (st.ok()) {
-      transposed_[back_] = transpose;
-      ready_ = back_;  // a published map never polled is dropped: its buffer is free again
+      transposed_[back_index] = transpose;
+      ready_ = back_index;  // a published map never polled is dropped: its buffer is free again
       readyRequest_ = r;
     }
-    back_ = kNone;
     status_ = std::move(st);
     busy_ = false;
     idle_.notify_all();

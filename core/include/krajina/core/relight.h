@@ -104,12 +104,12 @@ class SunRelighter {
   std::condition_variable wake_;  // the worker: a request or stop
   std::condition_variable idle_;  // waitIdle(): a computation finished
   // Guarded by mutex_. A buffer is at any time the render thread's (front_), published (ready_), being
-  // written by the worker (back_) or free.
+  // written by the worker (the one run() picks) or free.
   std::optional<Request> pending_;
   std::uint64_t requests_ = 0;
   bool busy_ = false;
   bool stop_ = false;
-  int front_ = kNone, ready_ = kNone, back_ = kNone;
+  int front_ = kNone, ready_ = kNone;
   Request readyRequest_;
   Status status_ = Ok{};
 

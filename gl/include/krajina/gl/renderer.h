@@ -67,7 +67,8 @@ struct RendererOptions {
   int skyRings = 16;
   AtmosphereParams atmosphere;
   // Bake the terrain's sky visibility (core/sky_visibility.h: 16 horizon sweeps up to 2049² samples, 8
-  // beyond) once at creation; the ambient light is multiplied by it. ~0.15 s at 1025² on 2 cores.
+  // beyond) once at creation; the ambient light is multiplied by it. 103–123 ms at 1025² on 2 cores (`krajina
+  // bench bake`).
   bool ambientOcclusion = true;
 };
 
