@@ -238,10 +238,9 @@ void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitud
                           st.aerialPerspective ? 1.0f : 0.0f, aerial_depth_km_);
   glNamedBufferSubData(sky_ubo_.id(), 0, sizeof(u), &u);
   // What the cube map depends on: these uniforms (the model, its colours, the sun) and the sky-view LUT.
-  std::vector<unsigned char> key(sizeof(u) + sizeof(sky_view_version_));
-  std::memcpy(key.data(), &u, sizeof(u));
-  std::memcpy(key.data() + sizeof(u), &sky_view_version_, sizeof(sky_view_version_));
-  sky_key_ = std::move(key);
+  static_assert(sizeof(u) + sizeof(sky_view_version_) == kSkyKeyBytes);
+  std::memcpy(sky_key_.data(), &u, sizeof(u));
+  std::memcpy(sky_key_.data() + sizeof(u), &sky_view_version_, sizeof(sky_view_version_));
 }
 
 float Sky::lutAltitudeKm(double altitude_m) const {
@@ -275,9 +274,10 @@ void Sky::update(const SkySettings& st, const SkyFrame& f) {
   glBindTextureUnit(KRAJINA_TEX_SKY_IRRADIANCE, irradiance_.id());
   // Only when the sky changed. (On llvmpipe a re-render costs ~0.2–0.3 s in a frame that also draws the
   // terrain, though 2 ms alone — see the README's sky measurements; `auto` never picks this tier there.)
-  if (tier_ == SkyTier::Cubemap && sky_key_ != cube_key_) {
+  if (tier_ == SkyTier::Cubemap && (!cube_valid_ || sky_key_ != cube_key_)) {
     renderCubemap();
     cube_key_ = sky_key_;
+    cube_valid_ = true;
   }
   glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
   glBindTextureUnit(KRAJINA_TEX_MULTI_SCATTERING, multi_scattering_.id());

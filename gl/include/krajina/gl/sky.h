@@ -18,6 +18,8 @@
 // The cubemap tier's 6×128² RGBA16F cube map is rendered from the model (98 304 texels) when the sky changed.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
@@ -123,8 +125,11 @@ class Sky {
   VertexArray dome_vao_, box_vao_, empty_vao_;
   GLsizei dome_index_count_ = 0, box_index_count_ = 0;
   Texture sky_cube_;  // SkyTier::Cubemap: 6 × kCubeSize² RGBA16F, re-rendered when the sky changed
-  // The sky uniforms and sky-view version of this update (sky_key_) and of the cube map (cube_key_).
-  std::vector<unsigned char> sky_key_, cube_key_;
+  // The sky uniforms (10 vec4) and sky-view version of this update (sky_key_) and of the cube map
+  // (cube_key_, once cube_valid_).
+  static constexpr std::size_t kSkyKeyBytes = 10 * 16 + sizeof(unsigned);
+  std::array<unsigned char, kSkyKeyBytes> sky_key_{}, cube_key_{};
+  bool cube_valid_ = false;
   unsigned sky_view_version_ = 0;
   Framebuffer cube_fbo_;
   void renderCubemap();
