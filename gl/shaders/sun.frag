@@ -22,8 +22,7 @@ void main() {
     float limb = 1.0 - 0.6 * (1.0 - sqrt(1.0 - q * q));
     s = vec4(vec3(limb * coverage), coverage);
   }
-  // Fade out as the light goes (dusk), so the disc never shows darker than the sky around it.
-  s *= clamp(dot(light, vec3(0.2126, 0.7152, 0.0722)) * 2.0, 0.0, 1.0);
+  s *= sunFade(light);
   if (s.a <= 0.0) discard;
   // Premultiplied: the display transform of the sun's light, weighted by the sprite's colour.
   out_color = vec4(toDisplay(light * s.rgb / max(s.a, 1e-4), gl_FragCoord.xy) * s.a, s.a);

@@ -1,6 +1,7 @@
 #version 450 core
 // Emissive, limb-darkened by the angle between the normal and the viewer (Eddington's law, u = 0.6, as the
-// sprite); the far side is discarded, faded out as the light goes as the quad and disc are.
+// sprite); the far side is discarded. Faded out as the light goes, as the quad and disc are (premultiplied,
+// drawn blended).
 #include "frame.glsl"
 #include "sky_common.glsl"
 
@@ -12,8 +13,8 @@ void main() {
   float mu = dot(normalize(v_normal), normalize(v_to_viewer));
   if (mu <= 0.0) discard;
   vec3 light = sky.sunColor.rgb * sky.sunColor.w;
-  float fade = clamp(dot(light, vec3(0.2126, 0.7152, 0.0722)) * 2.0, 0.0, 1.0);
+  float fade = sunFade(light);
   if (fade <= 0.0) discard;
   float limb = 1.0 - 0.6 * (1.0 - mu);
-  out_color = vec4(toDisplay(light * limb, gl_FragCoord.xy), 1.0);
+  out_color = vec4(toDisplay(light * limb, gl_FragCoord.xy) * fade, fade);
 }

@@ -327,9 +327,7 @@ void Sky::draw() {
     state.blend = true;
     applyPipeline(state);
     if (sun_shape_ == SunShape::Sphere) {
-      // The skydome's mesh and its mirror make the sphere (opaque: no blending).
-      state.blend = false;
-      applyPipeline(state);
+      // The skydome's mesh and its mirror make the sphere.
       glUseProgram(sun_sphere_program_.id());
       glBindVertexArray(dome_vao_.id());
       glDrawElementsInstanced(GL_TRIANGLES, dome_index_count_, GL_UNSIGNED_INT, nullptr, 2);

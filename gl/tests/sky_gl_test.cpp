@@ -404,6 +404,14 @@ TEST(SkyGLTest, SunIsDrawnAlongTheLightDirection) {
   EXPECT_LT(none, 720);
   EXPECT_LT(none, quad - 60);
   EXPECT_NEAR(corner, corner_none, 6);  // far from the sun the sky is unchanged
+  // A dim sun (dusk's light, the gradient sky's fixed exposure): the sphere fades with the light as the disc
+  // does, instead of staying an opaque dark disc (it was: centre 300 against the disc's 539, of 765).
+  fs.sky.model = SkyModel::Gradient;
+  fs.sunColor = glm::vec3(0.002f);
+  int dim_disc = 0, dim_sphere = 0;
+  centre_and_corner(SunShape::Disc, dim_disc, corner);
+  centre_and_corner(SunShape::Sphere, dim_sphere, corner);
+  EXPECT_NEAR(dim_sphere, dim_disc, 12);
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
