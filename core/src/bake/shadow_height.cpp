@@ -309,29 +309,40 @@ inline int stepAt(int q, int j, std::ptrdiff_t ss) {
   return ss > 0 ? q + j : q + 7 - j;
 }
 
-// tile(q, r) = map(q, r) over the whole tile. A tile at least 8 rows high ends on a block that overlaps the
-// one before it rather than on single rows (the overlap is copied twice, to the same values).
+// dst[j · dstride + i] = src[i · sstride + j] for i, j < 8: one 8×8 block, transposed.
+inline __attribute__((always_inline)) void transposeBlock(const float* __restrict src, std::ptrdiff_t sstride,
+                                                          float* __restrict dst, std::ptrdiff_t dstride) {
+  V8 a[8];
+  for (int i = 0; i < 8; ++i) std::memcpy(&a[i], src + i * sstride, sizeof(V8));
+  transpose8(a);
+  for (int j = 0; j < 8; ++j) std::memcpy(dst + j * dstride, &a[j], sizeof(V8));
+}
+
+// tile(q, r) = map(q, r) over the whole tile. Steps are one element apart (ss = ±1): column c of the tile in
+// ascending addresses is step q_lo + c·ss, at map + c in each row and at tile + c·(±pitch). The last block of
+// a run of rows or columns overlaps the one before it rather than being partial (the overlap is copied twice,
+// to the same values).
 KRAJINA_VECTOR_CLONES void gatherTile(const float* __restrict map, std::ptrdiff_t origin, std::ptrdiff_t ss,
                                       std::ptrdiff_t cs, const Tile& t, float* __restrict tile) {
-  const int rows = t.rMax - t.rMin + 1;
-  if (rows < 8) {
-    for (int r = t.rMin; r <= t.rMax; ++r)
-      for (int q = t.q0; q < t.q1; ++q) tile[t.at(q, r)] = map[origin + q * ss + std::ptrdiff_t(r) * cs];
+  assert(ss == 1 || ss == -1);
+  const int q_lo = ss > 0 ? t.q0 : t.q1 - 1;  // the step at the lowest address
+  const float* const src = map + origin + std::ptrdiff_t(q_lo) * ss + std::ptrdiff_t(t.rMin) * cs;
+  float* const dst = tile + std::ptrdiff_t(q_lo - t.q0) * t.pitch;
+  const std::ptrdiff_t stride = ss > 0 ? t.pitch : -std::ptrdiff_t(t.pitch);
+  const int cols = t.q1 - t.q0, rows = t.rMax - t.rMin + 1;
+  if (rows < 8 || cols < 8) {
+    for (int i = 0; i < rows; ++i)
+      for (int c = 0; c < cols; ++c) dst[c * stride + i] = src[i * cs + c];
     return;
   }
-  for (int rb = t.rMin;; rb += 8) {
-    const int r = std::min(rb, t.rMax - 7);
-    int q = t.q0;
-    for (; q + 8 <= t.q1; q += 8) {
-      V8 a[8];
-      const float* src = map + origin + std::ptrdiff_t(firstStep(q, ss)) * ss + std::ptrdiff_t(r) * cs;
-      for (int i = 0; i < 8; ++i) std::memcpy(&a[i], src + std::ptrdiff_t(i) * cs, sizeof(V8));
-      transpose8(a);  // a[j]: rows r..r + 7 at the j-th address
-      for (int j = 0; j < 8; ++j) std::memcpy(tile + t.at(stepAt(q, j, ss), r), &a[j], sizeof(V8));
+  for (int i0 = 0;; i0 += 8) {
+    const int i = std::min(i0, rows - 8);
+    for (int c0 = 0;; c0 += 8) {
+      const int c = std::min(c0, cols - 8);
+      transposeBlock(src + i * cs + c, cs, dst + c * stride + i, stride);
+      if (c == cols - 8) break;
     }
-    for (; q < t.q1; ++q)
-      for (int i = 0; i < 8; ++i) tile[t.at(q, r + i)] = map[origin + q * ss + std::ptrdiff_t(r + i) * cs];
-    if (r == t.rMax - 7) break;
+    if (i == rows - 8) break;
   }
 }
 
