@@ -174,6 +174,16 @@ inline void shiftAt(double slope, int q, int& n, float& f) {
   f = float(tq - fl);
 }
 
+// shiftAt for every step of a sweep, computed once and shared by its bands; the transposed sweep also reads
+// the next tile's ahead of time.
+struct Shifts {
+  std::vector<int> whole;
+  std::vector<float> frac;
+  explicit Shifts(const Sweep& s) : whole(std::size_t(s.steps)), frac(std::size_t(s.steps)) {
+    for (int q = 0; q < s.steps; ++q) shiftAt(s.slope, q, whole[std::size_t(q)], frac[std::size_t(q)]);
+  }
+};
+
 // One step q of a band, with nq, f = shiftAt(slope, q). Cross coordinate r is at index r − base of hq (the
 // samples), shadow and visibility (the band's texels); hq must hold every r in [max(0, r0), min(R − 1, r0 +
 // slots)], r0 = kbBegin − 1 + ⌊t·q⌋.
@@ -240,7 +250,7 @@ KRAJINA_VECTOR_CLONES void bandStep(Band<Limbs<kHard, kSoft>::kCount>& band, int
 // A band whose cross coordinate is contiguous in memory (z-dominant light: r is the column): straight from
 // the heightfield's rows to the outputs' rows.
 template <bool kHard, bool kSoft>
-void sweepContiguous(const Sweep& s, const float* heights, const Outputs& out,
+void sweepContiguous(const Sweep& s, const Shifts& shifts, const float* heights, const Outputs& out,
                      Band<Limbs<kHard, kSoft>::kCount>& band) {
   // The band's part of each row: its lines' samples and texels lie within [kbBegin − 1 + ⌊t·q⌋, + slots].
   const int reach = band.slots + 2;
@@ -249,9 +259,7 @@ void sweepContiguous(const Sweep& s, const float* heights, const Outputs& out,
     // The next step's row segments: the hardware prefetcher stops at every 4 KB page, and a 4097-sample row
     // is four pages.
     if (q + 1 < s.steps) {
-      int n;
-      float f;
-      shiftAt(s.slope, q + 1, n, f);
+      const int n = shifts.whole[std::size_t(q + 1)];
       const int lo = std::clamp(band.kbBegin - 1 + n, 0, s.cross - 1);
       const int hi = std::clamp(band.kbBegin - 1 + n + reach, 0, s.cross - 1);
       const std::ptrdiff_t next = step_off + s.stepStride;
@@ -261,11 +269,8 @@ void sweepContiguous(const Sweep& s, const float* heights, const Outputs& out,
         if constexpr (kSoft) __builtin_prefetch(out.visibility + next + r, 1, 3);
       }
     }
-    int nq;
-    float f;
-    shiftAt(s.slope, q, nq, f);
-    bandStep<kHard, kSoft>(band, s.cross, s.slope, nq, f, heights + step_off,
-                           kHard ? out.shadowHeight + step_off : nullptr,
+    bandStep<kHard, kSoft>(band, s.cross, s.slope, shifts.whole[std::size_t(q)], shifts.frac[std::size_t(q)],
+                           heights + step_off, kHard ? out.shadowHeight + step_off : nullptr,
                            kSoft ? out.visibility + step_off : nullptr, 0);
   }
 }
@@ -391,26 +396,31 @@ KRAJINA_VECTOR_CLONES void scatterTile(const float* __restrict tile, const Tile&
   }
 }
 
+// The tile of a band's steps [q0, q1): every row that one of its lines samples there (rMin > rMax when the
+// band is off the grid in these columns).
+template <int K>
+Tile bandTile(const Band<K>& band, const Shifts& shifts, int R, int q0, int q1) {
+  const int n0 = shifts.whole[std::size_t(q0)], n1 = shifts.whole[std::size_t(q1 - 1)];
+  Tile t{q0, q1, std::max(0, band.kbBegin - 1 + std::min(n0, n1)),
+         std::min(R - 1, band.kbBegin - 1 + std::max(n0, n1) + band.slots), 0};
+  t.pitch = t.rMax - t.rMin + 1;
+  return t;
+}
+
 // A band whose cross coordinate is the row (x-dominant light): a step reads one sample from each of the
 // band's rows, so the band works on tiles of kTileSteps columns copied into column-major scratch (8×8
 // transposes), runs the same vector loops on them, and copies its texels back.
 template <bool kHard, bool kSoft>
-void sweepTransposed(const Sweep& s, const float* heights, const Outputs& out,
+void sweepTransposed(const Sweep& s, const Shifts& shifts, const float* heights, const Outputs& out,
                      Band<Limbs<kHard, kSoft>::kCount>& band) {
   constexpr int kTileSteps = 32;
   const int R = s.cross;
   const std::ptrdiff_t ss = s.stepStride, cs = s.crossStride;
   std::vector<float> tile_h, tile_s, tile_v;
-  int shift[kTileSteps];
-  float frac[kTileSteps];
   for (int q0 = 0; q0 < s.steps; q0 += kTileSteps) {
     const int q1 = std::min(s.steps, q0 + kTileSteps);
-    for (int q = q0; q < q1; ++q) shiftAt(s.slope, q, shift[q - q0], frac[q - q0]);
-    const int n_min = std::min(shift[0], shift[q1 - 1 - q0]), n_max = std::max(shift[0], shift[q1 - 1 - q0]);
-    Tile t{q0, q1, std::max(0, band.kbBegin - 1 + n_min),
-           std::min(R - 1, band.kbBegin - 1 + n_max + band.slots), 0};
+    const Tile t = bandTile(band, shifts, R, q0, q1);
     if (t.rMin > t.rMax) continue;  // the whole band is off the grid in these columns
-    t.pitch = t.rMax - t.rMin + 1;
     const std::size_t size = std::size_t(t.pitch) * std::size_t(q1 - q0);
     tile_h.resize(size);
     if (kHard) tile_s.resize(size);
@@ -418,21 +428,25 @@ void sweepTransposed(const Sweep& s, const float* heights, const Outputs& out,
     gatherTile(heights, s.origin, ss, cs, t, tile_h.data());
     // The next tile's rows, into L2: a row is visited 128 bytes at a time, too little for the hardware
     // prefetcher to see a stream, and this tile's work hides the latency. Spread over the tile's steps, a few
-    // rows each, so as not to flood the miss queues. (Not into L1: at widths of 2^n + 1 one column of every
-    // row falls into the same few L1 sets.)
-    const bool prefetch = q1 + kTileSteps <= s.steps;
-    const int rows_per_step = (t.pitch + 2) / kTileSteps + 2;  // the next tile may reach a row or two further
+    // rows each, so as not to flood the miss queues; exactly the rows the next tile gathers (a looser range
+    // cost 8–11 % at 4097²). (Not into L1: at widths of 2^n + 1 one column of every row falls into the same
+    // few L1 sets.)
+    const Tile next = q1 < s.steps ? bandTile(band, shifts, R, q1, std::min(s.steps, q1 + kTileSteps))
+                                   : Tile{q1, q1, 0, -1, 0};
+    const int next_cols = next.q1 - next.q0;
+    const int rows_per_step = std::max(0, (next.pitch + kTileSteps - 1) / kTileSteps);
+    const int* shift = shifts.whole.data() + q0;  // of step q at [q − q0]
+    const float* frac = shifts.frac.data() + q0;
     for (int q = q0; q < q1; ++q) {
-      if (prefetch) {
-        const int r_begin = t.rMin + (q - q0) * rows_per_step;
-        const int r_end = std::min(R - 1, r_begin + rows_per_step - 1);
-        for (int r = r_begin; r <= r_end; ++r)
-          for (const int qn : {q1, q1 + kTileSteps / 2, q1 + kTileSteps - 1}) {  // 128 bytes span 3 lines
-            const std::ptrdiff_t e = s.origin + std::ptrdiff_t(qn) * ss + std::ptrdiff_t(r) * cs;
-            __builtin_prefetch(heights + e, 0, 2);
-            if constexpr (kHard) __builtin_prefetch(out.shadowHeight + e, 1, 2);
-            if constexpr (kSoft) __builtin_prefetch(out.visibility + e, 1, 2);
-          }
+      const int r_begin = next.rMin + (q - q0) * rows_per_step;
+      const int r_end = std::min(next.rMax, r_begin + rows_per_step - 1);
+      for (int r = r_begin; r <= r_end; ++r) {
+        const std::ptrdiff_t e = s.origin + std::ptrdiff_t(next.q0) * ss + std::ptrdiff_t(r) * cs;
+        for (const int k : {0, std::min(16, next_cols - 1), next_cols - 1}) {  // 128 bytes span 3 lines
+          __builtin_prefetch(heights + e + k * ss, 0, 2);
+          if constexpr (kHard) __builtin_prefetch(out.shadowHeight + e + k * ss, 1, 2);
+          if constexpr (kSoft) __builtin_prefetch(out.visibility + e + k * ss, 1, 2);
+        }
       }
       const std::size_t col = t.at(q, t.rMin);
       bandStep<kHard, kSoft>(band, R, s.slope, shift[q - q0], frac[q - q0], tile_h.data() + col,
@@ -448,9 +462,8 @@ void sweepTransposed(const Sweep& s, const float* heights, const Outputs& out,
 
 template <bool kHard, bool kSoft>
 void runSweep(const Heightfield& field, const Sweep& s, const float* drops, int threads, const Outputs& out) {
-  int n_end;
-  float f_end;
-  shiftAt(s.slope, s.steps - 1, n_end, f_end);  // ⌊t·q⌋ is monotonic: its extremes are at the ends
+  const Shifts shifts(s);
+  const int n_end = shifts.whole.back();  // ⌊t·q⌋ is monotonic: its extremes are at the ends
   const int nq_min = std::min(0, n_end);
   const int nq_max = std::max(0, n_end);
   const int kb_first = -nq_max;
@@ -470,9 +483,9 @@ void runSweep(const Heightfield& field, const Sweep& s, const float* drops, int 
     const int begin = kb_first + b * band_lines;
     Band<Limbs<kHard, kSoft>::kCount> band(begin, std::min(kb_first + kb_count, begin + band_lines), drops);
     if (contiguous)
-      sweepContiguous<kHard, kSoft>(s, heights, out, band);
+      sweepContiguous<kHard, kSoft>(s, shifts, heights, out, band);
     else
-      sweepTransposed<kHard, kSoft>(s, heights, out, band);
+      sweepTransposed<kHard, kSoft>(s, shifts, heights, out, band);
   });
 }
 
