@@ -80,6 +80,3 @@ vec3 toDisplay(vec3 linear, vec2 frag_coord) {
   return srgb + (noise - 0.5) / 255.0;
 }
 
-// The drawn sun's opacity: it fades out as its light goes (dusk), so it never shows darker than the sky
-// around it.
-float sunFade(vec3 light) { return clamp(dot(light, vec3(0.2126, 0.7152, 0.0722)) * 2.0, 0.0, 1.0); }

@@ -1,6 +1,6 @@
 #version 450 core
-// The sun's quad: the procedural sprite of core/sky.h (premultiplied alpha, blended over the sky), or an
-// analytic limb-darkened disc of the same size, antialiased over one pixel. Brightness from the sun's colour.
+// The sun's quad: the procedural sprite of core/sky.h (premultiplied alpha, added to the sky), or an analytic
+// limb-darkened disc of the same size, antialiased over one pixel. Brightness from the sun's colour.
 #include "frame.glsl"
 #include "sky_common.glsl"
 
@@ -22,7 +22,6 @@ void main() {
     float limb = 1.0 - 0.6 * (1.0 - sqrt(1.0 - q * q));
     s = vec4(vec3(limb * coverage), coverage);
   }
-  s *= sunFade(light);
   if (s.a <= 0.0) discard;
   // Premultiplied: the display transform of the sun's light, weighted by the sprite's colour.
   out_color = vec4(toDisplay(light * s.rgb / max(s.a, 1e-4), gl_FragCoord.xy) * s.a, s.a);

@@ -1,7 +1,6 @@
 #version 450 core
 // Emissive, limb-darkened by the angle between the normal and the viewer (Eddington's law, u = 0.6, as the
-// sprite); the far side is discarded. Faded out as the light goes, as the quad and disc are (premultiplied,
-// drawn blended).
+// sprite); the far side is discarded. Added to the sky, as the quad and disc are.
 #include "frame.glsl"
 #include "sky_common.glsl"
 
@@ -13,8 +12,6 @@ void main() {
   float mu = dot(normalize(v_normal), normalize(v_to_viewer));
   if (mu <= 0.0) discard;
   vec3 light = sky.sunColor.rgb * sky.sunColor.w;
-  float fade = sunFade(light);
-  if (fade <= 0.0) discard;
   float limb = 1.0 - 0.6 * (1.0 - mu);
-  out_color = vec4(toDisplay(light * limb, gl_FragCoord.xy) * fade, fade);
+  out_color = vec4(toDisplay(light * limb, gl_FragCoord.xy), 1.0);
 }

@@ -16,11 +16,14 @@ void applyPipeline(const PipelineState& s) {
     glDisable(GL_CULL_FACE);
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
-  if (s.blend) {
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  } else {
-    glDisable(GL_BLEND);
+  switch (s.blend) {
+    case Blend::Off:
+      glDisable(GL_BLEND);
+      break;
+    case Blend::Add:
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_ONE, GL_ONE);
+      break;
   }
   glPolygonMode(GL_FRONT_AND_BACK, s.wireframe ? GL_LINE : GL_FILL);
 }

@@ -321,10 +321,11 @@ void Sky::draw() {
     glBindVertexArray(dome_vao_.id());
     glDrawElementsInstanced(GL_TRIANGLES, dome_index_count_, GL_UNSIGNED_INT, nullptr, 2);
   }
-  // Sun shape "none" keeps only the sky's own glow; a set sun (no light left) is not drawn, as its sprite
-  // would cover the sky with a dark disc.
+  // Sun shape "none" keeps only the sky's own glow. The sun's light adds to the sky's along the same rays
+  // (radiances add), so however dim it is at dusk it never darkens the sky behind it; a set sun (no light
+  // left) would add nothing and is not drawn.
   if (sun_shape_ != SunShape::None && rec709Luminance(light_.sunColor) > 1e-4f) {
-    state.blend = true;
+    state.blend = Blend::Add;
     applyPipeline(state);
     if (sun_shape_ == SunShape::Sphere) {
       // The skydome's mesh and its mirror make the sphere.

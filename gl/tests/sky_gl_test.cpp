@@ -404,14 +404,21 @@ TEST(SkyGLTest, SunIsDrawnAlongTheLightDirection) {
   EXPECT_LT(none, 720);
   EXPECT_LT(none, quad - 60);
   EXPECT_NEAR(corner, corner_none, 6);  // far from the sun the sky is unchanged
-  // A dim sun (dusk's light, the gradient sky's fixed exposure): the sphere fades with the light as the disc
-  // does, instead of staying an opaque dark disc (it was: centre 300 against the disc's 539, of 765).
+  // A dim sun (dusk's light, the gradient sky's fixed exposure): the sphere is as bright as the disc (it once
+  // stayed an opaque dark disc: centre 300 against the disc's 539, of 765).
   fs.sky.model = SkyModel::Gradient;
   fs.sunColor = glm::vec3(0.002f);
-  int dim_disc = 0, dim_sphere = 0;
+  int dim_disc = 0, dim_sphere = 0, dim_quad = 0, dim_none = 0;
   centre_and_corner(SunShape::Disc, dim_disc, corner);
   centre_and_corner(SunShape::Sphere, dim_sphere, corner);
+  centre_and_corner(SunShape::Quad, dim_quad, corner);
+  centre_and_corner(SunShape::None, dim_none, corner);
   EXPECT_NEAR(dim_sphere, dim_disc, 12);
+  // The sun's light adds to the sky's along the same rays: however dim, it never darkens the sky behind it
+  // (drawn "over" the sky it did: every shape's centre 539 against the sky's 598).
+  EXPECT_GE(dim_disc, dim_none);
+  EXPECT_GE(dim_sphere, dim_none);
+  EXPECT_GE(dim_quad, dim_none);
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

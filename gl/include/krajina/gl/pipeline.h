@@ -6,12 +6,16 @@
 
 namespace krajina::gl {
 
+// How a pass's colour meets what the target holds. Add: the source's colour (premultiplied by its coverage)
+// added, for light that adds to what is behind it, as the sun's does.
+enum class Blend { Off, Add };
+
 struct PipelineState {
   bool depthTest = true;
   GLenum depthFunc = GL_GREATER;  // reversed-Z
   bool depthWrite = true;
   bool cullBackFaces = true;  // counter-clockwise front faces
-  bool blend = false;         // premultiplied-alpha "over" when on
+  Blend blend = Blend::Off;
   bool wireframe = false;
 
   // A pass over the whole target (sky cube faces, panoramas): no depth test or write, both faces drawn.
