@@ -1,4 +1,5 @@
-// `krajina sun`: the sun's position (NREL SPA) for a time and place, plus sunrise, solar noon and sunset.
+// `krajina sun`: the sun's position (NREL SPA) for a time and place, plus sunrise, solar noon and sunset, and
+// the moon's position and phase (Meeus ch. 47–48).
 #include <cmath>
 
 #include <fmt/format.h>
@@ -35,6 +36,7 @@ void runSun(const SunOptions& o) {
   in.delta_t_s = o.delta_t_s;
   const SpaPosition pos = orUsageError(spaSunPosition(in));
   const SunTimes times = orUsageError(spaSunTimes(in));
+  const MoonPosition moon = orUsageError(moonPosition(in));
   const char* kind = times.kind == DayKind::PolarDay     ? "polar day"
                      : times.kind == DayKind::PolarNight ? "polar night"
                                                          : "normal";
@@ -51,7 +53,13 @@ void runSun(const SunOptions& o) {
         {"day", kind},
         {"solar_noon", clock(times.transit_h)},
         {"sunrise", times.sunrise_h ? nlohmann::json(clock(times.sunrise_h)) : nlohmann::json()},
-        {"sunset", times.sunset_h ? nlohmann::json(clock(times.sunset_h)) : nlohmann::json()}};
+        {"sunset", times.sunset_h ? nlohmann::json(clock(times.sunset_h)) : nlohmann::json()},
+        {"moon",
+         {{"azimuth_deg", moon.azimuth_deg},
+          {"elevation_deg", moon.elevation_deg},
+          {"distance_km", moon.distance_km},
+          {"illuminated_fraction", moon.illuminated_fraction},
+          {"phase_angle_deg", moon.phase_angle_deg}}}};
     fmt::print("{}\n", j.dump(2));
     return;
   }
@@ -64,13 +72,18 @@ void runSun(const SunOptions& o) {
   fmt::print("solar noon:  {}\n", clock(times.transit_h));
   fmt::print("sunset:      {}{}\n", clock(times.sunset_h),
              times.kind == DayKind::Normal ? "" : fmt::format(" ({})", kind));
+  fmt::print("moon:        azimuth {:.4f}°, elevation {:.4f}° (topocentric, no refraction), {:.0f} km\n",
+             moon.azimuth_deg, moon.elevation_deg, moon.distance_km);
+  fmt::print("moon phase:  {:.1f} % lit (phase angle {:.2f}°)\n", 100.0 * moon.illuminated_fraction,
+             moon.phase_angle_deg);
 }
 
 }  // namespace
 
 void registerSun(CLI::App& root, AppContext& /*app*/) {
   auto opt = std::make_shared<SunOptions>();
-  CLI::App* cmd = root.add_subcommand("sun", "Sun position (NREL SPA), sunrise, solar noon and sunset");
+  CLI::App* cmd = root.add_subcommand(
+      "sun", "Sun position (NREL SPA), sunrise, solar noon and sunset; moon position and phase");
   cmd->add_option("--time", opt->time, "ISO 8601 time with offset, e.g. 2003-10-17T12:30:30-07:00")
       ->required();
   cmd->add_option("--lat", opt->latitude_deg, "Latitude in degrees, north positive")->required();

@@ -219,6 +219,18 @@ j = json.load(open(sys.argv[1]))
 assert abs(j["zenith_deg"] - 50.111622) < 5e-4 and abs(j["azimuth_deg"] - 194.340241) < 5e-4, j
 assert j["sunrise"] == "06:12:43" and j["sunset"] == "17:20:19", j
 PY
+    # Meeus, Astronomical Algorithms, example 48.a: 1992 April 12, 0h TD, the moon 67.86 % lit (phase angle
+    # 69.0756°). With ΔT = 0 the UT given is TD; the distance is the geocentric 368 409.7 km of example 47.a.
+    expect_exit 0 "moon" -- "$krajina" sun --time 1992-04-12T00:00:00Z --lat 0 --lon 0 --delta-t 0 --json
+    python3 - "$work/out" <<'PY' || fail "moon differs from Meeus's example 48.a"
+import json, sys
+m = json.load(open(sys.argv[1]))["moon"]
+assert abs(m["illuminated_fraction"] - 0.6786) < 5e-4 and abs(m["phase_angle_deg"] - 69.0756) < 0.01, m
+assert abs(m["distance_km"] - 368409.7) < 0.5 and -90 <= m["elevation_deg"] <= 90, m
+assert 0 <= m["azimuth_deg"] < 360, m
+PY
+    expect_exit 0 "moon, text" -- "$krajina" sun --time 1992-04-12T00:00:00Z --lat 0 --lon 0 --delta-t 0
+    grep -q "moon phase:  67.9 % lit" "$work/out" || fail "no moon phase line: $(cat "$work/out")"
     expect_exit 2 "bad time" -- "$krajina" sun --time 2003-13-17T12:00Z --lat 0 --lon 0
     expect_err_mentions "month"
     expect_exit 0 "polar night" -- "$krajina" sun --time 2023-12-21T12:00Z --lat 78.2 --lon 15.6
