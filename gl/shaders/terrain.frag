@@ -29,8 +29,8 @@ vec3 terrainNormal(vec2 sample_pos) {
   return normalize(vec3(-dx, 2.0 * s, -dz));
 }
 
-// Colour by height and slope: grass in the valleys, dry grass and scree higher up, rock on steep slopes, snow on
-// the flatter parts of the peaks.
+// Colour by height and slope: grass in the valleys, dry grass and scree higher up, rock on steep slopes, snow
+// on the flatter parts of the peaks.
 vec3 albedo(float height01, float slope, float jitter) {
   vec3 grass = vec3(0.10, 0.20, 0.05), dry = vec3(0.27, 0.26, 0.14), rock = vec3(0.28, 0.26, 0.24);
   vec3 snow = vec3(0.85, 0.87, 0.90);
@@ -63,7 +63,8 @@ float shadowMapVisibility(vec3 world, vec3 n) {
   float sum = 0.0;
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx)
-      sum += texture(u_shadow_map, vec3(uv + vec2(dx, dy) * frame.shadowParams.w, q.z - frame.shadowParams.y));
+      sum +=
+          texture(u_shadow_map, vec3(uv + vec2(dx, dy) * frame.shadowParams.w, q.z - frame.shadowParams.y));
   return sum / 9.0;
 }
 

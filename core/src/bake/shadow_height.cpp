@@ -25,8 +25,8 @@
 // from each row, so a band copies tiles of 32 columns into column-major scratch (8×8 register transposes),
 // runs the same loops on them and copies its texels back; at 4097² on two cores that costs 1.5–1.9× the
 // z-dominant sweep, most of it in the copy back (stores of 32 bytes into 8 rows at a time). Both prefetch the
-// next rows by hand: the hardware prefetcher stops at 4 KB pages, and rows of 2^n + 1 floats put one column of
-// every row into the same few L1 sets.
+// next rows by hand: the hardware prefetcher stops at 4 KB pages, and rows of 2^n + 1 floats put one column
+// of every row into the same few L1 sets.
 #include "krajina/core/shadow_height.h"
 
 #include <algorithm>
