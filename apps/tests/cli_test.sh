@@ -221,13 +221,16 @@ assert j["sunrise"] == "06:12:43" and j["sunset"] == "17:20:19", j
 PY
     # Meeus, Astronomical Algorithms, example 48.a: 1992 April 12, 0h TD, the moon 67.86 % lit (phase angle
     # 69.0756°). With ΔT = 0 the UT given is TD; the distance is the geocentric 368 409.7 km of example 47.a.
+    # Seen from 0° N 0° E: by hand from example 47.a's α = 134.688°, δ = 13.768°, the sidereal time (Meeus
+    # 12.4: 200.442°, so H = 65.754°) and the horizontal parallax (0.992°), elevation 23.506° − 0.910° =
+    # 22.596° and azimuth 285.04°.
     expect_exit 0 "moon" -- "$krajina" sun --time 1992-04-12T00:00:00Z --lat 0 --lon 0 --delta-t 0 --json
     python3 - "$work/out" <<'PY' || fail "moon differs from Meeus's example 48.a"
 import json, sys
 m = json.load(open(sys.argv[1]))["moon"]
 assert abs(m["illuminated_fraction"] - 0.6786) < 5e-4 and abs(m["phase_angle_deg"] - 69.0756) < 0.01, m
-assert abs(m["distance_km"] - 368409.7) < 0.5 and -90 <= m["elevation_deg"] <= 90, m
-assert 0 <= m["azimuth_deg"] < 360, m
+assert abs(m["distance_km"] - 368409.7) < 0.5, m
+assert abs(m["elevation_deg"] - 22.596) < 0.05 and abs(m["azimuth_deg"] - 285.04) < 0.05, m
 PY
     expect_exit 0 "moon, text" -- "$krajina" sun --time 1992-04-12T00:00:00Z --lat 0 --lon 0 --delta-t 0
     grep -q "moon phase:  67.9 % lit" "$work/out" || fail "no moon phase line: $(cat "$work/out")"
