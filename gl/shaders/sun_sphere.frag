@@ -6,9 +6,13 @@
 
 in vec3 v_normal;
 in vec3 v_to_viewer;
+flat in int v_mirrored;
 out vec4 out_color;
 
 void main() {
+  // The far side: by the triangle's winding, so that at the silhouette, where the interpolated normal of a far
+  // triangle can still face the viewer, no pixel gets the sun twice (it is added to the sky).
+  if (gl_FrontFacing == (v_mirrored == 0)) discard;
   float mu = dot(normalize(v_normal), normalize(v_to_viewer));
   if (mu <= 0.0) discard;
   vec3 light = sky.sunColor.rgb * sky.sunColor.w;

@@ -8,6 +8,7 @@
 layout(location = KRAJINA_ATTR_SKY_DIRECTION) in vec3 direction;
 out vec3 v_normal;
 out vec3 v_to_viewer;
+flat out int v_mirrored;  // the mirror's triangles wind the other way
 
 void main() {
   vec3 n = normalize(gl_InstanceID == 0 ? direction : vec3(direction.x, -direction.y, direction.z));
@@ -15,6 +16,7 @@ void main() {
   float radius = distance * sqrt(max(0.0, 1.0 - sky.sunDirection.w * sky.sunDirection.w));
   vec3 p = sky.sunDirection.xyz * distance + n * radius;  // relative to the camera
   v_normal = n;
+  v_mirrored = gl_InstanceID;
   v_to_viewer = -p;
   gl_Position = frame.viewProjRel * vec4(p, 1.0);
 }

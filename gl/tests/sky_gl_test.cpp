@@ -419,6 +419,22 @@ TEST(SkyGLTest, SunIsDrawnAlongTheLightDirection) {
   EXPECT_GE(dim_disc, dim_none);
   EXPECT_GE(dim_sphere, dim_none);
   EXPECT_GE(dim_quad, dim_none);
+  // The sphere at an exposure that leaves it below white: limb-darkened, so no pixel of it outshines its
+  // centre. Each pixel gets it once: with the far side dropped by the interpolated normal alone, silhouette
+  // pixels got it twice (added to the sky: 188 and 195 against a centre of 156 in a 320×180 render).
+  fs.sky.model = SkyModel::Physical;
+  fs.sky.autoExposure = false;
+  fs.sky.exposure = 0.005;
+  fs.sky.sunSize_deg = 4.0;
+  fs.sky.sunShape = SunShape::Sphere;
+  const auto img = testing::renderRgb(*scene.renderer, target, fs, list);
+  int brightest = 0;
+  for (int y = 0; y < 160; ++y)
+    for (int x = 0; x < 160; ++x) brightest = std::max(brightest, int(at(img, 160, x, y).g));
+  const int centre_g = at(img, 160, 80, 80).g;
+  EXPECT_GT(centre_g, 60);   // visible, and
+  EXPECT_LT(centre_g, 230);  // not saturated
+  EXPECT_LE(brightest, centre_g + 4);
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
