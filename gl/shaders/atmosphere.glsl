@@ -1,16 +1,8 @@
 // Hillaire 2020 on the GPU: the formulas of core/atmosphere.h (the CPU reference, double precision), here in
 // single precision with lengths in kilometres (as Hillaire's shaders) so radii near 6 360 km keep ~0.5 m of
 // resolution. Shared by the LUT compute passes, the sky and the terrain's aerial perspective.
-#include "bindings.h"
+#include "uniform_blocks.h"
 
-layout(std140, binding = KRAJINA_UBO_ATMOSPHERE) uniform AtmosphereBlock {
-  vec4 radii;        // x: bottom radius (km), y: top radius (km), z: Mie g, w: unused
-  vec4 rayleigh;     // rgb: scattering (1/km), w: scale height (km)
-  vec4 mie;          // x: scattering (1/km), y: extinction (1/km), z: scale height (km), w: unused
-  vec4 ozone;        // rgb: absorption (1/km)
-  vec4 ozoneLayer;   // x: bottom, y: peak, z: top (km)
-  vec4 groundAlbedo; // rgb
-} atmo;
 
 const float kPi = 3.14159265358979;
 

@@ -10,5 +10,5 @@ void main() {
   // The view ray through this pixel: unproject a point on the near plane (depth 1 in reversed-Z).
   vec4 p = frame.invViewProjRel * vec4(v_ndc, 1.0, 1.0);
   vec3 dir = normalize(p.xyz / p.w);
-  out_color = vec4(toDisplay(skyColor(dir), gl_FragCoord.xy), 1.0);
+  out_color = vec4(skyColor(dir), 1.0);  // linear: the resolve tone-maps
 }

@@ -11,5 +11,5 @@ out vec4 out_color;
 
 void main() {
   vec3 c = u_textured != 0 ? texture(u_sky_cube, v_direction).rgb : v_color;
-  out_color = vec4(toDisplay(c, gl_FragCoord.xy), 1.0);
+  out_color = vec4(c, 1.0);  // linear: the resolve tone-maps
 }

@@ -5,4 +5,4 @@
 in vec3 v_color;
 out vec4 out_color;
 
-void main() { out_color = vec4(toDisplay(v_color, gl_FragCoord.xy), 1.0); }
+void main() { out_color = vec4(v_color, 1.0); }  // linear: the resolve tone-maps

@@ -4,9 +4,11 @@
 // renderSkyPanorama's layout), the sun's disc (energy-conserving) added where the shape is not none. u_linear: write display
 // units as they are (for .pfm); otherwise the display transform.
 #include "sky_common.glsl"
+#include "tonemap.glsl"
 
 layout(location = 0) uniform int u_linear;
 layout(location = 1) uniform vec2 u_size;  // pixels
+layout(location = 2) uniform float u_exposure;
 out vec4 out_color;
 
 void main() {
@@ -16,7 +18,7 @@ void main() {
   float elevation = (0.5 - (size.y - gl_FragCoord.y) / size.y) * kPi;
   vec3 dir = vec3(cos(elevation) * sin(azimuth), sin(elevation), -cos(elevation) * cos(azimuth));
   vec3 c = skyColor(dir);
-  if (int(sky.sunSprite.y + 0.5) != 2) {  // every shape but none: the disc
+  if (sky.sunShape != KRAJINA_SUN_NONE) {  // every shape but none: the disc
     // The sun's disc with its real energy: irradiance sunColor (display units: π·T) spread over the drawn
     // disc's solid angle. A disc under two pixels in radius puts all of it into the pixel holding its centre,
     // a larger one is antialiased, so the panorama's total sunlight does not depend on its size.
@@ -38,5 +40,5 @@ void main() {
       c += disc_radiance * clamp((radius - angle) / pixel_angle + 0.5, 0.0, 1.0);
     }
   }
-  out_color = u_linear != 0 ? vec4(c, 1.0) : vec4(toDisplay(c, gl_FragCoord.xy), 1.0);
+  out_color = u_linear != 0 ? vec4(c, 1.0) : vec4(toDisplay(c, u_exposure, gl_FragCoord.xy), 1.0);
 }

@@ -13,7 +13,7 @@ out vec4 out_color;
 void main() {
   vec3 light = sky.sunColor.rgb * sky.sunColor.w;
   vec4 s;
-  if (sky.sunSprite.y < 0.5) {
+  if (sky.sunShape == KRAJINA_SUN_QUAD) {
     s = texture(u_sprite, v_local * 0.5 + 0.5);
   } else {
     float rho = length(v_local) / u_disc_fraction;
@@ -23,6 +23,6 @@ void main() {
     s = vec4(vec3(limb * coverage), coverage);
   }
   if (s.a <= 0.0) discard;
-  // Premultiplied: the display transform of the sun's light, weighted by the sprite's colour.
-  out_color = vec4(toDisplay(light * s.rgb / max(s.a, 1e-4), gl_FragCoord.xy) * s.a, s.a);
+  // Premultiplied radiance, added to the sky's in the HDR frame.
+  out_color = vec4(light * s.rgb, s.a);
 }

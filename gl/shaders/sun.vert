@@ -12,6 +12,6 @@ void main() {
   vec3 right = normalize(cross(d, up_hint));
   vec3 up = cross(right, d);
   v_local = vec2(float(gl_VertexID & 1) * 2.0 - 1.0, float(gl_VertexID >> 1) * 2.0 - 1.0);
-  vec3 corner = d + sky.sunSprite.x * (v_local.x * right + v_local.y * up);
+  vec3 corner = d + sky.sunQuadHalfTan * (v_local.x * right + v_local.y * up);
   gl_Position = frame.viewProjRel * vec4(corner, 0.0);
 }

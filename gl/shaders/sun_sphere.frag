@@ -17,5 +17,5 @@ void main() {
   if (mu <= 0.0) discard;
   vec3 light = sky.sunColor.rgb * sky.sunColor.w;
   float limb = 1.0 - 0.6 * (1.0 - mu);
-  out_color = vec4(toDisplay(light * limb, gl_FragCoord.xy), 1.0);
+  out_color = vec4(light * limb, 1.0);  // radiance, added to the sky's in the HDR frame
 }

@@ -1,21 +1,21 @@
 #version 450 core
+// The terrain's surface: albedo by height and slope (or a colour per LOD level), lit per pixel by the sun (its
+// visibility from the CPU sweep or the GPU shadow map) and the sky (times the baked sky visibility), then seen
+// through the atmosphere (atmosphere_apply.glsl). Writes linear radiance into the HDR frame. Every terrain
+// drawer's vertex shader feeds it v_world and v_level.
 #include "frame.glsl"
-#include "sky_common.glsl"
-
+#include "atmosphere_apply.glsl"
 #include "height.glsl"
 
 // Fraction of the sun's disc visible from the surface (core/shadow_height.h), one texel per sample.
 layout(binding = KRAJINA_TEX_SUN_VISIBILITY) uniform sampler2D u_sun_visibility;
-// The same for an east–west sun, transposed (core/relight.h); for a square field the renderer binds
+// The same for an east–west sun, transposed (core/relight.h); for a square field TerrainLighting binds
 // u_sun_visibility's texture here too.
 layout(binding = KRAJINA_TEX_SUN_VISIBILITY_T) uniform sampler2D u_sun_visibility_t;
 // Fraction of the sky visible from the surface (core/sky_visibility.h, baked once), 1 without AO.
 layout(binding = KRAJINA_TEX_SKY_VISIBILITY) uniform sampler2D u_sky_visibility;
-// The sun's depth map (gl/shadow_map.h), compared in hardware; used when frame.shadowParams.x is 1.
+// The sun's depth map (gl/shadow_map.h), compared in hardware; read when lighting.shadowMode is the map.
 layout(binding = KRAJINA_TEX_SHADOW_MAP) uniform sampler2DShadow u_shadow_map;
-// The physical sky's aerial perspective (atmo_aerial.comp): camera froxels, rgb in-scattered radiance, a the
-// mean transmittance, slice k at (k + 1)/N of the depth in sky.sunSprite.w.
-layout(binding = KRAJINA_TEX_AERIAL) uniform sampler3D u_aerial;
 
 in vec3 v_world;
 flat in float v_level;
@@ -23,7 +23,7 @@ out vec4 out_color;
 
 // Per-pixel normal from central differences of the bilinearly filtered heightmap.
 vec3 terrainNormal(vec2 sample_pos) {
-  float s = frame.terrainParams.x;
+  float s = terrain.spacing_m;
   float dx = heightAtSample(sample_pos + vec2(1, 0)) - heightAtSample(sample_pos - vec2(1, 0));
   float dz = heightAtSample(sample_pos + vec2(0, 1)) - heightAtSample(sample_pos - vec2(0, 1));
   return normalize(vec3(-dx, 2.0 * s, -dz));
@@ -43,7 +43,7 @@ vec3 albedo(float height01, float slope, float jitter) {
 
 // The shadow caster's surface at xz: its grid triangulated along the (i+1, j)–(i, j+1) diagonal.
 float casterHeight(vec2 xz) {
-  vec2 step = frame.shadowParams2.xy;
+  vec2 step = vec2(lighting.casterStepX_m, lighting.casterStepZ_m);
   vec2 g = xz / step;
   vec2 i0 = floor(g), f = g - i0;
   float h00 = heightAtWorld(i0 * step), h10 = heightAtWorld((i0 + vec2(1, 0)) * step);
@@ -57,26 +57,26 @@ float casterHeight(vec2 xz) {
 // moved off it along its normal, so the surface does not shadow itself.
 float shadowMapVisibility(vec3 world, vec3 n) {
   world.y = casterHeight(world.xz);
-  vec4 ls = frame.lightViewProj * vec4(world + n * frame.shadowParams.z, 1.0);
+  vec4 ls = lighting.lightViewProj * vec4(world + n * lighting.shadowNormalOffset_m, 1.0);
   vec3 q = ls.xyz / ls.w;
   vec2 uv = q.xy * 0.5 + 0.5;
   float sum = 0.0;
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx)
       sum +=
-          texture(u_shadow_map, vec3(uv + vec2(dx, dy) * frame.shadowParams.w, q.z - frame.shadowParams.y));
+          texture(u_shadow_map, vec3(uv + vec2(dx, dy) * lighting.shadowTexel, q.z - lighting.shadowDepthBias));
   return sum / 9.0;
 }
 
 void main() {
-  vec2 sample_pos = v_world.xz / frame.terrainParams.x;
+  vec2 sample_pos = v_world.xz / terrain.spacing_m;
   vec3 n = terrainNormal(sample_pos);
-  float range = max(frame.terrainParams2.x - frame.terrainParams.w, 1e-3);
-  float height01 = (v_world.y - frame.terrainParams.w) / range;
+  float range = max(terrain.maxHeight_m - terrain.minHeight_m, 1e-3);
+  float height01 = (v_world.y - terrain.minHeight_m) / range;
   float slope = 1.0 - n.y;
   float jitter = 0.04 * sin(v_world.x * 0.013 + 1.7 * sin(v_world.z * 0.009));
   vec3 base = albedo(height01, slope * 2.2, jitter);
-  if (frame.terrainParams2.y > 0.5) {
+  if (lighting.colorByLevel != 0) {
     // Colour by LOD level (viewer): a hue per level, 0 = finest.
     vec3 hues[6] = vec3[](vec3(0.9, 0.2, 0.2), vec3(0.9, 0.7, 0.1), vec3(0.2, 0.8, 0.2), vec3(0.1, 0.7, 0.8),
                           vec3(0.3, 0.3, 0.9), vec3(0.8, 0.3, 0.8));
@@ -86,41 +86,20 @@ void main() {
   // Sun as a directional light; the sky as a hemisphere light from above (the thesis's "second diffuse light
   // from straight above" keeps hills shaded at night).
   vec3 l = sky.sunDirection.xyz;
-  vec2 map_uv = (sample_pos + 0.5) / frame.terrainParams.yz;
+  vec2 map_uv = (sample_pos + 0.5) / vec2(terrain.widthSamples, terrain.heightSamples);
   float sun_visible;
-  if (frame.shadowParams.x > 1.5)
-    sun_visible = 1.0;  // terrain shadows off
-  else if (frame.shadowParams.x > 0.5)
+  if (lighting.shadowMode == KRAJINA_SHADOWS_OFF)
+    sun_visible = 1.0;
+  else if (lighting.shadowMode == KRAJINA_SHADOWS_MAP)
     sun_visible = shadowMapVisibility(v_world, n);
-  else if (frame.terrainParams2.w < 0.5)
+  else if (lighting.sunVisibilityTransposed == 0)
     sun_visible = textureLod(u_sun_visibility, map_uv, 0.0).r;
   else  // transposed; a square field's is u_sun_visibility itself, bound to both units
     sun_visible = textureLod(u_sun_visibility_t, map_uv.yx, 0.0).r;
   float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
-  float sky_visible = frame.terrainParams2.z > 0.5 ? textureLod(u_sky_visibility, map_uv, 0.0).r : 1.0;
+  float sky_visible = lighting.ambientOcclusion != 0 ? textureLod(u_sky_visibility, map_uv, 0.0).r : 1.0;
   vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y) * sky_visible;
   vec3 lit = base * (sky.sunColor.rgb * n_dot_l + sky_light);
 
-  // Analytic exponential height fog: density(y) = a·exp(−b·(y − y0)), integrated along the view ray.
-  vec3 ray = v_world - frame.cameraPos.xyz;
-  float dist = length(ray);
-  vec3 dir = ray / max(dist, 1e-4);
-  // ∫₀^dist a·exp(−b·(y(t) − y0)) dt = a·dist·(e_camera − e_point) / (b·Δy), each exponent clamped so a
-  // point far below y0 cannot overflow to inf·0.
-  float a = frame.fogParams.x, b = frame.fogParams.y;
-  float e_camera = exp(min(-b * (frame.cameraPos.y - frame.fogParams.z), 80.0));
-  float e_point = exp(min(-b * (v_world.y - frame.fogParams.z), 80.0));
-  float dy = b * (v_world.y - frame.cameraPos.y);
-  float optical = abs(dy) > 1e-4 ? a * dist * (e_camera - e_point) / dy : a * dist * e_camera;
-  float fog = 1.0 - exp(-max(optical, 0.0));
-  if (skyModel() == kSkyPhysical && sky.sunSprite.z > 0.5) {
-    // Aerial perspective: seen = surface·T + π·L_in; the first slice fades in from the viewer.
-    float slices = float(textureSize(u_aerial, 0).z);
-    float w = dist * 0.001 / sky.sunSprite.w;
-    vec4 ap = textureLod(u_aerial, vec3(gl_FragCoord.xy * frame.viewport.zw, w - 0.5 / slices), 0.0);
-    lit = mix(lit, lit * ap.a + kPi * ap.rgb, clamp(w * slices, 0.0, 1.0));
-  }
-  vec3 color = mix(lit, skyColor(dir), fog);
-
-  out_color = vec4(toDisplay(color, gl_FragCoord.xy), 1.0);
+  out_color = vec4(applyAtmosphere(lit, v_world), 1.0);
 }

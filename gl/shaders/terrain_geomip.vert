@@ -14,7 +14,7 @@ out vec3 v_world;
 flat out float v_level;
 
 void main() {
-  uint width = uint(frame.terrainParams.y);
+  uint width = uint(terrain.widthSamples);
   uint local = uint(gl_VertexID) - draw_i.x;  // gl_VertexID includes the base vertex
   int i = int(local % width), j = int(local / width);
   uint code = draw_i.y;

@@ -20,7 +20,7 @@ void main() {
   float q = draw_a.z / n;                                    // 2. quad size
   vec2 p = o + ij * q;                                       // 3. unmorphed vertex
   vec2 f = ij - 2.0 * floor(ij / 2.0);                       // 4. 1 on odd grid lines
-  vec2 extent = (frame.terrainParams.yz - 1.0) * frame.terrainParams.x;
+  vec2 extent = (vec2(terrain.widthSamples, terrain.heightSamples) - 1.0) * terrain.spacing_m;
   vec2 beyond = step(extent, p);                             // p >= E, per component
   vec2 t = mix(o + (ij - f) * q, extent, beyond);            // 5. the even vertex it slides onto
   float d = length(vec3(t.x, heightAtWorld(t), t.y) - frame.cameraPos.xyz);  // 6.

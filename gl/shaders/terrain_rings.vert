@@ -20,7 +20,7 @@ void main() {
   int level = int(position_m.y + 0.5);
   vec4 a = ring_levels[2 * level], b = ring_levels[2 * level + 1];
   float size = a.z;
-  vec2 extent = (frame.terrainParams.yz - 1.0) * frame.terrainParams.x;
+  vec2 extent = (vec2(terrain.widthSamples, terrain.heightSamples) - 1.0) * terrain.spacing_m;
   vec2 p = a.xy + position_m.xz;
   vec2 q = clamp(p, vec2(0.0), extent);
   float y = heightAtWorld(q);

@@ -5,15 +5,9 @@
 namespace krajina::gl {
 
 RenderTarget::RenderTarget(int width, int height)
-    : width_(width),
-      height_(height),
-      color_(createTexture(GL_TEXTURE_2D)),
-      depth_(createTexture(GL_TEXTURE_2D)),
-      fbo_(createFramebuffer()) {
+    : width_(width), height_(height), color_(createTexture(GL_TEXTURE_2D)), fbo_(createFramebuffer()) {
   glTextureStorage2D(color_.id(), 1, GL_RGBA8, width, height);
-  glTextureStorage2D(depth_.id(), 1, GL_DEPTH_COMPONENT32F, width, height);
   glNamedFramebufferTexture(fbo_.id(), GL_COLOR_ATTACHMENT0, color_.id(), 0);
-  glNamedFramebufferTexture(fbo_.id(), GL_DEPTH_ATTACHMENT, depth_.id(), 0);
 }
 
 void RenderTarget::bind() const {
@@ -23,18 +17,6 @@ void RenderTarget::bind() const {
 
 std::vector<std::uint8_t> RenderTarget::readRgb() const {
   return readFramebufferRgb(fbo_.id(), width_, height_);
-}
-
-ScopedDrawTarget::ScopedDrawTarget(GLuint framebuffer, int width, int height) {
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_);
-  glGetIntegerv(GL_VIEWPORT, viewport_);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
-  glViewport(0, 0, width, height);
-}
-
-ScopedDrawTarget::~ScopedDrawTarget() {
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(previous_));
-  glViewport(viewport_[0], viewport_[1], viewport_[2], viewport_[3]);
 }
 
 std::vector<std::uint8_t> readFramebufferRgb(GLuint framebuffer, int width, int height) {

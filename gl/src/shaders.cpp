@@ -33,6 +33,8 @@ Status appendResolved(std::string_view name, std::set<std::string, std::less<>>&
     ++line_no;
     const auto pos = line.find("#include");
     if (pos != std::string::npos && line.find_first_not_of(" \t") == pos) {
+      // <...>: a C++ header, in a section the GLSL preprocessor skips (#ifdef __cplusplus, uniform_blocks.h).
+      if (line.find('<', pos) != std::string::npos) continue;
       const auto q0 = line.find('"'), q1 = line.rfind('"');
       if (q0 == std::string::npos || q1 <= q0)
         return Error{fmt::format("{}:{}: malformed #include", name, line_no)};

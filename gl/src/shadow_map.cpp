@@ -10,7 +10,6 @@
 #include <glm/vec4.hpp>
 
 #include "krajina/gl/pipeline.h"
-#include "krajina/gl/render_target.h"
 #include "krajina/gl/shaders.h"
 
 namespace krajina::gl {
@@ -62,7 +61,7 @@ Result<std::unique_ptr<SunShadowMap>> SunShadowMap::create(const Heightfield& fi
   return m;
 }
 
-bool SunShadowMap::update(const glm::vec3& sun_direction) {
+bool SunShadowMap::update(const glm::vec3& sun_direction, Pass pass) {
   const glm::vec3 sun = glm::normalize(sun_direction);
   if (valid_ && sun == sun_) return false;
   const Heightfield& f = *field_;
@@ -85,20 +84,20 @@ bool SunShadowMap::update(const glm::vec3& sun_direction) {
   texel_m_ = std::max(bmax.x - bmin.x, bmax.y - bmin.y) / float(size_);
   depth_range_m_ = (bmax.z - bmin.z) + 2.0f;
 
-  const ScopedDrawTarget target(fbo_.id(), size_, size_);
-  PipelineState state;
-  state.depthFunc = GL_LESS;
-  state.cullBackFaces = false;  // the terrain is a height field: both faces may face the sun at grazing light
-  applyPipeline(state);
-  glClearDepthf(1.0f);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glUseProgram(program_.id());
-  glUniformMatrix4fv(0, 1, GL_FALSE, &light_view_proj_[0][0]);
-  glUniform4f(1, float(caster_n_), ex / float(caster_n_ - 1), ez / float(caster_n_ - 1), 0.0f);
-  glBindVertexArray(vao_.id());
-  glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
-  glBindVertexArray(0);
-  glClearDepthf(0.0f);  // reversed-Z, as everywhere else
+  pass.name = "sun shadow map";
+  pass.target = {fbo_.id(), size_, size_};
+  pass.state.depthFunc = GL_LESS;
+  pass.state.cullBackFaces = false;  // a height field: both faces may face the sun at grazing light
+  pass.clearDepth = 1.0f;
+  pass.program = program_.id();
+  pass.draw = [&] {
+    glUniformMatrix4fv(0, 1, GL_FALSE, &light_view_proj_[0][0]);
+    glUniform4f(1, float(caster_n_), ex / float(caster_n_ - 1), ez / float(caster_n_ - 1), 0.0f);
+    glBindVertexArray(vao_.id());
+    glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+  };
+  runPass(pass);
   sun_ = sun;
   valid_ = true;
   return true;

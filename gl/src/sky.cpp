@@ -12,21 +12,14 @@
 #include "bindings.h"
 #include "krajina/core/sky_gradient.h"
 #include "krajina/gl/pipeline.h"
-#include "krajina/gl/render_target.h"
 #include "krajina/gl/shaders.h"
+#include "uniform_blocks.h"
 
 namespace krajina::gl {
 namespace {
 
-// The C++ sides of atmosphere.glsl's AtmosphereBlock and sky_common.glsl's SkyBlock (std140, vec4 only).
-struct AtmosphereUniforms {
-  glm::vec4 radii, rayleigh, mie, ozone, ozoneLayer, groundAlbedo;
-};
-struct SkyUniforms {
-  glm::vec4 sunDirection, sunColor, zenith, horizon, ambient, thesisLight, thesisFar, thesisZenith, params,
-      sunSprite;
-};
-static_assert(sizeof(AtmosphereUniforms) == 6 * 16 && sizeof(SkyUniforms) == 10 * 16);
+static_assert(int(SkyModel::Gradient) == KRAJINA_SKY_GRADIENT &&
+              int(SkyModel::Physical) == KRAJINA_SKY_PHYSICAL);
 
 constexpr int kCubeSize = 128;
 // After a LUT pass: sampled by later passes, written again by image stores, read back by glGetTextureImage.
@@ -37,11 +30,11 @@ constexpr int kTransmittanceW = 256, kTransmittanceH = 64, kMultiN = 32, kAerial
 // colour above dusk, while the sprite's glow (alpha 0.35·(r_d/r)³) fades into the sky.
 constexpr float kSunBrightness = 50.0f;
 
-AtmosphereUniforms atmosphereUniforms(const AtmosphereParams& p) {
+AtmosphereBlock atmosphereBlock(const AtmosphereParams& p) {
   const auto per_km = [](double per_m) {
     return float(per_m * 1000.0);
   };
-  AtmosphereUniforms u{};
+  AtmosphereBlock u{};
   u.radii =
       glm::vec4(float(p.bottom_radius_m / 1000.0), float(p.top_radius_m / 1000.0), float(p.mie_g), 0.0f);
   u.rayleigh = glm::vec4(per_km(p.rayleigh_scattering_per_m.x), per_km(p.rayleigh_scattering_per_m.y),
@@ -118,9 +111,9 @@ Result<std::unique_ptr<Sky>> Sky::create(const AtmosphereParams& params, int dom
     *b.program = std::move(*built);
   }
 
-  const AtmosphereUniforms au = atmosphereUniforms(params);
+  const AtmosphereBlock au = atmosphereBlock(params);
   s->atmosphere_ubo_ = createBuffer(sizeof(au), &au, 0);
-  s->sky_ubo_ = createBuffer(sizeof(SkyUniforms), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  s->sky_ubo_ = createBuffer(sizeof(SkyBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
 
   const SkyMesh dome = buildSkydome(dome_detail, dome_rings);
   s->dome_vertices_ =
@@ -212,7 +205,7 @@ void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitud
     light_.sunColor = f.sunColor.value_or(gradient.sunColor);
     light_.ambient = gradient.ambient;
   }
-  SkyUniforms u{};
+  SkyBlock u{};
   const double radius_rad = 0.5 * std::clamp(st.sunSize_deg, 1e-3, 30.0) * std::numbers::pi / 180.0;
   u.sunDirection = glm::vec4(sun, float(std::cos(radius_rad)));
   u.sunColor = glm::vec4(light_.sunColor, kSunBrightness);
@@ -222,20 +215,20 @@ void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitud
   // The thesis's LightAmbiColor: the light's ambient component, a fraction of the day cycle's sun colour.
   const glm::vec3 light_ambient = light_.sunColor * st.thesis.ambient_fraction;
   const ThesisSkyColors thesis = thesisSkyColors(light_ambient, st.thesis.att_color);
-  u.thesisLight = glm::vec4(light_ambient, st.thesis.sun_floor);
+  u.thesisLight = glm::vec4(light_ambient, 0.0f);
+  u.thesisSunFloor = float(st.thesis.sun_floor);
   u.thesisFar = glm::vec4(thesis.far_color, 1.0f);
   u.thesisZenith = glm::vec4(thesis.sky_color, 1.0f);
   exposure_ = st.exposure;
   if (st.model == SkyModel::Physical && st.autoExposure) exposure_ *= autoExposure(light_.sunColor, sun.y);
-  u.params = glm::vec4(float(int(st.model)), st.thesis.sun_term == ThesisSunTerm::Add ? 1.0f : 0.0f,
-                       float(exposure_), altitude_km);
-  // sky_common.glsl's codes: 0 quad, 1 disc, 2 none, 3 sphere.
-  const float shape = st.sunShape == SunShape::Quad   ? 0.0f
-                      : st.sunShape == SunShape::Disc ? 1.0f
-                      : st.sunShape == SunShape::None ? 2.0f
-                                                      : 3.0f;
-  u.sunSprite = glm::vec4(float(std::tan(radius_rad / double(kSunSpriteDiscFraction))), shape,
-                          st.aerialPerspective ? 1.0f : 0.0f, aerial_depth_km_);
+  u.model = int(st.model);
+  u.thesisSunAdded = st.thesis.sun_term == ThesisSunTerm::Add ? 1 : 0;
+  u.viewerAltitude_km = altitude_km;
+  u.sunShape = st.sunShape == SunShape::Quad   ? KRAJINA_SUN_QUAD
+               : st.sunShape == SunShape::Disc ? KRAJINA_SUN_DISC
+               : st.sunShape == SunShape::None ? KRAJINA_SUN_NONE
+                                               : KRAJINA_SUN_SPHERE;
+  u.sunQuadHalfTan = float(std::tan(radius_rad / double(kSunSpriteDiscFraction)));
   glNamedBufferSubData(sky_ubo_.id(), 0, sizeof(u), &u);
   // What the cube map depends on: these uniforms (the model, its colours, the sun) and the sky-view LUT.
   static_assert(sizeof(u) + sizeof(sky_view_version_) == kSkyKeyBytes);
@@ -267,11 +260,7 @@ void Sky::update(const SkySettings& st, const SkyFrame& f) {
       buildAerial(f, altitude_km);
   }
   uploadUniforms(st, f, altitude_km);
-  glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_SKY, sky_ubo_.id());
-  // What the sky's colour reads (the cube map's faces too); a placeholder sky view until the physical model
-  // runs.
-  glBindTextureUnit(KRAJINA_TEX_SKY_VIEW, sky_view_ ? sky_view_.id() : transmittance_.id());
-  glBindTextureUnit(KRAJINA_TEX_SKY_IRRADIANCE, irradiance_.id());
+  aerial_perspective_ = st.model == SkyModel::Physical && st.aerialPerspective;
   // Only when the sky changed. (On llvmpipe a re-render costs ~0.2–0.3 s in a frame that also draws the
   // terrain, though 2 ms alone — see the README's sky measurements; `auto` never picks this tier there.)
   if (tier_ == SkyTier::Cubemap && (!cube_valid_ || sky_key_ != cube_key_)) {
@@ -279,67 +268,120 @@ void Sky::update(const SkySettings& st, const SkyFrame& f) {
     cube_key_ = sky_key_;
     cube_valid_ = true;
   }
-  glBindTextureUnit(KRAJINA_TEX_TRANSMITTANCE, transmittance_.id());
-  glBindTextureUnit(KRAJINA_TEX_MULTI_SCATTERING, multi_scattering_.id());
-  glBindTextureUnit(KRAJINA_TEX_AERIAL, aerial_.id());
-  glBindTextureUnit(KRAJINA_TEX_SUN_SPRITE, sun_sprite_.id());
+  unbindLutInputs();
+}
+
+void Sky::unbindLutInputs() {
+  for (GLuint unit : {KRAJINA_TEX_TRANSMITTANCE, KRAJINA_TEX_MULTI_SCATTERING, KRAJINA_TEX_SKY_VIEW})
+    glBindTextureUnit(unit, 0);
+  glBindImageTexture(KRAJINA_IMAGE_OUT, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+  glBindBufferBase(GL_UNIFORM_BUFFER, KRAJINA_UBO_ATMOSPHERE, 0);
+  glUseProgram(0);
+}
+
+void Sky::addSurfaceInputs(Pass& pass) const {
+  // A placeholder sky view until the physical model runs (the other models never read it).
+  pass.uniforms(KRAJINA_UBO_ATMOSPHERE, atmosphere_ubo_.id())
+      .uniforms(KRAJINA_UBO_SKY, sky_ubo_.id())
+      .read(KRAJINA_TEX_SKY_VIEW, sky_view_ ? sky_view_.id() : transmittance_.id())
+      .read(KRAJINA_TEX_SKY_IRRADIANCE, irradiance_.id())
+      .read(KRAJINA_TEX_AERIAL, aerial_.id());
+}
+
+Pass Sky::offscreenPass(std::string_view name, const PassTarget& target, const Program& program) const {
+  Pass pass;
+  pass.name = name;
+  pass.target = target;
+  pass.state = PipelineState::fullScreen();
+  pass.program = program.id();
+  addSurfaceInputs(pass);
+  return pass;
 }
 
 void Sky::renderCubemap() {
-  const ScopedDrawTarget target(cube_fbo_.id(), kCubeSize, kCubeSize);
-  applyPipeline(PipelineState::fullScreen());
-  glUseProgram(cube_face_program_.id());
-  glUniform1f(1, float(kCubeSize));
-  glBindVertexArray(empty_vao_.id());
-  for (int face = 0; face < 6; ++face) {
-    glNamedFramebufferTextureLayer(cube_fbo_.id(), GL_COLOR_ATTACHMENT0, sky_cube_.id(), 0, face);
-    glUniform1i(0, face);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-  }
-  glBindVertexArray(0);
+  Pass pass = offscreenPass("sky cube map", {cube_fbo_.id(), kCubeSize, kCubeSize}, cube_face_program_);
+  pass.draw = [&] {
+    glUniform1f(1, float(kCubeSize));
+    glBindVertexArray(empty_vao_.id());
+    for (int face = 0; face < 6; ++face) {
+      glNamedFramebufferTextureLayer(cube_fbo_.id(), GL_COLOR_ATTACHMENT0, sky_cube_.id(), 0, face);
+      glUniform1i(0, face);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+    glBindVertexArray(0);
+  };
+  runOffscreenPass(pass);
 }
 
-void Sky::draw() {
-  PipelineState state;
-  state.depthFunc = GL_GEQUAL;  // only where the depth is still the cleared 0 (reversed-Z: infinitely far)
-  state.depthWrite = false;
-  state.cullBackFaces = false;
-  applyPipeline(state);
+Pass Sky::skyPass(const PassTarget& target, GLuint frame_ubo) const {
+  Pass pass;
+  pass.name = "sky";
+  pass.target = target;
+  pass.state.depthFunc =
+      GL_GEQUAL;  // only where the depth is still the cleared 0 (reversed-Z: infinitely far)
+  pass.state.depthWrite = false;
+  pass.state.cullBackFaces = false;
+  pass.uniforms(KRAJINA_UBO_FRAME, frame_ubo);
+  addSurfaceInputs(pass);
   if (tier_ == SkyTier::Pixel) {
-    glUseProgram(pixel_program_.id());
-    glBindVertexArray(empty_vao_.id());
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    pass.program = pixel_program_.id();
+    pass.draw = [this] {
+      glBindVertexArray(empty_vao_.id());
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      glBindVertexArray(0);
+    };
   } else if (tier_ == SkyTier::Box || tier_ == SkyTier::Cubemap) {
-    glUseProgram(box_program_.id());
-    glUniform1i(0, tier_ == SkyTier::Cubemap ? 1 : 0);
-    glBindTextureUnit(KRAJINA_TEX_SKY_CUBE, sky_cube_.id());
-    glBindVertexArray(box_vao_.id());
-    glDrawElements(GL_TRIANGLES, box_index_count_, GL_UNSIGNED_INT, nullptr);
-    glBindTextureUnit(KRAJINA_TEX_SKY_CUBE, 0);
+    pass.program = box_program_.id();
+    pass.read(KRAJINA_TEX_SKY_CUBE, sky_cube_.id());
+    pass.draw = [this] {
+      glUniform1i(0, tier_ == SkyTier::Cubemap ? 1 : 0);
+      glBindVertexArray(box_vao_.id());
+      glDrawElements(GL_TRIANGLES, box_index_count_, GL_UNSIGNED_INT, nullptr);
+      glBindVertexArray(0);
+    };
   } else {
-    glUseProgram(dome_program_.id());
-    glBindVertexArray(dome_vao_.id());
-    glDrawElementsInstanced(GL_TRIANGLES, dome_index_count_, GL_UNSIGNED_INT, nullptr, 2);
-  }
-  // Sun shape "none" keeps only the sky's own glow. The sun's light adds to the sky's along the same rays
-  // (radiances add), so however dim it is at dusk it never darkens the sky behind it; a set sun (no light
-  // left) would add nothing and is not drawn.
-  if (sun_shape_ != SunShape::None && rec709Luminance(light_.sunColor) > 1e-4f) {
-    state.blend = Blend::Add;
-    applyPipeline(state);
-    if (sun_shape_ == SunShape::Sphere) {
-      // The skydome's mesh and its mirror make the sphere.
-      glUseProgram(sun_sphere_program_.id());
+    pass.program = dome_program_.id();
+    pass.draw = [this] {
       glBindVertexArray(dome_vao_.id());
       glDrawElementsInstanced(GL_TRIANGLES, dome_index_count_, GL_UNSIGNED_INT, nullptr, 2);
-    } else {
-      glUseProgram(sun_program_.id());
+      glBindVertexArray(0);
+    };
+  }
+  return pass;
+}
+
+std::optional<Pass> Sky::sunPass(const PassTarget& target, GLuint frame_ubo) const {
+  // Sun shape "none" keeps only the sky's own glow; a set sun (no light left) would add nothing.
+  if (sun_shape_ == SunShape::None || rec709Luminance(light_.sunColor) <= 1e-4f) return std::nullopt;
+  Pass pass;
+  pass.name = "sun";
+  pass.target = target;
+  pass.state.depthFunc = GL_GEQUAL;  // where no terrain was drawn
+  pass.state.depthWrite = false;
+  pass.state.cullBackFaces = false;
+  // The sun's radiance adds to the sky's along the same rays, in the linear frame: however dim it is at dusk
+  // it never darkens the sky behind it.
+  pass.state.blend = Blend::Add;
+  pass.uniforms(KRAJINA_UBO_FRAME, frame_ubo).uniforms(KRAJINA_UBO_SKY, sky_ubo_.id());
+  if (sun_shape_ == SunShape::Sphere) {
+    // The skydome's mesh and its mirror make the sphere.
+    pass.program = sun_sphere_program_.id();
+    pass.draw = [this] {
+      glBindVertexArray(dome_vao_.id());
+      glDrawElementsInstanced(GL_TRIANGLES, dome_index_count_, GL_UNSIGNED_INT, nullptr, 2);
+      glBindVertexArray(0);
+    };
+  } else {
+    pass.program = sun_program_.id();
+    pass.read(KRAJINA_TEX_SUN_SPRITE, sun_sprite_.id());
+    pass.draw = [this] {
       glUniform1f(0, kSunSpriteDiscFraction);
       glBindVertexArray(empty_vao_.id());
       glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-    }
+      glBindVertexArray(0);
+    };
   }
-  glBindVertexArray(0);
+  return pass;
 }
 
 std::vector<float> Sky::renderPanorama(int width, int height, bool linear) {
@@ -347,14 +389,16 @@ std::vector<float> Sky::renderPanorama(int width, int height, bool linear) {
   glTextureStorage2D(color.id(), 1, GL_RGBA32F, width, height);
   Framebuffer fbo = createFramebuffer();
   glNamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
-  const ScopedDrawTarget target(fbo.id(), width, height);
-  applyPipeline(PipelineState::fullScreen());
-  glUseProgram(panorama_program_.id());
-  glUniform1i(0, linear ? 1 : 0);
-  glUniform2f(1, float(width), float(height));
-  glBindVertexArray(empty_vao_.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glBindVertexArray(0);
+  Pass pass = offscreenPass("sky panorama", {fbo.id(), width, height}, panorama_program_);
+  pass.draw = [&] {
+    glUniform1i(0, linear ? 1 : 0);
+    glUniform2f(1, float(width), float(height));
+    glUniform1f(2, float(exposure_));
+    glBindVertexArray(empty_vao_.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+  };
+  runOffscreenPass(pass);
   std::vector<float> pixels(std::size_t(width) * std::size_t(height) * 4);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo.id());
   glPixelStorei(GL_PACK_ALIGNMENT, 4);

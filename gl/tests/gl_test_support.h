@@ -1,6 +1,7 @@
 // Shared by the GL tests: one headless context per test binary, and a synthetic terrain.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -11,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "krajina/core/display_transform.h"
 #include "krajina/core/heightfield.h"
 #include "krajina/core/lod.h"
 #include "krajina/gl/context.h"
@@ -92,6 +94,18 @@ inline void saveForInspection(const std::string& name, const std::vector<std::ui
   if (!dir || !*dir) return;
   const std::string path = std::string(dir) + "/" + name + ".png";
   stbi_write_png(path.c_str(), w, h, 3, rgb.data(), w * 3);
+}
+
+// The same for a linear RGB float frame (Renderer::readLinearRgb), through the CPU display transform.
+inline void saveLinearForInspection(const std::string& name, const std::vector<float>& rgb, int w, int h,
+                                    float exposure = 1.0f) {
+  std::vector<std::uint8_t> out(rgb.size());
+  for (std::size_t k = 0; k + 2 < rgb.size(); k += 3) {
+    const glm::vec3 d = displayFromLinear({rgb[k], rgb[k + 1], rgb[k + 2]}, exposure);
+    for (int c = 0; c < 3; ++c)
+      out[k + std::size_t(c)] = std::uint8_t(std::clamp(d[c], 0.0f, 1.0f) * 255.0f + 0.5f);
+  }
+  saveForInspection(name, out, w, h);
 }
 
 }  // namespace krajina::gl::testing

@@ -1,4 +1,5 @@
-// An offscreen colour (RGBA8) + depth (32-bit float, for reversed-Z) framebuffer, and reading it back.
+// An offscreen RGBA8 colour framebuffer — where the renderer resolves its HDR frame headless — and reading it
+// back.
 #pragma once
 
 #include <cstdint>
@@ -20,23 +21,8 @@ class RenderTarget {
 
  private:
   int width_, height_;
-  Texture color_, depth_;
+  Texture color_;
   Framebuffer fbo_;
-};
-
-// For an offscreen pass inside a frame (a LUT face, the shadow map, a panorama): binds `framebuffer` as the
-// draw framebuffer with a width × height viewport, and restores the previous draw framebuffer and viewport
-// when it goes out of scope.
-class ScopedDrawTarget {
- public:
-  ScopedDrawTarget(GLuint framebuffer, int width, int height);
-  ~ScopedDrawTarget();
-  ScopedDrawTarget(const ScopedDrawTarget&) = delete;
-  ScopedDrawTarget& operator=(const ScopedDrawTarget&) = delete;
-
- private:
-  GLint previous_ = 0;
-  GLint viewport_[4] = {0, 0, 0, 0};
 };
 
 // Reads the currently bound read framebuffer (e.g. the window's) as RGB8, top row first.

@@ -1,6 +1,11 @@
-// The frame: terrain (any LOD method's DrawList over its static mesh) with per-pixel sun lighting, colour by
-// height and slope and exponential height fog, then the sky gradient behind it. Draws into whatever
-// framebuffer is bound (a RenderTarget headless, the window in the viewer).
+// The frame, as a list of passes (gl/pass.h) over a linear HDR frame the renderer owns (gl/hdr_frame.h):
+//   sun shadow map   the GPU shadow map's depth pass, when --shadows map and the sun moved (TerrainLighting)
+//   terrain          the LOD method's drawer (gl/src/terrain_drawer.h) with terrain.frag: radiance + depth
+//   sky              the sky where no surface was drawn (Sky)
+//   sun              the sun's radiance added to the sky's (Sky)
+//   resolve          exposure, tone curve, dither, sRGB: HDR frame → the framebuffer bound at render()
+// Room is left between the sun and the resolve for water, vegetation, clouds and transparent surfaces: a
+// surface pass reads TerrainLighting's and the Sky's inputs and applies atmosphere_apply.glsl.
 #pragma once
 
 #include <array>
@@ -15,21 +20,13 @@
 #include "krajina/core/camera.h"
 #include "krajina/core/heightfield.h"
 #include "krajina/core/lod.h"
-#include "krajina/core/relight.h"
 #include "krajina/core/result.h"
+#include "krajina/gl/hdr_frame.h"
 #include "krajina/gl/objects.h"
-#include "krajina/gl/shadow_map.h"
 #include "krajina/gl/sky.h"
+#include "krajina/gl/terrain_lighting.h"
 
 namespace krajina::gl {
-
-// The shadows the terrain casts on itself. The order is the CLI's and the viewer's (exact, map, off).
-enum class TerrainShadows {
-  Exact,  // the CPU's exact sweep (core/shadow_height.h), soft from the sun's disc, relit off the render
-          // thread
-  Map,    // the GPU's depth pass from the sun (gl/shadow_map.h)
-  Off,
-};
 
 struct FrameSettings {
   Camera camera;
@@ -50,12 +47,13 @@ struct FrameSettings {
   bool ambientOcclusion = true;
   bool colorByLevel = false;   // tint the terrain by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
-  glm::vec3 clearColor{0.0f};  // linear, written as is
+  glm::vec3 clearColor{0.0f};  // linear radiance where nothing is drawn; resolved like everything else
 };
 
 struct GpuTimings {
   double terrain_ms = 0.0;
-  double sky_ms = 0.0;
+  double sky_ms = 0.0;  // the sky and the sun
+  double resolve_ms = 0.0;
   bool valid = false;  // false until a query's result arrived
   // CPU: recomputing and uploading the sun-visibility map, or issuing the shadow map's depth pass (0 when
   // unchanged).
@@ -72,70 +70,54 @@ struct RendererOptions {
   bool ambientOcclusion = true;
 };
 
+class TerrainDrawer;
+
 class Renderer {
  public:
-  // Uploads the heightfield as an R32F texture and the method's static mesh, and creates the sky. `field`
-  // must outlive the renderer.
+  // Creates the terrain's lighting (height texture, sky visibility bake with options.ambientOcclusion), the
+  // sky, and the drawer for the method's DrawKind. `field` must outlive the renderer.
   static Result<std::unique_ptr<Renderer>> create(const Heightfield& field, const LodMethod& method,
                                                   const RendererOptions& options = {});
+  ~Renderer();
 
-  // Clears and draws one frame into the bound framebuffer. wait_for_timings: block until this frame's GPU
-  // timer queries are done (headless renders); otherwise the newest finished frame's timings are returned.
+  // Draws another LOD method of the same field from the next frame: only the drawer is replaced; the
+  // lighting (AO, shadows) and the sky stay. On error the current drawer stays.
+  Status setLodMethod(const LodMethod& method);
+
+  // Draws one frame and resolves it into the framebuffer bound when called (a RenderTarget headless, the
+  // window in the viewer), settings.width_px × settings.height_px, which stays bound. wait_for_timings: block
+  // until this frame's GPU timer queries are done (headless renders); otherwise the newest finished frame's
+  // timings are returned.
   GpuTimings render(const FrameSettings& settings, const DrawList& list, bool wait_for_timings = false);
 
-  std::size_t gpuBytes() const {
-    return gpu_bytes_ + sky_->gpuBytes() + (shadow_map_ ? shadow_map_->gpuBytes() : 0);
-  }
+  // The last frame's linear HDR colour (display units, before exposure), RGB float, top row first.
+  std::vector<float> readLinearRgb() const { return hdr_.readLinearRgb(); }
+  // The names of the last frame's passes, in the order they ran.
+  const std::vector<std::string_view>& lastPasses() const { return last_passes_; }
+
+  std::size_t gpuBytes() const;
   Sky& sky() { return *sky_; }
+  const TerrainLighting& lighting() const { return *lighting_; }
 
  private:
   Renderer() = default;
-  // Turns the DrawList into indirect draw commands and per-draw attributes; returns the command count.
-  GLsizei buildDraws(const DrawList& list);
+  void run(const Pass& pass);
 
-  const Heightfield* field_ = nullptr;
-  DrawKind kind_ = DrawKind::StaticRanges;
-  std::uint32_t mesh_index_count_ = 0;
-  std::uint32_t draw_parameter_ = 0;
+  std::unique_ptr<TerrainLighting> lighting_;
   std::unique_ptr<Sky> sky_;
-  Program terrain_program_;
-  Buffer vertices_, indices_, morph_deltas_, frame_ubo_;
-  Buffer commands_, draw_data_, ring_levels_;  // grown as needed
-  std::size_t commands_capacity_ = 0, draw_data_capacity_ = 0, ring_levels_capacity_ = 0;
-  std::vector<glm::vec4> ring_level_list_;
-  VertexArray terrain_vao_;
-  Texture height_texture_;
-  Texture sun_visibility_texture_;  // R32F, one texel per sample: fraction of the sun's disc visible
-  Texture sky_visibility_texture_;  // R32F, one texel per sample: fraction of the sky visible (1 without AO)
-  // The exact sweep runs on the relighter's worker thread (core/relight.h); the texture shows its newest map.
-  std::unique_ptr<SunRelighter> relighter_;
-  // An east–west sun's map comes transposed (relight.h): uploaded as it is, sampled with swapped coordinates;
-  // into this texture (height × width) when the field is not square, else into sun_visibility_texture_.
-  Texture sun_visibility_t_texture_;
-  bool shadows_transposed_ = false;
-  glm::vec3 shadow_sun_{0.0f};  // the sun direction last requested
-  bool shadows_requested_ = false, shadows_shown_ = false;
-  std::unique_ptr<SunShadowMap> shadow_map_;  // created on first use
-  // Requests the sun-visibility map (core/shadow_height.h, exact running-maximum sweep) for a sun that moved
-  // and uploads the newest finished one; wait: until the map for this sun is shown. Returns its CPU ms.
-  double updateShadows(const glm::vec3& sun_direction, bool wait);
-  std::size_t gpu_bytes_ = 0;
-  static constexpr int kQueryRing = 4;
-  std::array<std::array<Query, 2>, kQueryRing> queries_;
+  std::unique_ptr<TerrainDrawer> drawer_;
+  HdrFrame hdr_;
+  Program resolve_program_;
+  Buffer frame_ubo_;
+  VertexArray empty_vao_;
+  std::vector<std::string_view> last_passes_;
+  // GPU timer queries, a ring of frames: terrain, sky + sun, resolve.
+  static constexpr int kQueryRing = 4, kTimed = 3;
+  std::array<std::array<Query, kTimed>, kQueryRing> queries_;
   std::array<bool, kQueryRing> query_pending_{};
   int frame_index_ = 0;
   GpuTimings last_timings_;
-  struct DrawCommand {  // GL's DrawElementsIndirectCommand
-    GLuint count, instanceCount, firstIndex;
-    GLint baseVertex;
-    GLuint baseInstance;
-  };
-  struct DrawData {  // per draw, read as instanced attributes (divisor 1, indexed by baseInstance)
-    glm::vec4 a, b;
-    glm::uvec4 i;
-  };
-  std::vector<DrawCommand> command_list_;
-  std::vector<DrawData> draw_list_;
+  void collectTimings(int slot, bool wait);
 };
 
 }  // namespace krajina::gl

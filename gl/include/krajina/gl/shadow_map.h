@@ -22,6 +22,7 @@
 #include "krajina/core/heightfield.h"
 #include "krajina/core/result.h"
 #include "krajina/gl/objects.h"
+#include "krajina/gl/pass.h"
 
 namespace krajina::gl {
 
@@ -30,10 +31,10 @@ class SunShadowMap {
   static Result<std::unique_ptr<SunShadowMap>> create(const Heightfield& field, int size = 2048,
                                                       int caster_max = 1025);
 
-  // Renders the depth pass when the sun moved (returns true), otherwise does nothing. Needs the frame uniform
-  // block (terrain parameters) and the height texture bound, as the terrain pass does. Restores the draw
-  // framebuffer and viewport.
-  bool update(const glm::vec3& sun_direction);
+  // Renders the depth pass when the sun moved (returns true), otherwise does nothing. `inputs` holds what
+  // the caster reads: the height texture and the Terrain block (TerrainLighting::addHeightInputs); the pass's
+  // target, state, program and draw are this class's.
+  bool update(const glm::vec3& sun_direction, Pass inputs);
 
   const glm::mat4& lightViewProj() const { return light_view_proj_; }  // world metres → light clip
   GLuint texture() const { return depth_.id(); }

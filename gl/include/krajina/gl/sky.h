@@ -3,9 +3,11 @@
 // core/atmosphere.h; gl_tests check the GPU LUTs against it), its aerial-perspective volume and its sky
 // irradiance (the terrain's ambient light), and equirectangular panoramas.
 //
-// Per frame the renderer calls update() before the terrain (it fills the sky's uniform block and binds the
-// textures the terrain's lighting and fog read) and draw() after it (the sky where the depth buffer is still
-// at its cleared 0, then the sun).
+// Per frame the renderer calls update() before the terrain (it rebuilds what changed and fills the sky's
+// uniform block; it binds nothing for later passes), gives every surface pass the sky's inputs
+// (addSurfaceInputs: the sky's colour for fog, its light, the aerial-perspective volume), and runs skyPass()
+// (the sky where the depth buffer is still at its cleared 0) and sunPass() after the surfaces. Every pass
+// writes linear radiance into the renderer's HDR frame.
 //
 // LUTs (physical model only, each rebuilt only when what it depends on changed):
 //   transmittance       256×64 RGBA32F, 40 steps              once
@@ -33,6 +35,7 @@
 #include "krajina/core/sky.h"
 #include "krajina/core/skydome.h"
 #include "krajina/gl/objects.h"
+#include "krajina/gl/pass.h"
 
 namespace krajina::gl {
 
@@ -79,11 +82,17 @@ class Sky {
   static Result<std::unique_ptr<Sky>> create(const AtmosphereParams& params, int dome_detail, int dome_rings,
                                              std::string gl_renderer);
 
-  // Fills the sky uniforms, recomputes what the frame needs and binds the sky's textures and uniform blocks.
+  // Fills the sky uniforms and recomputes the LUTs the frame needs. Leaves nothing bound.
   void update(const SkySettings& settings, const SkyFrame& frame);
-  // The sky (tier) and the sun, into the bound framebuffer where depth is 0. Needs the frame uniform block
-  // (frame.glsl) bound for the view. After update().
-  void draw();
+  // What a surface pass reads to light itself and to apply the atmosphere (atmosphere_apply.glsl): the
+  // Atmosphere and Sky blocks, the sky view, the sky irradiance and the aerial-perspective volume.
+  void addSurfaceInputs(Pass& pass) const;
+  // The sky (this update's tier) into `target` where the depth is 0, and the sun added to it (none when its
+  // shape is none or it has set). frame_ubo: the FrameBlock (the view). After update().
+  Pass skyPass(const PassTarget& target, GLuint frame_ubo) const;
+  std::optional<Pass> sunPass(const PassTarget& target, GLuint frame_ubo) const;
+  bool aerialPerspective() const { return aerial_perspective_; }  // this update's: physical and asked for
+  float aerialDepth_km() const { return aerial_depth_km_; }
 
   SkyTier tier() const { return tier_; }  // resolved in the last update()
   const SkyLight& light() const { return light_; }
@@ -125,14 +134,18 @@ class Sky {
   VertexArray dome_vao_, box_vao_, empty_vao_;
   GLsizei dome_index_count_ = 0, box_index_count_ = 0;
   Texture sky_cube_;  // SkyTier::Cubemap: 6 × kCubeSize² RGBA16F, re-rendered when the sky changed
-  // The sky uniforms (10 vec4) and sky-view version of this update (sky_key_) and of the cube map
+  // The sky uniforms (SkyBlock, 160 bytes) and sky-view version of this update (sky_key_) and of the cube map
   // (cube_key_, once cube_valid_).
-  static constexpr std::size_t kSkyKeyBytes = 10 * 16 + sizeof(unsigned);
+  static constexpr std::size_t kSkyKeyBytes = 160 + sizeof(unsigned);
   std::array<unsigned char, kSkyKeyBytes> sky_key_{}, cube_key_{};
   bool cube_valid_ = false;
   unsigned sky_view_version_ = 0;
   Framebuffer cube_fbo_;
   void renderCubemap();
+  void unbindLutInputs();
+  // A full-screen pass of the sky's colour into an offscreen target (cube faces, panoramas).
+  Pass offscreenPass(std::string_view name, const PassTarget& target, const Program& program) const;
+  bool aerial_perspective_ = false;
   Texture transmittance_, multi_scattering_, sky_view_, irradiance_, aerial_, sun_sprite_;
   int sky_view_width_ = 0, sky_view_height_ = 0, sky_view_steps_ = 0;
   bool static_luts_ = false;

@@ -1,0 +1,86 @@
+// The terrain's light, owned in one place for every terrain drawer and LOD method: the height texture (and
+// the TerrainBlock describing it), the sun's visibility from the CPU's exact sweep (relit off the render
+// thread, core/relight.h; an east–west sun's map arrives transposed, which stays inside this class), the
+// baked sky visibility (ambient occlusion, core/sky_visibility.h) and the GPU shadow map. Switching the LOD
+// method keeps all of it: nothing here depends on the method.
+//
+// Memory: three R32F textures of the field (height, sun visibility, sky visibility: 12 bytes per sample), a
+// fourth for a transposed sun visibility on a non-square field, the shadow map when used (gl/shadow_map.h).
+#pragma once
+
+#include <memory>
+
+#include <glm/vec3.hpp>
+
+#include "krajina/core/heightfield.h"
+#include "krajina/core/relight.h"
+#include "krajina/core/result.h"
+#include "krajina/gl/objects.h"
+#include "krajina/gl/pass.h"
+#include "krajina/gl/shadow_map.h"
+
+namespace krajina::gl {
+
+// The shadows the terrain casts on itself. The order is the CLI's and the viewer's (exact, map, off) and
+// uniform_blocks.h's KRAJINA_SHADOWS_*.
+enum class TerrainShadows {
+  Exact,  // the CPU's exact sweep (core/shadow_height.h), soft from the sun's disc, relit off the render
+          // thread
+  Map,    // the GPU's depth pass from the sun (gl/shadow_map.h)
+  Off,
+};
+
+struct TerrainLightingFrame {
+  glm::vec3 sunDirection{0.0f, 1.0f, 0.0f};  // unit, towards the sun
+  TerrainShadows shadows = TerrainShadows::Exact;
+  // Exact shadows: true waits for this sun's map (headless renders, tests); false shows the newest finished
+  // map and never stalls (the viewer).
+  bool waitForShadows = true;
+  bool ambientOcclusion = true;  // only where the sky visibility was baked (create's ambient_occlusion)
+  bool colorByLevel = false;     // the debug colour per LOD level
+};
+
+class TerrainLighting {
+ public:
+  // Uploads the heights and, with ambient_occlusion, bakes the sky visibility (16 horizon sweeps up to 2049²
+  // samples, 8 beyond; 103–123 ms at 1025² on 2 cores). `field` must outlive this object.
+  static Result<std::unique_ptr<TerrainLighting>> create(const Heightfield& field, bool ambient_occlusion);
+
+  // Brings the sun's shadows up to date for this frame (a new sweep request and the newest map's upload, or
+  // the shadow map's depth pass when the sun moved) and fills the LightingBlock. Returns the CPU ms spent.
+  double update(const TerrainLightingFrame& frame);
+
+  // What a surface lit like the terrain reads: the height, sun and sky visibility textures, the shadow map,
+  // the Terrain and Lighting blocks.
+  void addInputs(Pass& pass) const;
+  // What reads only the heights: the height texture and the Terrain block (shadow caster, vertex shaders).
+  void addHeightInputs(Pass& pass) const;
+
+  const Heightfield& field() const { return *field_; }
+  int skyVisibilityBakes() const { return sky_visibility_bakes_; }  // 1 with AO, else 0; tests
+  std::size_t gpuBytes() const;
+
+ private:
+  TerrainLighting() = default;
+  double updateSweep(const glm::vec3& sun, bool wait);
+
+  const Heightfield* field_ = nullptr;
+  Buffer terrain_ubo_, lighting_ubo_;
+  Texture height_texture_;
+  Texture sun_visibility_texture_;  // R32F, one texel per sample: fraction of the sun's disc visible
+  Texture sky_visibility_texture_;  // R32F, one texel per sample: fraction of the sky visible (1 without AO)
+  // An east–west sun's map comes transposed (relight.h): uploaded as it is and sampled with swapped
+  // coordinates; into this texture (height × width) when the field is not square, else into
+  // sun_visibility_texture_.
+  Texture sun_visibility_t_texture_;
+  bool ambient_occlusion_baked_ = false;
+  int sky_visibility_bakes_ = 0;
+  // The exact sweep runs on the relighter's worker thread, made on the first frame with exact shadows.
+  std::unique_ptr<SunRelighter> relighter_;
+  bool shadows_transposed_ = false;
+  glm::vec3 shadow_sun_{0.0f};  // the sun direction last requested
+  bool shadows_requested_ = false, shadows_shown_ = false;
+  std::unique_ptr<SunShadowMap> shadow_map_;  // made on first use
+};
+
+}  // namespace krajina::gl

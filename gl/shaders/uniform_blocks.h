@@ -1,0 +1,128 @@
+// The uniform blocks, declared once for C++ (gl/src, as structs in krajina::gl) and GLSL (as std140 uniform
+// blocks): the same text compiles in both. Modes are integers with named values (the #defines below), never
+// floats compared against thresholds. Layout rule, so the C++ struct equals std140 without padding members:
+// mat4 and vec4 first, then scalars in groups of four. UniformBlockGLTest checks every member's offset and
+// every block's size against the compiled programs' introspection.
+//
+// Blocks and who fills them:
+//   FrameBlock       per frame, the renderer: camera, viewport, exposure, height fog, aerial perspective
+//   TerrainBlock     once per heightfield, TerrainLighting: the height texture's size, spacing and range
+//   LightingBlock    per frame, TerrainLighting: how the terrain is shadowed and shaded
+//   SkyBlock         per frame, Sky: the sun, the sky model and its colours
+//   AtmosphereBlock  once, Sky: the physical atmosphere (core/atmosphere.h) in kilometres
+#ifndef KRAJINA_UNIFORM_BLOCKS_H
+#define KRAJINA_UNIFORM_BLOCKS_H
+
+#include "bindings.h"
+
+// Shadow modes (LightingBlock::shadowMode; gl::TerrainShadows has the same order).
+#define KRAJINA_SHADOWS_SWEEP 0  // the CPU sweep's sun visibility map
+#define KRAJINA_SHADOWS_MAP 1    // the GPU shadow map
+#define KRAJINA_SHADOWS_OFF 2
+// Sky models (SkyBlock::model; core/sky.h SkyModel has the same order).
+#define KRAJINA_SKY_GRADIENT 0
+#define KRAJINA_SKY_PHYSICAL 4
+// Sun shapes (SkyBlock::sunShape).
+#define KRAJINA_SUN_QUAD 0
+#define KRAJINA_SUN_DISC 1
+#define KRAJINA_SUN_NONE 2
+#define KRAJINA_SUN_SPHERE 3
+
+#ifdef __cplusplus
+#include <cstdint>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
+namespace krajina::gl {
+using vec4 = glm::vec4;
+using mat4 = glm::mat4;
+#define KRAJINA_BLOCK(Type, binding_point) struct Type
+#define KRAJINA_BLOCK_END(instance) ;
+#else
+#define KRAJINA_BLOCK(Type, binding_point) layout(std140, binding = binding_point) uniform Type
+#define KRAJINA_BLOCK_END(instance) instance;
+#endif
+
+KRAJINA_BLOCK(FrameBlock, KRAJINA_UBO_FRAME) {
+  mat4 viewProjRel;     // (world - camera) -> clip, reversed-Z
+  mat4 invViewProjRel;  // clip -> (world - camera)
+  vec4 cameraPos;       // xyz: camera position, world metres
+  vec4 viewport;        // xy: size in pixels, zw: 1 / size
+  float exposure;       // the resolve's multiplier before the tone curve
+  float fogDensity;     // height fog: extinction per metre at fogHeight_m; 0 = none
+  float fogFalloff;     // per metre: the density is fogDensity·exp(-fogFalloff·(y - fogHeight_m))
+  float fogHeight_m;    // the fog's reference height
+  int aerialPerspective;  // 1: the physical sky's aerial-perspective volume applies to surfaces
+  float aerialDepth_km;   // the volume's depth: slice k ends at (k + 1)/N of it
+  int frameIndex;         // counts frames (dither, temporal effects)
+  float pad0;
+}
+KRAJINA_BLOCK_END(frame)
+
+KRAJINA_BLOCK(TerrainBlock, KRAJINA_UBO_TERRAIN) {
+  float spacing_m;      // metres between samples
+  float widthSamples;   // height texture size
+  float heightSamples;
+  float minHeight_m;
+  float maxHeight_m;
+  float pad0, pad1, pad2;
+}
+KRAJINA_BLOCK_END(terrain)
+
+KRAJINA_BLOCK(LightingBlock, KRAJINA_UBO_LIGHTING) {
+  mat4 lightViewProj;  // world metres -> the sun's shadow map (gl/shadow_map.h)
+  int shadowMode;      // KRAJINA_SHADOWS_*
+  int sunVisibilityTransposed;  // 1: the sweep's map is stored transposed (an east-west sun, core/relight.h)
+  int ambientOcclusion;         // 1: the sky light is multiplied by the baked sky visibility
+  int colorByLevel;             // 1: debug colour per LOD level instead of the terrain's albedo
+  float shadowDepthBias;        // shadow map: in its 0..1 depth units
+  float shadowNormalOffset_m;   // shadow map: the receiver moved off the surface along its normal
+  float shadowTexel;            // shadow map: 1 / its size
+  float pad0;
+  float casterStepX_m;          // shadow map: the caster grid's step in x and z
+  float casterStepZ_m;
+  float pad1, pad2;
+}
+KRAJINA_BLOCK_END(lighting)
+
+KRAJINA_BLOCK(SkyBlock, KRAJINA_UBO_SKY) {
+  vec4 sunDirection;  // xyz: unit, towards the sun; w: cos of the drawn sun disc's angular radius
+  vec4 sunColor;      // rgb: direct sunlight on the terrain; w: brightness of the drawn sun per unit sunColor
+  vec4 zenith;        // rgb: the gradient model's zenith
+  vec4 horizon;       // rgb: the gradient model's horizon
+  vec4 ambient;       // rgb: sky light on the terrain, every model but the physical one
+  vec4 thesisLight;   // rgb: the thesis's LightAmbiColor
+  vec4 thesisFar;     // rgb: FarColor (horizon)
+  vec4 thesisZenith;  // rgb: SkyColor (zenith)
+  int model;          // core/sky.h SkyModel order (KRAJINA_SKY_*)
+  int thesisSunAdded;  // the thesis's eq. 15 sun term: 1 added, 0 multiplied
+  float thesisSunFloor;  // the floor of the multiplied sun term
+  float viewerAltitude_km;
+  int sunShape;          // KRAJINA_SUN_*
+  float sunQuadHalfTan;  // tan of the sun quad's angular half size
+  float pad0, pad1;
+}
+KRAJINA_BLOCK_END(sky)
+
+KRAJINA_BLOCK(AtmosphereBlock, KRAJINA_UBO_ATMOSPHERE) {
+  vec4 radii;         // x: bottom radius (km), y: top radius (km), z: Mie g, w: unused
+  vec4 rayleigh;      // rgb: scattering (1/km), w: scale height (km)
+  vec4 mie;           // x: scattering (1/km), y: extinction (1/km), z: scale height (km), w: unused
+  vec4 ozone;         // rgb: absorption (1/km)
+  vec4 ozoneLayer;    // x: bottom, y: peak, z: top (km)
+  vec4 groundAlbedo;  // rgb
+}
+KRAJINA_BLOCK_END(atmo)
+
+#undef KRAJINA_BLOCK
+#undef KRAJINA_BLOCK_END
+#ifdef __cplusplus
+static_assert(sizeof(FrameBlock) == 2 * 64 + 2 * 16 + 8 * 4);
+static_assert(sizeof(TerrainBlock) == 8 * 4);
+static_assert(sizeof(LightingBlock) == 64 + 12 * 4);
+static_assert(sizeof(SkyBlock) == 8 * 16 + 8 * 4);
+static_assert(sizeof(AtmosphereBlock) == 6 * 16);
+}  // namespace krajina::gl
+#endif
+
+#endif

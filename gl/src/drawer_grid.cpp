@@ -1,0 +1,40 @@
+// DrawKind::GridInstances (CDLOD, Strugar 2009): one shared N×N grid drawn per selected node;
+// terrain_grid.vert places, displaces and morphs it. The grid's indices are four equal quadrant runs (NW, NE,
+// SW, SE), so a whole node is one draw and a partial node one draw per quadrant it keeps.
+#include <cmath>
+
+#include "terrain_drawer.h"
+
+namespace krajina::gl {
+namespace {
+
+class GridDrawer final : public TerrainDrawer {
+ public:
+  GridDrawer(const LodMethod& method, Program program)
+      : TerrainDrawer(DrawKind::GridInstances, std::move(program), *method.staticMesh()) {}
+
+ private:
+  // Per draw: a = (origin x, origin z, size, level), b = (morph start, morph end, N, 0).
+  void pack(const DrawList& list) override {
+    const GLuint quarter = mesh_index_count_ / 4;
+    const float n = std::sqrt(float(mesh_index_count_ / 6));
+    for (const GridInstance& g : list.instances) {
+      const DrawData data{glm::vec4(g.origin_m.x, g.origin_m.y, g.size_m, float(g.level)),
+                          glm::vec4(g.morphStart_m, g.morphEnd_m, n, 0.0f), glm::uvec4(0)};
+      if ((g.quadrantMask & 0xF) == 0xF) {
+        add(0, mesh_index_count_, 0, data);
+        continue;
+      }
+      for (GLuint q = 0; q < 4; ++q)
+        if (g.quadrantMask & (1u << q)) add(q * quarter, quarter, 0, data);
+    }
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<TerrainDrawer> createGridDrawer(const LodMethod& method, Program program) {
+  return std::make_unique<GridDrawer>(method, std::move(program));
+}
+
+}  // namespace krajina::gl

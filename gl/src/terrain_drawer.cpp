@@ -1,0 +1,101 @@
+#include "terrain_drawer.h"
+
+#include <algorithm>
+#include <array>
+
+#include <fmt/format.h>
+#include <glm/vec3.hpp>
+
+#include "bindings.h"
+#include "krajina/gl/shaders.h"
+
+namespace krajina::gl {
+
+TerrainDrawer::TerrainDrawer(DrawKind kind, Program program, const StaticMesh& mesh)
+    : kind_(kind), program_(std::move(program)) {
+  const auto vbytes = GLsizeiptr(mesh.positions.size() * sizeof(glm::vec3));
+  const auto ibytes = GLsizeiptr(mesh.indices.size() * sizeof(std::uint32_t));
+  vertices_ = createBuffer(vbytes, mesh.positions.data(), 0);
+  indices_ = createBuffer(ibytes, mesh.indices.data(), 0);
+  vao_ = createVertexArray();
+  const GLuint vao = vao_.id();
+  glVertexArrayVertexBuffer(vao, 0, vertices_.id(), 0, sizeof(glm::vec3));
+  glVertexArrayElementBuffer(vao, indices_.id());
+  glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_POSITION);
+  glVertexArrayAttribFormat(vao, KRAJINA_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao, KRAJINA_ATTR_POSITION, 0);
+  GLsizeiptr morph_bytes = 0;
+  if (!mesh.morphDelta_m.empty()) {
+    morph_bytes = GLsizeiptr(mesh.morphDelta_m.size() * sizeof(float));
+    morph_deltas_ = createBuffer(morph_bytes, mesh.morphDelta_m.data(), 0);
+    glVertexArrayVertexBuffer(vao, 1, morph_deltas_.id(), 0, sizeof(float));
+    glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_MORPH_DELTA);
+    glVertexArrayAttribFormat(vao, KRAJINA_ATTR_MORPH_DELTA, 1, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(vao, KRAJINA_ATTR_MORPH_DELTA, 1);
+  }
+  // Binding 2: the per-draw record, divisor 1, selected by each command's baseInstance.
+  for (GLuint attr : {GLuint(KRAJINA_ATTR_DRAW_A), GLuint(KRAJINA_ATTR_DRAW_B)}) {
+    glEnableVertexArrayAttrib(vao, attr);
+    glVertexArrayAttribFormat(vao, attr, 4, GL_FLOAT, GL_FALSE,
+                              attr == KRAJINA_ATTR_DRAW_A ? 0 : GLuint(sizeof(glm::vec4)));
+    glVertexArrayAttribBinding(vao, attr, 2);
+  }
+  glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_DRAW_I);
+  glVertexArrayAttribIFormat(vao, KRAJINA_ATTR_DRAW_I, 4, GL_UNSIGNED_INT, GLuint(2 * sizeof(glm::vec4)));
+  glVertexArrayAttribBinding(vao, KRAJINA_ATTR_DRAW_I, 2);
+  glVertexArrayBindingDivisor(vao, 2, 1);
+  mesh_index_count_ = std::uint32_t(mesh.indices.size());
+  mesh_bytes_ = std::size_t(vbytes + ibytes + morph_bytes);
+}
+
+void TerrainDrawer::upload(Buffer& buffer, std::size_t& capacity, const void* data, std::size_t bytes) {
+  if (bytes > capacity) {
+    capacity = std::max(bytes, capacity * 2);
+    buffer = createBuffer(GLsizeiptr(capacity), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  }
+  glNamedBufferSubData(buffer.id(), 0, GLsizeiptr(bytes), data);
+}
+
+void TerrainDrawer::prepare(const DrawList& list) {
+  commands_.clear();
+  records_.clear();
+  pack(list);
+  draw_count_ = GLsizei(commands_.size());
+  if (commands_.empty()) return;
+  upload(command_buffer_, command_capacity_, commands_.data(), commands_.size() * sizeof(DrawCommand));
+  upload(record_buffer_, record_capacity_, records_.data(), records_.size() * sizeof(DrawData));
+  glVertexArrayVertexBuffer(vao_.id(), 2, record_buffer_.id(), 0, sizeof(DrawData));
+}
+
+void TerrainDrawer::draw() const {
+  if (draw_count_ == 0) return;
+  glBindVertexArray(vao_.id());
+  glBindBuffer(GL_DRAW_INDIRECT_BUFFER, command_buffer_.id());
+  glMultiDrawElementsIndirect(GL_TRIANGLES, GL_UNSIGNED_INT, nullptr, draw_count_, 0);
+  glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
+  glBindVertexArray(0);
+}
+
+std::span<const TerrainDrawerEntry> terrainDrawers() {
+  static constexpr std::array<TerrainDrawerEntry, 4> kDrawers{{
+      {DrawKind::StaticRanges, "terrain_static.vert", createStaticRangesDrawer},
+      {DrawKind::GridInstances, "terrain_grid.vert", createGridDrawer},
+      {DrawKind::GeoMipBlocks, "terrain_geomip.vert", createGeoMipDrawer},
+      {DrawKind::Rings, "terrain_rings.vert", createRingsDrawer},
+  }};
+  return kDrawers;
+}
+
+Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method) {
+  const StaticMesh* mesh = method.staticMesh();
+  if (!mesh || mesh->positions.empty()) return Error{"renderer: the LOD method has no mesh to draw"};
+  for (const TerrainDrawerEntry& e : terrainDrawers()) {
+    if (e.kind != method.drawKind()) continue;
+    auto program = buildProgram({e.vertexShader, "terrain.frag"});
+    if (!program) return program.error();
+    return e.create(method, std::move(*program));
+  }
+  return Error{fmt::format("renderer: no terrain drawer for the draw kind of '{}'", method.name())};
+}
+
+}  // namespace krajina::gl

@@ -1,0 +1,101 @@
+// Private: terrain drawers. A drawer turns one DrawKind's DrawList (core/lod.h) into GPU draws over the LOD
+// method's static mesh: its own vertex shader (with terrain.frag), vertex layout and per-draw packing, each
+// in its own file (drawer_*.cpp). The registry below maps a DrawKind to its drawer, so a new LOD method is
+// its core files plus one drawer and one vertex shader.
+//
+// Every drawer draws with one glMultiDrawElementsIndirect: one command per draw, and a per-draw record
+// (DrawData) read as instanced attributes (divisor 1, selected by the command's baseInstance). The command
+// and record buffers are rewritten whole each frame and grow geometrically.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "krajina/core/lod.h"
+#include "krajina/core/result.h"
+#include "krajina/gl/objects.h"
+#include "krajina/gl/pass.h"
+
+namespace krajina::gl {
+
+class TerrainDrawer {
+ public:
+  virtual ~TerrainDrawer() = default;
+  TerrainDrawer(const TerrainDrawer&) = delete;
+  TerrainDrawer& operator=(const TerrainDrawer&) = delete;
+
+  // This frame's draws from `list`.
+  void prepare(const DrawList& list);
+  // The buffers the vertex shader reads beyond the terrain's (TerrainLighting::addInputs).
+  virtual void addInputs(Pass&) const {}
+  // Issues the draws; the pass has bound the program and inputs.
+  void draw() const;
+
+  GLuint program() const { return program_.id(); }
+  DrawKind kind() const { return kind_; }
+  std::size_t gpuBytes() const { return mesh_bytes_; }
+
+ protected:
+  struct DrawCommand {  // GL's DrawElementsIndirectCommand
+    GLuint count, instanceCount, firstIndex;
+    GLint baseVertex;
+    GLuint baseInstance;
+  };
+  struct DrawData {  // per draw: KRAJINA_ATTR_DRAW_A, _B (vec4) and _I (uvec4)
+    glm::vec4 a, b;
+    glm::uvec4 i;
+  };
+
+  // Uploads the method's static mesh (positions, indices, morph deltas when it has them) and builds the
+  // vertex array: positions at KRAJINA_ATTR_POSITION, morph deltas at KRAJINA_ATTR_MORPH_DELTA, the per-draw
+  // record.
+  TerrainDrawer(DrawKind kind, Program program, const StaticMesh& mesh);
+
+  // Appends one draw of `count` indices from `first`.
+  void add(GLuint first, GLuint count, GLint base_vertex, const DrawData& data) {
+    commands_.push_back({count, 1, first, base_vertex, GLuint(records_.size())});
+    records_.push_back(data);
+  }
+  // The kind's packing: list → add() calls.
+  virtual void pack(const DrawList& list) = 0;
+  // Grows `buffer` to hold `bytes` (geometrically) and writes them.
+  static void upload(Buffer& buffer, std::size_t& capacity, const void* data, std::size_t bytes);
+
+  std::uint32_t mesh_index_count_ = 0;
+
+ private:
+  DrawKind kind_;
+  Program program_;
+  Buffer vertices_, indices_, morph_deltas_;
+  VertexArray vao_;
+  std::size_t mesh_bytes_ = 0;
+  std::vector<DrawCommand> commands_;
+  std::vector<DrawData> records_;
+  Buffer command_buffer_, record_buffer_;
+  std::size_t command_capacity_ = 0, record_capacity_ = 0;
+  GLsizei draw_count_ = 0;
+};
+
+// The registry: each kind's vertex shader and factory.
+struct TerrainDrawerEntry {
+  DrawKind kind;
+  std::string_view vertexShader;
+  std::unique_ptr<TerrainDrawer> (*create)(const LodMethod& method, Program program);
+};
+std::span<const TerrainDrawerEntry> terrainDrawers();
+
+// The drawer for the method's DrawKind, its program built from the entry's vertex shader and terrain.frag.
+Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method);
+
+// The factories, one per drawer_*.cpp.
+std::unique_ptr<TerrainDrawer> createStaticRangesDrawer(const LodMethod& method, Program program);
+std::unique_ptr<TerrainDrawer> createGeoMipDrawer(const LodMethod& method, Program program);
+std::unique_ptr<TerrainDrawer> createGridDrawer(const LodMethod& method, Program program);
+std::unique_ptr<TerrainDrawer> createRingsDrawer(const LodMethod& method, Program program);
+
+}  // namespace krajina::gl

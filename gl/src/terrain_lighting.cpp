@@ -1,0 +1,154 @@
+#include "krajina/gl/terrain_lighting.h"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "bindings.h"
+#include "krajina/core/sky_visibility.h"
+#include "krajina/core/sun.h"
+#include "uniform_blocks.h"
+
+namespace krajina::gl {
+namespace {
+
+static_assert(int(TerrainShadows::Exact) == KRAJINA_SHADOWS_SWEEP &&
+              int(TerrainShadows::Map) == KRAJINA_SHADOWS_MAP &&
+              int(TerrainShadows::Off) == KRAJINA_SHADOWS_OFF);
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// One texel per sample, R32F.
+void uploadSamples(const Texture& t, int w, int h, const float* values) {
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(t.id(), 0, 0, 0, w, h, GL_RED, GL_FLOAT, values);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(const Heightfield& field,
+                                                                 bool ambient_occlusion) {
+  std::unique_ptr<TerrainLighting> l(new TerrainLighting());
+  l->field_ = &field;
+  const int w = field.width(), h = field.height();
+  l->height_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, w, h);
+  uploadSamples(l->height_texture_, w, h, field.heights().data());
+  const float one = 1.0f;
+  l->sun_visibility_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, w, h);
+  glClearTexImage(l->sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);  // all lit until a map comes
+  l->sky_visibility_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, w, h);
+  if (ambient_occlusion) {
+    std::vector<float> sky_visibility(field.sampleCount());
+    const int directions = std::max(w, h) <= 2049 ? 16 : 8;
+    computeSkyVisibility(field, {directions, 0}, sky_visibility);
+    uploadSamples(l->sky_visibility_texture_, w, h, sky_visibility.data());
+    l->ambient_occlusion_baked_ = true;
+    ++l->sky_visibility_bakes_;
+  } else {
+    glClearTexImage(l->sky_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
+  }
+  TerrainBlock t{};
+  t.spacing_m = field.spacing();
+  t.widthSamples = float(w);
+  t.heightSamples = float(h);
+  t.minHeight_m = field.minHeight();
+  t.maxHeight_m = field.maxHeight();
+  l->terrain_ubo_ = createBuffer(sizeof(t), &t, 0);
+  l->lighting_ubo_ = createBuffer(sizeof(LightingBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  return l;
+}
+
+double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!relighter_) {  // on the first frame with exact shadows: its worker and maps cost nothing before
+    SunShadowParams relight;
+    relight.threads =
+        int(std::max(2u, std::thread::hardware_concurrency()) - 1);  // leave the render thread a core
+    relighter_ = std::make_unique<SunRelighter>(*field_, relight);
+  }
+  if (!shadows_requested_ || sun != shadow_sun_) {
+    const SunAngles angles = anglesFromDirection(sun);
+    relighter_->request(angles.azimuth_deg, angles.elevation_deg);
+    shadow_sun_ = sun;
+    shadows_requested_ = true;
+  }
+  // Always wait for the very first map, so no frame shows an unshadowed terrain at start.
+  // A sun the sweep refuses (none for a unit direction) publishes no map: the last one stays.
+  if (wait || !shadows_shown_) (void)relighter_->waitIdle();
+  RelitSunVisibility map;
+  if (relighter_->poll(map)) {
+    const int w = field_->width(), h = field_->height();
+    const Texture* target = &sun_visibility_texture_;
+    if (map.transposed && w != h) {
+      if (!sun_visibility_t_texture_)
+        sun_visibility_t_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, h, w);
+      target = &sun_visibility_t_texture_;
+    }
+    uploadSamples(*target, map.transposed ? h : w, map.transposed ? w : h, map.sunVisibility.data());
+    shadows_transposed_ = map.transposed;
+    shadows_shown_ = true;
+  }
+  return msSince(t0);
+}
+
+double TerrainLighting::update(const TerrainLightingFrame& f) {
+  double shadow_ms = 0.0;
+  LightingBlock u{};
+  u.lightViewProj = glm::mat4(1.0f);
+  u.shadowMode = int(f.shadows);
+  u.ambientOcclusion = f.ambientOcclusion && ambient_occlusion_baked_ ? 1 : 0;
+  u.colorByLevel = f.colorByLevel ? 1 : 0;
+  if (f.shadows == TerrainShadows::Exact) {
+    shadow_ms = updateSweep(f.sunDirection, f.waitForShadows);
+    u.sunVisibilityTransposed = shadows_transposed_ ? 1 : 0;
+  } else if (f.shadows == TerrainShadows::Map) {
+    if (!shadow_map_) {
+      auto made = SunShadowMap::create(*field_);
+      if (made) shadow_map_ = std::move(*made);
+    }
+    if (shadow_map_) {
+      const auto t0 = std::chrono::steady_clock::now();
+      Pass caster;
+      addHeightInputs(caster);
+      if (shadow_map_->update(f.sunDirection, caster)) shadow_ms = msSince(t0);
+      u.lightViewProj = shadow_map_->lightViewProj();
+      // Normal offset 1.5 texels; depth bias one texel of ground width in depth units.
+      u.shadowDepthBias = shadow_map_->texelWorld_m() / shadow_map_->depthRange_m();
+      u.shadowNormalOffset_m = 1.5f * shadow_map_->texelWorld_m();
+      u.shadowTexel = 1.0f / float(shadow_map_->size());
+      u.casterStepX_m = shadow_map_->casterStep_m().x;
+      u.casterStepZ_m = shadow_map_->casterStep_m().y;
+    } else {
+      u.shadowMode = KRAJINA_SHADOWS_OFF;  // no shadow map could be made: unshadowed rather than wrong
+    }
+  }
+  // Off keeps the CPU map: switching back shows it at once and relights from there without waiting.
+  glNamedBufferSubData(lighting_ubo_.id(), 0, sizeof(u), &u);
+  return shadow_ms;
+}
+
+void TerrainLighting::addHeightInputs(Pass& pass) const {
+  pass.read(KRAJINA_TEX_HEIGHT, height_texture_.id()).uniforms(KRAJINA_UBO_TERRAIN, terrain_ubo_.id());
+}
+
+void TerrainLighting::addInputs(Pass& pass) const {
+  addHeightInputs(pass);
+  pass.read(KRAJINA_TEX_SUN_VISIBILITY, sun_visibility_texture_.id())
+      .read(KRAJINA_TEX_SUN_VISIBILITY_T,
+            sun_visibility_t_texture_ ? sun_visibility_t_texture_.id() : sun_visibility_texture_.id())
+      .read(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id())
+      .uniforms(KRAJINA_UBO_LIGHTING, lighting_ubo_.id());
+  // The shadow sampler must always have a depth texture with comparison bound (a sampler2DShadow over no
+  // texture is undefined), so the map is bound whenever it exists, used or not.
+  if (shadow_map_) pass.read(KRAJINA_TEX_SHADOW_MAP, shadow_map_->texture());
+}
+
+std::size_t TerrainLighting::gpuBytes() const {
+  const std::size_t maps = (sun_visibility_t_texture_ ? 4 : 3) * field_->bytes();
+  return maps + sizeof(TerrainBlock) + sizeof(LightingBlock) + (shadow_map_ ? shadow_map_->gpuBytes() : 0);
+}
+
+}  // namespace krajina::gl
