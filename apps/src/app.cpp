@@ -186,14 +186,14 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   return checkedTerrain(orUsageError(std::move(field)), path);
 }
 
-void addCameraOptions(CLI::App& cmd, CameraOptions& opt) {
+void addCameraOptions(CLI::App& cmd, CameraOptions& opt, bool sun_options) {
   cmd.add_option("--camera", opt.position, "Camera position X,Y,Z in metres (default: the default view)");
   cmd.add_option("--yaw", opt.yaw_deg, "Camera heading in degrees, 0 = north, 90 = east")
       ->check(finiteRange(-1e6, 1e6));
   cmd.add_option("--pitch", opt.pitch_deg, "Camera pitch in degrees, positive up")
       ->check(finiteRange(-90, 90));
   cmd.add_option("--fov", opt.fov_deg, "Vertical field of view in degrees")->check(finiteRange(1, 179));
-  addSunOptions(cmd, opt.sun_azimuth_deg, opt.sun_elevation_deg);
+  if (sun_options) addSunOptions(cmd, opt.sun_azimuth_deg, opt.sun_elevation_deg);
 }
 
 void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optional<double>& elevation_deg) {

@@ -72,7 +72,8 @@ struct CameraOptions {
   std::optional<double> yaw_deg, pitch_deg, fov_deg;
   std::optional<double> sun_azimuth_deg, sun_elevation_deg;
 };
-void addCameraOptions(CLI::App& cmd, CameraOptions& opt);
+// sun_options: also --sun-azimuth and --sun-elevation (false where scene_options.h declares them).
+void addCameraOptions(CLI::App& cmd, CameraOptions& opt, bool sun_options = true);
 // The default view for `field`, then settings, then the command line on top.
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field);
 glm::vec3 resolveSunDirection(const AppContext& app, const CameraOptions& opt);

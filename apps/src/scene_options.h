@@ -1,0 +1,109 @@
+// The scene's command-line options, declared once for every command that draws a scene (render, view,
+// bench flight; the sun part also for bake and sky): the sky, the terrain's lighting, the fog and the sun
+// (core/sun_source.h). Each option overrides a key of the settings file (docs/settings.md):
+//
+//   --sky --sky-tier --sun-shape --sun-size --exposure     [sky] model tier sun_shape sun_size_deg exposure
+//   --fixed-exposure --no-aerial                           [sky] auto_exposure aerial_perspective (off only)
+//   --shadows exact|map|off --no-ao                        [lighting] shadows ambient_occlusion (off only)
+//   --fog D                                                [fog] density
+//   --sun-model manual|thesis|spa --date ISO-8601          [sun] model date
+//   --lat --lon --site-altitude                            [sun] latitude_deg longitude_deg altitude_m
+//   --sun-azimuth --sun-elevation                          [sun] azimuth_deg elevation_deg
+//
+// The sun's model: --sun-model when given; else the command line's sun options imply it (--sun-azimuth or
+// --sun-elevation: manual; --lat, --lon or --site-altitude: spa; --date alone: the settings' model, spa if
+// that is manual); else the settings' [sun] model. An option the resolved model does not read is refused
+// (UsageError naming it), as is a sun that evaluateSun refuses (the option that set the bad field named).
+//
+// Use: addSceneOptions at registration (with addCameraOptions(cmd, camera, /*sun_options=*/false): the scene
+// declares --sun-azimuth and --sun-elevation), resolveScene once the settings are loaded (it throws
+// UsageError), applyScene into each frame's FrameSettings; the viewer may re-evaluate result.sun_source each
+// frame (atTimeOfDay + evaluateSun) for its day cycle.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app.h"
+#include "krajina/core/sun_source.h"
+#include "krajina/gl/renderer.h"
+#include "krajina/gl/sky.h"
+
+namespace krajina::app {
+
+// [sky] overrides.
+struct SkyOptions {
+  std::optional<std::string> model, tier, sun_shape;
+  std::optional<double> sun_size_deg, exposure;
+  bool no_aerial = false;
+  bool fixed_exposure = false;
+};
+
+// [lighting] overrides: terrain shadows and ambient occlusion.
+struct LightingOptions {
+  std::optional<std::string> shadows;  // exact (CPU sweep), map (GPU depth pass), off; unset: settings
+  bool no_ao = false;
+};
+
+// [sun] overrides.
+struct SunSourceOptions {
+  std::optional<std::string> model;                               // --sun-model
+  std::optional<std::string> date;                                // --date, ISO 8601 with its UTC offset
+  std::optional<double> latitude_deg, longitude_deg, altitude_m;  // --lat, --lon, --site-altitude
+  std::optional<double> azimuth_deg, elevation_deg;               // --sun-azimuth, --sun-elevation
+};
+
+struct SceneOptions {
+  SkyOptions sky;
+  LightingOptions lighting;
+  std::optional<double> fog_density_per_m;  // --fog
+  SunSourceOptions sun;
+};
+
+// The settings, then the command line on top.
+struct ResolvedSun {
+  SunSource source;  // the description (for the day cycle and the JSON sidecars)
+  SunState state;    // evaluated
+};
+
+struct ResolvedScene {
+  gl::SkySettings sky;
+  gl::TerrainShadows terrain_shadows = gl::TerrainShadows::Exact;
+  bool ambient_occlusion = true;
+  double fog_density_per_m = 8e-5;
+  SunSource sun_source;
+  SunState sun;
+};
+
+// Every scene option above.
+void addSceneOptions(CLI::App& cmd, SceneOptions& opt);
+// Settings, then the command line; throws UsageError naming the option (or the settings key) at fault.
+ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt);
+// Fills sky, terrainShadows, ambientOcclusion, fogDensity_per_m, sunDirection and (thesis model only: its
+// 12 colours) sunColor; leaves the rest of the frame alone.
+void applyScene(const ResolvedScene& scene, gl::FrameSettings& fs);
+// The renderer's construction options: the settings' skydome detail and rings, and the ambient-occlusion
+// bake only when the scene uses it.
+gl::RendererOptions rendererOptions(const AppContext& app, const ResolvedScene& scene);
+
+// The parts, for commands that take only some of the options (bake and sky: the sun; sky: the sky).
+// model_flag: "--sky" (render, view, bench) or "--model" (the sky command).
+void addSkyOptions(CLI::App& cmd, SkyOptions& opt, const std::string& model_flag = "--sky");
+void addLightingOptions(CLI::App& cmd, LightingOptions& opt);
+void addSunSourceOptions(CLI::App& cmd, SunSourceOptions& opt);
+gl::SkySettings resolveSky(const AppContext& app, const SkyOptions& opt);
+ResolvedSun resolveSun(const AppContext& app, const SunSourceOptions& opt);
+
+// The sun as the sidecars record it: {"model", "azimuth_deg", "elevation_deg"} and, for spa and thesis,
+// {"date", "latitude_deg", "longitude_deg"}.
+nlohmann::json sunJson(const SunSource& source, const SunState& state);
+
+// Kept for `krajina view` until it moves to SceneOptions; they read the command line alone, not the
+// settings' [lighting] table.
+gl::TerrainShadows terrainShadows(const LightingOptions& opt);  // unset: exact
+void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs);
+gl::RendererOptions rendererOptions(const AppContext& app, bool ambient_occlusion = true);
+
+}  // namespace krajina::app
