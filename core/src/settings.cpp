@@ -5,6 +5,7 @@
 
 #include "krajina/core/file_io.h"
 #include "krajina/core/sky.h"
+#include "krajina/core/sun.h"
 
 #include <fmt/format.h>
 
@@ -238,6 +239,26 @@ class TableReader {
     out = v->get();
   }
 
+  // An ISO 8601 date-time with its UTC offset (sun.h parseDateTime); kept as written.
+  void readDateTime(std::string_view key, std::string& out) {
+    const toml::node* node = find(key);
+    if (!node) return;
+    const auto* v = node->as_string();
+    if (!v) return reader_.failType(*node, fullName(key), "a string");
+    if (auto parsed = parseDateTime(v->get()); !parsed)
+      return reader_.fail(node->source(), fullName(key), parsed.error().message);
+    out = v->get();
+  }
+
+  // An error about a key already read (a check across keys), at its value; at the table when it is absent.
+  void failKey(std::string_view key, std::string_view what) {
+    const toml::node* node = table_ ? table_->get(key) : nullptr;
+    reader_.fail(node     ? node->source()
+                 : table_ ? table_->source()
+                          : toml::source_region{},
+                 fullName(key), what);
+  }
+
   template <typename Float>
   void readFloat(std::string_view key, Float& out, const Range& range) {
     const toml::node* node = find(key);
@@ -388,8 +409,31 @@ void readTime(TableReader& t, Settings::Time& s) {
 }
 
 void readSun(TableReader& t, Settings::Sun& s) {
+  t.readChoice("model", s.model, sunModelNames());
   t.readFloat("azimuth_deg", s.azimuth_deg, anyFinite());
   t.readFloat("elevation_deg", s.elevation_deg, closed(-90.0, 90.0));
+  t.readDateTime("date", s.date);
+  t.readFloat("latitude_deg", s.latitude_deg, closed(-90.0, 90.0));
+  t.readFloat("longitude_deg", s.longitude_deg, closed(-180.0, 180.0));
+  t.readFloat("altitude_m", s.altitude_m, closed(-1000.0, 9000.0));
+  // What the keys allow one by one a model may still refuse (SPA's years -2000..6000): the source's own
+  // check, under its model and under SPA's (the viewer's day cycle may switch to the real sun), reported at
+  // the key behind the field it names ("time..." is the date).
+  Result<SunSource> source = sunSource(s);
+  if (!source) return;  // only after an error above, which is reported already
+  for (const SunModel model : {source->model, SunModel::Spa}) {
+    source->model = model;
+    if (auto st = validateSunSource(*source); !st) {
+      const std::string& message = st.error().message;
+      const std::string field = message.substr(0, message.find_first_of(" .:"));
+      return t.failKey(field == "time" ? "date" : field, message);
+    }
+  }
+}
+
+void readLighting(TableReader& t, Settings::Lighting& l) {
+  t.readChoice("shadows", l.shadows, Settings::Lighting::kShadowsNames);
+  t.readBool("ambient_occlusion", l.ambient_occlusion);
 }
 
 void readFog(TableReader& t, Settings::Fog& f) {
@@ -431,16 +475,34 @@ Result<Settings> parseSettings(std::string_view toml_text, std::string_view sour
   readTable(reader, root, "camera", settings.camera, readCamera);
   readTable(reader, root, "time", settings.time, readTime);
   readTable(reader, root, "sun", settings.sun, readSun);
+  readTable(reader, root, "lighting", settings.lighting, readLighting);
   readTable(reader, root, "fog", settings.fog, readFog);
   if (reader.failed()) return reader.error();
 
-  const std::vector<std::string_view> tables = {"window", "sky", "terrain", "camera", "time", "sun", "fog"};
+  const std::vector<std::string_view> tables = {"window", "sky", "terrain",  "camera",
+                                                "time",   "sun", "lighting", "fog"};
   for (const auto& [key, node] : root) {
     if (std::find(tables.begin(), tables.end(), key.str()) == tables.end())
       reader.warnUnknown(key, "", tables);
   }
   reader.appendWarningsTo(warnings);
   return settings;
+}
+
+Result<SunSource> sunSource(const Settings::Sun& sun) {
+  SunSource source;
+  const std::optional<SunModel> model = parseSunModel(sun.model);
+  if (!model) return Error{fmt::format("sun.model: unknown model '{}'", sun.model)};
+  source.model = *model;
+  auto time = parseDateTime(sun.date);
+  if (!time) return Error{"sun.date: " + time.error().message};
+  source.time = *time;
+  source.azimuth_deg = sun.azimuth_deg;
+  source.elevation_deg = sun.elevation_deg;
+  source.latitude_deg = sun.latitude_deg;
+  source.longitude_deg = sun.longitude_deg;
+  source.altitude_m = sun.altitude_m;
+  return source;
 }
 
 Result<Settings> loadSettings(const std::string& path, std::vector<std::string>& warnings) {

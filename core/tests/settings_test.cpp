@@ -80,8 +80,17 @@ start_hour = 18.25
 speed = -60
 
 [sun]
+model = "spa"
 azimuth_deg = 270
 elevation_deg = -5.5
+date = "2003-10-17T12:30:30-07:00"
+latitude_deg = 39.742476
+longitude_deg = -105.1786
+altitude_m = 1830.14
+
+[lighting]
+shadows = "map"
+ambient_occlusion = false
 
 [fog]
 density = 0.0002
@@ -124,7 +133,42 @@ density = 0.0002
   EXPECT_DOUBLE_EQ(s->time.speed, -60.0);
   EXPECT_DOUBLE_EQ(s->sun.azimuth_deg, 270.0);
   EXPECT_DOUBLE_EQ(s->sun.elevation_deg, -5.5);
+  EXPECT_EQ(s->sun.model, "spa");
+  EXPECT_EQ(s->sun.date, "2003-10-17T12:30:30-07:00");
+  EXPECT_DOUBLE_EQ(s->sun.latitude_deg, 39.742476);
+  EXPECT_DOUBLE_EQ(s->sun.longitude_deg, -105.1786);
+  EXPECT_DOUBLE_EQ(s->sun.altitude_m, 1830.14);
+  EXPECT_EQ(s->lighting.shadows, "map");
+  EXPECT_FALSE(s->lighting.ambient_occlusion);
   EXPECT_DOUBLE_EQ(s->fog.density, 0.0002);
+
+  const Result<SunSource> sun = sunSource(s->sun);
+  ASSERT_TRUE(sun.ok()) << sun.error().message;
+  EXPECT_EQ(sun->model, SunModel::Spa);
+  EXPECT_EQ(sun->time.year, 2003);
+  EXPECT_EQ(sun->time.day, 17);
+  EXPECT_EQ(sun->time.second, 30.0);
+  EXPECT_EQ(sun->time.utc_offset_h, -7.0);
+  EXPECT_EQ(sun->latitude_deg, 39.742476);
+  EXPECT_EQ(sun->longitude_deg, -105.1786);
+  EXPECT_EQ(sun->altitude_m, 1830.14);
+  EXPECT_EQ(sun->azimuth_deg, 270.0);
+  EXPECT_EQ(sun->elevation_deg, -5.5);
+}
+
+TEST(SettingsTest, DefaultSunIsTheDefaultSunSource) {
+  // The two defaults are written twice (the settings keep the date as text); they must not drift apart.
+  const Result<SunSource> sun = sunSource(Settings{}.sun);
+  ASSERT_TRUE(sun.ok()) << sun.error().message;
+  EXPECT_EQ(*sun, SunSource{});
+  Settings::Sun bad;
+  bad.date = "midsummer";
+  ASSERT_FALSE(sunSource(bad).ok());
+  EXPECT_EQ(sunSource(bad).error().message.rfind("sun.date: ", 0), 0u) << sunSource(bad).error().message;
+  bad = {};
+  bad.model = "moon";
+  ASSERT_FALSE(sunSource(bad).ok());
+  EXPECT_EQ(sunSource(bad).error().message, "sun.model: unknown model 'moon'");
 }
 
 TEST(SettingsTest, InlineAndDottedTablesAreAccepted) {
@@ -202,6 +246,31 @@ TEST(SettingsTest, OutOfRangeIsAnErrorWithPosition) {
             "test.toml:2:16: terrain.height_scale: 1e+300 does not fit a 32-bit float");
   EXPECT_EQ(parseError("[camera]\nposition = [0, inf, 0]\n"),
             "test.toml:2:16: camera.position[1]: expected a finite number, got inf");
+}
+
+TEST(SettingsTest, BadSunAndLightingAreErrorsWithPosition) {
+  EXPECT_EQ(parseError("[sun]\nmodel = \"moon\"\n"),
+            "test.toml:2:9: sun.model: expected one of manual, thesis, spa, got 'moon'");
+  EXPECT_EQ(parseError("[sun]\nlatitude_deg = 100\n"),
+            "test.toml:2:16: sun.latitude_deg: expected a value in [-90, 90], got 100");
+  EXPECT_EQ(parseError("[sun]\nlongitude_deg = -180.5\n"),
+            "test.toml:2:17: sun.longitude_deg: expected a value in [-180, 180], got -180.5");
+  EXPECT_EQ(parseError("[sun]\naltitude_m = 9500\n"),
+            "test.toml:2:14: sun.altitude_m: expected a value in [-1000, 9000], got 9500");
+  EXPECT_EQ(parseError("[sun]\ndate = 2026-06-21T10:00:00+02:00\n"),
+            "test.toml:2:8: sun.date: expected a string, got a date-time");
+  const std::string garbage = parseError("[sun]\ndate = \"2026-13-01T10:00:00Z\"\n");
+  EXPECT_EQ(garbage,
+            "test.toml:2:8: sun.date: date-time \"2026-13-01T10:00:00Z\": column 6: month 13 outside 1..12");
+  const std::string no_offset = parseError("[sun]\ndate = \"2026-06-21T10:00:00\"\n");
+  EXPECT_EQ(no_offset.rfind("test.toml:2:8: sun.date: ", 0), 0u) << no_offset;
+  // Each key's range allows it, SPA's years do not (under any model: the viewer may switch to SPA).
+  EXPECT_EQ(parseError("[sun]\nmodel = \"manual\"\ndate = \"7000-01-01T00:00:00Z\"\n"),
+            "test.toml:3:8: sun.date: time.year 7000 outside -2000..6000");
+  EXPECT_EQ(parseError("[lighting]\nshadows = \"soft\"\n"),
+            "test.toml:2:11: lighting.shadows: expected one of exact, map, off, got 'soft'");
+  EXPECT_EQ(parseError("[lighting]\nambient_occlusion = \"yes\"\n"),
+            "test.toml:2:21: lighting.ambient_occlusion: expected a boolean, got a string");
 }
 
 TEST(SettingsTest, UnknownKeysWarnWithPositionAndSuggestion) {

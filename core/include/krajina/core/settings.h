@@ -7,6 +7,7 @@
 // unknown table or key, "<file>:<line>:<column>: unknown key 'window.widht' (did you mean 'window.width'?)".
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include <glm/vec3.hpp>
 
 #include "krajina/core/result.h"
+#include "krajina/core/sun_source.h"
 
 namespace krajina {
 
@@ -70,11 +72,27 @@ struct Settings {
     bool operator==(const Time&) const = default;
   } time;
 
+  // The sun's description (sun_source.h; sunSource() below turns it into a SunSource).
   struct Sun {
-    double azimuth_deg = 135.0;   // degrees clockwise from north, any finite value
-    double elevation_deg = 35.0;  // degrees above the horizon, -90..90
+    std::string model = "manual";                    // sun_source.h: manual, thesis, spa
+    double azimuth_deg = 135.0;                      // manual: degrees clockwise from north, any finite value
+    double elevation_deg = 35.0;                     // manual: degrees above the horizon, -90..90
+    std::string date = "2026-06-21T10:00:00+02:00";  // thesis (its time of day) and spa: ISO 8601 with offset
+    double latitude_deg = 49.2;                      // spa: north positive, -90..90
+    double longitude_deg = 16.6;                     // spa: east positive, -180..180
+    double altitude_m = 0.0;                         // spa: the observer above sea level, -1000..9000
     bool operator==(const Sun&) const = default;
   } sun;
+
+  // The terrain's lighting.
+  struct Lighting {
+    // The shadows the terrain casts on itself, in gl::TerrainShadows's order: the CPU's exact sweep, the
+    // GPU's shadow map, none.
+    static constexpr std::array<std::string_view, 3> kShadowsNames{"exact", "map", "off"};
+    std::string shadows = "exact";
+    bool ambient_occlusion = true;  // the sky light reaches valleys less (the sky-visibility bake)
+    bool operator==(const Lighting&) const = default;
+  } lighting;
 
   struct Fog {
     double density = 0.00008;  // exponential fog coefficient per metre, >= 0
@@ -91,5 +109,9 @@ Result<Settings> parseSettings(std::string_view toml_text, std::string_view sour
 
 // Reads and parses a file; a missing or unreadable file is an Error.
 Result<Settings> loadSettings(const std::string& path, std::vector<std::string>& warnings);
+
+// The [sun] table as a SunSource (the fields it has no key for keep SunSource's defaults). parseSettings has
+// checked what it read, so an Error here means a Settings built by hand: "sun.date: ..." or "sun.model: ...".
+Result<SunSource> sunSource(const Settings::Sun& sun);
 
 }  // namespace krajina
