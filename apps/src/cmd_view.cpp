@@ -1,22 +1,33 @@
-// `krajina view`: the interactive viewer (SDL2 window, OpenGL 4.5 core, Dear ImGui panel). The only file that
-// touches SDL2 and ImGui. Without a display (no DISPLAY or WAYLAND_DISPLAY) it renders the default view
-// headless to krajina.png instead and says so.
+// `krajina view`: the interactive viewer (SDL2 window, OpenGL 4.5 core, Dear
+// ImGui panel): the window and the frame loop. Without a display (no DISPLAY or
+// WAYLAND_DISPLAY) it renders the default view headless to krajina.png instead
+// and says so.
 //
-// Controls: hold the right mouse button to look, WASD move, Q/E down/up, Shift fast, Ctrl slow, wheel sets
-// the speed, G toggles walk mode (camera kept at eye height on the terrain), R resets the view, F1 the panel,
-// F2 wireframe, F12 saves a screenshot, Esc quits.
+// The viewer's parts: the controls (viewer_keys.h, also `krajina view --keys`
+// and README's table), what they do (viewer_controller.h, plain data,
+// CPU-tested), SDL's events into the controller's input (viewer_sdl_input.h)
+// and the panel (viewer_panel.h). Only these viewer files touch SDL2 and ImGui.
+//
+// Each frame runs core's scene loop (core/scene.h, the thesis's §3.2.1): the
+// input is read, then SceneManager::frame advances the scene clock and runs the
+// logic parts (the camera object: the controller; the sun object: the day
+// cycle), draws (terrain, sky, panel), then delivers the frame's events (F12's
+// screenshot).
+//
+// Sections: [Options] [Window] [Frame] [LOD switch] [Viewer] [Headless
+// fallback] [Registration]
 #include <SDL.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <backends/imgui_impl_sdl.h>
 #include <imgui.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <span>
-#include <type_traits>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <epoxy/gl.h>
 #include <fmt/format.h>
@@ -29,9 +40,16 @@
 #include "krajina/gl/renderer.h"
 #include "render_common.h"
 #include "sky_options.h"
+#include "viewer_controller.h"
+#include "viewer_keys.h"
+#include "viewer_panel.h"
+#include "viewer_sdl_input.h"
 
 namespace krajina::app {
 namespace {
+
+// [Options]
+// ------------------------------------------------------------------------------------------------
 
 struct ViewOptions {
   TerrainOptions terrain;
@@ -42,6 +60,7 @@ struct ViewOptions {
   std::string size;
   int frames = 0;  // 0: until closed
   std::string screenshot_dir = ".";
+  bool print_keys = false;
 };
 
 bool haveDisplay() {
@@ -49,6 +68,9 @@ bool haveDisplay() {
   const char* w = std::getenv("WAYLAND_DISPLAY");
   return (x && *x) || (w && *w);
 }
+
+// [Window]
+// -------------------------------------------------------------------------------------------------
 
 // Owns SDL, the window, the GL context and ImGui; tears them down in order.
 class Window {
@@ -85,121 +107,81 @@ class Window {
   }
   Window(const Window&) = delete;
   Window& operator=(const Window&) = delete;
-  SDL_Window* sdl() const { return window_; }
+
   std::pair<int, int> drawableSize() const {
     int w = 0, h = 0;
     SDL_GL_GetDrawableSize(window_, &w, &h);
     return {std::max(w, 1), std::max(h, 1)};
   }
+  // The panel is built between these two, over the frame already drawn into the
+  // default framebuffer.
+  void beginUi() {
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplSDL2_NewFrame();
+    ImGui::NewFrame();
+  }
+  void endUi() {
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  }
+  void swap() { SDL_GL_SwapWindow(window_); }
 
  private:
   SDL_Window* window_ = nullptr;
   SDL_GLContext context_ = nullptr;
 };
 
-struct FlyState {
-  bool walk = false;
-  bool looking = false;
-  double speed_mps = 50.0;
-  bool wireframe = false;
-  bool panel = true;
-  bool freeze_lod = false;  // keep the last selection while flying around it
-  bool color_by_level = false;
-  bool ambient_occlusion = true;
-  int shadows = 0;  // gl::TerrainShadows, the panel's combo index
-  float sun_azimuth_deg = 135, sun_elevation_deg = 35;
-};
+// [Frame]
+// --------------------------------------------------------------------------------------------------
 
-// The day cycle: which sun, and where and when for the real one. Time of day comes from the scene time.
-struct DayCycle {
-  enum Model { kManual, kThesis, kReal };
-  int model = kManual;
-  int year = 2026, month = 6, day = 21;
-  float latitude_deg = 49.2f, longitude_deg = 16.6f, utc_offset_h = 2.0f;  // Brno, summer time
-  float speed = 60.0f;                                                     // scene seconds per second
-};
+static_assert(int(ViewerShadows::Exact) == int(gl::TerrainShadows::Exact) &&
+                  int(ViewerShadows::Map) == int(gl::TerrainShadows::Map) &&
+                  int(ViewerShadows::Off) == int(gl::TerrainShadows::Off),
+              "ViewerShadows follows gl::TerrainShadows");
 
-// The sun for this frame; updates the manual sliders so switching back keeps the position.
-SunState daySun(const DayCycle& dc, double hours, FlyState& fly) {
-  SunState sun = sunStateFromAngles(fly.sun_azimuth_deg, fly.sun_elevation_deg);
-  if (dc.model == DayCycle::kThesis) {
-    sun = thesisSun(hours * 3600.0);
-  } else if (dc.model == DayCycle::kReal) {
-    SpaInput in;
-    in.time.year = dc.year, in.time.month = dc.month, in.time.day = dc.day;
-    const double s = std::clamp(hours, 0.0, 24.0 - 1e-6) * 3600.0;
-    in.time.hour = int(s / 3600.0), in.time.minute = int(std::fmod(s, 3600.0) / 60.0);
-    in.time.second = std::fmod(s, 60.0);
-    in.time.utc_offset_h = dc.utc_offset_h;
-    in.latitude_deg = dc.latitude_deg, in.longitude_deg = dc.longitude_deg;
-    if (validateDateTime(in.time)) {
-      if (auto pos = spaSunPosition(in)) sun = sunStateFromSpa(*pos);
-    }
-  }
-  if (dc.model != DayCycle::kManual) {
-    fly.sun_azimuth_deg = float(sun.azimuth_deg);
-    fly.sun_elevation_deg = float(sun.elevation_deg);
-  }
-  return sun;
+// Everything the frame draws with, from the controller's state and the panel's
+// sky.
+gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, const gl::SkySettings& sky,
+                                float fog_density_per_m, int width_px, int height_px) {
+  gl::FrameSettings fs;
+  fs.camera = state.camera;
+  fs.width_px = width_px;
+  fs.height_px = height_px;
+  fs.sunDirection = sun.direction;
+  if (state.sun.model == SunModel::Thesis) fs.sunColor = sun.color;  // the thesis's 12 colours
+  fs.fogDensity_per_m = fog_density_per_m;
+  fs.sky = sky;
+  fs.wireframe = state.wireframe;
+  fs.colorByLevel = state.color_by_level;
+  fs.terrainShadows = gl::TerrainShadows(int(state.shadows));
+  fs.waitForShadows = false;  // relight off the render thread: a moving sun never stalls a frame
+  fs.ambientOcclusion = state.ambient_occlusion;
+  return fs;
 }
 
-// Moves the camera by the held keys over dt seconds; in walk mode keeps it at eye height on the ground.
-void moveCamera(Camera& cam, const FlyState& fly, const Heightfield& field, double eye_height_m, double dt) {
-  const Uint8* keys = SDL_GetKeyboardState(nullptr);
-  const SDL_Keymod mod = SDL_GetModState();
-  double speed = fly.speed_mps * ((mod & KMOD_SHIFT) ? 5.0 : 1.0) * ((mod & KMOD_CTRL) ? 0.2 : 1.0);
-  glm::dvec3 fwd = cam.forward(), right = cam.right();
-  if (fly.walk) fwd = glm::normalize(glm::dvec3(fwd.x, 0.0, fwd.z));
-  glm::dvec3 move(0.0);
-  if (keys[SDL_SCANCODE_W]) move += fwd;
-  if (keys[SDL_SCANCODE_S]) move -= fwd;
-  if (keys[SDL_SCANCODE_D]) move += right;
-  if (keys[SDL_SCANCODE_A]) move -= right;
-  if (!fly.walk && keys[SDL_SCANCODE_E]) move.y += 1.0;
-  if (!fly.walk && keys[SDL_SCANCODE_Q]) move.y -= 1.0;
-  if (glm::length(move) > 0) cam.position_m += glm::normalize(move) * speed * dt;
-  const double ground = field.sampleBilinear(float(cam.position_m.x), float(cam.position_m.z));
-  if (fly.walk)
-    cam.position_m.y = ground + eye_height_m;
-  else
-    cam.position_m.y = std::max(cam.position_m.y, ground + 0.5);  // never fly into the ground
+// [LOD switch]
+// ---------------------------------------------------------------------------------------------
+
+// Switches the LOD method live: builds it, then a renderer for its mesh; on
+// failure keeps the old method and renderer and returns why. The viewer's one
+// place that changes method: when gl::Renderer can swap a method and keep its
+// sky and AO, the renderer line below is all that changes.
+Status switchLodMethod(const std::string& name, const AppContext& app, bool ambient_occlusion,
+                       PreparedTerrain& terrain, std::unique_ptr<gl::Renderer>& renderer) {
+  auto made = makeLodMethod(name);
+  if (!made) return made.error();
+  if (auto built = (*made)->build(*terrain.field, terrain.config); !built) return built.error();
+  auto next = gl::Renderer::create(*terrain.field, **made, rendererOptions(app, ambient_occlusion));
+  if (!next) return next.error();
+  terrain.method = std::move(*made);
+  renderer = std::move(*next);
+  return Ok{};
 }
+
+// [Viewer]
+// -------------------------------------------------------------------------------------------------
 
 void runHeadlessFallback(AppContext& app, const ViewOptions& o);
-
-// The viewer's sky panel: model (with the thesis's colouring variants), tier, sun, fog and exposure.
-void skyPanel(gl::SkySettings& sky, float& fog_density, SkyTier resolved_tier) {
-  ImGui::Separator();
-  const auto combo = [](const char* label, auto& value, std::span<const std::string_view> names) {
-    int index = int(value);
-    if (ImGui::BeginCombo(label, std::string(names[std::size_t(index)]).c_str())) {
-      for (int k = 0; k < int(names.size()); ++k)
-        if (ImGui::Selectable(std::string(names[std::size_t(k)]).c_str(), k == index))
-          value = std::remove_reference_t<decltype(value)>(k);
-      ImGui::EndCombo();
-    }
-  };
-  combo("sky", sky.model, skyModelNames());
-  combo("sky tier", sky.tier, skyTierNames());
-  if (sky.tier == SkyTier::Auto) {
-    ImGui::SameLine();
-    ImGui::Text("(%s)", std::string(skyTierName(resolved_tier)).c_str());
-  }
-  if (isThesisSky(sky.model)) {
-    bool add = sky.thesis.sun_term == ThesisSunTerm::Add;
-    if (ImGui::Checkbox("eq. 15: sun term added", &add))
-      sky.thesis.sun_term = add ? ThesisSunTerm::Add : ThesisSunTerm::Multiply;
-    ImGui::ColorEdit3("AttColor", &sky.thesis.att_color.x);
-  }
-  if (sky.model == SkyModel::Physical) ImGui::Checkbox("aerial perspective", &sky.aerialPerspective);
-  combo("sun shape", sky.sunShape, sunShapeNames());
-  float size = float(sky.sunSize_deg), exposure = float(sky.exposure);
-  if (ImGui::SliderFloat("sun size", &size, 0.1f, 10.0f, "%.3f deg", ImGuiSliderFlags_Logarithmic))
-    sky.sunSize_deg = size;
-  ImGui::SliderFloat("fog density", &fog_density, 0.0f, 1e-3f, "%.2e /m", ImGuiSliderFlags_Logarithmic);
-  if (ImGui::SliderFloat("exposure", &exposure, 0.05f, 20.0f, "%.2f", ImGuiSliderFlags_Logarithmic))
-    sky.exposure = exposure;
-}
 
 void runView(AppContext& app, const ViewOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -215,196 +197,124 @@ void runView(AppContext& app, const ViewOptions& o) {
   gl::DebugMessenger debug;
   debug.install();
   const gl::ContextInfo info = gl::queryContextInfo();
-  auto renderer_or =
-      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, !o.lighting.no_ao));
+  const bool ao_baked = !o.lighting.no_ao;
+  auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, ao_baked));
   if (!renderer_or) throw InternalError(renderer_or.error().message);
-  auto renderer = std::move(*renderer_or);
+  std::unique_ptr<gl::Renderer> renderer = std::move(*renderer_or);
   const std::vector<std::string> method_names = lodMethodNames();
-  int method_index =
-      int(std::find(method_names.begin(), method_names.end(), terrain.method->name()) - method_names.begin());
-  std::string method_status;
-  // Switches the LOD method live: builds it, then a renderer for its mesh; keeps the old one on failure.
-  auto switch_method = [&](int index) {
-    auto made = makeLodMethod(method_names[std::size_t(index)]);
-    if (!made) return void(method_status = made.error().message);
-    if (auto st = (*made)->build(*terrain.field, terrain.config); !st)
-      return void(method_status = st.error().message);
-    auto r = gl::Renderer::create(*terrain.field, **made, rendererOptions(app, !o.lighting.no_ao));
-    if (!r) return void(method_status = r.error().message);
-    terrain.method = std::move(*made);
-    renderer = std::move(*r);
-    method_index = index;
-    method_status = fmt::format("built in {:.1f} ms", terrain.method->stats().buildMs);
-  };
+  const std::size_t method_index = std::size_t(
+      std::find(method_names.begin(), method_names.end(), terrain.method->name()) - method_names.begin());
 
-  const Camera start = resolveCamera(app, o.camera, *terrain.field);
-  Camera cam = start;
-  FlyState fly;
-  fly.shadows = int(terrainShadows(o.lighting));
-  fly.ambient_occlusion = !o.lighting.no_ao;
-  fly.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
-  const glm::vec3 sun0 = resolveSunDirection(app, o.camera);
-  const SunAngles angles0 = anglesFromDirection(sun0);
-  fly.sun_azimuth_deg = float(angles0.azimuth_deg);
-  fly.sun_elevation_deg = float(angles0.elevation_deg);
-  Scene scene("default", SceneTime(app.settings.time.start_hour, app.settings.time.speed));
-  DayCycle day_cycle;
-  day_cycle.speed = float(app.settings.time.speed);
+  ViewerConfig config;
+  config.home = resolveCamera(app, o.camera, *terrain.field);
+  config.eye_height_m = app.settings.camera.eye_height_m;
+  ViewerState initial;
+  initial.camera = config.home;
+  initial.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
+  initial.shadows = ViewerShadows(int(terrainShadows(o.lighting)));
+  initial.ambient_occlusion = ao_baked;
+  const SunAngles sun0 = anglesFromDirection(resolveSunDirection(app, o.camera));
+  initial.sun.azimuth_deg = sun0.azimuth_deg;
+  initial.sun.elevation_deg = sun0.elevation_deg;
+  ViewerController controller(*terrain.field, config, initial);
+  ViewerPanel panel(method_names, method_index);
   gl::SkySettings sky = resolveSky(app, o.sky);
   float fog_density = float(app.settings.fog.density);
 
+  // The scene: the camera (its logic part is the controller) and the sun (the
+  // day cycle, on the scene clock).
+  SceneManager scenes;
+  Scene& scene =
+      scenes.add(Scene("default", SceneTime(app.settings.time.start_hour, app.settings.time.speed)));
+  ViewerInput input;  // this frame's, read before SceneManager::frame
+  SunState sun;
+  std::string sun_error;
+  SceneObject camera_object;
+  camera_object.name = "camera";
+  camera_object.position_m = controller.state().camera.position_m;
+  camera_object.logic = [&](SceneObject& self, Scene& s, double frame_s) {
+    controller.update(input, frame_s);
+    self.position_m = controller.state().camera.position_m;
+    if (controller.state().screenshot_requested) s.raise(NamedEvent{"viewer.screenshot", self.name});
+  };
+  scene.add(std::move(camera_object));
+  SceneObject sun_object;
+  sun_object.name = "sun";
+  sun_object.logic = [&](SceneObject& self, Scene& s, double) {
+    sun = dayCycleSun(controller.state().sun, s.time().timeOfDayHours(), &sun_error);
+    self.position_m = glm::dvec3(sun.direction);  // a direction: the sun is at infinity
+  };
+  scene.add(std::move(sun_object));
+
   std::unique_ptr<gl::RenderTarget> target;
   DrawList list;
-  std::array<float, 240> frame_times{};
-  int frame = 0, screenshot_index = 0;
-  bool running = true;
-  auto last = std::chrono::steady_clock::now();
-  double last_frame_s = 0.0, first_frame_ms = 0.0;
-  while (running && (o.frames == 0 || frame < o.frames)) {
-    bool screenshot = false;
-    SDL_Event e;
-    while (SDL_PollEvent(&e)) {
-      ImGui_ImplSDL2_ProcessEvent(&e);
-      const bool ui_mouse = ImGui::GetIO().WantCaptureMouse;
-      if (e.type == SDL_QUIT) running = false;
-      if (e.type == SDL_KEYDOWN && !ImGui::GetIO().WantCaptureKeyboard) {
-        switch (e.key.keysym.sym) {
-          case SDLK_ESCAPE:
-            running = false;
-            break;
-          case SDLK_r:
-            cam = start;
-            break;
-          case SDLK_g:
-            fly.walk = !fly.walk;
-            break;
-          case SDLK_F1:
-            fly.panel = !fly.panel;
-            break;
-          case SDLK_F2:
-            fly.wireframe = !fly.wireframe;
-            break;
-          case SDLK_F12:
-            screenshot = true;
-            break;
-          default:
-            break;
-        }
-      }
-      if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_RIGHT && !ui_mouse) {
-        fly.looking = true;
-        SDL_SetRelativeMouseMode(SDL_TRUE);
-      }
-      if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_RIGHT) {
-        fly.looking = false;
-        SDL_SetRelativeMouseMode(SDL_FALSE);
-      }
-      if (e.type == SDL_MOUSEMOTION && fly.looking) cam.turn(e.motion.xrel * 0.15, -e.motion.yrel * 0.15);
-      if (e.type == SDL_MOUSEWHEEL && !ui_mouse)
-        fly.speed_mps = std::clamp(fly.speed_mps * std::pow(1.25, e.wheel.y), 0.5, 20000.0);
-    }
-    const auto now = std::chrono::steady_clock::now();
-    last_frame_s = std::chrono::duration<double>(now - last).count();
-    last = now;
-    scene.update(last_frame_s);
-    moveCamera(cam, fly, *terrain.field, app.settings.camera.eye_height_m, std::min(last_frame_s, 0.25));
+  int screenshot_index = 0;
+  // After the frame is drawn, so the screenshot is this frame's terrain and sky
+  // (without the panel).
+  scene.subscribe("viewer.screenshot", [&](Scene&, const NamedEvent&) {
+    const std::string path =
+        (std::filesystem::path(o.screenshot_dir) / fmt::format("krajina-{:03}.png", screenshot_index++))
+            .string();
+    writePngRgb(path, target->width(), target->height(), target->readRgb());
+    fmt::print("screenshot: {}\n", path);
+  });
 
+  ViewerPanelRequests requests;
+  double frame_s = 0.0;
+  const auto draw = [&](const Scene& s) {
     const auto [dw, dh] = window.drawableSize();
     if (!target || target->width() != dw || target->height() != dh)
       target = std::make_unique<gl::RenderTarget>(dw, dh);
-    gl::FrameSettings fs;
-    fs.camera = cam;
-    fs.width_px = dw;
-    fs.height_px = dh;
-    const SunState sun = daySun(day_cycle, scene.time().timeOfDayHours(), fly);
-    fs.sunDirection = sun.direction;
-    if (day_cycle.model == DayCycle::kThesis) fs.sunColor = sun.color;
-    fs.fogDensity_per_m = fog_density;
-    fs.sky = sky;
-    fs.wireframe = fly.wireframe;
-    fs.colorByLevel = fly.color_by_level;
-    fs.terrainShadows = gl::TerrainShadows(fly.shadows);
-    fs.waitForShadows = false;  // relight off the render thread: a moving sun never stalls a frame
-    fs.ambientOcclusion = fly.ambient_occlusion;
+    const ViewerState& state = controller.state();
     const auto t_select = std::chrono::steady_clock::now();
-    if (!fly.freeze_lod) terrain.method->select(View::fromCamera(cam, dw, dh), terrain.error_px, list);
+    if (!state.freeze_lod)
+      terrain.method->select(View::fromCamera(state.camera, dw, dh), terrain.error_px, list);
     const double select_ms = msSince(t_select);
     target->bind();
-    const gl::GpuTimings gpu = renderer->render(fs, list);
+    const gl::GpuTimings gpu = renderer->render(frameSettings(state, sun, sky, fog_density, dw, dh), list);
     glBlitNamedFramebuffer(target->framebuffer(), 0, 0, 0, dw, dh, 0, 0, dw, dh, GL_COLOR_BUFFER_BIT,
                            GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, dw, dh);
-    if (screenshot) {
-      const std::string path =
-          (std::filesystem::path(o.screenshot_dir) / fmt::format("krajina-{:03}.png", screenshot_index++))
-              .string();
-      writePngRgb(path, dw, dh, target->readRgb());
-      fmt::print("screenshot: {}\n", path);
-    }
 
-    frame_times[std::size_t(frame) % frame_times.size()] = float(last_frame_s * 1000.0);
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplSDL2_NewFrame();
-    ImGui::NewFrame();
-    if (fly.panel) {
-      ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-      ImGui::Begin("krajina", &fly.panel, ImGuiWindowFlags_AlwaysAutoResize);
-      ImGui::Text("%.1f fps  (%.2f ms)", last_frame_s > 0 ? 1.0 / last_frame_s : 0.0, last_frame_s * 1000.0);
-      ImGui::PlotLines("frame ms", frame_times.data(), int(frame_times.size()),
-                       frame % int(frame_times.size()), nullptr, 0.0f, 100.0f, ImVec2(240, 60));
-      ImGui::Text("%s", info.renderer.c_str());
-      ImGui::Text("method %s: %llu triangles", std::string(terrain.method->name()).c_str(),
-                  static_cast<unsigned long long>(list.triangles));
-      ImGui::Text("LOD select %.3f ms, GPU terrain %.2f ms, sky %.2f ms", select_ms, gpu.terrain_ms,
-                  gpu.sky_ms);
-      ImGui::Text("camera %.1f, %.1f, %.1f m", cam.position_m.x, cam.position_m.y, cam.position_m.z);
-      ImGui::Text("yaw %.1f  pitch %.1f  speed %.1f m/s", cam.yaw_deg, cam.pitch_deg, fly.speed_mps);
-      ImGui::Text("scene time %05.2f h (x%.0f)", scene.time().timeOfDayHours(), scene.time().speed());
-      ImGui::Checkbox("walk (G)", &fly.walk);
-      ImGui::SameLine();
-      ImGui::Checkbox("wireframe (F2)", &fly.wireframe);
-      if (ImGui::BeginCombo("LOD method", method_names[std::size_t(method_index)].c_str())) {
-        for (int k = 0; k < int(method_names.size()); ++k)
-          if (ImGui::Selectable(method_names[std::size_t(k)].c_str(), k == method_index) && k != method_index)
-            switch_method(k);
-        ImGui::EndCombo();
-      }
-      if (!method_status.empty()) ImGui::TextWrapped("%s", method_status.c_str());
-      ImGui::SliderFloat("error (px)", &terrain.error_px, 0.25f, 16.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-      ImGui::Checkbox("colour by level (F3)", &fly.color_by_level);
-      ImGui::SameLine();
-      ImGui::Checkbox("freeze LOD (F4)", &fly.freeze_lod);
-      ImGui::Separator();
-      ImGui::Combo("shadows", &fly.shadows, "exact (CPU sweep)\0shadow map (GPU)\0off\0");
-      ImGui::Checkbox("ambient occlusion", &fly.ambient_occlusion);
-      ImGui::Combo("sun", &day_cycle.model, "manual\0thesis circle (12 colours)\0real sun (NREL SPA)\0");
-      if (day_cycle.model == DayCycle::kManual) {
-        ImGui::SliderFloat("sun azimuth", &fly.sun_azimuth_deg, 0.0f, 360.0f, "%.1f deg");
-        ImGui::SliderFloat("sun elevation", &fly.sun_elevation_deg, -20.0f, 90.0f, "%.1f deg");
-      } else {
-        float hours = float(scene.time().timeOfDayHours());
-        if (ImGui::SliderFloat("time of day", &hours, 0.0f, 23.99f, "%.2f h"))
-          scene.time() = SceneTime(hours, scene.time().speed());
-        if (ImGui::SliderFloat("speed", &day_cycle.speed, 0.0f, 10000.0f, "x%.0f",
-                               ImGuiSliderFlags_Logarithmic))
-          scene.time().setSpeed(day_cycle.speed);
-        ImGui::Text("sun azimuth %.1f, elevation %.1f deg", fly.sun_azimuth_deg, fly.sun_elevation_deg);
-      }
-      if (day_cycle.model == DayCycle::kReal) {
-        ImGui::InputInt("year", &day_cycle.year);
-        ImGui::SliderInt("month", &day_cycle.month, 1, 12);
-        ImGui::SliderInt("day", &day_cycle.day, 1, 31);
-        ImGui::SliderFloat("latitude", &day_cycle.latitude_deg, -90.0f, 90.0f, "%.3f deg");
-        ImGui::SliderFloat("longitude", &day_cycle.longitude_deg, -180.0f, 180.0f, "%.3f deg");
-        ImGui::SliderFloat("UTC offset", &day_cycle.utc_offset_h, -12.0f, 14.0f, "%.1f h");
-      }
-      skyPanel(sky, fog_density, renderer->sky().tier());
-      ImGui::End();
+    ViewerPanelStats stats;
+    stats.frame_s = frame_s;
+    stats.gl_renderer = info.renderer;
+    stats.triangles = list.triangles;
+    stats.select_ms = select_ms;
+    stats.gpu = gpu;
+    stats.time_of_day_h = s.time().timeOfDayHours();
+    stats.time_speed = s.time().speed();
+    stats.resolved_tier = renderer->sky().tier();
+    stats.sun_error = sun_error;
+    window.beginUi();
+    requests = panel.draw(controller.state(), ViewerPanelEdits{sky, fog_density, terrain.error_px}, stats);
+    window.endUi();
+  };
+
+  int frame = 0;
+  auto last = std::chrono::steady_clock::now();
+  double first_frame_ms = 0.0;
+  while (!controller.state().quit_requested && (o.frames == 0 || frame < o.frames)) {
+    input = pollViewerInput();
+    const auto now = std::chrono::steady_clock::now();
+    frame_s = std::chrono::duration<double>(now - last).count();
+    last = now;
+    panel.recordFrame(frame_s);
+    if (auto st = scenes.frame(frame_s, draw); !st) throw InternalError(st.error().message);
+    // What the panel asked for, now that nothing of this frame uses the old
+    // values.
+    if (requests.lod_method) {
+      const std::size_t k = *requests.lod_method;
+      if (const Status switched = switchLodMethod(method_names[k], app, ao_baked, terrain, renderer))
+        panel.setMethod(k, fmt::format("built in {:.1f} ms", terrain.method->stats().buildMs));
+      else
+        panel.setStatus(switched.error().message);
     }
-    ImGui::Render();
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    SDL_GL_SwapWindow(window.sdl());
+    if (requests.time_of_day_h) scene.time() = SceneTime(*requests.time_of_day_h, scene.time().speed());
+    if (requests.time_speed) scene.time().setSpeed(*requests.time_speed);
+    setMouseLook(controller.state().looking);
+    window.swap();
     if (frame == 0) first_frame_ms = msSince(t_start);
     if (app.settings.window.fps_limit > 0) {
       const double budget = 1.0 / app.settings.window.fps_limit;
@@ -416,9 +326,14 @@ void runView(AppContext& app, const ViewOptions& o) {
   if (debug.errorCount() != 0)
     throw InternalError(fmt::format("{} OpenGL errors in the viewer", debug.errorCount()));
   if (o.frames > 0 && !app.quiet)
-    fmt::print("viewer: {} frames on {}, first frame after {:.0f} ms, last frame {:.1f} ms, {} triangles\n",
-               frame, info.renderer, first_frame_ms, last_frame_s * 1000.0, list.triangles);
+    fmt::print(
+        "viewer: {} frames on {}, first frame after {:.0f} ms, last "
+        "frame {:.1f} ms, {} triangles\n",
+        frame, info.renderer, first_frame_ms, frame_s * 1000.0, list.triangles);
 }
+
+// [Headless fallback]
+// --------------------------------------------------------------------------------------
 
 void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
   int w = app.settings.window.width, h = app.settings.window.height;
@@ -444,11 +359,16 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
   (*renderer)->render(fs, list, true);
   const std::string path = "krajina.png";
   writePngRgb(path, w, h, target.readRgb());
-  fmt::print("No display (DISPLAY and WAYLAND_DISPLAY are unset): rendered the default view headless to {}\n",
-             std::filesystem::absolute(path).string());
+  fmt::print(
+      "No display (DISPLAY and WAYLAND_DISPLAY are unset): rendered the "
+      "default view headless to {}\n",
+      std::filesystem::absolute(path).string());
 }
 
 }  // namespace
+
+// [Registration]
+// -------------------------------------------------------------------------------------------
 
 void registerView(CLI::App& root, AppContext& app) {
   auto opt = std::make_shared<ViewOptions>();
@@ -462,7 +382,13 @@ void registerView(CLI::App& root, AppContext& app) {
   cmd->add_option("--frames", opt->frames, "Render this many frames, then exit (for tests)")
       ->check(CLI::Range(0, 100000000));
   cmd->add_option("--screenshot-dir", opt->screenshot_dir, "Where F12 saves screenshots")->default_val(".");
-  cmd->callback([&app, opt] { runView(app, *opt); });
+  cmd->add_flag("--keys", opt->print_keys,
+                "Print the viewer's controls as a Markdown table (README's "
+                "\"Viewer controls\") and exit");
+  cmd->callback([&app, opt] {
+    if (opt->print_keys) return void(fmt::print("{}", viewerControlsMarkdown()));
+    runView(app, *opt);
+  });
 }
 
 }  // namespace krajina::app

@@ -1,7 +1,29 @@
 #!/usr/bin/env bash
-# The windowed viewer under Xvfb for 30 frames: it must open a GL 4.5 window, draw, and exit 0 with no GL errors.
+# The viewer's tests that run the real program.
+#   viewer_test.sh KRAJINA            the windowed viewer under Xvfb for 30 frames: it must open a GL 4.5
+#                                     window, draw, and exit 0 with no GL errors
+#   viewer_test.sh KRAJINA keys README
+#                                     README's "Viewer controls" table must be exactly `krajina view --keys`
+#                                     (the key table the viewer dispatches on)
 set -euo pipefail
 krajina="$1"
+mode="${2:-frames}"
+
+if [ "$mode" = keys ]; then
+  readme="$3"
+  keys=$("$krajina" view --keys)
+  [ -n "$keys" ] || { echo "krajina view --keys printed nothing"; exit 1; }
+  # The section's table: its lines starting with '|', between its heading and the next heading.
+  section=$(awk '/^## /{in_section = ($0 == "## Viewer controls")} in_section && /^\|/' "$readme")
+  [ -n "$section" ] || { echo "$readme has no table under '## Viewer controls'"; exit 1; }
+  if ! diff -u <(printf '%s\n' "$section") <(printf '%s\n' "$keys"); then
+    echo "README's 'Viewer controls' differs from 'krajina view --keys' (- README, + the key table)"
+    exit 1
+  fi
+  echo "viewer keys: README matches ($(printf '%s\n' "$keys" | wc -l) lines)"
+  exit 0
+fi
+
 work=$(mktemp -d "${TMPDIR:-/tmp}/krajina-viewer.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cd "$work"
