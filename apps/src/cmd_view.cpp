@@ -1,21 +1,17 @@
-// `krajina view`: the interactive viewer (SDL2 window, OpenGL 4.5 core, Dear
-// ImGui panel): the window and the frame loop. Without a display (no DISPLAY or
-// WAYLAND_DISPLAY) it renders the default view headless to krajina.png instead
-// and says so.
+// `krajina view`: the interactive viewer (SDL2 window, OpenGL 4.5 core, Dear ImGui panel): the window and the
+// frame loop. Without a display (no DISPLAY or WAYLAND_DISPLAY) it renders the default view headless to
+// krajina.png instead and says so.
 //
-// The viewer's parts: the controls (viewer_keys.h, also `krajina view --keys`
-// and README's table), what they do (viewer_controller.h, plain data,
-// CPU-tested), SDL's events into the controller's input (viewer_sdl_input.h)
-// and the panel (viewer_panel.h). Only these viewer files touch SDL2 and ImGui.
+// The viewer's parts: the controls (viewer_keys.h, also `krajina view --keys` and README's table), what they
+// do (viewer_controller.h, plain data, CPU-tested), SDL's events into the controller's input
+// (viewer_sdl_input.h) and the panel (viewer_panel.h). Only these viewer files touch SDL2 and ImGui.
 //
-// Each frame runs core's scene loop (core/scene.h, the thesis's §3.2.1): the
-// input is read, then SceneManager::frame advances the scene clock and runs the
-// logic parts (the camera object: the controller; the sun object: the day
-// cycle), draws (terrain, sky, panel), then delivers the frame's events (F12's
+// Each frame runs core's scene loop (core/scene.h, the thesis's §3.2.1): the input is read, then
+// SceneManager::frame advances the scene clock and runs the logic parts (the camera object: the controller;
+// the sun object: the day cycle), draws (terrain, sky, panel), then delivers the frame's events (F12's
 // screenshot).
 //
-// Sections: [Options] [Window] [Frame] [LOD switch] [Viewer] [Headless
-// fallback] [Registration]
+// Sections: [Options] [Window] [Frame] [LOD switch] [Viewer] [Headless fallback] [Registration]
 #include <SDL.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <backends/imgui_impl_sdl.h>
@@ -48,8 +44,7 @@
 namespace krajina::app {
 namespace {
 
-// [Options]
-// ------------------------------------------------------------------------------------------------
+// [Options] -------------------------------------------------------------------------------------------------
 
 struct ViewOptions {
   TerrainOptions terrain;
@@ -69,8 +64,7 @@ bool haveDisplay() {
   return (x && *x) || (w && *w);
 }
 
-// [Window]
-// -------------------------------------------------------------------------------------------------
+// [Window] --------------------------------------------------------------------------------------------------
 
 // Owns SDL, the window, the GL context and ImGui; tears them down in order.
 class Window {
@@ -113,8 +107,7 @@ class Window {
     SDL_GL_GetDrawableSize(window_, &w, &h);
     return {std::max(w, 1), std::max(h, 1)};
   }
-  // The panel is built between these two, over the frame already drawn into the
-  // default framebuffer.
+  // The panel is built between these two, over the frame already drawn into the default framebuffer.
   void beginUi() {
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplSDL2_NewFrame();
@@ -131,16 +124,14 @@ class Window {
   SDL_GLContext context_ = nullptr;
 };
 
-// [Frame]
-// --------------------------------------------------------------------------------------------------
+// [Frame] ---------------------------------------------------------------------------------------------------
 
 static_assert(int(ViewerShadows::Exact) == int(gl::TerrainShadows::Exact) &&
                   int(ViewerShadows::Map) == int(gl::TerrainShadows::Map) &&
                   int(ViewerShadows::Off) == int(gl::TerrainShadows::Off),
               "ViewerShadows follows gl::TerrainShadows");
 
-// Everything the frame draws with, from the controller's state and the panel's
-// sky.
+// Everything the frame draws with, from the controller's state and the panel's sky.
 gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, const gl::SkySettings& sky,
                                 float fog_density_per_m, int width_px, int height_px) {
   gl::FrameSettings fs;
@@ -159,13 +150,11 @@ gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, c
   return fs;
 }
 
-// [LOD switch]
-// ---------------------------------------------------------------------------------------------
+// [LOD switch] ----------------------------------------------------------------------------------------------
 
-// Switches the LOD method live: builds it, then a renderer for its mesh; on
-// failure keeps the old method and renderer and returns why. The viewer's one
-// place that changes method: when gl::Renderer can swap a method and keep its
-// sky and AO, the renderer line below is all that changes.
+// Switches the LOD method live: builds it, then a renderer for its mesh; on failure keeps the old method and
+// renderer and returns why. The viewer's one place that changes method: when gl::Renderer can swap a method
+// and keep its sky and AO, the renderer line below is all that changes.
 Status switchLodMethod(const std::string& name, const AppContext& app, bool ambient_occlusion,
                        PreparedTerrain& terrain, std::unique_ptr<gl::Renderer>& renderer) {
   auto made = makeLodMethod(name);
@@ -178,8 +167,7 @@ Status switchLodMethod(const std::string& name, const AppContext& app, bool ambi
   return Ok{};
 }
 
-// [Viewer]
-// -------------------------------------------------------------------------------------------------
+// [Viewer] --------------------------------------------------------------------------------------------------
 
 void runHeadlessFallback(AppContext& app, const ViewOptions& o);
 
@@ -221,8 +209,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   gl::SkySettings sky = resolveSky(app, o.sky);
   float fog_density = float(app.settings.fog.density);
 
-  // The scene: the camera (its logic part is the controller) and the sun (the
-  // day cycle, on the scene clock).
+  // The scene: the camera (its logic part is the controller) and the sun (the day cycle, on the scene clock).
   SceneManager scenes;
   Scene& scene =
       scenes.add(Scene("default", SceneTime(app.settings.time.start_hour, app.settings.time.speed)));
@@ -249,8 +236,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   std::unique_ptr<gl::RenderTarget> target;
   DrawList list;
   int screenshot_index = 0;
-  // After the frame is drawn, so the screenshot is this frame's terrain and sky
-  // (without the panel).
+  // After the frame is drawn, so the screenshot is this frame's terrain and sky (without the panel).
   scene.subscribe("viewer.screenshot", [&](Scene&, const NamedEvent&) {
     const std::string path =
         (std::filesystem::path(o.screenshot_dir) / fmt::format("krajina-{:03}.png", screenshot_index++))
@@ -302,8 +288,7 @@ void runView(AppContext& app, const ViewOptions& o) {
     last = now;
     panel.recordFrame(frame_s);
     if (auto st = scenes.frame(frame_s, draw); !st) throw InternalError(st.error().message);
-    // What the panel asked for, now that nothing of this frame uses the old
-    // values.
+    // What the panel asked for, now that nothing of this frame uses the old values.
     if (requests.lod_method) {
       const std::size_t k = *requests.lod_method;
       if (const Status switched = switchLodMethod(method_names[k], app, ao_baked, terrain, renderer))
@@ -332,8 +317,7 @@ void runView(AppContext& app, const ViewOptions& o) {
         frame, info.renderer, first_frame_ms, frame_s * 1000.0, list.triangles);
 }
 
-// [Headless fallback]
-// --------------------------------------------------------------------------------------
+// [Headless fallback] ---------------------------------------------------------------------------------------
 
 void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
   int w = app.settings.window.width, h = app.settings.window.height;
@@ -367,8 +351,7 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
 
 }  // namespace
 
-// [Registration]
-// -------------------------------------------------------------------------------------------
+// [Registration] --------------------------------------------------------------------------------------------
 
 void registerView(CLI::App& root, AppContext& app) {
   auto opt = std::make_shared<ViewOptions>();
