@@ -21,6 +21,7 @@
 #include "krajina/core/sky_gradient.h"
 #include "krajina/core/sky_visibility.h"
 #include "krajina/core/sun.h"
+#include "scene_options.h"
 
 namespace krajina::app {
 namespace {
@@ -29,7 +30,7 @@ namespace {
 // Options shared by the two commands
 
 struct BakeParams {
-  std::optional<double> sun_azimuth_deg, sun_elevation_deg;
+  SunSourceOptions sun;
   std::string method = "exact";
   float plasticity = 1.0f;
   double sun_radius_deg = 0.2665;
@@ -41,10 +42,7 @@ struct BakeParams {
 };
 
 void addBakeParams(CLI::App& cmd, BakeParams& p) {
-  cmd.add_option("--sun-azimuth", p.sun_azimuth_deg,
-                 "Sun azimuth in degrees from north, eastward (default: settings)");
-  cmd.add_option("--sun-elevation", p.sun_elevation_deg, "Sun elevation in degrees (default: settings)")
-      ->check(CLI::Range(-90.0, 90.0));
+  addSunSourceOptions(cmd, p.sun);
   cmd.add_option("--method", p.method, "Shadow height: exact (running maximum) or march (the thesis's)")
       ->check(CLI::IsMember({"exact", "march"}))
       ->default_val("exact");
@@ -64,19 +62,6 @@ void addBakeParams(CLI::App& cmd, BakeParams& p) {
   cmd.add_option("--threads", p.threads, "Threads (0 = all cores)")->default_val(0);
 }
 
-struct Sun {
-  double azimuth_deg, elevation_deg;
-};
-
-Sun resolveSun(const AppContext& app, const BakeParams& p) {
-  const Sun sun{p.sun_azimuth_deg.value_or(app.settings.sun.azimuth_deg),
-                p.sun_elevation_deg.value_or(app.settings.sun.elevation_deg)};
-  if (!std::isfinite(sun.azimuth_deg)) throw UsageError("--sun-azimuth: must be finite");
-  if (!std::isfinite(sun.elevation_deg) || std::abs(sun.elevation_deg) > 90.0)
-    throw UsageError("--sun-elevation: expected -90..90 degrees");
-  return sun;
-}
-
 void checkParams(const BakeParams& p) {
   if (!std::isfinite(p.plasticity) || !(p.plasticity > 0.0f))
     throw UsageError(fmt::format("--plasticity: expected a positive number, got {}", p.plasticity));
@@ -89,7 +74,7 @@ void checkParams(const BakeParams& p) {
   if (p.threads < 0) throw UsageError(fmt::format("--threads: expected >= 0, got {}", p.threads));
 }
 
-SunShadowParams shadowParams(const Sun& sun, const BakeParams& p) {
+SunShadowParams shadowParams(const SunState& sun, const BakeParams& p) {
   SunShadowParams s;
   s.sunAzimuth_deg = sun.azimuth_deg;
   s.sunElevation_deg = sun.elevation_deg;
@@ -99,9 +84,9 @@ SunShadowParams shadowParams(const Sun& sun, const BakeParams& p) {
 }
 
 // The light of the foundation's sky for this sun (sky_gradient.h), Phong with a matte surface.
-LightMapParams lightParams(const Sun& sun, int threads) {
+LightMapParams lightParams(const SunState& sun, int threads) {
   LightMapParams l;
-  l.sunDirection = directionFromAngles(sun.azimuth_deg, sun.elevation_deg);
+  l.sunDirection = sun.direction;
   const SkyGradient sky = skyGradientForSun(l.sunDirection);
   l.sunColor = sky.sunColor;
   l.ambientColor = sky.ambient;
@@ -131,7 +116,7 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
              const std::string& out_dir) {
   app.loadSettings();
   checkParams(p);
-  const Sun sun = resolveSun(app, p);
+  const SunState sun = resolveSun(app, p.sun).state;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec || !std::filesystem::is_directory(out_dir))
@@ -146,7 +131,7 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
     if (!app.quiet) fmt::print("  {:<28} {:8.2f} ms  {:7.1f} MB\n", what, ms, double(bytes) / 1e6);
   };
   if (!app.quiet)
-    fmt::print("bake: {}x{} samples, sun azimuth {}°, elevation {}°, shadow method {}\n", w, h,
+    fmt::print("bake: {}x{} samples, sun azimuth {:.6g}°, elevation {:.6g}°, shadow method {}\n", w, h,
                sun.azimuth_deg, sun.elevation_deg, p.method);
 
   std::vector<PackedNormal> normals(n);
@@ -256,7 +241,7 @@ Row measure(const std::string& map, std::size_t bytes, double thesis_ms, int rep
   return {map, bytes, median(bake_ms), median(copy_ms), thesis_ms};
 }
 
-void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, const Sun& sun,
+void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, const SunState& sun,
               const std::string& source) {
   const std::size_t n = field.sampleCount();
   const bool thesis_size = field.width() == 1025 && field.height() == 1025;
@@ -308,7 +293,7 @@ void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, co
     computeSkyVisibility(field, {p.ao_directions, p.threads}, sky);
   }));
 
-  fmt::print("\n{}x{} samples ({}), sun azimuth {}°, elevation {}°, {} runs (median), {} threads\n",
+  fmt::print("\n{}x{} samples ({}), sun azimuth {:.6g}°, elevation {:.6g}°, {} runs (median), {} threads\n",
              field.width(), field.height(), source, sun.azimuth_deg, sun.elevation_deg, repetitions,
              p.threads > 0 ? fmt::format("{}", p.threads) : std::string("all"));
   fmt::print("  {:<32} {:>9} {:>10} {:>11} {:>7}  {}\n", "map", "MB out", "median ms", "memcpy ms", "ratio",
@@ -354,7 +339,7 @@ void registerBenchBake(CLI::App& bench, AppContext& app) {
     if (opt->repetitions < 1) throw UsageError("--repetitions: expected >= 1");
     if (opt->size && (*opt->size < 17 || *opt->size > 16385))
       throw UsageError(fmt::format("--size: expected 17..16385, got {}", *opt->size));
-    const Sun sun = resolveSun(app, opt->params);
+    const SunState sun = resolveSun(app, opt->params.sun).state;
     if (!opt->terrain.path.empty()) {  // a heightmap: its own size only
       benchOne(*loadTerrain(app, opt->terrain), opt->params, opt->repetitions, sun, opt->terrain.path);
       return;

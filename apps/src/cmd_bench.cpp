@@ -17,7 +17,7 @@
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
 #include "render_common.h"
-#include "sky_options.h"
+#include "scene_options.h"
 
 namespace krajina::app {
 namespace {
@@ -28,9 +28,7 @@ struct FlightOptions {
   int frames = 300;
   std::string size = "1024x768";  // the thesis's resolution
   std::string csv;
-  std::optional<double> sun_azimuth_deg, sun_elevation_deg;
-  SkyOptions sky;
-  LightingOptions lighting;
+  SceneOptions scene;
   double sun_step_deg =
       0.0;  // the sun's azimuth moves this much per frame (relighting off the render thread)
 };
@@ -47,28 +45,24 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   app.loadSettings();
   if (o.frames < 1 || o.frames > 1000000) throw UsageError("--frames: expected 1..1000000");
   const auto [w, h] = parseSize(o.size, "--size");
+  const ResolvedScene scene = resolveScene(app, o.scene);
+  if (!o.csv.empty()) checkOutput(o.csv);
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  auto renderer =
-      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, !o.lighting.no_ao));
+  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene));
   if (!renderer) throw InternalError(renderer.error().message);
-  CameraOptions sun;
-  sun.sun_azimuth_deg = o.sun_azimuth_deg;
-  sun.sun_elevation_deg = o.sun_elevation_deg;
   gl::FrameSettings fs;
   fs.width_px = w;
   fs.height_px = h;
-  fs.sunDirection = resolveSunDirection(app, sun);
-  fs.fogDensity_per_m = app.settings.fog.density;
-  fs.sky = resolveSky(app, o.sky);
-  applyLighting(o.lighting, fs);
+  applyScene(scene, fs);
   gl::RenderTarget target(w, h);
 
-  if (!o.csv.empty()) checkOutput(o.csv);
   std::string csv;
   if (!o.csv.empty()) {
-    csv = "frame,select_ms,draw_ms,frame_ms,gpu_terrain_ms,gpu_sky_ms,triangles,vertices,mesh_bytes\n";
+    csv =
+        "frame,select_ms,draw_ms,frame_ms,gpu_terrain_ms,gpu_sky_ms,triangles,vertices,mesh_bytes,"
+        "sun_azimuth_deg,sun_elevation_deg\n";
   }
   std::vector<double> frame_ms, shadow_ms;
   frame_ms.reserve(std::size_t(o.frames));
@@ -92,10 +86,12 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     if (f < 0) continue;
     frame_ms.push_back(total_ms);
     shadow_ms.push_back(gpu.shadowUpdate_ms);
-    if (!o.csv.empty())
-      csv += fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{}\n", f, select_ms, draw_ms, total_ms,
-                         gpu.terrain_ms, gpu.sky_ms, list.triangles, list.vertices,
-                         terrain.method->stats().meshBytes);
+    if (!o.csv.empty()) {
+      const SunAngles sun = anglesFromDirection(fs.sunDirection);
+      csv += fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.6f},{:.6f}\n", f, select_ms,
+                         draw_ms, total_ms, gpu.terrain_ms, gpu.sky_ms, list.triangles, list.vertices,
+                         terrain.method->stats().meshBytes, sun.azimuth_deg, sun.elevation_deg);
+    }
   }
   if ((*ctx)->debug().errorCount() != 0)
     throw InternalError(fmt::format("{} OpenGL errors during the flight", (*ctx)->debug().errorCount()));
@@ -114,6 +110,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
                          : fs.terrainShadows == gl::TerrainShadows::Map ? "GPU shadow map"
                                                                         : "CPU sweep relit off the thread"),
              percentile(shadow_ms, 0.5), *std::max_element(shadow_ms.begin(), shadow_ms.end()));
+  fmt::print("  sun: {}\n", sunJson(scene.sun_source, scene.sun).dump());
   fmt::print("  triangles last frame {}, mesh {:.1f} MB\n", list.triangles,
              double(terrain.method->stats().meshBytes) / 1e6);
   if (!o.csv.empty()) {
@@ -354,9 +351,7 @@ void registerBench(CLI::App& root, AppContext& app) {
   flight->add_option("--frames", opt->frames, "Frames to render")->default_val(300);
   flight->add_option("--size", opt->size, "Image size WxH")->default_val("1024x768");
   flight->add_option("--csv", opt->csv, "Write one row per frame to this CSV file");
-  addSunOptions(*flight, opt->sun_azimuth_deg, opt->sun_elevation_deg);
-  addSkyOptions(*flight, opt->sky);
-  addLightingOptions(*flight, opt->lighting);
+  addSceneOptions(*flight, opt->scene);
   flight
       ->add_option("--sun-step", opt->sun_step_deg,
                    "Move the sun's azimuth this many degrees per frame (shadows relit off the render thread)")

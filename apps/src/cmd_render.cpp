@@ -8,7 +8,7 @@
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
 #include "render_common.h"
-#include "sky_options.h"
+#include "scene_options.h"
 
 namespace krajina::app {
 namespace {
@@ -21,9 +21,7 @@ struct RenderOptions {
   std::string size = "1280x720";
   bool wireframe = false;
   bool no_cull = false;
-  std::optional<double> fog;
-  SkyOptions sky;
-  LightingOptions lighting;
+  SceneOptions scene;
 };
 
 void runRender(AppContext& app, const RenderOptions& o) {
@@ -35,6 +33,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
   if (json_path == o.output) json_path += ".json";
   checkOutput(o.output);
   checkOutput(json_path);
+  const ResolvedScene scene = resolveScene(app, o.scene);
   const auto t_total = std::chrono::steady_clock::now();
   auto t0 = std::chrono::steady_clock::now();
   auto ctx = gl::HeadlessContext::create();
@@ -46,15 +45,11 @@ void runRender(AppContext& app, const RenderOptions& o) {
   fs.camera = resolveCamera(app, o.camera, *terrain.field);
   fs.width_px = w;
   fs.height_px = h;
-  fs.sunDirection = resolveSunDirection(app, o.camera);
-  fs.fogDensity_per_m = o.fog.value_or(app.settings.fog.density);
   fs.wireframe = o.wireframe;
-  fs.sky = resolveSky(app, o.sky);
-  applyLighting(o.lighting, fs);
+  applyScene(scene, fs);
 
   t0 = std::chrono::steady_clock::now();
-  auto renderer =
-      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, !o.lighting.no_ao));
+  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene));
   if (!renderer) throw InternalError(renderer.error().message);
   const double upload_ms = msSince(t0);
 
@@ -85,6 +80,11 @@ void runRender(AppContext& app, const RenderOptions& o) {
   j["sky"] = {{"model", std::string(skyModelName(fs.sky.model))},
               {"tier", std::string(skyTierName((*renderer)->sky().tier()))},
               {"exposure", (*renderer)->sky().exposure()}};
+  j["sun"] = sunJson(scene.sun_source, scene.sun);
+  j["lighting"] = {
+      {"shadows", std::string(Settings::Lighting::kShadowsNames[std::size_t(fs.terrainShadows)])},
+      {"ambient_occlusion", fs.ambientOcclusion},
+      {"fog_density_per_m", fs.fogDensity_per_m}};
   j["method"] = std::string(terrain.method->name());
   j["error_px"] = terrain.error_px;
   j["camera"] = {{"position_m", {fs.camera.position_m.x, fs.camera.position_m.y, fs.camera.position_m.z}},
@@ -124,11 +124,9 @@ void registerRender(CLI::App& root, AppContext& app) {
   cmd->add_option("-o,--output", opt->output, "Output PNG (a .json stats sidecar is written beside it)")
       ->default_val("krajina.png");
   cmd->add_option("--size", opt->size, "Image size WxH")->default_val("1280x720");
-  addCameraOptions(*cmd, opt->camera);
+  addCameraOptions(*cmd, opt->camera, /*sun_options=*/false);
   addMethodOptions(*cmd, opt->method);
-  cmd->add_option("--fog", opt->fog, "Height fog density per metre (0 = none)")->check(finiteRange(0, 1));
-  addSkyOptions(*cmd, opt->sky);
-  addLightingOptions(*cmd, opt->lighting);
+  addSceneOptions(*cmd, opt->scene);
   cmd->add_flag("--wireframe", opt->wireframe, "Draw the terrain as lines");
   cmd->add_flag("--no-cull", opt->no_cull, "Draw what is outside the view frustum too");
   cmd->callback([&app, opt] { runRender(app, *opt); });

@@ -9,13 +9,13 @@
 #include "krajina/gl/context.h"
 #include "krajina/gl/sky.h"
 #include "render_common.h"
-#include "sky_options.h"
+#include "scene_options.h"
 
 namespace krajina::app {
 namespace {
 
 struct SkyCommandOptions {
-  std::optional<double> sun_azimuth_deg, sun_elevation_deg;
+  SunSourceOptions sun;
   SkyOptions sky;
   std::string size = "1024x512";
   std::string output = "sky.png";
@@ -32,10 +32,7 @@ void runSky(AppContext& app, const SkyCommandOptions& o) {
   const bool pfm = extension == ".pfm", png = extension == ".png";
   if (!pfm && !png) throw UsageError(fmt::format("-o {}: expected a .png or .pfm file name", o.output));
   checkOutput(o.output);
-  CameraOptions sun;
-  sun.sun_azimuth_deg = o.sun_azimuth_deg;
-  sun.sun_elevation_deg = o.sun_elevation_deg;
-  const glm::vec3 sun_direction = resolveSunDirection(app, sun);
+  const ResolvedSun sun = resolveSun(app, o.sun);
 
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
@@ -45,7 +42,9 @@ void runSky(AppContext& app, const SkyCommandOptions& o) {
   gl::SkySettings settings = resolveSky(app, o.sky);
   settings.aerialPerspective = false;  // no terrain
   gl::SkyFrame frame;
-  frame.sunDirection = sun_direction;
+  frame.sunDirection = sun.state.direction;
+  // The thesis's sun brings its colour (its 12); the others leave the sky model its sunlight (FrameSettings).
+  if (sun.source.model == SunModel::Thesis) frame.sunColor = sun.state.color;
   frame.viewerAltitude_m = o.altitude_m;
   const auto t0 = std::chrono::steady_clock::now();
   (*sky)->update(settings, frame);
@@ -80,7 +79,7 @@ void registerSky(CLI::App& root, AppContext& app) {
   auto opt = std::make_shared<SkyCommandOptions>();
   CLI::App* cmd = root.add_subcommand(
       "sky", "Render the sky alone as an equirectangular panorama (.png, or .pfm for HDR)");
-  addSunOptions(*cmd, opt->sun_azimuth_deg, opt->sun_elevation_deg);
+  addSunSourceOptions(*cmd, opt->sun);
   addSkyOptions(*cmd, opt->sky, "--model");
   cmd->add_option("--size", opt->size, "Panorama size WxH (2:1 for a full sphere)")->default_val("1024x512");
   cmd->add_option("-o,--output", opt->output, "Output .png (tone-mapped) or .pfm (linear, HDR)")

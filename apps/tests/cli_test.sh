@@ -306,6 +306,113 @@ PY
       grep -qi "usage" "$work/out" || fail "'krajina $sub --help' prints no usage"
     done
     ;;
+  scene_sun_spa)
+    # The real sun through the scene options: the sidecar's angles are `krajina sun`'s for the same input.
+    when=2026-06-21T06:30:00+05:45
+    expect_exit 0 "render, spa sun" -- "$krajina" render "${small[@]}" --size 64x36 --sun-model spa --date "$when" \
+      --lat 27.988 --lon 86.925 -o x.png
+    expect_exit 0 "sun --json" -- "$krajina" sun --time "$when" --lat 27.988 --lon 86.925 --json
+    cp "$work/out" sun.json
+    python3 - x.json sun.json <<'PY' || fail "render's sun differs from krajina sun's"
+import json, sys
+got = json.load(open(sys.argv[1]))["sun"]
+want = json.load(open(sys.argv[2]))
+assert got["model"] == "spa", got
+assert abs(got["azimuth_deg"] - want["azimuth_deg"]) < 1e-6, (got, want)
+assert abs(got["elevation_deg"] - want["elevation_deg"]) < 1e-6, (got, want)
+assert got["date"] == "2026-06-21T06:30:00+05:45", got
+assert got["latitude_deg"] == 27.988 and got["longitude_deg"] == 86.925, got
+assert 0 < got["elevation_deg"] < 30 and 45 < got["azimuth_deg"] < 90, got  # after sunrise, north of east
+PY
+    # The manual sun records its angles only; the settings' model and place apply without options.
+    expect_exit 0 "render, manual sun" -- "$krajina" render "${small[@]}" --size 64x36 --sun-azimuth 250 \
+      --sun-elevation 10 -o m.png
+    python3 -c "
+import json; s = json.load(open('m.json'))['sun']
+assert s == {'model': 'manual', 'azimuth_deg': 250, 'elevation_deg': 10}, s" || fail "manual sun sidecar"
+    printf '[sun]\nmodel = "spa"\ndate = "%s"\nlatitude_deg = 27.988\nlongitude_deg = 86.925\n' "$when" >spa.toml
+    printf '[lighting]\nshadows = "off"\nambient_occlusion = false\n[fog]\ndensity = 0.0003\n' >>spa.toml
+    expect_exit 0 "render, spa sun from the settings" -- "$krajina" --config spa.toml render "${small[@]}" \
+      --size 64x36 -o s.png
+    python3 - s.json sun.json <<'PY' || fail "the settings' sun and lighting"
+import json, sys
+j = json.load(open(sys.argv[1]))
+want = json.load(open(sys.argv[2]))
+assert abs(j["sun"]["azimuth_deg"] - want["azimuth_deg"]) < 1e-6, (j["sun"], want)
+assert j["lighting"] == {"shadows": "off", "ambient_occlusion": False, "fog_density_per_m": 0.0003}, j["lighting"]
+PY
+    # The command line over the settings: --shadows and --fog win, --sun-azimuth picks the manual sun.
+    expect_exit 0 "render, options over the settings" -- "$krajina" --config spa.toml render "${small[@]}" \
+      --size 64x36 -o o.png --shadows map --fog 0 --sun-azimuth 90
+    python3 -c "
+import json; j = json.load(open('o.json'))
+assert j['lighting']['shadows'] == 'map' and j['lighting']['fog_density_per_m'] == 0, j['lighting']
+assert j['sun']['model'] == 'manual' and j['sun']['azimuth_deg'] == 90, j['sun']" || fail "options over settings"
+    ;;
+  scene_options)
+    # Every scene option on every command that takes them (view joins the list when it takes SceneOptions).
+    # Each entry of a list is one command line's worth, split on spaces.
+    scene_commands=("render ${small[*]} --size 64x36 -o r.png" "bench flight ${small[*]} --frames 2 --size 64x36")
+    scene_opts=("--sky gradient" "--sky-tier pixel" "--sun-shape disc" "--sun-size 2" "--exposure 2"
+      "--fixed-exposure" "--no-aerial" "--shadows map" "--no-ao" "--fog 0.001")
+    sun_opts=("--sun-model thesis" "--sun-model spa" "--date 2026-06-21T18:00:00+02:00" "--lat 27.988"
+      "--lon 86.925" "--site-altitude 5000" "--sun-azimuth 200" "--sun-elevation 20")
+    for command in "${scene_commands[@]}"; do
+      for opt in "${scene_opts[@]}" "${sun_opts[@]}"; do
+        # shellcheck disable=SC2086
+        expect_exit 0 "$command $opt" -- "$krajina" $command $opt
+      done
+    done
+    # The sun part alone: bake, bench bake and the sky panorama.
+    sun_commands=("bake --terrain-size 33 --out-dir maps" "sky --size 32x16 -o sky.png")
+    for command in "${sun_commands[@]}"; do
+      for opt in "${sun_opts[@]}"; do
+        # shellcheck disable=SC2086
+        expect_exit 0 "$command $opt" -- "$krajina" $command $opt
+      done
+    done
+    # The option reaches the frame: the thesis's sun at 18:00 sets in the west.
+    expect_exit 0 "render, thesis sun" -- "$krajina" render "${small[@]}" --size 64x36 -o t.png --sun-model thesis \
+      --date 2026-06-21T18:00:00+02:00
+    python3 -c "
+import json; s = json.load(open('t.json'))['sun']
+assert s['model'] == 'thesis' and abs(s['azimuth_deg'] - 270) < 1e-6 and abs(s['elevation_deg']) < 1e-6, s" ||
+      fail "thesis sun at 18:00"
+    ;;
+  scene_bad_input)
+    # Bad scene input exits 2 and names the option (or the settings key), on every command that takes it.
+    commands=("render ${small[*]} --size 32x32 -o x.png" "bench flight ${small[*]} --frames 1 --size 32x32")
+    bad=("--date garbage|--date" "--lat 100|--lat" "--lon -200|--lon" "--site-altitude 1e6|--site-altitude"
+      "--sun-model foo|--sun-model" "--shadows foo|--shadows" "--fog -1|--fog"
+      "--sun-model thesis --lat 10|--lat" "--sun-model spa --sun-azimuth 10|--sun-azimuth"
+      "--sun-azimuth 10 --date 2026-06-21T10:00:00Z|--sun-model"
+      "--sun-model spa --date 7000-01-01T00:00:00Z|--date")
+    for command in "${commands[@]}" "bake --terrain-size 33 --out-dir maps"; do
+      for case in "${bad[@]}"; do
+        opt=${case%|*} named=${case#*|}
+        case "$command:$opt" in bake*--shadows* | bake*--fog*) continue ;; esac  # bake takes the sun part only
+        # shellcheck disable=SC2086
+        expect_exit 2 "$command $opt" -- "$krajina" $command $opt
+        expect_err_mentions "$named"
+      done
+    done
+    [ ! -e x.png ] || fail "a refused render left an image"
+    printf '[sun]\nlatitude_deg = 91\n' >sun.toml
+    printf '[sun]\nmodel = "moon"\n' >model.toml
+    printf '[sun]\ndate = "2026-06-21T10:00:00"\n' >date.toml
+    printf '[lighting]\nshadows = "soft"\n' >shadows.toml
+    printf '[lighting]\nambient_occlusion = 1\n' >ao.toml
+    for pair in "sun.toml|sun.toml:2:16: sun.latitude_deg" "model.toml|model.toml:2:9: sun.model" \
+        "date.toml|date.toml:2:8: sun.date" "shadows.toml|shadows.toml:2:11: lighting.shadows" \
+        "ao.toml|ao.toml:2:21: lighting.ambient_occlusion"; do
+      file=${pair%|*} named=${pair#*|}
+      for command in "${commands[@]}"; do
+        # shellcheck disable=SC2086
+        expect_exit 2 "--config $file $command" -- "$krajina" --config "$file" $command
+        expect_err_mentions "$named"
+      done
+    done
+    ;;
   *) echo "unknown test $name"; exit 1 ;;
 esac
 

@@ -1,0 +1,232 @@
+// The scene's options (scene_options.h). Sections: [registration] [sky and lighting] [sun] [scene]
+#include "scene_options.h"
+
+#include <algorithm>
+#include <cassert>
+#include <span>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace krajina::app {
+namespace {
+
+CLI::Validator oneOf(std::span<const std::string_view> names) {
+  return CLI::IsMember(std::vector<std::string>(names.begin(), names.end()));
+}
+
+constexpr std::span<const std::string_view> kShadowsNames = Settings::Lighting::kShadowsNames;
+
+gl::TerrainShadows parseShadows(std::string_view name) {
+  const auto named = std::find(kShadowsNames.begin(), kShadowsNames.end(), name);
+  assert(named != kShadowsNames.end());  // the option's check, or the settings reader's
+  return gl::TerrainShadows(named - kShadowsNames.begin());
+}
+
+}  // namespace
+
+// [registration] ---------------------------------------------------------------------------------------
+
+void addSkyOptions(CLI::App& cmd, SkyOptions& opt, const std::string& model_flag) {
+  cmd.add_option(model_flag, opt.model, "Sky model: gradient, thesis1, thesis2, thesis3, physical")
+      ->check(oneOf(skyModelNames()));
+  cmd.add_option("--sky-tier", opt.tier,
+                 "How the sky is drawn: auto, vertex (dome), pixel, box (vertex-coloured skybox), cubemap")
+      ->check(oneOf(skyTierNames()));
+  cmd.add_option("--sun-shape", opt.sun_shape, "Sun: quad (textured sprite), disc, sphere, none")
+      ->check(oneOf(sunShapeNames()));
+  cmd.add_option("--sun-size", opt.sun_size_deg, "Drawn sun's angular diameter in degrees (real: 0.533)")
+      ->check(finiteRange(1e-3, 30));
+  cmd.add_option("--exposure", opt.exposure, "Exposure before the tone curve")->check(finiteRange(1e-6, 1e6));
+  cmd.add_flag("--fixed-exposure", opt.fixed_exposure,
+               "Physical sky: do not adjust the exposure to the sun (--exposure alone)");
+  cmd.add_flag("--no-aerial", opt.no_aerial, "Physical sky: no aerial perspective over the terrain");
+}
+
+void addLightingOptions(CLI::App& cmd, LightingOptions& opt) {
+  cmd.add_option("--shadows", opt.shadows,
+                 "Terrain shadows: exact (CPU running-maximum sweep, soft), map (GPU shadow map), off "
+                 "(default: settings [lighting] shadows, exact)")
+      ->check(oneOf(kShadowsNames));
+  cmd.add_flag("--no-ao", opt.no_ao, "No ambient occlusion (sky visibility) on the sky light");
+}
+
+void addSunSourceOptions(CLI::App& cmd, SunSourceOptions& opt) {
+  cmd.add_option("--sun-model", opt.model,
+                 "Sun: manual (--sun-azimuth, --sun-elevation), thesis (the thesis's circle at --date's "
+                 "time of day), spa (the real sun, NREL SPA, for --date at --lat, --lon); default: settings, "
+                 "else implied by the sun options given")
+      ->check(oneOf(sunModelNames()));
+  cmd.add_option("--date", opt.date, "Local time with its UTC offset, ISO 8601: 2026-06-21T10:00:00+02:00");
+  cmd.add_option("--lat", opt.latitude_deg, "Observer's latitude in degrees, north positive (spa)");
+  cmd.add_option("--lon", opt.longitude_deg, "Observer's longitude in degrees, east positive (spa)");
+  cmd.add_option("--site-altitude", opt.altitude_m, "Observer above sea level in metres, -1000..9000 (spa)");
+  addSunOptions(cmd, opt.azimuth_deg, opt.elevation_deg);
+}
+
+void addSceneOptions(CLI::App& cmd, SceneOptions& opt) {
+  addSkyOptions(cmd, opt.sky);
+  addLightingOptions(cmd, opt.lighting);
+  cmd.add_option("--fog", opt.fog_density_per_m,
+                 "Height fog density per metre, 0 = none (default: settings [fog] density)")
+      ->check(finiteRange(0, 1));
+  addSunSourceOptions(cmd, opt.sun);
+}
+
+// [sky and lighting] -----------------------------------------------------------------------------------
+
+gl::SkySettings resolveSky(const AppContext& app, const SkyOptions& opt) {
+  const Settings::Sky& s = app.settings.sky;
+  gl::SkySettings out;
+  // The settings file's values were checked when it was read, the command line's by CLI11.
+  out.model = parseSkyModel(opt.model.value_or(s.model)).value_or(SkyModel::Physical);
+  out.tier = parseSkyTier(opt.tier.value_or(s.tier)).value_or(SkyTier::Auto);
+  out.sunShape = parseSunShape(opt.sun_shape.value_or(s.sun_shape)).value_or(SunShape::Quad);
+  out.sunSize_deg = opt.sun_size_deg.value_or(s.sun_size_deg);
+  out.exposure = opt.exposure.value_or(s.exposure);
+  out.autoExposure = s.auto_exposure && !opt.fixed_exposure;
+  out.aerialPerspective = s.aerial_perspective && !opt.no_aerial;
+  return out;
+}
+
+gl::TerrainShadows terrainShadows(const LightingOptions& opt) {
+  return parseShadows(opt.shadows.value_or(std::string(kShadowsNames[0])));
+}
+
+void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs) {
+  fs.terrainShadows = terrainShadows(opt);
+  fs.ambientOcclusion = !opt.no_ao;
+}
+
+gl::RendererOptions rendererOptions(const AppContext& app, bool ambient_occlusion) {
+  gl::RendererOptions o;
+  o.ambientOcclusion = ambient_occlusion;
+  o.skyDetail = app.settings.sky.detail;
+  o.skyRings = app.settings.sky.rings;
+  return o;
+}
+
+gl::RendererOptions rendererOptions(const AppContext& app, const ResolvedScene& scene) {
+  return rendererOptions(app, scene.ambient_occlusion);
+}
+
+// [sun] ------------------------------------------------------------------------------------------------
+
+namespace {
+
+// One command-line sun option: whether it was given, which models read it, and the SunSource field it sets
+// (the name validateSunSource's messages start with).
+struct SunFlag {
+  const char* option;
+  bool given;
+  std::vector<SunModel> read_by;
+  std::string_view field;
+  bool readBy(SunModel model) const {
+    return std::find(read_by.begin(), read_by.end(), model) != read_by.end();
+  }
+};
+
+std::vector<SunFlag> sunFlags(const SunSourceOptions& o) {
+  using enum SunModel;
+  return {{"--sun-azimuth", o.azimuth_deg.has_value(), {Manual}, "azimuth_deg"},
+          {"--sun-elevation", o.elevation_deg.has_value(), {Manual}, "elevation_deg"},
+          {"--date", o.date.has_value(), {Thesis, Spa}, "time"},
+          {"--lat", o.latitude_deg.has_value(), {Spa}, "latitude_deg"},
+          {"--lon", o.longitude_deg.has_value(), {Spa}, "longitude_deg"},
+          {"--site-altitude", o.altitude_m.has_value(), {Spa}, "altitude_m"}};
+}
+
+// Without --sun-model: the options given pick the model (scene_options.h), else the settings' model.
+SunModel impliedModel(const std::vector<SunFlag>& flags, SunModel settings_model) {
+  const SunFlag* manual = nullptr;  // the first given option of each kind, for the message
+  const SunFlag* spa = nullptr;     // --date included
+  bool site = false;                // --lat, --lon, --site-altitude: only SPA reads them
+  for (const SunFlag& f : flags) {
+    if (!f.given) continue;
+    if (f.readBy(SunModel::Manual) && !manual) manual = &f;
+    if (f.readBy(SunModel::Spa) && !spa) spa = &f;
+    site |= f.read_by == std::vector{SunModel::Spa};
+  }
+  if (manual && spa) {
+    throw UsageError(fmt::format("{} and {}: options of two sun models; choose one with --sun-model",
+                                 manual->option, spa->option));
+  }
+  if (manual) return SunModel::Manual;
+  if (site || (spa && settings_model == SunModel::Manual)) return SunModel::Spa;
+  return settings_model;
+}
+
+}  // namespace
+
+ResolvedSun resolveSun(const AppContext& app, const SunSourceOptions& opt) {
+  // The settings' [sun] was checked when it was read (under its model and SPA's).
+  SunSource source = orUsageError(sunSource(app.settings.sun));
+  const std::vector<SunFlag> flags = sunFlags(opt);
+  source.model = opt.model ? parseSunModel(*opt.model).value_or(SunModel::Manual)  // CLI11 checked the name
+                           : impliedModel(flags, source.model);
+  for (const SunFlag& f : flags) {
+    if (!f.given || f.readBy(source.model)) continue;
+    std::string readers;
+    for (SunModel m : f.read_by) readers += (readers.empty() ? "" : " or ") + std::string(sunModelName(m));
+    throw UsageError(fmt::format("{}: read only by --sun-model {}, but the sun model is {}", f.option,
+                                 readers, sunModelName(source.model)));
+  }
+  if (opt.date) {
+    auto time = parseDateTime(*opt.date);
+    if (!time) throw UsageError("--date: " + time.error().message);
+    source.time = *time;
+  }
+  source.azimuth_deg = opt.azimuth_deg.value_or(source.azimuth_deg);
+  source.elevation_deg = opt.elevation_deg.value_or(source.elevation_deg);
+  source.latitude_deg = opt.latitude_deg.value_or(source.latitude_deg);
+  source.longitude_deg = opt.longitude_deg.value_or(source.longitude_deg);
+  source.altitude_m = opt.altitude_m.value_or(source.altitude_m);
+
+  Result<SunState> state = evaluateSun(source);
+  if (!state) {
+    // Name the option that set the field the message starts with; else it came from the settings.
+    const std::string& message = state.error().message;
+    for (const SunFlag& f : flags)
+      if (f.given && message.starts_with(f.field)) throw UsageError(fmt::format("{}: {}", f.option, message));
+    throw UsageError(fmt::format("{}: [sun]: {}", app.config_path, message));
+  }
+  return {source, *state};
+}
+
+nlohmann::json sunJson(const SunSource& source, const SunState& state) {
+  nlohmann::json j = {{"model", std::string(sunModelName(source.model))},
+                      {"azimuth_deg", state.azimuth_deg},
+                      {"elevation_deg", state.elevation_deg}};
+  if (source.model != SunModel::Manual) {
+    j["date"] = formatDateTime(source.time);
+    j["latitude_deg"] = source.latitude_deg;
+    j["longitude_deg"] = source.longitude_deg;
+  }
+  return j;
+}
+
+// [scene] ----------------------------------------------------------------------------------------------
+
+ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt) {
+  ResolvedScene scene;
+  scene.sky = resolveSky(app, opt.sky);
+  scene.terrain_shadows = parseShadows(opt.lighting.shadows.value_or(app.settings.lighting.shadows));
+  scene.ambient_occlusion = app.settings.lighting.ambient_occlusion && !opt.lighting.no_ao;
+  scene.fog_density_per_m = opt.fog_density_per_m.value_or(app.settings.fog.density);
+  const ResolvedSun sun = resolveSun(app, opt.sun);
+  scene.sun_source = sun.source;
+  scene.sun = sun.state;
+  return scene;
+}
+
+void applyScene(const ResolvedScene& scene, gl::FrameSettings& fs) {
+  fs.sky = scene.sky;
+  fs.terrainShadows = scene.terrain_shadows;
+  fs.ambientOcclusion = scene.ambient_occlusion;
+  fs.fogDensity_per_m = scene.fog_density_per_m;
+  fs.sunDirection = scene.sun.direction;
+  // Only the thesis's sun has a colour of its own (its 12); the others leave the sky model its sunlight.
+  fs.sunColor = scene.sun_source.model == SunModel::Thesis ? std::optional(scene.sun.color) : std::nullopt;
+}
+
+}  // namespace krajina::app
