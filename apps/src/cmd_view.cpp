@@ -35,7 +35,7 @@
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
 #include "render_common.h"
-#include "sky_options.h"
+#include "scene_options.h"
 #include "viewer_controller.h"
 #include "viewer_keys.h"
 #include "viewer_panel.h"
@@ -50,8 +50,7 @@ struct ViewOptions {
   TerrainOptions terrain;
   CameraOptions camera;
   MethodOptions method;
-  SkyOptions sky;
-  LightingOptions lighting;
+  SceneOptions scene;  // sky, lighting, fog, the sun (its model, date and place start the day cycle)
   std::string size;
   int frames = 0;  // 0: until closed
   std::string screenshot_dir = ".";
@@ -155,12 +154,12 @@ gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, c
 // Switches the LOD method live: builds it, then a renderer for its mesh; on failure keeps the old method and
 // renderer and returns why. The viewer's one place that changes method: when gl::Renderer can swap a method
 // and keep its sky and AO, the renderer line below is all that changes.
-Status switchLodMethod(const std::string& name, const AppContext& app, bool ambient_occlusion,
-                       PreparedTerrain& terrain, std::unique_ptr<gl::Renderer>& renderer) {
+Status switchLodMethod(const std::string& name, const gl::RendererOptions& options, PreparedTerrain& terrain,
+                       std::unique_ptr<gl::Renderer>& renderer) {
   auto made = makeLodMethod(name);
   if (!made) return made.error();
   if (auto built = (*made)->build(*terrain.field, terrain.config); !built) return built.error();
-  auto next = gl::Renderer::create(*terrain.field, **made, rendererOptions(app, ambient_occlusion));
+  auto next = gl::Renderer::create(*terrain.field, **made, options);
   if (!next) return next.error();
   terrain.method = std::move(*made);
   renderer = std::move(*next);
@@ -169,13 +168,14 @@ Status switchLodMethod(const std::string& name, const AppContext& app, bool ambi
 
 // [Viewer] --------------------------------------------------------------------------------------------------
 
-void runHeadlessFallback(AppContext& app, const ViewOptions& o);
+void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedScene& scene);
 
 void runView(AppContext& app, const ViewOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   app.loadSettings();
+  const ResolvedScene scene = resolveScene(app, o.scene);  // bad options exit 2 before any window opens
   if (!haveDisplay()) {
-    runHeadlessFallback(app, o);
+    runHeadlessFallback(app, o, scene);
     return;
   }
   int w = app.settings.window.width, h = app.settings.window.height;
@@ -185,8 +185,8 @@ void runView(AppContext& app, const ViewOptions& o) {
   gl::DebugMessenger debug;
   debug.install();
   const gl::ContextInfo info = gl::queryContextInfo();
-  const bool ao_baked = !o.lighting.no_ao;
-  auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, ao_baked));
+  const gl::RendererOptions renderer_options = rendererOptions(app, scene);
+  auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method, renderer_options);
   if (!renderer_or) throw InternalError(renderer_or.error().message);
   std::unique_ptr<gl::Renderer> renderer = std::move(*renderer_or);
   const std::vector<std::string> method_names = lodMethodNames();
@@ -199,20 +199,24 @@ void runView(AppContext& app, const ViewOptions& o) {
   ViewerState initial;
   initial.camera = config.home;
   initial.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
-  initial.shadows = ViewerShadows(int(terrainShadows(o.lighting)));
-  initial.ambient_occlusion = ao_baked;
-  const SunAngles sun0 = anglesFromDirection(resolveSunDirection(app, o.camera));
-  initial.sun.azimuth_deg = sun0.azimuth_deg;
-  initial.sun.elevation_deg = sun0.elevation_deg;
+  initial.shadows = ViewerShadows(int(scene.terrain_shadows));
+  initial.ambient_occlusion = scene.ambient_occlusion;
+  initial.sun = scene.sun_source;
+  // The manual angles start where the resolved sun is, so that switching to manual in the panel keeps it.
+  initial.sun.azimuth_deg = scene.sun.azimuth_deg;
+  initial.sun.elevation_deg = scene.sun.elevation_deg;
   ViewerController controller(*terrain.field, config, initial);
   ViewerPanel panel(method_names, method_index);
-  gl::SkySettings sky = resolveSky(app, o.sky);
-  float fog_density = float(app.settings.fog.density);
+  gl::SkySettings sky = scene.sky;
+  float fog_density = float(scene.fog_density_per_m);
 
   // The scene: the camera (its logic part is the controller) and the sun (the day cycle, on the scene clock).
+  // The clock starts at the sun's time of day when a thesis or SPA sun was asked for (--date, [sun] date),
+  // else at the settings' [time] start_hour.
   SceneManager scenes;
-  Scene& scene =
-      scenes.add(Scene("default", SceneTime(app.settings.time.start_hour, app.settings.time.speed)));
+  const double start_hour = scene.sun_source.model == SunModel::Manual ? app.settings.time.start_hour
+                                                                       : timeOfDayHours(scene.sun_source);
+  Scene& world = scenes.add(Scene("default", SceneTime(start_hour, app.settings.time.speed)));
   ViewerInput input;  // this frame's, read before SceneManager::frame
   SunState sun;
   std::string sun_error;
@@ -224,20 +228,20 @@ void runView(AppContext& app, const ViewOptions& o) {
     self.position_m = controller.state().camera.position_m;
     if (controller.state().screenshot_requested) s.raise(NamedEvent{"viewer.screenshot", self.name});
   };
-  scene.add(std::move(camera_object));
+  world.add(std::move(camera_object));
   SceneObject sun_object;
   sun_object.name = "sun";
   sun_object.logic = [&](SceneObject& self, Scene& s, double) {
     sun = dayCycleSun(controller.state().sun, s.time().timeOfDayHours(), &sun_error);
     self.position_m = glm::dvec3(sun.direction);  // a direction: the sun is at infinity
   };
-  scene.add(std::move(sun_object));
+  world.add(std::move(sun_object));
 
   std::unique_ptr<gl::RenderTarget> target;
   DrawList list;
   int screenshot_index = 0;
   // After the frame is drawn, so the screenshot is this frame's terrain and sky (without the panel).
-  scene.subscribe("viewer.screenshot", [&](Scene&, const NamedEvent&) {
+  world.subscribe("viewer.screenshot", [&](Scene&, const NamedEvent&) {
     const std::string path =
         (std::filesystem::path(o.screenshot_dir) / fmt::format("krajina-{:03}.png", screenshot_index++))
             .string();
@@ -291,13 +295,13 @@ void runView(AppContext& app, const ViewOptions& o) {
     // What the panel asked for, now that nothing of this frame uses the old values.
     if (requests.lod_method) {
       const std::size_t k = *requests.lod_method;
-      if (const Status switched = switchLodMethod(method_names[k], app, ao_baked, terrain, renderer))
+      if (const Status switched = switchLodMethod(method_names[k], renderer_options, terrain, renderer))
         panel.setMethod(k, fmt::format("built in {:.1f} ms", terrain.method->stats().buildMs));
       else
         panel.setStatus(switched.error().message);
     }
-    if (requests.time_of_day_h) scene.time() = SceneTime(*requests.time_of_day_h, scene.time().speed());
-    if (requests.time_speed) scene.time().setSpeed(*requests.time_speed);
+    if (requests.time_of_day_h) world.time() = SceneTime(*requests.time_of_day_h, world.time().speed());
+    if (requests.time_speed) world.time().setSpeed(*requests.time_speed);
     setMouseLook(controller.state().looking);
     window.swap();
     if (frame == 0) first_frame_ms = msSince(t_start);
@@ -319,23 +323,19 @@ void runView(AppContext& app, const ViewOptions& o) {
 
 // [Headless fallback] ---------------------------------------------------------------------------------------
 
-void runHeadlessFallback(AppContext& app, const ViewOptions& o) {
+void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedScene& scene) {
   int w = app.settings.window.width, h = app.settings.window.height;
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  auto renderer =
-      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, !o.lighting.no_ao));
+  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene));
   if (!renderer) throw InternalError(renderer.error().message);
   gl::FrameSettings fs;
   fs.camera = resolveCamera(app, o.camera, *terrain.field);
   fs.width_px = w;
   fs.height_px = h;
-  fs.sunDirection = resolveSunDirection(app, o.camera);
-  fs.fogDensity_per_m = app.settings.fog.density;
-  fs.sky = resolveSky(app, o.sky);
-  applyLighting(o.lighting, fs);
+  applyScene(scene, fs);
   DrawList list;
   terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);
   gl::RenderTarget target(w, h);
@@ -357,10 +357,9 @@ void registerView(CLI::App& root, AppContext& app) {
   auto opt = std::make_shared<ViewOptions>();
   CLI::App* cmd = root.add_subcommand("view", "Open the interactive viewer (the default command)");
   addTerrainOptions(*cmd, opt->terrain);
-  addCameraOptions(*cmd, opt->camera);
+  addCameraOptions(*cmd, opt->camera, /*sun_options=*/false);  // the scene's sun options have them
   addMethodOptions(*cmd, opt->method);
-  addSkyOptions(*cmd, opt->sky);
-  addLightingOptions(*cmd, opt->lighting);
+  addSceneOptions(*cmd, opt->scene);
   cmd->add_option("--window", opt->size, "Window size WxH (default: settings, 1280x720)");
   cmd->add_option("--frames", opt->frames, "Render this many frames, then exit (for tests)")
       ->check(CLI::Range(0, 100000000));

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The viewer's tests that run the real program.
-#   viewer_test.sh KRAJINA            the windowed viewer under Xvfb for 30 frames: it must open a GL 4.5
-#                                     window, draw, and exit 0 with no GL errors
+#   viewer_test.sh KRAJINA            the windowed viewer under Xvfb (30 frames, then 5 with other scene
+#                                     options): it must open a GL 4.5 window, draw, and exit 0 with no GL
+#                                     errors
 #   viewer_test.sh KRAJINA keys README
 #                                     README's "Viewer controls" table must be exactly `krajina view --keys`
 #                                     (the key table the viewer dispatches on)
@@ -27,8 +28,16 @@ fi
 work=$(mktemp -d "${TMPDIR:-/tmp}/krajina-viewer.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-xvfb-run -a -s "-screen 0 1280x720x24" "$krajina" view --terrain-size 129 --frames 30 --window 320x180 >out 2>err || {
-  echo "viewer failed:"; cat out err; exit 1; }
-cat out
-grep -q "viewer: 30 frames" out || { echo "viewer did not report 30 frames"; cat err; exit 1; }
-if grep -q "GL error" err; then echo "GL errors:"; cat err; exit 1; fi
+# view ARGS... EXPECTED_FRAMES: runs the windowed viewer, which must report that many frames and no GL error.
+view() {
+  local frames="${*: -1}"
+  xvfb-run -a -s "-screen 0 1280x720x24" "$krajina" view --terrain-size 129 --window 320x180 "${@:1:$#-1}" \
+    --frames "$frames" >out 2>err || { echo "viewer failed ($*):"; cat out err; exit 1; }
+  cat out
+  grep -q "viewer: $frames frames" out || { echo "viewer did not report $frames frames ($*)"; cat err; exit 1; }
+  if grep -q "GL error" err; then echo "GL errors ($*):"; cat err; exit 1; fi
+}
+view 30
+# The day cycle's other suns through core's SunSource, another method, the GPU shadow map.
+view --sun-model spa --date 2026-06-21T20:30:00+02:00 --method cdlod --shadows map 5
+view --sun-model thesis --method geomipmap --no-ao --fog 0.0005 5
