@@ -257,18 +257,32 @@ void writePfm(const std::string& path, int width, int height, int channels,
   if (auto st = writeWholeFile(path, bytes); !st) throw UsageError(st.error().message);
 }
 
+namespace {
+
+// stb's writers encode into memory through this; the file is then written by writeWholeFile, so a failed
+// write (full disk) is reported.
+void appendBytes(void* ctx, void* data, int size) {
+  auto* out = static_cast<std::vector<std::uint8_t>*>(ctx);
+  const auto* bytes = static_cast<const std::uint8_t*>(data);
+  out->insert(out->end(), bytes, bytes + size);
+}
+
+}  // namespace
+
 void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
   checkOutput(path);
-  // Encode in memory, then write through writeWholeFile so a failed write (full disk) is reported.
   std::vector<std::uint8_t> png;
-  auto append = [](void* ctx, void* data, int size) {
-    auto* out = static_cast<std::vector<std::uint8_t>*>(ctx);
-    const auto* bytes = static_cast<const std::uint8_t*>(data);
-    out->insert(out->end(), bytes, bytes + size);
-  };
-  if (!stbi_write_png_to_func(append, &png, width, height, 3, rgb.data(), width * 3))
+  if (!stbi_write_png_to_func(appendBytes, &png, width, height, 3, rgb.data(), width * 3))
     throw InternalError(fmt::format("{}: PNG encoding failed", path));
   if (auto st = writeWholeFile(path, png); !st) throw UsageError(st.error().message);
+}
+
+void writeRadianceHdr(const std::string& path, int width, int height, const std::vector<float>& rgb) {
+  checkOutput(path);
+  std::vector<std::uint8_t> hdr;
+  if (!stbi_write_hdr_to_func(appendBytes, &hdr, width, height, 3, rgb.data()))
+    throw InternalError(fmt::format("{}: Radiance HDR encoding failed", path));
+  if (auto st = writeWholeFile(path, hdr); !st) throw UsageError(st.error().message);
 }
 
 }  // namespace krajina::app

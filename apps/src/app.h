@@ -98,6 +98,8 @@ void writePfm(const std::string& path, int width, int height, int channels, cons
 
 // RGB8, top row first.
 void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
+// Radiance RGBE (.hdr) of linear RGB floats, top row first (stb's writer, run-length encoded).
+void writeRadianceHdr(const std::string& path, int width, int height, const std::vector<float>& rgb);
 
 void registerRender(CLI::App& root, AppContext& app);
 void registerInfo(CLI::App& root, AppContext& app);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "krajina/core/file_io.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
@@ -63,11 +64,21 @@ void runRender(AppContext& app, const RenderOptions& o) {
   t0 = std::chrono::steady_clock::now();
   const gl::GpuTimings gpu = (*renderer)->render(fs, list, true);
   const double draw_ms = msSince(t0);
+  // .pfm / .hdr: the linear frame (display units, before exposure and the tone curve); anything else: the
+  // displayed image as a PNG.
+  const std::string extension = lowerExtension(o.output);
+  const bool linear = extension == ".pfm" || extension == ".hdr";
   t0 = std::chrono::steady_clock::now();
-  const auto rgb = target.readRgb();
+  const std::vector<float> radiance = linear ? (*renderer)->readLinearRgb() : std::vector<float>();
+  const auto rgb = linear ? std::vector<std::uint8_t>() : target.readRgb();
   const double readback_ms = msSince(t0);
   t0 = std::chrono::steady_clock::now();
-  writePngRgb(o.output, w, h, rgb);
+  if (extension == ".pfm")
+    writePfm(o.output, w, h, 3, radiance);
+  else if (extension == ".hdr")
+    writeRadianceHdr(o.output, w, h, radiance);
+  else
+    writePngRgb(o.output, w, h, rgb);
   const double write_ms = msSince(t0);
   if ((*ctx)->debug().errorCount() != 0)
     throw InternalError(fmt::format("{} OpenGL errors while rendering", (*ctx)->debug().errorCount()));
@@ -75,6 +86,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
   const LodStats stats = terrain.method->stats();
   nlohmann::json j;
   j["image"] = o.output;
+  j["image_encoding"] = linear ? "linear radiance (display units), before exposure" : "sRGB, tone-mapped";
   j["size"] = {w, h};
   j["renderer"] = (*ctx)->info().renderer;
   j["sky"] = {{"model", std::string(skyModelName(fs.sky.model))},
@@ -107,8 +119,9 @@ void runRender(AppContext& app, const RenderOptions& o) {
              {"shadow_update", gpu.shadowUpdate_ms},
              {"gpu_terrain", gpu.terrain_ms},
              {"gpu_sky", gpu.sky_ms},
+             {"gpu_resolve", gpu.resolve_ms},
              {"readback", readback_ms},
-             {"png_write", write_ms},
+             {"image_write", write_ms},
              {"total", msSince(t_total)}};
   writeTextFile(json_path, j.dump(2) + "\n");
   if (!app.quiet)
@@ -121,7 +134,10 @@ void registerRender(CLI::App& root, AppContext& app) {
   auto opt = std::make_shared<RenderOptions>();
   CLI::App* cmd = root.add_subcommand("render", "Render one frame headless (no display needed) to a PNG");
   addTerrainOptions(*cmd, opt->terrain);
-  cmd->add_option("-o,--output", opt->output, "Output PNG (a .json stats sidecar is written beside it)")
+  cmd->add_option(
+         "-o,--output", opt->output,
+         "Output image: .png (displayed), .pfm or .hdr (the linear HDR frame); a .json stats sidecar "
+         "is written beside it")
       ->default_val("krajina.png");
   cmd->add_option("--size", opt->size, "Image size WxH")->default_val("1280x720");
   addCameraOptions(*cmd, opt->camera, /*sun_options=*/false);

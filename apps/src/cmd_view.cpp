@@ -151,18 +151,14 @@ gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, c
 
 // [LOD switch] ----------------------------------------------------------------------------------------------
 
-// Switches the LOD method live: builds it, then a renderer for its mesh; on failure keeps the old method and
-// renderer and returns why. The viewer's one place that changes method: when gl::Renderer can swap a method
-// and keep its sky and AO, the renderer line below is all that changes.
-Status switchLodMethod(const std::string& name, const gl::RendererOptions& options, PreparedTerrain& terrain,
-                       std::unique_ptr<gl::Renderer>& renderer) {
+// Switches the LOD method live: builds it and gives the renderer its drawer (the lighting — AO, shadows — and
+// the sky stay); on failure keeps the old method and returns why.
+Status switchLodMethod(const std::string& name, PreparedTerrain& terrain, gl::Renderer& renderer) {
   auto made = makeLodMethod(name);
   if (!made) return made.error();
   if (auto built = (*made)->build(*terrain.field, terrain.config); !built) return built.error();
-  auto next = gl::Renderer::create(*terrain.field, **made, options);
-  if (!next) return next.error();
+  if (auto drawer = renderer.setLodMethod(**made); !drawer) return drawer.error();
   terrain.method = std::move(*made);
-  renderer = std::move(*next);
   return Ok{};
 }
 
@@ -185,8 +181,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   gl::DebugMessenger debug;
   debug.install();
   const gl::ContextInfo info = gl::queryContextInfo();
-  const gl::RendererOptions renderer_options = rendererOptions(app, scene);
-  auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method, renderer_options);
+  auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene));
   if (!renderer_or) throw InternalError(renderer_or.error().message);
   std::unique_ptr<gl::Renderer> renderer = std::move(*renderer_or);
   const std::vector<std::string> method_names = lodMethodNames();
@@ -295,7 +290,7 @@ void runView(AppContext& app, const ViewOptions& o) {
     // What the panel asked for, now that nothing of this frame uses the old values.
     if (requests.lod_method) {
       const std::size_t k = *requests.lod_method;
-      if (const Status switched = switchLodMethod(method_names[k], renderer_options, terrain, renderer))
+      if (const Status switched = switchLodMethod(method_names[k], terrain, *renderer))
         panel.setMethod(k, fmt::format("built in {:.1f} ms", terrain.method->stats().buildMs));
       else
         panel.setStatus(switched.error().message);

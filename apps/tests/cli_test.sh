@@ -53,6 +53,23 @@ PY
     expect_exit 0 "render to .json" -- "$krajina" render "${small[@]}" --size 32x32 -o same.json
     [ "$(head -c 4 same.json | tail -c 3)" = "PNG" ] || fail "same.json is not the PNG"
     [ -f same.json.json ] || fail "no same.json.json sidecar"
+    # The linear HDR frame: .pfm (3 floats per pixel after a "PF" header) and Radiance .hdr, beside a PNG of the
+    # same view; the linear frame's brightest value is above what a PNG can hold (the sun: 50× the sunlight).
+    expect_exit 0 "render to .pfm" -- "$krajina" render "${small[@]}" --size 64x36 -o lin.pfm --yaw 135 --pitch 30
+    python3 - lin.pfm lin.json <<'PY' || fail "PFM content"
+import json, struct, sys
+d = open(sys.argv[1], "rb").read()
+head, rest = d.split(b"\n", 3)[:3], d.split(b"\n", 3)[3]
+assert head == [b"PF", b"64 36", b"-1"], head
+assert len(rest) == 64 * 36 * 12, len(rest)
+v = struct.unpack("<%df" % (64 * 36 * 3), rest)
+assert min(v) >= 0.0 and max(v) > 1.0, (min(v), max(v))
+j = json.load(open(sys.argv[2]))
+assert j["image_encoding"].startswith("linear"), j["image_encoding"]
+assert "gpu_resolve" in j["ms"], j["ms"]
+PY
+    expect_exit 0 "render to .hdr" -- "$krajina" render "${small[@]}" --size 64x36 -o lin.hdr
+    [ "$(head -c 10 lin.hdr)" = "#?RADIANCE" ] || fail "lin.hdr is not a Radiance file"
     expect_exit 0 "render no-cull" -- "$krajina" render "${small[@]}" --size 160x90 -o b.png --no-cull
     python3 -c "import json; a=json.load(open('b.json')); assert a['triangles'] == 128*128*2, a['triangles']" ||
       fail "--no-cull should draw the full grid"
