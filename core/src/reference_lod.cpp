@@ -79,12 +79,9 @@ class ReferenceLod final : public LodMethod {
     const glm::vec3 eye(view.position_m);
     for (const Tile& tile : tiles_) {
       if (view.cull && !view.frustumRelative.intersectsBox(tile.lo - eye, tile.hi - eye)) continue;
-      // Adjacent tiles are adjacent in the index buffer: merge them into one range.
-      if (!out.ranges.empty() &&
-          out.ranges.back().firstIndex + out.ranges.back().indexCount == tile.range.firstIndex)
-        out.ranges.back().indexCount += tile.range.indexCount;
-      else
-        out.ranges.push_back(tile.range);
+      // One range per tile (not merged with its neighbours in the index buffer), so the renderer can draw
+      // them nearest first.
+      out.ranges.push_back(tile.range);
       out.triangles += tile.range.indexCount / 3;
       out.vertices += tile.vertices;
     }

@@ -39,7 +39,14 @@ TEST(ReferenceLodTest, EverySampleIsAVertexAndEveryQuadTwoTriangles) {
   DrawList list;
   (*m)->select(view, 1.0f, list);
   EXPECT_EQ(list.triangles, 69u * 69u * 2u);
-  ASSERT_EQ(list.ranges.size(), 1u);  // all tiles merge into one contiguous range
+  // One range per tile, the tiles together the whole index buffer in order.
+  ASSERT_FALSE(list.ranges.empty());
+  std::uint32_t next = 0;
+  for (const DrawRange& r : list.ranges) {
+    EXPECT_EQ(r.firstIndex, next);
+    next = r.firstIndex + r.indexCount;
+  }
+  EXPECT_EQ(next, std::uint32_t(mesh->indices.size()));
   EXPECT_EQ((*m)->stats().triangles, 69u * 69u * 2u);
 }
 

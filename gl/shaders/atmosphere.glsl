@@ -90,14 +90,18 @@ vec3 segmentIntegral(vec3 extinction, vec3 segment_transmittance, float dt) {
 
 // The sky-view LUT's mapping (atmosphere.h [Sky-view LUT]): view zenith cosine and cos of the azimuth from
 // the sun ↔ unit coordinates, at radius r.
-vec2 skyViewUnitFromView(float r, float mu, float cos_phi) {
-  float rho = sqrt(max(r * r - atmo.radii.x * atmo.radii.x, 0.0));
-  float beta = acos(clamp(rho / r, -1.0, 1.0));
-  float zh = kPi - beta;
+// beta = acos(√(r² − R²)/r) at radius r (the ground's angular span from the horizon to the nadir); zh = π − beta,
+// the horizon's zenith angle.
+vec2 skyViewUnitFromHorizon(float zh, float beta, float mu, float cos_phi) {
   float theta = acos(clamp(mu, -1.0, 1.0));
   float v = theta < zh ? 0.5 * (1.0 - sqrt(max(0.0, 1.0 - theta / zh)))
                        : 0.5 + 0.5 * sqrt(clamp((theta - zh) / beta, 0.0, 1.0));
   return vec2(sqrt(clamp(0.5 - 0.5 * cos_phi, 0.0, 1.0)), v);
+}
+vec2 skyViewUnitFromView(float r, float mu, float cos_phi) {
+  float rho = sqrt(max(r * r - atmo.radii.x * atmo.radii.x, 0.0));
+  float beta = acos(clamp(rho / r, -1.0, 1.0));
+  return skyViewUnitFromHorizon(kPi - beta, beta, mu, cos_phi);
 }
 void skyViewViewFromUnit(float r, vec2 unit, out float mu, out float cos_phi) {
   float rho = sqrt(max(r * r - atmo.radii.x * atmo.radii.x, 0.0));
@@ -178,15 +182,19 @@ Scattering integrateScattering(sampler2D transmittance_lut, sampler2D multi_lut,
   return out_s;
 }
 
-// The sky-view LUT at (μ, cos φ) by the texel-centre rule, bilinear.
-vec3 sampleSkyViewLocal(sampler2D lut, float r, float mu, float cos_phi) {
-  vec2 unit = skyViewUnitFromView(r, mu, cos_phi);
+// The sky-view LUT at unit coordinates by the texel-centre rule, bilinear.
+vec3 sampleSkyViewUnit(sampler2D lut, vec2 unit) {
   vec2 n = vec2(textureSize(lut, 0));
   return textureLod(lut, vec2(textureCoordFromUnit(unit.x, n.x), textureCoordFromUnit(unit.y, n.y)), 0.0).rgb;
 }
-// For a world direction: φ between the horizontal parts of the view and the sun, 0 where either is vertical.
-vec3 sampleSkyView(sampler2D lut, float r, vec3 dir, vec3 sun) {
+// At (μ, cos φ) seen from radius r.
+vec3 sampleSkyViewLocal(sampler2D lut, float r, float mu, float cos_phi) {
+  return sampleSkyViewUnit(lut, skyViewUnitFromView(r, mu, cos_phi));
+}
+// For a world direction from the viewer whose horizon is (zh, beta) (per frame: SkyBlock): φ between the
+// horizontal parts of the view and the sun, 0 where either is vertical.
+vec3 sampleSkyView(sampler2D lut, float zh, float beta, vec3 dir, vec3 sun) {
   float view_h = length(dir.xz), sun_h = length(sun.xz);
   float cos_phi = view_h > 1e-6 && sun_h > 1e-6 ? dot(dir.xz, sun.xz) / (view_h * sun_h) : 1.0;
-  return sampleSkyViewLocal(lut, r, dir.y, cos_phi);
+  return sampleSkyViewUnit(lut, skyViewUnitFromHorizon(zh, beta, dir.y, cos_phi));
 }

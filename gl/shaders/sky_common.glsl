@@ -12,7 +12,6 @@
 layout(binding = KRAJINA_TEX_SKY_VIEW) uniform sampler2D u_sky_view;
 layout(binding = KRAJINA_TEX_SKY_IRRADIANCE) uniform sampler2D u_sky_irradiance;
 
-float skyViewerRadius() { return atmo.radii.x + sky.viewerAltitude_km; }
 
 // The foundation's gradient (sky_gradient.h) with a forward-scattering glow around the sun.
 vec3 gradientSky(vec3 dir) {
@@ -44,7 +43,7 @@ vec3 thesisSky(vec3 n, int variant) {
 // The sky in a unit direction, display units, without the sun's disc.
 vec3 skyColor(vec3 dir) {
   int model = sky.model;
-  if (model == KRAJINA_SKY_PHYSICAL) return kPi * sampleSkyView(u_sky_view, skyViewerRadius(), dir, sky.sunDirection.xyz);
+  if (model == KRAJINA_SKY_PHYSICAL) return kPi * sampleSkyView(u_sky_view, sky.horizonZenithAngle, sky.horizonBeta, dir, sky.sunDirection.xyz);
   if (model == KRAJINA_SKY_GRADIENT) return gradientSky(dir);
   return thesisSky(dir, model);
 }

@@ -2,7 +2,7 @@
 // The terrain's surface: albedo by height and slope (or a colour per LOD level), lit per pixel by the sun (its
 // visibility from the CPU sweep or the GPU shadow map) and the sky (times the baked sky visibility), then seen
 // through the atmosphere (atmosphere_apply.glsl). Writes linear radiance into the HDR frame. Every terrain
-// drawer's vertex shader feeds it v_world and v_level.
+// drawer's vertex shader feeds it v_world (and v_level, which the debug overlay reads).
 #include "frame.glsl"
 #include "atmosphere_apply.glsl"
 #include "height.glsl"
@@ -18,7 +18,6 @@ layout(binding = KRAJINA_TEX_SKY_VISIBILITY) uniform sampler2D u_sky_visibility;
 layout(binding = KRAJINA_TEX_SHADOW_MAP) uniform sampler2DShadow u_shadow_map;
 
 in vec3 v_world;
-flat in float v_level;
 out vec4 out_color;
 
 // Per-pixel normal from central differences of the bilinearly filtered heightmap.
@@ -76,12 +75,6 @@ void main() {
   float slope = 1.0 - n.y;
   float jitter = 0.04 * sin(v_world.x * 0.013 + 1.7 * sin(v_world.z * 0.009));
   vec3 base = albedo(height01, slope * 2.2, jitter);
-  if (lighting.colorByLevel != 0) {
-    // Colour by LOD level (viewer): a hue per level, 0 = finest.
-    vec3 hues[6] = vec3[](vec3(0.9, 0.2, 0.2), vec3(0.9, 0.7, 0.1), vec3(0.2, 0.8, 0.2), vec3(0.1, 0.7, 0.8),
-                          vec3(0.3, 0.3, 0.9), vec3(0.8, 0.3, 0.8));
-    base = hues[int(v_level) % 6] * 0.5;
-  }
 
   // Sun as a directional light; the sky as a hemisphere light from above (the thesis's "second diffuse light
   // from straight above" keeps hills shaded at night).

@@ -10,6 +10,8 @@ layout(location = KRAJINA_ATTR_MORPH_DELTA) in float morph_delta_m;
 layout(location = KRAJINA_ATTR_DRAW_A) in vec4 draw_a;   // per draw: x = the block's morph factor t
 layout(location = KRAJINA_ATTR_DRAW_I) in uvec4 draw_i;  // per draw: x = base vertex, y = code, z = side S
 
+// Invariant: the debug overlay draws the same triangles at the same depth with another fragment shader.
+invariant gl_Position;
 out vec3 v_world;
 flat out float v_level;
 

@@ -10,6 +10,8 @@ layout(location = KRAJINA_ATTR_POSITION) in vec3 grid_pos;  // (i/N, 0, j/N)
 layout(location = KRAJINA_ATTR_DRAW_A) in vec4 draw_a;      // per draw: origin x, origin z, size, level
 layout(location = KRAJINA_ATTR_DRAW_B) in vec4 draw_b;      // per draw: morph start, morph end, N, unused
 
+// Invariant: the debug overlay draws the same triangles at the same depth with another fragment shader.
+invariant gl_Position;
 out vec3 v_world;
 flat out float v_level;
 

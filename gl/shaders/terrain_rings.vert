@@ -11,6 +11,8 @@ layout(location = KRAJINA_ATTR_POSITION) in vec3 position_m;  // x, z: offset fr
 // Per level k: [2k] = (centre x, centre z, step size in m, 0), [2k+1] = (morph start, morph end, 0, 0).
 layout(std430, binding = KRAJINA_SSBO_RING_LEVELS) readonly buffer RingLevels { vec4 ring_levels[]; };
 
+// Invariant: the debug overlay draws the same triangles at the same depth with another fragment shader.
+invariant gl_Position;
 out vec3 v_world;
 flat out float v_level;
 

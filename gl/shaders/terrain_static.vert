@@ -7,6 +7,8 @@ layout(location = KRAJINA_ATTR_POSITION) in vec3 position_m;
 layout(location = KRAJINA_ATTR_MORPH_DELTA) in float morph_delta_m;
 layout(location = KRAJINA_ATTR_DRAW_A) in vec4 draw_a;  // per draw: x = morph factor t, y = level
 
+// Invariant: the debug overlay draws the same triangles at the same depth with another fragment shader.
+invariant gl_Position;
 out vec3 v_world;
 flat out float v_level;
 

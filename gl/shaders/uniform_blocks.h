@@ -74,7 +74,7 @@ KRAJINA_BLOCK(LightingBlock, KRAJINA_UBO_LIGHTING) {
   int shadowMode;      // KRAJINA_SHADOWS_*
   int sunVisibilityTransposed;  // 1: the sweep's map is stored transposed (an east-west sun, core/relight.h)
   int ambientOcclusion;         // 1: the sky light is multiplied by the baked sky visibility
-  int colorByLevel;             // 1: debug colour per LOD level instead of the terrain's albedo
+  int pad3;
   float shadowDepthBias;        // shadow map: in its 0..1 depth units
   float shadowNormalOffset_m;   // shadow map: the receiver moved off the surface along its normal
   float shadowTexel;            // shadow map: 1 / its size
@@ -100,7 +100,8 @@ KRAJINA_BLOCK(SkyBlock, KRAJINA_UBO_SKY) {
   float viewerAltitude_km;
   int sunShape;          // KRAJINA_SUN_*
   float sunQuadHalfTan;  // tan of the sun quad's angular half size
-  float pad0, pad1;
+  float horizonZenithAngle;  // the viewer's horizon (the sky view LUT's seam): its zenith angle π − β, radians
+  float horizonBeta;         // β = acos(√(r² − R²)/r) at the viewer's radius r: the ground's span, horizon to nadir
 }
 KRAJINA_BLOCK_END(sky)
 

@@ -10,17 +10,25 @@ class GeoMipDrawer final : public TerrainDrawer {
  public:
   GeoMipDrawer(const LodMethod& method, Program program)
       : TerrainDrawer(DrawKind::GeoMipBlocks, std::move(program), *method.staticMesh()),
-        block_side_(method.drawParameter()) {}
+        block_side_(method.drawParameter()),
+        mesh_(method.staticMesh()) {}
 
  private:
   // Per draw: a.x = the block's morph factor; i = (base vertex, level and edge code, block side S).
+  // Nearest first by the block's north-west corner, the vertex its base vertex names.
   void pack(const DrawList& list) override {
-    for (const DrawRange& r : list.ranges)
+    const auto& ranges = list.ranges;
+    for (std::uint32_t k : nearestFirst(ranges.size(), [&](std::size_t n) {
+           return mesh_->positions[std::size_t(ranges[n].baseVertex)];
+         })) {
+      const DrawRange& r = ranges[k];
       add(r.firstIndex, r.indexCount, r.baseVertex,
           {glm::vec4(r.morph, 0, 0, 0), glm::vec4(0),
            glm::uvec4(std::uint32_t(r.baseVertex), r.level, block_side_, 0)});
+    }
   }
   std::uint32_t block_side_;
+  const StaticMesh* mesh_;  // the method's; it outlives this drawer (Renderer::setLodMethod)
 };
 
 }  // namespace

@@ -14,11 +14,17 @@ class GridDrawer final : public TerrainDrawer {
       : TerrainDrawer(DrawKind::GridInstances, std::move(program), *method.staticMesh()) {}
 
  private:
-  // Per draw: a = (origin x, origin z, size, level), b = (morph start, morph end, N, 0).
+  // Per draw: a = (origin x, origin z, size, level), b = (morph start, morph end, N, 0). Nearest node first.
   void pack(const DrawList& list) override {
     const GLuint quarter = mesh_index_count_ / 4;
     const float n = std::sqrt(float(mesh_index_count_ / 6));
-    for (const GridInstance& g : list.instances) {
+    const auto& nodes = list.instances;
+    for (std::uint32_t k : nearestFirst(nodes.size(), [&](std::size_t m) {
+           const GridInstance& g = nodes[m];
+           const glm::vec2 c = g.origin_m + 0.5f * g.size_m;
+           return glm::vec3(c.x, 0.0f, c.y);
+         })) {
+      const GridInstance& g = nodes[k];
       const DrawData data{glm::vec4(g.origin_m.x, g.origin_m.y, g.size_m, float(g.level)),
                           glm::vec4(g.morphStart_m, g.morphEnd_m, n, 0.0f), glm::uvec4(0)};
       if ((g.quadrantMask & 0xF) == 0xF) {

@@ -8,15 +8,24 @@ namespace {
 class StaticRangesDrawer final : public TerrainDrawer {
  public:
   StaticRangesDrawer(const LodMethod& method, Program program)
-      : TerrainDrawer(DrawKind::StaticRanges, std::move(program), *method.staticMesh()) {}
+      : TerrainDrawer(DrawKind::StaticRanges, std::move(program), *method.staticMesh()),
+        mesh_(method.staticMesh()) {}
 
  private:
   // Per draw: a = (morph factor, level).
+  // Nearest first by each range's first vertex (a reference tile's north-west corner).
   void pack(const DrawList& list) override {
-    for (const DrawRange& r : list.ranges)
+    const auto& ranges = list.ranges;
+    for (std::uint32_t k : nearestFirst(ranges.size(), [&](std::size_t n) {
+           const DrawRange& r = ranges[n];
+           return mesh_->positions[std::size_t(std::int64_t(mesh_->indices[r.firstIndex]) + r.baseVertex)];
+         })) {
+      const DrawRange& r = ranges[k];
       add(r.firstIndex, r.indexCount, r.baseVertex,
           {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0), glm::uvec4(0)});
+    }
   }
+  const StaticMesh* mesh_;  // the method's; it outlives this drawer (Renderer::setLodMethod)
 };
 
 }  // namespace

@@ -24,6 +24,10 @@ void applyPipeline(const PipelineState& s) {
       glEnable(GL_BLEND);
       glBlendFunc(GL_ONE, GL_ONE);
       break;
+    case Blend::Over:
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      break;
   }
   glPolygonMode(GL_FRONT_AND_BACK, s.wireframe ? GL_LINE : GL_FILL);
 }

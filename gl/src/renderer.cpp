@@ -98,7 +98,6 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   light.shadows = s.terrainShadows;
   light.waitForShadows = s.waitForShadows;
   light.ambientOcclusion = s.ambientOcclusion;
-  light.colorByLevel = s.colorByLevel;
   const double shadow_ms = lighting_->update(light);
   if (s.terrainShadows == TerrainShadows::Map && shadow_ms > 0.0) last_passes_.push_back("sun shadow map");
 
@@ -120,7 +119,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   u.aerialDepth_km = sky_->aerialDepth_km();
   u.frameIndex = frame_index_;
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
-  drawer_->prepare(list);
+  drawer_->prepare(list, glm::vec3(s.camera.position_m));
 
   const int slot = frame_index_ % kQueryRing;
   for (int k = 1; k < kQueryRing; ++k) collectTimings((slot + k) % kQueryRing, false);
@@ -152,6 +151,25 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   glEndQuery(GL_TIME_ELAPSED);
 
   // (Water, vegetation, clouds and transparent surfaces go here, into the HDR frame.)
+
+  if (s.colorByLevel) {
+    // The debug overlay: the LOD levels' hues over the lit terrain, at the terrain's own depth.
+    Pass overlay;
+    overlay.name = "debug overlay";
+    overlay.target = hdr_.target();
+    overlay.state.depthFunc = GL_GEQUAL;
+    overlay.state.depthWrite = false;
+    overlay.state.blend = Blend::Over;
+    overlay.state.wireframe = s.wireframe;
+    overlay.program = drawer_->overlayProgram();
+    overlay.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id());
+    lighting_->addHeightInputs(overlay);
+    drawer_->addInputs(overlay);
+    overlay.draw = [this] {
+      drawer_->draw();
+    };
+    run(overlay);
+  }
 
   Pass resolve;
   resolve.name = "resolve";

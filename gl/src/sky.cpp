@@ -229,6 +229,12 @@ void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitud
                : st.sunShape == SunShape::None ? KRAJINA_SUN_NONE
                                                : KRAJINA_SUN_SPHERE;
   u.sunQuadHalfTan = float(std::tan(radius_rad / double(kSunSpriteDiscFraction)));
+  // The sky view's horizon for this viewer, once per frame rather than per pixel (atmosphere.glsl).
+  const double bottom_km = params_.bottom_radius_m / 1000.0, r_km = bottom_km + double(altitude_km);
+  const double beta =
+      std::acos(std::clamp(std::sqrt(std::max(r_km * r_km - bottom_km * bottom_km, 0.0)) / r_km, -1.0, 1.0));
+  u.horizonZenithAngle = float(std::numbers::pi - beta);
+  u.horizonBeta = float(beta);
   glNamedBufferSubData(sky_ubo_.id(), 0, sizeof(u), &u);
   // What the cube map depends on: these uniforms (the model, its colours, the sun) and the sky-view LUT.
   static_assert(sizeof(u) + sizeof(sky_view_version_) == kSkyKeyBytes);

@@ -56,7 +56,8 @@ void TerrainDrawer::upload(Buffer& buffer, std::size_t& capacity, const void* da
   glNamedBufferSubData(buffer.id(), 0, GLsizeiptr(bytes), data);
 }
 
-void TerrainDrawer::prepare(const DrawList& list) {
+void TerrainDrawer::prepare(const DrawList& list, const glm::vec3& eye) {
+  eye_ = eye;
   commands_.clear();
   records_.clear();
   pack(list);
@@ -93,7 +94,11 @@ Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& meth
     if (e.kind != method.drawKind()) continue;
     auto program = buildProgram({e.vertexShader, "terrain.frag"});
     if (!program) return program.error();
-    return e.create(method, std::move(*program));
+    auto overlay = buildProgram({e.vertexShader, "terrain_overlay.frag"});
+    if (!overlay) return overlay.error();
+    std::unique_ptr<TerrainDrawer> drawer = e.create(method, std::move(*program));
+    drawer->overlay_program_ = std::move(*overlay);
+    return drawer;
   }
   return Error{fmt::format("renderer: no terrain drawer for the draw kind of '{}'", method.name())};
 }

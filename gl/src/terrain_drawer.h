@@ -8,6 +8,7 @@
 // and record buffers are rewritten whole each frame and grow geometrically.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -29,14 +30,16 @@ class TerrainDrawer {
   TerrainDrawer(const TerrainDrawer&) = delete;
   TerrainDrawer& operator=(const TerrainDrawer&) = delete;
 
-  // This frame's draws from `list`.
-  void prepare(const DrawList& list);
+  // This frame's draws from `list`, nearest to `eye` first (world metres).
+  void prepare(const DrawList& list, const glm::vec3& eye);
   // The buffers the vertex shader reads beyond the terrain's (TerrainLighting::addInputs).
   virtual void addInputs(Pass&) const {}
   // Issues the draws; the pass has bound the program and inputs.
   void draw() const;
 
   GLuint program() const { return program_.id(); }
+  // The debug overlay's: this drawer's vertex shader with terrain_overlay.frag.
+  GLuint overlayProgram() const { return overlay_program_.id(); }
   DrawKind kind() const { return kind_; }
   std::size_t gpuBytes() const { return mesh_bytes_; }
 
@@ -55,6 +58,7 @@ class TerrainDrawer {
   // vertex array: positions at KRAJINA_ATTR_POSITION, morph deltas at KRAJINA_ATTR_MORPH_DELTA, the per-draw
   // record.
   TerrainDrawer(DrawKind kind, Program program, const StaticMesh& mesh);
+  friend Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method);
 
   // Appends one draw of `count` indices from `first`.
   void add(GLuint first, GLuint count, GLint base_vertex, const DrawData& data) {
@@ -63,14 +67,33 @@ class TerrainDrawer {
   }
   // The kind's packing: list → add() calls.
   virtual void pack(const DrawList& list) = 0;
+  // The order to draw `count` draws in, nearest first by the horizontal distance of each draw's point(k)
+  // (world metres) from the eye: the terrain pass's fragment shading dominates the frame, and a rasteriser's
+  // early depth test skips what nearer terrain already covers (front to back: 20 % less frame time for
+  // Geo-MipMapping along the flight at 1280×720 on llvmpipe).
+  template <class Point>
+  const std::vector<std::uint32_t>& nearestFirst(std::size_t count, Point&& point) {
+    order_keys_.resize(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      const glm::vec3 d = point(k) - eye_;
+      order_keys_[k] = {d.x * d.x + d.z * d.z, std::uint32_t(k)};
+    }
+    std::sort(order_keys_.begin(), order_keys_.end());
+    order_.resize(count);
+    for (std::size_t k = 0; k < count; ++k) order_[k] = order_keys_[k].second;
+    return order_;
+  }
   // Grows `buffer` to hold `bytes` (geometrically) and writes them.
   static void upload(Buffer& buffer, std::size_t& capacity, const void* data, std::size_t bytes);
 
   std::uint32_t mesh_index_count_ = 0;
 
  private:
+  glm::vec3 eye_{0.0f};
+  std::vector<std::pair<float, std::uint32_t>> order_keys_;
+  std::vector<std::uint32_t> order_;
   DrawKind kind_;
-  Program program_;
+  Program program_, overlay_program_;
   Buffer vertices_, indices_, morph_deltas_;
   VertexArray vao_;
   std::size_t mesh_bytes_ = 0;

@@ -100,7 +100,6 @@ double TerrainLighting::update(const TerrainLightingFrame& f) {
   u.lightViewProj = glm::mat4(1.0f);
   u.shadowMode = int(f.shadows);
   u.ambientOcclusion = f.ambientOcclusion && ambient_occlusion_baked_ ? 1 : 0;
-  u.colorByLevel = f.colorByLevel ? 1 : 0;
   if (f.shadows == TerrainShadows::Exact) {
     shadow_ms = updateSweep(f.sunDirection, f.waitForShadows);
     u.sunVisibilityTransposed = shadows_transposed_ ? 1 : 0;

@@ -75,7 +75,7 @@ TEST(UniformBlockGLTest, EveryBlockMatchesItsCppStructByIntrospection) {
       p, "LightingBlock", KRAJINA_UBO_LIGHTING, sizeof(LightingBlock),
       {KRAJINA_MEMBER(LightingBlock, lightViewProj), KRAJINA_MEMBER(LightingBlock, shadowMode),
        KRAJINA_MEMBER(LightingBlock, sunVisibilityTransposed),
-       KRAJINA_MEMBER(LightingBlock, ambientOcclusion), KRAJINA_MEMBER(LightingBlock, colorByLevel),
+       KRAJINA_MEMBER(LightingBlock, ambientOcclusion), KRAJINA_MEMBER(LightingBlock, pad3),
        KRAJINA_MEMBER(LightingBlock, shadowDepthBias), KRAJINA_MEMBER(LightingBlock, shadowNormalOffset_m),
        KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad0),
        KRAJINA_MEMBER(LightingBlock, casterStepX_m), KRAJINA_MEMBER(LightingBlock, casterStepZ_m),
@@ -88,7 +88,7 @@ TEST(UniformBlockGLTest, EveryBlockMatchesItsCppStructByIntrospection) {
                KRAJINA_MEMBER(SkyBlock, model), KRAJINA_MEMBER(SkyBlock, thesisSunAdded),
                KRAJINA_MEMBER(SkyBlock, thesisSunFloor), KRAJINA_MEMBER(SkyBlock, viewerAltitude_km),
                KRAJINA_MEMBER(SkyBlock, sunShape), KRAJINA_MEMBER(SkyBlock, sunQuadHalfTan),
-               KRAJINA_MEMBER(SkyBlock, pad0), KRAJINA_MEMBER(SkyBlock, pad1)});
+               KRAJINA_MEMBER(SkyBlock, horizonZenithAngle), KRAJINA_MEMBER(SkyBlock, horizonBeta)});
   expectBlock(p, "AtmosphereBlock", KRAJINA_UBO_ATMOSPHERE, sizeof(AtmosphereBlock),
               {KRAJINA_MEMBER(AtmosphereBlock, radii), KRAJINA_MEMBER(AtmosphereBlock, rayleigh),
                KRAJINA_MEMBER(AtmosphereBlock, mie), KRAJINA_MEMBER(AtmosphereBlock, ozone),
@@ -151,6 +151,30 @@ TEST(RendererGLTest, TheFrameIsAListOfPassesThatLeaveNothingBound) {
   expectNothingBound();
   (void)testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(scene.renderer->lastPasses().front(), "terrain");
+  // The debug overlay (F3) before the resolve: the reference draws level 0 only, red, at half opacity over
+  // the lit terrain, so the bottom of the frame turns red without losing its shading.
+  fs.terrainShadows = TerrainShadows::Exact;
+  const auto plain = testing::renderRgb(*scene.renderer, target, fs, list);
+  fs.colorByLevel = true;
+  const auto tinted = testing::renderRgb(*scene.renderer, target, fs, list);
+  EXPECT_EQ(scene.renderer->lastPasses(),
+            (std::vector<std::string_view>{"terrain", "sky", "sun", "debug overlay", "resolve"}));
+  expectNothingBound();
+  long redder = 0, n = 0;
+  int plain_lo = 255, plain_hi = 0, tinted_lo = 255, tinted_hi = 0;
+  for (int y = fs.height_px * 3 / 4; y < fs.height_px; ++y)
+    for (int x = 0; x < fs.width_px; ++x, ++n) {
+      const std::size_t k = (std::size_t(y) * std::size_t(fs.width_px) + std::size_t(x)) * 3;
+      redder += (int(tinted[k]) - int(tinted[k + 1])) > (int(plain[k]) - int(plain[k + 1])) + 20;
+      const int p = plain[k] + plain[k + 1] + plain[k + 2], t = tinted[k] + tinted[k + 1] + tinted[k + 2];
+      plain_lo = std::min(plain_lo, p), plain_hi = std::max(plain_hi, p);
+      tinted_lo = std::min(tinted_lo, t), tinted_hi = std::max(tinted_hi, t);
+    }
+  testing::saveForInspection("overlay_levels", tinted, fs.width_px, fs.height_px);
+  EXPECT_GT(redder, n * 9 / 10);
+  ASSERT_GT(plain_hi - plain_lo, 20);
+  EXPECT_GT(tinted_hi - tinted_lo, (plain_hi - plain_lo) / 3) << "the overlay hid the shading";
+  fs.colorByLevel = false;
   // No sun drawn: no sun pass.
   fs.sky.sunShape = SunShape::None;
   (void)testing::renderRgb(*scene.renderer, target, fs, list);

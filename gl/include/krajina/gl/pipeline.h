@@ -7,8 +7,9 @@
 namespace krajina::gl {
 
 // How a pass's colour meets what the target holds. Add: the source's colour (premultiplied by its coverage)
-// added, for light that adds to what is behind it, as the sun's does.
-enum class Blend { Off, Add };
+// added, for light that adds to what is behind it, as the sun's does. Over: the source over the target by its
+// alpha (the debug overlay's tint).
+enum class Blend { Off, Add, Over };
 
 struct PipelineState {
   bool depthTest = true;

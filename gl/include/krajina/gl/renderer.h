@@ -3,6 +3,7 @@
 //   terrain          the LOD method's drawer (gl/src/terrain_drawer.h) with terrain.frag: radiance + depth
 //   sky              the sky where no surface was drawn (Sky)
 //   sun              the sun's radiance added to the sky's (Sky)
+//   debug overlay    the LOD levels' hues over the terrain (FrameSettings::colorByLevel, the viewer's F3)
 //   resolve          exposure, tone curve, dither, sRGB: HDR frame → the framebuffer bound at render()
 // Room is left between the sun and the resolve for water, vegetation, clouds and transparent surfaces: a
 // surface pass reads TerrainLighting's and the Sky's inputs and applies atmosphere_apply.glsl.
@@ -45,7 +46,7 @@ struct FrameSettings {
   bool waitForShadows = true;
   // The sky light reaches valleys less (needs RendererOptions::ambientOcclusion).
   bool ambientOcclusion = true;
-  bool colorByLevel = false;   // tint the terrain by each draw's LOD level
+  bool colorByLevel = false;   // the debug overlay: the terrain tinted by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};  // linear radiance where nothing is drawn; resolved like everything else
 };

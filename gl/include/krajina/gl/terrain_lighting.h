@@ -37,7 +37,6 @@ struct TerrainLightingFrame {
   // map and never stalls (the viewer).
   bool waitForShadows = true;
   bool ambientOcclusion = true;  // only where the sky visibility was baked (create's ambient_occlusion)
-  bool colorByLevel = false;     // the debug colour per LOD level
 };
 
 class TerrainLighting {
