@@ -186,14 +186,13 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   return checkedTerrain(orUsageError(std::move(field)), path);
 }
 
-void addCameraOptions(CLI::App& cmd, CameraOptions& opt, bool sun_options) {
+void addCameraOptions(CLI::App& cmd, CameraOptions& opt) {
   cmd.add_option("--camera", opt.position, "Camera position X,Y,Z in metres (default: the default view)");
   cmd.add_option("--yaw", opt.yaw_deg, "Camera heading in degrees, 0 = north, 90 = east")
       ->check(finiteRange(-1e6, 1e6));
   cmd.add_option("--pitch", opt.pitch_deg, "Camera pitch in degrees, positive up")
       ->check(finiteRange(-90, 90));
   cmd.add_option("--fov", opt.fov_deg, "Vertical field of view in degrees")->check(finiteRange(1, 179));
-  if (sun_options) addSunOptions(cmd, opt.sun_azimuth_deg, opt.sun_elevation_deg);
 }
 
 void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optional<double>& elevation_deg) {
@@ -231,13 +230,6 @@ Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heig
   if (opt.fov_deg) cam.fovY_deg = *opt.fov_deg;
   if (!std::isfinite(cam.yaw_deg)) throw UsageError("--yaw: must be finite");
   return cam;
-}
-
-glm::vec3 resolveSunDirection(const AppContext& app, const CameraOptions& opt) {
-  const double az = opt.sun_azimuth_deg.value_or(app.settings.sun.azimuth_deg);
-  const double el = opt.sun_elevation_deg.value_or(app.settings.sun.elevation_deg);
-  if (!std::isfinite(az)) throw UsageError("--sun-azimuth: must be finite");
-  return directionFromAngles(az, el);
 }
 
 void writePfm(const std::string& path, int width, int height, int channels,

@@ -70,13 +70,11 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
 struct CameraOptions {
   std::string position;  // "X,Y,Z"
   std::optional<double> yaw_deg, pitch_deg, fov_deg;
-  std::optional<double> sun_azimuth_deg, sun_elevation_deg;
 };
-// sun_options: also --sun-azimuth and --sun-elevation (false where scene_options.h declares them).
-void addCameraOptions(CLI::App& cmd, CameraOptions& opt, bool sun_options = true);
+// --camera, --yaw, --pitch, --fov (the sun's options are the scene's, scene_options.h).
+void addCameraOptions(CLI::App& cmd, CameraOptions& opt);
 // The default view for `field`, then settings, then the command line on top.
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field);
-glm::vec3 resolveSunDirection(const AppContext& app, const CameraOptions& opt);
 
 // CLI11 validators that also refuse NaN and infinity (CLI11's Range lets NaN through), with short messages.
 CLI::Validator finiteRange(double lo, double hi);

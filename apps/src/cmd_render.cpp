@@ -140,7 +140,7 @@ void registerRender(CLI::App& root, AppContext& app) {
          "is written beside it")
       ->default_val("krajina.png");
   cmd->add_option("--size", opt->size, "Image size WxH")->default_val("1280x720");
-  addCameraOptions(*cmd, opt->camera, /*sun_options=*/false);
+  addCameraOptions(*cmd, opt->camera);
   addMethodOptions(*cmd, opt->method);
   addSceneOptions(*cmd, opt->scene);
   cmd->add_flag("--wireframe", opt->wireframe, "Draw the terrain as lines");

@@ -352,7 +352,7 @@ void registerView(CLI::App& root, AppContext& app) {
   auto opt = std::make_shared<ViewOptions>();
   CLI::App* cmd = root.add_subcommand("view", "Open the interactive viewer (the default command)");
   addTerrainOptions(*cmd, opt->terrain);
-  addCameraOptions(*cmd, opt->camera, /*sun_options=*/false);  // the scene's sun options have them
+  addCameraOptions(*cmd, opt->camera);
   addMethodOptions(*cmd, opt->method);
   addSceneOptions(*cmd, opt->scene);
   cmd->add_option("--window", opt->size, "Window size WxH (default: settings, 1280x720)");

@@ -89,15 +89,6 @@ gl::SkySettings resolveSky(const AppContext& app, const SkyOptions& opt) {
   return out;
 }
 
-gl::TerrainShadows terrainShadows(const LightingOptions& opt) {
-  return parseShadows(opt.shadows.value_or(std::string(kShadowsNames[0])));
-}
-
-void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs) {
-  fs.terrainShadows = terrainShadows(opt);
-  fs.ambientOcclusion = !opt.no_ao;
-}
-
 gl::RendererOptions rendererOptions(const AppContext& app, bool ambient_occlusion) {
   gl::RendererOptions o;
   o.ambientOcclusion = ambient_occlusion;

@@ -15,8 +15,8 @@
 // that is manual); else the settings' [sun] model. An option the resolved model does not read is refused
 // (UsageError naming it), as is a sun that evaluateSun refuses (the option that set the bad field named).
 //
-// Use: addSceneOptions at registration (with addCameraOptions(cmd, camera, /*sun_options=*/false): the scene
-// declares --sun-azimuth and --sun-elevation), resolveScene once the settings are loaded (it throws
+// Use: addSceneOptions at registration (it declares the sun's --sun-azimuth and --sun-elevation too),
+// resolveScene once the settings are loaded (it throws
 // UsageError), applyScene into each frame's FrameSettings; the viewer may re-evaluate result.sun_source each
 // frame (atTimeOfDay + evaluateSun) for its day cycle.
 #pragma once
@@ -100,10 +100,8 @@ ResolvedSun resolveSun(const AppContext& app, const SunSourceOptions& opt);
 // {"date", "latitude_deg", "longitude_deg"}.
 nlohmann::json sunJson(const SunSource& source, const SunState& state);
 
-// Kept for `krajina view` until it moves to SceneOptions; they read the command line alone, not the
-// settings' [lighting] table.
-gl::TerrainShadows terrainShadows(const LightingOptions& opt);  // unset: exact
-void applyLighting(const LightingOptions& opt, gl::FrameSettings& fs);
+// The renderer's construction options from the settings (the skydome's detail and rings); ambient_occlusion
+// false skips the sky-visibility bake (bench sky).
 gl::RendererOptions rendererOptions(const AppContext& app, bool ambient_occlusion = true);
 
 }  // namespace krajina::app

@@ -367,9 +367,10 @@ assert j['lighting']['shadows'] == 'map' and j['lighting']['fog_density_per_m'] 
 assert j['sun']['model'] == 'manual' and j['sun']['azimuth_deg'] == 90, j['sun']" || fail "options over settings"
     ;;
   scene_options)
-    # Every scene option on every command that takes them (view joins the list when it takes SceneOptions).
-    # Each entry of a list is one command line's worth, split on spaces.
-    scene_commands=("render ${small[*]} --size 64x36 -o r.png" "bench flight ${small[*]} --frames 2 --size 64x36")
+    # Every scene option on every command that takes them; each entry of a list is one command line's worth,
+    # split on spaces. The viewer runs one frame (headless without a display: its fallback renders the view).
+    scene_commands=("render ${small[*]} --size 64x36 -o r.png" "bench flight ${small[*]} --frames 2 --size 64x36"
+      "view ${small[*]} --window 64x36 --frames 1")
     scene_opts=("--sky gradient" "--sky-tier pixel" "--sun-shape disc" "--sun-size 2" "--exposure 2"
       "--fixed-exposure" "--no-aerial" "--shadows map" "--no-ao" "--fog 0.001")
     sun_opts=("--sun-model thesis" "--sun-model spa" "--date 2026-06-21T18:00:00+02:00" "--lat 27.988"
@@ -398,7 +399,8 @@ assert s['model'] == 'thesis' and abs(s['azimuth_deg'] - 270) < 1e-6 and abs(s['
     ;;
   scene_bad_input)
     # Bad scene input exits 2 and names the option (or the settings key), on every command that takes it.
-    commands=("render ${small[*]} --size 32x32 -o x.png" "bench flight ${small[*]} --frames 1 --size 32x32")
+    commands=("render ${small[*]} --size 32x32 -o x.png" "bench flight ${small[*]} --frames 1 --size 32x32"
+      "view ${small[*]} --window 32x32 --frames 1")
     bad=("--date garbage|--date" "--lat 100|--lat" "--lon -200|--lon" "--site-altitude 1e6|--site-altitude"
       "--sun-model foo|--sun-model" "--shadows foo|--shadows" "--fog -1|--fog"
       "--sun-model thesis --lat 10|--lat" "--sun-model spa --sun-azimuth 10|--sun-azimuth"
