@@ -3,7 +3,8 @@
 # The viewer's controller and key table: plain data over krajina_core, so krajina_viewer_tests runs them with no
 # SDL, ImGui or GL.
 set(KRAJINA_VIEWER_LOGIC_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer_controller.cpp
-                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer_keys.cpp)
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer_keys.cpp
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer_lod_library.cpp)
 add_library(krajina_viewer_logic STATIC ${KRAJINA_VIEWER_LOGIC_SOURCES})
 target_include_directories(krajina_viewer_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(krajina_viewer_logic PUBLIC krajina_core)

@@ -115,7 +115,8 @@ std::shared_ptr<const Heightfield> checkedTerrain(std::shared_ptr<const Heightfi
 }  // namespace
 
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
-                                               std::string* format_out, std::size_t* voids_out) {
+                                               std::string* format_out, std::size_t* voids_out,
+                                               ResourceKey* key_out) {
   const Settings::Terrain& st = app.settings.terrain;
   const std::string path = !opt.path.empty() ? opt.path : st.source;
   const float scale = opt.height_scale.value_or(st.height_scale);
@@ -140,6 +141,7 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
                                             g.heightRange_m, g.spacing_m, scale);
     if (format_out) *format_out = "procedural";
     if (voids_out) *voids_out = 0;
+    if (key_out) *key_out = {"procedural", variant};
     auto field = app.cache.acquire<Heightfield>({"procedural", variant}, [&]() -> Result<Heightfield> {
       auto made = generateTerrain(g);
       if (!made) return made.error();
@@ -174,6 +176,7 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
       lo.raw.bits, lo.raw.bigEndian, lo.flipVertical, spacing.value_or(0.0f), range, scale);
   std::string format;
   std::size_t voids = 0;
+  if (key_out) *key_out = {path, variant};
   auto field = app.cache.acquire<Heightfield>({path, variant}, [&]() -> Result<Heightfield> {
     auto loaded = loadHeightmap(path, lo);
     if (!loaded) return loaded.error();

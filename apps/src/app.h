@@ -63,9 +63,11 @@ void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional = tru
 void addMaxGibOption(CLI::App& cmd, TerrainOptions& opt);
 void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optional<double>& elevation_deg);
 // Loads (or generates) through the cache; throws UsageError with the loader's message on bad input.
+// key_out: the terrain's key in app.cache, for what is derived from it (bakes, LOD builds).
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
                                                std::string* format_out = nullptr,
-                                               std::size_t* voids_out = nullptr);
+                                               std::size_t* voids_out = nullptr,
+                                               ResourceKey* key_out = nullptr);
 
 struct CameraOptions {
   std::string position;  // "X,Y,Z"

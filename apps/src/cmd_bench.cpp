@@ -50,7 +50,8 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene));
+  auto renderer =
+      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
   if (!renderer) throw InternalError(renderer.error().message);
   gl::FrameSettings fs;
   fs.width_px = w;

@@ -50,7 +50,8 @@ void runRender(AppContext& app, const RenderOptions& o) {
   applyScene(scene, fs);
 
   t0 = std::chrono::steady_clock::now();
-  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene));
+  auto renderer =
+      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
   if (!renderer) throw InternalError(renderer.error().message);
   const double upload_ms = msSince(t0);
 

@@ -38,6 +38,7 @@
 #include "scene_options.h"
 #include "viewer_controller.h"
 #include "viewer_keys.h"
+#include "viewer_lod_library.h"
 #include "viewer_panel.h"
 #include "viewer_sdl_input.h"
 
@@ -151,14 +152,15 @@ gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, c
 
 // [LOD switch] ----------------------------------------------------------------------------------------------
 
-// Switches the LOD method live: builds it and gives the renderer its drawer (the lighting — AO, shadows — and
-// the sky stay); on failure keeps the old method and returns why.
-Status switchLodMethod(const std::string& name, PreparedTerrain& terrain, gl::Renderer& renderer) {
-  auto made = makeLodMethod(name);
-  if (!made) return made.error();
-  if (auto built = (*made)->build(*terrain.field, terrain.config); !built) return built.error();
-  if (auto drawer = renderer.setLodMethod(**made); !drawer) return drawer.error();
-  terrain.method = std::move(*made);
+// Switches the LOD method live: the library's build of it (reused when built before) and the renderer's
+// drawer for it (the lighting — AO, shadows — and the sky stay). On failure keeps the old method and returns
+// why.
+Status switchLodMethod(LodLibrary& library, const std::string& name, PreparedTerrain& terrain,
+                       gl::Renderer& renderer) {
+  auto method = library.get(name);
+  if (!method) return method.error();
+  if (auto drawer = renderer.setLodMethod(**method); !drawer) return drawer.error();
+  terrain.method = std::move(*method);
   return Ok{};
 }
 
@@ -181,10 +183,14 @@ void runView(AppContext& app, const ViewOptions& o) {
   gl::DebugMessenger debug;
   debug.install();
   const gl::ContextInfo info = gl::queryContextInfo();
-  auto renderer_or = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene));
+  auto renderer_or =
+      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
   if (!renderer_or) throw InternalError(renderer_or.error().message);
   std::unique_ptr<gl::Renderer> renderer = std::move(*renderer_or);
   const std::vector<std::string> method_names = lodMethodNames();
+  // The LOD methods built in this session, the starting one first: switching back to one reuses it.
+  LodLibrary lod_library(app.cache, terrain.key, *terrain.field, terrain.config);
+  lod_library.adopt(terrain.method);
   const std::size_t method_index = std::size_t(
       std::find(method_names.begin(), method_names.end(), terrain.method->name()) - method_names.begin());
 
@@ -290,8 +296,10 @@ void runView(AppContext& app, const ViewOptions& o) {
     // What the panel asked for, now that nothing of this frame uses the old values.
     if (requests.lod_method) {
       const std::size_t k = *requests.lod_method;
-      if (const Status switched = switchLodMethod(method_names[k], terrain, *renderer))
-        panel.setMethod(k, fmt::format("built in {:.1f} ms", terrain.method->stats().buildMs));
+      if (const Status switched = switchLodMethod(lod_library, method_names[k], terrain, *renderer))
+        panel.setMethod(k,
+                        fmt::format("{} in {:.1f} ms", lod_library.lastReused() ? "reused, built" : "built",
+                                    terrain.method->stats().buildMs));
       else
         panel.setStatus(switched.error().message);
     }
@@ -324,7 +332,8 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedSc
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  auto renderer = gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene));
+  auto renderer =
+      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
   if (!renderer) throw InternalError(renderer.error().message);
   gl::FrameSettings fs;
   fs.camera = resolveCamera(app, o.camera, *terrain.field);

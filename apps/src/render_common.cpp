@@ -27,7 +27,7 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
 PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method) {
   PreparedTerrain p;
   auto t0 = std::chrono::steady_clock::now();
-  p.field = loadTerrain(app, terrain);
+  p.field = loadTerrain(app, terrain, nullptr, nullptr, &p.key);
   p.load_ms = msSince(t0);
   const std::string name = method.method.empty() ? app.settings.terrain.method : method.method;
   p.error_px = method.error_px > 0 ? method.error_px : app.settings.terrain.error_px;

@@ -23,7 +23,8 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt);
 
 struct PreparedTerrain {
   std::shared_ptr<const Heightfield> field;
-  std::unique_ptr<LodMethod> method;
+  ResourceKey key;                    // the field's in app.cache
+  std::shared_ptr<LodMethod> method;  // shared: the viewer keeps the methods it built in app.cache
   float error_px = 1.0f;
   LodConfig config;
   double load_ms = 0, build_ms = 0;

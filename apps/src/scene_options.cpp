@@ -97,8 +97,14 @@ gl::RendererOptions rendererOptions(const AppContext& app, bool ambient_occlusio
   return o;
 }
 
-gl::RendererOptions rendererOptions(const AppContext& app, const ResolvedScene& scene) {
-  return rendererOptions(app, scene.ambient_occlusion);
+gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene,
+                                    const PreparedTerrain* terrain) {
+  gl::RendererOptions o = rendererOptions(app, scene.ambient_occlusion);
+  if (terrain) {
+    o.cache = &app.cache;
+    o.terrain = terrain->key;
+  }
+  return o;
 }
 
 // [sun] ------------------------------------------------------------------------------------------------

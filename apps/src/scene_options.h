@@ -30,6 +30,7 @@
 #include "krajina/core/sun_source.h"
 #include "krajina/gl/renderer.h"
 #include "krajina/gl/sky.h"
+#include "render_common.h"
 
 namespace krajina::app {
 
@@ -86,7 +87,9 @@ ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt);
 void applyScene(const ResolvedScene& scene, gl::FrameSettings& fs);
 // The renderer's construction options: the settings' skydome detail and rings, and the ambient-occlusion
 // bake only when the scene uses it.
-gl::RendererOptions rendererOptions(const AppContext& app, const ResolvedScene& scene);
+// With the terrain: its derived resources (the sky visibility bake) go through app.cache.
+gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene,
+                                    const PreparedTerrain* terrain = nullptr);
 
 // The parts, for commands that take only some of the options (bake and sky: the sun; sky: the sky).
 // model_flag: "--sky" (render, view, bench) or "--model" (the sky command).

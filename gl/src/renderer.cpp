@@ -44,7 +44,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   auto drawer = createTerrainDrawer(method);
   if (!drawer) return drawer.error();
   r->drawer_ = std::move(*drawer);
-  auto lighting = TerrainLighting::create(field, options.ambientOcclusion);
+  auto lighting = TerrainLighting::create(field, options.ambientOcclusion, options.cache, options.terrain);
   if (!lighting) return lighting.error();
   r->lighting_ = std::move(*lighting);
   auto sky =

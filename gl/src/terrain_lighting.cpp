@@ -5,6 +5,8 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "bindings.h"
 #include "krajina/core/sky_visibility.h"
 #include "krajina/core/sun.h"
@@ -30,7 +32,8 @@ void uploadSamples(const Texture& t, int w, int h, const float* values) {
 }  // namespace
 
 Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(const Heightfield& field,
-                                                                 bool ambient_occlusion) {
+                                                                 bool ambient_occlusion, ResourceCache* cache,
+                                                                 const ResourceKey& terrain) {
   std::unique_ptr<TerrainLighting> l(new TerrainLighting());
   l->field_ = &field;
   const int w = field.width(), h = field.height();
@@ -41,12 +44,27 @@ Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(const Heightfie
   glClearTexImage(l->sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);  // all lit until a map comes
   l->sky_visibility_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, w, h);
   if (ambient_occlusion) {
-    std::vector<float> sky_visibility(field.sampleCount());
     const int directions = std::max(w, h) <= 2049 ? 16 : 8;
-    computeSkyVisibility(field, {directions, 0}, sky_visibility);
-    uploadSamples(l->sky_visibility_texture_, w, h, sky_visibility.data());
+    const auto bake = [&]() -> Result<std::vector<float>> {
+      std::vector<float> sky_visibility(field.sampleCount());
+      computeSkyVisibility(field, {directions, 0}, sky_visibility);
+      ++l->sky_visibility_bakes_;
+      return sky_visibility;
+    };
+    if (cache && !terrain.id.empty()) {
+      auto held = cache->acquire<std::vector<float>>(
+          {terrain.id, fmt::format("{} sky-visibility directions={}", terrain.variant, directions)}, bake);
+      if (!held) return held.error();
+      l->sky_visibility_ = std::move(*held);
+    } else {
+      auto made = bake();
+      if (!made) return made.error();
+      l->sky_visibility_ = std::make_shared<const std::vector<float>>(std::move(*made));
+    }
+    if (l->sky_visibility_->size() != field.sampleCount())
+      return Error{"terrain lighting: the cached sky visibility is not of this terrain's size"};
+    uploadSamples(l->sky_visibility_texture_, w, h, l->sky_visibility_->data());
     l->ambient_occlusion_baked_ = true;
-    ++l->sky_visibility_bakes_;
   } else {
     glClearTexImage(l->sky_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
   }

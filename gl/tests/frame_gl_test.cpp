@@ -265,6 +265,35 @@ TEST(RendererGLTest, SwitchingTheLodMethodKeepsTheLightingAndTheSky) {
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
+// Through the resource cache, a second renderer of the same terrain reuses the first's sky-visibility bake
+// while it lives; another terrain key bakes its own.
+TEST(RendererGLTest, TheSkyVisibilityBakeIsTheCachesResourcePerTerrain) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  testing::ReferenceScene scene(testing::hills());
+  ASSERT_TRUE(scene.ok());
+  ResourceCache cache;
+  RendererOptions options;
+  options.cache = &cache;
+  options.terrain = {"hills", "test"};
+  auto first = Renderer::create(scene.field, *scene.method, options);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  auto second = Renderer::create(scene.field, *scene.method, options);
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ((*first)->lighting().skyVisibilityBakes(), 1);
+  EXPECT_EQ((*second)->lighting().skyVisibilityBakes(), 0) << "baked again";
+  options.terrain.variant = "other";
+  auto third = Renderer::create(scene.field, *scene.method, options);
+  ASSERT_TRUE(third.ok());
+  EXPECT_EQ((*third)->lighting().skyVisibilityBakes(), 1);
+  // The same picture either way.
+  FrameSettings fs = defaultFrame(scene.field);
+  RenderTarget target(fs.width_px, fs.height_px);
+  const DrawList list = scene.select(fs);
+  EXPECT_EQ(testing::renderRgb(**first, target, fs, list), testing::renderRgb(**second, target, fs, list));
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
 // A ramp rising eastwards that passes through the camera's altitude ahead of it: in the fogged-minus-unfogged
 // linear image, each column's fog changes smoothly from row to row, with no step at the row where the terrain
 // crosses the camera's altitude plane. Fails on the code before issue 11 (a step 10× its neighbours'): the

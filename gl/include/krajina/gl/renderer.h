@@ -69,6 +69,10 @@ struct RendererOptions {
   // beyond) once at creation; the ambient light is multiplied by it. 103–123 ms at 1025² on 2 cores (`krajina
   // bench bake`).
   bool ambientOcclusion = true;
+  // Optional: the resource cache and the terrain's key in it, for what is derived from the terrain (the sky
+  // visibility bake); without them nothing is shared.
+  ResourceCache* cache = nullptr;
+  ResourceKey terrain;
 };
 
 class TerrainDrawer;

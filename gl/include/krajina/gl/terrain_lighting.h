@@ -14,6 +14,7 @@
 
 #include "krajina/core/heightfield.h"
 #include "krajina/core/relight.h"
+#include "krajina/core/resource_cache.h"
 #include "krajina/core/result.h"
 #include "krajina/gl/objects.h"
 #include "krajina/gl/pass.h"
@@ -42,8 +43,12 @@ struct TerrainLightingFrame {
 class TerrainLighting {
  public:
   // Uploads the heights and, with ambient_occlusion, bakes the sky visibility (16 horizon sweeps up to 2049²
-  // samples, 8 beyond; 103–123 ms at 1025² on 2 cores). `field` must outlive this object.
-  static Result<std::unique_ptr<TerrainLighting>> create(const Heightfield& field, bool ambient_occlusion);
+  // samples, 8 beyond; 103–123 ms at 1025² on 2 cores). `field` must outlive this object. With a cache, the
+  // bake is the cache's resource {terrain.id, terrain.variant + " sky-visibility …"}: another renderer of the
+  // same terrain while this one lives (or a held copy) reuses it.
+  static Result<std::unique_ptr<TerrainLighting>> create(const Heightfield& field, bool ambient_occlusion,
+                                                         ResourceCache* cache = nullptr,
+                                                         const ResourceKey& terrain = {});
 
   // Brings the sun's shadows up to date for this frame (a new sweep request and the newest map's upload, or
   // the shadow map's depth pass when the sun moved) and fills the LightingBlock. Returns the CPU ms spent.
@@ -56,7 +61,8 @@ class TerrainLighting {
   void addHeightInputs(Pass& pass) const;
 
   const Heightfield& field() const { return *field_; }
-  int skyVisibilityBakes() const { return sky_visibility_bakes_; }  // 1 with AO, else 0; tests
+  // 1 when this object baked the sky visibility, 0 without AO or when the cache had it; tests.
+  int skyVisibilityBakes() const { return sky_visibility_bakes_; }
   std::size_t gpuBytes() const;
 
  private:
@@ -74,6 +80,7 @@ class TerrainLighting {
   Texture sun_visibility_t_texture_;
   bool ambient_occlusion_baked_ = false;
   int sky_visibility_bakes_ = 0;
+  std::shared_ptr<const std::vector<float>> sky_visibility_;  // held: the cache keeps only a weak reference
   // The exact sweep runs on the relighter's worker thread, made on the first frame with exact shadows.
   std::unique_ptr<SunRelighter> relighter_;
   bool shadows_transposed_ = false;
