@@ -98,8 +98,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   light.shadows = s.terrainShadows;
   light.waitForShadows = s.waitForShadows;
   light.ambientOcclusion = s.ambientOcclusion;
-  const double shadow_ms = lighting_->update(light);
-  if (s.terrainShadows == TerrainShadows::Map && shadow_ms > 0.0) last_passes_.push_back("sun shadow map");
+  const TerrainLighting::Update shadows = lighting_->update(light);
+  if (shadows.shadowMapRendered) last_passes_.push_back("sun shadow map");
 
   const float aspect = float(s.width_px) / float(std::max(1, s.height_px));
   FrameBlock u{};
@@ -191,7 +191,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, output.framebuffer);
   if (wait_for_timings) collectTimings(slot, true);
   GpuTimings t = last_timings_;
-  t.shadowUpdate_ms = shadow_ms;
+  t.shadowUpdate_ms = shadows.cpu_ms;
   return t;
 }
 

@@ -112,14 +112,14 @@ double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
   return msSince(t0);
 }
 
-double TerrainLighting::update(const TerrainLightingFrame& f) {
-  double shadow_ms = 0.0;
+TerrainLighting::Update TerrainLighting::update(const TerrainLightingFrame& f) {
+  Update result;
   LightingBlock u{};
   u.lightViewProj = glm::mat4(1.0f);
   u.shadowMode = int(f.shadows);
   u.ambientOcclusion = f.ambientOcclusion && ambient_occlusion_baked_ ? 1 : 0;
   if (f.shadows == TerrainShadows::Exact) {
-    shadow_ms = updateSweep(f.sunDirection, f.waitForShadows);
+    result.cpu_ms = updateSweep(f.sunDirection, f.waitForShadows);
     u.sunVisibilityTransposed = shadows_transposed_ ? 1 : 0;
   } else if (f.shadows == TerrainShadows::Map) {
     if (!shadow_map_) {
@@ -130,7 +130,8 @@ double TerrainLighting::update(const TerrainLightingFrame& f) {
       const auto t0 = std::chrono::steady_clock::now();
       Pass caster;
       addHeightInputs(caster);
-      if (shadow_map_->update(f.sunDirection, caster)) shadow_ms = msSince(t0);
+      result.shadowMapRendered = shadow_map_->update(f.sunDirection, caster);
+      if (result.shadowMapRendered) result.cpu_ms = msSince(t0);  // 0 when the sun did not move
       u.lightViewProj = shadow_map_->lightViewProj();
       // Normal offset 1.5 texels; depth bias one texel of ground width in depth units.
       u.shadowDepthBias = shadow_map_->texelWorld_m() / shadow_map_->depthRange_m();
@@ -144,7 +145,7 @@ double TerrainLighting::update(const TerrainLightingFrame& f) {
   }
   // Off keeps the CPU map: switching back shows it at once and relights from there without waiting.
   glNamedBufferSubData(lighting_ubo_.id(), 0, sizeof(u), &u);
-  return shadow_ms;
+  return result;
 }
 
 void TerrainLighting::addHeightInputs(Pass& pass) const {

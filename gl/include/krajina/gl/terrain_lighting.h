@@ -51,8 +51,12 @@ class TerrainLighting {
                                                          const ResourceKey& terrain = {});
 
   // Brings the sun's shadows up to date for this frame (a new sweep request and the newest map's upload, or
-  // the shadow map's depth pass when the sun moved) and fills the LightingBlock. Returns the CPU ms spent.
-  double update(const TerrainLightingFrame& frame);
+  // the shadow map's depth pass when the sun moved) and fills the LightingBlock.
+  struct Update {
+    double cpu_ms = 0.0;             // spent on the shadows on this thread
+    bool shadowMapRendered = false;  // the "sun shadow map" pass ran
+  };
+  Update update(const TerrainLightingFrame& frame);
 
   // What a surface lit like the terrain reads: the height, sun and sky visibility textures, the shadow map,
   // the Terrain and Lighting blocks.
