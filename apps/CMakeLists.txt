@@ -4,7 +4,8 @@
 # SDL, ImGui or GL.
 set(KRAJINA_VIEWER_LOGIC_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer_controller.cpp
                                  ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer_keys.cpp
-                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer_lod_library.cpp)
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer_lod_library.cpp
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer_render_scale.cpp)
 add_library(krajina_viewer_logic STATIC ${KRAJINA_VIEWER_LOGIC_SOURCES})
 target_include_directories(krajina_viewer_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(krajina_viewer_logic PUBLIC krajina_core)

@@ -40,6 +40,7 @@
 #include "viewer_keys.h"
 #include "viewer_lod_library.h"
 #include "viewer_panel.h"
+#include "viewer_render_scale.h"
 #include "viewer_sdl_input.h"
 
 namespace krajina::app {
@@ -55,6 +56,7 @@ struct ViewOptions {
   std::string size;
   int frames = 0;  // 0: until closed
   std::string screenshot_dir = ".";
+  std::string render_scale = "auto";  // or a fixed scale in [0.25, 1]
   bool print_keys = false;
 };
 
@@ -133,8 +135,9 @@ static_assert(int(ViewerShadows::Exact) == int(gl::TerrainShadows::Exact) &&
 
 // Everything the frame draws with, from the controller's state and the panel's sky.
 gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, const gl::SkySettings& sky,
-                                float fog_density_per_m, int width_px, int height_px) {
+                                float fog_density_per_m, int width_px, int height_px, double render_scale) {
   gl::FrameSettings fs;
+  fs.renderScale = render_scale;
   fs.camera = state.camera;
   fs.width_px = width_px;
   fs.height_px = height_px;
@@ -252,6 +255,8 @@ void runView(AppContext& app, const ViewOptions& o) {
 
   ViewerPanelRequests requests;
   double frame_s = 0.0;
+  RenderScale render_scale =
+      o.render_scale == "auto" ? RenderScale() : RenderScale(std::stod(o.render_scale));
   const auto draw = [&](const Scene& s) {
     const auto [dw, dh] = window.drawableSize();
     if (!target || target->width() != dw || target->height() != dh)
@@ -262,7 +267,8 @@ void runView(AppContext& app, const ViewOptions& o) {
       terrain.method->select(View::fromCamera(state.camera, dw, dh), terrain.error_px, list);
     const double select_ms = msSince(t_select);
     target->bind();
-    const gl::GpuTimings gpu = renderer->render(frameSettings(state, sun, sky, fog_density, dw, dh), list);
+    const gl::GpuTimings gpu =
+        renderer->render(frameSettings(state, sun, sky, fog_density, dw, dh, render_scale.scale()), list);
     glBlitNamedFramebuffer(target->framebuffer(), 0, 0, 0, dw, dh, 0, 0, dw, dh, GL_COLOR_BUFFER_BIT,
                            GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -279,7 +285,8 @@ void runView(AppContext& app, const ViewOptions& o) {
     stats.resolved_tier = renderer->sky().tier();
     stats.sun_error = sun_error;
     window.beginUi();
-    requests = panel.draw(controller.state(), ViewerPanelEdits{sky, fog_density, terrain.error_px}, stats);
+    requests = panel.draw(controller.state(),
+                          ViewerPanelEdits{sky, fog_density, terrain.error_px, render_scale}, stats);
     window.endUi();
   };
 
@@ -292,6 +299,7 @@ void runView(AppContext& app, const ViewOptions& o) {
     frame_s = std::chrono::duration<double>(now - last).count();
     last = now;
     panel.recordFrame(frame_s);
+    if (frame > 0) render_scale.update(frame_s * 1000.0);  // the first frame's time includes the start
     if (auto st = scenes.frame(frame_s, draw); !st) throw InternalError(st.error().message);
     // What the panel asked for, now that nothing of this frame uses the old values.
     if (requests.lod_method) {
@@ -319,9 +327,11 @@ void runView(AppContext& app, const ViewOptions& o) {
     throw InternalError(fmt::format("{} OpenGL errors in the viewer", debug.errorCount()));
   if (o.frames > 0 && !app.quiet)
     fmt::print(
-        "viewer: {} frames on {}, first frame after {:.0f} ms, last "
-        "frame {:.1f} ms, {} triangles\n",
-        frame, info.renderer, first_frame_ms, frame_s * 1000.0, list.triangles);
+        "viewer: {} frames on {}, first frame after {:.0f} ms, last frame {:.1f} ms, {} triangles, render "
+        "scale "
+        "{:.2f}{}\n",
+        frame, info.renderer, first_frame_ms, frame_s * 1000.0, list.triangles, render_scale.scale(),
+        render_scale.automatic() ? " (auto)" : "");
 }
 
 // [Headless fallback] ---------------------------------------------------------------------------------------
@@ -365,6 +375,11 @@ void registerView(CLI::App& root, AppContext& app) {
   addMethodOptions(*cmd, opt->method);
   addSceneOptions(*cmd, opt->scene);
   cmd->add_option("--window", opt->size, "Window size WxH (default: settings, 1280x720)");
+  cmd->add_option("--render-scale", opt->render_scale,
+                  "The frame's size relative to the window's, upscaled: auto (the largest holding 15 fps) or "
+                  "0.25..1")
+      ->check(CLI::IsMember({std::string("auto")}) | finiteRange(RenderScale::kMin, RenderScale::kMax))
+      ->default_val(opt->render_scale);
   cmd->add_option("--frames", opt->frames, "Render this many frames, then exit (for tests)")
       ->check(CLI::Range(0, 100000000));
   cmd->add_option("--screenshot-dir", opt->screenshot_dir, "Where F12 saves screenshots")->default_val(".");

@@ -84,11 +84,12 @@ inline constexpr std::array kViewerControls{
     ViewerControl{Key::G, ViewerAction::ToggleWalk, "G",
                   "walk mode: the camera stays at eye height on the terrain"},
     ViewerControl{Key::R, ViewerAction::ResetView, "R", "reset the view"},
-    ViewerControl{Key::F1, ViewerAction::TogglePanel, "F1",
-                  "show / hide the panel (FPS, frame-time graph, triangles, camera, LOD method and error, "
-                  "wireframe, colour by level, freeze LOD, shadows and AO, the sun: manual, thesis circle or "
-                  "SPA with date, time, speed and place; the sky: model, tier, the thesis's sun term and "
-                  "AttColor, aerial perspective, sun shape and size, fog, exposure)"},
+    ViewerControl{
+        Key::F1, ViewerAction::TogglePanel, "F1",
+        "show / hide the panel (FPS, frame-time graph, triangles, camera, LOD method and error, "
+        "wireframe, colour by level, freeze LOD, shadows and AO, the sun: manual, thesis circle or "
+        "SPA with date, time, speed and place; the sky: model, tier, the thesis's sun term and "
+        "AttColor, aerial perspective, sun shape and size, fog, exposure; the render scale, auto or fixed)"},
     ViewerControl{Key::F2, ViewerAction::ToggleWireframe, "F2", "wireframe"},
     ViewerControl{Key::F3, ViewerAction::ToggleColorByLevel, "F3", "colour the terrain by LOD level"},
     ViewerControl{Key::F4, ViewerAction::ToggleFreezeLod, "F4",

@@ -108,6 +108,20 @@ ViewerPanelRequests ViewerPanel::draw(ViewerState& state, const ViewerPanelEdits
   ImGui::Text("camera %.1f, %.1f, %.1f m", cam.position_m.x, cam.position_m.y, cam.position_m.z);
   ImGui::Text("yaw %.1f  pitch %.1f  speed %.1f m/s", cam.yaw_deg, cam.pitch_deg, state.speed_mps);
   ImGui::Text("scene time %05.2f h (x%.0f)", stats.time_of_day_h, stats.time_speed);
+  // The render scale: the frame's size relative to the window's, upscaled by the resolve.
+  bool automatic = edits.render_scale.automatic();
+  if (ImGui::Checkbox("auto render scale (15 fps)", &automatic)) {
+    if (automatic)
+      edits.render_scale.setAutomatic();
+    else
+      edits.render_scale.setFixed(edits.render_scale.scale());
+  }
+  float scale = float(edits.render_scale.scale());
+  if (automatic)
+    ImGui::Text("render scale %.2f", scale);
+  else if (ImGui::SliderFloat("render scale", &scale, float(RenderScale::kMin), float(RenderScale::kMax),
+                              "%.2f"))
+    edits.render_scale.setFixed(scale);
   ImGui::Checkbox("walk (G)", &state.walk);
   ImGui::SameLine();
   ImGui::Checkbox("wireframe (F2)", &state.wireframe);

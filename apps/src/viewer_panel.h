@@ -16,6 +16,7 @@
 #include "krajina/gl/renderer.h"
 #include "krajina/gl/sky.h"
 #include "viewer_controller.h"
+#include "viewer_render_scale.h"
 
 namespace krajina::app {
 
@@ -37,6 +38,7 @@ struct ViewerPanelEdits {
   gl::SkySettings& sky;
   float& fog_density_per_m;
   float& error_px;
+  RenderScale& render_scale;
 };
 
 // What the frame loop applies once the frame is drawn.

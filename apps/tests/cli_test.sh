@@ -311,6 +311,12 @@ PY
     grep -q "transmittance 256x64" "$work/out" || fail "no LUT table"
     ;;
   view_headless_fallback)
+    # The render scale is auto or 0.25..1.
+    for bad in 0.1 1.5 fast nan; do
+      expect_exit 2 "view --render-scale $bad" -- env -u DISPLAY -u WAYLAND_DISPLAY "$krajina" view "${small[@]}" \
+        --window 32x32 --frames 1 --render-scale "$bad"
+      expect_err_mentions "--render-scale"
+    done
     # No display: `krajina` alone renders the default view to krajina.png and says where.
     expect_exit 0 "krajina without a display" -- env -u DISPLAY -u WAYLAND_DISPLAY "$krajina" "${small[@]}" --window 160x90
     [ -f krajina.png ] || fail "no krajina.png"

@@ -41,3 +41,5 @@ view 30
 # The day cycle's other suns through core's SunSource, another method, the GPU shadow map.
 view --sun-model spa --date 2026-06-21T20:30:00+02:00 --method cdlod --shadows map 5
 view --sun-model thesis --method geomipmap --no-ao --fog 0.0005 5
+# A fixed render scale: the frame at half the window's size, upscaled by the resolve.
+view --render-scale 0.5 5

@@ -9,6 +9,7 @@ void HdrFrame::ensureSize(int width, int height) {
   width_ = width, height_ = height;
   color_ = createTexture(GL_TEXTURE_2D);
   glTextureStorage2D(color_.id(), 1, GL_RGBA16F, width, height);
+  setLinearClamp(color_.id());  // the resolve upscales a frame rendered at a smaller scale
   depth_ = createTexture(GL_TEXTURE_2D);
   glTextureStorage2D(depth_.id(), 1, GL_DEPTH_COMPONENT32F, width, height);
   fbo_ = createFramebuffer();

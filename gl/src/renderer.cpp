@@ -88,7 +88,10 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   GLint output_fbo = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &output_fbo);
   const PassTarget output{GLuint(output_fbo), s.width_px, s.height_px};
-  hdr_.ensureSize(s.width_px, s.height_px);
+  const double scale = std::clamp(s.renderScale, 0.05, 1.0);
+  const int w = std::max(1, int(std::lround(s.width_px * scale))),
+            h = std::max(1, int(std::lround(s.height_px * scale)));
+  hdr_.ensureSize(w, h);
   last_passes_.clear();
   const Heightfield& field = lighting_->field();
 
@@ -107,8 +110,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   u.invViewProjRel = glm::inverse(u.viewProjRel);
   sky_->update(s.sky, skyFrame(s, field, u.invViewProjRel));
   u.cameraPos = glm::vec4(glm::vec3(s.camera.position_m), 1.0f);
-  u.viewport =
-      glm::vec4(float(s.width_px), float(s.height_px), 1.0f / float(s.width_px), 1.0f / float(s.height_px));
+  u.viewport = glm::vec4(float(w), float(h), 1.0f / float(w), 1.0f / float(h));
   u.exposure = float(sky_->exposure());
   // The fog thins with height over half the terrain's relief (at least 100 m, so a flat terrain's fog does
   // not vanish a metre above it), from the terrain's mean height.
@@ -177,7 +179,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   resolve.state = PipelineState::fullScreen();
   resolve.program = resolve_program_.id();
   resolve.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id()).read(KRAJINA_TEX_HDR_COLOR, hdr_.color());
-  resolve.draw = [this] {
+  resolve.draw = [this, &output] {
+    glUniform2f(0, float(output.width), float(output.height));
     glBindVertexArray(empty_vao_.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);

@@ -265,6 +265,31 @@ TEST(RendererGLTest, SwitchingTheLodMethodKeepsTheLightingAndTheSky) {
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
+// A render scale below 1 renders the HDR frame smaller and the resolve upscales it to the output: the same
+// picture, softer (and a quarter of the shading at 0.5).
+TEST(RendererGLTest, ARenderScaleRendersSmallerAndTheResolveUpscales) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  testing::ReferenceScene scene(testing::hills());
+  ASSERT_TRUE(scene.ok());
+  FrameSettings fs = defaultFrame(scene.field);
+  const DrawList list = scene.select(fs);
+  RenderTarget target(fs.width_px, fs.height_px);
+  const auto full = testing::renderRgb(*scene.renderer, target, fs, list);
+  EXPECT_EQ(scene.renderer->readLinearRgb().size(), std::size_t(fs.width_px) * std::size_t(fs.height_px) * 3);
+  fs.renderScale = 0.5;
+  const auto half = testing::renderRgb(*scene.renderer, target, fs, list);
+  EXPECT_EQ(scene.renderer->readLinearRgb().size(),
+            std::size_t(fs.width_px / 2) * std::size_t(fs.height_px / 2) * 3);
+  testing::saveForInspection("render_scale_half", half, fs.width_px, fs.height_px);
+  ASSERT_EQ(half.size(), full.size());
+  double sum = 0.0;
+  for (std::size_t k = 0; k < full.size(); ++k) sum += std::abs(int(full[k]) - int(half[k]));
+  EXPECT_LT(sum / double(full.size()), 6.0) << "not the same picture";
+  EXPECT_GT(sum, 0.0) << "not rendered at another size";
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
 // Through the resource cache, a second renderer of the same terrain reuses the first's sky-visibility bake
 // while it lives; another terrain key bakes its own.
 TEST(RendererGLTest, TheSkyVisibilityBakeIsTheCachesResourcePerTerrain) {

@@ -31,8 +31,11 @@ namespace krajina::gl {
 
 struct FrameSettings {
   Camera camera;
-  int width_px = 320;
+  int width_px = 320;  // the output's size; the frame is rendered at renderScale of it and resolved to it
   int height_px = 180;
+  // (0, 1]: the HDR frame's size relative to the output's, upscaled bilinearly by the resolve (the viewer's
+  // render scale keeps a software rasteriser fluid: its cost is per pixel).
+  double renderScale = 1.0;
   glm::vec3 sunDirection{0.0f, 1.0f, 0.0f};  // unit, towards the sun
   // The day cycle's sun colour (the thesis's 12 colours) for the gradient and thesis skies (SkyFrame).
   std::optional<glm::vec3> sunColor;
@@ -95,7 +98,8 @@ class Renderer {
   // timings are returned.
   GpuTimings render(const FrameSettings& settings, const DrawList& list, bool wait_for_timings = false);
 
-  // The last frame's linear HDR colour (display units, before exposure), RGB float, top row first.
+  // The last frame's linear HDR colour (display units, before exposure), RGB float, top row first, at the
+  // frame's size (the output's times renderScale).
   std::vector<float> readLinearRgb() const { return hdr_.readLinearRgb(); }
   // The names of the last frame's passes, in the order they ran.
   const std::vector<std::string_view>& lastPasses() const { return last_passes_; }
