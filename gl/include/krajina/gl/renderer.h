@@ -83,13 +83,15 @@ class TerrainDrawer;
 class Renderer {
  public:
   // Creates the terrain's lighting (height texture, sky visibility bake with options.ambientOcclusion), the
-  // sky, and the drawer for the method's DrawKind. `field` must outlive the renderer.
+  // sky, and the drawer for the method's DrawKind. `field` must outlive the renderer, and `method` its use
+  // (until setLodMethod gives another, or the renderer ends): the drawer reads the method's static mesh to
+  // order its draws.
   static Result<std::unique_ptr<Renderer>> create(const Heightfield& field, const LodMethod& method,
                                                   const RendererOptions& options = {});
   ~Renderer();
 
   // Draws another LOD method of the same field from the next frame: only the drawer is replaced; the
-  // lighting (AO, shadows) and the sky stay. On error the current drawer stays.
+  // lighting (AO, shadows) and the sky stay. On error the current drawer stays. `method` as in create().
   Status setLodMethod(const LodMethod& method);
 
   // Draws one frame and resolves it into the framebuffer bound when called (a RenderTarget headless, the
