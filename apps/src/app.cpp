@@ -180,6 +180,8 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   auto field = app.cache.acquire<Heightfield>({path, variant}, [&]() -> Result<Heightfield> {
     auto loaded = loadHeightmap(path, lo);
     if (!loaded) return loaded.error();
+    if (!app.quiet)
+      for (const std::string& warning : loaded->warnings) fmt::print(stderr, "warning: {}\n", warning);
     format = loaded->format;
     voids = loaded->voidCount;
     return std::move(loaded->field);

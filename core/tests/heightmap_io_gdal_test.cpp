@@ -144,6 +144,41 @@ TEST(HeightmapIoGdalTest, GeographicInt16GeoTiff) {
   EXPECT_NEAR(*loaded->longitude_deg, 6.0 + 0.5 / 1200.0, 1e-9);
 }
 
+// An SRTM-like GeoTIFF saved without its CRS: the geotransform is in degrees, which as metres would make 3"
+// samples 0.00083 m apart. The load warns once, naming the file, the spacing it assumed and --spacing with
+// the value that fits; a spacing given in the options silences it, and a metric geotransform never warns.
+TEST(HeightmapIoGdalTest, NoCrsWithADegreeLikeGeotransformWarns) {
+  TempDir dir;
+  const std::string path = dir.file("degrees.tif");
+  TiffSpec spec;
+  spec.width = 6;
+  spec.height = 5;
+  spec.values = planeValues(6, 5);
+  spec.geotransform = std::array<double, 6>{86.9, 1.0 / 1200.0, 0.0, 28.0, 0.0, -1.0 / 1200.0};  // no epsg
+  writeGeoTiff(path, spec);
+  auto loaded = loadHeightmap(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  ASSERT_EQ(loaded->warnings.size(), 1u);
+  const std::string& w = loaded->warnings[0];
+  EXPECT_TRUE(contains(w, path)) << w;
+  EXPECT_TRUE(contains(w, "--spacing 92.8")) << w;
+  EXPECT_TRUE(contains(w, "assumed 0.000833333 m")) << w;
+  LoadOptions given;
+  given.spacing_m = 92.8f;
+  auto with_spacing = loadHeightmap(path, given);
+  ASSERT_TRUE(with_spacing.ok());
+  EXPECT_TRUE(with_spacing->warnings.empty());
+  EXPECT_EQ(with_spacing->field.spacing(), 92.8f);
+
+  const std::string metric = dir.file("metres.tif");
+  spec.geotransform = std::array<double, 6>{500000.0, 30.0, 0.0, 4100000.0, 0.0, -30.0};
+  writeGeoTiff(metric, spec);
+  auto metres = loadHeightmap(metric);
+  ASSERT_TRUE(metres.ok());
+  EXPECT_TRUE(metres->warnings.empty());
+  EXPECT_EQ(metres->field.spacing(), 30.0f);
+}
+
 TEST(HeightmapIoGdalTest, NoGeotransformGivesDefaultSpacing) {
   TempDir dir;
   const std::string path = dir.file("plain.tif");

@@ -145,6 +145,17 @@ void georeference(GDALDatasetH dataset, Raster& raster) {
     x_m = step_x;
     y_m = step_y;
     raster.details += fmt::format(", no CRS: geotransform units taken as metres ({} x {})", x_m, y_m);
+    // Pixels under a hundredth of a unit inside the range of longitudes and latitudes: almost surely degrees
+    // (an SRTM 3" GeoTIFF saved without its CRS), which as metres makes 18 km of relief over 85 m of map.
+    const GeoPoint far = applyGeoTransform(gt, double(raster.width), double(raster.height));
+    const bool looks_geographic = std::abs(step_x) < 0.01 && std::abs(step_y) < 0.01 &&
+                                  std::abs(gt[0]) <= 360.0 && std::abs(far.x) <= 360.0 &&
+                                  std::abs(gt[3]) <= 90.0 && std::abs(far.y) <= 90.0;
+    if (looks_geographic)
+      raster.spacing_warning = fmt::format(
+          "no CRS, and the geotransform's pixel ({:.6g} x {:.6g}) looks like degrees; assumed {:.6g} m per "
+          "sample; if it is degrees, pass --spacing {:.1f} (metres per sample: {:.6g}° of latitude)",
+          step_x, step_y, y_m, step_y * 111320.0, step_y);
   }
   // A Heightfield has one spacing: the Y (N-S) size, which for a geographic grid does not depend on latitude.
   raster.spacing_m = float(y_m);

@@ -56,6 +56,8 @@ struct Raster {
   std::optional<double> latitude_deg;
   std::optional<double> longitude_deg;
   std::string details;
+  // Why the file's spacing may be wrong (LoadedHeightmap::warnings), when no spacing is given in the options.
+  std::optional<std::string> spacing_warning;
 };
 
 struct FileInfo {

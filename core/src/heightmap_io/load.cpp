@@ -138,6 +138,8 @@ Result<LoadedHeightmap> loadHeightmap(const std::string& path, const LoadOptions
   out.longitude_deg = raster.longitude_deg;
   out.details = fmt::format("{}; spacing {} m ({}); voids filled: {}", raster.details, spacing_m,
                             spacing_source, *voids);
+  if (raster.spacing_warning && !options.spacing_m)
+    out.warnings.push_back(path + ": " + *raster.spacing_warning);
   out.field = Heightfield(raster.width, raster.height, spacing_m, std::move(raster.heights_m));
   return out;
 }
