@@ -44,14 +44,14 @@ using mat4 = glm::mat4;
 #endif
 
 KRAJINA_BLOCK(FrameBlock, KRAJINA_UBO_FRAME) {
-  mat4 viewProjRel;     // (world - camera) -> clip, reversed-Z
-  mat4 invViewProjRel;  // clip -> (world - camera)
-  vec4 cameraPos;       // xyz: camera position, world metres
-  vec4 viewport;        // xy: size in pixels, zw: 1 / size
-  float exposure;       // the resolve's multiplier before the tone curve
-  float fogDensity;     // height fog: extinction per metre at fogHeight_m; 0 = none
-  float fogFalloff;     // per metre: the density is fogDensity·exp(-fogFalloff·(y - fogHeight_m))
-  float fogHeight_m;    // the fog's reference height
+  mat4 viewProjRel;       // (world - camera) -> clip, reversed-Z
+  mat4 invViewProjRel;    // clip -> (world - camera)
+  vec4 cameraPos;         // xyz: camera position, world metres
+  vec4 viewport;          // xy: size in pixels, zw: 1 / size
+  float exposure;         // the resolve's multiplier before the tone curve
+  float fogDensity;       // height fog: extinction per metre at fogHeight_m; 0 = none
+  float fogFalloff;       // per metre: the density is fogDensity·exp(-fogFalloff·(y - fogHeight_m))
+  float fogHeight_m;      // the fog's reference height
   int aerialPerspective;  // 1: the physical sky's aerial-perspective volume applies to surfaces
   float aerialDepth_km;   // the volume's depth: slice k ends at (k + 1)/N of it
   int frameIndex;         // counts frames (dither, temporal effects)
@@ -60,8 +60,8 @@ KRAJINA_BLOCK(FrameBlock, KRAJINA_UBO_FRAME) {
 KRAJINA_BLOCK_END(frame)
 
 KRAJINA_BLOCK(TerrainBlock, KRAJINA_UBO_TERRAIN) {
-  float spacing_m;      // metres between samples
-  float widthSamples;   // height texture size
+  float spacing_m;     // metres between samples
+  float widthSamples;  // height texture size
   float heightSamples;
   float minHeight_m;
   float maxHeight_m;
@@ -70,16 +70,16 @@ KRAJINA_BLOCK(TerrainBlock, KRAJINA_UBO_TERRAIN) {
 KRAJINA_BLOCK_END(terrain)
 
 KRAJINA_BLOCK(LightingBlock, KRAJINA_UBO_LIGHTING) {
-  mat4 lightViewProj;  // world metres -> the sun's shadow map (gl/shadow_map.h)
-  int shadowMode;      // KRAJINA_SHADOWS_*
+  mat4 lightViewProj;           // world metres -> the sun's shadow map (gl/shadow_map.h)
+  int shadowMode;               // KRAJINA_SHADOWS_*
   int sunVisibilityTransposed;  // 1: the sweep's map is stored transposed (an east-west sun, core/relight.h)
   int ambientOcclusion;         // 1: the sky light is multiplied by the baked sky visibility
   int pad3;
-  float shadowDepthBias;        // shadow map: in its 0..1 depth units
-  float shadowNormalOffset_m;   // shadow map: the receiver moved off the surface along its normal
-  float shadowTexel;            // shadow map: 1 / its size
+  float shadowDepthBias;       // shadow map: in its 0..1 depth units
+  float shadowNormalOffset_m;  // shadow map: the receiver moved off the surface along its normal
+  float shadowTexel;           // shadow map: 1 / its size
   float pad0;
-  float casterStepX_m;          // shadow map: the caster grid's step in x and z
+  float casterStepX_m;  // shadow map: the caster grid's step in x and z
   float casterStepZ_m;
   float pad1, pad2;
 }
@@ -95,13 +95,14 @@ KRAJINA_BLOCK(SkyBlock, KRAJINA_UBO_SKY) {
   vec4 thesisFar;     // rgb: FarColor (horizon)
   vec4 thesisZenith;  // rgb: SkyColor (zenith)
   int model;          // core/sky.h SkyModel order (KRAJINA_SKY_*)
-  int thesisSunAdded;  // the thesis's eq. 15 sun term: 1 added, 0 multiplied
+  int thesisSunAdded;    // the thesis's eq. 15 sun term: 1 added, 0 multiplied
   float thesisSunFloor;  // the floor of the multiplied sun term
   float viewerAltitude_km;
   int sunShape;          // KRAJINA_SUN_*
   float sunQuadHalfTan;  // tan of the sun quad's angular half size
-  float horizonZenithAngle;  // the viewer's horizon (the sky view LUT's seam): its zenith angle π − β, radians
-  float horizonBeta;         // β = acos(√(r² − R²)/r) at the viewer's radius r: the ground's span, horizon to nadir
+  float
+      horizonZenithAngle;  // the viewer's horizon (the sky view LUT's seam): its zenith angle π − β, radians
+  float horizonBeta;  // β = acos(√(r² − R²)/r) at the viewer's radius r: the ground's span, horizon to nadir
 }
 KRAJINA_BLOCK_END(sky)
 

@@ -83,8 +83,9 @@ struct LoadedHeightmap {
   std::optional<double> latitude_deg;
   std::optional<double> longitude_deg;
   std::string details;  // one line for humans: bit depth, CRS, where the spacing came from, approximations
-  // One line each, naming the file, for what may be wrong and how to fix it (a GDAL raster without a CRS whose
-  // geotransform looks like degrees: the spacing it assumed and --spacing). The apps print them on stderr.
+  // One line each, naming the file, for what may be wrong and how to fix it (a GDAL raster without a CRS
+  // whose geotransform looks like degrees: the spacing it assumed and --spacing). The apps print them on
+  // stderr.
   std::vector<std::string> warnings;
 };
 
