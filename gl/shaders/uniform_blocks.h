@@ -54,8 +54,7 @@ KRAJINA_BLOCK(FrameBlock, KRAJINA_UBO_FRAME) {
   float fogHeight_m;      // the fog's reference height
   int aerialPerspective;  // 1: the physical sky's aerial-perspective volume applies to surfaces
   float aerialDepth_km;   // the volume's depth: slice k ends at (k + 1)/N of it
-  int frameIndex;         // counts frames (dither, temporal effects)
-  float pad0;
+  float pad0, pad1;
 }
 KRAJINA_BLOCK_END(frame)
 
@@ -74,14 +73,14 @@ KRAJINA_BLOCK(LightingBlock, KRAJINA_UBO_LIGHTING) {
   int shadowMode;               // KRAJINA_SHADOWS_*
   int sunVisibilityTransposed;  // 1: the sweep's map is stored transposed (an east-west sun, core/relight.h)
   int ambientOcclusion;         // 1: the sky light is multiplied by the baked sky visibility
-  int pad3;
+  int pad0;
   float shadowDepthBias;       // shadow map: in its 0..1 depth units
   float shadowNormalOffset_m;  // shadow map: the receiver moved off the surface along its normal
   float shadowTexel;           // shadow map: 1 / its size
-  float pad0;
+  float pad1;
   float casterStepX_m;  // shadow map: the caster grid's step in x and z
   float casterStepZ_m;
-  float pad1, pad2;
+  float pad2, pad3;
 }
 KRAJINA_BLOCK_END(lighting)
 
@@ -97,12 +96,13 @@ KRAJINA_BLOCK(SkyBlock, KRAJINA_UBO_SKY) {
   int model;          // core/sky.h SkyModel order (KRAJINA_SKY_*)
   int thesisSunAdded;    // the thesis's eq. 15 sun term: 1 added, 0 multiplied
   float thesisSunFloor;  // the floor of the multiplied sun term
-  float viewerAltitude_km;
   int sunShape;          // KRAJINA_SUN_*
   float sunQuadHalfTan;  // tan of the sun quad's angular half size
-  float
-      horizonZenithAngle;  // the viewer's horizon (the sky view LUT's seam): its zenith angle π − β, radians
-  float horizonBeta;  // β = acos(√(r² − R²)/r) at the viewer's radius r: the ground's span, horizon to nadir
+  // The viewer's horizon (the sky view LUT's seam): its zenith angle π − β, radians, and
+  // β = acos(√(r² − R²)/r) at the viewer's radius r (the ground's span from the horizon to the nadir).
+  float horizonZenithAngle;
+  float horizonBeta;
+  float pad0;
 }
 KRAJINA_BLOCK_END(sky)
 

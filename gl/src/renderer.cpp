@@ -119,7 +119,6 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   u.fogHeight_m = 0.5f * (field.minHeight() + field.maxHeight());
   u.aerialPerspective = sky_->aerialPerspective() ? 1 : 0;
   u.aerialDepth_km = sky_->aerialDepth_km();
-  u.frameIndex = frame_index_;
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
   drawer_->prepare(list, glm::vec3(s.camera.position_m));
 

@@ -223,7 +223,6 @@ void Sky::uploadUniforms(const SkySettings& st, const SkyFrame& f, float altitud
   if (st.model == SkyModel::Physical && st.autoExposure) exposure_ *= autoExposure(light_.sunColor, sun.y);
   u.model = int(st.model);
   u.thesisSunAdded = st.thesis.sun_term == ThesisSunTerm::Add ? 1 : 0;
-  u.viewerAltitude_km = altitude_km;
   u.sunShape = st.sunShape == SunShape::Quad   ? KRAJINA_SUN_QUAD
                : st.sunShape == SunShape::Disc ? KRAJINA_SUN_DISC
                : st.sunShape == SunShape::None ? KRAJINA_SUN_NONE

@@ -65,7 +65,7 @@ TEST(UniformBlockGLTest, EveryBlockMatchesItsCppStructByIntrospection) {
                KRAJINA_MEMBER(FrameBlock, exposure), KRAJINA_MEMBER(FrameBlock, fogDensity),
                KRAJINA_MEMBER(FrameBlock, fogFalloff), KRAJINA_MEMBER(FrameBlock, fogHeight_m),
                KRAJINA_MEMBER(FrameBlock, aerialPerspective), KRAJINA_MEMBER(FrameBlock, aerialDepth_km),
-               KRAJINA_MEMBER(FrameBlock, frameIndex), KRAJINA_MEMBER(FrameBlock, pad0)});
+               KRAJINA_MEMBER(FrameBlock, pad0), KRAJINA_MEMBER(FrameBlock, pad1)});
   expectBlock(p, "TerrainBlock", KRAJINA_UBO_TERRAIN, sizeof(TerrainBlock),
               {KRAJINA_MEMBER(TerrainBlock, spacing_m), KRAJINA_MEMBER(TerrainBlock, widthSamples),
                KRAJINA_MEMBER(TerrainBlock, heightSamples), KRAJINA_MEMBER(TerrainBlock, minHeight_m),
@@ -75,20 +75,20 @@ TEST(UniformBlockGLTest, EveryBlockMatchesItsCppStructByIntrospection) {
       p, "LightingBlock", KRAJINA_UBO_LIGHTING, sizeof(LightingBlock),
       {KRAJINA_MEMBER(LightingBlock, lightViewProj), KRAJINA_MEMBER(LightingBlock, shadowMode),
        KRAJINA_MEMBER(LightingBlock, sunVisibilityTransposed),
-       KRAJINA_MEMBER(LightingBlock, ambientOcclusion), KRAJINA_MEMBER(LightingBlock, pad3),
+       KRAJINA_MEMBER(LightingBlock, ambientOcclusion), KRAJINA_MEMBER(LightingBlock, pad0),
        KRAJINA_MEMBER(LightingBlock, shadowDepthBias), KRAJINA_MEMBER(LightingBlock, shadowNormalOffset_m),
-       KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad0),
+       KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad1),
        KRAJINA_MEMBER(LightingBlock, casterStepX_m), KRAJINA_MEMBER(LightingBlock, casterStepZ_m),
-       KRAJINA_MEMBER(LightingBlock, pad1), KRAJINA_MEMBER(LightingBlock, pad2)});
+       KRAJINA_MEMBER(LightingBlock, pad2), KRAJINA_MEMBER(LightingBlock, pad3)});
   expectBlock(p, "SkyBlock", KRAJINA_UBO_SKY, sizeof(SkyBlock),
               {KRAJINA_MEMBER(SkyBlock, sunDirection), KRAJINA_MEMBER(SkyBlock, sunColor),
                KRAJINA_MEMBER(SkyBlock, zenith), KRAJINA_MEMBER(SkyBlock, horizon),
                KRAJINA_MEMBER(SkyBlock, ambient), KRAJINA_MEMBER(SkyBlock, thesisLight),
                KRAJINA_MEMBER(SkyBlock, thesisFar), KRAJINA_MEMBER(SkyBlock, thesisZenith),
                KRAJINA_MEMBER(SkyBlock, model), KRAJINA_MEMBER(SkyBlock, thesisSunAdded),
-               KRAJINA_MEMBER(SkyBlock, thesisSunFloor), KRAJINA_MEMBER(SkyBlock, viewerAltitude_km),
-               KRAJINA_MEMBER(SkyBlock, sunShape), KRAJINA_MEMBER(SkyBlock, sunQuadHalfTan),
-               KRAJINA_MEMBER(SkyBlock, horizonZenithAngle), KRAJINA_MEMBER(SkyBlock, horizonBeta)});
+               KRAJINA_MEMBER(SkyBlock, thesisSunFloor), KRAJINA_MEMBER(SkyBlock, sunShape),
+               KRAJINA_MEMBER(SkyBlock, sunQuadHalfTan), KRAJINA_MEMBER(SkyBlock, horizonZenithAngle),
+               KRAJINA_MEMBER(SkyBlock, horizonBeta), KRAJINA_MEMBER(SkyBlock, pad0)});
   expectBlock(p, "AtmosphereBlock", KRAJINA_UBO_ATMOSPHERE, sizeof(AtmosphereBlock),
               {KRAJINA_MEMBER(AtmosphereBlock, radii), KRAJINA_MEMBER(AtmosphereBlock, rayleigh),
                KRAJINA_MEMBER(AtmosphereBlock, mie), KRAJINA_MEMBER(AtmosphereBlock, ozone),

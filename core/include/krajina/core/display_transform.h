@@ -1,6 +1,6 @@
 // The display transform's CPU twin (gl/shaders/tonemap.glsl): linear radiance in display units → an sRGB
-// value in [0, 1], before the 8-bit dither. Tests hold the GPU resolve to it; `krajina` uses it where an
-// image is made on the CPU.
+// value in [0, 1], before the 8-bit dither. The GL tests hold the GPU resolve to it and tone-map with it the
+// linear frames they save for inspection.
 //
 // Tone curve: K. Narkowicz, "ACES Filmic Tone Mapping Curve" (2016), a fit of the ACES RRT + sRGB ODT,
 // x(2.51x + 0.03) / (x(2.43x + 0.59) + 0.14) per channel; sRGB: IEC 61966-2-1.
