@@ -1,0 +1,247 @@
+// The built-in procedural layer set and the detail texture (material_layers.h).
+//
+// Every image is periodic: its noise lattices wrap at whole periods of the texture, so a tile meets its
+// neighbour without a seam. Heights come first (each surface's relief: ridged rock, pebbles, blades, ripples,
+// cracks); albedo follows the height and its own noise; normals are the height's wrapped central differences.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <functional>
+
+#include "bake/parallel_items.h"
+#include "krajina/core/material_layers.h"
+#include "materials/hash.h"
+
+namespace krajina {
+namespace {
+
+float unit(std::uint32_t h) {
+  return float(h >> 8) * (1.0f / 16777215.0f);
+}  // 0..1
+
+// Periodic value noise, 0..1: `period` lattice cells across the unit square.
+float periodicValue(float u, float v, int period, std::uint32_t seed) {
+  const float x = u * float(period), z = v * float(period);
+  const float fx = std::floor(x), fz = std::floor(z);
+  const int ix = int(fx), iz = int(fz);
+  const float tx = x - fx, tz = z - fz;
+  const float sx = tx * tx * (3.0f - 2.0f * tx), sz = tz * tz * (3.0f - 2.0f * tz);
+  const auto at = [&](int a, int b) {
+    return unit(materials::hashLattice(std::uint32_t(((a % period) + period) % period),
+                                       std::uint32_t(((b % period) + period) % period), seed));
+  };
+  const float top = at(ix, iz) + sx * (at(ix + 1, iz) - at(ix, iz));
+  const float bottom = at(ix, iz + 1) + sx * (at(ix + 1, iz + 1) - at(ix, iz + 1));
+  return top + sz * (bottom - top);
+}
+
+// Fractal sum of periodic value noise, 0..1; octave k has period·2^k cells.
+float fbm(float u, float v, int period, int octaves, std::uint32_t seed, float gain = 0.5f) {
+  float sum = 0.0f, amplitude = 1.0f, norm = 0.0f;
+  for (int k = 0; k < octaves; ++k) {
+    sum += amplitude * periodicValue(u, v, period << k, seed + std::uint32_t(k) * 101u);
+    norm += amplitude;
+    amplitude *= gain;
+  }
+  return sum / norm;
+}
+
+// Periodic cellular noise: distances to the nearest and second-nearest feature point (one per cell), in
+// cells, and the nearest cell's hash.
+struct Cells {
+  float f1, f2;
+  std::uint32_t id;
+};
+Cells cellular(float u, float v, int period, std::uint32_t seed) {
+  const float x = u * float(period), z = v * float(period);
+  const int ix = int(std::floor(x)), iz = int(std::floor(z));
+  Cells c{9.0f, 9.0f, 0};
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int cx = ix + dx, cz = iz + dz;
+      const std::uint32_t h = materials::hashLattice(std::uint32_t(((cx % period) + period) % period),
+                                                     std::uint32_t(((cz % period) + period) % period), seed);
+      const float px = float(cx) + 0.1f + 0.8f * unit(h),
+                  pz = float(cz) + 0.1f + 0.8f * unit(h * 0x9e3779b9u);
+      const float d = std::hypot(px - x, pz - z);
+      if (d < c.f1) {
+        c.f2 = c.f1;
+        c.f1 = d;
+        c.id = h;
+      } else if (d < c.f2) {
+        c.f2 = d;
+      }
+    }
+  return c;
+}
+
+glm::vec3 mix(const glm::vec3& a, const glm::vec3& b, float t) {
+  return a + (b - a) * std::clamp(t, 0.0f, 1.0f);
+}
+
+// One surface: height 0..1 and linear albedo at (u, v) in the unit square.
+struct Surface {
+  float height;
+  glm::vec3 albedo;
+};
+using SurfaceFn = std::function<Surface(float u, float v)>;
+
+struct LayerRecipe {
+  float tile_m;
+  float bump;  // normal strength: height units per texel that tilt the normal by 45°
+  SurfaceFn surface;
+};
+
+LayerRecipe recipe(MaterialLayer layer, std::uint32_t seed) {
+  const std::uint32_t s = seed * 0x2545f491u + std::uint32_t(layer) * 0x632be5abu;
+  switch (layer) {
+    case MaterialLayer::Rock:
+      return {12.0f, 6.0f, [s](float u, float v) {
+                const float ridged = 1.0f - std::abs(2.0f * fbm(u, v, 4, 6, s, 0.55f) - 1.0f);
+                const float strata =
+                    0.5f + 0.5f * std::sin(v * 2.0f * 3.14159265f * 9.0f + 6.0f * fbm(u, v, 3, 3, s + 9));
+                const float h = 0.75f * ridged + 0.25f * strata;
+                const float tint = fbm(u, v, 8, 4, s + 17);
+                return Surface{h, mix(mix({0.10f, 0.095f, 0.085f}, {0.33f, 0.31f, 0.28f}, h),
+                                      {0.30f, 0.25f, 0.19f}, 0.6f * tint)};
+              }};
+    case MaterialLayer::Scree:
+      return {6.0f, 4.0f, [s](float u, float v) {
+                const Cells c = cellular(u, v, 14, s);
+                const float pebble = std::clamp(1.0f - c.f1 * 1.4f, 0.0f, 1.0f);
+                const float h = 0.8f * std::sqrt(pebble) + 0.2f * fbm(u, v, 32, 3, s + 3);
+                const float shade = 0.55f + 0.45f * unit(c.id);
+                return Surface{h, mix({0.05f, 0.05f, 0.045f}, glm::vec3{0.34f, 0.32f, 0.29f} * shade,
+                                      0.35f + 0.65f * pebble)};
+              }};
+    case MaterialLayer::Grass:
+    case MaterialLayer::DryGrass: {
+      const bool dry = layer == MaterialLayer::DryGrass;
+      const glm::vec3 dark = dry ? glm::vec3{0.13f, 0.11f, 0.05f} : glm::vec3{0.035f, 0.07f, 0.015f};
+      const glm::vec3 light = dry ? glm::vec3{0.38f, 0.32f, 0.15f} : glm::vec3{0.13f, 0.21f, 0.05f};
+      return {3.0f, 3.0f, [s, dark, light](float u, float v) {
+                // Blades: fine noise stretched along a wandering direction, over clumps.
+                const float clumps = fbm(u, v, 6, 3, s + 5);
+                const float a = 6.2831853f * fbm(u, v, 4, 2, s + 11);
+                const float bu = u * std::cos(a) - v * std::sin(a), bv = u * std::sin(a) + v * std::cos(a);
+                const float blades = fbm(u + 0.02f * bu, v + 0.02f * bv, 64, 3, s + 7);
+                const float h = 0.55f * blades + 0.45f * clumps;
+                return Surface{h, mix(dark, light, 0.25f + 0.9f * (h - 0.3f))};
+              }};
+    }
+    case MaterialLayer::Soil:
+      return {4.0f, 3.0f, [s](float u, float v) {
+                const Cells c = cellular(u, v, 24, s);
+                const float clod = std::clamp(1.0f - c.f1 * 1.6f, 0.0f, 1.0f);
+                const float h = 0.5f * fbm(u, v, 8, 5, s + 1) + 0.5f * clod;
+                return Surface{h, mix({0.05f, 0.035f, 0.02f}, {0.20f, 0.14f, 0.085f}, 0.2f + h)};
+              }};
+    case MaterialLayer::Sand:
+      return {6.0f, 1.5f, [s](float u, float v) {
+                const float ripples = 0.5f + 0.5f * std::sin(6.2831853f * (u * 11.0f + v * 3.0f) +
+                                                             5.0f * fbm(u, v, 4, 3, s + 2));
+                const float h = 0.6f * ripples + 0.4f * fbm(u, v, 64, 2, s + 4);
+                return Surface{h, mix({0.33f, 0.27f, 0.17f}, {0.55f, 0.47f, 0.32f}, 0.3f + 0.7f * h)};
+              }};
+    case MaterialLayer::Snow:
+      return {10.0f, 1.0f, [s](float u, float v) {
+                const float h = fbm(u, v, 4, 5, s + 8, 0.45f);
+                return Surface{h, mix({0.62f, 0.66f, 0.74f}, {0.86f, 0.88f, 0.92f}, 0.4f + 0.8f * h)};
+              }};
+    case MaterialLayer::Ice:
+      return {10.0f, 2.0f, [s](float u, float v) {
+                const Cells c = cellular(u, v, 6, s);
+                const float crack = std::clamp((c.f2 - c.f1) * 6.0f, 0.0f, 1.0f);
+                const float h = 0.7f * crack + 0.3f * fbm(u, v, 16, 3, s + 6);
+                return Surface{h, mix({0.16f, 0.26f, 0.36f}, {0.50f, 0.62f, 0.74f}, 0.3f + 0.7f * h)};
+              }};
+  }
+  return {1.0f, 1.0f, [](float, float) {
+            return Surface{0.5f, glm::vec3(0.5f)};
+          }};
+}
+
+std::uint8_t toByte(float x01) {
+  return std::uint8_t(std::lround(255.0f * std::clamp(x01, 0.0f, 1.0f)));
+}
+
+// RG8 tangent-space normal of a periodic height image (0..1 per texel) with the given strength.
+void normalsFromHeights(const std::vector<float>& h, int size, float bump, std::vector<std::uint16_t>& out,
+                        int threads) {
+  out.resize(h.size());
+  bake::parallelItems(size, threads, [&](int j) {
+    const auto at = [&](int i, int jj) {
+      return h[std::size_t((jj + size) % size) * std::size_t(size) + std::size_t((i + size) % size)];
+    };
+    for (int i = 0; i < size; ++i) {
+      const float dx = 0.5f * (at(i + 1, j) - at(i - 1, j)) * bump * float(size) / 64.0f;
+      const float dz = 0.5f * (at(i, j + 1) - at(i, j - 1)) * bump * float(size) / 64.0f;
+      const float inv = 1.0f / std::sqrt(dx * dx + dz * dz + 1.0f);
+      out[std::size_t(j) * std::size_t(size) + std::size_t(i)] =
+          std::uint16_t(toByte(0.5f - 0.5f * dx * inv) | (toByte(0.5f - 0.5f * dz * inv) << 8));
+    }
+  });
+}
+
+}  // namespace
+
+glm::vec3 meanLinearAlbedo(const std::vector<std::uint32_t>& rgba8_srgb) {
+  std::array<float, 256> lut{};
+  for (int k = 0; k < 256; ++k) lut[std::size_t(k)] = srgb8ToLinear(std::uint8_t(k));
+  glm::dvec3 sum(0.0);
+  for (std::uint32_t t : rgba8_srgb)
+    sum += glm::dvec3(lut[t & 0xFFu], lut[(t >> 8) & 0xFFu], lut[(t >> 16) & 0xFFu]);
+  return rgba8_srgb.empty() ? glm::vec3(0.0f) : glm::vec3(sum / double(rgba8_srgb.size()));
+}
+
+Result<MaterialLayerSet> synthesizeLayerSet(int size, std::uint32_t seed, int threads) {
+  if (size < 16 || size > 4096 || !std::has_single_bit(unsigned(size))) {
+    return Error{fmt::format("material layer size {} is not a power of two in 16..4096", size)};
+  }
+  MaterialLayerSet set;
+  set.size = size;
+  const std::size_t texels = std::size_t(size) * std::size_t(size);
+  const int workers = bake::resolveThreads(threads, texels, 16384);
+  std::vector<float> heights(texels);
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const LayerRecipe r = recipe(MaterialLayer(l), seed);
+    MaterialLayerImages& img = set.layers[std::size_t(l)];
+    img.albedoHeight.resize(texels);
+    bake::parallelItems(size, workers, [&](int j) {
+      for (int i = 0; i < size; ++i) {
+        const float u = (float(i) + 0.5f) / float(size), v = (float(j) + 0.5f) / float(size);
+        const Surface sf = r.surface(u, v);
+        const std::size_t k = std::size_t(j) * std::size_t(size) + std::size_t(i);
+        heights[k] = std::clamp(sf.height, 0.0f, 1.0f);
+        img.albedoHeight[k] =
+            std::uint32_t(linearToSrgb8(sf.albedo.x)) | std::uint32_t(linearToSrgb8(sf.albedo.y)) << 8 |
+            std::uint32_t(linearToSrgb8(sf.albedo.z)) << 16 | std::uint32_t(toByte(heights[k])) << 24;
+      }
+    });
+    normalsFromHeights(heights, size, r.bump, img.normal, workers);
+    set.meanAlbedo[std::size_t(l)] = meanLinearAlbedo(img.albedoHeight);
+    set.tile_m[std::size_t(l)] = r.tile_m;
+    set.source[std::size_t(l)] = "procedural";
+  }
+  return set;
+}
+
+std::vector<std::uint8_t> synthesizeDetailTexture(int size, std::uint32_t seed) {
+  std::vector<std::uint8_t> out(std::size_t(size) * std::size_t(size));
+  std::vector<float> v(out.size());
+  double sum = 0.0;
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i < size; ++i) {
+      const float x =
+          fbm((float(i) + 0.5f) / float(size), (float(j) + 0.5f) / float(size), 8, 5, seed * 31u + 5u, 0.6f);
+      v[std::size_t(j) * std::size_t(size) + std::size_t(i)] = x;
+      sum += x;
+    }
+  const float mean = float(sum / double(v.size()));
+  for (std::size_t k = 0; k < v.size(); ++k) out[k] = toByte(0.5f + 1.6f * (v[k] - mean));
+  return out;
+}
+
+}  // namespace krajina

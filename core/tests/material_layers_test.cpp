@@ -1,0 +1,126 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "krajina/core/material_layers.h"
+
+namespace krajina {
+namespace {
+
+glm::vec3 texel(std::uint32_t t) {
+  return {srgb8ToLinear(std::uint8_t(t & 0xFF)), srgb8ToLinear(std::uint8_t((t >> 8) & 0xFF)),
+          srgb8ToLinear(std::uint8_t((t >> 16) & 0xFF))};
+}
+float luminance(const glm::vec3& c) {
+  return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z;
+}
+
+TEST(MaterialLayersTest, DeterministicBySeed) {
+  auto a = synthesizeLayerSet(32, 7, 2), b = synthesizeLayerSet(32, 7, 1), c = synthesizeLayerSet(32, 8, 2);
+  ASSERT_TRUE(a && b && c);
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    EXPECT_EQ(a->layers[std::size_t(l)].albedoHeight, b->layers[std::size_t(l)].albedoHeight) << l;
+    EXPECT_EQ(a->layers[std::size_t(l)].normal, b->layers[std::size_t(l)].normal) << l;
+    EXPECT_NE(a->layers[std::size_t(l)].albedoHeight, c->layers[std::size_t(l)].albedoHeight) << l;
+  }
+}
+
+TEST(MaterialLayersTest, LayersLookLikeTheirSurfaces) {
+  auto set = synthesizeLayerSet(64, 1, 2);
+  ASSERT_TRUE(set);
+  const auto mean = [&](MaterialLayer l) {
+    return set->meanAlbedo[std::size_t(l)];
+  };
+  EXPECT_GT(luminance(mean(MaterialLayer::Snow)), 0.5f);
+  EXPECT_LT(luminance(mean(MaterialLayer::Grass)), 0.2f);
+  EXPECT_GT(mean(MaterialLayer::Grass).y, mean(MaterialLayer::Grass).x);  // green
+  EXPECT_GT(mean(MaterialLayer::Ice).z, mean(MaterialLayer::Ice).x);      // blue
+  EXPECT_GT(mean(MaterialLayer::Sand).x, mean(MaterialLayer::Sand).z);    // warm
+  EXPECT_GT(luminance(mean(MaterialLayer::Sand)), luminance(mean(MaterialLayer::Soil)));
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const auto& img = set->layers[std::size_t(l)];
+    ASSERT_EQ(img.albedoHeight.size(), 64u * 64u);
+    ASSERT_EQ(img.normal.size(), 64u * 64u);
+    // Every layer has detail: its luminance and its height vary.
+    float lo = 1.0f, hi = 0.0f;
+    int hlo = 255, hhi = 0;
+    for (std::uint32_t t : img.albedoHeight) {
+      lo = std::min(lo, luminance(texel(t)));
+      hi = std::max(hi, luminance(texel(t)));
+      hlo = std::min(hlo, int(t >> 24));
+      hhi = std::max(hhi, int(t >> 24));
+    }
+    EXPECT_GT(hi - lo, 0.02f) << kMaterialLayerNames[std::size_t(l)];
+    EXPECT_GT(hhi - hlo, 40) << kMaterialLayerNames[std::size_t(l)];
+    EXPECT_GT(set->tile_m[std::size_t(l)], 0.0f);
+    EXPECT_EQ(set->source[std::size_t(l)], "procedural");
+  }
+}
+
+TEST(MaterialLayersTest, TilesWithoutASeam) {
+  // The step across the wrap (last column → first) is no larger than the steps inside.
+  const int n = 128;
+  auto set = synthesizeLayerSet(n, 3, 2);
+  ASSERT_TRUE(set);
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const auto& px = set->layers[std::size_t(l)].albedoHeight;
+    double inside = 0.0, wrap = 0.0, inside_v = 0.0, wrap_v = 0.0;
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i + 1 < n; ++i)
+        inside += std::abs(int(px[std::size_t(j * n + i + 1)] >> 24) - int(px[std::size_t(j * n + i)] >> 24));
+      wrap += std::abs(int(px[std::size_t(j * n)] >> 24) - int(px[std::size_t(j * n + n - 1)] >> 24));
+    }
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j + 1 < n; ++j)
+        inside_v +=
+            std::abs(int(px[std::size_t((j + 1) * n + i)] >> 24) - int(px[std::size_t(j * n + i)] >> 24));
+      wrap_v += std::abs(int(px[std::size_t(i)] >> 24) - int(px[std::size_t((n - 1) * n + i)] >> 24));
+    }
+    EXPECT_LT(wrap / n, 2.5 * inside / (n * (n - 1)) + 1.0) << kMaterialLayerNames[std::size_t(l)];
+    EXPECT_LT(wrap_v / n, 2.5 * inside_v / (n * (n - 1)) + 1.0) << kMaterialLayerNames[std::size_t(l)];
+  }
+}
+
+TEST(MaterialLayersTest, NormalsLeanAwayFromRisingHeight) {
+  auto set = synthesizeLayerSet(64, 1, 1);
+  ASSERT_TRUE(set);
+  const auto& img = set->layers[int(MaterialLayer::Rock)];
+  double agree = 0.0, total = 0.0;
+  for (int j = 0; j < 64; ++j)
+    for (int i = 1; i + 1 < 64; ++i) {
+      const int rise = int(img.albedoHeight[std::size_t(j * 64 + i + 1)] >> 24) -
+                       int(img.albedoHeight[std::size_t(j * 64 + i - 1)] >> 24);
+      const int nx = int(img.normal[std::size_t(j * 64 + i)] & 0xFF) - 128;
+      if (std::abs(rise) < 8) continue;
+      total += 1.0;
+      agree += (rise > 0) == (nx < 0) ? 1.0 : 0.0;
+    }
+  ASSERT_GT(total, 100.0);
+  EXPECT_GT(agree / total, 0.95);
+}
+
+TEST(MaterialLayersTest, RefusesBadSizes) {
+  for (int size : {0, 8, 100, 8192}) {
+    auto set = synthesizeLayerSet(size, 1);
+    ASSERT_FALSE(set) << size;
+    EXPECT_NE(set.error().message.find("power of two"), std::string::npos);
+  }
+}
+
+TEST(DetailTextureTest, MeanNearHalfAndVaried) {
+  const auto d = synthesizeDetailTexture(128, 1);
+  ASSERT_EQ(d.size(), 128u * 128u);
+  double sum = 0.0;
+  int lo = 255, hi = 0;
+  for (std::uint8_t x : d) {
+    sum += x;
+    lo = std::min(lo, int(x));
+    hi = std::max(hi, int(x));
+  }
+  EXPECT_NEAR(sum / double(d.size()), 128.0, 3.0);
+  EXPECT_GT(hi - lo, 60);
+  EXPECT_EQ(d, synthesizeDetailTexture(128, 1));
+}
+
+}  // namespace
+}  // namespace krajina

@@ -1,0 +1,175 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "krajina/core/display_transform.h"
+#include "krajina/core/material_layers.h"
+#include "krajina/core/materials.h"
+
+namespace krajina {
+namespace {
+
+int dominant(const std::array<float, kMaterialLayers>& w) {
+  return int(std::max_element(w.begin(), w.end()) - w.begin());
+}
+
+SurfaceSample flatAt(float height_m) {
+  SurfaceSample s;
+  s.height_m = height_m;
+  return s;
+}
+
+TEST(MaterialRulesTest, HandMadeSurfacesGetTheirLayer) {
+  const MaterialRules r;  // snow 2800 m, tree line 1900 m, sea 0 m
+  EXPECT_EQ(dominant(materialWeights(flatAt(400.0f), r)), int(MaterialLayer::Grass));
+  EXPECT_EQ(dominant(materialWeights(flatAt(2.0f), r)), int(MaterialLayer::Sand));
+  EXPECT_EQ(dominant(materialWeights(flatAt(3100.0f), r)), int(MaterialLayer::Snow));
+  EXPECT_EQ(dominant(materialWeights(flatAt(4000.0f), r)), int(MaterialLayer::Ice));
+  EXPECT_EQ(dominant(materialWeights(flatAt(2100.0f), r)), int(MaterialLayer::DryGrass));
+
+  SurfaceSample cliff = flatAt(400.0f);
+  cliff.slope_deg = 60.0f;
+  EXPECT_EQ(dominant(materialWeights(cliff, r)), int(MaterialLayer::Rock));
+  cliff.height_m = 3500.0f;  // snow does not hold on a cliff
+  EXPECT_EQ(dominant(materialWeights(cliff, r)), int(MaterialLayer::Rock));
+
+  SurfaceSample talus = flatAt(2000.0f);
+  talus.slope_deg = 31.0f;
+  EXPECT_EQ(dominant(materialWeights(talus, r)), int(MaterialLayer::Scree));
+
+  SurfaceSample gully = flatAt(500.0f);
+  gully.curvature_per_m = 0.01f;
+  gully.skyVisibility = 0.4f;
+  EXPECT_EQ(dominant(materialWeights(gully, r)), int(MaterialLayer::Soil));
+}
+
+TEST(MaterialRulesTest, WeightsAreNonNegativeAndSumToOne) {
+  const MaterialRules r;
+  for (float h : {-50.0f, 0.0f, 3.0f, 800.0f, 1900.0f, 2800.0f, 3600.0f, 9000.0f})
+    for (float slope : {0.0f, 15.0f, 30.0f, 45.0f, 80.0f})
+      for (float noise : {-1.0f, 0.0f, 1.0f}) {
+        SurfaceSample s = flatAt(h);
+        s.slope_deg = slope;
+        s.noise = s.noise2 = noise;
+        const auto w = materialWeights(s, r);
+        for (float x : w) EXPECT_GE(x, 0.0f);
+        EXPECT_NEAR(std::accumulate(w.begin(), w.end(), 0.0f), 1.0f, 1e-5f);
+      }
+}
+
+TEST(MaterialRulesTest, LinesComeFromTheLatitudeInMetres) {
+  // Tennessee ridges at 36° N, 236–1076 m: no snow, whatever the map's own range.
+  const MaterialRules tennessee = rulesForLatitude(36.0);
+  EXPECT_GT(tennessee.snowLine_m, 3000.0f);
+  for (float h : {236.0f, 700.0f, 1076.0f}) {
+    SurfaceSample s = flatAt(h);
+    s.noise = 1.0f;  // the line's highest excursion downwards in height terms
+    EXPECT_EQ(materialWeights(s, tennessee)[int(MaterialLayer::Snow)], 0.0f) << h;
+  }
+  EXPECT_NEAR(rulesForLatitude(46.0).snowLine_m, 2809.0f, 5.0f);  // the Alps
+  EXPECT_LT(rulesForLatitude(70.0).snowLine_m, 1000.0f);
+  EXPECT_FLOAT_EQ(rulesForLatitude(-46.0).snowLine_m, rulesForLatitude(46.0).snowLine_m);
+  EXPECT_FLOAT_EQ(rulesForLatitude(46.0).treeLine_m, rulesForLatitude(46.0).snowLine_m - 900.0f);
+}
+
+TEST(MaterialRulesTest, NoiseIsDeterministicSmoothAndBounded) {
+  EXPECT_EQ(materialNoise(123.0f, 456.0f, 400.0f, 7), materialNoise(123.0f, 456.0f, 400.0f, 7));
+  EXPECT_NE(materialNoise(123.0f, 456.0f, 400.0f, 7), materialNoise(123.0f, 456.0f, 400.0f, 8));
+  float lo = 1.0f, hi = -1.0f;
+  for (int k = 0; k < 4000; ++k) {
+    const float x = float(k) * 3.7f, n = materialNoise(x, 0.3f * x, 400.0f, 1);
+    lo = std::min(lo, n);
+    hi = std::max(hi, n);
+    // A metre changes it by little: its finest octave's period is 400/8 m.
+    EXPECT_LT(std::abs(materialNoise(x + 1.0f, 0.3f * x, 400.0f, 1) - n), 0.1f);
+  }
+  EXPECT_GE(lo, -1.0f);
+  EXPECT_LE(hi, 1.0f);
+  EXPECT_GT(hi - lo, 0.8f);  // it does vary
+}
+
+Heightfield slopeField() {
+  // West half flat at 300 m, east half a 50° ramp climbing east.
+  const int n = 33;
+  const float spacing = 10.0f, rise = spacing * std::tan(50.0f * 3.14159265f / 180.0f);
+  Heightfield f(n, n, spacing);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) f.at(i, j) = 300.0f + float(std::max(0, i - 16)) * rise;
+  f.updateRange();
+  return f;
+}
+
+TEST(SplatMapTest, EverySampleSumsToExactly255AndFollowsTheRules) {
+  const Heightfield f = slopeField();
+  const MaterialRules r;
+  const SplatMap splat = computeSplatMap(f, {}, r, 2);
+  ASSERT_EQ(splat.width, f.width());
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i) {
+      const std::size_t k = std::size_t(j) * std::size_t(f.width()) + std::size_t(i);
+      int sum = 0;
+      for (int b = 0; b < 4; ++b)
+        sum += int((splat.layers0123[k] >> (8 * b)) & 0xFF) + int((splat.layers4567[k] >> (8 * b)) & 0xFF);
+      ASSERT_EQ(sum, 255) << i << "," << j;
+      const auto w = materialWeights(surfaceAt(f, i, j, {}, r), r);
+      for (int l = 0; l < kMaterialLayers; ++l)
+        EXPECT_NEAR(splat.weight(i, j, l), w[std::size_t(l)], 1.0f / 255.0f);
+    }
+  EXPECT_GT(splat.weight(4, 16, int(MaterialLayer::Grass)), 0.5f);  // the flat
+  EXPECT_GT(splat.weight(28, 16, int(MaterialLayer::Rock)), 0.9f);  // the ramp
+  // Threads do not change the result.
+  const SplatMap one = computeSplatMap(f, {}, r, 1);
+  EXPECT_EQ(one.layers0123, splat.layers0123);
+  EXPECT_EQ(one.layers4567, splat.layers4567);
+}
+
+TEST(SplatMapTest, SurfaceMeasuresSlopeCurvatureAndSkyVisibility) {
+  const Heightfield f = slopeField();
+  std::vector<float> sky(f.sampleCount(), 0.25f);
+  const SurfaceSample flat = surfaceAt(f, 4, 4, sky, MaterialRules{});
+  EXPECT_FLOAT_EQ(flat.slope_deg, 0.0f);
+  EXPECT_FLOAT_EQ(flat.curvature_per_m, 0.0f);
+  EXPECT_FLOAT_EQ(flat.skyVisibility, 0.25f);
+  EXPECT_NEAR(surfaceAt(f, 24, 4, sky, MaterialRules{}).slope_deg, 50.0f, 0.01f);
+  EXPECT_GT(surfaceAt(f, 16, 4, sky, MaterialRules{}).curvature_per_m,
+            0.0f);  // the foot of the ramp: concave
+  EXPECT_NEAR(surfaceAt(f, 32, 4, {}, MaterialRules{}).slope_deg, 50.0f, 0.01f);  // one-sided at the border
+}
+
+TEST(ColourMapTest, EqualsTheRulesColour) {
+  const Heightfield f = slopeField();
+  const SplatMap splat = computeSplatMap(f, {}, MaterialRules{}, 2);
+  std::array<glm::vec3, kMaterialLayers> albedo{};
+  for (int l = 0; l < kMaterialLayers; ++l)
+    albedo[std::size_t(l)] = glm::vec3(0.05f * float(l + 1), 0.3f, 0.02f * float(l));
+  const auto colour = computeColourMap(splat, albedo, 2);
+  ASSERT_EQ(colour.size(), f.sampleCount());
+  for (int j = 0; j < f.height(); j += 3)
+    for (int i = 0; i < f.width(); ++i) {
+      glm::vec3 expected(0.0f);
+      for (int l = 0; l < kMaterialLayers; ++l) expected += splat.weight(i, j, l) * albedo[std::size_t(l)];
+      const std::uint32_t t = colour[std::size_t(j) * std::size_t(f.width()) + std::size_t(i)];
+      EXPECT_NEAR(srgb8ToLinear(std::uint8_t(t & 0xFF)), expected.x, 0.004f);
+      EXPECT_NEAR(srgb8ToLinear(std::uint8_t((t >> 8) & 0xFF)), expected.y, 0.004f);
+      EXPECT_NEAR(srgb8ToLinear(std::uint8_t((t >> 16) & 0xFF)), expected.z, 0.004f);
+      EXPECT_EQ(t >> 24, 0xFFu);
+    }
+}
+
+TEST(ColourMapTest, SrgbRoundTrips) {
+  for (int k = 0; k < 256; ++k) EXPECT_EQ(linearToSrgb8(srgb8ToLinear(std::uint8_t(k))), k);
+  EXPECT_FLOAT_EQ(srgb8ToLinear(255), 1.0f);
+  EXPECT_EQ(linearToSrgb8(0.5f), std::uint8_t(std::lround(255.0f * encodeSrgb(0.5f))));
+}
+
+TEST(MaterialModeTest, ParsesTheNames) {
+  for (std::size_t k = 0; k < kMaterialModeNames.size(); ++k)
+    EXPECT_EQ(parseMaterialMode(kMaterialModeNames[k]), MaterialMode(k));
+  EXPECT_FALSE(parseMaterialMode("Splat"));
+  EXPECT_FALSE(parseMaterialMode(""));
+}
+
+}  // namespace
+}  // namespace krajina
