@@ -49,6 +49,14 @@ void addLightingOptions(CLI::App& cmd, LightingOptions& opt) {
                  "(default: settings [lighting] shadows, exact)")
       ->check(oneOf(kShadowsNames));
   cmd.add_flag("--no-ao", opt.no_ao, "No ambient occlusion (sky visibility) on the sky light");
+  cmd.add_option("--lighting", opt.model,
+                 "Terrain lighting: per-pixel, lightmap (the baked Phong light map, the thesis's method) "
+                 "(default: settings [lighting] model, per-pixel)")
+      ->check(oneOf(Settings::Lighting::kModelNames));
+  cmd.add_option("--materials", opt.materials,
+                 "Terrain colouring: vertex, texture (colour map), detail (colour map x detail texture), "
+                 "splat (texture splatting) (default: settings [materials] mode, splat)")
+      ->check(oneOf(kMaterialModeNames));
 }
 
 void addSunSourceOptions(CLI::App& cmd, SunSourceOptions& opt) {
@@ -100,6 +108,17 @@ gl::RendererOptions rendererOptions(const AppContext& app, bool ambient_occlusio
 gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene,
                                     const PreparedTerrain* terrain) {
   gl::RendererOptions o = rendererOptions(app, scene.ambient_occlusion);
+  o.materials = scene.material_options;
+  // The built-in landscape has no site: its heights are the generator's range, so its lines are set in it
+  // (rulesForRelief) unless the settings name them.
+  const Settings::Materials& m = app.settings.materials;
+  if (terrain && terrain->key.id == "procedural") {
+    MaterialRules relief = rulesForRelief(terrain->field->minHeight(), terrain->field->maxHeight());
+    relief.seed = o.materials.rules->seed;
+    if (m.snow_line_m) relief.snowLine_m = *m.snow_line_m;
+    if (m.tree_line_m) relief.treeLine_m = *m.tree_line_m;
+    o.materials.rules = relief;
+  }
   if (terrain) {
     o.cache = &app.cache;
     o.terrain = terrain->key;
@@ -202,6 +221,33 @@ nlohmann::json sunJson(const SunSource& source, const SunState& state) {
   return j;
 }
 
+// [materials] ------------------------------------------------------------------------------------------
+
+namespace {
+
+// The settings were checked when read (names, ranges), the command line by CLI11.
+void resolveMaterials(const AppContext& app, const LightingOptions& opt, ResolvedScene& scene) {
+  const Settings::Materials& m = app.settings.materials;
+  scene.materials = parseMaterialMode(opt.materials.value_or(m.mode)).value_or(MaterialMode::Splat);
+  scene.lighting = opt.model.value_or(app.settings.lighting.model) == "lightmap"
+                       ? gl::TerrainLightingModel::LightMap
+                       : gl::TerrainLightingModel::PerPixel;
+  gl::TerrainMaterialsOptions& o = scene.material_options;
+  // The lines from the site's latitude (the sun's observer: settings [sun] latitude_deg or --lat).
+  MaterialRules rules = rulesForLatitude(scene.sun_source.latitude_deg);
+  if (m.snow_line_m) rules.snowLine_m = *m.snow_line_m;
+  if (m.tree_line_m) rules.treeLine_m = *m.tree_line_m;
+  rules.seed = std::uint32_t(m.seed);
+  o.rules = rules;
+  o.seed = std::uint32_t(m.seed);
+  o.layerSize = m.layer_size;
+  o.splatNear_m = m.splat_near_m;
+  o.splatFar_m = m.splat_far_m;
+  for (int l = 0; l < kMaterialLayers; ++l) o.layerFiles[std::size_t(l)].path = m.layers[std::size_t(l)];
+}
+
+}  // namespace
+
 // [scene] ----------------------------------------------------------------------------------------------
 
 ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt) {
@@ -213,6 +259,7 @@ ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt) {
   const ResolvedSun sun = resolveSun(app, opt.sun);
   scene.sun_source = sun.source;
   scene.sun = sun.state;
+  resolveMaterials(app, opt.lighting, scene);
   return scene;
 }
 
@@ -220,6 +267,8 @@ void applyScene(const ResolvedScene& scene, gl::FrameSettings& fs) {
   fs.sky = scene.sky;
   fs.terrainShadows = scene.terrain_shadows;
   fs.ambientOcclusion = scene.ambient_occlusion;
+  fs.materials = scene.materials;
+  fs.lighting = scene.lighting;
   fs.fogDensity_per_m = scene.fog_density_per_m;
   fs.sunDirection = scene.sun.direction;
   // Only the thesis's sun has a colour of its own (its 12); the others leave the sky model its sunlight.

@@ -5,6 +5,8 @@
 //   --sky --sky-tier --sun-shape --sun-size --exposure     [sky] model tier sun_shape sun_size_deg exposure
 //   --fixed-exposure --no-aerial                           [sky] auto_exposure aerial_perspective (off only)
 //   --shadows exact|map|off --no-ao                        [lighting] shadows ambient_occlusion (off only)
+//   --lighting per-pixel|lightmap                          [lighting] model
+//   --materials vertex|texture|detail|splat                [materials] mode (and the rest of [materials])
 //   --fog D                                                [fog] density
 //   --sun-model manual|thesis|spa --date ISO-8601          [sun] model date
 //   --lat --lon --site-altitude                            [sun] latitude_deg longitude_deg altitude_m
@@ -46,6 +48,8 @@ struct SkyOptions {
 struct LightingOptions {
   std::optional<std::string> shadows;  // exact (CPU sweep), map (GPU depth pass), off; unset: settings
   bool no_ao = false;
+  std::optional<std::string> model;      // --lighting: per-pixel, lightmap; unset: settings
+  std::optional<std::string> materials;  // --materials: vertex, texture, detail, splat; unset: settings
 };
 
 // [sun] overrides.
@@ -73,6 +77,9 @@ struct ResolvedScene {
   gl::SkySettings sky;
   gl::TerrainShadows terrain_shadows = gl::TerrainShadows::Exact;
   bool ambient_occlusion = true;
+  MaterialMode materials = MaterialMode::Splat;
+  gl::TerrainLightingModel lighting = gl::TerrainLightingModel::PerPixel;
+  gl::TerrainMaterialsOptions material_options;  // the rules' lines, the layer set, the splat distances
   double fog_density_per_m = 8e-5;
   SunSource sun_source;
   SunState sun;
@@ -82,8 +89,8 @@ struct ResolvedScene {
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt);
 // Settings, then the command line; throws UsageError naming the option (or the settings key) at fault.
 ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt);
-// Fills sky, terrainShadows, ambientOcclusion, fogDensity_per_m, sunDirection and (thesis model only: its
-// 12 colours) sunColor; leaves the rest of the frame alone.
+// Fills sky, terrainShadows, ambientOcclusion, materials, lighting, fogDensity_per_m, sunDirection and
+// (thesis model only: its 12 colours) sunColor; leaves the rest of the frame alone.
 void applyScene(const ResolvedScene& scene, gl::FrameSettings& fs);
 // The renderer's construction options: the settings' skydome detail and rings, and the ambient-occlusion
 // bake only when the scene uses it.

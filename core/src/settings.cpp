@@ -4,6 +4,7 @@
 #include "krajina/core/settings.h"
 
 #include "krajina/core/file_io.h"
+#include "krajina/core/materials.h"
 #include "krajina/core/sky.h"
 #include "krajina/core/sun.h"
 
@@ -250,6 +251,29 @@ class TableReader {
     out = v->get();
   }
 
+  // A sub-table of non-empty strings whose keys must be among `names`; the value for names[k] goes to out[k].
+  template <std::size_t N>
+  void readStringTable(std::string_view key, std::array<std::string, N>& out,
+                       const std::array<std::string_view, N>& names) {
+    const toml::node* node = find(key);
+    if (!node) return;
+    const auto* table = node->as_table();
+    if (!table) return reader_.failType(*node, fullName(key), "a table");
+    for (const auto& [name, value] : *table) {
+      const std::string full = fmt::format("{}.{}", fullName(key), name.str());
+      const auto at = std::find(names.begin(), names.end(), name.str());
+      if (at == names.end()) {
+        std::string list;
+        for (std::string_view n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+        return reader_.fail(name.source(), full, fmt::format("unknown layer; the layers are {}", list));
+      }
+      const auto* v = value.as_string();
+      if (!v) return reader_.failType(value, full, "a string (a directory or an albedo file)");
+      if (v->get().empty()) return reader_.fail(value.source(), full, "expected a non-empty path");
+      out[std::size_t(at - names.begin())] = v->get();
+    }
+  }
+
   // An error about a key already read (a check across keys), at its value; at the table when it is absent.
   void failKey(std::string_view key, std::string_view what) {
     const toml::node* node = table_ ? table_->get(key) : nullptr;
@@ -434,6 +458,20 @@ void readSun(TableReader& t, Settings::Sun& s) {
 void readLighting(TableReader& t, Settings::Lighting& l) {
   t.readChoice("shadows", l.shadows, Settings::Lighting::kShadowsNames);
   t.readBool("ambient_occlusion", l.ambient_occlusion);
+  t.readChoice("model", l.model, Settings::Lighting::kModelNames);
+}
+
+void readMaterials(TableReader& t, Settings::Materials& m) {
+  t.readChoice("mode", m.mode, kMaterialModeNames);
+  t.readOptionalFloat("snow_line_m", m.snow_line_m, anyFinite());
+  t.readOptionalFloat("tree_line_m", m.tree_line_m, anyFinite());
+  t.readUint64("seed", m.seed);
+  t.readInt("layer_size", m.layer_size, 16, 4096);
+  if (m.layer_size & (m.layer_size - 1)) t.failKey("layer_size", "expected a power of two");
+  t.readFloat("splat_near_m", m.splat_near_m, atLeast(0.0));
+  t.readFloat("splat_far_m", m.splat_far_m, atLeast(0.0));
+  if (m.splat_far_m <= m.splat_near_m) t.failKey("splat_far_m", "expected more than splat_near_m");
+  t.readStringTable("layers", m.layers, kMaterialLayerNames);
 }
 
 void readFog(TableReader& t, Settings::Fog& f) {
@@ -477,10 +515,11 @@ Result<Settings> parseSettings(std::string_view toml_text, std::string_view sour
   readTable(reader, root, "sun", settings.sun, readSun);
   readTable(reader, root, "lighting", settings.lighting, readLighting);
   readTable(reader, root, "fog", settings.fog, readFog);
+  readTable(reader, root, "materials", settings.materials, readMaterials);
   if (reader.failed()) return reader.error();
 
-  const std::vector<std::string_view> tables = {"window", "sky", "terrain",  "camera",
-                                                "time",   "sun", "lighting", "fog"};
+  const std::vector<std::string_view> tables = {"window", "sky",      "terrain", "camera",   "time",
+                                                "sun",    "lighting", "fog",     "materials"};
   for (const auto& [key, node] : root) {
     if (std::find(tables.begin(), tables.end(), key.str()) == tables.end())
       reader.warnUnknown(key, "", tables);

@@ -1,11 +1,13 @@
 #version 450 core
-// The terrain's surface: albedo by height and slope (or a colour per LOD level), lit per pixel by the sun (its
-// visibility from the CPU sweep or the GPU shadow map) and the sky (times the baked sky visibility), then seen
-// through the atmosphere (atmosphere_apply.glsl). Writes linear radiance into the HDR frame. Every terrain
-// drawer's vertex shader feeds it v_world (and v_level, which the debug overlay reads).
+// The terrain's surface: its colour and normal from the materials (material.glsl), lit per pixel by the sun
+// (its visibility from the CPU sweep or the GPU shadow map) and the sky (times the baked sky visibility), or
+// by the baked light map (--lighting lightmap, the thesis's method), then seen through the atmosphere
+// (atmosphere_apply.glsl). Writes linear radiance into the HDR frame. Every terrain drawer's vertex shader
+// feeds it through terrain_vertex.glsl.
 #include "frame.glsl"
 #include "atmosphere_apply.glsl"
 #include "height.glsl"
+#include "material.glsl"
 
 // Fraction of the sun's disc visible from the surface (core/shadow_height.h), one texel per sample.
 layout(binding = KRAJINA_TEX_SUN_VISIBILITY) uniform sampler2D u_sun_visibility;
@@ -28,18 +30,6 @@ vec3 terrainNormal(vec2 sample_pos) {
   return normalize(vec3(-dx, 2.0 * s, -dz));
 }
 
-// Colour by height and slope: grass in the valleys, dry grass and scree higher up, rock on steep slopes, snow
-// on the flatter parts of the peaks.
-vec3 albedo(float height01, float slope, float jitter) {
-  vec3 grass = vec3(0.10, 0.20, 0.05), dry = vec3(0.27, 0.26, 0.14), rock = vec3(0.28, 0.26, 0.24);
-  vec3 snow = vec3(0.85, 0.87, 0.90);
-  vec3 c = mix(grass, dry, smoothstep(0.35, 0.65, height01 + jitter));
-  c = mix(c, rock, smoothstep(0.55, 0.85, slope));
-  float snow_line = 0.72 + jitter;
-  c = mix(c, snow, smoothstep(snow_line, snow_line + 0.06, height01) * (1.0 - smoothstep(0.5, 0.7, slope)));
-  return c;
-}
-
 // The shadow caster's surface at xz: its grid triangulated along the (i+1, j)–(i, j+1) diagonal.
 float casterHeight(vec2 xz) {
   vec2 step = vec2(lighting.casterStepX_m, lighting.casterStepZ_m);
@@ -50,6 +40,9 @@ float casterHeight(vec2 xz) {
   return f.x + f.y <= 1.0 ? h00 + f.x * (h10 - h00) + f.y * (h01 - h00)
                           : h11 + (1.0 - f.x) * (h01 - h11) + (1.0 - f.y) * (h10 - h11);
 }
+
+// The baked light map (gl/terrain_materials.h): r = the sun's term, g = the sky's.
+layout(binding = KRAJINA_TEX_LIGHT_MAP) uniform sampler2D u_light_map;
 
 // Fraction of a 3×3 texel neighbourhood of the shadow map that sees the sun (PCF). The receiver is put on the
 // caster's own surface (a coarser LOD mesh or a coarser caster would otherwise shadow or lift itself) and
@@ -69,30 +62,34 @@ float shadowMapVisibility(vec3 world, vec3 n) {
 
 void main() {
   vec2 sample_pos = v_world.xz / terrain.spacing_m;
-  vec3 n = terrainNormal(sample_pos);
-  float range = max(terrain.maxHeight_m - terrain.minHeight_m, 1e-3);
-  float height01 = (v_world.y - terrain.minHeight_m) / range;
-  float slope = 1.0 - n.y;
-  float jitter = 0.04 * sin(v_world.x * 0.013 + 1.7 * sin(v_world.z * 0.009));
-  vec3 base = albedo(height01, slope * 2.2, jitter);
-
-  // Sun as a directional light; the sky as a hemisphere light from above (the thesis's "second diffuse light
-  // from straight above" keeps hills shaded at night).
-  vec3 l = sky.sunDirection.xyz;
   vec2 map_uv = (sample_pos + 0.5) / vec2(terrain.widthSamples, terrain.heightSamples);
-  float sun_visible;
-  if (lighting.shadowMode == KRAJINA_SHADOWS_OFF)
-    sun_visible = 1.0;
-  else if (lighting.shadowMode == KRAJINA_SHADOWS_MAP)
-    sun_visible = shadowMapVisibility(v_world, n);
-  else if (lighting.sunVisibilityTransposed == 0)
-    sun_visible = textureLod(u_sun_visibility, map_uv, 0.0).r;
-  else  // transposed; a square field's is u_sun_visibility itself, bound to both units
-    sun_visible = textureLod(u_sun_visibility_t, map_uv.yx, 0.0).r;
-  float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
-  float sky_visible = lighting.ambientOcclusion != 0 ? textureLod(u_sky_visibility, map_uv, 0.0).r : 1.0;
-  vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y) * sky_visible;
-  vec3 lit = base * (sky.sunColor.rgb * n_dot_l + sky_light);
-
+  vec3 lit;
+  if (material.lighting == KRAJINA_LIGHTING_LIGHTMAP) {
+    // The thesis's way: the colour times the baked Phong terms; the normal is only needed for splatting.
+    vec3 n = material.mode == KRAJINA_MATERIALS_SPLAT ? terrainNormal(sample_pos) : vec3(0.0, 1.0, 0.0);
+    Surface surface = terrainSurface(v_world, n, map_uv);
+    vec2 baked = textureLod(u_light_map, map_uv, 0.0).rg;
+    lit = surface.albedo * (sky.sunColor.rgb * baked.r + skyAmbient() * baked.g);
+  } else {
+    vec3 n_terrain = terrainNormal(sample_pos);
+    Surface surface = terrainSurface(v_world, n_terrain, map_uv);
+    vec3 n = surface.normal;
+    // Sun as a directional light; the sky as a hemisphere light from above (the thesis's "second diffuse
+    // light from straight above" keeps hills shaded at night). Shadows follow the terrain's own normal.
+    vec3 l = sky.sunDirection.xyz;
+    float sun_visible;
+    if (lighting.shadowMode == KRAJINA_SHADOWS_OFF)
+      sun_visible = 1.0;
+    else if (lighting.shadowMode == KRAJINA_SHADOWS_MAP)
+      sun_visible = shadowMapVisibility(v_world, n_terrain);
+    else if (lighting.sunVisibilityTransposed == 0)
+      sun_visible = textureLod(u_sun_visibility, map_uv, 0.0).r;
+    else  // transposed; a square field's is u_sun_visibility itself, bound to both units
+      sun_visible = textureLod(u_sun_visibility_t, map_uv.yx, 0.0).r;
+    float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
+    float sky_visible = lighting.ambientOcclusion != 0 ? textureLod(u_sky_visibility, map_uv, 0.0).r : 1.0;
+    vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y) * sky_visible;
+    lit = surface.albedo * (sky.sunColor.rgb * n_dot_l + sky_light);
+  }
   out_color = vec4(applyAtmosphere(lit, v_world), 1.0);
 }

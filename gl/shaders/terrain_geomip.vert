@@ -3,17 +3,12 @@
 // block with a base vertex; the vertices the next coarser level drops move by morph · δv. Block edges stitched
 // to a coarser neighbour, or shared with one of the same level, carry their own morph (packed in the draw's
 // code). Step for step the formula in core/include/krajina/core/geomipmap.h (CPU twin: geoMipVertexMorph).
-#include "frame.glsl"
+#include "terrain_vertex.glsl"
 
 layout(location = KRAJINA_ATTR_POSITION) in vec3 position_m;
 layout(location = KRAJINA_ATTR_MORPH_DELTA) in float morph_delta_m;
 layout(location = KRAJINA_ATTR_DRAW_A) in vec4 draw_a;   // per draw: x = the block's morph factor t
 layout(location = KRAJINA_ATTR_DRAW_I) in uvec4 draw_i;  // per draw: x = base vertex, y = code, z = side S
-
-// Invariant: the debug overlay draws the same triangles at the same depth with another fragment shader.
-invariant gl_Position;
-out vec3 v_world;
-flat out float v_level;
 
 void main() {
   uint width = uint(terrain.widthSamples);
@@ -27,7 +22,5 @@ void main() {
   uint level_here = k < 0 ? level : level + ((coarser >> uint(k)) & 1u);
   if (findLSB(uint(i | j)) != int(level_here)) m = 0.0;  // only what the next level drops morphs
   vec3 world = vec3(position_m.x, position_m.y - m * morph_delta_m, position_m.z);
-  v_world = world;
-  v_level = float(level);
-  gl_Position = frame.viewProjRel * vec4(world - frame.cameraPos.xyz, 1.0);
+  emitTerrainVertex(world, float(level));
 }

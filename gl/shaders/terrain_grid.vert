@@ -3,17 +3,12 @@
 // height texture; odd vertices slide onto their even neighbours as the camera distance crosses the node's
 // morph range, so a node meets its coarser neighbour without seams. This is step for step the formula in
 // core/include/krajina/core/cdlod.h ("The vertex position"), whose CPU twin is cdlodGridVertex.
-#include "frame.glsl"
+#include "terrain_vertex.glsl"
 #include "height.glsl"
 
 layout(location = KRAJINA_ATTR_POSITION) in vec3 grid_pos;  // (i/N, 0, j/N)
 layout(location = KRAJINA_ATTR_DRAW_A) in vec4 draw_a;      // per draw: origin x, origin z, size, level
 layout(location = KRAJINA_ATTR_DRAW_B) in vec4 draw_b;      // per draw: morph start, morph end, N, unused
-
-// Invariant: the debug overlay draws the same triangles at the same depth with another fragment shader.
-invariant gl_Position;
-out vec3 v_world;
-flat out float v_level;
 
 void main() {
   float n = draw_b.z;
@@ -30,7 +25,5 @@ void main() {
   if (k >= 0.995) k = 1.0;
   vec2 xz = mix(o + (ij - f * k) * q, extent, beyond);       // 8.
   vec3 world = vec3(xz.x, heightAtWorld(xz), xz.y);          // 9.
-  v_world = world;
-  v_level = draw_a.w;
-  gl_Position = frame.viewProjRel * vec4(world - frame.cameraPos.xyz, 1.0);
+  emitTerrainVertex(world, draw_a.w);
 }

@@ -3,18 +3,13 @@
 // a centre snapped to the coarsest step; heights re-read from the height texture every frame; a vertex near its
 // ring's outer edge blends towards the coarser ring's surface. Step for step the formula in
 // core/include/krajina/core/rings.h (CPU twin: RingsLod::drawnTriangles).
-#include "frame.glsl"
+#include "terrain_vertex.glsl"
 #include "height.glsl"
 
 layout(location = KRAJINA_ATTR_POSITION) in vec3 position_m;  // x, z: offset from the centre; y: level k
 
 // Per level k: [2k] = (centre x, centre z, step size in m, 0), [2k+1] = (morph start, morph end, 0, 0).
 layout(std430, binding = KRAJINA_SSBO_RING_LEVELS) readonly buffer RingLevels { vec4 ring_levels[]; };
-
-// Invariant: the debug overlay draws the same triangles at the same depth with another fragment shader.
-invariant gl_Position;
-out vec3 v_world;
-flat out float v_level;
 
 bool inside(vec2 p, vec2 extent) { return all(greaterThanEqual(p, vec2(0.0))) && all(lessThanEqual(p, extent)); }
 
@@ -39,7 +34,5 @@ void main() {
     }
   }
   vec3 world = vec3(q.x, y, q.y);
-  v_world = world;
-  v_level = float(level);
-  gl_Position = frame.viewProjRel * vec4(world - frame.cameraPos.xyz, 1.0);
+  emitTerrainVertex(world, float(level));
 }

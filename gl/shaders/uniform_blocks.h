@@ -8,6 +8,7 @@
 //   FrameBlock       per frame, the renderer: camera, viewport, exposure, height fog, aerial perspective
 //   TerrainBlock     once per heightfield, TerrainLighting: the height texture's size, spacing and range
 //   LightingBlock    per frame, TerrainLighting: how the terrain is shadowed and shaded
+//   MaterialBlock    per frame, TerrainMaterials: how the terrain is coloured (core/materials.h)
 //   SkyBlock         per frame, Sky: the sun, the sky model and its colours
 //   AtmosphereBlock  once, Sky: the physical atmosphere (core/atmosphere.h) in kilometres
 #ifndef KRAJINA_UNIFORM_BLOCKS_H
@@ -19,6 +20,14 @@
 #define KRAJINA_SHADOWS_SWEEP 0  // the CPU sweep's sun visibility map
 #define KRAJINA_SHADOWS_MAP 1    // the GPU shadow map
 #define KRAJINA_SHADOWS_OFF 2
+// Material modes (MaterialBlock::mode; core/materials.h MaterialMode has the same order).
+#define KRAJINA_MATERIALS_VERTEX 0
+#define KRAJINA_MATERIALS_TEXTURE 1
+#define KRAJINA_MATERIALS_DETAIL 2
+#define KRAJINA_MATERIALS_SPLAT 3
+// Terrain lighting (MaterialBlock::lighting; gl::TerrainLightingModel has the same order).
+#define KRAJINA_LIGHTING_PER_PIXEL 0
+#define KRAJINA_LIGHTING_LIGHTMAP 1
 // Sky models (SkyBlock::model; core/sky.h SkyModel has the same order).
 #define KRAJINA_SKY_GRADIENT 0
 #define KRAJINA_SKY_PHYSICAL 4
@@ -84,6 +93,19 @@ KRAJINA_BLOCK(LightingBlock, KRAJINA_UBO_LIGHTING) {
 }
 KRAJINA_BLOCK_END(lighting)
 
+KRAJINA_BLOCK(MaterialBlock, KRAJINA_UBO_MATERIAL) {
+  vec4 layerTileInv[2];    // per layer (0–3, 4–7): texture repeats per metre
+  int mode;                // KRAJINA_MATERIALS_*
+  int lighting;            // KRAJINA_LIGHTING_*
+  float splatNear_m;       // splat: the layers alone up to here, then blended into the colour map ...
+  float splatFar_m;        // ... which alone remains from here
+  float detailTileInv;     // detail: the detail texture's repeats per metre
+  float macroTileInv;      // splat: the macro variation's repeats per metre
+  float heightBlendDepth;  // splat: height blending's depth (Mishkinis), in layer-height units 0..1
+  float biplanarBelow;     // splat: the normal's y under which layers are also projected on a side plane
+}
+KRAJINA_BLOCK_END(material)
+
 KRAJINA_BLOCK(SkyBlock, KRAJINA_UBO_SKY) {
   vec4 sunDirection;  // xyz: unit, towards the sun; w: cos of the drawn sun disc's angular radius
   vec4 sunColor;      // rgb: direct sunlight on the terrain; w: brightness of the drawn sun per unit sunColor
@@ -122,6 +144,7 @@ KRAJINA_BLOCK_END(atmo)
 static_assert(sizeof(FrameBlock) == 2 * 64 + 2 * 16 + 8 * 4);
 static_assert(sizeof(TerrainBlock) == 8 * 4);
 static_assert(sizeof(LightingBlock) == 64 + 12 * 4);
+static_assert(sizeof(MaterialBlock) == 2 * 16 + 8 * 4);
 static_assert(sizeof(SkyBlock) == 8 * 16 + 8 * 4);
 static_assert(sizeof(AtmosphereBlock) == 6 * 16);
 }  // namespace krajina::gl

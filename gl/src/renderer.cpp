@@ -47,6 +47,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   auto lighting = TerrainLighting::create(field, options.ambientOcclusion, options.cache, options.terrain);
   if (!lighting) return lighting.error();
   r->lighting_ = std::move(*lighting);
+  auto materials = TerrainMaterials::create(field, r->lighting_->skyVisibilitySamples(), options.materials);
+  if (!materials) return materials.error();
+  r->materials_ = std::move(*materials);
   auto sky =
       Sky::create(options.atmosphere, options.skyDetail, options.skyRings, queryContextInfo().renderer);
   if (!sky) return sky.error();
@@ -103,6 +106,15 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   light.ambientOcclusion = s.ambientOcclusion;
   const TerrainLighting::Update shadows = lighting_->update(light);
   if (shadows.shadowMapRendered) last_passes_.push_back("sun shadow map");
+  TerrainMaterialsFrame look;
+  look.mode = s.materials;
+  look.lighting = s.lighting;
+  look.sunDirection = s.sunDirection;
+  if (s.lighting == TerrainLightingModel::LightMap && s.terrainShadows == TerrainShadows::Exact) {
+    look.sunVisibility = lighting_->sunVisibilitySamples();
+    look.sunVisibilityVersion = lighting_->sunVisibilityVersion();
+  }
+  materials_->update(look);
 
   const float aspect = float(s.width_px) / float(std::max(1, s.height_px));
   FrameBlock u{};
@@ -135,6 +147,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   terrain.program = drawer_->program();
   terrain.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id());
   lighting_->addInputs(terrain);
+  materials_->addInputs(terrain);
   sky_->addSurfaceInputs(terrain);
   drawer_->addInputs(terrain);
   terrain.draw = [this] {
@@ -165,6 +178,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     overlay.program = drawer_->overlayProgram();
     overlay.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id());
     lighting_->addHeightInputs(overlay);
+    materials_->addInputs(overlay);
     drawer_->addInputs(overlay);
     overlay.draw = [this] {
       drawer_->draw();
@@ -198,8 +212,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
 }
 
 std::size_t Renderer::gpuBytes() const {
-  return drawer_->gpuBytes() + lighting_->gpuBytes() + sky_->gpuBytes() + hdr_.gpuBytes() +
-         sizeof(FrameBlock);
+  return drawer_->gpuBytes() + lighting_->gpuBytes() + materials_->gpuBytes() + sky_->gpuBytes() +
+         hdr_.gpuBytes() + sizeof(FrameBlock);
 }
 
 }  // namespace krajina::gl

@@ -108,6 +108,10 @@ double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
     uploadSamples(*target, map.transposed ? h : w, map.transposed ? w : h, map.sunVisibility.data());
     shadows_transposed_ = map.transposed;
     shadows_shown_ = true;
+    shown_transposed_ = map.transposed;
+    (map.transposed ? shown_raw_ : shown_sun_visibility_)
+        .assign(map.sunVisibility.begin(), map.sunVisibility.end());
+    ++sun_visibility_version_;
   }
   return msSince(t0);
 }
@@ -146,6 +150,25 @@ TerrainLighting::Update TerrainLighting::update(const TerrainLightingFrame& f) {
   // Off keeps the CPU map: switching back shows it at once and relights from there without waiting.
   glNamedBufferSubData(lighting_ubo_.id(), 0, sizeof(u), &u);
   return result;
+}
+
+std::span<const float> TerrainLighting::skyVisibilitySamples() const {
+  if (!sky_visibility_) return {};
+  return *sky_visibility_;
+}
+
+std::span<const float> TerrainLighting::sunVisibilitySamples() {
+  if (shown_transposed_ && untransposed_version_ != sun_visibility_version_) {
+    // Stored width rows of height values (an east–west sun's sweep runs along columns): back to the field's.
+    const int w = field_->width(), h = field_->height();
+    shown_sun_visibility_.resize(shown_raw_.size());
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i)
+        shown_sun_visibility_[std::size_t(j) * std::size_t(w) + std::size_t(i)] =
+            shown_raw_[std::size_t(i) * std::size_t(h) + std::size_t(j)];
+    untransposed_version_ = sun_visibility_version_;
+  }
+  return shown_sun_visibility_;
 }
 
 void TerrainLighting::addHeightInputs(Pass& pass) const {

@@ -80,6 +80,12 @@ TEST(UniformBlockGLTest, EveryBlockMatchesItsCppStructByIntrospection) {
        KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad1),
        KRAJINA_MEMBER(LightingBlock, casterStepX_m), KRAJINA_MEMBER(LightingBlock, casterStepZ_m),
        KRAJINA_MEMBER(LightingBlock, pad2), KRAJINA_MEMBER(LightingBlock, pad3)});
+  expectBlock(p, "MaterialBlock", KRAJINA_UBO_MATERIAL, sizeof(MaterialBlock),
+              {KRAJINA_MEMBER(MaterialBlock, layerTileInv), KRAJINA_MEMBER(MaterialBlock, mode),
+               KRAJINA_MEMBER(MaterialBlock, lighting), KRAJINA_MEMBER(MaterialBlock, splatNear_m),
+               KRAJINA_MEMBER(MaterialBlock, splatFar_m), KRAJINA_MEMBER(MaterialBlock, detailTileInv),
+               KRAJINA_MEMBER(MaterialBlock, macroTileInv), KRAJINA_MEMBER(MaterialBlock, heightBlendDepth),
+               KRAJINA_MEMBER(MaterialBlock, biplanarBelow)});
   expectBlock(p, "SkyBlock", KRAJINA_UBO_SKY, sizeof(SkyBlock),
               {KRAJINA_MEMBER(SkyBlock, sunDirection), KRAJINA_MEMBER(SkyBlock, sunColor),
                KRAJINA_MEMBER(SkyBlock, zenith), KRAJINA_MEMBER(SkyBlock, horizon),
@@ -109,16 +115,17 @@ FrameSettings defaultFrame(const Heightfield& field) {
 void expectNothingBound() {
   GLint active = 0;
   glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
-  for (GLuint unit = 0; unit <= KRAJINA_TEX_HDR_COLOR; ++unit) {
+  for (GLuint unit = 0; unit <= KRAJINA_TEX_LIGHT_MAP; ++unit) {
     glActiveTexture(GL_TEXTURE0 + unit);
-    for (GLenum target : {GL_TEXTURE_BINDING_2D, GL_TEXTURE_BINDING_3D, GL_TEXTURE_BINDING_CUBE_MAP}) {
+    for (GLenum target : {GL_TEXTURE_BINDING_2D, GL_TEXTURE_BINDING_2D_ARRAY, GL_TEXTURE_BINDING_3D,
+                          GL_TEXTURE_BINDING_CUBE_MAP}) {
       GLint bound = -1;
       glGetIntegerv(target, &bound);
       EXPECT_EQ(bound, 0) << "texture unit " << unit;
     }
   }
   glActiveTexture(GLenum(active));
-  for (GLuint index = 0; index <= KRAJINA_UBO_LIGHTING; ++index) {
+  for (GLuint index = 0; index <= KRAJINA_UBO_MATERIAL; ++index) {
     GLint bound = -1;
     glGetIntegeri_v(GL_UNIFORM_BUFFER_BINDING, index, &bound);
     EXPECT_EQ(bound, 0) << "uniform block " << index;

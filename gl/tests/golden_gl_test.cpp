@@ -1,5 +1,6 @@
 // Small golden images (320×180) of a handful of scenes on the test hills — each sky model, each LOD method,
-// each shadow mode — so a change to what the renderer draws shows up as a failing test with a diff image.
+// each shadow mode, each material mode and the light map — so a change to what the renderer draws shows up as
+// a failing test with a diff image.
 //
 // Tolerance: PSNR ≥ 40 dB against the golden (per 8-bit channel, all pixels). llvmpipe renders bit-exactly
 // run to run on one machine (the dither is a function of the pixel, not of time), so today's renders match
@@ -132,6 +133,25 @@ TEST(GoldenGLTest, LodMethodsAndShadowModes) {
     fs.terrainShadows = shadows;
     expectGolden(std::string("shadows-") + name, testing::renderRgb(*scene.renderer, target, fs, list));
   }
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+TEST(GoldenGLTest, MaterialModesAndTheLightMap) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  testing::ReferenceScene scene(testing::hills());
+  ASSERT_TRUE(scene.ok());
+  FrameSettings fs = goldenFrame(scene.field);
+  const DrawList list = scene.select(fs);
+  RenderTarget target(kW, kH);
+  for (std::size_t m = 0; m < kMaterialModeNames.size(); ++m) {
+    fs.materials = MaterialMode(m);
+    expectGolden("materials-" + std::string(kMaterialModeNames[m]),
+                 testing::renderRgb(*scene.renderer, target, fs, list));
+  }
+  fs.materials = MaterialMode::Texture;
+  fs.lighting = TerrainLightingModel::LightMap;
+  expectGolden("lighting-lightmap", testing::renderRgb(*scene.renderer, target, fs, list));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

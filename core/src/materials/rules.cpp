@@ -49,6 +49,16 @@ MaterialRules rulesForLatitude(double latitude_deg) {
   return r;
 }
 
+MaterialRules rulesForRelief(float min_height_m, float max_height_m) {
+  MaterialRules r;
+  const float range = std::max(max_height_m - min_height_m, 1.0f);
+  r.snowLine_m = min_height_m + 0.72f * range;
+  r.treeLine_m = min_height_m + 0.45f * range;
+  r.dryBand_m = 0.2f * range;
+  r.noiseAmplitude_m = std::min(r.noiseAmplitude_m, 0.06f * range);
+  return r;
+}
+
 float materialNoise(float x_m, float z_m, float scale_m, std::uint32_t seed) {
   float sum = 0.0f, amplitude = 0.5f, frequency = 1.0f / scale_m;
   for (int octave = 0; octave < 4; ++octave) {
@@ -85,7 +95,7 @@ std::array<float, kMaterialLayers> materialWeights(const SurfaceSample& s, const
                                 0.0f, 1.0f);
   // Dry grass towards and above the tree line and on the noise's dry patches.
   const float dry =
-      std::clamp(smoothstep(r.treeLine_m - 500.0f, r.treeLine_m, h) + 0.4f * s.noise2, 0.0f, 1.0f);
+      std::clamp(smoothstep(r.treeLine_m - r.dryBand_m, r.treeLine_m, h) + 0.4f * s.noise2, 0.0f, 1.0f);
 
   std::array<float, kMaterialLayers> w{};
   const float open = (1.0f - rock) * (1.0f - snow_cover);  // neither rock nor snow

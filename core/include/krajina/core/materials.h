@@ -45,6 +45,7 @@ std::optional<MaterialMode> parseMaterialMode(std::string_view name);
 struct MaterialRules {
   float snowLine_m = 2800.0f;     // snow lies above it on slopes under snowMaxSlope_deg
   float treeLine_m = 1900.0f;     // grass gives way to dry alpine grass and scree around it
+  float dryBand_m = 500.0f;       // over this height below the tree line, grass dries towards it
   float iceAboveSnow_m = 700.0f;  // glacier ice from this far above the snow line, on gentle slopes
   float seaLevel_m = 0.0f;        // sand on the flat shore up to beachHeight_m above it
   float beachHeight_m = 4.0f;
@@ -61,6 +62,10 @@ struct MaterialRules {
 // 70° (5200·cos²φ + 300 m, a fit to the climatic snow line: 2.8 km at 46°, the Alps; 1.6 km at 60°), the tree
 // line 900 m below it.
 MaterialRules rulesForLatitude(double latitude_deg);
+
+// The lines for a terrain without a site (the built-in generator's fictional landscape, whose heights are
+// its range): snow from 72 % of the relief, the tree line at 45 %, grass drying over the 20 % below it.
+MaterialRules rulesForRelief(float min_height_m, float max_height_m);
 
 // What the rules read at one sample.
 struct SurfaceSample {

@@ -91,8 +91,26 @@ struct Settings {
     static constexpr std::array<std::string_view, 3> kShadowsNames{"exact", "map", "off"};
     std::string shadows = "exact";
     bool ambient_occlusion = true;  // the sky light reaches valleys less (the sky-visibility bake)
+    // per-pixel (the default) or lightmap: the baked Phong light map as a texture (the thesis's method).
+    static constexpr std::array<std::string_view, 2> kModelNames{"per-pixel", "lightmap"};
+    std::string model = "per-pixel";
     bool operator==(const Lighting&) const = default;
   } lighting;
+
+  // The terrain's colouring (materials.h, material_layers.h).
+  struct Materials {
+    std::string mode = "splat";  // materials.h kMaterialModeNames: vertex, texture, detail, splat
+    // metres; unset: from the terrain's latitude when it is georeferenced, else from [sun] latitude_deg
+    std::optional<float> snow_line_m, tree_line_m;
+    std::uint64_t seed = 1;       // the procedural layers and the rules' noise
+    int layer_size = 512;         // texels per side of each procedural layer: a power of two, 16..4096
+    float splat_near_m = 400.0f;  // splat: the layers alone up to here (metres from the camera) ...
+    float splat_far_m = 1600.0f;  // ... blended into the colour map, which alone remains from here
+    // [materials.layers]: a user's texture per layer name (rock, scree, grass, dry_grass, soil, sand, snow,
+    // ice): a directory found by PBR naming or the albedo file; unnamed layers stay procedural.
+    std::array<std::string, 8> layers;
+    bool operator==(const Materials&) const = default;
+  } materials;
 
   struct Fog {
     double density = 0.00008;  // exponential fog coefficient per metre, >= 0

@@ -1,6 +1,7 @@
 // The frame, as a list of passes (gl/pass.h) over a linear HDR frame the renderer owns (gl/hdr_frame.h):
 //   sun shadow map   the GPU shadow map's depth pass, when --shadows map and the sun moved (TerrainLighting)
-//   terrain          the LOD method's drawer (gl/src/terrain_drawer.h) with terrain.frag: radiance + depth
+//   terrain          the LOD method's drawer (gl/src/terrain_drawer.h) with terrain.frag: radiance + depth,
+//                    coloured by TerrainMaterials and lit by TerrainLighting
 //   sky              the sky where no surface was drawn (Sky)
 //   sun              the sun's radiance added to the sky's (Sky)
 //   debug overlay    the LOD levels' hues over the terrain (FrameSettings::colorByLevel, the viewer's F3)
@@ -26,6 +27,7 @@
 #include "krajina/gl/objects.h"
 #include "krajina/gl/sky.h"
 #include "krajina/gl/terrain_lighting.h"
+#include "krajina/gl/terrain_materials.h"
 
 namespace krajina::gl {
 
@@ -49,6 +51,8 @@ struct FrameSettings {
   bool waitForShadows = true;
   // The sky light reaches valleys less (needs RendererOptions::ambientOcclusion).
   bool ambientOcclusion = true;
+  MaterialMode materials = MaterialMode::Splat;  // how the terrain is coloured (gl/terrain_materials.h)
+  TerrainLightingModel lighting = TerrainLightingModel::PerPixel;  // per pixel, or the baked light map
   bool colorByLevel = false;   // the debug overlay: the terrain tinted by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};  // linear radiance where nothing is drawn; resolved like everything else
@@ -72,6 +76,8 @@ struct RendererOptions {
   // beyond) once at creation; the ambient light is multiplied by it. 103–123 ms at 1025² on 2 cores (`krajina
   // bench bake`).
   bool ambientOcclusion = true;
+  // The materials' rules, layer set and splat distances (core/materials.h, gl/terrain_materials.h).
+  TerrainMaterialsOptions materials;
   // Optional: the resource cache and the terrain's key in it, for what is derived from the terrain (the sky
   // visibility bake); without them nothing is shared.
   ResourceCache* cache = nullptr;
@@ -109,12 +115,14 @@ class Renderer {
   std::size_t gpuBytes() const;
   Sky& sky() { return *sky_; }
   const TerrainLighting& lighting() const { return *lighting_; }
+  const TerrainMaterials& materials() const { return *materials_; }
 
  private:
   Renderer() = default;
   void run(const Pass& pass);
 
   std::unique_ptr<TerrainLighting> lighting_;
+  std::unique_ptr<TerrainMaterials> materials_;
   std::unique_ptr<Sky> sky_;
   std::unique_ptr<TerrainDrawer> drawer_;
   HdrFrame hdr_;

@@ -8,7 +8,10 @@
 // fourth for a transposed sun visibility on a non-square field, the shadow map when used (gl/shadow_map.h).
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <span>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -65,6 +68,12 @@ class TerrainLighting {
   void addHeightInputs(Pass& pass) const;
 
   const Heightfield& field() const { return *field_; }
+  // The baked sky visibility per sample, row-major like the field; empty without AO.
+  std::span<const float> skyVisibilitySamples() const;
+  // The newest exact sun visibility shown, per sample row-major like the field (untransposed here), empty
+  // before the first; and a number that changes with it (the light map rebakes from them).
+  std::span<const float> sunVisibilitySamples();
+  std::uint64_t sunVisibilityVersion() const { return sun_visibility_version_; }
   // 1 when this object baked the sky visibility, 0 without AO or when the cache had it; tests.
   int skyVisibilityBakes() const { return sky_visibility_bakes_; }
   std::size_t gpuBytes() const;
@@ -90,6 +99,12 @@ class TerrainLighting {
   bool shadows_transposed_ = false;
   glm::vec3 shadow_sun_{0.0f};  // the sun direction last requested
   bool shadows_requested_ = false, shadows_shown_ = false;
+  // The map last uploaded, copied (the relighter's span lasts only until its next poll), in the field's
+  // order.
+  std::vector<float> shown_sun_visibility_;
+  std::vector<float> shown_raw_;  // as it came, when transposed (reordered on demand)
+  bool shown_transposed_ = false;
+  std::uint64_t sun_visibility_version_ = 0, untransposed_version_ = 0;
   std::unique_ptr<SunShadowMap> shadow_map_;  // made on first use
 };
 

@@ -1,0 +1,106 @@
+// The terrain's materials on the GPU (core/materials.h, core/material_layers.h): what colours the surface in
+// each --materials mode, and the thesis's light map for --lighting lightmap. Owned by the renderer beside
+// TerrainLighting; like it, nothing here depends on the LOD method.
+//
+//   splat map    two RGBA8 textures, one texel per sample (the rules' eight weights)
+//   colour map   SRGB8_ALPHA8, one texel per sample, mipmapped: `texture`, `vertex` (read per vertex), the
+//                base of `detail` and the far field of `splat`
+//   layer set    two texture arrays, mipmapped and anisotropically filtered where the driver offers it:
+//                SRGB8_ALPHA8 albedo + height (alpha), RG8 tangent-space normals; made on first use of
+//                `splat`
+//   detail       R8, tiled, mipmapped; made on first use of `detail`
+//   light map    RGBA8, one texel per sample: R = max(N·L, 0)·sun visibility (eq. 12), G = max(N·up, 0)·sky
+//                visibility (eq. 11), from core's computeLightMap with I_L and I_a as unit channels, so the
+//                shader applies the frame's sun and sky colours (HDR) to the baked terms; rebaked on the CPU
+//                when the sun or its visibility map changes; made on first use of `lightmap`
+//
+// Texture fetches per terrain pixel beyond the lighting's (state in the README): vertex 0, texture 1,
+// detail 2, splat 2 (splat map) + 1 (macro) + 3 per layer × 2 layers (×2 on slopes steeper than
+// biplanarBelow) in the near field, 1 in the far field, both in the band between.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "krajina/core/heightfield.h"
+#include "krajina/core/material_layers.h"
+#include "krajina/core/materials.h"
+#include "krajina/core/normal_map.h"
+#include "krajina/core/result.h"
+#include "krajina/gl/objects.h"
+#include "krajina/gl/pass.h"
+
+namespace krajina::gl {
+
+// How the terrain is lit (the CLI's --lighting, uniform_blocks.h's KRAJINA_LIGHTING_*).
+enum class TerrainLightingModel { PerPixel, LightMap };
+inline constexpr std::array<std::string_view, 2> kLightingModelNames{"per-pixel", "lightmap"};
+
+struct TerrainMaterialsOptions {
+  // Unset: rulesForRelief of the field (a terrain without a site); the apps set the latitude's for a DEM.
+  std::optional<MaterialRules> rules;
+  int layerSize = 512;  // texels per side of each procedural layer
+  std::uint32_t seed = 1;
+  std::array<LayerFiles, kMaterialLayers> layerFiles;  // a user's layers; empty paths stay procedural
+  float splatNear_m = 400.0f;  // the layers alone up to here, then blended into the colour map ...
+  float splatFar_m = 1600.0f;  // ... which alone remains from here
+  float detailTile_m = 8.0f;   // detail: one repeat of the detail texture
+};
+
+struct TerrainMaterialsFrame {
+  MaterialMode mode = MaterialMode::Splat;
+  TerrainLightingModel lighting = TerrainLightingModel::PerPixel;
+  glm::vec3 sunDirection{0.0f, 1.0f, 0.0f};
+  // The lightmap's sun visibility, one value per sample row-major like the field (empty: unshadowed), and a
+  // number that changes whenever its contents do.
+  std::span<const float> sunVisibility;
+  std::uint64_t sunVisibilityVersion = 0;
+};
+
+class TerrainMaterials {
+ public:
+  // Computes the splat and colour maps (sky_visibility: per sample, or empty) and checks and loads a user's
+  // layer files. `field` must outlive this object.
+  static Result<std::unique_ptr<TerrainMaterials>> create(const Heightfield& field,
+                                                          std::span<const float> sky_visibility,
+                                                          const TerrainMaterialsOptions& options);
+  // Makes what the mode needs on first use (layer set, detail texture, light map) and fills the
+  // MaterialBlock. Returns the CPU milliseconds spent (a light-map rebake, a first use).
+  double update(const TerrainMaterialsFrame& frame);
+  // What the terrain's shaders read (every texture that exists, the Material block).
+  void addInputs(Pass& pass) const;
+
+  const SplatMap& splatMap() const { return splat_; }
+  const std::vector<std::uint32_t>& colourMap() const { return colour_; }
+  std::size_t gpuBytes() const;
+  // Light-map bakes so far (tests).
+  int lightMapBakes() const { return light_map_bakes_; }
+
+ private:
+  TerrainMaterials() = default;
+  void ensureLayers();
+  void bakeLightMap(const TerrainMaterialsFrame& frame, std::span<const float> sky_visibility);
+
+  const Heightfield* field_ = nullptr;
+  TerrainMaterialsOptions options_;
+  MaterialLayerSet layers_;  // its means make the colour map; its textures upload on first use of splat
+  SplatMap splat_;
+  std::vector<std::uint32_t> colour_;
+  std::vector<float> sky_visibility_;  // a copy for the light map (empty: 1)
+  std::vector<PackedNormal> normals_;  // made on first use of the light map
+  std::vector<std::uint32_t> light_;
+  Buffer ubo_;
+  Texture splat0_, splat1_, colour_texture_, layer_albedo_, layer_normal_, detail_, light_map_;
+  bool have_light_ = false;
+  glm::vec3 light_sun_{0.0f};
+  std::uint64_t light_version_ = 0;
+  int light_map_bakes_ = 0;
+  std::size_t gpu_bytes_ = 0;
+};
+
+}  // namespace krajina::gl

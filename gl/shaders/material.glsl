@@ -1,0 +1,130 @@
+// The terrain's surface colour and normal for each --materials mode (gl/terrain_materials.h).
+//
+// splat, per pixel within splatFar_m: the two layers of largest weight in the splat map (bilinear), each read
+// with an anti-tiling scheme (two copies at random offsets, switched by the macro variation; Quilez,
+// "Texture repetition", technique 3), projected from above and, on slopes steeper than biplanarBelow, also on
+// the dominant side plane (Quilez's biplanar mapping: the two best of the three projections), blended by
+// their heights (Mishkinis, "Advanced Terrain Texture Splatting", 2013), the layer normals added to the
+// terrain's (UDN blend); a macro variation darkens and lightens by tens of metres; between splatNear_m and
+// splatFar_m it blends into the colour map, which alone is the far field.
+#include "frame.glsl"
+
+layout(binding = KRAJINA_TEX_SPLAT0) uniform sampler2D u_splat0;  // layers 0–3
+layout(binding = KRAJINA_TEX_SPLAT1) uniform sampler2D u_splat1;  // layers 4–7
+layout(binding = KRAJINA_TEX_COLOUR_MAP) uniform sampler2D u_colour_map;
+layout(binding = KRAJINA_TEX_LAYER_ALBEDO) uniform sampler2DArray u_layer_albedo;  // rgb albedo, a height
+layout(binding = KRAJINA_TEX_LAYER_NORMAL) uniform sampler2DArray u_layer_normal;  // rg tangent x, y
+layout(binding = KRAJINA_TEX_DETAIL) uniform sampler2D u_detail;
+
+in vec3 v_vertex_colour;
+
+struct Surface {
+  vec3 albedo;  // linear
+  vec3 normal;  // world, unit
+};
+
+float layerTileInv(int l) { return material.layerTileInv[l >> 2][l & 3]; }
+
+vec2 randomOffset(float cell, int layer) {
+  uint h = uint(int(cell) * 1103 + layer * 7919) * 0x9E3779B9u;
+  h ^= h >> 15;
+  h *= 0x85EBCA6Bu;
+  h ^= h >> 13;
+  return vec2(float(h & 0xFFFFu), float(h >> 16)) * (1.0 / 65536.0);
+}
+
+// One layer on one plane (uv in metres): albedo + height, and the tangent-space normal's xy.
+void sampleLayer(int l, vec2 plane_m, float variation, out vec4 albedo_height, out vec2 tangent) {
+  vec2 uv = plane_m * layerTileInv(l);
+  vec2 dx = dFdx(uv), dy = dFdy(uv);  // the offsets are piecewise constant: one footprint for both copies
+  float k = variation * 8.0;
+  float cell = floor(k), f = fract(k);
+  vec2 oa = randomOffset(cell, l), ob = randomOffset(cell + 1.0, l);
+  vec4 a = textureGrad(u_layer_albedo, vec3(uv + oa, l), dx, dy);
+  vec4 b = textureGrad(u_layer_albedo, vec3(uv + ob, l), dx, dy);
+  float t = smoothstep(0.2, 0.8, f - 0.1 * (a.a - b.a));
+  albedo_height = mix(a, b, t);
+  tangent = textureGrad(u_layer_normal, vec3(uv + (t < 0.5 ? oa : ob), l), dx, dy).rg * 2.0 - 1.0;
+}
+
+// One layer, top-projected or biplanar; returns albedo + height and adds its normal's tilt to `tilt`.
+vec4 layerSample(int l, vec3 world, vec3 n, float variation, out vec3 tilt) {
+  vec4 top;
+  vec2 t;
+  sampleLayer(l, world.xz, variation, top, t);
+  tilt = vec3(t.x, 0.0, t.y);
+  if (n.y >= material.biplanarBelow) return top;
+  // The side plane facing the normal's larger horizontal component.
+  bool x_side = abs(n.x) > abs(n.z);
+  vec4 side;
+  vec2 ts;
+  sampleLayer(l, x_side ? world.zy : world.xy, variation, side, ts);
+  vec3 side_tilt = x_side ? vec3(0.0, ts.y, ts.x) : vec3(ts.x, ts.y, 0.0);
+  vec2 w = pow(vec2(abs(n.y), x_side ? abs(n.x) : abs(n.z)), vec2(4.0));
+  w /= w.x + w.y;
+  tilt = tilt * w.x + side_tilt * w.y;
+  return top * w.x + side * w.y;
+}
+
+Surface splatSurface(vec3 world, vec3 n, vec2 map_uv, float variation) {
+  vec4 w0 = texture(u_splat0, map_uv), w1 = texture(u_splat1, map_uv);
+  float w[8] = float[8](w0.r, w0.g, w0.b, w0.a, w1.r, w1.g, w1.b, w1.a);
+  int a = 0, b = 1;
+  if (w[1] > w[0]) a = 1, b = 0;
+  for (int l = 2; l < 8; ++l) {
+    if (w[l] > w[a]) {
+      b = a;
+      a = l;
+    } else if (w[l] > w[b]) {
+      b = l;
+    }
+  }
+  float wa = w[a], wb = w[b];
+  float sum = max(wa + wb, 1e-4);
+  wa /= sum;
+  wb /= sum;
+  vec3 tilt_a, tilt_b = vec3(0.0);
+  vec4 ca = layerSample(a, world, n, variation, tilt_a);
+  vec4 cb = ca;
+  if (wb > 0.02) cb = layerSample(b, world, n, variation, tilt_b);
+  // Height blending: the higher texel of the two layers shows through their blend.
+  float ha = ca.a + wa, hb = cb.a + wb;
+  float ma = max(ha, hb) - material.heightBlendDepth;
+  float ba = max(ha - ma, 0.0), bb = max(hb - ma, 0.0);
+  float s = max(ba + bb, 1e-4);
+  Surface out_s;
+  out_s.albedo = (ca.rgb * ba + cb.rgb * bb) / s;
+  out_s.normal = normalize(n + (tilt_a * ba + tilt_b * bb) / s);
+  return out_s;
+}
+
+Surface terrainSurface(vec3 world, vec3 n, vec2 map_uv) {
+  Surface s;
+  s.normal = n;
+  if (material.mode == KRAJINA_MATERIALS_VERTEX) {
+    s.albedo = v_vertex_colour;
+    return s;
+  }
+  if (material.mode == KRAJINA_MATERIALS_DETAIL) {
+    s.albedo = texture(u_colour_map, map_uv).rgb * (2.0 * texture(u_detail, world.xz * material.detailTileInv).r);
+    return s;
+  }
+  if (material.mode == KRAJINA_MATERIALS_TEXTURE) {
+    s.albedo = texture(u_colour_map, map_uv).rgb;
+    return s;
+  }
+  // Splat.
+  float dist = length(world - frame.cameraPos.xyz);
+  float far_t = smoothstep(material.splatNear_m, material.splatFar_m, dist);
+  vec3 far_colour = far_t > 0.0 ? texture(u_colour_map, map_uv).rgb : vec3(0.0);
+  if (far_t >= 1.0) {
+    s.albedo = far_colour;
+    return s;
+  }
+  float variation = texture(u_detail, world.xz * material.macroTileInv).r;
+  Surface near_s = splatSurface(world, n, map_uv, variation);
+  near_s.albedo *= 0.8 + 0.4 * variation;  // the macro variation: mean 1 over the detail texture's mean 0.5
+  s.albedo = mix(near_s.albedo, far_colour, far_t);
+  s.normal = normalize(mix(near_s.normal, n, far_t));
+  return s;
+}

@@ -1,0 +1,222 @@
+#include "krajina/gl/terrain_materials.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "krajina/core/light_map.h"
+#include "uniform_blocks.h"
+
+namespace krajina::gl {
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int mipLevels(int w, int h) {
+  int levels = 1;
+  while ((std::max(w, h) >> levels) > 0) ++levels;
+  return levels;
+}
+
+// Whether to filter anisotropically: where the driver has it (GL 4.6 core or EXT_texture_filter_anisotropic),
+// but not on a software rasteriser: llvmpipe (Mesa 22.3) compiles a fragment-shader variant with
+// anisotropic sampling of the splat layers for minutes (a 160×90 splat frame took over 300 s with it, 10 s
+// without), and its cost per fetch is a multiple of trilinear's.
+bool useAnisotropy() {
+  static const bool use = [] {
+    if (!(epoxy_gl_version() >= 46 || epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic")))
+      return false;
+    const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string name = renderer ? renderer : "";
+    for (const char* software : {"llvmpipe", "softpipe", "swrast", "SwiftShader"})
+      if (name.find(software) != std::string::npos) return false;
+    return true;
+  }();
+  return use;
+}
+
+// Repeating, trilinear, anisotropic where useAnisotropy().
+void setTiledFiltering(GLuint texture) {
+  glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(texture, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTextureParameteri(texture, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  if (useAnisotropy()) {
+    GLfloat max_aniso = 1.0f;
+    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT, &max_aniso);
+    glTextureParameterf(texture, GL_TEXTURE_MAX_ANISOTROPY_EXT, std::min(8.0f, max_aniso));
+  }
+}
+
+Texture perSampleTexture(GLenum format, int w, int h, const void* texels, bool mipmapped) {
+  Texture t = createTexture2D(GL_TEXTURE_2D, format, w, h, mipmapped ? mipLevels(w, h) : 1);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(t.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, texels);
+  if (mipmapped) glGenerateTextureMipmap(t.id());
+  return t;
+}
+
+// The procedural layer set is deterministic by (size, seed): renderers of one process share it while any
+// holds it (a viewer's LOD switch, the test suite's many renderers).
+std::shared_ptr<const MaterialLayerSet> sharedLayerSet(int size, std::uint32_t seed, std::string& error) {
+  static std::mutex mutex;
+  static std::map<std::pair<int, std::uint32_t>, std::weak_ptr<const MaterialLayerSet>> sets;
+  const std::lock_guard lock(mutex);
+  auto& slot = sets[{size, seed}];
+  if (auto held = slot.lock()) return held;
+  auto made = synthesizeLayerSet(size, seed);
+  if (!made) {
+    error = made.error().message;
+    return nullptr;
+  }
+  auto set = std::make_shared<const MaterialLayerSet>(std::move(*made));
+  slot = set;
+  return set;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightfield& field,
+                                                                   std::span<const float> sky_visibility,
+                                                                   const TerrainMaterialsOptions& options) {
+  std::unique_ptr<TerrainMaterials> m(new TerrainMaterials());
+  m->field_ = &field;
+  m->options_ = options;
+  std::string error;
+  const auto procedural = sharedLayerSet(options.layerSize, options.seed, error);
+  if (!procedural) return Error{error};
+  m->layers_ = *procedural;
+  if (Status loaded = loadLayerFiles(m->layers_, options.layerFiles); !loaded) return loaded.error();
+  if (sky_visibility.size() == field.sampleCount())
+    m->sky_visibility_.assign(sky_visibility.begin(), sky_visibility.end());
+  m->splat_ = computeSplatMap(field, m->sky_visibility_,
+                              options.rules.value_or(rulesForRelief(field.minHeight(), field.maxHeight())));
+  m->colour_ = computeColourMap(m->splat_, m->layers_.meanAlbedo);
+
+  const int w = field.width(), h = field.height();
+  m->splat0_ = perSampleTexture(GL_RGBA8, w, h, m->splat_.layers0123.data(), false);
+  m->splat1_ = perSampleTexture(GL_RGBA8, w, h, m->splat_.layers4567.data(), false);
+  m->colour_texture_ = perSampleTexture(GL_SRGB8_ALPHA8, w, h, m->colour_.data(), true);
+  m->gpu_bytes_ = field.sampleCount() * (8 + 4 * 4 / 3);
+  m->ubo_ = createBuffer(sizeof(MaterialBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  return m;
+}
+
+void TerrainMaterials::ensureLayers() {
+  if (layer_albedo_) return;
+  const int n = layers_.size;
+  const int levels = mipLevels(n, n);
+  Texture albedo = createTexture(GL_TEXTURE_2D_ARRAY), normal = createTexture(GL_TEXTURE_2D_ARRAY);
+  glTextureStorage3D(albedo.id(), levels, GL_SRGB8_ALPHA8, n, n, kMaterialLayers);
+  glTextureStorage3D(normal.id(), levels, GL_RG8, n, n, kMaterialLayers);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const MaterialLayerImages& img = layers_.layers[std::size_t(l)];
+    glTextureSubImage3D(albedo.id(), 0, 0, 0, l, n, n, 1, GL_RGBA, GL_UNSIGNED_BYTE, img.albedoHeight.data());
+    glTextureSubImage3D(normal.id(), 0, 0, 0, l, n, n, 1, GL_RG, GL_UNSIGNED_BYTE, img.normal.data());
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glGenerateTextureMipmap(albedo.id());
+  glGenerateTextureMipmap(normal.id());
+  setTiledFiltering(albedo.id());
+  setTiledFiltering(normal.id());
+  layer_albedo_ = std::move(albedo);
+  layer_normal_ = std::move(normal);
+  gpu_bytes_ += std::size_t(n) * std::size_t(n) * kMaterialLayers * 6 * 4 / 3;
+}
+
+void TerrainMaterials::bakeLightMap(const TerrainMaterialsFrame& f, std::span<const float> sky_visibility) {
+  if (normals_.empty()) {
+    normals_.resize(field_->sampleCount());
+    computeNormalMap(*field_, {}, normals_);
+    light_.resize(field_->sampleCount());
+  }
+  // I_L and I_a as unit channels: R holds the sun's term, G the sky's; the shader colours them.
+  LightMapParams p;
+  p.sunDirection = f.sunDirection;
+  p.sunColor = {1.0f, 0.0f, 0.0f};
+  p.ambientColor = {0.0f, 1.0f, 0.0f};
+  const std::span<const float> sun =
+      f.sunVisibility.size() == field_->sampleCount() ? f.sunVisibility : std::span<const float>{};
+  computeLightMap(normals_, sun, sky_visibility, p, light_);
+  const int w = field_->width(), h = field_->height();
+  if (!light_map_) {
+    light_map_ = createTexture2D(GL_TEXTURE_2D, GL_RGBA8, w, h);
+    gpu_bytes_ += field_->sampleCount() * 4;
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(light_map_.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, light_.data());
+  ++light_map_bakes_;
+}
+
+double TerrainMaterials::update(const TerrainMaterialsFrame& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  bool worked = false;
+  if (f.mode == MaterialMode::Splat && !layer_albedo_) {
+    ensureLayers();
+    worked = true;
+  }
+  if (f.mode == MaterialMode::Detail && !detail_) {
+    const int n = 256;
+    const auto texels = synthesizeDetailTexture(n, options_.seed);
+    detail_ = createTexture2D(GL_TEXTURE_2D, GL_R8, n, n, mipLevels(n, n));
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTextureSubImage2D(detail_.id(), 0, 0, 0, n, n, GL_RED, GL_UNSIGNED_BYTE, texels.data());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glGenerateTextureMipmap(detail_.id());
+    setTiledFiltering(detail_.id());
+    gpu_bytes_ += std::size_t(n) * std::size_t(n) * 4 / 3;
+    worked = true;
+  }
+  if (f.mode == MaterialMode::Splat && !detail_) {  // splat's macro variation reads the detail texture too
+    TerrainMaterialsFrame detail = f;
+    detail.mode = MaterialMode::Detail;
+    detail.lighting = TerrainLightingModel::PerPixel;
+    update(detail);
+  }
+  if (f.lighting == TerrainLightingModel::LightMap &&
+      (!have_light_ || f.sunDirection != light_sun_ || f.sunVisibilityVersion != light_version_)) {
+    bakeLightMap(f, sky_visibility_);
+    have_light_ = true;
+    light_sun_ = f.sunDirection;
+    light_version_ = f.sunVisibilityVersion;
+    worked = true;
+  }
+
+  MaterialBlock u{};
+  for (int l = 0; l < kMaterialLayers; ++l)
+    u.layerTileInv[l / 4][l % 4] = 1.0f / layers_.tile_m[std::size_t(l)];
+  u.mode = int(f.mode);
+  u.lighting = int(f.lighting);
+  u.splatNear_m = options_.splatNear_m;
+  u.splatFar_m = std::max(options_.splatFar_m, options_.splatNear_m + 1.0f);
+  u.detailTileInv = 1.0f / options_.detailTile_m;
+  u.macroTileInv = 1.0f / 97.0f;
+  u.heightBlendDepth = 0.2f;
+  u.biplanarBelow = 0.8f;  // about 37° of slope
+  glNamedBufferSubData(ubo_.id(), 0, sizeof(u), &u);
+  return worked ? msSince(t0) : 0.0;
+}
+
+void TerrainMaterials::addInputs(Pass& pass) const {
+  pass.uniforms(KRAJINA_UBO_MATERIAL, ubo_.id())
+      .read(KRAJINA_TEX_SPLAT0, splat0_.id())
+      .read(KRAJINA_TEX_SPLAT1, splat1_.id())
+      .read(KRAJINA_TEX_COLOUR_MAP, colour_texture_.id());
+  if (layer_albedo_)
+    pass.read(KRAJINA_TEX_LAYER_ALBEDO, layer_albedo_.id())
+        .read(KRAJINA_TEX_LAYER_NORMAL, layer_normal_.id());
+  if (detail_) pass.read(KRAJINA_TEX_DETAIL, detail_.id());
+  if (light_map_) pass.read(KRAJINA_TEX_LIGHT_MAP, light_map_.id());
+}
+
+std::size_t TerrainMaterials::gpuBytes() const {
+  return gpu_bytes_ + sizeof(MaterialBlock);
+}
+
+}  // namespace krajina::gl
