@@ -129,6 +129,7 @@ struct LodBenchOptions {
   int error_stride = 4;  // ... at every k-th heightmap sample
   std::string size = "1024x768";
   std::string csv;
+  int cdlod_grid = LodConfig{}.cdlodGridQuads;
 };
 
 // `krajina bench lod`: per method and τ, along the flight path (CPU only, no GL): LOD update time, what is
@@ -160,6 +161,7 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
       // Every method is held to τ: the rings (whose extents are fixed at build time) are built for this τ and
       // viewport rather than for their default triangle budget.
       LodConfig config;
+      config.cdlodGridQuads = o.cdlod_grid;
       config.ringErrorPx = tau;
       config.ringProjectionScale_px =
           projectionScalePx(View::fromCamera(flightCamera(*field, 0, o.frames), w, h));
@@ -383,6 +385,8 @@ void registerBench(CLI::App& root, AppContext& app) {
   lod_cmd->add_option("--error-every", lod->error_every, "Measure the error every N frames")->default_val(20);
   lod_cmd->add_option("--error-stride", lod->error_stride, "... at every K-th sample")->default_val(4);
   lod_cmd->add_option("--csv", lod->csv, "Write one row per method and error to this CSV file");
+  lod_cmd->add_option("--cdlod-grid", lod->cdlod_grid, "CDLOD node grid in quads per side")
+      ->default_val(LodConfig{}.cdlodGridQuads);
   lod_cmd->callback([&app, lod] { runLodBench(app, *lod); });
 
   auto rings = std::make_shared<RingsBenchOptions>();

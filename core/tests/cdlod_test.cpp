@@ -149,10 +149,12 @@ TEST(CdlodTest, QuadtreeMemoryIsFourBytesPerNode) {
   const std::size_t big = CdlodQuadtree::bytesFor(16385, 16385, 32);
   EXPECT_EQ(big, std::size_t(4 * 349525));
   EXPECT_LT(double(big) / (16385.0 * 16385.0), 0.006);
-  // The method's stated bytes include the tree and the shared grid.
+  // The method's stated bytes include the tree, the per-node ranges (20 B per node and 4 B per level) and the
+  // shared grid.
   Built b(f, config(32));
+  EXPECT_EQ(b.method.nodeRanges().bytes(), 20 * tree.nodeCount() + 4 * std::size_t(tree.levelCount()));
   EXPECT_EQ(b.method.stats().meshBytes,
-            b.method.staticMesh()->bytes() + tree.bytes() + 5 * sizeof(CdlodLevel));
+            b.method.staticMesh()->bytes() + tree.bytes() + b.method.nodeRanges().bytes());
 }
 
 // ---- Level errors and ranges ----
@@ -178,46 +180,113 @@ TEST(CdlodTest, LevelErrorsOfASpike) {
   EXPECT_FLOAT_EQ(e2[2], 3.0f);
 }
 
-TEST(CdlodTest, RangesDoublePerLevelAndMeetTheErrorAndCrackBounds) {
+// The level-l grid's surface at sample (i, j), from its definition (a vertex every 2^l samples and on the
+// last one; cells split NE to SW): independent of the row-by-row evaluation the method uses.
+float gridSurface(const Heightfield& f, int l, int i, int j) {
+  const int step = 1 << l;
+  const int i0 = std::min(i / step * step, (f.width() - 2) / step * step);
+  const int j0 = std::min(j / step * step, (f.height() - 2) / step * step);
+  const int i1 = std::min(i0 + step, f.width() - 1), j1 = std::min(j0 + step, f.height() - 1);
+  const float u = float(i - i0) / float(i1 - i0), v = float(j - j0) / float(j1 - j0);
+  const float h00 = f.at(i0, j0), h10 = f.at(i1, j0), h01 = f.at(i0, j1), h11 = f.at(i1, j1);
+  if (u + v <= 1.0f) return h00 + u * (h10 - h00) + v * (h01 - h00);
+  return h11 + (1.0f - u) * (h01 - h11) + (1.0f - v) * (h10 - h11);
+}
+
+TEST(CdlodTest, NodeErrorsAreConservativeNestedAndTightAgainstBruteForce) {
+  for (const auto& [w, h, grid] : {std::tuple{97, 81, 8}, std::tuple{129, 129, 16}, std::tuple{70, 45, 4}}) {
+    const Heightfield f = roughField(w, h, unsigned(w));
+    Built b(f, config(grid));
+    const CdlodQuadtree& tree = b.method.quadtree();
+    const CdlodNodeRanges& r = b.method.nodeRanges();
+    const std::vector<std::vector<float>> raw = cdlodNodeErrors(f, tree);
+    for (int l = 0; l < tree.levelCount(); ++l)
+      for (int z = 0; z < tree.nodesZ(l); ++z)
+        for (int x = 0; x < tree.nodesX(l); ++x) {
+          const int q = tree.nodeQuads(l);
+          float brute = 0.0f;
+          for (int j = z * q; j <= std::min((z + 1) * q, h - 1); ++j)
+            for (int i = x * q; i <= std::min((x + 1) * q, w - 1); ++i)
+              brute = std::max(brute, std::abs(f.at(i, j) - gridSurface(f, l + 1, i, j)));
+          const float e = raw[std::size_t(l)][std::size_t(z * tree.nodesX(l) + x)];
+          ASSERT_GE(e, brute - 1e-4f) << w << " level " << l << " node " << x << "," << z;  // conservative
+          ASSERT_LE(e, brute + 1e-4f) << w << " level " << l << " node " << x << "," << z;  // and exact
+          ASSERT_GE(r.error(l, x, z), e);
+          if (l > 0) {  // nested
+            for (int cz = 2 * z; cz <= std::min(2 * z + 1, tree.nodesZ(l - 1) - 1); ++cz)
+              for (int cx = 2 * x; cx <= std::min(2 * x + 1, tree.nodesX(l - 1) - 1); ++cx)
+                ASSERT_GE(r.error(l, x, z), r.error(l - 1, cx, cz));
+          }
+        }
+    // The per-level δ are the nodes' maxima: the running maximum of the whole-terrain pass.
+    const std::vector<float> whole = cdlodLevelErrors(f, tree.levelCount());
+    float running = 0.0f;
+    for (int l = 1; l < tree.levelCount(); ++l) {
+      running = std::max(running, whole[std::size_t(l)]);
+      EXPECT_NEAR(b.method.levelErrors()[std::size_t(l)], running, 1e-4f) << "level " << l;
+    }
+  }
+}
+
+// The bounds of cdlod.h's "Per-node error bounds and ranges", node by node, for several τ.
+TEST(CdlodTest, NodeRangesMeetTheErrorNestingFoldAndSmoothnessBounds) {
   const Heightfield& f = landscape();
   Built b(f, config());
-  const CdlodLod& m = b.method;
-  Camera cam;
-  const View view = View::fromCamera(cam, 1280, 720);
-  const float k = cdlodPixelsPerMetre(view);
+  const CdlodQuadtree& tree = b.method.quadtree();
+  const CdlodNodeRanges& r = b.method.nodeRanges();
+  const int n = tree.leafQuads();
+  ASSERT_GE(tree.levelCount(), 4);
+  const View view = View::fromCamera(Camera{}, 1280, 720);
   // On the view axis the contract's δ·H/(2·d·tan(fov/2)); the corners of a 16:9 view at 60° add ~1.78.
-  EXPECT_NEAR(k / (360.0f / std::tan(0.5f * view.fovY_rad)), 1.784f, 0.01f);
-  const int levels = m.quadtree().levelCount();
-  ASSERT_GE(levels, 4);
-  const float f_morph = 0.3f;
-  for (float tau : {1.0f, 2.0f, 4.0f}) {
-    const CdlodRanges r = m.ranges(view, tau);
-    bool some_bound_is_tight = false;
-    for (int l = 0; l + 1 < levels; ++l) {
-      const auto L = std::size_t(l);
-      if (l > 0) {
-        EXPECT_FLOAT_EQ(r.range_m[L], 2.0f * r.range_m[L - 1]);
-      }
-      const float previous = l == 0 ? 0.0f : r.range_m[L - 1];
-      EXPECT_FLOAT_EQ(r.morphStart_m[L], r.range_m[L] - f_morph * (r.range_m[L] - previous));
-      EXPECT_FLOAT_EQ(r.morphEnd_m[L], 0.99f * r.range_m[L]);
-      // Error: the next level's δ, seen from where the morph towards it is complete, is within τ.
-      const float error_px = m.levelErrors()[L + 1] * k / r.morphEnd_m[L];
-      EXPECT_LE(error_px, tau * 1.0001f) << "level " << l;
-      // Cracks: a level-L node within R_L reaches no farther than morphStart_{L+1}.
-      const double side = double(m.quadtree().nodeQuads(l)) * f.spacing();
-      const double diagonal = std::sqrt(2 * side * side + std::pow(m.quadtree().maxHeightRange(l), 2.0));
-      EXPECT_LE(r.range_m[L] + diagonal, r.morphStart_m[L + 1]) << "level " << l;
-      // Folds: neighbouring targets (2 quads apart, g_{L+1} apart in height) differ in k by less than 0.5.
-      const double target_step =
-          std::hypot(2.0 * std::ldexp(double(f.spacing()), l), m.levels()[L + 1].rise_m);
-      EXPECT_LT(target_step / (r.morphEnd_m[L] - r.morphStart_m[L]), 0.5) << "level " << l;
-      some_bound_is_tight |= error_px > tau * 0.999f || r.range_m[L] < 1.02 * diagonal / (1 - f_morph);
+  EXPECT_NEAR(cdlodPixelsPerMetre(view) / (360.0f / std::tan(0.5f * view.fovY_rad)), 1.784f, 0.01f);
+  int error_tight = 0, nodes = 0;
+  for (float tau : {0.05f, 1.0f, 2.0f, 4.0f}) {
+    const float lambda = CdlodLod::lambda(view, tau);
+    EXPECT_FLOAT_EQ(lambda, cdlodPixelsPerMetre(view) / tau);
+    for (int l = 0; l + 1 < tree.levelCount(); ++l) {
+      const float sigma = r.morphStartFraction(l), band = 0.99f - sigma;
+      EXPECT_FLOAT_EQ(sigma, l == 0 ? 0.7f : 0.85f);
+      const float kappa = 1.0f + 0.25f * band * float(n);
+      const int nx = tree.nodesX(l), nz = tree.nodesZ(l);
+      for (int z = 0; z < nz; ++z)
+        for (int x = 0; x < nx; ++x) {
+          ++nodes;
+          const float range = r.range(l, x, z, lambda), keep = r.keepRange(l, x, z, lambda);
+          // Error: where the node is fully morphed (beyond 0.99·R) its next level is within τ.
+          const float error_px = r.error(l, x, z) * cdlodPixelsPerMetre(view) / (0.99f * range);
+          ASSERT_LE(error_px, tau * 1.0001f);
+          error_tight += error_px > 0.9f * tau;
+          // Folds: the band is at least 2.1 target steps (2 quads apart, at most D_L / (N/2) in height).
+          ASSERT_GE(band * range, 2.1f * 2.0f * std::ldexp(f.spacing(), l) * 0.999f);
+          // Smooth: no neighbour's R is more than κ times this one's; R̂ covers them all.
+          for (int mz = std::max(z - 1, 0); mz <= std::min(z + 1, nz - 1); ++mz)
+            for (int mx = std::max(x - 1, 0); mx <= std::min(x + 1, nx - 1); ++mx) {
+              ASSERT_LE(r.range(l, mx, mz, lambda), kappa * range * 1.0001f);
+              ASSERT_GE(keep * 1.0001f, r.range(l, mx, mz, lambda));
+            }
+          // Nesting: σ·R of the parent level's nodes around covers this one's R̂ plus its box's diagonal.
+          const double side = double(tree.nodeQuads(l)) * f.spacing();
+          const double dh = double(tree.maxHeight(l, x, z)) - tree.minHeight(l, x, z);
+          const auto diagonal = float(std::sqrt(2.0 * side * side + dh * dh));
+          ASSERT_LE(diagonal, r.nodeDiagonal(l) * 1.0001f);
+          const int px = x / 2, pz = z / 2;
+          for (int mz = std::max(pz - 1, 0); mz <= std::min(pz + 1, tree.nodesZ(l + 1) - 1); ++mz)
+            for (int mx = std::max(px - 1, 0); mx <= std::min(px + 1, tree.nodesX(l + 1) - 1); ++mx)
+              ASSERT_GE(r.morphStartFraction(l + 1) * r.range(l + 1, mx, mz, lambda) * 1.0001f,
+                        keep + diagonal)
+                  << "level " << l << " node " << x << "," << z;
+        }
     }
-    EXPECT_TRUE(some_bound_is_tight) << "R_0 is larger than either bound needs";
-    EXPECT_TRUE(std::isinf(r.range_m.back()));
   }
-  EXPECT_GE(m.ranges(view, 1.0f).range_m[0], m.ranges(view, 4.0f).range_m[0]);
+  // At a small τ the error bound sets the ranges (at 1..4 px on this gentle map the crack bound does).
+  EXPECT_GT(error_tight, 0) << "no node's range is set by its error: R is larger than it needs to be";
+  // Smooth terrain needs shorter ranges than rough terrain (the point of per-node bounds).
+  float lo = INFINITY, hi = 0.0f;
+  for (int z = 0; z < tree.nodesZ(0); ++z)
+    for (int x = 0; x < tree.nodesX(0); ++x)
+      lo = std::min(lo, r.range(0, x, z, 100.0f)), hi = std::max(hi, r.range(0, x, z, 100.0f));
+  EXPECT_GT(hi, 1.5f * lo);
+  EXPECT_GT(nodes, 100);
 }
 
 TEST(CdlodTest, MorphFactorAtTheBoundariesOfItsBand) {
@@ -231,19 +300,25 @@ TEST(CdlodTest, MorphFactorAtTheBoundariesOfItsBand) {
   EXPECT_EQ(cdlodMorphK(988.6f, 700.0f, 990.0f), 1.0f);  // k >= 0.995 snaps to 1
   EXPECT_LT(cdlodMorphK(987.0f, 700.0f, 990.0f), 0.995f);
 
-  // A vertex whose target (the even vertex it slides onto) is exactly morphStart / morphEnd from the camera.
+  // A vertex whose target (the even vertex it slides onto) is exactly at the band's start / end from the
+  // camera: band [σ·R, 0.99·R] = [4, 6] m for R = 6/0.99, σ = 4/R.
   Heightfield flat(65, 65, 1.0f);
   GridInstance node;
   node.size_m = 16.0f;
   const glm::vec3 camera(0.0f, 0.0f, 0.0f);
+  auto band = [&node](float start, float end) {
+    const float range = end / 0.99f;
+    node.morphRange_m = glm::vec4(range);
+    node.morphStartFraction = start / range;
+  };
   float k = -1.0f;
-  node.morphStart_m = 4.0f, node.morphEnd_m = 6.0f;  // vertex (5, 0) of a 16-quad node; its target (4, 0)
+  band(4.0f, 6.0f);  // vertex (5, 0) of a 16-quad node; its target (4, 0)
   EXPECT_EQ(cdlodGridVertex(flat, node, 16, 5, 0, camera, &k), glm::vec3(5.0f, 0.0f, 0.0f));
   EXPECT_EQ(k, 0.0f);
-  node.morphStart_m = 3.0f, node.morphEnd_m = 5.0f;
-  EXPECT_EQ(cdlodGridVertex(flat, node, 16, 5, 0, camera, &k), glm::vec3(4.5f, 0.0f, 0.0f));
-  EXPECT_EQ(k, 0.5f);
-  node.morphStart_m = 2.0f, node.morphEnd_m = 4.0f;
+  band(3.0f, 5.0f);
+  EXPECT_EQ(cdlodGridVertex(flat, node, 16, 5, 0, camera, &k).y, 0.0f);
+  EXPECT_NEAR(k, 0.5f, 1e-5f);
+  band(2.0f, 4.0f);
   EXPECT_EQ(cdlodGridVertex(flat, node, 16, 5, 0, camera, &k), glm::vec3(4.0f, 0.0f, 0.0f));  // slid onto it
   EXPECT_EQ(k, 1.0f);
   // Even vertices never move; an odd one shares k with the other vertices sliding onto the same target.
@@ -253,11 +328,31 @@ TEST(CdlodTest, MorphFactorAtTheBoundariesOfItsBand) {
   cdlodGridVertex(flat, node, 16, 7, 2, camera, &k_odd_even);
   EXPECT_EQ(k_odd_odd, k_odd_even);
 
+  // The band is the target's: bilinear between the corners' R (NW, NE, SW, SE) at the target's grid place.
+  node.morphRange_m = glm::vec4(10.0f, 20.0f, 30.0f, 40.0f);
+  node.morphStartFraction = 0.3f;
+  const float d = std::hypot(4.0f, 8.0f);  // vertex (5, 9): target (4, 8), u = 0.25, v = 0.5 → R = 22.5
+  cdlodGridVertex(flat, node, 16, 5, 9, camera, &k);
+  EXPECT_GT(k, 0.1f);
+  EXPECT_NEAR(k, (d - 0.3f * 22.5f) / ((0.99f - 0.3f) * 22.5f), 1e-5f);
+  // Two nodes that share an edge and its two corners give its vertices the same k, whatever their others.
+  GridInstance east = node;
+  east.origin_m = {16.0f, 0.0f};
+  east.morphRange_m = glm::vec4(20.0f, 7.0f, 40.0f, 3.0f);  // its NW, SW = node's NE, SE
+  for (int j = 0; j <= 16; ++j) {
+    float k_west = -1.0f, k_east = -2.0f;
+    const glm::vec3 a = cdlodGridVertex(flat, node, 16, 16, j, camera, &k_west);
+    const glm::vec3 c = cdlodGridVertex(flat, east, 16, 0, j, camera, &k_east);
+    EXPECT_EQ(a, c) << "j " << j;
+    EXPECT_EQ(k_west, k_east) << "j " << j;
+  }
+  band(2.0f, 4.0f);
+
   // On or beyond the terrain's edge (x = 64 here) a vertex stays on the edge and does not morph along it.
   GridInstance border = node;
   border.origin_m = {48.0f, 0.0f};
-  border.size_m = 32.0f;                                   // 2 m quads: grid line 9 is at x = 66, beyond
-  border.morphStart_m = -2.0f, border.morphEnd_m = -1.0f;  // k = 1
+  border.size_m = 32.0f;                   // 2 m quads: grid line 9 is at x = 66, beyond
+  border.morphRange_m = glm::vec4(1e-3f);  // k = 1
   EXPECT_EQ(cdlodGridVertex(flat, border, 16, 9, 3, camera), glm::vec3(64.0f, 0.0f, 4.0f));
   EXPECT_EQ(cdlodGridVertex(flat, border, 16, 8, 3, camera), glm::vec3(64.0f, 0.0f, 4.0f));
   EXPECT_EQ(cdlodGridVertex(flat, border, 16, 7, 3, camera), glm::vec3(60.0f, 0.0f, 4.0f));
@@ -268,8 +363,9 @@ TEST(CdlodTest, AFullyMorphedNodeIsTheCoarserGrid) {
   Built b(f, config(8));
   GridInstance fine;
   fine.origin_m = {16.0f, 32.0f};
-  fine.size_m = 16.0f;                                 // 8 quads of 2 m
-  fine.morphStart_m = -2.0f, fine.morphEnd_m = -1.0f;  // k = 1 everywhere
+  fine.size_m = 16.0f;                   // 8 quads of 2 m
+  fine.morphRange_m = glm::vec4(1e-3f);  // k = 1 everywhere (every target is farther than 1 mm)
+  fine.morphStartFraction = 0.5f;
   DrawList list;
   list.instances.push_back(fine);
   TriangleMesh mesh;
@@ -498,12 +594,18 @@ TEST(CdlodTest, NoPoppingWhenTheCameraTakesASmallStep) {
     // where it snaps to 1) and a vertex's place by <= that times a quad side along each axis; a height under
     // a sliding triangle moves by at most 2·√2·slope times the vertex's move (the vertex's own height, then
     // the triangle's plane). A pop instead would move heights by up to the level errors δ.
-    const CdlodRanges r = m.ranges(before, tau);
+    // The narrowest band of a level: (0.99 − σ)·R over its nodes (a target's R is at least its node's).
+    const float lambda = CdlodLod::lambda(before, tau);
     double bound = 0.0, pop = 0.0;
     for (int l = 0; l + 1 < m.quadtree().levelCount(); ++l) {
       const auto L = std::size_t(l);
       const double quad = std::ldexp(double(f.spacing()), l);
-      const double dk = step_m / (r.morphEnd_m[L] - r.morphStart_m[L]) + (1.0 - 0.995);  // + the snap
+      double band = INFINITY;
+      for (int z = 0; z < m.quadtree().nodesZ(l); ++z)
+        for (int x = 0; x < m.quadtree().nodesX(l); ++x)
+          band = std::min(band, double(0.99f - m.nodeRanges().morphStartFraction(l)) *
+                                    m.nodeRanges().range(l, x, z, lambda));
+      const double dk = step_m / band + (1.0 - 0.995);  // + the snap
       const double vertex_move = std::sqrt(2.0) * quad * dk;
       bound = std::max(bound, 2.0 * std::sqrt(2.0) * slope * vertex_move);
       pop = std::max(pop, double(m.levelErrors()[L + 1]));

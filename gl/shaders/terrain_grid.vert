@@ -1,14 +1,16 @@
 #version 450 core
 // DrawKind::GridInstances (CDLOD, Strugar 2009): one shared N×N grid per selected node, displaced from the
-// height texture; odd vertices slide onto their even neighbours as the camera distance crosses the node's
-// morph range, so a node meets its coarser neighbour without seams. This is step for step the formula in
-// core/include/krajina/core/cdlod.h ("The vertex position"), whose CPU twin is cdlodGridVertex.
+// height texture; odd vertices slide onto their even neighbours as the camera distance crosses their morph
+// band (per node, interpolated from its corners), so a node meets its coarser neighbour without seams. This
+// is step for step the formula in core/include/krajina/core/cdlod.h ("The vertex position"), whose CPU twin
+// is cdlodGridVertex.
 #include "frame.glsl"
 #include "height.glsl"
 
 layout(location = KRAJINA_ATTR_POSITION) in vec3 grid_pos;  // (i/N, 0, j/N)
 layout(location = KRAJINA_ATTR_DRAW_A) in vec4 draw_a;      // per draw: origin x, origin z, size, level
-layout(location = KRAJINA_ATTR_DRAW_B) in vec4 draw_b;      // per draw: morph start, morph end, N, unused
+layout(location = KRAJINA_ATTR_DRAW_B) in vec4 draw_b;      // per draw: morph range R at NW, NE, SW, SE
+layout(location = KRAJINA_ATTR_DRAW_I) in uvec4 draw_i;     // per draw: N, bits of σ, unused, unused
 
 // Invariant: the debug overlay draws the same triangles at the same depth with another fragment shader.
 invariant gl_Position;
@@ -16,7 +18,8 @@ out vec3 v_world;
 flat out float v_level;
 
 void main() {
-  float n = draw_b.z;
+  float n = float(draw_i.x);
+  float sigma = uintBitsToFloat(draw_i.y);
   vec2 o = draw_a.xy;
   vec2 ij = round(grid_pos.xz * n);                          // 1. grid indices
   float q = draw_a.z / n;                                    // 2. quad size
@@ -26,10 +29,13 @@ void main() {
   vec2 beyond = step(extent, p);                             // p >= E, per component
   vec2 t = mix(o + (ij - f) * q, extent, beyond);            // 5. the even vertex it slides onto
   float d = length(vec3(t.x, heightAtWorld(t), t.y) - frame.cameraPos.xyz);  // 6.
-  float k = clamp((d - draw_b.x) / (draw_b.y - draw_b.x), 0.0, 1.0);        // 7.
+  vec2 uv = mix((ij - f) / n, (extent - o) / draw_a.z, beyond);  // 7. the target's morph band
+  float range = mix(mix(draw_b.x, draw_b.y, uv.x), mix(draw_b.z, draw_b.w, uv.x), uv.y);
+  float m0 = sigma * range, m1 = 0.99 * range;
+  float k = clamp((d - m0) / (m1 - m0), 0.0, 1.0);           // 8.
   if (k >= 0.995) k = 1.0;
-  vec2 xz = mix(o + (ij - f * k) * q, extent, beyond);       // 8.
-  vec3 world = vec3(xz.x, heightAtWorld(xz), xz.y);          // 9.
+  vec2 xz = mix(o + (ij - f * k) * q, extent, beyond);       // 9.
+  vec3 world = vec3(xz.x, heightAtWorld(xz), xz.y);          // 10.
   v_world = world;
   v_level = draw_a.w;
   gl_Position = frame.viewProjRel * vec4(world - frame.cameraPos.xyz, 1.0);

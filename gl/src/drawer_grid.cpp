@@ -1,7 +1,9 @@
 // DrawKind::GridInstances (CDLOD, Strugar 2009): one shared N×N grid drawn per selected node;
 // terrain_grid.vert places, displaces and morphs it. The grid's indices are four equal quadrant runs (NW, NE,
 // SW, SE), so a whole node is one draw and a partial node one draw per quadrant it keeps.
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "terrain_drawer.h"
 
@@ -14,7 +16,8 @@ class GridDrawer final : public TerrainDrawer {
       : TerrainDrawer(DrawKind::GridInstances, std::move(program), *method.staticMesh()) {}
 
  private:
-  // Per draw: a = (origin x, origin z, size, level), b = (morph start, morph end, N, 0). Nearest node first.
+  // Per draw: a = (origin x, origin z, size, level), b = the morph range R at the NW, NE, SW, SE corners,
+  // i = (N, bits of σ, 0, 0). Nearest node first.
   void pack(const DrawList& list) override {
     const GLuint quarter = mesh_index_count_ / 4;
     const float n = std::sqrt(float(mesh_index_count_ / 6));
@@ -25,8 +28,9 @@ class GridDrawer final : public TerrainDrawer {
            return glm::vec3(c.x, 0.0f, c.y);
          })) {
       const GridInstance& g = nodes[k];
-      const DrawData data{glm::vec4(g.origin_m.x, g.origin_m.y, g.size_m, float(g.level)),
-                          glm::vec4(g.morphStart_m, g.morphEnd_m, n, 0.0f), glm::uvec4(0)};
+      const DrawData data{
+          glm::vec4(g.origin_m.x, g.origin_m.y, g.size_m, float(g.level)), g.morphRange_m,
+          glm::uvec4(std::uint32_t(n), std::bit_cast<std::uint32_t>(g.morphStartFraction), 0, 0)};
       if ((g.quadrantMask & 0xF) == 0xF) {
         add(0, mesh_index_count_, 0, data);
         continue;

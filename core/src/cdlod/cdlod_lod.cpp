@@ -12,7 +12,6 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
-#include <limits>
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -23,16 +22,17 @@
 namespace krajina {
 namespace {
 
-constexpr float kMorphEndOfRange = 0.99f;  // morphEnd_L / R_L: float slack so boundary vertices reach k = 1
-constexpr float kDiagonalMargin = 1.01f;   // on D_L in R_L >= D_L / (1 − f)
+constexpr float kMorphEndOfRange = 0.99f;  // morph end / R (cdlod_node_ranges.cpp uses the same)
 constexpr float kMorphSnap = 0.995f;       // k at or above it is 1: collapses complete exactly, no slivers
-// Morph band >= 2.1 × the 3-D spacing of neighbouring targets: their k differ by < 0.48 (+ the snap).
-constexpr double kBandPerTargetStep = 2.1;
-constexpr float kNoMorphStart_m = 1e30f, kNoMorphEnd_m = 2e30f;  // the top level: k = 0 at any distance
+constexpr float kNoMorphRange_m = 1e30f;  // the top level: k = 0 at any distance (finite: mix(·, ·, 0) exact)
 constexpr int kMaxLevels = 32;
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+float mix(float a, float b, float w) {
+  return a * (1.0f - w) + b * w;  // GLSL's mix, in the same form
 }
 
 }  // namespace
@@ -46,33 +46,8 @@ float cdlodPixelsPerMetre(const View& view) {
   return float(0.5 * double(view.viewportHeight_px) / t * off_axis);
 }
 
-CdlodRanges cdlodRanges(std::span<const CdlodLevel> levels, float pixels_per_metre, float error_px,
-                        float morph_fraction) {
-  assert(!levels.empty());
-  const std::size_t count = levels.size();
-  const double f = morph_fraction, tau = std::max(error_px, 1e-4f);
-  double r0 = 0.0;
-  for (std::size_t l = 0; l + 1 < count; ++l) {
-    const double start_of_range = l == 0 ? 1.0 - f : 1.0 - 0.5 * f;  // morphStart_L / R_L
-    const double for_error = double(levels[l + 1].error_m) * pixels_per_metre / (tau * kMorphEndOfRange);
-    const double for_cracks = kDiagonalMargin * double(levels[l].nodeDiagonal_m) / (1.0 - f);
-    // Targets two quads apart (at most this far apart in 3-D) differ in k by at most 1/kBandPerTargetStep.
-    const double target_step = std::hypot(2.0 * double(levels[l].quad_m), double(levels[l + 1].rise_m));
-    const double for_folds = kBandPerTargetStep * target_step / (double(kMorphEndOfRange) - start_of_range);
-    r0 = std::max(r0, std::max({for_error, for_cracks, for_folds}) / std::ldexp(1.0, int(l)));
-  }
-  CdlodRanges r;
-  r.range_m.resize(count), r.morphStart_m.resize(count), r.morphEnd_m.resize(count);
-  for (std::size_t l = 0; l + 1 < count; ++l) {
-    const double range = r0 * std::ldexp(1.0, int(l)), previous = l == 0 ? 0.0 : 0.5 * range;
-    r.range_m[l] = float(range);
-    r.morphStart_m[l] = float(range - f * (range - previous));
-    r.morphEnd_m[l] = float(kMorphEndOfRange * range);
-  }
-  r.range_m[count - 1] = std::numeric_limits<float>::infinity();
-  r.morphStart_m[count - 1] = kNoMorphStart_m;
-  r.morphEnd_m[count - 1] = kNoMorphEnd_m;
-  return r;
+float CdlodLod::lambda(const View& view, float error_px) {
+  return cdlodPixelsPerMetre(view) / std::max(error_px, 1e-4f);
 }
 
 float cdlodMorphK(float distance_m, float morph_start_m, float morph_end_m) {
@@ -84,7 +59,7 @@ float cdlodMorphK(float distance_m, float morph_start_m, float morph_end_m) {
 
 glm::vec3 cdlodGridVertex(const Heightfield& field, const GridInstance& node, int grid_quads, int i, int j,
                           const glm::vec3& camera_m, float* morph_k) {
-  const float q = node.size_m / float(grid_quads);
+  const float n = float(grid_quads), q = node.size_m / n;
   const float ex = field.extentX(), ez = field.extentZ();
   const float fi = float(i), fj = float(j), odd_i = float(i & 1), odd_j = float(j & 1);
   const float px = node.origin_m.x + fi * q, pz = node.origin_m.y + fj * q;
@@ -92,7 +67,12 @@ glm::vec3 cdlodGridVertex(const Heightfield& field, const GridInstance& node, in
   const float tx = px >= ex ? ex : node.origin_m.x + (fi - odd_i) * q;
   const float tz = pz >= ez ? ez : node.origin_m.y + (fj - odd_j) * q;
   const float d = glm::length(glm::vec3(tx, field.sampleBilinear(tx, tz), tz) - camera_m);
-  const float k = cdlodMorphK(d, node.morphStart_m, node.morphEnd_m);
+  // The target's place in the node: its grid index over N, or where the terrain's edge cuts the node.
+  const float u = px >= ex ? (ex - node.origin_m.x) / node.size_m : (fi - odd_i) / n;
+  const float v = pz >= ez ? (ez - node.origin_m.y) / node.size_m : (fj - odd_j) / n;
+  const glm::vec4& c = node.morphRange_m;
+  const float range = mix(mix(c.x, c.y, u), mix(c.z, c.w, u), v);
+  const float k = cdlodMorphK(d, node.morphStartFraction * range, kMorphEndOfRange * range);
   if (morph_k) *morph_k = k;
   const float x = px >= ex ? ex : node.origin_m.x + (fi - odd_i * k) * q;
   const float z = pz >= ez ? ez : node.origin_m.y + (fj - odd_j * k) * q;
@@ -109,24 +89,19 @@ Status CdlodLod::build(const Heightfield& field, const LodConfig& config) {
   if (!(config.cdlodMorphFraction >= 0.05f && config.cdlodMorphFraction <= 0.95f))
     return Error{
         fmt::format("cdlod: cdlodMorphFraction = {} is outside [0.05, 0.95]", config.cdlodMorphFraction)};
-  if (field.empty()) return Error{"cdlod: the heightfield is empty"};
+  if (field.width() < 2 || field.height() < 2) return Error{"cdlod: the heightfield is smaller than 2x2"};
   field_ = &field;
   grid_quads_ = n;
   morph_fraction_ = config.cdlodMorphFraction;
 
   tree_.build(field, n);
   if (tree_.levelCount() > kMaxLevels) return Error{"cdlod: the terrain needs more than 32 quadtree levels"};
-  level_error_m_ = cdlodLevelErrors(field, tree_.levelCount());
-  const std::vector<float> rise = cdlodLevelRises(field, tree_.levelCount());
-  levels_.resize(std::size_t(tree_.levelCount()));
-  for (int l = 0; l < tree_.levelCount(); ++l) {
-    CdlodLevel& level = levels_[std::size_t(l)];
-    const double side = double(tree_.nodeQuads(l)) * field.spacing(), dh = tree_.maxHeightRange(l);
-    level.error_m = level_error_m_[std::size_t(l)];
-    level.nodeDiagonal_m = float(std::sqrt(2.0 * side * side + dh * dh));
-    level.quad_m = float(std::ldexp(double(field.spacing()), l));
-    level.rise_m = rise[std::size_t(l)];
-  }
+  ranges_.build(field, tree_, morph_fraction_);
+  level_error_m_.assign(std::size_t(tree_.levelCount()), 0.0f);
+  for (int l = 1; l < tree_.levelCount(); ++l)
+    for (int z = 0; z < tree_.nodesZ(l - 1); ++z)
+      for (int x = 0; x < tree_.nodesX(l - 1); ++x)
+        level_error_m_[std::size_t(l)] = std::max(level_error_m_[std::size_t(l)], ranges_.error(l - 1, x, z));
 
   // The shared grid, quadrant by quadrant (see the header for the layout).
   mesh_ = {};
@@ -160,13 +135,9 @@ Status CdlodLod::build(const Heightfield& field, const LodConfig& config) {
   stats_ = {};
   stats_.vertices = mesh_.positions.size();
   stats_.triangles = mesh_.indices.size() / 3;
-  stats_.meshBytes = mesh_.bytes() + tree_.bytes() + levels_.size() * sizeof(CdlodLevel);
+  stats_.meshBytes = mesh_.bytes() + tree_.bytes() + ranges_.bytes();
   stats_.buildMs = msSince(t0);
   return Ok{};
-}
-
-CdlodRanges CdlodLod::ranges(const View& view, float error_px) const {
-  return cdlodRanges(levels_, cdlodPixelsPerMetre(view), error_px, morph_fraction_);
 }
 
 // ---- [select] -------------------------------------------------------------------------------------------
@@ -175,9 +146,9 @@ struct CdlodLod::Frame {
   glm::dvec3 camera{0.0};
   const Frustum* frustum = nullptr;
   double extentX = 0.0, extentZ = 0.0;
+  float lambda = 1.0f;
   int top = 0;
   std::uint32_t trianglesPerQuadrant = 0;
-  std::array<float, kMaxLevels> rangeSq{};
   std::array<double, kMaxLevels> nodeSize_m{};
 };
 
@@ -185,25 +156,23 @@ void CdlodLod::select(const View& view, float error_px, DrawList& out) {
   const auto t0 = std::chrono::steady_clock::now();
   out.clear();
   if (!field_) return;
-  ranges_ = ranges(view, error_px);
   Frame frame;
   frame.camera = view.position_m;
   frame.frustum = &view.frustumRelative;
   frame.extentX = field_->extentX(), frame.extentZ = field_->extentZ();
+  frame.lambda = lambda(view, error_px);
   frame.top = tree_.levelCount() - 1;
   frame.trianglesPerQuadrant = std::uint32_t(grid_quads_ * grid_quads_ / 2);
-  for (int l = 0; l <= frame.top; ++l) {
-    const float r = ranges_.range_m[std::size_t(l)];
-    frame.rangeSq[std::size_t(l)] = r * r;
+  for (int l = 0; l <= frame.top; ++l)
     frame.nodeSize_m[std::size_t(l)] = double(tree_.nodeQuads(l)) * field_->spacing();
-  }
   selectNode(frame, frame.top, 0, 0, !view.cull, out);
   stats_.lastSelectMs = msSince(t0);
 }
 
-// Strugar's LODSelect. Returns false when the node lies beyond its range, so its parent draws that quadrant;
-// true when the node's area is taken care of (drawn here or deeper, or outside the frustum). The frustum test
-// comes first (Strugar tests the range first): a node outside the frustum needs no quadrant from its parent.
+// Strugar's LODSelect with per-node ranges. Returns false when the camera is beyond the node's keep range
+// R̂, so its parent draws that quadrant; true when the node's area is taken care of (drawn here or deeper, or
+// outside the frustum). The frustum test comes first (Strugar tests the range first): a node outside the
+// frustum needs no quadrant from its parent.
 bool CdlodLod::selectNode(const Frame& frame, int level, int x, int z, bool inside, DrawList& out) const {
   const double size = frame.nodeSize_m[std::size_t(level)];
   const double x0 = double(x) * size, z0 = double(z) * size;
@@ -225,10 +194,17 @@ bool CdlodLod::selectNode(const Frame& frame, int level, int x, int z, bool insi
   // Squared distance from the camera (the origin here) to the box.
   const glm::vec3 gap = glm::max(glm::max(lo, -hi), glm::vec3(0.0f));
   const float distance_sq = glm::dot(gap, gap);
-  if (level < frame.top && distance_sq > frame.rangeSq[std::size_t(level)]) return false;
+  const bool top = level == frame.top;
+  if (!top) {
+    const float keep = ranges_.keepRange(level, x, z, frame.lambda);
+    if (distance_sq > keep * keep) return false;
+  }
 
+  // No child can be within its keep range beyond σ·R of this node (the nesting bound: R̂(child) <= σ·R).
   std::uint32_t mask = 0xF;
-  if (level > 0 && distance_sq <= frame.rangeSq[std::size_t(level - 1)]) {
+  const float children_reach =
+      top ? INFINITY : ranges_.morphStartFraction(level) * ranges_.range(level, x, z, frame.lambda);
+  if (level > 0 && distance_sq <= children_reach * children_reach) {
     mask = 0;
     const int nx = tree_.nodesX(level - 1), nz = tree_.nodesZ(level - 1);
     for (std::uint32_t quadrant = 0; quadrant < 4; ++quadrant) {
@@ -242,8 +218,24 @@ bool CdlodLod::selectNode(const Frame& frame, int level, int x, int z, bool insi
   node.origin_m = glm::vec2(float(x0), float(z0));
   node.size_m = float(size);
   node.level = std::uint32_t(level);
-  node.morphStart_m = ranges_.morphStart_m[std::size_t(level)];
-  node.morphEnd_m = ranges_.morphEnd_m[std::size_t(level)];
+  node.morphStartFraction = ranges_.morphStartFraction(level);
+  if (top) {
+    node.morphRange_m = glm::vec4(kNoMorphRange_m);
+  } else {
+    // Each corner's R: the largest of the same-level nodes that meet there.
+    const int nx = tree_.nodesX(level), nz = tree_.nodesZ(level);
+    float r[3][3];
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int mx = x + dx, mz = z + dz;
+        r[dz + 1][dx + 1] =
+            mx < 0 || mz < 0 || mx >= nx || mz >= nz ? 0.0f : ranges_.range(level, mx, mz, frame.lambda);
+      }
+    auto corner = [&](int cx, int cz) {  // cx, cz in {0, 1}: the corner's 2×2 block in r
+      return std::max({r[cz][cx], r[cz][cx + 1], r[cz + 1][cx], r[cz + 1][cx + 1]});
+    };
+    node.morphRange_m = glm::vec4(corner(0, 0), corner(1, 0), corner(0, 1), corner(1, 1));
+  }
   node.quadrantMask = mask;
   out.instances.push_back(node);
   out.triangles += std::uint64_t(std::popcount(mask)) * frame.trianglesPerQuadrant;

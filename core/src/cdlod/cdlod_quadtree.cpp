@@ -8,6 +8,7 @@
 #include <functional>
 #include <thread>
 
+#include "cdlod_surface.h"
 #include "krajina/core/cdlod.h"
 
 namespace krajina {
@@ -108,11 +109,7 @@ std::size_t CdlodQuadtree::bytesFor(int width, int height, int leaf_quads) {
   return n * sizeof(MinMax);
 }
 
-namespace {
-
-// The level surface along sample row j, which lies at fraction v between the grid rows r0 and r1: each cell's
-// two triangles are linear along the row, NW for u <= 1 − v and SE beyond.
-void rowSurface(const float* r0, const float* r1, int w, int step, float v, float* out) {
+void cdlodRowSurface(const float* r0, const float* r1, int w, int step, float v, float* out) {
   for (int i0 = 0; i0 < w - 1; i0 += step) {
     const int n = std::min(step, w - 1 - i0), i1 = i0 + n;
     const float h00 = r0[i0], h10 = r0[i1], h01 = r1[i0], h11 = r1[i1], inv = 1.0f / float(n);
@@ -124,6 +121,8 @@ void rowSurface(const float* r0, const float* r1, int w, int step, float v, floa
   }
   out[w - 1] = r0[w - 1] + v * (r1[w - 1] - r0[w - 1]);  // the east edge of the last cell
 }
+
+namespace {
 
 // max |a[i] − b[i]|, in independent lanes so that it vectorises.
 float maxDifference(const float* a, const float* b, int n) {
@@ -156,7 +155,7 @@ std::vector<float> cdlodLevelErrors(const Heightfield& field, int level_count) {
         const int step = 1 << l;
         // Grid rows every `step` samples, the last cut at the border (never empty).
         const int j0 = std::min(j / step, (h - 2) / step) * step, j1 = std::min(j0 + step, h - 1);
-        rowSurface(row(j0), row(j1), w, step, float(j - j0) / float(j1 - j0), surface.data());
+        cdlodRowSurface(row(j0), row(j1), w, step, float(j - j0) / float(j1 - j0), surface.data());
         error[l] = std::max(error[l], maxDifference(row(j), surface.data(), w));
       }
   };
@@ -173,31 +172,6 @@ std::vector<float> cdlodLevelErrors(const Heightfield& field, int level_count) {
   for (const auto& p : partial)
     for (std::size_t l = 0; l < levels; ++l) error[l] = std::max(error[l], p[l]);
   return error;
-}
-
-std::vector<float> cdlodLevelRises(const Heightfield& field, int level_count) {
-  std::vector<float> rise(std::size_t(std::max(level_count, 1)), 0.0f);
-  const int w = field.width(), h = field.height();
-  for (int l = 1; l < level_count; ++l) {  // g_0 is not needed (the ranges use g_{L+1})
-    const int step = 1 << l;
-    // The level's vertex indices along one axis: every `step` samples, and the last sample.
-    auto lines = [step](int samples) {
-      std::vector<int> v;
-      for (int i = 0; i < samples - 1; i += step) v.push_back(i);
-      v.push_back(samples - 1);
-      return v;
-    };
-    const std::vector<int> xs = lines(w), zs = lines(h);
-    float worst = 0.0f;
-    for (std::size_t b = 0; b < zs.size(); ++b)
-      for (std::size_t a = 0; a < xs.size(); ++a) {
-        const float here = field.at(xs[a], zs[b]);
-        if (a + 1 < xs.size()) worst = std::max(worst, std::abs(field.at(xs[a + 1], zs[b]) - here));
-        if (b + 1 < zs.size()) worst = std::max(worst, std::abs(field.at(xs[a], zs[b + 1]) - here));
-      }
-    rise[std::size_t(l)] = worst;
-  }
-  return rise;
 }
 
 }  // namespace krajina

@@ -1,11 +1,12 @@
 // CDLOD: Continuous Distance-Dependent Level of Detail for Rendering Heightmaps (F. Strugar, JGT 2009).
 //
-// A min/max quadtree over the heightfield; each frame the nodes within their LOD range (ranges double per
-// level, measured as true 3-D distance) are selected with frustum culling, and every selected node is drawn
-// with ONE shared N×N grid mesh (N = LodConfig::cdlodGridQuads), displaced from the height texture in the
-// vertex shader. A node whose children are only partly within their finer range draws only the quadrants the
-// children leave (GridInstance::quadrantMask). Vertices morph continuously to the next coarser level over the
-// last cdlodMorphFraction of each range, so nothing pops and no stitching is needed.
+// A min/max quadtree over the heightfield; each frame the nodes within their LOD range (measured as true 3-D
+// distance) are selected with frustum culling, and every selected node is drawn with ONE shared N×N grid mesh
+// (N = LodConfig::cdlodGridQuads), displaced from the height texture in the vertex shader. A node whose
+// children are only partly within their finer range draws only the quadrants the children leave
+// (GridInstance::quadrantMask). Vertices morph continuously to the next coarser level over the last part of
+// each range, so nothing pops and no stitching is needed. Unlike Strugar's, the ranges are per node, from
+// each node's own bound on its error (below): where the terrain is smooth, coarse levels come close.
 //
 // ## The shared grid (LodMethod::staticMesh)
 // positions[v] = (i/N, 0, j/N) for v = j·(N+1) + i, i, j = 0..N (i east, j south).
@@ -19,8 +20,9 @@
 // set in its mask (adjacent set bits in NW, NE, SW, SE order are contiguous and may be merged).
 //
 // ## The vertex position — what the vertex shader computes (and cdlodGridVertex, the CPU twin)
-// Per instance (GridInstance): o = origin_m, s = size_m, m0 = morphStart_m, m1 = morphEnd_m.
-// Uniforms: N, E = (extentX, extentZ) of the heightfield, C = camera position (world, float),
+// Per instance (GridInstance): o = origin_m, s = size_m, C = morphRange_m (the morph range R at the node's
+// NW, NE, SW, SE corners), σ = morphStartFraction.
+// Uniforms: N, E = (extentX, extentZ) of the heightfield, P = camera position (world, float),
 // H(x, z) = Heightfield::sampleBilinear = the bilinear R32F height texture with texel centres on the samples,
 // clamped to the edge.
 // Attribute: g = position.xz of the shared grid vertex, in [0, 1]². Vector steps act per component (x, z).
@@ -29,62 +31,79 @@
 //   3. p  = o + ij·q                            the unmorphed vertex (may lie beyond the terrain's edge)
 //   4. f  = ij − 2·floor(ij / 2)                1 on odd grid lines, else 0 (Strugar: fract(g·N/2)·2/N)
 //   5. t  = p ≥ E ? E : o + (ij − f)·q          the even vertex it slides onto (its "target")
-//   6. d  = length(vec3(t.x, H(t), t.y) − C)    true 3-D distance of the target
-//   7. k  = clamp((d − m0) / (m1 − m0), 0, 1);  k = k ≥ 0.995 ? 1 : k   (cdlodMorphK)
-//   8. xz = p ≥ E ? E : o + (ij − f·k)·q        odd vertices slide onto their even neighbour (to −x / −z)
-//   9. world = (xz.x, H(xz), xz.y)
+//   6. d  = length(vec3(t.x, H(t), t.y) − P)    true 3-D distance of the target
+//   7. uv = p ≥ E ? (E − o)/s : (ij − f)/N     the target's place in the node (beyond the edge: the edge's)
+//      R = mix(mix(C.NW, C.NE, u), mix(C.SW, C.SE, u), v)   (mix(a, b, w) = a(1−w) + bw)
+//      m0 = σ·R, m1 = 0.99·R                    the target's morph band
+//   8. k  = clamp((d − m0) / (m1 − m0), 0, 1);  k = k ≥ 0.995 ? 1 : k   (cdlodMorphK)
+//   9. xz = p ≥ E ? E : o + (ij − f·k)·q        odd vertices slide onto their even neighbour (to −x / −z)
+//  10. world = (xz.x, H(xz), xz.y)
 // Differences from Strugar's shader, and why:
 //  - k comes from the target's distance, not the vertex's own: the (up to three) vertices that collapse onto
 //    one target then share k, so each 2×2 block of quads shrinks uniformly and no triangle collapses onto a
 //    line or folds before its morph completes (with the vertex's own k, a vertex at k = 1 beside one at
 //    k = 0.996 makes zero-area slivers and T-junctions). Across a node edge the targets of edge vertices lie
 //    on the edge, so both sides still agree.
+//  - The morph range is per node, not per level (the nodes' own error bounds, below), and interpolated
+//    bilinearly from the corners: each corner's R is the largest of the (up to four) same-level nodes
+//    meeting there, so along a shared edge both nodes compute the same R from the same two corners
+//    (mix with weight 0 or 1 is exact) and the same k.
 //  - k snaps to 1 from 0.995: a collapse completes exactly instead of leaving sub-centimetre slivers (the
 //    jump is 0.5 % of a quad side, at the far end of the band; with 0.999 the T-junction check already finds
 //    vertices within 1 mm of an edge).
 //  - The edge rule (p ≥ E) folds the part of a border node beyond the terrain onto the terrain's edge
 //    (terrains whose size is not a multiple of the node size): such vertices neither leave the edge nor morph
 //    along it, and the fully morphed grid is still the coarser level's grid clamped the same way.
-// Evaluate step 8 in exactly this form: at k = 1, (ij − f·k) is the even neighbour's integer index, so the
+// Evaluate step 9 in exactly this form: at k = 1, (ij − f·k) is the even neighbour's integer index, so the
 // morphed vertex is bit-identical to it; grid positions o + ij·q are exact in float whenever the spacing is
 // (e.g. an integer or dyadic number of metres), so vertices shared by neighbouring nodes are bit-identical.
-// Camera-relative output is world − C. Triangles with two identical vertices (a completed collapse) cover no
-// pixel, and the CPU twin drops them. The top level never morphs (m0 = 1e30, m1 = 2e30).
+// Camera-relative output is world − P. Triangles with two identical vertices (a completed collapse) cover no
+// pixel, and the CPU twin drops them. The top level never morphs (its corners' R = 1e30).
 //
-// ## LOD ranges from the screen-space error τ (cdlodRanges)
+// ## Per-node error bounds and ranges (CdlodNodeRanges)
 // A vertical error δ at distance d covers at most δ·K/d pixels, K = (viewportHeight/2)/tan(fovY/2)·A, where
 // A = sqrt(1 + t²)·sqrt(1 + t²(1 + aspect²)), t = tan(fovY/2), is the worst growth of a vertical segment's
 // projection away from the view axis (1 at the centre, ~1.8 in the corners of a 16:9 view at 60°): the
 // contract's δ·height/(2·d·tan(fovY/2)) holds on the view axis, and A makes it hold everywhere on the screen.
-// δ_L = the largest vertical distance between a heightfield sample and the level-L grid (step 2^L samples)
-// over the whole terrain (cdlodLevelErrors). Selection draws level L only where d > R_{L−1}, and level L
-// morphs towards L+1 from morphStart_L = R_L − f·(R_L − R_{L−1}) (R_{−1} = 0) to morphEnd_L = 0.99·R_L. The
-// ranges need
-//   (error)     δ_{L+1}·K / morphEnd_L ≤ τ: exact for the unmorphed mesh (level L, error δ_L, at
-//               d > R_{L−1}, which level L−1's bound covers) and for the fully morphed one (level L+1,
-//               δ_{L+1}, at d ≥ morphEnd_L); in between, the error is taken to move from δ_L to δ_{L+1} with
-//               k, i.e. linearly in d like the allowance τ·d/K, and the morph tolerance covers the rest;
-//   (no cracks) R_L + D_L ≤ morphStart_{L+1}, i.e. R_L ≥ D_L / (1 − f), D_L = the 3-D diagonal of the largest
-//               level-L node box: then where a level-L node meets a level-(L+1) one, the finer node's
-//               vertices are at d > R_L (fully morphed) and the coarser one's at d < morphStart_{L+1} (not
-//               morphing), and no level-L node touches a level-(L+2) one;
-//   (no folds)  morphEnd_L − morphStart_L ≥ 2.1·hypot(2·q_L, g_{L+1}), g = the largest height step
-//               between neighbouring level-(L+1) vertices (cdlodLevelRises): neighbouring targets then
-//               differ in k by < 0.5, which keeps every triangle of a morphing 2×2 block facing up;
-// and R_L = R_0·2^L, so R_0 is the largest of those bounds divided by 2^L (plus 1 % margin on D_L). The
-// morph ends at 0.99·R_L so that float rounding cannot leave a vertex on a level boundary short of k = 1.
-// The morph tolerance: while it morphs, a vertex lies between its level-L and level-(L+1) places, and the
-// mesh's error there is neither level's exactly; cdlod_test.cpp allows 25 % of τ (measured: see the test).
+// With λ = K/τ, an error ε is within τ from distance ε·λ on.
+//
+// ε(n), for a level-L node n: the largest |h(sample) − level-(L+1) grid at the sample| over the samples of
+// n's closed footprint (the level-(L+1) grid over n is what n draws fully morphed), then nested:
+// ε(n) = max(ε(n), ε(children)). Both surfaces are linear on every full-resolution triangle (the diagonals
+// nest), so the largest difference is at a sample: the bound is exact before nesting. cdlodNodeErrors.
+//
+// Each node has a morph range R(n) = a(n)·λ + b(n): its targets finish morphing at 0.99·R(t) ≥ 0.99·R(n),
+// and the selection keeps n (does not leave it to its parent) while the camera is within
+// R̂(n) = â(n)·λ + b̂(n) of n's box, â and b̂ the largest a and b over n and its 8 neighbours (so
+// R̂(n) ≥ every corner R over n). σ_L = 1 − f at level 0, else 1 − f/2 (f = cdlodMorphFraction); the band
+// width is w_L = 0.99 − σ_L. Built level by level from the finest, a(n) and b(n) are the smallest values with
+//   (error)     a ≥ ε(n)/0.99: where n's targets are fully morphed (d ≥ 0.99·R(t) ≥ 0.99·R(n)) the
+//               level-(L+1) grid is within τ; and where a parent draws a quadrant c unmorphed, the camera is
+//               beyond R̂(c) ≥ ε(c)·λ/0.99, which bounds that level-L grid;
+//   (nesting)   σ_{L+1}·a(X) ≥ â(y) and σ_{L+1}·b(X) ≥ b̂(y) + 1.01·D(y) for every level-L child y of X
+//               or of its 8 neighbours (D(y) = the 3-D diagonal of y's box): where a selected level-L
+//               node y touches the coarser X, every point of X there is within R̂(y) + D(y) of the
+//               camera, short of X's morph start σ·R(t) — so X is not morphing there, and no level-L node
+//               touches a level-(L+2) one; the finer side is fully morphed there, because the same-level node
+//               it borders was not kept (d > R̂ ≥ the corner R's of that edge);
+//   (folds)     w_L·b ≥ 2.1·hypot(2·q_L, g(n)), g(n) = the largest height step between neighbouring
+//               level-(L+1) vertices over n: targets two quads apart differ in k by < 0.5;
+//   (smooth)    a(n) ≥ a(m)/κ_L and b(n) ≥ b(m)/κ_L for the 8 neighbours m, κ_L = 1 + w_L·N/4: R changes by
+//               at most w_L·R(n)/2 between targets two quads apart, so the NW target of a 2×2 block cannot
+//               sit at k = 0 while its east and south ones sit at k = 1 (that triangle would be a zero-area
+//               sliver and a T-junction).
+// The top level never morphs. The morph tolerance: while it morphs, a vertex lies between its level-L and
+// level-(L+1) places, and the mesh's error there is neither level's exactly; cdlod_test.cpp allows 25 % of τ.
 //
 // ## Memory
 // Min/max quadtree: 4 B per node (uint16 min and max, quantised conservatively over the terrain's height
-// range), (4/3)·(samples/N²) nodes: 16385² at N = 32: 349 525 nodes, 1.4 MB = 0.0052 B per sample (Strugar:
-// ~3.5 MiB for 32k²). Plus the shared grid: 12 B·(N+1)² + 24 B·N² (N = 32: 37.6 kB) and 16 B per level.
+// range). The per-node ranges add 20 B per node (ε, a, b, â, b̂ as float). (4/3)·(samples/N²) nodes:
+// 16385² at N = 64: 87 381 nodes, 0.35 MB + 1.75 MB = 0.0013 + 0.0065 B per sample. Plus the shared grid:
+// 12 B·(N+1)² + 24 B·N² (N = 64: 149 kB).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -143,36 +162,57 @@ class CdlodQuadtree {
 // the shared grid. δ_0 = 0. Cost: one pass over the samples per level.
 std::vector<float> cdlodLevelErrors(const Heightfield& field, int level_count);
 
-// g_L: the largest height difference between two neighbouring (along x or z) vertices of the level-L grid,
-// for L >= 1 (g_0 = 0: the ranges use g_{L+1} only).
-std::vector<float> cdlodLevelRises(const Heightfield& field, int level_count);
-
 // K: pixels covered by 1 m of vertical error at 1 m distance, worst case over the viewport (see above).
 float cdlodPixelsPerMetre(const View& view);
 
-// What the ranges depend on, per level.
-struct CdlodLevel {
-  float error_m = 0.0f;         // δ_L
-  float nodeDiagonal_m = 0.0f;  // D_L
-  float quad_m = 0.0f;          // q_L = spacing·2^L
-  float rise_m = 0.0f;          // g_L
-};
+// ε per node, per level (row-major like the quadtree): the largest |h(sample) − level-(L+1) grid| over the
+// node's closed footprint, before nesting (see above). Cost: one pass over the samples per level.
+std::vector<std::vector<float>> cdlodNodeErrors(const Heightfield& field, const CdlodQuadtree& tree);
 
-struct CdlodRanges {
-  std::vector<float> range_m;       // R_L, doubling per level; the top level's is infinite
-  std::vector<float> morphStart_m;  // where vertices of a level-L node start to morph towards level L+1
-  std::vector<float> morphEnd_m;    // ... and where the morph is complete (0.99·R_L)
-};
+// The per-node error bounds and morph ranges of the section above.
+class CdlodNodeRanges {
+ public:
+  // `tree` built over `field`; morph_fraction f in [0.05, 0.95].
+  void build(const Heightfield& field, const CdlodQuadtree& tree, float morph_fraction);
 
-// pixels_per_metre = cdlodPixelsPerMetre, error_px = τ > 0, morph_fraction f in [0.05, 0.95].
-CdlodRanges cdlodRanges(std::span<const CdlodLevel> levels, float pixels_per_metre, float error_px,
-                        float morph_fraction);
+  // ε(n), nested.
+  float error(int level, int x, int z) const { return node(level, x, z).error_m; }
+  // R(n) and R̂(n) for λ = K/τ (m).
+  float range(int level, int x, int z, float lambda) const {
+    const Node& n = node(level, x, z);
+    return n.a * lambda + n.b;
+  }
+  float keepRange(int level, int x, int z, float lambda) const {
+    const Node& n = node(level, x, z);
+    return n.aHat * lambda + n.bHat;
+  }
+  // σ_L, and the level's largest node diagonal D_L (a bound on every D(y) of the level).
+  float morphStartFraction(int level) const { return level == 0 ? 1.0f - f_ : 1.0f - 0.5f * f_; }
+  float nodeDiagonal(int level) const { return diagonal_m_[std::size_t(level)]; }
+  std::size_t bytes() const;
+
+ private:
+  struct Node {
+    float error_m = 0.0f, a = 0.0f, b = 0.0f, aHat = 0.0f, bHat = 0.0f;
+  };
+  struct Level {
+    int nx = 0, nz = 0;
+    std::vector<Node> nodes;
+  };
+  const Node& node(int level, int x, int z) const {
+    const Level& l = levels_[std::size_t(level)];
+    return l.nodes[std::size_t(z) * std::size_t(l.nx) + std::size_t(x)];
+  }
+  float f_ = 0.3f;
+  std::vector<float> diagonal_m_;
+  std::vector<Level> levels_;
+};
 
 // morphK = clamp((distance − start)/(end − start), 0, 1), snapped to 1 from 0.995.
 float cdlodMorphK(float distance_m, float morph_start_m, float morph_end_m);
 
 // The CPU twin of the vertex shader: world position of grid vertex (i, j), 0 ≤ i, j ≤ grid_quads, of `node`,
-// seen from `camera_m` (steps 1–9 above). `morph_k`, when given, receives k.
+// seen from `camera_m` (steps 1–10 above). `morph_k`, when given, receives k.
 glm::vec3 cdlodGridVertex(const Heightfield& field, const GridInstance& node, int grid_quads, int i, int j,
                           const glm::vec3& camera_m, float* morph_k = nullptr);
 
@@ -189,10 +229,13 @@ class CdlodLod final : public LodMethod {
   void drawnTriangles(const View& view, const DrawList& list, TriangleMesh& out) const override;
 
   const CdlodQuadtree& quadtree() const { return tree_; }
+  const CdlodNodeRanges& nodeRanges() const { return ranges_; }
+  // δ_L: the largest (nested) ε over the level-(L−1) nodes (δ_0 = 0): the running maximum of
+  // cdlodLevelErrors.
   const std::vector<float>& levelErrors() const { return level_error_m_; }
-  const std::vector<CdlodLevel>& levels() const { return levels_; }
   int gridQuads() const { return grid_quads_; }
-  CdlodRanges ranges(const View& view, float error_px) const;
+  // λ = K/τ for a view and τ.
+  static float lambda(const View& view, float error_px);
   // Distinct grid vertices referenced by the quadrants of `mask` (what DrawList::vertices counts).
   std::uint32_t verticesFor(std::uint32_t mask) const { return mask_vertices_[mask & 0xF]; }
 
@@ -204,12 +247,11 @@ class CdlodLod final : public LodMethod {
   int grid_quads_ = 32;
   float morph_fraction_ = 0.3f;
   CdlodQuadtree tree_;
+  CdlodNodeRanges ranges_;
   std::vector<float> level_error_m_;
-  std::vector<CdlodLevel> levels_;
   std::uint32_t mask_vertices_[16] = {};
   StaticMesh mesh_;
   LodStats stats_;
-  CdlodRanges ranges_;  // of the last select()
 };
 
 }  // namespace krajina

@@ -15,6 +15,7 @@
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "krajina/core/camera.h"
 #include "krajina/core/heightfield.h"
@@ -75,8 +76,10 @@ struct GridInstance {
   glm::vec2 origin_m{0.0f};          // world x, z of the node's north-west corner
   float size_m = 0.0f;               // side of the node
   std::uint32_t level = 0;           // 0 = finest
-  float morphStart_m = 0.0f;         // camera distance where morphing towards the next coarser level starts
+  float morphStart_m = 0.0f;         // rings: camera distance where morphing towards the next level starts
   float morphEnd_m = 0.0f;           // ... and where it is complete
+  glm::vec4 morphRange_m{0.0f};      // CDLOD: the morph range R at the NW, NE, SW, SE corners (cdlod.h)
+  float morphStartFraction = 0.0f;   // CDLOD: σ, the morph band is [σ·R, 0.99·R]
   std::uint32_t quadrantMask = 0xF;  // bit k: draw quadrant k (0 NW, 1 NE, 2 SW, 3 SE); partial nodes
   std::uint32_t variant = 0;         // method-specific (e.g. which edge-stitching index buffer)
 };
