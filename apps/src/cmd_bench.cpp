@@ -49,7 +49,11 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   if (!o.csv.empty()) checkOutput(o.csv);
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, w, h);
+  if (const std::string line =
+          lodGuaranteeLine(terrain, View::fromCamera(flightCamera(*terrain.field, 0, o.frames), w, h));
+      !line.empty() && !app.quiet)
+    fmt::print("{}\n", line);
   auto renderer =
       gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
   if (!renderer) throw InternalError(renderer.error().message);
@@ -236,7 +240,8 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
   if (o.frames < 1 || o.frames > 100000) throw UsageError("--frames: expected 1..100000");
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  const auto [first_w, first_h] = parseSize(o.sizes.empty() ? "1280x720" : o.sizes.front(), "--sizes");
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, first_w, first_h);
   const Camera camera = defaultCamera(*terrain.field);
   fmt::print("bench sky: default view of {}x{} samples, method {}, {} frames per row, {}\n\n",
              terrain.field->width(), terrain.field->height(), terrain.method->name(), o.frames,

@@ -2,6 +2,7 @@
 // shared vertex per position). Needs no GL.
 #include <fmt/format.h>
 
+#include "krajina/core/lod_checks.h"
 #include "render_common.h"
 
 namespace krajina::app {
@@ -32,15 +33,20 @@ void registerMesh(CLI::App& root, AppContext& app) {
     app.loadSettings();
     const auto [w, h] = parseSize(opt->size, "--size");
     checkOutput(opt->output);
-    PreparedTerrain terrain = prepareTerrain(app, opt->terrain, opt->method);
+    PreparedTerrain terrain = prepareTerrain(app, opt->terrain, opt->method, w, h, opt->camera);
     const Camera cam = resolveCamera(app, opt->camera, *terrain.field);
     const View view = View::fromCamera(cam, w, h, !opt->no_cull);
     DrawList list;
     terrain.method->select(view, terrain.error_px, list);
     TriangleMesh mesh;
     terrain.method->drawnTriangles(view, list, mesh);
+    const ScreenErrorReport error = measureScreenSpaceError(*terrain.field, mesh, view, 2);
     if (auto st = writeObj(opt->output, std::move(mesh)); !st) throw UsageError(st.error().message);
-    if (!app.quiet) fmt::print("wrote {} ({} triangles)\n", opt->output, list.triangles);
+    if (!app.quiet) {
+      fmt::print("wrote {} ({} triangles; τ = {} px, measured error max {:.3f} px, mean {:.3f} px)\n",
+                 opt->output, list.triangles, terrain.error_px, error.maxErrorPx, error.meanErrorPx);
+      if (const std::string line = lodGuaranteeLine(terrain, view); !line.empty()) fmt::print("{}\n", line);
+    }
   });
 }
 

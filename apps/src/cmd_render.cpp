@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "krajina/core/file_io.h"
+#include "krajina/core/lod_checks.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
@@ -41,7 +42,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
   if (!ctx) throw InternalError(ctx.error().message);
   const double context_ms = msSince(t0);
 
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, w, h, o.camera);
   gl::FrameSettings fs;
   fs.camera = resolveCamera(app, o.camera, *terrain.field);
   fs.width_px = w;
@@ -57,7 +58,8 @@ void runRender(AppContext& app, const RenderOptions& o) {
 
   t0 = std::chrono::steady_clock::now();
   DrawList list;
-  terrain.method->select(View::fromCamera(fs.camera, w, h, !o.no_cull), terrain.error_px, list);
+  const View view = View::fromCamera(fs.camera, w, h, !o.no_cull);
+  terrain.method->select(view, terrain.error_px, list);
   const double select_ms = msSince(t0);
 
   gl::RenderTarget target(w, h);
@@ -84,6 +86,13 @@ void runRender(AppContext& app, const RenderOptions& o) {
   if ((*ctx)->debug().errorCount() != 0)
     throw InternalError(fmt::format("{} OpenGL errors while rendering", (*ctx)->debug().errorCount()));
 
+  // The drawn mesh's screen-space error against the true surface (every 2nd sample), as `mesh` prints it.
+  t0 = std::chrono::steady_clock::now();
+  TriangleMesh drawn;
+  terrain.method->drawnTriangles(view, list, drawn);
+  const ScreenErrorReport error = measureScreenSpaceError(*terrain.field, drawn, view, 2);
+  const double error_ms = msSince(t0);
+
   const LodStats stats = terrain.method->stats();
   nlohmann::json j;
   j["image"] = o.output;
@@ -100,6 +109,9 @@ void runRender(AppContext& app, const RenderOptions& o) {
       {"fog_density_per_m", fs.fogDensity_per_m}};
   j["method"] = std::string(terrain.method->name());
   j["error_px"] = terrain.error_px;
+  j["measured_error_px"] = {
+      {"max", error.maxErrorPx}, {"mean", error.meanErrorPx}, {"samples", error.samples}};
+  if (nlohmann::json lod = lodGuaranteeJson(terrain, view); !lod.empty()) j["lod"] = lod;
   j["camera"] = {{"position_m", {fs.camera.position_m.x, fs.camera.position_m.y, fs.camera.position_m.z}},
                  {"yaw_deg", fs.camera.yaw_deg},
                  {"pitch_deg", fs.camera.pitch_deg},
@@ -123,6 +135,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
              {"gpu_resolve", gpu.resolve_ms},
              {"readback", readback_ms},
              {"image_write", write_ms},
+             {"measure_error", error_ms},
              {"total", msSince(t_total)}};
   writeTextFile(json_path, j.dump(2) + "\n");
   if (!app.quiet)

@@ -181,7 +181,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   }
   int w = app.settings.window.width, h = app.settings.window.height;
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, w, h, o.camera);
   Window window(w, h, app.settings.window.vsync && o.frames == 0, app.settings.window.fullscreen);
   gl::DebugMessenger debug;
   debug.install();
@@ -341,7 +341,7 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedSc
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, w, h, o.camera);
   auto renderer =
       gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
   if (!renderer) throw InternalError(renderer.error().message);

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "krajina/core/rings.h"
+
 namespace krajina::app {
 
 void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
@@ -22,9 +24,15 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
                  "Nested rings duplicate-vertex search: 0 none, 1, 2, 3, 12 (1+2), 13 (1+3)")
       ->default_val(opt.config.ringDuplicateVariant)
       ->check(CLI::IsMember({0, 1, 2, 3, 12, 13}));
+  cmd.add_option("--ring-layout", opt.ring_layout,
+                 "Nested rings layout: error (for --error), budget (the smallest error that fits "
+                 "the triangle budget), thesis (6 x 32 steps, 39 552 triangles)")
+      ->default_val(opt.ring_layout)
+      ->check(CLI::IsMember({"error", "budget", "thesis"}));
 }
 
-PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method) {
+PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method,
+                               int viewport_width_px, int viewport_height_px, const CameraOptions& camera) {
   PreparedTerrain p;
   auto t0 = std::chrono::steady_clock::now();
   p.field = loadTerrain(app, terrain, nullptr, nullptr, &p.key);
@@ -34,9 +42,37 @@ PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, c
   p.method = orUsageError(makeLodMethod(name));
   t0 = std::chrono::steady_clock::now();
   p.config = method.config;
+  p.ring_layout = method.ring_layout;
+  if (p.method->name() == "rings") {
+    // The layout is fixed at build: for τ and this viewport's projection, for the budget, or the thesis's.
+    const View view =
+        View::fromCamera(resolveCamera(app, camera, *p.field), viewport_width_px, viewport_height_px);
+    p.config.ringProjectionScale_px = projectionScalePx(view);
+    p.config.ringErrorPx = p.ring_layout == "error" ? p.error_px : 0.0f;
+    if (p.ring_layout == "thesis") p.config.ringTriangles = 0;
+  }
   if (auto st = p.method->build(*p.field, p.config); !st) throw UsageError(st.error().message);
   p.build_ms = msSince(t0);
   return p;
+}
+
+nlohmann::json lodGuaranteeJson(const PreparedTerrain& terrain, const View& view) {
+  const auto* rings = dynamic_cast<const RingsLod*>(terrain.method.get());
+  if (!rings) return nlohmann::json::object();
+  return {{"ring_layout", terrain.ring_layout},
+          {"ring_triangles", rings->ringMesh().drawnTriangles},
+          {"error_bound_px", rings->errorBoundPx(view)}};
+}
+
+std::string lodGuaranteeLine(const PreparedTerrain& terrain, const View& view) {
+  const auto* rings = dynamic_cast<const RingsLod*>(terrain.method.get());
+  if (!rings) return "";
+  const float bound = rings->errorBoundPx(view);
+  if (terrain.ring_layout == "error")
+    return fmt::format("rings: layout for τ = {} px ({} triangles), error bound {:.3f} px", terrain.error_px,
+                       rings->ringMesh().drawnTriangles, bound);
+  return fmt::format("rings: {} layout ({} triangles), not made for τ: error bound {:.3f} px",
+                     terrain.ring_layout, rings->ringMesh().drawnTriangles, bound);
 }
 
 }  // namespace krajina::app

@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "app.h"
 #include "krajina/core/lod.h"
 
@@ -18,10 +20,14 @@ struct MethodOptions {
   std::string method;  // empty: settings (terrain.method)
   float error_px = 0;  // 0: settings (terrain.error_px)
   LodConfig config;    // per-method build parameters (--block-size, --cdlod-grid, --ring-variant)
+  // The nested rings' layout (--ring-layout): "error" for τ (rings.h: ringLayoutForError), "budget" for
+  // LodConfig::ringTriangles, "thesis" the thesis's 6 × 32.
+  std::string ring_layout = "error";
 };
 void addMethodOptions(CLI::App& cmd, MethodOptions& opt);
 
 struct PreparedTerrain {
+  std::string ring_layout = "error";
   std::shared_ptr<const Heightfield> field;
   ResourceKey key;                    // the field's in app.cache
   std::shared_ptr<LodMethod> method;  // shared: the viewer keeps the methods it built in app.cache
@@ -29,6 +35,16 @@ struct PreparedTerrain {
   LodConfig config;
   double load_ms = 0, build_ms = 0;
 };
-PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method);
+// The rings' layout is made for a viewport of width × height pixels seen through `camera`'s field of view
+// (the command's camera options; default: the default view's).
+PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method,
+                               int viewport_width_px, int viewport_height_px,
+                               const CameraOptions& camera = {});
+
+// What a method guarantees for `view`, for the JSON and the console: the rings' layout and the error bound it
+// achieves ({"ring_layout": …, "ring_triangles": …, "error_bound_px": …}); for the others nothing.
+nlohmann::json lodGuaranteeJson(const PreparedTerrain& terrain, const View& view);
+// One line for the console ("" for methods other than the rings).
+std::string lodGuaranteeLine(const PreparedTerrain& terrain, const View& view);
 
 }  // namespace krajina::app

@@ -110,6 +110,47 @@ PY
     [ "$v" = 1089 ] || fail "expected 33*33 vertices, got $v"
     [ "$f" = 2048 ] || fail "expected 32*32*2 faces, got $f"
     ;;
+  lod_error_within_tau)
+    # Every method's measured screen-space error is within τ in mesh, render's JSON and bench lod (the rings
+    # are made for τ by default); a rings layout not made for τ says so, with the bound it achieves.
+    for m in reference geomipmap cdlod rings; do
+      for tau in 1 3; do
+        expect_exit 0 "mesh $m τ $tau" -- "$krajina" mesh --terrain-size 257 --method $m --error $tau --size 320x180 -o m.obj
+        e=$(sed -n 's/.*measured error max \([0-9.]*\) px.*/\1/p' "$work/out")
+        [ -n "$e" ] || fail "mesh $m: no measured error in: $(cat "$work/out")"
+        python3 -c "import sys; sys.exit(0 if 0 <= float('$e') <= $tau else 1)" || fail "mesh $m τ $tau: measured $e px"
+        expect_exit 0 "render $m τ $tau" -- "$krajina" render --terrain-size 257 --method $m --error $tau --size 160x90 -o r.png
+        python3 - r.json "$tau" <<'PY' || fail "render $m τ $tau: measured error above τ"
+import json, sys
+j = json.load(open(sys.argv[1]))
+tau = float(sys.argv[2])
+assert j["error_px"] == tau and j["measured_error_px"]["samples"] > 100, j
+assert j["measured_error_px"]["max"] <= tau, j["measured_error_px"]
+if j["method"] == "rings":
+    assert j["lod"]["ring_layout"] == "error" and j["lod"]["error_bound_px"] <= tau, j["lod"]
+PY
+      done
+    done
+    expect_exit 0 "bench lod" -- "$krajina" bench lod --terrain-size 257 --errors 1,3 --frames 6 --error-every 2 --csv lod.csv
+    python3 - lod.csv <<'PY' || fail "bench lod: measured error above τ"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert {r["method"] for r in rows} >= {"reference", "geomipmap", "cdlod", "rings"}, rows
+for r in rows:
+    assert float(r["measured_error_max_px"]) <= float(r["error_px"]), r
+PY
+    expect_exit 0 "rings budget" -- "$krajina" mesh --terrain-size 257 --method rings --ring-layout budget -o m.obj
+    grep -q "budget layout (.* triangles), not made for τ: error bound [0-9.]* px" "$work/out" ||
+      fail "budget mode does not say so: $(cat "$work/out")"
+    expect_exit 0 "rings thesis" -- "$krajina" render --terrain-size 257 --method rings --ring-layout thesis --size 64x36 -o t.png
+    python3 - t.json <<'PY' || fail "thesis layout JSON"
+import json, sys
+lod = json.load(open(sys.argv[1]))["lod"]
+assert lod["ring_layout"] == "thesis" and lod["ring_triangles"] == 39552 and lod["error_bound_px"] > 0, lod
+PY
+    expect_exit 2 "bad ring layout" -- "$krajina" mesh --terrain-size 65 --method rings --ring-layout wide -o m.obj
+    expect_err_mentions "--ring-layout"
+    ;;
   bad_input_exit_codes)
     expect_exit 2 "missing file" -- "$krajina" info does-not-exist.png
     expect_err_mentions "does-not-exist.png"
