@@ -167,6 +167,16 @@ Status switchLodMethod(LodLibrary& library, const std::string& name, PreparedTer
   return Ok{};
 }
 
+// The viewer starts on an adaptive method, not the full grid: Geo-MipMapping, the fastest frame of the
+// adaptive methods on the flight at τ = 2 (README, "Level of detail"), unless --method or the settings name
+// another method than the default reference.
+constexpr const char* kViewerDefaultMethod = "geomipmap";
+MethodOptions viewerMethod(const AppContext& app, MethodOptions method) {
+  if (method.method.empty() && app.settings.terrain.method == Settings::Terrain{}.method)
+    method.method = kViewerDefaultMethod;
+  return method;
+}
+
 // [Viewer] --------------------------------------------------------------------------------------------------
 
 void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedScene& scene);
@@ -181,7 +191,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   }
   int w = app.settings.window.width, h = app.settings.window.height;
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, w, h, o.camera);
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, viewerMethod(app, o.method), w, h, o.camera);
   Window window(w, h, app.settings.window.vsync && o.frames == 0, app.settings.window.fullscreen);
   gl::DebugMessenger debug;
   debug.install();
@@ -341,7 +351,7 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedSc
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, w, h, o.camera);
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, viewerMethod(app, o.method), w, h, o.camera);
   auto renderer =
       gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
   if (!renderer) throw InternalError(renderer.error().message);
@@ -359,8 +369,8 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedSc
   writePngRgb(path, w, h, target.readRgb());
   fmt::print(
       "No display (DISPLAY and WAYLAND_DISPLAY are unset): rendered the "
-      "default view headless to {}\n",
-      std::filesystem::absolute(path).string());
+      "default view headless ({}, τ = {} px, {} triangles) to {}\n",
+      terrain.method->name(), terrain.error_px, list.triangles, std::filesystem::absolute(path).string());
 }
 
 }  // namespace

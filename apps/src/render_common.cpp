@@ -43,8 +43,9 @@ PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, c
   t0 = std::chrono::steady_clock::now();
   p.config = method.config;
   p.ring_layout = method.ring_layout;
-  if (p.method->name() == "rings") {
-    // The layout is fixed at build: for τ and this viewport's projection, for the budget, or the thesis's.
+  {
+    // The rings' layout is fixed at build: for τ and this viewport's projection, for the budget, or the
+    // thesis's (set whatever the method: the viewer builds the rings from this config when switched to).
     const View view =
         View::fromCamera(resolveCamera(app, camera, *p.field), viewport_width_px, viewport_height_px);
     p.config.ringProjectionScale_px = projectionScalePx(view);

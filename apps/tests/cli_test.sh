@@ -362,6 +362,11 @@ PY
     expect_exit 0 "krajina without a display" -- env -u DISPLAY -u WAYLAND_DISPLAY "$krajina" "${small[@]}" --window 160x90
     [ -f krajina.png ] || fail "no krajina.png"
     grep -q "krajina.png" "$work/out" || fail "does not say where it wrote: $(cat "$work/out")"
+    # The viewer starts on an adaptive method (not the reference grid); --method still chooses.
+    grep -q "(geomipmap, τ = 2 px" "$work/out" || fail "the viewer does not start on geomipmap: $(cat "$work/out")"
+    expect_exit 0 "view --method reference" -- env -u DISPLAY -u WAYLAND_DISPLAY "$krajina" view "${small[@]}" \
+      --window 160x90 --method reference
+    grep -q "(reference, " "$work/out" || fail "--method reference not taken: $(cat "$work/out")"
     ;;
   help)
     for sub in "" view render info generate mesh sky bake sun "bench flight" "bench sky" "bench bake"; do
