@@ -2,10 +2,13 @@
 // magenta pixel may show inside the terrain's footprint (the reference's terrain pixels, shrunk by 2 px so
 // silhouettes that legitimately differ between levels of detail don't count). A crack or a hole would show.
 #include <algorithm>
+#include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
 #include "gl_test_support.h"
+#include "krajina/core/cdlod.h"
 #include "krajina/core/lod.h"
 #include "krajina/core/sun.h"
 #include "krajina/gl/render_target.h"
@@ -81,6 +84,102 @@ TEST(LodRenderGLTest, NoBackgroundShowsThroughAnyMethod) {
     for (std::size_t k = 0; k < bg.size(); ++k) holes += footprint[k] && bg[k];
     EXPECT_EQ(holes, 0u) << name << ": background pixels inside the terrain";
   }
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// Draws a fixed world-space mesh as one static range: what a method's CPU twin (drawnTriangles) says it
+// draws.
+class FixedMesh final : public LodMethod {
+ public:
+  explicit FixedMesh(const TriangleMesh& mesh) {
+    mesh_.positions = mesh.positions;
+    mesh_.indices = mesh.indices;
+  }
+  std::string_view name() const override { return "fixed"; }
+  Status build(const Heightfield&, const LodConfig&) override { return Ok{}; }
+  void select(const View&, float, DrawList& out) override {
+    out.clear();
+    out.ranges.push_back({0, std::uint32_t(mesh_.indices.size()), 0, 0, 0.0f});
+    out.triangles = mesh_.indices.size() / 3;
+  }
+  const StaticMesh* staticMesh() const override { return &mesh_; }
+  LodStats stats() const override { return {}; }
+
+ private:
+  StaticMesh mesh_;
+};
+
+// The GPU's vertex shader and the CPU twin agree: CDLOD drawn by terrain_grid.vert and its drawnTriangles
+// drawn as a plain mesh give the same wireframe image, on views where nodes of several levels are mid-morph
+// (a mistake in the shader's morph band, e.g. the corners taken in another order, moves vertices by up to a
+// quad side, and the edges with them).
+TEST(LodRenderGLTest, CdlodShaderMatchesItsCpuTwin) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  LodConfig config;
+  config.cdlodGridQuads = 16;
+  auto cdlod = makeLodMethod("cdlod");
+  ASSERT_TRUE(cdlod.ok());
+  ASSERT_TRUE((*cdlod)->build(field, config).ok());
+  int morphing_views = 0;
+  for (const auto& [yaw, pitch, above, tau] :
+       {std::tuple{10.0, -8.0, 40.0, 1.0f}, std::tuple{200.0, -25.0, 300.0, 2.0f},
+        std::tuple{95.0, -4.0, 15.0, 4.0f}}) {
+    Camera cam;
+    cam.position_m = {2300.0, 0.0, 3900.0};
+    cam.position_m.y = field.sampleBilinear(2300.0f, 3900.0f) + above;
+    cam.yaw_deg = yaw;
+    cam.pitch_deg = pitch;
+    const View view = View::fromCamera(cam, kW, kH);
+    DrawList list;
+    (*cdlod)->select(view, tau, list);
+    TriangleMesh twin;
+    (*cdlod)->drawnTriangles(view, list, twin);
+    // Some vertex of this view is mid-morph (else the morph would not be tested).
+    bool morphing = false;
+    for (const GridInstance& node : list.instances)
+      for (int j = 0; j <= 16 && !morphing; ++j)
+        for (int i = 0; i <= 16 && !morphing; ++i) {
+          float k = 0.0f;
+          cdlodGridVertex(field, node, 16, i, j, glm::vec3(view.position_m), &k);
+          morphing = k > 0.05f && k < 0.95f && (i & 1);
+        }
+    morphing_views += morphing;
+    FixedMesh fixed(twin);
+    auto render = [&](LodMethod& method, const DrawList& draws) {
+      auto renderer = Renderer::create(field, method);
+      EXPECT_TRUE(renderer.ok());
+      FrameSettings fs;
+      fs.camera = cam;
+      fs.width_px = kW;
+      fs.height_px = kH;
+      fs.sunDirection = directionFromAngles(135, 40);
+      fs.drawSky = false;
+      fs.clearColor = {1.0f, 0.0f, 1.0f};
+      fs.fogDensity_per_m = 0.0;
+      fs.wireframe = true;  // the shading comes from the height texture either way: compare the edges
+      RenderTarget target(kW, kH);
+      return renderer.ok() ? testing::renderRgb(**renderer, target, fs, draws) : std::vector<std::uint8_t>();
+    };
+    const std::vector<std::uint8_t> gpu = render(**cdlod, list);
+    DrawList fixed_list;
+    fixed.select(view, tau, fixed_list);
+    const std::vector<std::uint8_t> cpu = render(fixed, fixed_list);
+    ASSERT_EQ(gpu.size(), cpu.size());
+    testing::saveForInspection("cdlod_gpu_" + std::to_string(int(yaw)), gpu, kW, kH);
+    testing::saveForInspection("cdlod_cpu_" + std::to_string(int(yaw)), cpu, kW, kH);
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < gpu.size(); k += 3) {
+      int d = 0;
+      for (std::size_t c = 0; c < 3; ++c) d = std::max(d, std::abs(int(gpu[k + c]) - int(cpu[k + c])));
+      differ += d > 12;
+    }
+    // Measured: 0 pixels on each view; the corners taken in reverse order in the shader: 320 on the first.
+    // A few pixels are allowed for positions equal up to rounding that rasterise differently.
+    EXPECT_LE(differ, std::size_t(20)) << "yaw " << yaw << ": " << differ << " pixels differ";
+  }
+  EXPECT_GE(morphing_views, 2);
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
