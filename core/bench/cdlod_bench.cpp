@@ -7,7 +7,8 @@
 // levels' errors are small; the ranges, and so the work, are set by the coarser levels.
 //
 // Counters: median_ms / max_ms of select() over the frames run (the mean is Google Benchmark's time),
-// instances and triangles per frame (mean), build_ms, tree_bytes and tree bytes per sample.
+// instances and triangles per frame (mean), build_ms, tree_bytes and tree bytes per sample, the per-node
+// bounds' bytes per sample.
 //   build/<dir>/core/krajina_core_benchmarks --benchmark_filter=Cdlod
 #include <algorithm>
 #include <chrono>
@@ -117,6 +118,8 @@ void BM_CdlodSelectFlight(benchmark::State& state) {
   state.counters["tree_bytes"] = double(f->method.quadtree().bytes());
   state.counters["tree_B_per_sample"] =
       double(f->method.quadtree().bytes()) / double(f->field->sampleCount());
+  state.counters["node_ranges_B_per_sample"] =
+      double(f->method.nodeRanges().bytes()) / double(f->field->sampleCount());
 }
 BENCHMARK(BM_CdlodSelectFlight)
     ->ArgNames({"size", "tau", "grid"})
