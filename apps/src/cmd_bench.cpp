@@ -391,7 +391,8 @@ void registerBench(CLI::App& root, AppContext& app) {
   lod_cmd->add_option("--error-stride", lod->error_stride, "... at every K-th sample")->default_val(4);
   lod_cmd->add_option("--csv", lod->csv, "Write one row per method and error to this CSV file");
   lod_cmd->add_option("--cdlod-grid", lod->cdlod_grid, "CDLOD node grid in quads per side")
-      ->default_val(LodConfig{}.cdlodGridQuads);
+      ->default_val(LodConfig{}.cdlodGridQuads)
+      ->check(CLI::IsMember({16, 32, 64, 128}));
   lod_cmd->callback([&app, lod] { runLodBench(app, *lod); });
 
   auto rings = std::make_shared<RingsBenchOptions>();

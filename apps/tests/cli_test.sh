@@ -150,6 +150,8 @@ assert lod["ring_layout"] == "thesis" and lod["ring_triangles"] == 39552 and lod
 PY
     expect_exit 2 "bad ring layout" -- "$krajina" mesh --terrain-size 65 --method rings --ring-layout wide -o m.obj
     expect_err_mentions "--ring-layout"
+    expect_exit 2 "bad bench lod grid" -- "$krajina" bench lod --terrain-size 65 --methods cdlod --frames 1 --cdlod-grid 24
+    expect_err_mentions "--cdlod-grid"
     ;;
   bad_input_exit_codes)
     expect_exit 2 "missing file" -- "$krajina" info does-not-exist.png
