@@ -75,8 +75,10 @@
 // Each node has a morph range R(n) = a(n)·λ + b(n): its targets finish morphing at 0.99·R(t) ≥ 0.99·R(n),
 // and the selection keeps n (does not leave it to its parent) while the camera is within
 // R̂(n) = â(n)·λ + b̂(n) of n's box, â and b̂ the largest a and b over n and its 8 neighbours (so
-// R̂(n) ≥ every corner R over n). σ_L = 1 − f at level 0, else 1 − f/2 (f = cdlodMorphFraction); the band
-// width is w_L = 0.99 − σ_L. Built level by level from the finest, a(n) and b(n) are the smallest values with
+// R̂(n) ≥ every corner R over n); its children are visited only while the camera is within σ_L·R(n) of the
+// box (no child's R̂ reaches further, by the nesting bound below). σ_L = 1 − f at level 0, else 1 − f/2
+// (f = cdlodMorphFraction); the band width is w_L = 0.99 − σ_L. Built level by level from the finest, a(n)
+// and b(n) are the smallest values with
 //   (error)     a ≥ ε(n)/0.99: where n's targets are fully morphed (d ≥ 0.99·R(t) ≥ 0.99·R(n)) the
 //               level-(L+1) grid is within τ; and where a parent draws a quadrant c unmorphed, the camera is
 //               beyond R̂(c) ≥ ε(c)·λ/0.99, which bounds that level-L grid;
