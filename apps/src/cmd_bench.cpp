@@ -49,7 +49,11 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   if (!o.csv.empty()) checkOutput(o.csv);
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, w, h);
+  if (const std::string line =
+          lodGuaranteeLine(terrain, View::fromCamera(flightCamera(*terrain.field, 0, o.frames), w, h));
+      !line.empty() && !app.quiet)
+    fmt::print("{}\n", line);
   auto renderer =
       gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
   if (!renderer) throw InternalError(renderer.error().message);
@@ -129,6 +133,7 @@ struct LodBenchOptions {
   int error_stride = 4;  // ... at every k-th heightmap sample
   std::string size = "1024x768";
   std::string csv;
+  int cdlod_grid = LodConfig{}.cdlodGridQuads;
 };
 
 // `krajina bench lod`: per method and τ, along the flight path (CPU only, no GL): LOD update time, what is
@@ -160,6 +165,7 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
       // Every method is held to τ: the rings (whose extents are fixed at build time) are built for this τ and
       // viewport rather than for their default triangle budget.
       LodConfig config;
+      config.cdlodGridQuads = o.cdlod_grid;
       config.ringErrorPx = tau;
       config.ringProjectionScale_px =
           projectionScalePx(View::fromCamera(flightCamera(*field, 0, o.frames), w, h));
@@ -234,7 +240,8 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
   if (o.frames < 1 || o.frames > 100000) throw UsageError("--frames: expected 1..100000");
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
+  const auto [first_w, first_h] = parseSize(o.sizes.empty() ? "1280x720" : o.sizes.front(), "--sizes");
+  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, first_w, first_h);
   const Camera camera = defaultCamera(*terrain.field);
   fmt::print("bench sky: default view of {}x{} samples, method {}, {} frames per row, {}\n\n",
              terrain.field->width(), terrain.field->height(), terrain.method->name(), o.frames,
@@ -383,6 +390,9 @@ void registerBench(CLI::App& root, AppContext& app) {
   lod_cmd->add_option("--error-every", lod->error_every, "Measure the error every N frames")->default_val(20);
   lod_cmd->add_option("--error-stride", lod->error_stride, "... at every K-th sample")->default_val(4);
   lod_cmd->add_option("--csv", lod->csv, "Write one row per method and error to this CSV file");
+  lod_cmd->add_option("--cdlod-grid", lod->cdlod_grid, "CDLOD node grid in quads per side")
+      ->default_val(LodConfig{}.cdlodGridQuads)
+      ->check(CLI::IsMember({16, 32, 64, 128}));
   lod_cmd->callback([&app, lod] { runLodBench(app, *lod); });
 
   auto rings = std::make_shared<RingsBenchOptions>();
