@@ -22,6 +22,10 @@ View View::fromCamera(const Camera& camera, int viewport_width_px, int viewport_
 }
 
 void LodMethod::drawnTriangles(const View& /*view*/, const DrawList& list, TriangleMesh& out) const {
+  // The frame's own mesh is drawn as it is.
+  const auto base = std::uint32_t(out.positions.size());
+  out.positions.insert(out.positions.end(), list.positions.begin(), list.positions.end());
+  for (const std::uint32_t v : list.indices) out.indices.push_back(base + v);
   const StaticMesh* mesh = staticMesh();
   if (!mesh) return;
   // Copy the vertices each range uses, once per range (ranges may morph the same vertex differently; weld by
@@ -51,6 +55,7 @@ Result<std::unique_ptr<LodMethod>> makeLodMethod(std::string_view name) {
   if (name == "geomipmap") return makeGeoMipMapLod();
   if (name == "cdlod") return makeCdlodLod();
   if (name == "rings") return makeRingsLod();
+  if (name == "roam") return makeRoamLod();
   std::string known;
   for (const auto& n : lodMethodNames()) known += (known.empty() ? "" : ", ") + n;
   return Error{fmt::format("unknown LOD method '{}' (known: {})", name, known)};

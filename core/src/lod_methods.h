@@ -11,5 +11,6 @@ std::unique_ptr<LodMethod> makeReferenceLod();
 std::unique_ptr<LodMethod> makeCdlodLod();
 std::unique_ptr<LodMethod> makeGeoMipMapLod();
 std::unique_ptr<LodMethod> makeRingsLod();
+std::unique_ptr<LodMethod> makeRoamLod();
 
 }  // namespace krajina

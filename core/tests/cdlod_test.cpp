@@ -15,26 +15,13 @@
 #include "krajina/core/generator.h"
 #include "krajina/core/lod_checks.h"
 #include "krajina/core/views.h"
+#include "lod_test_support.h"
 
 namespace krajina {
 namespace {
 
-// A 2.56 km eroded landscape with 200 m of relief (10 m spacing: grid positions are exact in float, as the
-// header requires for bit-identical shared vertices). Gentle enough that τ = 1..4 px selects levels 0 to 3;
-// the generator's default 1200 m on 2.56 km makes δ_1 = 17 m and keeps everything at level 0.
-const Heightfield& landscape() {
-  static const Heightfield field = [] {
-    GeneratorOptions o;
-    o.size = 257;
-    o.seed = 11;
-    o.threads = 2;
-    o.heightRange_m = 200.0f;
-    Result<Heightfield> r = generateTerrain(o);
-    EXPECT_TRUE(r.ok());
-    return r.ok() ? std::move(r).value() : Heightfield(2, 2, 1.0f);
-  }();
-  return field;
-}
+using testing::landscape;
+using testing::randomCamera;
 
 // A rough field of the given size (not a power of two plus one) with 2 m spacing.
 Heightfield roughField(int w, int h, unsigned seed) {
@@ -51,19 +38,6 @@ Heightfield roughField(int w, int h, unsigned seed) {
 LodConfig config(int grid_quads = 16) {
   LodConfig c;
   c.cdlodGridQuads = grid_quads;
-  return c;
-}
-
-// Cameras over (and a little beyond) the terrain, 2 to 400 m above the ground, looking anywhere from steeply
-// down to slightly up. Deterministic for a seed.
-Camera randomCamera(const Heightfield& f, std::mt19937& rng) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  Camera c;
-  const double x = (-0.1 + 1.2 * unit(rng)) * f.extentX(), z = (-0.1 + 1.2 * unit(rng)) * f.extentZ();
-  const double above = 2.0 * std::pow(200.0, unit(rng));
-  c.position_m = {x, double(f.sampleBilinear(float(x), float(z))) + above, z};
-  c.yaw_deg = 360.0 * unit(rng);
-  c.pitch_deg = -70.0 + 85.0 * unit(rng);
   return c;
 }
 

@@ -57,6 +57,13 @@ struct LodConfig {
   float ringErrorPx = 0.0f;
   int ringTriangles = 262144;
   float ringProjectionScale_px = 935.3f;  // viewport height / (2·tan(fovY/2)) they assume: 1080 px at 60°
+
+  // ROAM (roam.h)
+  int roamSegments = 8;  // segments per side (the thesis's 8, 16, 32): the coarsest mesh, always split
+  enum class RoamMode { Queues, Rebuild };
+  RoamMode roamMode = RoamMode::Queues;  // queues: Duchaineau's split/merge queues; rebuild: split-only
+  int roamTriangleTarget = 0;       // > 0: the thesis's AdaptModel, τ adapted towards this many triangles
+  float roamMorphFraction = 0.25f;  // part of τ over which a split vertex geomorphs (0: no geomorph)
 };
 
 // A contiguous run of the method's static index buffer, drawn with a base vertex (glDrawElementsBaseVertex:
@@ -85,11 +92,17 @@ struct GridInstance {
 struct DrawList {
   std::vector<DrawRange> ranges;        // into LodMethod::staticMesh()->indices, triangles
   std::vector<GridInstance> instances;  // instances of the method's shared grid mesh
+  // This frame's own mesh (DrawKind::DynamicMesh): world positions after morphing, each shared by the
+  // triangles that use it, and the triangles as indices into them.
+  std::vector<glm::vec3> positions;
+  std::vector<std::uint32_t> indices;
   std::uint64_t triangles = 0;
   std::uint64_t vertices = 0;  // vertices the GPU processes (shared within a range or an instance)
   void clear() {
     ranges.clear();
     instances.clear();
+    positions.clear();
+    indices.clear();
     triangles = vertices = 0;
   }
 };
@@ -134,8 +147,9 @@ struct LodStats {
 //  packed
 //                   into DrawRange::level; drawParameter() = the block side in quads);
 //  Rings          — list.ranges over staticMesh() in camera-snapped local metres, list.instances a per-level
-//                   table (not draws), heights from the texture with the ring morph of rings.h.
-enum class DrawKind { StaticRanges, GridInstances, GeoMipBlocks, Rings };
+//                   table (not draws), heights from the texture with the ring morph of rings.h;
+//  DynamicMesh    — list.positions and list.indices, a new mesh every frame (ROAM), streamed as they are.
+enum class DrawKind { StaticRanges, GridInstances, GeoMipBlocks, Rings, DynamicMesh };
 
 class LodMethod {
  public:

@@ -1,0 +1,91 @@
+// ROAM (roam.h): the error map, the split-only rebuild and the frame-coherent queues along the automatic
+// flight (views.h: flightCamera, 1000 frames for two laps), 1280×720, 60°. Issue 13's targets: the error map
+// of 1025² ≤ 5 ms; the rebuild ≥ 20 000 triangles per ms; the queues ≤ 0.2 ms per frame at τ = 2 px on 1025²
+// and ≤ 0.5 ms on 4097².
+//
+// Terrains: bench::terrain (the built-in 1025² landscape; 4097² resampled from it bilinearly).
+// Counters: median_ms / max_ms per frame of the part named, triangles (drawn, mean), changes and checks per
+// frame (queues), triangles_per_ms (rebuild: drawn triangles / the whole select), bytes_per_sample.
+//   build/<dir>/core/krajina_core_benchmarks --benchmark_filter=Roam
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "bench_terrain.h"
+#include "krajina/core/roam.h"
+#include "krajina/core/views.h"
+
+namespace krajina {
+namespace {
+
+constexpr int kFlightFrames = 1000;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+void BM_RoamErrorMap(benchmark::State& state) {
+  const Heightfield& f = bench::terrain(int(state.range(0)));
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    Result<RoamErrorMap> map = buildRoamErrorMap(f);
+    bytes = map->bytes();
+    benchmark::DoNotOptimize(map);
+  }
+  state.counters["bytes_per_sample"] = double(bytes) / double(f.sampleCount());
+}
+BENCHMARK(BM_RoamErrorMap)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond);
+
+// One flight frame after another, each select() timed; mode 0 = queues, 1 = rebuild; arg 2: τ in px.
+void BM_RoamFlight(benchmark::State& state) {
+  const Heightfield& f = bench::terrain(int(state.range(0)));
+  LodConfig c;
+  c.roamMode = state.range(1) == 0 ? LodConfig::RoamMode::Queues : LodConfig::RoamMode::Rebuild;
+  const float tau = float(state.range(2));
+  RoamLod m;
+  if (!m.build(f, c).ok()) {
+    state.SkipWithError("build failed");
+    return;
+  }
+  std::vector<double> adapt, emit, total;
+  double triangles = 0.0, changes = 0.0, checks = 0.0, select_ms = 0.0;
+  int frame = 0;
+  DrawList list;
+  m.select(View::fromCamera(flightCamera(f, 0, kFlightFrames), 1280, 720), tau, list);  // the first frame
+  for (auto _ : state) {
+    ++frame;
+    const View view = View::fromCamera(flightCamera(f, frame % kFlightFrames, kFlightFrames), 1280, 720);
+    const auto t0 = std::chrono::steady_clock::now();
+    m.select(view, tau, list);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    total.push_back(ms), adapt.push_back(m.lastAdaptMs()), emit.push_back(m.lastEmitMs());
+    triangles += double(list.triangles), changes += double(m.lastChanges()), checks += double(m.lastChecks());
+    select_ms += ms;
+  }
+  const double frames = double(std::max<std::size_t>(1, total.size()));
+  state.counters["adapt_median_ms"] = median(adapt);
+  state.counters["adapt_max_ms"] = adapt.empty() ? 0.0 : *std::max_element(adapt.begin(), adapt.end());
+  state.counters["emit_median_ms"] = median(emit);
+  state.counters["select_median_ms"] = median(total);
+  state.counters["triangles"] = triangles / frames;
+  state.counters["changes"] = changes / frames;
+  state.counters["checks"] = checks / frames;
+  state.counters["triangles_per_ms"] = select_ms > 0.0 ? triangles / select_ms : 0.0;
+  state.counters["bytes_per_sample"] = double(m.stats().meshBytes) / double(f.sampleCount());
+}
+BENCHMARK(BM_RoamFlight)
+    ->ArgNames({"size", "rebuild", "tau"})
+    ->Args({1025, 0, 2})
+    ->Args({1025, 1, 2})
+    ->Args({4097, 0, 2})
+    ->Args({4097, 1, 2})
+    ->Iterations(kFlightFrames)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace krajina

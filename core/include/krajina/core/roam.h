@@ -1,0 +1,154 @@
+// ROAM: M. Duchaineau et al., "ROAMing Terrain: Real-time Optimally Adapting Meshes" (1997), the LOD method
+// the thesis built and measured (§2.1.1; §3.2.2 wLoaderTerrainC: RecurseCalculateError, CalculatePriority,
+// AdaptModel, Split with its force split, RecurseCreateGrid; §4.2 Graphs 1–2), with what it described and did
+// not build: the split and merge queues, frustum culling, and a geomorph of split vertices.
+//
+// ## The bintree as diamonds
+// The map is (2^n + 1)² samples, N = 2^n quads a side. Every bintree triangle is right isosceles; splitting
+// it adds the midpoint of its hypotenuse. The two triangles that share a hypotenuse form a diamond, named by
+// that midpoint, a heightmap sample: every sample but the four corners is the centre of exactly one diamond,
+// so per-diamond data is per-sample data (Lindstrom & Pascucci's 4-8 view of the same bintree). With k =
+// min(ctz i, ctz j), h = 2^k:
+//   - ctz i = ctz j: a "square" diamond, the square of side 2h around (i, j) cut by one diagonal (the main
+//   one,
+//     (i−h, j−h)–(i+h, j+h), where (i >> (k+1)) + (j >> (k+1)) is even; the other one elsewhere: the
+//     diagonals alternate like a checkerboard at every level);
+//   - otherwise an "edge" diamond: its hypotenuse of length 2h runs along the axis whose coordinate is an odd
+//     multiple of h.
+// A diamond's parents are its triangles' apexes (the diamonds whose split made them), its children the
+// midpoints of its triangles' legs (up to four). A set of split diamonds is a conforming mesh — no holes, no
+// T-junctions — exactly when it holds every split diamond's parents; splitting a diamond whose parent is not
+// split first splits that parent, recursively: the thesis's force split through the base neighbour
+// (Fig. 2.2–2.3), stated per diamond.
+//
+// Segments (the thesis's 8, 16 or 32 per side): the thesis cut the map into square segments of two base
+// triangles linked to their neighbours; here they are the diamonds of depth < 2·log2(segments), always split,
+// which gives the same base triangles (their diagonals alternate) linked the same way.
+//
+// ## The error map (buildRoamErrorMap): nested, conservative, one bottom-up pass
+// δ(c) = h(c) − (h(e0) + h(e1))/2, e0, e1 the ends of c's hypotenuse. The bound e(c) = |δ(c)| + max over c's
+// children of e(child) (0 for the finest diamonds, whose children are half cells): the surface with c split
+// differs from c's two triangles by a hat of height |δ(c)|, and each child's bound covers its triangles, so
+// e(c) bounds |true − triangle| over both triangles (Duchaineau's wedgie thickness, nested by construction:
+// e(parent) ≥ e(child)). Each diamond also keeps the height interval of its descendants (the hull of its
+// children's intervals; at the finest level its corners). Computed by level from the finest up, O(samples);
+// stored as three 16-bit quanta per sample (bound rounded up, interval rounded out): 6 B per sample.
+//
+// ## Priority: the same τ projection as the other methods
+// p(c) = K·e(c)/d(c), K = cdlodPixelsPerMetre(view) (viewport height / (2·tan(fovY/2)) with the off-axis
+// factor, so a vertical error e at distance ≥ d covers at most p pixels anywhere on screen) and d(c) the
+// distance from the eye to c's volume: a vertical cylinder over a disc of radius (2+√2)·h (square) or
+// (1+√2)·h (edge) samples around c, between its interval's bounds. The radii make every child's disc lie
+// inside each parent's, the intervals nest too, so p(parent) ≥ p(child) for both parents: {p > τ} is closed
+// under parents. So the rebuild and the queues reach the same mesh, and a walk that comes back gives the mesh
+// it left.
+//
+// ## Geomorph (no pops) and the τ guarantee
+// A diamond splits when p > μτ, μ = 1 − roamMorphFraction; its vertex is drawn at y = (y(e0) + y(e1))/2 +
+// t·δ(c), y the drawn heights of its hypotenuse's ends, t = clamp((p − μτ)/((1 − μ)τ), 0, 1): a new vertex
+// appears on its parents' surface and reaches its height when p reaches τ — a band of the error, which for a
+// moving camera is a band of distance (not of frames: the mesh is a function of the view). The drawn surface
+// is the hierarchical sum of t·δ hats, so its error at a point is at most e(first morphing diamond above it)
+// ≤ τ or e(its leaf's diamond) ≤ μτ: measured error ≤ τ (within the bounds' slack).
+//
+// ## The two ways to adapt (roamMode)
+//   rebuild: every frame from the segments, split-only, top-down (the thesis's and Turner's "ROAM
+//   Simplistic"); queues:  Duchaineau's split queue (unsplit diamonds with a triangle in the mesh) and merge
+//   queue (split
+//            diamonds with no split child), frame to frame. p crosses μτ only after the eye has moved
+//            |d(c) − K·e(c)/(μτ)|, so each queued diamond waits in a wheel of buckets keyed by the eye's
+//            travel and is looked at again only then: the cost per frame follows the diamonds that change
+//            (plus those near the threshold). A change of K or τ re-adapts from scratch.
+// Frustum culling marks each triangle's volume IN, OUT or partial while the mesh is written (an IN triangle's
+// descendants are IN without a test; OUT subtrees are skipped); the rebuild skips OUT subtrees when
+// splitting. The triangle-target mode (roamTriangleTarget, the thesis's AdaptModel) scales τ each frame by
+// (triangles / target)^½, in steps of 2^(1/32), between 0.05 and 1000 px.
+//
+// ## Memory per sample
+// error map 6 B + diamond state 1 B + queue stamp 1 B + the frame's vertex table 4 B (grid sample → index in
+// the frame's vertex list, so vertices are shared without a search: the thesis's index passing) = 12 B; the
+// frame's mesh is 12 B per drawn vertex + 12 B per triangle.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "krajina/core/heightfield.h"
+#include "krajina/core/lod.h"
+#include "krajina/core/result.h"
+
+namespace krajina {
+
+// One diamond's geometry in samples (roamDiamond).
+struct RoamDiamond {
+  bool valid = false;   // false for the four corners and anything outside the grid
+  bool square = false;  // hypotenuse a diagonal of a 2h square; else axis-aligned, length 2h
+  int half = 0;         // h = 2^k
+  int depth = 0;        // 0: the root diamond (the map's centre); finest: 2n − 1
+  glm::ivec2 centre{0}, end[2]{}, apex[2]{};
+  int apexes = 0;  // apexes inside the grid (2, or 1 on the map's edge); apex[0..apexes)
+  glm::ivec2 child[4]{};
+  int children = 0;  // inside the grid; 0 at the finest level
+};
+// Precondition: n ≥ 1, 0 ≤ i, j ≤ 2^n.
+RoamDiamond roamDiamond(int i, int j, int n);
+
+struct RoamErrorMap {
+  int levels = 0;  // n
+  int size = 0;    // 2^n + 1
+  float errorQuantum_m = 1.0f, heightQuantum_m = 1.0f, heightBase_m = 0.0f;
+  struct Entry {
+    std::uint16_t error = 0, low = 0, high = 0;  // quanta: bound rounded up, interval rounded out
+  };
+  std::vector<Entry> entries;  // per sample, j·size + i
+
+  const Entry& at(int i, int j) const { return entries[std::size_t(j) * std::size_t(size) + std::size_t(i)]; }
+  float bound_m(int i, int j) const { return float(at(i, j).error) * errorQuantum_m; }
+  float low_m(int i, int j) const { return heightBase_m + float(at(i, j).low) * heightQuantum_m; }
+  float high_m(int i, int j) const { return heightBase_m + float(at(i, j).high) * heightQuantum_m; }
+  std::size_t bytes() const { return entries.size() * sizeof(Entry); }
+};
+
+// Error: the field is not (2^n + 1)² with n ≥ 1 (the message names its size).
+Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field);
+
+// The method ("roam"). Public so that tests and benchmarks reach its diamonds and its timings.
+class RoamLod final : public LodMethod {
+ public:
+  RoamLod();
+  ~RoamLod() override;
+  std::string_view name() const override { return "roam"; }
+  // Errors: the field's size (buildRoamErrorMap), roamSegments not a power of two in [1, 2^n],
+  // roamMorphFraction outside [0, 0.9], roamTriangleTarget < 0.
+  Status build(const Heightfield& field, const LodConfig& config) override;
+  void select(const View& view, float error_px, DrawList& out) override;
+  const StaticMesh* staticMesh() const override { return nullptr; }
+  LodStats stats() const override;
+  DrawKind drawKind() const override { return DrawKind::DynamicMesh; }
+
+  const RoamErrorMap& errorMap() const;
+  // The threshold the last select() used (τ, or AdaptModel's).
+  float lastThresholdPx() const;
+  double lastAdaptMs() const;         // splits and merges (and priorities)
+  double lastEmitMs() const;          // writing the mesh: culling, vertices, indices
+  std::uint64_t lastChanges() const;  // diamonds split or merged by the last select()
+  std::uint64_t lastChecks() const;   // priorities computed by the last select()
+  std::uint64_t splitDiamonds() const;
+
+  // Direct access to the bintree, for tests: whether a diamond is split, a split with its force splits, a
+  // merge (only of a split diamond with no split child; returns whether it merged), the mesh as it stands
+  // without morphs or culling.
+  bool isSplit(int i, int j) const;
+  void forceSplit(int i, int j);
+  bool merge(int i, int j);
+  void writeMesh(TriangleMesh& out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace krajina

@@ -1,0 +1,469 @@
+// ROAM (Duchaineau et al. 1997; the thesis §2.1.1, §3.2.2): the bintree of diamonds, its two ways to adapt
+// and the mesh it writes. The design, the τ guarantee and the memory per sample are in krajina/core/roam.h.
+//
+// Sections: [volumes] a diamond's bounding cylinder, priority and frustum class; [bintree] split with force
+// split, merge; [rebuild] split-only from the segments; [queues] the split and merge queues on a wheel keyed
+// by the eye's travel; [mesh] culling, geomorph, shared vertices; [method] build, select, AdaptModel.
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "krajina/core/cdlod.h"
+#include "krajina/core/roam.h"
+#include "lod_methods.h"
+
+namespace krajina {
+namespace {
+
+// Disc radii in samples per h (roam.h): a child's disc lies inside each parent's with 0.02·h to spare, so
+// float rounding cannot make a child's priority exceed its parent's. Square: r ≥ 1 + r_edge; edge: r ≥ 1/√2 +
+// r_sq/2.
+constexpr float kSquareRadius = 3.5f, kEdgeRadius = 2.48f;
+constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+constexpr int kWheelBuckets = 4096;
+enum class Cull : std::uint8_t { In, Out, Partial };
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int trailingZeros(int v, int if_zero) {
+  return v == 0 ? if_zero : std::countr_zero(unsigned(v));
+}
+
+}  // namespace
+
+struct RoamLod::Impl {
+  const Heightfield* field = nullptr;
+  RoamErrorMap map;
+  int n = 0, size = 0, width = 0;
+  float spacing = 1.0f;
+  int forcedDepth = 0;
+  LodConfig::RoamMode mode = LodConfig::RoamMode::Queues;
+  int target = 0;
+  float morphFraction = 0.25f;
+  std::vector<std::uint8_t> split;      // per diamond: 1 when split
+  std::vector<std::uint8_t> stamp;      // per diamond: its current wheel entry
+  std::vector<std::uint32_t> vertexOf;  // per sample: its index in the frame's vertex list, kNone if unused
+  std::vector<std::uint32_t> touched;
+  std::vector<std::uint32_t> splitList;  // rebuild: what to clear next frame
+  std::uint64_t splitCount = 0;
+
+  // The frame.
+  glm::dvec3 eye{0.0};
+  Frustum frustum;
+  bool cull = false;
+  float pixelsPerMetre = 1.0f;  // K
+  float tau = 1.0f;             // the frame's threshold τ
+  float splitAt = 1.0f;         // μτ
+  float adaptedTau = -1.0f;     // AdaptModel's running τ
+  std::uint64_t changes = 0, checks = 0;
+  double adaptMs = 0.0, emitMs = 0.0;
+  LodStats stats;
+
+  // The queues.
+  struct Entry {
+    std::uint32_t id;
+    std::uint8_t stamp;
+  };
+  bool queuesValid = false;
+  float queuesK = 0.0f, queuesSplitAt = 0.0f;
+  double odometer_m = 0.0, bucket_m = 1.0;
+  std::int64_t lastBucket = 0;
+  glm::dvec3 lastEye{0.0};
+  std::vector<std::vector<Entry>> wheel;
+
+  std::uint32_t id(glm::ivec2 v) const {
+    return std::uint32_t(v.y) * std::uint32_t(width) + std::uint32_t(v.x);
+  }
+  glm::ivec2 coords(std::uint32_t v) const {
+    return {int(v % std::uint32_t(width)), int(v / std::uint32_t(width))};
+  }
+  bool isDiamond(glm::ivec2 v) const {
+    return std::min(trailingZeros(v.x, n + 1), trailingZeros(v.y, n + 1)) < n;
+  }
+
+  // ---- [volumes] ----
+
+  int depthOf(glm::ivec2 v) const {
+    const int ci = trailingZeros(v.x, n + 1), cj = trailingZeros(v.y, n + 1), k = std::min(ci, cj);
+    return 2 * (n - 1 - k) + (ci == cj ? 0 : 1);
+  }
+  bool forced(glm::ivec2 v) const { return depthOf(v) < forcedDepth; }
+
+  // Distance from the eye to the diamond's cylinder (roam.h).
+  float distance_m(glm::ivec2 v) const {
+    const int ci = trailingZeros(v.x, n + 1), cj = trailingZeros(v.y, n + 1), k = std::min(ci, cj);
+    const float radius = (ci == cj ? kSquareRadius : kEdgeRadius) * float(1 << k) * spacing;
+    const float dx = float(double(v.x) * spacing - eye.x), dz = float(double(v.y) * spacing - eye.z);
+    const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - radius);
+    const float y = float(eye.y);
+    const float dy = std::max({0.0f, map.low_m(v.x, v.y) - y, y - map.high_m(v.x, v.y)});
+    return std::sqrt(dxz * dxz + dy * dy);
+  }
+  // p > μτ, as K·e > μτ·d (the same expression in both modes, so they decide alike).
+  bool wantSplit(glm::ivec2 v) {
+    ++checks;
+    if (forced(v)) return true;
+    return pixelsPerMetre * map.bound_m(v.x, v.y) > splitAt * distance_m(v);
+  }
+  float priorityPx(glm::ivec2 v) const {
+    const float d = distance_m(v), e = pixelsPerMetre * map.bound_m(v.x, v.y);
+    return d > 0.0f ? e / d : (e > 0.0f ? std::numeric_limits<float>::infinity() : 0.0f);
+  }
+  Cull classify(glm::ivec2 v) const {
+    const int ci = trailingZeros(v.x, n + 1), cj = trailingZeros(v.y, n + 1), k = std::min(ci, cj);
+    const float radius = (ci == cj ? kSquareRadius : kEdgeRadius) * float(1 << k) * spacing;
+    const glm::vec3 c(float(double(v.x) * spacing - eye.x), 0.0f, float(double(v.y) * spacing - eye.z));
+    const glm::vec3 lo(c.x - radius, map.low_m(v.x, v.y) - float(eye.y), c.z - radius),
+        hi(c.x + radius, map.high_m(v.x, v.y) - float(eye.y), c.z + radius);
+    bool partial = false;
+    for (const glm::vec4& p : frustum.planes) {
+      const glm::vec3 far(p.x >= 0 ? hi.x : lo.x, p.y >= 0 ? hi.y : lo.y, p.z >= 0 ? hi.z : lo.z);
+      if (p.x * far.x + p.y * far.y + p.z * far.z + p.w < 0.0f) return Cull::Out;
+      const glm::vec3 near(p.x >= 0 ? lo.x : hi.x, p.y >= 0 ? lo.y : hi.y, p.z >= 0 ? lo.z : hi.z);
+      if (p.x * near.x + p.y * near.y + p.z * near.z + p.w < 0.0f) partial = true;
+    }
+    return partial ? Cull::Partial : Cull::In;
+  }
+
+  // ---- [bintree] ----
+
+  bool isSplit(glm::ivec2 v) const { return split[id(v)] != 0; }
+  bool hasTriangle(const RoamDiamond& d) const {
+    for (int a = 0; a < d.apexes; ++a)
+      if (!isDiamond(d.apex[a]) || isSplit(d.apex[a])) return true;
+    return false;
+  }
+  bool mergeable(const RoamDiamond& d) const {
+    for (int c = 0; c < d.children; ++c)
+      if (isSplit(d.child[c])) return false;
+    return true;
+  }
+  // The force split: parents first, recursively (thesis Fig. 2.2–2.3).
+  void forceSplit(glm::ivec2 v, bool queues) {
+    if (isSplit(v)) return;
+    const RoamDiamond d = roamDiamond(v.x, v.y, n);
+    for (int a = 0; a < d.apexes; ++a)
+      if (isDiamond(d.apex[a]) && !isSplit(d.apex[a])) forceSplit(d.apex[a], queues);
+    if (isSplit(v)) return;  // a parent's split looked at v (queues) and split it
+    split[id(v)] = 1;
+    ++splitCount, ++changes;
+    if (!queues) {
+      splitList.push_back(id(v));
+      return;
+    }
+    schedule(v, true);
+    for (int c = 0; c < d.children; ++c) check(d.child[c]);
+  }
+  void merge(glm::ivec2 v, bool queues) {
+    split[id(v)] = 0;
+    --splitCount, ++changes;
+    if (!queues) return;
+    schedule(v, false);
+    const RoamDiamond d = roamDiamond(v.x, v.y, n);
+    for (int a = 0; a < d.apexes; ++a)
+      if (isDiamond(d.apex[a])) check(d.apex[a]);
+  }
+
+  // ---- [rebuild] ----
+
+  void clearSplits() {
+    for (const std::uint32_t v : splitList) split[v] = 0;
+    splitList.clear();
+    splitCount = 0;
+  }
+  void refine(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, Cull cls) {
+    const glm::ivec2 sum = b0 + b1;
+    if ((sum.x | sum.y) & 1) return;  // a half cell: the finest triangle
+    const glm::ivec2 c = sum / 2;
+    if (cull && cls == Cull::Partial) cls = classify(c);
+    if (cls == Cull::Out && !forced(c)) return;  // forced diamonds split anywhere: the segments
+    if (!isSplit(c)) {
+      if (!wantSplit(c)) return;
+      forceSplit(c, false);
+    }
+    refine(c, a, b0, cls);
+    refine(c, b1, a, cls);
+  }
+  void roots(glm::ivec2 (&tri)[2][3]) const {
+    tri[0][0] = {size, 0}, tri[0][1] = {0, 0}, tri[0][2] = {size, size};
+    tri[1][0] = {0, size}, tri[1][1] = {size, size}, tri[1][2] = {0, 0};
+  }
+  void rebuild() {
+    clearSplits();
+    glm::ivec2 tri[2][3];
+    roots(tri);
+    for (auto& t : tri) refine(t[0], t[1], t[2], cull ? Cull::Partial : Cull::In);
+  }
+
+  // ---- [queues] ----
+
+  std::int64_t bucketOf(double travel_m) const { return std::int64_t(std::floor(travel_m / bucket_m)); }
+  // Puts v on the wheel at the travel after which its decision may change: |d − K·e/μτ|.
+  void schedule(glm::ivec2 v, bool is_split) {
+    if (forced(v)) return;
+    const float e = map.bound_m(v.x, v.y);
+    if (e <= 0.0f) return;  // p = 0 at any distance
+    const float critical = pixelsPerMetre * e / splitAt, d = distance_m(v);
+    const double slack = std::max(0.0, double(is_split ? critical - d : d - critical));
+    const std::int64_t now = bucketOf(odometer_m);
+    const std::int64_t due = std::min(now + kWheelBuckets - 1, bucketOf(odometer_m + slack));
+    const std::uint32_t k = id(v);
+    wheel[std::size_t(due % kWheelBuckets)].push_back({k, ++stamp[k]});
+  }
+  void check(glm::ivec2 v) {
+    const RoamDiamond d = roamDiamond(v.x, v.y, n);
+    if (isSplit(v)) {
+      if (!mergeable(d)) return;  // looked at again when its last split child merges
+      if (wantSplit(v))
+        schedule(v, true);
+      else
+        merge(v, true);
+    } else {
+      if (!hasTriangle(d)) return;  // looked at again when a parent splits
+      if (wantSplit(v))
+        forceSplit(v, true);
+      else
+        schedule(v, false);
+    }
+  }
+  // Every diamond in a queue gets its entry (after a rebuild).
+  void enqueueAll(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) {
+    const glm::ivec2 sum = b0 + b1;
+    if ((sum.x | sum.y) & 1) return;
+    const glm::ivec2 c = sum / 2;
+    if (!isSplit(c)) {
+      schedule(c, false);
+      return;
+    }
+    if (mergeable(roamDiamond(c.x, c.y, n))) schedule(c, true);
+    enqueueAll(c, a, b0);
+    enqueueAll(c, b1, a);
+  }
+  void adaptQueues() {
+    if (!queuesValid || pixelsPerMetre != queuesK || splitAt != queuesSplitAt) {
+      std::fill(split.begin(), split.end(), std::uint8_t(0));
+      splitList.clear();
+      splitCount = 0;
+      for (auto& bucket : wheel) bucket.clear();
+      const bool was_cull = cull;
+      cull = false;  // the queues adapt the whole map; culling happens as the mesh is written
+      glm::ivec2 tri[2][3];
+      roots(tri);
+      for (auto& t : tri) refine(t[0], t[1], t[2], Cull::In);
+      splitList.clear();
+      cull = was_cull;
+      odometer_m = 0.0;
+      lastBucket = 0;
+      for (auto& t : tri) enqueueAll(t[0], t[1], t[2]);
+      queuesValid = true, queuesK = pixelsPerMetre, queuesSplitAt = splitAt;
+      lastEye = eye;
+      return;
+    }
+    odometer_m += glm::length(eye - lastEye);
+    lastEye = eye;
+    const std::int64_t now = bucketOf(odometer_m);
+    // From the last frame's bucket again: entries put there after it was processed.
+    const std::int64_t from = std::max(lastBucket, now - kWheelBuckets + 1);
+    std::vector<Entry> due;
+    for (std::int64_t b = from; b <= now; ++b) {
+      due.clear();
+      std::swap(due, wheel[std::size_t(b % kWheelBuckets)]);
+      for (const Entry& e : due)
+        if (stamp[e.id] == e.stamp) check(coords(e.id));
+    }
+    lastBucket = now;
+  }
+
+  // ---- [mesh] ----
+
+  struct Writer {
+    DrawList* list = nullptr;
+    TriangleMesh* mesh = nullptr;  // instead of list: no morph, no culling
+  };
+  std::uint32_t vertex(glm::ivec2 v, float y, Writer& w) {
+    std::uint32_t& slot = vertexOf[id(v)];
+    if (slot == kNone) {
+      auto& positions = w.list ? w.list->positions : w.mesh->positions;
+      slot = std::uint32_t(positions.size());
+      positions.push_back({float(v.x) * spacing, y, float(v.y) * spacing});
+      touched.push_back(id(v));
+    }
+    return slot;
+  }
+  float morph(glm::ivec2 c) const {
+    if (morphFraction <= 0.0f || forced(c)) return 1.0f;
+    return std::clamp((priorityPx(c) - splitAt) / (tau - splitAt), 0.0f, 1.0f);
+  }
+  void write(glm::ivec2 a, float ya, glm::ivec2 b0, float y0, glm::ivec2 b1, float y1, Cull cls, Writer& w) {
+    const glm::ivec2 sum = b0 + b1;
+    if (((sum.x | sum.y) & 1) == 0) {
+      const glm::ivec2 c = sum / 2;
+      if (cls == Cull::Partial) {
+        cls = classify(c);
+        if (cls == Cull::Out) return;
+      }
+      if (isSplit(c)) {
+        const float h = field->at(c.x, c.y),
+                    delta = h - 0.5f * (field->at(b0.x, b0.y) + field->at(b1.x, b1.y));
+        const float yc = w.list ? 0.5f * (y0 + y1) + morph(c) * delta : h;
+        write(c, yc, a, ya, b0, y0, cls, w);
+        write(c, yc, b1, y1, a, ya, cls, w);
+        return;
+      }
+    }
+    auto& indices = w.list ? w.list->indices : w.mesh->indices;
+    indices.push_back(vertex(a, ya, w));
+    indices.push_back(vertex(b0, y0, w));
+    indices.push_back(vertex(b1, y1, w));
+  }
+  void writeAll(Cull cls, Writer& w) {
+    glm::ivec2 tri[2][3];
+    roots(tri);
+    for (auto& t : tri) {
+      const float y[3] = {field->at(t[0].x, t[0].y), field->at(t[1].x, t[1].y), field->at(t[2].x, t[2].y)};
+      write(t[0], y[0], t[1], y[1], t[2], y[2], cls, w);
+    }
+    for (const std::uint32_t v : touched) vertexOf[v] = kNone;
+    touched.clear();
+  }
+};
+
+// ---- [method] ----
+
+RoamLod::RoamLod() : impl_(std::make_unique<Impl>()) {}
+RoamLod::~RoamLod() = default;
+
+Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<RoamErrorMap> map = buildRoamErrorMap(field);
+  if (!map) return map.error();
+  const int size = map->size - 1;
+  if (config.roamSegments < 1 || config.roamSegments > size ||
+      !std::has_single_bit(unsigned(config.roamSegments)))
+    return Error{fmt::format(
+        "roam: --roam-segments {} is not a power of two between 1 and {} (the map's quads a side)",
+        config.roamSegments, size)};
+  if (!(config.roamMorphFraction >= 0.0f && config.roamMorphFraction <= 0.9f))
+    return Error{fmt::format("roam: the morph fraction {} is outside [0, 0.9]", config.roamMorphFraction)};
+  if (config.roamTriangleTarget < 0)
+    return Error{fmt::format("roam: the triangle target {} is negative", config.roamTriangleTarget)};
+  Impl& m = *impl_;
+  m = Impl{};
+  m.field = &field;
+  m.map = std::move(map).value();
+  m.n = m.map.levels, m.size = size, m.width = m.map.size;
+  m.spacing = field.spacing();
+  m.forcedDepth = 2 * std::countr_zero(unsigned(config.roamSegments));
+  m.mode = config.roamMode;
+  m.target = config.roamTriangleTarget;
+  m.morphFraction = config.roamMorphFraction;
+  m.split.assign(field.sampleCount(), 0);
+  m.stamp.assign(field.sampleCount(), 0);
+  m.vertexOf.assign(field.sampleCount(), kNone);
+  m.wheel.assign(kWheelBuckets, {});
+  m.bucket_m = double(m.spacing) / 4.0;
+  m.stats.buildMs = msSince(t0);
+  m.stats.meshBytes =
+      m.map.bytes() + m.split.size() + m.stamp.size() + m.vertexOf.size() * sizeof(std::uint32_t);
+  return Ok{};
+}
+
+void RoamLod::select(const View& view, float error_px, DrawList& out) {
+  Impl& m = *impl_;
+  out.clear();
+  if (!m.field) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  m.eye = view.position_m;
+  m.frustum = view.frustumRelative;
+  m.cull = view.cull;
+  m.pixelsPerMetre = cdlodPixelsPerMetre(view);
+  if (m.target > 0) {
+    if (m.adaptedTau <= 0.0f) m.adaptedTau = std::max(error_px, 0.05f);
+    m.tau = m.adaptedTau;
+  } else {
+    m.tau = std::max(error_px, 1e-3f);
+  }
+  m.splitAt = m.tau * (1.0f - m.morphFraction);
+  m.changes = m.checks = 0;
+  if (m.mode == LodConfig::RoamMode::Rebuild) {
+    m.queuesValid = false;
+    m.rebuild();
+  } else {
+    m.adaptQueues();
+  }
+  m.adaptMs = msSince(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  Impl::Writer w{&out, nullptr};
+  m.writeAll(m.cull ? Cull::Partial : Cull::In, w);
+  out.triangles = out.indices.size() / 3;
+  out.vertices = out.positions.size();
+  m.emitMs = msSince(t1);
+  if (m.target > 0) {
+    // AdaptModel: τ follows the triangle count, in steps of 2^(1/32) so that it settles.
+    const double ratio =
+        std::clamp(double(std::max<std::uint64_t>(out.triangles, 1)) / double(m.target), 0.25, 4.0);
+    const double next = std::clamp(double(m.tau) * std::sqrt(ratio), 0.05, 1000.0);
+    m.adaptedTau = float(std::exp2(std::round(32.0 * std::log2(next)) / 32.0));
+  }
+  m.stats.triangles = out.triangles;
+  m.stats.vertices = out.vertices;
+  m.stats.lastSelectMs = msSince(t0);
+}
+
+LodStats RoamLod::stats() const {
+  return impl_->stats;
+}
+const RoamErrorMap& RoamLod::errorMap() const {
+  return impl_->map;
+}
+float RoamLod::lastThresholdPx() const {
+  return impl_->tau;
+}
+double RoamLod::lastAdaptMs() const {
+  return impl_->adaptMs;
+}
+double RoamLod::lastEmitMs() const {
+  return impl_->emitMs;
+}
+std::uint64_t RoamLod::lastChanges() const {
+  return impl_->changes;
+}
+std::uint64_t RoamLod::lastChecks() const {
+  return impl_->checks;
+}
+std::uint64_t RoamLod::splitDiamonds() const {
+  return impl_->splitCount;
+}
+bool RoamLod::isSplit(int i, int j) const {
+  return impl_->isDiamond({i, j}) && impl_->isSplit({i, j});
+}
+void RoamLod::forceSplit(int i, int j) {
+  if (!impl_->field || !impl_->isDiamond({i, j})) return;
+  impl_->queuesValid = false;
+  impl_->forceSplit({i, j}, false);
+}
+bool RoamLod::merge(int i, int j) {
+  Impl& m = *impl_;
+  if (!m.field || !m.isDiamond({i, j}) || !m.isSplit({i, j}) || !m.mergeable(roamDiamond(i, j, m.n)))
+    return false;
+  m.queuesValid = false;
+  m.merge({i, j}, false);
+  return true;
+}
+void RoamLod::writeMesh(TriangleMesh& out) const {
+  if (!impl_->field) return;
+  Impl::Writer w{nullptr, &out};
+  impl_->writeAll(Cull::In, w);
+}
+
+std::unique_ptr<LodMethod> makeRoamLod() {
+  return std::make_unique<RoamLod>();
+}
+
+}  // namespace krajina

@@ -1,0 +1,416 @@
+// ROAM (roam.h): the diamonds, the error map against brute force and by hand, the force split, the two ways
+// to adapt, and the contract of every LOD method (watertight, measured error ≤ τ).
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "krajina/core/lod_checks.h"
+#include "krajina/core/roam.h"
+#include "krajina/core/views.h"
+#include "lod_test_support.h"
+
+namespace krajina {
+namespace {
+
+using testing::landscape;
+using testing::randomCamera;
+
+Heightfield roughField(int size, unsigned seed) {
+  Heightfield f(size, size, 2.0f);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> noise(-1.0f, 1.0f);
+  for (int j = 0; j < size; ++j)
+    for (int i = 0; i < size; ++i)
+      f.at(i, j) = 20.0f * std::sin(float(i) * 0.3f) * std::cos(float(j) * 0.2f) + 3.0f * noise(rng);
+  f.updateRange();
+  return f;
+}
+
+LodConfig config(LodConfig::RoamMode mode, int segments = 4, float morph = 0.25f) {
+  LodConfig c;
+  c.roamMode = mode;
+  c.roamSegments = segments;
+  c.roamMorphFraction = morph;
+  return c;
+}
+
+TriangleMesh drawn(RoamLod& m, const View& view, float error_px) {
+  DrawList list;
+  m.select(view, error_px, list);
+  TriangleMesh mesh;
+  m.drawnTriangles(view, list, mesh);
+  return mesh;
+}
+
+// The drawn triangles as sorted tuples of positions: equal sets are equal meshes whatever the vertex order.
+std::vector<std::tuple<float, float, float, float, float, float, float, float, float>> triangleSet(
+    const TriangleMesh& mesh) {
+  std::vector<std::tuple<float, float, float, float, float, float, float, float, float>> out;
+  for (std::size_t k = 0; k < mesh.indices.size(); k += 3) {
+    glm::vec3 p[3] = {mesh.positions[mesh.indices[k]], mesh.positions[mesh.indices[k + 1]],
+                      mesh.positions[mesh.indices[k + 2]]};
+    std::rotate(
+        p,
+        std::min_element(p, p + 3, [](auto& a, auto& b) { return std::tie(a.x, a.z) < std::tie(b.x, b.z); }),
+        p + 3);
+    out.emplace_back(p[0].x, p[0].y, p[0].z, p[1].x, p[1].y, p[1].z, p[2].x, p[2].y, p[2].z);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// ---- The diamonds ----
+
+TEST(RoamTest, EverySampleButTheCornersIsOneDiamondLinkedToItsParentsAndChildren) {
+  const int n = 4, size = 1 << n;
+  int diamonds = 0;
+  for (int j = 0; j <= size; ++j) {
+    for (int i = 0; i <= size; ++i) {
+      const RoamDiamond d = roamDiamond(i, j, n);
+      const bool corner = (i == 0 || i == size) && (j == 0 || j == size);
+      ASSERT_EQ(d.valid, !corner) << i << "," << j;
+      if (!d.valid) continue;
+      ++diamonds;
+      // Its hypotenuse's midpoint is the centre; the apexes lie at h (edge) or h·√2 (square) across it.
+      EXPECT_EQ(d.end[0] + d.end[1], 2 * d.centre);
+      ASSERT_GE(d.apexes, 1);
+      for (int a = 0; a < d.apexes; ++a) {
+        const RoamDiamond p = roamDiamond(d.apex[a].x, d.apex[a].y, n);
+        if (!p.valid) continue;  // a base triangle's apex: a map corner
+        EXPECT_EQ(p.depth, d.depth - 1);
+        bool linked = false;
+        for (int c = 0; c < p.children; ++c) linked |= p.child[c] == d.centre;
+        EXPECT_TRUE(linked) << "parent " << p.centre.x << "," << p.centre.y << " of " << i << "," << j;
+      }
+      for (int c = 0; c < d.children; ++c) {
+        const RoamDiamond ch = roamDiamond(d.child[c].x, d.child[c].y, n);
+        ASSERT_TRUE(ch.valid);
+        bool linked = false;
+        for (int a = 0; a < ch.apexes; ++a) linked |= ch.apex[a] == d.centre;
+        EXPECT_TRUE(linked);
+      }
+      EXPECT_EQ(d.children, d.depth == 2 * n - 1 ? 0 : 2 * d.apexes);
+    }
+  }
+  EXPECT_EQ(diamonds, (size + 1) * (size + 1) - 4);
+  EXPECT_EQ(roamDiamond(size / 2, size / 2, n).depth, 0);
+}
+
+// ---- The error map ----
+
+// Worked by hand (all heights 0 but h(1,0) = 2, h(2,2) = 4, h(3,3) = 1; e = |δ| + max over the children):
+//   (1,0) edge along x, ends (0,0),(2,0): δ = 2                          -> 2
+//   (3,2) edge along x, ends (2,2),(4,2): δ = −2                         -> 2
+//   (3,3) square, main diagonal (2,2)-(4,4): δ = 1 − 2 = −1; children (2,3) 2, (4,3) 0, (3,2) 2, (3,4) 0 -> 3
+//   (1,1) square, main diagonal (0,0)-(2,2): δ = −2; children (1,0) 2, (0,1) 0, (2,1) 2, (1,2) 2           ->
+//   4 (3,1) square, other diagonal (4,0)-(2,2): δ = −2; children (2,1) 2, (4,1) 0, (3,0) 0, (3,2) 2 -> 4
+//   (2,0) edge of level 1, ends (0,0),(4,0): δ = 0; children (1,1) 4, (3,1) 4                             ->
+//   4 (2,2) the root, ends (0,0),(4,4): δ = 4; children (2,0) 4, (0,2) 4, (4,2) 4, (2,4) 4 -> 8
+// The root's triangles are flat at 0 and the true error is 4 (at the centre): the bound is conservative, not
+// tight.
+TEST(RoamTest, ErrorMapOfAFiveByFiveByHand) {
+  Heightfield f(5, 5, 1.0f);
+  f.at(1, 0) = 2.0f, f.at(2, 2) = 4.0f, f.at(3, 3) = 1.0f;
+  f.updateRange();
+  Result<RoamErrorMap> map = buildRoamErrorMap(f);
+  ASSERT_TRUE(map.ok());
+  const float q = map->errorQuantum_m;
+  const std::tuple<int, int, float> expected[] = {{1, 0, 2.0f}, {3, 2, 2.0f}, {3, 3, 3.0f}, {1, 1, 4.0f},
+                                                  {3, 1, 4.0f}, {2, 0, 4.0f}, {2, 2, 8.0f}, {4, 3, 0.0f}};
+  for (const auto& [i, j, e] : expected) {
+    EXPECT_GE(map->bound_m(i, j), e) << i << "," << j;
+    EXPECT_LE(map->bound_m(i, j), e + 2.0f * q) << i << "," << j;
+  }
+  // Height intervals: the root's holds the whole map; (1,0)'s its own triangle's corners (0..2).
+  EXPECT_LE(map->low_m(2, 2), 0.0f);
+  EXPECT_GE(map->high_m(2, 2), 4.0f);
+  EXPECT_LE(map->low_m(1, 0), 0.0f);
+  EXPECT_GE(map->high_m(1, 0), 2.0f);
+  EXPECT_LT(map->high_m(1, 0), 2.1f);
+}
+
+// Against brute force: for every diamond's triangles, the largest distance between a sample inside and the
+// triangle's plane is within the bound, every sample inside lies within the interval, and each child's bound
+// and interval lie within its parents'.
+TEST(RoamTest, ErrorMapIsConservativeAndNestedAgainstBruteForce) {
+  for (const int size : {9, 17, 33}) {
+    const Heightfield f = roughField(size, unsigned(size));
+    Result<RoamErrorMap> map = buildRoamErrorMap(f);
+    ASSERT_TRUE(map.ok());
+    const int n = map->levels;
+    double worst_ratio = 0.0;
+    for (int j = 0; j < size; ++j) {
+      for (int i = 0; i < size; ++i) {
+        const RoamDiamond d = roamDiamond(i, j, n);
+        if (!d.valid) continue;
+        const float bound = map->bound_m(i, j);
+        for (int a = 0; a < d.apexes; ++a) {
+          const glm::vec2 p0(d.apex[a]), p1(d.end[0]), p2(d.end[1]);
+          const float h0 = f.at(d.apex[a].x, d.apex[a].y), h1 = f.at(d.end[0].x, d.end[0].y),
+                      h2 = f.at(d.end[1].x, d.end[1].y);
+          const float area = (p1.x - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (p1.y - p0.y);
+          for (int y = 0; y < size; ++y) {
+            for (int x = 0; x < size; ++x) {
+              const glm::vec2 p{float(x), float(y)};
+              const float w1 = ((p.x - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (p.y - p0.y)) / area;
+              const float w2 = ((p1.x - p0.x) * (p.y - p0.y) - (p.x - p0.x) * (p1.y - p0.y)) / area;
+              if (w1 < -1e-6f || w2 < -1e-6f || w1 + w2 > 1.0f + 1e-6f) continue;
+              const float plane = (1.0f - w1 - w2) * h0 + w1 * h1 + w2 * h2,
+                          err = std::abs(f.at(x, y) - plane);
+              EXPECT_LE(err, bound + 1e-4f) << "diamond " << i << "," << j << " at " << x << "," << y;
+              EXPECT_GE(f.at(x, y), map->low_m(i, j) - 1e-4f);
+              EXPECT_LE(f.at(x, y), map->high_m(i, j) + 1e-4f);
+              if (bound > 0.0f) worst_ratio = std::max(worst_ratio, double(err / bound));
+            }
+          }
+        }
+        for (int c = 0; c < d.children; ++c) {
+          const glm::ivec2 ch = d.child[c];
+          EXPECT_LE(map->bound_m(ch.x, ch.y), bound);
+          EXPECT_GE(map->low_m(ch.x, ch.y), map->low_m(i, j));
+          EXPECT_LE(map->high_m(ch.x, ch.y), map->high_m(i, j));
+        }
+      }
+    }
+    // Not vacuous: somewhere the bound is nearly reached.
+    EXPECT_GT(worst_ratio, 0.5) << size;
+  }
+}
+
+TEST(RoamTest, RefusesMapsThatAreNotASquareOfTwoToTheNPlusOne) {
+  for (const auto& [w, h] : {std::pair{6, 6}, std::pair{17, 33}, std::pair{2, 2}, std::pair{100, 100}}) {
+    Result<RoamErrorMap> map = buildRoamErrorMap(Heightfield(w, h, 1.0f));
+    ASSERT_FALSE(map.ok());
+    EXPECT_NE(map.error().message.find(std::to_string(w) + "x" + std::to_string(h)), std::string::npos)
+        << map.error().message;
+  }
+  RoamLod m;
+  const Heightfield f = roughField(33, 1);
+  LodConfig c;
+  for (int bad : {0, 3, 64}) {
+    c.roamSegments = bad;
+    EXPECT_FALSE(m.build(f, c).ok()) << bad;
+  }
+  c.roamSegments = 4;
+  c.roamMorphFraction = 0.95f;
+  EXPECT_FALSE(m.build(f, c).ok());
+  c.roamMorphFraction = 0.25f;
+  c.roamTriangleTarget = -1;
+  EXPECT_FALSE(m.build(f, c).ok());
+  c.roamTriangleTarget = 0;
+  EXPECT_TRUE(m.build(f, c).ok());
+  auto named = makeLodMethod("roam");
+  ASSERT_TRUE(named.ok());
+  EXPECT_EQ((*named)->name(), "roam");
+}
+
+// ---- The bintree ----
+
+TEST(RoamTest, ForceSplitLeavesAConformingMesh) {
+  const Heightfield f = roughField(65, 3);
+  std::mt19937 rng(4);
+  std::uniform_int_distribution<int> coord(0, 64);
+  RoamLod m;
+  ASSERT_TRUE(m.build(f, config(LodConfig::RoamMode::Rebuild, 1)).ok());
+  int deep = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int i = coord(rng), j = coord(rng);
+    if (!roamDiamond(i, j, 6).valid) continue;
+    m.forceSplit(i, j);
+    ASSERT_TRUE(m.isSplit(i, j));
+    deep += roamDiamond(i, j, 6).depth > 8;
+    // Every split diamond's parents are split.
+    for (int y = 0; y <= 64; ++y)
+      for (int x = 0; x <= 64; ++x) {
+        if (!m.isSplit(x, y)) continue;
+        const RoamDiamond d = roamDiamond(x, y, 6);
+        for (int a = 0; a < d.apexes; ++a)
+          if (roamDiamond(d.apex[a].x, d.apex[a].y, 6).valid) {
+            ASSERT_TRUE(m.isSplit(d.apex[a].x, d.apex[a].y));
+          }
+      }
+    TriangleMesh mesh;
+    m.writeMesh(mesh);
+    const WatertightReport r = checkWatertight(mesh, f);
+    ASSERT_TRUE(r.watertight()) << "trial " << trial << ": open " << r.openEdges << ", T " << r.tJunctions;
+    EXPECT_EQ(r.degenerate, 0u);
+    double area = 0.0;
+    for (std::size_t k = 0; k < mesh.indices.size(); k += 3) {
+      const glm::vec3 a = mesh.positions[mesh.indices[k]], b = mesh.positions[mesh.indices[k + 1]],
+                      c = mesh.positions[mesh.indices[k + 2]];
+      const double cross = glm::cross(b - a, c - a).y;
+      ASSERT_GT(cross, 0.0) << "a triangle faces down";
+      area += 0.5 * cross;
+    }
+    EXPECT_NEAR(area, double(f.extentX()) * f.extentZ(), 1e-3);
+  }
+  EXPECT_GT(deep, 10);
+  // Merging back in reverse order of depth empties the tree; a diamond with a split child refuses.
+  bool refused = false;
+  for (int y = 0; y <= 64; ++y)
+    for (int x = 0; x <= 64; ++x)
+      if (m.isSplit(x, y) && roamDiamond(x, y, 6).depth == 0) refused = !m.merge(x, y);
+  EXPECT_TRUE(refused);
+  for (int depth = 11; depth >= 0; --depth)
+    for (int y = 0; y <= 64; ++y)
+      for (int x = 0; x <= 64; ++x)
+        if (m.isSplit(x, y) && roamDiamond(x, y, 6).depth == depth) {
+          EXPECT_TRUE(m.merge(x, y));
+        }
+  EXPECT_EQ(m.splitDiamonds(), 0u);
+  TriangleMesh mesh;
+  m.writeMesh(mesh);
+  EXPECT_EQ(mesh.indices.size(), 6u);  // the two base triangles of one segment
+}
+
+TEST(RoamTest, SegmentsAreTheCoarsestMesh) {
+  const Heightfield f(65, 65, 1.0f);  // flat: nothing splits but the segments
+  for (int segments : {1, 2, 4, 8}) {
+    RoamLod m;
+    ASSERT_TRUE(m.build(f, config(LodConfig::RoamMode::Rebuild, segments)).ok());
+    const View view = View::fromCamera(defaultCamera(f), 320, 180, false);
+    DrawList list;
+    m.select(view, 1.0f, list);
+    EXPECT_EQ(list.triangles, std::uint64_t(2 * segments * segments)) << segments;
+  }
+}
+
+// ---- The contract of every LOD method ----
+
+TEST(RoamTest, WatertightOverManyCamerasWithAndWithoutCullingInBothModes) {
+  const Heightfield& f = landscape();
+  for (const auto mode : {LodConfig::RoamMode::Queues, LodConfig::RoamMode::Rebuild}) {
+    RoamLod m;
+    ASSERT_TRUE(m.build(f, config(mode)).ok());
+    std::mt19937 rng(1);
+    std::uint64_t degenerate = 0, triangles = 0;
+    for (int trial = 0; trial < 50; ++trial) {
+      const Camera cam = randomCamera(f, rng);
+      const float error_px = trial % 3 == 0 ? 1.0f : 3.0f;
+      for (bool cull : {true, false}) {
+        const View view = View::fromCamera(cam, 480, 270, cull);
+        const TriangleMesh mesh = drawn(m, view, error_px);
+        const WatertightReport r = checkWatertight(mesh, f, /*cull_outline_ok=*/cull);
+        EXPECT_TRUE(r.watertight()) << "trial " << trial << " cull " << cull << ": open " << r.openEdges
+                                    << ", non-manifold " << r.nonManifoldEdges << ", T " << r.tJunctions;
+        degenerate += r.degenerate;
+        triangles += r.triangles;
+      }
+    }
+    EXPECT_EQ(degenerate, 0u);
+    EXPECT_GT(triangles, 50u * 200u);
+  }
+}
+
+TEST(RoamTest, ScreenSpaceErrorWithinTauWithAndWithoutGeomorph) {
+  const Heightfield& f = landscape();
+  std::mt19937 rng(3);
+  std::vector<Camera> cameras;
+  for (int k = 0; k < 4; ++k) cameras.push_back(randomCamera(f, rng));
+  for (int k = 0; k < 4; ++k) cameras.push_back(flightCamera(f, k, 4));
+  for (const float morph : {0.0f, 0.25f}) {
+    RoamLod m;
+    ASSERT_TRUE(m.build(f, config(LodConfig::RoamMode::Queues, 4, morph)).ok());
+    for (float tau : {1.0f, 2.0f, 4.0f}) {
+      double worst = 0.0;
+      std::uint64_t samples = 0;
+      for (const Camera& cam : cameras) {
+        const View view = View::fromCamera(cam, 640, 360);
+        const TriangleMesh mesh = drawn(m, view, tau);
+        const ScreenErrorReport r = measureScreenSpaceError(f, mesh, view, 2);
+        worst = std::max(worst, r.maxErrorPx);
+        samples += r.samples;
+        EXPECT_EQ(r.uncovered, 0u);
+      }
+      EXPECT_GT(samples, 1000u);
+      // The bound holds outright (roam.h); not vacuous: the mesh comes within half of τ somewhere.
+      EXPECT_LE(worst, tau) << "tau " << tau << " morph " << morph;
+      EXPECT_GT(worst, 0.3 * tau) << "tau " << tau << " morph " << morph;
+    }
+  }
+}
+
+// The queues and the rebuild reach the same mesh (the priorities are monotone, roam.h), frame after frame of
+// the flight, with culling.
+TEST(RoamTest, QueuesAndRebuildDrawTheSameMeshAlongTheFlight) {
+  const Heightfield& f = landscape();
+  RoamLod queues, rebuild;
+  ASSERT_TRUE(queues.build(f, config(LodConfig::RoamMode::Queues)).ok());
+  ASSERT_TRUE(rebuild.build(f, config(LodConfig::RoamMode::Rebuild)).ok());
+  std::uint64_t changes = 0, checks = 0, split = 0;
+  for (int frame = 0; frame < 120; ++frame) {
+    const View view = View::fromCamera(flightCamera(f, frame, 3000), 640, 360);
+    const auto a = triangleSet(drawn(queues, view, 2.0f)), b = triangleSet(drawn(rebuild, view, 2.0f));
+    ASSERT_EQ(a, b) << "frame " << frame;
+    if (frame > 0)
+      changes += queues.lastChanges(), checks += queues.lastChecks(), split += queues.splitDiamonds();
+  }
+  EXPECT_GT(changes, 0u);
+  // Frame to frame the queues look at far fewer diamonds than they hold (each split diamond has up to four
+  // children in the split queue).
+  EXPECT_LT(checks, split / 4) << "changes " << changes;
+}
+
+TEST(RoamTest, AStillCameraCostsTheQueuesNothing) {
+  const Heightfield& f = landscape();
+  RoamLod m;
+  ASSERT_TRUE(m.build(f, config(LodConfig::RoamMode::Queues)).ok());
+  const View view = View::fromCamera(defaultCamera(f), 640, 360);
+  DrawList first, second;
+  m.select(view, 2.0f, first);
+  EXPECT_GT(m.lastChanges(), 0u);
+  m.select(view, 2.0f, second);
+  EXPECT_EQ(m.lastChanges(), 0u);
+  EXPECT_EQ(first.indices, second.indices);
+  EXPECT_EQ(first.positions, second.positions);
+}
+
+// A random walk that comes back to where it started gives back the mesh it started with.
+TEST(RoamTest, SplitsAndMergesAreReversible) {
+  const Heightfield& f = landscape();
+  RoamLod m;
+  ASSERT_TRUE(m.build(f, config(LodConfig::RoamMode::Queues)).ok());
+  std::mt19937 rng(9);
+  std::normal_distribution<double> step(0.0, 15.0);
+  const Camera start = flightCamera(f, 0, 8);
+  const View start_view = View::fromCamera(start, 640, 360);
+  const auto before = triangleSet(drawn(m, start_view, 2.0f));
+  Camera cam = start;
+  std::uint64_t changes = 0;
+  for (int k = 0; k < 60; ++k) {
+    cam.position_m += glm::dvec3(step(rng), 0.3 * step(rng), step(rng));
+    cam.yaw_deg += step(rng);
+    drawn(m, View::fromCamera(cam, 640, 360), 2.0f);
+    changes += m.lastChanges();
+  }
+  // Back by a straight line in a few steps.
+  const glm::dvec3 away = cam.position_m;
+  for (int k = 1; k <= 5; ++k) {
+    cam.position_m = away + (start.position_m - away) * (double(k) / 5.0);
+    drawn(m, View::fromCamera(cam, 640, 360), 2.0f);
+  }
+  EXPECT_GT(changes, 100u);
+  EXPECT_EQ(triangleSet(drawn(m, start_view, 2.0f)), before);
+}
+
+TEST(RoamTest, AdaptModelSettlesNearItsTriangleTarget) {
+  const Heightfield& f = landscape();
+  for (const int target : {2000, 8000}) {
+    LodConfig c = config(LodConfig::RoamMode::Queues);
+    c.roamTriangleTarget = target;
+    RoamLod m;
+    ASSERT_TRUE(m.build(f, c).ok());
+    const View view = View::fromCamera(defaultCamera(f), 640, 360, /*cull=*/false);
+    DrawList list;
+    for (int frame = 0; frame < 40; ++frame) m.select(view, 2.0f, list);
+    EXPECT_NEAR(double(list.triangles), double(target), 0.1 * target) << "tau " << m.lastThresholdPx();
+  }
+}
+
+}  // namespace
+}  // namespace krajina
