@@ -1,5 +1,8 @@
 #include "render_common.h"
 
+#include <map>
+#include <string>
+
 #include <fmt/format.h>
 
 namespace krajina::app {
@@ -22,6 +25,25 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
                  "Nested rings duplicate-vertex search: 0 none, 1, 2, 3, 12 (1+2), 13 (1+3)")
       ->default_val(opt.config.ringDuplicateVariant)
       ->check(CLI::IsMember({0, 1, 2, 3, 12, 13}));
+  const std::map<std::string, LodConfig::RoamMode> roam_modes{{"queues", LodConfig::RoamMode::Queues},
+                                                              {"rebuild", LodConfig::RoamMode::Rebuild}};
+  cmd.add_option(
+         "--roam-mode", opt.config.roamMode,
+         "ROAM's adaptation: queues (split/merge queues, frame to frame) or rebuild (split-only every frame)")
+      ->default_str("queues")
+      ->transform(CLI::CheckedTransformer(roam_modes));
+  cmd.add_option("--roam-segments", opt.config.roamSegments,
+                 "ROAM segments per side, a power of two (the thesis: 8, 16, 32): the coarsest mesh")
+      ->default_val(opt.config.roamSegments)
+      ->check(CLI::Range(1, 16384));
+  cmd.add_option("--roam-target", opt.config.roamTriangleTarget,
+                 "ROAM triangle target (the thesis's AdaptModel: τ adapts to it); 0: hold τ")
+      ->default_val(opt.config.roamTriangleTarget)
+      ->check(CLI::Range(0, 100000000));
+  cmd.add_option("--roam-morph", opt.config.roamMorphFraction,
+                 "ROAM geomorph band, a fraction of τ (0: no geomorph)")
+      ->default_val(opt.config.roamMorphFraction)
+      ->check(CLI::Range(0.0, 0.9));
 }
 
 PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method) {

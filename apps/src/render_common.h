@@ -17,7 +17,7 @@ inline double msSince(std::chrono::steady_clock::time_point t0) {
 struct MethodOptions {
   std::string method;  // empty: settings (terrain.method)
   float error_px = 0;  // 0: settings (terrain.error_px)
-  LodConfig config;    // per-method build parameters (--block-size, --cdlod-grid, --ring-variant)
+  LodConfig config;    // per-method build parameters (--block-size, --cdlod-grid, --ring-variant, --roam-*)
 };
 void addMethodOptions(CLI::App& cmd, MethodOptions& opt);
 

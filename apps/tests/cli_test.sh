@@ -100,7 +100,8 @@ PY
     ;;
   mesh_obj)
     # Every method, with its build parameters from the command line: a mesh that covers the terrain.
-    for m in "geomipmap --block-size 17" "cdlod --cdlod-grid 16" "rings --ring-variant 13"; do
+    for m in "geomipmap --block-size 17" "cdlod --cdlod-grid 16" "rings --ring-variant 13" \
+      "roam --roam-mode rebuild --roam-segments 4" "roam --roam-target 3000 --roam-morph 0"; do
       # shellcheck disable=SC2086
       expect_exit 0 "mesh $m" -- "$krajina" mesh --terrain-size 129 --no-cull --method $m -o lod.obj
       [ "$(grep -c '^f ' lod.obj)" -gt 100 ] || fail "mesh $m: too few faces"
@@ -131,6 +132,12 @@ PY
     expect_err_mentions "roam9000"
     expect_exit 2 "bad block size" -- "$krajina" mesh --terrain-size 65 --method geomipmap --block-size 20 -o m.obj
     expect_err_mentions "--block-size"
+    expect_exit 2 "bad roam segments" -- "$krajina" mesh --terrain-size 65 --method roam --roam-segments 3 -o m.obj
+    expect_err_mentions "roam-segments"
+    expect_exit 2 "bad roam mode" -- "$krajina" mesh --terrain-size 65 --method roam --roam-mode sometimes -o m.obj
+    expect_err_mentions "--roam-mode"
+    expect_exit 2 "roam on a map not 2^n+1" -- "$krajina" mesh --terrain-size 100 --method roam -o m.obj
+    expect_err_mentions "100x100"
     expect_exit 2 "unknown subcommand option" -- "$krajina" bench flight --frames 0 "${small[@]}"
     expect_exit 2 "absurd generator size" -- "$krajina" info --terrain-size 1000000
     # Found by a bad-input hunt: each crashed, hung, destroyed a file or succeeded on garbage before.

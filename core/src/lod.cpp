@@ -47,7 +47,7 @@ void LodMethod::drawnTriangles(const View& /*view*/, const DrawList& list, Trian
 }
 
 std::vector<std::string> lodMethodNames() {
-  return {"reference", "geomipmap", "cdlod", "rings"};
+  return {"reference", "geomipmap", "cdlod", "rings", "roam"};
 }
 
 Result<std::unique_ptr<LodMethod>> makeLodMethod(std::string_view name) {

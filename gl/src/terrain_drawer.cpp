@@ -11,23 +11,27 @@
 
 namespace krajina::gl {
 
-TerrainDrawer::TerrainDrawer(DrawKind kind, Program program, const StaticMesh& mesh)
+TerrainDrawer::TerrainDrawer(DrawKind kind, Program program, const StaticMesh* mesh)
     : kind_(kind), program_(std::move(program)) {
-  const auto vbytes = GLsizeiptr(mesh.positions.size() * sizeof(glm::vec3));
-  const auto ibytes = GLsizeiptr(mesh.indices.size() * sizeof(std::uint32_t));
-  vertices_ = createBuffer(vbytes, mesh.positions.data(), 0);
-  indices_ = createBuffer(ibytes, mesh.indices.data(), 0);
+  const StaticMesh none;
+  const StaticMesh& m = mesh ? *mesh : none;
+  const auto vbytes = GLsizeiptr(m.positions.size() * sizeof(glm::vec3));
+  const auto ibytes = GLsizeiptr(m.indices.size() * sizeof(std::uint32_t));
   vao_ = createVertexArray();
   const GLuint vao = vao_.id();
-  glVertexArrayVertexBuffer(vao, 0, vertices_.id(), 0, sizeof(glm::vec3));
-  glVertexArrayElementBuffer(vao, indices_.id());
+  if (mesh) {
+    vertices_ = createBuffer(vbytes, m.positions.data(), 0);
+    indices_ = createBuffer(ibytes, m.indices.data(), 0);
+    glVertexArrayVertexBuffer(vao, 0, vertices_.id(), 0, sizeof(glm::vec3));
+    glVertexArrayElementBuffer(vao, indices_.id());
+  }
   glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_POSITION);
   glVertexArrayAttribFormat(vao, KRAJINA_ATTR_POSITION, 3, GL_FLOAT, GL_FALSE, 0);
   glVertexArrayAttribBinding(vao, KRAJINA_ATTR_POSITION, 0);
   GLsizeiptr morph_bytes = 0;
-  if (!mesh.morphDelta_m.empty()) {
-    morph_bytes = GLsizeiptr(mesh.morphDelta_m.size() * sizeof(float));
-    morph_deltas_ = createBuffer(morph_bytes, mesh.morphDelta_m.data(), 0);
+  if (!m.morphDelta_m.empty()) {
+    morph_bytes = GLsizeiptr(m.morphDelta_m.size() * sizeof(float));
+    morph_deltas_ = createBuffer(morph_bytes, m.morphDelta_m.data(), 0);
     glVertexArrayVertexBuffer(vao, 1, morph_deltas_.id(), 0, sizeof(float));
     glEnableVertexArrayAttrib(vao, KRAJINA_ATTR_MORPH_DELTA);
     glVertexArrayAttribFormat(vao, KRAJINA_ATTR_MORPH_DELTA, 1, GL_FLOAT, GL_FALSE, 0);
@@ -44,7 +48,7 @@ TerrainDrawer::TerrainDrawer(DrawKind kind, Program program, const StaticMesh& m
   glVertexArrayAttribIFormat(vao, KRAJINA_ATTR_DRAW_I, 4, GL_UNSIGNED_INT, GLuint(2 * sizeof(glm::vec4)));
   glVertexArrayAttribBinding(vao, KRAJINA_ATTR_DRAW_I, 2);
   glVertexArrayBindingDivisor(vao, 2, 1);
-  mesh_index_count_ = std::uint32_t(mesh.indices.size());
+  mesh_index_count_ = std::uint32_t(m.indices.size());
   mesh_bytes_ = std::size_t(vbytes + ibytes + morph_bytes);
 }
 
@@ -78,18 +82,20 @@ void TerrainDrawer::draw() const {
 }
 
 std::span<const TerrainDrawerEntry> terrainDrawers() {
-  static constexpr std::array<TerrainDrawerEntry, 4> kDrawers{{
+  static constexpr std::array<TerrainDrawerEntry, 5> kDrawers{{
       {DrawKind::StaticRanges, "terrain_static.vert", createStaticRangesDrawer},
       {DrawKind::GridInstances, "terrain_grid.vert", createGridDrawer},
       {DrawKind::GeoMipBlocks, "terrain_geomip.vert", createGeoMipDrawer},
       {DrawKind::Rings, "terrain_rings.vert", createRingsDrawer},
+      {DrawKind::DynamicMesh, "terrain_dynamic.vert", createDynamicMeshDrawer},
   }};
   return kDrawers;
 }
 
 Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method) {
   const StaticMesh* mesh = method.staticMesh();
-  if (!mesh || mesh->positions.empty()) return Error{"renderer: the LOD method has no mesh to draw"};
+  if (method.drawKind() != DrawKind::DynamicMesh && (!mesh || mesh->positions.empty()))
+    return Error{"renderer: the LOD method has no mesh to draw"};
   for (const TerrainDrawerEntry& e : terrainDrawers()) {
     if (e.kind != method.drawKind()) continue;
     auto program = buildProgram({e.vertexShader, "terrain.frag"});

@@ -41,7 +41,7 @@ class TerrainDrawer {
   // The debug overlay's: this drawer's vertex shader with terrain_overlay.frag.
   GLuint overlayProgram() const { return overlay_program_.id(); }
   DrawKind kind() const { return kind_; }
-  std::size_t gpuBytes() const { return mesh_bytes_; }
+  virtual std::size_t gpuBytes() const { return mesh_bytes_; }
 
  protected:
   struct DrawCommand {  // GL's DrawElementsIndirectCommand
@@ -56,8 +56,11 @@ class TerrainDrawer {
 
   // Uploads the method's static mesh (positions, indices, morph deltas when it has them) and builds the
   // vertex array: positions at KRAJINA_ATTR_POSITION, morph deltas at KRAJINA_ATTR_MORPH_DELTA, the per-draw
-  // record.
-  TerrainDrawer(DrawKind kind, Program program, const StaticMesh& mesh);
+  // record. Without a mesh (DrawKind::DynamicMesh) the drawer binds its own positions and indices.
+  TerrainDrawer(DrawKind kind, Program program, const StaticMesh* mesh);
+  TerrainDrawer(DrawKind kind, Program program, const StaticMesh& mesh)
+      : TerrainDrawer(kind, std::move(program), &mesh) {}
+  GLuint vertexArray() const { return vao_.id(); }
   friend Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method);
 
   // Appends one draw of `count` indices from `first`.
@@ -120,5 +123,6 @@ std::unique_ptr<TerrainDrawer> createStaticRangesDrawer(const LodMethod& method,
 std::unique_ptr<TerrainDrawer> createGeoMipDrawer(const LodMethod& method, Program program);
 std::unique_ptr<TerrainDrawer> createGridDrawer(const LodMethod& method, Program program);
 std::unique_ptr<TerrainDrawer> createRingsDrawer(const LodMethod& method, Program program);
+std::unique_ptr<TerrainDrawer> createDynamicMeshDrawer(const LodMethod& method, Program program);
 
 }  // namespace krajina::gl

@@ -23,10 +23,7 @@ std::vector<bool> magentaMask(const std::vector<std::uint8_t>& rgb) {
   return m;
 }
 
-std::vector<std::uint8_t> renderWith(const Heightfield& field, LodMethod& method, const Camera& cam) {
-  auto renderer = Renderer::create(field, method);
-  EXPECT_TRUE(renderer.ok()) << (renderer.ok() ? "" : renderer.error().message);
-  if (!renderer.ok()) return {};
+FrameSettings magentaFrame(const Camera& cam) {
   FrameSettings fs;
   fs.camera = cam;
   fs.width_px = kW;
@@ -35,10 +32,41 @@ std::vector<std::uint8_t> renderWith(const Heightfield& field, LodMethod& method
   fs.drawSky = false;
   fs.clearColor = {1.0f, 0.0f, 1.0f};  // toDisplay is not applied to the clear colour: it stays pure magenta
   fs.fogDensity_per_m = 0.0;
+  return fs;
+}
+
+std::vector<std::uint8_t> renderFrame(Renderer& renderer, LodMethod& method, const Camera& cam) {
   DrawList list;
   method.select(View::fromCamera(cam, kW, kH), 1.0f, list);
   RenderTarget target(kW, kH);
-  return testing::renderRgb(**renderer, target, fs, list);
+  return testing::renderRgb(renderer, target, magentaFrame(cam), list);
+}
+
+std::vector<std::uint8_t> renderWith(const Heightfield& field, LodMethod& method, const Camera& cam) {
+  auto renderer = Renderer::create(field, method);
+  EXPECT_TRUE(renderer.ok()) << (renderer.ok() ? "" : renderer.error().message);
+  if (!renderer.ok()) return {};
+  return renderFrame(**renderer, method, cam);
+}
+
+// The footprint: terrain pixels of the reference image whose 5x5 neighbourhood is all terrain.
+std::vector<bool> footprintOf(const std::vector<bool>& ref_bg) {
+  std::vector<bool> footprint(ref_bg.size(), false);
+  for (int y = 2; y < kH - 2; ++y)
+    for (int x = 2; x < kW - 2; ++x) {
+      bool all = true;
+      for (int dy = -2; dy <= 2 && all; ++dy)
+        for (int dx = -2; dx <= 2 && all; ++dx) all = !ref_bg[std::size_t(y + dy) * kW + x + dx];
+      footprint[std::size_t(y) * kW + x] = all;
+    }
+  return footprint;
+}
+
+std::size_t holesIn(const std::vector<bool>& footprint, const std::vector<std::uint8_t>& img) {
+  const std::vector<bool> bg = magentaMask(img);
+  std::size_t holes = 0;
+  for (std::size_t k = 0; k < bg.size(); ++k) holes += footprint[k] && bg[k];
+  return holes;
 }
 
 TEST(LodRenderGLTest, NoBackgroundShowsThroughAnyMethod) {
@@ -55,17 +83,8 @@ TEST(LodRenderGLTest, NoBackgroundShowsThroughAnyMethod) {
   ASSERT_TRUE((*reference)->build(field, {}).ok());
   const auto ref_img = renderWith(field, **reference, cam);
   const std::vector<bool> ref_bg = magentaMask(ref_img);
-  // The footprint: reference terrain pixels whose 5x5 neighbourhood is all terrain.
-  std::vector<bool> footprint(ref_bg.size(), false);
-  std::size_t footprint_px = 0;
-  for (int y = 2; y < kH - 2; ++y)
-    for (int x = 2; x < kW - 2; ++x) {
-      bool all = true;
-      for (int dy = -2; dy <= 2 && all; ++dy)
-        for (int dx = -2; dx <= 2 && all; ++dx) all = !ref_bg[std::size_t(y + dy) * kW + x + dx];
-      footprint[std::size_t(y) * kW + x] = all;
-      footprint_px += all;
-    }
+  const std::vector<bool> footprint = footprintOf(ref_bg);
+  const auto footprint_px = std::size_t(std::count(footprint.begin(), footprint.end(), true));
   ASSERT_GT(footprint_px, std::size_t(kW * kH / 4)) << "the camera should see mostly terrain";
   ASSERT_GT(std::count(ref_bg.begin(), ref_bg.end(), true), 0) << "and some background above the horizon";
 
@@ -76,11 +95,41 @@ TEST(LodRenderGLTest, NoBackgroundShowsThroughAnyMethod) {
     ASSERT_TRUE((*method)->build(field, {}).ok());
     const auto img = renderWith(field, **method, cam);
     testing::saveForInspection("lod_" + name, img, kW, kH);
-    const std::vector<bool> bg = magentaMask(img);
-    std::size_t holes = 0;
-    for (std::size_t k = 0; k < bg.size(); ++k) holes += footprint[k] && bg[k];
-    EXPECT_EQ(holes, 0u) << name << ": background pixels inside the terrain";
+    EXPECT_EQ(holesIn(footprint, img), 0u) << name << ": background pixels inside the terrain";
   }
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// ROAM streams a new mesh every frame through its ring of mapped regions (drawer_dynamic.cpp): frame after
+// frame of a moving camera, with one renderer, none shows a hole, and the mesh changes between frames.
+TEST(LodRenderGLTest, RoamStreamsAHolelessMeshEveryFrame) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  auto reference = makeLodMethod("reference");
+  ASSERT_TRUE((*reference)->build(field, {}).ok());
+  auto roam = makeLodMethod("roam");
+  ASSERT_TRUE((*roam)->build(field, {}).ok());
+  auto ref_renderer = Renderer::create(field, **reference);
+  auto roam_renderer = Renderer::create(field, **roam);
+  ASSERT_TRUE(ref_renderer.ok() && roam_renderer.ok());
+  std::vector<std::uint8_t> previous;
+  int changed = 0;
+  for (int frame = 0; frame < 8; ++frame) {
+    Camera cam;
+    cam.position_m = {2560.0 - 120.0 * frame, 0.0, 4600.0 - 250.0 * frame};
+    cam.position_m.y =
+        field.sampleBilinear(float(cam.position_m.x), float(cam.position_m.z)) + 40.0 + 30.0 * frame;
+    cam.yaw_deg = 10.0 + 4.0 * frame;
+    cam.pitch_deg = -8.0;
+    const std::vector<bool> footprint =
+        footprintOf(magentaMask(renderFrame(**ref_renderer, **reference, cam)));
+    const auto img = renderFrame(**roam_renderer, **roam, cam);
+    EXPECT_EQ(holesIn(footprint, img), 0u) << "frame " << frame;
+    changed += !previous.empty() && img != previous;
+    previous = img;
+  }
+  EXPECT_EQ(changed, 7);
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
