@@ -133,7 +133,7 @@ struct RoamLod::Impl {
 
   // ---- [bintree] ----
 
-  bool isSplit(glm::ivec2 v) const { return split[id(v)] != 0; }
+  bool isSplit(glm::ivec2 v) const { return map.entries[id(v)].split != 0; }
   bool hasTriangle(const RoamDiamond& d) const {
     for (int a = 0; a < d.apexes; ++a)
       if (!isDiamond(d.apex[a]) || isSplit(d.apex[a])) return true;
@@ -151,7 +151,7 @@ struct RoamLod::Impl {
     for (int a = 0; a < d.apexes; ++a)
       if (isDiamond(d.apex[a]) && !isSplit(d.apex[a])) forceSplit(d.apex[a], queues);
     if (isSplit(v)) return;  // a parent's split looked at v (queues) and split it
-    split[id(v)] = 1;
+    map.entries[id(v)].split = 1;
     ++splitCount, ++changes;
     if (!queues) {
       splitList.push_back(id(v));
@@ -161,7 +161,7 @@ struct RoamLod::Impl {
     for (int c = 0; c < d.children; ++c) check(d.child[c]);
   }
   void merge(glm::ivec2 v, bool queues) {
-    split[id(v)] = 0;
+    map.entries[id(v)].split = 0;
     --splitCount, ++changes;
     if (!queues) return;
     schedule(v, false);
@@ -173,7 +173,7 @@ struct RoamLod::Impl {
   // ---- [rebuild] ----
 
   void clearSplits() {
-    for (const std::uint32_t v : splitList) split[v] = 0;
+    for (const std::uint32_t v : splitList) map.entries[v].split = 0;
     splitList.clear();
     splitCount = 0;
   }
@@ -214,7 +214,7 @@ struct RoamLod::Impl {
     const std::int64_t now = bucketOf(odometer_m);
     const std::int64_t due = std::min(now + kWheelBuckets - 1, bucketOf(odometer_m + slack));
     const std::uint32_t k = id(v);
-    wheel[std::size_t(due % kWheelBuckets)].push_back({k, ++stamp[k]});
+    wheel[std::size_t(due % kWheelBuckets)].push_back({k, ++map.entries[k].stamp});
   }
   void check(glm::ivec2 v) {
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
@@ -247,7 +247,7 @@ struct RoamLod::Impl {
   }
   void adaptQueues() {
     if (!queuesValid || pixelsPerMetre != queuesK || splitAt != queuesSplitAt) {
-      std::fill(split.begin(), split.end(), std::uint8_t(0));
+      for (RoamErrorMap::Entry& e : map.entries) e.split = 0;
       splitList.clear();
       splitCount = 0;
       for (auto& bucket : wheel) bucket.clear();
@@ -275,7 +275,7 @@ struct RoamLod::Impl {
       due.clear();
       std::swap(due, wheel[std::size_t(b % kWheelBuckets)]);
       for (const Entry& e : due)
-        if (stamp[e.id] == e.stamp) check(coords(e.id));
+        if (map.entries[e.id].stamp == e.stamp) check(coords(e.id));
     }
     lastBucket = now;
   }
@@ -309,9 +309,16 @@ struct RoamLod::Impl {
         if (cls == Cull::Out) return;
       }
       if (isSplit(c)) {
-        const float h = field->at(c.x, c.y),
-                    delta = h - 0.5f * (field->at(b0.x, b0.y) + field->at(b1.x, b1.y));
-        const float yc = w.list ? 0.5f * (y0 + y1) + morph(c) * delta : h;
+        // The diamond's other triangle may have written c already (its children's apex): reuse its height.
+        const std::uint32_t written = vertexOf[id(c)];
+        float yc;
+        if (written != kNone) {
+          yc = (w.list ? w.list->positions : w.mesh->positions)[written].y;
+        } else {
+          const float h = field->at(c.x, c.y);
+          const float delta = h - 0.5f * (field->at(b0.x, b0.y) + field->at(b1.x, b1.y));
+          yc = w.list ? 0.5f * (y0 + y1) + morph(c) * delta : h;
+        }
         write(c, yc, a, ya, b0, y0, cls, w);
         write(c, yc, b1, y1, a, ya, cls, w);
         return;
@@ -363,14 +370,11 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
   m.mode = config.roamMode;
   m.target = config.roamTriangleTarget;
   m.morphFraction = config.roamMorphFraction;
-  m.split.assign(field.sampleCount(), 0);
-  m.stamp.assign(field.sampleCount(), 0);
   m.vertexOf.assign(field.sampleCount(), kNone);
   m.wheel.assign(kWheelBuckets, {});
   m.bucket_m = double(m.spacing) / 4.0;
   m.stats.buildMs = msSince(t0);
-  m.stats.meshBytes =
-      m.map.bytes() + m.split.size() + m.stamp.size() + m.vertexOf.size() * sizeof(std::uint32_t);
+  m.stats.meshBytes = m.map.bytes() + m.vertexOf.size() * sizeof(std::uint32_t);
   return Ok{};
 }
 

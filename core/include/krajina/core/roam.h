@@ -32,7 +32,8 @@
 // e(c) bounds |true − triangle| over both triangles (Duchaineau's wedgie thickness, nested by construction:
 // e(parent) ≥ e(child)). Each diamond also keeps the height interval of its descendants (the hull of its
 // children's intervals; at the finest level its corners). Computed by level from the finest up, O(samples);
-// stored as three 16-bit quanta per sample (bound rounded up, interval rounded out): 6 B per sample.
+// stored as three 16-bit quanta per sample (bound rounded up, interval rounded out): 6 B per sample, with the
+// method's 2 B of state per diamond beside them, 8 B.
 //
 // ## Priority: the same τ projection as the other methods
 // p(c) = K·e(c)/d(c), K = cdlodPixelsPerMetre(view) (viewport height / (2·tan(fovY/2)) with the off-axis
@@ -65,9 +66,9 @@
 // (triangles / target)^½, in steps of 2^(1/32), between 0.05 and 1000 px.
 //
 // ## Memory per sample
-// error map 6 B + diamond state 1 B + queue stamp 1 B + the frame's vertex table 4 B (grid sample → index in
-// the frame's vertex list, so vertices are shared without a search: the thesis's index passing) = 12 B; the
-// frame's mesh is 12 B per drawn vertex + 12 B per triangle.
+// error map 6 B + diamond state 1 B + queue stamp 1 B (the three in one 8 B entry) + the frame's vertex table
+// 4 B (grid sample → index in the frame's vertex list, so vertices are shared without a search: the thesis's
+// index passing) = 12 B; the frame's mesh is 12 B per drawn vertex + 12 B per triangle.
 #pragma once
 
 #include <cstdint>
@@ -102,6 +103,9 @@ struct RoamErrorMap {
   float errorQuantum_m = 1.0f, heightQuantum_m = 1.0f, heightBase_m = 0.0f;
   struct Entry {
     std::uint16_t error = 0, low = 0, high = 0;  // quanta: bound rounded up, interval rounded out
+    // RoamLod's state of the diamond, beside its bounds so that a look at a diamond is one memory access.
+    std::uint8_t split = 0;  // 1 when split
+    std::uint8_t stamp = 0;  // its current entry on the queues' wheel
   };
   std::vector<Entry> entries;  // per sample, j·size + i
 
