@@ -112,5 +112,7 @@ void registerSky(CLI::App& root, AppContext& app);
 void registerBake(CLI::App& root, AppContext& app);
 // Adds `bake` under the existing `bench` subcommand.
 void registerBenchBake(CLI::App& bench, AppContext& app);
+// Adds `roam` (the thesis's Graphs 1-2) under `bench`.
+void registerBenchRoam(CLI::App& bench, AppContext& app);
 
 }  // namespace krajina::app

@@ -17,6 +17,7 @@
 #include "app.h"
 #include "krajina/core/light_map.h"
 #include "krajina/core/normal_map.h"
+#include "krajina/core/roam.h"
 #include "krajina/core/shadow_height.h"
 #include "krajina/core/sky_gradient.h"
 #include "krajina/core/sky_visibility.h"
@@ -292,6 +293,10 @@ void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, co
   rows.push_back(measure(fmt::format("sky visibility ({} dirs)", p.ao_directions), n * 4, 0, slow, [&] {
     computeSkyVisibility(field, {p.ao_directions, p.threads}, sky);
   }));
+  // Table 3's ROAM row: the error map of every bintree triangle (roam.h), on maps of 2^n + 1 samples a side.
+  if (buildRoamErrorMap(field).ok())
+    rows.push_back(measure("ROAM error map", n * sizeof(RoamErrorMap::Entry), thesis(10282), repetitions,
+                           [&] { (void)buildRoamErrorMap(field); }));
 
   fmt::print("\n{}x{} samples ({}), sun azimuth {:.6g}°, elevation {:.6g}°, {} runs (median), {} threads\n",
              field.width(), field.height(), source, sun.azimuth_deg, sun.elevation_deg, repetitions,

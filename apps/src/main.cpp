@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   registerSky(root, app);
   registerBake(root, app);
   registerBenchBake(*root.get_subcommand("bench"), app);
+  registerBenchRoam(*root.get_subcommand("bench"), app);
   // `krajina [options] [HEIGHTMAP]` without a subcommand is `krajina view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);
   bool has_command = false;

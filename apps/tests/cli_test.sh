@@ -184,6 +184,25 @@ assert len(rows) == 2, rows
 assert all(float(r["measured_error_max_px"]) < 0.01 for r in rows), rows
 PY
     ;;
+  bench_roam)
+    expect_exit 0 "bench roam" -- "$krajina" bench roam "${small[@]}" --segments 4,8 --targets 500,1000 --frames 3 --size 160x90 --csv r.csv
+    grep -q "thesis" "$work/out" || fail "no thesis line: $(cat "$work/out")"
+    [ "$(wc -l <r.csv)" = 9 ] || fail "expected a header and 8 rows in r.csv"
+    python3 - r.csv <<'PY' || fail "bench roam csv"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert {r["mode"] for r in rows} == {"rebuild", "queues"}, rows
+# The segments are the coarsest mesh: 2·s² triangles at least; more triangles for a larger target.
+for r in rows:
+    assert float(r["triangles_median"]) >= 2 * int(r["segments"]) ** 2, r
+    assert float(r["select_median_ms"]) > 0, r
+small = {(r["segments"], r["mode"]): float(r["triangles_median"]) for r in rows if r["target"] == "500"}
+big = {(r["segments"], r["mode"]): float(r["triangles_median"]) for r in rows if r["target"] == "1000"}
+assert all(big[k] > small[k] for k in small), (small, big)
+PY
+    expect_exit 2 "bench roam bad segments" -- "$krajina" bench roam "${small[@]}" --segments 3 --frames 1
+    expect_err_mentions "roam-segments"
+    ;;
   bench_rings)
     expect_exit 0 "bench rings" -- "$krajina" bench rings --terrain-size 257 --repetitions 1
     # Table 2's vertex counts depend only on the thesis's layout and the search: 118656 without a search.
@@ -201,7 +220,7 @@ PY
     # The issue's table: every map, its median, the same run's memcpy of the same bytes, their ratio.
     expect_exit 0 "bench bake" -- "$krajina" bench bake --size 65 --repetitions 3 --threads 1
     for row in "normal map" "light map" "shadow height (exact, az 200)" "shadow height (exact, az 110)" \
-        "relight: soft shadow + light" "shadow height (march" "sky visibility"; do
+        "relight: soft shadow + light" "shadow height (march" "sky visibility" "ROAM error map"; do
       grep -qF "$row" "$work/out" || fail "bench bake has no '$row' row: $(cat "$work/out")"
     done
     grep -q "memcpy ms.*ratio" "$work/out" || fail "bench bake has no memcpy and ratio columns"
