@@ -80,11 +80,16 @@ Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field) {
   map.heightQuantum_m = float(hq);
   map.heightBase_m = float(double(*lo_it) - 4.0 * hq);
   map.entries.assign(field.sampleCount(), {});
-  // Rounded out: truncation of a positive value (the base lies 4 quanta below the lowest sample) is the floor;
-  // the floor + 1 is at least the ceiling. ±5 % of a quantum keeps decoding in float outside the true value.
+  // Rounded out: truncation of a positive value (the base lies 4 quanta below the lowest sample) is the
+  // floor; the floor + 1 is at least the ceiling. ±5 % of a quantum keeps decoding in float outside the true
+  // value.
   const float base = map.heightBase_m, inv_hq = float(1.0 / hq);
-  auto quant_low = [&](float h) { return std::uint16_t(int((h - base) * inv_hq - 0.05f)); };
-  auto quant_high = [&](float h) { return std::uint16_t(int((h - base) * inv_hq + 0.05f) + 1); };
+  auto quant_low = [&](float h) {
+    return std::uint16_t(int((h - base) * inv_hq - 0.05f));
+  };
+  auto quant_high = [&](float h) {
+    return std::uint16_t(int((h - base) * inv_hq + 0.05f) + 1);
+  };
 
   std::vector<float> bound(field.sampleCount(), 0.0f);
   RoamErrorMap::Entry* entry = map.entries.data();
@@ -95,64 +100,64 @@ Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field) {
 
   for (int k = 0; k < n; ++k) {
     const int h = 1 << k, h2 = h / 2;
-    // Edge diamonds (children: squares of level k − 1 at the legs' midpoints).
-    for (int axis = 0; axis < 2; ++axis) {
-      for (int b = axis == 0 ? 0 : h; b <= (axis == 0 ? size : size - 1); b += 2 * h) {
-        for (int a = axis == 0 ? h : 0; a <= (axis == 0 ? size - 1 : size); a += 2 * h) {
-          const int i = a, j = b;  // axis 0: the hypotenuse along x (i odd), axis 1: along z (j odd)
-          const int di = axis == 0 ? h : 0, dj = axis == 0 ? 0 : h;
-          const std::size_t c = at(i, j);
-          const float delta = hgt[c] - 0.5f * (hgt[at(i - di, j - dj)] + hgt[at(i + di, j + dj)]);
-          // The apexes are (i ∓ dj, j ∓ di).
-          const bool apex0 = axis == 0 ? j - h >= 0 : i - h >= 0,
-                     apex1 = axis == 0 ? j + h <= size : i + h <= size;
-          float e = 0.0f;
-          std::uint16_t lo, hi;
-          if (k == 0) {
-            float mn = std::min({hgt[c], hgt[at(i - di, j - dj)], hgt[at(i + di, j + dj)]});
-            float mx = std::max({hgt[c], hgt[at(i - di, j - dj)], hgt[at(i + di, j + dj)]});
-            if (apex0) mn = std::min(mn, hgt[at(i - dj, j - di)]), mx = std::max(mx, hgt[at(i - dj, j - di)]);
-            if (apex1) mn = std::min(mn, hgt[at(i + dj, j + di)]), mx = std::max(mx, hgt[at(i + dj, j + di)]);
-            lo = quant_low(mn), hi = quant_high(mx);
-          } else {
-            lo = 0xFFFF, hi = 0;
-            auto take = [&](std::size_t child) {
-              e = std::max(e, bound[child]);
-              lo = std::min(lo, entry[child].low), hi = std::max(hi, entry[child].high);
-            };
-            // Children at the midpoints of apex–end: centre ± (h/2 along the hypotenuse) ± (h/2 towards the
-            // apex).
-            if (apex0) {
-              take(at(i - h2 * (di + dj) / h, j - h2 * (di + dj) / h));
-              take(at(i + h2 * (di - dj) / h, j - h2 * (di - dj) / h));
-            }
-            if (apex1) {
-              take(at(i - h2 * (di - dj) / h, j + h2 * (di - dj) / h));
-              take(at(i + h2 * (di + dj) / h, j + h2 * (di + dj) / h));
-            }
-          }
-          bound[c] = std::abs(delta) + e;
-          entry[c].low = lo, entry[c].high = hi;
-        }
-      }
-    }
-    // Square diamonds (children: the edges of level k at the square's edge midpoints).
-    for (int j = h; j < size; j += 2 * h) {
-      for (int i = h; i < size; i += 2 * h) {
-        const bool main = (((i >> (k + 1)) + (j >> (k + 1))) & 1) == 0;
-        const std::size_t c = at(i, j);
-        const float ends = main ? hgt[at(i - h, j - h)] + hgt[at(i + h, j + h)]
-                                : hgt[at(i + h, j - h)] + hgt[at(i - h, j + h)];
-        const std::size_t ch[4] = {at(i - h, j), at(i + h, j), at(i, j - h), at(i, j + h)};
-        float e = 0.0f;
-        std::uint16_t lo = 0xFFFF, hi = 0;
-        for (const std::size_t child : ch) {
+    // An edge diamond (children: squares of level k − 1 at its legs' midpoints); axis 0: the hypotenuse along
+    // x (i an odd multiple of h), axis 1: along z (j odd).
+    auto edge = [&](int i, int j, int axis) {
+      const int di = axis == 0 ? h : 0, dj = axis == 0 ? 0 : h;
+      const std::size_t c = at(i, j);
+      const float delta = hgt[c] - 0.5f * (hgt[at(i - di, j - dj)] + hgt[at(i + di, j + dj)]);
+      // The apexes are (i ∓ dj, j ∓ di).
+      const bool apex0 = axis == 0 ? j - h >= 0 : i - h >= 0,
+                 apex1 = axis == 0 ? j + h <= size : i + h <= size;
+      float e = 0.0f;
+      std::uint16_t lo, hi;
+      if (k == 0) {
+        float mn = std::min({hgt[c], hgt[at(i - di, j - dj)], hgt[at(i + di, j + dj)]});
+        float mx = std::max({hgt[c], hgt[at(i - di, j - dj)], hgt[at(i + di, j + dj)]});
+        if (apex0) mn = std::min(mn, hgt[at(i - dj, j - di)]), mx = std::max(mx, hgt[at(i - dj, j - di)]);
+        if (apex1) mn = std::min(mn, hgt[at(i + dj, j + di)]), mx = std::max(mx, hgt[at(i + dj, j + di)]);
+        lo = quant_low(mn), hi = quant_high(mx);
+      } else {
+        lo = 0xFFFF, hi = 0;
+        auto take = [&](std::size_t child) {
           e = std::max(e, bound[child]);
           lo = std::min(lo, entry[child].low), hi = std::max(hi, entry[child].high);
-        }
-        bound[c] = std::abs(hgt[c] - 0.5f * ends) + e;
-        entry[c].low = lo, entry[c].high = hi;
+        };
+        // Children at the midpoints of apex–end: centre ± (h/2 along the hypotenuse) ± (h/2 towards the
+        // apex).
+        const int p = h2 * (di + dj) / h, q = h2 * (di - dj) / h;
+        if (apex0) take(at(i - p, j - p)), take(at(i + q, j - q));
+        if (apex1) take(at(i - q, j + q)), take(at(i + p, j + p));
       }
+      bound[c] = std::abs(delta) + e;
+      entry[c].low = lo, entry[c].high = hi;
+    };
+    // A square diamond (children: the edges of level k at the square's edge midpoints).
+    auto square = [&](int i, int j) {
+      const bool main = (((i >> (k + 1)) + (j >> (k + 1))) & 1) == 0;
+      const std::size_t c = at(i, j);
+      const float ends = main ? hgt[at(i - h, j - h)] + hgt[at(i + h, j + h)]
+                              : hgt[at(i + h, j - h)] + hgt[at(i - h, j + h)];
+      const std::size_t ch[4] = {at(i - h, j), at(i + h, j), at(i, j - h), at(i, j + h)};
+      float e = 0.0f;
+      std::uint16_t lo = 0xFFFF, hi = 0;
+      for (const std::size_t child : ch) {
+        e = std::max(e, bound[child]);
+        lo = std::min(lo, entry[child].low), hi = std::max(hi, entry[child].high);
+      }
+      bound[c] = std::abs(hgt[c] - 0.5f * ends) + e;
+      entry[c].low = lo, entry[c].high = hi;
+    };
+    // One sweep down the rows, each diamond after its children: the x-edges of row j + h, then row j's
+    // z-edges and squares (which read the x-edges of rows j ± h), so the level streams through memory once.
+    auto edges_x = [&](int j) {
+      for (int i = h; i < size; i += 2 * h) edge(i, j, 0);
+    };
+    edges_x(0);
+    for (int j = h; j < size; j += 2 * h) {
+      edges_x(j + h);
+      for (int i = 0; i <= size; i += 2 * h) edge(i, j, 1);
+      for (int i = h; i < size; i += 2 * h) square(i, j);
     }
   }
 
