@@ -2,6 +2,8 @@
 // to adapt, and the contract of every LOD method (watertight, measured error ≤ τ).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
 #include <set>
 #include <tuple>
@@ -396,6 +398,59 @@ TEST(RoamTest, SplitsAndMergesAreReversible) {
   }
   EXPECT_GT(changes, 100u);
   EXPECT_EQ(triangleSet(drawn(m, start_view, 2.0f)), before);
+}
+
+// The drawn height at every heightmap sample under the mesh (NaN where none), by barycentric interpolation.
+std::vector<float> drawnHeights(const TriangleMesh& mesh, const Heightfield& f) {
+  std::vector<float> out(f.sampleCount(), std::numeric_limits<float>::quiet_NaN());
+  const float s = f.spacing();
+  for (std::size_t k = 0; k < mesh.indices.size(); k += 3) {
+    const glm::vec3 a = mesh.positions[mesh.indices[k]], b = mesh.positions[mesh.indices[k + 1]],
+                    c = mesh.positions[mesh.indices[k + 2]];
+    const float area = (b.x - a.x) * (c.z - a.z) - (c.x - a.x) * (b.z - a.z);
+    const int i0 = int(std::floor(std::min({a.x, b.x, c.x}) / s)),
+              i1 = int(std::ceil(std::max({a.x, b.x, c.x}) / s));
+    const int j0 = int(std::floor(std::min({a.z, b.z, c.z}) / s)),
+              j1 = int(std::ceil(std::max({a.z, b.z, c.z}) / s));
+    for (int j = std::max(j0, 0); j <= std::min(j1, f.height() - 1); ++j)
+      for (int i = std::max(i0, 0); i <= std::min(i1, f.width() - 1); ++i) {
+        const float x = float(i) * s, z = float(j) * s;
+        const float wb = ((x - a.x) * (c.z - a.z) - (c.x - a.x) * (z - a.z)) / area;
+        const float wc = ((b.x - a.x) * (z - a.z) - (x - a.x) * (b.z - a.z)) / area;
+        if (wb < -1e-5f || wc < -1e-5f || wb + wc > 1.0f + 1e-5f) continue;
+        out[std::size_t(j) * std::size_t(f.width()) + std::size_t(i)] =
+            a.y + wb * (b.y - a.y) + wc * (c.y - a.y);
+      }
+  }
+  return out;
+}
+
+// Popping: frame to frame of a slow flight (0.4 m per frame), the largest change of the drawn surface at any
+// sample. Without the geomorph a split moves its vertex from the parents' surface to its height at once; with
+// it the vertex rises over the band, so the largest step is several times smaller.
+TEST(RoamTest, GeomorphTurnsPopsIntoSmallSteps) {
+  const Heightfield& f = landscape();
+  double worst[2] = {0.0, 0.0};
+  for (int m = 0; m < 2; ++m) {
+    RoamLod roam;
+    ASSERT_TRUE(roam.build(f, config(LodConfig::RoamMode::Queues, 4, m == 0 ? 0.0f : 0.25f)).ok());
+    std::vector<float> previous;
+    for (int frame = 0; frame < 60; ++frame) {
+      const View view = View::fromCamera(flightCamera(f, frame, 12000), 640, 360, /*cull=*/false);
+      const std::vector<float> now = drawnHeights(drawn(roam, view, 1.0f), f);
+      if (!previous.empty())
+        for (std::size_t k = 0; k < now.size(); ++k)
+          if (!std::isnan(now[k]) && !std::isnan(previous[k]))
+            worst[m] = std::max(worst[m], double(std::abs(now[k] - previous[k])));
+      previous = now;
+    }
+  }
+  EXPECT_GT(worst[0], 0.5) << "no pops to remove: the test would pass for any method";
+  EXPECT_LT(worst[1], worst[0] / 3.0) << "without " << worst[0] << " m, with " << worst[1] << " m";
+  std::printf(
+      "[ roam popping ] largest step of the drawn surface between frames: %.3f m without geomorph, "
+      "%.3f m with the default band of 0.25 τ\n",
+      worst[0], worst[1]);
 }
 
 TEST(RoamTest, AdaptModelSettlesNearItsTriangleTarget) {
