@@ -245,11 +245,26 @@ struct RoamLod::Impl {
     enqueueAll(c, a, b0);
     enqueueAll(c, b1, a);
   }
+  // The split diamonds of the tree as it stands, into splitList (each once per triangle that reaches it).
+  void collectSplits(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) {
+    const glm::ivec2 sum = b0 + b1;
+    if ((sum.x | sum.y) & 1) return;
+    const glm::ivec2 c = sum / 2;
+    if (!isSplit(c)) return;
+    splitList.push_back(id(c));
+    collectSplits(c, a, b0);
+    collectSplits(c, b1, a);
+  }
   void adaptQueues() {
     if (!queuesValid || pixelsPerMetre != queuesK || splitAt != queuesSplitAt) {
-      for (RoamErrorMap::Entry& e : map.entries) e.split = 0;
+      // From scratch: clear what is split (a walk of the tree, not of the map), then rebuild and enqueue.
       splitList.clear();
-      splitCount = 0;
+      {
+        glm::ivec2 tri[2][3];
+        roots(tri);
+        for (auto& t : tri) collectSplits(t[0], t[1], t[2]);
+      }
+      clearSplits();
       for (auto& bucket : wheel) bucket.clear();
       const bool was_cull = cull;
       cull = false;  // the queues adapt the whole map; culling happens as the mesh is written
