@@ -100,7 +100,8 @@ PY
     ;;
   mesh_obj)
     # Every method, with its build parameters from the command line: a mesh that covers the terrain.
-    for m in "geomipmap --block-size 17" "cdlod --cdlod-grid 16" "rings --ring-variant 13"; do
+    for m in "geomipmap --block-size 17" "cdlod --cdlod-grid 16" "rings --ring-variant 13" \
+      "roam --roam-mode rebuild --roam-segments 4" "roam --roam-target 3000 --roam-morph 0"; do
       # shellcheck disable=SC2086
       expect_exit 0 "mesh $m" -- "$krajina" mesh --terrain-size 129 --no-cull --method $m -o lod.obj
       [ "$(grep -c '^f ' lod.obj)" -gt 100 ] || fail "mesh $m: too few faces"
@@ -174,6 +175,12 @@ PY
     expect_err_mentions "roam9000"
     expect_exit 2 "bad block size" -- "$krajina" mesh --terrain-size 65 --method geomipmap --block-size 20 -o m.obj
     expect_err_mentions "--block-size"
+    expect_exit 2 "bad roam segments" -- "$krajina" mesh --terrain-size 65 --method roam --roam-segments 3 -o m.obj
+    expect_err_mentions "roam-segments"
+    expect_exit 2 "bad roam mode" -- "$krajina" mesh --terrain-size 65 --method roam --roam-mode sometimes -o m.obj
+    expect_err_mentions "--roam-mode"
+    expect_exit 2 "roam on a map not 2^n+1" -- "$krajina" mesh --terrain-size 100 --method roam -o m.obj
+    expect_err_mentions "100x100"
     expect_exit 2 "unknown subcommand option" -- "$krajina" bench flight --frames 0 "${small[@]}"
     expect_exit 2 "absurd generator size" -- "$krajina" info --terrain-size 1000000
     # Found by a bad-input hunt: each crashed, hung, destroyed a file or succeeded on garbage before.
@@ -220,6 +227,25 @@ assert len(rows) == 2, rows
 assert all(float(r["measured_error_max_px"]) < 0.01 for r in rows), rows
 PY
     ;;
+  bench_roam)
+    expect_exit 0 "bench roam" -- "$krajina" bench roam "${small[@]}" --segments 4,8 --targets 500,1000 --frames 3 --size 160x90 --csv r.csv
+    grep -q "thesis" "$work/out" || fail "no thesis line: $(cat "$work/out")"
+    [ "$(wc -l <r.csv)" = 9 ] || fail "expected a header and 8 rows in r.csv"
+    python3 - r.csv <<'PY' || fail "bench roam csv"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert {r["mode"] for r in rows} == {"rebuild", "queues"}, rows
+# The segments are the coarsest mesh: 2·s² triangles at least; more triangles for a larger target.
+for r in rows:
+    assert float(r["triangles_median"]) >= 2 * int(r["segments"]) ** 2, r
+    assert float(r["select_median_ms"]) > 0, r
+small = {(r["segments"], r["mode"]): float(r["triangles_median"]) for r in rows if r["target"] == "500"}
+big = {(r["segments"], r["mode"]): float(r["triangles_median"]) for r in rows if r["target"] == "1000"}
+assert all(big[k] > small[k] for k in small), (small, big)
+PY
+    expect_exit 2 "bench roam bad segments" -- "$krajina" bench roam "${small[@]}" --segments 3 --frames 1
+    expect_err_mentions "roam-segments"
+    ;;
   bench_rings)
     expect_exit 0 "bench rings" -- "$krajina" bench rings --terrain-size 257 --repetitions 1
     # Table 2's vertex counts depend only on the thesis's layout and the search: 118656 without a search.
@@ -237,7 +263,7 @@ PY
     # The issue's table: every map, its median, the same run's memcpy of the same bytes, their ratio.
     expect_exit 0 "bench bake" -- "$krajina" bench bake --size 65 --repetitions 3 --threads 1
     for row in "normal map" "light map" "shadow height (exact, az 200)" "shadow height (exact, az 110)" \
-        "relight: soft shadow + light" "shadow height (march" "sky visibility"; do
+        "relight: soft shadow + light" "shadow height (march" "sky visibility" "ROAM error map"; do
       grep -qF "$row" "$work/out" || fail "bench bake has no '$row' row: $(cat "$work/out")"
     done
     grep -q "memcpy ms.*ratio" "$work/out" || fail "bench bake has no memcpy and ratio columns"
