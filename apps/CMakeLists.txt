@@ -18,6 +18,9 @@ target_link_libraries(krajina PRIVATE krajina_viewer_logic krajina_gl krajina_co
                                       nlohmann_json::nlohmann_json PkgConfig::STB SDL2::SDL2 PkgConfig::IMGUI
                                       Threads::Threads)
 target_compile_definitions(krajina PRIVATE KRAJINA_VERSION="${PROJECT_VERSION}")
+# `krajina lab` runs scripts/lab/report.py from the source tree and records its commit.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/cmd_lab.cpp PROPERTIES COMPILE_DEFINITIONS
+                            KRAJINA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(krajina PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 krajina_warnings(krajina)
 
@@ -25,7 +28,8 @@ if(KRAJINA_BUILD_TESTS)
   # CLI tests run the real program, as a user would (apps/tests/cli_test.sh <krajina> <test name>).
   set(KRAJINA_CLI_TESTS render_default render_options info generate_roundtrip mesh_obj bad_input_exit_codes
                         bench_flight bench_lod bench_rings bench_bake bake settings_file view_headless_fallback sun sky_panorama
-                        bench_sky help scene_sun_spa scene_options scene_bad_input)
+                        bench_sky help scene_sun_spa scene_options scene_bad_input lab_quick
+                        lab_bad_input)
   foreach(t IN LISTS KRAJINA_CLI_TESTS)
     add_test(NAME CliTest.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:krajina> ${t})
     set_tests_properties(CliTest.${t} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "LP_NUM_THREADS=2")

@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev libfmt-dev libspdlog-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
+  python3-matplotlib python3-skimage  # krajina lab: plots and image metrics (scripts/lab/report.py)
 )
 # GDAL is optional at build time but installed by default (GeoTIFF and other DEM rasters).
 if [ "${KRAJINA_WITH_GDAL:-1}" = "1" ]; then

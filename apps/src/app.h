@@ -110,6 +110,7 @@ void registerBench(CLI::App& root, AppContext& app);
 void registerSun(CLI::App& root, AppContext& app);
 void registerSky(CLI::App& root, AppContext& app);
 void registerBake(CLI::App& root, AppContext& app);
+void registerLab(CLI::App& root, AppContext& app);
 // Adds `bake` under the existing `bench` subcommand.
 void registerBenchBake(CLI::App& bench, AppContext& app);
 

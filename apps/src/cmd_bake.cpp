@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "app.h"
+#include "bake_bench.h"
 #include "krajina/core/light_map.h"
 #include "krajina/core/normal_map.h"
 #include "krajina/core/shadow_height.h"
@@ -195,9 +196,9 @@ struct BenchOptions {
   int repetitions = 11;
 };
 
-// The same landscape at another resolution: bilinear resampling of `base` (generating 4097² with erosion
-// would take minutes; the bakes' cost does not depend on the relief, sky visibility's a little).
-Heightfield resampled(const Heightfield& base, int size) {
+}  // namespace
+
+Heightfield resampledHeightfield(const Heightfield& base, int size) {
   const float scale_x = float(base.width() - 1) / float(size - 1);
   const float scale_z = float(base.height() - 1) / float(size - 1);
   Heightfield f(size, size, base.spacing() * scale_x);
@@ -209,12 +210,9 @@ Heightfield resampled(const Heightfield& base, int size) {
   return f;
 }
 
-struct Row {
-  std::string map;
-  std::size_t bytes = 0;  // written per run
-  double median_ms = 0, memcpy_ms = 0;
-  double thesis_ms = 0;  // 0: the thesis did not measure it
-};
+namespace {
+
+using Row = BakeTiming;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -241,8 +239,8 @@ Row measure(const std::string& map, std::size_t bytes, double thesis_ms, int rep
   return {map, bytes, median(bake_ms), median(copy_ms), thesis_ms};
 }
 
-void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, const SunState& sun,
-              const std::string& source) {
+std::vector<Row> bakeRows(const Heightfield& field, const BakeParams& p, int repetitions,
+                          const SunState& sun) {
   const std::size_t n = field.sampleCount();
   const bool thesis_size = field.width() == 1025 && field.height() == 1025;
   const auto thesis = [&](double ms) {
@@ -292,7 +290,12 @@ void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, co
   rows.push_back(measure(fmt::format("sky visibility ({} dirs)", p.ao_directions), n * 4, 0, slow, [&] {
     computeSkyVisibility(field, {p.ao_directions, p.threads}, sky);
   }));
+  return rows;
+}
 
+void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, const SunState& sun,
+              const std::string& source) {
+  const std::vector<Row> rows = bakeRows(field, p, repetitions, sun);
   fmt::print("\n{}x{} samples ({}), sun azimuth {:.6g}°, elevation {:.6g}°, {} runs (median), {} threads\n",
              field.width(), field.height(), source, sun.azimuth_deg, sun.elevation_deg, repetitions,
              p.threads > 0 ? fmt::format("{}", p.threads) : std::string("all"));
@@ -310,6 +313,10 @@ void benchOne(const Heightfield& field, const BakeParams& p, int repetitions, co
 }
 
 }  // namespace
+
+std::vector<BakeTiming> measureBakeTimings(const Heightfield& field, int repetitions, const SunState& sun) {
+  return bakeRows(field, BakeParams{}, repetitions, sun);
+}
 
 void registerBake(CLI::App& root, AppContext& app) {
   auto terrain = std::make_shared<TerrainOptions>();
@@ -350,7 +357,7 @@ void registerBenchBake(CLI::App& bench, AppContext& app) {
       if (size == base->width() && size == base->height())
         benchOne(*base, opt->params, opt->repetitions, sun, "built-in landscape");
       else
-        benchOne(resampled(*base, size), opt->params, opt->repetitions, sun,
+        benchOne(resampledHeightfield(*base, size), opt->params, opt->repetitions, sun,
                  fmt::format("built-in landscape, resampled from {}x{}", base->width(), base->height()));
     }
   });

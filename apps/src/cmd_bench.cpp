@@ -50,13 +50,8 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method);
-  auto renderer =
-      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
-  if (!renderer) throw InternalError(renderer.error().message);
   gl::FrameSettings fs;
-  fs.width_px = w;
-  fs.height_px = h;
-  applyScene(scene, fs);
+  const auto renderer = makeSceneRenderer(app, scene, terrain, w, h, fs);
   gl::RenderTarget target(w, h);
 
   std::string csv;
@@ -80,7 +75,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     const double select_ms = msSince(t0);
     const auto t1 = std::chrono::steady_clock::now();
     target.bind();
-    const gl::GpuTimings gpu = (*renderer)->render(fs, list, true);
+    const gl::GpuTimings gpu = renderer->render(fs, list, true);
     const double draw_ms = msSince(t1);
     glFinish();
     const double total_ms = msSince(t0);
@@ -99,7 +94,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   const double mean = std::accumulate(frame_ms.begin(), frame_ms.end(), 0.0) / double(frame_ms.size());
   const double worst = *std::max_element(frame_ms.begin(), frame_ms.end());
   fmt::print("flight: {} frames at {}x{}, method {}, sky {} ({} tier), {} ({}x{} samples)\n", o.frames, w, h,
-             terrain.method->name(), skyModelName(fs.sky.model), skyTierName((*renderer)->sky().tier()),
+             terrain.method->name(), skyModelName(fs.sky.model), skyTierName(renderer->sky().tier()),
              (*ctx)->info().renderer, terrain.field->width(), terrain.field->height());
   fmt::print("  fps mean {:.1f}, min {:.1f}; frame ms median {:.2f}, p99 {:.2f}\n", 1000.0 / mean,
              1000.0 / worst, percentile(frame_ms, 0.5), percentile(frame_ms, 0.99));

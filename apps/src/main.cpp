@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   registerSun(root, app);
   registerSky(root, app);
   registerBake(root, app);
+  registerLab(root, app);
   registerBenchBake(*root.get_subcommand("bench"), app);
   // `krajina [options] [HEIGHTMAP]` without a subcommand is `krajina view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);

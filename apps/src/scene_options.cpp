@@ -107,6 +107,18 @@ gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene,
   return o;
 }
 
+std::unique_ptr<gl::Renderer> makeSceneRenderer(AppContext& app, const ResolvedScene& scene,
+                                                const PreparedTerrain& terrain, int width, int height,
+                                                gl::FrameSettings& fs) {
+  auto renderer =
+      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
+  if (!renderer) throw InternalError(renderer.error().message);
+  fs.width_px = width;
+  fs.height_px = height;
+  applyScene(scene, fs);
+  return std::move(*renderer);
+}
+
 // [sun] ------------------------------------------------------------------------------------------------
 
 namespace {

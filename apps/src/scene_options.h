@@ -91,6 +91,12 @@ void applyScene(const ResolvedScene& scene, gl::FrameSettings& fs);
 gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene,
                                     const PreparedTerrain* terrain = nullptr);
 
+// A renderer for `terrain` under `scene` (throws InternalError when it cannot be made), and `fs` set up for a
+// width×height frame with the scene applied (the camera is the caller's).
+std::unique_ptr<gl::Renderer> makeSceneRenderer(AppContext& app, const ResolvedScene& scene,
+                                                const PreparedTerrain& terrain, int width, int height,
+                                                gl::FrameSettings& fs);
+
 // The parts, for commands that take only some of the options (bake and sky: the sun; sky: the sky).
 // model_flag: "--sky" (render, view, bench) or "--model" (the sky command).
 void addSkyOptions(CLI::App& cmd, SkyOptions& opt, const std::string& model_flag = "--sky");

@@ -323,7 +323,7 @@ PY
     grep -q "krajina.png" "$work/out" || fail "does not say where it wrote: $(cat "$work/out")"
     ;;
   help)
-    for sub in "" view render info generate mesh sky bake sun "bench flight" "bench sky" "bench bake"; do
+    for sub in "" view render info generate mesh sky bake sun lab "bench flight" "bench sky" "bench bake"; do
       # shellcheck disable=SC2086
       expect_exit 0 "help $sub" -- "$krajina" $sub --help
       grep -qi "usage" "$work/out" || fail "'krajina $sub --help' prints no usage"
@@ -437,6 +437,98 @@ assert s['model'] == 'thesis' and abs(s['azimuth_deg'] - 270) < 1e-6 and abs(s['
         expect_err_mentions "$named"
       done
     done
+    ;;
+  lab_quick)
+    # The whole lab, small: every experiment's status, every CSV holds numbers, every plot is a PNG, the report
+    # has a section per experiment with its numbers, and a rerun skips what is done.
+    start=$(date +%s)
+    expect_exit 0 "lab --quick" -- "$krajina" lab --out lab --quick
+    echo "lab --quick took $(($(date +%s) - start)) s"
+    "$krajina" lab --help >"$work/help"
+    /usr/bin/python3 - lab <<'PY' || fail "lab output"
+import csv, glob, json, os, re, sys
+root = sys.argv[1]
+meta = json.load(open(os.path.join(root, "meta.json")))
+for k in ("cpu", "cores", "gl_renderer", "commit", "date", "terrain", "methods"):
+    assert meta.get(k) not in (None, ""), k
+names = ["table2", "table3", "graph1", "graph2", "graph3", "methods", "scaling", "sky", "fig41"]
+md = open(os.path.join(root, "report.md")).read()
+html = open(os.path.join(root, "report.html")).read()
+roam = "roam" in meta["methods"]
+plots = {"table2": ["table2.png"], "table3": ["table3.png"], "graph1": ["graph1.png"], "graph3": ["graph3.png"],
+         "methods": ["methods_cost.png", "methods_quality.png"], "scaling": ["scaling.png"], "sky": ["sky.png"],
+         "fig41": ["fig41.png"]}
+for n in names:
+    st = json.load(open(os.path.join(root, n, "status.json")))
+    sections = re.findall(r"^## " + n + r": .*?(?=^## |\Z)", md, re.S | re.M)
+    assert len(sections) == 1, f"report.md has no section {n}"
+    assert f"id='{n}'" in html, f"report.html has no section {n}"
+    if n in ("graph1", "graph2") and not roam:
+        assert st["status"] == "not available" and "needs --method roam" in st["error"], st
+        assert "not available" in sections[0] and "needs --method roam" in sections[0], sections[0]
+        continue
+    if n == "graph2":
+        assert st["status"] == "not available", st
+        continue
+    assert st["status"] == "ok", st
+    csvs = glob.glob(os.path.join(root, n, "*.csv"))
+    assert csvs, f"{n}: no CSV"
+    for path in csvs:
+        rows = list(csv.DictReader(open(path)))
+        assert rows, f"{path}: no rows"
+        for r in rows:
+            if (r.get("note") or "").startswith("not available"):  # table3's error map before ROAM
+                continue
+            numbers = [v for v in r.values() if re.fullmatch(r"-?[0-9.]+(e[-+]?[0-9]+)?|inf", v or "")]
+            assert numbers, f"{path}: a row without numbers: {r}"
+    for p in plots[n]:
+        data = open(os.path.join(root, n, p), "rb").read()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 2000, f"{n}/{p} is not a plot"
+        assert f"({n}/{p})" in sections[0], f"report.md's {n} does not show {p}"
+    table_rows = [l for l in sections[0].splitlines() if l.startswith("| ") and not l.startswith("|---")]
+    assert len(table_rows) >= 2 and any(re.search(r"\| [0-9]", l) for l in table_rows[1:]), \
+        f"{n}: the report's table holds no numbers"
+    assert "failed" not in sections[0], sections[0]
+# The metrics: PSNR and SSIM for every non-reference frame, popping against the reference's own change.
+q = list(csv.DictReader(open(os.path.join(root, "methods", "quality.csv"))))
+assert q and all(float(r["ssim"]) <= 1.0 and float(r["psnr_db"]) > 10 for r in q), q
+methods = {r["method"] for r in q}
+assert methods == set(meta["methods"]) - {"reference"}, methods
+assert os.path.exists(os.path.join(root, "methods", "popping.csv"))
+# The machine, commit and settings are in the report.
+assert meta["gl_renderer"] in md and meta["commit"] in md
+PY
+    # A rerun skips the finished experiments (their results untouched) and --force reruns one.
+    before=$(stat -c %Y lab/table2/status.json)
+    sleep 1
+    expect_exit 0 "lab rerun" -- "$krajina" lab --out lab --quick --no-report
+    grep -q "table2: done before, skipped" "$work/out" || fail "rerun did not skip table2: $(head -3 "$work/out")"
+    [ "$(stat -c %Y lab/table2/status.json)" = "$before" ] || fail "rerun rewrote table2"
+    expect_exit 0 "lab --force" -- "$krajina" lab --out lab --quick --no-report --force --only table2
+    [ "$(stat -c %Y lab/table2/status.json)" != "$before" ] || fail "--force did not rerun table2"
+    ;;
+  lab_bad_input)
+    expect_exit 2 "lab unknown experiment" -- "$krajina" lab --out o --only table2,nope
+    expect_err_mentions "unknown experiment 'nope'"
+    [ -e o/table2 ] && fail "an unknown experiment still ran the others"
+    expect_exit 2 "lab unwritable out" -- "$krajina" lab --out /proc/self/lab --only table2
+    expect_err_mentions "/proc/self/lab"
+    printf x >afile
+    expect_exit 2 "lab out is a file" -- "$krajina" lab --out afile --only table2
+    expect_err_mentions "afile"
+    expect_exit 0 "generate tiny" -- "$krajina" generate -o tiny.png --size 33
+    expect_exit 2 "lab heightmap too small" -- "$krajina" lab tiny.png --out o --only methods
+    expect_err_mentions "too small for experiment methods"
+    expect_exit 2 "lab missing heightmap" -- "$krajina" lab missing.png --out o
+    expect_err_mentions "missing.png"
+    # An experiment that fails (here: a settings file naming an unknown LOD method, which fig41 draws with) is
+    # reported with its error while the others run; the exit code says something failed.
+    printf '[terrain]\nmethod = "nope"\n' >bad.toml
+    expect_exit 1 "lab with a failing experiment" -- "$krajina" --config bad.toml lab --out f --quick \
+      --only table2,fig41
+    grep -q "unknown LOD method 'nope'" f/report.md || fail "report.md lacks fig41's error: $(grep -A2 fig41 f/report.md)"
+    grep -q '"status": "ok"' f/table2/status.json || fail "table2 did not run beside the failing fig41"
+    grep -q "| none | 118656" f/report.md || fail "table2's numbers are not in the report"
     ;;
   *) echo "unknown test $name"; exit 1 ;;
 esac
