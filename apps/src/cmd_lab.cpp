@@ -94,10 +94,7 @@ const std::vector<LabExperiment>& labExperiments() {
       {"table2", "Table 2: the nested rings' duplicate-vertex searches", 65, {}, labTable2},
       {"table3", "Table 3: preprocessing times", 65, {}, labTable3},
       {"graph1", "Graph 1: ROAM's adaptation time against triangles", 129, labNeedsRoam, labGraph1},
-      {"graph2", "Graph 2: ROAM with 8, 16 and 32 segments", 129, labGraph2Unavailable,
-       [](LabRun&) {
-         throw InternalError("graph2 has no measurement on this build");
-       }},
+      {"graph2", "Graph 2: ROAM with 8, 16 and 32 segments", 129, labGraph2Unavailable, labGraph2},
       {"graph3", "Graph 3: FPS of the thesis's own method along the automatic camera", 129, {}, labGraph3},
       {"methods",
        "Every LOD method along the automatic camera: cost, error, image quality, popping",
@@ -120,6 +117,7 @@ struct LabOptions {
   bool quick = false;
   bool force = false;
   bool no_report = false;
+  std::string note;
 };
 
 std::string commandOutput(const std::string& command) {
@@ -225,6 +223,8 @@ void runLab(AppContext& app, const LabOptions& o) {
     return *ctx;
   };
 
+  const std::string commit = commandOutput(
+      fmt::format("git -C {} rev-parse --short HEAD 2>/dev/null", shellQuote(KRAJINA_SOURCE_DIR)));
   g_interrupted = false;
   auto previous = std::signal(SIGINT, onInterrupt);
   LabProgress progress(isatty(STDOUT_FILENO) != 0);
@@ -279,10 +279,15 @@ void runLab(AppContext& app, const LabOptions& o) {
     }
     status["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     status["date"] = utcNow();
+    status["commit"] = commit;
     writeTextFile(status_path.string(), status.dump(2) + "\n");
   }
   std::signal(SIGINT, previous);
-  if (interrupted) throw UsageError("lab: interrupted by Ctrl-C; rerun the same command to go on");
+  if (interrupted) {
+    fmt::print(stderr, "krajina: lab interrupted by Ctrl-C; rerun the same command to go on\n");
+    ctx.reset();
+    std::exit(130);  // the shell's code for SIGINT
+  }
 
   // The machine and the run, for the report.
   nlohmann::json meta;
@@ -291,8 +296,7 @@ void runLab(AppContext& app, const LabOptions& o) {
   meta["cores"] = std::thread::hardware_concurrency();
   meta["gl_renderer"] = context().info().renderer;
   meta["gl_version"] = context().info().version;
-  meta["commit"] = commandOutput(
-      fmt::format("git -C {} rev-parse --short HEAD 2>/dev/null", shellQuote(KRAJINA_SOURCE_DIR)));
+  meta["commit"] = commit;
   meta["dirty"] = !commandOutput(fmt::format("git -C {} status --porcelain --untracked-files=no 2>/dev/null",
                                              shellQuote(KRAJINA_SOURCE_DIR)))
                        .empty();
@@ -303,6 +307,7 @@ void runLab(AppContext& app, const LabOptions& o) {
                           : terrain.path;
   meta["terrain"] = {{"width", field->width()}, {"height", field->height()}, {"spacing_m", field->spacing()}};
   meta["methods"] = lodMethodNames();
+  if (!o.note.empty()) meta["note"] = o.note;
   meta["load_average"] = commandOutput("cut -d' ' -f1-3 /proc/loadavg 2>/dev/null");
   writeTextFile((out / "meta.json").string(), meta.dump(2) + "\n");
 
@@ -341,6 +346,7 @@ void registerLab(CLI::App& root, AppContext& app) {
   cmd->add_flag("--quick", opt->quick, "Small maps, images and runs (about a minute)");
   cmd->add_flag("--force", opt->force, "Rerun experiments whose results exist");
   cmd->add_flag("--no-report", opt->no_report, "Only the measurements (no plots or report)");
+  cmd->add_option("--note", opt->note, "A line for the report's header (e.g. what else ran on the machine)");
   cmd->callback([&app, opt] { runLab(app, *opt); });
 }
 

@@ -73,6 +73,8 @@ const std::vector<LabExperiment>& labExperiments();
 void labTable2(LabRun& run);
 void labTable3(LabRun& run);
 void labGraph1(LabRun& run);
+void labGraph2(LabRun& run);
+// Why graph2 cannot run on this build (no ROAM, or no ROAM segment parameter); empty when it can.
 std::string labGraph2Unavailable();
 void labGraph3(LabRun& run);
 void labMethods(LabRun& run);

@@ -83,36 +83,75 @@ void labTable2(LabRun& run) {
   writeTextFile(run.path("table2.csv"), csv);
 }
 
-// ---- graph1: ROAM's adaptation time against triangles (runs once the registry has "roam") ----
-void labGraph1(LabRun& run) {
+// ---- graph1, graph2: ROAM's adaptation time against triangles (they run once the registry has "roam") ----
+
+// ROAM's segment count (the thesis's 8, 16, 32), set when this build's LodConfig has the field: false when
+// not. A template, so that the branch naming the field is only compiled where the field exists.
+template <typename Config>
+bool setRoamSegments(Config& config, int segments) {
+  if constexpr (requires { config.roamSegments; }) {
+    config.roamSegments = segments;
+    return true;
+  } else {
+    return false;
+  }
+}
+
+// Per τ: ROAM built with `config`, the median and max adaptation (select) time and the median triangles along
+// the path at the thesis's 1024×768. Rows "<prefix>error_px,select_median_ms,select_max_ms,triangles_median".
+std::string roamSweep(LabRun& run, const LodConfig& config, const std::string& prefix,
+                      const std::string& label, int step0, int steps) {
   const int frames = run.quick ? 10 : 60;
   const std::vector<float> taus =
       run.quick ? std::vector<float>{2, 8} : std::vector<float>{0.5f, 1, 2, 4, 8, 16, 32};
-  const int w = 1024, h = 768;  // the thesis's resolution
-  run.settings = {{"frames", frames}, {"viewport", "1024x768"}, {"taus", taus}};
-  std::string csv = "error_px,select_median_ms,select_max_ms,triangles_median\n";
+  const int w = 1024, h = 768;
+  run.settings["frames"] = frames;
+  run.settings["viewport"] = "1024x768";
+  run.settings["taus"] = taus;
+  std::string csv;
+  auto method = orUsageError(makeLodMethod("roam"));
+  if (auto st = method->build(*run.field, config); !st) throw UsageError(st.error().message);
   for (std::size_t k = 0; k < taus.size(); ++k) {
-    run.progress.step(fmt::format("roam τ={}", taus[k]), int(k), int(taus.size()));
-    PreparedTerrain p = labPrepare(run, "roam", taus[k]);
+    run.progress.step(fmt::format("{}τ={}", label, taus[k]), step0 + int(k), steps);
     std::vector<double> ms, tris;
     DrawList list;
     for (int f = 0; f < frames; ++f) {
       const View view = View::fromCamera(labCamera(*run.field, f, frames), w, h);
       const auto t0 = std::chrono::steady_clock::now();
-      p.method->select(view, taus[k], list);
+      method->select(view, taus[k], list);
       ms.push_back(msSince(t0));
       tris.push_back(double(list.triangles));
     }
-    csv += fmt::format("{},{},{},{}\n", taus[k], num(labMedian(ms)), num(maxOf(ms)), num(labMedian(tris)));
+    csv += fmt::format("{}{},{},{},{}\n", prefix, taus[k], num(labMedian(ms)), num(maxOf(ms)),
+                       num(labMedian(tris)));
   }
-  writeTextFile(run.path("graph1.csv"), csv);
+  return csv;
 }
 
-// ---- graph2: ROAM for 8/16/32 segments ----
+void labGraph1(LabRun& run) {
+  writeTextFile(run.path("graph1.csv"), "error_px,select_median_ms,select_max_ms,triangles_median\n" +
+                                            roamSweep(run, LodConfig{}, "", "roam ", 0, run.quick ? 2 : 7));
+}
+
 std::string labGraph2Unavailable() {
   if (std::string why = labNeedsRoam(); !why.empty()) return why;
-  // The segment count is a ROAM build parameter; LodConfig has no field for it on this build.
-  return "ROAM's segment count is not a LodConfig field on this build (wire it into apps/src/lab_lod.cpp)";
+  LodConfig probe;
+  if (!setRoamSegments(probe, 8)) return "this build's LodConfig has no roamSegments";
+  return {};
+}
+
+void labGraph2(LabRun& run) {
+  std::string csv = "segments,error_px,select_median_ms,select_max_ms,triangles_median\n";
+  const int per = run.quick ? 2 : 7;
+  for (int k = 0; k < 3; ++k) {
+    const int segments = 8 << k;
+    LodConfig config;
+    setRoamSegments(config, segments);
+    csv += roamSweep(run, config, fmt::format("{},", segments), fmt::format("{} segments ", segments),
+                     k * per, 3 * per);
+  }
+  run.settings["segments"] = {8, 16, 32};
+  writeTextFile(run.path("graph2.csv"), csv);
 }
 
 // ---- graph3: the thesis's method with its layout, FPS along the automatic camera ----
@@ -195,6 +234,7 @@ void labMethods(LabRun& run) {
   std::string summary_csv =
       "method,error_px,build_ms,mesh_bytes,gpu_bytes,select_median_ms,frame_median_ms,gpu_terrain_median_ms,"
       "triangles_median,measured_error_max_px,measured_error_mean_px\n";
+  std::string failed_csv;
   const int steps = int(configs.size()) * frames;
   for (std::size_t c = 0; c < configs.size(); ++c) {
     const Config& cf = configs[c];
@@ -202,7 +242,15 @@ void labMethods(LabRun& run) {
     const std::string label = cf.tau > 0 ? fmt::format("{} τ={}", cf.method, cf.tau) : cf.method;
     run.progress.step(label + " build", int(c) * frames, steps);
     const float select_tau = cf.tau > 0 ? cf.tau : taus.front();
-    PreparedTerrain p = labPrepare(run, cf.method, cf.tau > 0 ? cf.tau : taus.front());
+    // A method that cannot be built for this map (e.g. one needing (2^n+1)² samples) is reported in
+    // failed.csv; the others still run.
+    PreparedTerrain p;
+    try {
+      p = labPrepare(run, cf.method, cf.tau > 0 ? cf.tau : taus.front());
+    } catch (const UsageError& e) {
+      failed_csv += fmt::format("{},{},\"{}\"\n", cf.method, cf.tau, e.what());
+      continue;
+    }
     // The τ the rings' budget achieved (for this viewport's projection) is what their row states.
     const auto* rings = dynamic_cast<const RingsLod*>(p.method.get());
     const float tau =
@@ -253,6 +301,7 @@ void labMethods(LabRun& run) {
   labCheckGl(ctx, "methods");
   writeTextFile(run.path("frames.csv"), frames_csv);
   writeTextFile(run.path("summary.csv"), summary_csv);
+  if (!failed_csv.empty()) writeTextFile(run.path("failed.csv"), "method,error_px,error\n" + failed_csv);
 }
 
 // ---- scaling: build, memory and per-frame selection against the map's size, CPU only ----
@@ -296,12 +345,20 @@ void labScaling(LabRun& run) {
       }
       // The fastest of a few builds (the machine is shared); one at the large sizes.
       std::unique_ptr<LodMethod> method;
+      std::string build_error;
       double build_ms = 1e300;
       for (int b = 0; b < (run.quick || sizes[s] > 1025 ? 1 : 3); ++b) {
         method = orUsageError(makeLodMethod(methods[m]));
         const auto t0 = std::chrono::steady_clock::now();
-        if (auto st = method->build(field, LodConfig{}); !st) throw UsageError(st.error().message);
+        if (auto st = method->build(field, LodConfig{}); !st) {
+          build_error = st.error().message;
+          break;
+        }
         build_ms = std::min(build_ms, msSince(t0));
+      }
+      if (!build_error.empty()) {  // this method cannot take this map; the others go on
+        csv += fmt::format("{},{},{},,,,,\"{}\"\n", methods[m], sizes[s], samples, build_error);
+        continue;
       }
       std::vector<double> ms, tris;
       DrawList list;

@@ -189,6 +189,25 @@ def sec_graph1(d, out):
     finish(fig, ax, d, "graph1", "Graph 1: ROAM", out, xlabel="triangles", ylabel="adaptation time [ms]")
 
 
+def sec_graph2(d, out):
+    rows = read_csv(os.path.join(d, "graph2.csv"))
+    out.append(table(["segments", "τ px", "triangles (median)", "adaptation ms (median)", "max ms"],
+                     [[r["segments"], r["error_px"], fmt(r["triangles_median"]), fmt(r["select_median_ms"]),
+                       fmt(r["select_max_ms"])] for r in rows]))
+    out.append("The thesis's Graph 2 (machine 3) spans " + ", ".join(str(t) for t in THESIS_G2_TRIANGLES)
+               + " triangles on its axis, up to ~80 ms, for 8, 16 and 32 segments; the bars' heights are in the "
+               "image only. Its text: the segment count barely changes the speed but raises the far detail.")
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    for seg in dict.fromkeys(r["segments"] for r in rows):
+        rs = [r for r in rows if r["segments"] == seg]
+        ax.plot([float(r["triangles_median"]) for r in rs], [float(r["select_median_ms"]) for r in rs], "o-",
+                label=f"krajina roam, {seg} segments")
+    for t in THESIS_G2_TRIANGLES:
+        ax.axvline(t, color="#999999", lw=0.6, ls=":")
+    ax.axhline(40, color="gray", lw=0.8, ls="--", label="40 ms = 25 fps; dotted: the thesis's triangle counts")
+    finish(fig, ax, d, "graph2", "Graph 2: ROAM segments", out, xlabel="triangles", ylabel="adaptation time [ms]")
+
+
 def sec_graph3(d, out, meta):
     rows = read_csv(os.path.join(d, "frames.csv"))
     ms = np.array([float(r["frame_ms"]) for r in rows])
@@ -299,6 +318,10 @@ def sec_methods(d, out, meta):
                f"Rings: {st.get('rings', '')}; their τ is fixed at build, and their τ column is the bound that layout "
                "achieves for this view (errorBoundPx). Anchor: CDLOD selection "
                f"{CDLOD_SELECT_MS[0]}–{CDLOD_SELECT_MS[1]} ms per frame on 16k²–48k² maps (Strugar, E8500).")
+    failed_path = os.path.join(d, "failed.csv")
+    if os.path.exists(failed_path):
+        out.append("Not measured (the build refused this map): " + "; ".join(
+            f"{r['method']}: {r['error']}" for r in read_csv(failed_path)) + ".")
     out.append(table(["method", "τ px", "build ms", "mesh MB", "GPU MB", "select ms", "frame ms", "GPU terrain ms",
                       "triangles", "error px max", "PSNR dB", "SSIM", "step change p99.9 / reference's",
                       "popping max / p99.9"], body))
@@ -429,7 +452,8 @@ def sec_fig41(d, out):
     out.append("![Figure 4.1](fig41/fig41.png)")
 
 
-SECTIONS = {"table2": sec_table2, "table3": sec_table3, "graph1": sec_graph1, "graph3": sec_graph3,
+SECTIONS = {"table2": sec_table2, "table3": sec_table3, "graph1": sec_graph1, "graph2": sec_graph2,
+            "graph3": sec_graph3,
             "methods": sec_methods, "scaling": sec_scaling, "sky": sec_sky, "fig41": sec_fig41}
 
 
@@ -508,7 +532,8 @@ def main():
             md.append(f"**failed**: {status.get('error', '?')}")
             continue
         settings = status.get("settings", {})
-        md.append(f"Ran {status['seconds']:.1f} s on {status['date']}; settings: `{json.dumps(settings)}`.")
+        md.append(f"Ran {status['seconds']:.1f} s on {status['date']} (commit {status.get('commit') or '?'}); "
+                  f"settings: `{json.dumps(settings)}`.")
         body = []
         try:
             fn = SECTIONS[name]
