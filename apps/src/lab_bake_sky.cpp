@@ -92,7 +92,7 @@ void labTable3(LabRun& run) {
 void labSky(LabRun& run) {
   gl::HeadlessContext& ctx = run.context();
   ctx.debug().reset();
-  const int frames = run.quick ? 3 : 15;
+  const int frames = run.quick ? 3 : 25;
   const auto [w, h] = run.quick ? std::pair{160, 90} : std::pair{640, 360};
   const int dw = 96, dh = 54;  // the difference image (the CPU reference integrates every pixel)
   const double sun_az = 135.0, sun_el = 20.0;

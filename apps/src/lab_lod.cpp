@@ -235,68 +235,86 @@ void labMethods(LabRun& run) {
       "method,error_px,build_ms,mesh_bytes,gpu_bytes,select_median_ms,frame_median_ms,gpu_terrain_median_ms,"
       "triangles_median,measured_error_max_px,measured_error_mean_px\n";
   std::string failed_csv;
-  const int steps = int(configs.size()) * frames;
+  // Every configuration is built and given its renderer first; then the frames go round them (frame f of
+  // every configuration, then f + 1), so the machine's noise falls on all of them alike.
+  struct Live {
+    Config cf;
+    std::string tag;
+    float select_tau = 0, tau = 0;
+    PreparedTerrain p;
+    gl::FrameSettings fs;
+    std::unique_ptr<gl::Renderer> renderer;
+    DrawList list;
+    std::vector<double> select_ms, frame_ms, gpu_ms, tris;
+    double err_max = 0, err_sum = 0;
+    int err_n = 0;
+  };
+  std::vector<std::unique_ptr<Live>> live;
+  const int steps = int(configs.size()) + frames;
+  gl::RenderTarget target(w, h);
   for (std::size_t c = 0; c < configs.size(); ++c) {
     const Config& cf = configs[c];
-    const std::string tag = cf.tau > 0 ? fmt::format("{}-{}", cf.method, cf.tau) : cf.method;
-    const std::string label = cf.tau > 0 ? fmt::format("{} τ={}", cf.method, cf.tau) : cf.method;
-    run.progress.step(label + " build", int(c) * frames, steps);
-    const float select_tau = cf.tau > 0 ? cf.tau : taus.front();
+    auto l = std::make_unique<Live>();
+    l->cf = cf;
+    l->tag = cf.tau > 0 ? fmt::format("{}-{}", cf.method, cf.tau) : cf.method;
+    run.progress.step(fmt::format("build {}{}", cf.method, cf.tau > 0 ? fmt::format(" τ={}", cf.tau) : ""),
+                      int(c), steps);
+    l->select_tau = cf.tau > 0 ? cf.tau : taus.front();
     // A method that cannot be built for this map (e.g. one needing (2^n+1)² samples) is reported in
     // failed.csv; the others still run.
-    PreparedTerrain p;
     try {
-      p = labPrepare(run, cf.method, cf.tau > 0 ? cf.tau : taus.front());
+      l->p = labPrepare(run, cf.method, l->select_tau);
     } catch (const UsageError& e) {
       failed_csv += fmt::format("{},{},\"{}\"\n", cf.method, cf.tau, e.what());
       continue;
     }
     // The τ the rings' budget achieved (for this viewport's projection) is what their row states.
-    const auto* rings = dynamic_cast<const RingsLod*>(p.method.get());
-    const float tau =
-        rings ? rings->errorBoundPx(View::fromCamera(labCamera(*p.field, 0, frames), w, h)) : cf.tau;
-    gl::FrameSettings fs;
-    const auto renderer = makeSceneRenderer(run.app, scene, p, w, h, fs);
-    gl::RenderTarget target(w, h);
-    DrawList list;
-    std::vector<double> select_ms, frame_ms, gpu_ms, tris;
-    double err_max = 0, err_sum = 0;
-    int err_n = 0;
-    fs.camera = labCamera(*p.field, 0, frames);
-    renderFrame(*renderer, *p.method, select_tau, fs, target, list);  // warm-up (shaders, shadow bake)
-    for (int f = 0; f < frames; ++f) {
-      run.progress.step(label, int(c) * frames + f, steps);
+    const auto* rings = dynamic_cast<const RingsLod*>(l->p.method.get());
+    l->tau = rings ? rings->errorBoundPx(View::fromCamera(labCamera(*l->p.field, 0, frames), w, h)) : cf.tau;
+    l->renderer = makeSceneRenderer(run.app, scene, l->p, w, h, l->fs);
+    l->fs.camera = labCamera(*l->p.field, 0, frames);
+    renderFrame(*l->renderer, *l->p.method, l->select_tau, l->fs, target, l->list);  // warm-up (shaders)
+    live.push_back(std::move(l));
+  }
+  for (int f = 0; f < frames; ++f) {
+    run.progress.step("frames", int(configs.size()) + f, steps);
+    for (auto& lp : live) {
+      Live& l = *lp;
       for (int sub = 0; sub <= (f % pop_every == 0 ? 1 : 0); ++sub) {
-        fs.camera = labCamera(*p.field, f, frames, sub);
-        const FrameTimes t = renderFrame(*renderer, *p.method, select_tau, fs, target, list);
-        const std::string image = fmt::format("frames/{}-f{:03d}-s{}.png", tag, f, sub);
+        l.fs.camera = labCamera(*l.p.field, f, frames, sub);
+        const FrameTimes t = renderFrame(*l.renderer, *l.p.method, l.select_tau, l.fs, target, l.list);
+        const std::string image = fmt::format("frames/{}-f{:03d}-s{}.png", l.tag, f, sub);
         writePngRgb(run.path(image), w, h, target.readRgb());
         std::string err_cols = ",";
         if (sub == 0 && f % error_every == 0) {
-          const View view = View::fromCamera(fs.camera, w, h);
+          const View view = View::fromCamera(l.fs.camera, w, h);
           TriangleMesh mesh;
-          p.method->drawnTriangles(view, list, mesh);
-          const ScreenErrorReport e = measureScreenSpaceError(*p.field, mesh, view, run.quick ? 4 : 2);
-          err_max = std::max(err_max, e.maxErrorPx);
-          err_sum += e.meanErrorPx;
-          ++err_n;
+          l.p.method->drawnTriangles(view, l.list, mesh);
+          const ScreenErrorReport e = measureScreenSpaceError(*l.p.field, mesh, view, run.quick ? 4 : 2);
+          l.err_max = std::max(l.err_max, e.maxErrorPx);
+          l.err_sum += e.meanErrorPx;
+          ++l.err_n;
           err_cols = fmt::format("{},{}", num(e.maxErrorPx), num(e.meanErrorPx));
         }
-        frames_csv +=
-            fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", cf.method, tau, f, sub, image, num(t.select_ms),
-                        num(t.frame_ms), num(t.gpu_terrain_ms), list.triangles, list.vertices, err_cols);
+        frames_csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", l.cf.method, l.tau, f, sub, image,
+                                  num(t.select_ms), num(t.frame_ms), num(t.gpu_terrain_ms), l.list.triangles,
+                                  l.list.vertices, err_cols);
         if (sub == 0) {
-          select_ms.push_back(t.select_ms);
-          frame_ms.push_back(t.frame_ms);
-          gpu_ms.push_back(t.gpu_terrain_ms);
-          tris.push_back(double(list.triangles));
+          l.select_ms.push_back(t.select_ms);
+          l.frame_ms.push_back(t.frame_ms);
+          l.gpu_ms.push_back(t.gpu_terrain_ms);
+          l.tris.push_back(double(l.list.triangles));
         }
       }
     }
-    summary_csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", cf.method, tau, num(p.build_ms),
-                               p.method->stats().meshBytes, renderer->gpuBytes(), num(labMedian(select_ms)),
-                               num(labMedian(frame_ms)), num(labMedian(gpu_ms)), num(labMedian(tris)),
-                               num(err_max), num(err_n ? err_sum / err_n : 0.0));
+  }
+  for (const auto& lp : live) {
+    const Live& l = *lp;
+    summary_csv +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", l.cf.method, l.tau, num(l.p.build_ms),
+                    l.p.method->stats().meshBytes, l.renderer->gpuBytes(), num(labMedian(l.select_ms)),
+                    num(labMedian(l.frame_ms)), num(labMedian(l.gpu_ms)), num(labMedian(l.tris)),
+                    num(l.err_max), num(l.err_n ? l.err_sum / l.err_n : 0.0));
   }
   labCheckGl(ctx, "methods");
   writeTextFile(run.path("frames.csv"), frames_csv);
