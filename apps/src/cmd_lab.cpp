@@ -302,9 +302,11 @@ void runLab(AppContext& app, const LabOptions& o) {
                        .empty();
   meta["version"] = KRAJINA_VERSION;
   meta["quick"] = o.quick;
-  meta["heightmap"] = terrain.path.empty()
-                          ? fmt::format("built-in landscape, seed {}", terrain.seed.value_or(1))
-                          : terrain.path;
+  const std::string source = !terrain.path.empty() ? terrain.path : app.settings.terrain.source;
+  meta["heightmap"] =
+      !source.empty() ? source
+                      : fmt::format("built-in landscape, seed {}",
+                                    terrain.seed ? std::uint64_t(*terrain.seed) : app.settings.terrain.seed);
   meta["terrain"] = {{"width", field->width()}, {"height", field->height()}, {"spacing_m", field->spacing()}};
   meta["methods"] = lodMethodNames();
   if (!o.note.empty()) meta["note"] = o.note;
