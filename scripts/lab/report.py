@@ -148,7 +148,7 @@ def sec_table3(d, out):
     for r in rows:
         t3 = fnum(r["thesis_e5200_ms"])
         med = fnum(r["median_ms"])
-        speed = f"{t3 / med:,.0f}×".replace(",", " ") if t3 and med else "–"
+        speed = f"{fmt(t3 / med)}×" if t3 and med else "–"
         if r["note"]:
             body.append([r["map"], "–", r["note"], "–", "–",
                          " / ".join(x or "–" for x in (r["thesis_m1_ms"], r["thesis_m2_ms"], r["thesis_e5200_ms"])),
@@ -160,7 +160,7 @@ def sec_table3(d, out):
     out.append("Medians, all cores, each bake alternating with a memcpy of the bytes it writes (the floor). "
                f"Anchor: Mapbox Martini's 1025² RTIN error map takes ~{MARTINI_ERROR_MAP_MS} ms in JavaScript.")
     out.append(table(["map", "MB out", "median ms", "memcpy ms", "× memcpy", "thesis ms (1 / 2 / 3)",
-                      "faster than machine 3"], body))
+                      "machine 3 / krajina"], body))
     fig, ax = plt.subplots(figsize=(8, 3.6))
     shown = [r for r in rows if fnum(r["median_ms"]) is not None]
     y = np.arange(len(shown))
@@ -346,18 +346,21 @@ def sec_methods(d, out, meta):
     for m in sorted({r["method"] for r in summary} - {"reference"}):
         rs = [r for r in summary if r["method"] == m]
         tri = [float(r["triangles_median"]) for r in rs]
-        axes[0].plot(tri, [of(quality, m, r["error_px"], "psnr_db", np.mean) for r in rs], "o-", label=m)
-        axes[1].plot(tri, [of(quality, m, r["error_px"], "ssim", np.mean) for r in rs], "o-", label=m)
+        axes[0].plot(tri, [of(quality, m, r["error_px"], "psnr_db", np.median) for r in rs], "o-", label=m)
+        axes[1].plot(tri, [of(quality, m, r["error_px"], "ssim", np.median) for r in rs], "o-", label=m)
         axes[2].plot([float(r["error_px"]) for r in rs],
                      [of(popping, m, r["error_px"], "excess_p999", np.max) for r in rs], "o-", label=m)
     axes[0].set_xlabel("triangles (median)")
-    axes[0].set_ylabel("PSNR vs reference [dB]")
+    axes[0].set_ylabel("PSNR vs reference [dB], median\n(∞, identical images, not drawn)")
     axes[1].set_xlabel("triangles (median)")
-    axes[1].set_ylabel("SSIM vs reference")
+    axes[1].set_ylabel("SSIM vs reference, median")
     axes[2].set_xlabel("τ [px]")
-    axes[2].set_ylabel("popping: p99.9 change beyond reference [0–255]")
+    axes[2].set_ylabel("popping: p99.9 [0–255]")
+    axes[2].set_title("change beyond the reference's", fontsize=9)
     for ax in axes:
         ax.legend(fontsize=7)
+    for ax in axes[:2]:
+        ax.ticklabel_format(style="sci", scilimits=(0, 0), axis="x")
     save(fig, os.path.join(d, "methods_quality.png"))
     out.append("![Frame cost and LOD time](methods/methods_cost.png)")
     out.append("![Image quality and popping](methods/methods_quality.png)")
