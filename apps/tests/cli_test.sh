@@ -455,7 +455,8 @@ names = ["table2", "table3", "graph1", "graph2", "graph3", "methods", "scaling",
 md = open(os.path.join(root, "report.md")).read()
 html = open(os.path.join(root, "report.html")).read()
 roam = "roam" in meta["methods"]
-plots = {"table2": ["table2.png"], "table3": ["table3.png"], "graph1": ["graph1.png"], "graph3": ["graph3.png"],
+plots = {"table2": ["table2.png"], "table3": ["table3.png"], "graph1": ["graph1.png"], "graph2": ["graph2.png"],
+         "graph3": ["graph3.png"],
          "methods": ["methods_cost.png", "methods_quality.png"], "scaling": ["scaling.png"], "sky": ["sky.png"],
          "fig41": ["fig41.png"]}
 for n in names:
@@ -466,9 +467,6 @@ for n in names:
     if n in ("graph1", "graph2") and not roam:
         assert st["status"] == "not available" and "needs --method roam" in st["error"], st
         assert "not available" in sections[0] and "needs --method roam" in sections[0], sections[0]
-        continue
-    if n == "graph2":
-        assert st["status"] == "not available", st
         continue
     assert st["status"] == "ok", st
     csvs = glob.glob(os.path.join(root, n, "*.csv"))
