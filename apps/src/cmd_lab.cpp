@@ -225,6 +225,11 @@ void runLab(AppContext& app, const LabOptions& o) {
 
   const std::string commit = commandOutput(
       fmt::format("git -C {} rev-parse --short HEAD 2>/dev/null", shellQuote(KRAJINA_SOURCE_DIR)));
+  // Before the experiments write (a committed run's own files are tracked).
+  const bool dirty =
+      !commandOutput(fmt::format("git -C {} status --porcelain --untracked-files=no 2>/dev/null",
+                                 shellQuote(KRAJINA_SOURCE_DIR)))
+           .empty();
   g_interrupted = false;
   auto previous = std::signal(SIGINT, onInterrupt);
   LabProgress progress(isatty(STDOUT_FILENO) != 0);
@@ -297,9 +302,7 @@ void runLab(AppContext& app, const LabOptions& o) {
   meta["gl_renderer"] = context().info().renderer;
   meta["gl_version"] = context().info().version;
   meta["commit"] = commit;
-  meta["dirty"] = !commandOutput(fmt::format("git -C {} status --porcelain --untracked-files=no 2>/dev/null",
-                                             shellQuote(KRAJINA_SOURCE_DIR)))
-                       .empty();
+  meta["dirty"] = dirty;
   meta["version"] = KRAJINA_VERSION;
   meta["quick"] = o.quick;
   const std::string source = !terrain.path.empty() ? terrain.path : app.settings.terrain.source;
