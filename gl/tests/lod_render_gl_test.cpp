@@ -196,6 +196,8 @@ TEST(LodRenderGLTest, CdlodShaderMatchesItsCpuTwin) {
     EXPECT_LE(differ, std::size_t(20)) << "yaw " << yaw << ": " << differ << " pixels differ";
   }
   EXPECT_GE(morphing_views, 2);
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
 
 // ROAM streams a new mesh every frame through its ring of mapped regions (drawer_dynamic.cpp): frame after
 // frame of a moving camera, with one renderer, none shows a hole, and the mesh changes between frames.
