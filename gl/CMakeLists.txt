@@ -22,7 +22,8 @@ if(KRAJINA_BUILD_TESTS)
   target_link_libraries(krajina_gl_tests PRIVATE krajina_gl GTest::gtest_main fmt::fmt PkgConfig::STB)
   # The uniform blocks and bindings shared with the shaders (shaders/uniform_blocks.h).
   target_include_directories(krajina_gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
-  target_compile_definitions(krajina_gl_tests PRIVATE KRAJINA_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/goldens")
+  target_compile_definitions(krajina_gl_tests PRIVATE KRAJINA_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/goldens"
+    KRAJINA_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/core/tests/data")
   krajina_warnings(krajina_gl_tests)
   # llvmpipe renders on the CPU: give each GL test room, and run them one at a time (they use both cores).
   gtest_discover_tests(krajina_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE

@@ -9,6 +9,7 @@
 #include <epoxy/gl.h>
 #include <fmt/format.h>
 
+#include "krajina/core/first_view.h"
 #include "krajina/core/lod_checks.h"
 #include "krajina/core/rings.h"
 #include "krajina/core/sun.h"
@@ -56,7 +57,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   gl::FrameSettings fs;
   fs.width_px = w;
   fs.height_px = h;
-  applyScene(scene, fs);
+  applyScene(scene, *terrain.field, fs);
   gl::RenderTarget target(w, h);
 
   std::string csv;
@@ -278,7 +279,7 @@ void runSkyBench(AppContext& app, const SkyBenchOptions& o) {
           fs.camera = camera;
           fs.width_px = w;
           fs.height_px = h;
-          fs.fogDensity_per_m = app.settings.fog.density;
+          fs.fogDensity_per_m = app.settings.fog.density.value_or(fogDensityForExtent(*terrain.field));
           fs.sky = resolveSky(app, {});
           fs.sky.model = rows[k].model;
           fs.sky.tier = rows[k].tier;

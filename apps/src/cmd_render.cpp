@@ -47,7 +47,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
   fs.width_px = w;
   fs.height_px = h;
   fs.wireframe = o.wireframe;
-  applyScene(scene, fs);
+  applyScene(scene, *terrain.field, fs);
 
   t0 = std::chrono::steady_clock::now();
   auto renderer =

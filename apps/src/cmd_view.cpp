@@ -28,6 +28,7 @@
 #include <epoxy/gl.h>
 #include <fmt/format.h>
 
+#include "krajina/core/first_view.h"
 #include "krajina/core/scene.h"
 #include "krajina/core/sun.h"
 #include "krajina/core/views.h"
@@ -135,7 +136,8 @@ static_assert(int(ViewerShadows::Exact) == int(gl::TerrainShadows::Exact) &&
 
 // Everything the frame draws with, from the controller's state and the panel's sky.
 gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, const gl::SkySettings& sky,
-                                float fog_density_per_m, int width_px, int height_px, double render_scale) {
+                                float fog_density_per_m, double aerial_scale, int width_px, int height_px,
+                                double render_scale) {
   gl::FrameSettings fs;
   fs.renderScale = render_scale;
   fs.camera = state.camera;
@@ -144,6 +146,7 @@ gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, c
   fs.sunDirection = sun.direction;
   if (state.sun.model == SunModel::Thesis) fs.sunColor = sun.color;  // the thesis's 12 colours
   fs.fogDensity_per_m = fog_density_per_m;
+  fs.aerialDistanceScale = aerial_scale;
   fs.sky = sky;
   fs.wireframe = state.wireframe;
   fs.colorByLevel = state.color_by_level;
@@ -212,7 +215,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   ViewerController controller(*terrain.field, config, initial);
   ViewerPanel panel(method_names, method_index);
   gl::SkySettings sky = scene.sky;
-  float fog_density = float(scene.fog_density_per_m);
+  float fog_density = float(fogDensity(scene, *terrain.field));
 
   // The scene: the camera (its logic part is the controller) and the sun (the day cycle, on the scene clock).
   // The clock starts at the sun's time of day when a thesis or SPA sun was asked for (--date, [sun] date),
@@ -267,8 +270,10 @@ void runView(AppContext& app, const ViewOptions& o) {
       terrain.method->select(View::fromCamera(state.camera, dw, dh), terrain.error_px, list);
     const double select_ms = msSince(t_select);
     target->bind();
-    const gl::GpuTimings gpu =
-        renderer->render(frameSettings(state, sun, sky, fog_density, dw, dh, render_scale.scale()), list);
+    const gl::GpuTimings gpu = renderer->render(
+        frameSettings(state, sun, sky, fog_density, aerialDistanceScaleForExtent(*terrain.field), dw, dh,
+                      render_scale.scale()),
+        list);
     glBlitNamedFramebuffer(target->framebuffer(), 0, 0, 0, dw, dh, 0, 0, dw, dh, GL_COLOR_BUFFER_BIT,
                            GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -349,7 +354,7 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedSc
   fs.camera = resolveCamera(app, o.camera, *terrain.field);
   fs.width_px = w;
   fs.height_px = h;
-  applyScene(scene, fs);
+  applyScene(scene, *terrain.field, fs);
   DrawList list;
   terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);
   gl::RenderTarget target(w, h);

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "krajina/core/first_view.h"
+
 namespace krajina::app {
 namespace {
 
@@ -67,8 +69,10 @@ void addSunSourceOptions(CLI::App& cmd, SunSourceOptions& opt) {
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt) {
   addSkyOptions(cmd, opt.sky);
   addLightingOptions(cmd, opt.lighting);
-  cmd.add_option("--fog", opt.fog_density_per_m,
-                 "Height fog density per metre, 0 = none (default: settings [fog] density)")
+  cmd.add_option(
+         "--fog", opt.fog_density_per_m,
+         "Height fog density per metre, 0 = none (default: settings [fog] density, else 0.8 / the map's "
+         "longer extent)")
       ->check(finiteRange(0, 1));
   addSunSourceOptions(cmd, opt.sun);
 }
@@ -209,18 +213,23 @@ ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt) {
   scene.sky = resolveSky(app, opt.sky);
   scene.terrain_shadows = parseShadows(opt.lighting.shadows.value_or(app.settings.lighting.shadows));
   scene.ambient_occlusion = app.settings.lighting.ambient_occlusion && !opt.lighting.no_ao;
-  scene.fog_density_per_m = opt.fog_density_per_m.value_or(app.settings.fog.density);
+  scene.fog_density_per_m = opt.fog_density_per_m ? opt.fog_density_per_m : app.settings.fog.density;
   const ResolvedSun sun = resolveSun(app, opt.sun);
   scene.sun_source = sun.source;
   scene.sun = sun.state;
   return scene;
 }
 
-void applyScene(const ResolvedScene& scene, gl::FrameSettings& fs) {
+double fogDensity(const ResolvedScene& scene, const Heightfield& field) {
+  return scene.fog_density_per_m.value_or(fogDensityForExtent(field));
+}
+
+void applyScene(const ResolvedScene& scene, const Heightfield& field, gl::FrameSettings& fs) {
   fs.sky = scene.sky;
   fs.terrainShadows = scene.terrain_shadows;
   fs.ambientOcclusion = scene.ambient_occlusion;
-  fs.fogDensity_per_m = scene.fog_density_per_m;
+  fs.fogDensity_per_m = fogDensity(scene, field);
+  fs.aerialDistanceScale = aerialDistanceScaleForExtent(field);
   fs.sunDirection = scene.sun.direction;
   // Only the thesis's sun has a colour of its own (its 12); the others leave the sky model its sunlight.
   fs.sunColor = scene.sun_source.model == SunModel::Thesis ? std::optional(scene.sun.color) : std::nullopt;

@@ -73,7 +73,7 @@ struct ResolvedScene {
   gl::SkySettings sky;
   gl::TerrainShadows terrain_shadows = gl::TerrainShadows::Exact;
   bool ambient_occlusion = true;
-  double fog_density_per_m = 8e-5;
+  std::optional<double> fog_density_per_m;  // unset: by the terrain's extent (fogDensity)
   SunSource sun_source;
   SunState sun;
 };
@@ -82,9 +82,11 @@ struct ResolvedScene {
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt);
 // Settings, then the command line; throws UsageError naming the option (or the settings key) at fault.
 ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt);
-// Fills sky, terrainShadows, ambientOcclusion, fogDensity_per_m, sunDirection and (thesis model only: its
-// 12 colours) sunColor; leaves the rest of the frame alone.
-void applyScene(const ResolvedScene& scene, gl::FrameSettings& fs);
+// Fills sky, terrainShadows, ambientOcclusion, fogDensity_per_m, aerialDistanceScale (first_view.h),
+// sunDirection and (thesis model only: its 12 colours) sunColor; leaves the rest of the frame alone.
+void applyScene(const ResolvedScene& scene, const Heightfield& field, gl::FrameSettings& fs);
+// --fog, else the settings' [fog] density, else the rule for the terrain's extent (fogDensityForExtent).
+double fogDensity(const ResolvedScene& scene, const Heightfield& field);
 // The renderer's construction options: the settings' skydome detail and rings, and the ambient-occlusion
 // bake only when the scene uses it.
 // With the terrain: its derived resources (the sky visibility bake) go through app.cache.

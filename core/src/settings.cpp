@@ -437,7 +437,7 @@ void readLighting(TableReader& t, Settings::Lighting& l) {
 }
 
 void readFog(TableReader& t, Settings::Fog& f) {
-  t.readFloat("density", f.density, atLeast(0.0));
+  t.readOptionalFloat("density", f.density, atLeast(0.0));
 }
 
 // Reads one top-level table (absent = all defaults) with its schema function.

@@ -34,7 +34,7 @@ TEST(SettingsTest, EmptyTextGivesDefaults) {
   EXPECT_FALSE(settings->terrain.spacing_m.has_value());
   EXPECT_FALSE(settings->camera.position.has_value());
   EXPECT_DOUBLE_EQ(settings->time.start_hour, 10.0);
-  EXPECT_DOUBLE_EQ(settings->fog.density, 0.00008);
+  EXPECT_FALSE(settings->fog.density.has_value());  // by the map's extent
 }
 
 TEST(SettingsTest, EveryKeyIsParsed) {
@@ -140,7 +140,7 @@ density = 0.0002
   EXPECT_DOUBLE_EQ(s->sun.altitude_m, 1830.14);
   EXPECT_EQ(s->lighting.shadows, "map");
   EXPECT_FALSE(s->lighting.ambient_occlusion);
-  EXPECT_DOUBLE_EQ(s->fog.density, 0.0002);
+  EXPECT_DOUBLE_EQ(s->fog.density.value_or(-1.0), 0.0002);
 
   const Result<SunSource> sun = sunSource(s->sun);
   ASSERT_TRUE(sun.ok()) << sun.error().message;

@@ -16,6 +16,10 @@
 namespace krajina::gl {
 namespace {
 
+double aerialScale(const FrameSettings& s) {
+  return std::isfinite(s.aerialDistanceScale) ? std::clamp(s.aerialDistanceScale, 1e-3, 1.0) : 1.0;
+}
+
 // The sky and the aerial volume's per-frame view: deep enough for the farthest corner of the terrain, in
 // whole kilometres so small moves keep it.
 SkyFrame skyFrame(const FrameSettings& s, const Heightfield& field, const glm::mat4& inv_view_proj) {
@@ -30,7 +34,8 @@ SkyFrame skyFrame(const FrameSettings& s, const Heightfield& field, const glm::m
   for (double cx : {0.0, extent_x})
     for (double cz : {0.0, extent_z})
       farthest = std::max(farthest, std::hypot(cx - s.camera.position_m.x, cz - s.camera.position_m.z));
-  f.aerialDepth_m = std::max(2000.0, std::ceil(farthest / 1000.0) * 1000.0);
+  // In the atmosphere's own (scaled) distances: the volume covers the farthest corner after the scale.
+  f.aerialDepth_m = std::max(2000.0, std::ceil(farthest * aerialScale(s) / 1000.0) * 1000.0);
   return f;
 }
 
@@ -118,7 +123,9 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   u.fogFalloff = 2.0f / std::max(field.maxHeight() - field.minHeight(), 200.0f);
   u.fogHeight_m = 0.5f * (field.minHeight() + field.maxHeight());
   u.aerialPerspective = sky_->aerialPerspective() ? 1 : 0;
-  u.aerialDepth_km = sky_->aerialDepth_km();
+  // The volume's depth in world kilometres: a surface at world distance d reads the slice of the atmosphere
+  // at d · scale (atmosphere_apply.glsl divides by this).
+  u.aerialDepth_km = float(sky_->aerialDepth_km() / aerialScale(s));
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
   drawer_->prepare(list, glm::vec3(s.camera.position_m));
 

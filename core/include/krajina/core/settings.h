@@ -95,7 +95,8 @@ struct Settings {
   } lighting;
 
   struct Fog {
-    double density = 0.00008;  // exponential fog coefficient per metre, >= 0
+    // Exponential fog coefficient per metre, >= 0; unset: by the map's extent (first_view.h: 0.8 / extent).
+    std::optional<double> density;
     bool operator==(const Fog&) const = default;
   } fog;
 

@@ -41,6 +41,9 @@ struct FrameSettings {
   std::optional<glm::vec3> sunColor;
   SkySettings sky;                 // model, tier, sun shape and size, aerial perspective, exposure
   double fogDensity_per_m = 8e-5;  // analytic height fog at the terrain's mean height, any sky; 0 = none
+  // The physical sky's aerial perspective sees every distance this many times shorter (≤ 1; 1 = physical):
+  // first_view.h's rule for maps wider than 30 km, whose far side would otherwise vanish in real haze.
+  double aerialDistanceScale = 1.0;
   bool wireframe = false;
   TerrainShadows terrainShadows = TerrainShadows::Exact;  // the shadows the terrain casts on itself
   // The CPU sweep runs off the render thread. true: this frame waits for the map of this frame's sun
