@@ -26,6 +26,8 @@ find_package(tomlplusplus CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# PNG encoding (libspng: fast, with a settable zlib level; stb's writer took 39 % of a bake).
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 if(KRAJINA_WITH_GDAL)
   find_package(GDAL CONFIG QUIET)
   if(NOT GDAL_FOUND)

@@ -4,7 +4,7 @@ file(GLOB_RECURSE KRAJINA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 add_library(krajina_core STATIC ${KRAJINA_CORE_SOURCES})
 target_include_directories(krajina_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(krajina_core PUBLIC glm::glm PRIVATE fmt::fmt tomlplusplus::tomlplusplus PkgConfig::STB
+target_link_libraries(krajina_core PUBLIC glm::glm PRIVATE fmt::fmt tomlplusplus::tomlplusplus PkgConfig::STB PkgConfig::SPNG
                                                           ZLIB::ZLIB Threads::Threads)
 target_compile_definitions(krajina_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_FORCE_DEPTH_ZERO_TO_ONE)
 if(KRAJINA_WITH_GDAL)

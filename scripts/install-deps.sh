@@ -8,6 +8,7 @@ packages=(
   libsdl2-dev libepoxy-dev libegl-dev libgl-dev libgl1-mesa-dri libegl-mesa0
   libglm-dev libstb-dev libimgui-dev libcli11-dev libtomlplusplus-dev
   nlohmann-json3-dev libfmt-dev libspdlog-dev libmeshoptimizer-dev
+  libspng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
 )

@@ -10,7 +10,9 @@
 #include <fmt/format.h>
 
 #include "krajina/core/file_io.h"
+#include "krajina/core/first_view.h"
 #include "krajina/core/generator.h"
+#include "krajina/core/raster_write.h"
 #include "krajina/core/sun.h"
 #include "krajina/core/views.h"
 
@@ -116,7 +118,8 @@ std::shared_ptr<const Heightfield> checkedTerrain(std::shared_ptr<const Heightfi
 
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
                                                std::string* format_out, std::size_t* voids_out,
-                                               ResourceKey* key_out) {
+                                               ResourceKey* key_out,
+                                               std::optional<Georeference>* georef_out) {
   const Settings::Terrain& st = app.settings.terrain;
   const std::string path = !opt.path.empty() ? opt.path : st.source;
   const float scale = opt.height_scale.value_or(st.height_scale);
@@ -184,6 +187,7 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
       for (const std::string& warning : loaded->warnings) fmt::print(stderr, "warning: {}\n", warning);
     format = loaded->format;
     voids = loaded->voidCount;
+    if (georef_out) *georef_out = loaded->georeference;
     return std::move(loaded->field);
   });
   if (format_out) *format_out = format;
@@ -207,7 +211,7 @@ void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optio
 }
 
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field) {
-  Camera cam = defaultCamera(field);
+  Camera cam = firstView(field).camera;
   const Settings::Camera& sc = app.settings.camera;
   if (!app.config_path.empty()) {
     if (sc.position) cam.position_m = *sc.position;
@@ -268,10 +272,8 @@ void appendBytes(void* ctx, void* data, int size) {
 
 void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
   checkOutput(path);
-  std::vector<std::uint8_t> png;
-  if (!stbi_write_png_to_func(appendBytes, &png, width, height, 3, rgb.data(), width * 3))
-    throw InternalError(fmt::format("{}: PNG encoding failed", path));
-  if (auto st = writeWholeFile(path, png); !st) throw UsageError(st.error().message);
+  const RasterView image{width, height, 3, SampleType::UInt8, std::as_bytes(std::span(rgb))};
+  if (auto st = writePng(path, image); !st) throw UsageError(st.error().message);
 }
 
 void writeRadianceHdr(const std::string& path, int width, int height, const std::vector<float>& rgb) {

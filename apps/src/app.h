@@ -67,7 +67,8 @@ void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optio
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
                                                std::string* format_out = nullptr,
                                                std::size_t* voids_out = nullptr,
-                                               ResourceKey* key_out = nullptr);
+                                               ResourceKey* key_out = nullptr,
+                                               std::optional<Georeference>* georef_out = nullptr);
 
 struct CameraOptions {
   std::string position;  // "X,Y,Z"
@@ -75,7 +76,7 @@ struct CameraOptions {
 };
 // --camera, --yaw, --pitch, --fov (the sun's options are the scene's, scene_options.h).
 void addCameraOptions(CLI::App& cmd, CameraOptions& opt);
-// The default view for `field`, then settings, then the command line on top.
+// The first view of `field` (first_view.h), then settings, then the command line on top.
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field);
 
 // CLI11 validators that also refuse NaN and infinity (CLI11's Range lets NaN through), with short messages.
@@ -96,7 +97,7 @@ std::pair<int, int> parseSize(const std::string& text, const char* option);
 // image as a PNG of the same data would). Through checkOutput and writeWholeFile; throws UsageError.
 void writePfm(const std::string& path, int width, int height, int channels, const std::vector<float>& values);
 
-// RGB8, top row first.
+// RGB8, top row first (libspng, zlib level 1: raster_write.h).
 void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
 // Radiance RGBE (.hdr) of linear RGB floats, top row first (stb's writer, run-length encoded).
 void writeRadianceHdr(const std::string& path, int width, int height, const std::vector<float>& rgb);

@@ -1,6 +1,7 @@
 // `krajina bake`: the CPU bakes of issue 4 for one sun — normal map, sky visibility, shadow height and sun
 // visibility, light map — written as images (normals.png, light.png, ao.png) and a float map
-// (shadow-height.pfm).
+// (shadow-height.pfm), or (--format tif, the default for georeferenced input) as GeoTIFFs carrying the
+// input's geotransform and CRS.
 // `krajina bench bake`: per map, the median time at 1025² and 4097² (or one given size / heightmap), a memcpy
 // of the bytes the map writes in the same run (the floor), their ratio, and the thesis's time on its E5200.
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include "app.h"
 #include "krajina/core/light_map.h"
 #include "krajina/core/normal_map.h"
+#include "krajina/core/raster_write.h"
 #include "krajina/core/shadow_height.h"
 #include "krajina/core/sky_gradient.h"
 #include "krajina/core/sky_visibility.h"
@@ -112,8 +114,35 @@ std::uint8_t unitToByte(float v) {
   return std::uint8_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
 }
 
-void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p,
-             const std::string& out_dir) {
+// The outputs, as GeoTIFFs (the source's geotransform and CRS) or as PNG + PFM.
+class BakeWriter {
+ public:
+  BakeWriter(std::string dir, bool tif, const std::optional<Georeference>& georef)
+      : dir_(std::move(dir)), tif_(tif), georef_(georef) {}
+  std::string name(const char* stem, const char* png_extension = ".png") const {
+    return std::string(stem) + (tif_ ? ".tif" : png_extension);
+  }
+  // 8-bit RGB or grey, or 16-bit grey (AO in GeoTIFF), top row first.
+  void image(const char* stem, int w, int h, int channels, SampleType type, std::span<const std::byte> data) {
+    const std::string path = (std::filesystem::path(dir_) / name(stem)).string();
+    checkOutput(path);
+    const RasterView view{w, h, channels, type, data};
+    const Status st = tif_ ? writeGeoTiff(path, view, georef_ ? &*georef_ : nullptr) : writePng(path, view);
+    if (!st) throw UsageError(st.error().message);
+  }
+  void floats(const char* stem, int w, int h, const std::vector<float>& values) {
+    if (!tif_) return writePfm((std::filesystem::path(dir_) / name(stem, ".pfm")).string(), w, h, 1, values);
+    image(stem, w, h, 1, SampleType::Float32, std::as_bytes(std::span(values)));
+  }
+
+ private:
+  std::string dir_;
+  bool tif_;
+  std::optional<Georeference> georef_;
+};
+
+void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p, const std::string& out_dir,
+             const std::string& format) {
   app.loadSettings();
   checkParams(p);
   const SunState sun = resolveSun(app, p.sun).state;
@@ -121,12 +150,15 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
   std::filesystem::create_directories(out_dir, ec);
   if (ec || !std::filesystem::is_directory(out_dir))
     throw UsageError(fmt::format("{}: cannot create the output directory ({})", out_dir, ec.message()));
-  auto field = loadTerrain(app, terrain);
+  std::optional<Georeference> georef;
+  auto field = loadTerrain(app, terrain, nullptr, nullptr, nullptr, &georef);
+  // auto: GeoTIFF when the input says where it lies and GDAL can write it.
+  const bool tif = format == "tif" || (format == "auto" && georef && geoTiffAvailable());
+  if (tif && !geoTiffAvailable())
+    throw UsageError("--out-format tif: this krajina was built without GDAL (KRAJINA_WITH_GDAL=OFF); use png");
+  BakeWriter out(out_dir, tif, georef);
   const std::size_t n = field->sampleCount();
   const int w = field->width(), h = field->height();
-  const auto path = [&](const char* name) {
-    return (std::filesystem::path(out_dir) / name).string();
-  };
   const auto report = [&](const char* what, double ms, std::size_t bytes) {
     if (!app.quiet) fmt::print("  {:<28} {:8.2f} ms  {:7.1f} MB\n", what, ms, double(bytes) / 1e6);
   };
@@ -159,29 +191,38 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
   report("light map", msSince(t0), n * sizeof(std::uint32_t));
 
   std::vector<std::uint8_t> rgb(n * 3);
-  for (std::size_t k = 0; k < n;
-       ++k) {  // normal (x, y, z) in [−1, 1] → RGB, y up: flat ground is (128, 255, 128)
+  // Normal (x, y, z) in [−1, 1] → RGB, y up: flat ground is (128, 255, 128).
+  for (std::size_t k = 0; k < n; ++k) {
     const glm::vec3 v = unpackNormal(normals[k]);
     for (int c = 0; c < 3; ++c) rgb[3 * k + std::size_t(c)] = unitToByte(0.5f * v[c] + 0.5f);
   }
-  writePngRgb(path("normals.png"), w, h, rgb);
+  out.image("normals", w, h, 3, SampleType::UInt8, std::as_bytes(std::span(rgb)));
   for (std::size_t k = 0; k < n; ++k) {
     rgb[3 * k] = lightRed(light[k]);
     rgb[3 * k + 1] = lightGreen(light[k]);
     rgb[3 * k + 2] = lightBlue(light[k]);
   }
-  writePngRgb(path("light.png"), w, h, rgb);
-  writePfm(path("shadow-height.pfm"), field->width(), field->height(), 1, shadow);
+  out.image("light", w, h, 3, SampleType::UInt8, std::as_bytes(std::span(rgb)));
+  out.floats("shadow-height", w, h, shadow);
   if (!p.no_ao) {
-    for (std::size_t k = 0; k < n; ++k) rgb[3 * k] = rgb[3 * k + 1] = rgb[3 * k + 2] = unitToByte(sky[k]);
-    writePngRgb(path("ao.png"), w, h, rgb);
+    if (tif) {  // 16-bit grey: sky visibility 0..1 as 0..65535
+      std::vector<std::uint16_t> ao(n);
+      for (std::size_t k = 0; k < n; ++k)
+        ao[k] = std::uint16_t(std::clamp(sky[k], 0.0f, 1.0f) * 65535.0f + 0.5f);
+      out.image("ao", w, h, 1, SampleType::UInt16, std::as_bytes(std::span(ao)));
+    } else {
+      for (std::size_t k = 0; k < n; ++k) rgb[k] = unitToByte(sky[k]);
+      out.image("ao", w, h, 1, SampleType::UInt8, std::as_bytes(std::span(rgb).first(n)));
+    }
   }
   if (!app.quiet) {
     std::size_t lit = 0;
     for (std::size_t k = 0; k < n; ++k) lit += sun_visibility[k] >= 0.5f;
     fmt::print("  {:.1f} % of the terrain in sunlight\n", 100.0 * double(lit) / double(n));
-    fmt::print("wrote normals.png, light.png, shadow-height.pfm{} in {}\n", p.no_ao ? "" : ", ao.png",
-               out_dir);
+    fmt::print(
+        "wrote {}, {}, {}{} in {}{}\n", out.name("normals"), out.name("light"),
+        out.name("shadow-height", ".pfm"), p.no_ao ? "" : ", " + out.name("ao"), out_dir,
+        tif ? (georef ? " (GeoTIFF with the input's georeference)" : " (GeoTIFF, no georeference)") : "");
   }
 }
 
@@ -315,13 +356,22 @@ void registerBake(CLI::App& root, AppContext& app) {
   auto terrain = std::make_shared<TerrainOptions>();
   auto params = std::make_shared<BakeParams>();
   auto out_dir = std::make_shared<std::string>();
+  auto format = std::make_shared<std::string>("auto");
   CLI::App* cmd = root.add_subcommand(
       "bake", "Bake the normal map, shadow height, sun and sky visibility and the light map for one sun");
   addTerrainOptions(*cmd, *terrain);
-  cmd->add_option("--out-dir", *out_dir, "Directory for normals.png, light.png, shadow-height.pfm, ao.png")
+  cmd->add_option("--out-dir", *out_dir,
+                  "Directory for normals, light, shadow-height and ao (.png/.pfm, or .tif GeoTIFFs)")
       ->required();
+  cmd->add_option("--out-format", *format,
+                  "Outputs: tif (GeoTIFFs with the input's geotransform and CRS: RGB8 normals and light, "
+                  "16-bit AO, float32 shadow height), png (PNG + PFM), auto (tif when the input is "
+                  "georeferenced and GDAL is built in, else png)")
+      ->check(CLI::IsMember({"auto", "tif", "png"}))
+      ->default_val("auto");
   addBakeParams(*cmd, *params);
-  cmd->callback([&app, terrain, params, out_dir] { runBake(app, *terrain, *params, *out_dir); });
+  cmd->callback(
+      [&app, terrain, params, out_dir, format] { runBake(app, *terrain, *params, *out_dir, *format); });
 }
 
 void registerBenchBake(CLI::App& bench, AppContext& app) {

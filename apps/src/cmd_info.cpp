@@ -1,4 +1,4 @@
-// `krajina info HEIGHTMAP`: format, dimensions, spacing, min/max/mean height, void count.
+// `krajina info HEIGHTMAP`: format, dimensions, spacing, min/max/mean height, void count, CRS and units.
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -16,7 +16,15 @@ void registerInfo(CLI::App& root, AppContext& app) {
     app.loadSettings();
     std::string format;
     std::size_t voids = 0;
-    auto field = loadTerrain(app, *opt, &format, &voids);
+    std::optional<Georeference> georef;
+    auto field = loadTerrain(app, *opt, &format, &voids, nullptr, &georef);
+    // The CRS and its units, as the file says (GDAL rasters, .hgt tiles); heights in feet were converted.
+    const std::string crs = !georef                   ? "none (not georeferenced)"
+                            : georef->crsName.empty() ? "none (a geotransform without a CRS)"
+                                                      : georef->crsName;
+    const std::string horizontal =
+        georef && !georef->horizontalUnit.empty() ? georef->horizontalUnit : "unknown";
+    const std::string vertical = georef && !georef->verticalUnit.empty() ? georef->verticalUnit : "m";
     const HeightStats s = computeStats(*field);
     const std::string name = opt->path.empty() ? "(built-in landscape)" : opt->path;
     if (*json) {
@@ -29,7 +37,12 @@ void registerInfo(CLI::App& root, AppContext& app) {
                                 {"min_m", s.min_m},
                                 {"max_m", s.max_m},
                                 {"mean_m", s.mean_m},
-                                {"voids", voids}};
+                                {"voids", voids},
+                                {"crs", georef && !georef->crsName.empty() ? nlohmann::json(georef->crsName)
+                                                                           : nlohmann::json(nullptr)},
+                                {"horizontal_unit", horizontal},
+                                {"horizontal_unit_m", georef ? georef->horizontalUnit_m : 1.0},
+                                {"vertical_unit", vertical}};
       fmt::print("{}\n", j.dump());
       return;
     }
@@ -40,6 +53,13 @@ void registerInfo(CLI::App& root, AppContext& app) {
                field->extentZ());
     fmt::print("height:     min {:.3f} m, max {:.3f} m, mean {:.3f} m\n", s.min_m, s.max_m, s.mean_m);
     fmt::print("voids:      {} (filled by interpolation)\n", voids);
+    fmt::print("crs:        {}\n", crs);
+    if (georef) {
+      fmt::print(
+          "units:      horizontal {}{}, vertical {}{}\n", horizontal,
+          georef->horizontalUnit_m != 1.0 ? fmt::format(" ({} m, converted)", georef->horizontalUnit_m) : "",
+          vertical, vertical == "m" || vertical == "metre" ? "" : " (converted to metres)");
+    }
   });
 }
 

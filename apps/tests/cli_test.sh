@@ -3,6 +3,7 @@
 set -uo pipefail
 krajina="$1"
 name="$2"
+data_dir="$(cd "$(dirname "$0")/../../core/tests/data" && pwd)"  # the real DEM fixtures (README there)
 work=$(mktemp -d "${TMPDIR:-/tmp}/krajina-cli-$name.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
@@ -189,6 +190,20 @@ PY
     [ "$(png_size maps/normals.png)" = "65 65" ] || fail "normals.png is $(png_size maps/normals.png)"
     expect_exit 0 "bake march" -- "$krajina" bake --terrain-size 65 --method march --out-dir maps2
     expect_exit 2 "bake bad method" -- "$krajina" bake --terrain-size 65 --method guess --out-dir maps3
+    expect_exit 2 "bake bad output format" -- "$krajina" bake --terrain-size 65 --out-format jpg --out-dir maps3
+    # A georeferenced input (GDAL builds): GeoTIFFs by default, readable back with the input's size; PNG on
+    # request; the built-in landscape (no georeference) stays PNG + PFM under auto.
+    if "$krajina" info "$data_dir/jacksboro_3s.tif" >/dev/null 2>&1; then
+      expect_exit 0 "bake geotiff" -- "$krajina" bake "$data_dir/jacksboro_3s.tif" --out-dir geo
+      for f in normals.tif light.tif shadow-height.tif ao.tif; do [ -s "geo/$f" ] || fail "no geo/$f"; done
+      expect_exit 0 "info on a baked geotiff" -- "$krajina" info geo/shadow-height.tif --json
+      python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert (j['width'], j['height']) == (403, 344), j" \
+        "$work/out" || fail "geo/shadow-height.tif is not 403 x 344"
+      expect_exit 0 "bake png from a geotiff" -- "$krajina" bake "$data_dir/jacksboro_3s.tif" --out-format png \
+        --no-ao --out-dir geopng
+      for f in normals.png light.png shadow-height.pfm; do [ -s "geopng/$f" ] || fail "no geopng/$f"; done
+      [ "$(png_size geopng/light.png)" = "403 344" ] || fail "geopng/light.png is $(png_size geopng/light.png)"
+    fi
     ;;
   bench_bake)
     # The issue's table: every map, its median, the same run's memcpy of the same bytes, their ratio.

@@ -144,6 +144,31 @@ TEST(HeightmapIoGdalTest, GeographicInt16GeoTiff) {
   EXPECT_NEAR(*loaded->longitude_deg, 6.0 + 0.5 / 1200.0, 1e-9);
 }
 
+// A US State Plane GeoTIFF in US survey feet with heights in feet: 100 ft pixels become 30.48 m, heights
+// become metres, and the georeference names both units and the CRS (krajina info prints them).
+TEST(HeightmapIoGdalTest, UsFeetAreConvertedAndTheUnitsReported) {
+  TempDir dir;
+  const std::string path = dir.file("tn_ftus.tif");
+  const std::array<double, 6> gt{2000000.0, 100.0, 0.0, 600000.0, 0.0, -100.0};
+  writeGeoTiff(path, {5, 4, GDT_Float32, planeValues(5, 4), gt, 2274, {}, {}});  // NAD83 / Tennessee (ftUS)
+  {
+    GDALDatasetH ds = GDALOpen(path.c_str(), GA_Update);
+    ASSERT_NE(ds, nullptr);
+    ASSERT_EQ(GDALSetRasterUnitType(GDALGetRasterBand(ds, 1), "ft"), CE_None);
+    GDALClose(ds);
+  }
+  auto loaded = loadHeightmap(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_NEAR(loaded->field.spacing(), 100.0 * 1200.0 / 3937.0, 1e-3);
+  EXPECT_NEAR(loaded->field.at(4, 3), 134.0 * 0.3048, 1e-4);
+  ASSERT_TRUE(loaded->georeference.has_value());
+  EXPECT_TRUE(contains(loaded->georeference->crsName, "Tennessee")) << loaded->georeference->crsName;
+  EXPECT_EQ(loaded->georeference->horizontalUnit, "US survey foot");
+  EXPECT_NEAR(loaded->georeference->horizontalUnit_m, 1200.0 / 3937.0, 1e-12);
+  EXPECT_EQ(loaded->georeference->verticalUnit, "ft");
+  EXPECT_EQ(loaded->georeference->geoTransform, gt);
+}
+
 // An SRTM-like GeoTIFF saved without its CRS: the geotransform is in degrees, which as metres would make 3"
 // samples 0.00083 m apart. The load warns once, naming the file, the spacing it assumed and --spacing with
 // the value that fits; a spacing given in the options silences it, and a metric geotransform never warns.

@@ -6,15 +6,18 @@
 // numbers; RFC 73: rasters report their CRS with traditional GIS axis order, x = easting / longitude).
 // GDAL's messages go through a per-call error handler (CPLPushErrorHandlerEx is per thread) into the Error,
 // never to stderr.
+#include "heightmap_io/gdal_errors.h"
 #include "heightmap_io/heightmap_io_internal.h"
 
 #ifdef KRAJINA_HAVE_GDAL
 
+#include <cpl_conv.h>
 #include <cpl_error.h>
 #include <fmt/format.h>
 #include <gdal.h>
 #include <ogr_srs_api.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -27,33 +30,6 @@ void registerDriversOnce() {
   static std::once_flag once;
   std::call_once(once, [] { GDALAllRegister(); });
 }
-
-// Collects CE_Failure/CE_Fatal messages of this thread while it lives; warnings are dropped.
-class ScopedGdalErrors {
- public:
-  ScopedGdalErrors() {
-    CPLPushErrorHandlerEx(&ScopedGdalErrors::handle, this);
-    CPLErrorReset();
-  }
-  ~ScopedGdalErrors() { CPLPopErrorHandler(); }
-  ScopedGdalErrors(const ScopedGdalErrors&) = delete;
-  ScopedGdalErrors& operator=(const ScopedGdalErrors&) = delete;
-
-  // `fallback` for when GDAL said nothing (GDALOpenEx is silent when no driver recognises a file).
-  std::string message(const char* fallback = "no message from GDAL") const {
-    return messages_.empty() ? std::string(fallback) : messages_;
-  }
-
- private:
-  static void CPL_STDCALL handle(CPLErr level, CPLErrorNum /*number*/, const char* text) {
-    auto* self = static_cast<ScopedGdalErrors*>(CPLGetErrorHandlerUserData());
-    if (self == nullptr || level < CE_Failure || text == nullptr) return;
-    if (!self->messages_.empty()) self->messages_ += "; ";
-    self->messages_ += text;
-  }
-
-  std::string messages_;
-};
 
 struct DatasetCloser {
   void operator()(void* dataset) const { GDALClose(static_cast<GDALDatasetH>(dataset)); }
@@ -107,9 +83,25 @@ void georeference(GDALDatasetH dataset, Raster& raster) {
   }
   if (gt[2] != 0.0 || gt[4] != 0.0) raster.details += ", rotated geotransform (rotation ignored)";
 
+  Georeference georef;
+  std::copy(gt, gt + 6, georef.geoTransform.begin());
   const GeoPoint sw_pixel = southWestPixel(gt, raster.width, raster.height);
   const GeoPoint sw = applyGeoTransform(gt, sw_pixel.x, sw_pixel.y);
   OGRSpatialReferenceH srs = GDALGetSpatialRef(dataset);  // owned by the dataset
+  if (srs != nullptr) {
+    char* wkt = nullptr;
+    if (OSRExportToWkt(srs, &wkt) == OGRERR_NONE && wkt != nullptr) georef.crs = wkt;
+    CPLFree(wkt);
+    georef.crsName = OSRGetName(srs) ? OSRGetName(srs) : "";
+    char* unit = nullptr;
+    if (OSRIsGeographic(srs) != 0) {
+      OSRGetAngularUnits(srs, &unit);
+    } else {
+      georef.horizontalUnit_m = OSRGetLinearUnits(srs, &unit);
+    }
+    georef.horizontalUnit = unit ? unit : "";
+  }
+  raster.georeference = georef;
   double x_m = 0.0, y_m = 0.0;
   if (srs != nullptr && OSRIsGeographic(srs) != 0) {
     const double to_deg = OSRGetAngularUnits(srs, nullptr) * 180.0 / kPi;
@@ -260,6 +252,7 @@ Result<Raster> loadGdal(const FileInfo& file, const LoadOptions& options, bool f
   if (scaled) raster.details += fmt::format(", scale {} offset {}", scale, offset);
   if (unit_m != 1.0) raster.details += fmt::format(", heights in '{}' converted to metres", unit);
   georeference(ds, raster);
+  if (raster.georeference) raster.georeference->verticalUnit = unit;
   return raster;
 }
 

@@ -58,6 +58,7 @@ struct Raster {
   std::string details;
   // Why the file's spacing may be wrong (LoadedHeightmap::warnings), when no spacing is given in the options.
   std::optional<std::string> spacing_warning;
+  std::optional<Georeference> georeference;  // LoadedHeightmap::georeference, row 0 = the file's first row
 };
 
 struct FileInfo {

@@ -86,6 +86,17 @@ Result<Raster> loadHgt(const FileInfo& file, const LoadOptions& options) {
     raster.latitude_deg = corner->latitude_deg;
     raster.longitude_deg = corner->longitude_deg;
     raster.details += fmt::format(", south-west corner {} {}", corner->latitude_deg, corner->longitude_deg);
+    // Sample centres on whole multiples of the arc step from the named corner (the edge rows are shared
+    // with the neighbouring tiles), so the pixel corners lie half a step outside the degree square.
+    // (Built in one go: member-wise assignment of the short strings trips g++ 12's -Wrestrict false
+    // positive.)
+    raster.georeference = Georeference{{corner->longitude_deg - 0.5 * arc_deg, arc_deg, 0.0,
+                                        corner->latitude_deg + 1.0 + 0.5 * arc_deg, 0.0, -arc_deg},
+                                       std::string("EPSG:4326"),
+                                       std::string("WGS 84"),
+                                       std::string("degree"),
+                                       1.0,
+                                       std::string("m")};
   } else {
     raster.details += ", no tile name (like N45E006) in the file name: position unknown";
   }

@@ -104,7 +104,16 @@ Result<LoadedHeightmap> loadHeightmap(const std::string& path, const LoadOptions
   assert(raster.width >= 2 && raster.height >= 2);
   assert(raster.heights_m.size() == std::size_t(raster.width) * std::size_t(raster.height));
 
-  if (options.flipVertical) flipRows(raster.heights_m, raster.width, raster.height);
+  if (options.flipVertical) {
+    flipRows(raster.heights_m, raster.width, raster.height);
+    if (raster.georeference) {  // row r of the field is row (height − 1 − r) of the file
+      std::array<double, 6>& gt = raster.georeference->geoTransform;
+      gt[0] += double(raster.height) * gt[2];
+      gt[3] += double(raster.height) * gt[5];
+      gt[2] = -gt[2];
+      gt[5] = -gt[5];
+    }
+  }
   auto voids = fillVoids(raster.heights_m, raster.width, raster.height);
   if (!voids) return fileError(path, voids.error().message);
   if (options.heightScale != 1.0f) {
@@ -135,6 +144,7 @@ Result<LoadedHeightmap> loadHeightmap(const std::string& path, const LoadOptions
   out.format = std::move(raster.format);
   out.voidCount = *voids;
   out.latitude_deg = raster.latitude_deg;
+  out.georeference = std::move(raster.georeference);
   out.longitude_deg = raster.longitude_deg;
   out.details = fmt::format("{}; spacing {} m ({}); voids filled: {}", raster.details, spacing_m,
                             spacing_source, *voids);

@@ -32,6 +32,7 @@
 // own working memory is up to about twice the decoded float heights (16-bit RGBA), which maxBytes bounds too.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -73,6 +74,18 @@ struct LoadOptions {
   std::size_t maxBytes = std::size_t(1) << 30;  // limit on the decoded float heights (1 GiB)
 };
 
+// Where the raster lies on the Earth, as GIS software says it, so outputs can carry it (bake --format tif).
+struct Georeference {
+  // GDAL's affine transform of the file's (column, row) of pixel corners, row 0 as the loaded field's row 0
+  // (flipVertical accounted for): x = gt[0] + col·gt[1] + row·gt[2], y = gt[3] + col·gt[4] + row·gt[5].
+  std::array<double, 6> geoTransform{0, 1, 0, 0, 0, 1};
+  std::string crs;                // WKT, or an authority code ("EPSG:4326"); empty: none
+  std::string crsName;            // for humans: "WGS 84", "NAD83 / UTM zone 15N"; empty: none
+  std::string horizontalUnit;     // the CRS's: "degree", "metre", "US survey foot"; empty: unknown
+  double horizontalUnit_m = 1.0;  // metres per projected unit (1 for degrees: see spacing above)
+  std::string verticalUnit;  // the band's as the file names it ("m", "ft", "US survey foot"); empty: metres
+};
+
 struct LoadedHeightmap {
   Heightfield field;
   std::string format;         // "png16", "png8", "raw16le", "hgt", "gdal:GTiff", "terrain-rgb", ...
@@ -87,6 +100,8 @@ struct LoadedHeightmap {
   // whose geotransform looks like degrees: the spacing it assumed and --spacing). The apps print them on
   // stderr.
   std::vector<std::string> warnings;
+  // GDAL rasters with a geotransform, and .hgt tiles named by their corner; absent for PNG and RAW.
+  std::optional<Georeference> georeference;
 };
 
 Result<LoadedHeightmap> loadHeightmap(const std::string& path, const LoadOptions& options = {});
