@@ -155,7 +155,8 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
   // auto: GeoTIFF when the input says where it lies and GDAL can write it.
   const bool tif = format == "tif" || (format == "auto" && georef && geoTiffAvailable());
   if (tif && !geoTiffAvailable())
-    throw UsageError("--out-format tif: this krajina was built without GDAL (KRAJINA_WITH_GDAL=OFF); use png");
+    throw UsageError(
+        "--out-format tif: this krajina was built without GDAL (KRAJINA_WITH_GDAL=OFF); use png");
   BakeWriter out(out_dir, tif, georef);
   const std::size_t n = field->sampleCount();
   const int w = field->width(), h = field->height();

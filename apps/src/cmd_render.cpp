@@ -98,6 +98,8 @@ void runRender(AppContext& app, const RenderOptions& o) {
       {"shadows", std::string(Settings::Lighting::kShadowsNames[std::size_t(fs.terrainShadows)])},
       {"ambient_occlusion", fs.ambientOcclusion},
       {"fog_density_per_m", fs.fogDensity_per_m}};
+  j["sea_level_m"] = fs.seaLevel_m ? nlohmann::json(*fs.seaLevel_m) : nlohmann::json(nullptr);
+  j["passes"] = std::vector<std::string>((*renderer)->lastPasses().begin(), (*renderer)->lastPasses().end());
   j["method"] = std::string(terrain.method->name());
   j["error_px"] = terrain.error_px;
   j["camera"] = {{"position_m", {fs.camera.position_m.x, fs.camera.position_m.y, fs.camera.position_m.z}},

@@ -136,7 +136,8 @@ static_assert(int(ViewerShadows::Exact) == int(gl::TerrainShadows::Exact) &&
 
 // Everything the frame draws with, from the controller's state and the panel's sky.
 gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, const gl::SkySettings& sky,
-                                float fog_density_per_m, double aerial_scale, int width_px, int height_px,
+                                float fog_density_per_m, double aerial_scale,
+                                std::optional<double> sea_level_m, int width_px, int height_px,
                                 double render_scale) {
   gl::FrameSettings fs;
   fs.renderScale = render_scale;
@@ -147,6 +148,7 @@ gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, c
   if (state.sun.model == SunModel::Thesis) fs.sunColor = sun.color;  // the thesis's 12 colours
   fs.fogDensity_per_m = fog_density_per_m;
   fs.aerialDistanceScale = aerial_scale;
+  fs.seaLevel_m = sea_level_m;
   fs.sky = sky;
   fs.wireframe = state.wireframe;
   fs.colorByLevel = state.color_by_level;
@@ -271,8 +273,8 @@ void runView(AppContext& app, const ViewOptions& o) {
     const double select_ms = msSince(t_select);
     target->bind();
     const gl::GpuTimings gpu = renderer->render(
-        frameSettings(state, sun, sky, fog_density, aerialDistanceScaleForExtent(*terrain.field), dw, dh,
-                      render_scale.scale()),
+        frameSettings(state, sun, sky, fog_density, aerialDistanceScaleForExtent(*terrain.field),
+                      scene.sea_level_m, dw, dh, render_scale.scale()),
         list);
     glBlitNamedFramebuffer(target->framebuffer(), 0, 0, 0, dw, dh, 0, 0, dw, dh, GL_COLOR_BUFFER_BIT,
                            GL_NEAREST);

@@ -75,6 +75,10 @@ void addSceneOptions(CLI::App& cmd, SceneOptions& opt) {
          "longer extent)")
       ->check(finiteRange(0, 1));
   addSunSourceOptions(cmd, opt.sun);
+  cmd.add_option("--sea-level", opt.sea_level_m,
+                 "Sea surface height in metres, drawn where the terrain lies below it (default 0)")
+      ->check(finiteRange(-12000, 9000));
+  cmd.add_flag("--no-sea", opt.no_sea, "No sea surface (terrain below sea level is drawn as land)");
 }
 
 // [sky and lighting] -----------------------------------------------------------------------------------
@@ -214,6 +218,11 @@ ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt) {
   scene.terrain_shadows = parseShadows(opt.lighting.shadows.value_or(app.settings.lighting.shadows));
   scene.ambient_occlusion = app.settings.lighting.ambient_occlusion && !opt.lighting.no_ao;
   scene.fog_density_per_m = opt.fog_density_per_m ? opt.fog_density_per_m : app.settings.fog.density;
+  if (opt.no_sea) {
+    scene.sea_level_m.reset();
+  } else {
+    scene.sea_level_m = opt.sea_level_m;
+  }
   const ResolvedSun sun = resolveSun(app, opt.sun);
   scene.sun_source = sun.source;
   scene.sun = sun.state;
@@ -230,6 +239,7 @@ void applyScene(const ResolvedScene& scene, const Heightfield& field, gl::FrameS
   fs.ambientOcclusion = scene.ambient_occlusion;
   fs.fogDensity_per_m = fogDensity(scene, field);
   fs.aerialDistanceScale = aerialDistanceScaleForExtent(field);
+  fs.seaLevel_m = scene.sea_level_m;
   fs.sunDirection = scene.sun.direction;
   // Only the thesis's sun has a colour of its own (its 12); the others leave the sky model its sunlight.
   fs.sunColor = scene.sun_source.model == SunModel::Thesis ? std::optional(scene.sun.color) : std::nullopt;

@@ -6,6 +6,7 @@
 //   --fixed-exposure --no-aerial                           [sky] auto_exposure aerial_perspective (off only)
 //   --shadows exact|map|off --no-ao                        [lighting] shadows ambient_occlusion (off only)
 //   --fog D                                                [fog] density
+//   --sea-level M, --no-sea                                (command line only) the sea surface, gl/sea.h
 //   --sun-model manual|thesis|spa --date ISO-8601          [sun] model date
 //   --lat --lon --site-altitude                            [sun] latitude_deg longitude_deg altitude_m
 //   --sun-azimuth --sun-elevation                          [sun] azimuth_deg elevation_deg
@@ -61,6 +62,8 @@ struct SceneOptions {
   LightingOptions lighting;
   std::optional<double> fog_density_per_m;  // --fog
   SunSourceOptions sun;
+  double sea_level_m = 0.0;  // --sea-level
+  bool no_sea = false;       // --no-sea
 };
 
 // The settings, then the command line on top.
@@ -76,6 +79,7 @@ struct ResolvedScene {
   std::optional<double> fog_density_per_m;  // unset: by the terrain's extent (fogDensity)
   SunSource sun_source;
   SunState sun;
+  std::optional<double> sea_level_m = 0.0;  // unset: no sea (--no-sea)
 };
 
 // Every scene option above.

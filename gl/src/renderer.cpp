@@ -59,6 +59,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   auto resolve = buildProgram({"sky.vert", "resolve.frag"});
   if (!resolve) return resolve.error();
   r->resolve_program_ = std::move(*resolve);
+  auto sea = SeaSurface::create();
+  if (!sea) return sea.error();
+  r->sea_ = std::move(*sea);
   r->frame_ubo_ = createBuffer(sizeof(FrameBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
   r->empty_vao_ = createVertexArray();
   for (auto& ring : r->queries_)
@@ -149,6 +152,10 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   };
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][0].id());
   run(terrain);
+  // The sea, timed with the terrain: after it, so the depth test leaves it only where the terrain is below.
+  if (s.seaLevel_m && std::isfinite(*s.seaLevel_m) && double(field.minHeight()) < *s.seaLevel_m)
+    run(sea_->pass(hdr_.target(), frame_ubo_.id(), *lighting_, *sky_, field, float(*s.seaLevel_m),
+                   s.wireframe));
   glEndQuery(GL_TIME_ELAPSED);
 
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][1].id());
@@ -158,7 +165,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   }
   glEndQuery(GL_TIME_ELAPSED);
 
-  // (Water, vegetation, clouds and transparent surfaces go here, into the HDR frame.)
+  // (Vegetation, clouds and transparent surfaces go here, into the HDR frame.)
 
   if (s.colorByLevel) {
     // The debug overlay: the LOD levels' hues over the lit terrain, at the terrain's own depth.

@@ -1,6 +1,7 @@
 // The frame, as a list of passes (gl/pass.h) over a linear HDR frame the renderer owns (gl/hdr_frame.h):
 //   sun shadow map   the GPU shadow map's depth pass, when --shadows map and the sun moved (TerrainLighting)
 //   terrain          the LOD method's drawer (gl/src/terrain_drawer.h) with terrain.frag: radiance + depth
+//   sea              the water surface at FrameSettings::seaLevel_m where the terrain lies below (gl/sea.h)
 //   sky              the sky where no surface was drawn (Sky)
 //   sun              the sun's radiance added to the sky's (Sky)
 //   debug overlay    the LOD levels' hues over the terrain (FrameSettings::colorByLevel, the viewer's F3)
@@ -24,6 +25,7 @@
 #include "krajina/core/result.h"
 #include "krajina/gl/hdr_frame.h"
 #include "krajina/gl/objects.h"
+#include "krajina/gl/sea.h"
 #include "krajina/gl/sky.h"
 #include "krajina/gl/terrain_lighting.h"
 
@@ -55,6 +57,9 @@ struct FrameSettings {
   bool colorByLevel = false;   // the debug overlay: the terrain tinted by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};  // linear radiance where nothing is drawn; resolved like everything else
+  // The sea surface's level in metres (the same vertical datum as the heights); unset: no sea. Drawn only
+  // where the terrain lies below it (nothing to draw, no pass, when the whole map is above).
+  std::optional<double> seaLevel_m;
 };
 
 struct GpuTimings {
@@ -120,6 +125,7 @@ class Renderer {
   std::unique_ptr<TerrainLighting> lighting_;
   std::unique_ptr<Sky> sky_;
   std::unique_ptr<TerrainDrawer> drawer_;
+  std::optional<SeaSurface> sea_;
   HdrFrame hdr_;
   Program resolve_program_;
   Buffer frame_ubo_;

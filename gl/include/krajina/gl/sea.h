@@ -1,0 +1,31 @@
+// The sea surface pass (issue 16 item 3): a flat water surface at a sea level over the map's rectangle,
+// drawn after the terrain into the HDR frame with the depth test, so it shows exactly where the terrain lies
+// below the sea level. sea.frag: Fresnel reflection of the sky, the sun's glint, depth-tinted water lit by
+// the sun and the sky, then the atmosphere like every surface.
+#pragma once
+
+#include "krajina/core/heightfield.h"
+#include "krajina/core/result.h"
+#include "krajina/gl/objects.h"
+#include "krajina/gl/pass.h"
+#include "krajina/gl/sky.h"
+#include "krajina/gl/terrain_lighting.h"
+
+namespace krajina::gl {
+
+class SeaSurface {
+ public:
+  static Result<SeaSurface> create();
+
+  // The pass into `target` (the HDR frame, depth from the terrain), reading the frame block, the terrain's
+  // heights (for the depth tint) and the sky's surface inputs. Only worth running when the field has heights
+  // below sea_level_m (Renderer checks).
+  Pass pass(const PassTarget& target, GLuint frame_ubo, const TerrainLighting& lighting, const Sky& sky,
+            const Heightfield& field, float sea_level_m, bool wireframe) const;
+
+ private:
+  Program program_;
+  VertexArray empty_vao_;
+};
+
+}  // namespace krajina::gl

@@ -1,0 +1,39 @@
+#include "krajina/gl/sea.h"
+
+#include "bindings.h"
+#include "krajina/gl/shaders.h"
+
+namespace krajina::gl {
+
+Result<SeaSurface> SeaSurface::create() {
+  SeaSurface s;
+  auto program = buildProgram({"sea.vert", "sea.frag"});
+  if (!program) return program.error();
+  s.program_ = std::move(*program);
+  s.empty_vao_ = createVertexArray();
+  return s;
+}
+
+Pass SeaSurface::pass(const PassTarget& target, GLuint frame_ubo, const TerrainLighting& lighting,
+                      const Sky& sky, const Heightfield& field, float sea_level_m, bool wireframe) const {
+  Pass p;
+  p.name = "sea";
+  p.target = target;
+  p.state.cullBackFaces = false;  // seen from above and, diving, from below
+  p.state.wireframe = wireframe;
+  p.program = program_.id();
+  p.uniforms(KRAJINA_UBO_FRAME, frame_ubo);
+  lighting.addHeightInputs(p);
+  sky.addSurfaceInputs(p);
+  const float ex = field.extentX(), ez = field.extentZ();
+  const GLuint vao = empty_vao_.id();
+  p.draw = [vao, sea_level_m, ex, ez] {
+    glUniform4f(0, sea_level_m, ex, ez, 0.0f);
+    glBindVertexArray(vao);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    glBindVertexArray(0);
+  };
+  return p;
+}
+
+}  // namespace krajina::gl
