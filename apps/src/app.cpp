@@ -84,6 +84,11 @@ void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional) {
       ->check(finiteRange(1e-3, 1e6));
   cmd.add_option("--height-scale", opt.height_scale, "Multiplies every height")
       ->check(finiteRange(1e-6, 1e6));
+  cmd.add_option(
+         "--nodata-height", opt.nodata_height_m,
+         "Voids (NoData) take this height in metres instead of being filled by interpolation (e.g. -1: "
+         "under the sea at 0 m)")
+      ->check(finiteRange(-12000, 9000));
   cmd.add_option("--seed", opt.seed, "Generator seed (built-in landscape), 0..2^63-1")
       ->check(CLI::Range(std::int64_t(0), std::numeric_limits<std::int64_t>::max()));
   cmd.add_option("--terrain-size", opt.size, "Generator samples per side (built-in landscape)");
@@ -173,10 +178,12 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   lo.spacing_m = spacing;
   lo.heightRange_m = range;
   lo.heightScale = scale;
+  lo.voidHeight_m = opt.nodata_height_m;
   lo.maxBytes = std::size_t(opt.max_gib * double(1u << 30));
   const std::string variant = fmt::format(
-      "fmt={} raw={}x{}:{}:{} flip={} spacing={} range={} scale={}", opt.format, lo.raw.width, lo.raw.height,
-      lo.raw.bits, lo.raw.bigEndian, lo.flipVertical, spacing.value_or(0.0f), range, scale);
+      "fmt={} raw={}x{}:{}:{} flip={} spacing={} range={} scale={} nodata={}", opt.format, lo.raw.width,
+      lo.raw.height, lo.raw.bits, lo.raw.bigEndian, lo.flipVertical, spacing.value_or(0.0f), range, scale,
+      opt.nodata_height_m ? fmt::format("{}", *opt.nodata_height_m) : "fill");
   std::string format;
   std::size_t voids = 0;
   if (key_out) *key_out = {path, variant};

@@ -44,6 +44,7 @@ struct TerrainOptions {
   std::optional<float> spacing_m;
   std::optional<float> height_range_m;
   std::optional<float> height_scale;
+  std::optional<float> nodata_height_m;  // --nodata-height: voids take it instead of being filled
   std::optional<std::int64_t> seed;
   std::optional<int> size;
   double max_gib = 1.0;

@@ -52,7 +52,9 @@ void registerInfo(CLI::App& root, AppContext& app) {
     fmt::print("spacing:    {} m per sample ({:.1f} x {:.1f} m)\n", field->spacing(), field->extentX(),
                field->extentZ());
     fmt::print("height:     min {:.3f} m, max {:.3f} m, mean {:.3f} m\n", s.min_m, s.max_m, s.mean_m);
-    fmt::print("voids:      {} (filled by interpolation)\n", voids);
+    fmt::print(
+        "voids:      {} ({})\n", voids,
+        opt->nodata_height_m ? fmt::format("set to {} m", *opt->nodata_height_m) : "filled by interpolation");
     fmt::print("crs:        {}\n", crs);
     if (georef) {
       fmt::print(

@@ -176,6 +176,30 @@ TEST(HeightmapIoRawTest, NaNAndInfSamplesAreFilledAndCounted) {
   EXPECT_NEAR(loaded->field.at(3, 3), 27.5f, 1e-4f);
 }
 
+TEST(HeightmapIoRawTest, VoidsTakeAGivenHeightWhenAsked) {
+  TempDir dir;
+  const std::string path = dir.file("voids.r32");
+  std::vector<float> values(16, 50.0f);
+  values[5] = std::numeric_limits<float>::quiet_NaN();
+  values[15] = std::numeric_limits<float>::infinity();
+  writeBytes(path, f32Bytes(values, false));
+  LoadOptions lo;
+  lo.voidHeight_m = -1.0f;
+  lo.heightScale = 2.0f;
+  auto loaded = loadHeightmap(path, lo);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(loaded->voidCount, 2u);
+  EXPECT_FLOAT_EQ(loaded->field.at(1, 1), -2.0f);  // the height, then the scale like every height
+  EXPECT_FLOAT_EQ(loaded->field.at(3, 3), -2.0f);
+  EXPECT_FLOAT_EQ(loaded->field.at(0, 0), 100.0f);
+  // All void is no error then: every sample has the given height.
+  std::vector<float> all(16, std::numeric_limits<float>::quiet_NaN());
+  writeBytes(path, f32Bytes(all, false));
+  auto flat = loadHeightmap(path, lo);
+  ASSERT_TRUE(flat.ok()) << flat.error().message;
+  EXPECT_EQ(flat->voidCount, 16u);
+}
+
 TEST(HeightmapIoRawTest, AllVoidFloatRawIsAnErrorNamingTheFile) {
   TempDir dir;
   const std::string path = dir.file("void.r32");

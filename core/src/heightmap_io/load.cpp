@@ -114,7 +114,14 @@ Result<LoadedHeightmap> loadHeightmap(const std::string& path, const LoadOptions
       gt[5] = -gt[5];
     }
   }
-  auto voids = fillVoids(raster.heights_m, raster.width, raster.height);
+  Result<std::size_t> voids = std::size_t(0);
+  if (options.voidHeight_m) {
+    for (float& h : raster.heights_m) {
+      if (!std::isfinite(h)) h = *options.voidHeight_m, ++*voids;
+    }
+  } else {
+    voids = fillVoids(raster.heights_m, raster.width, raster.height);
+  }
   if (!voids) return fileError(path, voids.error().message);
   if (options.heightScale != 1.0f) {
     for (float& h : raster.heights_m) {

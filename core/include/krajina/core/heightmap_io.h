@@ -71,6 +71,9 @@ struct LoadOptions {
   std::optional<float> spacing_m;  // overrides the file's spacing
   float heightRange_m = 1000.0f;   // full integer code range of greyscale PNG / integer RAW, in metres
   float heightScale = 1.0f;        // multiplies every height after decoding
+  // Voids (NoData) take this height (before heightScale) instead of being filled by interpolation: e.g. −1 m
+  // where a coastal DEM's NoData is the sea, so the sea at 0 m covers it. Unset: filled (fillVoids).
+  std::optional<float> voidHeight_m;
   std::size_t maxBytes = std::size_t(1) << 30;  // limit on the decoded float heights (1 GiB)
 };
 
