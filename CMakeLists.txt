@@ -5,6 +5,7 @@ option(KRAJINA_BUILD_TESTS "Build the tests" ON)
 option(KRAJINA_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(KRAJINA_WERROR "Treat warnings as errors" OFF)
 option(KRAJINA_WITH_GDAL "Read GeoTIFF and other rasters through GDAL" ON)
+option(KRAJINA_FUZZ "Build the libFuzzer harnesses of the loaders and the settings parser (scripts/fuzz.sh)" OFF)
 option(KRAJINA_CORE_ONLY "Build only krajina_core and its tests (proves core needs no GL/SDL/ImGui)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -200,6 +200,25 @@ TEST(HeightmapIoRawTest, VoidsTakeAGivenHeightWhenAsked) {
   EXPECT_EQ(flat->voidCount, 16u);
 }
 
+// Found by fuzzing (core/fuzz/regressions/gdal/): two huge finite heights around a void made the
+// interpolation overflow to infinity. Heights beyond ±10 000 km are refused, naming the sample.
+TEST(HeightmapIoRawTest, AbsurdFiniteHeightsAreRefusedBeforeVoidsAreFilled) {
+  TempDir dir;
+  const std::string path = dir.file("huge.r32");
+  std::vector<float> values(16, 10.0f);
+  values[4] = 3.0e38f;
+  values[5] = std::numeric_limits<float>::quiet_NaN();
+  values[6] = 3.0e38f;
+  writeBytes(path, f32Bytes(values, false));
+  auto loaded = loadHeightmap(path);
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_NE(loaded.error().message.find(path), std::string::npos) << loaded.error().message;
+  EXPECT_NE(loaded.error().message.find("sample (0, 1)"), std::string::npos) << loaded.error().message;
+  values[4] = values[6] = 9.9e6f;  // 9900 km: absurd for the Earth, but finite all the way: loads
+  writeBytes(path, f32Bytes(values, false));
+  EXPECT_TRUE(loadHeightmap(path).ok());
+}
+
 TEST(HeightmapIoRawTest, AllVoidFloatRawIsAnErrorNamingTheFile) {
   TempDir dir;
   const std::string path = dir.file("void.r32");

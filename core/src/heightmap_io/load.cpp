@@ -83,6 +83,8 @@ Result<Raster> decode(const FileInfo& file, const LoadOptions& options) {
                                ext));
 }
 
+constexpr float kMaxAbsHeight_m = 1.0e7f;  // above terrain-RGB's largest code, 1677 km
+
 void flipRows(std::vector<float>& heights, int width, int height) {
   const auto w = std::size_t(width);
   for (int top = 0, bottom = height - 1; top < bottom; ++top, --bottom) {
@@ -112,6 +114,18 @@ Result<LoadedHeightmap> loadHeightmap(const std::string& path, const LoadOptions
       gt[3] += double(raster.height) * gt[5];
       gt[2] = -gt[2];
       gt[5] = -gt[5];
+    }
+  }
+  // A finite height beyond ±10 000 km is garbage (a float file read with the wrong layout, a corrupt raster):
+  // refused here, before interpolating voids between two such values could overflow to infinity (found by
+  // the GDAL fuzz harness: 7.7e37 m next to a NoData sample).
+  for (std::size_t k = 0; k < raster.heights_m.size(); ++k) {
+    const float h = raster.heights_m[k];
+    if (std::isfinite(h) && std::abs(h) > kMaxAbsHeight_m) {
+      return fileError(
+          path, fmt::format("sample ({}, {}): height {} m is beyond ±10 000 km (wrong format, layout or "
+                            "scale?)",
+                            k % std::size_t(raster.width), k / std::size_t(raster.width), h));
     }
   }
   Result<std::size_t> voids = std::size_t(0);
