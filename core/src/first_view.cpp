@@ -115,19 +115,37 @@ bool rayHitsTerrain(const Heightfield& field, glm::dvec3 origin, glm::dvec3 dir)
 
 }  // namespace
 
-double terrainCoverage(const Heightfield& field, const Camera& camera, double aspect, int cols, int rows) {
-  if (field.empty() || cols < 1 || rows < 1) return 0.0;
+namespace {
+
+// Coverage of the whole frame and of its lower half (where a miss is the map's edge, not the sky).
+struct Coverage {
+  double whole = 0.0, lower_half = 0.0;
+};
+
+Coverage coverageOf(const Heightfield& field, const Camera& camera, double aspect, int cols, int rows) {
+  Coverage c;
+  if (field.empty() || cols < 1 || rows < 1) return c;
   const glm::dvec3 f = camera.forward(), r = camera.right(), u = camera.up();
   const double ty = std::tan(glm::radians(camera.fovY_deg) * 0.5), tx = ty * aspect;
-  int hits = 0;
+  int hits = 0, lower_hits = 0, lower = 0;
   for (int j = 0; j < rows; ++j) {
     const double v = 1.0 - 2.0 * (j + 0.5) / rows;
     for (int i = 0; i < cols; ++i) {
       const double s = 2.0 * (i + 0.5) / cols - 1.0;
-      hits += rayHitsTerrain(field, camera.position_m, glm::normalize(f + s * tx * r + v * ty * u)) ? 1 : 0;
+      const bool hit = rayHitsTerrain(field, camera.position_m, glm::normalize(f + s * tx * r + v * ty * u));
+      hits += hit ? 1 : 0;
+      if (v < 0.0) lower_hits += hit ? 1 : 0, ++lower;
     }
   }
-  return double(hits) / double(cols * rows);
+  c.whole = double(hits) / double(cols * rows);
+  c.lower_half = lower > 0 ? double(lower_hits) / double(lower) : 1.0;
+  return c;
+}
+
+}  // namespace
+
+double terrainCoverage(const Heightfield& field, const Camera& camera, double aspect, int cols, int rows) {
+  return coverageOf(field, camera, aspect, cols, rows).whole;
 }
 
 double aerialDistanceScaleForExtent(const Heightfield& field) {
@@ -157,6 +175,7 @@ FirstView firstView(const Heightfield& field, double aspect) {
   // Cameras above the map first (one outside it sees the map's edge below it); outside only if none is.
   constexpr std::array<double, 3> kPitches = {-25.0, -35.0, -45.0};
   best.coverage = -1.0;
+  double best_score = -1.0;
   for (const bool want_inside : {true, false}) {
     for (double pitch : kPitches) {
       for (int k = 0; k < 8; ++k) {
@@ -169,12 +188,16 @@ FirstView firstView(const Heightfield& field, double aspect) {
         if (inside != want_inside) continue;
         const double floor = double(highestAround(field, c.position_m.x, c.position_m.z, 0.05 * distance));
         c.position_m.y = std::max(c.position_m.y, floor + 0.02 * distance);
-        const double coverage = terrainCoverage(field, c, aspect);
-        if (coverage > best.coverage) {
+        const Coverage cov = coverageOf(field, c, aspect, 24, 14);
+        // Ranked by the lower half first (the map's edge in the foreground is the worst flaw), then the
+        // whole.
+        const double score = cov.lower_half * 2.0 + cov.whole;
+        if (score > best_score) {
           best.camera = c;
-          best.coverage = coverage;
+          best.coverage = cov.whole;
+          best_score = score;
         }
-        if (coverage >= kGoodCoverage) return best;
+        if (cov.whole >= kGoodCoverage && cov.lower_half >= 1.0) return best;
       }
     }
     if (best.coverage >= 0.0) return best;  // the best camera above the map

@@ -11,10 +11,11 @@
 //     the area looked at, never with the map's altitude.
 //  3. Direction: 8 compass headings × pitches −25°, −35°, −45° (in that order of preference, north first);
 //     each is scored by the fraction of a 24 × 14 grid of rays through the frame that hit the terrain inside
-//     the map (terrainCoverage); the first candidate with at least 90 % wins, else the best. Candidates whose
-//     camera stands above the map come first (from outside, the map's edge shows below the terrain); those
-//     outside count only when none is inside. The camera is raised, if need be, to clear the terrain below
-//     it by 2 % of d.
+//     the map (terrainCoverage); the first candidate with at least 90 % and every ray of the frame's lower
+//     half on the terrain wins (a miss there is the map's edge in the foreground), else the best by
+//     lower-half coverage, then whole-frame coverage. Candidates whose camera stands above the map come first
+//     (from outside, the map's edge shows below the terrain); those outside count only when none is inside.
+//     The camera is raised, if need be, to clear the terrain below it by 2 % of d.
 //  4. Fog: density = 0.8 / the map's longer extent (per metre), the optical depth the built-in 10 km map was
 //     tuned with (0.8 / 10240 m = 7.8·10⁻⁵ /m against its former fixed 8·10⁻⁵): the fog always reaches the
 //     same fraction of the map, and thins with height as before (the renderer's falloff over the relief).
