@@ -4,7 +4,7 @@ file(GLOB_RECURSE KRAJINA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 add_library(krajina_core STATIC ${KRAJINA_CORE_SOURCES})
 target_include_directories(krajina_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(krajina_core PUBLIC glm::glm PRIVATE fmt::fmt tomlplusplus::tomlplusplus PkgConfig::STB
+target_link_libraries(krajina_core PUBLIC glm::glm PRIVATE fmt::fmt tomlplusplus::tomlplusplus PkgConfig::STB PkgConfig::SPNG
                                                           ZLIB::ZLIB Threads::Threads)
 target_compile_definitions(krajina_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_FORCE_DEPTH_ZERO_TO_ONE)
 if(KRAJINA_WITH_GDAL)
@@ -12,6 +12,39 @@ if(KRAJINA_WITH_GDAL)
   target_compile_definitions(krajina_core PUBLIC KRAJINA_HAVE_GDAL=1)
 endif()
 krajina_warnings(krajina_core)
+
+# Fuzzing (scripts/fuzz.sh): one harness per heightmap format and one for the settings parser. With clang they
+# link libFuzzer, and krajina_core is instrumented for coverage; with another compiler they get
+# fuzz_replay_main.cpp, which replays a corpus once. ctest replays the seed corpora scripts/fuzz.sh made.
+if(KRAJINA_FUZZ)
+  set(KRAJINA_FUZZ_LIBFUZZER OFF)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set(KRAJINA_FUZZ_LIBFUZZER ON)
+    target_compile_options(krajina_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined -g)
+    target_link_options(krajina_core PUBLIC -fsanitize=address,undefined)
+  endif()
+  set(KRAJINA_FUZZ_TARGETS png terrain-rgb terrarium raw hgt)
+  if(KRAJINA_WITH_GDAL)
+    list(APPEND KRAJINA_FUZZ_TARGETS gdal)
+  endif()
+  foreach(format IN LISTS KRAJINA_FUZZ_TARGETS ITEMS settings)
+    if(format STREQUAL "settings")
+      set(source fuzz/fuzz_settings.cpp)
+    else()
+      set(source fuzz/fuzz_heightmap.cpp)
+    endif()
+    set(target krajina_fuzz_${format})
+    if(KRAJINA_FUZZ_LIBFUZZER)
+      add_executable(${target} ${source})
+      target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined -g)
+      target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    else()
+      add_executable(${target} ${source} fuzz/fuzz_replay_main.cpp)
+    endif()
+    target_compile_definitions(${target} PRIVATE KRAJINA_FUZZ_FORMAT="${format}")
+    target_link_libraries(${target} PRIVATE krajina_core)
+  endforeach()
+endif()
 
 if(KRAJINA_BUILD_TESTS)
   file(GLOB KRAJINA_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)

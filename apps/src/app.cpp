@@ -10,7 +10,9 @@
 #include <fmt/format.h>
 
 #include "krajina/core/file_io.h"
+#include "krajina/core/first_view.h"
 #include "krajina/core/generator.h"
+#include "krajina/core/raster_write.h"
 #include "krajina/core/sun.h"
 #include "krajina/core/views.h"
 
@@ -82,6 +84,11 @@ void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional) {
       ->check(finiteRange(1e-3, 1e6));
   cmd.add_option("--height-scale", opt.height_scale, "Multiplies every height")
       ->check(finiteRange(1e-6, 1e6));
+  cmd.add_option(
+         "--nodata-height", opt.nodata_height_m,
+         "Voids (NoData) take this height in metres instead of being filled by interpolation (e.g. -1: "
+         "under the sea at 0 m)")
+      ->check(finiteRange(-12000, 9000));
   cmd.add_option("--seed", opt.seed, "Generator seed (built-in landscape), 0..2^63-1")
       ->check(CLI::Range(std::int64_t(0), std::numeric_limits<std::int64_t>::max()));
   cmd.add_option("--terrain-size", opt.size, "Generator samples per side (built-in landscape)");
@@ -116,7 +123,8 @@ std::shared_ptr<const Heightfield> checkedTerrain(std::shared_ptr<const Heightfi
 
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
                                                std::string* format_out, std::size_t* voids_out,
-                                               ResourceKey* key_out) {
+                                               ResourceKey* key_out,
+                                               std::optional<Georeference>* georef_out) {
   const Settings::Terrain& st = app.settings.terrain;
   const std::string path = !opt.path.empty() ? opt.path : st.source;
   const float scale = opt.height_scale.value_or(st.height_scale);
@@ -170,10 +178,12 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   lo.spacing_m = spacing;
   lo.heightRange_m = range;
   lo.heightScale = scale;
+  lo.voidHeight_m = opt.nodata_height_m;
   lo.maxBytes = std::size_t(opt.max_gib * double(1u << 30));
   const std::string variant = fmt::format(
-      "fmt={} raw={}x{}:{}:{} flip={} spacing={} range={} scale={}", opt.format, lo.raw.width, lo.raw.height,
-      lo.raw.bits, lo.raw.bigEndian, lo.flipVertical, spacing.value_or(0.0f), range, scale);
+      "fmt={} raw={}x{}:{}:{} flip={} spacing={} range={} scale={} nodata={}", opt.format, lo.raw.width,
+      lo.raw.height, lo.raw.bits, lo.raw.bigEndian, lo.flipVertical, spacing.value_or(0.0f), range, scale,
+      opt.nodata_height_m ? fmt::format("{}", *opt.nodata_height_m) : "fill");
   std::string format;
   std::size_t voids = 0;
   if (key_out) *key_out = {path, variant};
@@ -184,6 +194,7 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
       for (const std::string& warning : loaded->warnings) fmt::print(stderr, "warning: {}\n", warning);
     format = loaded->format;
     voids = loaded->voidCount;
+    if (georef_out) *georef_out = loaded->georeference;
     return std::move(loaded->field);
   });
   if (format_out) *format_out = format;
@@ -207,7 +218,7 @@ void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optio
 }
 
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field) {
-  Camera cam = defaultCamera(field);
+  Camera cam = firstView(field).camera;
   const Settings::Camera& sc = app.settings.camera;
   if (!app.config_path.empty()) {
     if (sc.position) cam.position_m = *sc.position;
@@ -268,10 +279,8 @@ void appendBytes(void* ctx, void* data, int size) {
 
 void writePngRgb(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
   checkOutput(path);
-  std::vector<std::uint8_t> png;
-  if (!stbi_write_png_to_func(appendBytes, &png, width, height, 3, rgb.data(), width * 3))
-    throw InternalError(fmt::format("{}: PNG encoding failed", path));
-  if (auto st = writeWholeFile(path, png); !st) throw UsageError(st.error().message);
+  const RasterView image{width, height, 3, SampleType::UInt8, std::as_bytes(std::span(rgb))};
+  if (auto st = writePng(path, image); !st) throw UsageError(st.error().message);
 }
 
 void writeRadianceHdr(const std::string& path, int width, int height, const std::vector<float>& rgb) {

@@ -48,7 +48,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
   fs.width_px = w;
   fs.height_px = h;
   fs.wireframe = o.wireframe;
-  applyScene(scene, fs);
+  applyScene(scene, *terrain.field, fs);
 
   t0 = std::chrono::steady_clock::now();
   auto renderer =
@@ -107,6 +107,8 @@ void runRender(AppContext& app, const RenderOptions& o) {
       {"shadows", std::string(Settings::Lighting::kShadowsNames[std::size_t(fs.terrainShadows)])},
       {"ambient_occlusion", fs.ambientOcclusion},
       {"fog_density_per_m", fs.fogDensity_per_m}};
+  j["sea_level_m"] = fs.seaLevel_m ? nlohmann::json(*fs.seaLevel_m) : nlohmann::json(nullptr);
+  j["passes"] = std::vector<std::string>((*renderer)->lastPasses().begin(), (*renderer)->lastPasses().end());
   j["method"] = std::string(terrain.method->name());
   j["error_px"] = terrain.error_px;
   j["measured_error_px"] = {

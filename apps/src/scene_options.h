@@ -8,6 +8,7 @@
 //   --lighting per-pixel|lightmap                          [lighting] model
 //   --materials vertex|texture|detail|splat                [materials] mode (and the rest of [materials])
 //   --fog D                                                [fog] density
+//   --sea-level M, --no-sea                                (command line only) the sea surface, gl/sea.h
 //   --sun-model manual|thesis|spa --date ISO-8601          [sun] model date
 //   --lat --lon --site-altitude                            [sun] latitude_deg longitude_deg altitude_m
 //   --sun-azimuth --sun-elevation                          [sun] azimuth_deg elevation_deg
@@ -65,6 +66,8 @@ struct SceneOptions {
   LightingOptions lighting;
   std::optional<double> fog_density_per_m;  // --fog
   SunSourceOptions sun;
+  double sea_level_m = 0.0;  // --sea-level
+  bool no_sea = false;       // --no-sea
 };
 
 // The settings, then the command line on top.
@@ -80,18 +83,21 @@ struct ResolvedScene {
   MaterialMode materials = MaterialMode::Splat;
   gl::TerrainLightingModel lighting = gl::TerrainLightingModel::PerPixel;
   gl::TerrainMaterialsOptions material_options;  // the rules' lines, the layer set, the splat distances
-  double fog_density_per_m = 8e-5;
+  std::optional<double> fog_density_per_m;  // unset: by the terrain's extent (fogDensity)
   SunSource sun_source;
   SunState sun;
+  std::optional<double> sea_level_m = 0.0;  // unset: no sea (--no-sea)
 };
 
 // Every scene option above.
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt);
 // Settings, then the command line; throws UsageError naming the option (or the settings key) at fault.
 ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt);
-// Fills sky, terrainShadows, ambientOcclusion, materials, lighting, fogDensity_per_m, sunDirection and
-// (thesis model only: its 12 colours) sunColor; leaves the rest of the frame alone.
-void applyScene(const ResolvedScene& scene, gl::FrameSettings& fs);
+// Fills sky, terrainShadows, ambientOcclusion, materials, lighting, fogDensity_per_m, aerialDistanceScale (first_view.h),
+// sunDirection and (thesis model only: its 12 colours) sunColor; leaves the rest of the frame alone.
+void applyScene(const ResolvedScene& scene, const Heightfield& field, gl::FrameSettings& fs);
+// --fog, else the settings' [fog] density, else the rule for the terrain's extent (fogDensityForExtent).
+double fogDensity(const ResolvedScene& scene, const Heightfield& field);
 // The renderer's construction options: the settings' skydome detail and rings, and the ambient-occlusion
 // bake only when the scene uses it.
 // With the terrain: its derived resources (the sky visibility bake) go through app.cache.

@@ -475,7 +475,7 @@ void readMaterials(TableReader& t, Settings::Materials& m) {
 }
 
 void readFog(TableReader& t, Settings::Fog& f) {
-  t.readFloat("density", f.density, atLeast(0.0));
+  t.readOptionalFloat("density", f.density, atLeast(0.0));
 }
 
 // Reads one top-level table (absent = all defaults) with its schema function.

@@ -16,6 +16,10 @@
 namespace krajina::gl {
 namespace {
 
+double aerialScale(const FrameSettings& s) {
+  return std::isfinite(s.aerialDistanceScale) ? std::clamp(s.aerialDistanceScale, 1e-3, 1.0) : 1.0;
+}
+
 // The sky and the aerial volume's per-frame view: deep enough for the farthest corner of the terrain, in
 // whole kilometres so small moves keep it.
 SkyFrame skyFrame(const FrameSettings& s, const Heightfield& field, const glm::mat4& inv_view_proj) {
@@ -30,7 +34,8 @@ SkyFrame skyFrame(const FrameSettings& s, const Heightfield& field, const glm::m
   for (double cx : {0.0, extent_x})
     for (double cz : {0.0, extent_z})
       farthest = std::max(farthest, std::hypot(cx - s.camera.position_m.x, cz - s.camera.position_m.z));
-  f.aerialDepth_m = std::max(2000.0, std::ceil(farthest / 1000.0) * 1000.0);
+  // In the atmosphere's own (scaled) distances: the volume covers the farthest corner after the scale.
+  f.aerialDepth_m = std::max(2000.0, std::ceil(farthest * aerialScale(s) / 1000.0) * 1000.0);
   return f;
 }
 
@@ -57,6 +62,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   auto resolve = buildProgram({"sky.vert", "resolve.frag"});
   if (!resolve) return resolve.error();
   r->resolve_program_ = std::move(*resolve);
+  auto sea = SeaSurface::create();
+  if (!sea) return sea.error();
+  r->sea_ = std::move(*sea);
   r->frame_ubo_ = createBuffer(sizeof(FrameBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
   r->empty_vao_ = createVertexArray();
   for (auto& ring : r->queries_)
@@ -130,7 +138,9 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   u.fogFalloff = 2.0f / std::max(field.maxHeight() - field.minHeight(), 200.0f);
   u.fogHeight_m = 0.5f * (field.minHeight() + field.maxHeight());
   u.aerialPerspective = sky_->aerialPerspective() ? 1 : 0;
-  u.aerialDepth_km = sky_->aerialDepth_km();
+  // The volume's depth in world kilometres: a surface at world distance d reads the slice of the atmosphere
+  // at d · scale (atmosphere_apply.glsl divides by this).
+  u.aerialDepth_km = float(sky_->aerialDepth_km() / aerialScale(s));
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
   drawer_->prepare(list, glm::vec3(s.camera.position_m));
 
@@ -155,6 +165,10 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   };
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][0].id());
   run(terrain);
+  // The sea, timed with the terrain: after it, so the depth test leaves it only where the terrain is below.
+  if (s.seaLevel_m && std::isfinite(*s.seaLevel_m) && double(field.minHeight()) < *s.seaLevel_m)
+    run(sea_->pass(hdr_.target(), frame_ubo_.id(), *lighting_, *sky_, field, float(*s.seaLevel_m),
+                   s.wireframe));
   glEndQuery(GL_TIME_ELAPSED);
 
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][1].id());
@@ -164,7 +178,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   }
   glEndQuery(GL_TIME_ELAPSED);
 
-  // (Water, vegetation, clouds and transparent surfaces go here, into the HDR frame.)
+  // (Vegetation, clouds and transparent surfaces go here, into the HDR frame.)
 
   if (s.colorByLevel) {
     // The debug overlay: the LOD levels' hues over the lit terrain, at the terrain's own depth.

@@ -83,6 +83,8 @@ Result<Raster> decode(const FileInfo& file, const LoadOptions& options) {
                                ext));
 }
 
+constexpr float kMaxAbsHeight_m = 1.0e7f;  // above terrain-RGB's largest code, 1677 km
+
 void flipRows(std::vector<float>& heights, int width, int height) {
   const auto w = std::size_t(width);
   for (int top = 0, bottom = height - 1; top < bottom; ++top, --bottom) {
@@ -104,8 +106,36 @@ Result<LoadedHeightmap> loadHeightmap(const std::string& path, const LoadOptions
   assert(raster.width >= 2 && raster.height >= 2);
   assert(raster.heights_m.size() == std::size_t(raster.width) * std::size_t(raster.height));
 
-  if (options.flipVertical) flipRows(raster.heights_m, raster.width, raster.height);
-  auto voids = fillVoids(raster.heights_m, raster.width, raster.height);
+  if (options.flipVertical) {
+    flipRows(raster.heights_m, raster.width, raster.height);
+    if (raster.georeference) {  // row r of the field is row (height − 1 − r) of the file
+      std::array<double, 6>& gt = raster.georeference->geoTransform;
+      gt[0] += double(raster.height) * gt[2];
+      gt[3] += double(raster.height) * gt[5];
+      gt[2] = -gt[2];
+      gt[5] = -gt[5];
+    }
+  }
+  // A finite height beyond ±10 000 km is garbage (a float file read with the wrong layout, a corrupt raster):
+  // refused here, before interpolating voids between two such values could overflow to infinity (found by
+  // the GDAL fuzz harness: 7.7e37 m next to a NoData sample).
+  for (std::size_t k = 0; k < raster.heights_m.size(); ++k) {
+    const float h = raster.heights_m[k];
+    if (std::isfinite(h) && std::abs(h) > kMaxAbsHeight_m) {
+      return fileError(
+          path, fmt::format("sample ({}, {}): height {} m is beyond ±10 000 km (wrong format, layout or "
+                            "scale?)",
+                            k % std::size_t(raster.width), k / std::size_t(raster.width), h));
+    }
+  }
+  Result<std::size_t> voids = std::size_t(0);
+  if (options.voidHeight_m) {
+    for (float& h : raster.heights_m) {
+      if (!std::isfinite(h)) h = *options.voidHeight_m, ++*voids;
+    }
+  } else {
+    voids = fillVoids(raster.heights_m, raster.width, raster.height);
+  }
   if (!voids) return fileError(path, voids.error().message);
   if (options.heightScale != 1.0f) {
     for (float& h : raster.heights_m) {
@@ -135,6 +165,7 @@ Result<LoadedHeightmap> loadHeightmap(const std::string& path, const LoadOptions
   out.format = std::move(raster.format);
   out.voidCount = *voids;
   out.latitude_deg = raster.latitude_deg;
+  out.georeference = std::move(raster.georeference);
   out.longitude_deg = raster.longitude_deg;
   out.details = fmt::format("{}; spacing {} m ({}); voids filled: {}", raster.details, spacing_m,
                             spacing_source, *voids);

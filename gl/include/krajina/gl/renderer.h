@@ -2,6 +2,7 @@
 //   sun shadow map   the GPU shadow map's depth pass, when --shadows map and the sun moved (TerrainLighting)
 //   terrain          the LOD method's drawer (gl/src/terrain_drawer.h) with terrain.frag: radiance + depth,
 //                    coloured by TerrainMaterials and lit by TerrainLighting
+//   sea              the water surface at FrameSettings::seaLevel_m where the terrain lies below (gl/sea.h)
 //   sky              the sky where no surface was drawn (Sky)
 //   sun              the sun's radiance added to the sky's (Sky)
 //   debug overlay    the LOD levels' hues over the terrain (FrameSettings::colorByLevel, the viewer's F3)
@@ -25,6 +26,7 @@
 #include "krajina/core/result.h"
 #include "krajina/gl/hdr_frame.h"
 #include "krajina/gl/objects.h"
+#include "krajina/gl/sea.h"
 #include "krajina/gl/sky.h"
 #include "krajina/gl/terrain_lighting.h"
 #include "krajina/gl/terrain_materials.h"
@@ -43,6 +45,9 @@ struct FrameSettings {
   std::optional<glm::vec3> sunColor;
   SkySettings sky;                 // model, tier, sun shape and size, aerial perspective, exposure
   double fogDensity_per_m = 8e-5;  // analytic height fog at the terrain's mean height, any sky; 0 = none
+  // The physical sky's aerial perspective sees every distance this many times shorter (≤ 1; 1 = physical):
+  // first_view.h's rule for maps wider than 30 km, whose far side would otherwise vanish in real haze.
+  double aerialDistanceScale = 1.0;
   bool wireframe = false;
   TerrainShadows terrainShadows = TerrainShadows::Exact;  // the shadows the terrain casts on itself
   // The CPU sweep runs off the render thread. true: this frame waits for the map of this frame's sun
@@ -56,6 +61,9 @@ struct FrameSettings {
   bool colorByLevel = false;   // the debug overlay: the terrain tinted by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};  // linear radiance where nothing is drawn; resolved like everything else
+  // The sea surface's level in metres (the same vertical datum as the heights); unset: no sea. Drawn only
+  // where the terrain lies below it (nothing to draw, no pass, when the whole map is above).
+  std::optional<double> seaLevel_m;
 };
 
 struct GpuTimings {
@@ -125,6 +133,7 @@ class Renderer {
   std::unique_ptr<TerrainMaterials> materials_;
   std::unique_ptr<Sky> sky_;
   std::unique_ptr<TerrainDrawer> drawer_;
+  std::optional<SeaSurface> sea_;
   HdrFrame hdr_;
   Program resolve_program_;
   Buffer frame_ubo_;
