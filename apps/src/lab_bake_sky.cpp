@@ -6,6 +6,7 @@
 
 #include "bake_bench.h"
 #include "krajina/core/atmosphere.h"
+#include "krajina/core/first_view.h"
 #include "krajina/core/lod.h"
 #include "krajina/core/sun.h"
 #include "krajina/core/views.h"
@@ -132,7 +133,7 @@ void labSky(LabRun& run) {
     fs.camera = camera;
     fs.width_px = fw;
     fs.height_px = fh;
-    fs.fogDensity_per_m = run.app.settings.fog.density;
+    fs.fogDensity_per_m = run.app.settings.fog.density.value_or(fogDensityForExtent(*terrain.field));
     fs.sky = resolveSky(run.app, {});
     fs.sky.model = row.model;
     fs.sky.tier = row.tier;
