@@ -123,8 +123,8 @@ std::shared_ptr<const Heightfield> checkedTerrain(std::shared_ptr<const Heightfi
 
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
                                                std::string* format_out, std::size_t* voids_out,
-                                               ResourceKey* key_out,
-                                               std::optional<Georeference>* georef_out) {
+                                               ResourceKey* key_out, std::optional<Georeference>* georef_out,
+                                               std::optional<double>* latitude_out) {
   const Settings::Terrain& st = app.settings.terrain;
   const std::string path = !opt.path.empty() ? opt.path : st.source;
   const float scale = opt.height_scale.value_or(st.height_scale);
@@ -195,6 +195,7 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
     format = loaded->format;
     voids = loaded->voidCount;
     if (georef_out) *georef_out = loaded->georeference;
+    if (latitude_out) *latitude_out = loaded->latitude_deg;
     return std::move(loaded->field);
   });
   if (format_out) *format_out = format;

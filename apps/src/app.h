@@ -69,7 +69,8 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
                                                std::string* format_out = nullptr,
                                                std::size_t* voids_out = nullptr,
                                                ResourceKey* key_out = nullptr,
-                                               std::optional<Georeference>* georef_out = nullptr);
+                                               std::optional<Georeference>* georef_out = nullptr,
+                                               std::optional<double>* latitude_out = nullptr);
 
 struct CameraOptions {
   std::string position;  // "X,Y,Z"

@@ -1,5 +1,6 @@
 // `krajina bake`: the CPU bakes of issue 4 for one sun — normal map, sky visibility, shadow height and sun
-// visibility, light map — written as images (normals.png, light.png, ao.png) and a float map
+// visibility, light map, the materials' colour map (issue 12) — written as images (normals.png, light.png,
+// colour.png, ao.png) and a float map
 // (shadow-height.pfm), or (--format tif, the default for georeferenced input) as GeoTIFFs carrying the
 // input's geotransform and CRS.
 // `krajina bench bake`: per map, the median time at 1025² and 4097² (or one given size / heightmap), a memcpy
@@ -18,9 +19,11 @@
 #include "app.h"
 #include "bake_bench.h"
 #include "krajina/core/light_map.h"
+#include "krajina/core/material_layers.h"
+#include "krajina/core/materials.h"
 #include "krajina/core/normal_map.h"
-#include "krajina/core/roam.h"
 #include "krajina/core/raster_write.h"
+#include "krajina/core/roam.h"
 #include "krajina/core/shadow_height.h"
 #include "krajina/core/sky_gradient.h"
 #include "krajina/core/sky_visibility.h"
@@ -153,7 +156,8 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
   if (ec || !std::filesystem::is_directory(out_dir))
     throw UsageError(fmt::format("{}: cannot create the output directory ({})", out_dir, ec.message()));
   std::optional<Georeference> georef;
-  auto field = loadTerrain(app, terrain, nullptr, nullptr, nullptr, &georef);
+  std::optional<double> latitude;
+  auto field = loadTerrain(app, terrain, nullptr, nullptr, nullptr, &georef, &latitude);
   // auto: GeoTIFF when the input says where it lies and GDAL can write it.
   const bool tif = format == "tif" || (format == "auto" && georef && geoTiffAvailable());
   if (tif && !geoTiffAvailable())
@@ -207,6 +211,26 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
   }
   out.image("light", w, h, 3, SampleType::UInt8, std::as_bytes(std::span(rgb)));
   out.floats("shadow-height", w, h, shadow);
+  {
+    // The thesis's colour texture: the materials' rules (materials.h) at one texel per sample, in the
+    // procedural layers' mean colours (the renderer's --materials texture and splat's far field).
+    t0 = std::chrono::steady_clock::now();
+    const Settings::Materials& m = app.settings.materials;
+    MaterialRules rules = terrain.path.empty() && app.settings.terrain.source.empty()
+                              ? rulesForRelief(field->minHeight(), field->maxHeight())
+                              : rulesForLatitude(latitude.value_or(app.settings.sun.latitude_deg));
+    if (m.snow_line_m) rules.snowLine_m = *m.snow_line_m;
+    if (m.tree_line_m) rules.treeLine_m = *m.tree_line_m;
+    rules.seed = std::uint32_t(m.seed);
+    auto layers = synthesizeLayerSet(m.layer_size, std::uint32_t(m.seed), p.threads);
+    if (!layers) throw UsageError(layers.error().message);
+    const std::vector<std::uint32_t> colour =
+        computeColourMap(computeSplatMap(*field, sky, rules, p.threads), layers->meanAlbedo, p.threads);
+    for (std::size_t k = 0; k < n; ++k)
+      for (int c = 0; c < 3; ++c) rgb[3 * k + std::size_t(c)] = std::uint8_t(colour[k] >> (8 * c));
+    report("colour map (materials)", msSince(t0), n * 3);
+    out.image("colour", w, h, 3, SampleType::UInt8, std::as_bytes(std::span(rgb)));
+  }
   if (!p.no_ao) {
     if (tif) {  // 16-bit grey: sky visibility 0..1 as 0..65535
       std::vector<std::uint16_t> ao(n);
@@ -223,7 +247,7 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
     for (std::size_t k = 0; k < n; ++k) lit += sun_visibility[k] >= 0.5f;
     fmt::print("  {:.1f} % of the terrain in sunlight\n", 100.0 * double(lit) / double(n));
     fmt::print(
-        "wrote {}, {}, {}{} in {}{}\n", out.name("normals"), out.name("light"),
+        "wrote {}, {}, {}, {}{} in {}{}\n", out.name("normals"), out.name("light"), out.name("colour"),
         out.name("shadow-height", ".pfm"), p.no_ao ? "" : ", " + out.name("ao"), out_dir,
         tif ? (georef ? " (GeoTIFF with the input's georeference)" : " (GeoTIFF, no georeference)") : "");
   }
@@ -333,6 +357,15 @@ std::vector<Row> bakeRows(const Heightfield& field, const BakeParams& p, int rep
   rows.push_back(measure(fmt::format("sky visibility ({} dirs)", p.ao_directions), n * 4, 0, slow, [&] {
     computeSkyVisibility(field, {p.ao_directions, p.threads}, sky);
   }));
+  // The materials (issue 12): the rules into the splat map (8 B per sample), its colour map (4 B).
+  const MaterialRules rules = rulesForRelief(field.minHeight(), field.maxHeight());
+  SplatMap splat;
+  rows.push_back(measure("splat map (materials)", n * 8, 0, repetitions,
+                         [&] { splat = computeSplatMap(field, sky, rules, p.threads); }));
+  std::array<glm::vec3, kMaterialLayers> albedo{};
+  albedo.fill(glm::vec3(0.2f));
+  rows.push_back(measure("colour map (materials)", n * 4, 0, repetitions,
+                         [&] { (void)computeColourMap(splat, albedo, p.threads); }));
   // Table 3's ROAM row: the error map of every bintree triangle (roam.h), on maps of 2^n + 1 samples a side.
   if (buildRoamErrorMap(field).ok())
     rows.push_back(measure("ROAM error map", n * sizeof(RoamErrorMap::Entry), thesis(10282), repetitions,

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -34,6 +35,7 @@ struct PreparedTerrain {
   float error_px = 1.0f;
   LodConfig config;
   double load_ms = 0, build_ms = 0;
+  std::optional<double> latitude_deg;  // the file's, when it is georeferenced (materials' snow and tree line)
 };
 // The rings' layout is made for a viewport of width × height pixels seen through `camera`'s field of view
 // (the command's camera options; default: the default view's).

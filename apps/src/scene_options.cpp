@@ -118,15 +118,19 @@ gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene,
   gl::RendererOptions o = rendererOptions(app, scene.ambient_occlusion);
   o.materials = scene.material_options;
   // The built-in landscape has no site: its heights are the generator's range, so its lines are set in it
-  // (rulesForRelief) unless the settings name them.
+  // (rulesForRelief); a georeferenced DEM takes its own latitude's lines rather than the sun's site's. Lines
+  // the settings name win.
   const Settings::Materials& m = app.settings.materials;
-  if (terrain && terrain->key.id == "procedural") {
-    MaterialRules relief = rulesForRelief(terrain->field->minHeight(), terrain->field->maxHeight());
-    relief.seed = o.materials.rules->seed;
-    if (m.snow_line_m) relief.snowLine_m = *m.snow_line_m;
-    if (m.tree_line_m) relief.treeLine_m = *m.tree_line_m;
-    o.materials.rules = relief;
-  }
+  const auto named = [&](MaterialRules r) {
+    r.seed = o.materials.rules->seed;
+    if (m.snow_line_m) r.snowLine_m = *m.snow_line_m;
+    if (m.tree_line_m) r.treeLine_m = *m.tree_line_m;
+    return r;
+  };
+  if (terrain && terrain->key.id == "procedural")
+    o.materials.rules = named(rulesForRelief(terrain->field->minHeight(), terrain->field->maxHeight()));
+  else if (terrain && terrain->latitude_deg)
+    o.materials.rules = named(rulesForLatitude(*terrain->latitude_deg));
   if (terrain) {
     o.cache = &app.cache;
     o.terrain = terrain->key;
@@ -263,7 +267,19 @@ void resolveMaterials(const AppContext& app, const LightingOptions& opt, Resolve
   o.layerSize = m.layer_size;
   o.splatNear_m = m.splat_near_m;
   o.splatFar_m = m.splat_far_m;
-  for (int l = 0; l < kMaterialLayers; ++l) o.layerFiles[std::size_t(l)].path = m.layers[std::size_t(l)];
+  // A user's layers are read here, so a bad file is the command's bad input (exit 2) before any rendering.
+  std::array<LayerFiles, kMaterialLayers> files;
+  bool any = false;
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    files[std::size_t(l)].path = m.layers[std::size_t(l)];
+    any = any || !files[std::size_t(l)].path.empty();
+  }
+  if (any) {
+    auto set = synthesizeLayerSet(m.layer_size, std::uint32_t(m.seed));
+    if (!set) throw UsageError(set.error().message);
+    if (Status loaded = loadLayerFiles(*set, files); !loaded) throw UsageError(loaded.error().message);
+    o.layers = std::make_shared<const MaterialLayerSet>(std::move(*set));
+  }
 }
 
 }  // namespace

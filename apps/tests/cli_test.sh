@@ -498,13 +498,14 @@ assert s['model'] == 'thesis' and abs(s['azimuth_deg'] - 270) < 1e-6 and abs(s['
       "view ${small[*]} --window 32x32 --frames 1")
     bad=("--date garbage|--date" "--lat 100|--lat" "--lon -200|--lon" "--site-altitude 1e6|--site-altitude"
       "--sun-model foo|--sun-model" "--shadows foo|--shadows" "--fog -1|--fog"
+      "--materials plastic|--materials" "--lighting flat|--lighting"
       "--sun-model thesis --lat 10|--lat" "--sun-model spa --sun-azimuth 10|--sun-azimuth"
       "--sun-azimuth 10 --date 2026-06-21T10:00:00Z|--sun-model"
       "--sun-model spa --date 7000-01-01T00:00:00Z|--date")
     for command in "${commands[@]}" "bake --terrain-size 33 --out-dir maps"; do
       for case in "${bad[@]}"; do
         opt=${case%|*} named=${case#*|}
-        case "$command:$opt" in bake*--shadows* | bake*--fog*) continue ;; esac  # bake takes the sun part only
+        case "$command:$opt" in bake*--shadows* | bake*--fog* | bake*--materials* | bake*--lighting*) continue ;; esac  # bake takes the sun part only
         # shellcheck disable=SC2086
         expect_exit 2 "$command $opt" -- "$krajina" $command $opt
         expect_err_mentions "$named"
@@ -516,9 +517,16 @@ assert s['model'] == 'thesis' and abs(s['azimuth_deg'] - 270) < 1e-6 and abs(s['
     printf '[sun]\ndate = "2026-06-21T10:00:00"\n' >date.toml
     printf '[lighting]\nshadows = "soft"\n' >shadows.toml
     printf '[lighting]\nambient_occlusion = 1\n' >ao.toml
+    printf '[materials]\nlayer_size = 100\n' >layers.toml
+    printf '[materials.layers]\nmoss = "x"\n' >moss.toml
+    printf '[materials.layers]\nrock = "no/such/dir"\n' >missing.toml
+    mkdir -p tex && printf 'not an image' >tex/Rock_Color.png
+    printf '[materials.layers]\nrock = "tex"\n' >bad_image.toml
     for pair in "sun.toml|sun.toml:2:16: sun.latitude_deg" "model.toml|model.toml:2:9: sun.model" \
         "date.toml|date.toml:2:8: sun.date" "shadows.toml|shadows.toml:2:11: lighting.shadows" \
-        "ao.toml|ao.toml:2:21: lighting.ambient_occlusion"; do
+        "ao.toml|ao.toml:2:21: lighting.ambient_occlusion" "layers.toml|materials.layer_size" \
+        "moss.toml|moss.toml:2:1: materials.layers.moss" "missing.toml|no/such/dir" \
+        "bad_image.toml|tex/Rock_Color.png"; do
       file=${pair%|*} named=${pair#*|}
       for command in "${commands[@]}"; do
         # shellcheck disable=SC2086

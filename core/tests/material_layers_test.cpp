@@ -1,6 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include <glm/vec3.hpp>
 
 #include "krajina/core/material_layers.h"
 
@@ -120,6 +127,114 @@ TEST(DetailTextureTest, MeanNearHalfAndVaried) {
   EXPECT_NEAR(sum / double(d.size()), 128.0, 3.0);
   EXPECT_GT(hi - lo, 60);
   EXPECT_EQ(d, synthesizeDetailTexture(128, 1));
+}
+
+}  // namespace
+}  // namespace krajina
+
+namespace krajina {
+namespace {
+
+// A minimal RGB PNG (one IDAT, filter 0), enough for stb_image.
+void writeRgbPng(const std::filesystem::path& path, int w, int h,
+                 const std::function<glm::u8vec3(int, int)>& px) {
+  std::vector<std::uint8_t> raw;
+  for (int y = 0; y < h; ++y) {
+    raw.push_back(0);
+    for (int x = 0; x < w; ++x) {
+      const glm::u8vec3 c = px(x, y);
+      raw.insert(raw.end(), {c.x, c.y, c.z});
+    }
+  }
+  uLongf zlen = compressBound(uLong(raw.size()));
+  std::vector<std::uint8_t> z(zlen);
+  ASSERT_EQ(compress(z.data(), &zlen, raw.data(), uLong(raw.size())), Z_OK);
+  z.resize(zlen);
+  std::ofstream f(path, std::ios::binary);
+  const auto be32 = [&](std::uint32_t v) {
+    const char b[4] = {char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+    f.write(b, 4);
+  };
+  const auto chunk = [&](const char* type, const std::vector<std::uint8_t>& data) {
+    be32(std::uint32_t(data.size()));
+    std::vector<std::uint8_t> td(type, type + 4);
+    td.insert(td.end(), data.begin(), data.end());
+    f.write(reinterpret_cast<const char*>(td.data()), std::streamsize(td.size()));
+    be32(std::uint32_t(crc32(0, td.data(), uInt(td.size()))));
+  };
+  f.write("\x89PNG\r\n\x1a\n", 8);
+  chunk("IHDR", {0, 0, std::uint8_t(w >> 8), std::uint8_t(w), 0, 0, std::uint8_t(h >> 8), std::uint8_t(h), 8,
+                 2, 0, 0, 0});
+  chunk("IDAT", z);
+  chunk("IEND", {});
+}
+
+class LayerFilesTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = std::filesystem::temp_directory_path() /
+          ("krajina-layers-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  std::filesystem::path dir;
+};
+
+TEST_F(LayerFilesTest, FindsAPbrSetByNamingAndResamplesIt) {
+  std::filesystem::create_directories(dir / "Rock023_1K");
+  writeRgbPng(dir / "Rock023_1K" / "Rock023_1K_Color.png", 20, 20,
+              [](int, int) { return glm::u8vec3(200, 100, 50); });
+  writeRgbPng(dir / "Rock023_1K" / "Rock023_1K_NormalGL.png", 20, 20,
+              [](int, int) { return glm::u8vec3(128, 200, 255); });
+  writeRgbPng(dir / "Rock023_1K" / "Rock023_1K_Displacement.png", 20, 20,
+              [](int x, int) { return glm::u8vec3(std::uint8_t(x * 12)); });
+  writeRgbPng(dir / "Rock023_1K" / "Unrelated.png", 4, 4, [](int, int) { return glm::u8vec3(0); });
+  auto set = synthesizeLayerSet(32, 1, 1);
+  ASSERT_TRUE(set);
+  const auto procedural_grass = set->layers[int(MaterialLayer::Grass)].albedoHeight;
+  std::array<LayerFiles, kMaterialLayers> files;
+  files[int(MaterialLayer::Rock)].path = (dir / "Rock023_1K").string();
+  ASSERT_TRUE(loadLayerFiles(*set, files).ok());
+  const auto& rock = set->layers[int(MaterialLayer::Rock)];
+  ASSERT_EQ(rock.albedoHeight.size(), 32u * 32u);  // resampled from 20² to the set's 32²
+  EXPECT_EQ(rock.albedoHeight[5] & 0xFFFFFFu, 200u | 100u << 8 | 50u << 16);
+  EXPECT_EQ(rock.normal[5], std::uint16_t(128 | 200 << 8));
+  EXPECT_LT(rock.albedoHeight[32 * 4 + 2] >> 24, rock.albedoHeight[32 * 4 + 20] >> 24);  // the height ramp
+  EXPECT_NE(set->source[int(MaterialLayer::Rock)].find("Rock023_1K_Color.png"), std::string::npos);
+  EXPECT_NEAR(set->meanAlbedo[int(MaterialLayer::Rock)].x, srgb8ToLinear(200), 1e-3f);
+  EXPECT_EQ(set->layers[int(MaterialLayer::Grass)].albedoHeight, procedural_grass);  // untouched
+  EXPECT_EQ(set->source[int(MaterialLayer::Grass)], "procedural");
+}
+
+TEST_F(LayerFilesTest, AnAlbedoFileFindsItsSiblingsAndDirectXNormalsAreFlipped) {
+  writeRgbPng(dir / "Grass004_Color.png", 8, 8, [](int, int) { return glm::u8vec3(40, 90, 20); });
+  writeRgbPng(dir / "Grass004_NormalDX.png", 8, 8, [](int, int) { return glm::u8vec3(128, 60, 255); });
+  writeRgbPng(dir / "Other_NormalGL.png", 8, 8, [](int, int) { return glm::u8vec3(0, 0, 255); });
+  auto set = synthesizeLayerSet(16, 1, 1);
+  ASSERT_TRUE(set);
+  std::array<LayerFiles, kMaterialLayers> files;
+  files[int(MaterialLayer::Grass)].path = (dir / "Grass004_Color.png").string();
+  ASSERT_TRUE(loadLayerFiles(*set, files).ok());
+  EXPECT_EQ(set->layers[int(MaterialLayer::Grass)].normal[0], std::uint16_t(128 | (255 - 60) << 8));
+}
+
+TEST_F(LayerFilesTest, BadFilesAreErrorsNamingThem) {
+  auto set = synthesizeLayerSet(16, 1, 1);
+  ASSERT_TRUE(set);
+  std::array<LayerFiles, kMaterialLayers> files;
+  const auto error = [&](const std::string& path) {
+    files[int(MaterialLayer::Snow)].path = path;
+    const Status st = loadLayerFiles(*set, files);
+    EXPECT_FALSE(st.ok()) << path;
+    return st.ok() ? std::string() : st.error().message;
+  };
+  EXPECT_NE(error((dir / "missing").string()).find("no such texture file or directory (layer snow)"),
+            std::string::npos);
+  EXPECT_NE(error(dir.string()).find("no *_Color"), std::string::npos);  // a directory without an albedo
+  std::ofstream(dir / "Snow_Color.png") << "not a png";
+  const std::string garbage = error((dir / "Snow_Color.png").string());
+  EXPECT_NE(garbage.find("Snow_Color.png: not a PNG or JPEG texture"), std::string::npos) << garbage;
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "krajina/core/materials.h"
+
 namespace krajina {
 namespace {
 
@@ -328,6 +330,77 @@ TEST(SettingsTest, LoadFromFileAndMissingFile) {
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().message.find("absent.toml"), std::string::npos) << missing.error().message;
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace krajina
+
+namespace krajina {
+namespace {
+
+TEST(SettingsMaterialsTest, TheTableAndItsLayersAreRead) {
+  std::vector<std::string> warnings;
+  auto s = parse(R"([lighting]
+model = "lightmap"
+[materials]
+mode = "detail"
+snow_line_m = 2600
+tree_line_m = 1700.5
+seed = 9
+layer_size = 256
+splat_near_m = 100
+splat_far_m = 900
+[materials.layers]
+rock = "textures/Rock023"
+dry_grass = "g/Grass_Color.png"
+)",
+                 warnings);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_EQ(s->lighting.model, "lightmap");
+  EXPECT_EQ(s->materials.mode, "detail");
+  EXPECT_EQ(s->materials.snow_line_m, 2600.0f);
+  EXPECT_EQ(s->materials.tree_line_m, 1700.5f);
+  EXPECT_EQ(s->materials.seed, 9u);
+  EXPECT_EQ(s->materials.layer_size, 256);
+  EXPECT_EQ(s->materials.splat_near_m, 100.0f);
+  EXPECT_EQ(s->materials.splat_far_m, 900.0f);
+  EXPECT_EQ(s->materials.layers[int(MaterialLayer::Rock)], "textures/Rock023");
+  EXPECT_EQ(s->materials.layers[int(MaterialLayer::DryGrass)], "g/Grass_Color.png");
+  EXPECT_EQ(s->materials.layers[int(MaterialLayer::Snow)], "");
+  // Defaults: splat, per-pixel, lines unset.
+  auto d = parse("", warnings);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->materials.mode, "splat");
+  EXPECT_EQ(d->lighting.model, "per-pixel");
+  EXPECT_FALSE(d->materials.snow_line_m);
+}
+
+TEST(SettingsMaterialsTest, BadValuesNameTheKey) {
+  EXPECT_NE(
+      parseError("[materials]\nmode = \"plastic\"\n").find("test.toml:2:8: materials.mode: expected one of"),
+      std::string::npos);
+  EXPECT_NE(
+      parseError("[materials]\nlayer_size = 100\n").find("materials.layer_size: expected a power of two"),
+      std::string::npos);
+  EXPECT_NE(parseError("[materials]\nlayer_size = 8192\n").find("materials.layer_size"), std::string::npos);
+  EXPECT_NE(parseError("[materials]\nsplat_near_m = 500\nsplat_far_m = 400\n")
+                .find("materials.splat_far_m: expected more than splat_near_m"),
+            std::string::npos);
+  const std::string moss = parseError("[materials.layers]\nmoss = \"x\"\n");
+  EXPECT_NE(moss.find("test.toml:2:1: materials.layers.moss: unknown layer; the layers are rock, scree"),
+            std::string::npos)
+      << moss;
+  EXPECT_NE(parseError("[materials.layers]\nrock = 3\n").find("materials.layers.rock: expected a string"),
+            std::string::npos);
+  EXPECT_NE(parseError("[materials.layers]\nrock = \"\"\n")
+                .find("materials.layers.rock: expected a non-empty path"),
+            std::string::npos);
+  EXPECT_NE(parseError("[materials]\nlayers = 1\n").find("materials.layers: expected a table"),
+            std::string::npos);
+  EXPECT_NE(parseError("[lighting]\nmodel = \"flat\"\n")
+                .find("lighting.model: expected one of per-pixel, lightmap"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -88,15 +88,14 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
   m->field_ = &field;
   m->options_ = options;
   std::string error;
-  const auto procedural = sharedLayerSet(options.layerSize, options.seed, error);
-  if (!procedural) return Error{error};
-  m->layers_ = *procedural;
-  if (Status loaded = loadLayerFiles(m->layers_, options.layerFiles); !loaded) return loaded.error();
+  const auto set = options.layers ? options.layers : sharedLayerSet(options.layerSize, options.seed, error);
+  if (!set) return Error{error};
+  m->layers_ = set;
   if (sky_visibility.size() == field.sampleCount())
     m->sky_visibility_.assign(sky_visibility.begin(), sky_visibility.end());
   m->splat_ = computeSplatMap(field, m->sky_visibility_,
                               options.rules.value_or(rulesForRelief(field.minHeight(), field.maxHeight())));
-  m->colour_ = computeColourMap(m->splat_, m->layers_.meanAlbedo);
+  m->colour_ = computeColourMap(m->splat_, m->layers_->meanAlbedo);
 
   const int w = field.width(), h = field.height();
   m->splat0_ = perSampleTexture(GL_RGBA8, w, h, m->splat_.layers0123.data(), false);
@@ -109,14 +108,14 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
 
 void TerrainMaterials::ensureLayers() {
   if (layer_albedo_) return;
-  const int n = layers_.size;
+  const int n = layers_->size;
   const int levels = mipLevels(n, n);
   Texture albedo = createTexture(GL_TEXTURE_2D_ARRAY), normal = createTexture(GL_TEXTURE_2D_ARRAY);
   glTextureStorage3D(albedo.id(), levels, GL_SRGB8_ALPHA8, n, n, kMaterialLayers);
   glTextureStorage3D(normal.id(), levels, GL_RG8, n, n, kMaterialLayers);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
   for (int l = 0; l < kMaterialLayers; ++l) {
-    const MaterialLayerImages& img = layers_.layers[std::size_t(l)];
+    const MaterialLayerImages& img = layers_->layers[std::size_t(l)];
     glTextureSubImage3D(albedo.id(), 0, 0, 0, l, n, n, 1, GL_RGBA, GL_UNSIGNED_BYTE, img.albedoHeight.data());
     glTextureSubImage3D(normal.id(), 0, 0, 0, l, n, n, 1, GL_RG, GL_UNSIGNED_BYTE, img.normal.data());
   }
@@ -190,7 +189,7 @@ double TerrainMaterials::update(const TerrainMaterialsFrame& f) {
 
   MaterialBlock u{};
   for (int l = 0; l < kMaterialLayers; ++l)
-    u.layerTileInv[l / 4][l % 4] = 1.0f / layers_.tile_m[std::size_t(l)];
+    u.layerTileInv[l / 4][l % 4] = 1.0f / layers_->tile_m[std::size_t(l)];
   u.mode = int(f.mode);
   u.lighting = int(f.lighting);
   u.splatNear_m = options_.splatNear_m;

@@ -67,6 +67,7 @@ class MaterialsGLTest : public ::testing::Test {
   std::vector<std::uint8_t> render(const FrameSettings& fs) {
     return testing::renderRgb(*scene.renderer, target, fs, scene.select(fs));
   }
+  HeadlessContext& context = testing::context();  // first: the scene's renderer needs it
   testing::ReferenceScene scene{testing::hills()};
   RenderTarget target{kW, kH};
 };

@@ -1,11 +1,12 @@
 // A ridge at low sun shades the valley behind it (issue 4): flat ground north of an east-west ridge, with the
 // sun low in the south, is clearly darker than the same flat ground south of it; with terrain shadows off,
 // both sides are lit alike.
-#include <cmath>
-#include <utility>
-
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -207,11 +208,17 @@ TEST(ShadowGLTest, EastWestSunShadowsLandWhereTheShadowMapPutsThem) {
       return testing::renderRgb(*scene.renderer, target, fs, list);
     };
     const auto exact = frame(TerrainShadows::Exact), mapped = frame(TerrainShadows::Map);
+    // Dark: under half the brightness of the sunlit ground (the 90th percentile), whatever its colour.
+    std::vector<int> sums;
+    for (std::size_t k = 0; k < exact.size(); k += 3) sums.push_back(exact[k] + exact[k + 1] + exact[k + 2]);
+    std::vector<int> sorted = sums;
+    std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() * 9 / 10), sorted.end());
+    const int lit = sorted[sorted.size() * 9 / 10];
     std::size_t alike = 0, dark = 0;
     for (std::size_t k = 0; k < exact.size(); k += 3) {
-      const int a = exact[k] + exact[k + 1] + exact[k + 2], b = mapped[k] + mapped[k + 1] + mapped[k + 2];
+      const int a = sums[k / 3], b = mapped[k] + mapped[k + 1] + mapped[k + 2];
       alike += std::abs(a - b) <= 24;
-      dark += a < 150;
+      dark += 2 * a < lit;
     }
     EXPECT_GT(double(alike) / double(exact.size() / 3), 0.95);
     EXPECT_GT(dark, exact.size() / 3 / 20) << "the ridge's shadow must cover a good part of the view";

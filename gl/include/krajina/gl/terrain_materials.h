@@ -46,7 +46,9 @@ struct TerrainMaterialsOptions {
   std::optional<MaterialRules> rules;
   int layerSize = 512;  // texels per side of each procedural layer
   std::uint32_t seed = 1;
-  std::array<LayerFiles, kMaterialLayers> layerFiles;  // a user's layers; empty paths stay procedural
+  // A layer set made by the caller (a user's layers loaded by loadLayerFiles); unset: the procedural set of
+  // layerSize and seed, shared by the process's renderers.
+  std::shared_ptr<const MaterialLayerSet> layers;
   float splatNear_m = 400.0f;  // the layers alone up to here, then blended into the colour map ...
   float splatFar_m = 1600.0f;  // ... which alone remains from here
   float detailTile_m = 8.0f;   // detail: one repeat of the detail texture
@@ -64,8 +66,8 @@ struct TerrainMaterialsFrame {
 
 class TerrainMaterials {
  public:
-  // Computes the splat and colour maps (sky_visibility: per sample, or empty) and checks and loads a user's
-  // layer files. `field` must outlive this object.
+  // Computes the splat and colour maps (sky_visibility: per sample, or empty). `field` must outlive this
+  // object.
   static Result<std::unique_ptr<TerrainMaterials>> create(const Heightfield& field,
                                                           std::span<const float> sky_visibility,
                                                           const TerrainMaterialsOptions& options);
@@ -88,7 +90,8 @@ class TerrainMaterials {
 
   const Heightfield* field_ = nullptr;
   TerrainMaterialsOptions options_;
-  MaterialLayerSet layers_;  // its means make the colour map; its textures upload on first use of splat
+  // Its means make the colour map; its textures upload on first use of splat.
+  std::shared_ptr<const MaterialLayerSet> layers_;
   SplatMap splat_;
   std::vector<std::uint32_t> colour_;
   std::vector<float> sky_visibility_;  // a copy for the light map (empty: 1)
