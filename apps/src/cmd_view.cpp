@@ -155,6 +155,8 @@ gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, c
   fs.terrainShadows = gl::TerrainShadows(int(state.shadows));
   fs.waitForShadows = false;  // relight off the render thread: a moving sun never stalls a frame
   fs.ambientOcclusion = state.ambient_occlusion;
+  fs.materials = state.materials;
+  fs.lighting = state.light_map ? gl::TerrainLightingModel::LightMap : gl::TerrainLightingModel::PerPixel;
   return fs;
 }
 
@@ -220,6 +222,8 @@ void runView(AppContext& app, const ViewOptions& o) {
   initial.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
   initial.shadows = ViewerShadows(int(scene.terrain_shadows));
   initial.ambient_occlusion = scene.ambient_occlusion;
+  initial.materials = scene.materials;
+  initial.light_map = scene.lighting == gl::TerrainLightingModel::LightMap;
   initial.sun = scene.sun_source;
   // The manual angles start where the resolved sun is, so that switching to manual in the panel keeps it.
   initial.sun.azimuth_deg = scene.sun.azimuth_deg;

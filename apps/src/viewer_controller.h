@@ -12,6 +12,7 @@
 
 #include "krajina/core/camera.h"
 #include "krajina/core/heightfield.h"
+#include "krajina/core/materials.h"
 #include "krajina/core/sun.h"
 #include "krajina/core/sun_source.h"
 #include "viewer_keys.h"
@@ -57,6 +58,8 @@ struct ViewerState {
   bool color_by_level = false;
   ViewerShadows shadows = ViewerShadows::Exact;
   bool ambient_occlusion = true;
+  MaterialMode materials = MaterialMode::Splat;  // the terrain's colouring (the panel's combo)
+  bool light_map = false;                        // lit by the baked light map instead of per pixel
   // The day cycle's sun: manual angles, or the thesis circle / SPA at the scene's time of day (the scene
   // clock runs the day; the panel sets its speed).
   SunSource sun;

@@ -141,6 +141,10 @@ ViewerPanelRequests ViewerPanel::draw(ViewerState& state, const ViewerPanelEdits
   if (ImGui::Combo("shadows", &shadows, "exact (CPU sweep)\0shadow map (GPU)\0off\0"))
     state.shadows = ViewerShadows(shadows);
   ImGui::Checkbox("ambient occlusion", &state.ambient_occlusion);
+  int materials = int(state.materials);  // in kMaterialModeNames's order
+  if (ImGui::Combo("materials", &materials, "vertex colours\0colour texture\0colour + detail texture\0splatting\0"))
+    state.materials = MaterialMode(materials);
+  ImGui::Checkbox("light map (the thesis's)", &state.light_map);
   sunSection(state.sun, stats, requests);
   skySection(edits.sky, edits.fog_density_per_m, stats.resolved_tier);
   ImGui::End();

@@ -2,7 +2,8 @@
 //
 // splat, per pixel within splatFar_m: the two layers of largest weight in the splat map (bilinear), each read
 // with an anti-tiling scheme (two copies at random offsets, switched by the macro variation; Quilez,
-// "Texture repetition", technique 3), projected from above and, on slopes steeper than biplanarBelow, also on
+// "Texture repetition", technique 3: both copies read only in the half of the variation's range where they
+// blend), projected from above and, on slopes steeper than biplanarBelow, also on
 // the dominant side plane (Quilez's biplanar mapping: the two best of the three projections), blended by
 // their heights (Mishkinis, "Advanced Terrain Texture Splatting", 2013), the layer normals added to the
 // terrain's (UDN blend); a macro variation darkens and lightens by tens of metres; between splatNear_m and
@@ -40,10 +41,15 @@ void sampleLayer(int l, vec2 plane_m, float variation, out vec4 albedo_height, o
   float k = variation * 8.0;
   float cell = floor(k), f = fract(k);
   vec2 oa = randomOffset(cell, l), ob = randomOffset(cell + 1.0, l);
-  vec4 a = textureGrad(u_layer_albedo, vec3(uv + oa, l), dx, dy);
-  vec4 b = textureGrad(u_layer_albedo, vec3(uv + ob, l), dx, dy);
-  float t = smoothstep(0.2, 0.8, f - 0.1 * (a.a - b.a));
-  albedo_height = mix(a, b, t);
+  // Outside the switch band one copy is all there is to read.
+  float t = smoothstep(0.25, 0.75, f);
+  if (t <= 0.0 || t >= 1.0) {
+    albedo_height = textureGrad(u_layer_albedo, vec3(uv + (t < 0.5 ? oa : ob), l), dx, dy);
+  } else {
+    vec4 a = textureGrad(u_layer_albedo, vec3(uv + oa, l), dx, dy);
+    vec4 b = textureGrad(u_layer_albedo, vec3(uv + ob, l), dx, dy);
+    albedo_height = mix(a, b, t);
+  }
   tangent = textureGrad(u_layer_normal, vec3(uv + (t < 0.5 ? oa : ob), l), dx, dy).rg * 2.0 - 1.0;
 }
 

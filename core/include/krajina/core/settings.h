@@ -104,8 +104,8 @@ struct Settings {
     std::optional<float> snow_line_m, tree_line_m;
     std::uint64_t seed = 1;       // the procedural layers and the rules' noise
     int layer_size = 512;         // texels per side of each procedural layer: a power of two, 16..4096
-    float splat_near_m = 400.0f;  // splat: the layers alone up to here (metres from the camera) ...
-    float splat_far_m = 1600.0f;  // ... blended into the colour map, which alone remains from here
+    float splat_near_m = 250.0f;  // splat: the layers alone up to here (metres from the camera) ...
+    float splat_far_m = 1000.0f;  // ... blended into the colour map, which alone remains from here
     // [materials.layers]: a user's texture per layer name (rock, scree, grass, dry_grass, soil, sand, snow,
     // ice): a directory found by PBR naming or the albedo file; unnamed layers stay procedural.
     std::array<std::string, 8> layers;

@@ -15,7 +15,7 @@
 //                when the sun or its visibility map changes; made on first use of `lightmap`
 //
 // Texture fetches per terrain pixel beyond the lighting's (state in the README): vertex 0, texture 1,
-// detail 2, splat 2 (splat map) + 1 (macro) + 3 per layer × 2 layers (×2 on slopes steeper than
+// detail 2, splat 2 (splat map) + 1 (macro) + 2–3 per layer × 2 layers (×2 on slopes steeper than
 // biplanarBelow) in the near field, 1 in the far field, both in the band between.
 #pragma once
 
@@ -49,8 +49,8 @@ struct TerrainMaterialsOptions {
   // A layer set made by the caller (a user's layers loaded by loadLayerFiles); unset: the procedural set of
   // layerSize and seed, shared by the process's renderers.
   std::shared_ptr<const MaterialLayerSet> layers;
-  float splatNear_m = 400.0f;  // the layers alone up to here, then blended into the colour map ...
-  float splatFar_m = 1600.0f;  // ... which alone remains from here
+  float splatNear_m = 250.0f;  // the layers alone up to here, then blended into the colour map ...
+  float splatFar_m = 1000.0f;  // ... which alone remains from here
   float detailTile_m = 8.0f;   // detail: one repeat of the detail texture
 };
 
