@@ -87,7 +87,8 @@ inline constexpr std::array kViewerControls{
     ViewerControl{
         Key::F1, ViewerAction::TogglePanel, "F1",
         "show / hide the panel (FPS, frame-time graph, triangles, camera, LOD method and error, "
-        "wireframe, colour by level, freeze LOD, shadows and AO, the sun: manual, thesis circle or "
+        "wireframe, colour by level, freeze LOD, shadows and AO, the materials and the light map, the sun: "
+        "manual, thesis circle or "
         "SPA with date, time, speed and place; the sky: model, tier, the thesis's sun term and "
         "AttColor, aerial perspective, sun shape and size, fog, exposure; the render scale, auto or fixed)"},
     ViewerControl{Key::F2, ViewerAction::ToggleWireframe, "F2", "wireframe"},

@@ -142,7 +142,8 @@ ViewerPanelRequests ViewerPanel::draw(ViewerState& state, const ViewerPanelEdits
     state.shadows = ViewerShadows(shadows);
   ImGui::Checkbox("ambient occlusion", &state.ambient_occlusion);
   int materials = int(state.materials);  // in kMaterialModeNames's order
-  if (ImGui::Combo("materials", &materials, "vertex colours\0colour texture\0colour + detail texture\0splatting\0"))
+  if (ImGui::Combo("materials", &materials,
+                   "vertex colours\0colour texture\0colour + detail texture\0splatting\0"))
     state.materials = MaterialMode(materials);
   ImGui::Checkbox("light map (the thesis's)", &state.light_map);
   sunSection(state.sun, stats, requests);

@@ -254,7 +254,7 @@ PY
     ;;
   bake)
     expect_exit 0 "bake" -- "$krajina" bake --terrain-size 65 --sun-azimuth 250 --sun-elevation 10 --out-dir maps
-    for f in normals.png light.png shadow-height.pfm ao.png; do [ -s "maps/$f" ] || fail "no maps/$f"; done
+    for f in normals.png light.png colour.png shadow-height.pfm ao.png; do [ -s "maps/$f" ] || fail "no maps/$f"; done
     [ "$(head -c 2 maps/shadow-height.pfm)" = "Pf" ] || fail "shadow-height.pfm is not a greyscale PFM"
     [ "$(png_size maps/normals.png)" = "65 65" ] || fail "normals.png is $(png_size maps/normals.png)"
     expect_exit 0 "bake march" -- "$krajina" bake --terrain-size 65 --method march --out-dir maps2

@@ -75,17 +75,22 @@ vec4 layerSample(int l, vec3 world, vec3 n, float variation, out vec3 tilt) {
 Surface splatSurface(vec3 world, vec3 n, vec2 map_uv, float variation) {
   vec4 w0 = texture(u_splat0, map_uv), w1 = texture(u_splat1, map_uv);
   float w[8] = float[8](w0.r, w0.g, w0.b, w0.a, w1.r, w1.g, w1.b, w1.a);
-  int a = 0, b = 1;
-  if (w[1] > w[0]) a = 1, b = 0;
-  for (int l = 2; l < 8; ++l) {
-    if (w[l] > w[a]) {
-      b = a;
-      a = l;
-    } else if (w[l] > w[b]) {
+  // The three largest weights; the third's is taken off the first two, so where the second and third swap
+  // places (equal weights) the second's share is zero and the pair changes without a seam.
+  int a = 0, b = -1;
+  for (int l = 1; l < 8; ++l)
+    if (w[l] > w[a]) a = l;
+  float wc = 0.0;
+  for (int l = 0; l < 8; ++l) {
+    if (l == a) continue;
+    if (b < 0 || w[l] > w[b]) {
+      wc = b < 0 ? 0.0 : max(wc, w[b]);
       b = l;
+    } else {
+      wc = max(wc, w[l]);
     }
   }
-  float wa = w[a], wb = w[b];
+  float wa = w[a] - wc, wb = w[b] - wc;
   float sum = max(wa + wb, 1e-4);
   wa /= sum;
   wb /= sum;

@@ -108,7 +108,7 @@ LayerRecipe recipe(MaterialLayer layer, std::uint32_t seed) {
                                       {0.30f, 0.25f, 0.19f}, 0.6f * tint)};
               }};
     case MaterialLayer::Scree:
-      return {6.0f, 4.0f, [s](float u, float v) {
+      return {4.0f, 4.0f, [s](float u, float v) {
                 const Cells c = cellular(u, v, 14, s);
                 const float pebble = std::clamp(1.0f - c.f1 * 1.4f, 0.0f, 1.0f);
                 const float h = 0.8f * std::sqrt(pebble) + 0.2f * fbm(u, v, 32, 3, s + 3);
