@@ -106,6 +106,8 @@ void runRender(AppContext& app, const RenderOptions& o) {
   j["lighting"] = {
       {"shadows", std::string(Settings::Lighting::kShadowsNames[std::size_t(fs.terrainShadows)])},
       {"ambient_occlusion", fs.ambientOcclusion},
+      {"materials", std::string(kMaterialModeNames[std::size_t(fs.materials)])},
+      {"lighting", std::string(gl::kLightingModelNames[std::size_t(fs.lighting)])},
       {"fog_density_per_m", fs.fogDensity_per_m}};
   j["sea_level_m"] = fs.seaLevel_m ? nlohmann::json(*fs.seaLevel_m) : nlohmann::json(nullptr);
   j["passes"] = std::vector<std::string>((*renderer)->lastPasses().begin(), (*renderer)->lastPasses().end());

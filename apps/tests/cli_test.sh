@@ -443,7 +443,8 @@ PY
 import json; s = json.load(open('m.json'))['sun']
 assert s == {'model': 'manual', 'azimuth_deg': 250, 'elevation_deg': 10}, s" || fail "manual sun sidecar"
     printf '[sun]\nmodel = "spa"\ndate = "%s"\nlatitude_deg = 27.988\nlongitude_deg = 86.925\n' "$when" >spa.toml
-    printf '[lighting]\nshadows = "off"\nambient_occlusion = false\n[fog]\ndensity = 0.0003\n' >>spa.toml
+    printf '[lighting]\nshadows = "off"\nambient_occlusion = false\nmodel = "lightmap"\n[fog]\ndensity = 0.0003\n' >>spa.toml
+    printf '[materials]\nmode = "vertex"\n' >>spa.toml
     expect_exit 0 "render, spa sun from the settings" -- "$krajina" --config spa.toml render "${small[@]}" \
       --size 64x36 -o s.png
     python3 - s.json sun.json <<'PY' || fail "the settings' sun and lighting"
@@ -451,14 +452,16 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 want = json.load(open(sys.argv[2]))
 assert abs(j["sun"]["azimuth_deg"] - want["azimuth_deg"]) < 1e-6, (j["sun"], want)
-assert j["lighting"] == {"shadows": "off", "ambient_occlusion": False, "fog_density_per_m": 0.0003}, j["lighting"]
+assert j["lighting"] == {"shadows": "off", "ambient_occlusion": False, "materials": "vertex", "lighting": "lightmap",
+                         "fog_density_per_m": 0.0003}, j["lighting"]
 PY
     # The command line over the settings: --shadows and --fog win, --sun-azimuth picks the manual sun.
     expect_exit 0 "render, options over the settings" -- "$krajina" --config spa.toml render "${small[@]}" \
-      --size 64x36 -o o.png --shadows map --fog 0 --sun-azimuth 90
+      --size 64x36 -o o.png --shadows map --fog 0 --sun-azimuth 90 --materials detail --lighting per-pixel
     python3 -c "
 import json; j = json.load(open('o.json'))
 assert j['lighting']['shadows'] == 'map' and j['lighting']['fog_density_per_m'] == 0, j['lighting']
+assert j['lighting']['materials'] == 'detail' and j['lighting']['lighting'] == 'per-pixel', j['lighting']
 assert j['sun']['model'] == 'manual' and j['sun']['azimuth_deg'] == 90, j['sun']" || fail "options over settings"
     ;;
   scene_options)
@@ -467,7 +470,8 @@ assert j['sun']['model'] == 'manual' and j['sun']['azimuth_deg'] == 90, j['sun']
     scene_commands=("render ${small[*]} --size 64x36 -o r.png" "bench flight ${small[*]} --frames 2 --size 64x36"
       "view ${small[*]} --window 64x36 --frames 1")
     scene_opts=("--sky gradient" "--sky-tier pixel" "--sun-shape disc" "--sun-size 2" "--exposure 2"
-      "--fixed-exposure" "--no-aerial" "--shadows map" "--no-ao" "--fog 0.001")
+      "--fixed-exposure" "--no-aerial" "--shadows map" "--no-ao" "--fog 0.001" "--materials vertex"
+      "--materials texture" "--materials detail" "--lighting lightmap")
     sun_opts=("--sun-model thesis" "--sun-model spa" "--date 2026-06-21T18:00:00+02:00" "--lat 27.988"
       "--lon 86.925" "--site-altitude 5000" "--sun-azimuth 200" "--sun-elevation 20")
     for command in "${scene_commands[@]}"; do
