@@ -83,7 +83,7 @@ struct ResolvedScene {
   MaterialMode materials = MaterialMode::Splat;
   gl::TerrainLightingModel lighting = gl::TerrainLightingModel::PerPixel;
   gl::TerrainMaterialsOptions material_options;  // the rules' lines, the layer set, the splat distances
-  std::optional<double> fog_density_per_m;  // unset: by the terrain's extent (fogDensity)
+  std::optional<double> fog_density_per_m;       // unset: by the terrain's extent (fogDensity)
   SunSource sun_source;
   SunState sun;
   std::optional<double> sea_level_m = 0.0;  // unset: no sea (--no-sea)
@@ -93,8 +93,9 @@ struct ResolvedScene {
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt);
 // Settings, then the command line; throws UsageError naming the option (or the settings key) at fault.
 ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt);
-// Fills sky, terrainShadows, ambientOcclusion, materials, lighting, fogDensity_per_m, aerialDistanceScale (first_view.h),
-// sunDirection and (thesis model only: its 12 colours) sunColor; leaves the rest of the frame alone.
+// Fills sky, terrainShadows, ambientOcclusion, materials, lighting, fogDensity_per_m, aerialDistanceScale
+// (first_view.h), sunDirection and (thesis model only: its 12 colours) sunColor; leaves the rest of the frame
+// alone.
 void applyScene(const ResolvedScene& scene, const Heightfield& field, gl::FrameSettings& fs);
 // --fog, else the settings' [fog] density, else the rule for the terrain's extent (fogDensityForExtent).
 double fogDensity(const ResolvedScene& scene, const Heightfield& field);

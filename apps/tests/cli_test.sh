@@ -467,6 +467,8 @@ assert j['sun']['model'] == 'manual' and j['sun']['azimuth_deg'] == 90, j['sun']
   scene_options)
     # Every scene option on every command that takes them; each entry of a list is one command line's worth,
     # split on spaces. The viewer runs one frame (headless without a display: its fallback renders the view).
+    # Small procedural layers: each of these many runs builds the layer set (a Debug + ASan build's start-up).
+    printf '[materials]\nlayer_size = 64\n' >layers.toml
     scene_commands=("render ${small[*]} --size 64x36 -o r.png" "bench flight ${small[*]} --frames 2 --size 64x36"
       "view ${small[*]} --window 64x36 --frames 1")
     scene_opts=("--sky gradient" "--sky-tier pixel" "--sun-shape disc" "--sun-size 2" "--exposure 2"
@@ -477,7 +479,7 @@ assert j['sun']['model'] == 'manual' and j['sun']['azimuth_deg'] == 90, j['sun']
     for command in "${scene_commands[@]}"; do
       for opt in "${scene_opts[@]}" "${sun_opts[@]}"; do
         # shellcheck disable=SC2086
-        expect_exit 0 "$command $opt" -- "$krajina" $command $opt
+        expect_exit 0 "$command $opt" -- "$krajina" --config layers.toml $command $opt
       done
     done
     # The sun part alone: bake, bench bake and the sky panorama.
@@ -485,7 +487,7 @@ assert j['sun']['model'] == 'manual' and j['sun']['azimuth_deg'] == 90, j['sun']
     for command in "${sun_commands[@]}"; do
       for opt in "${sun_opts[@]}"; do
         # shellcheck disable=SC2086
-        expect_exit 0 "$command $opt" -- "$krajina" $command $opt
+        expect_exit 0 "$command $opt" -- "$krajina" --config layers.toml $command $opt
       done
     done
     # The option reaches the frame: the thesis's sun at 18:00 sets in the west.

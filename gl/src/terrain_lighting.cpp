@@ -10,6 +10,7 @@
 #include "bindings.h"
 #include "krajina/core/sky_visibility.h"
 #include "krajina/core/sun.h"
+#include "timing.h"
 #include "uniform_blocks.h"
 
 namespace krajina::gl {
@@ -18,10 +19,6 @@ namespace {
 static_assert(int(TerrainShadows::Exact) == KRAJINA_SHADOWS_SWEEP &&
               int(TerrainShadows::Map) == KRAJINA_SHADOWS_MAP &&
               int(TerrainShadows::Off) == KRAJINA_SHADOWS_OFF);
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // One texel per sample, R32F.
 void uploadSamples(const Texture& t, int w, int h, const float* values) {

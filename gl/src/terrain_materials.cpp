@@ -8,14 +8,11 @@
 #include <string>
 
 #include "krajina/core/light_map.h"
+#include "timing.h"
 #include "uniform_blocks.h"
 
 namespace krajina::gl {
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 int mipLevels(int w, int h) {
   int levels = 1;
