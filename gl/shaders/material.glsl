@@ -2,7 +2,7 @@
 //
 // splat, per pixel within splatFar_m: the two layers of largest weight in the splat map (bilinear), each read
 // with an anti-tiling scheme (two copies at random offsets, switched by the macro variation; Quilez,
-// "Texture repetition", technique 3: both copies read only in the half of the variation's range where they
+// "Texture repetition", technique 3: the copies switch in the half of the variation's range where they
 // blend), projected from above and, on slopes steeper than biplanarBelow, also on
 // the dominant side plane (Quilez's biplanar mapping: the two best of the three projections), blended by
 // their heights (Mishkinis, "Advanced Terrain Texture Splatting", 2013), the layer normals added to the
@@ -41,15 +41,11 @@ void sampleLayer(int l, vec2 plane_m, float variation, out vec4 albedo_height, o
   float k = variation * 8.0;
   float cell = floor(k), f = fract(k);
   vec2 oa = randomOffset(cell, l), ob = randomOffset(cell + 1.0, l);
-  // Outside the switch band one copy is all there is to read.
+  // Both copies are read everywhere: a software rasteriser runs both sides of a per-pixel branch, so one
+  // copy outside the switch band and two inside it would cost it three reads.
   float t = smoothstep(0.25, 0.75, f);
-  if (t <= 0.0 || t >= 1.0) {
-    albedo_height = textureGrad(u_layer_albedo, vec3(uv + (t < 0.5 ? oa : ob), l), dx, dy);
-  } else {
-    vec4 a = textureGrad(u_layer_albedo, vec3(uv + oa, l), dx, dy);
-    vec4 b = textureGrad(u_layer_albedo, vec3(uv + ob, l), dx, dy);
-    albedo_height = mix(a, b, t);
-  }
+  albedo_height = mix(textureGrad(u_layer_albedo, vec3(uv + oa, l), dx, dy),
+                      textureGrad(u_layer_albedo, vec3(uv + ob, l), dx, dy), t);
   tangent = textureGrad(u_layer_normal, vec3(uv + (t < 0.5 ? oa : ob), l), dx, dy).rg * 2.0 - 1.0;
 }
 

@@ -10,17 +10,24 @@ namespace {
 class RingsDrawer final : public TerrainDrawer {
  public:
   RingsDrawer(const LodMethod& method, Program program)
-      : TerrainDrawer(DrawKind::Rings, std::move(program), *method.staticMesh()) {}
+      : TerrainDrawer(DrawKind::Rings, std::move(program), *method.staticMesh()),
+        footprints_(method.staticMesh()) {}
 
   void addInputs(Pass& pass) const override { pass.storage(KRAJINA_SSBO_RING_LEVELS, levels_.id()); }
 
  private:
   // Per draw: a = (morph, level); per level k: [2k] = (centre x, centre z, step, 0), [2k+1] = (morph start,
   // morph end, 0, 0).
+  // Every level shares one centre, so a range's footprint is its rectangle in the mesh's local metres moved
+  // there (and clamped into the terrain, as the vertex shader clamps; the morph moves heights only).
   void pack(const DrawList& list) override {
-    for (const DrawRange& r : list.ranges)
+    const glm::vec2 centre = list.instances.empty() ? glm::vec2(0.0f) : list.instances.front().origin_m;
+    for (const DrawRange& r : list.ranges) {
+      const RangeFootprints::Rect& rect = footprints_.of(r.firstIndex, r.indexCount, r.baseVertex);
       add(r.firstIndex, r.indexCount, r.baseVertex,
-          {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0), glm::uvec4(0)});
+          {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0), glm::uvec4(0)},
+          list.instances.empty() ? 0.0f : footprintDistance(centre + rect.lo, centre + rect.hi));
+    }
     level_table_.clear();
     for (const GridInstance& g : list.instances) {
       level_table_.emplace_back(g.origin_m.x, g.origin_m.y, g.size_m, 0.0f);
@@ -29,6 +36,7 @@ class RingsDrawer final : public TerrainDrawer {
     if (!level_table_.empty())
       upload(levels_, levels_capacity_, level_table_.data(), level_table_.size() * sizeof(glm::vec4));
   }
+  RangeFootprints footprints_;
   std::vector<glm::vec4> level_table_;
   Buffer levels_;
   std::size_t levels_capacity_ = 0;

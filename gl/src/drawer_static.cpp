@@ -9,7 +9,8 @@ class StaticRangesDrawer final : public TerrainDrawer {
  public:
   StaticRangesDrawer(const LodMethod& method, Program program)
       : TerrainDrawer(DrawKind::StaticRanges, std::move(program), *method.staticMesh()),
-        mesh_(method.staticMesh()) {}
+        mesh_(method.staticMesh()),
+        footprints_(mesh_) {}
 
  private:
   // Per draw: a = (morph factor, level).
@@ -21,11 +22,15 @@ class StaticRangesDrawer final : public TerrainDrawer {
            return mesh_->positions[std::size_t(std::int64_t(mesh_->indices[r.firstIndex]) + r.baseVertex)];
          })) {
       const DrawRange& r = ranges[k];
+      // The vertex shader only lowers vertices: the range's own rectangle holds them.
+      const RangeFootprints::Rect& rect = footprints_.of(r.firstIndex, r.indexCount, r.baseVertex);
       add(r.firstIndex, r.indexCount, r.baseVertex,
-          {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0), glm::uvec4(0)});
+          {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0), glm::uvec4(0)},
+          footprintDistance(rect.lo, rect.hi));
     }
   }
   const StaticMesh* mesh_;  // the method's; it outlives this drawer (Renderer::setLodMethod)
+  RangeFootprints footprints_;
 };
 
 }  // namespace

@@ -142,29 +142,46 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   // at d · scale (atmosphere_apply.glsl divides by this).
   u.aerialDepth_km = float(sky_->aerialDepth_km() / aerialScale(s));
   glNamedBufferSubData(frame_ubo_.id(), 0, sizeof(u), &u);
-  drawer_->prepare(list, glm::vec3(s.camera.position_m));
+  // The draws wholly beyond the materials' far field are drawn apart with its cheaper block (splat).
+  DrawSplit split;
+  if (s.splitFarField) split.distance_m = materials_->farFieldFrom_m();
+  split.terrainExtent_m = glm::vec2(field.extentX(), field.extentZ());
+  split.minHeight_m = field.minHeight();
+  split.maxHeight_m = field.maxHeight();
+  drawer_->prepare(list, glm::vec3(s.camera.position_m), split);
 
   const int slot = frame_index_ % kQueryRing;
   for (int k = 1; k < kQueryRing; ++k) collectTimings((slot + k) % kQueryRing, false);
   collectTimings(slot, true);  // before its queries are reused
 
-  Pass terrain;
-  terrain.name = "terrain";
-  terrain.target = hdr_.target();
-  terrain.state.wireframe = s.wireframe;
-  terrain.clearColor = glm::vec4(s.clearColor, 1.0f);
-  terrain.clearDepth = 0.0f;  // reversed-Z: infinitely far
-  terrain.program = drawer_->program();
-  terrain.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id());
-  lighting_->addInputs(terrain);
-  materials_->addInputs(terrain);
-  sky_->addSurfaceInputs(terrain);
-  drawer_->addInputs(terrain);
-  terrain.draw = [this] {
-    drawer_->draw();
+  // The terrain: near draws first, then (with a split) the far field's, which only the depth test orders.
+  const bool far_pass = drawer_->farDraws() > 0;
+  auto terrain_pass = [&](TerrainDrawer::DrawSet set) {
+    Pass terrain;
+    terrain.name = set == TerrainDrawer::DrawSet::Far ? "terrain far field" : "terrain";
+    terrain.target = hdr_.target();
+    terrain.state.wireframe = s.wireframe;
+    if (set != TerrainDrawer::DrawSet::Far) {
+      terrain.clearColor = glm::vec4(s.clearColor, 1.0f);
+      terrain.clearDepth = 0.0f;  // reversed-Z: infinitely far
+    }
+    terrain.program = drawer_->program();
+    terrain.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id());
+    lighting_->addInputs(terrain);
+    if (set == TerrainDrawer::DrawSet::Far)
+      materials_->addFarFieldInputs(terrain);
+    else
+      materials_->addInputs(terrain);
+    sky_->addSurfaceInputs(terrain);
+    drawer_->addInputs(terrain);
+    terrain.draw = [this, set] {
+      drawer_->draw(set);
+    };
+    return terrain;
   };
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][0].id());
-  run(terrain);
+  run(terrain_pass(far_pass ? TerrainDrawer::DrawSet::Near : TerrainDrawer::DrawSet::All));
+  if (far_pass) run(terrain_pass(TerrainDrawer::DrawSet::Far));
   // The sea, timed with the terrain: after it, so the depth test leaves it only where the terrain is below.
   if (s.seaLevel_m && std::isfinite(*s.seaLevel_m) && double(field.minHeight()) < *s.seaLevel_m)
     run(sea_->pass(hdr_.target(), frame_ubo_.id(), *lighting_, *sky_, field, float(*s.seaLevel_m),

@@ -60,25 +60,60 @@ void TerrainDrawer::upload(Buffer& buffer, std::size_t& capacity, const void* da
   glNamedBufferSubData(buffer.id(), 0, GLsizeiptr(bytes), data);
 }
 
-void TerrainDrawer::prepare(const DrawList& list, const glm::vec3& eye) {
+void TerrainDrawer::prepare(const DrawList& list, const glm::vec3& eye, const DrawSplit& split) {
   eye_ = eye;
+  extent_ = split.terrainExtent_m;
+  heights_ = {split.minHeight_m, split.maxHeight_m};
+  const float split_m = split.distance_m;
   commands_.clear();
   records_.clear();
+  nearest_.clear();
   pack(list);
-  draw_count_ = GLsizei(commands_.size());
+  draw_count_ = near_count_ = GLsizei(commands_.size());
   if (commands_.empty()) return;
+  if (std::isfinite(split_m)) {
+    // A stable partition: the Near set, then the Far set, each still nearest first.
+    far_commands_.clear();
+    std::size_t near = 0;
+    for (std::size_t k = 0; k < commands_.size(); ++k) {
+      if (nearest_[k] >= split_m)
+        far_commands_.push_back(commands_[k]);
+      else
+        commands_[near++] = commands_[k];
+    }
+    std::copy(far_commands_.begin(), far_commands_.end(), commands_.begin() + std::ptrdiff_t(near));
+    near_count_ = GLsizei(near);
+  }
   upload(command_buffer_, command_capacity_, commands_.data(), commands_.size() * sizeof(DrawCommand));
   upload(record_buffer_, record_capacity_, records_.data(), records_.size() * sizeof(DrawData));
   glVertexArrayVertexBuffer(vao_.id(), 2, record_buffer_.id(), 0, sizeof(DrawData));
 }
 
-void TerrainDrawer::draw() const {
-  if (draw_count_ == 0) return;
+void TerrainDrawer::draw(DrawSet set) const {
+  const GLsizei first = set == DrawSet::Far ? near_count_ : 0;
+  const GLsizei count = set == DrawSet::Near ? near_count_ : draw_count_ - first;
+  if (count == 0) return;
   glBindVertexArray(vao_.id());
   glBindBuffer(GL_DRAW_INDIRECT_BUFFER, command_buffer_.id());
-  glMultiDrawElementsIndirect(GL_TRIANGLES, GL_UNSIGNED_INT, nullptr, draw_count_, 0);
+  glMultiDrawElementsIndirect(GL_TRIANGLES, GL_UNSIGNED_INT,
+                              reinterpret_cast<const void*>(std::size_t(first) * sizeof(DrawCommand)), count,
+                              0);
   glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
   glBindVertexArray(0);
+}
+
+const RangeFootprints::Rect& RangeFootprints::of(GLuint first, GLuint count, GLint base_vertex) {
+  const auto key = std::make_tuple(first, count, base_vertex);
+  if (auto it = rects_.find(key); it != rects_.end()) return it->second;
+  if (rects_.size() >= 65536) rects_.clear();
+  Rect r{glm::vec2(std::numeric_limits<float>::infinity()),
+         glm::vec2(-std::numeric_limits<float>::infinity())};
+  for (GLuint k = first; k < first + count; ++k) {
+    const glm::vec3& p = mesh_->positions[std::size_t(std::int64_t(mesh_->indices[k]) + base_vertex)];
+    r.lo = glm::min(r.lo, glm::vec2(p.x, p.z));
+    r.hi = glm::max(r.hi, glm::vec2(p.x, p.z));
+  }
+  return rects_.emplace(key, r).first->second;
 }
 
 std::span<const TerrainDrawerEntry> terrainDrawers() {

@@ -9,12 +9,18 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
+#include <map>
 #include <memory>
 #include <span>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
+#include <glm/common.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
 #include "krajina/core/lod.h"
@@ -24,18 +30,33 @@
 
 namespace krajina::gl {
 
+// Where TerrainDrawer::prepare splits a frame's draws.
+struct DrawSplit {
+  float distance_m = std::numeric_limits<float>::infinity();  // infinite: no split, every draw is Near
+  glm::vec2 terrainExtent_m{0.0f};  // the terrain's x, z extent, which vertex shaders clamp vertices into
+  // The terrain's lowest and highest heights: every vertex lies between them (an empty range: no bound).
+  float minHeight_m = 0.0f, maxHeight_m = -1.0f;
+};
+
 class TerrainDrawer {
  public:
   virtual ~TerrainDrawer() = default;
   TerrainDrawer(const TerrainDrawer&) = delete;
   TerrainDrawer& operator=(const TerrainDrawer&) = delete;
 
-  // This frame's draws from `list`, nearest to `eye` first (world metres).
-  void prepare(const DrawList& list, const glm::vec3& eye);
+  // Which of this frame's draws to issue: all, or one side of prepare's split.
+  enum class DrawSet { All, Near, Far };
+
+  // This frame's draws from `list`, nearest to `eye` first (world metres). With a finite split distance,
+  // the draws that may come within it of the eye (by each draw's conservative footprint)
+  // form the Near set and the rest the Far set; both keep the nearest-first order, and Near comes first.
+  void prepare(const DrawList& list, const glm::vec3& eye, const DrawSplit& split = DrawSplit());
   // The buffers the vertex shader reads beyond the terrain's (TerrainLighting::addInputs).
   virtual void addInputs(Pass&) const {}
-  // Issues the draws; the pass has bound the program and inputs.
-  void draw() const;
+  // Issues the draws of `set`; the pass has bound the program and inputs.
+  void draw(DrawSet set = DrawSet::All) const;
+  // Draws in the Far set this frame (0 without a split).
+  std::size_t farDraws() const { return std::size_t(draw_count_ - near_count_); }
 
   GLuint program() const { return program_.id(); }
   // The debug overlay's: this drawer's vertex shader with terrain_overlay.frag.
@@ -63,10 +84,26 @@ class TerrainDrawer {
   GLuint vertexArray() const { return vao_.id(); }
   friend Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method);
 
-  // Appends one draw of `count` indices from `first`.
-  void add(GLuint first, GLuint count, GLint base_vertex, const DrawData& data) {
+  // Appends one draw of `count` indices from `first`. `nearest_m`: a lower bound on the distance from the
+  // eye to everything the draw rasterises (footprintDistance); 0 (the default) keeps the draw in the Near
+  // set of every split.
+  void add(GLuint first, GLuint count, GLint base_vertex, const DrawData& data, float nearest_m = 0.0f) {
     commands_.push_back({count, 1, first, base_vertex, GLuint(records_.size())});
     records_.push_back(data);
+    nearest_.push_back(nearest_m);
+  }
+  // The distance from the eye to the box over the rectangle [lo, hi] (world x, z) clamped into the terrain,
+  // as a vertex shader clamps its vertices, between the terrain's lowest and highest heights: 0 inside it.
+  float footprintDistance(glm::vec2 lo, glm::vec2 hi) const {
+    if (extent_.x > 0.0f && extent_.y > 0.0f) {
+      lo = glm::clamp(lo, glm::vec2(0.0f), extent_);
+      hi = glm::clamp(hi, glm::vec2(0.0f), extent_);
+    }
+    const float dx = std::max({lo.x - eye_.x, 0.0f, eye_.x - hi.x});
+    const float dz = std::max({lo.y - eye_.z, 0.0f, eye_.z - hi.y});
+    const float dy =
+        heights_.y >= heights_.x ? std::max({heights_.x - eye_.y, 0.0f, eye_.y - heights_.y}) : 0.0f;
+    return std::sqrt(dx * dx + dy * dy + dz * dz);
   }
   // The kind's packing: list → add() calls.
   virtual void pack(const DrawList& list) = 0;
@@ -93,6 +130,8 @@ class TerrainDrawer {
 
  private:
   glm::vec3 eye_{0.0f};
+  glm::vec2 extent_{0.0f};
+  glm::vec2 heights_{0.0f, -1.0f};  // the split's min and max height
   std::vector<std::pair<float, std::uint32_t>> order_keys_;
   std::vector<std::uint32_t> order_;
   DrawKind kind_;
@@ -100,11 +139,27 @@ class TerrainDrawer {
   Buffer vertices_, indices_, morph_deltas_;
   VertexArray vao_;
   std::size_t mesh_bytes_ = 0;
-  std::vector<DrawCommand> commands_;
+  std::vector<DrawCommand> commands_, far_commands_;
   std::vector<DrawData> records_;
+  std::vector<float> nearest_;
   Buffer command_buffer_, record_buffer_;
   std::size_t command_capacity_ = 0, record_capacity_ = 0;
-  GLsizei draw_count_ = 0;
+  GLsizei draw_count_ = 0, near_count_ = 0;
+};
+
+// The x, z bounding rectangles of index ranges of a static mesh, each computed once (a scan of its indices)
+// and kept: a method draws the same ranges frame after frame. Forgets all when it holds over 65 536.
+class RangeFootprints {
+ public:
+  struct Rect {
+    glm::vec2 lo, hi;
+  };
+  explicit RangeFootprints(const StaticMesh* mesh) : mesh_(mesh) {}
+  const Rect& of(GLuint first, GLuint count, GLint base_vertex);
+
+ private:
+  const StaticMesh* mesh_;  // the method's; it outlives the drawer
+  std::map<std::tuple<GLuint, GLuint, GLint>, Rect> rects_;
 };
 
 // The registry: each kind's vertex shader and factory.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <string>
@@ -100,6 +101,7 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
   m->colour_texture_ = perSampleTexture(GL_SRGB8_ALPHA8, w, h, m->colour_.data(), true);
   m->gpu_bytes_ = field.sampleCount() * (8 + 4 * 4 / 3);
   m->ubo_ = createBuffer(sizeof(MaterialBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  m->far_ubo_ = createBuffer(sizeof(MaterialBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
   return m;
 }
 
@@ -196,23 +198,43 @@ double TerrainMaterials::update(const TerrainMaterialsFrame& f) {
   u.heightBlendDepth = 0.2f;
   u.biplanarBelow = 0.8f;  // about 37° of slope
   glNamedBufferSubData(ubo_.id(), 0, sizeof(u), &u);
+  mode_ = f.mode;
+  if (f.mode == MaterialMode::Splat) {
+    u.mode = int(MaterialMode::Texture);
+    glNamedBufferSubData(far_ubo_.id(), 0, sizeof(u), &u);
+  }
   return worked ? msSince(t0) : 0.0;
 }
 
+float TerrainMaterials::farFieldFrom_m() const {
+  return mode_ == MaterialMode::Splat ? std::max(options_.splatFar_m, options_.splatNear_m + 1.0f)
+                                      : std::numeric_limits<float>::infinity();
+}
+
+void TerrainMaterials::addFarFieldInputs(Pass& pass) const {
+  // Without the layer arrays and the detail texture, which the texture mode does not read: llvmpipe pays
+  // for a bound texture's sampling in a branch not taken.
+  addTextures(pass.uniforms(KRAJINA_UBO_MATERIAL, far_ubo_.id()), false);
+}
+
 void TerrainMaterials::addInputs(Pass& pass) const {
-  pass.uniforms(KRAJINA_UBO_MATERIAL, ubo_.id())
-      .read(KRAJINA_TEX_SPLAT0, splat0_.id())
+  addTextures(pass.uniforms(KRAJINA_UBO_MATERIAL, ubo_.id()), true);
+}
+
+void TerrainMaterials::addTextures(Pass& pass, bool layers) const {
+  pass.read(KRAJINA_TEX_SPLAT0, splat0_.id())
       .read(KRAJINA_TEX_SPLAT1, splat1_.id())
       .read(KRAJINA_TEX_COLOUR_MAP, colour_texture_.id());
+  if (light_map_) pass.read(KRAJINA_TEX_LIGHT_MAP, light_map_.id());
+  if (!layers) return;
   if (layer_albedo_)
     pass.read(KRAJINA_TEX_LAYER_ALBEDO, layer_albedo_.id())
         .read(KRAJINA_TEX_LAYER_NORMAL, layer_normal_.id());
   if (detail_) pass.read(KRAJINA_TEX_DETAIL, detail_.id());
-  if (light_map_) pass.read(KRAJINA_TEX_LIGHT_MAP, light_map_.id());
 }
 
 std::size_t TerrainMaterials::gpuBytes() const {
-  return gpu_bytes_ + sizeof(MaterialBlock);
+  return gpu_bytes_ + 2 * sizeof(MaterialBlock);
 }
 
 }  // namespace krajina::gl

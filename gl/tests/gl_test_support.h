@@ -54,8 +54,9 @@ struct ReferenceScene {
   std::unique_ptr<LodMethod> method;
   std::unique_ptr<Renderer> renderer;
 
-  explicit ReferenceScene(Heightfield f) : field(std::move(f)) {
-    auto made = makeLodMethod("reference");
+  // With the reference method, or another by its name (makeLodMethod).
+  explicit ReferenceScene(Heightfield f, std::string_view method_name = "reference") : field(std::move(f)) {
+    auto made = makeLodMethod(method_name);
     if (!made) {
       ADD_FAILURE() << made.error().message;
       return;

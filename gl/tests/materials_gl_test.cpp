@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include "gl_test_support.h"
@@ -142,6 +143,44 @@ TEST_F(MaterialsGLTest, SplatBlendsIntoTheColourMapWithoutAStep) {
       EXPECT_LT(std::abs(ratio[k] - ratio[k - 1]), 0.12) << "row " << kH / 3 + int(k);
     }
   }
+}
+
+// With splat, the draws wholly beyond splat_far_m go into their own pass with the colour map alone (a
+// software rasteriser pays for the layers' reads in every pixel of a draw that binds them). The picture is
+// the one the full splat shader draws, for every drawer's footprint bound.
+TEST(MaterialsFarFieldGLTest, TheFarFieldPassDrawsWhatTheSplatShaderWouldForEveryDrawer) {
+  testing::context().debug().reset();
+  for (const char* method : {"reference", "geomipmap", "cdlod", "rings", "roam"}) {
+    SCOPED_TRACE(method);
+    testing::ReferenceScene scene{testing::hills(), method};
+    ASSERT_TRUE(scene.ok());
+    RenderTarget target{kW, kH};
+    FrameSettings fs = groundFrame(scene.field);
+    fs.camera.position_m.y += 120.0;
+    fs.camera.pitch_deg = -14.0;
+    fs.materials = MaterialMode::Splat;
+    const DrawList list = scene.select(fs);
+    const auto split = testing::renderRgb(*scene.renderer, target, fs, list);
+    const auto passes = scene.renderer->lastPasses();
+    fs.splitFarField = false;
+    const auto whole = testing::renderRgb(*scene.renderer, target, fs, list);
+    EXPECT_EQ(std::count(scene.renderer->lastPasses().begin(), scene.renderer->lastPasses().end(),
+                         "terrain far field"),
+              0);
+    // ROAM's mesh is one draw, which reaches the eye: nothing to split off.
+    EXPECT_EQ(std::count(passes.begin(), passes.end(), "terrain far field"),
+              std::string(method) == "roam" ? 0 : 1);
+    testing::saveForInspection(std::string("materials-farfield-") + method, split, kW, kH);
+    int differ = 0, worst = 0;
+    for (std::size_t k = 0; k < split.size(); ++k) {
+      const int d = std::abs(int(split[k]) - int(whole[k]));
+      worst = std::max(worst, d);
+      differ += d > 2;
+    }
+    // The dither and the edge pixels two draw orders may rasterise differently.
+    EXPECT_LT(differ, int(split.size()) / 500) << "worst " << worst;
+  }
+  EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }
 
 // Shimmer is aliasing: when the camera moves by a fraction of a pixel's footprint, a well-filtered texture's

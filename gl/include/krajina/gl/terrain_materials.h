@@ -76,6 +76,13 @@ class TerrainMaterials {
   double update(const TerrainMaterialsFrame& frame);
   // What the terrain's shaders read (every texture that exists, the Material block).
   void addInputs(Pass& pass) const;
+  // The distance from the eye beyond which the frame's mode shows the colour map alone: splat's splatFar_m
+  // (infinite in the other modes). The renderer draws what lies wholly beyond it with addFarFieldInputs,
+  // so a software rasteriser, which runs both sides of a per-pixel branch, does not pay for the layers'
+  // reads there.
+  float farFieldFrom_m() const;
+  // addInputs with a Material block in `texture` mode: what `splat` shows beyond farFieldFrom_m().
+  void addFarFieldInputs(Pass& pass) const;
 
   const SplatMap& splatMap() const { return splat_; }
   const std::vector<std::uint32_t>& colourMap() const { return colour_; }
@@ -86,6 +93,7 @@ class TerrainMaterials {
  private:
   TerrainMaterials() = default;
   void ensureLayers();
+  void addTextures(Pass& pass, bool layers) const;
   void bakeLightMap(const TerrainMaterialsFrame& frame, std::span<const float> sky_visibility);
 
   const Heightfield* field_ = nullptr;
@@ -97,7 +105,8 @@ class TerrainMaterials {
   std::vector<float> sky_visibility_;  // a copy for the light map (empty: 1)
   std::vector<PackedNormal> normals_;  // made on first use of the light map
   std::vector<std::uint32_t> light_;
-  Buffer ubo_;
+  Buffer ubo_, far_ubo_;
+  MaterialMode mode_ = MaterialMode::Splat;  // the last update's
   Texture splat0_, splat1_, colour_texture_, layer_albedo_, layer_normal_, detail_, light_map_;
   bool have_light_ = false;
   glm::vec3 light_sun_{0.0f};
