@@ -112,26 +112,29 @@ Surface terrainSurface(vec3 world, vec3 n, vec2 map_uv) {
     s.albedo = v_vertex_colour;
     return s;
   }
-  if (material.mode == KRAJINA_MATERIALS_DETAIL) {
-    s.albedo = texture(u_colour_map, map_uv).rgb * (2.0 * texture(u_detail, world.xz * material.detailTileInv).r);
-    return s;
-  }
+  // One read of the colour map and one of the detail texture serve every mode: a software rasteriser runs
+  // the reads of every branch, taken or not.
+  vec3 colour = texture(u_colour_map, map_uv).rgb;
   if (material.mode == KRAJINA_MATERIALS_TEXTURE) {
-    s.albedo = texture(u_colour_map, map_uv).rgb;
+    s.albedo = colour;
     return s;
   }
-  // Splat.
+  bool detail_mode = material.mode == KRAJINA_MATERIALS_DETAIL;
+  float detail = texture(u_detail, world.xz * (detail_mode ? material.detailTileInv : material.macroTileInv)).r;
+  if (detail_mode) {
+    s.albedo = colour * (2.0 * detail);
+    return s;
+  }
+  // Splat; `detail` is the macro variation.
   float dist = length(world - frame.cameraPos.xyz);
   float far_t = smoothstep(material.splatNear_m, material.splatFar_m, dist);
-  vec3 far_colour = far_t > 0.0 ? texture(u_colour_map, map_uv).rgb : vec3(0.0);
   if (far_t >= 1.0) {
-    s.albedo = far_colour;
+    s.albedo = colour;
     return s;
   }
-  float variation = texture(u_detail, world.xz * material.macroTileInv).r;
-  Surface near_s = splatSurface(world, n, map_uv, variation);
-  near_s.albedo *= 0.8 + 0.4 * variation;  // the macro variation: mean 1 over the detail texture's mean 0.5
-  s.albedo = mix(near_s.albedo, far_colour, far_t);
+  Surface near_s = splatSurface(world, n, map_uv, detail);
+  near_s.albedo *= 0.8 + 0.4 * detail;  // the macro variation: mean 1 over the detail texture's mean 0.5
+  s.albedo = mix(near_s.albedo, colour, far_t);
   s.normal = normalize(mix(near_s.normal, n, far_t));
   return s;
 }

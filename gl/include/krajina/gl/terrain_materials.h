@@ -15,8 +15,10 @@
 //                when the sun or its visibility map changes; made on first use of `lightmap`
 //
 // Texture fetches per terrain pixel beyond the lighting's (state in the README): vertex 0, texture 1,
-// detail 2, splat 2 (splat map) + 1 (macro) + 2–3 per layer × 2 layers (×2 on slopes steeper than
-// biplanarBelow) in the near field, 1 in the far field, both in the band between.
+// detail 2, splat 2 (splat map) + 1 (colour map) + 1 (macro) + 3 per layer × 2 layers (×2 on slopes steeper
+// than biplanarBelow) within splatFar_m, 1 beyond it (the far-field pass). A software rasteriser (llvmpipe)
+// runs the reads of every branch, taken or not, of every texture bound: the shaders share reads across
+// modes, and the far-field pass binds no layers.
 #pragma once
 
 #include <array>
