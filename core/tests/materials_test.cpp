@@ -125,6 +125,30 @@ TEST(SplatMapTest, EverySampleSumsToExactly255AndFollowsTheRules) {
   EXPECT_EQ(one.layers4567, splat.layers4567);
 }
 
+// On a plain at the snow line the noise alone decides snow or not: the map's row-wise noise (computed per
+// lattice cell, not per sample) must be the rules' noise at every sample.
+TEST(SplatMapTest, TheNoiseThatMovesTheLinesIsTheRulesNoiseAtEverySample) {
+  MaterialRules r;
+  Heightfield f(97, 61, 37.5f);
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i) f.at(i, j) = r.snowLine_m;
+  f.updateRange();
+  const SplatMap splat = computeSplatMap(f, {}, r, 2);
+  float lo = 1.0f, hi = 0.0f;
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i) {
+      const SurfaceSample s = surfaceAt(f, i, j, {}, r);
+      const auto w = materialWeights(s, r);
+      for (int l = 0; l < kMaterialLayers; ++l)
+        ASSERT_NEAR(splat.weight(i, j, l), w[std::size_t(l)], 1.0f / 255.0f)
+            << i << "," << j << " layer " << l;
+      const float snow = splat.weight(i, j, int(MaterialLayer::Snow));
+      lo = std::min(lo, snow), hi = std::max(hi, snow);
+    }
+  EXPECT_LT(lo, 0.2f);
+  EXPECT_GT(hi, 0.8f);
+}
+
 TEST(SplatMapTest, SurfaceMeasuresSlopeCurvatureAndSkyVisibility) {
   const Heightfield f = slopeField();
   std::vector<float> sky(f.sampleCount(), 0.25f);
@@ -162,6 +186,12 @@ TEST(ColourMapTest, SrgbRoundTrips) {
   for (int k = 0; k < 256; ++k) EXPECT_EQ(linearToSrgb8(srgb8ToLinear(std::uint8_t(k))), k);
   EXPECT_FLOAT_EQ(srgb8ToLinear(255), 1.0f);
   EXPECT_EQ(linearToSrgb8(0.5f), std::uint8_t(std::lround(255.0f * encodeSrgb(0.5f))));
+  // The step table gives the exact transfer's result for every value (a sweep, with the ends).
+  for (int k = -1000; k <= 121000; ++k) {
+    const float c = float(k) / 120000.0f;
+    ASSERT_EQ(linearToSrgb8(c), std::uint8_t(std::lround(255.0f * encodeSrgb(std::clamp(c, 0.0f, 1.0f)))))
+        << c;
+  }
 }
 
 TEST(MaterialModeTest, ParsesTheNames) {

@@ -1,8 +1,11 @@
 // The material rules, the splat map and the colour map (materials.h).
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "bake/parallel_items.h"
 #include "krajina/core/display_transform.h"
@@ -17,6 +20,12 @@ float smoothstep(float e0, float e1, float x) {
   return t * t * (3.0f - 2.0f * t);
 }
 
+// The lattice's value at (a, b), -1..1.
+float latticeValue(std::int32_t a, std::int32_t b, std::uint32_t seed) {
+  return float(materials::hashLattice(std::uint32_t(a), std::uint32_t(b), seed) >> 8) * (2.0f / 16777215.0f) -
+         1.0f;
+}
+
 // Value noise in -1..1 on the integer lattice, smoothly interpolated.
 float valueNoise(float x, float z, std::uint32_t seed) {
   const float fx = std::floor(x), fz = std::floor(z);
@@ -24,13 +33,161 @@ float valueNoise(float x, float z, std::uint32_t seed) {
   const float tx = x - fx, tz = z - fz;
   const float sx = tx * tx * (3.0f - 2.0f * tx), sz = tz * tz * (3.0f - 2.0f * tz);
   const auto v = [&](std::int32_t a, std::int32_t b) {
-    return float(materials::hashLattice(std::uint32_t(a), std::uint32_t(b), seed) >> 8) *
-               (2.0f / 16777215.0f) -
-           1.0f;
+    return latticeValue(a, b, seed);
   };
   const float top = v(ix, iz) + sx * (v(ix + 1, iz) - v(ix, iz));
   const float bottom = v(ix, iz + 1) + sx * (v(ix + 1, iz + 1) - v(ix, iz + 1));
   return top + sz * (bottom - top);
+}
+
+constexpr int kNoiseOctaves = 4;
+std::uint32_t octaveSeed(std::uint32_t seed, int octave) {
+  return seed + std::uint32_t(octave) * 7919u;
+}
+
+// materialNoise along the rows of a grid (x = i · spacing), bit for bit: each column's lattice cell and
+// weight per octave computed once for the grid, each row's lattice values hashed once per cell (not four
+// times per sample), the same operations in the same order after that.
+class NoiseRows {
+ public:
+  NoiseRows(int width, float spacing_m, float scale_m, std::uint32_t seed) : seed_(seed) {
+    float frequency = 1.0f / scale_m;
+    for (int o = 0; o < kNoiseOctaves; ++o) {
+      Octave& oct = octaves_[std::size_t(o)];
+      oct.frequency = frequency;
+      oct.columns.resize(std::size_t(width));
+      for (int i = 0; i < width; ++i) {
+        const float x = (float(i) * spacing_m) * frequency;
+        const float fx = std::floor(x), tx = x - fx;
+        oct.columns[std::size_t(i)] = {std::int32_t(fx), tx * tx * (3.0f - 2.0f * tx)};
+      }
+      oct.first = width > 0 ? oct.columns.front().ix : 0;
+      oct.cells = width > 0 ? oct.columns.back().ix - oct.first + 2 : 0;
+      frequency *= 2.03f;
+    }
+  }
+
+  // out[i] = materialNoise(i · spacing, z_m, scale, seed); `scratch` is the caller's (one per thread).
+  void row(float z_m, std::span<float> out, std::vector<float>& scratch) const {
+    std::fill(out.begin(), out.end(), 0.0f);
+    float amplitude = 0.5f;
+    for (int o = 0; o < kNoiseOctaves; ++o) {
+      const Octave& oct = octaves_[std::size_t(o)];
+      const std::uint32_t seed = octaveSeed(seed_, o);
+      const float z = z_m * oct.frequency;
+      const float fz = std::floor(z);
+      const auto iz = std::int32_t(fz);
+      const float tz = z - fz, sz = tz * tz * (3.0f - 2.0f * tz);
+      scratch.resize(2 * std::size_t(oct.cells));
+      float* top_row = scratch.data();
+      float* bottom_row = top_row + oct.cells;
+      for (std::int32_t c = 0; c < oct.cells; ++c) {
+        top_row[c] = latticeValue(oct.first + c, iz, seed);
+        bottom_row[c] = latticeValue(oct.first + c, iz + 1, seed);
+      }
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        const Column col = oct.columns[i];
+        const std::int32_t c = col.ix - oct.first;
+        const float top = top_row[c] + col.sx * (top_row[c + 1] - top_row[c]);
+        const float bottom = bottom_row[c] + col.sx * (bottom_row[c + 1] - bottom_row[c]);
+        out[i] += amplitude * (top + sz * (bottom - top));
+      }
+      amplitude *= 0.5f;
+    }
+    for (float& v : out) v = std::clamp(v / 0.9375f, -1.0f, 1.0f);
+  }
+
+ private:
+  struct Column {
+    std::int32_t ix;
+    float sx;
+  };
+  struct Octave {
+    float frequency = 0.0f;
+    std::vector<Column> columns;
+    std::int32_t first = 0, cells = 0;
+  };
+  std::array<Octave, kNoiseOctaves> octaves_;
+  std::uint32_t seed_;
+};
+
+// surfaceAt without the noises.
+SurfaceSample surfaceShape(const Heightfield& field, int i, int j, std::span<const float> sky_visibility) {
+  const float s = field.spacing();
+  const float h = field.at(i, j);
+  const float hw = field.atClamped(i - 1, j), he = field.atClamped(i + 1, j);
+  const float hn = field.atClamped(i, j - 1), hs = field.atClamped(i, j + 1);
+  // One-sided at the border: the clamped neighbour is the sample itself, so the step is one spacing.
+  const float dx = (he - hw) / (s * float((i > 0) + (i + 1 < field.width()))),
+              dz = (hs - hn) / (s * float((j > 0) + (j + 1 < field.height())));
+  SurfaceSample out;
+  out.height_m = h;
+  out.slope_deg = float(std::atan(std::sqrt(dx * dx + dz * dz)) * 180.0 / std::numbers::pi);
+  out.curvature_per_m = (hw + he + hn + hs - 4.0f * h) / (s * s);
+  const std::size_t k = std::size_t(j) * std::size_t(field.width()) + std::size_t(i);
+  out.skyVisibility = sky_visibility.empty() ? 1.0f : sky_visibility[k];
+  return out;
+}
+
+// The splat map's bytes for one sample's weights: largest remainder (floor every weight·255, then give the
+// missing units to the largest fractions).
+std::pair<std::uint32_t, std::uint32_t> quantizeWeights(const std::array<float, kMaterialLayers>& w) {
+  std::array<int, kMaterialLayers> q{};
+  std::array<float, kMaterialLayers> rest{};
+  int total = 0;
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const float scaled = w[std::size_t(l)] * 255.0f;
+    q[std::size_t(l)] = int(scaled);
+    rest[std::size_t(l)] = scaled - float(q[std::size_t(l)]);
+    total += q[std::size_t(l)];
+  }
+  for (; total < 255; ++total) {
+    const auto top = std::size_t(std::max_element(rest.begin(), rest.end()) - rest.begin());
+    ++q[top];
+    rest[top] = -1.0f;
+  }
+  std::uint32_t a = 0, b = 0;
+  for (int l = 0; l < 4; ++l) {
+    a |= std::uint32_t(q[std::size_t(l)]) << (8 * l);
+    b |= std::uint32_t(q[std::size_t(l + 4)]) << (8 * l);
+  }
+  return {a, b};
+}
+
+// linearToSrgb8 as a table: kSteps[k − 1] is the least linear value that encodes to k or more, found by
+// bisection over the float bit patterns with the exact transfer; a linear value's bucket of kBuckets holds
+// at most one step (the steps are ≥ 1 / (255 · 12.92) apart, the buckets 1 / 8192), so the bucket's first
+// code and one comparison give the exact transfer's result.
+std::uint8_t exactLinearToSrgb8(float linear) {
+  return std::uint8_t(std::lround(255.0f * encodeSrgb(std::clamp(linear, 0.0f, 1.0f))));
+}
+struct SrgbTable {
+  static constexpr int kBuckets = 8192;
+  std::array<float, 256> steps{};  // steps[255]: above 1, never reached
+  std::array<std::uint8_t, kBuckets + 1> first{};
+  SrgbTable() {
+    for (int k = 1; k <= 255; ++k) {
+      std::uint32_t lo = 0, hi = std::bit_cast<std::uint32_t>(1.0f);  // exact(lo) < k <= exact(hi)
+      while (hi - lo > 1) {
+        const std::uint32_t mid = lo + (hi - lo) / 2;
+        (exactLinearToSrgb8(std::bit_cast<float>(mid)) >= k ? hi : lo) = mid;
+      }
+      steps[std::size_t(k - 1)] = std::bit_cast<float>(hi);
+    }
+    steps[255] = 2.0f;
+    for (int b = 0; b <= kBuckets; ++b)
+      first[std::size_t(b)] = exactLinearToSrgb8(float(b) / float(kBuckets));
+  }
+  std::uint8_t operator()(float linear) const {
+    if (!(linear > 0.0f)) return 0;  // and NaN
+    if (linear >= 1.0f) return 255;
+    const std::uint8_t code = first[std::size_t(linear * float(kBuckets))];
+    return std::uint8_t(code + (linear >= steps[code]));
+  }
+};
+const SrgbTable& srgbTable() {
+  static const SrgbTable table;
+  return table;
 }
 
 }  // namespace
@@ -61,8 +218,8 @@ MaterialRules rulesForRelief(float min_height_m, float max_height_m) {
 
 float materialNoise(float x_m, float z_m, float scale_m, std::uint32_t seed) {
   float sum = 0.0f, amplitude = 0.5f, frequency = 1.0f / scale_m;
-  for (int octave = 0; octave < 4; ++octave) {
-    sum += amplitude * valueNoise(x_m * frequency, z_m * frequency, seed + std::uint32_t(octave) * 7919u);
+  for (int octave = 0; octave < kNoiseOctaves; ++octave) {
+    sum += amplitude * valueNoise(x_m * frequency, z_m * frequency, octaveSeed(seed, octave));
     amplitude *= 0.5f;
     frequency *= 2.03f;
   }
@@ -123,20 +280,8 @@ std::array<float, kMaterialLayers> materialWeights(const SurfaceSample& s, const
 
 SurfaceSample surfaceAt(const Heightfield& field, int i, int j, std::span<const float> sky_visibility,
                         const MaterialRules& rules) {
-  const float s = field.spacing();
-  const float h = field.at(i, j);
-  const float hw = field.atClamped(i - 1, j), he = field.atClamped(i + 1, j);
-  const float hn = field.atClamped(i, j - 1), hs = field.atClamped(i, j + 1);
-  // One-sided at the border: the clamped neighbour is the sample itself, so the step is one spacing.
-  const float dx = (he - hw) / (s * float((i > 0) + (i + 1 < field.width()))),
-              dz = (hs - hn) / (s * float((j > 0) + (j + 1 < field.height())));
-  SurfaceSample out;
-  out.height_m = h;
-  out.slope_deg = float(std::atan(std::sqrt(dx * dx + dz * dz)) * 180.0 / std::numbers::pi);
-  out.curvature_per_m = (hw + he + hn + hs - 4.0f * h) / (s * s);
-  const std::size_t k = std::size_t(j) * std::size_t(field.width()) + std::size_t(i);
-  out.skyVisibility = sky_visibility.empty() ? 1.0f : sky_visibility[k];
-  const float x = float(i) * s, z = float(j) * s;
+  SurfaceSample out = surfaceShape(field, i, j, sky_visibility);
+  const float x = float(i) * field.spacing(), z = float(j) * field.spacing();
   out.noise = materialNoise(x, z, rules.noiseScale_m, rules.seed);
   out.noise2 = materialNoise(x, z, rules.noiseScale_m * 0.5f, rules.seed ^ 0x9e3779b9u);
   return out;
@@ -156,31 +301,22 @@ SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_vi
   out.layers0123.assign(field.sampleCount(), 0u);
   out.layers4567.assign(field.sampleCount(), 0u);
   if (!sky_visibility.empty() && sky_visibility.size() != field.sampleCount()) sky_visibility = {};
-  const int rows = field.height();
-  bake::parallelItems(rows, bake::resolveThreads(threads, field.sampleCount()), [&](int j) {
-    for (int i = 0; i < field.width(); ++i) {
-      const auto w = materialWeights(surfaceAt(field, i, j, sky_visibility, rules), rules);
-      // Largest remainder: floor every weight·255, then give the missing units to the largest fractions.
-      std::array<int, kMaterialLayers> q{};
-      std::array<float, kMaterialLayers> rest{};
-      int total = 0;
-      for (int l = 0; l < kMaterialLayers; ++l) {
-        const float scaled = w[std::size_t(l)] * 255.0f;
-        q[std::size_t(l)] = int(scaled);
-        rest[std::size_t(l)] = scaled - float(q[std::size_t(l)]);
-        total += q[std::size_t(l)];
-      }
-      for (; total < 255; ++total) {
-        const auto top = std::size_t(std::max_element(rest.begin(), rest.end()) - rest.begin());
-        ++q[top];
-        rest[top] = -1.0f;
-      }
-      std::uint32_t a = 0, b = 0;
-      for (int l = 0; l < 4; ++l) {
-        a |= std::uint32_t(q[std::size_t(l)]) << (8 * l);
-        b |= std::uint32_t(q[std::size_t(l + 4)]) << (8 * l);
-      }
-      const std::size_t k = std::size_t(j) * std::size_t(field.width()) + std::size_t(i);
+  const int w = field.width();
+  const NoiseRows noise(w, field.spacing(), rules.noiseScale_m, rules.seed);
+  const NoiseRows noise2(w, field.spacing(), rules.noiseScale_m * 0.5f, rules.seed ^ 0x9e3779b9u);
+  bake::parallelItems(field.height(), bake::resolveThreads(threads, field.sampleCount()), [&](int j) {
+    thread_local std::vector<float> row_noise, row_noise2, scratch;
+    row_noise.resize(std::size_t(w));
+    row_noise2.resize(std::size_t(w));
+    const float z = float(j) * field.spacing();
+    noise.row(z, row_noise, scratch);
+    noise2.row(z, row_noise2, scratch);
+    for (int i = 0; i < w; ++i) {
+      SurfaceSample sample = surfaceShape(field, i, j, sky_visibility);
+      sample.noise = row_noise[std::size_t(i)];
+      sample.noise2 = row_noise2[std::size_t(i)];
+      const auto [a, b] = quantizeWeights(materialWeights(sample, rules));
+      const std::size_t k = std::size_t(j) * std::size_t(w) + std::size_t(i);
       out.layers0123[k] = a;
       out.layers4567[k] = b;
     }
@@ -189,7 +325,7 @@ SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_vi
 }
 
 std::uint8_t linearToSrgb8(float linear) {
-  return std::uint8_t(std::lround(255.0f * encodeSrgb(std::clamp(linear, 0.0f, 1.0f))));
+  return srgbTable()(linear);
 }
 
 float srgb8ToLinear(std::uint8_t srgb) {
@@ -201,13 +337,19 @@ std::vector<std::uint32_t> computeColourMap(const SplatMap& splat,
                                             const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
                                             int threads) {
   std::vector<std::uint32_t> out(splat.layers0123.size());
+  const SrgbTable& srgb = srgbTable();
+  std::array<glm::vec3, kMaterialLayers> per_unit{};  // per byte of weight (1/255)
+  for (int l = 0; l < kMaterialLayers; ++l) per_unit[std::size_t(l)] = albedo_linear[std::size_t(l)] / 255.0f;
   bake::parallelItems(splat.height, bake::resolveThreads(threads, out.size()), [&](int j) {
+    const std::size_t row = std::size_t(j) * std::size_t(splat.width);
     for (int i = 0; i < splat.width; ++i) {
+      const std::uint32_t a = splat.layers0123[row + std::size_t(i)],
+                          b = splat.layers4567[row + std::size_t(i)];
       glm::vec3 c(0.0f);
-      for (int l = 0; l < kMaterialLayers; ++l) c += splat.weight(i, j, l) * albedo_linear[std::size_t(l)];
-      out[std::size_t(j) * std::size_t(splat.width) + std::size_t(i)] =
-          std::uint32_t(linearToSrgb8(c.x)) | std::uint32_t(linearToSrgb8(c.y)) << 8 |
-          std::uint32_t(linearToSrgb8(c.z)) << 16 | 0xFF000000u;
+      for (int l = 0; l < 4; ++l) c += float((a >> (8 * l)) & 0xFFu) * per_unit[std::size_t(l)];
+      for (int l = 0; l < 4; ++l) c += float((b >> (8 * l)) & 0xFFu) * per_unit[std::size_t(l + 4)];
+      out[row + std::size_t(i)] = std::uint32_t(srgb(c.x)) | std::uint32_t(srgb(c.y)) << 8 |
+                                  std::uint32_t(srgb(c.z)) << 16 | 0xFF000000u;
     }
   });
   return out;
