@@ -212,8 +212,9 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
   out.image("light", w, h, 3, SampleType::UInt8, std::as_bytes(std::span(rgb)));
   out.floats("shadow-height", w, h, shadow);
   {
-    // The thesis's colour texture: the materials' rules (materials.h) at one texel per sample, in the
-    // procedural layers' mean colours (the renderer's --materials texture and splat's far field).
+    // The thesis's colour texture: the materials' rules (materials.h), or the user's splat map over them, at
+    // one texel per sample in the layers' mean colours (the renderer's --materials texture and splat's far
+    // field).
     t0 = std::chrono::steady_clock::now();
     const Settings::Materials& m = app.settings.materials;
     MaterialRules rules = terrain.path.empty() && app.settings.terrain.source.empty()
@@ -222,10 +223,19 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
     if (m.snow_line_m) rules.snowLine_m = *m.snow_line_m;
     if (m.tree_line_m) rules.treeLine_m = *m.tree_line_m;
     rules.seed = std::uint32_t(m.seed);
-    auto layers = synthesizeLayerSet(m.layer_size, std::uint32_t(m.seed), p.threads);
-    if (!layers) throw UsageError(layers.error().message);
-    const std::vector<std::uint32_t> colour =
-        computeColourMap(computeSplatMap(*field, sky, rules, p.threads), layers->meanAlbedo, p.threads);
+    // The user's layers and splat map as the renderer takes them (loadMaterialSources).
+    const MaterialSources sources = loadMaterialSources(app);
+    std::array<glm::vec3, kMaterialLayers> albedo{};
+    if (sources.layers) {
+      albedo = sources.layers->meanAlbedo;
+    } else {
+      auto layers = synthesizeLayerSet(m.layer_size, std::uint32_t(m.seed), p.threads);
+      if (!layers) throw UsageError(layers.error().message);
+      albedo = layers->meanAlbedo;
+    }
+    SplatMap splat = computeSplatMap(*field, sky, rules, p.threads);
+    if (sources.userSplat) splat = applyUserSplatMap(*sources.userSplat, splat);
+    const std::vector<std::uint32_t> colour = computeColourMap(splat, albedo, p.threads);
     for (std::size_t k = 0; k < n; ++k)
       for (int c = 0; c < 3; ++c) rgb[3 * k + std::size_t(c)] = std::uint8_t(colour[k] >> (8 * c));
     report("colour map (materials)", msSince(t0), n * 3);

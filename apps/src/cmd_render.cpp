@@ -107,6 +107,9 @@ void runRender(AppContext& app, const RenderOptions& o) {
       {"shadows", std::string(Settings::Lighting::kShadowsNames[std::size_t(fs.terrainShadows)])},
       {"ambient_occlusion", fs.ambientOcclusion},
       {"materials", std::string(kMaterialModeNames[std::size_t(fs.materials)])},
+      {"splat_map", scene.material_options.userSplat
+                        ? nlohmann::json(scene.material_options.userSplat->source)
+                        : nlohmann::json(nullptr)},
       {"lighting", std::string(gl::kLightingModelNames[std::size_t(fs.lighting)])},
       {"fog_density_per_m", fs.fogDensity_per_m}};
   j["sea_level_m"] = fs.seaLevel_m ? nlohmann::json(*fs.seaLevel_m) : nlohmann::json(nullptr);

@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <cassert>
+#include <filesystem>
 #include <span>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "krajina/core/first_view.h"
+#include "krajina/core/splat_files.h"
 
 namespace krajina::app {
 namespace {
@@ -249,6 +251,14 @@ nlohmann::json sunJson(const SunSource& source, const SunState& state) {
 
 namespace {
 
+// A path from the settings file: relative ones from the file's directory (not the working directory's).
+std::string fromSettingsFile(const AppContext& app, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (path.empty() || p.is_absolute() || app.config_path.empty()) return path;
+  const std::filesystem::path dir = std::filesystem::path(app.config_path).parent_path();
+  return dir.empty() ? path : (dir / p).string();
+}
+
 // The settings were checked when read (names, ranges), the command line by CLI11.
 void resolveMaterials(const AppContext& app, const LightingOptions& opt, ResolvedScene& scene) {
   const Settings::Materials& m = app.settings.materials;
@@ -267,22 +277,38 @@ void resolveMaterials(const AppContext& app, const LightingOptions& opt, Resolve
   o.layerSize = m.layer_size;
   o.splatNear_m = m.splat_near_m;
   o.splatFar_m = m.splat_far_m;
-  // A user's layers are read here, so a bad file is the command's bad input (exit 2) before any rendering.
+  const MaterialSources sources = loadMaterialSources(app);
+  o.layers = sources.layers;
+  o.userSplat = sources.userSplat;
+}
+
+}  // namespace
+
+MaterialSources loadMaterialSources(const AppContext& app) {
+  const Settings::Materials& m = app.settings.materials;
+  MaterialSources out;
+  // Read here, so a bad file is the command's bad input (exit 2) before any rendering.
   std::array<LayerFiles, kMaterialLayers> files;
   bool any = false;
   for (int l = 0; l < kMaterialLayers; ++l) {
-    files[std::size_t(l)].path = m.layers[std::size_t(l)];
+    files[std::size_t(l)].path = fromSettingsFile(app, m.layers[std::size_t(l)]);
     any = any || !files[std::size_t(l)].path.empty();
   }
   if (any) {
     auto set = synthesizeLayerSet(m.layer_size, std::uint32_t(m.seed));
     if (!set) throw UsageError(set.error().message);
     if (Status loaded = loadLayerFiles(*set, files); !loaded) throw UsageError(loaded.error().message);
-    o.layers = std::make_shared<const MaterialLayerSet>(std::move(*set));
+    out.layers = std::make_shared<const MaterialLayerSet>(std::move(*set));
   }
+  if (!m.splat_map.empty() || !m.control_map.empty()) {
+    auto user = m.control_map.empty() ? loadSplatWeights(fromSettingsFile(app, m.splat_map),
+                                                         fromSettingsFile(app, m.splat_map_2))
+                                      : loadControlMap(fromSettingsFile(app, m.control_map));
+    if (!user) throw UsageError(user.error().message);
+    out.userSplat = std::make_shared<const UserSplatMap>(std::move(*user));
+  }
+  return out;
 }
-
-}  // namespace
 
 // [scene] ----------------------------------------------------------------------------------------------
 

@@ -30,6 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app.h"
+#include "krajina/core/splat_files.h"
 #include "krajina/core/sun_source.h"
 #include "krajina/gl/renderer.h"
 #include "krajina/gl/sky.h"
@@ -88,6 +89,15 @@ struct ResolvedScene {
   SunState sun;
   std::optional<double> sea_level_m = 0.0;  // unset: no sea (--no-sea)
 };
+
+// The user's materials from the settings ([materials.layers], splat_map / splat_map_2 / control_map; paths
+// relative to the settings file), read and checked; unset where the settings name none. Throws UsageError
+// naming the file at fault.
+struct MaterialSources {
+  std::shared_ptr<const MaterialLayerSet> layers;
+  std::shared_ptr<const UserSplatMap> userSplat;
+};
+MaterialSources loadMaterialSources(const AppContext& app);
 
 // Every scene option above.
 void addSceneOptions(CLI::App& cmd, SceneOptions& opt);

@@ -541,6 +541,37 @@ assert s['model'] == 'thesis' and abs(s['azimuth_deg'] - 270) < 1e-6 and abs(s['
       done
     done
     ;;
+  splat_map)
+    # A user's splat map from the settings, its path relative to the settings file: it reaches the renderer
+    # (the JSON names it) and the bake's colour map; a control map naming no layer is one error naming it.
+    mkdir -p cfg/paint
+    python3 -c "
+import struct, zlib
+def chunk(t, d): return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d))
+raw = b''.join(b'\\0' + bytes([255, 0, 0, 0]) * 4 for _ in range(4))
+open('cfg/paint/w.png', 'wb').write(b'\\x89PNG\\r\\n\\x1a\\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', 4, 4, 8, 6, 0, 0, 0))
+    + chunk(b'IDAT', zlib.compress(raw)) + chunk(b'IEND', b''))"
+    printf '[materials]\nlayer_size = 64\nsplat_map = "paint/w.png"\n' >cfg/paint.toml
+    expect_exit 0 "render with a splat map" -- "$krajina" --config cfg/paint.toml render --terrain-size 33 \
+      --size 64x36 -o p.png --materials texture
+    python3 -c "
+import json; m = json.load(open('p.json'))['lighting']['splat_map']
+assert m == 'cfg/paint/w.png', m" || fail "render's JSON does not name the splat map"
+    expect_exit 0 "bake with a splat map" -- "$krajina" --config cfg/paint.toml bake --terrain-size 33 --no-ao \
+      --out-dir painted --out-format png
+    printf '[materials]\nlayer_size = 64\n' >cfg/plain.toml
+    expect_exit 0 "bake without" -- "$krajina" --config cfg/plain.toml bake --terrain-size 33 --no-ao \
+      --out-dir plain --out-format png
+    cmp -s painted/colour.png plain/colour.png && fail "the splat map did not change the bake's colour map"
+    cmp -s painted/light.png plain/light.png || fail "the splat map changed the light map"
+    printf '[materials]\nlayer_size = 64\ncontrol_map = "paint/w.png"\n' >cfg/control.toml
+    for command in "render --terrain-size 33 --size 64x36 -o c.png" "bake --terrain-size 33 --out-dir c"; do
+      # shellcheck disable=SC2086
+      expect_exit 2 "$command with a bad control map" -- "$krajina" --config cfg/control.toml $command
+      expect_err_mentions "cfg/paint/w.png: texel (0, 0) names layer 255"
+    done
+    [ ! -e c.png ] || fail "a refused render left an image"
+    ;;
   lab_quick)
     # The whole lab, small: every experiment's status, every CSV holds numbers, every plot is a PNG, the report
     # has a section per experiment with its numbers, and a rerun skips what is done.

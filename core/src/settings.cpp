@@ -472,6 +472,13 @@ void readMaterials(TableReader& t, Settings::Materials& m) {
   t.readFloat("splat_far_m", m.splat_far_m, atLeast(0.0));
   if (m.splat_far_m <= m.splat_near_m) t.failKey("splat_far_m", "expected more than splat_near_m");
   t.readStringTable("layers", m.layers, kMaterialLayerNames);
+  t.readString("splat_map", m.splat_map, false);
+  t.readString("splat_map_2", m.splat_map_2, false);
+  t.readString("control_map", m.control_map, false);
+  if (!m.splat_map_2.empty() && m.splat_map.empty())
+    t.failKey("splat_map_2", "needs splat_map (layers 0-3) beside it");
+  if (!m.control_map.empty() && !m.splat_map.empty())
+    t.failKey("control_map", "expected either control_map or splat_map, not both");
 }
 
 void readFog(TableReader& t, Settings::Fog& f) {

@@ -350,6 +350,8 @@ seed = 9
 layer_size = 256
 splat_near_m = 100
 splat_far_m = 900
+splat_map = "paint/w0123.png"
+splat_map_2 = "paint/w4567.png"
 [materials.layers]
 rock = "textures/Rock023"
 dry_grass = "g/Grass_Color.png"
@@ -368,6 +370,9 @@ dry_grass = "g/Grass_Color.png"
   EXPECT_EQ(s->materials.layers[int(MaterialLayer::Rock)], "textures/Rock023");
   EXPECT_EQ(s->materials.layers[int(MaterialLayer::DryGrass)], "g/Grass_Color.png");
   EXPECT_EQ(s->materials.layers[int(MaterialLayer::Snow)], "");
+  EXPECT_EQ(s->materials.splat_map, "paint/w0123.png");
+  EXPECT_EQ(s->materials.splat_map_2, "paint/w4567.png");
+  EXPECT_EQ(s->materials.control_map, "");
   // Defaults: splat, per-pixel, lines unset.
   auto d = parse("", warnings);
   ASSERT_TRUE(d.ok());
@@ -398,6 +403,15 @@ TEST(SettingsMaterialsTest, BadValuesNameTheKey) {
             std::string::npos);
   EXPECT_NE(parseError("[materials]\nlayers = 1\n").find("materials.layers: expected a table"),
             std::string::npos);
+  EXPECT_NE(parseError("[materials]\nsplat_map_2 = \"b.png\"\n")
+                .find("materials.splat_map_2: needs splat_map (layers 0-3) beside it"),
+            std::string::npos);
+  EXPECT_NE(parseError("[materials]\nsplat_map = \"a.png\"\ncontrol_map = \"c.png\"\n")
+                .find("test.toml:3:15: materials.control_map: expected either control_map or splat_map"),
+            std::string::npos);
+  EXPECT_NE(
+      parseError("[materials]\ncontrol_map = \"\"\n").find("materials.control_map: expected a non-empty"),
+      std::string::npos);
   EXPECT_NE(parseError("[lighting]\nmodel = \"flat\"\n")
                 .find("lighting.model: expected one of per-pixel, lightmap"),
             std::string::npos);

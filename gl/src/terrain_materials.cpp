@@ -93,6 +93,7 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
     m->sky_visibility_.assign(sky_visibility.begin(), sky_visibility.end());
   m->splat_ = computeSplatMap(field, m->sky_visibility_,
                               options.rules.value_or(rulesForRelief(field.minHeight(), field.maxHeight())));
+  if (options.userSplat) m->splat_ = applyUserSplatMap(*options.userSplat, m->splat_);
   m->colour_ = computeColourMap(m->splat_, m->layers_->meanAlbedo);
 
   const int w = field.width(), h = field.height();

@@ -1,7 +1,6 @@
 // A user's splatting layers (material_layers.h loadLayerFiles): files found by the common PBR naming, decoded
-// by stb_image (PNG, JPEG) within size limits, resampled to the set's size.
+// by stb_image (PNG, JPEG) within size limits (materials/image_files.h), resampled to the set's size.
 #include <fmt/format.h>
-#include <stb/stb_image.h>
 
 #include <algorithm>
 #include <cctype>
@@ -12,14 +11,12 @@
 #include <system_error>
 
 #include "krajina/core/material_layers.h"
+#include "materials/image_files.h"
 
 namespace krajina {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr std::uintmax_t kMaxFileBytes = 256u << 20;
-constexpr int kMaxSide = 16384;
 
 std::string lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -86,35 +83,10 @@ Found findByNaming(const fs::path& dir, const std::string& prefix) {
   return f;
 }
 
-struct Image {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;  // 3 bytes per texel
-};
-
-struct StbFree {
-  void operator()(stbi_uc* p) const { stbi_image_free(p); }
-};
+using materials::Image;
 
 Result<Image> decode(const fs::path& path) {
-  const std::string name = path.string();
-  std::error_code ec;
-  const auto bytes = fs::file_size(path, ec);
-  if (ec) return Error{fmt::format("{}: cannot read the texture: {}", name, ec.message())};
-  if (bytes > kMaxFileBytes)
-    return Error{
-        fmt::format("{}: texture file is {} bytes, over the {}-byte limit", name, bytes, kMaxFileBytes)};
-  int w = 0, h = 0, channels = 0;
-  if (!stbi_info(name.c_str(), &w, &h, &channels))
-    return Error{fmt::format("{}: not a PNG or JPEG texture ({})", name, stbi_failure_reason())};
-  if (w < 1 || h < 1 || w > kMaxSide || h > kMaxSide)
-    return Error{fmt::format("{}: texture is {}×{}, outside 1..{} per side", name, w, h, kMaxSide)};
-  std::unique_ptr<stbi_uc, StbFree> px(stbi_load(name.c_str(), &w, &h, &channels, 3));
-  if (!px) return Error{fmt::format("{}: cannot decode the texture ({})", name, stbi_failure_reason())};
-  Image img;
-  img.width = w;
-  img.height = h;
-  img.rgb.assign(px.get(), px.get() + std::size_t(w) * std::size_t(h) * 3);
-  return img;
+  return materials::decodeImage(path, 3, "texture");
 }
 
 // Bilinear, wrapping (the textures tile), to size × size; channel c of 3.
@@ -126,7 +98,7 @@ float sampleWrapped(const Image& img, float u, float v, int c) {
   const auto at = [&](int i, int j) {
     i = ((i % img.width) + img.width) % img.width;
     j = ((j % img.height) + img.height) % img.height;
-    return float(img.rgb[(std::size_t(j) * std::size_t(img.width) + std::size_t(i)) * 3 + std::size_t(c)]);
+    return float(img.texels[(std::size_t(j) * std::size_t(img.width) + std::size_t(i)) * 3 + std::size_t(c)]);
   };
   const float top = at(x0, y0) + tx * (at(x0 + 1, y0) - at(x0, y0));
   const float bottom = at(x0, y0 + 1) + tx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));

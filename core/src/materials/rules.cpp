@@ -11,6 +11,7 @@
 #include "krajina/core/display_transform.h"
 #include "krajina/core/materials.h"
 #include "materials/hash.h"
+#include "materials/splat_texels.h"
 
 namespace krajina {
 namespace {
@@ -129,31 +130,6 @@ SurfaceSample surfaceShape(const Heightfield& field, int i, int j, std::span<con
   return out;
 }
 
-// The splat map's bytes for one sample's weights: largest remainder (floor every weight·255, then give the
-// missing units to the largest fractions).
-std::pair<std::uint32_t, std::uint32_t> quantizeWeights(const std::array<float, kMaterialLayers>& w) {
-  std::array<int, kMaterialLayers> q{};
-  std::array<float, kMaterialLayers> rest{};
-  int total = 0;
-  for (int l = 0; l < kMaterialLayers; ++l) {
-    const float scaled = w[std::size_t(l)] * 255.0f;
-    q[std::size_t(l)] = int(scaled);
-    rest[std::size_t(l)] = scaled - float(q[std::size_t(l)]);
-    total += q[std::size_t(l)];
-  }
-  for (; total < 255; ++total) {
-    const auto top = std::size_t(std::max_element(rest.begin(), rest.end()) - rest.begin());
-    ++q[top];
-    rest[top] = -1.0f;
-  }
-  std::uint32_t a = 0, b = 0;
-  for (int l = 0; l < 4; ++l) {
-    a |= std::uint32_t(q[std::size_t(l)]) << (8 * l);
-    b |= std::uint32_t(q[std::size_t(l + 4)]) << (8 * l);
-  }
-  return {a, b};
-}
-
 // linearToSrgb8 as a table: kSteps[k − 1] is the least linear value that encodes to k or more, found by
 // bisection over the float bit patterns with the exact transfer; a linear value's bucket of kBuckets holds
 // at most one step (the steps are ≥ 1 / (255 · 12.92) apart, the buckets 1 / 8192), so the bucket's first
@@ -191,6 +167,33 @@ const SrgbTable& srgbTable() {
 }
 
 }  // namespace
+
+namespace materials {
+
+std::pair<std::uint32_t, std::uint32_t> quantizeWeights(const std::array<float, kMaterialLayers>& w) {
+  std::array<int, kMaterialLayers> q{};
+  std::array<float, kMaterialLayers> rest{};
+  int total = 0;
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const float scaled = w[std::size_t(l)] * 255.0f;
+    q[std::size_t(l)] = int(scaled);
+    rest[std::size_t(l)] = scaled - float(q[std::size_t(l)]);
+    total += q[std::size_t(l)];
+  }
+  for (; total < 255; ++total) {
+    const auto top = std::size_t(std::max_element(rest.begin(), rest.end()) - rest.begin());
+    ++q[top];
+    rest[top] = -1.0f;
+  }
+  std::uint32_t a = 0, b = 0;
+  for (int l = 0; l < 4; ++l) {
+    a |= std::uint32_t(q[std::size_t(l)]) << (8 * l);
+    b |= std::uint32_t(q[std::size_t(l + 4)]) << (8 * l);
+  }
+  return {a, b};
+}
+
+}  // namespace materials
 
 std::optional<MaterialMode> parseMaterialMode(std::string_view name) {
   for (std::size_t k = 0; k < kMaterialModeNames.size(); ++k)
@@ -315,7 +318,7 @@ SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_vi
       SurfaceSample sample = surfaceShape(field, i, j, sky_visibility);
       sample.noise = row_noise[std::size_t(i)];
       sample.noise2 = row_noise2[std::size_t(i)];
-      const auto [a, b] = quantizeWeights(materialWeights(sample, rules));
+      const auto [a, b] = materials::quantizeWeights(materialWeights(sample, rules));
       const std::size_t k = std::size_t(j) * std::size_t(w) + std::size_t(i);
       out.layers0123[k] = a;
       out.layers4567[k] = b;

@@ -109,6 +109,9 @@ struct Settings {
     // [materials.layers]: a user's texture per layer name (rock, scree, grass, dry_grass, soil, sand, snow,
     // ice): a directory found by PBR naming or the albedo file; unnamed layers stay procedural.
     std::array<std::string, 8> layers;
+    // A user's splat map over the rules (splat_files.h): weights of layers 0–3 (and 4–7), or a control
+    // map of ids + blend; not both. Relative paths, like the layers', from the settings file's directory.
+    std::string splat_map, splat_map_2, control_map;
     bool operator==(const Materials&) const = default;
   } materials;
 

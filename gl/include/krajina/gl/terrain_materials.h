@@ -2,7 +2,8 @@
 // each --materials mode, and the thesis's light map for --lighting lightmap. Owned by the renderer beside
 // TerrainLighting; like it, nothing here depends on the LOD method.
 //
-//   splat map    two RGBA8 textures, one texel per sample (the rules' eight weights)
+//   splat map    two RGBA8 textures, one texel per sample (the rules' eight weights, or a user's splat map
+//                over them: core/splat_files.h)
 //   colour map   SRGB8_ALPHA8, one texel per sample, mipmapped: `texture`, `vertex` (read per vertex), the
 //                base of `detail` and the far field of `splat`
 //   layer set    two texture arrays, mipmapped and anisotropically filtered where the driver offers it:
@@ -34,6 +35,7 @@
 #include "krajina/core/materials.h"
 #include "krajina/core/normal_map.h"
 #include "krajina/core/result.h"
+#include "krajina/core/splat_files.h"
 #include "krajina/gl/objects.h"
 #include "krajina/gl/pass.h"
 
@@ -51,6 +53,8 @@ struct TerrainMaterialsOptions {
   // A layer set made by the caller (a user's layers loaded by loadLayerFiles); unset: the procedural set of
   // layerSize and seed, shared by the process's renderers.
   std::shared_ptr<const MaterialLayerSet> layers;
+  // A user's splat map (core/splat_files.h) over the rules' weights; unset: the rules alone.
+  std::shared_ptr<const UserSplatMap> userSplat;
   float splatNear_m = 250.0f;  // the layers alone up to here, then blended into the colour map ...
   float splatFar_m = 1000.0f;  // ... which alone remains from here
   float detailTile_m = 8.0f;   // detail: one repeat of the detail texture
