@@ -163,6 +163,7 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
       LodConfig config;
       config.cdlodGridQuads = o.cdlod_grid;
       config.ringErrorPx = tau;
+      config.clipmapErrorPx = tau;
       config.ringProjectionScale_px =
           projectionScalePx(View::fromCamera(flightCamera(*field, 0, o.frames), w, h));
       if (auto st = method->build(*field, config); !st) throw UsageError(st.error().message);

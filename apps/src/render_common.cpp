@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "krajina/core/clipmap.h"
 #include "krajina/core/rings.h"
 
 namespace krajina::app {
@@ -32,6 +33,10 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
                  "the triangle budget), thesis (6 x 32 steps, 39 552 triangles)")
       ->default_val(opt.ring_layout)
       ->check(CLI::IsMember({"error", "budget", "thesis"}));
+  cmd.add_option("--clipmap-size", opt.config.clipmapRingSize,
+                 "Geometry clipmap ring size n = 2^k - 1 (15..1023); 0: the smallest that holds --error")
+      ->default_val(opt.config.clipmapRingSize)
+      ->check(CLI::IsMember({0, 15, 31, 63, 127, 255, 511, 1023}));
   const std::map<std::string, LodConfig::RoamMode> roam_modes{{"queues", LodConfig::RoamMode::Queues},
                                                               {"rebuild", LodConfig::RoamMode::Rebuild}};
   cmd.add_option(
@@ -73,6 +78,7 @@ PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, c
     p.config.ringProjectionScale_px = projectionScalePx(view);
     p.config.ringErrorPx = p.ring_layout == "error" ? p.error_px : 0.0f;
     if (p.ring_layout == "thesis") p.config.ringTriangles = 0;
+    p.config.clipmapErrorPx = p.error_px;
   }
   if (auto st = p.method->build(*p.field, p.config); !st) throw UsageError(st.error().message);
   p.build_ms = msSince(t0);
@@ -80,6 +86,11 @@ PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, c
 }
 
 nlohmann::json lodGuaranteeJson(const PreparedTerrain& terrain, const View& view) {
+  if (const auto* clipmap = dynamic_cast<const ClipmapLod*>(terrain.method.get()))
+    return {{"clipmap_ring_size", clipmap->layout().ringSize},
+            {"clipmap_levels", clipmap->layout().levels},
+            {"clipmap_size_from", clipmap->ringSizeGiven() ? "--clipmap-size" : "error"},
+            {"error_bound_px", clipmap->errorBoundPx(view)}};
   const auto* rings = dynamic_cast<const RingsLod*>(terrain.method.get());
   if (!rings) return nlohmann::json::object();
   return {{"ring_layout", terrain.ring_layout},
@@ -88,6 +99,17 @@ nlohmann::json lodGuaranteeJson(const PreparedTerrain& terrain, const View& view
 }
 
 std::string lodGuaranteeLine(const PreparedTerrain& terrain, const View& view) {
+  if (const auto* clipmap = dynamic_cast<const ClipmapLod*>(terrain.method.get())) {
+    const ClipmapLayout& l = clipmap->layout();
+    const float bound = clipmap->errorBoundPx(view);
+    if (clipmap->ringSizeGiven())
+      return fmt::format(
+          "clipmap: ring size {} ({} levels) from --clipmap-size, not made for τ: error bound {:.3f} px",
+          l.ringSize, l.levels, bound);
+    return fmt::format("clipmap: ring size {} ({} levels) for τ = {} px, error bound {:.3f} px{}", l.ringSize,
+                       l.levels, terrain.error_px, bound,
+                       bound > terrain.error_px ? " (the largest ring size does not reach τ)" : "");
+  }
   const auto* rings = dynamic_cast<const RingsLod*>(terrain.method.get());
   if (!rings) return "";
   const float bound = rings->errorBoundPx(view);

@@ -102,7 +102,8 @@ PY
   mesh_obj)
     # Every method, with its build parameters from the command line: a mesh that covers the terrain.
     for m in "geomipmap --block-size 17" "cdlod --cdlod-grid 16" "rings --ring-variant 13" \
-      "roam --roam-mode rebuild --roam-segments 4" "roam --roam-target 3000 --roam-morph 0"; do
+      "roam --roam-mode rebuild --roam-segments 4" "roam --roam-target 3000 --roam-morph 0" \
+      "clipmap --clipmap-size 31"; do
       # shellcheck disable=SC2086
       expect_exit 0 "mesh $m" -- "$krajina" mesh --terrain-size 129 --no-cull --method $m -o lod.obj
       [ "$(grep -c '^f ' lod.obj)" -gt 100 ] || fail "mesh $m: too few faces"
@@ -115,7 +116,7 @@ PY
   lod_error_within_tau)
     # Every method's measured screen-space error is within τ in mesh, render's JSON and bench lod (the rings
     # are made for τ by default); a rings layout not made for τ says so, with the bound it achieves.
-    for m in reference geomipmap cdlod rings; do
+    for m in reference geomipmap cdlod rings clipmap; do
       for tau in 1 3; do
         expect_exit 0 "mesh $m τ $tau" -- "$krajina" mesh --terrain-size 257 --method $m --error $tau --size 320x180 -o m.obj
         e=$(sed -n 's/.*measured error max \([0-9.]*\) px.*/\1/p' "$work/out")
@@ -130,6 +131,9 @@ assert j["error_px"] == tau and j["measured_error_px"]["samples"] > 100, j
 assert j["measured_error_px"]["max"] <= tau, j["measured_error_px"]
 if j["method"] == "rings":
     assert j["lod"]["ring_layout"] == "error" and j["lod"]["error_bound_px"] <= tau, j["lod"]
+if j["method"] == "clipmap":
+    assert j["lod"]["clipmap_size_from"] == "error" and j["lod"]["error_bound_px"] <= tau, j["lod"]
+    assert j["lod"]["clipmap_ring_size"] in (15, 31, 63, 127, 255, 511, 1023), j["lod"]
 PY
       done
     done
@@ -137,7 +141,7 @@ PY
     python3 - lod.csv <<'PY' || fail "bench lod: measured error above τ"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-assert {r["method"] for r in rows} >= {"reference", "geomipmap", "cdlod", "rings"}, rows
+assert {r["method"] for r in rows} >= {"reference", "geomipmap", "cdlod", "rings", "clipmap"}, rows
 for r in rows:
     assert float(r["measured_error_max_px"]) <= float(r["error_px"]), r
 PY
@@ -152,6 +156,11 @@ assert lod["ring_layout"] == "thesis" and lod["ring_triangles"] == 39552 and lod
 PY
     expect_exit 2 "bad ring layout" -- "$krajina" mesh --terrain-size 65 --method rings --ring-layout wide -o m.obj
     expect_err_mentions "--ring-layout"
+    expect_exit 0 "clipmap given size" -- "$krajina" mesh --terrain-size 257 --method clipmap --clipmap-size 15 -o m.obj
+    grep -q "clipmap: ring size 15 (.* levels) from --clipmap-size, not made for τ: error bound [0-9.]* px" "$work/out" ||
+      fail "a given clipmap size does not say so: $(cat "$work/out")"
+    expect_exit 2 "bad clipmap size" -- "$krajina" mesh --terrain-size 65 --method clipmap --clipmap-size 100 -o m.obj
+    expect_err_mentions "--clipmap-size"
     expect_exit 2 "bad bench lod grid" -- "$krajina" bench lod --terrain-size 65 --methods cdlod --frames 1 --cdlod-grid 24
     expect_err_mentions "--cdlod-grid"
     ;;

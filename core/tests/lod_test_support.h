@@ -4,12 +4,15 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "krajina/core/camera.h"
 #include "krajina/core/generator.h"
 #include "krajina/core/heightfield.h"
+#include "krajina/core/lod.h"
+#include "krajina/core/lod_checks.h"
 
 namespace krajina::testing {
 
@@ -41,6 +44,43 @@ inline Camera randomCamera(const Heightfield& f, std::mt19937& rng) {
   c.yaw_deg = 360.0 * unit(rng);
   c.pitch_deg = -70.0 + 85.0 * unit(rng);
   return c;
+}
+
+// 203 × 150 samples, not a multiple of any level's step: the border clamps cells (rings, clipmaps).
+inline Heightfield oddSizedTerrain() {
+  Heightfield f(203, 150, 4.0f);
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i)
+      f.at(i, j) =
+          12.0f * std::sin(0.07f * float(i)) * std::cos(0.05f * float(j)) + 0.3f * float((i * 7 + j * 3) % 5);
+  f.updateRange();
+  return f;
+}
+
+// What `method` draws for `view` (its CPU twin), after select() with τ = error_px.
+inline TriangleMesh drawnMesh(LodMethod& method, const View& view, float error_px) {
+  DrawList list;
+  method.select(view, error_px, list);
+  TriangleMesh mesh;
+  method.drawnTriangles(view, list, mesh);
+  return mesh;
+}
+
+// The shared watertight check of one camera, unculled (something is drawn) and culled: no open edge but on
+// the outline, no non-manifold edge, no T-junction, no degenerate triangle.
+inline void expectWatertight(LodMethod& method, const Heightfield& field, const Camera& cam, int width_px,
+                             int height_px, const std::string& what) {
+  for (bool cull : {false, true}) {
+    const View view = View::fromCamera(cam, width_px, height_px, cull);
+    const TriangleMesh mesh = drawnMesh(method, view, 1.0f);
+    if (!cull) {
+      EXPECT_GT(mesh.indices.size(), 0u) << what;
+    }
+    const WatertightReport r = checkWatertight(mesh, field, cull);
+    EXPECT_TRUE(r.watertight()) << what << (cull ? " culled" : "") << ": open " << r.openEdges
+                                << " non-manifold " << r.nonManifoldEdges << " T " << r.tJunctions;
+    EXPECT_EQ(r.degenerate, 0u) << what;
+  }
 }
 
 }  // namespace krajina::testing

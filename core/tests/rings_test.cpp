@@ -11,6 +11,7 @@
 #include "krajina/core/lod_checks.h"
 #include "krajina/core/rings.h"
 #include "krajina/core/views.h"
+#include "lod_test_support.h"
 
 namespace krajina {
 namespace {
@@ -28,17 +29,6 @@ const Heightfield& gentle() {
     return generateTerrain(o).value();
   }();
   return field;
-}
-
-// Not a multiple of any snap step: the border clamps cells.
-Heightfield oddSized() {
-  Heightfield f(203, 150, 4.0f);
-  for (int j = 0; j < f.height(); ++j)
-    for (int i = 0; i < f.width(); ++i)
-      f.at(i, j) =
-          12.0f * std::sin(0.07f * float(i)) * std::cos(0.05f * float(j)) + 0.3f * float((i * 7 + j * 3) % 5);
-  f.updateRange();
-  return f;
 }
 
 constexpr int kWidth = 320, kHeight = 180;
@@ -69,11 +59,7 @@ Camera randomCamera(std::mt19937& rng, const Heightfield& f) {
 }
 
 TriangleMesh drawn(RingsLod& m, const View& view) {
-  DrawList list;
-  m.select(view, 1.0f, list);
-  TriangleMesh mesh;
-  m.drawnTriangles(view, list, mesh);
-  return mesh;
+  return testing::drawnMesh(m, view, 1.0f);
 }
 
 // The drawn height under (x, z), or NaN where no triangle covers it.
@@ -221,7 +207,7 @@ TEST(RingsTest, TrianglesFaceUpAndStitchedRowsSplitTheirEdge) {
 
 TEST(RingsTest, WatertightOverRandomCameras) {
   const Heightfield& f = gentle();
-  const Heightfield odd = oddSized();
+  const Heightfield odd = testing::oddSizedTerrain();
   auto tau = built(f, forError(2.0f));
   LodConfig budget;
   budget.ringTriangles = 12000;
@@ -230,20 +216,8 @@ TEST(RingsTest, WatertightOverRandomCameras) {
   for (int i = 0; i < 60; ++i) {
     const bool on_odd = i % 3 == 2;
     const Heightfield& field = on_odd ? odd : f;
-    RingsLod& m = on_odd ? *small : *tau;
-    const Camera cam = randomCamera(rng, field);
-    for (bool cull : {false, true}) {
-      const View view = View::fromCamera(cam, kWidth, kHeight, cull);
-      const TriangleMesh mesh = drawn(m, view);
-      if (!cull) {
-        EXPECT_GT(mesh.indices.size(), 0u);
-      }
-      const WatertightReport r = checkWatertight(mesh, field, cull);
-      EXPECT_TRUE(r.watertight()) << "camera " << i << (cull ? " culled" : "")
-                                  << (on_odd ? " odd terrain" : "") << ": open " << r.openEdges
-                                  << " non-manifold " << r.nonManifoldEdges << " T " << r.tJunctions;
-      EXPECT_EQ(r.degenerate, 0u);
-    }
+    testing::expectWatertight(on_odd ? *small : *tau, field, randomCamera(rng, field), kWidth, kHeight,
+                              "camera " + std::to_string(i) + (on_odd ? " odd terrain" : ""));
   }
 }
 

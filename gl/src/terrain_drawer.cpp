@@ -82,12 +82,13 @@ void TerrainDrawer::draw() const {
 }
 
 std::span<const TerrainDrawerEntry> terrainDrawers() {
-  static constexpr std::array<TerrainDrawerEntry, 5> kDrawers{{
+  static constexpr std::array<TerrainDrawerEntry, 6> kDrawers{{
       {DrawKind::StaticRanges, "terrain_static.vert", createStaticRangesDrawer},
       {DrawKind::GridInstances, "terrain_grid.vert", createGridDrawer},
       {DrawKind::GeoMipBlocks, "terrain_geomip.vert", createGeoMipDrawer},
       {DrawKind::Rings, "terrain_rings.vert", createRingsDrawer},
       {DrawKind::DynamicMesh, "terrain_dynamic.vert", createDynamicMeshDrawer},
+      {DrawKind::Clipmap, "terrain_clipmap.vert", createClipmapDrawer},
   }};
   return kDrawers;
 }
@@ -103,6 +104,7 @@ Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& meth
     auto overlay = buildProgram({e.vertexShader, "terrain_overlay.frag"});
     if (!overlay) return overlay.error();
     std::unique_ptr<TerrainDrawer> drawer = e.create(method, std::move(*program));
+    if (!drawer) return Error{fmt::format("renderer: '{}' cannot be drawn as its draw kind", method.name())};
     drawer->overlay_program_ = std::move(*overlay);
     return drawer;
   }

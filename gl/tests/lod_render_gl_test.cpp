@@ -65,6 +65,17 @@ std::vector<bool> footprintOf(const std::vector<bool>& ref_bg) {
   return footprint;
 }
 
+// Pixels where two RGB images differ by more than 12 in some channel.
+std::size_t pixelsDiffering(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k + 2 < std::min(a.size(), b.size()); k += 3) {
+    int d = 0;
+    for (std::size_t c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a[k + c]) - int(b[k + c])));
+    differ += d > 12;
+  }
+  return differ;
+}
+
 std::size_t holesIn(const std::vector<bool>& footprint, const std::vector<std::uint8_t>& img) {
   const std::vector<bool> bg = magentaMask(img);
   std::size_t holes = 0;
@@ -185,17 +196,71 @@ TEST(LodRenderGLTest, CdlodShaderMatchesItsCpuTwin) {
     ASSERT_EQ(gpu.size(), cpu.size());
     testing::saveForInspection("cdlod_gpu_" + std::to_string(int(yaw)), gpu, kW, kH);
     testing::saveForInspection("cdlod_cpu_" + std::to_string(int(yaw)), cpu, kW, kH);
-    std::size_t differ = 0;
-    for (std::size_t k = 0; k < gpu.size(); k += 3) {
-      int d = 0;
-      for (std::size_t c = 0; c < 3; ++c) d = std::max(d, std::abs(int(gpu[k + c]) - int(cpu[k + c])));
-      differ += d > 12;
-    }
+    const std::size_t differ = pixelsDiffering(gpu, cpu);
     // Measured: 0 pixels on each view; the corners taken in reverse order in the shader: 320 on the first.
     // A few pixels are allowed for positions equal up to rounding that rasterise differently.
     EXPECT_LE(differ, std::size_t(20)) << "yaw " << yaw << ": " << differ << " pixels differ";
   }
   EXPECT_GE(morphing_views, 2);
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// Geometry clipmaps: one renderer follows a camera flying across the map, so the drawer's texture array is
+// updated toroidally (rows and columns only) frame after frame; on every third frame the GPU's wireframe
+// equals that of the CPU twin (whose heights come from the core's store, itself tested against a full
+// rebuild), and no background shows through.
+TEST(LodRenderGLTest, ClipmapTexturesFollowTheCameraAndMatchTheCpuTwin) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  LodConfig config;
+  config.clipmapRingSize = 31;  // many levels and bands in view
+  auto clipmap = makeLodMethod("clipmap");
+  ASSERT_TRUE(clipmap.ok());
+  ASSERT_TRUE((*clipmap)->build(field, config).ok());
+  auto renderer = Renderer::create(field, **clipmap);
+  ASSERT_TRUE(renderer.ok()) << renderer.error().message;
+  auto reference = makeLodMethod("reference");
+  ASSERT_TRUE((*reference)->build(field, {}).ok());
+  auto ref_renderer = Renderer::create(field, **reference);
+  ASSERT_TRUE(ref_renderer.ok());
+  auto frame = [&](const Camera& cam, bool wireframe) {
+    FrameSettings fs = magentaFrame(cam);
+    fs.wireframe = wireframe;
+    return fs;
+  };
+  for (int f = 0; f < 12; ++f) {
+    Camera cam;
+    cam.position_m = {1800.0 + 37.0 * f, 0.0, 3900.0 - 23.0 * f};
+    cam.position_m.y = field.sampleBilinear(float(cam.position_m.x), float(cam.position_m.z)) + 60.0;
+    cam.yaw_deg = 20.0 + 3.0 * f;
+    cam.pitch_deg = -12.0;
+    const View view = View::fromCamera(cam, kW, kH);
+    DrawList list;
+    (*clipmap)->select(view, 2.0f, list);
+    RenderTarget target(kW, kH);
+    const bool compare = f % 3 == 2;
+    const std::vector<std::uint8_t> gpu = testing::renderRgb(**renderer, target, frame(cam, compare), list);
+    if (!compare) continue;
+    TriangleMesh twin;
+    (*clipmap)->drawnTriangles(view, list, twin);
+    FixedMesh fixed(twin);
+    DrawList fixed_list;
+    fixed.select(view, 2.0f, fixed_list);
+    auto fixed_renderer = Renderer::create(field, fixed);
+    ASSERT_TRUE(fixed_renderer.ok());
+    const std::vector<std::uint8_t> cpu =
+        testing::renderRgb(**fixed_renderer, target, frame(cam, true), fixed_list);
+    ASSERT_EQ(gpu.size(), cpu.size());
+    testing::saveForInspection("clipmap_gpu_" + std::to_string(f), gpu, kW, kH);
+    testing::saveForInspection("clipmap_cpu_" + std::to_string(f), cpu, kW, kH);
+    const std::size_t differ = pixelsDiffering(gpu, cpu);
+    EXPECT_LE(differ, std::size_t(20)) << "frame " << f << ": " << differ << " pixels differ";
+    const std::vector<std::uint8_t> shaded = testing::renderRgb(**renderer, target, frame(cam, false), list);
+    const std::vector<bool> footprint =
+        footprintOf(magentaMask(renderFrame(**ref_renderer, **reference, cam)));
+    EXPECT_EQ(holesIn(footprint, shaded), 0u) << "frame " << f << ": background pixels inside the terrain";
+  }
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

@@ -65,6 +65,11 @@ struct LodConfig {
   RoamMode roamMode = RoamMode::Queues;  // queues: Duchaineau's split/merge queues; rebuild: split-only
   int roamTriangleTarget = 0;       // > 0: the thesis's AdaptModel, τ adapted towards this many triangles
   float roamMorphFraction = 0.25f;  // part of τ over which a split vertex geomorphs (0: no geomorph)
+
+  // geometry clipmaps (clipmap.h): n = 2^k − 1 vertices per level side, 15..1023; 0: the smallest n whose
+  // error bound meets clipmapErrorPx for ringProjectionScale_px
+  int clipmapRingSize = 0;
+  float clipmapErrorPx = 2.0f;
 };
 
 // A contiguous run of the method's static index buffer, drawn with a base vertex (glDrawElementsBaseVertex:
@@ -151,8 +156,10 @@ struct LodStats {
 //                   into DrawRange::level; drawParameter() = the block side in quads);
 //  Rings          — list.ranges over staticMesh() in camera-snapped local metres, list.instances a per-level
 //                   table (not draws), heights from the texture with the ring morph of rings.h;
-//  DynamicMesh    — list.positions and list.indices, a new mesh every frame (ROAM), streamed as they are.
-enum class DrawKind { StaticRanges, GridInstances, GeoMipBlocks, Rings, DynamicMesh };
+//  DynamicMesh    — list.positions and list.indices, a new mesh every frame (ROAM), streamed as they are;
+//  Clipmap        — list.ranges over staticMesh()'s local grid, list.instances a per-level table (not draws),
+//                   heights from the per-level toroidal texture array (clipmap.h).
+enum class DrawKind { StaticRanges, GridInstances, GeoMipBlocks, Rings, DynamicMesh, Clipmap };
 
 class LodMethod {
  public:
