@@ -9,6 +9,7 @@
 #include <epoxy/gl.h>
 #include <fmt/format.h>
 
+#include "krajina/core/clipmap.h"
 #include "krajina/core/first_view.h"
 #include "krajina/core/lod_checks.h"
 #include "krajina/core/rings.h"
@@ -130,6 +131,7 @@ struct LodBenchOptions {
   std::string size = "1024x768";
   std::string csv;
   int cdlod_grid = LodConfig{}.cdlodGridQuads;
+  int clipmap_size = LodConfig{}.clipmapRingSize;
 };
 
 // `krajina bench lod`: per method and τ, along the flight path (CPU only, no GL): LOD update time, what is
@@ -162,6 +164,7 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
       // viewport rather than for their default triangle budget.
       LodConfig config;
       config.cdlodGridQuads = o.cdlod_grid;
+      config.clipmapRingSize = o.clipmap_size;
       config.ringErrorPx = tau;
       config.clipmapErrorPx = tau;
       config.ringProjectionScale_px =
@@ -193,6 +196,10 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
                  name, tau, st.buildMs, percentile(select_ms, 0.5),
                  *std::max_element(select_ms.begin(), select_ms.end()), percentile(tris, 0.5),
                  percentile(verts, 0.5), mb, err_max, err_n ? err_sum / err_n : 0.0);
+      if (const auto* clipmap = dynamic_cast<const ClipmapLod*>(method.get()))
+        fmt::print("  clipmap: ring size {} ({} levels), error bound {:.3f} px\n", clipmap->layout().ringSize,
+                   clipmap->layout().levels,
+                   clipmap->errorBoundPx(View::fromCamera(flightCamera(*field, 0, o.frames), w, h)));
       if (!o.csv.empty())
         csv += fmt::format("{},{},{:.3f},{:.5f},{:.5f},{:.0f},{:.0f},{},{:.4f},{:.4f}\n", name, tau,
                            st.buildMs, percentile(select_ms, 0.5),
@@ -390,6 +397,10 @@ void registerBench(CLI::App& root, AppContext& app) {
   lod_cmd->add_option("--cdlod-grid", lod->cdlod_grid, "CDLOD node grid in quads per side")
       ->default_val(LodConfig{}.cdlodGridQuads)
       ->check(CLI::IsMember({16, 32, 64, 128}));
+  lod_cmd
+      ->add_option("--clipmap-size", lod->clipmap_size, "Clipmap ring size n (0: the smallest that holds τ)")
+      ->default_val(LodConfig{}.clipmapRingSize)
+      ->check(CLI::IsMember({0, 15, 31, 63, 127, 255, 511, 1023}));
   lod_cmd->callback([&app, lod] { runLodBench(app, *lod); });
 
   auto rings = std::make_shared<RingsBenchOptions>();
