@@ -15,6 +15,7 @@
 namespace krajina {
 namespace {
 
+using testing::HeightProbe;
 using testing::landscape;
 using testing::randomCamera;
 
@@ -221,6 +222,62 @@ TEST(ClipmapTest, ScreenSpaceErrorStaysWithinTheBoundOverRandomCameras) {
     }
     EXPECT_GT(worst, 0.0) << "the clipmap is coarser than the heightmap somewhere";
   }
+}
+
+// The transition band: a small camera step (1 m, across level-0 and coarser snaps) moves the drawn surface
+// by little more than the band's slope — each vertex by at most ε_{l+1}·step/(w·s_l), a point handed between
+// levels at a snap by at most ε_{l+1}/w (it is nearly fully morphed there). Without the band the same steps
+// pop by up to ε.
+TEST(ClipmapTest, SmallStepsMoveTheSurfaceLittleAcrossSnaps) {
+  const Heightfield& f = landscape();
+  float worst_of[2] = {0.0f, 0.0f};  // without, with the band
+  float bound = 0.0f;
+  for (bool band : {true, false}) {
+    auto m = built(f, forError(2.0f, 31));
+    const RingErrorProfile p = analyseRingErrors(f, m->layout().levels);
+    const float w = float(m->layout().transitionWidth);
+    float eps = 0.0f;
+    for (float e : p.morphDelta_m) eps = std::max(eps, e);
+    const float axis_step = float(std::sqrt(0.5));  // 1 m diagonally
+    bound = eps * (1.0f / w + axis_step / (w * f.spacing())) + 1e-3f;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    Camera cam = defaultCamera(f);
+    cam.position_m = {0.37 * f.extentX(), cam.position_m.y, 0.41 * f.extentZ()};
+    std::vector<glm::vec2> probes;
+    for (int k = 0; k < 200; ++k) probes.push_back({u(rng) * f.extentX(), u(rng) * f.extentZ()});
+    std::vector<float> before;
+    float worst = 0.0f;
+    int snaps = 0;
+    glm::ivec2 corner_before{0};
+    for (int step = 0; step <= 80; ++step) {
+      const View view = View::fromCamera(cam, kWidth, kHeight, false);
+      DrawList list;
+      m->select(view, 2.0f, list);
+      if (!band)
+        for (GridInstance& g : list.instances) g.morphEnd_m = g.morphStart_m;  // no transition band
+      TriangleMesh mesh;
+      m->drawnTriangles(view, list, mesh);
+      const HeightProbe probe(mesh);
+      std::vector<float> now;
+      for (const glm::vec2& q : probes) now.push_back(probe.at(q.x, q.y));
+      const glm::ivec2 corner = m->heights().corners()[0];
+      if (step > 0) {
+        snaps += corner != corner_before;
+        for (std::size_t k = 0; k < probes.size(); ++k)
+          if (!std::isnan(now[k]) && !std::isnan(before[k]))
+            worst = std::max(worst, std::abs(now[k] - before[k]));
+      }
+      before = now, corner_before = corner;
+      cam.position_m += glm::dvec3(axis_step, 0.0, axis_step);
+    }
+    EXPECT_GE(snaps, 5);
+    worst_of[band] = worst;
+  }
+  // Measured: 0.013 m with the band, 1.71 m without (the whole-map bound: 12 m).
+  EXPECT_LE(worst_of[1], bound);
+  EXPECT_GT(worst_of[0], 0.5f) << "the path crosses snaps that pop without the band";
+  EXPECT_LT(worst_of[1], 0.05f * worst_of[0]) << "the band turns the pops into small steps";
 }
 
 TEST(ClipmapTest, AGivenRingSizeStatesItsBound) {

@@ -62,25 +62,7 @@ TriangleMesh drawn(RingsLod& m, const View& view) {
   return testing::drawnMesh(m, view, 1.0f);
 }
 
-// The drawn height under (x, z), or NaN where no triangle covers it.
-class HeightProbe {
- public:
-  explicit HeightProbe(const TriangleMesh& mesh) : mesh_(mesh) {}
-  float at(float x, float z) const {
-    const auto& p = mesh_.positions;
-    for (std::size_t t = 0; t < mesh_.indices.size(); t += 3) {
-      const glm::vec3 &a = p[mesh_.indices[t]], &b = p[mesh_.indices[t + 1]], &c = p[mesh_.indices[t + 2]];
-      const float d = (b.x - a.x) * (c.z - a.z) - (b.z - a.z) * (c.x - a.x);
-      const float u = ((x - a.x) * (c.z - a.z) - (z - a.z) * (c.x - a.x)) / d;
-      const float v = ((b.x - a.x) * (z - a.z) - (b.z - a.z) * (x - a.x)) / d;
-      if (u >= -1e-6f && v >= -1e-6f && u + v <= 1.0f + 1e-6f) return a.y + u * (b.y - a.y) + v * (c.y - a.y);
-    }
-    return std::nanf("");
-  }
-
- private:
-  const TriangleMesh& mesh_;
-};
+using testing::HeightProbe;
 
 // ---- The thesis's mesh and Table 2 ----
 
