@@ -4,6 +4,7 @@
 // changed since this drawer's last upload are sent (glTextureSubImage3D), a whole layer only after a jump.
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "bindings.h"
 #include "krajina/core/clipmap.h"
@@ -23,6 +24,8 @@ class ClipmapDrawer final : public TerrainDrawer {
     glTextureStorage3D(texture_.id(), 1, GL_RG32F, size_, size_, levels_);
     glTextureParameteri(texture_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(texture_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    for (const ClipmapSection& sec : method.mesh().sections)
+      centres_[sec.firstIndex] = 0.5f * glm::vec2(sec.lo + sec.hi);
   }
 
   void addInputs(Pass& pass) const override { pass.read(KRAJINA_TEX_CLIPMAP, texture_.id()); }
@@ -31,13 +34,26 @@ class ClipmapDrawer final : public TerrainDrawer {
   }
 
  private:
+  // Blocks nearest first (the other drawers' order, for the rasteriser's early depth test): each range's
+  // block centre from its section (found by its first index) and its level's corner.
   void pack(const DrawList& list) override {
     sync();
     const auto mask = GLuint(size_ - 1);
-    for (const DrawRange& r : list.ranges) {
+    corners_.clear();
+    for (const GridInstance& g : list.instances)
+      corners_.emplace_back(int(std::lround(g.origin_m.x / g.size_m)),
+                            int(std::lround(g.origin_m.y / g.size_m)));
+    for (std::uint32_t k : nearestFirst(list.ranges.size(), [&](std::size_t n) {
+           const DrawRange& r = list.ranges[n];
+           const GridInstance& g = list.instances[r.level];
+           const auto it = centres_.find(r.firstIndex);
+           const glm::vec2 local = it != centres_.end() ? it->second : glm::vec2(0.5f * float(size_));
+           const glm::vec2 c = (glm::vec2(corners_[r.level]) + local) * g.size_m;
+           return glm::vec3(c.x, 0.0f, c.y);
+         })) {
+      const DrawRange& r = list.ranges[k];
       const GridInstance& g = list.instances[r.level];
-      const glm::ivec2 corner(int(std::lround(g.origin_m.x / g.size_m)),
-                              int(std::lround(g.origin_m.y / g.size_m)));
+      const glm::ivec2 corner = corners_[r.level];
       add(r.firstIndex, r.indexCount, r.baseVertex,
           {glm::vec4(g.morphStart_m, g.morphEnd_m, 0, 0), glm::vec4(0),
            glm::uvec4(GLuint(corner.x), GLuint(corner.y), r.level, mask)});
@@ -88,6 +104,8 @@ class ClipmapDrawer final : public TerrainDrawer {
   Texture texture_;
   std::vector<glm::ivec2> uploaded_;
   std::vector<ClipmapLine> lines_;
+  std::unordered_map<std::uint32_t, glm::vec2> centres_;  // section first index -> local block centre
+  std::vector<glm::ivec2> corners_;
 };
 
 }  // namespace
