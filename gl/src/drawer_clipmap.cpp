@@ -25,7 +25,7 @@ class ClipmapDrawer final : public TerrainDrawer {
     glTextureParameteri(texture_.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(texture_.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     for (const ClipmapSection& sec : method.mesh().sections)
-      centres_[sec.firstIndex] = 0.5f * glm::vec2(sec.lo + sec.hi);
+      sections_[sec.firstIndex] = {sec.lo, sec.hi, sec.indexCount};
   }
 
   void addInputs(Pass& pass) const override { pass.read(KRAJINA_TEX_CLIPMAP, texture_.id()); }
@@ -35,7 +35,8 @@ class ClipmapDrawer final : public TerrainDrawer {
 
  private:
   // Blocks nearest first (the other drawers' order, for the rasteriser's early depth test): each range's
-  // block centre from its section (found by its first index) and its level's corner.
+  // block centre from its section (found by its first index) and its level's corner; its footprint, for
+  // the far-field split, the section's rectangle there (the band blends heights only).
   void pack(const DrawList& list) override {
     sync();
     const auto mask = GLuint(size_ - 1);
@@ -46,17 +47,25 @@ class ClipmapDrawer final : public TerrainDrawer {
     for (std::uint32_t k : nearestFirst(list.ranges.size(), [&](std::size_t n) {
            const DrawRange& r = list.ranges[n];
            const GridInstance& g = list.instances[r.level];
-           const auto it = centres_.find(r.firstIndex);
-           const glm::vec2 local = it != centres_.end() ? it->second : glm::vec2(0.5f * float(size_));
+           const auto it = sections_.find(r.firstIndex);
+           const glm::vec2 local = it != sections_.end() ? 0.5f * glm::vec2(it->second.lo + it->second.hi)
+                                                         : glm::vec2(0.5f * float(size_));
            const glm::vec2 c = (glm::vec2(corners_[r.level]) + local) * g.size_m;
            return glm::vec3(c.x, 0.0f, c.y);
          })) {
       const DrawRange& r = list.ranges[k];
       const GridInstance& g = list.instances[r.level];
       const glm::ivec2 corner = corners_[r.level];
+      const auto it = sections_.find(r.firstIndex);
+      // A range merged over several sections (or none known): no footprint, always in the near set.
+      const bool one_section = it != sections_.end() && r.indexCount == it->second.indexCount;
+      const float nearest = one_section ? footprintDistance(glm::vec2(corner + it->second.lo) * g.size_m,
+                                                            glm::vec2(corner + it->second.hi) * g.size_m)
+                                        : 0.0f;
       add(r.firstIndex, r.indexCount, r.baseVertex,
           {glm::vec4(g.morphStart_m, g.morphEnd_m, 0, 0), glm::vec4(0),
-           glm::uvec4(GLuint(corner.x), GLuint(corner.y), r.level, mask)});
+           glm::uvec4(GLuint(corner.x), GLuint(corner.y), r.level, mask)},
+          nearest);
     }
   }
 
@@ -104,7 +113,11 @@ class ClipmapDrawer final : public TerrainDrawer {
   Texture texture_;
   std::vector<glm::ivec2> uploaded_;
   std::vector<ClipmapLine> lines_;
-  std::unordered_map<std::uint32_t, glm::vec2> centres_;  // section first index -> local block centre
+  struct SectionRect {
+    glm::ivec2 lo, hi;  // in the level's grid steps from its corner
+    GLuint indexCount = 0;
+  };
+  std::unordered_map<std::uint32_t, SectionRect> sections_;  // by the section's first index
   std::vector<glm::ivec2> corners_;
 };
 

@@ -150,7 +150,7 @@ TEST_F(MaterialsGLTest, SplatBlendsIntoTheColourMapWithoutAStep) {
 // the one the full splat shader draws, for every drawer's footprint bound.
 TEST(MaterialsFarFieldGLTest, TheFarFieldPassDrawsWhatTheSplatShaderWouldForEveryDrawer) {
   testing::context().debug().reset();
-  for (const char* method : {"reference", "geomipmap", "cdlod", "rings", "roam"}) {
+  for (const char* method : {"reference", "geomipmap", "cdlod", "rings", "roam", "clipmap"}) {
     SCOPED_TRACE(method);
     testing::ReferenceScene scene{testing::hills(), method};
     ASSERT_TRUE(scene.ok());
