@@ -51,6 +51,11 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
                  "ROAM geomorph band, a fraction of τ (0: no geomorph)")
       ->default_val(opt.config.roamMorphFraction)
       ->check(CLI::Range(0.0, 0.9));
+  cmd.add_option("--rustic-cluster", opt.config.rusticClusterDepth,
+                 "RUSTiC cluster depth in bintree levels (2^depth triangles a cluster): 2, 4, 6, 8 or 10; "
+                 "RUSTiC also takes the --roam-* options but --roam-morph")
+      ->default_val(opt.config.rusticClusterDepth)
+      ->check(CLI::IsMember({2, 4, 6, 8, 10}));
 }
 
 PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, const MethodOptions& method,

@@ -20,7 +20,8 @@ inline double msSince(std::chrono::steady_clock::time_point t0) {
 struct MethodOptions {
   std::string method;  // empty: settings (terrain.method)
   float error_px = 0;  // 0: settings (terrain.error_px)
-  LodConfig config;    // per-method build parameters (--block-size, --cdlod-grid, --ring-variant, --roam-*)
+  LodConfig config;    // per-method build parameters (--block-size, --cdlod-grid, --ring-variant, --roam-*,
+                       // --rustic-cluster)
   // The nested rings' layout (--ring-layout): "error" for τ (rings.h: ringLayoutForError), "budget" for
   // LodConfig::ringTriangles, "thesis" the thesis's 6 × 32.
   std::string ring_layout = "error";

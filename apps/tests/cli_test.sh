@@ -102,7 +102,8 @@ PY
   mesh_obj)
     # Every method, with its build parameters from the command line: a mesh that covers the terrain.
     for m in "geomipmap --block-size 17" "cdlod --cdlod-grid 16" "rings --ring-variant 13" \
-      "roam --roam-mode rebuild --roam-segments 4" "roam --roam-target 3000 --roam-morph 0"; do
+      "roam --roam-mode rebuild --roam-segments 4" "roam --roam-target 3000 --roam-morph 0" \
+      "rustic --rustic-cluster 4" "rustic --roam-mode rebuild --rustic-cluster 8 --roam-segments 4"; do
       # shellcheck disable=SC2086
       expect_exit 0 "mesh $m" -- "$krajina" mesh --terrain-size 129 --no-cull --method $m -o lod.obj
       [ "$(grep -c '^f ' lod.obj)" -gt 100 ] || fail "mesh $m: too few faces"
@@ -115,7 +116,7 @@ PY
   lod_error_within_tau)
     # Every method's measured screen-space error is within τ in mesh, render's JSON and bench lod (the rings
     # are made for τ by default); a rings layout not made for τ says so, with the bound it achieves.
-    for m in reference geomipmap cdlod rings; do
+    for m in reference geomipmap cdlod rings rustic; do
       for tau in 1 3; do
         expect_exit 0 "mesh $m τ $tau" -- "$krajina" mesh --terrain-size 257 --method $m --error $tau --size 320x180 -o m.obj
         e=$(sed -n 's/.*measured error max \([0-9.]*\) px.*/\1/p' "$work/out")
@@ -182,6 +183,10 @@ PY
     expect_err_mentions "--roam-mode"
     expect_exit 2 "roam on a map not 2^n+1" -- "$krajina" mesh --terrain-size 100 --method roam -o m.obj
     expect_err_mentions "100x100"
+    expect_exit 2 "bad rustic cluster" -- "$krajina" mesh --terrain-size 65 --method rustic --rustic-cluster 3 -o m.obj
+    expect_err_mentions "--rustic-cluster"
+    expect_exit 2 "rustic cluster deeper than the map" -- "$krajina" mesh --terrain-size 17 --method rustic --roam-segments 8 --rustic-cluster 4 -o m.obj
+    expect_err_mentions "--rustic-cluster"
     expect_exit 2 "unknown subcommand option" -- "$krajina" bench flight --frames 0 "${small[@]}"
     expect_exit 2 "absurd generator size" -- "$krajina" info --terrain-size 1000000
     # Found by a bad-input hunt: each crashed, hung, destroyed a file or succeeded on garbage before.

@@ -40,13 +40,33 @@ void BM_RoamErrorMap(benchmark::State& state) {
 }
 BENCHMARK(BM_RoamErrorMap)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond);
 
-// One flight frame after another, each select() timed; mode 0 = queues, 1 = rebuild; arg 2: τ in px.
+// RUSTiC's build: the error map raised to cluster errors (rustic.h) and the library; arg 1: cluster depth.
+void BM_RusticBuild(benchmark::State& state) {
+  const Heightfield& f = bench::terrain(int(state.range(0)));
+  LodConfig c;
+  c.rusticClusterDepth = int(state.range(1));
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    RoamLod m(/*clusters=*/true);
+    if (!m.build(f, c).ok()) {
+      state.SkipWithError("build failed");
+      return;
+    }
+    bytes = m.stats().meshBytes;
+  }
+  state.counters["bytes_per_sample"] = double(bytes) / double(f.sampleCount());
+}
+BENCHMARK(BM_RusticBuild)->Args({1025, 6})->Unit(benchmark::kMillisecond);
+
+// One flight frame after another, each select() timed; mode 0 = queues, 1 = rebuild; arg 2: τ in px; arg 3:
+// 0 for ROAM, else RUSTiC with clusters of that depth (rustic.h).
 void BM_RoamFlight(benchmark::State& state) {
   const Heightfield& f = bench::terrain(int(state.range(0)));
   LodConfig c;
   c.roamMode = state.range(1) == 0 ? LodConfig::RoamMode::Queues : LodConfig::RoamMode::Rebuild;
   const float tau = float(state.range(2));
-  RoamLod m;
+  c.rusticClusterDepth = int(state.range(3));
+  RoamLod m(/*clusters=*/state.range(3) > 0);
   if (!m.build(f, c).ok()) {
     state.SkipWithError("build failed");
     return;
@@ -79,11 +99,16 @@ void BM_RoamFlight(benchmark::State& state) {
   state.counters["bytes_per_sample"] = double(m.stats().meshBytes) / double(f.sampleCount());
 }
 BENCHMARK(BM_RoamFlight)
-    ->ArgNames({"size", "rebuild", "tau"})
-    ->Args({1025, 0, 2})
-    ->Args({1025, 1, 2})
-    ->Args({4097, 0, 2})
-    ->Args({4097, 1, 2})
+    ->ArgNames({"size", "rebuild", "tau", "clusters"})
+    ->Args({1025, 0, 2, 0})
+    ->Args({1025, 1, 2, 0})
+    ->Args({1025, 0, 2, 4})
+    ->Args({1025, 1, 2, 4})
+    ->Args({1025, 0, 2, 6})
+    ->Args({1025, 1, 2, 6})
+    ->Args({4097, 0, 2, 0})
+    ->Args({4097, 1, 2, 0})
+    ->Args({4097, 0, 2, 6})
     ->Iterations(kFlightFrames)
     ->Unit(benchmark::kMillisecond);
 

@@ -47,7 +47,7 @@ void LodMethod::drawnTriangles(const View& /*view*/, const DrawList& list, Trian
 }
 
 std::vector<std::string> lodMethodNames() {
-  return {"reference", "geomipmap", "cdlod", "rings", "roam"};
+  return {"reference", "geomipmap", "cdlod", "rings", "roam", "rustic"};
 }
 
 Result<std::unique_ptr<LodMethod>> makeLodMethod(std::string_view name) {
@@ -56,6 +56,7 @@ Result<std::unique_ptr<LodMethod>> makeLodMethod(std::string_view name) {
   if (name == "cdlod") return makeCdlodLod();
   if (name == "rings") return makeRingsLod();
   if (name == "roam") return makeRoamLod();
+  if (name == "rustic") return makeRusticLod();
   std::string known;
   for (const auto& n : lodMethodNames()) known += (known.empty() ? "" : ", ") + n;
   return Error{fmt::format("unknown LOD method '{}' (known: {})", name, known)};

@@ -12,5 +12,6 @@ std::unique_ptr<LodMethod> makeCdlodLod();
 std::unique_ptr<LodMethod> makeGeoMipMapLod();
 std::unique_ptr<LodMethod> makeRingsLod();
 std::unique_ptr<LodMethod> makeRoamLod();
+std::unique_ptr<LodMethod> makeRusticLod();
 
 }  // namespace krajina

@@ -2,14 +2,21 @@
 // random cameras over it.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "krajina/core/camera.h"
 #include "krajina/core/generator.h"
 #include "krajina/core/heightfield.h"
+#include "krajina/core/lod.h"
+#include "krajina/core/lod_checks.h"
+#include "krajina/core/views.h"
 
 namespace krajina::testing {
 
@@ -41,6 +48,80 @@ inline Camera randomCamera(const Heightfield& f, std::mt19937& rng) {
   c.yaw_deg = 360.0 * unit(rng);
   c.pitch_deg = -70.0 + 85.0 * unit(rng);
   return c;
+}
+
+// What `m` draws for `view` at τ = error_px (its select, then its CPU twin of the vertex shader).
+inline TriangleMesh drawnMesh(LodMethod& m, const View& view, float error_px) {
+  DrawList list;
+  m.select(view, error_px, list);
+  TriangleMesh mesh;
+  m.drawnTriangles(view, list, mesh);
+  return mesh;
+}
+
+// The shared contract: over `trials` random cameras (τ 1 or 3 px), culling on and off, every mesh `m` draws
+// is watertight after welding, with no degenerate triangle; returns the triangles drawn in all.
+inline std::uint64_t expectWatertightOverRandomCameras(LodMethod& m, const Heightfield& f, int trials = 50) {
+  std::mt19937 rng(1);
+  std::uint64_t degenerate = 0, triangles = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Camera cam = randomCamera(f, rng);
+    const float error_px = trial % 3 == 0 ? 1.0f : 3.0f;
+    for (bool cull : {true, false}) {
+      const View view = View::fromCamera(cam, 480, 270, cull);
+      const WatertightReport r = checkWatertight(drawnMesh(m, view, error_px), f, /*cull_outline_ok=*/cull);
+      EXPECT_TRUE(r.watertight()) << m.name() << " trial " << trial << " cull " << cull << ": open "
+                                  << r.openEdges << ", non-manifold " << r.nonManifoldEdges << ", T "
+                                  << r.tJunctions;
+      degenerate += r.degenerate;
+      triangles += r.triangles;
+    }
+  }
+  EXPECT_EQ(degenerate, 0u) << m.name();
+  return triangles;
+}
+
+// Four random cameras and four along the flight: the views the screen-space error tests measure.
+inline std::vector<Camera> errorTestCameras(const Heightfield& f) {
+  std::mt19937 rng(3);
+  std::vector<Camera> cameras;
+  for (int k = 0; k < 4; ++k) cameras.push_back(randomCamera(f, rng));
+  for (int k = 0; k < 4; ++k) cameras.push_back(flightCamera(f, k, 4));
+  return cameras;
+}
+
+// The largest measured screen-space error of what `m` draws at τ over the cameras (640×360, every other
+// sample); each view must be covered and sample enough of the terrain.
+inline double worstScreenErrorPx(LodMethod& m, const Heightfield& f, const std::vector<Camera>& cameras,
+                                 float tau) {
+  double worst = 0.0;
+  std::uint64_t samples = 0;
+  for (const Camera& cam : cameras) {
+    const View view = View::fromCamera(cam, 640, 360);
+    const ScreenErrorReport r = measureScreenSpaceError(f, drawnMesh(m, view, tau), view, 2);
+    worst = std::max(worst, r.maxErrorPx);
+    samples += r.samples;
+    EXPECT_EQ(r.uncovered, 0u) << m.name();
+  }
+  EXPECT_GT(samples, 1000u) << m.name();
+  return worst;
+}
+
+// The drawn triangles as sorted tuples of positions: equal sets are equal meshes whatever the vertex order.
+inline std::vector<std::tuple<float, float, float, float, float, float, float, float, float>> triangleSet(
+    const TriangleMesh& mesh) {
+  std::vector<std::tuple<float, float, float, float, float, float, float, float, float>> out;
+  for (std::size_t k = 0; k < mesh.indices.size(); k += 3) {
+    glm::vec3 p[3] = {mesh.positions[mesh.indices[k]], mesh.positions[mesh.indices[k + 1]],
+                      mesh.positions[mesh.indices[k + 2]]};
+    std::rotate(
+        p,
+        std::min_element(p, p + 3, [](auto& a, auto& b) { return std::tie(a.x, a.z) < std::tie(b.x, b.z); }),
+        p + 3);
+    out.emplace_back(p[0].x, p[0].y, p[0].z, p[1].x, p[1].y, p[1].z, p[2].x, p[2].y, p[2].z);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace krajina::testing

@@ -21,6 +21,7 @@ namespace {
 
 using testing::landscape;
 using testing::randomCamera;
+using testing::triangleSet;
 
 Heightfield roughField(int size, unsigned seed) {
   Heightfield f(size, size, 2.0f);
@@ -42,28 +43,7 @@ LodConfig config(LodConfig::RoamMode mode, int segments = 4, float morph = 0.25f
 }
 
 TriangleMesh drawn(RoamLod& m, const View& view, float error_px) {
-  DrawList list;
-  m.select(view, error_px, list);
-  TriangleMesh mesh;
-  m.drawnTriangles(view, list, mesh);
-  return mesh;
-}
-
-// The drawn triangles as sorted tuples of positions: equal sets are equal meshes whatever the vertex order.
-std::vector<std::tuple<float, float, float, float, float, float, float, float, float>> triangleSet(
-    const TriangleMesh& mesh) {
-  std::vector<std::tuple<float, float, float, float, float, float, float, float, float>> out;
-  for (std::size_t k = 0; k < mesh.indices.size(); k += 3) {
-    glm::vec3 p[3] = {mesh.positions[mesh.indices[k]], mesh.positions[mesh.indices[k + 1]],
-                      mesh.positions[mesh.indices[k + 2]]};
-    std::rotate(
-        p,
-        std::min_element(p, p + 3, [](auto& a, auto& b) { return std::tie(a.x, a.z) < std::tie(b.x, b.z); }),
-        p + 3);
-    out.emplace_back(p[0].x, p[0].y, p[0].z, p[1].x, p[1].y, p[1].z, p[2].x, p[2].y, p[2].z);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
+  return testing::drawnMesh(m, view, error_px);
 }
 
 // ---- The diamonds ----
@@ -289,47 +269,18 @@ TEST(RoamTest, WatertightOverManyCamerasWithAndWithoutCullingInBothModes) {
   for (const auto mode : {LodConfig::RoamMode::Queues, LodConfig::RoamMode::Rebuild}) {
     RoamLod m;
     ASSERT_TRUE(m.build(f, config(mode)).ok());
-    std::mt19937 rng(1);
-    std::uint64_t degenerate = 0, triangles = 0;
-    for (int trial = 0; trial < 50; ++trial) {
-      const Camera cam = randomCamera(f, rng);
-      const float error_px = trial % 3 == 0 ? 1.0f : 3.0f;
-      for (bool cull : {true, false}) {
-        const View view = View::fromCamera(cam, 480, 270, cull);
-        const TriangleMesh mesh = drawn(m, view, error_px);
-        const WatertightReport r = checkWatertight(mesh, f, /*cull_outline_ok=*/cull);
-        EXPECT_TRUE(r.watertight()) << "trial " << trial << " cull " << cull << ": open " << r.openEdges
-                                    << ", non-manifold " << r.nonManifoldEdges << ", T " << r.tJunctions;
-        degenerate += r.degenerate;
-        triangles += r.triangles;
-      }
-    }
-    EXPECT_EQ(degenerate, 0u);
-    EXPECT_GT(triangles, 50u * 200u);
+    EXPECT_GT(testing::expectWatertightOverRandomCameras(m, f), 50u * 200u);
   }
 }
 
 TEST(RoamTest, ScreenSpaceErrorWithinTauWithAndWithoutGeomorph) {
   const Heightfield& f = landscape();
-  std::mt19937 rng(3);
-  std::vector<Camera> cameras;
-  for (int k = 0; k < 4; ++k) cameras.push_back(randomCamera(f, rng));
-  for (int k = 0; k < 4; ++k) cameras.push_back(flightCamera(f, k, 4));
+  const std::vector<Camera> cameras = testing::errorTestCameras(f);
   for (const float morph : {0.0f, 0.25f}) {
     RoamLod m;
     ASSERT_TRUE(m.build(f, config(LodConfig::RoamMode::Queues, 4, morph)).ok());
     for (float tau : {1.0f, 2.0f, 4.0f}) {
-      double worst = 0.0;
-      std::uint64_t samples = 0;
-      for (const Camera& cam : cameras) {
-        const View view = View::fromCamera(cam, 640, 360);
-        const TriangleMesh mesh = drawn(m, view, tau);
-        const ScreenErrorReport r = measureScreenSpaceError(f, mesh, view, 2);
-        worst = std::max(worst, r.maxErrorPx);
-        samples += r.samples;
-        EXPECT_EQ(r.uncovered, 0u);
-      }
-      EXPECT_GT(samples, 1000u);
+      const double worst = testing::worstScreenErrorPx(m, f, cameras, tau);
       // The bound holds outright (roam.h); not vacuous: the mesh comes within half of τ somewhere.
       EXPECT_LE(worst, tau) << "tau " << tau << " morph " << morph;
       EXPECT_GT(worst, 0.3 * tau) << "tau " << tau << " morph " << morph;

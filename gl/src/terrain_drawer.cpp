@@ -82,12 +82,13 @@ void TerrainDrawer::draw() const {
 }
 
 std::span<const TerrainDrawerEntry> terrainDrawers() {
-  static constexpr std::array<TerrainDrawerEntry, 5> kDrawers{{
+  static constexpr std::array<TerrainDrawerEntry, 6> kDrawers{{
       {DrawKind::StaticRanges, "terrain_static.vert", createStaticRangesDrawer},
       {DrawKind::GridInstances, "terrain_grid.vert", createGridDrawer},
       {DrawKind::GeoMipBlocks, "terrain_geomip.vert", createGeoMipDrawer},
       {DrawKind::Rings, "terrain_rings.vert", createRingsDrawer},
       {DrawKind::DynamicMesh, "terrain_dynamic.vert", createDynamicMeshDrawer},
+      {DrawKind::Clusters, "terrain_clusters.vert", createClusterDrawer},
   }};
   return kDrawers;
 }

@@ -124,5 +124,6 @@ std::unique_ptr<TerrainDrawer> createGeoMipDrawer(const LodMethod& method, Progr
 std::unique_ptr<TerrainDrawer> createGridDrawer(const LodMethod& method, Program program);
 std::unique_ptr<TerrainDrawer> createRingsDrawer(const LodMethod& method, Program program);
 std::unique_ptr<TerrainDrawer> createDynamicMeshDrawer(const LodMethod& method, Program program);
+std::unique_ptr<TerrainDrawer> createClusterDrawer(const LodMethod& method, Program program);
 
 }  // namespace krajina::gl

@@ -14,6 +14,7 @@
 
 #include "krajina/core/cdlod.h"
 #include "krajina/core/roam.h"
+#include "krajina/core/rustic.h"
 #include "lod_methods.h"
 
 namespace krajina {
@@ -46,6 +47,9 @@ struct RoamLod::Impl {
   LodConfig::RoamMode mode = LodConfig::RoamMode::Queues;
   int target = 0;
   float morphFraction = 0.25f;
+  // RUSTiC: the leaves are clusters of clusterDepth levels (0: ROAM's single triangles).
+  int clusterDepth = 0;
+  StaticMesh clusterShape;
   std::vector<std::uint8_t> split;      // per diamond: 1 when split
   std::vector<std::uint8_t> stamp;      // per diamond: its current wheel entry
   std::vector<std::uint32_t> vertexOf;  // per sample: its index in the frame's vertex list, kNone if unused
@@ -77,12 +81,9 @@ struct RoamLod::Impl {
   glm::dvec3 lastEye{0.0};
   std::vector<std::vector<Entry>> wheel;
 
-  std::uint32_t id(glm::ivec2 v) const {
-    return std::uint32_t(v.y) * std::uint32_t(width) + std::uint32_t(v.x);
-  }
-  glm::ivec2 coords(std::uint32_t v) const {
-    return {int(v % std::uint32_t(width)), int(v / std::uint32_t(width))};
-  }
+  // A sample's slot in the per-sample tables (RoamErrorMap::index).
+  std::uint32_t id(glm::ivec2 v) const { return std::uint32_t(map.index(v.x, v.y)); }
+  glm::ivec2 coords(std::uint32_t v) const { return map.sampleOf(v); }
   bool isDiamond(glm::ivec2 v) const {
     return std::min(trailingZeros(v.x, n + 1), trailingZeros(v.y, n + 1)) < n;
   }
@@ -315,15 +316,25 @@ struct RoamLod::Impl {
     if (morphFraction <= 0.0f || forced(c)) return 1.0f;
     return std::clamp((priorityPx(c) - splitAt) / (tau - splitAt), 0.0f, 1.0f);
   }
-  void write(glm::ivec2 a, float ya, glm::ivec2 b0, float y0, glm::ivec2 b1, float y1, Cull cls, Writer& w) {
+  // What both mesh writers do first at the triangle with hypotenuse b0–b1: c = its midpoint, the diamond
+  // that would split it (none for a half cell), classified against the frustum while cls is partial.
+  enum class Visit { Culled, Leaf, Split };
+  Visit visit(glm::ivec2 b0, glm::ivec2 b1, Cull& cls, glm::ivec2& c) const {
     const glm::ivec2 sum = b0 + b1;
-    if (((sum.x | sum.y) & 1) == 0) {
-      const glm::ivec2 c = sum / 2;
-      if (cls == Cull::Partial) {
-        cls = classify(c);
-        if (cls == Cull::Out) return;
-      }
-      if (isSplit(c)) {
+    if ((sum.x | sum.y) & 1) return Visit::Leaf;
+    c = sum / 2;
+    if (cls == Cull::Partial) {
+      cls = classify(c);
+      if (cls == Cull::Out) return Visit::Culled;
+    }
+    return isSplit(c) ? Visit::Split : Visit::Leaf;
+  }
+  void write(glm::ivec2 a, float ya, glm::ivec2 b0, float y0, glm::ivec2 b1, float y1, Cull cls, Writer& w) {
+    glm::ivec2 c{0};
+    switch (visit(b0, b1, cls, c)) {
+      case Visit::Culled:
+        return;
+      case Visit::Split: {
         // The diamond's other triangle may have written c already (its children's apex): reuse its height.
         const std::uint32_t written = vertexOf[id(c)];
         float yc;
@@ -338,11 +349,33 @@ struct RoamLod::Impl {
         write(c, yc, b1, y1, a, ya, cls, w);
         return;
       }
+      case Visit::Leaf:
+        break;
     }
     auto& indices = w.list ? w.list->indices : w.mesh->indices;
     indices.push_back(vertex(a, ya, w));
     indices.push_back(vertex(b0, y0, w));
     indices.push_back(vertex(b1, y1, w));
+  }
+  // RUSTiC: every leaf triangle (a; b0, b1) of depth `depth` as a cluster.
+  void writeClusters(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t depth, Cull cls,
+                     std::vector<ClusterInstance>& out) {
+    glm::ivec2 c{0};
+    switch (visit(b0, b1, cls, c)) {
+      case Visit::Culled:
+        return;
+      case Visit::Split:
+        writeClusters(c, a, b0, depth + 1, cls, out);
+        writeClusters(c, b1, a, depth + 1, cls, out);
+        return;
+      case Visit::Leaf:
+        out.push_back({a, b0, b1, depth});
+    }
+  }
+  void writeAllClusters(Cull cls, std::vector<ClusterInstance>& out) {
+    glm::ivec2 tri[2][3];
+    roots(tri);
+    for (auto& t : tri) writeClusters(t[0], t[1], t[2], 0, cls, out);
   }
   void writeAll(Cull cls, Writer& w) {
     glm::ivec2 tri[2][3];
@@ -358,7 +391,7 @@ struct RoamLod::Impl {
 
 // ---- [method] ----
 
-RoamLod::RoamLod() : impl_(std::make_unique<Impl>()) {}
+RoamLod::RoamLod(bool clusters) : impl_(std::make_unique<Impl>()), clusters_(clusters) {}
 RoamLod::~RoamLod() = default;
 
 Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
@@ -375,21 +408,36 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
     return Error{fmt::format("roam: the morph fraction {} is outside [0, 0.9]", config.roamMorphFraction)};
   if (config.roamTriangleTarget < 0)
     return Error{fmt::format("roam: the triangle target {} is negative", config.roamTriangleTarget)};
+  const int forced_depth = 2 * std::countr_zero(unsigned(config.roamSegments));
+  const int cluster_depth = clusters_ ? config.rusticClusterDepth : 0;
+  if (clusters_ && (cluster_depth < 2 || cluster_depth > 10 || cluster_depth % 2 != 0 ||
+                    forced_depth + cluster_depth > 2 * map->levels))
+    return Error{fmt::format(
+        "rustic: --rustic-cluster {} is not an even depth between 2 and {} (10 at most; {} segments leave "
+        "{} bintree levels on this {}x{} map)",
+        cluster_depth, std::min(10, (2 * map->levels - forced_depth) / 2 * 2), config.roamSegments,
+        2 * map->levels - forced_depth, map->size, map->size)};
+  if (clusters_) raiseToClusterErrors(*map, field, cluster_depth);
   Impl& m = *impl_;
   m = Impl{};
   m.field = &field;
   m.map = std::move(map).value();
   m.n = m.map.levels, m.size = size, m.width = m.map.size;
   m.spacing = field.spacing();
-  m.forcedDepth = 2 * std::countr_zero(unsigned(config.roamSegments));
+  m.forcedDepth = forced_depth;
   m.mode = config.roamMode;
   m.target = config.roamTriangleTarget;
-  m.morphFraction = config.roamMorphFraction;
-  m.vertexOf.assign(field.sampleCount(), kNone);
+  // RUSTiC swaps whole clusters: no geomorph (rustic.h), so it splits at τ.
+  m.morphFraction = clusters_ ? 0.0f : config.roamMorphFraction;
+  m.clusterDepth = cluster_depth;
+  if (clusters_)
+    m.clusterShape = rusticClusterShape(cluster_depth);
+  else
+    m.vertexOf.assign(m.map.entries.size(), kNone);
   m.wheel.assign(kWheelBuckets, {});
   m.bucket_m = double(m.spacing) / 4.0;
   m.stats.buildMs = msSince(t0);
-  m.stats.meshBytes = m.map.bytes() + m.vertexOf.size() * sizeof(std::uint32_t);
+  m.stats.meshBytes = m.map.bytes() + m.vertexOf.size() * sizeof(std::uint32_t) + m.clusterShape.bytes();
   return Ok{};
 }
 
@@ -418,10 +466,16 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
   }
   m.adaptMs = msSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
-  Impl::Writer w{&out, nullptr};
-  m.writeAll(m.cull ? Cull::Partial : Cull::In, w);
-  out.triangles = out.indices.size() / 3;
-  out.vertices = out.positions.size();
+  if (clusters_) {
+    m.writeAllClusters(m.cull ? Cull::Partial : Cull::In, out.clusters);
+    out.triangles = out.clusters.size() * (m.clusterShape.indices.size() / 3);
+    out.vertices = out.clusters.size() * m.clusterShape.positions.size();
+  } else {
+    Impl::Writer w{&out, nullptr};
+    m.writeAll(m.cull ? Cull::Partial : Cull::In, w);
+    out.triangles = out.indices.size() / 3;
+    out.vertices = out.positions.size();
+  }
   m.emitMs = msSince(t1);
   if (m.target > 0) {
     // AdaptModel: τ follows the triangle count, in steps of 2^(1/32) so that it settles.
@@ -476,13 +530,34 @@ bool RoamLod::merge(int i, int j) {
   return true;
 }
 void RoamLod::writeMesh(TriangleMesh& out) const {
-  if (!impl_->field) return;
+  Impl& m = *impl_;
+  if (!m.field) return;
+  if (clusters_) {
+    std::vector<ClusterInstance> clusters;
+    m.writeAllClusters(Cull::In, clusters);
+    expandClusters(*m.field, m.clusterShape, int(drawParameter()), clusters, out);
+    return;
+  }
   Impl::Writer w{nullptr, &out};
-  impl_->writeAll(Cull::In, w);
+  m.writeAll(Cull::In, w);
+}
+const StaticMesh* RoamLod::staticMesh() const {
+  return clusters_ ? &impl_->clusterShape : nullptr;
+}
+std::uint32_t RoamLod::drawParameter() const {
+  return clusters_ ? 1u << (impl_->clusterDepth / 2) : 0u;
+}
+void RoamLod::drawnTriangles(const View& view, const DrawList& list, TriangleMesh& out) const {
+  if (!clusters_) return LodMethod::drawnTriangles(view, list, out);
+  if (impl_->field)
+    expandClusters(*impl_->field, impl_->clusterShape, int(drawParameter()), list.clusters, out);
 }
 
 std::unique_ptr<LodMethod> makeRoamLod() {
   return std::make_unique<RoamLod>();
+}
+std::unique_ptr<LodMethod> makeRusticLod() {
+  return std::make_unique<RoamLod>(/*clusters=*/true);
 }
 
 }  // namespace krajina

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -65,6 +66,9 @@ struct LodConfig {
   RoamMode roamMode = RoamMode::Queues;  // queues: Duchaineau's split/merge queues; rebuild: split-only
   int roamTriangleTarget = 0;       // > 0: the thesis's AdaptModel, τ adapted towards this many triangles
   float roamMorphFraction = 0.25f;  // part of τ over which a split vertex geomorphs (0: no geomorph)
+
+  // RUSTiC (rustic.h; also reads the ROAM section)
+  int rusticClusterDepth = 4;  // bintree levels inside a pre-built cluster: even, 2..10 (2^depth triangles)
 };
 
 // A contiguous run of the method's static index buffer, drawn with a base vertex (glDrawElementsBaseVertex:
@@ -91,6 +95,15 @@ struct GridInstance {
   std::uint32_t variant = 0;         // method-specific (e.g. which edge-stitching index buffer)
 };
 
+// One pre-built cluster of bintree triangles (DrawKind::Clusters, RUSTiC, rustic.h): the method's static
+// mesh, a shape on a lattice of (u, v) in positions' x and z, mapped onto the bintree triangle with apex
+// `apex` and hypotenuse `end0`–`end1` (heightmap samples): sample = apex + (u·(end0 − apex) + v·(end1 −
+// apex)) / drawParameter().
+struct ClusterInstance {
+  glm::ivec2 apex{0}, end0{0}, end1{0};
+  std::uint32_t depth = 0;  // the bintree triangle's depth (0: a half of the map)
+};
+
 // Plain data, rebuilt each frame by select().
 struct DrawList {
   std::vector<DrawRange> ranges;        // into LodMethod::staticMesh()->indices, triangles
@@ -99,6 +112,7 @@ struct DrawList {
   // triangles that use it, and the triangles as indices into them.
   std::vector<glm::vec3> positions;
   std::vector<std::uint32_t> indices;
+  std::vector<ClusterInstance> clusters;  // DrawKind::Clusters
   std::uint64_t triangles = 0;
   std::uint64_t vertices = 0;  // vertices the GPU processes (shared within a range or an instance)
   void clear() {
@@ -106,6 +120,7 @@ struct DrawList {
     instances.clear();
     positions.clear();
     indices.clear();
+    clusters.clear();
     triangles = vertices = 0;
   }
 };
@@ -151,8 +166,10 @@ struct LodStats {
 //                   into DrawRange::level; drawParameter() = the block side in quads);
 //  Rings          — list.ranges over staticMesh() in camera-snapped local metres, list.instances a per-level
 //                   table (not draws), heights from the texture with the ring morph of rings.h;
-//  DynamicMesh    — list.positions and list.indices, a new mesh every frame (ROAM), streamed as they are.
-enum class DrawKind { StaticRanges, GridInstances, GeoMipBlocks, Rings, DynamicMesh };
+//  DynamicMesh    — list.positions and list.indices, a new mesh every frame (ROAM), streamed as they are;
+//  Clusters       — list.clusters, each the whole staticMesh() (a cluster shape) mapped onto a bintree
+//                   triangle, heights from the texture (RUSTiC; drawParameter() = the lattice's side).
+enum class DrawKind { StaticRanges, GridInstances, GeoMipBlocks, Rings, DynamicMesh, Clusters };
 
 class LodMethod {
  public:

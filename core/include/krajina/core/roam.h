@@ -107,9 +107,13 @@ struct RoamErrorMap {
     std::uint8_t split = 0;  // 1 when split
     std::uint8_t stamp = 0;  // its current entry on the queues' wheel
   };
-  std::vector<Entry> entries;  // per sample, j·size + i
+  std::vector<Entry> entries;  // per sample, index(i, j) = j·size + i
 
-  const Entry& at(int i, int j) const { return entries[std::size_t(j) * std::size_t(size) + std::size_t(i)]; }
+  std::size_t index(int i, int j) const { return std::size_t(j) * std::size_t(size) + std::size_t(i); }
+  glm::ivec2 sampleOf(std::size_t index) const {  // the inverse of index()
+    return {int(index % std::size_t(size)), int(index / std::size_t(size))};
+  }
+  const Entry& at(int i, int j) const { return entries[index(i, j)]; }
   float bound_m(int i, int j) const { return float(at(i, j).error) * errorQuantum_m; }
   float low_m(int i, int j) const { return heightBase_m + float(at(i, j).low) * heightQuantum_m; }
   float high_m(int i, int j) const { return heightBase_m + float(at(i, j).high) * heightQuantum_m; }
@@ -119,19 +123,25 @@ struct RoamErrorMap {
 // Error: the field is not (2^n + 1)² with n ≥ 1 (the message names its size).
 Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field);
 
-// The method ("roam"). Public so that tests and benchmarks reach its diamonds and its timings.
+// The method ("roam"; with clusters, "rustic": rustic.h). Public so that tests and benchmarks reach its
+// diamonds and its timings.
 class RoamLod final : public LodMethod {
  public:
-  RoamLod();
+  // clusters: RUSTiC's leaves, pre-built clusters of rusticClusterDepth bintree levels (rustic.h).
+  explicit RoamLod(bool clusters = false);
   ~RoamLod() override;
-  std::string_view name() const override { return "roam"; }
+  std::string_view name() const override { return clusters_ ? "rustic" : "roam"; }
   // Errors: the field's size (buildRoamErrorMap), roamSegments not a power of two in [1, 2^n],
-  // roamMorphFraction outside [0, 0.9], roamTriangleTarget < 0.
+  // roamMorphFraction outside [0, 0.9], roamTriangleTarget < 0; RUSTiC: rusticClusterDepth not even in
+  // [2, 10] or deeper than the segments leave (2n − 2·log2(segments)).
   Status build(const Heightfield& field, const LodConfig& config) override;
   void select(const View& view, float error_px, DrawList& out) override;
-  const StaticMesh* staticMesh() const override { return nullptr; }
+  // RUSTiC: the library's cluster shape; ROAM: none.
+  const StaticMesh* staticMesh() const override;
   LodStats stats() const override;
-  DrawKind drawKind() const override { return DrawKind::DynamicMesh; }
+  DrawKind drawKind() const override { return clusters_ ? DrawKind::Clusters : DrawKind::DynamicMesh; }
+  std::uint32_t drawParameter() const override;  // RUSTiC: the cluster lattice's side S
+  void drawnTriangles(const View& view, const DrawList& list, TriangleMesh& out) const override;
 
   const RoamErrorMap& errorMap() const;
   // The threshold the last select() used (τ, or AdaptModel's).
@@ -153,6 +163,7 @@ class RoamLod final : public LodMethod {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  bool clusters_ = false;
 };
 
 }  // namespace krajina
