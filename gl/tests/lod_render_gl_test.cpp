@@ -125,6 +125,36 @@ class FixedMesh final : public LodMethod {
   StaticMesh mesh_;
 };
 
+// A wireframe of what `method` draws for `draws` (no sky, no fog, magenta background): the edges show where
+// the vertices went.
+std::vector<std::uint8_t> renderWireframe(const Heightfield& field, LodMethod& method, const Camera& cam,
+                                          const DrawList& draws) {
+  auto renderer = Renderer::create(field, method);
+  EXPECT_TRUE(renderer.ok());
+  FrameSettings fs;
+  fs.camera = cam;
+  fs.width_px = kW;
+  fs.height_px = kH;
+  fs.sunDirection = directionFromAngles(135, 40);
+  fs.drawSky = false;
+  fs.clearColor = {1.0f, 0.0f, 1.0f};
+  fs.fogDensity_per_m = 0.0;
+  fs.wireframe = true;  // the shading comes from the height texture either way: compare the edges
+  RenderTarget target(kW, kH);
+  return renderer.ok() ? testing::renderRgb(**renderer, target, fs, draws) : std::vector<std::uint8_t>();
+}
+
+// Pixels whose colour differs by more than 12 in some channel.
+std::size_t pixelsDiffering(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k + 2 < std::min(a.size(), b.size()); k += 3) {
+    int d = 0;
+    for (std::size_t c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a[k + c]) - int(b[k + c])));
+    differ += d > 12;
+  }
+  return differ;
+}
+
 // The GPU's vertex shader and the CPU twin agree: CDLOD drawn by terrain_grid.vert and its drawnTriangles
 // drawn as a plain mesh give the same wireframe image, on views where nodes of several levels are mid-morph
 // (a mistake in the shader's morph band, e.g. the corners taken in another order, moves vertices by up to a
@@ -163,39 +193,51 @@ TEST(LodRenderGLTest, CdlodShaderMatchesItsCpuTwin) {
         }
     morphing_views += morphing;
     FixedMesh fixed(twin);
-    auto render = [&](LodMethod& method, const DrawList& draws) {
-      auto renderer = Renderer::create(field, method);
-      EXPECT_TRUE(renderer.ok());
-      FrameSettings fs;
-      fs.camera = cam;
-      fs.width_px = kW;
-      fs.height_px = kH;
-      fs.sunDirection = directionFromAngles(135, 40);
-      fs.drawSky = false;
-      fs.clearColor = {1.0f, 0.0f, 1.0f};
-      fs.fogDensity_per_m = 0.0;
-      fs.wireframe = true;  // the shading comes from the height texture either way: compare the edges
-      RenderTarget target(kW, kH);
-      return renderer.ok() ? testing::renderRgb(**renderer, target, fs, draws) : std::vector<std::uint8_t>();
-    };
-    const std::vector<std::uint8_t> gpu = render(**cdlod, list);
+    const std::vector<std::uint8_t> gpu = renderWireframe(field, **cdlod, cam, list);
     DrawList fixed_list;
     fixed.select(view, tau, fixed_list);
-    const std::vector<std::uint8_t> cpu = render(fixed, fixed_list);
+    const std::vector<std::uint8_t> cpu = renderWireframe(field, fixed, cam, fixed_list);
     ASSERT_EQ(gpu.size(), cpu.size());
     testing::saveForInspection("cdlod_gpu_" + std::to_string(int(yaw)), gpu, kW, kH);
     testing::saveForInspection("cdlod_cpu_" + std::to_string(int(yaw)), cpu, kW, kH);
-    std::size_t differ = 0;
-    for (std::size_t k = 0; k < gpu.size(); k += 3) {
-      int d = 0;
-      for (std::size_t c = 0; c < 3; ++c) d = std::max(d, std::abs(int(gpu[k + c]) - int(cpu[k + c])));
-      differ += d > 12;
-    }
+    const std::size_t differ = pixelsDiffering(gpu, cpu);
     // Measured: 0 pixels on each view; the corners taken in reverse order in the shader: 320 on the first.
     // A few pixels are allowed for positions equal up to rounding that rasterise differently.
     EXPECT_LE(differ, std::size_t(20)) << "yaw " << yaw << ": " << differ << " pixels differ";
   }
   EXPECT_GE(morphing_views, 2);
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// RUSTiC's clusters placed by terrain_clusters.vert and by its CPU twin (expandClusters) give the same
+// wireframe: the lattice, the corners and the heights agree.
+TEST(LodRenderGLTest, RusticShaderMatchesItsCpuTwin) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  auto rustic = makeLodMethod("rustic");
+  ASSERT_TRUE(rustic.ok());
+  ASSERT_TRUE((*rustic)->build(field, {}).ok());
+  Camera cam;
+  cam.position_m = {2300.0, 0.0, 3900.0};
+  cam.position_m.y = field.sampleBilinear(2300.0f, 3900.0f) + 60.0;
+  cam.yaw_deg = 10.0;
+  cam.pitch_deg = -12.0;
+  const View view = View::fromCamera(cam, kW, kH);
+  DrawList list;
+  (*rustic)->select(view, 2.0f, list);
+  ASSERT_GT(list.clusters.size(), 20u);
+  TriangleMesh twin;
+  (*rustic)->drawnTriangles(view, list, twin);
+  FixedMesh fixed(twin);
+  DrawList fixed_list;
+  fixed.select(view, 2.0f, fixed_list);
+  const std::vector<std::uint8_t> gpu = renderWireframe(field, **rustic, cam, list);
+  const std::vector<std::uint8_t> cpu = renderWireframe(field, fixed, cam, fixed_list);
+  ASSERT_EQ(gpu.size(), cpu.size());
+  testing::saveForInspection("rustic_gpu", gpu, kW, kH);
+  testing::saveForInspection("rustic_cpu", cpu, kW, kH);
+  EXPECT_LE(pixelsDiffering(gpu, cpu), std::size_t(20));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

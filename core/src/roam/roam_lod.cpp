@@ -329,7 +329,12 @@ struct RoamLod::Impl {
     }
     return isSplit(c) ? Visit::Split : Visit::Leaf;
   }
-  void write(glm::ivec2 a, float ya, glm::ivec2 b0, float y0, glm::ivec2 b1, float y1, Cull cls, Writer& w) {
+  // A vertex's index in the frame's list, shared down the recursion: the slots ia, i0, i1 belong to the
+  // callers (kNone until a triangle under them first writes the vertex), so only the first use in a subtree
+  // looks in vertexOf (which the subtree on the diamond's other side then finds) — the thesis's index
+  // passing.
+  void write(glm::ivec2 a, float ya, std::uint32_t& ia, glm::ivec2 b0, float y0, std::uint32_t& i0,
+             glm::ivec2 b1, float y1, std::uint32_t& i1, Cull cls, Writer& w) {
     glm::ivec2 c{0};
     switch (visit(b0, b1, cls, c)) {
       case Visit::Culled:
@@ -345,17 +350,19 @@ struct RoamLod::Impl {
           const float delta = h - 0.5f * (field->at(b0.x, b0.y) + field->at(b1.x, b1.y));
           yc = w.list ? 0.5f * (y0 + y1) + morph(c) * delta : h;
         }
-        write(c, yc, a, ya, b0, y0, cls, w);
-        write(c, yc, b1, y1, a, ya, cls, w);
+        std::uint32_t ic = written;
+        write(c, yc, ic, a, ya, ia, b0, y0, i0, cls, w);
+        write(c, yc, ic, b1, y1, i1, a, ya, ia, cls, w);
         return;
       }
       case Visit::Leaf:
         break;
     }
+    if (ia == kNone) ia = vertex(a, ya, w);
+    if (i0 == kNone) i0 = vertex(b0, y0, w);
+    if (i1 == kNone) i1 = vertex(b1, y1, w);
     auto& indices = w.list ? w.list->indices : w.mesh->indices;
-    indices.push_back(vertex(a, ya, w));
-    indices.push_back(vertex(b0, y0, w));
-    indices.push_back(vertex(b1, y1, w));
+    indices.insert(indices.end(), {ia, i0, i1});
   }
   // RUSTiC: every leaf triangle (a; b0, b1) of depth `depth` as a cluster.
   void writeClusters(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t depth, Cull cls,
@@ -382,7 +389,8 @@ struct RoamLod::Impl {
     roots(tri);
     for (auto& t : tri) {
       const float y[3] = {field->at(t[0].x, t[0].y), field->at(t[1].x, t[1].y), field->at(t[2].x, t[2].y)};
-      write(t[0], y[0], t[1], y[1], t[2], y[2], cls, w);
+      std::uint32_t slot[3] = {kNone, kNone, kNone};  // the corners: found through vertexOf
+      write(t[0], y[0], slot[0], t[1], y[1], slot[1], t[2], y[2], slot[2], cls, w);
     }
     for (const std::uint32_t v : touched) vertexOf[v] = kNone;
     touched.clear();
