@@ -47,7 +47,7 @@ void LodMethod::drawnTriangles(const View& /*view*/, const DrawList& list, Trian
 }
 
 std::vector<std::string> lodMethodNames() {
-  return {"reference", "geomipmap", "cdlod", "rings", "roam", "clipmap"};
+  return {"reference", "geomipmap", "cdlod", "rings", "roam", "clipmap", "rustic"};
 }
 
 Result<std::unique_ptr<LodMethod>> makeLodMethod(std::string_view name) {
@@ -57,6 +57,7 @@ Result<std::unique_ptr<LodMethod>> makeLodMethod(std::string_view name) {
   if (name == "rings") return makeRingsLod();
   if (name == "roam") return makeRoamLod();
   if (name == "clipmap") return makeClipmapLod();
+  if (name == "rustic") return makeRusticLod();
   std::string known;
   for (const auto& n : lodMethodNames()) known += (known.empty() ? "" : ", ") + n;
   return Error{fmt::format("unknown LOD method '{}' (known: {})", name, known)};

@@ -13,5 +13,6 @@ std::unique_ptr<LodMethod> makeGeoMipMapLod();
 std::unique_ptr<LodMethod> makeRingsLod();
 std::unique_ptr<LodMethod> makeRoamLod();
 std::unique_ptr<LodMethod> makeClipmapLod();
+std::unique_ptr<LodMethod> makeRusticLod();
 
 }  // namespace krajina

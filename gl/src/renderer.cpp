@@ -148,6 +148,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   split.terrainExtent_m = glm::vec2(field.extentX(), field.extentZ());
   split.minHeight_m = field.minHeight();
   split.maxHeight_m = field.maxHeight();
+  split.spacing_m = field.spacing();
   drawer_->prepare(list, glm::vec3(s.camera.position_m), split);
 
   const int slot = frame_index_ % kQueryRing;

@@ -64,6 +64,7 @@ void TerrainDrawer::prepare(const DrawList& list, const glm::vec3& eye, const Dr
   eye_ = eye;
   extent_ = split.terrainExtent_m;
   heights_ = {split.minHeight_m, split.maxHeight_m};
+  spacing_m_ = split.spacing_m;
   const float split_m = split.distance_m;
   commands_.clear();
   records_.clear();
@@ -117,13 +118,14 @@ const RangeFootprints::Rect& RangeFootprints::of(GLuint first, GLuint count, GLi
 }
 
 std::span<const TerrainDrawerEntry> terrainDrawers() {
-  static constexpr std::array<TerrainDrawerEntry, 6> kDrawers{{
+  static constexpr std::array<TerrainDrawerEntry, 7> kDrawers{{
       {DrawKind::StaticRanges, "terrain_static.vert", createStaticRangesDrawer},
       {DrawKind::GridInstances, "terrain_grid.vert", createGridDrawer},
       {DrawKind::GeoMipBlocks, "terrain_geomip.vert", createGeoMipDrawer},
       {DrawKind::Rings, "terrain_rings.vert", createRingsDrawer},
       {DrawKind::DynamicMesh, "terrain_dynamic.vert", createDynamicMeshDrawer},
       {DrawKind::Clipmap, "terrain_clipmap.vert", createClipmapDrawer},
+      {DrawKind::Clusters, "terrain_clusters.vert", createClusterDrawer},
   }};
   return kDrawers;
 }

@@ -36,6 +36,7 @@ struct DrawSplit {
   glm::vec2 terrainExtent_m{0.0f};  // the terrain's x, z extent, which vertex shaders clamp vertices into
   // The terrain's lowest and highest heights: every vertex lies between them (an empty range: no bound).
   float minHeight_m = 0.0f, maxHeight_m = -1.0f;
+  float spacing_m = 0.0f;  // metres per sample, for draws placed in samples (0: unknown, no footprint)
 };
 
 class TerrainDrawer {
@@ -132,6 +133,9 @@ class TerrainDrawer {
   glm::vec3 eye_{0.0f};
   glm::vec2 extent_{0.0f};
   glm::vec2 heights_{0.0f, -1.0f};  // the split's min and max height
+
+ protected:
+  float spacing_m_ = 0.0f;  // the split's
   std::vector<std::pair<float, std::uint32_t>> order_keys_;
   std::vector<std::uint32_t> order_;
   DrawKind kind_;
@@ -180,5 +184,6 @@ std::unique_ptr<TerrainDrawer> createGridDrawer(const LodMethod& method, Program
 std::unique_ptr<TerrainDrawer> createRingsDrawer(const LodMethod& method, Program program);
 std::unique_ptr<TerrainDrawer> createDynamicMeshDrawer(const LodMethod& method, Program program);
 std::unique_ptr<TerrainDrawer> createClipmapDrawer(const LodMethod& method, Program program);
+std::unique_ptr<TerrainDrawer> createClusterDrawer(const LodMethod& method, Program program);
 
 }  // namespace krajina::gl

@@ -136,6 +136,25 @@ class FixedMesh final : public LodMethod {
   StaticMesh mesh_;
 };
 
+// A wireframe of what `method` draws for `draws` (no sky, no fog, magenta background): the edges show where
+// the vertices went.
+std::vector<std::uint8_t> renderWireframe(const Heightfield& field, LodMethod& method, const Camera& cam,
+                                          const DrawList& draws) {
+  auto renderer = Renderer::create(field, method);
+  EXPECT_TRUE(renderer.ok());
+  FrameSettings fs;
+  fs.camera = cam;
+  fs.width_px = kW;
+  fs.height_px = kH;
+  fs.sunDirection = directionFromAngles(135, 40);
+  fs.drawSky = false;
+  fs.clearColor = {1.0f, 0.0f, 1.0f};
+  fs.fogDensity_per_m = 0.0;
+  fs.wireframe = true;  // the shading comes from the height texture either way: compare the edges
+  RenderTarget target(kW, kH);
+  return renderer.ok() ? testing::renderRgb(**renderer, target, fs, draws) : std::vector<std::uint8_t>();
+}
+
 // The GPU's vertex shader and the CPU twin agree: CDLOD drawn by terrain_grid.vert and its drawnTriangles
 // drawn as a plain mesh give the same wireframe image, on views where nodes of several levels are mid-morph
 // (a mistake in the shader's morph band, e.g. the corners taken in another order, moves vertices by up to a
@@ -174,25 +193,10 @@ TEST(LodRenderGLTest, CdlodShaderMatchesItsCpuTwin) {
         }
     morphing_views += morphing;
     FixedMesh fixed(twin);
-    auto render = [&](LodMethod& method, const DrawList& draws) {
-      auto renderer = Renderer::create(field, method);
-      EXPECT_TRUE(renderer.ok());
-      FrameSettings fs;
-      fs.camera = cam;
-      fs.width_px = kW;
-      fs.height_px = kH;
-      fs.sunDirection = directionFromAngles(135, 40);
-      fs.drawSky = false;
-      fs.clearColor = {1.0f, 0.0f, 1.0f};
-      fs.fogDensity_per_m = 0.0;
-      fs.wireframe = true;  // the shading comes from the height texture either way: compare the edges
-      RenderTarget target(kW, kH);
-      return renderer.ok() ? testing::renderRgb(**renderer, target, fs, draws) : std::vector<std::uint8_t>();
-    };
-    const std::vector<std::uint8_t> gpu = render(**cdlod, list);
+    const std::vector<std::uint8_t> gpu = renderWireframe(field, **cdlod, cam, list);
     DrawList fixed_list;
     fixed.select(view, tau, fixed_list);
-    const std::vector<std::uint8_t> cpu = render(fixed, fixed_list);
+    const std::vector<std::uint8_t> cpu = renderWireframe(field, fixed, cam, fixed_list);
     ASSERT_EQ(gpu.size(), cpu.size());
     testing::saveForInspection("cdlod_gpu_" + std::to_string(int(yaw)), gpu, kW, kH);
     testing::saveForInspection("cdlod_cpu_" + std::to_string(int(yaw)), cpu, kW, kH);
@@ -261,6 +265,38 @@ TEST(LodRenderGLTest, ClipmapTexturesFollowTheCameraAndMatchTheCpuTwin) {
         footprintOf(magentaMask(renderFrame(**ref_renderer, **reference, cam)));
     EXPECT_EQ(holesIn(footprint, shaded), 0u) << "frame " << f << ": background pixels inside the terrain";
   }
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// RUSTiC's clusters placed by terrain_clusters.vert and by its CPU twin (expandClusters) give the same
+// wireframe: the lattice, the corners and the heights agree.
+TEST(LodRenderGLTest, RusticShaderMatchesItsCpuTwin) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  auto rustic = makeLodMethod("rustic");
+  ASSERT_TRUE(rustic.ok());
+  ASSERT_TRUE((*rustic)->build(field, {}).ok());
+  Camera cam;
+  cam.position_m = {2300.0, 0.0, 3900.0};
+  cam.position_m.y = field.sampleBilinear(2300.0f, 3900.0f) + 60.0;
+  cam.yaw_deg = 10.0;
+  cam.pitch_deg = -12.0;
+  const View view = View::fromCamera(cam, kW, kH);
+  DrawList list;
+  (*rustic)->select(view, 2.0f, list);
+  ASSERT_GT(list.clusters.size(), 20u);
+  TriangleMesh twin;
+  (*rustic)->drawnTriangles(view, list, twin);
+  FixedMesh fixed(twin);
+  DrawList fixed_list;
+  fixed.select(view, 2.0f, fixed_list);
+  const std::vector<std::uint8_t> gpu = renderWireframe(field, **rustic, cam, list);
+  const std::vector<std::uint8_t> cpu = renderWireframe(field, fixed, cam, fixed_list);
+  ASSERT_EQ(gpu.size(), cpu.size());
+  testing::saveForInspection("rustic_gpu", gpu, kW, kH);
+  testing::saveForInspection("rustic_cpu", cpu, kW, kH);
+  EXPECT_LE(pixelsDiffering(gpu, cpu), std::size_t(20));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
