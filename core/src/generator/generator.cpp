@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,6 +28,7 @@
 #include "generator/parallel.h"
 #include "generator/random.h"
 #include "generator/resample.h"
+#include "generator/synthesis.h"
 
 namespace krajina {
 namespace {
@@ -119,48 +121,69 @@ float heightAt(const Layers& layers, float x_m, float z_m, const Coarse& coarse)
   return kHillWeight * hills + std::clamp(coarse.mask, 0.0f, 1.0f) * ridges;
 }
 
-std::vector<float> synthesise(const GeneratorOptions& o, int threads) {
-  const Layers layers(o.seed);
-  const int n = o.size;
+std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
 
-  // Coarse node c sits on sample c·kCoarseStep; one node before and two after the map feed the cubic.
-  const int coarse_n = (n - 1) / kCoarseStep + 4;
-  const auto coarse_index = [&](int ci, int cj) {
-    return std::size_t(cj + 1) * std::size_t(coarse_n) + std::size_t(ci + 1);
-  };
-  std::vector<Coarse> coarse(std::size_t(coarse_n) * std::size_t(coarse_n));
-  parallelFor(coarse_n, threads, [&](int row) {
-    for (int col = 0; col < coarse_n; ++col) {
-      coarse[std::size_t(row) * std::size_t(coarse_n) + std::size_t(col)] = coarseAt(
-          layers, float((col - 1) * kCoarseStep) * o.spacing_m, float((row - 1) * kCoarseStep) * o.spacing_m);
+}  // namespace
+
+namespace generator {
+
+// Every sample is a function of its global index alone (the coarse nodes sit on global multiples of
+// kCoarseStep), so two regions agree bit for bit where they overlap.
+void synthesiseRegion(std::uint64_t seed, float spacing_m, std::int64_t i0, std::int64_t j0, int w, int h,
+                      std::span<float> out, int threads) {
+  const Layers layers(seed);
+  // Coarse node c sits on global sample c·kCoarseStep; one node before and two after the region feed the
+  // cubic.
+  const std::int64_t c0x = floorDiv(i0, kCoarseStep) - 1, c0z = floorDiv(j0, kCoarseStep) - 1;
+  const int coarse_w = int(floorDiv(i0 + w - 1, kCoarseStep) + 3 - c0x);
+  const int coarse_h = int(floorDiv(j0 + h - 1, kCoarseStep) + 3 - c0z);
+  std::vector<Coarse> coarse(std::size_t(coarse_w) * std::size_t(coarse_h));
+  parallelFor(coarse_h, threads, [&](int row) {
+    for (int col = 0; col < coarse_w; ++col) {
+      coarse[std::size_t(row) * std::size_t(coarse_w) + std::size_t(col)] = coarseAt(
+          layers, float((c0x + col) * kCoarseStep) * spacing_m, float((c0z + row) * kCoarseStep) * spacing_m);
     }
   });
 
-  std::vector<float> heights(std::size_t(n) * std::size_t(n));
-  parallelFor(n, threads, [&](int j) {
-    const int cj = j / kCoarseStep;
+  parallelFor(h, threads, [&](int row) {
+    const std::int64_t j = j0 + row;
+    const std::int64_t cj = floorDiv(j, kCoarseStep);
     float wz[4];
-    generator::catmullRomWeights(float(j - cj * kCoarseStep) / float(kCoarseStep), wz);
-    for (int i = 0; i < n; ++i) {
-      const int ci = i / kCoarseStep;
+    catmullRomWeights(float(j - cj * kCoarseStep) / float(kCoarseStep), wz);
+    for (int col = 0; col < w; ++col) {
+      const std::int64_t i = i0 + col;
+      const std::int64_t ci = floorDiv(i, kCoarseStep);
       float wx[4];
-      generator::catmullRomWeights(float(i - ci * kCoarseStep) / float(kCoarseStep), wx);
+      catmullRomWeights(float(i - ci * kCoarseStep) / float(kCoarseStep), wx);
       Coarse c{0.0f, 0.0f, 0.0f, 0.0f};
       for (int b = 0; b < 4; ++b) {
         for (int a = 0; a < 4; ++a) {
-          const Coarse& node = coarse[coarse_index(ci + a - 1, cj + b - 1)];
-          const float w = wx[a] * wz[b];
-          c.warp_x_m += w * node.warp_x_m;
-          c.warp_z_m += w * node.warp_z_m;
-          c.mask += w * node.mask;
-          c.hills += w * node.hills;
+          const Coarse& node =
+              coarse[std::size_t(cj + b - 1 - c0z) * std::size_t(coarse_w) + std::size_t(ci + a - 1 - c0x)];
+          const float weight = wx[a] * wz[b];
+          c.warp_x_m += weight * node.warp_x_m;
+          c.warp_z_m += weight * node.warp_z_m;
+          c.mask += weight * node.mask;
+          c.hills += weight * node.hills;
         }
       }
-      const float x_m = float(i) * o.spacing_m + c.warp_x_m;
-      const float z_m = float(j) * o.spacing_m + c.warp_z_m;
-      heights[std::size_t(j) * std::size_t(n) + std::size_t(i)] = heightAt(layers, x_m, z_m, c);
+      const float x_m = float(i) * spacing_m + c.warp_x_m;
+      const float z_m = float(j) * spacing_m + c.warp_z_m;
+      out[std::size_t(row) * std::size_t(w) + std::size_t(col)] = heightAt(layers, x_m, z_m, c);
     }
   });
+}
+
+}  // namespace generator
+
+namespace {
+
+std::vector<float> synthesise(const GeneratorOptions& o, int threads) {
+  const int n = o.size;
+  std::vector<float> heights(std::size_t(n) * std::size_t(n));
+  generator::synthesiseRegion(o.seed, o.spacing_m, 0, 0, n, n, heights, threads);
 
   // Normalise to [0, heightRange_m]. Min and max are exact, so this does not depend on the thread count.
   const auto [lo, hi] = std::minmax_element(heights.begin(), heights.end());

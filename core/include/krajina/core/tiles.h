@@ -1,0 +1,82 @@
+// Terrain in tiles: the seam between where heights come from (a tile source: the procedural generator, later
+// a GDAL mosaic) and what keeps them in memory (core/tile_cache.h) and shows them (core/tile_window.h).
+//
+// The tiled world: tile (x, z) at level L holds samples×samples heights at spacing_m·2^L; neighbours share
+// their edge samples, so tile (x, z)'s sample (i, j), 0 ≤ i, j < samples, is the world's global sample
+// (x·(samples−1) + i, z·(samples−1) + j) of its level, at world x = that · spacing_m·2^L metres (z likewise;
+// krajina's axes: x east, z south). A tile also carries `border` samples beyond its edges on every side:
+// copies of its neighbours' samples (for normals and filters that reach across the seam).
+#pragma once
+
+#include <compare>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "krajina/core/result.h"
+
+namespace krajina {
+
+struct TileKey {
+  std::int64_t x = 0, z = 0;  // tile column (east) and row (south)
+  int level = 0;              // 0: the finest; level L has 2^L times the spacing and extent
+  auto operator<=>(const TileKey&) const = default;
+};
+
+struct TileKeyHash {
+  std::size_t operator()(const TileKey& k) const {
+    std::size_t h = std::hash<std::int64_t>{}(k.x);
+    h ^= std::hash<std::int64_t>{}(k.z) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    return h ^ (std::size_t(k.level) * 0xff51afd7ed558ccdull);
+  }
+};
+
+std::string describe(const TileKey& key);  // "tile (x, z) level L"
+
+struct TileLayout {
+  int samples = 129;  // per side, both shared edges included; 2^n + 1 (so a tile suits every LOD method)
+  int border = 1;     // samples beyond each edge, copied from the neighbours
+  float spacing_m = 10.0f;  // level 0's metres per sample
+  int levels = 1;           // levels 0 .. levels − 1
+
+  int stride() const { return samples + 2 * border; }  // stored samples per row
+  std::size_t tileBytes() const { return std::size_t(stride()) * std::size_t(stride()) * sizeof(float); }
+  double spacingAt(int level) const { return double(spacing_m) * double(std::int64_t(1) << level); }
+  double tileExtent_m(int level) const { return double(samples - 1) * spacingAt(level); }
+};
+
+// Errors: samples not 2^n + 1 in [17, 4097], border outside [0, 16], spacing not finite in (0, 100 km],
+// levels outside [1, 16].
+Status validate(const TileLayout& layout);
+
+struct Tile {
+  TileKey key;
+  int samples = 0, border = 0;
+  std::vector<float> heights;  // stride² (stride = samples + 2·border), row-major, north-west border first
+  float minHeight = 0.0f, maxHeight = 0.0f;  // over the samples inside the edges
+
+  int stride() const { return samples + 2 * border; }
+  // Sample (i, j) of the tile, −border ≤ i, j < samples + border.
+  float at(int i, int j) const {
+    return heights[std::size_t(j + border) * std::size_t(stride()) + std::size_t(i + border)];
+  }
+  // Row j's samples from column −border on (stride() of them).
+  const float* row(int j) const { return heights.data() + std::size_t(j + border) * std::size_t(stride()); }
+  std::size_t bytes() const { return heights.size() * sizeof(float); }
+  void updateRange();
+};
+
+// Where tiles come from. load() is called from the cache's loader threads at once: it must be thread-safe,
+// and deterministic (the same key gives the same heights on every call), and must not depend on what was
+// loaded before. A key the source does not cover (outside its levels or its world) is an Error naming it.
+class TileSource {
+ public:
+  virtual ~TileSource() = default;
+  virtual const TileLayout& layout() const = 0;
+  virtual Result<Tile> load(const TileKey& key) const = 0;
+  virtual std::string name() const = 0;  // for messages and reports
+};
+
+}  // namespace krajina

@@ -1,0 +1,152 @@
+// The resident window (tile_window.h).
+#include "krajina/core/tile_window.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace krajina {
+
+Result<std::unique_ptr<TileWindow>> TileWindow::create(TileCache& cache, const TileWindowOptions& o,
+                                                       Prepare prepare) {
+  if (o.tiles < 2 || o.tiles > 64)
+    return Error{fmt::format("tile window: {} tiles per side: must be in [2, 64]", o.tiles)};
+  if (o.prefetch < 0 || o.prefetch > 16)
+    return Error{fmt::format("tile window: {} prefetch rings: must be in [0, 16]", o.prefetch)};
+  if (o.level < 0 || o.level >= cache.layout().levels)
+    return Error{fmt::format("tile window: level {}: the source has levels 0..{}", o.level,
+                             cache.layout().levels - 1)};
+  const std::size_t side = std::size_t(o.tiles + 2 * o.prefetch);
+  if (cache.capacityTiles() < side * side) {
+    return Error{fmt::format(
+        "tile window: {}×{} tiles and {} prefetch rings need {} tiles ({:.1f} MiB); the cache holds {} "
+        "({:.1f} MiB)",
+        o.tiles, o.tiles, o.prefetch, side * side,
+        double(side * side * cache.layout().tileBytes()) / 1048576.0, cache.capacityTiles(),
+        double(cache.capacityBytes()) / 1048576.0)};
+  }
+  return std::unique_ptr<TileWindow>(new TileWindow(cache, o, std::move(prepare)));
+}
+
+TileWindow::TileWindow(TileCache& cache, const TileWindowOptions& o, Prepare prepare)
+    : cache_(cache), options_(o), prepare_(std::move(prepare)) {}
+
+TileWindow::~TileWindow() {
+  waitForPending();
+}
+
+TileKey TileWindow::firstTileFor(glm::dvec2 camera) const {
+  const double extent = tileExtent_m();
+  return {std::int64_t(std::floor(camera.x / extent)) - options_.tiles / 2,
+          std::int64_t(std::floor(camera.y / extent)) - options_.tiles / 2, options_.level};
+}
+
+void TileWindow::requestAround(glm::dvec2 camera, const TileKey& first) {
+  const double extent = tileExtent_m();
+  const int p = options_.prefetch, n = options_.tiles;
+  std::vector<std::pair<double, TileKey>> keys;
+  keys.reserve(std::size_t(n + 2 * p) * std::size_t(n + 2 * p));
+  for (std::int64_t z = first.z - p; z < first.z + n + p; ++z) {
+    for (std::int64_t x = first.x - p; x < first.x + n + p; ++x) {
+      const double dx = (double(x) + 0.5) * extent - camera.x, dz = (double(z) + 0.5) * extent - camera.y;
+      // The window's own tiles before the prefetch rings, each group nearest first.
+      const bool inside = x >= first.x && x < first.x + n && z >= first.z && z < first.z + n;
+      keys.push_back({(inside ? 0.0 : 1e300) + std::hypot(dx, dz), {x, z, options_.level}});
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<TileKey> wanted;
+  wanted.reserve(keys.size());
+  for (const auto& k : keys) wanted.push_back(k.second);
+  cache_.request(wanted);
+}
+
+bool TileWindow::allResident(const TileKey& first) const {
+  for (std::int64_t z = first.z; z < first.z + options_.tiles; ++z)
+    for (std::int64_t x = first.x; x < first.x + options_.tiles; ++x)
+      if (!cache_.resident({x, z, first.level})) return false;
+  return true;
+}
+
+Result<WindowContents> TileWindow::make(const TileKey& first) const {
+  const int n = options_.tiles, s = cache_.layout().samples;
+  std::vector<std::shared_ptr<const Tile>> tiles(std::size_t(n) * std::size_t(n));
+  for (int tz = 0; tz < n; ++tz) {
+    for (int tx = 0; tx < n; ++tx) {
+      const TileKey key{first.x + tx, first.z + tz, first.level};
+      auto tile = cache_.find(key);
+      if (!tile) return Error{fmt::format("tile window: {} is not resident", describe(key))};
+      tiles[std::size_t(tz) * std::size_t(n) + std::size_t(tx)] = std::move(tile);
+    }
+  }
+  auto field = std::make_shared<Heightfield>(samplesPerSide(), samplesPerSide(),
+                                             float(cache_.layout().spacingAt(first.level)));
+  // Neighbours share their edge samples (equal by the source's contract); each tile writes its own.
+  for (int tz = 0; tz < n; ++tz) {
+    for (int tx = 0; tx < n; ++tx) {
+      const Tile& t = *tiles[std::size_t(tz) * std::size_t(n) + std::size_t(tx)];
+      for (int j = 0; j < s; ++j)
+        std::memcpy(&field->at(tx * (s - 1), tz * (s - 1) + j), t.row(j) + t.border,
+                    std::size_t(s) * sizeof(float));
+    }
+  }
+  field->updateRange();
+  WindowContents w;
+  const double extent = tileExtent_m();
+  w.origin_m = {double(first.x) * extent, double(first.z) * extent};
+  w.first = first;
+  w.field = std::move(field);
+  if (prepare_) {
+    auto prepared = prepare_(w);
+    if (!prepared) return prepared.error();
+    w.prepared = std::move(*prepared);
+  }
+  return w;
+}
+
+void TileWindow::waitForPending() {
+  if (pending_) pending_->wait();
+}
+
+bool TileWindow::update(glm::dvec2 camera) {
+  const TileKey want = firstTileFor(camera);
+  requestAround(camera, want);
+  if (pending_) {
+    if (pending_->wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+    Result<WindowContents> next = pending_->get();
+    pending_.reset();
+    if (!next) {
+      last_error_ = next.error().message;
+      return false;
+    }
+    current_ = std::move(*next);
+    ++shifts_;
+    return true;
+  }
+  if (!current_.field || want == current_.first || !allResident(want)) return false;
+  pending_ = std::async(std::launch::async, [this, want] { return make(want); });
+  return false;
+}
+
+Status TileWindow::fill(glm::dvec2 camera) {
+  waitForPending();
+  pending_.reset();
+  const TileKey want = firstTileFor(camera);
+  requestAround(camera, want);
+  cache_.waitUntilIdle();
+  for (std::int64_t z = want.z; z < want.z + options_.tiles; ++z) {
+    for (std::int64_t x = want.x; x < want.x + options_.tiles; ++x) {
+      if (auto error = cache_.failure({x, z, options_.level})) return Error{*error};
+    }
+  }
+  auto contents = make(want);
+  if (!contents) return contents.error();
+  current_ = std::move(*contents);
+  return Ok{};
+}
+
+}  // namespace krajina
