@@ -218,6 +218,24 @@ void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optio
   cmd.add_option("--sun-elevation", elevation_deg, "Sun elevation in degrees")->check(finiteRange(-90, 90));
 }
 
+std::optional<glm::dvec3> parseCameraPosition(const std::string& position) {
+  if (position.empty()) return std::nullopt;
+  double v[3];
+  std::size_t start = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t end = k < 2 ? position.find(',', start) : position.size();
+    if (end == std::string::npos)
+      throw UsageError(fmt::format("--camera: expected X,Y,Z in metres, got '{}'", position));
+    const char* b = position.data() + start;
+    const char* e = position.data() + end;
+    auto [ptr, ec] = std::from_chars(b, e, v[k]);
+    if (ec != std::errc() || ptr != e || !std::isfinite(v[k]))
+      throw UsageError(fmt::format("--camera: expected X,Y,Z in metres, got '{}'", position));
+    start = end + 1;
+  }
+  return glm::dvec3{v[0], v[1], v[2]};
+}
+
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field) {
   Camera cam = firstView(field).camera;
   const Settings::Camera& sc = app.settings.camera;
@@ -226,22 +244,7 @@ Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heig
     cam.fovY_deg = sc.fov_deg;
     if (sc.position) cam.yaw_deg = sc.yaw_deg, cam.pitch_deg = sc.pitch_deg;
   }
-  if (!opt.position.empty()) {
-    double v[3];
-    std::size_t start = 0;
-    for (int k = 0; k < 3; ++k) {
-      const std::size_t end = k < 2 ? opt.position.find(',', start) : opt.position.size();
-      if (end == std::string::npos)
-        throw UsageError(fmt::format("--camera: expected X,Y,Z in metres, got '{}'", opt.position));
-      const char* b = opt.position.data() + start;
-      const char* e = opt.position.data() + end;
-      auto [ptr, ec] = std::from_chars(b, e, v[k]);
-      if (ec != std::errc() || ptr != e || !std::isfinite(v[k]))
-        throw UsageError(fmt::format("--camera: expected X,Y,Z in metres, got '{}'", opt.position));
-      start = end + 1;
-    }
-    cam.position_m = {v[0], v[1], v[2]};
-  }
+  if (auto p = parseCameraPosition(opt.position)) cam.position_m = *p;
   if (opt.yaw_deg) cam.yaw_deg = *opt.yaw_deg;
   if (opt.pitch_deg) cam.pitch_deg = *opt.pitch_deg;
   if (opt.fov_deg) cam.fovY_deg = *opt.fov_deg;

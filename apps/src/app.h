@@ -80,6 +80,8 @@ struct CameraOptions {
 void addCameraOptions(CLI::App& cmd, CameraOptions& opt);
 // The first view of `field` (first_view.h), then settings, then the command line on top.
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field);
+// --camera's X,Y,Z (unset when empty); UsageError when malformed.
+std::optional<glm::dvec3> parseCameraPosition(const std::string& position);
 
 // CLI11 validators that also refuse NaN and infinity (CLI11's Range lets NaN through), with short messages.
 CLI::Validator finiteRange(double lo, double hi);

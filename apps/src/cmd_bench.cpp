@@ -9,6 +9,7 @@
 #include <epoxy/gl.h>
 #include <fmt/format.h>
 
+#include "infinite_terrain.h"
 #include "krajina/core/first_view.h"
 #include "krajina/core/lod_checks.h"
 #include "krajina/core/rings.h"
@@ -31,8 +32,29 @@ struct FlightOptions {
   std::string csv;
   SceneOptions scene;
   double sun_step_deg =
-      0.0;  // the sun's azimuth moves this much per frame (relighting off the render thread)
+      0.0;                // the sun's azimuth moves this much per frame (relighting off the render thread)
+  std::string path;       // "auto" (the thesis's camera), "straight"; empty: auto, straight with --infinite
+  double speed_m = 20.0;  // straight: metres per frame
+  InfiniteOptions infinite;
 };
+
+// The straight path: east at a constant height and heading, 12° down. Over a finite map from 5 % to 95 % of
+// its width along its middle row, 15 % of its relief above its highest point; over the infinite terrain
+// from the world's origin at speed_m a frame, 20 % of the height range above the highest possible peak.
+Camera straightCamera(const FlightOptions& o, const Heightfield& field, int frame, double infinite_range_m) {
+  Camera c;
+  c.yaw_deg = 90.0;
+  c.pitch_deg = -12.0;
+  if (infinite_range_m > 0.0) {
+    c.position_m = {double(frame) * o.speed_m, 1.2 * infinite_range_m, 0.0};
+    return c;
+  }
+  const double t = o.frames > 1 ? double(frame) / double(o.frames - 1) : 0.0;
+  const double relief = std::max(1.0, double(field.maxHeight() - field.minHeight()));
+  c.position_m = {(0.05 + 0.9 * t) * field.extentX(), double(field.maxHeight()) + 0.15 * relief,
+                  0.5 * field.extentZ()};
+  return c;
+}
 
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
@@ -48,22 +70,55 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   const auto [w, h] = parseSize(o.size, "--size");
   const ResolvedScene scene = resolveScene(app, o.scene);
   if (!o.csv.empty()) checkOutput(o.csv);
+  if (!o.path.empty() && o.path != "auto" && o.path != "straight")
+    throw UsageError(fmt::format("--path '{}': expected auto or straight", o.path));
+  if (o.infinite.enabled && o.path == "auto")
+    throw UsageError(
+        "--path auto: the automatic camera circles a finite map; --infinite flies --path straight");
+  const bool straight = o.infinite.enabled || o.path == "straight";
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, w, h);
-  if (const std::string line =
-          lodGuaranteeLine(terrain, View::fromCamera(flightCamera(*terrain.field, 0, o.frames), w, h));
+  std::unique_ptr<InfiniteTerrain> infinite;
+  PreparedTerrain terrain;
+  if (o.infinite.enabled) {
+    infinite = InfiniteTerrain::create(app, o.terrain, o.method, o.infinite, {0.0, 0.0});
+    terrain = infinite->prepared();
+  } else {
+    terrain = prepareTerrain(app, o.terrain, o.method, w, h);
+  }
+  const double infinite_range_m =
+      infinite ? double(o.terrain.height_range_m.value_or(app.settings.terrain.height_range_m)) : 0.0;
+  // The world camera of frame f (the infinite terrain's window moves under it).
+  const auto camera_at = [&](int f) {
+    return straight ? straightCamera(o, *terrain.field, f, infinite_range_m)
+                    : flightCamera(*terrain.field, f, o.frames);
+  };
+  if (const std::string line = lodGuaranteeLine(terrain, View::fromCamera(camera_at(0), w, h));
       !line.empty() && !app.quiet)
     fmt::print("{}\n", line);
   gl::FrameSettings fs;
-  const auto renderer = makeSceneRenderer(app, scene, terrain, w, h, fs);
+  std::unique_ptr<gl::Renderer> renderer;
+  if (infinite) {
+    auto made = gl::Renderer::create(*terrain.field, *terrain.method, infinite->rendererOptions(app, scene));
+    if (!made) throw InternalError(made.error().message);
+    renderer = std::move(*made);
+    infinite->attach(*renderer);
+    fs.width_px = w;
+    fs.height_px = h;
+    applyScene(scene, *terrain.field, fs);
+    infinite->adjustFrame(scene, fs);
+  } else {
+    renderer = makeSceneRenderer(app, scene, terrain, w, h, fs);
+  }
   gl::RenderTarget target(w, h);
+  std::vector<bool> moved_at;
+  std::vector<double> move_ms_all;  // the render thread's part of each window move (uploads)
 
   std::string csv;
   if (!o.csv.empty()) {
     csv =
         "frame,select_ms,draw_ms,frame_ms,gpu_terrain_ms,gpu_sky_ms,triangles,vertices,mesh_bytes,"
-        "sun_azimuth_deg,sun_elevation_deg\n";
+        "sun_azimuth_deg,sun_elevation_deg,window_moved,window_ms,tiles_resident,cache_bytes\n";
   }
   std::vector<double> frame_ms, shadow_ms;
   frame_ms.reserve(std::size_t(o.frames));
@@ -72,10 +127,15 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   DrawList list;
   // One warm-up frame (shader compilation on first use is not part of the flight).
   for (int f = -1; f < o.frames; ++f) {
-    fs.camera = flightCamera(*terrain.field, std::max(f, 0), o.frames);
+    const Camera world = camera_at(std::max(f, 0));
     if (o.sun_step_deg != 0.0)
       fs.sunDirection = directionFromAngles(azimuth0 + o.sun_step_deg * double(std::max(f, 0)), elevation0);
     const auto t0 = std::chrono::steady_clock::now();
+    // The window's move is part of the frame: its uploads (the worker prepared the rest).
+    const bool moved = infinite && infinite->update(world.position_m, *renderer);
+    const double move_ms = msSince(t0);
+    if (moved) terrain = infinite->prepared();
+    fs.camera = infinite ? infinite->toLocal(world) : world;
     terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);
     const double select_ms = msSince(t0);
     const auto t1 = std::chrono::steady_clock::now();
@@ -87,11 +147,15 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     if (f < 0) continue;
     frame_ms.push_back(total_ms);
     shadow_ms.push_back(gpu.shadowUpdate_ms);
+    moved_at.push_back(moved);
+    if (moved) move_ms_all.push_back(move_ms);
     if (!o.csv.empty()) {
       const SunAngles sun = anglesFromDirection(fs.sunDirection);
-      csv += fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.6f},{:.6f}\n", f, select_ms,
-                         draw_ms, total_ms, gpu.terrain_ms, gpu.sky_ms, list.triangles, list.vertices,
-                         terrain.method->stats().meshBytes, sun.azimuth_deg, sun.elevation_deg);
+      const TileCacheStats cs = infinite ? infinite->cache().stats() : TileCacheStats{};
+      csv += fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.6f},{:.6f},{},{:.4f},{},{}\n", f,
+                         select_ms, draw_ms, total_ms, gpu.terrain_ms, gpu.sky_ms, list.triangles,
+                         list.vertices, terrain.method->stats().meshBytes, sun.azimuth_deg, sun.elevation_deg,
+                         moved ? 1 : 0, move_ms, cs.residentTiles, cs.residentBytes);
     }
   }
   if ((*ctx)->debug().errorCount() != 0)
@@ -101,8 +165,41 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   fmt::print("flight: {} frames at {}x{}, method {}, sky {} ({} tier), {} ({}x{} samples)\n", o.frames, w, h,
              terrain.method->name(), skyModelName(fs.sky.model), skyTierName(renderer->sky().tier()),
              (*ctx)->info().renderer, terrain.field->width(), terrain.field->height());
-  fmt::print("  fps mean {:.1f}, min {:.1f}; frame ms median {:.2f}, p99 {:.2f}\n", 1000.0 / mean,
-             1000.0 / worst, percentile(frame_ms, 0.5), percentile(frame_ms, 0.99));
+  const double median = percentile(frame_ms, 0.5);
+  fmt::print("  fps mean {:.1f}, min {:.1f}; frame ms median {:.2f}, p99 {:.2f}, max {:.2f}\n", 1000.0 / mean,
+             1000.0 / worst, median, percentile(frame_ms, 0.99), worst);
+  if (straight) {
+    int hitches = 0, moved_hitches = 0, moves = 0;
+    double worst_moved = 0.0;
+    for (std::size_t k = 0; k < frame_ms.size(); ++k) {
+      hitches += frame_ms[k] > 2.0 * median;
+      moves += moved_at[k];
+      if (moved_at[k]) {
+        moved_hitches += frame_ms[k] > 2.0 * median;
+        worst_moved = std::max(worst_moved, frame_ms[k]);
+      }
+    }
+    const double step_m = infinite ? o.speed_m : 0.9 * terrain.field->extentX() / std::max(1, o.frames - 1);
+    fmt::print(
+        "  straight path, {:.1f} m a frame: {} frames above 2× the median ({} of them where the window "
+        "moved)\n",
+        step_m, hitches, moved_hitches);
+    if (infinite)
+      fmt::print(
+          "  {} window moves: frame {:.2f} ms at the slowest ({:.2f}× the median); the move's own part on "
+          "the render thread median {:.2f} ms, max {:.2f} ms\n",
+          moves, worst_moved, worst_moved / median, move_ms_all.empty() ? 0.0 : percentile(move_ms_all, 0.5),
+          move_ms_all.empty() ? 0.0 : *std::max_element(move_ms_all.begin(), move_ms_all.end()));
+  }
+  if (infinite) {
+    const TileCacheStats cs = infinite->cache().stats();
+    fmt::print("  infinite: {}\n", infinite->describe());
+    fmt::print(
+        "  tile cache: {} loaded, {} evicted, {} resident ({:.1f} MiB), peak {:.1f} MiB of the {:.1f} MiB "
+        "cap\n",
+        cs.loaded, cs.evicted, cs.residentTiles, double(cs.residentBytes) / 1048576.0,
+        double(cs.peakBytes) / 1048576.0, double(infinite->cache().capacityBytes()) / 1048576.0);
+  }
   fmt::print("  terrain shadows on the render thread ({}): median {:.2f} ms, max {:.2f} ms per frame\n",
              fmt::format("{}, {}",
                          o.sun_step_deg != 0.0 ? fmt::format("sun moving {}° a frame", o.sun_step_deg)
@@ -360,6 +457,14 @@ void registerBench(CLI::App& root, AppContext& app) {
       ->add_option("--sun-step", opt->sun_step_deg,
                    "Move the sun's azimuth this many degrees per frame (shadows relit off the render thread)")
       ->check(finiteRange(-360, 360));
+  flight->add_option(
+      "--path", opt->path,
+      "auto: the thesis's automatic camera (default); straight: a long straight line east (the "
+      "default with --infinite)");
+  flight->add_option("--speed", opt->speed_m, "--path straight with --infinite: metres per frame")
+      ->default_val(20.0)
+      ->check(finiteRange(0.01, 10000));
+  addInfiniteOptions(*flight, opt->infinite);
   flight->callback([&app, opt] { runFlight(app, *opt); });
 
   auto sky = std::make_shared<SkyBenchOptions>();

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "infinite_terrain.h"
 #include "krajina/core/file_io.h"
 #include "krajina/core/lod_checks.h"
 #include "krajina/gl/context.h"
@@ -24,6 +25,7 @@ struct RenderOptions {
   bool wireframe = false;
   bool no_cull = false;
   SceneOptions scene;
+  InfiniteOptions infinite;
 };
 
 void runRender(AppContext& app, const RenderOptions& o) {
@@ -42,17 +44,32 @@ void runRender(AppContext& app, const RenderOptions& o) {
   if (!ctx) throw InternalError(ctx.error().message);
   const double context_ms = msSince(t0);
 
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, o.method, w, h, o.camera);
+  // --infinite: the window of the endless terrain around the camera; the camera stays in world coordinates
+  // (world_camera) and the renderer sees it in the window's (fs.camera).
+  std::unique_ptr<InfiniteTerrain> infinite;
+  PreparedTerrain terrain;
   gl::FrameSettings fs;
-  fs.camera = resolveCamera(app, o.camera, *terrain.field);
+  Camera world_camera;
+  if (o.infinite.enabled) {
+    infinite =
+        InfiniteTerrain::create(app, o.terrain, o.method, o.infinite, InfiniteTerrain::startXZ(o.camera));
+    terrain = infinite->prepared();
+    world_camera = infinite->startCamera(app, o.camera);
+    fs.camera = infinite->toLocal(world_camera);
+  } else {
+    terrain = prepareTerrain(app, o.terrain, o.method, w, h, o.camera);
+    fs.camera = world_camera = resolveCamera(app, o.camera, *terrain.field);
+  }
   fs.width_px = w;
   fs.height_px = h;
   fs.wireframe = o.wireframe;
   applyScene(scene, *terrain.field, fs);
+  if (infinite) infinite->adjustFrame(scene, fs);
 
   t0 = std::chrono::steady_clock::now();
-  auto renderer =
-      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
+  auto renderer = gl::Renderer::create(
+      *terrain.field, *terrain.method,
+      infinite ? infinite->rendererOptions(app, scene) : rendererOptions(app, scene, &terrain));
   if (!renderer) throw InternalError(renderer.error().message);
   const double upload_ms = msSince(t0);
 
@@ -116,13 +133,23 @@ void runRender(AppContext& app, const RenderOptions& o) {
   j["measured_error_px"] = {
       {"max", error.maxErrorPx}, {"mean", error.meanErrorPx}, {"samples", error.samples}};
   if (nlohmann::json lod = lodGuaranteeJson(terrain, view); !lod.empty()) j["lod"] = lod;
-  j["camera"] = {{"position_m", {fs.camera.position_m.x, fs.camera.position_m.y, fs.camera.position_m.z}},
-                 {"yaw_deg", fs.camera.yaw_deg},
-                 {"pitch_deg", fs.camera.pitch_deg},
-                 {"fov_deg", fs.camera.fovY_deg}};
+  j["camera"] = {
+      {"position_m", {world_camera.position_m.x, world_camera.position_m.y, world_camera.position_m.z}},
+      {"yaw_deg", fs.camera.yaw_deg},
+      {"pitch_deg", fs.camera.pitch_deg},
+      {"fov_deg", fs.camera.fovY_deg}};
   j["terrain"] = {{"width", terrain.field->width()},
                   {"height", terrain.field->height()},
                   {"spacing_m", terrain.field->spacing()}};
+  if (infinite) {
+    const TileCacheStats cs = infinite->cache().stats();
+    j["infinite"] = {{"source", infinite->describe()},
+                     {"window_origin_m", {infinite->origin_m().x, infinite->origin_m().y}},
+                     {"tiles_resident", cs.residentTiles},
+                     {"cache_bytes", cs.residentBytes},
+                     {"cache_peak_bytes", cs.peakBytes},
+                     {"cache_cap_bytes", infinite->cache().capacityBytes()}};
+  }
   j["triangles"] = list.triangles;
   j["vertices"] = list.vertices;
   j["mesh_bytes"] = stats.meshBytes;
@@ -161,6 +188,7 @@ void registerRender(CLI::App& root, AppContext& app) {
   addCameraOptions(*cmd, opt->camera);
   addMethodOptions(*cmd, opt->method);
   addSceneOptions(*cmd, opt->scene);
+  addInfiniteOptions(*cmd, opt->infinite);
   cmd->add_flag("--wireframe", opt->wireframe, "Draw the terrain as lines");
   cmd->add_flag("--no-cull", opt->no_cull, "Draw what is outside the view frustum too");
   cmd->callback([&app, opt] { runRender(app, *opt); });

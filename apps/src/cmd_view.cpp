@@ -28,6 +28,7 @@
 #include <epoxy/gl.h>
 #include <fmt/format.h>
 
+#include "infinite_terrain.h"
 #include "krajina/core/first_view.h"
 #include "krajina/core/scene.h"
 #include "krajina/core/sun.h"
@@ -59,7 +60,38 @@ struct ViewOptions {
   std::string screenshot_dir = ".";
   std::string render_scale = "auto";  // or a fixed scale in [0.25, 1]
   bool print_keys = false;
+  InfiniteOptions infinite;
 };
+
+// --infinite: the streamed window as the terrain, the camera's start in it (world: the start in the world),
+// the scene's frame settings adjusted for it; otherwise the loaded terrain and its first view.
+struct ViewerTerrain {
+  std::unique_ptr<InfiniteTerrain> infinite;
+  PreparedTerrain terrain;
+  Camera start;  // in the terrain's (window's) coordinates
+};
+ViewerTerrain viewerTerrain(AppContext& app, const ViewOptions& o, const MethodOptions& method, int w,
+                            int h) {
+  ViewerTerrain v;
+  if (o.infinite.enabled) {
+    v.infinite =
+        InfiniteTerrain::create(app, o.terrain, o.method, o.infinite, InfiniteTerrain::startXZ(o.camera));
+    v.terrain = v.infinite->prepared();
+    v.start = v.infinite->toLocal(v.infinite->startCamera(app, o.camera));
+  } else {
+    v.terrain = prepareTerrain(app, o.terrain, method, w, h, o.camera);
+    v.start = resolveCamera(app, o.camera, *v.terrain.field);
+  }
+  return v;
+}
+std::unique_ptr<gl::Renderer> viewerRenderer(AppContext& app, const ResolvedScene& scene, ViewerTerrain& v) {
+  auto made = gl::Renderer::create(
+      *v.terrain.field, *v.terrain.method,
+      v.infinite ? v.infinite->rendererOptions(app, scene) : rendererOptions(app, scene, &v.terrain));
+  if (!made) throw InternalError(made.error().message);
+  if (v.infinite) v.infinite->attach(**made);
+  return std::move(*made);
+}
 
 bool haveDisplay() {
   const char* x = std::getenv("DISPLAY");
@@ -198,15 +230,14 @@ void runView(AppContext& app, const ViewOptions& o) {
   }
   int w = app.settings.window.width, h = app.settings.window.height;
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, viewerMethod(app, o.method), w, h, o.camera);
+  ViewerTerrain streamed = viewerTerrain(app, o, viewerMethod(app, o.method), w, h);
+  PreparedTerrain& terrain = streamed.terrain;
+  InfiniteTerrain* infinite = streamed.infinite.get();
   Window window(w, h, app.settings.window.vsync && o.frames == 0, app.settings.window.fullscreen);
   gl::DebugMessenger debug;
   debug.install();
   const gl::ContextInfo info = gl::queryContextInfo();
-  auto renderer_or =
-      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
-  if (!renderer_or) throw InternalError(renderer_or.error().message);
-  std::unique_ptr<gl::Renderer> renderer = std::move(*renderer_or);
+  std::unique_ptr<gl::Renderer> renderer = viewerRenderer(app, scene, streamed);
   const std::vector<std::string> method_names = lodMethodNames();
   // The LOD methods built in this session, the starting one first: switching back to one reuses it.
   LodLibrary lod_library(app.cache, terrain.key, *terrain.field, terrain.config);
@@ -215,13 +246,13 @@ void runView(AppContext& app, const ViewOptions& o) {
       std::find(method_names.begin(), method_names.end(), terrain.method->name()) - method_names.begin());
 
   ViewerConfig config;
-  config.home = resolveCamera(app, o.camera, *terrain.field);
+  config.home = streamed.start;
   config.eye_height_m = app.settings.camera.eye_height_m;
   ViewerState initial;
   initial.camera = config.home;
   initial.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
-  initial.shadows = ViewerShadows(int(scene.terrain_shadows));
-  initial.ambient_occlusion = scene.ambient_occlusion;
+  initial.shadows = infinite ? ViewerShadows::Off : ViewerShadows(int(scene.terrain_shadows));
+  initial.ambient_occlusion = !infinite && scene.ambient_occlusion;
   initial.materials = scene.materials;
   initial.light_map = scene.lighting == gl::TerrainLightingModel::LightMap;
   initial.sun = scene.sun_source;
@@ -232,6 +263,14 @@ void runView(AppContext& app, const ViewOptions& o) {
   ViewerPanel panel(method_names, method_index);
   gl::SkySettings sky = scene.sky;
   float fog_density = float(fogDensity(scene, *terrain.field));
+  double aerial_scale = aerialDistanceScaleForExtent(*terrain.field);
+  if (infinite) {
+    gl::FrameSettings adjusted;
+    adjusted.fogDensity_per_m = fog_density;
+    infinite->adjustFrame(scene, adjusted);
+    fog_density = float(adjusted.fogDensity_per_m);
+    aerial_scale = adjusted.aerialDistanceScale;
+  }
 
   // The scene: the camera (its logic part is the controller) and the sun (the day cycle, on the scene clock).
   // The clock starts at the sun's time of day when a thesis or SPA sun was asked for (--date, [sun] date),
@@ -286,10 +325,10 @@ void runView(AppContext& app, const ViewOptions& o) {
       terrain.method->select(View::fromCamera(state.camera, dw, dh), terrain.error_px, list);
     const double select_ms = msSince(t_select);
     target->bind();
-    const gl::GpuTimings gpu = renderer->render(
-        frameSettings(state, sun, sky, fog_density, aerialDistanceScaleForExtent(*terrain.field),
-                      scene.sea_level_m, dw, dh, render_scale.scale()),
-        list);
+    const gl::GpuTimings gpu =
+        renderer->render(frameSettings(state, sun, sky, fog_density, aerial_scale, scene.sea_level_m, dw, dh,
+                                       render_scale.scale()),
+                         list);
     glBlitNamedFramebuffer(target->framebuffer(), 0, 0, 0, dw, dh, 0, 0, dw, dh, GL_COLOR_BUFFER_BIT,
                            GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -321,9 +360,21 @@ void runView(AppContext& app, const ViewOptions& o) {
     last = now;
     panel.recordFrame(frame_s);
     if (frame > 0) render_scale.update(frame_s * 1000.0);  // the first frame's time includes the start
+    if (infinite) {
+      // The camera in the world; when the window moved, everything in its coordinates moves with it.
+      const glm::dvec2 origin = infinite->origin_m();
+      Camera world_camera = controller.state().camera;
+      world_camera.position_m += glm::dvec3(origin.x, 0.0, origin.y);
+      if (infinite->update(world_camera.position_m, *renderer)) {
+        terrain = infinite->prepared();
+        controller.rebase(*terrain.field, infinite->origin_m() - origin);
+      }
+    }
     if (auto st = scenes.frame(frame_s, draw); !st) throw InternalError(st.error().message);
     // What the panel asked for, now that nothing of this frame uses the old values.
-    if (requests.lod_method) {
+    if (requests.lod_method && infinite) {
+      panel.setStatus("--infinite streams cdlod only: the other methods draw a whole map");
+    } else if (requests.lod_method) {
       const std::size_t k = *requests.lod_method;
       if (const Status switched = switchLodMethod(lod_library, method_names[k], terrain, *renderer))
         panel.setMethod(k,
@@ -362,20 +413,20 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedSc
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
-  PreparedTerrain terrain = prepareTerrain(app, o.terrain, viewerMethod(app, o.method), w, h, o.camera);
-  auto renderer =
-      gl::Renderer::create(*terrain.field, *terrain.method, rendererOptions(app, scene, &terrain));
-  if (!renderer) throw InternalError(renderer.error().message);
+  ViewerTerrain streamed = viewerTerrain(app, o, viewerMethod(app, o.method), w, h);
+  const PreparedTerrain& terrain = streamed.terrain;
+  auto renderer = viewerRenderer(app, scene, streamed);
   gl::FrameSettings fs;
-  fs.camera = resolveCamera(app, o.camera, *terrain.field);
+  fs.camera = streamed.start;
   fs.width_px = w;
   fs.height_px = h;
   applyScene(scene, *terrain.field, fs);
+  if (streamed.infinite) streamed.infinite->adjustFrame(scene, fs);
   DrawList list;
   terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);
   gl::RenderTarget target(w, h);
   target.bind();
-  (*renderer)->render(fs, list, true);
+  renderer->render(fs, list, true);
   const std::string path = "krajina.png";
   writePngRgb(path, w, h, target.readRgb());
   fmt::print(
@@ -395,6 +446,7 @@ void registerView(CLI::App& root, AppContext& app) {
   addCameraOptions(*cmd, opt->camera);
   addMethodOptions(*cmd, opt->method);
   addSceneOptions(*cmd, opt->scene);
+  addInfiniteOptions(*cmd, opt->infinite);
   cmd->add_option("--window", opt->size, "Window size WxH (default: settings, 1280x720)");
   cmd->add_option("--render-scale", opt->render_scale,
                   "The frame's size relative to the window's, upscaled: auto (the largest holding 15 fps) or "

@@ -12,6 +12,14 @@ namespace krajina::app {
 ViewerController::ViewerController(const Heightfield& field, ViewerConfig config, ViewerState initial)
     : field_(&field), config_(config), state_(std::move(initial)) {}
 
+void ViewerController::rebase(const Heightfield& field, glm::dvec2 shift_m) {
+  field_ = &field;
+  for (Camera* c : {&state_.camera, &config_.home}) {
+    c->position_m.x -= shift_m.x;
+    c->position_m.z -= shift_m.y;
+  }
+}
+
 double ViewerController::groundHeight_m() const {
   return field_->sampleBilinear(float(state_.camera.position_m.x), float(state_.camera.position_m.z));
 }

@@ -98,6 +98,11 @@ class ViewerController {
   // The terrain's height under the camera, in metres.
   double groundHeight_m() const;
 
+  // Streamed terrain (--infinite): the terrain is now `field`, whose origin lies `shift_m` (x, z) east and
+  // south of the old one's; the camera and the home view move by −shift_m, so they stay where they were in
+  // the world. Precondition: field outlives the controller.
+  void rebase(const Heightfield& field, glm::dvec2 shift_m);
+
  private:
   const Heightfield* field_;
   ViewerConfig config_;

@@ -179,6 +179,22 @@ TEST_F(ViewerControllerTest, EveryKeyOfTheTableDoesWhatItSays) {
   }
 }
 
+TEST_F(ViewerControllerTest, RebaseKeepsTheWorldPositionAndReadsTheNewField) {
+  ViewerController c = make();
+  // The streamed window moved 100 m east and 50 m south: the same place is now at (220, 270) in it, and
+  // the new field (the plane shifted with it) gives the same ground there.
+  Heightfield moved(65, 65, 10.0f);
+  for (int j = 0; j < 65; ++j)
+    for (int i = 0; i < 65; ++i) moved.at(i, j) = float(planeHeight(10.0 * i + 100.0, 10.0 * j + 50.0));
+  moved.updateRange();
+  const double ground = c.groundHeight_m();
+  c.rebase(moved, {100.0, 50.0});
+  expectAt(c, 220.0, 300.0, 270.0);
+  EXPECT_NEAR(c.groundHeight_m(), ground, 1e-3);
+  c.update(pressing(Key::R), kDt);  // home moved with it
+  expectAt(c, 220.0, 300.0, 270.0);
+}
+
 TEST_F(ViewerControllerTest, NoInputChangesNothing) {
   ViewerController c = make();
   const ViewerState before = c.state();

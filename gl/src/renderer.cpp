@@ -79,6 +79,11 @@ Status Renderer::setLodMethod(const LodMethod& method) {
   return Ok{};
 }
 
+Status Renderer::replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour) {
+  if (Status s = lighting_->replaceField(field); !s) return s;
+  return materials_->replaceMaps(field, std::move(splat), std::move(colour));
+}
+
 void Renderer::run(const Pass& pass) {
   runPass(pass);
   last_passes_.push_back(pass.name);

@@ -71,7 +71,7 @@ Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(const Heightfie
   t.heightSamples = float(h);
   t.minHeight_m = field.minHeight();
   t.maxHeight_m = field.maxHeight();
-  l->terrain_ubo_ = createBuffer(sizeof(t), &t, 0);
+  l->terrain_ubo_ = createBuffer(sizeof(t), &t, GL_DYNAMIC_STORAGE_BIT);
   l->lighting_ubo_ = createBuffer(sizeof(LightingBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
   return l;
 }
@@ -147,6 +147,32 @@ TerrainLighting::Update TerrainLighting::update(const TerrainLightingFrame& f) {
   // Off keeps the CPU map: switching back shows it at once and relights from there without waiting.
   glNamedBufferSubData(lighting_ubo_.id(), 0, sizeof(u), &u);
   return result;
+}
+
+Status TerrainLighting::replaceField(const Heightfield& field) {
+  if (field.width() != field_->width() || field.height() != field_->height())
+    return Error{fmt::format("terrain lighting: a {}×{} field cannot replace a {}×{} one", field.width(),
+                             field.height(), field_->width(), field_->height())};
+  if (ambient_occlusion_baked_)
+    return Error{"terrain lighting: the sky visibility is baked for this field; streamed terrain has no AO"};
+  field_ = &field;
+  uploadSamples(height_texture_, field.width(), field.height(), field.heights().data());
+  TerrainBlock t{};
+  t.spacing_m = field.spacing();
+  t.widthSamples = float(field.width());
+  t.heightSamples = float(field.height());
+  t.minHeight_m = field.minHeight();
+  t.maxHeight_m = field.maxHeight();
+  glNamedBufferSubData(terrain_ubo_.id(), 0, sizeof(t), &t);
+  relighter_.reset();
+  shadow_map_.reset();
+  shadows_requested_ = shadows_shown_ = false;
+  shown_sun_visibility_.clear();
+  shown_raw_.clear();
+  ++sun_visibility_version_;
+  const float one = 1.0f;
+  glClearTexImage(sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
+  return Ok{};
 }
 
 std::span<const float> TerrainLighting::skyVisibilitySamples() const {

@@ -103,6 +103,25 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
   return m;
 }
 
+Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
+                                     std::vector<std::uint32_t> colour) {
+  const int w = field.width(), h = field.height();
+  if (w != field_->width() || h != field_->height() || colour.size() != field.sampleCount() ||
+      splat.layers0123.size() * sizeof(splat.layers0123[0]) != field.sampleCount() * 4 ||
+      splat.layers4567.size() * sizeof(splat.layers4567[0]) != field.sampleCount() * 4)
+    return Error{"terrain materials: the replacing field or maps are not of the terrain's size"};
+  field_ = &field;
+  splat_ = std::move(splat);
+  colour_ = std::move(colour);
+  splat0_ = perSampleTexture(GL_RGBA8, w, h, splat_.layers0123.data(), false);
+  splat1_ = perSampleTexture(GL_RGBA8, w, h, splat_.layers4567.data(), false);
+  colour_texture_ = perSampleTexture(GL_SRGB8_ALPHA8, w, h, colour_.data(), true);
+  sky_visibility_.clear();
+  normals_.clear();
+  have_light_ = false;
+  return Ok{};
+}
+
 void TerrainMaterials::ensureLayers() {
   if (layer_albedo_) return;
   const int n = layers_->size;

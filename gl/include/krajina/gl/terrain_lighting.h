@@ -67,6 +67,12 @@ class TerrainLighting {
   // What reads only the heights: the height texture and the Terrain block (shadow caster, vertex shaders).
   void addHeightInputs(Pass& pass) const;
 
+  // Streamed terrain (core/tile_window.h): a field of the same size replaces this one (it must outlive this
+  // object in turn); its heights are uploaded, and the sun's shadows start again from it (the sweep and the
+  // shadow map are remade on next use). Errors: another size, or a baked sky visibility (ambient occlusion is
+  // baked for one field; streamed terrain is created without it).
+  Status replaceField(const Heightfield& field);
+
   const Heightfield& field() const { return *field_; }
   // The baked sky visibility per sample, row-major like the field; empty without AO.
   std::span<const float> skyVisibilitySamples() const;

@@ -77,6 +77,13 @@ class TerrainMaterials {
   // What the terrain's shaders read (every texture that exists, the Material block).
   void addInputs(Pass& pass) const;
 
+  // Streamed terrain (core/tile_window.h): the same-sized `field` replaces the one the maps were made for,
+  // with its splat and colour maps computed off the render thread (computeSplatMap with the rules given at
+  // create, computeColourMap with layers()'s mean albedo); uploads them. The light map rebakes on next use.
+  // Errors: a field or maps of another size.
+  Status replaceMaps(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour);
+  const std::shared_ptr<const MaterialLayerSet>& layers() const { return layers_; }
+
   const SplatMap& splatMap() const { return splat_; }
   const std::vector<std::uint32_t>& colourMap() const { return colour_; }
   std::size_t gpuBytes() const;

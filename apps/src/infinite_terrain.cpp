@@ -1,0 +1,209 @@
+// `--infinite` (infinite_terrain.h).
+#include "infinite_terrain.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include "krajina/core/materials.h"
+#include "krajina/core/procedural_tiles.h"
+
+namespace krajina::app {
+
+void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt) {
+  cmd.add_flag("--infinite", opt.enabled,
+               "Endless procedural terrain streamed in tiles around the camera (LOD method cdlod; no "
+               "terrain shadows or ambient occlusion)");
+  cmd.add_option("--tile-size", opt.tile_samples, "--infinite: samples per tile side, 2^n+1 (17..1025)")
+      ->default_val(129);
+  cmd.add_option("--window-tiles", opt.window_tiles, "--infinite: resident window, tiles per side (2..32)")
+      ->default_val(16);
+  cmd.add_option("--tile-cache-mib", opt.cache_mib, "--infinite: the tile cache's memory cap in MiB")
+      ->default_val(128)
+      ->check(positiveFinite());
+  cmd.add_option("--tile-threads", opt.loader_threads, "--infinite: tile loader threads (1..16)")
+      ->default_val(1);
+}
+
+namespace {
+
+struct PreparedWindow {
+  std::shared_ptr<LodMethod> method;
+  SplatMap splat;
+  std::vector<std::uint32_t> colour;
+  bool has_maps = false;
+};
+
+}  // namespace
+
+struct InfiniteTerrain::Impl {
+  LodConfig config;
+  MaterialRules rules;
+  std::mutex mutex;
+  std::shared_ptr<const MaterialLayerSet> layers;  // set by attach()
+};
+
+InfiniteTerrain::~InfiniteTerrain() {
+  window_.reset();
+}  // its worker first: it reads the cache
+
+std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const TerrainOptions& terrain,
+                                                         const MethodOptions& method,
+                                                         const InfiniteOptions& o, glm::dvec2 camera) {
+  if (!terrain.path.empty())
+    throw UsageError(
+        fmt::format("--infinite: the terrain is the built-in generator's; a heightmap ('{}') "
+                    "cannot be given with it",
+                    terrain.path));
+  // The settings' method is for loaded maps: --infinite takes cdlod unless --method names another (refused).
+  const std::string name = method.method.empty() ? "cdlod" : method.method;
+  if (name != "cdlod")
+    throw UsageError(fmt::format(
+        "--infinite: method '{}' cannot stream tiles (it draws a static mesh of the whole map, or bakes its "
+        "layout for it); use --method cdlod",
+        name));
+  if (o.tile_samples < 17 || o.tile_samples > 1025 || ((o.tile_samples - 1) & (o.tile_samples - 2)) != 0)
+    throw UsageError(fmt::format("--tile-size {}: expected 2^n+1 in 17..1025", o.tile_samples));
+  if (o.window_tiles < 2 || o.window_tiles > 32)
+    throw UsageError(fmt::format("--window-tiles {}: expected 2..32", o.window_tiles));
+  if (o.loader_threads < 1 || o.loader_threads > 16)
+    throw UsageError(fmt::format("--tile-threads {}: expected 1..16", o.loader_threads));
+
+  const Settings::Terrain& st = app.settings.terrain;
+  ProceduralTerrainOptions p;
+  p.seed = terrain.seed ? std::uint64_t(*terrain.seed) : st.seed;
+  p.heightRange_m = terrain.height_range_m.value_or(st.height_range_m);
+  p.layout.samples = o.tile_samples;
+  p.layout.border = 1;
+  p.layout.spacing_m = terrain.spacing_m ? *terrain.spacing_m : st.spacing_m.value_or(10.0f);
+  auto source = makeProceduralTileSource(p);
+  if (!source) throw UsageError("--infinite: " + source.error().message);
+
+  std::unique_ptr<InfiniteTerrain> t(new InfiniteTerrain());
+  t->height_range_m_ = p.heightRange_m;
+  TileCacheOptions co;
+  co.capacityBytes = std::size_t(o.cache_mib * 1048576.0);
+  co.threads = o.loader_threads;
+  auto cache = TileCache::create(std::shared_ptr<const TileSource>(std::move(*source)), co);
+  if (!cache) throw UsageError("--tile-cache-mib: " + cache.error().message);
+  t->cache_ = std::move(*cache);
+
+  t->impl_ = std::make_shared<Impl>();
+  t->impl_->config = method.config;
+  t->impl_->rules = rulesForRelief(0.0f, p.heightRange_m);
+  t->prepared_.error_px = method.error_px > 0 ? method.error_px : st.error_px;
+  t->prepared_.config = method.config;
+  t->prepared_.key = {"", ""};  // a window is no resource to share
+
+  // On the window's worker: the window's quadtree and, once a renderer gave the layers, its materials.
+  const std::shared_ptr<Impl> impl = t->impl_;
+  TileWindow::Prepare prepare = [impl](const WindowContents& w) -> Result<std::shared_ptr<void>> {
+    auto made = makeLodMethod("cdlod");
+    if (!made) return made.error();
+    auto out = std::make_shared<PreparedWindow>();
+    out->method = std::shared_ptr<LodMethod>(std::move(*made));
+    if (Status s = out->method->build(*w.field, impl->config); !s) return s.error();
+    std::shared_ptr<const MaterialLayerSet> layers;
+    {
+      const std::lock_guard lock(impl->mutex);
+      layers = impl->layers;
+    }
+    if (layers) {
+      out->splat = computeSplatMap(*w.field, {}, impl->rules, 1);
+      out->colour = computeColourMap(out->splat, layers->meanAlbedo, 1);
+      out->has_maps = true;
+    }
+    return std::shared_ptr<void>(std::move(out));
+  };
+  TileWindowOptions wo;
+  wo.tiles = o.window_tiles;
+  wo.prefetch = 1;
+  auto window = TileWindow::create(*t->cache_, wo, std::move(prepare));
+  if (!window) throw UsageError("--window-tiles: " + window.error().message);
+  t->window_ = std::move(*window);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (Status s = t->window_->fill(camera); !s) throw InternalError("--infinite: " + s.error().message);
+  t->prepared_.load_ms = msSince(t0);
+  t->prepared_.field = t->window_->current().field;
+  t->prepared_.method = std::static_pointer_cast<PreparedWindow>(t->window_->current().prepared)->method;
+  return t;
+}
+
+Camera InfiniteTerrain::toLocal(Camera c) const {
+  c.position_m.x -= origin_m().x;
+  c.position_m.z -= origin_m().y;
+  return c;
+}
+
+float InfiniteTerrain::heightAt(glm::dvec2 world) const {
+  const glm::dvec2 local = world - origin_m();
+  return prepared_.field->sampleBilinear(float(local.x), float(local.y));
+}
+
+glm::dvec2 InfiniteTerrain::startXZ(const CameraOptions& camera) {
+  const auto p = parseCameraPosition(camera.position);
+  return p ? glm::dvec2(p->x, p->z) : glm::dvec2(0.0);
+}
+
+Camera InfiniteTerrain::startCamera(const AppContext& app, const CameraOptions& opt) const {
+  Camera cam = resolveCamera(app, opt, *prepared_.field);
+  if (opt.position.empty()) cam.position_m = {0.0, double(heightAt({0.0, 0.0})) + 400.0, 0.0};
+  if (!opt.yaw_deg) cam.yaw_deg = 90.0;
+  if (!opt.pitch_deg) cam.pitch_deg = -15.0;
+  return cam;
+}
+
+void InfiniteTerrain::adjustFrame(const ResolvedScene& scene, gl::FrameSettings& fs) const {
+  fs.terrainShadows = gl::TerrainShadows::Off;
+  fs.ambientOcclusion = false;
+  fs.aerialDistanceScale = 1.0;
+  const double edge_m =
+      std::max(1.0, double(window_->samplesPerSide() / (cache_->layout().samples - 1)) / 2.0 - 1.0) *
+      window_->tileExtent_m();
+  if (!scene.fog_density_per_m) fs.fogDensity_per_m = std::log(5.0) / edge_m;
+}
+
+gl::RendererOptions InfiniteTerrain::rendererOptions(AppContext& app, const ResolvedScene& scene) const {
+  gl::RendererOptions o = app::rendererOptions(app, scene, nullptr);
+  o.ambientOcclusion = false;
+  MaterialRules rules = impl_->rules;
+  if (o.materials.rules) rules.seed = o.materials.rules->seed;
+  if (app.settings.materials.snow_line_m) rules.snowLine_m = *app.settings.materials.snow_line_m;
+  if (app.settings.materials.tree_line_m) rules.treeLine_m = *app.settings.materials.tree_line_m;
+  impl_->rules = rules;  // the windows to come are coloured by the same rules
+  o.materials.rules = rules;
+  return o;
+}
+
+void InfiniteTerrain::attach(gl::Renderer& renderer) {
+  const std::lock_guard lock(impl_->mutex);
+  impl_->layers = renderer.materials().layers();
+}
+
+bool InfiniteTerrain::update(glm::dvec3 camera, gl::Renderer& renderer) {
+  if (!window_->update({camera.x, camera.z})) return false;
+  const WindowContents& w = window_->current();
+  auto p = std::static_pointer_cast<PreparedWindow>(w.prepared);
+  if (!p->has_maps) {  // prepared before attach(): made here, once
+    p->splat = computeSplatMap(*w.field, {}, impl_->rules, 1);
+    p->colour = computeColourMap(p->splat, renderer.materials().layers()->meanAlbedo, 1);
+  }
+  if (Status s = renderer.replaceTerrain(*w.field, std::move(p->splat), std::move(p->colour)); !s)
+    throw InternalError("--infinite: " + s.error().message);
+  prepared_.field = w.field;
+  prepared_.method = p->method;
+  return true;
+}
+
+std::string InfiniteTerrain::describe() const {
+  const TileLayout& l = cache_->layout();
+  return fmt::format("{}; tiles {}² samples ({:.2f} km), window {}×{} tiles, cache cap {:.0f} MiB",
+                     cache_->source().name(), l.samples, l.tileExtent_m(0) / 1000.0,
+                     window_->samplesPerSide() / (l.samples - 1), window_->samplesPerSide() / (l.samples - 1),
+                     double(cache_->capacityBytes()) / 1048576.0);
+}
+
+}  // namespace krajina::app

@@ -1,0 +1,86 @@
+// `--infinite` (render, view, bench flight): the built-in generator as an endless tiled world
+// (core/procedural_tiles.h), streamed through the tile cache into a resident window around the camera
+// (core/tile_window.h). The camera lives in world coordinates (doubles, without bound); the renderer and the
+// LOD method see the current window's field, whose sample (0, 0) is at the window's origin: toLocal() moves
+// the camera into it. When the window moves, its CDLOD quadtree and the materials' splat and colour maps are
+// made on the window's worker thread; the frame only uploads (Renderer::replaceTerrain).
+//
+// Only CDLOD streams: its drawer reads the heights from the texture, so a new window is a new texture and
+// quadtree. The other methods draw a static mesh of the whole map (or, for the rings, bake for minutes) and
+// refuse --infinite. Terrain shadows and ambient occlusion are not baked per tile: under --infinite the
+// terrain is lit per pixel by the sun and the sky without them. There is no hydraulic erosion (tiles are
+// eroded alone or not at all; procedural_tiles.h).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <glm/vec3.hpp>
+
+#include "app.h"
+#include "krajina/core/tile_window.h"
+#include "krajina/gl/renderer.h"
+#include "render_common.h"
+#include "scene_options.h"
+
+namespace krajina::app {
+
+struct InfiniteOptions {
+  bool enabled = false;
+  int tile_samples = 129;  // --tile-size
+  int window_tiles = 16;   // --window-tiles
+  double cache_mib = 128;  // --tile-cache-mib
+  int loader_threads = 1;  // --tile-threads
+};
+void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt);
+
+class InfiniteTerrain {
+ public:
+  // The world's tiles from the terrain options' seed, spacing and height range; the window filled around
+  // `camera_world` (waits for its tiles). The method is cdlod (--method naming another is a UsageError, the
+  // settings' method is not read); UsageError for bad options and for a heightmap path.
+  static std::unique_ptr<InfiniteTerrain> create(AppContext& app, const TerrainOptions& terrain,
+                                                 const MethodOptions& method, const InfiniteOptions& options,
+                                                 glm::dvec2 camera_world_xz);
+  ~InfiniteTerrain();
+
+  // The current window as a prepared terrain (field, CDLOD, τ): what a renderer is created from.
+  const PreparedTerrain& prepared() const { return prepared_; }
+  glm::dvec2 origin_m() const { return window_->current().origin_m; }
+  Camera toLocal(Camera world) const;
+  // The terrain's height under a world position, from the resident window (clamped to it).
+  float heightAt(glm::dvec2 world_xz) const;
+  // The renderer's options for the streamed terrain: no AO, materials' rules fixed by the height range.
+  gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene) const;
+  // Where `--camera` puts the start (x, z), else the world's origin.
+  static glm::dvec2 startXZ(const CameraOptions& camera);
+  // The start camera in world coordinates: --camera, --yaw, --pitch, --fov, else 400 m above the ground at
+  // the origin looking east, 15° down.
+  Camera startCamera(const AppContext& app, const CameraOptions& camera) const;
+  // The frame's settings the streamed terrain fixes after applyScene: no terrain shadows or AO; without
+  // --fog (or the settings' density) the fog hides the window's edge: 20 % of the light left at the nearest
+  // edge the camera can have, (tiles/2 − 1) tile extents away (1.8e-4 per m for the default 16 × 1.28 km).
+  void adjustFrame(const ResolvedScene& scene, gl::FrameSettings& fs) const;
+  // After the renderer is made: its layer set colours the windows prepared from now on.
+  void attach(gl::Renderer& renderer);
+
+  // Per frame, never waits for a load: requests tiles; when the next window is ready, hands it to the
+  // renderer and swaps the LOD method. Returns true when the window moved. Throws InternalError if the
+  // renderer refuses it.
+  bool update(glm::dvec3 camera_world, gl::Renderer& renderer);
+
+  const TileCache& cache() const { return *cache_; }
+  const TileWindow& window() const { return *window_; }
+  std::string describe() const;
+
+ private:
+  InfiniteTerrain() = default;
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+  std::unique_ptr<TileCache> cache_;
+  std::unique_ptr<TileWindow> window_;
+  PreparedTerrain prepared_;
+  float height_range_m_ = 0.0f;
+};
+
+}  // namespace krajina::app

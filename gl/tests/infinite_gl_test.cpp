@@ -1,0 +1,164 @@
+// Streamed terrain on the GPU: the procedural tile source's resident window (core/tile_window.h) drawn with
+// CDLOD. The lower half of a 320×180 frame, looking east 25° down, is terrain to the last pixel (no window
+// edge, no hole); after the camera moves 1.5 tiles east the window moves, Renderer::replaceTerrain takes the
+// new field and maps, and the frame equals a renderer made afresh for that window; no GL errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include "gl_test_support.h"
+#include "krajina/core/materials.h"
+#include "krajina/core/procedural_tiles.h"
+#include "krajina/core/sun.h"
+#include "krajina/core/tile_window.h"
+#include "krajina/gl/render_target.h"
+#include "krajina/gl/renderer.h"
+
+namespace krajina::gl {
+namespace {
+
+constexpr glm::vec3 kClear{4.0f, 0.0f, 4.0f};  // resolved to a saturated magenta: no terrain is that colour
+
+std::shared_ptr<void> buildCdlod(const WindowContents& w) {
+  auto made = makeLodMethod("cdlod");
+  EXPECT_TRUE(made);
+  std::shared_ptr<LodMethod> method(std::move(*made));
+  EXPECT_TRUE(method->build(*w.field, {}));
+  return method;
+}
+
+RendererOptions streamedOptions() {
+  RendererOptions o;
+  o.ambientOcclusion = false;
+  o.materials.rules = rulesForRelief(0.0f, 1200.0f);
+  o.materials.layerSize = 64;
+  return o;
+}
+
+FrameSettings frameAt(const WindowContents& w, glm::dvec3 world) {
+  FrameSettings fs;
+  fs.camera.position_m = world - glm::dvec3(w.origin_m.x, 0.0, w.origin_m.y);
+  fs.camera.yaw_deg = 90.0;
+  fs.camera.pitch_deg = -25.0;
+  fs.sunDirection = directionFromAngles(135, 35);
+  fs.terrainShadows = TerrainShadows::Off;
+  fs.ambientOcclusion = false;
+  fs.drawSky = false;
+  fs.clearColor = kClear;
+  fs.fogDensity_per_m = 2e-4;
+  return fs;
+}
+
+DrawList select(const WindowContents& w, const FrameSettings& fs) {
+  DrawList list;
+  std::static_pointer_cast<LodMethod>(w.prepared)
+      ->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  return list;
+}
+
+// Pixels of the frame's lower half that are not the clear colour.
+double lowerHalfCovered(const std::vector<std::uint8_t>& rgb, int w, int h) {
+  int covered = 0, total = 0;
+  for (int y = h / 2; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t* p = &rgb[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3];
+      ++total;
+      covered += !(p[0] > 250 && p[1] < 5 && p[2] > 250);
+    }
+  }
+  return double(covered) / double(total);
+}
+
+TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  ProceduralTerrainOptions po;
+  po.seed = 3;
+  po.layout.samples = 65;
+  po.layout.spacing_m = 20.0f;  // 1.28 km tiles
+  auto source = makeProceduralTileSource(po);
+  ASSERT_TRUE(source) << source.error().message;
+  TileCacheOptions co;
+  co.capacityBytes = 64u << 20;
+  co.threads = 2;
+  auto cache = TileCache::create(std::shared_ptr<const TileSource>(std::move(*source)), co);
+  ASSERT_TRUE(cache) << cache.error().message;
+  TileWindowOptions wo;
+  wo.tiles = 6;  // 385² samples, 7.7 km
+  wo.prefetch = 1;
+  auto window = TileWindow::create(
+      **cache, wo, [](const WindowContents& w) -> Result<std::shared_ptr<void>> { return buildCdlod(w); });
+  ASSERT_TRUE(window) << window.error().message;
+  TileWindow& win = **window;
+  const double tile = win.tileExtent_m();
+  glm::dvec3 eye{0.3 * tile, 0.0, 0.4 * tile};
+  ASSERT_TRUE(win.fill({eye.x, eye.z}));
+  // 300 m above the ground, 25° down: the lower half of the frame sees the ground within ~1 km, well inside
+  // the window (the camera is at least 2.3 tiles, 2.9 km, from its edges).
+  const auto ground = [&](const WindowContents& w) {
+    return double(w.field->sampleBilinear(float(eye.x - w.origin_m.x), float(eye.z - w.origin_m.y)));
+  };
+  eye.y = ground(win.current()) + 300.0;
+
+  const WindowContents first = win.current();
+  auto renderer =
+      Renderer::create(*first.field, *std::static_pointer_cast<LodMethod>(first.prepared), streamedOptions());
+  ASSERT_TRUE(renderer) << renderer.error().message;
+  FrameSettings fs = frameAt(first, eye);
+  RenderTarget target(fs.width_px, fs.height_px);
+  const auto before = testing::renderRgb(**renderer, target, fs, select(first, fs));
+  testing::saveForInspection("infinite_start", before, fs.width_px, fs.height_px);
+  EXPECT_GE(lowerHalfCovered(before, fs.width_px, fs.height_px), 0.999);
+
+  // 1.5 tiles east: the window moves one tile (prepared on its worker), the renderer takes it.
+  eye.x += 1.5 * tile;
+  eye.y = std::max(eye.y, ground(win.current()) + 300.0);  // the old window still holds the new position
+  EXPECT_FALSE(win.update({eye.x, eye.z}));
+  win.waitForPending();
+  ASSERT_TRUE(win.update({eye.x, eye.z})) << win.lastError().value_or("");
+  const WindowContents moved = win.current();
+  EXPECT_EQ(moved.first.x, first.first.x + 1);
+  EXPECT_EQ(moved.origin_m.x, first.origin_m.x + tile);
+  SplatMap splat = computeSplatMap(*moved.field, {}, *streamedOptions().materials.rules);
+  std::vector<std::uint32_t> colour = computeColourMap(splat, (*renderer)->materials().layers()->meanAlbedo);
+  ASSERT_TRUE((*renderer)->replaceTerrain(*moved.field, std::move(splat), std::move(colour)));
+  fs = frameAt(moved, eye);
+  const auto after = testing::renderRgb(**renderer, target, fs, select(moved, fs));
+  testing::saveForInspection("infinite_moved", after, fs.width_px, fs.height_px);
+  EXPECT_GE(lowerHalfCovered(after, fs.width_px, fs.height_px), 0.999);
+
+  // The same window through a renderer made for it: the same frame.
+  auto fresh =
+      Renderer::create(*moved.field, *std::static_pointer_cast<LodMethod>(moved.prepared), streamedOptions());
+  ASSERT_TRUE(fresh) << fresh.error().message;
+  const auto reference = testing::renderRgb(**fresh, target, fs, select(moved, fs));
+  int differing = 0;
+  for (std::size_t k = 0; k < after.size(); ++k) differing += std::abs(int(after[k]) - int(reference[k])) > 2;
+  EXPECT_EQ(differing, 0);
+  // And the frames differ from before the move (the terrain under the camera changed).
+  int changed = 0;
+  for (std::size_t k = 0; k < after.size(); ++k) changed += after[k] != before[k];
+  EXPECT_GT(changed, int(after.size() / 4));
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+TEST(InfiniteGLTest, ReplacingTheTerrainRefusesAnotherSizeAndBakedAO) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  testing::ReferenceScene scene(testing::hills());  // made with AO
+  ASSERT_TRUE(scene.ok());
+  Heightfield other(129, 129, 20.0f);
+  auto st = scene.renderer->replaceTerrain(other, {}, {});
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().message.find("cannot replace a 257×257 one"), std::string::npos) << st.error().message;
+  Heightfield same = scene.field;
+  st = scene.renderer->replaceTerrain(same, {}, {});
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().message.find("no AO"), std::string::npos) << st.error().message;
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+}  // namespace
+}  // namespace krajina::gl
