@@ -3,6 +3,7 @@
 // on llvmpipe, the CPU rasteriser).
 #include <algorithm>
 #include <numeric>
+#include <thread>
 
 #include <glm/matrix.hpp>
 
@@ -35,6 +36,7 @@ struct FlightOptions {
       0.0;                // the sun's azimuth moves this much per frame (relighting off the render thread)
   std::string path;       // "auto" (the thesis's camera), "straight"; empty: auto, straight with --infinite
   double speed_m = 20.0;  // straight: metres per frame
+  double fps = 0.0;       // > 0: each frame is padded to 1/fps s (after it is timed), as a display's would be
   InfiniteOptions infinite;
 };
 
@@ -144,6 +146,8 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     const double draw_ms = msSince(t1);
     glFinish();
     const double total_ms = msSince(t0);
+    if (o.fps > 0.0 && total_ms < 1000.0 / o.fps)
+      std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(1000.0 / o.fps - total_ms));
     if (f < 0) continue;
     frame_ms.push_back(total_ms);
     shadow_ms.push_back(gpu.shadowUpdate_ms);
@@ -464,6 +468,12 @@ void registerBench(CLI::App& root, AppContext& app) {
   flight->add_option("--speed", opt->speed_m, "--path straight with --infinite: metres per frame")
       ->default_val(20.0)
       ->check(finiteRange(0.01, 10000));
+  flight
+      ->add_option("--fps", opt->fps,
+                   "Pace the flight: pad each frame to 1/FPS s after timing it, as a display would (the "
+                   "background threads get the idle time); 0 = as fast as possible")
+      ->default_val(0.0)
+      ->check(finiteRange(0, 1000));
   addInfiniteOptions(*flight, opt->infinite);
   flight->callback([&app, opt] { runFlight(app, *opt); });
 

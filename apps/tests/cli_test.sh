@@ -631,6 +631,56 @@ PY
     grep -q '"status": "ok"' f/table2/status.json || fail "table2 did not run beside the failing fig41"
     grep -q "| none | 118656" f/report.md || fail "table2's numbers are not in the report"
     ;;
+  infinite)
+    # The endless procedural terrain (--infinite): a small window of small tiles, one frame and a short flight
+    # that moves the window; the cache stays under its cap; what cannot stream is refused.
+    inf=(--infinite --tile-size 65 --window-tiles 4)
+    expect_exit 0 "render --infinite" -- "$krajina" render "${inf[@]}" --size 160x90 -o inf.png
+    python3 - inf.json <<'PY' || fail "render --infinite sidecar"
+import json, sys
+j = json.load(open(sys.argv[1]))
+i = j["infinite"]
+assert j["method"] == "cdlod" and j["triangles"] > 0, j
+assert 0 < i["cache_peak_bytes"] <= i["cache_cap_bytes"] and i["tiles_resident"] == 36, i  # 4² + a ring of 20
+assert i["window_origin_m"] == [-1280.0, -1280.0], i  # the camera's tile is the window's third
+assert j["lighting"]["shadows"] == "off" and j["lighting"]["ambient_occlusion"] is False, j["lighting"]
+assert j["terrain"]["width"] == 257, j["terrain"]
+PY
+    expect_exit 0 "render --infinite far away" -- "$krajina" render "${inf[@]}" --size 64x36 -o far.png \
+      --camera 1e6,900,-2e6
+    python3 -c "import json; o=json.load(open('far.json'))['infinite']['window_origin_m']; assert o==[998400.0,-2001280.0], o" \
+      || fail "the window is not around the far camera"
+    # Paced at 20 fps (as a display would), so the window's worker has the time between the frames.
+    expect_exit 0 "bench flight --infinite" -- "$krajina" bench flight "${inf[@]}" --size 64x36 --frames 40 \
+      --speed 40 --fps 20 --csv f.csv
+    grep -q "frames above 2× the median" out || fail "no hitch line: $(cat out)"
+    grep -q "peak .* MiB of the 128.0 MiB cap" out || fail "no cache line: $(cat out)"
+    python3 - f.csv <<'PY' || fail "the window never moved along the flight"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 40 and sum(int(r["window_moved"]) for r in rows) >= 2, [r["window_moved"] for r in rows]
+PY
+    expect_exit 2 "--infinite with geomipmap" -- "$krajina" render "${inf[@]}" --method geomipmap -o x.png
+    expect_err_mentions "method 'geomipmap' cannot stream tiles"
+    expect_exit 2 "--infinite bad tile size" -- "$krajina" render --infinite --tile-size 100 -o x.png
+    expect_err_mentions "--tile-size 100: expected 2^n+1"
+    expect_exit 2 "--infinite with a heightmap" -- "$krajina" render --infinite "$data_dir/jacksboro_3s.tif" -o x.png
+    expect_err_mentions "cannot be given with it"
+    expect_exit 2 "--infinite small cache" -- "$krajina" render "${inf[@]}" --tile-cache-mib 0.5 -o x.png
+    expect_err_mentions "prefetch rings need 36 tiles"
+    expect_exit 2 "--infinite --path auto" -- "$krajina" bench flight "${inf[@]}" --path auto --frames 2
+    expect_err_mentions "flies --path straight"
+    expect_exit 2 "bad --path" -- "$krajina" bench flight --path sideways --frames 2
+    expect_err_mentions "expected auto or straight"
+    # The straight path over a finite map too.
+    expect_exit 0 "bench flight --path straight" -- "$krajina" bench flight "${small[@]}" --path straight \
+      --size 64x36 --frames 5
+    grep -q "straight path" out || fail "no straight-path line: $(cat out)"
+    # The viewer without a display renders the start view of the infinite terrain.
+    expect_exit 0 "view --infinite headless" -- env -u DISPLAY -u WAYLAND_DISPLAY "$krajina" view "${inf[@]}" \
+      --window 64x36
+    [ -f krajina.png ] || fail "view --infinite headless wrote no krajina.png"
+    ;;
   *) echo "unknown test $name"; exit 1 ;;
 esac
 

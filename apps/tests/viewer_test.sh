@@ -43,3 +43,5 @@ view --sun-model spa --date 2026-06-21T20:30:00+02:00 --method cdlod --shadows m
 view --sun-model thesis --method geomipmap --no-ao --fog 0.0005 5
 # A fixed render scale: the frame at half the window's size, upscaled by the resolve.
 view --render-scale 0.5 5
+# The endless terrain streamed around the camera.
+view --infinite --tile-size 65 --window-tiles 4 5

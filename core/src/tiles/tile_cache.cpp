@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "tiles/background_priority.h"
+
 namespace krajina {
 
 Result<std::unique_ptr<TileCache>> TileCache::create(std::shared_ptr<const TileSource> source,
@@ -104,6 +106,7 @@ void TileCache::evictFor(std::size_t bytes) {
 }
 
 void TileCache::loaderLoop() {
+  tiles::lowerThisThreadsPriority();
   std::unique_lock lock(mutex_);
   for (;;) {
     std::optional<TileKey> key;

@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "tiles/background_priority.h"
+
 namespace krajina {
 
 Result<std::unique_ptr<TileWindow>> TileWindow::create(TileCache& cache, const TileWindowOptions& o,
@@ -128,7 +130,10 @@ bool TileWindow::update(glm::dvec2 camera) {
     return true;
   }
   if (!current_.field || want == current_.first || !allResident(want)) return false;
-  pending_ = std::async(std::launch::async, [this, want] { return make(want); });
+  pending_ = std::async(std::launch::async, [this, want] {
+    tiles::lowerThisThreadsPriority();
+    return make(want);
+  });
   return false;
 }
 
