@@ -113,9 +113,12 @@ Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
   field_ = &field;
   splat_ = std::move(splat);
   colour_ = std::move(colour);
-  splat0_ = perSampleTexture(GL_RGBA8, w, h, splat_.layers0123.data(), false);
-  splat1_ = perSampleTexture(GL_RGBA8, w, h, splat_.layers4567.data(), false);
-  colour_texture_ = perSampleTexture(GL_SRGB8_ALPHA8, w, h, colour_.data(), true);
+  // Into the same textures (same size and format): no allocation per streamed window.
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(splat0_.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, splat_.layers0123.data());
+  glTextureSubImage2D(splat1_.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, splat_.layers4567.data());
+  glTextureSubImage2D(colour_texture_.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, colour_.data());
+  glGenerateTextureMipmap(colour_texture_.id());
   sky_visibility_.clear();
   normals_.clear();
   have_light_ = false;
