@@ -106,6 +106,28 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
   return m;
 }
 
+Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
+                                     std::vector<std::uint32_t> colour) {
+  const int w = field.width(), h = field.height();
+  if (w != field_->width() || h != field_->height() || colour.size() != field.sampleCount() ||
+      splat.layers0123.size() * sizeof(splat.layers0123[0]) != field.sampleCount() * 4 ||
+      splat.layers4567.size() * sizeof(splat.layers4567[0]) != field.sampleCount() * 4)
+    return Error{"terrain materials: the replacing field or maps are not of the terrain's size"};
+  field_ = &field;
+  splat_ = std::move(splat);
+  colour_ = std::move(colour);
+  // Into the same textures (same size and format): no allocation per streamed window.
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(splat0_.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, splat_.layers0123.data());
+  glTextureSubImage2D(splat1_.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, splat_.layers4567.data());
+  glTextureSubImage2D(colour_texture_.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, colour_.data());
+  glGenerateTextureMipmap(colour_texture_.id());
+  sky_visibility_.clear();
+  normals_.clear();
+  have_light_ = false;
+  return Ok{};
+}
+
 void TerrainMaterials::ensureLayers() {
   if (layer_albedo_) return;
   const int n = layers_->size;
