@@ -466,7 +466,7 @@ j = json.load(open(sys.argv[1]))
 want = json.load(open(sys.argv[2]))
 assert abs(j["sun"]["azimuth_deg"] - want["azimuth_deg"]) < 1e-6, (j["sun"], want)
 assert j["lighting"] == {"shadows": "off", "ambient_occlusion": False, "materials": "vertex", "lighting": "lightmap",
-                         "fog_density_per_m": 0.0003}, j["lighting"]
+                         "fog_density_per_m": 0.0003, "splat_map": None}, j["lighting"]
 PY
     # The command line over the settings: --shadows and --fog win, --sun-azimuth picks the manual sun.
     expect_exit 0 "render, options over the settings" -- "$krajina" --config spa.toml render "${small[@]}" \

@@ -310,6 +310,23 @@ TEST(SettingsTest, ExampleFileEqualsDefaults) {
   EXPECT_EQ(*s, Settings{});
 }
 
+// The example for Debian's Extreme Tux Racer textures parses cleanly and names a file for every layer (the
+// files themselves are not needed here: reading them is the apps' and LayerFilesTest's).
+TEST(SettingsTest, TheDebianTexturesExampleNamesEveryLayer) {
+  const std::filesystem::path example =
+      (std::filesystem::path(KRAJINA_TEST_DATA_DIR) / ".." / ".." / ".." / "examples" / "etr-textures.toml")
+          .lexically_normal();
+  std::vector<std::string> warnings;
+  Result<Settings> s = loadSettings(example.string(), warnings);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_EQ(s->materials.layer_size, 256);
+  for (const std::string& layer : s->materials.layers) {
+    EXPECT_TRUE(layer.starts_with("/usr/share/games/etr/terrains/")) << layer;
+    EXPECT_TRUE(layer.ends_with(".png")) << layer;
+  }
+}
+
 TEST(SettingsTest, LoadFromFileAndMissingFile) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "krajina_SettingsTest_Load";
   std::filesystem::remove_all(dir);
