@@ -298,13 +298,17 @@ TEST(SettingsTest, WarningsAreAppendedNotReplaced) {
   EXPECT_EQ(warnings[1], "test.toml:1:1: unknown key 'nonsense'");
 }
 
+// A file of the repository's examples/ (core/tests/data may not exist, so the ".." is resolved lexically
+// rather than through the file system).
+std::string examplePath(const char* name) {
+  return (std::filesystem::path(KRAJINA_TEST_DATA_DIR) / ".." / ".." / ".." / "examples" / name)
+      .lexically_normal()
+      .string();
+}
+
 TEST(SettingsTest, ExampleFileEqualsDefaults) {
-  // core/tests/data may not exist, so resolve the ".." lexically rather than through the file system.
-  const std::filesystem::path example =
-      (std::filesystem::path(KRAJINA_TEST_DATA_DIR) / ".." / ".." / ".." / "examples" / "krajina.toml")
-          .lexically_normal();
   std::vector<std::string> warnings;
-  Result<Settings> s = loadSettings(example.string(), warnings);
+  Result<Settings> s = loadSettings(examplePath("krajina.toml"), warnings);
   ASSERT_TRUE(s.ok()) << s.error().message;
   EXPECT_TRUE(warnings.empty()) << warnings.front();
   EXPECT_EQ(*s, Settings{});
@@ -313,11 +317,8 @@ TEST(SettingsTest, ExampleFileEqualsDefaults) {
 // The example for Debian's Extreme Tux Racer textures parses cleanly and names a file for every layer (the
 // files themselves are not needed here: reading them is the apps' and LayerFilesTest's).
 TEST(SettingsTest, TheDebianTexturesExampleNamesEveryLayer) {
-  const std::filesystem::path example =
-      (std::filesystem::path(KRAJINA_TEST_DATA_DIR) / ".." / ".." / ".." / "examples" / "etr-textures.toml")
-          .lexically_normal();
   std::vector<std::string> warnings;
-  Result<Settings> s = loadSettings(example.string(), warnings);
+  Result<Settings> s = loadSettings(examplePath("etr-textures.toml"), warnings);
   ASSERT_TRUE(s.ok()) << s.error().message;
   EXPECT_TRUE(warnings.empty()) << warnings.front();
   EXPECT_EQ(s->materials.layer_size, 256);
