@@ -130,7 +130,7 @@ SurfaceSample surfaceShape(const Heightfield& field, int i, int j, std::span<con
   return out;
 }
 
-// linearToSrgb8 as a table: kSteps[k − 1] is the least linear value that encodes to k or more, found by
+// linearToSrgb8 as a table: steps[k − 1] is the least linear value that encodes to k or more, found by
 // bisection over the float bit patterns with the exact transfer; a linear value's bucket of kBuckets holds
 // at most one step (the steps are ≥ 1 / (255 · 12.92) apart, the buckets 1 / 8192), so the bucket's first
 // code and one comparison give the exact transfer's result.
