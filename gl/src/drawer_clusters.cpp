@@ -1,7 +1,7 @@
 // DrawKind::Clusters (RUSTiC, rustic.h): the library's cluster shape uploaded once as the static mesh; one
 // draw of all its indices per cluster, terrain_clusters.vert maps it onto the cluster's bintree triangle.
-// The draws keep the bintree's order (spatially coherent, not sorted nearest first as the other drawers'
-// are: a cluster's corners are in samples, and the drawer does not know the spacing).
+// The draws are sorted nearest first by the triangle's centroid (the corners are in samples: the split
+// passes the spacing), and each carries its triangle's rectangle as its footprint for the far-field split.
 #include "terrain_drawer.h"
 
 namespace krajina::gl {
@@ -18,7 +18,8 @@ class ClusterDrawer final : public TerrainDrawer {
   // footprint (the far-field split) is the triangle's bounding rectangle, in metres when the split gives the
   // spacing.
   void pack(const DrawList& list) override {
-    for (const ClusterInstance& c : list.clusters) {
+    const auto& clusters = list.clusters;
+    const auto draw = [&](const ClusterInstance& c) {
       const glm::vec2 a(c.apex), b(c.end0), d(c.end1);
       const float nearest = spacing_m_ > 0.0f ? footprintDistance(glm::min(a, glm::min(b, d)) * spacing_m_,
                                                                   glm::max(a, glm::max(b, d)) * spacing_m_)
@@ -27,7 +28,18 @@ class ClusterDrawer final : public TerrainDrawer {
           {glm::vec4(float(c.apex.x), float(c.apex.y), float(c.end0.x), float(c.end0.y)),
            glm::vec4(float(c.end1.x), float(c.end1.y), 0.0f, 0.0f), glm::uvec4(lattice_side_, c.depth, 0, 0)},
           nearest);
+    };
+    if (spacing_m_ <= 0.0f) {  // no spacing: the bintree's order
+      for (const ClusterInstance& c : clusters) draw(c);
+      return;
     }
+    // Nearest first by the triangle's centroid, as the other drawers order theirs.
+    for (std::uint32_t k : nearestFirst(clusters.size(), [&](std::size_t n) {
+           const ClusterInstance& c = clusters[n];
+           const glm::vec2 centroid = glm::vec2(c.apex + c.end0 + c.end1) * (spacing_m_ / 3.0f);
+           return glm::vec3(centroid.x, 0.0f, centroid.y);
+         }))
+      draw(clusters[k]);
   }
   std::uint32_t lattice_side_;
 };
