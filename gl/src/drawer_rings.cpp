@@ -23,10 +23,9 @@ class RingsDrawer final : public TerrainDrawer {
   void pack(const DrawList& list) override {
     const glm::vec2 centre = list.instances.empty() ? glm::vec2(0.0f) : list.instances.front().origin_m;
     for (const DrawRange& r : list.ranges) {
-      const RangeFootprints::Rect& rect = footprints_.of(r.firstIndex, r.indexCount, r.baseVertex);
       add(r.firstIndex, r.indexCount, r.baseVertex,
           {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0), glm::uvec4(0)},
-          list.instances.empty() ? 0.0f : footprintDistance(centre + rect.lo, centre + rect.hi));
+          list.instances.empty() ? 0.0f : rangeDistance(footprints_, r, centre));
     }
     level_table_.clear();
     for (const GridInstance& g : list.instances) {

@@ -23,10 +23,9 @@ class StaticRangesDrawer final : public TerrainDrawer {
          })) {
       const DrawRange& r = ranges[k];
       // The vertex shader only lowers vertices: the range's own rectangle holds them.
-      const RangeFootprints::Rect& rect = footprints_.of(r.firstIndex, r.indexCount, r.baseVertex);
       add(r.firstIndex, r.indexCount, r.baseVertex,
           {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0), glm::uvec4(0)},
-          footprintDistance(rect.lo, rect.hi));
+          rangeDistance(footprints_, r));
     }
   }
   const StaticMesh* mesh_;  // the method's; it outlives this drawer (Renderer::setLodMethod)

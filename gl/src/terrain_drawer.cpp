@@ -65,7 +65,8 @@ void TerrainDrawer::prepare(const DrawList& list, const glm::vec3& eye, const Dr
   extent_ = split.terrainExtent_m;
   heights_ = {split.minHeight_m, split.maxHeight_m};
   spacing_m_ = split.spacing_m;
-  const float split_m = split.distance_m;
+  split_m_ = split.distance_m;
+  const float split_m = split_m_;
   commands_.clear();
   records_.clear();
   nearest_.clear();

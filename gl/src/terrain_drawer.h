@@ -30,6 +30,21 @@
 
 namespace krajina::gl {
 
+// The x, z bounding rectangles of index ranges of a static mesh, each computed once (a scan of its indices)
+// and kept: a method draws the same ranges frame after frame. Forgets all when it holds over 65 536.
+class RangeFootprints {
+ public:
+  struct Rect {
+    glm::vec2 lo, hi;
+  };
+  explicit RangeFootprints(const StaticMesh* mesh) : mesh_(mesh) {}
+  const Rect& of(GLuint first, GLuint count, GLint base_vertex);
+
+ private:
+  const StaticMesh* mesh_;  // the method's; it outlives the drawer
+  std::map<std::tuple<GLuint, GLuint, GLint>, Rect> rects_;
+};
+
 // Where TerrainDrawer::prepare splits a frame's draws.
 struct DrawSplit {
   float distance_m = std::numeric_limits<float>::infinity();  // infinite: no split, every draw is Near
@@ -96,6 +111,7 @@ class TerrainDrawer {
   // The distance from the eye to the box over the rectangle [lo, hi] (world x, z) clamped into the terrain,
   // as a vertex shader clamps its vertices, between the terrain's lowest and highest heights: 0 inside it.
   float footprintDistance(glm::vec2 lo, glm::vec2 hi) const {
+    if (!splitting()) return 0.0f;
     if (extent_.x > 0.0f && extent_.y > 0.0f) {
       lo = glm::clamp(lo, glm::vec2(0.0f), extent_);
       hi = glm::clamp(hi, glm::vec2(0.0f), extent_);
@@ -124,6 +140,16 @@ class TerrainDrawer {
     for (std::size_t k = 0; k < count; ++k) order_[k] = order_keys_[k].second;
     return order_;
   }
+  // Whether this frame's prepare splits (footprints matter only then).
+  bool splitting() const { return std::isfinite(split_m_); }
+  // footprintDistance of a static-mesh range's rectangle moved by `offset`; the rectangle is looked up (and
+  // on first use scanned) only while splitting.
+  float rangeDistance(RangeFootprints& footprints, const DrawRange& r,
+                      glm::vec2 offset = glm::vec2(0.0f)) const {
+    if (!splitting()) return 0.0f;
+    const RangeFootprints::Rect& rect = footprints.of(r.firstIndex, r.indexCount, r.baseVertex);
+    return footprintDistance(rect.lo + offset, rect.hi + offset);
+  }
   // Grows `buffer` to hold `bytes` (geometrically) and writes them.
   static void upload(Buffer& buffer, std::size_t& capacity, const void* data, std::size_t bytes);
 
@@ -133,6 +159,7 @@ class TerrainDrawer {
   glm::vec3 eye_{0.0f};
   glm::vec2 extent_{0.0f};
   glm::vec2 heights_{0.0f, -1.0f};  // the split's min and max height
+  float split_m_ = std::numeric_limits<float>::infinity();
 
  protected:
   float spacing_m_ = 0.0f;  // the split's
@@ -149,21 +176,6 @@ class TerrainDrawer {
   Buffer command_buffer_, record_buffer_;
   std::size_t command_capacity_ = 0, record_capacity_ = 0;
   GLsizei draw_count_ = 0, near_count_ = 0;
-};
-
-// The x, z bounding rectangles of index ranges of a static mesh, each computed once (a scan of its indices)
-// and kept: a method draws the same ranges frame after frame. Forgets all when it holds over 65 536.
-class RangeFootprints {
- public:
-  struct Rect {
-    glm::vec2 lo, hi;
-  };
-  explicit RangeFootprints(const StaticMesh* mesh) : mesh_(mesh) {}
-  const Rect& of(GLuint first, GLuint count, GLint base_vertex);
-
- private:
-  const StaticMesh* mesh_;  // the method's; it outlives the drawer
-  std::map<std::tuple<GLuint, GLuint, GLint>, Rect> rects_;
 };
 
 // The registry: each kind's vertex shader and factory.

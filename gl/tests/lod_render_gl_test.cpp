@@ -136,6 +136,20 @@ class FixedMesh final : public LodMethod {
   StaticMesh mesh_;
 };
 
+// What a method says it drew for `list` (its CPU twin, drawnTriangles) as a FixedMesh, with its draw list.
+struct CpuTwin {
+  CpuTwin(const LodMethod& method, const View& view, const DrawList& list) : mesh(drawn(method, view, list)) {
+    mesh.select(view, 0.0f, draws);
+  }
+  static TriangleMesh drawn(const LodMethod& method, const View& view, const DrawList& list) {
+    TriangleMesh out;
+    method.drawnTriangles(view, list, out);
+    return out;
+  }
+  FixedMesh mesh;
+  DrawList draws;
+};
+
 // A wireframe of what `method` draws for `draws` (no sky, no fog, magenta background): the edges show where
 // the vertices went.
 std::vector<std::uint8_t> renderWireframe(const Heightfield& field, LodMethod& method, const Camera& cam,
@@ -180,8 +194,6 @@ TEST(LodRenderGLTest, CdlodShaderMatchesItsCpuTwin) {
     const View view = View::fromCamera(cam, kW, kH);
     DrawList list;
     (*cdlod)->select(view, tau, list);
-    TriangleMesh twin;
-    (*cdlod)->drawnTriangles(view, list, twin);
     // Some vertex of this view is mid-morph (else the morph would not be tested).
     bool morphing = false;
     for (const GridInstance& node : list.instances)
@@ -192,11 +204,9 @@ TEST(LodRenderGLTest, CdlodShaderMatchesItsCpuTwin) {
           morphing = k > 0.05f && k < 0.95f && (i & 1);
         }
     morphing_views += morphing;
-    FixedMesh fixed(twin);
+    CpuTwin twin(**cdlod, view, list);
     const std::vector<std::uint8_t> gpu = renderWireframe(field, **cdlod, cam, list);
-    DrawList fixed_list;
-    fixed.select(view, tau, fixed_list);
-    const std::vector<std::uint8_t> cpu = renderWireframe(field, fixed, cam, fixed_list);
+    const std::vector<std::uint8_t> cpu = renderWireframe(field, twin.mesh, cam, twin.draws);
     ASSERT_EQ(gpu.size(), cpu.size());
     testing::saveForInspection("cdlod_gpu_" + std::to_string(int(yaw)), gpu, kW, kH);
     testing::saveForInspection("cdlod_cpu_" + std::to_string(int(yaw)), cpu, kW, kH);
@@ -246,15 +256,11 @@ TEST(LodRenderGLTest, ClipmapTexturesFollowTheCameraAndMatchTheCpuTwin) {
     const bool compare = f % 3 == 2;
     const std::vector<std::uint8_t> gpu = testing::renderRgb(**renderer, target, frame(cam, compare), list);
     if (!compare) continue;
-    TriangleMesh twin;
-    (*clipmap)->drawnTriangles(view, list, twin);
-    FixedMesh fixed(twin);
-    DrawList fixed_list;
-    fixed.select(view, 2.0f, fixed_list);
-    auto fixed_renderer = Renderer::create(field, fixed);
+    CpuTwin twin(**clipmap, view, list);
+    auto fixed_renderer = Renderer::create(field, twin.mesh);
     ASSERT_TRUE(fixed_renderer.ok());
     const std::vector<std::uint8_t> cpu =
-        testing::renderRgb(**fixed_renderer, target, frame(cam, true), fixed_list);
+        testing::renderRgb(**fixed_renderer, target, frame(cam, true), twin.draws);
     ASSERT_EQ(gpu.size(), cpu.size());
     testing::saveForInspection("clipmap_gpu_" + std::to_string(f), gpu, kW, kH);
     testing::saveForInspection("clipmap_cpu_" + std::to_string(f), cpu, kW, kH);
@@ -286,13 +292,9 @@ TEST(LodRenderGLTest, RusticShaderMatchesItsCpuTwin) {
   DrawList list;
   (*rustic)->select(view, 2.0f, list);
   ASSERT_GT(list.clusters.size(), 20u);
-  TriangleMesh twin;
-  (*rustic)->drawnTriangles(view, list, twin);
-  FixedMesh fixed(twin);
-  DrawList fixed_list;
-  fixed.select(view, 2.0f, fixed_list);
+  CpuTwin twin(**rustic, view, list);
   const std::vector<std::uint8_t> gpu = renderWireframe(field, **rustic, cam, list);
-  const std::vector<std::uint8_t> cpu = renderWireframe(field, fixed, cam, fixed_list);
+  const std::vector<std::uint8_t> cpu = renderWireframe(field, twin.mesh, cam, twin.draws);
   ASSERT_EQ(gpu.size(), cpu.size());
   testing::saveForInspection("rustic_gpu", gpu, kW, kH);
   testing::saveForInspection("rustic_cpu", cpu, kW, kH);
