@@ -121,9 +121,9 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   if (!o.csv.empty()) {
     csv =
         "frame,select_ms,draw_ms,frame_ms,gpu_terrain_ms,gpu_sky_ms,triangles,vertices,mesh_bytes,"
-        "sun_azimuth_deg,sun_elevation_deg,window_moved,window_ms,tiles_resident,cache_bytes\n";
+        "sun_azimuth_deg,sun_elevation_deg,window_moved,window_ms,tiles_resident,cache_bytes,cpu_ms\n";
   }
-  std::vector<double> frame_ms, shadow_ms;
+  std::vector<double> frame_ms, shadow_ms, cpu_ms;
   frame_ms.reserve(std::size_t(o.frames));
   const auto [azimuth0, elevation0] = anglesFromDirection(fs.sunDirection);
   fs.waitForShadows = o.sun_step_deg == 0.0;
@@ -134,6 +134,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     if (o.sun_step_deg != 0.0)
       fs.sunDirection = directionFromAngles(azimuth0 + o.sun_step_deg * double(std::max(f, 0)), elevation0);
     const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = processCpuMs();
     // The window's move is part of the frame: its uploads (the worker prepared the rest).
     const bool moved = infinite && infinite->update(world.position_m, *renderer);
     const double move_ms = msSince(t0);
@@ -147,20 +148,23 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     const double draw_ms = msSince(t1);
     glFinish();
     const double total_ms = msSince(t0);
+    const double frame_cpu_ms = processCpuMs() - cpu0;
     if (o.fps > 0.0 && total_ms < 1000.0 / o.fps)
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(1000.0 / o.fps - total_ms));
     if (f < 0) continue;
     frame_ms.push_back(total_ms);
+    cpu_ms.push_back(frame_cpu_ms);
     shadow_ms.push_back(gpu.shadowUpdate_ms);
     moved_at.push_back(moved);
     if (moved) move_ms_all.push_back(move_ms);
     if (!o.csv.empty()) {
       const SunAngles sun = anglesFromDirection(fs.sunDirection);
       const TileCacheStats cs = infinite ? infinite->cache().stats() : TileCacheStats{};
-      csv += fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.6f},{:.6f},{},{:.4f},{},{}\n", f,
-                         select_ms, draw_ms, total_ms, gpu.terrain_ms, gpu.sky_ms, list.triangles,
-                         list.vertices, terrain.method->stats().meshBytes, sun.azimuth_deg, sun.elevation_deg,
-                         moved ? 1 : 0, move_ms, cs.residentTiles, cs.residentBytes);
+      csv +=
+          fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.6f},{:.6f},{},{:.4f},{},{},{:.4f}\n",
+                      f, select_ms, draw_ms, total_ms, gpu.terrain_ms, gpu.sky_ms, list.triangles,
+                      list.vertices, terrain.method->stats().meshBytes, sun.azimuth_deg, sun.elevation_deg,
+                      moved ? 1 : 0, move_ms, cs.residentTiles, cs.residentBytes, frame_cpu_ms);
     }
   }
   if ((*ctx)->debug().errorCount() != 0)
@@ -173,6 +177,9 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   const double median = percentile(frame_ms, 0.5);
   fmt::print("  fps mean {:.1f}, min {:.1f}; frame ms median {:.2f}, p99 {:.2f}, max {:.2f}\n", 1000.0 / mean,
              1000.0 / worst, median, percentile(frame_ms, 0.99), worst);
+  // CPU time of every thread (the software rasteriser's included): the work a frame takes, which the
+  // machine's other load leaves nearly alone, unlike the wall time.
+  fmt::print("  process CPU ms per frame (all threads) median {:.2f}\n", percentile(cpu_ms, 0.5));
   if (straight) {
     int hitches = 0, moved_hitches = 0, moves = 0;
     double worst_moved = 0.0;

@@ -55,6 +55,11 @@ vec4 layerSample(int l, vec3 world, vec3 n, float variation, out vec3 tilt) {
   vec2 t;
   sampleLayer(l, world.xz, variation, top, t);
   tilt = vec3(t.x, 0.0, t.y);
+#ifdef KRAJINA_SPLAT_TOP_ONLY
+  // The program for the draws whose every normal is above biplanarBelow (core/slope_bounds.h): the same
+  // picture without the side plane's reads, which a software rasteriser would pay in the branch not taken.
+  return top;
+#else
   if (n.y >= material.biplanarBelow) return top;
   // The side plane facing the normal's larger horizontal component.
   bool x_side = abs(n.x) > abs(n.z);
@@ -66,6 +71,7 @@ vec4 layerSample(int l, vec3 world, vec3 n, float variation, out vec3 tilt) {
   w /= w.x + w.y;
   tilt = tilt * w.x + side_tilt * w.y;
   return top * w.x + side * w.y;
+#endif
 }
 
 Surface splatSurface(vec3 world, vec3 n, vec2 map_uv, float variation) {

@@ -21,9 +21,9 @@ class ClusterDrawer final : public TerrainDrawer {
     const auto& clusters = list.clusters;
     const auto draw = [&](const ClusterInstance& c) {
       const glm::vec2 a(c.apex), b(c.end0), d(c.end1);
-      const float nearest = spacing_m_ > 0.0f ? footprintDistance(glm::min(a, glm::min(b, d)) * spacing_m_,
-                                                                  glm::max(a, glm::max(b, d)) * spacing_m_)
-                                              : 0.0f;
+      const Footprint nearest = spacing_m_ > 0.0f ? footprint(glm::min(a, glm::min(b, d)) * spacing_m_,
+                                                              glm::max(a, glm::max(b, d)) * spacing_m_)
+                                                  : Footprint{};
       add(0, mesh_index_count_, 0,
           {glm::vec4(float(c.apex.x), float(c.apex.y), float(c.end0.x), float(c.end0.y)),
            glm::vec4(float(c.end1.x), float(c.end1.y), 0.0f, 0.0f), glm::uvec4(lattice_side_, c.depth, 0, 0)},

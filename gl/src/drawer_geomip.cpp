@@ -32,7 +32,7 @@ class GeoMipDrawer final : public TerrainDrawer {
       add(r.firstIndex, r.indexCount, r.baseVertex,
           {glm::vec4(r.morph, 0, 0, 0), glm::vec4(0),
            glm::uvec4(std::uint32_t(r.baseVertex), r.level, block_side_, 0)},
-          footprintDistance(lo, lo + glm::vec2(block_m_)));
+          footprint(lo, lo + glm::vec2(block_m_)));
     }
   }
   std::uint32_t block_side_;

@@ -25,7 +25,7 @@ class RingsDrawer final : public TerrainDrawer {
     for (const DrawRange& r : list.ranges) {
       add(r.firstIndex, r.indexCount, r.baseVertex,
           {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0), glm::uvec4(0)},
-          list.instances.empty() ? 0.0f : rangeDistance(footprints_, r, centre));
+          list.instances.empty() ? Footprint{} : rangeFootprint(footprints_, r, centre));
     }
     level_table_.clear();
     for (const GridInstance& g : list.instances) {

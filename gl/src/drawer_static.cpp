@@ -25,7 +25,7 @@ class StaticRangesDrawer final : public TerrainDrawer {
       // The vertex shader only lowers vertices: the range's own rectangle holds them.
       add(r.firstIndex, r.indexCount, r.baseVertex,
           {glm::vec4(r.morph, float(r.level), 0, 0), glm::vec4(0), glm::uvec4(0)},
-          rangeDistance(footprints_, r));
+          rangeFootprint(footprints_, r));
     }
   }
   const StaticMesh* mesh_;  // the method's; it outlives this drawer (Renderer::setLodMethod)

@@ -154,27 +154,36 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   split.minHeight_m = field.minHeight();
   split.maxHeight_m = field.maxHeight();
   split.spacing_m = field.spacing();
+  if (s.splitFarField && s.splitFlatField) {
+    split.slopes = materials_->slopeBounds();
+    split.flatNormalY = materials_->flatNormalY();
+  }
   drawer_->prepare(list, glm::vec3(s.camera.position_m), split);
 
   const int slot = frame_index_ % kQueryRing;
   for (int k = 1; k < kQueryRing; ++k) collectTimings((slot + k) % kQueryRing, false);
   collectTimings(slot, true);  // before its queries are reused
 
-  // The terrain: near draws first, then (with a split) the far field's, which only the depth test orders.
+  // The terrain: the near draws first (those flat by the slope bounds with splat's program without the side
+  // plane), then the far field's; only the depth test orders them. The first pass clears.
+  using DrawSet = TerrainDrawer::DrawSet;
   const bool far_pass = drawer_->farDraws() > 0;
-  auto terrain_pass = [&](TerrainDrawer::DrawSet set) {
+  const GLuint flat_program = drawer_->flatDraws() > 0 ? drawer_->flatProgram() : 0;
+  auto terrain_pass = [&](DrawSet set, bool first) {
     Pass terrain;
-    terrain.name = set == TerrainDrawer::DrawSet::Far ? "terrain far field" : "terrain";
+    terrain.name = set == DrawSet::Far        ? "terrain far field"
+                   : set == DrawSet::NearFlat ? "terrain top plane"
+                                              : "terrain";
     terrain.target = hdr_.target();
     terrain.state.wireframe = s.wireframe;
-    if (set != TerrainDrawer::DrawSet::Far) {
+    if (first) {
       terrain.clearColor = glm::vec4(s.clearColor, 1.0f);
       terrain.clearDepth = 0.0f;  // reversed-Z: infinitely far
     }
-    terrain.program = drawer_->program();
+    terrain.program = set == DrawSet::NearFlat ? flat_program : drawer_->program();
     terrain.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id());
     lighting_->addInputs(terrain);
-    if (set == TerrainDrawer::DrawSet::Far)
+    if (set == DrawSet::Far)
       materials_->addFarFieldInputs(terrain);
     else
       materials_->addInputs(terrain);
@@ -186,8 +195,13 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     return terrain;
   };
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][0].id());
-  run(terrain_pass(far_pass ? TerrainDrawer::DrawSet::Near : TerrainDrawer::DrawSet::All));
-  if (far_pass) run(terrain_pass(TerrainDrawer::DrawSet::Far));
+  if (flat_program) {
+    run(terrain_pass(DrawSet::NearSteep, true));
+    run(terrain_pass(DrawSet::NearFlat, false));
+  } else {
+    run(terrain_pass(far_pass ? DrawSet::Near : DrawSet::All, true));
+  }
+  if (far_pass) run(terrain_pass(DrawSet::Far, false));
   // The sea, timed with the terrain: after it, so the depth test leaves it only where the terrain is below.
   if (s.seaLevel_m && std::isfinite(*s.seaLevel_m) && double(field.minHeight()) < *s.seaLevel_m)
     run(sea_->pass(hdr_.target(), frame_ubo_.id(), *lighting_, *sky_, field, float(*s.seaLevel_m),

@@ -1,6 +1,7 @@
 #include "krajina/gl/shaders.h"
 
 #include <set>
+#include <span>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -55,6 +56,19 @@ Result<GLenum> stageOf(std::string_view file) {
   return Error{fmt::format("shader '{}': unknown stage (expected .vert, .frag or .comp)", file)};
 }
 
+Result<std::string> withDefines(std::string source, std::string_view file,
+                                std::span<const std::string_view> defines) {
+  if (defines.empty()) return source;
+  // After the #version line, which must come first.
+  const auto eol = source.find('\n');
+  if (!source.starts_with("#version") || eol == std::string::npos)
+    return Error{fmt::format("shader {}: defines need a #version line first", file)};
+  std::string lines;
+  for (std::string_view d : defines) lines += fmt::format("#define {}\n", d);
+  source.insert(eol + 1, lines);
+  return source;
+}
+
 }  // namespace
 
 Result<std::string> shaderSource(std::string_view name) {
@@ -65,12 +79,19 @@ Result<std::string> shaderSource(std::string_view name) {
 }
 
 Result<Program> buildProgram(std::initializer_list<std::string_view> files) {
+  return buildProgram(files, {});
+}
+
+Result<Program> buildProgram(std::initializer_list<std::string_view> files,
+                             std::span<const std::string_view> defines) {
   Program program(glCreateProgram());
   std::vector<Shader> shaders;
   for (std::string_view file : files) {
     auto stage = stageOf(file);
     if (!stage) return stage.error();
     auto source = shaderSource(file);
+    if (!source) return source.error();
+    source = withDefines(std::move(*source), file, defines);
     if (!source) return source.error();
     Shader shader(glCreateShader(*stage));
     const char* text = source->c_str();

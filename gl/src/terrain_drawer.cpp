@@ -66,25 +66,33 @@ void TerrainDrawer::prepare(const DrawList& list, const glm::vec3& eye, const Dr
   heights_ = {split.minHeight_m, split.maxHeight_m};
   spacing_m_ = split.spacing_m;
   split_m_ = split.distance_m;
+  slopes_ = split.slopes;
+  flat_normal_y_ = split.flatNormalY;
   const float split_m = split_m_;
   commands_.clear();
   records_.clear();
-  nearest_.clear();
+  draw_footprints_.clear();
   pack(list);
-  draw_count_ = near_count_ = GLsizei(commands_.size());
+  draw_count_ = near_count_ = steep_count_ = GLsizei(commands_.size());
   if (commands_.empty()) return;
   if (std::isfinite(split_m)) {
-    // A stable partition: the Near set, then the Far set, each still nearest first.
+    // A stable partition: NearSteep, NearFlat, Far, each still nearest first.
+    flat_commands_.clear();
     far_commands_.clear();
-    std::size_t near = 0;
+    std::size_t steep = 0;
     for (std::size_t k = 0; k < commands_.size(); ++k) {
-      if (nearest_[k] >= split_m)
+      if (draw_footprints_[k].nearest_m >= split_m)
         far_commands_.push_back(commands_[k]);
+      else if (draw_footprints_[k].flat)
+        flat_commands_.push_back(commands_[k]);
       else
-        commands_[near++] = commands_[k];
+        commands_[steep++] = commands_[k];
     }
-    std::copy(far_commands_.begin(), far_commands_.end(), commands_.begin() + std::ptrdiff_t(near));
-    near_count_ = GLsizei(near);
+    auto at =
+        std::copy(flat_commands_.begin(), flat_commands_.end(), commands_.begin() + std::ptrdiff_t(steep));
+    std::copy(far_commands_.begin(), far_commands_.end(), at);
+    steep_count_ = GLsizei(steep);
+    near_count_ = GLsizei(steep + flat_commands_.size());
   }
   upload(command_buffer_, command_capacity_, commands_.data(), commands_.size() * sizeof(DrawCommand));
   upload(record_buffer_, record_capacity_, records_.data(), records_.size() * sizeof(DrawData));
@@ -92,9 +100,25 @@ void TerrainDrawer::prepare(const DrawList& list, const glm::vec3& eye, const Dr
 }
 
 void TerrainDrawer::draw(DrawSet set) const {
-  const GLsizei first = set == DrawSet::Far ? near_count_ : 0;
-  const GLsizei count = set == DrawSet::Near ? near_count_ : draw_count_ - first;
-  if (count == 0) return;
+  GLsizei first = 0, end = draw_count_;
+  switch (set) {
+    case DrawSet::All:
+      break;
+    case DrawSet::Near:
+      end = near_count_;
+      break;
+    case DrawSet::NearSteep:
+      end = steep_count_;
+      break;
+    case DrawSet::NearFlat:
+      first = steep_count_, end = near_count_;
+      break;
+    case DrawSet::Far:
+      first = near_count_;
+      break;
+  }
+  const GLsizei count = end - first;
+  if (count <= 0) return;
   glBindVertexArray(vao_.id());
   glBindBuffer(GL_DRAW_INDIRECT_BUFFER, command_buffer_.id());
   glMultiDrawElementsIndirect(GL_TRIANGLES, GL_UNSIGNED_INT,
@@ -102,6 +126,16 @@ void TerrainDrawer::draw(DrawSet set) const {
                               0);
   glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
   glBindVertexArray(0);
+}
+
+GLuint TerrainDrawer::flatProgram() {
+  if (!flat_program_tried_) {
+    flat_program_tried_ = true;
+    const std::string_view defines[] = {"KRAJINA_SPLAT_TOP_ONLY"};
+    if (auto built = buildProgram({vertex_shader_, "terrain.frag"}, defines))
+      flat_program_ = std::move(*built);
+  }
+  return flat_program_.id();
 }
 
 const RangeFootprints::Rect& RangeFootprints::of(GLuint first, GLuint count, GLint base_vertex) {
@@ -144,6 +178,7 @@ Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& meth
     std::unique_ptr<TerrainDrawer> drawer = e.create(method, std::move(*program));
     if (!drawer) return Error{fmt::format("renderer: '{}' cannot be drawn as its draw kind", method.name())};
     drawer->overlay_program_ = std::move(*overlay);
+    drawer->vertex_shader_ = e.vertexShader;
     return drawer;
   }
   return Error{fmt::format("renderer: no terrain drawer for the draw kind of '{}'", method.name())};

@@ -25,6 +25,7 @@
 
 #include "krajina/core/lod.h"
 #include "krajina/core/result.h"
+#include "krajina/core/slope_bounds.h"
 #include "krajina/gl/objects.h"
 #include "krajina/gl/pass.h"
 
@@ -52,6 +53,18 @@ struct DrawSplit {
   // The terrain's lowest and highest heights: every vertex lies between them (an empty range: no bound).
   float minHeight_m = 0.0f, maxHeight_m = -1.0f;
   float spacing_m = 0.0f;  // metres per sample, for draws placed in samples (0: unknown, no footprint)
+  // With bounds on the field's slopes (and a finite distance): the Near draws whose every shading normal
+  // has y ≥ flatNormalY form the NearFlat set, which splat draws without the side plane.
+  const SlopeBounds* slopes = nullptr;
+  float flatNormalY = 2.0f;
+};
+
+// What a frame's split knows of a draw: a lower bound on the distance from the eye to everything it
+// rasterises, and whether every shading normal it shows is flat by the split's slope bounds. The default
+// keeps the draw in the NearSteep set of every split.
+struct DrawFootprint {
+  float nearest_m = 0.0f;
+  bool flat = false;
 };
 
 class TerrainDrawer {
@@ -60,21 +73,27 @@ class TerrainDrawer {
   TerrainDrawer(const TerrainDrawer&) = delete;
   TerrainDrawer& operator=(const TerrainDrawer&) = delete;
 
-  // Which of this frame's draws to issue: all, or one side of prepare's split.
-  enum class DrawSet { All, Near, Far };
+  // Which of this frame's draws to issue: all, or a part of prepare's split (Near = NearSteep + NearFlat).
+  enum class DrawSet { All, Near, NearSteep, NearFlat, Far };
 
   // This frame's draws from `list`, nearest to `eye` first (world metres). With a finite split distance,
-  // the draws that may come within it of the eye (by each draw's conservative footprint)
-  // form the Near set and the rest the Far set; both keep the nearest-first order, and Near comes first.
+  // the draws that may come within it of the eye (by each draw's conservative footprint) form the Near set
+  // and the rest the Far set; with slope bounds, the Near draws whose footprint is flat by them form
+  // NearFlat and the others NearSteep. Every set keeps the nearest-first order; the order of the sets is
+  // NearSteep, NearFlat, Far.
   void prepare(const DrawList& list, const glm::vec3& eye, const DrawSplit& split = DrawSplit());
   // The buffers the vertex shader reads beyond the terrain's (TerrainLighting::addInputs).
   virtual void addInputs(Pass&) const {}
   // Issues the draws of `set`; the pass has bound the program and inputs.
   void draw(DrawSet set = DrawSet::All) const;
-  // Draws in the Far set this frame (0 without a split).
+  // Draws in the Far set and the NearFlat set this frame (0 without a split, or without slope bounds).
   std::size_t farDraws() const { return std::size_t(draw_count_ - near_count_); }
+  std::size_t flatDraws() const { return std::size_t(near_count_ - steep_count_); }
 
   GLuint program() const { return program_.id(); }
+  // The program for the NearFlat set: this drawer's vertex shader with terrain.frag built with
+  // KRAJINA_SPLAT_TOP_ONLY (material.glsl), on first use; 0 if it does not build.
+  GLuint flatProgram();
   // The debug overlay's: this drawer's vertex shader with terrain_overlay.frag.
   GLuint overlayProgram() const { return overlay_program_.id(); }
   DrawKind kind() const { return kind_; }
@@ -100,18 +119,18 @@ class TerrainDrawer {
   GLuint vertexArray() const { return vao_.id(); }
   friend Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method);
 
-  // Appends one draw of `count` indices from `first`. `nearest_m`: a lower bound on the distance from the
-  // eye to everything the draw rasterises (footprintDistance); 0 (the default) keeps the draw in the Near
-  // set of every split.
-  void add(GLuint first, GLuint count, GLint base_vertex, const DrawData& data, float nearest_m = 0.0f) {
+  using Footprint = DrawFootprint;
+  // Appends one draw of `count` indices from `first`, with its footprint (footprint(), rangeFootprint()).
+  void add(GLuint first, GLuint count, GLint base_vertex, const DrawData& data, Footprint fp = {}) {
     commands_.push_back({count, 1, first, base_vertex, GLuint(records_.size())});
     records_.push_back(data);
-    nearest_.push_back(nearest_m);
+    draw_footprints_.push_back(fp);
   }
-  // The distance from the eye to the box over the rectangle [lo, hi] (world x, z) clamped into the terrain,
-  // as a vertex shader clamps its vertices, between the terrain's lowest and highest heights: 0 inside it.
-  float footprintDistance(glm::vec2 lo, glm::vec2 hi) const {
-    if (!splitting()) return 0.0f;
+  // The footprint of a draw within the rectangle [lo, hi] (world x, z), clamped into the terrain as a
+  // vertex shader clamps its vertices: the distance from the eye to the box over it between the terrain's
+  // lowest and highest heights (0 inside it), and, for a draw within the split distance, its slope bound.
+  Footprint footprint(glm::vec2 lo, glm::vec2 hi) const {
+    if (!splitting()) return {};
     if (extent_.x > 0.0f && extent_.y > 0.0f) {
       lo = glm::clamp(lo, glm::vec2(0.0f), extent_);
       hi = glm::clamp(hi, glm::vec2(0.0f), extent_);
@@ -120,7 +139,9 @@ class TerrainDrawer {
     const float dz = std::max({lo.y - eye_.z, 0.0f, eye_.z - hi.y});
     const float dy =
         heights_.y >= heights_.x ? std::max({heights_.x - eye_.y, 0.0f, eye_.y - heights_.y}) : 0.0f;
-    return std::sqrt(dx * dx + dy * dy + dz * dz);
+    Footprint fp{std::sqrt(dx * dx + dy * dy + dz * dz), false};
+    fp.flat = slopes_ && fp.nearest_m < split_m_ && slopes_->minNormalY(lo, hi) >= flat_normal_y_;
+    return fp;
   }
   // The kind's packing: list → add() calls.
   virtual void pack(const DrawList& list) = 0;
@@ -142,13 +163,13 @@ class TerrainDrawer {
   }
   // Whether this frame's prepare splits (footprints matter only then).
   bool splitting() const { return std::isfinite(split_m_); }
-  // footprintDistance of a static-mesh range's rectangle moved by `offset`; the rectangle is looked up (and
-  // on first use scanned) only while splitting.
-  float rangeDistance(RangeFootprints& footprints, const DrawRange& r,
-                      glm::vec2 offset = glm::vec2(0.0f)) const {
-    if (!splitting()) return 0.0f;
+  // The footprint of a static-mesh range's rectangle moved by `offset`; the rectangle is looked up (and on
+  // first use scanned) only while splitting.
+  Footprint rangeFootprint(RangeFootprints& footprints, const DrawRange& r,
+                           glm::vec2 offset = glm::vec2(0.0f)) const {
+    if (!splitting()) return {};
     const RangeFootprints::Rect& rect = footprints.of(r.firstIndex, r.indexCount, r.baseVertex);
-    return footprintDistance(rect.lo + offset, rect.hi + offset);
+    return footprint(rect.lo + offset, rect.hi + offset);
   }
   // Grows `buffer` to hold `bytes` (geometrically) and writes them.
   static void upload(Buffer& buffer, std::size_t& capacity, const void* data, std::size_t bytes);
@@ -160,6 +181,11 @@ class TerrainDrawer {
   glm::vec2 extent_{0.0f};
   glm::vec2 heights_{0.0f, -1.0f};  // the split's min and max height
   float split_m_ = std::numeric_limits<float>::infinity();
+  const SlopeBounds* slopes_ = nullptr;
+  float flat_normal_y_ = 2.0f;
+  std::string_view vertex_shader_;  // the registry's, for flatProgram
+  Program flat_program_;
+  bool flat_program_tried_ = false;
 
  protected:
   float spacing_m_ = 0.0f;  // the split's
@@ -170,12 +196,12 @@ class TerrainDrawer {
   Buffer vertices_, indices_, morph_deltas_;
   VertexArray vao_;
   std::size_t mesh_bytes_ = 0;
-  std::vector<DrawCommand> commands_, far_commands_;
+  std::vector<DrawCommand> commands_, flat_commands_, far_commands_;
   std::vector<DrawData> records_;
-  std::vector<float> nearest_;
+  std::vector<Footprint> draw_footprints_;
   Buffer command_buffer_, record_buffer_;
   std::size_t command_capacity_ = 0, record_capacity_ = 0;
-  GLsizei draw_count_ = 0, near_count_ = 0;
+  GLsizei draw_count_ = 0, near_count_ = 0, steep_count_ = 0;
 };
 
 // The registry: each kind's vertex shader and factory.

@@ -114,6 +114,7 @@ Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
       splat.layers4567.size() * sizeof(splat.layers4567[0]) != field.sampleCount() * 4)
     return Error{"terrain materials: the replacing field or maps are not of the terrain's size"};
   field_ = &field;
+  slopes_.reset();  // the new field's on next use
   splat_ = std::move(splat);
   colour_ = std::move(colour);
   // Into the same textures (same size and format): no allocation per streamed window.
@@ -219,7 +220,7 @@ double TerrainMaterials::update(const TerrainMaterialsFrame& f) {
   u.detailTileInv = 1.0f / options_.detailTile_m;
   u.macroTileInv = 1.0f / 97.0f;
   u.heightBlendDepth = 0.2f;
-  u.biplanarBelow = 0.8f;  // about 37° of slope
+  u.biplanarBelow = kBiplanarBelow;
   glNamedBufferSubData(ubo_.id(), 0, sizeof(u), &u);
   mode_ = f.mode;
   if (f.mode == MaterialMode::Splat) {
@@ -232,6 +233,12 @@ double TerrainMaterials::update(const TerrainMaterialsFrame& f) {
 float TerrainMaterials::farFieldFrom_m() const {
   return mode_ == MaterialMode::Splat ? std::max(options_.splatFar_m, options_.splatNear_m + 1.0f)
                                       : std::numeric_limits<float>::infinity();
+}
+
+const SlopeBounds* TerrainMaterials::slopeBounds() {
+  if (mode_ != MaterialMode::Splat) return nullptr;
+  if (!slopes_) slopes_.emplace(*field_);
+  return &*slopes_;
 }
 
 void TerrainMaterials::addFarFieldInputs(Pass& pass) const {

@@ -148,9 +148,11 @@ TEST(RendererGLTest, TheFrameIsAListOfPassesThatLeaveNothingBound) {
   RenderTarget target(fs.width_px, fs.height_px);
   (void)testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(scene.renderer->lastPasses(),
-            (std::vector<std::string_view>{"terrain", "terrain far field", "sky", "sun", "resolve"}));
+            (std::vector<std::string_view>{"terrain", "terrain top plane", "terrain far field", "sky", "sun",
+                                           "resolve"}));
   expectNothingBound();
-  // The far field is splat's (the default): the other modes draw the terrain in one pass.
+  // The top plane and the far field are splat's (the default; the hills are nowhere steeper than the
+  // biplanar threshold): the other modes draw the terrain in one pass.
   fs.materials = MaterialMode::Texture;
   (void)testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(scene.renderer->lastPasses(),
@@ -160,8 +162,8 @@ TEST(RendererGLTest, TheFrameIsAListOfPassesThatLeaveNothingBound) {
   fs.terrainShadows = TerrainShadows::Map;
   (void)testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(scene.renderer->lastPasses(),
-            (std::vector<std::string_view>{"sun shadow map", "terrain", "terrain far field", "sky", "sun",
-                                           "resolve"}));
+            (std::vector<std::string_view>{"sun shadow map", "terrain", "terrain top plane",
+                                           "terrain far field", "sky", "sun", "resolve"}));
   expectNothingBound();
   (void)testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(scene.renderer->lastPasses().front(), "terrain");
@@ -172,8 +174,8 @@ TEST(RendererGLTest, TheFrameIsAListOfPassesThatLeaveNothingBound) {
   fs.colorByLevel = true;
   const auto tinted = testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(scene.renderer->lastPasses(),
-            (std::vector<std::string_view>{"terrain", "terrain far field", "sky", "sun", "debug overlay",
-                                           "resolve"}));
+            (std::vector<std::string_view>{"terrain", "terrain top plane", "terrain far field", "sky", "sun",
+                                           "debug overlay", "resolve"}));
   expectNothingBound();
   long redder = 0, n = 0;
   int plain_lo = 255, plain_hi = 0, tinted_lo = 255, tinted_hi = 0;
@@ -193,8 +195,9 @@ TEST(RendererGLTest, TheFrameIsAListOfPassesThatLeaveNothingBound) {
   // No sun drawn: no sun pass.
   fs.sky.sunShape = SunShape::None;
   (void)testing::renderRgb(*scene.renderer, target, fs, list);
-  EXPECT_EQ(scene.renderer->lastPasses(),
-            (std::vector<std::string_view>{"terrain", "terrain far field", "sky", "resolve"}));
+  EXPECT_EQ(
+      scene.renderer->lastPasses(),
+      (std::vector<std::string_view>{"terrain", "terrain top plane", "terrain far field", "sky", "resolve"}));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

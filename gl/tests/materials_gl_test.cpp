@@ -145,9 +145,22 @@ TEST_F(MaterialsGLTest, SplatBlendsIntoTheColourMapWithoutAStep) {
   }
 }
 
+std::ptrdiff_t passCount(const std::vector<std::string_view>& passes, std::string_view name) {
+  return std::count(passes.begin(), passes.end(), name);
+}
+
+// The channels of two pictures more than 2 apart (the dither and the edge pixels two draw orders may
+// rasterise differently stay within that).
+int channelsOff(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  int differ = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) differ += std::abs(int(a[k]) - int(b[k])) > 2;
+  return differ;
+}
+
 // With splat, the draws wholly beyond splat_far_m go into their own pass with the colour map alone (a
-// software rasteriser pays for the layers' reads in every pixel of a draw that binds them). The picture is
-// the one the full splat shader draws, for every drawer's footprint bound.
+// software rasteriser pays for the layers' reads in every pixel of a draw that binds them), and the near
+// draws whose slope bound keeps them off the side plane into one with a program without it. The picture is
+// the one the full splat shader draws, for every drawer's footprints.
 TEST(MaterialsFarFieldGLTest, TheFarFieldPassDrawsWhatTheSplatShaderWouldForEveryDrawer) {
   testing::context().debug().reset();
   for (const char* method : {"reference", "geomipmap", "cdlod", "rings", "roam", "rustic", "clipmap"}) {
@@ -162,23 +175,57 @@ TEST(MaterialsFarFieldGLTest, TheFarFieldPassDrawsWhatTheSplatShaderWouldForEver
     const DrawList list = scene.select(fs);
     const auto split = testing::renderRgb(*scene.renderer, target, fs, list);
     const auto passes = scene.renderer->lastPasses();
+    fs.splitFlatField = false;
+    const auto far_only = testing::renderRgb(*scene.renderer, target, fs, list);
     fs.splitFarField = false;
     const auto whole = testing::renderRgb(*scene.renderer, target, fs, list);
-    EXPECT_EQ(std::count(scene.renderer->lastPasses().begin(), scene.renderer->lastPasses().end(),
-                         "terrain far field"),
-              0);
+    EXPECT_EQ(passCount(scene.renderer->lastPasses(), "terrain far field"), 0);
+    EXPECT_EQ(passCount(scene.renderer->lastPasses(), "terrain top plane"), 0);
     // ROAM's mesh is one draw, which reaches the eye: nothing to split off.
-    EXPECT_EQ(std::count(passes.begin(), passes.end(), "terrain far field"),
-              std::string(method) == "roam" ? 0 : 1);
+    const bool roam = std::string(method) == "roam";
+    EXPECT_EQ(passCount(passes, "terrain far field"), roam ? 0 : 1);
+    // The hills are nowhere steeper than the biplanar threshold: every near draw is flat by its bound.
+    EXPECT_EQ(passCount(passes, "terrain top plane"), roam ? 0 : 1);
     testing::saveForInspection(std::string("materials-farfield-") + method, split, kW, kH);
-    int differ = 0, worst = 0;
-    for (std::size_t k = 0; k < split.size(); ++k) {
-      const int d = std::abs(int(split[k]) - int(whole[k]));
-      worst = std::max(worst, d);
-      differ += d > 2;
+    EXPECT_LT(channelsOff(split, whole), int(whole.size()) / 500) << "split by slope too";
+    EXPECT_LT(channelsOff(far_only, whole), int(whole.size()) / 500) << "far field alone";
+  }
+  EXPECT_EQ(testing::context().debug().errorCount(), 0u);
+}
+
+// A plain with a mesa whose flanks are steeper than the biplanar threshold (48°): some near draws need the
+// side plane and some do not. The slope bounds put the latter in the top-plane pass, and the picture is the
+// one the full splat shader draws. It fails when the bound is too generous (flatNormalY 0.3 instead of 0.8).
+TEST(MaterialsFarFieldGLTest, TheTopPlanePassDrawsWhatTheSplatShaderWouldBesideSteepFlanks) {
+  testing::context().debug().reset();
+  Heightfield mesa(257, 257, 5.0f);
+  for (int j = 0; j < mesa.height(); ++j)
+    for (int i = 0; i < mesa.width(); ++i) {
+      const float r = std::hypot(float(i - 128), float(j - 128)) * 5.0f;
+      const float t = std::clamp((225.0f - r) / 100.0f, 0.0f, 1.0f);
+      mesa.at(i, j) = 100.0f + 75.0f * t * t * (3.0f - 2.0f * t);
     }
-    // The dither and the edge pixels two draw orders may rasterise differently.
-    EXPECT_LT(differ, int(split.size()) / 500) << "worst " << worst;
+  mesa.updateRange();
+  for (const char* method : {"reference", "geomipmap", "cdlod"}) {
+    SCOPED_TRACE(method);
+    testing::ReferenceScene scene{Heightfield(mesa), method};
+    ASSERT_TRUE(scene.ok());
+    RenderTarget target{kW, kH};
+    // 150 m above the plain south of the mesa, looking north down at its flank.
+    FrameSettings fs = groundFrame(scene.field);
+    fs.camera.position_m = {640.0, 250.0, 1100.0};
+    fs.camera.pitch_deg = -35.0;
+    fs.materials = MaterialMode::Splat;
+    const DrawList list = scene.select(fs);
+    const auto split = testing::renderRgb(*scene.renderer, target, fs, list);
+    const auto passes = scene.renderer->lastPasses();
+    fs.splitFlatField = false;
+    const auto whole = testing::renderRgb(*scene.renderer, target, fs, list);
+    // CDLOD's nodes over the flat plain are coarse (its per-node bounds are 0 there) and reach the flanks.
+    EXPECT_EQ(passCount(passes, "terrain top plane"), std::string(method) == "cdlod" ? 0 : 1);
+    EXPECT_EQ(passCount(passes, "terrain"), 1);
+    testing::saveForInspection(std::string("materials-topplane-") + method, split, kW, kH);
+    EXPECT_LT(channelsOff(split, whole), int(whole.size()) / 500);
   }
   EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }

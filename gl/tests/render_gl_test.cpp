@@ -30,6 +30,12 @@ TEST(ShaderGLTest, EmbeddedShadersResolveIncludesAndReportMissingOnes) {
   EXPECT_NE(src->find("skyColor"), std::string::npos);
   EXPECT_FALSE(shaderSource("nope.frag").ok());
   EXPECT_FALSE(buildProgram({"nope.vert"}).ok());
+  // A program variant: the defines reach every stage after its #version line, so one that renames main
+  // leaves the program without one.
+  const std::string_view variant[] = {"KRAJINA_SPLAT_TOP_ONLY"};
+  EXPECT_TRUE(buildProgram({"terrain_static.vert", "terrain.frag"}, variant).ok());
+  const std::string_view breaking[] = {"main renamed"};
+  EXPECT_FALSE(buildProgram({"sea.vert", "sea.frag"}, breaking).ok());
 }
 
 TEST(RenderGLTest, DefaultViewHasSkyAboveTheHorizonAndLitTerrainBelow) {

@@ -2,6 +2,7 @@
 //   sun shadow map   the GPU shadow map's depth pass, when --shadows map and the sun moved (TerrainLighting)
 //   terrain          the LOD method's drawer (gl/src/terrain_drawer.h) with terrain.frag: radiance + depth,
 //                    coloured by TerrainMaterials and lit by TerrainLighting
+//   terrain top plane  with splat, the near draws flat by the slope bounds: the same without the side plane
 //   terrain far field  with splat, the draws wholly beyond splat_far_m: the same with the colour map alone
 //   sea              the water surface at FrameSettings::seaLevel_m where the terrain lies below (gl/sea.h)
 //   sky              the sky where no surface was drawn (Sky)
@@ -62,6 +63,10 @@ struct FrameSettings {
   // The draws wholly beyond the materials' far field (splat's splat_far_m) in their own pass, with the
   // colour map alone ("terrain far field"); false draws them with the full splat shader (A/B checks).
   bool splitFarField = true;
+  // With splat (and splitFarField): the near draws whose every normal is flatter than the biplanar
+  // threshold by the field's slope bounds (core/slope_bounds.h) in their own pass, with a program that reads
+  // the top plane alone ("terrain top plane"); false draws them with the full splat shader (A/B checks).
+  bool splitFlatField = true;
   bool colorByLevel = false;   // the debug overlay: the terrain tinted by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};  // linear radiance where nothing is drawn; resolved like everything else

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -18,5 +19,8 @@ Result<std::string> shaderSource(std::string_view name);
 // Compiles and links the named stages (stage from the extension: .vert, .frag, .comp). Errors carry the
 // compiler's log, with the file name.
 Result<Program> buildProgram(std::initializer_list<std::string_view> files);
+// The same with `#define NAME` (or `NAME VALUE`) lines after each stage's #version line: a program variant.
+Result<Program> buildProgram(std::initializer_list<std::string_view> files,
+                             std::span<const std::string_view> defines);
 
 }  // namespace krajina::gl

@@ -17,7 +17,8 @@
 //
 // Texture fetches per terrain pixel beyond the lighting's (state in the README): vertex 0, texture 1,
 // detail 2, splat 2 (splat map) + 1 (colour map) + 1 (macro) + 3 per layer × 2 layers (×2 on slopes steeper
-// than biplanarBelow) within splatFar_m, 1 beyond it (the far-field pass). A software rasteriser (llvmpipe)
+// than biplanarBelow, in the draws that a slope bound does not put in the top-plane program) within
+// splatFar_m, 1 beyond it (the far-field pass). A software rasteriser (llvmpipe)
 // runs the reads of every branch, taken or not, of every texture bound: the shaders share reads across
 // modes, and the far-field pass binds no layers.
 #pragma once
@@ -35,6 +36,7 @@
 #include "krajina/core/materials.h"
 #include "krajina/core/normal_map.h"
 #include "krajina/core/result.h"
+#include "krajina/core/slope_bounds.h"
 #include "krajina/core/splat_files.h"
 #include "krajina/gl/objects.h"
 #include "krajina/gl/pass.h"
@@ -89,6 +91,11 @@ class TerrainMaterials {
   float farFieldFrom_m() const;
   // addInputs with a Material block in `texture` mode: what `splat` shows beyond farFieldFrom_m().
   void addFarFieldInputs(Pass& pass) const;
+  // With splat: the bounds on the field's slopes (made on first use) and the normal y at and above which
+  // the shader reads the top plane alone; a draw whose bound is at least flatNormalY() may be drawn by the
+  // program without the side plane (KRAJINA_SPLAT_TOP_ONLY). Null in the other modes.
+  const SlopeBounds* slopeBounds();
+  float flatNormalY() const { return kBiplanarBelow; }
 
   // Streamed terrain (core/tile_window.h): the same-sized `field` replaces the one the maps were made for,
   // with its splat and colour maps computed off the render thread (computeSplatMap with the rules given at
@@ -109,7 +116,10 @@ class TerrainMaterials {
   void addTextures(Pass& pass, bool layers) const;
   void bakeLightMap(const TerrainMaterialsFrame& frame, std::span<const float> sky_visibility);
 
+  static constexpr float kBiplanarBelow = 0.8f;  // about 37° of slope
+
   const Heightfield* field_ = nullptr;
+  std::optional<SlopeBounds> slopes_;  // splat's, made on first use
   TerrainMaterialsOptions options_;
   // Its means make the colour map; its textures upload on first use of splat.
   std::shared_ptr<const MaterialLayerSet> layers_;
