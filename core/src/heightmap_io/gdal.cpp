@@ -7,6 +7,7 @@
 // GDAL's messages go through a per-call error handler (CPLPushErrorHandlerEx is per thread) into the Error,
 // never to stderr.
 #include "heightmap_io/gdal_errors.h"
+#include "heightmap_io/gdal_shared.h"
 #include "heightmap_io/heightmap_io_internal.h"
 
 #ifdef KRAJINA_HAVE_GDAL
@@ -24,17 +25,13 @@
 #include <mutex>
 
 namespace krajina::heightmap_io {
-namespace {
 
-void registerDriversOnce() {
+void registerGdalDriversOnce() {
   static std::once_flag once;
   std::call_once(once, [] { GDALAllRegister(); });
 }
 
-struct DatasetCloser {
-  void operator()(void* dataset) const { GDALClose(static_cast<GDALDatasetH>(dataset)); }
-};
-using DatasetPtr = std::unique_ptr<void, DatasetCloser>;
+namespace {
 
 struct GeoPoint {
   double x, y;
@@ -67,7 +64,8 @@ std::optional<GeoPoint> toLonLat(OGRSpatialReferenceH srs, GeoPoint p) {
   return result;
 }
 
-// Fills raster.spacing_m (when the file has a usable geotransform), the position and the details.
+}  // namespace
+
 void georeference(GDALDatasetH dataset, Raster& raster) {
   double gt[6] = {0, 1, 0, 0, 0, 1};
   if (GDALGetGeoTransform(dataset, gt) != CE_None) {
@@ -156,32 +154,72 @@ void georeference(GDALDatasetH dataset, Raster& raster) {
   }
 }
 
-// Voids from the band's mask when it is not the NoData value (which the caller already applied): an alpha
-// band, a per-dataset mask or an explicit mask band. Value 0 = invalid.
-Status applyMask(const FileInfo& file, GDALRasterBandH band, Raster& raster, const ScopedGdalErrors& errors) {
+Status applyMask(const std::string& path, GDALRasterBandH band, int x0, int y0, int w, int h,
+                 std::span<float> heights, const ScopedGdalErrors& errors) {
   const int flags = GDALGetMaskFlags(band);
   if ((flags & (GMF_ALL_VALID | GMF_NODATA)) != 0) return Ok{};
   GDALRasterBandH mask = GDALGetMaskBand(band);
   if (mask == nullptr) return Ok{};
-  std::vector<std::uint8_t> valid(raster.heights_m.size());
-  if (GDALRasterIO(mask, GF_Read, 0, 0, raster.width, raster.height, valid.data(), raster.width,
-                   raster.height, GDT_Byte, 0, 0) != CE_None) {
-    return fileError(file.path, "reading the mask band failed: " + errors.message());
+  std::vector<std::uint8_t> valid(heights.size());
+  if (GDALRasterIO(mask, GF_Read, x0, y0, w, h, valid.data(), w, h, GDT_Byte, 0, 0) != CE_None) {
+    return fileError(path, "reading the mask band failed: " + errors.message());
   }
   for (std::size_t k = 0; k < valid.size(); ++k) {
-    if (valid[k] == 0) raster.heights_m[k] = std::numeric_limits<float>::quiet_NaN();
+    if (valid[k] == 0) heights[k] = std::numeric_limits<float>::quiet_NaN();
   }
   return Ok{};
 }
 
-}  // namespace
+BandUnits bandUnits(GDALRasterBandH band) {
+  BandUnits u;
+  int has_nodata = 0;
+  u.nodata = GDALGetRasterNoDataValue(band, &has_nodata);
+  u.has_nodata = has_nodata != 0;
+  int has_scale = 0, has_offset = 0;
+  u.scale = GDALGetRasterScale(band, &has_scale);
+  u.offset = GDALGetRasterOffset(band, &has_offset);
+  u.scaled = (has_scale != 0 && u.scale != 1.0) || (has_offset != 0 && u.offset != 0.0);
+  // Vertical units: GDAL reports them as a free string; feet are common in US data ("ft", "foot", "US survey
+  // foot"). Anything else is taken as metres.
+  u.unit = GDALGetRasterUnitType(band) != nullptr ? GDALGetRasterUnitType(band) : "";
+  if (u.unit == "ft" || u.unit == "foot" || u.unit == "feet") u.unit_m = 0.3048;
+  if (u.unit == "us-ft" || u.unit == "US survey foot" || u.unit == "ftUS") u.unit_m = 1200.0 / 3937.0;
+  return u;
+}
+
+void applyNoData(const BandUnits& u, std::span<float> heights) {
+  // NoData is compared after the same conversion to float32 the samples went through.
+  if (!u.has_nodata || std::isnan(u.nodata)) return;
+  const auto nodata_f = float(u.nodata);
+  for (float& v : heights) {
+    if (v == nodata_f) v = std::numeric_limits<float>::quiet_NaN();
+  }
+}
+
+void applyScaleAndUnit(const BandUnits& u, std::span<float> heights) {
+  // Some DEMs store scaled integers (e.g. decimetres with scale 0.1).
+  if (u.scaled) {
+    for (float& v : heights) v = float(double(v) * u.scale + u.offset);
+  }
+  if (u.unit_m != 1.0) {
+    for (float& v : heights) v = float(double(v) * u.unit_m);
+  }
+}
+
+std::string describeUnits(const BandUnits& u) {
+  std::string out;
+  if (u.has_nodata) out += fmt::format(", NoData {}", u.nodata);
+  if (u.scaled) out += fmt::format(", scale {} offset {}", u.scale, u.offset);
+  if (u.unit_m != 1.0) out += fmt::format(", heights in '{}' converted to metres", u.unit);
+  return out;
+}
 
 bool gdalAvailable() {
   return true;
 }
 
 Result<Raster> loadGdal(const FileInfo& file, const LoadOptions& options, bool fallback) {
-  registerDriversOnce();
+  registerGdalDriversOnce();
   ScopedGdalErrors errors;
   DatasetPtr dataset(
       GDALOpenEx(file.path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
@@ -216,43 +254,17 @@ Result<Raster> loadGdal(const FileInfo& file, const LoadOptions& options, bool f
                      fmt::format("GDAL ({}): reading band 1 failed: {}", driver, errors.message()));
   }
 
-  // NoData is compared after the same conversion to float32 the samples went through.
-  int has_nodata = 0;
-  const double nodata = GDALGetRasterNoDataValue(band, &has_nodata);
-  if (has_nodata != 0 && !std::isnan(nodata)) {
-    const auto nodata_f = float(nodata);
-    for (float& v : raster.heights_m) {
-      if (v == nodata_f) v = std::numeric_limits<float>::quiet_NaN();
-    }
-  }
-  if (Status masked = applyMask(file, band, raster, errors); !masked) return masked.error();
-
-  // Some DEMs store scaled integers (e.g. decimetres with scale 0.1).
-  int has_scale = 0, has_offset = 0;
-  const double scale = GDALGetRasterScale(band, &has_scale);
-  const double offset = GDALGetRasterOffset(band, &has_offset);
-  const bool scaled = (has_scale != 0 && scale != 1.0) || (has_offset != 0 && offset != 0.0);
-  if (scaled) {
-    for (float& v : raster.heights_m) v = float(double(v) * scale + offset);
-  }
-
-  // Vertical units: GDAL reports them as a free string; feet are common in US data ("ft", "foot", "US survey
-  // foot"). Anything else is taken as metres.
-  const std::string unit = GDALGetRasterUnitType(band) != nullptr ? GDALGetRasterUnitType(band) : "";
-  double unit_m = 1.0;
-  if (unit == "ft" || unit == "foot" || unit == "feet") unit_m = 0.3048;
-  if (unit == "us-ft" || unit == "US survey foot" || unit == "ftUS") unit_m = 1200.0 / 3937.0;
-  if (unit_m != 1.0) {
-    for (float& v : raster.heights_m) v = float(double(v) * unit_m);
-  }
+  const BandUnits units = bandUnits(band);
+  applyNoData(units, raster.heights_m);
+  if (Status masked = applyMask(file.path, band, 0, 0, w, h, raster.heights_m, errors); !masked)
+    return masked.error();
+  applyScaleAndUnit(units, raster.heights_m);
 
   raster.details = fmt::format("GDAL {} {} x {}, band 1 of {} ({})", driver, w, h, bands,
-                               GDALGetDataTypeName(GDALGetRasterDataType(band)));
-  if (has_nodata != 0) raster.details += fmt::format(", NoData {}", nodata);
-  if (scaled) raster.details += fmt::format(", scale {} offset {}", scale, offset);
-  if (unit_m != 1.0) raster.details += fmt::format(", heights in '{}' converted to metres", unit);
+                               GDALGetDataTypeName(GDALGetRasterDataType(band))) +
+                   describeUnits(units);
   georeference(ds, raster);
-  if (raster.georeference) raster.georeference->verticalUnit = unit;
+  if (raster.georeference) raster.georeference->verticalUnit = units.unit;
   return raster;
 }
 

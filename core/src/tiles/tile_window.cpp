@@ -43,13 +43,20 @@ TileWindow::~TileWindow() {
 
 TileKey TileWindow::firstTileFor(glm::dvec2 camera) const {
   const double extent = tileExtent_m();
-  return {std::int64_t(std::floor(camera.x / extent)) - options_.tiles / 2,
-          std::int64_t(std::floor(camera.y / extent)) - options_.tiles / 2, options_.level};
+  TileKey first{std::int64_t(std::floor(camera.x / extent)) - options_.tiles / 2,
+                std::int64_t(std::floor(camera.y / extent)) - options_.tiles / 2, options_.level};
+  // A finite world: the window stays over it (at its west / north edge when the world is narrower).
+  if (const auto c = cache_.source().coverage(options_.level)) {
+    first.x = std::max(c->x0, std::min(first.x, c->x1 - options_.tiles));
+    first.z = std::max(c->z0, std::min(first.z, c->z1 - options_.tiles));
+  }
+  return first;
 }
 
 void TileWindow::requestAround(glm::dvec2 camera, const TileKey& first) {
   const double extent = tileExtent_m();
   const int p = options_.prefetch, n = options_.tiles;
+  const auto coverage = cache_.source().coverage(options_.level);
   std::vector<std::pair<double, TileKey>> keys;
   keys.reserve(std::size_t(n + 2 * p) * std::size_t(n + 2 * p));
   for (std::int64_t z = first.z - p; z < first.z + n + p; ++z) {
@@ -57,6 +64,7 @@ void TileWindow::requestAround(glm::dvec2 camera, const TileKey& first) {
       const double dx = (double(x) + 0.5) * extent - camera.x, dz = (double(z) + 0.5) * extent - camera.y;
       // The window's own tiles before the prefetch rings, each group nearest first.
       const bool inside = x >= first.x && x < first.x + n && z >= first.z && z < first.z + n;
+      if (!inside && coverage && !coverage->contains({x, z, options_.level})) continue;
       keys.push_back({(inside ? 0.0 : 1e300) + std::hypot(dx, dz), {x, z, options_.level}});
     }
   }

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,12 @@ struct Tile {
   void updateRange();
 };
 
+// The tiles of a level that hold a finite world's samples: [x0, x1) × [z0, z1).
+struct TileRange {
+  std::int64_t x0 = 0, z0 = 0, x1 = 0, z1 = 0;
+  bool contains(const TileKey& k) const { return k.x >= x0 && k.x < x1 && k.z >= z0 && k.z < z1; }
+};
+
 // Where tiles come from. load() is called from the cache's loader threads at once: it must be thread-safe,
 // and deterministic (the same key gives the same heights on every call), and must not depend on what was
 // loaded before. A key the source does not cover (outside its levels or its world) is an Error naming it.
@@ -77,6 +84,10 @@ class TileSource {
   virtual const TileLayout& layout() const = 0;
   virtual Result<Tile> load(const TileKey& key) const = 0;
   virtual std::string name() const = 0;  // for messages and reports
+  // A finite world (a raster): the tiles that hold its samples. The window stays inside them where it fits
+  // and requests no prefetch beyond them; a tile outside may still be loaded (a window wider than the
+  // world), and holds the world's edge samples repeated. None: the world is endless.
+  virtual std::optional<TileRange> coverage(int /*level*/) const { return std::nullopt; }
 };
 
 }  // namespace krajina
