@@ -42,14 +42,15 @@ struct FlightOptions {
 };
 
 // The straight path: east at a constant height and heading, 12° down. Over a finite map from 5 % to 95 % of
-// its width along its middle row, 15 % of its relief above its highest point; over the infinite terrain
-// from the world's origin at speed_m a frame, 20 % of the height range above the highest possible peak.
-Camera straightCamera(const FlightOptions& o, const Heightfield& field, int frame, double infinite_range_m) {
+// its width along its middle row, 15 % of its relief above its highest point; over a streamed terrain
+// (--infinite, --tiles) from its flightStart() at speed_m a frame.
+Camera straightCamera(const FlightOptions& o, const Heightfield& field, int frame,
+                      const glm::dvec3* stream_start) {
   Camera c;
   c.yaw_deg = 90.0;
   c.pitch_deg = -12.0;
-  if (infinite_range_m > 0.0) {
-    c.position_m = {double(frame) * o.speed_m, 1.2 * infinite_range_m, 0.0};
+  if (stream_start) {
+    c.position_m = *stream_start + glm::dvec3(double(frame) * o.speed_m, 0.0, 0.0);
     return c;
   }
   const double t = o.frames > 1 ? double(frame) / double(o.frames - 1) : 0.0;
@@ -75,25 +76,26 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   if (!o.csv.empty()) checkOutput(o.csv);
   if (!o.path.empty() && o.path != "auto" && o.path != "straight")
     throw UsageError(fmt::format("--path '{}': expected auto or straight", o.path));
-  if (o.infinite.enabled && o.path == "auto")
+  if (o.infinite.streams() && o.path == "auto")
     throw UsageError(
-        "--path auto: the automatic camera circles a finite map; --infinite flies --path straight");
-  const bool straight = o.infinite.enabled || o.path == "straight";
+        "--path auto: the automatic camera circles a finite map; --infinite and --tiles fly --path straight");
+  const bool straight = o.infinite.streams() || o.path == "straight";
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   std::unique_ptr<InfiniteTerrain> infinite;
   PreparedTerrain terrain;
-  if (o.infinite.enabled) {
-    infinite = InfiniteTerrain::create(app, o.terrain, o.method, o.infinite, {0.0, 0.0});
+  if (o.infinite.streams()) {
+    infinite = InfiniteTerrain::create(app, o.terrain, o.method, o.infinite, glm::dvec2(0.0));
+    const glm::dvec3 start = infinite->flightStart();
+    if (start.x != 0.0 || start.z != 0.0) infinite->fillAt({start.x, start.z});
     terrain = infinite->prepared();
   } else {
     terrain = prepareTerrain(app, o.terrain, o.method, w, h);
   }
-  const double infinite_range_m =
-      infinite ? double(o.terrain.height_range_m.value_or(app.settings.terrain.height_range_m)) : 0.0;
-  // The world camera of frame f (the infinite terrain's window moves under it).
+  const glm::dvec3 stream_start = infinite ? infinite->flightStart() : glm::dvec3(0.0);
+  // The world camera of frame f (the streamed terrain's window moves under it).
   const auto camera_at = [&](int f) {
-    return straight ? straightCamera(o, *terrain.field, f, infinite_range_m)
+    return straight ? straightCamera(o, *terrain.field, f, infinite ? &stream_start : nullptr)
                     : flightCamera(*terrain.field, f, o.frames);
   };
   if (const std::string line = lodGuaranteeLine(terrain, View::fromCamera(camera_at(0), w, h));
@@ -198,7 +200,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   }
   if (infinite) {
     const TileCacheStats cs = infinite->cache().stats();
-    fmt::print("  infinite: {}\n", infinite->describe());
+    fmt::print("  {}: {}\n", o.infinite.tiles ? "tiles" : "infinite", infinite->describe());
     fmt::print(
         "  tile cache: {} loaded, {} evicted, {} resident ({:.1f} MiB), peak {:.1f} MiB of the {:.1f} MiB "
         "cap\n",
@@ -472,8 +474,8 @@ void registerBench(CLI::App& root, AppContext& app) {
   flight->add_option(
       "--path", opt->path,
       "auto: the thesis's automatic camera (default); straight: a long straight line east (the "
-      "default with --infinite)");
-  flight->add_option("--speed", opt->speed_m, "--path straight with --infinite: metres per frame")
+      "default with --infinite and --tiles)");
+  flight->add_option("--speed", opt->speed_m, "--path straight with --infinite/--tiles: metres per frame")
       ->default_val(20.0)
       ->check(finiteRange(0.01, 10000));
   flight

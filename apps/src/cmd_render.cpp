@@ -50,7 +50,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
   PreparedTerrain terrain;
   gl::FrameSettings fs;
   Camera world_camera;
-  if (o.infinite.enabled) {
+  if (o.infinite.streams()) {
     infinite =
         InfiniteTerrain::create(app, o.terrain, o.method, o.infinite, InfiniteTerrain::startXZ(o.camera));
     terrain = infinite->prepared();
@@ -146,12 +146,13 @@ void runRender(AppContext& app, const RenderOptions& o) {
                   {"spacing_m", terrain.field->spacing()}};
   if (infinite) {
     const TileCacheStats cs = infinite->cache().stats();
-    j["infinite"] = {{"source", infinite->describe()},
-                     {"window_origin_m", {infinite->origin_m().x, infinite->origin_m().y}},
-                     {"tiles_resident", cs.residentTiles},
-                     {"cache_bytes", cs.residentBytes},
-                     {"cache_peak_bytes", cs.peakBytes},
-                     {"cache_cap_bytes", infinite->cache().capacityBytes()}};
+    j[o.infinite.tiles ? "tiles" : "infinite"] = {
+        {"source", infinite->describe()},
+        {"window_origin_m", {infinite->origin_m().x, infinite->origin_m().y}},
+        {"tiles_resident", cs.residentTiles},
+        {"cache_bytes", cs.residentBytes},
+        {"cache_peak_bytes", cs.peakBytes},
+        {"cache_cap_bytes", infinite->cache().capacityBytes()}};
   }
   j["triangles"] = list.triangles;
   j["vertices"] = list.vertices;

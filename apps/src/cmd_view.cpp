@@ -73,7 +73,7 @@ struct ViewerTerrain {
 ViewerTerrain viewerTerrain(AppContext& app, const ViewOptions& o, const MethodOptions& method, int w,
                             int h) {
   ViewerTerrain v;
-  if (o.infinite.enabled) {
+  if (o.infinite.streams()) {
     v.infinite =
         InfiniteTerrain::create(app, o.terrain, o.method, o.infinite, InfiniteTerrain::startXZ(o.camera));
     v.terrain = v.infinite->prepared();

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "krajina/core/gdal_tiles.h"
 #include "krajina/core/materials.h"
 #include "krajina/core/procedural_tiles.h"
 
@@ -17,14 +18,20 @@ void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt) {
   cmd.add_flag("--infinite", opt.enabled,
                "Endless procedural terrain streamed in tiles around the camera (LOD method cdlod; no "
                "terrain shadows or ambient occlusion)");
-  cmd.add_option("--tile-size", opt.tile_samples, "--infinite: samples per tile side, 2^n+1 (17..1025)")
+  cmd.add_flag("--tiles", opt.tiles,
+               "Stream the heightmap (any GDAL raster: a mosaic .vrt, a tiled GeoTIFF/COG, or a directory of "
+               ".hgt tiles) in tiles around the camera instead of loading it whole, for rasters larger than "
+               "memory (LOD method cdlod; no terrain shadows or ambient occlusion)");
+  cmd.add_option("--tile-size", opt.tile_samples,
+                 "--infinite/--tiles: samples per tile side, 2^n+1 (17..1025)")
       ->default_val(129);
-  cmd.add_option("--window-tiles", opt.window_tiles, "--infinite: resident window, tiles per side (2..32)")
+  cmd.add_option("--window-tiles", opt.window_tiles,
+                 "--infinite/--tiles: resident window, tiles per side (2..32)")
       ->default_val(16);
-  cmd.add_option("--tile-cache-mib", opt.cache_mib, "--infinite: the tile cache's memory cap in MiB")
+  cmd.add_option("--tile-cache-mib", opt.cache_mib, "--infinite/--tiles: the tile cache's memory cap in MiB")
       ->default_val(128)
       ->check(positiveFinite());
-  cmd.add_option("--tile-threads", opt.loader_threads, "--infinite: tile loader threads (1..16)")
+  cmd.add_option("--tile-threads", opt.loader_threads, "--infinite/--tiles: tile loader threads (1..16)")
       ->default_val(1);
 }
 
@@ -50,21 +57,55 @@ InfiniteTerrain::~InfiniteTerrain() {
   window_.reset();
 }  // its worker first: it reads the cache
 
+namespace {
+
+// --tiles: the heightmap as a GDAL tile source; the terrain options that a streamed raster cannot honour
+// are refused.
+std::unique_ptr<GdalTileSource> openRasterTiles(AppContext& app, const TerrainOptions& terrain,
+                                                const InfiniteOptions& o) {
+  if (terrain.path.empty())
+    throw UsageError("--tiles: streams a heightmap file or a directory of .hgt tiles: give its path");
+  if (terrain.format != "auto" && terrain.format != "gdal")
+    throw UsageError(fmt::format("--tiles reads through GDAL; --format {} cannot stream", terrain.format));
+  if (terrain.flip) throw UsageError("--tiles: --flip is not supported for a streamed raster");
+  if (!terrain.raw_size.empty() || terrain.raw_bits)
+    throw UsageError("--tiles: RAW heightmaps cannot stream (wrap them in a GDAL .vrt or GeoTIFF)");
+  GdalTileOptions g;
+  g.samples = o.tile_samples;
+  g.border = 1;
+  g.spacing_m = terrain.spacing_m;
+  g.heightScale = terrain.height_scale.value_or(1.0f);
+  g.voidHeight_m = terrain.nodata_height_m;
+  auto source = openGdalTileSource(terrain.path, g);
+  if (!source) throw UsageError(source.error().message);
+  if (!app.quiet)
+    for (const std::string& warning : (*source)->info().warnings)
+      fmt::print(stderr, "warning: {}\n", warning);
+  return std::move(*source);
+}
+
+}  // namespace
+
 std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const TerrainOptions& terrain,
                                                          const MethodOptions& method,
-                                                         const InfiniteOptions& o, glm::dvec2 camera) {
-  if (!terrain.path.empty())
+                                                         const InfiniteOptions& o,
+                                                         std::optional<glm::dvec2> camera) {
+  if (o.enabled && o.tiles)
+    throw UsageError(
+        "--infinite and --tiles: the first streams the generator, the second a heightmap; give one");
+  if (o.enabled && !terrain.path.empty())
     throw UsageError(
         fmt::format("--infinite: the terrain is the built-in generator's; a heightmap ('{}') "
-                    "cannot be given with it",
+                    "cannot be given with it (--tiles streams a heightmap)",
                     terrain.path));
-  // The settings' method is for loaded maps: --infinite takes cdlod unless --method names another (refused).
+  const char* flag = o.tiles ? "--tiles" : "--infinite";
+  // The settings' method is for loaded maps: a stream takes cdlod unless --method names another (refused).
   const std::string name = method.method.empty() ? "cdlod" : method.method;
   if (name != "cdlod")
     throw UsageError(fmt::format(
-        "--infinite: method '{}' cannot stream tiles (it draws a static mesh of the whole map, or bakes its "
+        "{}: method '{}' cannot stream tiles (it draws a static mesh of the whole map, or bakes its "
         "layout for it); use --method cdlod",
-        name));
+        flag, name));
   if (o.tile_samples < 17 || o.tile_samples > 1025 || ((o.tile_samples - 1) & (o.tile_samples - 2)) != 0)
     throw UsageError(fmt::format("--tile-size {}: expected 2^n+1 in 17..1025", o.tile_samples));
   if (o.window_tiles < 2 || o.window_tiles > 32)
@@ -72,29 +113,52 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
   if (o.loader_threads < 1 || o.loader_threads > 16)
     throw UsageError(fmt::format("--tile-threads {}: expected 1..16", o.loader_threads));
 
-  const Settings::Terrain& st = app.settings.terrain;
-  ProceduralTerrainOptions p;
-  p.seed = terrain.seed ? std::uint64_t(*terrain.seed) : st.seed;
-  p.heightRange_m = terrain.height_range_m.value_or(st.height_range_m);
-  p.layout.samples = o.tile_samples;
-  p.layout.border = 1;
-  p.layout.spacing_m = terrain.spacing_m ? *terrain.spacing_m : st.spacing_m.value_or(10.0f);
-  auto source = makeProceduralTileSource(p);
-  if (!source) throw UsageError("--infinite: " + source.error().message);
-
   std::unique_ptr<InfiniteTerrain> t(new InfiniteTerrain());
-  t->height_range_m_ = p.heightRange_m;
+  std::shared_ptr<const TileSource> source;
+  int window_tiles = o.window_tiles;
+  if (o.tiles) {
+    std::unique_ptr<GdalTileSource> raster = openRasterTiles(app, terrain, o);
+    const GdalMosaicInfo& info = raster->info();
+    t->min_height_m_ = info.minHeight_m;
+    t->latitude_deg_ = info.latitude_deg;
+    t->max_height_m_ = info.maxHeight_m;
+    const double spacing = raster->layout().spacing_m;
+    t->world_extent_m_ = glm::dvec2(double(info.width - 1) * spacing, double(info.height - 1) * spacing);
+    const auto cov = raster->coverage(0);
+    t->raster_fits_ = cov && cov->x1 <= o.window_tiles && cov->z1 <= o.window_tiles;
+    // A raster the window holds: the smallest window that does (cut at the raster's last sample, it is the
+    // raster itself).
+    if (t->raster_fits_) window_tiles = int(std::max<std::int64_t>(2, std::max(cov->x1, cov->z1)));
+    if (!camera) camera = 0.5 * *t->world_extent_m_;
+    source = std::move(raster);
+  } else {
+    const Settings::Terrain& st = app.settings.terrain;
+    ProceduralTerrainOptions p;
+    p.seed = terrain.seed ? std::uint64_t(*terrain.seed) : st.seed;
+    p.heightRange_m = terrain.height_range_m.value_or(st.height_range_m);
+    p.layout.samples = o.tile_samples;
+    p.layout.border = 1;
+    p.layout.spacing_m = terrain.spacing_m ? *terrain.spacing_m : st.spacing_m.value_or(10.0f);
+    auto made = makeProceduralTileSource(p);
+    if (!made) throw UsageError("--infinite: " + made.error().message);
+    t->max_height_m_ = p.heightRange_m;
+    source = std::shared_ptr<const TileSource>(std::move(*made));
+  }
+  if (!camera) camera = glm::dvec2(0.0);
+
   TileCacheOptions co;
   co.capacityBytes = std::size_t(o.cache_mib * 1048576.0);
   co.threads = o.loader_threads;
-  auto cache = TileCache::create(std::shared_ptr<const TileSource>(std::move(*source)), co);
+  auto cache = TileCache::create(std::move(source), co);
   if (!cache) throw UsageError("--tile-cache-mib: " + cache.error().message);
   t->cache_ = std::move(*cache);
 
   t->impl_ = std::make_shared<Impl>();
   t->impl_->config = method.config;
-  t->impl_->rules = rulesForRelief(0.0f, p.heightRange_m);
-  t->prepared_.error_px = method.error_px > 0 ? method.error_px : st.error_px;
+  // As a loaded map's (rendererOptions): a georeferenced raster's lines from its latitude.
+  t->impl_->rules = t->latitude_deg_ ? rulesForLatitude(*t->latitude_deg_)
+                                     : rulesForRelief(t->min_height_m_, t->max_height_m_);
+  t->prepared_.error_px = method.error_px > 0 ? method.error_px : app.settings.terrain.error_px;
   t->prepared_.config = method.config;
   t->prepared_.key = {"", ""};  // a window is no resource to share
 
@@ -119,17 +183,28 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     return std::shared_ptr<void>(std::move(out));
   };
   TileWindowOptions wo;
-  wo.tiles = o.window_tiles;
+  wo.tiles = window_tiles;
   wo.prefetch = 1;
   auto window = TileWindow::create(*t->cache_, wo, std::move(prepare));
   if (!window) throw UsageError("--window-tiles: " + window.error().message);
   t->window_ = std::move(*window);
   const auto t0 = std::chrono::steady_clock::now();
-  if (Status s = t->window_->fill(camera); !s) throw InternalError("--infinite: " + s.error().message);
+  t->fillAt(*camera);
   t->prepared_.load_ms = msSince(t0);
-  t->prepared_.field = t->window_->current().field;
-  t->prepared_.method = std::static_pointer_cast<PreparedWindow>(t->window_->current().prepared)->method;
   return t;
+}
+
+void InfiniteTerrain::fillAt(glm::dvec2 world) {
+  // A tile that fails to load is the raster's fault (a source unreadable midway), not krajina's.
+  if (Status s = window_->fill(world); !s) throw UsageError(s.error().message);
+  prepared_.field = window_->current().field;
+  prepared_.method = std::static_pointer_cast<PreparedWindow>(window_->current().prepared)->method;
+}
+
+glm::dvec3 InfiniteTerrain::flightStart() const {
+  if (!world_extent_m_) return {0.0, 1.2 * double(max_height_m_), 0.0};
+  const double relief = std::max(1.0, double(max_height_m_ - min_height_m_));
+  return {0.0, double(max_height_m_) + 0.15 * relief, 0.5 * world_extent_m_->y};
 }
 
 Camera InfiniteTerrain::toLocal(Camera c) const {
@@ -143,13 +218,17 @@ float InfiniteTerrain::heightAt(glm::dvec2 world) const {
   return prepared_.field->sampleBilinear(float(local.x), float(local.y));
 }
 
-glm::dvec2 InfiniteTerrain::startXZ(const CameraOptions& camera) {
+std::optional<glm::dvec2> InfiniteTerrain::startXZ(const CameraOptions& camera) {
   const auto p = parseCameraPosition(camera.position);
-  return p ? glm::dvec2(p->x, p->z) : glm::dvec2(0.0);
+  return p ? std::optional(glm::dvec2(p->x, p->z)) : std::nullopt;
 }
 
 Camera InfiniteTerrain::startCamera(const AppContext& app, const CameraOptions& opt) const {
   Camera cam = resolveCamera(app, opt, *prepared_.field);
+  if (world_extent_m_) {  // --tiles: the first view of the window, in world coordinates
+    if (opt.position.empty()) cam.position_m += glm::dvec3(origin_m().x, 0.0, origin_m().y);
+    return cam;
+  }
   if (opt.position.empty()) cam.position_m = {0.0, double(heightAt({0.0, 0.0})) + 400.0, 0.0};
   if (!opt.yaw_deg) cam.yaw_deg = 90.0;
   if (!opt.pitch_deg) cam.pitch_deg = -15.0;
@@ -159,6 +238,7 @@ Camera InfiniteTerrain::startCamera(const AppContext& app, const CameraOptions& 
 void InfiniteTerrain::adjustFrame(const ResolvedScene& scene, gl::FrameSettings& fs) const {
   fs.terrainShadows = gl::TerrainShadows::Off;
   fs.ambientOcclusion = false;
+  if (raster_fits_) return;  // no window edge to hide: the map's own fog and aerial perspective
   fs.aerialDistanceScale = 1.0;
   const double edge_m =
       std::max(1.0, double(window_->samplesPerSide() / (cache_->layout().samples - 1)) / 2.0 - 1.0) *

@@ -1,18 +1,22 @@
 // `--infinite` (render, view, bench flight): the built-in generator as an endless tiled world
-// (core/procedural_tiles.h), streamed through the tile cache into a resident window around the camera
-// (core/tile_window.h). The camera lives in world coordinates (doubles, without bound); the renderer and the
-// LOD method see the current window's field, whose sample (0, 0) is at the window's origin: toLocal() moves
-// the camera into it. When the window moves, its CDLOD quadtree and the materials' splat and colour maps are
-// made on the window's worker thread; the frame only uploads (Renderer::replaceTerrain).
+// (core/procedural_tiles.h), and `--tiles`: a heightmap larger than memory (a GDAL raster, mosaic VRT or
+// directory of .hgt tiles; core/gdal_tiles.h), streamed through the tile cache into a resident window around
+// the camera (core/tile_window.h). The camera lives in world coordinates (doubles, without bound); the
+// renderer and the LOD method see the current window's field, whose sample (0, 0) is at the window's origin:
+// toLocal() moves the camera into it. When the window moves, its CDLOD quadtree and the materials' splat and
+// colour maps are made on the window's worker thread; the frame only uploads (Renderer::replaceTerrain).
 //
-// Only CDLOD streams: its drawer reads the heights from the texture, so a new window is a new texture and
-// quadtree. The other methods draw a static mesh of the whole map (or, for the rings, bake for minutes) and
-// refuse --infinite. Terrain shadows and ambient occlusion are not baked per tile: under --infinite the
+// Under --tiles the world's coordinates are the whole-loaded map's (sample (i, j) of the raster at
+// (i·spacing, j·spacing)), so --camera means the same with and without --tiles, and the window stays over the
+// raster. Only CDLOD streams: its drawer reads the heights from the texture, so a new window is a new texture
+// and quadtree. The other methods draw a static mesh of the whole map (or, for the rings, bake for minutes)
+// and refuse --infinite. Terrain shadows and ambient occlusion are not baked per tile: under --infinite the
 // terrain is lit per pixel by the sun and the sky without them. There is no hydraulic erosion (tiles are
 // eroded alone or not at all; procedural_tiles.h).
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <glm/vec3.hpp>
@@ -26,7 +30,9 @@
 namespace krajina::app {
 
 struct InfiniteOptions {
-  bool enabled = false;
+  bool enabled = false;  // --infinite
+  bool tiles = false;    // --tiles: the heightmap path streamed
+  bool streams() const { return enabled || tiles; }
   int tile_samples = 129;  // --tile-size
   int window_tiles = 16;   // --window-tiles
   double cache_mib = 128;  // --tile-cache-mib
@@ -36,12 +42,17 @@ void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt);
 
 class InfiniteTerrain {
  public:
-  // The world's tiles from the terrain options' seed, spacing and height range; the window filled around
-  // `camera_world` (waits for its tiles). The method is cdlod (--method naming another is a UsageError, the
-  // settings' method is not read); UsageError for bad options and for a heightmap path.
+  // --infinite: the world's tiles from the terrain options' seed, spacing and height range; --tiles: the
+  // heightmap's (its spacing, height scale and --nodata-height apply). The window filled around
+  // `camera_world` (waits for its tiles; none: the world's origin, or the raster's centre). The method is
+  // cdlod (--method naming another is a UsageError, the settings' method is not read); UsageError for bad
+  // options, for a heightmap path with --infinite, for none with --tiles and for a raster that cannot be
+  // streamed (the source's error: file and what was wrong).
   static std::unique_ptr<InfiniteTerrain> create(AppContext& app, const TerrainOptions& terrain,
                                                  const MethodOptions& method, const InfiniteOptions& options,
-                                                 glm::dvec2 camera_world_xz);
+                                                 std::optional<glm::dvec2> camera_world_xz);
+  // Refills the window around a world position (waits): bench's flight start.
+  void fillAt(glm::dvec2 world_xz);
   ~InfiniteTerrain();
 
   // The current window as a prepared terrain (field, CDLOD, τ): what a renderer is created from.
@@ -52,14 +63,16 @@ class InfiniteTerrain {
   float heightAt(glm::dvec2 world_xz) const;
   // The renderer's options for the streamed terrain: no AO, materials' rules fixed by the height range.
   gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene) const;
-  // Where `--camera` puts the start (x, z), else the world's origin.
-  static glm::dvec2 startXZ(const CameraOptions& camera);
-  // The start camera in world coordinates: --camera, --yaw, --pitch, --fov, else 400 m above the ground at
-  // the origin looking east, 15° down.
+  // Where `--camera` puts the start (x, z), if it does.
+  static std::optional<glm::dvec2> startXZ(const CameraOptions& camera);
+  // The start camera in world coordinates: --camera, --yaw, --pitch, --fov, else under --infinite 400 m
+  // above the ground at the origin looking east, 15° down, and under --tiles the first view
+  // (core/first_view.h) of the window around the raster's centre.
   Camera startCamera(const AppContext& app, const CameraOptions& camera) const;
   // The frame's settings the streamed terrain fixes after applyScene: no terrain shadows or AO; without
   // --fog (or the settings' density) the fog hides the window's edge: 20 % of the light left at the nearest
   // edge the camera can have, (tiles/2 − 1) tile extents away (1.8e-4 per m for the default 16 × 1.28 km).
+  // A raster the window holds whole (--tiles) has no window edge to hide: applyScene's fog stays.
   void adjustFrame(const ResolvedScene& scene, gl::FrameSettings& fs) const;
   // After the renderer is made: its layer set colours the windows prepared from now on.
   void attach(gl::Renderer& renderer);
@@ -68,6 +81,13 @@ class InfiniteTerrain {
   // renderer and swaps the LOD method. Returns true when the window moved. Throws InternalError if the
   // renderer refuses it.
   bool update(glm::dvec3 camera_world, gl::Renderer& renderer);
+
+  // The straight flight's start (bench flight --path straight): the origin 20 % of the height range above
+  // the highest possible peak (--infinite), or the raster's west edge at its middle row, 15 % of its relief
+  // above its highest sample (--tiles).
+  glm::dvec3 flightStart() const;
+  // The raster's extent in metres (--tiles); none for the endless world.
+  std::optional<glm::dvec2> worldExtent_m() const { return world_extent_m_; }
 
   const TileCache& cache() const { return *cache_; }
   const TileWindow& window() const { return *window_; }
@@ -80,7 +100,10 @@ class InfiniteTerrain {
   std::unique_ptr<TileCache> cache_;
   std::unique_ptr<TileWindow> window_;
   PreparedTerrain prepared_;
-  float height_range_m_ = 0.0f;
+  float min_height_m_ = 0.0f, max_height_m_ = 0.0f;  // the world's (--infinite: 0 .. the height range)
+  std::optional<glm::dvec2> world_extent_m_;
+  std::optional<double> latitude_deg_;  // --tiles: a georeferenced raster's (the materials' lines)
+  bool raster_fits_ = false;  // --tiles: the window holds the whole raster
 };
 
 }  // namespace krajina::app

@@ -180,6 +180,23 @@ TEST(GdalTilesTest, BordersAndTilesBeyondTheRasterRepeatItsEdge) {
     }
     EXPECT_EQ(differ, 0) << describe(key);
   }
+  // A window wider than the raster (4 × 4 tiles over 4 × 3) is cut at its last sample: the raster itself.
+  TileCacheOptions co;
+  co.capacityBytes = std::size_t(36) * source->layout().tileBytes();
+  auto cache = TileCache::create(source, co);
+  ASSERT_TRUE(cache);
+  TileWindowOptions wo;
+  wo.tiles = 4;
+  wo.prefetch = 1;
+  auto window = TileWindow::create(**cache, wo);
+  ASSERT_TRUE(window);
+  ASSERT_TRUE((*window)->fill({0.0, 0.0}));
+  const Heightfield& field = *(*window)->current().field;
+  ASSERT_EQ(field.width(), 403);
+  ASSERT_EQ(field.height(), 344);
+  EXPECT_EQ(std::memcmp(field.heights().data(), whole->field.heights().data(), field.bytes()), 0);
+  EXPECT_EQ(field.minHeight(), whole->field.minHeight());
+
   auto level1 = source->load({0, 0, 1});
   ASSERT_FALSE(level1);
   EXPECT_TRUE(contains(level1.error().message, "level 0 only"));

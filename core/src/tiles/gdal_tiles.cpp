@@ -177,8 +177,12 @@ class GdalTiles final : public GdalTileSource {
   std::optional<TileRange> coverage(int level) const override {
     if (level != 0) return std::nullopt;
     const std::int64_t step = layout_.samples - 1;
-    return TileRange{0, 0, std::max<std::int64_t>(1, (info_.width - 1 + step - 1) / step),
-                     std::max<std::int64_t>(1, (info_.height - 1 + step - 1) / step)};
+    return TileRange{0,
+                     0,
+                     std::max<std::int64_t>(1, (info_.width - 1 + step - 1) / step),
+                     std::max<std::int64_t>(1, (info_.height - 1 + step - 1) / step),
+                     info_.width,
+                     info_.height};
   }
 
   Result<Tile> load(const TileKey& key) const override;
@@ -400,6 +404,8 @@ Result<std::unique_ptr<GdalTileSource>> openGdalTileSource(const std::string& pa
   if (raster.spacing_warning && !o.spacing_m) info.warnings.push_back(path + ": " + *raster.spacing_warning);
   info.sources = sources;
   info.georeference = raster.georeference;
+  info.latitude_deg = raster.latitude_deg;
+  info.longitude_deg = raster.longitude_deg;
   auto source =
       std::make_unique<GdalTiles>(path, std::move(spec), o, layout, std::move(units), std::move(ds));
   source->setInfo(std::move(info));

@@ -93,15 +93,23 @@ Result<WindowContents> TileWindow::make(const TileKey& first) const {
       tiles[std::size_t(tz) * std::size_t(n) + std::size_t(tx)] = std::move(tile);
     }
   }
-  auto field = std::make_shared<Heightfield>(samplesPerSide(), samplesPerSide(),
-                                             float(cache_.layout().spacingAt(first.level)));
+  // A finite world's window ends at its last sample (the tiles beyond hold only its edge repeated).
+  int width = samplesPerSide(), height = samplesPerSide();
+  if (const auto c = cache_.source().coverage(first.level); c && c->samplesX > 0 && c->samplesZ > 0) {
+    const std::int64_t left_x = c->samplesX - (first.x - c->x0) * (s - 1);
+    const std::int64_t left_z = c->samplesZ - (first.z - c->z0) * (s - 1);
+    width = int(std::clamp<std::int64_t>(left_x, 2, width));
+    height = int(std::clamp<std::int64_t>(left_z, 2, height));
+  }
+  auto field = std::make_shared<Heightfield>(width, height, float(cache_.layout().spacingAt(first.level)));
   // Neighbours share their edge samples (equal by the source's contract); each tile writes its own.
   for (int tz = 0; tz < n; ++tz) {
     for (int tx = 0; tx < n; ++tx) {
       const Tile& t = *tiles[std::size_t(tz) * std::size_t(n) + std::size_t(tx)];
-      for (int j = 0; j < s; ++j)
-        std::memcpy(&field->at(tx * (s - 1), tz * (s - 1) + j), t.row(j) + t.border,
-                    std::size_t(s) * sizeof(float));
+      const int i0 = tx * (s - 1), count = std::min(s, width - i0);
+      for (int j = 0; j < s && tz * (s - 1) + j < height && count > 0; ++j)
+        std::memcpy(&field->at(i0, tz * (s - 1) + j), t.row(j) + t.border,
+                    std::size_t(count) * sizeof(float));
     }
   }
   field->updateRange();

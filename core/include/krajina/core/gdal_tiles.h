@@ -50,6 +50,7 @@ struct GdalMosaicInfo {
   std::vector<std::string> warnings;             // as LoadedHeightmap::warnings
   std::size_t sources = 1;                       // files behind it (a mosaic's tiles)
   std::optional<Georeference> georeference;
+  std::optional<double> latitude_deg, longitude_deg;  // the south-west sample's, as LoadedHeightmap's
 };
 
 class GdalTileSource : public TileSource {
