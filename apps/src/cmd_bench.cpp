@@ -78,7 +78,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     throw UsageError(fmt::format("--path '{}': expected auto or straight", o.path));
   if (o.infinite.streams() && o.path == "auto")
     throw UsageError(
-        "--path auto: the automatic camera circles a finite map; --infinite and --tiles fly --path straight");
+        "--path auto: the automatic camera circles a finite map; a streamed terrain (--infinite, --tiles) flies --path straight");
   const bool straight = o.infinite.streams() || o.path == "straight";
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);

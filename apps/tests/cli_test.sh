@@ -725,6 +725,76 @@ PY
       --window 64x36
     [ -f krajina.png ] || fail "view --infinite headless wrote no krajina.png"
     ;;
+  tiles)
+    # A heightmap streamed in tiles (--tiles, GDAL builds): a VRT mosaic of the real DEM fixture's two halves
+    # renders byte for byte as the fixture loaded whole (cdlod, no shadows, no AO: what --tiles draws); a
+    # flight over it with small tiles and a small cache moves the window and evicts; bad input is refused.
+    if ! "$krajina" info "$data_dir/jacksboro_3s.tif" >/dev/null 2>&1; then echo "tiles: no GDAL, skipped"; exit 0; fi
+    src="$data_dir/jacksboro_3s.tif"
+    source_xml() {  # $1: x offset, $2: width
+      printf '<SimpleSource><SourceFilename relativeToVRT="0">%s</SourceFilename><SourceBand>1</SourceBand>' "$src"
+      printf '<SrcRect xOff="%s" yOff="0" xSize="%s" ySize="344"/><DstRect xOff="%s" yOff="0" xSize="%s" ySize="344"/></SimpleSource>\n' "$1" "$2" "$1" "$2"
+    }
+    vrt_head='<VRTDataset rasterXSize="403" rasterYSize="344"><SRS>EPSG:4326</SRS>
+<GeoTransform>-8.4413749999999993e+01, 8.3333333333331593e-04, 0, 3.6732916666666668e+01, 0, -8.3333333333333968e-04</GeoTransform>'
+    { echo "$vrt_head"; echo '<VRTRasterBand dataType="Int16" band="1">'; source_xml 0 200; source_xml 200 203
+      echo '</VRTRasterBand></VRTDataset>'; } > mosaic.vrt
+    expect_exit 0 "render --tiles" -- "$krajina" render mosaic.vrt --tiles --size 320x180 -o tiles.png
+    expect_exit 0 "render whole" -- "$krajina" render "$src" --method cdlod --shadows off --no-ao --size 320x180 \
+      -o whole.png
+    cmp -s tiles.png whole.png || fail "the streamed mosaic does not render as the raster loaded whole"
+    python3 - tiles.json <<'PY' || fail "render --tiles sidecar"
+import json, sys
+j = json.load(open(sys.argv[1]))
+t = j["tiles"]
+assert j["method"] == "cdlod" and (j["terrain"]["width"], j["terrain"]["height"]) == (403, 344), j["terrain"]
+assert t["tiles_resident"] == 16 and t["window_origin_m"] == [0.0, 0.0], t  # 4 × 4 tiles of 129 hold it
+assert "mosaic.vrt" in t["source"], t
+PY
+    # Tiles of 33 samples (13 × 11 of them, 0.68 MiB) under a 0.25 MiB cap; paced so the window's worker keeps up.
+    expect_exit 0 "bench flight --tiles" -- "$krajina" bench flight mosaic.vrt --tiles --tile-size 33 \
+      --window-tiles 4 --tile-cache-mib 0.25 --size 64x36 --frames 40 --speed 900 --fps 20 --csv f.csv
+    grep -q "tiles: GDAL raster" out || fail "no tiles line: $(cat out)"
+    python3 - out f.csv <<'PY' || fail "the flight over the mosaic"
+import csv, re, sys
+text = open(sys.argv[1]).read()
+m = re.search(r"tile cache: (\d+) loaded, (\d+) evicted, .* peak ([\d.]+) MiB of the ([\d.]+) MiB cap", text)
+assert m and int(m.group(2)) > 0 and float(m.group(3)) <= float(m.group(4)), text
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert sum(int(r["window_moved"]) for r in rows) >= 2, [r["window_moved"] for r in rows]
+PY
+    expect_exit 0 "view --tiles headless" -- env -u DISPLAY -u WAYLAND_DISPLAY "$krajina" view mosaic.vrt --tiles \
+      --window 64x36
+    [ -f krajina.png ] || fail "view --tiles headless wrote no krajina.png"
+    # Bad input: one clear error each, exit 2.
+    expect_exit 2 "--tiles missing file" -- "$krajina" render --tiles nope.vrt -o x.png
+    expect_err_mentions "nope.vrt: no such file or directory"
+    { echo "$vrt_head"; echo '<VRTRasterBand dataType="Int16" band="1">'; source_xml 0 200
+      echo '<SimpleSource><SourceFilename relativeToVRT="1">gone.tif</SourceFilename><SourceBand>1</SourceBand></SimpleSource>'
+      echo '</VRTRasterBand></VRTDataset>'; } > broken.vrt
+    expect_exit 2 "--tiles VRT naming a missing source" -- "$krajina" render --tiles broken.vrt -o x.png
+    expect_err_mentions "broken.vrt: the VRT names a source that does not exist: '.*gone.tif'"
+    { echo "$vrt_head"; echo '<VRTRasterBand dataType="Float32" band="1"><NoDataValue>-7</NoDataValue>'
+      printf '<ComplexSource><SourceFilename relativeToVRT="0">%s</SourceFilename><SourceBand>1</SourceBand>' "$src"
+      echo '<ScaleOffset>-7</ScaleOffset><ScaleRatio>0</ScaleRatio></ComplexSource></VRTRasterBand></VRTDataset>'; } > void.vrt
+    expect_exit 2 "--tiles all NoData" -- "$krajina" render --tiles void.vrt -o x.png
+    expect_err_mentions "void.vrt: no data at all"
+    mkdir empty mixed && cp "$src" "$data_dir/topobathy_2m.tif" mixed/
+    expect_exit 2 "--tiles empty directory" -- "$krajina" render --tiles empty -o x.png
+    expect_err_mentions "empty: no data at all: the directory holds no .hgt"
+    expect_exit 2 "--tiles mismatched spacing" -- "$krajina" render --tiles mixed -o x.png
+    expect_err_mentions "mixed: mismatched spacing: 'jacksboro_3s.tif' has pixels of"
+    expect_exit 2 "--tiles without a path" -- "$krajina" render --tiles -o x.png
+    expect_err_mentions "give its path"
+    expect_exit 2 "--tiles and --infinite" -- "$krajina" render --tiles --infinite mosaic.vrt -o x.png
+    expect_err_mentions "give one"
+    expect_exit 2 "--tiles with geomipmap" -- "$krajina" render --tiles mosaic.vrt --method geomipmap -o x.png
+    expect_err_mentions "--tiles: method 'geomipmap' cannot stream tiles"
+    expect_exit 2 "--tiles --flip" -- "$krajina" render --tiles mosaic.vrt --flip -o x.png
+    expect_err_mentions "--flip is not supported"
+    expect_exit 2 "--tiles --path auto" -- "$krajina" bench flight --tiles mosaic.vrt --path auto --frames 2
+    expect_err_mentions "flies --path straight"
+    ;;
   *) echo "unknown test $name"; exit 1 ;;
 esac
 

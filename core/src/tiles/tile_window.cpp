@@ -93,13 +93,14 @@ Result<WindowContents> TileWindow::make(const TileKey& first) const {
       tiles[std::size_t(tz) * std::size_t(n) + std::size_t(tx)] = std::move(tile);
     }
   }
-  // A finite world's window ends at its last sample (the tiles beyond hold only its edge repeated).
+  // A window that spans a finite world's whole width (or height) ends at its last sample there (the tiles
+  // beyond hold only its edge repeated); such a window never moves along that axis, so every window of the
+  // world has one size. A window narrower than the world keeps its full size (at the world's far edge it
+  // holds some edge samples repeated).
   int width = samplesPerSide(), height = samplesPerSide();
   if (const auto c = cache_.source().coverage(first.level); c && c->samplesX > 0 && c->samplesZ > 0) {
-    const std::int64_t left_x = c->samplesX - (first.x - c->x0) * (s - 1);
-    const std::int64_t left_z = c->samplesZ - (first.z - c->z0) * (s - 1);
-    width = int(std::clamp<std::int64_t>(left_x, 2, width));
-    height = int(std::clamp<std::int64_t>(left_z, 2, height));
+    if (c->x1 - c->x0 <= n) width = int(std::clamp<std::int64_t>(c->samplesX, 2, width));
+    if (c->z1 - c->z0 <= n) height = int(std::clamp<std::int64_t>(c->samplesZ, 2, height));
   }
   auto field = std::make_shared<Heightfield>(width, height, float(cache_.layout().spacingAt(first.level)));
   // Neighbours share their edge samples (equal by the source's contract); each tile writes its own.

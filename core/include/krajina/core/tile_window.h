@@ -54,7 +54,7 @@ class TileWindow {
 
   const WindowContents& current() const { return current_; }
   double tileExtent_m() const { return cache_.layout().tileExtent_m(options_.level); }
-  // The window's samples per side; a finite world's window is cut at the world's last sample (coverage()).
+  // The window's samples per side; a window spanning a finite world is cut at its last sample (coverage()).
   int samplesPerSide() const { return options_.tiles * (cache_.layout().samples - 1) + 1; }
   std::uint64_t shifts() const { return shifts_; }  // times the window moved (not counting fill)
   // The last prepare error (a window dropped), if any.

@@ -70,7 +70,7 @@ struct Tile {
 };
 
 // The tiles of a level that hold a finite world's samples: [x0, x1) × [z0, z1); the world's samples from
-// tile (x0, z0)'s first: samplesX × samplesZ (a window reaching beyond them is cut there).
+// tile (x0, z0)'s first: samplesX × samplesZ (a window spanning the world is cut there).
 struct TileRange {
   std::int64_t x0 = 0, z0 = 0, x1 = 0, z1 = 0;
   std::int64_t samplesX = 0, samplesZ = 0;
@@ -87,9 +87,9 @@ class TileSource {
   virtual Result<Tile> load(const TileKey& key) const = 0;
   virtual std::string name() const = 0;  // for messages and reports
   // A finite world (a raster): the tiles that hold its samples. The window stays inside them where it fits,
-  // requests no prefetch beyond them, and its field ends at the world's last sample; a tile outside may
-  // still be loaded (a window wider than the world), and holds the world's edge samples repeated. None: the
-  // world is endless.
+  // requests no prefetch beyond them, and, where it spans the whole world, ends at its last sample; a tile
+  // outside may still be loaded (a window wider than the world), and holds the world's edge samples
+  // repeated. None: the world is endless.
   virtual std::optional<TileRange> coverage(int /*level*/) const { return std::nullopt; }
 };
 
