@@ -189,6 +189,13 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   if (key_out) *key_out = {path, variant};
   auto field = app.cache.acquire<Heightfield>({path, variant}, [&]() -> Result<Heightfield> {
     auto loaded = loadHeightmap(path, lo);
+    if (!loaded && loaded.error().message.find("(LoadOptions::maxBytes)") != std::string::npos) {
+      std::string message = loaded.error().message;
+      message.replace(message.find("(LoadOptions::maxBytes)"), 23,
+                      "(--max-gib); render, view and bench flight stream a GDAL raster larger than memory "
+                      "with --tiles");
+      return Error{message};
+    }
     if (!loaded) return loaded.error();
     if (!app.quiet)
       for (const std::string& warning : loaded->warnings) fmt::print(stderr, "warning: {}\n", warning);

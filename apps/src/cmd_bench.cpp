@@ -78,16 +78,17 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     throw UsageError(fmt::format("--path '{}': expected auto or straight", o.path));
   if (o.infinite.streams() && o.path == "auto")
     throw UsageError(
-        "--path auto: the automatic camera circles a finite map; a streamed terrain (--infinite, --tiles) flies --path straight");
+        "--path auto: the automatic camera circles a finite map; a streamed terrain (--infinite, --tiles) "
+        "flies --path straight");
   const bool straight = o.infinite.streams() || o.path == "straight";
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   std::unique_ptr<InfiniteTerrain> infinite;
   PreparedTerrain terrain;
   if (o.infinite.streams()) {
-    infinite = InfiniteTerrain::create(app, o.terrain, o.method, o.infinite, glm::dvec2(0.0));
-    const glm::dvec3 start = infinite->flightStart();
-    if (start.x != 0.0 || start.z != 0.0) infinite->fillAt({start.x, start.z});
+    InfiniteOptions io = o.infinite;
+    io.start_at_flight = true;
+    infinite = InfiniteTerrain::create(app, o.terrain, o.method, io, std::nullopt);
     terrain = infinite->prepared();
   } else {
     terrain = prepareTerrain(app, o.terrain, o.method, w, h);

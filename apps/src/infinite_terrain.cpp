@@ -129,7 +129,8 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     // A raster the window holds: the smallest window that does (cut at the raster's last sample, it is the
     // raster itself).
     if (t->raster_fits_) window_tiles = int(std::max<std::int64_t>(2, std::max(cov->x1, cov->z1)));
-    if (!camera) camera = 0.5 * *t->world_extent_m_;
+    t->window_extent_m_ = double(window_tiles) * raster->layout().tileExtent_m(0);
+    if (!camera) camera = 0.5 * *t->world_extent_m_;  // the raster's centre
     source = std::move(raster);
   } else {
     const Settings::Terrain& st = app.settings.terrain;
@@ -144,6 +145,7 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     t->max_height_m_ = p.heightRange_m;
     source = std::shared_ptr<const TileSource>(std::move(*made));
   }
+  if (o.start_at_flight) camera = glm::dvec2(t->flightStart().x, t->flightStart().z);
   if (!camera) camera = glm::dvec2(0.0);
 
   TileCacheOptions co;
@@ -204,7 +206,9 @@ void InfiniteTerrain::fillAt(glm::dvec2 world) {
 glm::dvec3 InfiniteTerrain::flightStart() const {
   if (!world_extent_m_) return {0.0, 1.2 * double(max_height_m_), 0.0};
   const double relief = std::max(1.0, double(max_height_m_ - min_height_m_));
-  return {0.0, double(max_height_m_) + 0.15 * relief, 0.5 * world_extent_m_->y};
+  // Half a window in from the west edge: the window (which stays over the raster) moves from the start.
+  return {std::min(0.5 * window_extent_m_, 0.5 * world_extent_m_->x), double(max_height_m_) + 0.15 * relief,
+          0.5 * world_extent_m_->y};
 }
 
 Camera InfiniteTerrain::toLocal(Camera c) const {

@@ -33,10 +33,11 @@ struct InfiniteOptions {
   bool enabled = false;  // --infinite
   bool tiles = false;    // --tiles: the heightmap path streamed
   bool streams() const { return enabled || tiles; }
-  int tile_samples = 129;  // --tile-size
-  int window_tiles = 16;   // --window-tiles
-  double cache_mib = 128;  // --tile-cache-mib
-  int loader_threads = 1;  // --tile-threads
+  bool start_at_flight = false;  // no --camera: the window starts at flightStart() (bench flight)
+  int tile_samples = 129;        // --tile-size
+  int window_tiles = 16;         // --window-tiles
+  double cache_mib = 128;        // --tile-cache-mib
+  int loader_threads = 1;        // --tile-threads
 };
 void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt);
 
@@ -51,8 +52,6 @@ class InfiniteTerrain {
   static std::unique_ptr<InfiniteTerrain> create(AppContext& app, const TerrainOptions& terrain,
                                                  const MethodOptions& method, const InfiniteOptions& options,
                                                  std::optional<glm::dvec2> camera_world_xz);
-  // Refills the window around a world position (waits): bench's flight start.
-  void fillAt(glm::dvec2 world_xz);
   ~InfiniteTerrain();
 
   // The current window as a prepared terrain (field, CDLOD, τ): what a renderer is created from.
@@ -83,8 +82,8 @@ class InfiniteTerrain {
   bool update(glm::dvec3 camera_world, gl::Renderer& renderer);
 
   // The straight flight's start (bench flight --path straight): the origin 20 % of the height range above
-  // the highest possible peak (--infinite), or the raster's west edge at its middle row, 15 % of its relief
-  // above its highest sample (--tiles).
+  // the highest possible peak (--infinite), or half a window in from the raster's west edge (at most its
+  // middle) on its middle row, 15 % of its relief above its highest sample (--tiles).
   glm::dvec3 flightStart() const;
   // The raster's extent in metres (--tiles); none for the endless world.
   std::optional<glm::dvec2> worldExtent_m() const { return world_extent_m_; }
@@ -95,6 +94,7 @@ class InfiniteTerrain {
 
  private:
   InfiniteTerrain() = default;
+  void fillAt(glm::dvec2 world_xz);  // fills the window around a world position (waits)
   struct Impl;
   std::shared_ptr<Impl> impl_;
   std::unique_ptr<TileCache> cache_;
@@ -102,8 +102,9 @@ class InfiniteTerrain {
   PreparedTerrain prepared_;
   float min_height_m_ = 0.0f, max_height_m_ = 0.0f;  // the world's (--infinite: 0 .. the height range)
   std::optional<glm::dvec2> world_extent_m_;
+  double window_extent_m_ = 0.0;        // --tiles: the window's side in metres
   std::optional<double> latitude_deg_;  // --tiles: a georeferenced raster's (the materials' lines)
-  bool raster_fits_ = false;  // --tiles: the window holds the whole raster
+  bool raster_fits_ = false;            // --tiles: the window holds the whole raster
 };
 
 }  // namespace krajina::app

@@ -767,6 +767,8 @@ PY
       --window 64x36
     [ -f krajina.png ] || fail "view --tiles headless wrote no krajina.png"
     # Bad input: one clear error each, exit 2.
+    expect_exit 2 "whole load over --max-gib" -- "$krajina" render mosaic.vrt --max-gib 0.0001 -o x.png
+    expect_err_mentions "over the limit of 107374 bytes (--max-gib); .* with --tiles"
     expect_exit 2 "--tiles missing file" -- "$krajina" render --tiles nope.vrt -o x.png
     expect_err_mentions "nope.vrt: no such file or directory"
     { echo "$vrt_head"; echo '<VRTRasterBand dataType="Int16" band="1">'; source_xml 0 200

@@ -1,7 +1,15 @@
 // Streaming's costs off the frame: one procedural tile's synthesis (what a loader thread spends per tile) and
 // a 16×16-tile window's assembly from resident tiles (what the window's worker spends before its prepare
-// step). Single-threaded by design: each runs on one background thread.
+// step). Single-threaded by design: each runs on one background thread. And one GDAL tile's read from a VRT
+// mosaic (4 × 4 copies of the fixture jacksboro_3s.tif), by 1 and 2 threads sharing the source (each load on
+// a dataset handle of its own): whether concurrent loaders serialise.
 #include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "krajina/core/gdal_tiles.h"
 
 #include "krajina/core/procedural_tiles.h"
 #include "krajina/core/tile_window.h"
@@ -46,6 +54,44 @@ void BM_WindowAssembly(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_WindowAssembly)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+#ifdef KRAJINA_HAVE_GDAL
+std::shared_ptr<const TileSource> mosaic() {
+  static const std::shared_ptr<const TileSource> made = [] {
+    const std::string vrt = (std::filesystem::temp_directory_path() / "krajina_bench_mosaic.vrt").string();
+    std::ofstream out(vrt);
+    out << "<VRTDataset rasterXSize=\"1612\" "
+           "rasterYSize=\"1376\"><SRS>EPSG:4326</SRS><GeoTransform>-84.41375, "
+           "0.000833333333333333, 0, 36.7329166666667, 0, -0.000833333333333333</GeoTransform>"
+           "<VRTRasterBand dataType=\"Int16\" band=\"1\">";
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c)
+        out << "<SimpleSource><SourceFilename>" KRAJINA_TEST_DATA_DIR "/jacksboro_3s.tif</SourceFilename>"
+            << "<SourceBand>1</SourceBand><SrcRect xOff=\"0\" yOff=\"0\" xSize=\"403\" ySize=\"344\"/>"
+            << "<DstRect xOff=\"" << c * 403 << "\" yOff=\"" << r * 344
+            << "\" xSize=\"403\" ySize=\"344\"/></SimpleSource>";
+    out << "</VRTRasterBand></VRTDataset>";
+    out.close();
+    auto source = openGdalTileSource(vrt, {});
+    return source ? std::shared_ptr<const TileSource>(std::move(*source)) : nullptr;
+  }();
+  return made;
+}
+
+void BM_GdalTile(benchmark::State& state) {
+  const auto s = mosaic();
+  if (!s) return state.SkipWithError("the mosaic did not open");
+  std::int64_t k = state.thread_index();
+  for (auto _ : state) {
+    Result<Tile> t = s->load({k % 12, (k / 12) % 10, 0});  // 12 × 10 tiles of 129² cover the mosaic
+    k += state.threads();
+    if (!t) return state.SkipWithError(t.error().message.c_str());
+    benchmark::DoNotOptimize(t->heights.data());
+  }
+  state.SetItemsProcessed(state.iterations());  // tiles
+}
+BENCHMARK(BM_GdalTile)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+#endif
 
 }  // namespace
 }  // namespace krajina
