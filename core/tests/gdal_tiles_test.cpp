@@ -1,6 +1,6 @@
 // The GDAL tile source (core/gdal_tiles.h): mosaics made at test time from the real DEM fixture
 // jacksboro_3s.tif (split with GDALTranslate into GeoTIFF pieces of unequal sizes + a VRT) and from SRTM .hgt
-// tiles written with GDAL's SRTMHGT driver; the streamed windows equal the same raster loaded whole bit for
+// tiles written with GDAL's SRTMHGT driver, and a COG; the streamed windows equal the same raster loaded whole bit for
 // bit; the cache never exceeds its cap while a window flies over a mosaic 5× larger than the cap; bad input.
 #ifdef KRAJINA_HAVE_GDAL
 
@@ -200,6 +200,29 @@ TEST(GdalTilesTest, BordersAndTilesBeyondTheRasterRepeatItsEdge) {
   auto level1 = source->load({0, 0, 1});
   ASSERT_FALSE(level1);
   EXPECT_TRUE(contains(level1.error().message, "level 0 only"));
+}
+
+// A Cloud-Optimized GeoTIFF (512² internal tiles, overviews) streams the same heights as the fixture.
+TEST(GdalTilesTest, ACogStreamsTheSameHeightsAsTheFixture) {
+  TempDir dir;
+  const std::string cog = (dir.path() / "fixture_cog.tif").string();
+  translate(kJacksboro, cog, {"-of", "COG", "-co", "BLOCKSIZE=128"});
+  auto whole = loadHeightmap(kJacksboro);
+  ASSERT_TRUE(whole);
+  auto source = open(cog, 65);
+  ASSERT_TRUE(source);
+  EXPECT_EQ(source->info().format, "gdal:GTiff");
+  EXPECT_EQ(source->layout().spacing_m, whole->field.spacing());
+  for (const TileKey key : {TileKey{0, 0, 0}, TileKey{3, 2, 0}, TileKey{6, 5, 0}}) {
+    auto tile = source->load(key);
+    ASSERT_TRUE(tile) << tile.error().message;
+    int differ = 0;
+    for (int j = -1; j <= 65; ++j)
+      for (int i = -1; i <= 65; ++i)
+        differ += tile->at(i, j) != whole->field.at(std::clamp(int(key.x) * 64 + i, 0, 402),
+                                                    std::clamp(int(key.z) * 64 + j, 0, 343));
+    EXPECT_EQ(differ, 0) << describe(key);
+  }
 }
 
 // A window of 3 × 3 tiles (+1 prefetch ring: 25 tiles) flies east and back over a mosaic of 13 × 11 tiles
