@@ -1,7 +1,8 @@
 // The GDAL tile source (core/gdal_tiles.h): mosaics made at test time from the real DEM fixture
 // jacksboro_3s.tif (split with GDALTranslate into GeoTIFF pieces of unequal sizes + a VRT) and from SRTM .hgt
-// tiles written with GDAL's SRTMHGT driver, and a COG; the streamed windows equal the same raster loaded whole bit for
-// bit; the cache never exceeds its cap while a window flies over a mosaic 5× larger than the cap; bad input.
+// tiles written with GDAL's SRTMHGT driver, and a COG; the streamed windows equal the same raster loaded
+// whole bit for bit; the cache never exceeds its cap while a window flies over a mosaic 5× larger than the
+// cap; bad input.
 #ifdef KRAJINA_HAVE_GDAL
 
 #include <fmt/format.h>
