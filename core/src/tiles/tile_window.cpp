@@ -43,13 +43,20 @@ TileWindow::~TileWindow() {
 
 TileKey TileWindow::firstTileFor(glm::dvec2 camera) const {
   const double extent = tileExtent_m();
-  return {std::int64_t(std::floor(camera.x / extent)) - options_.tiles / 2,
-          std::int64_t(std::floor(camera.y / extent)) - options_.tiles / 2, options_.level};
+  TileKey first{std::int64_t(std::floor(camera.x / extent)) - options_.tiles / 2,
+                std::int64_t(std::floor(camera.y / extent)) - options_.tiles / 2, options_.level};
+  // A finite world: the window stays over it (at its west / north edge when the world is narrower).
+  if (const auto c = cache_.source().coverage(options_.level)) {
+    first.x = std::max(c->x0, std::min(first.x, c->x1 - options_.tiles));
+    first.z = std::max(c->z0, std::min(first.z, c->z1 - options_.tiles));
+  }
+  return first;
 }
 
 void TileWindow::requestAround(glm::dvec2 camera, const TileKey& first) {
   const double extent = tileExtent_m();
   const int p = options_.prefetch, n = options_.tiles;
+  const auto coverage = cache_.source().coverage(options_.level);
   std::vector<std::pair<double, TileKey>> keys;
   keys.reserve(std::size_t(n + 2 * p) * std::size_t(n + 2 * p));
   for (std::int64_t z = first.z - p; z < first.z + n + p; ++z) {
@@ -57,6 +64,7 @@ void TileWindow::requestAround(glm::dvec2 camera, const TileKey& first) {
       const double dx = (double(x) + 0.5) * extent - camera.x, dz = (double(z) + 0.5) * extent - camera.y;
       // The window's own tiles before the prefetch rings, each group nearest first.
       const bool inside = x >= first.x && x < first.x + n && z >= first.z && z < first.z + n;
+      if (!inside && coverage && !coverage->contains({x, z, options_.level})) continue;
       keys.push_back({(inside ? 0.0 : 1e300) + std::hypot(dx, dz), {x, z, options_.level}});
     }
   }
@@ -85,15 +93,24 @@ Result<WindowContents> TileWindow::make(const TileKey& first) const {
       tiles[std::size_t(tz) * std::size_t(n) + std::size_t(tx)] = std::move(tile);
     }
   }
-  auto field = std::make_shared<Heightfield>(samplesPerSide(), samplesPerSide(),
-                                             float(cache_.layout().spacingAt(first.level)));
+  // A window that spans a finite world's whole width (or height) ends at its last sample there (the tiles
+  // beyond hold only its edge repeated); such a window never moves along that axis, so every window of the
+  // world has one size. A window narrower than the world keeps its full size (at the world's far edge it
+  // holds some edge samples repeated).
+  int width = samplesPerSide(), height = samplesPerSide();
+  if (const auto c = cache_.source().coverage(first.level); c && c->samplesX > 0 && c->samplesZ > 0) {
+    if (c->x1 - c->x0 <= n) width = int(std::clamp<std::int64_t>(c->samplesX, 2, width));
+    if (c->z1 - c->z0 <= n) height = int(std::clamp<std::int64_t>(c->samplesZ, 2, height));
+  }
+  auto field = std::make_shared<Heightfield>(width, height, float(cache_.layout().spacingAt(first.level)));
   // Neighbours share their edge samples (equal by the source's contract); each tile writes its own.
   for (int tz = 0; tz < n; ++tz) {
     for (int tx = 0; tx < n; ++tx) {
       const Tile& t = *tiles[std::size_t(tz) * std::size_t(n) + std::size_t(tx)];
-      for (int j = 0; j < s; ++j)
-        std::memcpy(&field->at(tx * (s - 1), tz * (s - 1) + j), t.row(j) + t.border,
-                    std::size_t(s) * sizeof(float));
+      const int i0 = tx * (s - 1), count = std::min(s, width - i0);
+      for (int j = 0; j < s && tz * (s - 1) + j < height && count > 0; ++j)
+        std::memcpy(&field->at(i0, tz * (s - 1) + j), t.row(j) + t.border,
+                    std::size_t(count) * sizeof(float));
     }
   }
   field->updateRange();
