@@ -34,47 +34,67 @@ vec2 randomOffset(float cell, int layer) {
   return vec2(float(h & 0xFFFFu), float(h >> 16)) * (1.0 / 65536.0);
 }
 
-// One layer on one plane (uv in metres): albedo + height, and the tangent-space normal's xy.
-void sampleLayer(int l, vec2 plane_m, float variation, out vec4 albedo_height, out vec2 tangent) {
-  vec2 uv = plane_m * layerTileInv(l);
-  vec2 dx = dFdx(uv), dy = dFdy(uv);  // the offsets are piecewise constant: one footprint for both copies
+// One layer on one plane (uv in metres, with its screen derivatives): albedo + height, and the tangent-space
+// normal's xy.
+void sampleLayer(int l, vec2 plane_m, vec2 plane_dx, vec2 plane_dy, float variation, out vec4 albedo_height,
+                 out vec2 tangent) {
+  float k_tile = layerTileInv(l);
+  vec2 uv = plane_m * k_tile;
+  vec2 dx = plane_dx * k_tile, dy = plane_dy * k_tile;  // one footprint for both copies
   float k = variation * 8.0;
   float cell = floor(k), f = fract(k);
   vec2 oa = randomOffset(cell, l), ob = randomOffset(cell + 1.0, l);
   // Both copies are read everywhere: a software rasteriser runs both sides of a per-pixel branch, so one
-  // copy outside the switch band and two inside it would cost it three reads.
+  // copy outside the switch band and two inside it would cost it three reads (and a loop over the copies
+  // gains nothing: the switch band is not coherent over a block of pixels).
   float t = smoothstep(0.25, 0.75, f);
   albedo_height = mix(textureGrad(u_layer_albedo, vec3(uv + oa, l), dx, dy),
                       textureGrad(u_layer_albedo, vec3(uv + ob, l), dx, dy), t);
   tangent = textureGrad(u_layer_normal, vec3(uv + (t < 0.5 ? oa : ob), l), dx, dy).rg * 2.0 - 1.0;
 }
 
-// One layer, top-projected or biplanar; returns albedo + height and adds its normal's tilt to `tilt`.
-vec4 layerSample(int l, vec3 world, vec3 n, float variation, out vec3 tilt) {
-  vec4 top;
-  vec2 t;
-  sampleLayer(l, world.xz, variation, top, t);
-  tilt = vec3(t.x, 0.0, t.y);
-#ifdef KRAJINA_SPLAT_TOP_ONLY
-  // The program for the draws whose every normal is above biplanarBelow (core/slope_bounds.h): the same
-  // picture without the side plane's reads, which a software rasteriser would pay in the branch not taken.
-  return top;
-#else
-  if (n.y >= material.biplanarBelow) return top;
-  // The side plane facing the normal's larger horizontal component.
+// The world position's screen derivatives, taken once in uniform control flow.
+struct Footprint {
+  vec3 dx, dy;
+};
+
+// One layer, top-projected or biplanar; returns albedo + height and sets `tilt` to its normal's tilt.
+// The planes are a loop, not a branch: a software rasteriser runs a loop only as long as one of its pixels
+// still needs it, so a block of pixels none of which is steep reads the top plane alone.
+vec4 layerSample(int l, vec3 world, Footprint fp, vec3 n, float variation, out vec3 tilt) {
+  // The side plane faces the normal's larger horizontal component.
   bool x_side = abs(n.x) > abs(n.z);
-  vec4 side;
-  vec2 ts;
-  sampleLayer(l, x_side ? world.zy : world.xy, variation, side, ts);
-  vec3 side_tilt = x_side ? vec3(0.0, ts.y, ts.x) : vec3(ts.x, ts.y, 0.0);
   vec2 w = pow(vec2(abs(n.y), x_side ? abs(n.x) : abs(n.z)), vec2(4.0));
+  // The side plane fades in below the threshold (at it, the fourth powers alone would give it a quarter:
+  // a visible line along the threshold's contour).
+  w.y *= smoothstep(material.biplanarBelow, material.biplanarBelow - 0.1, n.y);
   w /= w.x + w.y;
-  tilt = tilt * w.x + side_tilt * w.y;
-  return top * w.x + side * w.y;
+#ifdef KRAJINA_SPLAT_TOP_ONLY
+  // The program for the draws whose every normal is above biplanarBelow (core/slope_bounds.h).
+  int planes = 1;
+#else
+  int planes = n.y >= material.biplanarBelow ? 1 : 2;
 #endif
+  if (planes == 1) w = vec2(1.0, 0.0);
+  vec4 sum = vec4(0.0);
+  tilt = vec3(0.0);
+  for (int p = 0; p < planes; ++p) {
+    bool top = p == 0;
+    vec2 plane = top ? world.xz : x_side ? world.zy : world.xy;
+    vec2 pdx = top ? fp.dx.xz : x_side ? fp.dx.zy : fp.dx.xy;
+    vec2 pdy = top ? fp.dy.xz : x_side ? fp.dy.zy : fp.dy.xy;
+    vec4 c;
+    vec2 t;
+    sampleLayer(l, plane, pdx, pdy, variation, c, t);
+    vec3 plane_tilt = top ? vec3(t.x, 0.0, t.y) : x_side ? vec3(0.0, t.y, t.x) : vec3(t.x, t.y, 0.0);
+    float wp = top ? w.x : w.y;
+    sum += c * wp;
+    tilt += plane_tilt * wp;
+  }
+  return sum;
 }
 
-Surface splatSurface(vec3 world, vec3 n, vec2 map_uv, float variation) {
+Surface splatSurface(vec3 world, Footprint fp, vec3 n, vec2 map_uv, float variation) {
   vec4 w0 = texture(u_splat0, map_uv), w1 = texture(u_splat1, map_uv);
   float w[8] = float[8](w0.r, w0.g, w0.b, w0.a, w1.r, w1.g, w1.b, w1.a);
   // The three largest weights; the third's is taken off the first two, so where the second and third swap
@@ -96,10 +116,22 @@ Surface splatSurface(vec3 world, vec3 n, vec2 map_uv, float variation) {
   float sum = max(wa + wb, 1e-4);
   wa /= sum;
   wb /= sum;
-  vec3 tilt_a, tilt_b = vec3(0.0);
-  vec4 ca = layerSample(a, world, n, variation, tilt_a);
-  vec4 cb = ca;
-  if (wb > 0.02) cb = layerSample(b, world, n, variation, tilt_b);
+  // The second layer only where it weighs: a loop again, run while a pixel of the block needs it.
+  vec3 tilt_a = vec3(0.0), tilt_b = vec3(0.0);
+  vec4 ca = vec4(0.0), cb = vec4(0.0);
+  int layers = wb > 0.02 ? 2 : 1;
+  for (int k = 0; k < layers; ++k) {
+    vec3 tilt;
+    vec4 c = layerSample(k == 0 ? a : b, world, fp, n, variation, tilt);
+    if (k == 0) {
+      ca = c;
+      tilt_a = tilt;
+    } else {
+      cb = c;
+      tilt_b = tilt;
+    }
+  }
+  if (layers == 1) cb = ca;
   // Height blending: the higher texel of the two layers shows through their blend.
   float ha = ca.a + wa, hb = cb.a + wb;
   float ma = max(ha, hb) - material.heightBlendDepth;
@@ -112,6 +144,7 @@ Surface splatSurface(vec3 world, vec3 n, vec2 map_uv, float variation) {
 }
 
 Surface terrainSurface(vec3 world, vec3 n, vec2 map_uv) {
+  Footprint fp = Footprint(dFdx(world), dFdy(world));
   Surface s;
   s.normal = n;
   if (material.mode == KRAJINA_MATERIALS_VERTEX) {
@@ -138,7 +171,7 @@ Surface terrainSurface(vec3 world, vec3 n, vec2 map_uv) {
     s.albedo = colour;
     return s;
   }
-  Surface near_s = splatSurface(world, n, map_uv, detail);
+  Surface near_s = splatSurface(world, fp, n, map_uv, detail);
   near_s.albedo *= 0.8 + 0.4 * detail;  // the macro variation: mean 1 over the detail texture's mean 0.5
   s.albedo = mix(near_s.albedo, colour, far_t);
   s.normal = normalize(mix(near_s.normal, n, far_t));

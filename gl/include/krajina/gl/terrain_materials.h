@@ -16,11 +16,13 @@
 //                when the sun or its visibility map changes; made on first use of `lightmap`
 //
 // Texture fetches per terrain pixel beyond the lighting's (state in the README): vertex 0, texture 1,
-// detail 2, splat 2 (splat map) + 1 (colour map) + 1 (macro) + 3 per layer × 2 layers (×2 on slopes steeper
-// than biplanarBelow, in the draws that a slope bound does not put in the top-plane program) within
-// splatFar_m, 1 beyond it (the far-field pass). A software rasteriser (llvmpipe)
-// runs the reads of every branch, taken or not, of every texture bound: the shaders share reads across
-// modes, and the far-field pass binds no layers.
+// detail 2, splat 2 (splat map) + 1 (colour map) + 1 (macro) + 3 per layer and plane within splatFar_m: one
+// layer, or two where the second weighs over 2 %, each on the top plane, and on the side plane too where the
+// slope is steeper than biplanarBelow; 1 beyond splatFar_m (the far-field pass). A software rasteriser
+// (llvmpipe) runs the reads of every branch, taken or not, of every texture bound, but a loop only while one
+// pixel of its block still needs it: the shaders share reads across modes, the second layer and the side
+// plane are loops, the far-field pass binds no layers, and the draws that a slope bound keeps off the side
+// plane use a program without it.
 #pragma once
 
 #include <array>
