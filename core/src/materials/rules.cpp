@@ -16,9 +16,99 @@
 namespace krajina {
 namespace {
 
-float smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
+// smoothstep(e0, e1, x) with the reciprocal of its width taken once, and min/max in the order that keeps
+// the row loop below free of branches.
+struct Step {
+  float e0 = 0.0f, inv = 1.0f;
+  Step() = default;
+  Step(float edge0, float edge1) : e0(edge0), inv(1.0f / (edge1 - edge0)) {}
+  [[gnu::always_inline]] float operator()(float x) const {
+    const float t = std::min(std::max((x - e0) * inv, 0.0f), 1.0f);
+    return t * t * (3.0f - 2.0f * t);
+  }
+};
+
+[[gnu::always_inline]] inline float clamp01(float x) {
+  return std::min(std::max(x, 0.0f), 1.0f);
+}
+
+// The rules' steps, made once per map.
+struct RuleSteps {
+  Step rock, snowLine, snowSlope, iceLine, iceSlope, shore, shoreSlope, alpine, screeSlope, convex, concave,
+      sheltered, patches, dryLine;
+  float noiseAmplitude_m;
+  explicit RuleSteps(const MaterialRules& r)
+      : rock(r.rockSlope_deg - 8.0f, r.rockSlope_deg + 8.0f),
+        snowLine(r.snowLine_m - 80.0f, r.snowLine_m + 80.0f),
+        snowSlope(r.snowMaxSlope_deg - 6.0f, r.snowMaxSlope_deg + 4.0f),
+        iceLine(r.snowLine_m + r.iceAboveSnow_m - 150.0f, r.snowLine_m + r.iceAboveSnow_m + 150.0f),
+        iceSlope(12.0f, 24.0f),
+        shore(r.seaLevel_m + r.beachHeight_m * 0.5f, r.seaLevel_m + r.beachHeight_m * 1.5f),
+        shoreSlope(8.0f, 16.0f),
+        alpine(r.treeLine_m - 250.0f, r.treeLine_m + 50.0f),
+        screeSlope(r.screeSlope_deg - 6.0f, r.screeSlope_deg + 4.0f),
+        convex(0.0005f, 0.003f),
+        concave(0.0005f, 0.004f),
+        sheltered(0.55f, 0.85f),
+        patches(0.45f, 0.85f),
+        dryLine(r.treeLine_m - r.dryBand_m, r.treeLine_m),
+        noiseAmplitude_m(r.noiseAmplitude_m) {}
+};
+
+// The rules' weights at one sample, normalised (bare rock where nothing applies); the splat map's row loop
+// inlines it.
+[[gnu::always_inline]] inline void ruleWeights(const RuleSteps& k, float height_m, float slope_deg,
+                                               float curvature_per_m, float sky_visibility, float noise,
+                                               float noise2, float* w) {
+  // The lines wander with the noise, so no boundary is a contour line.
+  const float h = height_m + k.noiseAmplitude_m * noise;
+  const float rock = k.rock(slope_deg);
+  const float snow_cover = k.snowLine(h) * (1.0f - k.snowSlope(slope_deg));
+  const float ice = snow_cover * k.iceLine(h) * (1.0f - k.iceSlope(slope_deg));
+  const float sand = (1.0f - k.shore(height_m)) * (1.0f - k.shoreSlope(slope_deg));
+  // Scree on steepish slopes near and above the tree line, and on convex ridges there.
+  const float scree = k.alpine(h) * clamp01(k.screeSlope(slope_deg) + k.convex(-curvature_per_m));
+  // Soil where water gathers (concave, little sky) and in patches.
+  const float soil = clamp01(0.7f * k.concave(curvature_per_m) + 0.6f * (1.0f - k.sheltered(sky_visibility)) +
+                             0.5f * k.patches(noise2));
+  // Dry grass towards and above the tree line and on the noise's dry patches.
+  const float dry = clamp01(k.dryLine(h) + 0.4f * noise2);
+
+  const float open = (1.0f - rock) * (1.0f - snow_cover);  // neither rock nor snow
+  w[int(MaterialLayer::Rock)] = rock;
+  w[int(MaterialLayer::Snow)] = (1.0f - rock) * (snow_cover - ice);
+  w[int(MaterialLayer::Ice)] = (1.0f - rock) * ice;
+  w[int(MaterialLayer::Sand)] = open * sand;
+  const float ground = open * (1.0f - sand);
+  w[int(MaterialLayer::Scree)] = ground * scree;
+  const float soft = ground * (1.0f - scree);
+  w[int(MaterialLayer::Soil)] = soft * soil * 0.6f;
+  const float vegetation = soft * (1.0f - soil * 0.6f);
+  w[int(MaterialLayer::DryGrass)] = vegetation * dry;
+  w[int(MaterialLayer::Grass)] = vegetation * (1.0f - dry);
+  float sum = 0.0f;
+  for (int l = 0; l < kMaterialLayers; ++l) sum += w[l] = std::max(w[l], 0.0f);
+  // Nothing applies (cannot happen with these rules, kept for custom ones): bare rock.
+  const bool none = sum <= 1e-6f;
+  const float inv = none ? 0.0f : 1.0f / std::max(sum, 1e-30f);
+  for (int l = 0; l < kMaterialLayers; ++l) w[l] *= inv;
+  w[int(MaterialLayer::Rock)] = none ? 1.0f : w[int(MaterialLayer::Rock)];
+}
+
+// atan(t) in degrees for t ≥ 0 (Cephes' atanf reduction: t > tan 3π/8 → 90° − atan(1/t), t > tan π/8 →
+// 45° + atan((t − 1)/(t + 1)), then its degree-9 odd polynomial), in float, without branches.
+[[gnu::always_inline]] inline float atanDeg(float t) {
+  const bool big = t > 2.414213562f, mid = t > 0.414213562f;
+  // Both quotients always: a division under a condition would keep the branch (it may trap).
+  const float reciprocal = -1.0f / std::max(t, 1e-30f), moved = (t - 1.0f) / (t + 1.0f);
+  const float x = big ? reciprocal : mid ? moved : t;
+  const float y0 = big ? 90.0f : mid ? 45.0f : 0.0f;
+  const float z = x * x;
+  const float p =
+      (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z *
+          x +
+      x;
+  return y0 + p * float(180.0 / std::numbers::pi);
 }
 
 // The lattice's value at (a, b), -1..1.
@@ -123,7 +213,7 @@ SurfaceSample surfaceShape(const Heightfield& field, int i, int j, std::span<con
               dz = (hs - hn) / (s * float((j > 0) + (j + 1 < field.height())));
   SurfaceSample out;
   out.height_m = h;
-  out.slope_deg = float(std::atan(std::sqrt(dx * dx + dz * dz)) * 180.0 / std::numbers::pi);
+  out.slope_deg = atanDeg(std::sqrt(dx * dx + dz * dz));
   out.curvature_per_m = (hw + he + hn + hs - 4.0f * h) / (s * s);
   const std::size_t k = std::size_t(j) * std::size_t(field.width()) + std::size_t(i);
   out.skyVisibility = sky_visibility.empty() ? 1.0f : sky_visibility[k];
@@ -168,33 +258,6 @@ const SrgbTable& srgbTable() {
 
 }  // namespace
 
-namespace materials {
-
-std::pair<std::uint32_t, std::uint32_t> quantizeWeights(const std::array<float, kMaterialLayers>& w) {
-  std::array<int, kMaterialLayers> q{};
-  std::array<float, kMaterialLayers> rest{};
-  int total = 0;
-  for (int l = 0; l < kMaterialLayers; ++l) {
-    const float scaled = w[std::size_t(l)] * 255.0f;
-    q[std::size_t(l)] = int(scaled);
-    rest[std::size_t(l)] = scaled - float(q[std::size_t(l)]);
-    total += q[std::size_t(l)];
-  }
-  for (; total < 255; ++total) {
-    const auto top = std::size_t(std::max_element(rest.begin(), rest.end()) - rest.begin());
-    ++q[top];
-    rest[top] = -1.0f;
-  }
-  std::uint32_t a = 0, b = 0;
-  for (int l = 0; l < 4; ++l) {
-    a |= std::uint32_t(q[std::size_t(l)]) << (8 * l);
-    b |= std::uint32_t(q[std::size_t(l + 4)]) << (8 * l);
-  }
-  return {a, b};
-}
-
-}  // namespace materials
-
 std::optional<MaterialMode> parseMaterialMode(std::string_view name) {
   for (std::size_t k = 0; k < kMaterialModeNames.size(); ++k)
     if (kMaterialModeNames[k] == name) return MaterialMode(k);
@@ -230,54 +293,9 @@ float materialNoise(float x_m, float z_m, float scale_m, std::uint32_t seed) {
 }
 
 std::array<float, kMaterialLayers> materialWeights(const SurfaceSample& s, const MaterialRules& r) {
-  // The lines wander with the noise, so no boundary is a contour line.
-  const float h = s.height_m + r.noiseAmplitude_m * s.noise;
-  const float rock = smoothstep(r.rockSlope_deg - 8.0f, r.rockSlope_deg + 8.0f, s.slope_deg);
-  const float snow_cover =
-      smoothstep(r.snowLine_m - 80.0f, r.snowLine_m + 80.0f, h) *
-      (1.0f - smoothstep(r.snowMaxSlope_deg - 6.0f, r.snowMaxSlope_deg + 4.0f, s.slope_deg));
-  const float ice_line = r.snowLine_m + r.iceAboveSnow_m;
-  const float ice = snow_cover * smoothstep(ice_line - 150.0f, ice_line + 150.0f, h) *
-                    (1.0f - smoothstep(12.0f, 24.0f, s.slope_deg));
-  const float sand = (1.0f - smoothstep(r.seaLevel_m + r.beachHeight_m * 0.5f,
-                                        r.seaLevel_m + r.beachHeight_m * 1.5f, s.height_m)) *
-                     (1.0f - smoothstep(8.0f, 16.0f, s.slope_deg));
-  // Scree on steepish slopes near and above the tree line, and on convex ridges there.
-  const float alpine = smoothstep(r.treeLine_m - 250.0f, r.treeLine_m + 50.0f, h);
-  const float scree =
-      alpine * std::clamp(smoothstep(r.screeSlope_deg - 6.0f, r.screeSlope_deg + 4.0f, s.slope_deg) +
-                              smoothstep(0.0005f, 0.003f, -s.curvature_per_m),
-                          0.0f, 1.0f);
-  // Soil where water gathers (concave, little sky) and in patches.
-  const float soil = std::clamp(0.7f * smoothstep(0.0005f, 0.004f, s.curvature_per_m) +
-                                    0.6f * (1.0f - smoothstep(0.55f, 0.85f, s.skyVisibility)) +
-                                    0.5f * smoothstep(0.45f, 0.85f, s.noise2),
-                                0.0f, 1.0f);
-  // Dry grass towards and above the tree line and on the noise's dry patches.
-  const float dry =
-      std::clamp(smoothstep(r.treeLine_m - r.dryBand_m, r.treeLine_m, h) + 0.4f * s.noise2, 0.0f, 1.0f);
-
   std::array<float, kMaterialLayers> w{};
-  const float open = (1.0f - rock) * (1.0f - snow_cover);  // neither rock nor snow
-  w[int(MaterialLayer::Rock)] = rock;
-  w[int(MaterialLayer::Snow)] = (1.0f - rock) * (snow_cover - ice);
-  w[int(MaterialLayer::Ice)] = (1.0f - rock) * ice;
-  w[int(MaterialLayer::Sand)] = open * sand;
-  const float ground = open * (1.0f - sand);
-  w[int(MaterialLayer::Scree)] = ground * scree;
-  const float soft = ground * (1.0f - scree);
-  w[int(MaterialLayer::Soil)] = soft * soil * 0.6f;
-  const float vegetation = soft * (1.0f - soil * 0.6f);
-  w[int(MaterialLayer::DryGrass)] = vegetation * dry;
-  w[int(MaterialLayer::Grass)] = vegetation * (1.0f - dry);
-  float sum = 0.0f;
-  for (float& x : w) sum += x = std::max(x, 0.0f);
-  if (sum <= 1e-6f) {  // nothing applies (cannot happen with these rules, kept for custom ones): bare rock
-    w.fill(0.0f);
-    w[int(MaterialLayer::Rock)] = 1.0f;
-    return w;
-  }
-  for (float& x : w) x /= sum;
+  ruleWeights(RuleSteps(r), s.height_m, s.slope_deg, s.curvature_per_m, s.skyVisibility, s.noise, s.noise2,
+              w.data());
   return w;
 }
 
@@ -307,21 +325,45 @@ SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_vi
   const int w = field.width();
   const NoiseRows noise(w, field.spacing(), rules.noiseScale_m, rules.seed);
   const NoiseRows noise2(w, field.spacing(), rules.noiseScale_m * 0.5f, rules.seed ^ 0x9e3779b9u);
-  bake::parallelItems(field.height(), bake::resolveThreads(threads, field.sampleCount()), [&](int j) {
-    thread_local std::vector<float> row_noise, row_noise2, scratch;
+  const int h = field.height();
+  const float s = field.spacing();
+  const RuleSteps steps(rules);
+  // Per column: the x step's length, one-sided at the border (surfaceShape's).
+  std::vector<float> step_x(static_cast<std::size_t>(w));
+  for (int i = 0; i < w; ++i) step_x[std::size_t(i)] = s * float((i > 0) + (i + 1 < w));
+  const std::vector<float> open_sky(sky_visibility.empty() ? std::size_t(w) : 0, 1.0f);
+  bake::parallelItems(h, bake::resolveThreads(threads, field.sampleCount()), [&](int j) {
+    thread_local std::vector<float> row_noise, row_noise2, scratch, row_ext;
     row_noise.resize(std::size_t(w));
     row_noise2.resize(std::size_t(w));
-    const float z = float(j) * field.spacing();
+    const float z = float(j) * s;
     noise.row(z, row_noise, scratch);
     noise2.row(z, row_noise2, scratch);
+    // surfaceShape for a whole row, its clamped neighbours made plain loads.
+    const auto row = [&](int r) {
+      return field.heights().data() + std::size_t(r) * std::size_t(w);
+    };
+    const float *centre = row(j), *north = row(std::max(j - 1, 0)), *south = row(std::min(j + 1, h - 1));
+    row_ext.resize(std::size_t(w) + 2);
+    row_ext[0] = centre[0];
+    std::copy(centre, centre + w, row_ext.begin() + 1);
+    row_ext[std::size_t(w) + 1] = centre[w - 1];
+    const float* west = row_ext.data();
+    const float* east = row_ext.data() + 2;
+    const float step_z = s * float((j > 0) + (j + 1 < h));
+    const float* sky =
+        sky_visibility.empty() ? open_sky.data() : sky_visibility.data() + std::size_t(j) * std::size_t(w);
+    std::uint32_t* out0 = out.layers0123.data() + std::size_t(j) * std::size_t(w);
+    std::uint32_t* out1 = out.layers4567.data() + std::size_t(j) * std::size_t(w);
     for (int i = 0; i < w; ++i) {
-      SurfaceSample sample = surfaceShape(field, i, j, sky_visibility);
-      sample.noise = row_noise[std::size_t(i)];
-      sample.noise2 = row_noise2[std::size_t(i)];
-      const auto [a, b] = materials::quantizeWeights(materialWeights(sample, rules));
-      const std::size_t k = std::size_t(j) * std::size_t(w) + std::size_t(i);
-      out.layers0123[k] = a;
-      out.layers4567[k] = b;
+      const float hw = west[i], he = east[i], hn = north[i], hs = south[i], hc = centre[i];
+      const float dx = (he - hw) / step_x[std::size_t(i)], dz = (hs - hn) / step_z;
+      float wt[kMaterialLayers];
+      ruleWeights(steps, hc, atanDeg(std::sqrt(dx * dx + dz * dz)), (hw + he + hn + hs - 4.0f * hc) / (s * s),
+                  sky[i], row_noise[std::size_t(i)], row_noise2[std::size_t(i)], wt);
+      const auto [a, b] = materials::quantizeWeights(wt);
+      out0[i] = a;
+      out1[i] = b;
     }
   });
   return out;

@@ -10,7 +10,31 @@
 namespace krajina::materials {
 
 // Weights ≥ 0 that sum to 1 → layers 0–3 and 4–7, summing to exactly 255: largest remainder (floor every
-// weight · 255, then give the missing units to the largest fractions).
-std::pair<std::uint32_t, std::uint32_t> quantizeWeights(const std::array<float, kMaterialLayers>& w);
+// weight · 255, then give the missing units to the largest fractions, the first layer first among equal
+// ones). Without branches: a layer gets a unit when fewer layers than are missing come before it in that
+// order, which is the order of picking them one by one.
+[[gnu::always_inline]] inline std::pair<std::uint32_t, std::uint32_t> quantizeWeights(const float* w) {
+  int q[kMaterialLayers];
+  float rest[kMaterialLayers];
+  int total = 0;
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const float scaled = w[l] * 255.0f;
+    q[l] = int(scaled);
+    rest[l] = scaled - float(q[l]);
+    total += q[l];
+  }
+  const int missing = 255 - total;
+  std::uint32_t texel[2] = {0, 0};
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    int before = 0;
+    for (int m = 0; m < kMaterialLayers; ++m)
+      before += int(rest[m] > rest[l]) | (int(rest[m] == rest[l]) & int(m < l));
+    texel[l / 4] |= std::uint32_t(q[l] + int(before < missing)) << (8 * (l % 4));
+  }
+  return {texel[0], texel[1]};
+}
+inline std::pair<std::uint32_t, std::uint32_t> quantizeWeights(const std::array<float, kMaterialLayers>& w) {
+  return quantizeWeights(w.data());
+}
 
 }  // namespace krajina::materials
