@@ -164,6 +164,62 @@ TEST(RoamTest, ErrorMapIsConservativeAndNestedAgainstBruteForce) {
   }
 }
 
+// The row-wise builder against the recurrence written per diamond (roamDiamond, finest depth first): the
+// same bounds and intervals, bit for bit (the same float expressions in the same order, so vectorising the
+// rows must not change a quantum).
+TEST(RoamTest, ErrorMapRowPassesEqualTheRecurrencePerDiamond) {
+  for (const int size : {5, 17, 65, 257}) {
+    const Heightfield f = roughField(size, unsigned(size) + 7u);
+    Result<RoamErrorMap> map = buildRoamErrorMap(f);
+    ASSERT_TRUE(map.ok());
+    const int n = map->levels;
+    const auto heights = f.heights();
+    const auto [lo_it, hi_it] = std::minmax_element(heights.begin(), heights.end());
+    const double hq = std::max(1e-3, double(*hi_it) - double(*lo_it)) / 65000.0;
+    const float base = float(double(*lo_it) - 4.0 * hq), inv = float(1.0 / hq);
+    std::vector<float> bound(heights.size(), 0.0f);
+    std::vector<int> low(heights.size(), 0), high(heights.size(), 0);
+    for (int depth = 2 * n - 1; depth >= 0; --depth)
+      for (int j = 0; j < size; ++j)
+        for (int i = 0; i < size; ++i) {
+          const RoamDiamond d = roamDiamond(i, j, n);
+          if (!d.valid || d.depth != depth) continue;
+          const std::size_t c = map->index(i, j);
+          const float delta =
+              f.at(i, j) - 0.5f * (f.at(d.end[0].x, d.end[0].y) + f.at(d.end[1].x, d.end[1].y));
+          float e = 0.0f;
+          int lo = 0xFFFF, hi = 0;
+          if (d.children == 0) {
+            float mn = std::min({f.at(i, j), f.at(d.end[0].x, d.end[0].y), f.at(d.end[1].x, d.end[1].y)});
+            float mx = std::max({f.at(i, j), f.at(d.end[0].x, d.end[0].y), f.at(d.end[1].x, d.end[1].y)});
+            for (int a = 0; a < d.apexes; ++a)
+              mn = std::min(mn, f.at(d.apex[a].x, d.apex[a].y)),
+              mx = std::max(mx, f.at(d.apex[a].x, d.apex[a].y));
+            lo = int((mn - base) * inv - 0.05f), hi = int((mx - base) * inv + 0.05f) + 1;
+          }
+          for (int k = 0; k < d.children; ++k) {
+            const std::size_t ch = map->index(d.child[k].x, d.child[k].y);
+            e = std::max(e, bound[ch]), lo = std::min(lo, low[ch]), hi = std::max(hi, high[ch]);
+          }
+          bound[c] = std::abs(delta) + e, low[c] = lo, high[c] = hi;
+        }
+    const float max_bound = *std::max_element(bound.begin(), bound.end());
+    const float inv_eq = float(1.0 / std::max(1e-6, double(max_bound) / 65000.0));
+    int compared = 0;
+    for (int j = 0; j < size; ++j)
+      for (int i = 0; i < size; ++i) {
+        if (!roamDiamond(i, j, n).valid) continue;
+        const std::size_t c = map->index(i, j);
+        const int error = bound[c] > 0.0f ? int(bound[c] * inv_eq + 0.05f) + 1 : 0;
+        ASSERT_EQ(map->entries[c].error, error) << size << ": " << i << "," << j;
+        ASSERT_EQ(map->entries[c].low, low[c]) << size << ": " << i << "," << j;
+        ASSERT_EQ(map->entries[c].high, high[c]) << size << ": " << i << "," << j;
+        ++compared;
+      }
+    EXPECT_EQ(compared, size * size - 4);
+  }
+}
+
 TEST(RoamTest, RefusesMapsThatAreNotASquareOfTwoToTheNPlusOne) {
   for (const auto& [w, h] : {std::pair{6, 6}, std::pair{17, 33}, std::pair{2, 2}, std::pair{100, 100}}) {
     Result<RoamErrorMap> map = buildRoamErrorMap(Heightfield(w, h, 1.0f));

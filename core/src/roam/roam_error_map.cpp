@@ -5,6 +5,14 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <memory>
+#include <utility>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <fmt/format.h>
 
@@ -59,6 +67,157 @@ RoamDiamond roamDiamond(int i, int j, int n) {
   return d;
 }
 
+namespace {
+
+using Entry = RoamErrorMap::Entry;
+
+// The lowest and highest of the heights (SSE2 where there is one: a float min/max reduction does not
+// vectorise by itself, NaNs being ordered).
+std::pair<float, float> heightRange(const float* h, std::size_t count) {
+  float lowest = h[0], highest = h[0];
+  std::size_t s = 0;
+#if defined(__SSE2__)
+  __m128 lo = _mm_set1_ps(h[0]), hi = lo;
+  for (; s + 4 <= count; s += 4) {
+    const __m128 v = _mm_loadu_ps(h + s);
+    lo = _mm_min_ps(lo, v), hi = _mm_max_ps(hi, v);
+  }
+  alignas(16) float l[4], u[4];
+  _mm_store_ps(l, lo), _mm_store_ps(u, hi);
+  for (int k = 0; k < 4; ++k) lowest = std::min(lowest, l[k]), highest = std::max(highest, u[k]);
+#endif
+  for (; s < count; ++s) lowest = std::min(lowest, h[s]), highest = std::max(highest, h[s]);
+  return {lowest, highest};
+}
+
+// Heights to 16-bit quanta, rounded out (buildRoamErrorMap).
+struct Quant {
+  float base, inv;
+  std::uint16_t low(float h) const { return std::uint16_t(int((h - base) * inv - 0.05f)); }
+  std::uint16_t high(float h) const { return std::uint16_t(int((h - base) * inv + 0.05f) + 1); }
+};
+
+// The passes below work on whole rows of one level (h = 2^k; H = 1 is the finest level, spelled out so that
+// the compiler sees unit strides and vectorises; H = 0: h at run time). Rows are pointers into the grid
+// (heights, bounds, entries) at the row's start. A child or apex outside the map is replaced by one inside
+// (or by the centre), which leaves a max or a hull unchanged, so the loops have no branches.
+struct Rows {
+  const float* hgt;
+  float* bound;
+  Entry* entry;
+  std::size_t stride;
+  const float* h(int j) const { return hgt + std::size_t(j) * stride; }
+  float* b(int j) const { return bound + std::size_t(j) * stride; }
+  Entry* e(int j) const { return entry + std::size_t(j) * stride; }
+};
+
+// The finest edges (k = 0): no children; the interval is the hull of the diamond's own corners.
+// x-edges of row j (j even): hypotenuse (i ∓ 1, j), apexes (i, j ∓ 1).
+void finestEdgesX(const Rows& g, int j, int size, Quant q) {
+  const float* row = g.h(j);
+  const float* up = j > 0 ? g.h(j - 1) : row;
+  const float* down = j < size ? g.h(j + 1) : row;
+  float* bound = g.b(j);
+  Entry* entry = g.e(j);
+  for (int i = 1; i < size; i += 2) {
+    const float c = row[i], l = row[i - 1], r = row[i + 1], u = up[i], d = down[i];
+    bound[i] = std::abs(c - 0.5f * (l + r));
+    const float mn = std::min(std::min(std::min(l, r), std::min(u, d)), c);
+    const float mx = std::max(std::max(std::max(l, r), std::max(u, d)), c);
+    entry[i].low = q.low(mn), entry[i].high = q.high(mx);
+  }
+}
+// z-edges of row j (j odd): hypotenuse (i, j ∓ 1), apexes (i ∓ 1, j), i even.
+void finestEdgeZ(const Rows& g, int i, int j, int size, Quant q) {
+  const float* row = g.h(j);
+  const float c = row[i], u = g.h(j - 1)[i], d = g.h(j + 1)[i];
+  const float l = i > 0 ? row[i - 1] : c, r = i < size ? row[i + 1] : c;
+  g.b(j)[i] = std::abs(c - 0.5f * (u + d));
+  const float mn = std::min(std::min(std::min(l, r), std::min(u, d)), c);
+  const float mx = std::max(std::max(std::max(l, r), std::max(u, d)), c);
+  g.e(j)[i].low = q.low(mn), g.e(j)[i].high = q.high(mx);
+}
+void finestEdgesZ(const Rows& g, int j, int size, Quant q) {
+  const float* row = g.h(j);
+  const float* up = g.h(j - 1);
+  const float* down = g.h(j + 1);
+  float* bound = g.b(j);
+  Entry* entry = g.e(j);
+  finestEdgeZ(g, 0, j, size, q);
+  for (int i = 2; i < size; i += 2) {
+    const float c = row[i], l = row[i - 1], r = row[i + 1], u = up[i], d = down[i];
+    bound[i] = std::abs(c - 0.5f * (u + d));
+    const float mn = std::min(std::min(std::min(l, r), std::min(u, d)), c);
+    const float mx = std::max(std::max(std::max(l, r), std::max(u, d)), c);
+    entry[i].low = q.low(mn), entry[i].high = q.high(mx);
+  }
+  finestEdgeZ(g, size, j, size, q);
+}
+
+// Edges of level k ≥ 1: children are the squares of level k − 1 at the legs' midpoints.
+// x-edges of row j (an even multiple of h): i odd multiples of h, children (i ± h/2, j ± h/2).
+template <int H>
+void edgesX(const Rows& g, int j, int size, int h_runtime) {
+  const int h = H > 0 ? H : h_runtime, h2 = h / 2;
+  const float* row = g.h(j);
+  const int ju = j > 0 ? j - h2 : j + h2, jd = j < size ? j + h2 : j - h2;
+  const float *bu = g.b(ju), *bd = g.b(jd);
+  const Entry *eu = g.e(ju), *ed = g.e(jd);
+  float* bound = g.b(j);
+  Entry* entry = g.e(j);
+  for (int i = h; i < size; i += 2 * h) {
+    const float e = std::max(std::max(bu[i - h2], bu[i + h2]), std::max(bd[i - h2], bd[i + h2]));
+    bound[i] = std::abs(row[i] - 0.5f * (row[i - h] + row[i + h])) + e;
+    entry[i].low =
+        std::min(std::min(eu[i - h2].low, eu[i + h2].low), std::min(ed[i - h2].low, ed[i + h2].low));
+    entry[i].high =
+        std::max(std::max(eu[i - h2].high, eu[i + h2].high), std::max(ed[i - h2].high, ed[i + h2].high));
+  }
+}
+// z-edges of row j (an odd multiple of h): i even multiples of h, children (i ± h/2, j ± h/2) inside the map.
+template <int H>
+void edgesZ(const Rows& g, int j, int size, int h_runtime) {
+  const int h = H > 0 ? H : h_runtime, h2 = h / 2;
+  const float *row = g.h(j), *up = g.h(j - h), *down = g.h(j + h);
+  const float *bu = g.b(j - h2), *bd = g.b(j + h2);
+  const Entry *eu = g.e(j - h2), *ed = g.e(j + h2);
+  float* bound = g.b(j);
+  Entry* entry = g.e(j);
+  auto one = [&](int i, int il, int ir) {
+    const float e = std::max(std::max(bu[il], bu[ir]), std::max(bd[il], bd[ir]));
+    bound[i] = std::abs(row[i] - 0.5f * (up[i] + down[i])) + e;
+    entry[i].low = std::min(std::min(eu[il].low, eu[ir].low), std::min(ed[il].low, ed[ir].low));
+    entry[i].high = std::max(std::max(eu[il].high, eu[ir].high), std::max(ed[il].high, ed[ir].high));
+  };
+  one(0, h2, h2);
+  for (int i = 2 * h; i < size; i += 2 * h) one(i, i - h2, i + h2);
+  one(size, size - h2, size - h2);
+}
+// Squares of row j (an odd multiple of h), i odd multiples of h: children (i ± h, j), (i, j ± h), the edges
+// of level k; the diagonal is the main one where (i >> (k+1)) + (j >> (k+1)) is even, so it alternates
+// along the row.
+template <int H>
+void squares(const Rows& g, int j, int k, int size, int h_runtime) {
+  const int h = H > 0 ? H : h_runtime;
+  const float *row = g.h(j), *up = g.h(j - h), *down = g.h(j + h);
+  const float *bu = g.b(j - h), *bd = g.b(j + h), *b = g.b(j);
+  const Entry *eu = g.e(j - h), *ed = g.e(j + h);
+  Entry* entry = g.e(j);
+  float* bound = g.b(j);
+  const int jpar = (j >> (k + 1)) & 1;
+  for (int i = h, m = 0; i < size; i += 2 * h, ++m) {
+    const bool main = ((m + jpar) & 1) == 0;  // i >> (k + 1) == m
+    const float ends = main ? up[i - h] + down[i + h] : up[i + h] + down[i - h];
+    const float e = std::max(std::max(b[i - h], b[i + h]), std::max(bu[i], bd[i]));
+    const Entry &l = entry[i - h], &r = entry[i + h], &u = eu[i], &d = ed[i];
+    bound[i] = std::abs(row[i] - 0.5f * ends) + e;
+    entry[i].low = std::min(std::min(l.low, r.low), std::min(u.low, d.low));
+    entry[i].high = std::max(std::max(l.high, r.high), std::max(u.high, d.high));
+  }
+}
+
+}  // namespace
+
 Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field) {
   const int w = field.width();
   if (field.height() != w || w < 3 || !std::has_single_bit(unsigned(w - 1)))
@@ -67,106 +226,81 @@ Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field) {
                     "samples a side (257, 513, 1025, 2049, 4097, ...)",
                     field.width(), field.height())};
   const int n = std::countr_zero(unsigned(w - 1)), size = w - 1;
-  const std::size_t stride = std::size_t(w);
   const auto heights = field.heights();
-  const auto [lo_it, hi_it] = std::minmax_element(heights.begin(), heights.end());
+  const auto [lowest, highest] = heightRange(heights.data(), heights.size());
 
   RoamErrorMap map;
   map.levels = n;
   map.size = w;
   // 65000 of 65535 quanta for the range: room for the rounding margins below.
-  const double range = std::max(1e-3, double(*hi_it) - double(*lo_it));
+  const double range = std::max(1e-3, double(highest) - double(lowest));
   const double hq = range / 65000.0;
   map.heightQuantum_m = float(hq);
-  map.heightBase_m = float(double(*lo_it) - 4.0 * hq);
-  map.entries.assign(field.sampleCount(), {});
+  map.heightBase_m = float(double(lowest) - 4.0 * hq);
+  map.entries.resize(field.sampleCount());  // not zeroed: every entry is written below
   // Rounded out: truncation of a positive value (the base lies 4 quanta below the lowest sample) is the
   // floor; the floor + 1 is at least the ceiling. ±5 % of a quantum keeps decoding in float outside the true
   // value.
-  const float base = map.heightBase_m, inv_hq = float(1.0 / hq);
-  auto quant_low = [&](float h) {
-    return std::uint16_t(int((h - base) * inv_hq - 0.05f));
-  };
-  auto quant_high = [&](float h) {
-    return std::uint16_t(int((h - base) * inv_hq + 0.05f) + 1);
-  };
+  const Quant quant{map.heightBase_m, float(1.0 / hq)};
 
-  std::vector<float> bound(field.sampleCount(), 0.0f);
-  RoamErrorMap::Entry* entry = map.entries.data();
-  const float* hgt = heights.data();
-  auto at = [&](int i, int j) {
-    return std::size_t(j) * stride + std::size_t(i);
-  };
+  // Bounds in float until the largest fixes the error quantum. Every diamond's bound and interval is written
+  // by the passes below; the four corners are not diamonds: zero.
+  const std::size_t count = field.sampleCount();
+  const std::unique_ptr<float[]> bound(new float[count]);
+  Entry* entry = map.entries.data();
+  for (const std::size_t corner :
+       {std::size_t(0), std::size_t(size), count - 1 - std::size_t(size), count - 1}) {
+    bound[corner] = 0.0f;
+    entry[corner] = Entry{0, 0, 0, 0, 0};
+  }
+  const Rows g{heights.data(), bound.get(), entry, std::size_t(w)};
 
+  // Level by level from the finest; within a level one sweep down the rows, each diamond after its
+  // children: the x-edges of row j + h, then row j's z-edges and squares (which read the x-edges of rows
+  // j ± h), so the level streams through memory once.
   for (int k = 0; k < n; ++k) {
-    const int h = 1 << k, h2 = h / 2;
-    // An edge diamond (children: squares of level k − 1 at its legs' midpoints); axis 0: the hypotenuse along
-    // x (i an odd multiple of h), axis 1: along z (j odd).
-    auto edge = [&](int i, int j, int axis) {
-      const int di = axis == 0 ? h : 0, dj = axis == 0 ? 0 : h;
-      const std::size_t c = at(i, j);
-      const float delta = hgt[c] - 0.5f * (hgt[at(i - di, j - dj)] + hgt[at(i + di, j + dj)]);
-      // The apexes are (i ∓ dj, j ∓ di).
-      const bool apex0 = axis == 0 ? j - h >= 0 : i - h >= 0,
-                 apex1 = axis == 0 ? j + h <= size : i + h <= size;
-      float e = 0.0f;
-      std::uint16_t lo, hi;
-      if (k == 0) {
-        float mn = std::min({hgt[c], hgt[at(i - di, j - dj)], hgt[at(i + di, j + dj)]});
-        float mx = std::max({hgt[c], hgt[at(i - di, j - dj)], hgt[at(i + di, j + dj)]});
-        if (apex0) mn = std::min(mn, hgt[at(i - dj, j - di)]), mx = std::max(mx, hgt[at(i - dj, j - di)]);
-        if (apex1) mn = std::min(mn, hgt[at(i + dj, j + di)]), mx = std::max(mx, hgt[at(i + dj, j + di)]);
-        lo = quant_low(mn), hi = quant_high(mx);
-      } else {
-        lo = 0xFFFF, hi = 0;
-        auto take = [&](std::size_t child) {
-          e = std::max(e, bound[child]);
-          lo = std::min(lo, entry[child].low), hi = std::max(hi, entry[child].high);
-        };
-        // Children at the midpoints of apex–end: centre ± (h/2 along the hypotenuse) ± (h/2 towards the
-        // apex).
-        const int p = h2 * (di + dj) / h, q = h2 * (di - dj) / h;
-        if (apex0) take(at(i - p, j - p)), take(at(i + q, j - q));
-        if (apex1) take(at(i - q, j + q)), take(at(i + p, j + p));
-      }
-      bound[c] = std::abs(delta) + e;
-      entry[c].low = lo, entry[c].high = hi;
+    const int h = 1 << k;
+    auto rowX = [&](int j) {
+      if (k == 0)
+        finestEdgesX(g, j, size, quant);
+      else if (k == 1)
+        edgesX<2>(g, j, size, h);
+      else
+        edgesX<0>(g, j, size, h);
     };
-    // A square diamond (children: the edges of level k at the square's edge midpoints).
-    auto square = [&](int i, int j) {
-      const bool main = (((i >> (k + 1)) + (j >> (k + 1))) & 1) == 0;
-      const std::size_t c = at(i, j);
-      const float ends = main ? hgt[at(i - h, j - h)] + hgt[at(i + h, j + h)]
-                              : hgt[at(i + h, j - h)] + hgt[at(i - h, j + h)];
-      const std::size_t ch[4] = {at(i - h, j), at(i + h, j), at(i, j - h), at(i, j + h)};
-      float e = 0.0f;
-      std::uint16_t lo = 0xFFFF, hi = 0;
-      for (const std::size_t child : ch) {
-        e = std::max(e, bound[child]);
-        lo = std::min(lo, entry[child].low), hi = std::max(hi, entry[child].high);
-      }
-      bound[c] = std::abs(hgt[c] - 0.5f * ends) + e;
-      entry[c].low = lo, entry[c].high = hi;
-    };
-    // One sweep down the rows, each diamond after its children: the x-edges of row j + h, then row j's
-    // z-edges and squares (which read the x-edges of rows j ± h), so the level streams through memory once.
-    auto edges_x = [&](int j) {
-      for (int i = h; i < size; i += 2 * h) edge(i, j, 0);
-    };
-    edges_x(0);
+    rowX(0);
     for (int j = h; j < size; j += 2 * h) {
-      edges_x(j + h);
-      for (int i = 0; i <= size; i += 2 * h) edge(i, j, 1);
-      for (int i = h; i < size; i += 2 * h) square(i, j);
+      rowX(j + h);
+      if (k == 0) {
+        finestEdgesZ(g, j, size, quant);
+        squares<1>(g, j, k, size, h);
+      } else {
+        if (k == 1)
+          edgesZ<2>(g, j, size, h);
+        else
+          edgesZ<0>(g, j, size, h);
+        squares<0>(g, j, k, size, h);
+      }
     }
   }
 
-  const float max_bound = *std::max_element(bound.begin(), bound.end());
+  // The largest bound is the root's: every diamond descends from the root (the map's centre) and a
+  // parent's bound, |δ| + max over its children, is at least each child's, in float too.
+  const float max_bound = bound[map.index(size / 2, size / 2)];
   const double eq = std::max(1e-6, double(max_bound) / 65000.0);
   const float inv_eq = float(1.0 / eq);
   map.errorQuantum_m = float(eq);
-  for (std::size_t s = 0; s < bound.size(); ++s)
-    entry[s].error = bound[s] > 0.0f ? std::uint16_t(int(bound[s] * inv_eq + 0.05f) + 1) : 0;
+  // Each entry as one 64-bit word: the error in its low 16 bits, the interval kept, the state bytes (the
+  // top 16 bits) zeroed.
+  static_assert(sizeof(Entry) == 8 && offsetof(Entry, error) == 0 && offsetof(Entry, split) == 6);
+  const float* b = bound.get();
+  for (std::size_t s = 0; s < count; ++s) {
+    const std::uint64_t q = b[s] > 0.0f ? std::uint64_t(int(b[s] * inv_eq + 0.05f) + 1) : 0u;
+    std::uint64_t word;
+    std::memcpy(&word, &entry[s], sizeof word);
+    word = (word & std::uint64_t(0x0000FFFFFFFF0000)) | q;
+    std::memcpy(&entry[s], &word, sizeof word);
+  }
   return map;
 }
 

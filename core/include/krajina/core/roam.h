@@ -73,6 +73,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <new>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -102,12 +104,32 @@ struct RoamErrorMap {
   int size = 0;    // 2^n + 1
   float errorQuantum_m = 1.0f, heightQuantum_m = 1.0f, heightBase_m = 0.0f;
   struct Entry {
-    std::uint16_t error = 0, low = 0, high = 0;  // quanta: bound rounded up, interval rounded out
+    // (No member initialisers: buildRoamErrorMap writes every byte of every entry once.)
+    std::uint16_t error, low, high;  // quanta: bound rounded up, interval rounded out
     // RoamLod's state of the diamond, beside its bounds so that a look at a diamond is one memory access.
-    std::uint8_t split = 0;  // 1 when split
-    std::uint8_t stamp = 0;  // its current entry on the queues' wheel
+    std::uint8_t split;  // 1 when split
+    std::uint8_t stamp;  // its current entry on the queues' wheel
   };
-  std::vector<Entry> entries;  // per sample, index(i, j) = j·size + i
+  // Default-initialising: a new table is not zeroed first.
+  template <class T>
+  struct NoInit : std::allocator<T> {
+    template <class U>
+    struct rebind {
+      using other = NoInit<U>;
+    };
+    NoInit() = default;
+    template <class U>
+    NoInit(const NoInit<U>&) {}
+    template <class U>
+    void construct(U* p) {
+      ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... A>
+    void construct(U* p, A&&... a) {
+      ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+    }
+  };
+  std::vector<Entry, NoInit<Entry>> entries;  // per sample, index(i, j) = j·size + i
 
   std::size_t index(int i, int j) const { return std::size_t(j) * std::size_t(size) + std::size_t(i); }
   glm::ivec2 sampleOf(std::size_t index) const {  // the inverse of index()
