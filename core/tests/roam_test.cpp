@@ -164,14 +164,14 @@ TEST(RoamTest, ErrorMapIsConservativeAndNestedAgainstBruteForce) {
   }
 }
 
-// The row-wise builder against the recurrence written per diamond (roamDiamond, finest depth first): the
-// same bounds and intervals, bit for bit (the same float expressions in the same order, so vectorising the
-// rows must not change a quantum).
+// The row-wise builder, with SSE2 and without, against the recurrence written per diamond (roamDiamond,
+// finest depth first): the same bounds and intervals, bit for bit (the same float expressions in the same
+// order, so vectorising must not change a quantum); the state bytes start at zero.
 TEST(RoamTest, ErrorMapRowPassesEqualTheRecurrencePerDiamond) {
   for (const int size : {5, 17, 65, 257}) {
     const Heightfield f = roughField(size, unsigned(size) + 7u);
-    Result<RoamErrorMap> map = buildRoamErrorMap(f);
-    ASSERT_TRUE(map.ok());
+    Result<RoamErrorMap> map = buildRoamErrorMap(f), scalar = buildRoamErrorMapScalar(f);
+    ASSERT_TRUE(map.ok() && scalar.ok());
     const int n = map->levels;
     const auto heights = f.heights();
     const auto [lo_it, hi_it] = std::minmax_element(heights.begin(), heights.end());
@@ -214,6 +214,10 @@ TEST(RoamTest, ErrorMapRowPassesEqualTheRecurrencePerDiamond) {
         ASSERT_EQ(map->entries[c].error, error) << size << ": " << i << "," << j;
         ASSERT_EQ(map->entries[c].low, low[c]) << size << ": " << i << "," << j;
         ASSERT_EQ(map->entries[c].high, high[c]) << size << ": " << i << "," << j;
+        ASSERT_EQ(scalar->entries[c].error, error) << size << ": " << i << "," << j;
+        ASSERT_EQ(scalar->entries[c].low, low[c]) << size << ": " << i << "," << j;
+        ASSERT_EQ(scalar->entries[c].high, high[c]) << size << ": " << i << "," << j;
+        ASSERT_EQ(map->entries[c].split | map->entries[c].stamp, 0);
         ++compared;
       }
     EXPECT_EQ(compared, size * size - 4);

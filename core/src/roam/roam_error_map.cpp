@@ -73,18 +73,21 @@ using Entry = RoamErrorMap::Entry;
 
 // The lowest and highest of the heights (SSE2 where there is one: a float min/max reduction does not
 // vectorise by itself, NaNs being ordered).
+template <bool kSimd>
 std::pair<float, float> heightRange(const float* h, std::size_t count) {
   float lowest = h[0], highest = h[0];
   std::size_t s = 0;
 #if defined(__SSE2__)
-  __m128 lo = _mm_set1_ps(h[0]), hi = lo;
-  for (; s + 4 <= count; s += 4) {
-    const __m128 v = _mm_loadu_ps(h + s);
-    lo = _mm_min_ps(lo, v), hi = _mm_max_ps(hi, v);
+  if constexpr (kSimd) {
+    __m128 lo = _mm_set1_ps(h[0]), hi = lo;
+    for (; s + 4 <= count; s += 4) {
+      const __m128 v = _mm_loadu_ps(h + s);
+      lo = _mm_min_ps(lo, v), hi = _mm_max_ps(hi, v);
+    }
+    alignas(16) float l[4], u[4];
+    _mm_store_ps(l, lo), _mm_store_ps(u, hi);
+    for (int k = 0; k < 4; ++k) lowest = std::min(lowest, l[k]), highest = std::max(highest, u[k]);
   }
-  alignas(16) float l[4], u[4];
-  _mm_store_ps(l, lo), _mm_store_ps(u, hi);
-  for (int k = 0; k < 4; ++k) lowest = std::min(lowest, l[k]), highest = std::max(highest, u[k]);
 #endif
   for (; s < count; ++s) lowest = std::min(lowest, h[s]), highest = std::max(highest, h[s]);
   return {lowest, highest};
@@ -216,9 +219,8 @@ void squares(const Rows& g, int j, int k, int size, int h_runtime) {
   }
 }
 
-}  // namespace
-
-Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field) {
+template <bool kSimd>
+Result<RoamErrorMap> buildErrorMap(const Heightfield& field) {
   const int w = field.width();
   if (field.height() != w || w < 3 || !std::has_single_bit(unsigned(w - 1)))
     return Error{
@@ -227,7 +229,7 @@ Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field) {
                     field.width(), field.height())};
   const int n = std::countr_zero(unsigned(w - 1)), size = w - 1;
   const auto heights = field.heights();
-  const auto [lowest, highest] = heightRange(heights.data(), heights.size());
+  const auto [lowest, highest] = heightRange<kSimd>(heights.data(), heights.size());
 
   RoamErrorMap map;
   map.levels = n;
@@ -294,7 +296,26 @@ Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field) {
   // top 16 bits) zeroed.
   static_assert(sizeof(Entry) == 8 && offsetof(Entry, error) == 0 && offsetof(Entry, split) == 6);
   const float* b = bound.get();
-  for (std::size_t s = 0; s < count; ++s) {
+  std::size_t s = 0;
+#if defined(__SSE2__)
+  if constexpr (kSimd) {
+    const __m128 scale = _mm_set1_ps(inv_eq), margin = _mm_set1_ps(0.05f), zero = _mm_setzero_ps();
+    const __m128i one = _mm_set1_epi32(1), keep = _mm_set1_epi64x(0x0000FFFFFFFF0000);
+    for (; s + 4 <= count; s += 4) {
+      const __m128 v = _mm_loadu_ps(b + s);
+      const __m128i q =
+          _mm_and_si128(_mm_castps_si128(_mm_cmpgt_ps(v, zero)),
+                        _mm_add_epi32(_mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, scale), margin)), one));
+      __m128i* words = reinterpret_cast<__m128i*>(static_cast<void*>(entry + s));
+      const __m128i w0 = _mm_loadu_si128(words), w1 = _mm_loadu_si128(words + 1);
+      _mm_storeu_si128(words,
+                       _mm_or_si128(_mm_and_si128(w0, keep), _mm_unpacklo_epi32(q, _mm_setzero_si128())));
+      _mm_storeu_si128(words + 1,
+                       _mm_or_si128(_mm_and_si128(w1, keep), _mm_unpackhi_epi32(q, _mm_setzero_si128())));
+    }
+  }
+#endif
+  for (; s < count; ++s) {
     const std::uint64_t q = b[s] > 0.0f ? std::uint64_t(int(b[s] * inv_eq + 0.05f) + 1) : 0u;
     std::uint64_t word;
     std::memcpy(&word, &entry[s], sizeof word);
@@ -302,6 +323,15 @@ Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field) {
     std::memcpy(&entry[s], &word, sizeof word);
   }
   return map;
+}
+
+}  // namespace
+
+Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field) {
+  return buildErrorMap<true>(field);
+}
+Result<RoamErrorMap> buildRoamErrorMapScalar(const Heightfield& field) {
+  return buildErrorMap<false>(field);
 }
 
 }  // namespace krajina

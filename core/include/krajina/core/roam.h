@@ -144,6 +144,8 @@ struct RoamErrorMap {
 
 // Error: the field is not (2^n + 1)² with n ≥ 1 (the message names its size).
 Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field);
+// The same map without SSE2 (the portable path that other targets compile; tests compare the two).
+Result<RoamErrorMap> buildRoamErrorMapScalar(const Heightfield& field);
 
 // The method ("roam"; with clusters, "rustic": rustic.h). Public so that tests and benchmarks reach its
 // diamonds and its timings.
