@@ -3,6 +3,7 @@
 // conservative with the sum of Duchaineau's recurrence, and computed bottom-up over the grid in one pass
 // instead of one recursion per segment.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -257,33 +258,45 @@ Result<RoamErrorMap> buildErrorMap(const Heightfield& field) {
   }
   const Rows g{heights.data(), bound.get(), entry, std::size_t(w)};
 
-  // Level by level from the finest; within a level one sweep down the rows, each diamond after its
-  // children: the x-edges of row j + h, then row j's z-edges and squares (which read the x-edges of rows
-  // j ± h), so the level streams through memory once.
-  for (int k = 0; k < n; ++k) {
-    const int h = 1 << k;
-    auto rowX = [&](int j) {
+  // All levels in one sweep down the map, each diamond after its children, so that what a level reads is
+  // still in the cache from the level below. Level k's step at row j (an odd multiple of h): the x-edges of
+  // row j + h (reading the squares of level k − 1 up to row j + 3h/2), then row j's z-edges and squares
+  // (which read the x-edges of rows j ± h). After each row of the finest level, every coarser level runs
+  // the steps whose rows below it are done. next[k]: level k's next step; rows above it are done.
+  std::array<int, 32> next{};
+  for (int k = 0; k < n; ++k) next[k] = 1 << k;
+  auto step = [&](int k) {
+    const int h = 1 << k, j = next[k];
+    auto rowX = [&](int row) {
       if (k == 0)
-        finestEdgesX(g, j, size, quant);
+        finestEdgesX(g, row, size, quant);
       else if (k == 1)
-        edgesX<2>(g, j, size, h);
+        edgesX<2>(g, row, size, h);
       else
-        edgesX<0>(g, j, size, h);
+        edgesX<0>(g, row, size, h);
     };
-    rowX(0);
-    for (int j = h; j < size; j += 2 * h) {
-      rowX(j + h);
-      if (k == 0) {
-        finestEdgesZ(g, j, size, quant);
-        squares<1>(g, j, k, size, h);
-      } else {
-        if (k == 1)
-          edgesZ<2>(g, j, size, h);
-        else
-          edgesZ<0>(g, j, size, h);
-        squares<0>(g, j, k, size, h);
-      }
+    if (j == h) rowX(0);
+    rowX(j + h);
+    if (k == 0) {
+      finestEdgesZ(g, j, size, quant);
+      squares<1>(g, j, k, size, h);
+    } else {
+      if (k == 1)
+        edgesZ<2>(g, j, size, h);
+      else
+        edgesZ<0>(g, j, size, h);
+      squares<0>(g, j, k, size, h);
     }
+    next[k] = j + 2 * h;
+  };
+  auto ready = [&](int k) {
+    const int h = 1 << k;
+    return next[k] < size && next[k - 1] > std::min(next[k] + 3 * h / 2, size - h / 2);
+  };
+  while (next[0] < size) {
+    step(0);
+    for (int k = 1; k < n; ++k)
+      while (ready(k)) step(k);
   }
 
   // The largest bound is the root's: every diamond descends from the root (the map's centre) and a
