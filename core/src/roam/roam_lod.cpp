@@ -96,32 +96,41 @@ struct RoamLod::Impl {
   }
   bool forced(glm::ivec2 v) const { return depthOf(v) < forcedDepth; }
 
-  // Distance from the eye to the diamond's cylinder (roam.h).
-  float distance_m(glm::ivec2 v) const {
-    const int ci = trailingZeros(v.x, n + 1), cj = trailingZeros(v.y, n + 1), k = std::min(ci, cj);
-    const float radius = (ci == cj ? kSquareRadius : kEdgeRadius) * float(1 << k) * spacing;
+  // The disc radius of the diamonds of each depth (roam.h), in metres.
+  float radius[64] = {};
+  float radiusOf(glm::ivec2 v) const { return radius[depthOf(v)]; }
+  // Distance from the eye to the diamond's cylinder (roam.h), from its entry in the error map.
+  float distance_m(glm::ivec2 v, float r, const RoamErrorMap::Entry& e) const {
     const float dx = float(double(v.x) * spacing - eye.x), dz = float(double(v.y) * spacing - eye.z);
-    const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - radius);
+    const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - r);
     const float y = float(eye.y);
-    const float dy = std::max({0.0f, map.low_m(v.x, v.y) - y, y - map.high_m(v.x, v.y)});
+    const float low = map.heightBase_m + float(e.low) * map.heightQuantum_m,
+                high = map.heightBase_m + float(e.high) * map.heightQuantum_m;
+    const float dy = std::max({0.0f, low - y, y - high});
     return std::sqrt(dxz * dxz + dy * dy);
   }
+  float distance_m(glm::ivec2 v) const { return distance_m(v, radiusOf(v), map.entries[id(v)]); }
   // p > μτ, as K·e > μτ·d (the same expression in both modes, so they decide alike).
+  bool splitsAt(float bound_m, float d) const { return pixelsPerMetre * bound_m > splitAt * d; }
   bool wantSplit(glm::ivec2 v) {
     ++checks;
     if (forced(v)) return true;
-    return pixelsPerMetre * map.bound_m(v.x, v.y) > splitAt * distance_m(v);
+    return splitsAt(map.bound_m(v.x, v.y), distance_m(v));
   }
-  float priorityPx(glm::ivec2 v) const {
-    const float d = distance_m(v), e = pixelsPerMetre * map.bound_m(v.x, v.y);
+  float priorityPx(float bound_m, float d) const {
+    const float e = pixelsPerMetre * bound_m;
     return d > 0.0f ? e / d : (e > 0.0f ? std::numeric_limits<float>::infinity() : 0.0f);
   }
-  Cull classify(glm::ivec2 v) const {
-    const int ci = trailingZeros(v.x, n + 1), cj = trailingZeros(v.y, n + 1), k = std::min(ci, cj);
-    const float radius = (ci == cj ? kSquareRadius : kEdgeRadius) * float(1 << k) * spacing;
+  // The geomorph's t (roam.h) of a split diamond of the given bound and distance.
+  float morphOf(float bound_m, float d) const {
+    return std::clamp((priorityPx(bound_m, d) - splitAt) / (tau - splitAt), 0.0f, 1.0f);
+  }
+  Cull classify(glm::ivec2 v, float radius_m, const RoamErrorMap::Entry& e) const {
     const glm::vec3 c(float(double(v.x) * spacing - eye.x), 0.0f, float(double(v.y) * spacing - eye.z));
-    const glm::vec3 lo(c.x - radius, map.low_m(v.x, v.y) - float(eye.y), c.z - radius),
-        hi(c.x + radius, map.high_m(v.x, v.y) - float(eye.y), c.z + radius);
+    const float low = map.heightBase_m + float(e.low) * map.heightQuantum_m,
+                high = map.heightBase_m + float(e.high) * map.heightQuantum_m;
+    const glm::vec3 lo(c.x - radius_m, low - float(eye.y), c.z - radius_m),
+        hi(c.x + radius_m, high - float(eye.y), c.z + radius_m);
     bool partial = false;
     for (const glm::vec4& p : frustum.planes) {
       const glm::vec3 far(p.x >= 0 ? hi.x : lo.x, p.y >= 0 ? hi.y : lo.y, p.z >= 0 ? hi.z : lo.z);
@@ -182,7 +191,7 @@ struct RoamLod::Impl {
     const glm::ivec2 sum = b0 + b1;
     if ((sum.x | sum.y) & 1) return;  // a half cell: the finest triangle
     const glm::ivec2 c = sum / 2;
-    if (cull && cls == Cull::Partial) cls = classify(c);
+    if (cull && cls == Cull::Partial) cls = classify(c, radiusOf(c), map.entries[id(c)]);
     if (cls == Cull::Out && !forced(c)) return;  // forced diamonds split anywhere: the segments
     if (!isSplit(c)) {
       if (!wantSplit(c)) return;
@@ -194,12 +203,6 @@ struct RoamLod::Impl {
   void roots(glm::ivec2 (&tri)[2][3]) const {
     tri[0][0] = {size, 0}, tri[0][1] = {0, 0}, tri[0][2] = {size, size};
     tri[1][0] = {0, size}, tri[1][1] = {size, size}, tri[1][2] = {0, 0};
-  }
-  void rebuild() {
-    clearSplits();
-    glm::ivec2 tri[2][3];
-    roots(tri);
-    for (auto& t : tri) refine(t[0], t[1], t[2], cull ? Cull::Partial : Cull::In);
   }
 
   // ---- [queues] ----
@@ -312,85 +315,115 @@ struct RoamLod::Impl {
     }
     return slot;
   }
-  float morph(glm::ivec2 c) const {
-    if (morphFraction <= 0.0f || forced(c)) return 1.0f;
-    return std::clamp((priorityPx(c) - splitAt) / (tau - splitAt), 0.0f, 1.0f);
-  }
-  // What both mesh writers do first at the triangle with hypotenuse b0–b1: c = its midpoint, the diamond
-  // that would split it (none for a half cell), classified against the frustum while cls is partial.
+  // What both mesh writers do first at the triangle of depth `depth` with hypotenuse b0–b1: c = its
+  // midpoint, the diamond that would split it (depth `depth` too; none for a half cell), classified against
+  // the frustum while cls is partial, and whether it is split. kByPriority (the rebuild): split when it
+  // wants to (p > μτ or a segment): {p > μτ} is closed under parents (roam.h), so deciding every triangle
+  // on its own gives the conforming mesh the force splits would, with no split flags to set, clear or read;
+  // else the split flags (the queues, and the tests' forceSplit/merge). t: the geomorph of a split c.
   enum class Visit { Culled, Leaf, Split };
-  Visit visit(glm::ivec2 b0, glm::ivec2 b1, Cull& cls, glm::ivec2& c) const {
+  template <bool kByPriority>
+  Visit visit(glm::ivec2 b0, glm::ivec2 b1, int depth, bool morphs, Cull& cls, glm::ivec2& c, float& t) {
     const glm::ivec2 sum = b0 + b1;
     if ((sum.x | sum.y) & 1) return Visit::Leaf;
     c = sum / 2;
+    const RoamErrorMap::Entry& e = map.entries[id(c)];
+    const float r = radius[depth];
     if (cls == Cull::Partial) {
-      cls = classify(c);
+      cls = classify(c, r, e);
       if (cls == Cull::Out) return Visit::Culled;
     }
-    return isSplit(c) ? Visit::Split : Visit::Leaf;
+    const bool is_forced = depth < forcedDepth;
+    if (kByPriority) {
+      if (is_forced) {
+        t = 1.0f;
+        return Visit::Split;
+      }
+      ++checks;
+      const float bound = float(e.error) * map.errorQuantum_m, d = distance_m(c, r, e);
+      if (!splitsAt(bound, d)) return Visit::Leaf;
+      ++changes;
+      t = morphs ? morphOf(bound, d) : 1.0f;
+      return Visit::Split;
+    }
+    if (!e.split) return Visit::Leaf;
+    t = morphs && !is_forced ? morphOf(float(e.error) * map.errorQuantum_m, distance_m(c, r, e)) : 1.0f;
+    return Visit::Split;
   }
-  // A vertex's index in the frame's list, shared down the recursion: the slots ia, i0, i1 belong to the
-  // callers (kNone until a triangle under them first writes the vertex), so only the first use in a subtree
-  // looks in vertexOf (which the subtree on the diamond's other side then finds) — the thesis's index
-  // passing.
-  void write(glm::ivec2 a, float ya, std::uint32_t& ia, glm::ivec2 b0, float y0, std::uint32_t& i0,
-             glm::ivec2 b1, float y1, std::uint32_t& i1, Cull cls, Writer& w) {
+  // A corner of a triangle being written: its sample, drawn height y, true height hgt, and its index in the
+  // frame's list, shared down the recursion: the slot belongs to the caller (kNone until a triangle under
+  // it first writes the vertex), so only the first use in a subtree looks in vertexOf (which the subtree on
+  // the diamond's other side then finds) — the thesis's index passing.
+  struct Corner {
+    glm::ivec2 p;
+    float y, hgt;
+    std::uint32_t* slot;
+  };
+  template <bool kByPriority>
+  void write(Corner a, Corner b0, Corner b1, int depth, Cull cls, Writer& w) {
     glm::ivec2 c{0};
-    switch (visit(b0, b1, cls, c)) {
+    float t = 1.0f;
+    const bool morphs = w.list && morphFraction > 0.0f;
+    switch (visit<kByPriority>(b0.p, b1.p, depth, morphs, cls, c, t)) {
       case Visit::Culled:
         return;
       case Visit::Split: {
         // The diamond's other triangle may have written c already (its children's apex): reuse its height.
-        const std::uint32_t written = vertexOf[id(c)];
+        std::uint32_t ic = vertexOf[id(c)];
+        const float hc = field->at(c.x, c.y);
         float yc;
-        if (written != kNone) {
-          yc = (w.list ? w.list->positions : w.mesh->positions)[written].y;
-        } else {
-          const float h = field->at(c.x, c.y);
-          const float delta = h - 0.5f * (field->at(b0.x, b0.y) + field->at(b1.x, b1.y));
-          yc = w.list ? 0.5f * (y0 + y1) + morph(c) * delta : h;
-        }
-        std::uint32_t ic = written;
-        write(c, yc, ic, a, ya, ia, b0, y0, i0, cls, w);
-        write(c, yc, ic, b1, y1, i1, a, ya, ia, cls, w);
+        if (ic != kNone)
+          yc = (w.list ? w.list->positions : w.mesh->positions)[ic].y;
+        else
+          yc = w.list ? 0.5f * (b0.y + b1.y) + t * (hc - 0.5f * (b0.hgt + b1.hgt)) : hc;
+        const Corner mid{c, yc, hc, &ic};
+        write<kByPriority>(mid, a, b0, depth + 1, cls, w);
+        write<kByPriority>(mid, b1, a, depth + 1, cls, w);
         return;
       }
       case Visit::Leaf:
         break;
     }
-    if (ia == kNone) ia = vertex(a, ya, w);
-    if (i0 == kNone) i0 = vertex(b0, y0, w);
-    if (i1 == kNone) i1 = vertex(b1, y1, w);
+    for (const Corner* v : {&a, &b0, &b1})
+      if (*v->slot == kNone) *v->slot = vertex(v->p, v->y, w);
     auto& indices = w.list ? w.list->indices : w.mesh->indices;
-    indices.insert(indices.end(), {ia, i0, i1});
+    indices.insert(indices.end(), {*a.slot, *b0.slot, *b1.slot});
   }
   // RUSTiC: every leaf triangle (a; b0, b1) of depth `depth` as a cluster.
+  template <bool kByPriority>
   void writeClusters(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t depth, Cull cls,
                      std::vector<ClusterInstance>& out) {
     glm::ivec2 c{0};
-    switch (visit(b0, b1, cls, c)) {
+    float t = 1.0f;
+    switch (visit<kByPriority>(b0, b1, int(depth), false, cls, c, t)) {
       case Visit::Culled:
         return;
       case Visit::Split:
-        writeClusters(c, a, b0, depth + 1, cls, out);
-        writeClusters(c, b1, a, depth + 1, cls, out);
+        writeClusters<kByPriority>(c, a, b0, depth + 1, cls, out);
+        writeClusters<kByPriority>(c, b1, a, depth + 1, cls, out);
         return;
       case Visit::Leaf:
         out.push_back({a, b0, b1, depth});
     }
   }
+  template <bool kByPriority>
   void writeAllClusters(Cull cls, std::vector<ClusterInstance>& out) {
     glm::ivec2 tri[2][3];
     roots(tri);
-    for (auto& t : tri) writeClusters(t[0], t[1], t[2], 0, cls, out);
+    for (auto& t : tri) writeClusters<kByPriority>(t[0], t[1], t[2], 0, cls, out);
   }
+  template <bool kByPriority>
   void writeAll(Cull cls, Writer& w) {
     glm::ivec2 tri[2][3];
     roots(tri);
     for (auto& t : tri) {
-      const float y[3] = {field->at(t[0].x, t[0].y), field->at(t[1].x, t[1].y), field->at(t[2].x, t[2].y)};
       std::uint32_t slot[3] = {kNone, kNone, kNone};  // the corners: found through vertexOf
-      write(t[0], y[0], slot[0], t[1], y[1], slot[1], t[2], y[2], slot[2], cls, w);
+      Corner corner[3];
+      for (int k = 0; k < 3; ++k) {
+        const float h = field->at(t[k].x, t[k].y);
+        corner[k] = {t[k], h, h, &slot[k]};
+      }
+      write<kByPriority>(corner[0], corner[1], corner[2], 0, cls, w);
     }
     for (const std::uint32_t v : touched) vertexOf[v] = kNone;
     touched.clear();
@@ -442,6 +475,10 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
     m.clusterShape = rusticClusterShape(cluster_depth);
   else
     m.vertexOf.assign(m.map.entries.size(), kNone);
+  for (int depth = 0; depth < 2 * m.n && depth < 64; ++depth) {
+    const int k = m.n - 1 - depth / 2;  // h = 2^k; even depths are squares
+    m.radius[depth] = (depth % 2 == 0 ? kSquareRadius : kEdgeRadius) * float(1 << k) * m.spacing;
+  }
   m.wheel.assign(kWheelBuckets, {});
   m.bucket_m = double(m.spacing) / 4.0;
   m.stats.buildMs = msSince(t0);
@@ -466,24 +503,35 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
   }
   m.splitAt = m.tau * (1.0f - m.morphFraction);
   m.changes = m.checks = 0;
-  if (m.mode == LodConfig::RoamMode::Rebuild) {
+  // The rebuild decides each triangle as the mesh is written (Impl::visit): its adaptation and its mesh
+  // are one pass, timed as the mesh.
+  const bool rebuild = m.mode == LodConfig::RoamMode::Rebuild;
+  if (rebuild) {
     m.queuesValid = false;
-    m.rebuild();
+    m.clearSplits();  // what the tests' forceSplit left (nothing, usually)
   } else {
     m.adaptQueues();
   }
   m.adaptMs = msSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
+  const Cull cls = m.cull ? Cull::Partial : Cull::In;
   if (clusters_) {
-    m.writeAllClusters(m.cull ? Cull::Partial : Cull::In, out.clusters);
+    if (rebuild)
+      m.writeAllClusters<true>(cls, out.clusters);
+    else
+      m.writeAllClusters<false>(cls, out.clusters);
     out.triangles = out.clusters.size() * (m.clusterShape.indices.size() / 3);
     out.vertices = out.clusters.size() * m.clusterShape.positions.size();
   } else {
     Impl::Writer w{&out, nullptr};
-    m.writeAll(m.cull ? Cull::Partial : Cull::In, w);
+    if (rebuild)
+      m.writeAll<true>(cls, w);
+    else
+      m.writeAll<false>(cls, w);
     out.triangles = out.indices.size() / 3;
     out.vertices = out.positions.size();
   }
+  if (rebuild) m.splitCount = m.changes;
   m.emitMs = msSince(t1);
   if (m.target > 0) {
     // AdaptModel: τ follows the triangle count, in steps of 2^(1/32) so that it settles.
@@ -542,12 +590,12 @@ void RoamLod::writeMesh(TriangleMesh& out) const {
   if (!m.field) return;
   if (clusters_) {
     std::vector<ClusterInstance> clusters;
-    m.writeAllClusters(Cull::In, clusters);
+    m.writeAllClusters<false>(Cull::In, clusters);
     expandClusters(*m.field, m.clusterShape, int(drawParameter()), clusters, out);
     return;
   }
   Impl::Writer w{nullptr, &out};
-  m.writeAll(Cull::In, w);
+  m.writeAll<false>(Cull::In, w);
 }
 const StaticMesh* RoamLod::staticMesh() const {
   return clusters_ ? &impl_->clusterShape : nullptr;
