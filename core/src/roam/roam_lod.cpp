@@ -350,6 +350,18 @@ struct RoamLod::Impl {
     t = morphs && !is_forced ? morphOf(float(e.error) * map.errorQuantum_m, distance_m(c, r, e)) : 1.0f;
     return Visit::Split;
   }
+  // sum: twice a diamond's centre (odd: a half cell, no diamond).
+  void prefetchDiamond(glm::ivec2 sum) const {
+#if defined(__GNUC__)
+    if ((sum.x | sum.y) & 1) return;
+    const std::size_t k = map.index(sum.x / 2, sum.y / 2);
+    __builtin_prefetch(&map.entries[k]);
+    if (!vertexOf.empty()) __builtin_prefetch(&vertexOf[k]);
+    __builtin_prefetch(&field->heights()[k]);
+#else
+    (void)sum;
+#endif
+  }
   // A corner of a triangle being written: its sample, drawn height y, true height hgt, and its index in the
   // frame's list, shared down the recursion: the slot belongs to the caller (kNone until a triangle under
   // it first writes the vertex), so only the first use in a subtree looks in vertexOf (which the subtree on
@@ -368,6 +380,10 @@ struct RoamLod::Impl {
       case Visit::Culled:
         return;
       case Visit::Split: {
+        // The children's diamonds are the next looks: start loading them (their entries, vertex slots and
+        // heights lie anywhere in tables of several MB; the traversal is bound by these misses).
+        prefetchDiamond(a.p + b0.p);
+        prefetchDiamond(b1.p + a.p);
         // The diamond's other triangle may have written c already (its children's apex): reuse its height.
         std::uint32_t ic = vertexOf[id(c)];
         const float hc = field->at(c.x, c.y);
