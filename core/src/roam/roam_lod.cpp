@@ -50,10 +50,11 @@ struct RoamLod::Impl {
   // RUSTiC: the leaves are clusters of clusterDepth levels (0: ROAM's single triangles).
   int clusterDepth = 0;
   StaticMesh clusterShape;
-  std::vector<std::uint8_t> split;      // per diamond: 1 when split
-  std::vector<std::uint8_t> stamp;      // per diamond: its current wheel entry
-  std::vector<std::uint32_t> vertexOf;  // per sample: its index in the frame's vertex list, kNone if unused
-  std::vector<std::uint32_t> touched;
+  std::vector<std::uint8_t> split;  // per diamond: 1 when split
+  std::vector<std::uint8_t> stamp;  // per diamond: its current wheel entry
+  // Per sample: its index in the vertex list of the frame that last wrote it; valid only where that index
+  // lies in this frame's list and holds this sample's x and z (Impl::written), so it is never reset.
+  std::vector<std::uint32_t> vertexOf;
   std::vector<std::uint32_t> splitList;  // rebuild: what to clear next frame
   std::uint64_t splitCount = 0;
 
@@ -304,15 +305,25 @@ struct RoamLod::Impl {
   struct Writer {
     DrawList* list = nullptr;
     TriangleMesh* mesh = nullptr;  // instead of list: no morph, no culling
+    std::size_t first = 0;         // this write's first vertex in positions
+    std::vector<glm::vec3>& positions() const { return list ? list->positions : mesh->positions; }
   };
+  // v's index in this write's vertex list, or kNone. A sample's position is written only once per write,
+  // and always as the same floats, so an index from vertexOf that holds v's x and z is v's.
+  std::uint32_t written(glm::ivec2 v, const Writer& w) const {
+    const std::uint32_t slot = vertexOf[id(v)];
+    const auto& positions = w.positions();
+    if (slot == kNone || slot < w.first || slot >= positions.size()) return kNone;
+    const glm::vec3& p = positions[slot];
+    return p.x == float(v.x) * spacing && p.z == float(v.y) * spacing ? slot : kNone;
+  }
   std::uint32_t vertex(glm::ivec2 v, float y, Writer& w) {
-    std::uint32_t& slot = vertexOf[id(v)];
-    if (slot == kNone) {
-      auto& positions = w.list ? w.list->positions : w.mesh->positions;
-      slot = std::uint32_t(positions.size());
-      positions.push_back({float(v.x) * spacing, y, float(v.y) * spacing});
-      touched.push_back(id(v));
-    }
+    const std::uint32_t known = written(v, w);
+    if (known != kNone) return known;
+    auto& positions = w.positions();
+    const auto slot = std::uint32_t(positions.size());
+    positions.push_back({float(v.x) * spacing, y, float(v.y) * spacing});
+    vertexOf[id(v)] = slot;
     return slot;
   }
   // What both mesh writers do first at the triangle of depth `depth` with hypotenuse b0–b1: c = its
@@ -385,11 +396,11 @@ struct RoamLod::Impl {
         prefetchDiamond(a.p + b0.p);
         prefetchDiamond(b1.p + a.p);
         // The diamond's other triangle may have written c already (its children's apex): reuse its height.
-        std::uint32_t ic = vertexOf[id(c)];
+        std::uint32_t ic = written(c, w);
         const float hc = field->at(c.x, c.y);
         float yc;
         if (ic != kNone)
-          yc = (w.list ? w.list->positions : w.mesh->positions)[ic].y;
+          yc = w.positions()[ic].y;
         else
           yc = w.list ? 0.5f * (b0.y + b1.y) + t * (hc - 0.5f * (b0.hgt + b1.hgt)) : hc;
         const Corner mid{c, yc, hc, &ic};
@@ -430,6 +441,7 @@ struct RoamLod::Impl {
   }
   template <bool kByPriority>
   void writeAll(Cull cls, Writer& w) {
+    w.first = w.positions().size();
     glm::ivec2 tri[2][3];
     roots(tri);
     for (auto& t : tri) {
@@ -441,8 +453,6 @@ struct RoamLod::Impl {
       }
       write<kByPriority>(corner[0], corner[1], corner[2], 0, cls, w);
     }
-    for (const std::uint32_t v : touched) vertexOf[v] = kNone;
-    touched.clear();
   }
 };
 
