@@ -50,8 +50,10 @@ struct RoamLod::Impl {
   // RUSTiC: the leaves are clusters of clusterDepth levels (0: ROAM's single triangles).
   int clusterDepth = 0;
   StaticMesh clusterShape;
-  std::vector<std::uint8_t> split;  // per diamond: 1 when split
-  std::vector<std::uint8_t> stamp;  // per diamond: its current wheel entry
+  // The split flags, one bit per sample (128 KB at 1025²: they stay in the cache while the queues look at
+  // a diamond's parents and children and the mesh writer at its leaves; in the 8 B entries beside the
+  // bounds they were 8 MB of misses). The entries' split byte is not used.
+  std::vector<std::uint64_t> splitBits;
   // Per sample: its index in the vertex list of the frame that last wrote it; valid only where that index
   // lies in this frame's list and holds this sample's x and z (Impl::written), so it is never reset.
   std::vector<std::uint32_t> vertexOf;
@@ -144,7 +146,12 @@ struct RoamLod::Impl {
 
   // ---- [bintree] ----
 
-  bool isSplit(glm::ivec2 v) const { return map.entries[id(v)].split != 0; }
+  bool splitBit(std::uint32_t k) const { return (splitBits[k >> 6] >> (k & 63)) & 1u; }
+  void setSplitBit(std::uint32_t k, bool on) {
+    const std::uint64_t bit = std::uint64_t(1) << (k & 63);
+    splitBits[k >> 6] = on ? splitBits[k >> 6] | bit : splitBits[k >> 6] & ~bit;
+  }
+  bool isSplit(glm::ivec2 v) const { return splitBit(id(v)); }
   bool hasTriangle(const RoamDiamond& d) const {
     for (int a = 0; a < d.apexes; ++a)
       if (!isDiamond(d.apex[a]) || isSplit(d.apex[a])) return true;
@@ -162,7 +169,7 @@ struct RoamLod::Impl {
     for (int a = 0; a < d.apexes; ++a)
       if (isDiamond(d.apex[a]) && !isSplit(d.apex[a])) forceSplit(d.apex[a], queues);
     if (isSplit(v)) return;  // a parent's split looked at v (queues) and split it
-    map.entries[id(v)].split = 1;
+    setSplitBit(id(v), true);
     ++splitCount, ++changes;
     if (!queues) {
       splitList.push_back(id(v));
@@ -172,7 +179,7 @@ struct RoamLod::Impl {
     for (int c = 0; c < d.children; ++c) check(d.child[c]);
   }
   void merge(glm::ivec2 v, bool queues) {
-    map.entries[id(v)].split = 0;
+    setSplitBit(id(v), false);
     --splitCount, ++changes;
     if (!queues) return;
     schedule(v, false);
@@ -184,7 +191,7 @@ struct RoamLod::Impl {
   // ---- [rebuild] ----
 
   void clearSplits() {
-    for (const std::uint32_t v : splitList) map.entries[v].split = 0;
+    for (const std::uint32_t v : splitList) setSplitBit(v, false);
     splitList.clear();
     splitCount = 0;
   }
@@ -338,7 +345,10 @@ struct RoamLod::Impl {
     const glm::ivec2 sum = b0 + b1;
     if ((sum.x | sum.y) & 1) return Visit::Leaf;
     c = sum / 2;
-    const RoamErrorMap::Entry& e = map.entries[id(c)];
+    const std::uint32_t k = id(c);
+    // The flags' path looks at the entry only to classify or to morph a split diamond.
+    if (!kByPriority && cls != Cull::Partial && !splitBit(k)) return Visit::Leaf;
+    const RoamErrorMap::Entry& e = map.entries[k];
     const float r = radius[depth];
     if (cls == Cull::Partial) {
       cls = classify(c, r, e);
@@ -357,7 +367,7 @@ struct RoamLod::Impl {
       t = morphs ? morphOf(bound, d) : 1.0f;
       return Visit::Split;
     }
-    if (!e.split) return Visit::Leaf;
+    if (!splitBit(k)) return Visit::Leaf;
     t = morphs && !is_forced ? morphOf(float(e.error) * map.errorQuantum_m, distance_m(c, r, e)) : 1.0f;
     return Visit::Split;
   }
@@ -367,6 +377,7 @@ struct RoamLod::Impl {
     if ((sum.x | sum.y) & 1) return;
     const std::size_t k = map.index(sum.x / 2, sum.y / 2);
     __builtin_prefetch(&map.entries[k]);
+    __builtin_prefetch(&splitBits[k >> 6]);
     if (!vertexOf.empty()) __builtin_prefetch(&vertexOf[k]);
     __builtin_prefetch(&field->heights()[k]);
 #else
@@ -505,10 +516,12 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
     const int k = m.n - 1 - depth / 2;  // h = 2^k; even depths are squares
     m.radius[depth] = (depth % 2 == 0 ? kSquareRadius : kEdgeRadius) * float(1 << k) * m.spacing;
   }
+  m.splitBits.assign((m.map.entries.size() + 63) / 64, 0);
   m.wheel.assign(kWheelBuckets, {});
   m.bucket_m = double(m.spacing) / 4.0;
   m.stats.buildMs = msSince(t0);
-  m.stats.meshBytes = m.map.bytes() + m.vertexOf.size() * sizeof(std::uint32_t) + m.clusterShape.bytes();
+  m.stats.meshBytes = m.map.bytes() + m.vertexOf.size() * sizeof(std::uint32_t) +
+                      m.splitBits.size() * sizeof(std::uint64_t) + m.clusterShape.bytes();
   return Ok{};
 }
 
