@@ -31,9 +31,12 @@
 // differs from c's two triangles by a hat of height |δ(c)|, and each child's bound covers its triangles, so
 // e(c) bounds |true − triangle| over both triangles (Duchaineau's wedgie thickness, nested by construction:
 // e(parent) ≥ e(child)). Each diamond also keeps the height interval of its descendants (the hull of its
-// children's intervals; at the finest level its corners). Computed by level from the finest up, O(samples);
-// stored as three 16-bit quanta per sample (bound rounded up, interval rounded out): 6 B per sample, with the
-// method's 2 B of state per diamond beside them, 8 B.
+// children's intervals; at the finest level its corners). Computed in one sweep down the rows, O(samples):
+// each level works on whole rows (unit strides at the finest level, which is 3/4 of the diamonds, so the
+// compiler vectorises them; SSE2 for the height range and the quantisation, with a scalar twin), a coarser
+// level's rows as soon as the rows below them are done, so that they are still in the cache; stored as three
+// 16-bit quanta per sample (bound rounded up, interval rounded out): 6 B per sample, with the method's 2 B
+// of state per diamond beside them, 8 B.
 //
 // ## Priority: the same τ projection as the other methods
 // p(c) = K·e(c)/d(c), K = cdlodPixelsPerMetre(view) (viewport height / (2·tan(fovY/2)) with the off-axis
@@ -54,7 +57,9 @@
 //
 // ## The two ways to adapt (roamMode)
 //   rebuild: every frame from the segments, split-only, top-down (the thesis's and Turner's "ROAM
-//   Simplistic"); queues:  Duchaineau's split queue (unsplit diamonds with a triangle in the mesh) and merge
+//   Simplistic"), decided as the mesh is written: {p > μτ} is closed under parents, so splitting each
+//   triangle that wants it gives the mesh the force splits would, in one walk with no split flags;
+//   queues:  Duchaineau's split queue (unsplit diamonds with a triangle in the mesh) and merge
 //   queue (split
 //            diamonds with no split child), frame to frame. p crosses μτ only after the eye has moved
 //            |d(c) − K·e(c)/(μτ)|, so each queued diamond waits in a wheel of buckets keyed by the eye's
@@ -66,9 +71,10 @@
 // (triangles / target)^½, in steps of 2^(1/32), between 0.05 and 1000 px.
 //
 // ## Memory per sample
-// error map 6 B + diamond state 1 B + queue stamp 1 B (the three in one 8 B entry) + the frame's vertex table
+// error map 6 B + queue stamp 1 B + a byte the method does not use (one 8 B entry) + the split flags 1 bit (a
+// bitset, so that the queues' looks at parents and children stay in the cache) + the frame's vertex table
 // 4 B (grid sample → index in the frame's vertex list, so vertices are shared without a search: the thesis's
-// index passing) = 12 B; the frame's mesh is 12 B per drawn vertex + 12 B per triangle.
+// index passing) = 12.125 B; the frame's mesh is 12 B per drawn vertex + 12 B per triangle.
 #pragma once
 
 #include <cstdint>
@@ -107,7 +113,7 @@ struct RoamErrorMap {
     // (No member initialisers: buildRoamErrorMap writes every byte of every entry once.)
     std::uint16_t error, low, high;  // quanta: bound rounded up, interval rounded out
     // RoamLod's state of the diamond, beside its bounds so that a look at a diamond is one memory access.
-    std::uint8_t split;  // 1 when split
+    std::uint8_t split;  // 0 (RoamLod keeps its split flags in a bitset)
     std::uint8_t stamp;  // its current entry on the queues' wheel
   };
   // Default-initialising: a new table is not zeroed first.
@@ -170,10 +176,13 @@ class RoamLod final : public LodMethod {
   const RoamErrorMap& errorMap() const;
   // The threshold the last select() used (τ, or AdaptModel's).
   float lastThresholdPx() const;
-  double lastAdaptMs() const;         // splits and merges (and priorities)
-  double lastEmitMs() const;          // writing the mesh: culling, vertices, indices
-  std::uint64_t lastChanges() const;  // diamonds split or merged by the last select()
-  std::uint64_t lastChecks() const;   // priorities computed by the last select()
+  double lastAdaptMs() const;  // splits and merges (and priorities); the rebuild: ~0, its adaptation is
+                               // timed with the mesh
+  double lastEmitMs() const;   // writing the mesh: culling, vertices, indices (the rebuild: and splitting)
+  // Diamonds split or merged by the last select() (the rebuild: triangles split, a diamond once per
+  // triangle of it that is reached; splitDiamonds() is then the same count).
+  std::uint64_t lastChanges() const;
+  std::uint64_t lastChecks() const;  // priorities computed by the last select()
   std::uint64_t splitDiamonds() const;
 
   // Direct access to the bintree, for tests: whether a diamond is split, a split with its force splits, a
