@@ -341,7 +341,8 @@ struct RoamLod::Impl {
   // else the split flags (the queues, and the tests' forceSplit/merge). t: the geomorph of a split c.
   enum class Visit { Culled, Leaf, Split };
   template <bool kByPriority>
-  Visit visit(glm::ivec2 b0, glm::ivec2 b1, int depth, bool morphs, Cull& cls, glm::ivec2& c, float& t) {
+  Visit visit(glm::ivec2 b0, glm::ivec2 b1, int depth, bool morphs, const Writer* w, Cull& cls, glm::ivec2& c,
+              float& t) {
     const glm::ivec2 sum = b0 + b1;
     if ((sum.x | sum.y) & 1) return Visit::Leaf;
     c = sum / 2;
@@ -358,6 +359,12 @@ struct RoamLod::Impl {
     if (kByPriority) {
       if (is_forced) {
         t = 1.0f;
+        return Visit::Split;
+      }
+      // c's vertex is in this frame's list only if c is split (it is no corner of any triangle
+      // otherwise): its other triangle decided it; the writer reuses that vertex, so t is not needed.
+      if (w && written(c, *w) != kNone) {
+        ++changes;
         return Visit::Split;
       }
       ++checks;
@@ -398,7 +405,7 @@ struct RoamLod::Impl {
     glm::ivec2 c{0};
     float t = 1.0f;
     const bool morphs = w.list && morphFraction > 0.0f;
-    switch (visit<kByPriority>(b0.p, b1.p, depth, morphs, cls, c, t)) {
+    switch (visit<kByPriority>(b0.p, b1.p, depth, morphs, &w, cls, c, t)) {
       case Visit::Culled:
         return;
       case Visit::Split: {
@@ -433,7 +440,7 @@ struct RoamLod::Impl {
                      std::vector<ClusterInstance>& out) {
     glm::ivec2 c{0};
     float t = 1.0f;
-    switch (visit<kByPriority>(b0, b1, int(depth), false, cls, c, t)) {
+    switch (visit<kByPriority>(b0, b1, int(depth), false, nullptr, cls, c, t)) {
       case Visit::Culled:
         return;
       case Visit::Split:
