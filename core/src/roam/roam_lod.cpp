@@ -50,10 +50,13 @@ struct RoamLod::Impl {
   // RUSTiC: the leaves are clusters of clusterDepth levels (0: ROAM's single triangles).
   int clusterDepth = 0;
   StaticMesh clusterShape;
-  std::vector<std::uint8_t> split;      // per diamond: 1 when split
-  std::vector<std::uint8_t> stamp;      // per diamond: its current wheel entry
-  std::vector<std::uint32_t> vertexOf;  // per sample: its index in the frame's vertex list, kNone if unused
-  std::vector<std::uint32_t> touched;
+  // The split flags, one bit per sample (128 KB at 1025²: they stay in the cache while the queues look at
+  // a diamond's parents and children and the mesh writer at its leaves; in the 8 B entries beside the
+  // bounds they were 8 MB of misses). The entries' split byte is not used.
+  std::vector<std::uint64_t> splitBits;
+  // Per sample: its index in the vertex list of the frame that last wrote it; valid only where that index
+  // lies in this frame's list and holds this sample's x and z (Impl::written), so it is never reset.
+  std::vector<std::uint32_t> vertexOf;
   std::vector<std::uint32_t> splitList;  // rebuild: what to clear next frame
   std::uint64_t splitCount = 0;
 
@@ -96,32 +99,41 @@ struct RoamLod::Impl {
   }
   bool forced(glm::ivec2 v) const { return depthOf(v) < forcedDepth; }
 
-  // Distance from the eye to the diamond's cylinder (roam.h).
-  float distance_m(glm::ivec2 v) const {
-    const int ci = trailingZeros(v.x, n + 1), cj = trailingZeros(v.y, n + 1), k = std::min(ci, cj);
-    const float radius = (ci == cj ? kSquareRadius : kEdgeRadius) * float(1 << k) * spacing;
+  // The disc radius of the diamonds of each depth (roam.h), in metres.
+  float radius[64] = {};
+  float radiusOf(glm::ivec2 v) const { return radius[depthOf(v)]; }
+  // Distance from the eye to the diamond's cylinder (roam.h), from its entry in the error map.
+  float distance_m(glm::ivec2 v, float r, const RoamErrorMap::Entry& e) const {
     const float dx = float(double(v.x) * spacing - eye.x), dz = float(double(v.y) * spacing - eye.z);
-    const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - radius);
+    const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - r);
     const float y = float(eye.y);
-    const float dy = std::max({0.0f, map.low_m(v.x, v.y) - y, y - map.high_m(v.x, v.y)});
+    const float low = map.heightBase_m + float(e.low) * map.heightQuantum_m,
+                high = map.heightBase_m + float(e.high) * map.heightQuantum_m;
+    const float dy = std::max({0.0f, low - y, y - high});
     return std::sqrt(dxz * dxz + dy * dy);
   }
+  float distance_m(glm::ivec2 v) const { return distance_m(v, radiusOf(v), map.entries[id(v)]); }
   // p > μτ, as K·e > μτ·d (the same expression in both modes, so they decide alike).
+  bool splitsAt(float bound_m, float d) const { return pixelsPerMetre * bound_m > splitAt * d; }
   bool wantSplit(glm::ivec2 v) {
     ++checks;
     if (forced(v)) return true;
-    return pixelsPerMetre * map.bound_m(v.x, v.y) > splitAt * distance_m(v);
+    return splitsAt(map.bound_m(v.x, v.y), distance_m(v));
   }
-  float priorityPx(glm::ivec2 v) const {
-    const float d = distance_m(v), e = pixelsPerMetre * map.bound_m(v.x, v.y);
+  float priorityPx(float bound_m, float d) const {
+    const float e = pixelsPerMetre * bound_m;
     return d > 0.0f ? e / d : (e > 0.0f ? std::numeric_limits<float>::infinity() : 0.0f);
   }
-  Cull classify(glm::ivec2 v) const {
-    const int ci = trailingZeros(v.x, n + 1), cj = trailingZeros(v.y, n + 1), k = std::min(ci, cj);
-    const float radius = (ci == cj ? kSquareRadius : kEdgeRadius) * float(1 << k) * spacing;
+  // The geomorph's t (roam.h) of a split diamond of the given bound and distance.
+  float morphOf(float bound_m, float d) const {
+    return std::clamp((priorityPx(bound_m, d) - splitAt) / (tau - splitAt), 0.0f, 1.0f);
+  }
+  Cull classify(glm::ivec2 v, float radius_m, const RoamErrorMap::Entry& e) const {
     const glm::vec3 c(float(double(v.x) * spacing - eye.x), 0.0f, float(double(v.y) * spacing - eye.z));
-    const glm::vec3 lo(c.x - radius, map.low_m(v.x, v.y) - float(eye.y), c.z - radius),
-        hi(c.x + radius, map.high_m(v.x, v.y) - float(eye.y), c.z + radius);
+    const float low = map.heightBase_m + float(e.low) * map.heightQuantum_m,
+                high = map.heightBase_m + float(e.high) * map.heightQuantum_m;
+    const glm::vec3 lo(c.x - radius_m, low - float(eye.y), c.z - radius_m),
+        hi(c.x + radius_m, high - float(eye.y), c.z + radius_m);
     bool partial = false;
     for (const glm::vec4& p : frustum.planes) {
       const glm::vec3 far(p.x >= 0 ? hi.x : lo.x, p.y >= 0 ? hi.y : lo.y, p.z >= 0 ? hi.z : lo.z);
@@ -134,7 +146,12 @@ struct RoamLod::Impl {
 
   // ---- [bintree] ----
 
-  bool isSplit(glm::ivec2 v) const { return map.entries[id(v)].split != 0; }
+  bool splitBit(std::uint32_t k) const { return (splitBits[k >> 6] >> (k & 63)) & 1u; }
+  void setSplitBit(std::uint32_t k, bool on) {
+    const std::uint64_t bit = std::uint64_t(1) << (k & 63);
+    splitBits[k >> 6] = on ? splitBits[k >> 6] | bit : splitBits[k >> 6] & ~bit;
+  }
+  bool isSplit(glm::ivec2 v) const { return splitBit(id(v)); }
   bool hasTriangle(const RoamDiamond& d) const {
     for (int a = 0; a < d.apexes; ++a)
       if (!isDiamond(d.apex[a]) || isSplit(d.apex[a])) return true;
@@ -152,7 +169,7 @@ struct RoamLod::Impl {
     for (int a = 0; a < d.apexes; ++a)
       if (isDiamond(d.apex[a]) && !isSplit(d.apex[a])) forceSplit(d.apex[a], queues);
     if (isSplit(v)) return;  // a parent's split looked at v (queues) and split it
-    map.entries[id(v)].split = 1;
+    setSplitBit(id(v), true);
     ++splitCount, ++changes;
     if (!queues) {
       splitList.push_back(id(v));
@@ -162,7 +179,7 @@ struct RoamLod::Impl {
     for (int c = 0; c < d.children; ++c) check(d.child[c]);
   }
   void merge(glm::ivec2 v, bool queues) {
-    map.entries[id(v)].split = 0;
+    setSplitBit(id(v), false);
     --splitCount, ++changes;
     if (!queues) return;
     schedule(v, false);
@@ -174,7 +191,7 @@ struct RoamLod::Impl {
   // ---- [rebuild] ----
 
   void clearSplits() {
-    for (const std::uint32_t v : splitList) map.entries[v].split = 0;
+    for (const std::uint32_t v : splitList) setSplitBit(v, false);
     splitList.clear();
     splitCount = 0;
   }
@@ -182,7 +199,7 @@ struct RoamLod::Impl {
     const glm::ivec2 sum = b0 + b1;
     if ((sum.x | sum.y) & 1) return;  // a half cell: the finest triangle
     const glm::ivec2 c = sum / 2;
-    if (cull && cls == Cull::Partial) cls = classify(c);
+    if (cull && cls == Cull::Partial) cls = classify(c, radiusOf(c), map.entries[id(c)]);
     if (cls == Cull::Out && !forced(c)) return;  // forced diamonds split anywhere: the segments
     if (!isSplit(c)) {
       if (!wantSplit(c)) return;
@@ -194,12 +211,6 @@ struct RoamLod::Impl {
   void roots(glm::ivec2 (&tri)[2][3]) const {
     tri[0][0] = {size, 0}, tri[0][1] = {0, 0}, tri[0][2] = {size, size};
     tri[1][0] = {0, size}, tri[1][1] = {size, size}, tri[1][2] = {0, 0};
-  }
-  void rebuild() {
-    clearSplits();
-    glm::ivec2 tri[2][3];
-    roots(tri);
-    for (auto& t : tri) refine(t[0], t[1], t[2], cull ? Cull::Partial : Cull::In);
   }
 
   // ---- [queues] ----
@@ -301,99 +312,165 @@ struct RoamLod::Impl {
   struct Writer {
     DrawList* list = nullptr;
     TriangleMesh* mesh = nullptr;  // instead of list: no morph, no culling
+    std::size_t first = 0;         // this write's first vertex in positions
+    std::vector<glm::vec3>& positions() const { return list ? list->positions : mesh->positions; }
   };
+  // v's index in this write's vertex list, or kNone. A sample's position is written only once per write,
+  // and always as the same floats, so an index from vertexOf that holds v's x and z is v's.
+  std::uint32_t written(glm::ivec2 v, const Writer& w) const {
+    const std::uint32_t slot = vertexOf[id(v)];
+    const auto& positions = w.positions();
+    if (slot == kNone || slot < w.first || slot >= positions.size()) return kNone;
+    const glm::vec3& p = positions[slot];
+    return p.x == float(v.x) * spacing && p.z == float(v.y) * spacing ? slot : kNone;
+  }
   std::uint32_t vertex(glm::ivec2 v, float y, Writer& w) {
-    std::uint32_t& slot = vertexOf[id(v)];
-    if (slot == kNone) {
-      auto& positions = w.list ? w.list->positions : w.mesh->positions;
-      slot = std::uint32_t(positions.size());
-      positions.push_back({float(v.x) * spacing, y, float(v.y) * spacing});
-      touched.push_back(id(v));
-    }
+    const std::uint32_t known = written(v, w);
+    if (known != kNone) return known;
+    auto& positions = w.positions();
+    const auto slot = std::uint32_t(positions.size());
+    positions.push_back({float(v.x) * spacing, y, float(v.y) * spacing});
+    vertexOf[id(v)] = slot;
     return slot;
   }
-  float morph(glm::ivec2 c) const {
-    if (morphFraction <= 0.0f || forced(c)) return 1.0f;
-    return std::clamp((priorityPx(c) - splitAt) / (tau - splitAt), 0.0f, 1.0f);
-  }
-  // What both mesh writers do first at the triangle with hypotenuse b0–b1: c = its midpoint, the diamond
-  // that would split it (none for a half cell), classified against the frustum while cls is partial.
+  // What both mesh writers do first at the triangle of depth `depth` with hypotenuse b0–b1: c = its
+  // midpoint, the diamond that would split it (depth `depth` too; none for a half cell), classified against
+  // the frustum while cls is partial, and whether it is split. kByPriority (the rebuild): split when it
+  // wants to (p > μτ or a segment): {p > μτ} is closed under parents (roam.h), so deciding every triangle
+  // on its own gives the conforming mesh the force splits would, with no split flags to set, clear or read;
+  // else the split flags (the queues, and the tests' forceSplit/merge). t: the geomorph of a split c.
   enum class Visit { Culled, Leaf, Split };
-  Visit visit(glm::ivec2 b0, glm::ivec2 b1, Cull& cls, glm::ivec2& c) const {
+  template <bool kByPriority>
+  Visit visit(glm::ivec2 b0, glm::ivec2 b1, int depth, bool morphs, const Writer* w, Cull& cls, glm::ivec2& c,
+              float& t) {
     const glm::ivec2 sum = b0 + b1;
     if ((sum.x | sum.y) & 1) return Visit::Leaf;
     c = sum / 2;
+    const std::uint32_t k = id(c);
+    // The flags' path looks at the entry only to classify or to morph a split diamond.
+    if (!kByPriority && cls != Cull::Partial && !splitBit(k)) return Visit::Leaf;
+    const RoamErrorMap::Entry& e = map.entries[k];
+    const float r = radius[depth];
     if (cls == Cull::Partial) {
-      cls = classify(c);
+      cls = classify(c, r, e);
       if (cls == Cull::Out) return Visit::Culled;
     }
-    return isSplit(c) ? Visit::Split : Visit::Leaf;
+    const bool is_forced = depth < forcedDepth;
+    if (kByPriority) {
+      if (is_forced) {
+        t = 1.0f;
+        return Visit::Split;
+      }
+      // c's vertex is in this frame's list only if c is split (it is no corner of any triangle
+      // otherwise): its other triangle decided it; the writer reuses that vertex, so t is not needed.
+      if (w && written(c, *w) != kNone) {
+        ++changes;
+        return Visit::Split;
+      }
+      ++checks;
+      const float bound = float(e.error) * map.errorQuantum_m, d = distance_m(c, r, e);
+      if (!splitsAt(bound, d)) return Visit::Leaf;
+      ++changes;
+      t = morphs ? morphOf(bound, d) : 1.0f;
+      return Visit::Split;
+    }
+    if (!splitBit(k)) return Visit::Leaf;
+    t = morphs && !is_forced ? morphOf(float(e.error) * map.errorQuantum_m, distance_m(c, r, e)) : 1.0f;
+    return Visit::Split;
   }
-  // A vertex's index in the frame's list, shared down the recursion: the slots ia, i0, i1 belong to the
-  // callers (kNone until a triangle under them first writes the vertex), so only the first use in a subtree
-  // looks in vertexOf (which the subtree on the diamond's other side then finds) — the thesis's index
-  // passing.
-  void write(glm::ivec2 a, float ya, std::uint32_t& ia, glm::ivec2 b0, float y0, std::uint32_t& i0,
-             glm::ivec2 b1, float y1, std::uint32_t& i1, Cull cls, Writer& w) {
+  // sum: twice a diamond's centre (odd: a half cell, no diamond).
+  void prefetchDiamond(glm::ivec2 sum) const {
+#if defined(__GNUC__)
+    if ((sum.x | sum.y) & 1) return;
+    const std::size_t k = map.index(sum.x / 2, sum.y / 2);
+    __builtin_prefetch(&map.entries[k]);
+    __builtin_prefetch(&splitBits[k >> 6]);
+    if (!vertexOf.empty()) __builtin_prefetch(&vertexOf[k]);
+    __builtin_prefetch(&field->heights()[k]);
+#else
+    (void)sum;
+#endif
+  }
+  // A corner of a triangle being written: its sample, drawn height y, true height hgt, and its index in the
+  // frame's list, shared down the recursion: the slot belongs to the caller (kNone until a triangle under
+  // it first writes the vertex), so only the first use in a subtree looks in vertexOf (which the subtree on
+  // the diamond's other side then finds) — the thesis's index passing.
+  struct Corner {
+    glm::ivec2 p;
+    float y, hgt;
+    std::uint32_t* slot;
+  };
+  template <bool kByPriority>
+  void write(Corner a, Corner b0, Corner b1, int depth, Cull cls, Writer& w) {
     glm::ivec2 c{0};
-    switch (visit(b0, b1, cls, c)) {
+    float t = 1.0f;
+    const bool morphs = w.list && morphFraction > 0.0f;
+    switch (visit<kByPriority>(b0.p, b1.p, depth, morphs, &w, cls, c, t)) {
       case Visit::Culled:
         return;
       case Visit::Split: {
+        // The children's diamonds are the next looks: start loading them (their entries, vertex slots and
+        // heights lie anywhere in tables of several MB; the traversal is bound by these misses).
+        prefetchDiamond(a.p + b0.p);
+        prefetchDiamond(b1.p + a.p);
         // The diamond's other triangle may have written c already (its children's apex): reuse its height.
-        const std::uint32_t written = vertexOf[id(c)];
+        std::uint32_t ic = written(c, w);
+        const float hc = field->at(c.x, c.y);
         float yc;
-        if (written != kNone) {
-          yc = (w.list ? w.list->positions : w.mesh->positions)[written].y;
-        } else {
-          const float h = field->at(c.x, c.y);
-          const float delta = h - 0.5f * (field->at(b0.x, b0.y) + field->at(b1.x, b1.y));
-          yc = w.list ? 0.5f * (y0 + y1) + morph(c) * delta : h;
-        }
-        std::uint32_t ic = written;
-        write(c, yc, ic, a, ya, ia, b0, y0, i0, cls, w);
-        write(c, yc, ic, b1, y1, i1, a, ya, ia, cls, w);
+        if (ic != kNone)
+          yc = w.positions()[ic].y;
+        else
+          yc = w.list ? 0.5f * (b0.y + b1.y) + t * (hc - 0.5f * (b0.hgt + b1.hgt)) : hc;
+        const Corner mid{c, yc, hc, &ic};
+        write<kByPriority>(mid, a, b0, depth + 1, cls, w);
+        write<kByPriority>(mid, b1, a, depth + 1, cls, w);
         return;
       }
       case Visit::Leaf:
         break;
     }
-    if (ia == kNone) ia = vertex(a, ya, w);
-    if (i0 == kNone) i0 = vertex(b0, y0, w);
-    if (i1 == kNone) i1 = vertex(b1, y1, w);
+    for (const Corner* v : {&a, &b0, &b1})
+      if (*v->slot == kNone) *v->slot = vertex(v->p, v->y, w);
     auto& indices = w.list ? w.list->indices : w.mesh->indices;
-    indices.insert(indices.end(), {ia, i0, i1});
+    indices.insert(indices.end(), {*a.slot, *b0.slot, *b1.slot});
   }
   // RUSTiC: every leaf triangle (a; b0, b1) of depth `depth` as a cluster.
+  template <bool kByPriority>
   void writeClusters(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t depth, Cull cls,
                      std::vector<ClusterInstance>& out) {
     glm::ivec2 c{0};
-    switch (visit(b0, b1, cls, c)) {
+    float t = 1.0f;
+    switch (visit<kByPriority>(b0, b1, int(depth), false, nullptr, cls, c, t)) {
       case Visit::Culled:
         return;
       case Visit::Split:
-        writeClusters(c, a, b0, depth + 1, cls, out);
-        writeClusters(c, b1, a, depth + 1, cls, out);
+        writeClusters<kByPriority>(c, a, b0, depth + 1, cls, out);
+        writeClusters<kByPriority>(c, b1, a, depth + 1, cls, out);
         return;
       case Visit::Leaf:
         out.push_back({a, b0, b1, depth});
     }
   }
+  template <bool kByPriority>
   void writeAllClusters(Cull cls, std::vector<ClusterInstance>& out) {
     glm::ivec2 tri[2][3];
     roots(tri);
-    for (auto& t : tri) writeClusters(t[0], t[1], t[2], 0, cls, out);
+    for (auto& t : tri) writeClusters<kByPriority>(t[0], t[1], t[2], 0, cls, out);
   }
+  template <bool kByPriority>
   void writeAll(Cull cls, Writer& w) {
+    w.first = w.positions().size();
     glm::ivec2 tri[2][3];
     roots(tri);
     for (auto& t : tri) {
-      const float y[3] = {field->at(t[0].x, t[0].y), field->at(t[1].x, t[1].y), field->at(t[2].x, t[2].y)};
       std::uint32_t slot[3] = {kNone, kNone, kNone};  // the corners: found through vertexOf
-      write(t[0], y[0], slot[0], t[1], y[1], slot[1], t[2], y[2], slot[2], cls, w);
+      Corner corner[3];
+      for (int k = 0; k < 3; ++k) {
+        const float h = field->at(t[k].x, t[k].y);
+        corner[k] = {t[k], h, h, &slot[k]};
+      }
+      write<kByPriority>(corner[0], corner[1], corner[2], 0, cls, w);
     }
-    for (const std::uint32_t v : touched) vertexOf[v] = kNone;
-    touched.clear();
   }
 };
 
@@ -442,10 +519,16 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
     m.clusterShape = rusticClusterShape(cluster_depth);
   else
     m.vertexOf.assign(m.map.entries.size(), kNone);
+  for (int depth = 0; depth < 2 * m.n && depth < 64; ++depth) {
+    const int k = m.n - 1 - depth / 2;  // h = 2^k; even depths are squares
+    m.radius[depth] = (depth % 2 == 0 ? kSquareRadius : kEdgeRadius) * float(1 << k) * m.spacing;
+  }
+  m.splitBits.assign((m.map.entries.size() + 63) / 64, 0);
   m.wheel.assign(kWheelBuckets, {});
   m.bucket_m = double(m.spacing) / 4.0;
   m.stats.buildMs = msSince(t0);
-  m.stats.meshBytes = m.map.bytes() + m.vertexOf.size() * sizeof(std::uint32_t) + m.clusterShape.bytes();
+  m.stats.meshBytes = m.map.bytes() + m.vertexOf.size() * sizeof(std::uint32_t) +
+                      m.splitBits.size() * sizeof(std::uint64_t) + m.clusterShape.bytes();
   return Ok{};
 }
 
@@ -466,24 +549,35 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
   }
   m.splitAt = m.tau * (1.0f - m.morphFraction);
   m.changes = m.checks = 0;
-  if (m.mode == LodConfig::RoamMode::Rebuild) {
+  // The rebuild decides each triangle as the mesh is written (Impl::visit): its adaptation and its mesh
+  // are one pass, timed as the mesh.
+  const bool rebuild = m.mode == LodConfig::RoamMode::Rebuild;
+  if (rebuild) {
     m.queuesValid = false;
-    m.rebuild();
+    m.clearSplits();  // what the tests' forceSplit left (nothing, usually)
   } else {
     m.adaptQueues();
   }
   m.adaptMs = msSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
+  const Cull cls = m.cull ? Cull::Partial : Cull::In;
   if (clusters_) {
-    m.writeAllClusters(m.cull ? Cull::Partial : Cull::In, out.clusters);
+    if (rebuild)
+      m.writeAllClusters<true>(cls, out.clusters);
+    else
+      m.writeAllClusters<false>(cls, out.clusters);
     out.triangles = out.clusters.size() * (m.clusterShape.indices.size() / 3);
     out.vertices = out.clusters.size() * m.clusterShape.positions.size();
   } else {
     Impl::Writer w{&out, nullptr};
-    m.writeAll(m.cull ? Cull::Partial : Cull::In, w);
+    if (rebuild)
+      m.writeAll<true>(cls, w);
+    else
+      m.writeAll<false>(cls, w);
     out.triangles = out.indices.size() / 3;
     out.vertices = out.positions.size();
   }
+  if (rebuild) m.splitCount = m.changes;
   m.emitMs = msSince(t1);
   if (m.target > 0) {
     // AdaptModel: τ follows the triangle count, in steps of 2^(1/32) so that it settles.
@@ -542,12 +636,12 @@ void RoamLod::writeMesh(TriangleMesh& out) const {
   if (!m.field) return;
   if (clusters_) {
     std::vector<ClusterInstance> clusters;
-    m.writeAllClusters(Cull::In, clusters);
+    m.writeAllClusters<false>(Cull::In, clusters);
     expandClusters(*m.field, m.clusterShape, int(drawParameter()), clusters, out);
     return;
   }
   Impl::Writer w{nullptr, &out};
-  m.writeAll(Cull::In, w);
+  m.writeAll<false>(Cull::In, w);
 }
 const StaticMesh* RoamLod::staticMesh() const {
   return clusters_ ? &impl_->clusterShape : nullptr;
