@@ -404,6 +404,52 @@ TEST(GeoMipMapTest, NeighboursAreAtMostOneLevelApart) {
       }
 }
 
+// A same-level edge never morphs ahead of the block further along it (its vertices lie in both blocks, so at
+// least as far as that block's nearest point): the 4.12 px at τ = 4 that `bench lod` measured on a rough
+// 4097² map came from edges at min(1, 2·min(t_a, t_b)), up to half a level ahead of both blocks.
+TEST(GeoMipMapTest, SameLevelEdgesMorphNoFurtherThanTheirBlocks) {
+  const Heightfield& f = landscape();
+  GeoMipMapLod m;
+  ASSERT_TRUE(m.build(f, blockConfig(17)).ok());
+  const int bx = m.blocksX();
+  std::mt19937 rng(5);
+  int shared = 0, halfway = 0;
+  for (int n = 0; n < 20; ++n) {
+    const View view = View::fromCamera(randomCamera(f, rng), 640, 360, false);
+    DrawList list;
+    m.select(view, 1.0f + float(n % 3), list);
+    std::vector<float> morph(m.blocks().size(), -1.0f);
+    std::vector<int> level(m.blocks().size(), -1);
+    for (const DrawRange& r : list.ranges) {
+      const int id =
+          (r.baseVertex / f.width() / m.blockQuads()) * bx + (r.baseVertex % f.width()) / m.blockQuads();
+      morph[std::size_t(id)] = r.morph;
+      level[std::size_t(id)] = int(decodeGeoMipDrawCode(r.level).level);
+    }
+    for (const DrawRange& r : list.ranges) {
+      const GeoMipDrawCode code = decodeGeoMipDrawCode(r.level);
+      const int id =
+          (r.baseVertex / f.width() / m.blockQuads()) * bx + (r.baseVertex % f.width()) / m.blockQuads();
+      for (int k = 0; k < 4; ++k) {
+        const int nb = m.blocks()[std::size_t(id)].neighbour[k];
+        if (nb < 0 || level[std::size_t(nb)] != int(code.level)) continue;
+        const float a = morph[std::size_t(id)], b = morph[std::size_t(nb)];
+        const float edge = float(code.edgeMorph[std::size_t(k)]) / 63.0f;
+        ++shared;
+        halfway += std::min(a, b) > 0.05f && std::max(a, b) < 0.45f;
+        EXPECT_LE(edge, std::max(a, b) + 1e-6f) << "block " << id << " edge " << k;
+        // ... and keeps up with it once both are half-way (λ differ by <= 0.5), so the edge is at 1 when
+        // the block further along switches level: no pop.
+        if (std::min(a, b) >= 0.5f) {
+          EXPECT_GE(edge, std::max(a, b) - 1.0f / 63.0f) << "block " << id << " edge " << k;
+        }
+      }
+    }
+  }
+  EXPECT_GT(shared, 1000);
+  EXPECT_GT(halfway, 10);  // edges where min(1, 2·min) would run ahead were seen
+}
+
 TEST(GeoMipMapTest, EachCrackPatternIsWatertightAgainstCoarserNeighbours) {
   // 3 x 3 blocks; the centre at level L, its edge neighbours at L + 1 where the mask says, else L, the corner
   // blocks at L + 1 (within 0.5 of every edge neighbour's λ). All 16 masks on every level that has a coarser
@@ -503,7 +549,7 @@ TEST(GeoMipMapTest, ScreenSpaceErrorStaysWithinTau) {
       EXPECT_EQ(r.uncovered, 0u);
       worst = std::max(worst, r.maxErrorPx);
     }
-    EXPECT_LE(worst, double(tau) * (1.0 + kGeoMipMorphTolerance)) << "τ = " << tau;
+    EXPECT_LE(worst, double(tau)) << "τ = " << tau;
     EXPECT_GT(worst, 0.3 * tau) << "the method simplifies";
   }
 }

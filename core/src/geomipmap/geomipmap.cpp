@@ -391,13 +391,15 @@ void GeoMipMapLod::emitBlock(std::size_t id, DrawList& out) const {
     float edge_morph = t;  // the terrain's outline: nobody else draws it
     if (nb >= 0) {
       // Both blocks compute the same: stitched (or the coarser side of a stitch) -> 0; same level ->
-      // min(1, 2·min(t, t_nb)).
+      // min(max(t, t_nb), 2·min(t, t_nb)), never ahead of the block further along (see the header).
       const int nb_level = level_[std::size_t(nb)];
       assert(std::abs(nb_level - level) <= 1);
       if (nb_level > level) coarser |= 1u << k;
-      edge_morph = nb_level == level ? std::min(1.0f, 2.0f * std::min(t, morph_[std::size_t(nb)])) : 0.0f;
+      const float t_nb = morph_[std::size_t(nb)];
+      edge_morph = nb_level == level ? std::min(std::max(t, t_nb), 2.0f * std::min(t, t_nb)) : 0.0f;
     }
-    code |= std::uint32_t(edge_morph * 63.0f + 0.5f) << (8 + 6 * k);
+    // Rounded down: the quantized morph never runs ahead of the exact one.
+    code |= std::uint32_t(std::min(edge_morph, 1.0f) * 63.0f) << (8 + 6 * k);
   }
   code |= coarser << 4;
   const Pattern& pat = patterns_[b.shape][std::size_t(level) * 16 + coarser];

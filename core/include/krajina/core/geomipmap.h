@@ -51,11 +51,15 @@
 // block is exactly its level-(L+1) surface.
 // Edges. A vertex on a block edge is drawn by both blocks, so both move it alike, with an edge morph both
 // compute the same way: 0 between blocks of different levels (the stitched edge is frozen), and
-// min(1, 2·min(t_a, t_b)) between blocks of the same level. Frozen stitched edges keep the finer block's
-// morph targets (static heights of its coarse neighbours) true; and with |λ_a − λ_b| ≤ 0.5 a block that
-// switches level always finds its same-level edges at morph 1 (the other block is at least half-way) and its
-// new stitched edges at 0, so nothing pops. The price: a same-level edge runs up to half a level ahead of its
-// blocks (kGeoMipMorphTolerance). Edge morphs are quantized to 1/63: steps of δv/63, a few % of τ on screen.
+// min(max(t_a, t_b), 2·min(t_a, t_b)) between blocks of the same level. Frozen stitched edges keep the finer
+// block's morph targets (static heights of its coarse neighbours) true; and with |λ_a − λ_b| ≤ 0.5 a block
+// that switches level always finds its same-level edges at morph 1 (the other block is at least half-way, so
+// 2·min ≥ 1 = max) and its new stitched edges at 0 (min = 0), so nothing pops. An edge vertex lies in both
+// blocks, so it is at least as far as the nearer point of either box, and its error is bounded by either
+// block's δ: a morph ≤ max(t_a, t_b) is within τ there. (Until #14's last session the edge morph was
+// min(1, 2·min(t_a, t_b)), up to half a level ahead of both blocks: `bench lod` measured 4.12 px at τ = 4 on
+// a rough 4097² map; now 3.02.) Edge morphs are quantized to 1/63, rounded down (never ahead of the exact
+// morph): steps of δv/63, a few % of τ on screen.
 //
 // ---- The DrawList contract (what the GPU draws) ----
 // StaticMesh: positions[j·W + i] = (i·spacing, h(i, j), j·spacing) for every sample (W = heightfield width);
@@ -96,10 +100,6 @@
 namespace krajina {
 
 inline constexpr int kGeoMipMaxLevel = 7;  // 129-sample blocks: levels 0..7
-// The measured screen-space error stays within τ·(1 + this): block edges morph up to half a level ahead of
-// their blocks (see above), so an edge vertex can carry (1 − t')δ_L + t'δ_{L+1} with t' = min(1, 2t) at a
-// distance that allows only (1 − t)δ_L + tδ_{L+1}: at most 4/3 of τ where δ doubles per level.
-inline constexpr double kGeoMipMorphTolerance = 1.0 / 3.0;
 
 // Eq. 2–4: C = A / T, A = n / |t|, T = 2·τ / v_res. Multiply a block's δ by it for D (eq. 1).
 double geoMipDistanceFactor(double near_m, double nearTop_m, double errorPx, int viewportHeightPx);
