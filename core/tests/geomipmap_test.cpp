@@ -106,14 +106,16 @@ Surface sampleSurface(const TriangleMesh& mesh, const Heightfield& f, float step
   return s;
 }
 
+// The block a draw draws (its index z·blocksX + x).
+std::size_t blockOf(const GeoMipMapLod& m, const DrawRange& r, const Heightfield& f) {
+  const int x0 = r.baseVertex % f.width(), z0 = r.baseVertex / f.width();
+  return std::size_t(z0 / m.blockQuads()) * std::size_t(m.blocksX()) + std::size_t(x0 / m.blockQuads());
+}
+
 // The level of every block in a draw list, by block index (−1: not drawn).
 std::vector<int> levelsByBlock(const GeoMipMapLod& m, const DrawList& list, const Heightfield& f) {
   std::vector<int> level(m.blocks().size(), -1);
-  for (const DrawRange& r : list.ranges) {
-    const int x0 = r.baseVertex % f.width(), z0 = r.baseVertex / f.width();
-    level[std::size_t(z0 / m.blockQuads()) * m.blocksX() + std::size_t(x0 / m.blockQuads())] =
-        int(decodeGeoMipDrawCode(r.level).level);
-  }
+  for (const DrawRange& r : list.ranges) level[blockOf(m, r, f)] = int(decodeGeoMipDrawCode(r.level).level);
   return level;
 }
 
@@ -358,8 +360,7 @@ TEST(GeoMipMapTest, NeighboursAreAtMostOneLevelApart) {
     int spread = 0;
     for (const DrawRange& r : list.ranges) {
       const GeoMipDrawCode code = decodeGeoMipDrawCode(r.level);
-      const int id =
-          (r.baseVertex / f.width() / m.blockQuads()) * bx + (r.baseVertex % f.width()) / m.blockQuads();
+      const int id = int(blockOf(m, r, f));
       for (int k = 0; k < 4; ++k) {
         const int nb = m.blocks()[std::size_t(id)].neighbour[k];
         if (nb < 0) {
@@ -411,7 +412,6 @@ TEST(GeoMipMapTest, SameLevelEdgesMorphNoFurtherThanTheirBlocks) {
   const Heightfield& f = landscape();
   GeoMipMapLod m;
   ASSERT_TRUE(m.build(f, blockConfig(17)).ok());
-  const int bx = m.blocksX();
   std::mt19937 rng(5);
   int shared = 0, halfway = 0;
   for (int n = 0; n < 20; ++n) {
@@ -421,15 +421,13 @@ TEST(GeoMipMapTest, SameLevelEdgesMorphNoFurtherThanTheirBlocks) {
     std::vector<float> morph(m.blocks().size(), -1.0f);
     std::vector<int> level(m.blocks().size(), -1);
     for (const DrawRange& r : list.ranges) {
-      const int id =
-          (r.baseVertex / f.width() / m.blockQuads()) * bx + (r.baseVertex % f.width()) / m.blockQuads();
+      const int id = int(blockOf(m, r, f));
       morph[std::size_t(id)] = r.morph;
       level[std::size_t(id)] = int(decodeGeoMipDrawCode(r.level).level);
     }
     for (const DrawRange& r : list.ranges) {
       const GeoMipDrawCode code = decodeGeoMipDrawCode(r.level);
-      const int id =
-          (r.baseVertex / f.width() / m.blockQuads()) * bx + (r.baseVertex % f.width()) / m.blockQuads();
+      const int id = int(blockOf(m, r, f));
       for (int k = 0; k < 4; ++k) {
         const int nb = m.blocks()[std::size_t(id)].neighbour[k];
         if (nb < 0 || level[std::size_t(nb)] != int(code.level)) continue;
