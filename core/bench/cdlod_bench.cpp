@@ -123,7 +123,7 @@ void BM_CdlodSelectFlight(benchmark::State& state) {
 }
 BENCHMARK(BM_CdlodSelectFlight)
     ->ArgNames({"size", "tau", "grid"})
-    ->ArgsProduct({{4097, 16385}, {1, 2, 4}, {32, 64}})
+    ->ArgsProduct({{4097, 16385}, {1, 2, 4}, {16, 32, 64}})
     ->Iterations(kFlightFrames)
     ->Unit(benchmark::kMillisecond);
 

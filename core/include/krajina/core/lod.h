@@ -47,8 +47,9 @@ struct LodConfig {
   int blockSize = 33;  // vertices per block side, 2^n + 1: 17, 33, 65 or 129
 
   // CDLOD
-  int cdlodGridQuads =
-      64;  // quads per side of the shared node grid: 16..128, a power of two (64 meets 0.1 ms at 16385²)
+  // Quads per side of the shared node grid: 16..128, a power of two. 16 draws 2.3–2.5× fewer triangles than
+  // 64 at the same τ (README, 4097² table); 64 selects ~10× faster on 16385² (0.09 against 0.97 ms at τ = 1).
+  int cdlodGridQuads = 16;
   float cdlodMorphFraction = 0.3f;  // part of each LOD range over which vertices morph to the coarser level
 
   // nested rings (the thesis's method)
