@@ -100,8 +100,9 @@
 // ## Memory
 // Min/max quadtree: 4 B per node (uint16 min and max, quantised conservatively over the terrain's height
 // range). The per-node ranges add 20 B per node (ε, a, b, â, b̂ as float). (4/3)·(samples/N²) nodes:
-// 16385² at N = 64: 87 381 nodes, 0.35 MB + 1.75 MB = 0.0013 + 0.0065 B per sample. Plus the shared grid:
-// 12 B·(N+1)² + 24 B·N² (N = 64: 149 kB).
+// 16385² at N = 16 (the default): 1.4 M nodes, 5.6 MB + 28 MB = 0.021 + 0.104 B per sample; at N = 64:
+// 87 381 nodes, 0.35 MB + 1.75 MB = 0.0013 + 0.0065 B per sample. Plus the shared grid: 12 B·(N+1)² + 24 B·N²
+// (N = 16: 9.6 kB; N = 64: 149 kB).
 #pragma once
 
 #include <cstddef>
