@@ -106,14 +106,16 @@ Surface sampleSurface(const TriangleMesh& mesh, const Heightfield& f, float step
   return s;
 }
 
+// The block a draw draws (its index z·blocksX + x).
+std::size_t blockOf(const GeoMipMapLod& m, const DrawRange& r, const Heightfield& f) {
+  const int x0 = r.baseVertex % f.width(), z0 = r.baseVertex / f.width();
+  return std::size_t(z0 / m.blockQuads()) * std::size_t(m.blocksX()) + std::size_t(x0 / m.blockQuads());
+}
+
 // The level of every block in a draw list, by block index (−1: not drawn).
 std::vector<int> levelsByBlock(const GeoMipMapLod& m, const DrawList& list, const Heightfield& f) {
   std::vector<int> level(m.blocks().size(), -1);
-  for (const DrawRange& r : list.ranges) {
-    const int x0 = r.baseVertex % f.width(), z0 = r.baseVertex / f.width();
-    level[std::size_t(z0 / m.blockQuads()) * m.blocksX() + std::size_t(x0 / m.blockQuads())] =
-        int(decodeGeoMipDrawCode(r.level).level);
-  }
+  for (const DrawRange& r : list.ranges) level[blockOf(m, r, f)] = int(decodeGeoMipDrawCode(r.level).level);
   return level;
 }
 
@@ -358,8 +360,7 @@ TEST(GeoMipMapTest, NeighboursAreAtMostOneLevelApart) {
     int spread = 0;
     for (const DrawRange& r : list.ranges) {
       const GeoMipDrawCode code = decodeGeoMipDrawCode(r.level);
-      const int id =
-          (r.baseVertex / f.width() / m.blockQuads()) * bx + (r.baseVertex % f.width()) / m.blockQuads();
+      const int id = int(blockOf(m, r, f));
       for (int k = 0; k < 4; ++k) {
         const int nb = m.blocks()[std::size_t(id)].neighbour[k];
         if (nb < 0) {
@@ -402,6 +403,49 @@ TEST(GeoMipMapTest, NeighboursAreAtMostOneLevelApart) {
       if (nb >= 0) {
         EXPECT_LE(std::abs(m.lambdas()[b] - m.lambdas()[std::size_t(nb)]), 0.5f + 1e-6f);
       }
+}
+
+// A same-level edge never morphs ahead of the block further along it (its vertices lie in both blocks, so at
+// least as far as that block's nearest point): the 4.12 px at τ = 4 that `bench lod` measured on a rough
+// 4097² map came from edges at min(1, 2·min(t_a, t_b)), up to half a level ahead of both blocks.
+TEST(GeoMipMapTest, SameLevelEdgesMorphNoFurtherThanTheirBlocks) {
+  const Heightfield& f = landscape();
+  GeoMipMapLod m;
+  ASSERT_TRUE(m.build(f, blockConfig(17)).ok());
+  std::mt19937 rng(5);
+  int shared = 0, halfway = 0;
+  for (int n = 0; n < 20; ++n) {
+    const View view = View::fromCamera(randomCamera(f, rng), 640, 360, false);
+    DrawList list;
+    m.select(view, 1.0f + float(n % 3), list);
+    std::vector<float> morph(m.blocks().size(), -1.0f);
+    std::vector<int> level(m.blocks().size(), -1);
+    for (const DrawRange& r : list.ranges) {
+      const int id = int(blockOf(m, r, f));
+      morph[std::size_t(id)] = r.morph;
+      level[std::size_t(id)] = int(decodeGeoMipDrawCode(r.level).level);
+    }
+    for (const DrawRange& r : list.ranges) {
+      const GeoMipDrawCode code = decodeGeoMipDrawCode(r.level);
+      const int id = int(blockOf(m, r, f));
+      for (int k = 0; k < 4; ++k) {
+        const int nb = m.blocks()[std::size_t(id)].neighbour[k];
+        if (nb < 0 || level[std::size_t(nb)] != int(code.level)) continue;
+        const float a = morph[std::size_t(id)], b = morph[std::size_t(nb)];
+        const float edge = float(code.edgeMorph[std::size_t(k)]) / 63.0f;
+        ++shared;
+        halfway += std::min(a, b) > 0.05f && std::max(a, b) < 0.45f;
+        EXPECT_LE(edge, std::max(a, b) + 1e-6f) << "block " << id << " edge " << k;
+        // ... and keeps up with it once both are half-way (λ differ by <= 0.5), so the edge is at 1 when
+        // the block further along switches level: no pop.
+        if (std::min(a, b) >= 0.5f) {
+          EXPECT_GE(edge, std::max(a, b) - 1.0f / 63.0f) << "block " << id << " edge " << k;
+        }
+      }
+    }
+  }
+  EXPECT_GT(shared, 1000);
+  EXPECT_GT(halfway, 10);  // edges where min(1, 2·min) would run ahead were seen
 }
 
 TEST(GeoMipMapTest, EachCrackPatternIsWatertightAgainstCoarserNeighbours) {
@@ -503,7 +547,7 @@ TEST(GeoMipMapTest, ScreenSpaceErrorStaysWithinTau) {
       EXPECT_EQ(r.uncovered, 0u);
       worst = std::max(worst, r.maxErrorPx);
     }
-    EXPECT_LE(worst, double(tau) * (1.0 + kGeoMipMorphTolerance)) << "τ = " << tau;
+    EXPECT_LE(worst, double(tau)) << "τ = " << tau;
     EXPECT_GT(worst, 0.3 * tau) << "the method simplifies";
   }
 }
