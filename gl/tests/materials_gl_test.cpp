@@ -221,8 +221,7 @@ TEST(MaterialsFarFieldGLTest, TheTopPlanePassDrawsWhatTheSplatShaderWouldBesideS
     const auto passes = scene.renderer->lastPasses();
     fs.splitFlatField = false;
     const auto whole = testing::renderRgb(*scene.renderer, target, fs, list);
-    // CDLOD's nodes over the flat plain are coarse (its per-node bounds are 0 there) and reach the flanks.
-    EXPECT_EQ(passCount(passes, "terrain top plane"), std::string(method) == "cdlod" ? 0 : 1);
+    EXPECT_EQ(passCount(passes, "terrain top plane"), 1);
     EXPECT_EQ(passCount(passes, "terrain"), 1);
     testing::saveForInspection(std::string("materials-topplane-") + method, split, kW, kH);
     EXPECT_LT(channelsOff(split, whole), int(whole.size()) / 500);
