@@ -50,6 +50,8 @@ if(KRAJINA_BUILD_TESTS)
   file(GLOB KRAJINA_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   add_executable(krajina_core_tests ${KRAJINA_CORE_TESTS})
   target_link_libraries(krajina_core_tests PRIVATE krajina_core GTest::gtest_main fmt::fmt ZLIB::ZLIB)
+  # Private helpers with rules of their own are tested directly (materials/splat_texels.h).
+  target_include_directories(krajina_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(krajina_core_tests PRIVATE
     KRAJINA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
   if(KRAJINA_WITH_GDAL)

@@ -259,6 +259,18 @@ Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heig
   return cam;
 }
 
+void warnIfBelowTerrain(const Camera& camera, const Heightfield& field) {
+  const glm::dvec3& p = camera.position_m;
+  if (!(p.x >= 0.0 && p.z >= 0.0 && p.x <= field.extentX() && p.z <= field.extentZ())) return;
+  const double ground = field.sampleBilinear(float(p.x), float(p.z));
+  if (p.y < ground)
+    fmt::print(
+        stderr,
+        "warning: the camera (y = {:.1f} m) is below the terrain there ({:.1f} m): the picture shows the "
+        "terrain from below\n",
+        p.y, ground);
+}
+
 void writePfm(const std::string& path, int width, int height, int channels,
               const std::vector<float>& values) {
   checkOutput(path);

@@ -80,6 +80,8 @@ struct CameraOptions {
 void addCameraOptions(CLI::App& cmd, CameraOptions& opt);
 // The first view of `field` (first_view.h), then settings, then the command line on top.
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field);
+// A warning on stderr when the camera stands over the terrain but below its surface.
+void warnIfBelowTerrain(const Camera& camera, const Heightfield& field);
 // --camera's X,Y,Z (unset when empty); UsageError when malformed.
 std::optional<glm::dvec3> parseCameraPosition(const std::string& position);
 

@@ -59,6 +59,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
   } else {
     terrain = prepareTerrain(app, o.terrain, o.method, w, h, o.camera);
     fs.camera = world_camera = resolveCamera(app, o.camera, *terrain.field);
+    warnIfBelowTerrain(fs.camera, *terrain.field);
   }
   fs.width_px = w;
   fs.height_px = h;

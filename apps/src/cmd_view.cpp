@@ -81,6 +81,7 @@ ViewerTerrain viewerTerrain(AppContext& app, const ViewOptions& o, const MethodO
   } else {
     v.terrain = prepareTerrain(app, o.terrain, method, w, h, o.camera);
     v.start = resolveCamera(app, o.camera, *v.terrain.field);
+    warnIfBelowTerrain(v.start, *v.terrain.field);
   }
   return v;
 }

@@ -50,6 +50,12 @@ import json, sys
 c = json.load(open(sys.argv[1]))["camera"]
 assert c["position_m"] == [640, 400, 1200] and c["yaw_deg"] == 30 and c["pitch_deg"] == -20 and c["fov_deg"] == 50, c
 PY
+    ! grep -q "below the terrain" "$work/err" || fail "a camera above the terrain is warned about"
+    # A camera under the ground renders (the user may mean it) but says so: the picture shows the terrain from
+    # below.
+    expect_exit 0 "render under the ground" -- "$krajina" render "${small[@]}" --size 32x18 -o under.png \
+      --camera 640,-50,640
+    expect_err_mentions "below the terrain"
     # The sidecar never overwrites the image.
     expect_exit 0 "render to .json" -- "$krajina" render "${small[@]}" --size 32x32 -o same.json
     [ "$(head -c 4 same.json | tail -c 3)" = "PNG" ] || fail "same.json is not the PNG"

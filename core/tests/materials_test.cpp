@@ -7,6 +7,7 @@
 #include "krajina/core/display_transform.h"
 #include "krajina/core/material_layers.h"
 #include "krajina/core/materials.h"
+#include "materials/splat_texels.h"
 
 namespace krajina {
 namespace {
@@ -99,6 +100,33 @@ Heightfield slopeField() {
     for (int i = 0; i < n; ++i) f.at(i, j) = 300.0f + float(std::max(0, i - 16)) * rise;
   f.updateRange();
   return f;
+}
+
+// Largest remainder, the first layer first among equal remainders: eight equal weights give 31.875 each, so
+// the seven missing units go to layers 0–6.
+TEST(SplatMapTest, QuantisationGivesTheMissingUnitsToTheLargestRemaindersFirstLayerFirst) {
+  const auto bytes = [](std::pair<std::uint32_t, std::uint32_t> t) {
+    std::array<int, kMaterialLayers> q{};
+    for (int l = 0; l < kMaterialLayers; ++l)
+      q[std::size_t(l)] = int(((l < 4 ? t.first : t.second) >> (8 * (l % 4))) & 0xFF);
+    return q;
+  };
+  std::array<float, kMaterialLayers> w{};
+  w.fill(1.0f / 8.0f);
+  EXPECT_EQ(bytes(materials::quantizeWeights(w)),
+            (std::array<int, kMaterialLayers>{32, 32, 32, 32, 32, 32, 32, 31}));
+  // Two equal halves of one unit's worth: 127.5 each, one unit missing, the first gets it.
+  w.fill(0.0f);
+  w[2] = w[6] = 0.5f;
+  EXPECT_EQ(bytes(materials::quantizeWeights(w)),
+            (std::array<int, kMaterialLayers>{0, 0, 128, 0, 0, 0, 127, 0}));
+  // The largest remainder wins over earlier layers: 63.2, 64.3, 127.5 → one unit missing, to the last.
+  w.fill(0.0f);
+  w[1] = 63.2f / 255.0f, w[3] = 64.3f / 255.0f, w[5] = 127.5f / 255.0f;
+  const auto q = bytes(materials::quantizeWeights(w));
+  EXPECT_EQ(q[1], 63);
+  EXPECT_EQ(q[3], 64);
+  EXPECT_EQ(q[5], 128);
 }
 
 TEST(SplatMapTest, EverySampleSumsToExactly255AndFollowsTheRules) {

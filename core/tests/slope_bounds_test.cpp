@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "krajina/core/slope_bounds.h"
 
@@ -53,6 +55,27 @@ TEST(SlopeBoundsTest, NoPointInARectangleIsSteeperThanItsBound) {
     ASSERT_LE(bound, least + 1e-5f) << "rectangle " << a.x << "," << a.y << " – " << c.x << "," << c.y;
     EXPECT_GT(bound, 0.0f);
   }
+}
+
+// Single spikes on and beside cell edges (multiples of the 8-sample cell ± 1): every rectangle that reaches a
+// point whose normal the spike tilts is bounded by it, checked against the shader's normal at the samples and
+// between them; a rectangle two cells away from every spike stays flat.
+TEST(SlopeBoundsTest, SpikesAtCellEdgesAreSeenByEveryRectangleThatReachesThem) {
+  Heightfield f(65, 65, 10.0f);
+  for (const auto& [i, j] : std::vector<std::pair<int, int>>{{16, 16}, {31, 40}, {47, 23}, {8, 57}})
+    f.at(i, j) = 50.0f;
+  const SlopeBounds b(f);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> at(0.0f, 640.0f), size(0.0f, 60.0f);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const glm::vec2 lo{at(rng), at(rng)};
+    const glm::vec2 hi = lo + glm::vec2(size(rng), size(rng));
+    const float bound = b.minNormalY(lo, hi);
+    for (float x = lo.x; x <= std::min(hi.x, f.extentX()); x += 2.5f)
+      for (float z = lo.y; z <= std::min(hi.y, f.extentZ()); z += 2.5f)
+        ASSERT_LE(bound, shaderNormalY(f, x, z) + 1e-5f) << x << "," << z;
+  }
+  EXPECT_FLOAT_EQ(b.minNormalY({400.0f, 500.0f}, {560.0f, 620.0f}), 1.0f);
 }
 
 TEST(SlopeBoundsTest, ItsPyramidIsSmall) {

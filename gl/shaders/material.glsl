@@ -67,7 +67,7 @@ vec4 layerSample(int l, vec3 world, Footprint fp, vec3 n, float variation, out v
   vec2 w = pow(vec2(abs(n.y), x_side ? abs(n.x) : abs(n.z)), vec2(4.0));
   // The side plane fades in below the threshold (at it, the fourth powers alone would give it a quarter:
   // a visible line along the threshold's contour).
-  w.y *= smoothstep(material.biplanarBelow, material.biplanarBelow - 0.1, n.y);
+  w.y *= 1.0 - smoothstep(material.biplanarBelow - 0.1, material.biplanarBelow, n.y);
   w /= w.x + w.y;
 #ifdef KRAJINA_SPLAT_TOP_ONLY
   // The program for the draws whose every normal is above biplanarBelow (core/slope_bounds.h).

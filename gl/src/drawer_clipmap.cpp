@@ -59,13 +59,13 @@ class ClipmapDrawer final : public TerrainDrawer {
       const auto it = sections_.find(r.firstIndex);
       // A range merged over several sections (or none known): no footprint, always in the near set.
       const bool one_section = it != sections_.end() && r.indexCount == it->second.indexCount;
-      const Footprint nearest = one_section ? footprint(glm::vec2(corner + it->second.lo) * g.size_m,
-                                                        glm::vec2(corner + it->second.hi) * g.size_m)
-                                            : Footprint{};
+      const Footprint fp = one_section ? footprint(glm::vec2(corner + it->second.lo) * g.size_m,
+                                                   glm::vec2(corner + it->second.hi) * g.size_m)
+                                       : Footprint{};
       add(r.firstIndex, r.indexCount, r.baseVertex,
           {glm::vec4(g.morphStart_m, g.morphEnd_m, 0, 0), glm::vec4(0),
            glm::uvec4(GLuint(corner.x), GLuint(corner.y), r.level, mask)},
-          nearest);
+          fp);
     }
   }
 

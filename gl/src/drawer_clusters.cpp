@@ -21,13 +21,13 @@ class ClusterDrawer final : public TerrainDrawer {
     const auto& clusters = list.clusters;
     const auto draw = [&](const ClusterInstance& c) {
       const glm::vec2 a(c.apex), b(c.end0), d(c.end1);
-      const Footprint nearest = spacing_m_ > 0.0f ? footprint(glm::min(a, glm::min(b, d)) * spacing_m_,
-                                                              glm::max(a, glm::max(b, d)) * spacing_m_)
-                                                  : Footprint{};
+      const Footprint fp = spacing_m_ > 0.0f ? footprint(glm::min(a, glm::min(b, d)) * spacing_m_,
+                                                         glm::max(a, glm::max(b, d)) * spacing_m_)
+                                             : Footprint{};
       add(0, mesh_index_count_, 0,
           {glm::vec4(float(c.apex.x), float(c.apex.y), float(c.end0.x), float(c.end0.y)),
            glm::vec4(float(c.end1.x), float(c.end1.y), 0.0f, 0.0f), glm::uvec4(lattice_side_, c.depth, 0, 0)},
-          nearest);
+          fp);
     };
     if (spacing_m_ <= 0.0f) {  // no spacing: the bintree's order
       for (const ClusterInstance& c : clusters) draw(c);

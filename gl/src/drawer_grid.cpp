@@ -32,13 +32,13 @@ class GridDrawer final : public TerrainDrawer {
           glm::vec4(g.origin_m.x, g.origin_m.y, g.size_m, float(g.level)), g.morphRange_m,
           glm::uvec4(std::uint32_t(n), std::bit_cast<std::uint32_t>(g.morphStartFraction), 0, 0)};
       // The node's square holds every vertex after the morph (which moves them within the node).
-      const Footprint nearest = footprint(g.origin_m, g.origin_m + glm::vec2(g.size_m));
+      const Footprint fp = footprint(g.origin_m, g.origin_m + glm::vec2(g.size_m));
       if ((g.quadrantMask & 0xF) == 0xF) {
-        add(0, mesh_index_count_, 0, data, nearest);
+        add(0, mesh_index_count_, 0, data, fp);
         continue;
       }
       for (GLuint q = 0; q < 4; ++q)
-        if (g.quadrantMask & (1u << q)) add(q * quarter, quarter, 0, data, nearest);
+        if (g.quadrantMask & (1u << q)) add(q * quarter, quarter, 0, data, fp);
     }
   }
 };

@@ -164,8 +164,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   for (int k = 1; k < kQueryRing; ++k) collectTimings((slot + k) % kQueryRing, false);
   collectTimings(slot, true);  // before its queries are reused
 
-  // The terrain: the near draws first (those flat by the slope bounds with splat's program without the side
-  // plane), then the far field's; only the depth test orders them. The first pass clears.
+  // The terrain: the near draws first (those flat by the slope bounds first, with splat's program without the
+  // side plane), then the far field's; only the depth test orders them. The first pass clears.
   using DrawSet = TerrainDrawer::DrawSet;
   const bool far_pass = drawer_->farDraws() > 0;
   const GLuint flat_program = drawer_->flatDraws() > 0 ? drawer_->flatProgram() : 0;
@@ -195,9 +195,9 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     return terrain;
   };
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][0].id());
-  if (flat_program) {
-    run(terrain_pass(DrawSet::NearSteep, true));
-    run(terrain_pass(DrawSet::NearFlat, false));
+  if (flat_program) {  // the flat ground is often the nearest (under the camera): first, for early depth
+    run(terrain_pass(DrawSet::NearFlat, true));
+    run(terrain_pass(DrawSet::NearSteep, false));
   } else {
     run(terrain_pass(far_pass ? DrawSet::Near : DrawSet::All, true));
   }

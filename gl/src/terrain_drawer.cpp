@@ -94,6 +94,7 @@ void TerrainDrawer::prepare(const DrawList& list, const glm::vec3& eye, const Dr
     steep_count_ = GLsizei(steep);
     near_count_ = GLsizei(steep + flat_commands_.size());
   }
+  slopes_ = nullptr;  // the materials' (they may replace it before the next prepare)
   upload(command_buffer_, command_capacity_, commands_.data(), commands_.size() * sizeof(DrawCommand));
   upload(record_buffer_, record_capacity_, records_.data(), records_.size() * sizeof(DrawData));
   glVertexArrayVertexBuffer(vao_.id(), 2, record_buffer_.id(), 0, sizeof(DrawData));

@@ -114,7 +114,8 @@ Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
       splat.layers4567.size() * sizeof(splat.layers4567[0]) != field.sampleCount() * 4)
     return Error{"terrain materials: the replacing field or maps are not of the terrain's size"};
   field_ = &field;
-  slopes_.reset();  // the new field's on next use
+  slopes_.reset();
+  streamed_ = true;
   splat_ = std::move(splat);
   colour_ = std::move(colour);
   // Into the same textures (same size and format): no allocation per streamed window.
@@ -236,7 +237,9 @@ float TerrainMaterials::farFieldFrom_m() const {
 }
 
 const SlopeBounds* TerrainMaterials::slopeBounds() {
-  if (mode_ != MaterialMode::Splat) return nullptr;
+  // A streamed terrain's windows go without: their bounds (20–25 ms at 2049²) would be made on the render
+  // thread at every move.
+  if (mode_ != MaterialMode::Splat || streamed_) return nullptr;
   if (!slopes_) slopes_.emplace(*field_);
   return &*slopes_;
 }

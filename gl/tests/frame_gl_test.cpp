@@ -148,7 +148,7 @@ TEST(RendererGLTest, TheFrameIsAListOfPassesThatLeaveNothingBound) {
   RenderTarget target(fs.width_px, fs.height_px);
   (void)testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(scene.renderer->lastPasses(),
-            (std::vector<std::string_view>{"terrain", "terrain top plane", "terrain far field", "sky", "sun",
+            (std::vector<std::string_view>{"terrain top plane", "terrain", "terrain far field", "sky", "sun",
                                            "resolve"}));
   expectNothingBound();
   // The top plane and the far field are splat's (the default; the hills are nowhere steeper than the
@@ -162,11 +162,11 @@ TEST(RendererGLTest, TheFrameIsAListOfPassesThatLeaveNothingBound) {
   fs.terrainShadows = TerrainShadows::Map;
   (void)testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(scene.renderer->lastPasses(),
-            (std::vector<std::string_view>{"sun shadow map", "terrain", "terrain top plane",
+            (std::vector<std::string_view>{"sun shadow map", "terrain top plane", "terrain",
                                            "terrain far field", "sky", "sun", "resolve"}));
   expectNothingBound();
   (void)testing::renderRgb(*scene.renderer, target, fs, list);
-  EXPECT_EQ(scene.renderer->lastPasses().front(), "terrain");
+  EXPECT_EQ(scene.renderer->lastPasses().front(), "terrain top plane");
   // The debug overlay (F3) before the resolve: the reference draws level 0 only, red, at half opacity over
   // the lit terrain, so the bottom of the frame turns red without losing its shading.
   fs.terrainShadows = TerrainShadows::Exact;
@@ -174,7 +174,7 @@ TEST(RendererGLTest, TheFrameIsAListOfPassesThatLeaveNothingBound) {
   fs.colorByLevel = true;
   const auto tinted = testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(scene.renderer->lastPasses(),
-            (std::vector<std::string_view>{"terrain", "terrain top plane", "terrain far field", "sky", "sun",
+            (std::vector<std::string_view>{"terrain top plane", "terrain", "terrain far field", "sky", "sun",
                                            "debug overlay", "resolve"}));
   expectNothingBound();
   long redder = 0, n = 0;
@@ -197,7 +197,7 @@ TEST(RendererGLTest, TheFrameIsAListOfPassesThatLeaveNothingBound) {
   (void)testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(
       scene.renderer->lastPasses(),
-      (std::vector<std::string_view>{"terrain", "terrain top plane", "terrain far field", "sky", "resolve"}));
+      (std::vector<std::string_view>{"terrain top plane", "terrain", "terrain far field", "sky", "resolve"}));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

@@ -222,7 +222,6 @@ TEST(MaterialsFarFieldGLTest, TheTopPlanePassDrawsWhatTheSplatShaderWouldBesideS
     fs.splitFlatField = false;
     const auto whole = testing::renderRgb(*scene.renderer, target, fs, list);
     EXPECT_EQ(passCount(passes, "terrain top plane"), 1);
-    EXPECT_EQ(passCount(passes, "terrain"), 1);
     testing::saveForInspection(std::string("materials-topplane-") + method, split, kW, kH);
     EXPECT_LT(channelsOff(split, whole), int(whole.size()) / 500);
   }

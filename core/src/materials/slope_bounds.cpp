@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace krajina {
 namespace {
@@ -11,7 +12,8 @@ float gradient2(const Heightfield& f, int i, int j) {
   const int w = f.width(), h = f.height();
   const float dx = f.at(std::min(i + 1, w - 1), j) - f.at(std::max(i - 1, 0), j);
   const float dz = f.at(i, std::min(j + 1, h - 1)) - f.at(i, std::max(j - 1, 0));
-  return dx * dx + dz * dz;
+  const float g2 = dx * dx + dz * dz;
+  return g2 == g2 ? g2 : std::numeric_limits<float>::infinity();  // a NaN height: steep, not flat
 }
 
 float normalY(float gradient2, float spacing_m) {

@@ -6,7 +6,7 @@
 // linear, so (dx, dz) at a point is a convex blend of the central differences of the four samples around it,
 // and its length is at most theirs: the normal's y anywhere between samples is at least the least y of those
 // samples' own normals. SlopeBounds keeps, per cell of kCell × kCell samples and up a pyramid of 2 × 2 cells,
-// the largest squared central difference, so a rectangle's bound costs at most 25 cell reads.
+// the largest squared central difference, so a rectangle's bound costs at most 16 cell reads.
 //
 // The renderer draws the draws whose bound keeps every normal above the biplanar threshold with a program
 // that has no side plane (gl/terrain_materials.h): the same picture with two of the splat's texture planes

@@ -95,7 +95,8 @@ class TerrainMaterials {
   void addFarFieldInputs(Pass& pass) const;
   // With splat: the bounds on the field's slopes (made on first use) and the normal y at and above which
   // the shader reads the top plane alone; a draw whose bound is at least flatNormalY() may be drawn by the
-  // program without the side plane (KRAJINA_SPLAT_TOP_ONLY). Null in the other modes.
+  // program without the side plane (KRAJINA_SPLAT_TOP_ONLY). Null in the other modes and for a streamed
+  // terrain (after replaceMaps).
   const SlopeBounds* slopeBounds();
   float flatNormalY() const { return kBiplanarBelow; }
 
@@ -122,6 +123,7 @@ class TerrainMaterials {
 
   const Heightfield* field_ = nullptr;
   std::optional<SlopeBounds> slopes_;  // splat's, made on first use
+  bool streamed_ = false;              // replaceMaps was called: no slope bounds
   TerrainMaterialsOptions options_;
   // Its means make the colour map; its textures upload on first use of splat.
   std::shared_ptr<const MaterialLayerSet> layers_;
