@@ -178,7 +178,7 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
       layers = impl->layers;
     }
     if (layers) {
-      out->splat = computeSplatMap(*w.field, {}, impl->rules, 1);
+      out->splat = computeSplatMap(*w.field, {}, impl->rules, 1, w.origin_m);
       out->colour = computeColourMap(out->splat, layers->meanAlbedo, 1);
       out->has_maps = true;
     }
@@ -253,6 +253,7 @@ void InfiniteTerrain::adjustFrame(const ResolvedScene& scene, gl::FrameSettings&
 gl::RendererOptions InfiniteTerrain::rendererOptions(AppContext& app, const ResolvedScene& scene) const {
   gl::RendererOptions o = app::rendererOptions(app, scene, nullptr);
   o.ambientOcclusion = false;
+  o.materials.worldOrigin_m = origin_m();  // the materials are the world's: a window move shifts nothing
   MaterialRules rules = impl_->rules;
   if (o.materials.rules) rules.seed = o.materials.rules->seed;
   if (app.settings.materials.snow_line_m) rules.snowLine_m = *app.settings.materials.snow_line_m;
@@ -272,10 +273,10 @@ bool InfiniteTerrain::update(glm::dvec3 camera, gl::Renderer& renderer) {
   const WindowContents& w = window_->current();
   auto p = std::static_pointer_cast<PreparedWindow>(w.prepared);
   if (!p->has_maps) {  // prepared before attach(): made here, once
-    p->splat = computeSplatMap(*w.field, {}, impl_->rules, 1);
+    p->splat = computeSplatMap(*w.field, {}, impl_->rules, 1, w.origin_m);
     p->colour = computeColourMap(p->splat, renderer.materials().layers()->meanAlbedo, 1);
   }
-  if (Status s = renderer.replaceTerrain(*w.field, std::move(p->splat), std::move(p->colour)); !s)
+  if (Status s = renderer.replaceTerrain(*w.field, std::move(p->splat), std::move(p->colour), w.origin_m); !s)
     throw InternalError("--infinite: " + s.error().message);
   prepared_.field = w.field;
   prepared_.method = p->method;

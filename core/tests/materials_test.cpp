@@ -149,6 +149,49 @@ TEST(SplatMapTest, TheNoiseThatMovesTheLinesIsTheRulesNoiseAtEverySample) {
   EXPECT_GT(hi, 0.8f);
 }
 
+// Streamed windows (tile_window.h): the noises are the world's, at the window's origin, so two overlapping
+// windows give the same texels on their overlap. A plain at the snow line, where the noise alone decides;
+// an inexact spacing and origins 30 km and 800 km out.
+TEST(SplatMapTest, TwoOverlappingWindowsAgreeOnTheirOverlap) {
+  MaterialRules r;
+  const float spacing = 30.87f;
+  Heightfield a(97, 61, spacing), b(97, 61, spacing);
+  for (Heightfield* f : {&a, &b}) {
+    for (int j = 0; j < f->height(); ++j)
+      for (int i = 0; i < f->width(); ++i) f->at(i, j) = r.snowLine_m;
+    f->updateRange();
+  }
+  for (const glm::ivec2 first : {glm::ivec2(1000, -700), glm::ivec2(-26000, 25000)}) {
+    const glm::ivec2 shift(40, 25);  // b's sample (0, 0) is a's (40, 25)
+    const glm::dvec2 origin_a = glm::dvec2(first) * double(spacing);
+    const glm::dvec2 origin_b = glm::dvec2(first + shift) * double(spacing);
+    const SplatMap sa = computeSplatMap(a, {}, r, 2, origin_a), sb = computeSplatMap(b, {}, r, 1, origin_b);
+    const SplatMap local_a = computeSplatMap(a, {}, r, 2), local_b = computeSplatMap(b, {}, r, 2);
+    int differ = 0, differ_local = 0;
+    float lo = 1.0f, hi = 0.0f;
+    for (int j = shift.y; j < a.height(); ++j)
+      for (int i = shift.x; i < a.width(); ++i) {
+        const std::size_t ka = std::size_t(j) * 97 + std::size_t(i),
+                          kb = std::size_t(j - shift.y) * 97 + std::size_t(i - shift.x);
+        differ += sa.layers0123[ka] != sb.layers0123[kb] || sa.layers4567[ka] != sb.layers4567[kb];
+        differ_local += local_a.layers0123[ka] != local_b.layers0123[kb];
+        const float snow = sa.weight(i, j, int(MaterialLayer::Snow));
+        lo = std::min(lo, snow), hi = std::max(hi, snow);
+      }
+    EXPECT_EQ(differ, 0) << first.x;
+    // Without the origin the overlap's materials differ: the test sees a jump at a window move.
+    EXPECT_GT(differ_local, 100) << first.x;
+    EXPECT_LT(lo, 0.2f);  // the noise does decide here
+    EXPECT_GT(hi, 0.8f);
+    // The map's row-wise noise is the rules' noise at the world position.
+    for (const glm::ivec2 s : {glm::ivec2(0, 0), glm::ivec2(50, 30), glm::ivec2(96, 60)}) {
+      const auto w = materialWeights(surfaceAt(a, s.x, s.y, {}, r, origin_a), r);
+      for (int l = 0; l < kMaterialLayers; ++l)
+        EXPECT_NEAR(sa.weight(s.x, s.y, l), w[std::size_t(l)], 1.0f / 255.0f);
+    }
+  }
+}
+
 TEST(SplatMapTest, SurfaceMeasuresSlopeCurvatureAndSkyVisibility) {
   const Heightfield f = slopeField();
   std::vector<float> sky(f.sampleCount(), 0.25f);

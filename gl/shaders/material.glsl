@@ -25,6 +25,11 @@ struct Surface {
 };
 
 float layerTileInv(int l) { return material.layerTileInv[l >> 2][l & 3]; }
+// Layer l's texture coordinate of the field's sample (0, 0) in x and z (uniform_blocks.h).
+vec2 layerUvOrigin(int l) {
+  vec4 o = material.layerUvOrigin[l >> 1];
+  return (l & 1) == 0 ? o.xy : o.zw;
+}
 
 vec2 randomOffset(float cell, int layer) {
   uint h = uint(int(cell) * 1103 + layer * 7919) * 0x9E3779B9u;
@@ -34,9 +39,11 @@ vec2 randomOffset(float cell, int layer) {
   return vec2(float(h & 0xFFFFu), float(h >> 16)) * (1.0 / 65536.0);
 }
 
-// One layer on one plane (uv in metres): albedo + height, and the tangent-space normal's xy.
-void sampleLayer(int l, vec2 plane_m, float variation, out vec4 albedo_height, out vec2 tangent) {
-  vec2 uv = plane_m * layerTileInv(l);
+// One layer on one plane (uv in the field's local metres; uv_origin: the plane's texture coordinate at the
+// field's origin): albedo + height, and the tangent-space normal's xy.
+void sampleLayer(int l, vec2 plane_m, vec2 uv_origin, float variation, out vec4 albedo_height,
+                 out vec2 tangent) {
+  vec2 uv = plane_m * layerTileInv(l) + uv_origin;
   vec2 dx = dFdx(uv), dy = dFdy(uv);  // the offsets are piecewise constant: one footprint for both copies
   float k = variation * 8.0;
   float cell = floor(k), f = fract(k);
@@ -53,7 +60,8 @@ void sampleLayer(int l, vec2 plane_m, float variation, out vec4 albedo_height, o
 vec4 layerSample(int l, vec3 world, vec3 n, float variation, out vec3 tilt) {
   vec4 top;
   vec2 t;
-  sampleLayer(l, world.xz, variation, top, t);
+  vec2 origin = layerUvOrigin(l);
+  sampleLayer(l, world.xz, origin, variation, top, t);
   tilt = vec3(t.x, 0.0, t.y);
 #ifdef KRAJINA_SPLAT_TOP_ONLY
   // The program for the draws whose every normal is above biplanarBelow (core/slope_bounds.h): the same
@@ -65,7 +73,7 @@ vec4 layerSample(int l, vec3 world, vec3 n, float variation, out vec3 tilt) {
   bool x_side = abs(n.x) > abs(n.z);
   vec4 side;
   vec2 ts;
-  sampleLayer(l, x_side ? world.zy : world.xy, variation, side, ts);
+  sampleLayer(l, x_side ? world.zy : world.xy, vec2(x_side ? origin.y : origin.x, 0.0), variation, side, ts);
   vec3 side_tilt = x_side ? vec3(0.0, ts.y, ts.x) : vec3(ts.x, ts.y, 0.0);
   vec2 w = pow(vec2(abs(n.y), x_side ? abs(n.x) : abs(n.z)), vec2(4.0));
   w /= w.x + w.y;
@@ -126,7 +134,9 @@ Surface terrainSurface(vec3 world, vec3 n, vec2 map_uv) {
     return s;
   }
   bool detail_mode = material.mode == KRAJINA_MATERIALS_DETAIL;
-  float detail = texture(u_detail, world.xz * (detail_mode ? material.detailTileInv : material.macroTileInv)).r;
+  float detail = texture(u_detail, detail_mode ? world.xz * material.detailTileInv + material.detailUvOrigin.xy
+                                               : world.xz * material.macroTileInv + material.detailUvOrigin.zw)
+                     .r;
   if (detail_mode) {
     s.albedo = colour * (2.0 * detail);
     return s;

@@ -79,9 +79,10 @@ Status Renderer::setLodMethod(const LodMethod& method) {
   return Ok{};
 }
 
-Status Renderer::replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour) {
+Status Renderer::replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+                                glm::dvec2 world_origin_m) {
   if (Status s = lighting_->replaceField(field); !s) return s;
-  return materials_->replaceMaps(field, std::move(splat), std::move(colour));
+  return materials_->replaceMaps(field, std::move(splat), std::move(colour), world_origin_m);
 }
 
 void Renderer::run(const Pass& pass) {

@@ -8,6 +8,8 @@
 #include <mutex>
 #include <string>
 
+#include <glm/common.hpp>
+
 #include "krajina/core/light_map.h"
 #include "timing.h"
 #include "uniform_blocks.h"
@@ -92,7 +94,8 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
   if (sky_visibility.size() == field.sampleCount())
     m->sky_visibility_.assign(sky_visibility.begin(), sky_visibility.end());
   m->splat_ = computeSplatMap(field, m->sky_visibility_,
-                              options.rules.value_or(rulesForRelief(field.minHeight(), field.maxHeight())));
+                              options.rules.value_or(rulesForRelief(field.minHeight(), field.maxHeight())), 0,
+                              options.worldOrigin_m);
   if (options.userSplat) m->splat_ = applyUserSplatMap(*options.userSplat, m->splat_);
   m->colour_ = computeColourMap(m->splat_, m->layers_->meanAlbedo);
 
@@ -107,14 +110,15 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
 }
 
 Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
-                                     std::vector<std::uint32_t> colour) {
+                                     std::vector<std::uint32_t> colour, glm::dvec2 world_origin_m) {
   const int w = field.width(), h = field.height();
   if (w != field_->width() || h != field_->height() || colour.size() != field.sampleCount() ||
       splat.layers0123.size() * sizeof(splat.layers0123[0]) != field.sampleCount() * 4 ||
       splat.layers4567.size() * sizeof(splat.layers4567[0]) != field.sampleCount() * 4)
     return Error{"terrain materials: the replacing field or maps are not of the terrain's size"};
   field_ = &field;
-  slopes_.reset();  // the new field's on next use
+  options_.worldOrigin_m = world_origin_m;  // the next update's Material block
+  slopes_.reset();                          // the new field's on next use
   splat_ = std::move(splat);
   colour_ = std::move(colour);
   // Into the same textures (same size and format): no allocation per streamed window.
@@ -211,14 +215,25 @@ double TerrainMaterials::update(const TerrainMaterialsFrame& f) {
   }
 
   MaterialBlock u{};
-  for (int l = 0; l < kMaterialLayers; ++l)
-    u.layerTileInv[l / 4][l % 4] = 1.0f / layers_->tile_m[std::size_t(l)];
+  // The texture coordinates at the field's world origin, reduced in doubles to 0..1 (the textures repeat).
+  const auto uv_origin = [&](float repeats_per_m) {
+    const glm::dvec2 t = options_.worldOrigin_m * double(repeats_per_m);
+    return glm::vec2(t - glm::floor(t));
+  };
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const float inv = 1.0f / layers_->tile_m[std::size_t(l)];
+    u.layerTileInv[l / 4][l % 4] = inv;
+    const glm::vec2 o = uv_origin(inv);
+    u.layerUvOrigin[l / 2][2 * (l % 2)] = o.x;
+    u.layerUvOrigin[l / 2][2 * (l % 2) + 1] = o.y;
+  }
   u.mode = int(f.mode);
   u.lighting = int(f.lighting);
   u.splatNear_m = options_.splatNear_m;
   u.splatFar_m = std::max(options_.splatFar_m, options_.splatNear_m + 1.0f);
   u.detailTileInv = 1.0f / options_.detailTile_m;
   u.macroTileInv = 1.0f / 97.0f;
+  u.detailUvOrigin = glm::vec4(uv_origin(u.detailTileInv), uv_origin(u.macroTileInv));
   u.heightBlendDepth = 0.2f;
   u.biplanarBelow = kBiplanarBelow;
   glNamedBufferSubData(ubo_.id(), 0, sizeof(u), &u);

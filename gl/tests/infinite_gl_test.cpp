@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <memory>
 #include <vector>
 
@@ -29,8 +30,10 @@ std::shared_ptr<void> buildCdlod(const WindowContents& w) {
   return method;
 }
 
-RendererOptions streamedOptions() {
+// origin_m: the window's, which anchors the materials to the world.
+RendererOptions streamedOptions(glm::dvec2 origin_m) {
   RendererOptions o;
+  o.materials.worldOrigin_m = origin_m;
   o.ambientOcclusion = false;
   o.materials.rules = rulesForRelief(0.0f, 1200.0f);
   o.materials.layerSize = 64;
@@ -103,8 +106,8 @@ TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
   eye.y = ground(win.current()) + 300.0;
 
   const WindowContents first = win.current();
-  auto renderer =
-      Renderer::create(*first.field, *std::static_pointer_cast<LodMethod>(first.prepared), streamedOptions());
+  auto renderer = Renderer::create(*first.field, *std::static_pointer_cast<LodMethod>(first.prepared),
+                                   streamedOptions(first.origin_m));
   ASSERT_TRUE(renderer) << renderer.error().message;
   FrameSettings fs = frameAt(first, eye);
   RenderTarget target(fs.width_px, fs.height_px);
@@ -115,28 +118,52 @@ TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
   // 1.5 tiles east: the window moves one tile (prepared on its worker), the renderer takes it.
   eye.x += 1.5 * tile;
   eye.y = std::max(eye.y, ground(win.current()) + 300.0);  // the old window still holds the new position
+  // The old window seen from there: what the frame must stay after the move (same world camera).
+  fs = frameAt(first, eye);
+  const auto old_window = testing::renderRgb(**renderer, target, fs, select(first, fs));
+  testing::saveForInspection("infinite_before_move", old_window, fs.width_px, fs.height_px);
   EXPECT_FALSE(win.update({eye.x, eye.z}));
   win.waitForPending();
   ASSERT_TRUE(win.update({eye.x, eye.z})) << win.lastError().value_or("");
   const WindowContents moved = win.current();
   EXPECT_EQ(moved.first.x, first.first.x + 1);
   EXPECT_EQ(moved.origin_m.x, first.origin_m.x + tile);
-  SplatMap splat = computeSplatMap(*moved.field, {}, *streamedOptions().materials.rules);
+  SplatMap splat =
+      computeSplatMap(*moved.field, {}, *streamedOptions(moved.origin_m).materials.rules, 0, moved.origin_m);
   std::vector<std::uint32_t> colour = computeColourMap(splat, (*renderer)->materials().layers()->meanAlbedo);
-  ASSERT_TRUE((*renderer)->replaceTerrain(*moved.field, std::move(splat), std::move(colour)));
+  ASSERT_TRUE((*renderer)->replaceTerrain(*moved.field, std::move(splat), std::move(colour), moved.origin_m));
   fs = frameAt(moved, eye);
   const auto after = testing::renderRgb(**renderer, target, fs, select(moved, fs));
   testing::saveForInspection("infinite_moved", after, fs.width_px, fs.height_px);
   EXPECT_GE(lowerHalfCovered(after, fs.width_px, fs.height_px), 0.999);
 
   // The same window through a renderer made for it: the same frame.
-  auto fresh =
-      Renderer::create(*moved.field, *std::static_pointer_cast<LodMethod>(moved.prepared), streamedOptions());
+  auto fresh = Renderer::create(*moved.field, *std::static_pointer_cast<LodMethod>(moved.prepared),
+                                streamedOptions(moved.origin_m));
   ASSERT_TRUE(fresh) << fresh.error().message;
   const auto reference = testing::renderRgb(**fresh, target, fs, select(moved, fs));
   int differing = 0;
   for (std::size_t k = 0; k < after.size(); ++k) differing += std::abs(int(after[k]) - int(reference[k])) > 2;
   EXPECT_EQ(differing, 0);
+  // The move does not change the lower half of the picture (the ground within ~1 km, inside both windows;
+  // the horizon is the old window's edge): the materials are the world's, not the window's (a window-local
+  // noise and texture coordinates would shift the pattern by a tile). What may differ is CDLOD's selection
+  // over the new window's quadtree (other nodes, other morphs) and the window's own height range.
+  int jumped = 0;
+  double sum = 0.0;
+  const std::size_t lower = std::size_t(fs.height_px / 2) * std::size_t(fs.width_px) * 3;
+  for (std::size_t k = lower; k < after.size(); ++k) {
+    const int d = std::abs(int(after[k]) - int(old_window[k]));
+    jumped += d > 16;
+    sum += d;
+  }
+  const std::size_t channels = after.size() - lower;
+  const double mean = sum / double(channels);
+  std::fprintf(stderr,
+               "window move, same world camera, lower half: %d of %zu channels differ by > 16, mean %.3f\n",
+               jumped, channels, mean);
+  EXPECT_LT(jumped, int(channels / 500));
+  EXPECT_LT(mean, 0.5);
   // And the frames differ from before the move (the terrain under the camera changed).
   int changed = 0;
   for (std::size_t k = 0; k < after.size(); ++k) changed += after[k] != before[k];

@@ -46,19 +46,26 @@ std::uint32_t octaveSeed(std::uint32_t seed, int octave) {
   return seed + std::uint32_t(octave) * 7919u;
 }
 
-// materialNoise along the rows of a grid (x = i · spacing), bit for bit: each column's lattice cell and
-// weight per octave computed once for the grid, each row's lattice values hashed once per cell (not four
-// times per sample), the same operations in the same order after that.
+// A grid sample's world coordinate, metres: origin + i · spacing in doubles, rounded once to float. With
+// origin 0 it is float(i) · spacing bit for bit (the product of two floats is exact in a double), and the
+// same world sample of two windows (origins on the sample grid) gets the same float.
+float gridCoordinate(double origin_m, int i, float spacing_m) {
+  return float(origin_m + double(i) * double(spacing_m));
+}
+
+// materialNoise along the rows of a grid (x = origin + i · spacing), bit for bit: each column's lattice
+// cell and weight per octave computed once for the grid, each row's lattice values hashed once per cell
+// (not four times per sample), the same operations in the same order after that.
 class NoiseRows {
  public:
-  NoiseRows(int width, float spacing_m, float scale_m, std::uint32_t seed) : seed_(seed) {
+  NoiseRows(int width, double origin_x_m, float spacing_m, float scale_m, std::uint32_t seed) : seed_(seed) {
     float frequency = 1.0f / scale_m;
     for (int o = 0; o < kNoiseOctaves; ++o) {
       Octave& oct = octaves_[std::size_t(o)];
       oct.frequency = frequency;
       oct.columns.resize(std::size_t(width));
       for (int i = 0; i < width; ++i) {
-        const float x = (float(i) * spacing_m) * frequency;
+        const float x = gridCoordinate(origin_x_m, i, spacing_m) * frequency;
         const float fx = std::floor(x), tx = x - fx;
         oct.columns[std::size_t(i)] = {std::int32_t(fx), tx * tx * (3.0f - 2.0f * tx)};
       }
@@ -68,7 +75,8 @@ class NoiseRows {
     }
   }
 
-  // out[i] = materialNoise(i · spacing, z_m, scale, seed); `scratch` is the caller's (one per thread).
+  // out[i] = materialNoise(origin + i · spacing, z_m, scale, seed); `scratch` is the caller's (one per
+  // thread).
   void row(float z_m, std::span<float> out, std::vector<float>& scratch) const {
     std::fill(out.begin(), out.end(), 0.0f);
     float amplitude = 0.5f;
@@ -282,9 +290,10 @@ std::array<float, kMaterialLayers> materialWeights(const SurfaceSample& s, const
 }
 
 SurfaceSample surfaceAt(const Heightfield& field, int i, int j, std::span<const float> sky_visibility,
-                        const MaterialRules& rules) {
+                        const MaterialRules& rules, glm::dvec2 origin_m) {
   SurfaceSample out = surfaceShape(field, i, j, sky_visibility);
-  const float x = float(i) * field.spacing(), z = float(j) * field.spacing();
+  const float x = gridCoordinate(origin_m.x, i, field.spacing()),
+              z = gridCoordinate(origin_m.y, j, field.spacing());
   out.noise = materialNoise(x, z, rules.noiseScale_m, rules.seed);
   out.noise2 = materialNoise(x, z, rules.noiseScale_m * 0.5f, rules.seed ^ 0x9e3779b9u);
   return out;
@@ -297,7 +306,7 @@ float SplatMap::weight(int i, int j, int layer) const {
 }
 
 SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_visibility,
-                         const MaterialRules& rules, int threads) {
+                         const MaterialRules& rules, int threads, glm::dvec2 origin_m) {
   SplatMap out;
   out.width = field.width();
   out.height = field.height();
@@ -305,13 +314,13 @@ SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_vi
   out.layers4567.assign(field.sampleCount(), 0u);
   if (!sky_visibility.empty() && sky_visibility.size() != field.sampleCount()) sky_visibility = {};
   const int w = field.width();
-  const NoiseRows noise(w, field.spacing(), rules.noiseScale_m, rules.seed);
-  const NoiseRows noise2(w, field.spacing(), rules.noiseScale_m * 0.5f, rules.seed ^ 0x9e3779b9u);
+  const NoiseRows noise(w, origin_m.x, field.spacing(), rules.noiseScale_m, rules.seed);
+  const NoiseRows noise2(w, origin_m.x, field.spacing(), rules.noiseScale_m * 0.5f, rules.seed ^ 0x9e3779b9u);
   bake::parallelItems(field.height(), bake::resolveThreads(threads, field.sampleCount()), [&](int j) {
     thread_local std::vector<float> row_noise, row_noise2, scratch;
     row_noise.resize(std::size_t(w));
     row_noise2.resize(std::size_t(w));
-    const float z = float(j) * field.spacing();
+    const float z = gridCoordinate(origin_m.y, j, field.spacing());
     noise.row(z, row_noise, scratch);
     noise2.row(z, row_noise2, scratch);
     for (int i = 0; i < w; ++i) {

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "krajina/core/heightfield.h"
@@ -84,9 +85,10 @@ std::array<float, kMaterialLayers> materialWeights(const SurfaceSample& s, const
 float materialNoise(float x_m, float z_m, float scale_m, std::uint32_t seed);
 
 // The surface of sample (i, j): central-difference slope and curvature of the field, the sky visibility
-// (empty span: 1) and the rules' two noises.
+// (empty span: 1) and the rules' two noises, at world metres origin_m + (i, j) · spacing (origin_m: the
+// world x, z of the field's sample (0, 0); a streamed window's, so its materials are the world's).
 SurfaceSample surfaceAt(const Heightfield& field, int i, int j, std::span<const float> sky_visibility,
-                        const MaterialRules& rules);
+                        const MaterialRules& rules, glm::dvec2 origin_m = {});
 
 // Two RGBA8 texels per sample (layers 0–3, 4–7; R in the low byte), one texel per sample, row-major like the
 // field: each sample's eight bytes sum to exactly 255 (largest-remainder rounding of the weights).
@@ -95,9 +97,10 @@ struct SplatMap {
   std::vector<std::uint32_t> layers0123, layers4567;
   float weight(int i, int j, int layer) const;  // 0..1
 };
-// threads 0: std::thread::hardware_concurrency().
+// threads 0: std::thread::hardware_concurrency(). The noises as surfaceAt's, at origin_m: two windows of
+// one world (tile_window.h) give the same texels where they overlap.
 SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_visibility,
-                         const MaterialRules& rules, int threads = 0);
+                         const MaterialRules& rules, int threads = 0, glm::dvec2 origin_m = {});
 
 // One RGBA8 texel per sample, sRGB (A = 255): Σ weight · layer_albedo (linear) of the splat map's weights,
 // encoded with the exact sRGB transfer.

@@ -120,8 +120,10 @@ class Renderer {
   // Streamed terrain (core/tile_window.h): a field of the same size replaces the terrain from the next frame,
   // with its materials' splat and colour maps made off the render thread (TerrainMaterials::replaceMaps);
   // the LOD method is the caller's (a method whose drawer reads the heights from the texture: CDLOD). The
-  // renderer must have been created without ambient occlusion. `field` must outlive its use.
-  Status replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour);
+  // renderer must have been created without ambient occlusion. `field` must outlive its use. world_origin_m:
+  // the world x, z of the field's sample (0, 0), which anchors the materials (TerrainMaterialsOptions).
+  Status replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+                        glm::dvec2 world_origin_m = {});
 
   // Draws one frame and resolves it into the framebuffer bound when called (a RenderTarget headless, the
   // window in the viewer), settings.width_px × settings.height_px, which stays bound. wait_for_timings: block

@@ -29,6 +29,7 @@
 #include <span>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "krajina/core/heightfield.h"
@@ -60,6 +61,10 @@ struct TerrainMaterialsOptions {
   float splatNear_m = 250.0f;  // the layers alone up to here, then blended into the colour map ...
   float splatFar_m = 1000.0f;  // ... which alone remains from here
   float detailTile_m = 8.0f;   // detail: one repeat of the detail texture
+  // The world x, z (metres) of the field's sample (0, 0): a streamed window's origin (core/tile_window.h).
+  // The rules' noise and the layer, detail and macro textures are anchored to the world through it, so a
+  // window move does not shift the materials.
+  glm::dvec2 worldOrigin_m{0.0};
 };
 
 struct TerrainMaterialsFrame {
@@ -99,9 +104,11 @@ class TerrainMaterials {
 
   // Streamed terrain (core/tile_window.h): the same-sized `field` replaces the one the maps were made for,
   // with its splat and colour maps computed off the render thread (computeSplatMap with the rules given at
-  // create, computeColourMap with layers()'s mean albedo); uploads them. The light map rebakes on next use.
+  // create and world_origin_m, computeColourMap with layers()'s mean albedo); uploads them; world_origin_m
+  // is the new field's TerrainMaterialsOptions::worldOrigin_m. The light map rebakes on next use.
   // Errors: a field or maps of another size.
-  Status replaceMaps(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour);
+  Status replaceMaps(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+                     glm::dvec2 world_origin_m = {});
   const std::shared_ptr<const MaterialLayerSet>& layers() const { return layers_; }
 
   const SplatMap& splatMap() const { return splat_; }
