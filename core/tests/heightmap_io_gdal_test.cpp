@@ -115,6 +115,38 @@ TEST(HeightmapIoGdalTest, ProjectedGeoTiffWithNoData) {
   EXPECT_TRUE(contains(loaded->details, "UTM zone 33N")) << loaded->details;
 }
 
+// --nodata hole: the loader says where the voids were (a NoData block) and still fills the heights there.
+TEST(HeightmapIoGdalTest, TheVoidMaskIsTheNoDataBlock) {
+  TempDir dir;
+  const std::string path = dir.file("block.tif");
+  TiffSpec spec;
+  spec.width = 40;
+  spec.height = 30;
+  spec.values = planeValues(40, 30);
+  for (int j = 10; j < 20; ++j)
+    for (int i = 15; i < 25; ++i) spec.values[std::size_t(j * 40 + i)] = -9999.0;
+  spec.nodata = -9999.0;
+  writeGeoTiff(path, spec);
+  LoadOptions o;
+  o.keepVoidMask = true;
+  auto loaded = loadHeightmap(path, o);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(loaded->voidCount, 100u);
+  ASSERT_EQ(loaded->voidMask.size(), loaded->field.sampleCount());
+  for (int j = 0; j < 30; ++j)
+    for (int i = 0; i < 40; ++i) {
+      const bool in_block = i >= 15 && i < 25 && j >= 10 && j < 20;
+      ASSERT_EQ(loaded->voidMask[std::size_t(j * 40 + i)], in_block ? 1 : 0) << i << "," << j;
+      ASSERT_TRUE(std::isfinite(loaded->field.at(i, j)));  // filled for the geometry
+    }
+  // Not asked for, or no voids: no mask.
+  EXPECT_TRUE(loadHeightmap(path)->voidMask.empty());
+  spec.nodata.reset();
+  spec.values = planeValues(40, 30);
+  writeGeoTiff(dir.file("full.tif"), spec);
+  EXPECT_TRUE(loadHeightmap(dir.file("full.tif"), o)->voidMask.empty());
+}
+
 TEST(HeightmapIoGdalTest, GeographicInt16GeoTiff) {
   TempDir dir;
   const std::string path = dir.file("wgs84.tiff");

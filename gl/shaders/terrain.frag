@@ -22,6 +22,13 @@ layout(binding = KRAJINA_TEX_SHADOW_MAP) uniform sampler2DShadow u_shadow_map;
 in vec3 v_world;
 out vec4 out_color;
 
+#ifdef KRAJINA_HOLES
+// The program variant for a terrain with holes (--nodata hole, gl/terrain_materials.h): 1 over a hole, one
+// texel per sample, bilinear. Only this variant discards: a discard costs a software rasteriser its early
+// depth test.
+layout(binding = KRAJINA_TEX_HOLES) uniform sampler2D u_holes;
+#endif
+
 // Per-pixel normal from central differences of the bilinearly filtered heightmap.
 vec3 terrainNormal(vec2 sample_pos) {
   float s = terrain.spacing_m;
@@ -63,6 +70,9 @@ float shadowMapVisibility(vec3 world, vec3 n) {
 void main() {
   vec2 sample_pos = v_world.xz / terrain.spacing_m;
   vec2 map_uv = (sample_pos + 0.5) / vec2(terrain.widthSamples, terrain.heightSamples);
+#ifdef KRAJINA_HOLES
+  if (textureLod(u_holes, map_uv, 0.0).r > 0.5) discard;
+#endif
   vec3 lit;
   if (material.lighting == KRAJINA_LIGHTING_LIGHTMAP) {
     // The thesis's way: the colour times the baked Phong terms; the normal is only needed for splatting.

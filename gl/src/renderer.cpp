@@ -46,7 +46,8 @@ Renderer::~Renderer() = default;
 Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, const LodMethod& method,
                                                    const RendererOptions& options) {
   std::unique_ptr<Renderer> r(new Renderer());
-  auto drawer = createTerrainDrawer(method);
+  r->holes_ = options.materials.holes != nullptr;
+  auto drawer = createTerrainDrawer(method, r->holes_);
   if (!drawer) return drawer.error();
   r->drawer_ = std::move(*drawer);
   auto lighting = TerrainLighting::create(field, options.ambientOcclusion, options.cache, options.terrain);
@@ -73,7 +74,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
 }
 
 Status Renderer::setLodMethod(const LodMethod& method) {
-  auto drawer = createTerrainDrawer(method);
+  auto drawer = createTerrainDrawer(method, holes_);
   if (!drawer) return drawer.error();
   drawer_ = std::move(*drawer);
   return Ok{};

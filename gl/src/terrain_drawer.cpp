@@ -131,8 +131,8 @@ void TerrainDrawer::draw(DrawSet set) const {
 GLuint TerrainDrawer::flatProgram() {
   if (!flat_program_tried_) {
     flat_program_tried_ = true;
-    const std::string_view defines[] = {"KRAJINA_SPLAT_TOP_ONLY"};
-    if (auto built = buildProgram({vertex_shader_, "terrain.frag"}, defines))
+    const std::string_view defines[] = {"KRAJINA_SPLAT_TOP_ONLY", "KRAJINA_HOLES"};
+    if (auto built = buildProgram({vertex_shader_, "terrain.frag"}, std::span(defines).first(holes_ ? 2 : 1)))
       flat_program_ = std::move(*built);
   }
   return flat_program_.id();
@@ -165,13 +165,15 @@ std::span<const TerrainDrawerEntry> terrainDrawers() {
   return kDrawers;
 }
 
-Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method) {
+Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method, bool holes) {
   const StaticMesh* mesh = method.staticMesh();
   if (method.drawKind() != DrawKind::DynamicMesh && (!mesh || mesh->positions.empty()))
     return Error{"renderer: the LOD method has no mesh to draw"};
   for (const TerrainDrawerEntry& e : terrainDrawers()) {
     if (e.kind != method.drawKind()) continue;
-    auto program = buildProgram({e.vertexShader, "terrain.frag"});
+    const std::string_view hole_define[] = {"KRAJINA_HOLES"};
+    auto program =
+        buildProgram({e.vertexShader, "terrain.frag"}, std::span(hole_define).first(holes ? 1 : 0));
     if (!program) return program.error();
     auto overlay = buildProgram({e.vertexShader, "terrain_overlay.frag"});
     if (!overlay) return overlay.error();
@@ -179,6 +181,7 @@ Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& meth
     if (!drawer) return Error{fmt::format("renderer: '{}' cannot be drawn as its draw kind", method.name())};
     drawer->overlay_program_ = std::move(*overlay);
     drawer->vertex_shader_ = e.vertexShader;
+    drawer->holes_ = holes;
     return drawer;
   }
   return Error{fmt::format("renderer: no terrain drawer for the draw kind of '{}'", method.name())};

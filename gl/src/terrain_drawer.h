@@ -92,7 +92,8 @@ class TerrainDrawer {
 
   GLuint program() const { return program_.id(); }
   // The program for the NearFlat set: this drawer's vertex shader with terrain.frag built with
-  // KRAJINA_SPLAT_TOP_ONLY (material.glsl), on first use; 0 if it does not build.
+  // KRAJINA_SPLAT_TOP_ONLY (material.glsl) (and KRAJINA_HOLES where the terrain has holes), on first use; 0
+  // if it does not build.
   GLuint flatProgram();
   // The debug overlay's: this drawer's vertex shader with terrain_overlay.frag.
   GLuint overlayProgram() const { return overlay_program_.id(); }
@@ -117,7 +118,7 @@ class TerrainDrawer {
   TerrainDrawer(DrawKind kind, Program program, const StaticMesh& mesh)
       : TerrainDrawer(kind, std::move(program), &mesh) {}
   GLuint vertexArray() const { return vao_.id(); }
-  friend Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method);
+  friend Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method, bool holes);
 
   using Footprint = DrawFootprint;
   // Appends one draw of `count` indices from `first`, with its footprint (footprint(), rangeFootprint()).
@@ -184,6 +185,7 @@ class TerrainDrawer {
   const SlopeBounds* slopes_ = nullptr;
   float flat_normal_y_ = 2.0f;
   std::string_view vertex_shader_;  // the registry's, for flatProgram
+  bool holes_ = false;              // the programs are terrain.frag's KRAJINA_HOLES variant
   Program flat_program_;
   bool flat_program_tried_ = false;
 
@@ -213,7 +215,10 @@ struct TerrainDrawerEntry {
 std::span<const TerrainDrawerEntry> terrainDrawers();
 
 // The drawer for the method's DrawKind, its program built from the entry's vertex shader and terrain.frag.
-Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method);
+// holes: a terrain with holes (TerrainMaterialsOptions::holes): terrain.frag's KRAJINA_HOLES variant, which
+// discards the pixels over a hole; only then, since a discard costs a software rasteriser its early depth
+// test.
+Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method, bool holes = false);
 
 // The factories, one per drawer_*.cpp.
 std::unique_ptr<TerrainDrawer> createStaticRangesDrawer(const LodMethod& method, Program program);

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <string>
 
+#include <fmt/format.h>
 #include <glm/common.hpp>
 
 #include "krajina/core/light_map.h"
@@ -104,6 +105,18 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
   m->splat1_ = perSampleTexture(GL_RGBA8, w, h, m->splat_.layers4567.data(), false);
   m->colour_texture_ = perSampleTexture(GL_SRGB8_ALPHA8, w, h, m->colour_.data(), true);
   m->gpu_bytes_ = field.sampleCount() * (8 + 4 * 4 / 3);
+  if (options.holes) {
+    if (options.holes->size() != field.sampleCount())
+      return Error{fmt::format("terrain materials: the hole mask has {} samples, the terrain {}",
+                               options.holes->size(), field.sampleCount())};
+    std::vector<std::uint8_t> texels(field.sampleCount());
+    for (std::size_t k = 0; k < texels.size(); ++k) texels[k] = (*options.holes)[k] ? 255 : 0;
+    m->holes_ = createTexture2D(GL_TEXTURE_2D, GL_R8, w, h);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTextureSubImage2D(m->holes_.id(), 0, 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, texels.data());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    m->gpu_bytes_ += field.sampleCount();
+  }
   m->ubo_ = createBuffer(sizeof(MaterialBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
   m->far_ubo_ = createBuffer(sizeof(MaterialBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
   return m;
@@ -116,6 +129,7 @@ Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
       splat.layers0123.size() * sizeof(splat.layers0123[0]) != field.sampleCount() * 4 ||
       splat.layers4567.size() * sizeof(splat.layers4567[0]) != field.sampleCount() * 4)
     return Error{"terrain materials: the replacing field or maps are not of the terrain's size"};
+  if (holes_) return Error{"terrain materials: a terrain with holes cannot be replaced (streams have none)"};
   field_ = &field;
   options_.worldOrigin_m = world_origin_m;  // the next update's Material block
   slopes_.reset();                          // the new field's on next use
@@ -270,6 +284,7 @@ void TerrainMaterials::addTextures(Pass& pass, bool layers) const {
   pass.read(KRAJINA_TEX_SPLAT0, splat0_.id())
       .read(KRAJINA_TEX_SPLAT1, splat1_.id())
       .read(KRAJINA_TEX_COLOUR_MAP, colour_texture_.id());
+  if (holes_) pass.read(KRAJINA_TEX_HOLES, holes_.id());
   if (light_map_) pass.read(KRAJINA_TEX_LIGHT_MAP, light_map_.id());
   if (!layers) return;
   if (layer_albedo_)

@@ -128,6 +128,14 @@ Result<LoadedHeightmap> loadHeightmap(const std::string& path, const LoadOptions
                             k % std::size_t(raster.width), k / std::size_t(raster.width), h));
     }
   }
+  std::vector<std::uint8_t> void_mask;
+  if (options.keepVoidMask) {
+    void_mask.resize(raster.heights_m.size());
+    bool any = false;
+    for (std::size_t k = 0; k < void_mask.size(); ++k)
+      any |= (void_mask[k] = !std::isfinite(raster.heights_m[k]));
+    if (!any) void_mask.clear();
+  }
   Result<std::size_t> voids = std::size_t(0);
   if (options.voidHeight_m) {
     for (float& h : raster.heights_m) {
@@ -164,6 +172,7 @@ Result<LoadedHeightmap> loadHeightmap(const std::string& path, const LoadOptions
   LoadedHeightmap out;
   out.format = std::move(raster.format);
   out.voidCount = *voids;
+  out.voidMask = std::move(void_mask);
   out.latitude_deg = raster.latitude_deg;
   out.georeference = std::move(raster.georeference);
   out.longitude_deg = raster.longitude_deg;

@@ -34,6 +34,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -74,6 +75,9 @@ struct LoadOptions {
   // Voids (NoData) take this height (before heightScale) instead of being filled by interpolation: e.g. −1 m
   // where a coastal DEM's NoData is the sea, so the sea at 0 m covers it. Unset: filled (fillVoids).
   std::optional<float> voidHeight_m;
+  // Also return where the voids were (LoadedHeightmap::voidMask), for a renderer that leaves them as holes;
+  // the field's heights there are filled (or voidHeight_m) all the same, for geometry and LOD bounds.
+  bool keepVoidMask = false;
   std::size_t maxBytes = std::size_t(1) << 30;  // limit on the decoded float heights (1 GiB)
 };
 
@@ -93,6 +97,9 @@ struct LoadedHeightmap {
   Heightfield field;
   std::string format;         // "png16", "png8", "raw16le", "hgt", "gdal:GTiff", "terrain-rgb", ...
   std::size_t voidCount = 0;  // samples that were void (NaN/Inf, -32768 in HGT, GDAL NoData) and were filled
+  // With LoadOptions::keepVoidMask and voids: 1 where the sample was void, else 0, row-major like the field
+  // (after flipVertical); else empty.
+  std::vector<std::uint8_t> voidMask;
   // Geographic position (degrees, north and east positive) of the file's south-west sample centre, when the
   // file says: HGT from its name (N45E006.hgt → 45, 6), GDAL from the geotransform and CRS. Not changed by
   // flipVertical.

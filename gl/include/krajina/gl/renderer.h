@@ -148,6 +148,7 @@ class Renderer {
 
   std::unique_ptr<TerrainLighting> lighting_;
   std::unique_ptr<TerrainMaterials> materials_;
+  bool holes_ = false;  // RendererOptions::materials.holes: the drawers' KRAJINA_HOLES programs
   std::unique_ptr<Sky> sky_;
   std::unique_ptr<TerrainDrawer> drawer_;
   std::optional<SeaSurface> sea_;

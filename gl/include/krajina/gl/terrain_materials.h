@@ -65,6 +65,11 @@ struct TerrainMaterialsOptions {
   // The rules' noise and the layer, detail and macro textures are anchored to the world through it, so a
   // window move does not shift the materials.
   glm::dvec2 worldOrigin_m{0.0};
+  // Holes (--nodata hole): nonzero where the terrain is not drawn (a raster's NoData), one byte per sample
+  // row-major like the field; the field's heights there are filled, for the geometry. Uploaded as an R8
+  // texture (bilinear: a hole's edge runs half-way between a void sample and its valid neighbour) that the
+  // drawer's KRAJINA_HOLES program reads. Unset: no holes, and the programs without the discard.
+  std::shared_ptr<const std::vector<std::uint8_t>> holes;
 };
 
 struct TerrainMaterialsFrame {
@@ -106,7 +111,7 @@ class TerrainMaterials {
   // with its splat and colour maps computed off the render thread (computeSplatMap with the rules given at
   // create and world_origin_m, computeColourMap with layers()'s mean albedo); uploads them; world_origin_m
   // is the new field's TerrainMaterialsOptions::worldOrigin_m. The light map rebakes on next use.
-  // Errors: a field or maps of another size.
+  // Errors: a field or maps of another size; a terrain with holes (streams have none).
   Status replaceMaps(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
                      glm::dvec2 world_origin_m = {});
   const std::shared_ptr<const MaterialLayerSet>& layers() const { return layers_; }
@@ -137,6 +142,7 @@ class TerrainMaterials {
   std::vector<std::uint32_t> light_;
   Buffer ubo_, far_ubo_;
   MaterialMode mode_ = MaterialMode::Splat;  // the last update's
+  Texture holes_;                            // R8, 255 in a hole; with TerrainMaterialsOptions::holes
   Texture splat0_, splat1_, colour_texture_, layer_albedo_, layer_normal_, detail_, light_map_;
   bool have_light_ = false;
   glm::vec3 light_sun_{0.0f};

@@ -1,0 +1,123 @@
+// Holes (--nodata hole): a terrain whose hole mask marks a block is drawn by terrain.frag's KRAJINA_HOLES
+// variant, which discards the pixels over it: the clear colour (a saturated magenta, as the sky would be)
+// shows through the block, from above and from low over the ground (the near splat pass and its top-plane
+// program), with the reference method and CDLOD; every other pixel is the frame drawn without holes; and
+// without a mask nothing is discarded.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "gl_test_support.h"
+#include "krajina/core/sun.h"
+#include "krajina/gl/render_target.h"
+#include "krajina/gl/renderer.h"
+
+namespace krajina::gl {
+namespace {
+
+constexpr glm::vec3 kClear{4.0f, 0.0f, 4.0f};  // resolved to a saturated magenta: no terrain is that colour
+
+bool magenta(const std::uint8_t* p) {
+  return p[0] > 250 && p[1] < 5 && p[2] > 250;
+}
+
+// The hills (257², 20 m) with a hole of samples [96, 160)² in the middle.
+std::shared_ptr<const std::vector<std::uint8_t>> blockHole(const Heightfield& f) {
+  auto mask = std::make_shared<std::vector<std::uint8_t>>(f.sampleCount(), 0);
+  for (int j = 96; j < 160; ++j)
+    for (int i = 96; i < 160; ++i) (*mask)[std::size_t(j) * std::size_t(f.width()) + std::size_t(i)] = 1;
+  return mask;
+}
+
+TEST(HolesGLTest, TheBackgroundShowsThroughTheHoleOnlyWhereTheMaskSaysSo) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  const auto mask = blockHole(field);
+  for (const char* method_name : {"reference", "cdlod"}) {
+    auto made = makeLodMethod(method_name);
+    ASSERT_TRUE(made) << made.error().message;
+    std::unique_ptr<LodMethod> method = std::move(*made);
+    ASSERT_TRUE(method->build(field, {}));
+    RendererOptions plain;
+    plain.ambientOcclusion = false;
+    plain.materials.layerSize = 64;
+    RendererOptions holed = plain;
+    holed.materials.holes = mask;
+    auto with = Renderer::create(field, *method, holed);
+    ASSERT_TRUE(with) << with.error().message;
+    auto without = Renderer::create(field, *method, plain);
+    ASSERT_TRUE(without) << without.error().message;
+
+    // From 3 km above the hole looking down; from 150 m above the ground 600 m south of its edge, looking
+    // north at it (the near splat pass).
+    const glm::dvec3 centre{128 * 20.0, 0.0, 128 * 20.0};
+    struct Shot {
+      glm::dvec3 eye;
+      double yaw, pitch;
+      int min_magenta;
+    };
+    const double ground_south = field.sampleBilinear(float(centre.x), float(centre.z + 1240.0));
+    const Shot shots[] = {{centre + glm::dvec3(0.0, 3000.0, 0.0), 0.0, -89.0, 320 * 180 / 10},
+                          {{centre.x, ground_south + 150.0, centre.z + 1240.0}, 0.0, -12.0, 320 * 180 / 50}};
+    for (const Shot& shot : shots) {
+      FrameSettings fs;
+      fs.camera.position_m = shot.eye;
+      fs.camera.yaw_deg = shot.yaw;
+      fs.camera.pitch_deg = shot.pitch;
+      fs.sunDirection = directionFromAngles(135, 35);
+      fs.terrainShadows = TerrainShadows::Off;
+      fs.ambientOcclusion = false;
+      fs.drawSky = false;
+      fs.clearColor = kClear;
+      RenderTarget target(fs.width_px, fs.height_px);
+      DrawList list;
+      method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+      const auto holes = testing::renderRgb(**with, target, fs, list);
+      const auto filled = testing::renderRgb(**without, target, fs, list);
+      testing::saveForInspection(std::string("holes_") + method_name + (shot.pitch < -45 ? "_above" : "_low"),
+                                 holes, fs.width_px, fs.height_px);
+      // The pixels the hole opens: the background in the frame with holes, terrain in the one without.
+      int opened = 0, differing = 0;
+      glm::ivec2 lo(fs.width_px, fs.height_px), hi(-1);
+      for (std::size_t p = 0; p < holes.size(); p += 3) {
+        if (magenta(&holes[p]) && !magenta(&filled[p])) {
+          ++opened;
+          const glm::ivec2 xy(int(p / 3) % fs.width_px, int(p / 3) / fs.width_px);
+          lo = glm::min(lo, xy), hi = glm::max(hi, xy);
+          continue;
+        }
+        for (int k = 0; k < 3; ++k) differing += std::abs(int(holes[p + k]) - int(filled[p + k])) > 2;
+      }
+      EXPECT_GE(opened, shot.min_magenta) << method_name << " pitch " << shot.pitch;
+      // Off the hole the frame is the same: the mask hides, it does not reshade (the heights are filled).
+      EXPECT_EQ(differing, 0) << method_name << " pitch " << shot.pitch;
+      if (shot.pitch < -45) {  // straight down onto the block: the opening is the square at the centre
+        EXPECT_NEAR(0.5 * (lo.x + hi.x), 0.5 * fs.width_px, 3.0) << method_name;
+        EXPECT_NEAR(0.5 * (lo.y + hi.y), 0.5 * fs.height_px, 3.0) << method_name;
+        EXPECT_NEAR(double(hi.x - lo.x), double(hi.y - lo.y), 3.0) << method_name;
+      }
+    }
+  }
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+TEST(HolesGLTest, AMaskOfAnotherSizeIsAnError) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  auto made = makeLodMethod("reference");
+  ASSERT_TRUE(made);
+  ASSERT_TRUE((*made)->build(field, {}));
+  RendererOptions o;
+  o.ambientOcclusion = false;
+  o.materials.holes = std::make_shared<std::vector<std::uint8_t>>(100, 1);
+  auto r = Renderer::create(field, **made, o);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("hole mask has 100 samples"), std::string::npos) << r.error().message;
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+}  // namespace
+}  // namespace krajina::gl
