@@ -29,7 +29,7 @@ if(KRAJINA_BUILD_TESTS)
   set(KRAJINA_CLI_TESTS render_default render_options info generate_roundtrip mesh_obj bad_input_exit_codes
                         bench_flight bench_lod bench_roam bench_rings bench_bake bake settings_file view_headless_fallback sun sky_panorama
                         bench_sky help scene_sun_spa scene_options scene_bad_input splat_map lod_error_within_tau lab_quick
-                        lab_bad_input infinite tiles)
+                        lab_bad_input infinite tiles nodata)
   foreach(t IN LISTS KRAJINA_CLI_TESTS)
     add_test(NAME CliTest.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:krajina> ${t})
     set_tests_properties(CliTest.${t} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "LP_NUM_THREADS=2")

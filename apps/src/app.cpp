@@ -89,6 +89,12 @@ void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional) {
          "Voids (NoData) take this height in metres instead of being filled by interpolation (e.g. -1: "
          "under the sea at 0 m)")
       ->check(finiteRange(-12000, 9000));
+  cmd.add_option(
+         "--nodata", opt.nodata,
+         "Voids (NoData): fill (interpolated, or --nodata-height) or hole (render and view leave them "
+         "open: the sky shows through; a whole-loaded raster only, not --tiles)")
+      ->default_str("fill")
+      ->check(CLI::IsMember({"fill", "hole"}));
   cmd.add_option("--seed", opt.seed, "Generator seed (built-in landscape), 0..2^63-1")
       ->check(CLI::Range(std::int64_t(0), std::numeric_limits<std::int64_t>::max()));
   cmd.add_option("--terrain-size", opt.size, "Generator samples per side (built-in landscape)");
@@ -124,7 +130,8 @@ std::shared_ptr<const Heightfield> checkedTerrain(std::shared_ptr<const Heightfi
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
                                                std::string* format_out, std::size_t* voids_out,
                                                ResourceKey* key_out, std::optional<Georeference>* georef_out,
-                                               std::optional<double>* latitude_out) {
+                                               std::optional<double>* latitude_out,
+                                               std::shared_ptr<const std::vector<std::uint8_t>>* holes_out) {
   const Settings::Terrain& st = app.settings.terrain;
   const std::string path = !opt.path.empty() ? opt.path : st.source;
   const float scale = opt.height_scale.value_or(st.height_scale);
@@ -135,6 +142,12 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   if (spacing && (!(*spacing > 0) || !std::isfinite(*spacing)))
     throw UsageError("--spacing: must be positive");
   if (!(opt.max_gib > 0) || opt.max_gib > 1024) throw UsageError("--max-gib: expected 0..1024");
+  if (opt.nodata != "fill" && opt.nodata != "hole")
+    throw UsageError(fmt::format("--nodata: expected fill or hole, got '{}'", opt.nodata));
+  if (opt.nodata == "hole" && opt.nodata_height_m)
+    throw UsageError(
+        "--nodata hole and --nodata-height: a void is either a hole or at that height; give one");
+  if (holes_out) holes_out->reset();
 
   if (path.empty()) {
     GeneratorOptions g;
@@ -187,7 +200,7 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
   std::string format;
   std::size_t voids = 0;
   if (key_out) *key_out = {path, variant};
-  auto field = app.cache.acquire<Heightfield>({path, variant}, [&]() -> Result<Heightfield> {
+  const auto load = [&]() -> Result<LoadedHeightmap> {
     auto loaded = loadHeightmap(path, lo);
     if (!loaded && loaded.error().message.find("(LoadOptions::maxBytes)") != std::string::npos) {
       std::string message = loaded.error().message;
@@ -199,6 +212,27 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
     if (!loaded) return loaded.error();
     if (!app.quiet)
       for (const std::string& warning : loaded->warnings) fmt::print(stderr, "warning: {}\n", warning);
+    return loaded;
+  };
+  // --nodata hole: the void mask is a resource of its own beside the field (the same filled field either
+  // way); one load makes both when neither is cached.
+  std::optional<LoadedHeightmap> loaded_for_mask;
+  if (holes_out && opt.nodata == "hole") {
+    lo.keepVoidMask = true;
+    auto mask = app.cache.acquire<std::vector<std::uint8_t>>(
+        {path, variant + " void-mask"}, [&]() -> Result<std::vector<std::uint8_t>> {
+          auto loaded = load();
+          if (!loaded) return loaded.error();
+          std::vector<std::uint8_t> m = std::move(loaded->voidMask);
+          loaded_for_mask = std::move(*loaded);
+          return m;
+        });
+    auto held = orUsageError(std::move(mask));
+    if (!held->empty()) *holes_out = std::move(held);
+  }
+  auto field = app.cache.acquire<Heightfield>({path, variant}, [&]() -> Result<Heightfield> {
+    auto loaded = loaded_for_mask ? Result<LoadedHeightmap>(std::move(*loaded_for_mask)) : load();
+    if (!loaded) return loaded.error();
     format = loaded->format;
     voids = loaded->voidCount;
     if (georef_out) *georef_out = loaded->georeference;

@@ -45,6 +45,7 @@ struct TerrainOptions {
   std::optional<float> height_range_m;
   std::optional<float> height_scale;
   std::optional<float> nodata_height_m;  // --nodata-height: voids take it instead of being filled
+  std::string nodata = "fill";           // --nodata: "fill" (interpolated) or "hole" (render and view)
   std::optional<std::int64_t> seed;
   std::optional<int> size;
   double max_gib = 1.0;
@@ -65,12 +66,14 @@ void addMaxGibOption(CLI::App& cmd, TerrainOptions& opt);
 void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optional<double>& elevation_deg);
 // Loads (or generates) through the cache; throws UsageError with the loader's message on bad input.
 // key_out: the terrain's key in app.cache, for what is derived from it (bakes, LOD builds).
-std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
-                                               std::string* format_out = nullptr,
-                                               std::size_t* voids_out = nullptr,
-                                               ResourceKey* key_out = nullptr,
-                                               std::optional<Georeference>* georef_out = nullptr,
-                                               std::optional<double>* latitude_out = nullptr);
+// holes_out: with --nodata hole and a raster with voids, where they are (one byte per sample, nonzero in a
+// void; gl::TerrainMaterialsOptions::holes), also cached; else null. The field's voids are filled all the
+// same.
+std::shared_ptr<const Heightfield> loadTerrain(
+    AppContext& app, const TerrainOptions& opt, std::string* format_out = nullptr,
+    std::size_t* voids_out = nullptr, ResourceKey* key_out = nullptr,
+    std::optional<Georeference>* georef_out = nullptr, std::optional<double>* latitude_out = nullptr,
+    std::shared_ptr<const std::vector<std::uint8_t>>* holes_out = nullptr);
 
 struct CameraOptions {
   std::string position;  // "X,Y,Z"

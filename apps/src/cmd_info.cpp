@@ -27,6 +27,7 @@ void registerInfo(CLI::App& root, AppContext& app) {
     const std::string vertical = georef && !georef->verticalUnit.empty() ? georef->verticalUnit : "m";
     const HeightStats s = computeStats(*field);
     const std::string name = opt->path.empty() ? "(built-in landscape)" : opt->path;
+    const double void_fraction = double(voids) / double(field->sampleCount());
     if (*json) {
       const nlohmann::json j = {{"file", name},
                                 {"format", format},
@@ -38,6 +39,7 @@ void registerInfo(CLI::App& root, AppContext& app) {
                                 {"max_m", s.max_m},
                                 {"mean_m", s.mean_m},
                                 {"voids", voids},
+                                {"void_fraction", void_fraction},
                                 {"crs", georef && !georef->crsName.empty() ? nlohmann::json(georef->crsName)
                                                                            : nlohmann::json(nullptr)},
                                 {"horizontal_unit", horizontal},
@@ -52,9 +54,10 @@ void registerInfo(CLI::App& root, AppContext& app) {
     fmt::print("spacing:    {} m per sample ({:.1f} x {:.1f} m)\n", field->spacing(), field->extentX(),
                field->extentZ());
     fmt::print("height:     min {:.3f} m, max {:.3f} m, mean {:.3f} m\n", s.min_m, s.max_m, s.mean_m);
-    fmt::print(
-        "voids:      {} ({})\n", voids,
-        opt->nodata_height_m ? fmt::format("set to {} m", *opt->nodata_height_m) : "filled by interpolation");
+    const std::string treated = opt->nodata_height_m    ? fmt::format("set to {} m", *opt->nodata_height_m)
+                                : opt->nodata == "hole" ? "holes in render and view, filled for the geometry"
+                                                        : "filled by interpolation";
+    fmt::print("voids:      {} ({:.3f} % of the samples; {})\n", voids, 100.0 * void_fraction, treated);
     fmt::print("crs:        {}\n", crs);
     if (georef) {
       fmt::print(

@@ -68,6 +68,8 @@ std::unique_ptr<GdalTileSource> openRasterTiles(AppContext& app, const TerrainOp
   if (terrain.format != "auto" && terrain.format != "gdal")
     throw UsageError(fmt::format("--tiles reads through GDAL; --format {} cannot stream", terrain.format));
   if (terrain.flip) throw UsageError("--tiles: --flip is not supported for a streamed raster");
+  if (terrain.nodata == "hole")
+    throw UsageError("--tiles: --nodata hole is not supported for a streamed raster (its voids are filled)");
   if (!terrain.raw_size.empty() || terrain.raw_bits)
     throw UsageError("--tiles: RAW heightmaps cannot stream (wrap them in a GDAL .vrt or GeoTIFF)");
   GdalTileOptions g;

@@ -45,6 +45,7 @@ struct PreparedTerrain {
   LodConfig config;
   double load_ms = 0, build_ms = 0;
   std::optional<double> latitude_deg;  // the file's, when it is georeferenced (materials' snow and tree line)
+  std::shared_ptr<const std::vector<std::uint8_t>> holes;  // --nodata hole: the raster's voids (loadTerrain)
 };
 // The rings' layout is made for a viewport of width × height pixels seen through `camera`'s field of view
 // (the command's camera options; default: the default view's).

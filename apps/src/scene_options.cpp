@@ -136,6 +136,7 @@ gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene,
   if (terrain) {
     o.cache = &app.cache;
     o.terrain = terrain->key;
+    o.materials.holes = terrain->holes;
   }
   return o;
 }

@@ -797,6 +797,75 @@ PY
     expect_exit 2 "--tiles --path auto" -- "$krajina" bench flight --tiles mosaic.vrt --path auto --frames 2
     expect_err_mentions "flies --path straight"
     ;;
+  nodata)
+    # --nodata hole (GDAL builds): a VRT of the DEM fixture with a 120 × 80 NoData block renders with the sky
+    # through the block, and filled with --nodata fill (the default); a raster without voids renders the same
+    # either way (no hole program); info reports the void fraction; bad input exits 2.
+    if ! "$krajina" info "$data_dir/jacksboro_3s.tif" >/dev/null 2>&1; then echo "nodata: no GDAL, skipped"; exit 0; fi
+    src="$data_dir/jacksboro_3s.tif"
+    piece() { printf '<SimpleSource><SourceFilename relativeToVRT="0">%s</SourceFilename><SourceBand>1</SourceBand><SrcRect xOff="%s" yOff="%s" xSize="%s" ySize="%s"/><DstRect xOff="%s" yOff="%s" xSize="%s" ySize="%s"/></SimpleSource>\n' "$src" "$1" "$2" "$3" "$4" "$1" "$2" "$3" "$4"; }
+    { echo '<VRTDataset rasterXSize="403" rasterYSize="344"><SRS>EPSG:4326</SRS>
+<GeoTransform>-8.4413749999999993e+01, 8.3333333333331593e-04, 0, 3.6732916666666668e+01, 0, -8.3333333333333968e-04</GeoTransform>'
+      echo '<VRTRasterBand dataType="Int16" band="1"><NoDataValue>-32768</NoDataValue>'
+      piece 0 0 403 130; piece 0 130 150 80; piece 270 130 133 80; piece 0 210 403 134  # columns 150..269, rows 130..209 void
+      echo '</VRTRasterBand></VRTDataset>'; } > hole.vrt
+    expect_exit 0 "info" -- "$krajina" info hole.vrt
+    grep -q "voids:      9600 (6.925 % of the samples; filled by interpolation)" out || fail "info: $(cat out)"
+    expect_exit 0 "info --nodata hole --json" -- "$krajina" info hole.vrt --nodata hole --json
+    python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert j['voids']==9600 and abs(j['void_fraction']-9600/(403*344))<1e-12, j" out \
+      || fail "info --json: $(cat out)"
+    expect_exit 0 "render --nodata hole" -- "$krajina" render hole.vrt --nodata hole --size 320x180 -o hole.png
+    expect_exit 0 "render --nodata fill" -- "$krajina" render hole.vrt --nodata fill --size 320x180 -o fill.png
+    expect_exit 0 "render (default)" -- "$krajina" render hole.vrt --size 320x180 -o default.png
+    cmp -s fill.png default.png || fail "--nodata fill is not the default"
+    python3 - hole.png fill.png <<'PY' || fail "the hole does not show the sky"
+import struct, sys, zlib
+def rgb(path):  # an 8-bit RGB PNG, every filter
+    d = open(path, "rb").read()
+    pos, idat, w, h = 8, b"", 0, 0
+    while pos < len(d):
+        n, kind = struct.unpack(">I4s", d[pos:pos + 8])
+        body = d[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, colour = struct.unpack(">IIBB", body[:10])
+            assert depth == 8 and colour == 2, (depth, colour)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    raw, out, stride = zlib.decompress(idat), [], 3 * w
+    prev = bytearray(stride)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for x in range(stride):
+            a = line[x - 3] if x >= 3 else 0
+            b, c = prev[x], prev[x - 3] if x >= 3 else 0
+            p = a + b - c
+            pr = a if abs(p - a) <= abs(p - b) and abs(p - a) <= abs(p - c) else (b if abs(p - b) <= abs(p - c) else c)
+            line[x] = (line[x] + [0, a, b, (a + b) // 2, pr][f]) & 255
+        out.append(bytes(line))
+        prev = line
+    return w, h, out
+w, h, hole = rgb(sys.argv[1])
+_, _, fill = rgb(sys.argv[2])
+opened = sky = 0
+for y in range(h):
+    for x in range(w):
+        a, b = hole[y][3 * x:3 * x + 3], fill[y][3 * x:3 * x + 3]
+        if max(abs(a[k] - b[k]) for k in range(3)) > 24:
+            opened += 1
+            sky += a[2] > a[1] and a[2] > a[0]  # blue: the sky, where the terrain is green or brown
+assert opened > w * h // 50 and sky > 0.95 * opened, (opened, sky)
+PY
+    expect_exit 0 "render no voids --nodata hole" -- "$krajina" render "$src" --nodata hole --size 160x90 -o a.png
+    expect_exit 0 "render no voids" -- "$krajina" render "$src" --size 160x90 -o b.png
+    cmp -s a.png b.png || fail "--nodata hole changed a raster without voids"
+    expect_exit 2 "--nodata unknown" -- "$krajina" render hole.vrt --nodata bogus -o x.png
+    expect_err_mentions "--nodata: bogus not in {fill,hole}"
+    expect_exit 2 "--nodata hole --nodata-height" -- "$krajina" render hole.vrt --nodata hole --nodata-height 3 -o x.png
+    expect_err_mentions "a void is either a hole or at that height"
+    expect_exit 2 "--nodata hole --tiles" -- "$krajina" render hole.vrt --tiles --nodata hole -o x.png
+    expect_err_mentions "--nodata hole is not supported for a streamed raster"
+    ;;
   *) echo "unknown test $name"; exit 1 ;;
 esac
 
