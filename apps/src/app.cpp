@@ -91,8 +91,8 @@ void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional) {
       ->check(finiteRange(-12000, 9000));
   cmd.add_option(
          "--nodata", opt.nodata,
-         "Voids (NoData): fill (interpolated, or --nodata-height) or hole (render and view leave them "
-         "open: the sky shows through; a whole-loaded raster only, not --tiles)")
+         "Voids (NoData): fill (interpolated, or --nodata-height) or hole (render, view and bench flight "
+         "leave them open: the sky shows through; a whole-loaded raster only, not --tiles)")
       ->default_str("fill")
       ->check(CLI::IsMember({"fill", "hole"}));
   cmd.add_option("--seed", opt.seed, "Generator seed (built-in landscape), 0..2^63-1")

@@ -45,7 +45,7 @@ struct TerrainOptions {
   std::optional<float> height_range_m;
   std::optional<float> height_scale;
   std::optional<float> nodata_height_m;  // --nodata-height: voids take it instead of being filled
-  std::string nodata = "fill";           // --nodata: "fill" (interpolated) or "hole" (render and view)
+  std::string nodata = "fill";  // --nodata: "fill" (interpolated) or "hole" (render, view, bench flight)
   std::optional<std::int64_t> seed;
   std::optional<int> size;
   double max_gib = 1.0;
