@@ -14,7 +14,16 @@ layout(location = 0) uniform vec4 u_sea;  // x: sea level in m
 in vec3 v_world;
 out vec4 out_color;
 
+#ifdef KRAJINA_HOLES
+// The map's hole mask (terrain.frag): no water over a hole either.
+layout(binding = KRAJINA_TEX_HOLES) uniform sampler2D u_holes;
+#endif
+
 void main() {
+#ifdef KRAJINA_HOLES
+  vec2 map_uv = (v_world.xz / terrain.spacing_m + 0.5) / vec2(terrain.widthSamples, terrain.heightSamples);
+  if (textureLod(u_holes, map_uv, 0.0).r > 0.5) discard;
+#endif
   vec3 v = normalize(v_world - frame.cameraPos.xyz);
   const vec3 n = vec3(0.0, 1.0, 0.0);
   float cos_v = abs(v.y);  // seen from above (or from below: the same mirror)

@@ -63,7 +63,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   auto resolve = buildProgram({"sky.vert", "resolve.frag"});
   if (!resolve) return resolve.error();
   r->resolve_program_ = std::move(*resolve);
-  auto sea = SeaSurface::create();
+  auto sea = SeaSurface::create(r->holes_);
   if (!sea) return sea.error();
   r->sea_ = std::move(*sea);
   r->frame_ubo_ = createBuffer(sizeof(FrameBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
@@ -207,7 +207,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   // The sea, timed with the terrain: after it, so the depth test leaves it only where the terrain is below.
   if (s.seaLevel_m && std::isfinite(*s.seaLevel_m) && double(field.minHeight()) < *s.seaLevel_m)
     run(sea_->pass(hdr_.target(), frame_ubo_.id(), *lighting_, *sky_, field, float(*s.seaLevel_m),
-                   s.wireframe));
+                   s.wireframe, materials_->holesTexture()));
   glEndQuery(GL_TIME_ELAPSED);
 
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][1].id());

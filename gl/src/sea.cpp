@@ -5,9 +5,10 @@
 
 namespace krajina::gl {
 
-Result<SeaSurface> SeaSurface::create() {
+Result<SeaSurface> SeaSurface::create(bool holes) {
   SeaSurface s;
-  auto program = buildProgram({"sea.vert", "sea.frag"});
+  const std::string_view hole_define[] = {"KRAJINA_HOLES"};
+  auto program = buildProgram({"sea.vert", "sea.frag"}, std::span(hole_define).first(holes ? 1 : 0));
   if (!program) return program.error();
   s.program_ = std::move(*program);
   s.empty_vao_ = createVertexArray();
@@ -15,7 +16,8 @@ Result<SeaSurface> SeaSurface::create() {
 }
 
 Pass SeaSurface::pass(const PassTarget& target, GLuint frame_ubo, const TerrainLighting& lighting,
-                      const Sky& sky, const Heightfield& field, float sea_level_m, bool wireframe) const {
+                      const Sky& sky, const Heightfield& field, float sea_level_m, bool wireframe,
+                      GLuint holes_texture) const {
   Pass p;
   p.name = "sea";
   p.target = target;
@@ -25,6 +27,7 @@ Pass SeaSurface::pass(const PassTarget& target, GLuint frame_ubo, const TerrainL
   p.uniforms(KRAJINA_UBO_FRAME, frame_ubo);
   lighting.addHeightInputs(p);
   sky.addSurfaceInputs(p);
+  if (holes_texture != 0) p.read(KRAJINA_TEX_HOLES, holes_texture);
   const float ex = field.extentX(), ez = field.extentZ();
   const GLuint vao = empty_vao_.id();
   p.draw = [vao, sea_level_m, ex, ez] {

@@ -5,6 +5,7 @@
 // without a mask nothing is discarded.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -19,7 +20,7 @@ namespace {
 constexpr glm::vec3 kClear{4.0f, 0.0f, 4.0f};  // resolved to a saturated magenta: no terrain is that colour
 
 bool magenta(const std::uint8_t* p) {
-  return p[0] > 250 && p[1] < 5 && p[2] > 250;
+  return p[0] >= 245 && p[1] <= 10 && p[2] >= 245;  // the resolve dithers by a few codes
 }
 
 // The hills (257², 20 m) with a hole of samples [96, 160)² in the middle.
@@ -100,6 +101,55 @@ TEST(HolesGLTest, TheBackgroundShowsThroughTheHoleOnlyWhereTheMaskSaysSo) {
       }
     }
   }
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// A map that also has sea: the water is not drawn over a hole either (sea.frag's KRAJINA_HOLES variant).
+TEST(HolesGLTest, TheSeaDoesNotCoverAHole) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  Heightfield field = testing::hills();
+  for (float& h : field.heights()) h -= 400.0f;  // the hole's block lies partly under the sea at 0 m
+  field.updateRange();
+  auto made = makeLodMethod("reference");
+  ASSERT_TRUE(made);
+  ASSERT_TRUE((*made)->build(field, {}));
+  RendererOptions o;
+  o.ambientOcclusion = false;
+  o.materials.layerSize = 64;
+  RendererOptions holed = o;
+  holed.materials.holes = blockHole(field);
+  auto with = Renderer::create(field, **made, holed);
+  ASSERT_TRUE(with) << with.error().message;
+  auto without = Renderer::create(field, **made, o);
+  ASSERT_TRUE(without) << without.error().message;
+  FrameSettings fs;
+  fs.camera.position_m = {128 * 20.0, 2600.0, 128 * 20.0};
+  fs.camera.pitch_deg = -89.0;
+  fs.terrainShadows = TerrainShadows::Off;
+  fs.ambientOcclusion = false;
+  fs.drawSky = false;
+  fs.clearColor = kClear;
+  fs.seaLevel_m = 0.0;
+  RenderTarget target(fs.width_px, fs.height_px);
+  DrawList list;
+  (*made)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  const auto holes = testing::renderRgb(**with, target, fs, list);
+  const auto filled = testing::renderRgb(**without, target, fs, list);
+  testing::saveForInspection("holes_sea", holes, fs.width_px, fs.height_px);
+  testing::saveForInspection("holes_sea_filled", filled, fs.width_px, fs.height_px);
+  // The frame's centre lies in the hole: the background there, the sea or land without the mask.
+  const std::size_t centre =
+      (std::size_t(fs.height_px / 2) * std::size_t(fs.width_px) + std::size_t(fs.width_px / 2)) * 3;
+  int opened = 0;
+  for (int dy = -10; dy <= 10; ++dy)
+    for (int dx = -10; dx <= 10; ++dx) {
+      const std::size_t p = centre + (std::size_t(std::int64_t(dy) * fs.width_px + dx)) * 3;
+      opened += magenta(&holes[p]) && !magenta(&filled[p]);
+    }
+  EXPECT_EQ(opened, 21 * 21);
+  EXPECT_TRUE(std::find((*with)->lastPasses().begin(), (*with)->lastPasses().end(), "sea") !=
+              (*with)->lastPasses().end());
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

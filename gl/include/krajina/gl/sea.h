@@ -15,13 +15,16 @@ namespace krajina::gl {
 
 class SeaSurface {
  public:
-  static Result<SeaSurface> create();
+  // holes: the map has holes (TerrainMaterialsOptions::holes): sea.frag's KRAJINA_HOLES variant, which
+  // discards the water over a hole, so the sky shows through it as through the terrain.
+  static Result<SeaSurface> create(bool holes = false);
 
   // The pass into `target` (the HDR frame, depth from the terrain), reading the frame block, the terrain's
   // heights (for the depth tint) and the sky's surface inputs. Only worth running when the field has heights
-  // below sea_level_m (Renderer checks).
+  // below sea_level_m (Renderer checks). holes_texture: the hole mask (TerrainMaterials::holesTexture) for a
+  // sea made with holes.
   Pass pass(const PassTarget& target, GLuint frame_ubo, const TerrainLighting& lighting, const Sky& sky,
-            const Heightfield& field, float sea_level_m, bool wireframe) const;
+            const Heightfield& field, float sea_level_m, bool wireframe, GLuint holes_texture = 0) const;
 
  private:
   Program program_;

@@ -115,6 +115,8 @@ class TerrainMaterials {
   Status replaceMaps(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
                      glm::dvec2 world_origin_m = {});
   const std::shared_ptr<const MaterialLayerSet>& layers() const { return layers_; }
+  // The hole mask's texture (TerrainMaterialsOptions::holes); 0 without holes.
+  GLuint holesTexture() const { return holes_.id(); }
 
   const SplatMap& splatMap() const { return splat_; }
   const std::vector<std::uint32_t>& colourMap() const { return colour_; }
