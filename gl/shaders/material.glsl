@@ -25,6 +25,11 @@ struct Surface {
 };
 
 float layerTileInv(int l) { return material.layerTileInv[l >> 2][l & 3]; }
+// Layer l's texture coordinate of the field's sample (0, 0) in x and z (uniform_blocks.h).
+vec2 layerUvOrigin(int l) {
+  vec4 o = material.layerUvOrigin[l >> 1];
+  return (l & 1) == 0 ? o.xy : o.zw;
+}
 
 vec2 randomOffset(float cell, int layer) {
   uint h = uint(int(cell) * 1103 + layer * 7919) * 0x9E3779B9u;
@@ -34,12 +39,12 @@ vec2 randomOffset(float cell, int layer) {
   return vec2(float(h & 0xFFFFu), float(h >> 16)) * (1.0 / 65536.0);
 }
 
-// One layer on one plane (uv in metres, with its screen derivatives): albedo + height, and the tangent-space
-// normal's xy.
-void sampleLayer(int l, vec2 plane_m, vec2 plane_dx, vec2 plane_dy, float variation, out vec4 albedo_height,
-                 out vec2 tangent) {
+// One layer on one plane (uv in the field's local metres, with its screen derivatives; uv_origin: the plane's
+// texture coordinate at the field's origin): albedo + height, and the tangent-space normal's xy.
+void sampleLayer(int l, vec2 plane_m, vec2 plane_dx, vec2 plane_dy, vec2 uv_origin, float variation,
+                 out vec4 albedo_height, out vec2 tangent) {
   float k_tile = layerTileInv(l);
-  vec2 uv = plane_m * k_tile;
+  vec2 uv = plane_m * k_tile + uv_origin;
   vec2 dx = plane_dx * k_tile, dy = plane_dy * k_tile;  // one footprint for both copies
   float k = variation * 8.0;
   float cell = floor(k), f = fract(k);
@@ -62,6 +67,7 @@ struct Footprint {
 // The planes are a loop, not a branch: a software rasteriser runs a loop only as long as one of its pixels
 // still needs it, so a block of pixels none of which is steep reads the top plane alone.
 vec4 layerSample(int l, vec3 world, Footprint fp, vec3 n, float variation, out vec3 tilt) {
+  vec2 origin = layerUvOrigin(l);
   // The side plane faces the normal's larger horizontal component.
   bool x_side = abs(n.x) > abs(n.z);
   vec2 w = pow(vec2(abs(n.y), x_side ? abs(n.x) : abs(n.z)), vec2(4.0));
@@ -85,7 +91,8 @@ vec4 layerSample(int l, vec3 world, Footprint fp, vec3 n, float variation, out v
     vec2 pdy = top ? fp.dy.xz : x_side ? fp.dy.zy : fp.dy.xy;
     vec4 c;
     vec2 t;
-    sampleLayer(l, plane, pdx, pdy, variation, c, t);
+    vec2 plane_origin = top ? origin : vec2(x_side ? origin.y : origin.x, 0.0);
+    sampleLayer(l, plane, pdx, pdy, plane_origin, variation, c, t);
     vec3 plane_tilt = top ? vec3(t.x, 0.0, t.y) : x_side ? vec3(0.0, t.y, t.x) : vec3(t.x, t.y, 0.0);
     float wp = top ? w.x : w.y;
     sum += c * wp;
@@ -159,7 +166,9 @@ Surface terrainSurface(vec3 world, vec3 n, vec2 map_uv) {
     return s;
   }
   bool detail_mode = material.mode == KRAJINA_MATERIALS_DETAIL;
-  float detail = texture(u_detail, world.xz * (detail_mode ? material.detailTileInv : material.macroTileInv)).r;
+  float detail = texture(u_detail, detail_mode ? world.xz * material.detailTileInv + material.detailUvOrigin.xy
+                                               : world.xz * material.macroTileInv + material.detailUvOrigin.zw)
+                     .r;
   if (detail_mode) {
     s.albedo = colour * (2.0 * detail);
     return s;

@@ -46,7 +46,8 @@ Renderer::~Renderer() = default;
 Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, const LodMethod& method,
                                                    const RendererOptions& options) {
   std::unique_ptr<Renderer> r(new Renderer());
-  auto drawer = createTerrainDrawer(method);
+  r->holes_ = options.materials.holes != nullptr;
+  auto drawer = createTerrainDrawer(method, r->holes_);
   if (!drawer) return drawer.error();
   r->drawer_ = std::move(*drawer);
   auto lighting = TerrainLighting::create(field, options.ambientOcclusion, options.cache, options.terrain);
@@ -62,7 +63,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   auto resolve = buildProgram({"sky.vert", "resolve.frag"});
   if (!resolve) return resolve.error();
   r->resolve_program_ = std::move(*resolve);
-  auto sea = SeaSurface::create();
+  auto sea = SeaSurface::create(r->holes_);
   if (!sea) return sea.error();
   r->sea_ = std::move(*sea);
   r->frame_ubo_ = createBuffer(sizeof(FrameBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
@@ -73,15 +74,16 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
 }
 
 Status Renderer::setLodMethod(const LodMethod& method) {
-  auto drawer = createTerrainDrawer(method);
+  auto drawer = createTerrainDrawer(method, holes_);
   if (!drawer) return drawer.error();
   drawer_ = std::move(*drawer);
   return Ok{};
 }
 
-Status Renderer::replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour) {
+Status Renderer::replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+                                glm::dvec2 world_origin_m) {
   if (Status s = lighting_->replaceField(field); !s) return s;
-  return materials_->replaceMaps(field, std::move(splat), std::move(colour));
+  return materials_->replaceMaps(field, std::move(splat), std::move(colour), world_origin_m);
 }
 
 void Renderer::run(const Pass& pass) {
@@ -205,7 +207,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   // The sea, timed with the terrain: after it, so the depth test leaves it only where the terrain is below.
   if (s.seaLevel_m && std::isfinite(*s.seaLevel_m) && double(field.minHeight()) < *s.seaLevel_m)
     run(sea_->pass(hdr_.target(), frame_ubo_.id(), *lighting_, *sky_, field, float(*s.seaLevel_m),
-                   s.wireframe));
+                   s.wireframe, materials_->holesTexture()));
   glEndQuery(GL_TIME_ELAPSED);
 
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][1].id());

@@ -8,6 +8,9 @@
 #include <mutex>
 #include <string>
 
+#include <fmt/format.h>
+#include <glm/common.hpp>
+
 #include "krajina/core/light_map.h"
 #include "timing.h"
 #include "uniform_blocks.h"
@@ -92,7 +95,8 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
   if (sky_visibility.size() == field.sampleCount())
     m->sky_visibility_.assign(sky_visibility.begin(), sky_visibility.end());
   m->splat_ = computeSplatMap(field, m->sky_visibility_,
-                              options.rules.value_or(rulesForRelief(field.minHeight(), field.maxHeight())));
+                              options.rules.value_or(rulesForRelief(field.minHeight(), field.maxHeight())), 0,
+                              options.worldOrigin_m);
   if (options.userSplat) m->splat_ = applyUserSplatMap(*options.userSplat, m->splat_);
   m->colour_ = computeColourMap(m->splat_, m->layers_->meanAlbedo);
 
@@ -101,19 +105,33 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
   m->splat1_ = perSampleTexture(GL_RGBA8, w, h, m->splat_.layers4567.data(), false);
   m->colour_texture_ = perSampleTexture(GL_SRGB8_ALPHA8, w, h, m->colour_.data(), true);
   m->gpu_bytes_ = field.sampleCount() * (8 + 4 * 4 / 3);
+  if (options.holes) {
+    if (options.holes->size() != field.sampleCount())
+      return Error{fmt::format("terrain materials: the hole mask has {} samples, the terrain {}",
+                               options.holes->size(), field.sampleCount())};
+    std::vector<std::uint8_t> texels(field.sampleCount());
+    for (std::size_t k = 0; k < texels.size(); ++k) texels[k] = (*options.holes)[k] ? 255 : 0;
+    m->holes_ = createTexture2D(GL_TEXTURE_2D, GL_R8, w, h);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTextureSubImage2D(m->holes_.id(), 0, 0, 0, w, h, GL_RED, GL_UNSIGNED_BYTE, texels.data());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    m->gpu_bytes_ += field.sampleCount();
+  }
   m->ubo_ = createBuffer(sizeof(MaterialBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
   m->far_ubo_ = createBuffer(sizeof(MaterialBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
   return m;
 }
 
 Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
-                                     std::vector<std::uint32_t> colour) {
+                                     std::vector<std::uint32_t> colour, glm::dvec2 world_origin_m) {
   const int w = field.width(), h = field.height();
   if (w != field_->width() || h != field_->height() || colour.size() != field.sampleCount() ||
       splat.layers0123.size() * sizeof(splat.layers0123[0]) != field.sampleCount() * 4 ||
       splat.layers4567.size() * sizeof(splat.layers4567[0]) != field.sampleCount() * 4)
     return Error{"terrain materials: the replacing field or maps are not of the terrain's size"};
+  if (holes_) return Error{"terrain materials: a terrain with holes cannot be replaced (streams have none)"};
   field_ = &field;
+  options_.worldOrigin_m = world_origin_m;  // the next update's Material block
   slopes_.reset();
   streamed_ = true;
   splat_ = std::move(splat);
@@ -212,14 +230,25 @@ double TerrainMaterials::update(const TerrainMaterialsFrame& f) {
   }
 
   MaterialBlock u{};
-  for (int l = 0; l < kMaterialLayers; ++l)
-    u.layerTileInv[l / 4][l % 4] = 1.0f / layers_->tile_m[std::size_t(l)];
+  // The texture coordinates at the field's world origin, reduced in doubles to 0..1 (the textures repeat).
+  const auto uv_origin = [&](float repeats_per_m) {
+    const glm::dvec2 t = options_.worldOrigin_m * double(repeats_per_m);
+    return glm::vec2(t - glm::floor(t));
+  };
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const float inv = 1.0f / layers_->tile_m[std::size_t(l)];
+    u.layerTileInv[l / 4][l % 4] = inv;
+    const glm::vec2 o = uv_origin(inv);
+    u.layerUvOrigin[l / 2][2 * (l % 2)] = o.x;
+    u.layerUvOrigin[l / 2][2 * (l % 2) + 1] = o.y;
+  }
   u.mode = int(f.mode);
   u.lighting = int(f.lighting);
   u.splatNear_m = options_.splatNear_m;
   u.splatFar_m = std::max(options_.splatFar_m, options_.splatNear_m + 1.0f);
   u.detailTileInv = 1.0f / options_.detailTile_m;
   u.macroTileInv = 1.0f / 97.0f;
+  u.detailUvOrigin = glm::vec4(uv_origin(u.detailTileInv), uv_origin(u.macroTileInv));
   u.heightBlendDepth = 0.2f;
   u.biplanarBelow = kBiplanarBelow;
   glNamedBufferSubData(ubo_.id(), 0, sizeof(u), &u);
@@ -258,6 +287,7 @@ void TerrainMaterials::addTextures(Pass& pass, bool layers) const {
   pass.read(KRAJINA_TEX_SPLAT0, splat0_.id())
       .read(KRAJINA_TEX_SPLAT1, splat1_.id())
       .read(KRAJINA_TEX_COLOUR_MAP, colour_texture_.id());
+  if (holes_) pass.read(KRAJINA_TEX_HOLES, holes_.id());
   if (light_map_) pass.read(KRAJINA_TEX_LIGHT_MAP, light_map_.id());
   if (!layers) return;
   if (layer_albedo_)

@@ -31,6 +31,7 @@
 #include <span>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "krajina/core/heightfield.h"
@@ -62,6 +63,15 @@ struct TerrainMaterialsOptions {
   float splatNear_m = 250.0f;  // the layers alone up to here, then blended into the colour map ...
   float splatFar_m = 1000.0f;  // ... which alone remains from here
   float detailTile_m = 8.0f;   // detail: one repeat of the detail texture
+  // The world x, z (metres) of the field's sample (0, 0): a streamed window's origin (core/tile_window.h).
+  // The rules' noise and the layer, detail and macro textures are anchored to the world through it, so a
+  // window move does not shift the materials.
+  glm::dvec2 worldOrigin_m{0.0};
+  // Holes (--nodata hole): nonzero where the terrain is not drawn (a raster's NoData), one byte per sample
+  // row-major like the field; the field's heights there are filled, for the geometry. Uploaded as an R8
+  // texture (bilinear: a hole's edge runs half-way between a void sample and its valid neighbour) that the
+  // drawer's KRAJINA_HOLES program reads. Unset: no holes, and the programs without the discard.
+  std::shared_ptr<const std::vector<std::uint8_t>> holes;
 };
 
 struct TerrainMaterialsFrame {
@@ -102,10 +112,14 @@ class TerrainMaterials {
 
   // Streamed terrain (core/tile_window.h): the same-sized `field` replaces the one the maps were made for,
   // with its splat and colour maps computed off the render thread (computeSplatMap with the rules given at
-  // create, computeColourMap with layers()'s mean albedo); uploads them. The light map rebakes on next use.
-  // Errors: a field or maps of another size.
-  Status replaceMaps(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour);
+  // create and world_origin_m, computeColourMap with layers()'s mean albedo); uploads them; world_origin_m
+  // is the new field's TerrainMaterialsOptions::worldOrigin_m. The light map rebakes on next use.
+  // Errors: a field or maps of another size; a terrain with holes (streams have none).
+  Status replaceMaps(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+                     glm::dvec2 world_origin_m = {});
   const std::shared_ptr<const MaterialLayerSet>& layers() const { return layers_; }
+  // The hole mask's texture (TerrainMaterialsOptions::holes); 0 without holes.
+  GLuint holesTexture() const { return holes_.id(); }
 
   const SplatMap& splatMap() const { return splat_; }
   const std::vector<std::uint32_t>& colourMap() const { return colour_; }
@@ -134,6 +148,7 @@ class TerrainMaterials {
   std::vector<std::uint32_t> light_;
   Buffer ubo_, far_ubo_;
   MaterialMode mode_ = MaterialMode::Splat;  // the last update's
+  Texture holes_;                            // R8, 255 in a hole; with TerrainMaterialsOptions::holes
   Texture splat0_, splat1_, colour_texture_, layer_albedo_, layer_normal_, detail_, light_map_;
   bool have_light_ = false;
   glm::vec3 light_sun_{0.0f};
