@@ -94,12 +94,12 @@ KRAJINA_BLOCK(LightingBlock, KRAJINA_UBO_LIGHTING) {
 KRAJINA_BLOCK_END(lighting)
 
 KRAJINA_BLOCK(MaterialBlock, KRAJINA_UBO_MATERIAL) {
-  vec4 layerTileInv[2];    // per layer (0–3, 4–7): texture repeats per metre
+  vec4 layerTileInv[2];  // per layer (0–3, 4–7): texture repeats per metre
   // World-anchored texture coordinates (a streamed window's field has its own origin, tile_window.h): the
   // texture coordinate of the field's sample (0, 0), fract(origin_m · repeats per metre), for x and z; the
   // shader adds it to local metres · repeats per metre, so a window move does not shift the pattern.
-  vec4 layerUvOrigin[4];  // layer 2k: xy, layer 2k + 1: zw
-  vec4 detailUvOrigin;    // xy: the detail texture's, zw: the macro variation's
+  vec4 layerUvOrigin[4];   // layer 2k: xy, layer 2k + 1: zw
+  vec4 detailUvOrigin;     // xy: the detail texture's, zw: the macro variation's
   int mode;                // KRAJINA_MATERIALS_*
   int lighting;            // KRAJINA_LIGHTING_*
   float splatNear_m;       // splat: the layers alone up to here, then blended into the colour map ...
