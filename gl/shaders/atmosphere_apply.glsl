@@ -35,14 +35,14 @@ vec3 applyAtmosphere(vec3 surface, vec3 world) {
   float dist = length(ray);
   vec3 dir = ray / max(dist, 1e-4);
   vec3 seen = surface;
-  if (sky.model == KRAJINA_SKY_PHYSICAL && frame.aerialPerspective != 0) {
+  if (KRAJINA_AERIAL_ON) {
     // seen = surface·T + π·L_in; the first slice fades in from the viewer.
     float slices = float(textureSize(u_aerial, 0).z);
     float w = dist * 0.001 / frame.aerialDepth_km;
     vec4 ap = textureLod(u_aerial, vec3(gl_FragCoord.xy * frame.viewport.zw, w - 0.5 / slices), 0.0);
     seen = mix(seen, seen * ap.a + kPi * ap.rgb, clamp(w * slices, 0.0, 1.0));
   }
-  if (frame.fogDensity <= 0.0) return seen;
+  if (!KRAJINA_FOG_ON) return seen;
   float fog = 1.0 - exp(-max(heightFogOpticalDepth(world, dist), 0.0));
   // The fog takes the colour of the sky towards the point, held at the horizon's for rays below it: the
   // physical sky view below the horizon is another quantity (the light scattered above the ground, Hillaire's

@@ -9,6 +9,7 @@
 // terrain's (UDN blend); a macro variation darkens and lightens by tens of metres; between splatNear_m and
 // splatFar_m it blends into the colour map, which alone is the far field.
 #include "frame.glsl"
+#include "shading_variant.glsl"
 
 layout(binding = KRAJINA_TEX_SPLAT0) uniform sampler2D u_splat0;  // layers 0–3
 layout(binding = KRAJINA_TEX_SPLAT1) uniform sampler2D u_splat1;  // layers 4–7
@@ -154,18 +155,18 @@ Surface terrainSurface(vec3 world, vec3 n, vec2 map_uv) {
   Footprint fp = Footprint(dFdx(world), dFdy(world));
   Surface s;
   s.normal = n;
-  if (material.mode == KRAJINA_MATERIALS_VERTEX) {
+  if (KRAJINA_MATERIALS_MODE == KRAJINA_MATERIALS_VERTEX) {
     s.albedo = v_vertex_colour;
     return s;
   }
   // One read of the colour map and one of the detail texture serve every mode: a software rasteriser runs
   // the reads of every branch, taken or not.
   vec3 colour = texture(u_colour_map, map_uv).rgb;
-  if (material.mode == KRAJINA_MATERIALS_TEXTURE) {
+  if (KRAJINA_MATERIALS_MODE == KRAJINA_MATERIALS_TEXTURE) {
     s.albedo = colour;
     return s;
   }
-  bool detail_mode = material.mode == KRAJINA_MATERIALS_DETAIL;
+  bool detail_mode = KRAJINA_MATERIALS_MODE == KRAJINA_MATERIALS_DETAIL;
   float detail = texture(u_detail, detail_mode ? world.xz * material.detailTileInv + material.detailUvOrigin.xy
                                                : world.xz * material.macroTileInv + material.detailUvOrigin.zw)
                      .r;

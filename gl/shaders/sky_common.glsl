@@ -7,6 +7,7 @@
 // steradian) is π·L in these units; its sunlight is the transmittance (≤ 1) and its ambient light the sky's
 // irradiance on a horizontal surface, both per unit solar irradiance.
 #include "atmosphere.glsl"
+#include "shading_variant.glsl"
 
 
 layout(binding = KRAJINA_TEX_SKY_VIEW) uniform sampler2D u_sky_view;
@@ -42,7 +43,7 @@ vec3 thesisSky(vec3 n, int variant) {
 
 // The sky in a unit direction, display units, without the sun's disc.
 vec3 skyColor(vec3 dir) {
-  int model = sky.model;
+  int model = KRAJINA_SKY_MODEL;
   if (model == KRAJINA_SKY_PHYSICAL) return kPi * sampleSkyView(u_sky_view, sky.horizonZenithAngle, sky.horizonBeta, dir, sky.sunDirection.xyz);
   if (model == KRAJINA_SKY_GRADIENT) return gradientSky(dir);
   return thesisSky(dir, model);
@@ -50,5 +51,5 @@ vec3 skyColor(vec3 dir) {
 
 // The sky's light on a horizontal surface.
 vec3 skyAmbient() {
-  return sky.model == KRAJINA_SKY_PHYSICAL ? texelFetch(u_sky_irradiance, ivec2(0), 0).rgb : sky.ambient.rgb;
+  return KRAJINA_SKY_MODEL == KRAJINA_SKY_PHYSICAL ? texelFetch(u_sky_irradiance, ivec2(0), 0).rgb : sky.ambient.rgb;
 }

@@ -74,9 +74,9 @@ void main() {
   if (textureLod(u_holes, map_uv, 0.0).r > 0.5) discard;
 #endif
   vec3 lit;
-  if (material.lighting == KRAJINA_LIGHTING_LIGHTMAP) {
+  if (KRAJINA_LIGHTING_MODEL == KRAJINA_LIGHTING_LIGHTMAP) {
     // The thesis's way: the colour times the baked Phong terms; the normal is only needed for splatting.
-    vec3 n = material.mode == KRAJINA_MATERIALS_SPLAT ? terrainNormal(sample_pos) : vec3(0.0, 1.0, 0.0);
+    vec3 n = KRAJINA_MATERIALS_MODE == KRAJINA_MATERIALS_SPLAT ? terrainNormal(sample_pos) : vec3(0.0, 1.0, 0.0);
     Surface surface = terrainSurface(v_world, n, map_uv);
     vec2 baked = textureLod(u_light_map, map_uv, 0.0).rg;
     lit = surface.albedo * (sky.sunColor.rgb * baked.r + skyAmbient() * baked.g);
@@ -88,16 +88,16 @@ void main() {
     // light from straight above" keeps hills shaded at night). Shadows follow the terrain's own normal.
     vec3 l = sky.sunDirection.xyz;
     float sun_visible;
-    if (lighting.shadowMode == KRAJINA_SHADOWS_OFF)
+    if (KRAJINA_SHADOW_MODE == KRAJINA_SHADOWS_OFF)
       sun_visible = 1.0;
-    else if (lighting.shadowMode == KRAJINA_SHADOWS_MAP)
+    else if (KRAJINA_SHADOW_MODE == KRAJINA_SHADOWS_MAP)
       sun_visible = shadowMapVisibility(v_world, n_terrain);
-    else if (lighting.sunVisibilityTransposed == 0)
+    else if (KRAJINA_SUN_TRANSPOSED == 0)
       sun_visible = textureLod(u_sun_visibility, map_uv, 0.0).r;
     else  // transposed; a square field's is u_sun_visibility itself, bound to both units
       sun_visible = textureLod(u_sun_visibility_t, map_uv.yx, 0.0).r;
     float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
-    float sky_visible = lighting.ambientOcclusion != 0 ? textureLod(u_sky_visibility, map_uv, 0.0).r : 1.0;
+    float sky_visible = KRAJINA_AMBIENT_OCCLUSION != 0 ? textureLod(u_sky_visibility, map_uv, 0.0).r : 1.0;
     vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y) * sky_visible;
     lit = surface.albedo * (sky.sunColor.rgb * n_dot_l + sky_light);
   }

@@ -2,6 +2,7 @@
 // position, the draw's LOD level and, for --materials vertex, the colour map read at the vertex (the thesis's
 // vertex colours, interpolated over the triangle).
 #include "frame.glsl"
+#include "shading_variant.glsl"
 
 layout(binding = KRAJINA_TEX_COLOUR_MAP) uniform sampler2D u_vertex_colour_map;
 
@@ -15,7 +16,7 @@ void emitTerrainVertex(vec3 world, float level) {
   v_world = world;
   v_level = level;
   v_vertex_colour = vec3(0.0);
-  if (material.mode == KRAJINA_MATERIALS_VERTEX) {
+  if (KRAJINA_MATERIALS_MODE == KRAJINA_MATERIALS_VERTEX) {
     vec2 uv = (world.xz / terrain.spacing_m + 0.5) / vec2(terrain.widthSamples, terrain.heightSamples);
     v_vertex_colour = textureLod(u_vertex_colour_map, uv, 0.0).rgb;
   }

@@ -168,9 +168,20 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
 
   // The terrain: the near draws first (those flat by the slope bounds first, with splat's program without the
   // side plane), then the far field's; only the depth test orders them. The first pass clears.
+  // Each terrain pass draws with the program variant of its shading (terrain_shading.h): what the blocks
+  // say this frame, fixed at compile time.
+  TerrainShading shading;
+  shading.materials = s.materials;
+  shading.lighting = s.lighting;
+  shading.shadowMode = shadows.shadowMode;
+  shading.sunTransposed = shadows.sunTransposed;
+  shading.ambientOcclusion = shadows.ambientOcclusion;
+  shading.sky = s.sky.model;
+  shading.aerialPerspective = sky_->aerialPerspective();
+  shading.fog = u.fogDensity > 0.0f;
   using DrawSet = TerrainDrawer::DrawSet;
   const bool far_pass = drawer_->farDraws() > 0;
-  const GLuint flat_program = drawer_->flatDraws() > 0 ? drawer_->flatProgram() : 0;
+  const bool flat_pass = drawer_->flatDraws() > 0;
   auto terrain_pass = [&](DrawSet set, bool first) {
     Pass terrain;
     terrain.name = set == DrawSet::Far        ? "terrain far field"
@@ -182,7 +193,10 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
       terrain.clearColor = glm::vec4(s.clearColor, 1.0f);
       terrain.clearDepth = 0.0f;  // reversed-Z: infinitely far
     }
-    terrain.program = set == DrawSet::NearFlat ? flat_program : drawer_->program();
+    TerrainShading pass_shading = shading;
+    if (set == DrawSet::Far) pass_shading.materials = MaterialMode::Texture;  // the far field's block
+    pass_shading.topOnly = set == DrawSet::NearFlat;
+    terrain.program = s.genericTerrainProgram ? drawer_->program() : drawer_->program(pass_shading);
     terrain.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id());
     lighting_->addInputs(terrain);
     if (set == DrawSet::Far)
@@ -197,7 +211,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     return terrain;
   };
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][0].id());
-  if (flat_program) {  // the flat ground is often the nearest (under the camera): first, for early depth
+  if (flat_pass) {  // the flat ground is often the nearest (under the camera): first, for early depth
     run(terrain_pass(DrawSet::NearFlat, true));
     run(terrain_pass(DrawSet::NearSteep, false));
   } else {
@@ -262,6 +276,14 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   GpuTimings t = last_timings_;
   t.shadowUpdate_ms = shadows.cpu_ms;
   return t;
+}
+
+std::size_t Renderer::terrainVariants() const {
+  return drawer_->variantsBuilt();
+}
+
+const std::string& Renderer::terrainVariantError() const {
+  return drawer_->variantError();
 }
 
 std::size_t Renderer::gpuBytes() const {

@@ -129,14 +129,18 @@ void TerrainDrawer::draw(DrawSet set) const {
   glBindVertexArray(0);
 }
 
-GLuint TerrainDrawer::flatProgram() {
-  if (!flat_program_tried_) {
-    flat_program_tried_ = true;
-    const std::string_view defines[] = {"KRAJINA_SPLAT_TOP_ONLY", "KRAJINA_HOLES"};
-    if (auto built = buildProgram({vertex_shader_, "terrain.frag"}, std::span(defines).first(holes_ ? 2 : 1)))
-      flat_program_ = std::move(*built);
+GLuint TerrainDrawer::program(const TerrainShading& shading) {
+  const TerrainShading key = shading.normalized();
+  auto it = variants_.find(key);
+  if (it == variants_.end()) {
+    std::vector<std::string> defines = key.defines();
+    if (holes_) defines.emplace_back("KRAJINA_HOLES");
+    const std::vector<std::string_view> views(defines.begin(), defines.end());
+    auto built = buildProgram({vertex_shader_, "terrain.frag"}, views);
+    if (!built) variant_error_ = built.error().message;
+    it = variants_.emplace(key, built ? std::move(*built) : Program()).first;
   }
-  return flat_program_.id();
+  return it->second.id() != 0 ? it->second.id() : program_.id();
 }
 
 const RangeFootprints::Rect& RangeFootprints::of(GLuint first, GLuint count, GLint base_vertex) {

@@ -15,6 +15,7 @@
 #include <map>
 #include <memory>
 #include <span>
+#include <string>
 #include <string_view>
 #include <tuple>
 #include <vector>
@@ -28,6 +29,7 @@
 #include "krajina/core/slope_bounds.h"
 #include "krajina/gl/objects.h"
 #include "krajina/gl/pass.h"
+#include "terrain_shading.h"
 
 namespace krajina::gl {
 
@@ -90,11 +92,15 @@ class TerrainDrawer {
   std::size_t farDraws() const { return std::size_t(draw_count_ - near_count_); }
   std::size_t flatDraws() const { return std::size_t(near_count_ - steep_count_); }
 
+  // The generic program: terrain.frag reading every shading choice from the uniform blocks (and
+  // KRAJINA_HOLES where the terrain has holes). Built with the drawer; the reference of the variants.
   GLuint program() const { return program_.id(); }
-  // The program for the NearFlat set: this drawer's vertex shader with terrain.frag built with
-  // KRAJINA_SPLAT_TOP_ONLY (material.glsl) (and KRAJINA_HOLES where the terrain has holes), on first use; 0
-  // if it does not build.
-  GLuint flatProgram();
+  // The program for `shading` (terrain_shading.h): this drawer's vertex shader with terrain.frag built with
+  // its defines, on first use and kept; the generic program if that variant does not build
+  // (variantError() says why).
+  GLuint program(const TerrainShading& shading);
+  const std::string& variantError() const { return variant_error_; }
+  std::size_t variantsBuilt() const { return variants_.size(); }
   // The debug overlay's: this drawer's vertex shader with terrain_overlay.frag.
   GLuint overlayProgram() const { return overlay_program_.id(); }
   DrawKind kind() const { return kind_; }
@@ -184,10 +190,10 @@ class TerrainDrawer {
   float split_m_ = std::numeric_limits<float>::infinity();
   const SlopeBounds* slopes_ = nullptr;
   float flat_normal_y_ = 2.0f;
-  std::string_view vertex_shader_;  // the registry's, for flatProgram
-  bool holes_ = false;              // the programs are terrain.frag's KRAJINA_HOLES variant
-  Program flat_program_;
-  bool flat_program_tried_ = false;
+  std::string_view vertex_shader_;              // the registry's, for the variants
+  bool holes_ = false;                          // the programs are terrain.frag's KRAJINA_HOLES variant
+  std::map<TerrainShading, Program> variants_;  // a failed build keeps an empty Program
+  std::string variant_error_;
 
  protected:
   float spacing_m_ = 0.0f;  // the split's

@@ -146,6 +146,9 @@ TerrainLighting::Update TerrainLighting::update(const TerrainLightingFrame& f) {
   }
   // Off keeps the CPU map: switching back shows it at once and relights from there without waiting.
   glNamedBufferSubData(lighting_ubo_.id(), 0, sizeof(u), &u);
+  result.shadowMode = u.shadowMode;
+  result.sunTransposed = u.sunVisibilityTransposed != 0;
+  result.ambientOcclusion = u.ambientOcclusion != 0;
   return result;
 }
 

@@ -47,6 +47,20 @@ inline Heightfield hills() {
   return f;
 }
 
+// A plain at 100 m with a mesa 75 m higher whose flanks are steeper than the biplanar threshold (48°):
+// 257² samples, 5 m spacing (1.28 km), centred.
+inline Heightfield mesa() {
+  Heightfield f(257, 257, 5.0f);
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i) {
+      const float r = std::hypot(float(i - 128), float(j - 128)) * 5.0f;
+      const float t = std::clamp((225.0f - r) / 100.0f, 0.0f, 1.0f);
+      f.at(i, j) = 100.0f + 75.0f * t * t * (3.0f - 2.0f * t);
+    }
+  f.updateRange();
+  return f;
+}
+
 // A terrain, the reference LOD method built for it and a renderer (members in that order, so the field
 // outlives what points into it). Failures are reported to gtest; check ok() before drawing.
 struct ReferenceScene {
@@ -87,6 +101,14 @@ inline std::vector<std::uint8_t> renderRgb(Renderer& renderer, RenderTarget& tar
   target.bind();
   renderer.render(fs, list, true);
   return target.readRgb();
+}
+
+// The channels of two pictures more than 2 apart (the dither and the edge pixels two draw orders may
+// rasterise differently stay within that).
+inline int channelsOff(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  int differ = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) differ += std::abs(int(a[k]) - int(b[k])) > 2;
+  return differ;
 }
 
 // With KRAJINA_TEST_OUTPUT_DIR set, writes a test's render there as <name>.png, to look at.

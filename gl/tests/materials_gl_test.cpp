@@ -149,14 +149,6 @@ std::ptrdiff_t passCount(const std::vector<std::string_view>& passes, std::strin
   return std::count(passes.begin(), passes.end(), name);
 }
 
-// The channels of two pictures more than 2 apart (the dither and the edge pixels two draw orders may
-// rasterise differently stay within that).
-int channelsOff(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
-  int differ = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) differ += std::abs(int(a[k]) - int(b[k])) > 2;
-  return differ;
-}
-
 // With splat, the draws wholly beyond splat_far_m go into their own pass with the colour map alone (a
 // software rasteriser pays for the layers' reads in every pixel of a draw that binds them), and the near
 // draws whose slope bound keeps them off the side plane into one with a program without it. The picture is
@@ -187,8 +179,8 @@ TEST(MaterialsFarFieldGLTest, TheFarFieldPassDrawsWhatTheSplatShaderWouldForEver
     // The hills are nowhere steeper than the biplanar threshold: every near draw is flat by its bound.
     EXPECT_EQ(passCount(passes, "terrain top plane"), roam ? 0 : 1);
     testing::saveForInspection(std::string("materials-farfield-") + method, split, kW, kH);
-    EXPECT_LT(channelsOff(split, whole), int(whole.size()) / 500) << "split by slope too";
-    EXPECT_LT(channelsOff(far_only, whole), int(whole.size()) / 500) << "far field alone";
+    EXPECT_LT(testing::channelsOff(split, whole), int(whole.size()) / 500) << "split by slope too";
+    EXPECT_LT(testing::channelsOff(far_only, whole), int(whole.size()) / 500) << "far field alone";
   }
   EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }
@@ -198,14 +190,7 @@ TEST(MaterialsFarFieldGLTest, TheFarFieldPassDrawsWhatTheSplatShaderWouldForEver
 // one the full splat shader draws. It fails when the bound is too generous (flatNormalY 0.3 instead of 0.8).
 TEST(MaterialsFarFieldGLTest, TheTopPlanePassDrawsWhatTheSplatShaderWouldBesideSteepFlanks) {
   testing::context().debug().reset();
-  Heightfield mesa(257, 257, 5.0f);
-  for (int j = 0; j < mesa.height(); ++j)
-    for (int i = 0; i < mesa.width(); ++i) {
-      const float r = std::hypot(float(i - 128), float(j - 128)) * 5.0f;
-      const float t = std::clamp((225.0f - r) / 100.0f, 0.0f, 1.0f);
-      mesa.at(i, j) = 100.0f + 75.0f * t * t * (3.0f - 2.0f * t);
-    }
-  mesa.updateRange();
+  const Heightfield mesa = testing::mesa();
   for (const char* method : {"reference", "geomipmap", "cdlod"}) {
     SCOPED_TRACE(method);
     testing::ReferenceScene scene{Heightfield(mesa), method};
@@ -223,7 +208,7 @@ TEST(MaterialsFarFieldGLTest, TheTopPlanePassDrawsWhatTheSplatShaderWouldBesideS
     const auto whole = testing::renderRgb(*scene.renderer, target, fs, list);
     EXPECT_EQ(passCount(passes, "terrain top plane"), 1);
     testing::saveForInspection(std::string("materials-topplane-") + method, split, kW, kH);
-    EXPECT_LT(channelsOff(split, whole), int(whole.size()) / 500);
+    EXPECT_LT(testing::channelsOff(split, whole), int(whole.size()) / 500);
   }
   EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }

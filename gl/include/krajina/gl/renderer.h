@@ -16,6 +16,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -67,6 +68,10 @@ struct FrameSettings {
   // threshold by the field's slope bounds (core/slope_bounds.h) in their own pass, with a program that reads
   // the top plane alone ("terrain top plane"); false draws them with the full splat shader (A/B checks).
   bool splitFlatField = true;
+  // The terrain passes draw with the generic program, which reads every shading choice from the uniform
+  // blocks, instead of the variant built for this frame's choices (gl/src/terrain_shading.h); the same
+  // picture, slower on a software rasteriser (tests compare the two).
+  bool genericTerrainProgram = false;
   bool colorByLevel = false;   // the debug overlay: the terrain tinted by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};  // linear radiance where nothing is drawn; resolved like everything else
@@ -136,6 +141,11 @@ class Renderer {
   std::vector<float> readLinearRgb() const { return hdr_.readLinearRgb(); }
   // The names of the last frame's passes, in the order they ran.
   const std::vector<std::string_view>& lastPasses() const { return last_passes_; }
+  // The terrain program variants built so far, one per shading the frames asked for (FrameSettings::
+  // genericTerrainProgram), and the last failed build's error (empty: every variant built; a failed one
+  // draws with the generic program).
+  std::size_t terrainVariants() const;
+  const std::string& terrainVariantError() const;
 
   std::size_t gpuBytes() const;
   Sky& sky() { return *sky_; }

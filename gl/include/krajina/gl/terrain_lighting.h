@@ -58,6 +58,11 @@ class TerrainLighting {
   struct Update {
     double cpu_ms = 0.0;             // spent on the shadows on this thread
     bool shadowMapRendered = false;  // the "sun shadow map" pass ran
+    // What the Lighting block now says (the shading's program variant must agree): KRAJINA_SHADOWS_*, the
+    // sweep's map transposed, the sky visibility read.
+    int shadowMode = 0;
+    bool sunTransposed = false;
+    bool ambientOcclusion = false;
   };
   Update update(const TerrainLightingFrame& frame);
 
