@@ -19,10 +19,10 @@
 // detail 2, splat 2 (splat map) + 1 (colour map) + 1 (macro) + 3 per layer and plane within splatFar_m: one
 // layer, or two where the second weighs over 2 %, each on the top plane, and on the side plane too where the
 // slope is steeper than biplanarBelow; 1 beyond splatFar_m (the far-field pass). A software rasteriser
-// (llvmpipe) runs the reads of every branch, taken or not, of every texture bound, but a loop only while one
-// pixel of its block still needs it: the shaders share reads across modes, the second layer and the side
-// plane are loops, the far-field pass binds no layers, and the draws that a slope bound keeps off the side
-// plane use a program without it.
+// (llvmpipe) runs the reads of every branch, taken or not, but a loop only while one pixel of its block still
+// needs it: each pass draws with a program built for its mode, lighting, shadows and sky
+// (gl/src/terrain_shading.h), so it reads only its own; the second layer and the side plane are loops, and
+// the draws that a slope bound keeps off the side plane use a program without it.
 #pragma once
 
 #include <array>
