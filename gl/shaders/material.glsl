@@ -107,20 +107,26 @@ Surface splatSurface(vec3 world, Footprint fp, vec3 n, vec2 map_uv, float variat
   float w[8] = float[8](w0.r, w0.g, w0.b, w0.a, w1.r, w1.g, w1.b, w1.a);
   // The three largest weights; the third's is taken off the first two, so where the second and third swap
   // places (equal weights) the second's share is zero and the pair changes without a seam.
+  // The running maxima are kept beside their indices: the loops unroll and read w at constant indices only
+  // (w[a] at a pixel's own index would be a gather on a software rasteriser).
   int a = 0, b = -1;
+  float va = w[0], vb = -1.0, wc = 0.0;
   for (int l = 1; l < 8; ++l)
-    if (w[l] > w[a]) a = l;
-  float wc = 0.0;
+    if (w[l] > va) {
+      va = w[l];
+      a = l;
+    }
   for (int l = 0; l < 8; ++l) {
     if (l == a) continue;
-    if (b < 0 || w[l] > w[b]) {
-      wc = b < 0 ? 0.0 : max(wc, w[b]);
+    if (w[l] > vb) {
+      wc = max(wc, vb);
+      vb = w[l];
       b = l;
     } else {
       wc = max(wc, w[l]);
     }
   }
-  float wa = w[a] - wc, wb = w[b] - wc;
+  float wa = va - wc, wb = vb - wc;
   float sum = max(wa + wb, 1e-4);
   wa /= sum;
   wb /= sum;
