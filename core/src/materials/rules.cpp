@@ -11,105 +11,16 @@
 #include "krajina/core/display_transform.h"
 #include "krajina/core/materials.h"
 #include "materials/hash.h"
+#include "materials/splat_kernels.h"
 #include "materials/splat_texels.h"
 
 namespace krajina {
 namespace {
 
-// smoothstep(e0, e1, x) with the reciprocal of its width taken once, and min/max in the order that keeps
-// the row loop below free of branches.
-struct Step {
-  float e0 = 0.0f, inv = 1.0f;
-  Step() = default;
-  Step(float edge0, float edge1) : e0(edge0), inv(1.0f / (edge1 - edge0)) {}
-  [[gnu::always_inline]] float operator()(float x) const {
-    const float t = std::min(std::max((x - e0) * inv, 0.0f), 1.0f);
-    return t * t * (3.0f - 2.0f * t);
-  }
-};
-
-[[gnu::always_inline]] inline float clamp01(float x) {
-  return std::min(std::max(x, 0.0f), 1.0f);
-}
-
-// The rules' steps, made once per map.
-struct RuleSteps {
-  Step rock, snowLine, snowSlope, iceLine, iceSlope, shore, shoreSlope, alpine, screeSlope, convex, concave,
-      sheltered, patches, dryLine;
-  float noiseAmplitude_m;
-  explicit RuleSteps(const MaterialRules& r)
-      : rock(r.rockSlope_deg - 8.0f, r.rockSlope_deg + 8.0f),
-        snowLine(r.snowLine_m - 80.0f, r.snowLine_m + 80.0f),
-        snowSlope(r.snowMaxSlope_deg - 6.0f, r.snowMaxSlope_deg + 4.0f),
-        iceLine(r.snowLine_m + r.iceAboveSnow_m - 150.0f, r.snowLine_m + r.iceAboveSnow_m + 150.0f),
-        iceSlope(12.0f, 24.0f),
-        shore(r.seaLevel_m + r.beachHeight_m * 0.5f, r.seaLevel_m + r.beachHeight_m * 1.5f),
-        shoreSlope(8.0f, 16.0f),
-        alpine(r.treeLine_m - 250.0f, r.treeLine_m + 50.0f),
-        screeSlope(r.screeSlope_deg - 6.0f, r.screeSlope_deg + 4.0f),
-        convex(0.0005f, 0.003f),
-        concave(0.0005f, 0.004f),
-        sheltered(0.55f, 0.85f),
-        patches(0.45f, 0.85f),
-        dryLine(r.treeLine_m - r.dryBand_m, r.treeLine_m),
-        noiseAmplitude_m(r.noiseAmplitude_m) {}
-};
-
-// The rules' weights at one sample, normalised (bare rock where nothing applies); the splat map's row loop
-// inlines it.
-[[gnu::always_inline]] inline void ruleWeights(const RuleSteps& k, float height_m, float slope_deg,
-                                               float curvature_per_m, float sky_visibility, float noise,
-                                               float noise2, float* w) {
-  // The lines wander with the noise, so no boundary is a contour line.
-  const float h = height_m + k.noiseAmplitude_m * noise;
-  const float rock = k.rock(slope_deg);
-  const float snow_cover = k.snowLine(h) * (1.0f - k.snowSlope(slope_deg));
-  const float ice = snow_cover * k.iceLine(h) * (1.0f - k.iceSlope(slope_deg));
-  const float sand = (1.0f - k.shore(height_m)) * (1.0f - k.shoreSlope(slope_deg));
-  // Scree on steepish slopes near and above the tree line, and on convex ridges there.
-  const float scree = k.alpine(h) * clamp01(k.screeSlope(slope_deg) + k.convex(-curvature_per_m));
-  // Soil where water gathers (concave, little sky) and in patches.
-  const float soil = clamp01(0.7f * k.concave(curvature_per_m) + 0.6f * (1.0f - k.sheltered(sky_visibility)) +
-                             0.5f * k.patches(noise2));
-  // Dry grass towards and above the tree line and on the noise's dry patches.
-  const float dry = clamp01(k.dryLine(h) + 0.4f * noise2);
-
-  const float open = (1.0f - rock) * (1.0f - snow_cover);  // neither rock nor snow
-  w[int(MaterialLayer::Rock)] = rock;
-  w[int(MaterialLayer::Snow)] = (1.0f - rock) * (snow_cover - ice);
-  w[int(MaterialLayer::Ice)] = (1.0f - rock) * ice;
-  w[int(MaterialLayer::Sand)] = open * sand;
-  const float ground = open * (1.0f - sand);
-  w[int(MaterialLayer::Scree)] = ground * scree;
-  const float soft = ground * (1.0f - scree);
-  w[int(MaterialLayer::Soil)] = soft * soil * 0.6f;
-  const float vegetation = soft * (1.0f - soil * 0.6f);
-  w[int(MaterialLayer::DryGrass)] = vegetation * dry;
-  w[int(MaterialLayer::Grass)] = vegetation * (1.0f - dry);
-  float sum = 0.0f;
-  for (int l = 0; l < kMaterialLayers; ++l) sum += w[l] = std::max(w[l], 0.0f);
-  // Nothing applies (cannot happen with these rules, kept for custom ones): bare rock.
-  const bool none = sum <= 1e-6f;
-  const float inv = none ? 0.0f : 1.0f / std::max(sum, 1e-30f);
-  for (int l = 0; l < kMaterialLayers; ++l) w[l] *= inv;
-  w[int(MaterialLayer::Rock)] = none ? 1.0f : w[int(MaterialLayer::Rock)];
-}
-
-// atan(t) in degrees for t ≥ 0 (Cephes' atanf reduction: t > tan 3π/8 → 90° − atan(1/t), t > tan π/8 →
-// 45° + atan((t − 1)/(t + 1)), then its degree-9 odd polynomial), in float, without branches.
-[[gnu::always_inline]] inline float atanDeg(float t) {
-  const bool big = t > 2.414213562f, mid = t > 0.414213562f;
-  // Both quotients always: a division under a condition would keep the branch (it may trap).
-  const float reciprocal = -1.0f / std::max(t, 1e-30f), moved = (t - 1.0f) / (t + 1.0f);
-  const float x = big ? reciprocal : mid ? moved : t;
-  const float y0 = big ? 90.0f : mid ? 45.0f : 0.0f;
-  const float z = x * x;
-  const float p =
-      (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z *
-          x +
-      x;
-  return y0 + p * float(180.0 / std::numbers::pi);
-}
+using materials::atanDeg;
+using materials::RuleSteps;
+using materials::ruleWeights;
+using materials::SplatKernel;
 
 // The lattice's value at (a, b), -1..1.
 float latticeValue(std::int32_t a, std::int32_t b, std::uint32_t seed) {
@@ -148,7 +59,9 @@ float gridCoordinate(double origin_m, int i, float spacing_m) {
 // (not four times per sample), the same operations in the same order after that.
 class NoiseRows {
  public:
-  NoiseRows(int width, double origin_x_m, float spacing_m, float scale_m, std::uint32_t seed) : seed_(seed) {
+  NoiseRows(int width, double origin_x_m, float spacing_m, float scale_m, std::uint32_t seed,
+            SplatKernel kernel = SplatKernel::Scalar)
+      : seed_(seed), kernel_(kernel) {
     float frequency = 1.0f / scale_m;
     for (int o = 0; o < kNoiseOctaves; ++o) {
       Octave& oct = octaves_[std::size_t(o)];
@@ -161,6 +74,16 @@ class NoiseRows {
       }
       oct.first = width > 0 ? oct.columns.front().ix : 0;
       oct.cells = width > 0 ? oct.columns.back().ix - oct.first + 2 : 0;
+      // The kernels' columns: the cell relative to the first and the weight, apart; and whether every 8
+      // aligned samples lie in 8 consecutive cells.
+      oct.cell.resize(std::size_t(width));
+      oct.sx.resize(std::size_t(width));
+      oct.narrow = true;
+      for (int i = 0; i < width; ++i) {
+        oct.cell[std::size_t(i)] = oct.columns[std::size_t(i)].ix - oct.first;
+        oct.sx[std::size_t(i)] = oct.columns[std::size_t(i)].sx;
+        if (i % 8 == 7 && oct.cell[std::size_t(i)] - oct.cell[std::size_t(i - 7)] > 7) oct.narrow = false;
+      }
       frequency *= 2.03f;
     }
   }
@@ -177,14 +100,26 @@ class NoiseRows {
       const float fz = std::floor(z);
       const auto iz = std::int32_t(fz);
       const float tz = z - fz, sz = tz * tz * (3.0f - 2.0f * tz);
-      scratch.resize(2 * std::size_t(oct.cells));
+      // The lattice rows and their differences, 8 cells over for the kernels' loads.
+      const std::size_t stride = std::size_t(oct.cells) + 8;
+      scratch.assign(4 * stride, 0.0f);
       float* top_row = scratch.data();
-      float* bottom_row = top_row + oct.cells;
+      float* bottom_row = top_row + stride;
+      float* d_top = bottom_row + stride;
+      float* d_bottom = d_top + stride;
       for (std::int32_t c = 0; c < oct.cells; ++c) {
         top_row[c] = latticeValue(oct.first + c, iz, seed);
         bottom_row[c] = latticeValue(oct.first + c, iz + 1, seed);
       }
-      for (std::size_t i = 0; i < out.size(); ++i) {
+      for (std::int32_t c = 0; c + 1 < oct.cells; ++c) {
+        d_top[c] = top_row[c + 1] - top_row[c];
+        d_bottom[c] = bottom_row[c + 1] - bottom_row[c];
+      }
+      const std::size_t done = std::size_t(materials::noiseOctaveKernel(
+          kernel_,
+          {top_row, d_top, bottom_row, d_bottom, oct.cell.data(), oct.sx.data(), sz, amplitude, oct.narrow},
+          int(out.size()), out.data()));
+      for (std::size_t i = done; i < out.size(); ++i) {
         const Column col = oct.columns[i];
         const std::int32_t c = col.ix - oct.first;
         const float top = top_row[c] + col.sx * (top_row[c + 1] - top_row[c]);
@@ -204,10 +139,14 @@ class NoiseRows {
   struct Octave {
     float frequency = 0.0f;
     std::vector<Column> columns;
+    std::vector<std::int32_t> cell;
+    std::vector<float> sx;
     std::int32_t first = 0, cells = 0;
+    bool narrow = true;
   };
   std::array<Octave, kNoiseOctaves> octaves_;
   std::uint32_t seed_;
+  SplatKernel kernel_;
 };
 
 // surfaceAt without the noises.
@@ -236,9 +175,10 @@ std::uint8_t exactLinearToSrgb8(float linear) {
   return std::uint8_t(std::lround(255.0f * encodeSrgb(std::clamp(linear, 0.0f, 1.0f))));
 }
 struct SrgbTable {
-  static constexpr int kBuckets = 8192;
+  static constexpr int kBuckets = materials::kSrgbBuckets;
   std::array<float, 256> steps{};  // steps[255]: above 1, never reached
   std::array<std::uint8_t, kBuckets + 1> first{};
+  std::array<std::int32_t, kBuckets + 1> first32{};  // the same, for the vector kernels' gathers
   SrgbTable() {
     for (int k = 1; k <= 255; ++k) {
       std::uint32_t lo = 0, hi = std::bit_cast<std::uint32_t>(1.0f);  // exact(lo) < k <= exact(hi)
@@ -249,8 +189,10 @@ struct SrgbTable {
       steps[std::size_t(k - 1)] = std::bit_cast<float>(hi);
     }
     steps[255] = 2.0f;
-    for (int b = 0; b <= kBuckets; ++b)
+    for (int b = 0; b <= kBuckets; ++b) {
       first[std::size_t(b)] = exactLinearToSrgb8(float(b) / float(kBuckets));
+      first32[std::size_t(b)] = first[std::size_t(b)];
+    }
   }
   std::uint8_t operator()(float linear) const {
     if (!(linear > 0.0f)) return 0;  // and NaN
@@ -323,8 +265,38 @@ float SplatMap::weight(int i, int j, int layer) const {
   return float((texel >> (8 * (layer & 3))) & 0xFFu) / 255.0f;
 }
 
+void materials::splatRowReference(const RuleSteps& steps, const SplatRowInputs& in, int from, int width,
+                                  std::uint32_t* out0123, std::uint32_t* out4567) {
+  for (int i = from; i < width; ++i) {
+    const float hw = in.west[i], he = in.east[i], hn = in.north[i], hs = in.south[i], hc = in.centre[i];
+    const float dx = (he - hw) / in.step_x[i], dz = (hs - hn) / in.step_z;
+    float wt[kMaterialLayers];
+    ruleWeights(steps, hc, atanDeg(std::sqrt(dx * dx + dz * dz)),
+                (hw + he + hn + hs - 4.0f * hc) / in.spacing2, in.sky[i], in.noise[i], in.noise2[i], wt);
+    const auto [a, b] = materials::quantizeWeights(wt);
+    out0123[i] = a;
+    out4567[i] = b;
+  }
+}
+
+std::vector<float> materials::noiseRowWith(SplatKernel kernel, int width, double origin_x_m, float spacing_m,
+                                           float z_m, float scale_m, std::uint32_t seed) {
+  if (!splatKernelAvailable(kernel)) kernel = SplatKernel::Scalar;
+  std::vector<float> out(std::size_t(std::max(width, 0))), scratch;
+  NoiseRows(width, origin_x_m, spacing_m, scale_m, seed, kernel).row(z_m, out, scratch);
+  return out;
+}
+
 SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_visibility,
                          const MaterialRules& rules, int threads, glm::dvec2 origin_m) {
+  return materials::computeSplatMapWith(materials::bestSplatKernel(), field, sky_visibility, rules, threads,
+                                        origin_m);
+}
+
+SplatMap materials::computeSplatMapWith(SplatKernel kernel, const Heightfield& field,
+                                        std::span<const float> sky_visibility, const MaterialRules& rules,
+                                        int threads, glm::dvec2 origin_m) {
+  if (!splatKernelAvailable(kernel)) kernel = SplatKernel::Scalar;
   SplatMap out;
   out.width = field.width();
   out.height = field.height();
@@ -332,8 +304,9 @@ SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_vi
   out.layers4567.assign(field.sampleCount(), 0u);
   if (!sky_visibility.empty() && sky_visibility.size() != field.sampleCount()) sky_visibility = {};
   const int w = field.width();
-  const NoiseRows noise(w, origin_m.x, field.spacing(), rules.noiseScale_m, rules.seed);
-  const NoiseRows noise2(w, origin_m.x, field.spacing(), rules.noiseScale_m * 0.5f, rules.seed ^ 0x9e3779b9u);
+  const NoiseRows noise(w, origin_m.x, field.spacing(), rules.noiseScale_m, rules.seed, kernel);
+  const NoiseRows noise2(w, origin_m.x, field.spacing(), rules.noiseScale_m * 0.5f, rules.seed ^ 0x9e3779b9u,
+                         kernel);
   const int h = field.height();
   const float s = field.spacing();
   const RuleSteps steps(rules);
@@ -364,16 +337,11 @@ SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_vi
         sky_visibility.empty() ? open_sky.data() : sky_visibility.data() + std::size_t(j) * std::size_t(w);
     std::uint32_t* out0 = out.layers0123.data() + std::size_t(j) * std::size_t(w);
     std::uint32_t* out1 = out.layers4567.data() + std::size_t(j) * std::size_t(w);
-    for (int i = 0; i < w; ++i) {
-      const float hw = west[i], he = east[i], hn = north[i], hs = south[i], hc = centre[i];
-      const float dx = (he - hw) / step_x[std::size_t(i)], dz = (hs - hn) / step_z;
-      float wt[kMaterialLayers];
-      ruleWeights(steps, hc, atanDeg(std::sqrt(dx * dx + dz * dz)), (hw + he + hn + hs - 4.0f * hc) / (s * s),
-                  sky[i], row_noise[std::size_t(i)], row_noise2[std::size_t(i)], wt);
-      const auto [a, b] = materials::quantizeWeights(wt);
-      out0[i] = a;
-      out1[i] = b;
-    }
+    const materials::SplatRowInputs in{
+        centre, north, south, west, east, step_x.data(), sky, row_noise.data(), row_noise2.data(),
+        step_z, s * s};
+    materials::splatRowReference(steps, in, materials::splatRowKernel(kernel, steps, in, w, out0, out1), w,
+                                 out0, out1);
   });
   return out;
 }
@@ -387,24 +355,48 @@ float srgb8ToLinear(std::uint8_t srgb) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
+void materials::colourRowReference(const ColourRowInputs& in, const std::uint32_t* layers0123,
+                                   const std::uint32_t* layers4567, int from, int width, std::uint32_t* out) {
+  const SrgbTable& srgb = srgbTable();
+  for (int i = from; i < width; ++i) {
+    const std::uint32_t a = layers0123[i], b = layers4567[i];
+    glm::vec3 c(0.0f);
+    for (std::size_t l = 0; l < 4; ++l) c += float((a >> (8 * l)) & 0xFFu) * in.unit[l];
+    for (std::size_t l = 0; l < 4; ++l) c += float((b >> (8 * l)) & 0xFFu) * in.unit[l + 4];
+    out[i] = std::uint32_t(srgb(c.x)) | std::uint32_t(srgb(c.y)) << 8 | std::uint32_t(srgb(c.z)) << 16 |
+             0xFF000000u;
+  }
+}
+
 std::vector<std::uint32_t> computeColourMap(const SplatMap& splat,
                                             const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
                                             int threads) {
-  std::vector<std::uint32_t> out(splat.layers0123.size());
+  return materials::computeColourMapWith(materials::bestSplatKernel(), splat, albedo_linear, threads);
+}
+
+materials::ColourRowInputs materials::colourRowInputs(
+    const std::array<glm::vec3, kMaterialLayers>& albedo_linear) {
   const SrgbTable& srgb = srgbTable();
-  std::array<glm::vec3, kMaterialLayers> per_unit{};  // per byte of weight (1/255)
-  for (int l = 0; l < kMaterialLayers; ++l) per_unit[std::size_t(l)] = albedo_linear[std::size_t(l)] / 255.0f;
+  ColourRowInputs in{};
+  // Per byte of weight (1/255).
+  for (int l = 0; l < kMaterialLayers; ++l) in.unit[std::size_t(l)] = albedo_linear[std::size_t(l)] / 255.0f;
+  in.srgb_first = srgb.first32.data();
+  in.srgb_steps = srgb.steps.data();
+  return in;
+}
+
+std::vector<std::uint32_t> materials::computeColourMapWith(
+    SplatKernel kernel, const SplatMap& splat, const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
+    int threads) {
+  if (!splatKernelAvailable(kernel)) kernel = SplatKernel::Scalar;
+  std::vector<std::uint32_t> out(splat.layers0123.size());
+  const ColourRowInputs in = colourRowInputs(albedo_linear);
   bake::parallelItems(splat.height, bake::resolveThreads(threads, out.size()), [&](int j) {
     const std::size_t row = std::size_t(j) * std::size_t(splat.width);
-    for (int i = 0; i < splat.width; ++i) {
-      const std::uint32_t a = splat.layers0123[row + std::size_t(i)],
-                          b = splat.layers4567[row + std::size_t(i)];
-      glm::vec3 c(0.0f);
-      for (int l = 0; l < 4; ++l) c += float((a >> (8 * l)) & 0xFFu) * per_unit[std::size_t(l)];
-      for (int l = 0; l < 4; ++l) c += float((b >> (8 * l)) & 0xFFu) * per_unit[std::size_t(l + 4)];
-      out[row + std::size_t(i)] = std::uint32_t(srgb(c.x)) | std::uint32_t(srgb(c.y)) << 8 |
-                                  std::uint32_t(srgb(c.z)) << 16 | 0xFF000000u;
-    }
+    const int done = colourRowKernel(kernel, in, splat.layers0123.data() + row, splat.layers4567.data() + row,
+                                     splat.width, out.data() + row);
+    colourRowReference(in, splat.layers0123.data() + row, splat.layers4567.data() + row, done, splat.width,
+                       out.data() + row);
   });
   return out;
 }

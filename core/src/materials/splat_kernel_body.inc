@@ -1,0 +1,271 @@
+// Private: the body of one vector kernel set (splat_kernels.cpp includes it once per width, inside its own
+// namespace and, for AVX2, its own target). KRAJINA_VEC_BYTES is 16 (SSE2) or 32 (AVX2). Every function
+// repeats rule_steps.h's and rules.cpp's float operations in their order, on GCC vectors: `a < b ? b : a` is
+// std::max(a, b) lane by lane, NaN and signed zeros included.
+
+using VF = float __attribute__((vector_size(KRAJINA_VEC_BYTES)));
+using VI = std::int32_t __attribute__((vector_size(KRAJINA_VEC_BYTES)));
+using VU = std::uint32_t __attribute__((vector_size(KRAJINA_VEC_BYTES)));
+inline constexpr int kLanes = KRAJINA_VEC_BYTES / 4;
+
+[[gnu::always_inline]] inline VF loadF(const float* p) {
+  VF v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline VU loadU(const std::uint32_t* p) {
+  VU v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline VI loadI(const std::int32_t* p) {
+  VI v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void storeU(std::uint32_t* p, VU v) {
+  std::memcpy(p, &v, sizeof v);
+}
+[[gnu::always_inline]] inline void storeF(float* p, VF v) {
+  std::memcpy(p, &v, sizeof v);
+}
+[[gnu::always_inline]] inline VF all(float x) {
+  return VF{} + x;
+}
+[[gnu::always_inline]] inline VF vmax(VF a, VF b) {  // std::max(a, b)
+  return a < b ? b : a;
+}
+[[gnu::always_inline]] inline VF vmin(VF a, VF b) {  // std::min(a, b)
+  return b < a ? b : a;
+}
+[[gnu::always_inline]] inline VF vsqrt(VF x) {
+#if KRAJINA_VEC_BYTES == 32
+  return __builtin_bit_cast(VF, _mm256_sqrt_ps(__builtin_bit_cast(__m256, x)));
+#else
+  return __builtin_bit_cast(VF, _mm_sqrt_ps(__builtin_bit_cast(__m128, x)));
+#endif
+}
+// Step::operator() with its edge and reciprocal width broadcast.
+struct VStep {
+  VF e0, inv;
+  explicit VStep(const Step& s) : e0(all(s.e0)), inv(all(s.inv)) {}
+  [[gnu::always_inline]] VF operator()(VF x) const {
+    const VF t = vmin(vmax((x - e0) * inv, all(0.0f)), all(1.0f));
+    return t * t * (3.0f - 2.0f * t);
+  }
+};
+[[gnu::always_inline]] inline VF vclamp01(VF x) {
+  return vmin(vmax(x, all(0.0f)), all(1.0f));
+}
+
+// atanDeg.
+[[gnu::always_inline]] inline VF vatanDeg(VF t) {
+  const VI big = t > 2.414213562f, mid = t > 0.414213562f;
+  const VF reciprocal = -1.0f / vmax(t, all(1e-30f)), moved = (t - 1.0f) / (t + 1.0f);
+  const VF x = big ? reciprocal : mid ? moved : t;
+  const VF y0 = big ? all(90.0f) : mid ? all(45.0f) : all(0.0f);
+  const VF z = x * x;
+  const VF p =
+      (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f) * z *
+          x +
+      x;
+  return y0 + p * float(180.0 / std::numbers::pi);
+}
+
+// The rule steps broadcast once per row.
+struct VSteps {
+  VStep rock, snowLine, snowSlope, iceLine, iceSlope, shore, shoreSlope, alpine, screeSlope, convex, concave,
+      sheltered, patches, dryLine;
+  VF noiseAmplitude_m;
+  explicit VSteps(const RuleSteps& k)
+      : rock(k.rock),
+        snowLine(k.snowLine),
+        snowSlope(k.snowSlope),
+        iceLine(k.iceLine),
+        iceSlope(k.iceSlope),
+        shore(k.shore),
+        shoreSlope(k.shoreSlope),
+        alpine(k.alpine),
+        screeSlope(k.screeSlope),
+        convex(k.convex),
+        concave(k.concave),
+        sheltered(k.sheltered),
+        patches(k.patches),
+        dryLine(k.dryLine),
+        noiseAmplitude_m(all(k.noiseAmplitude_m)) {}
+};
+
+// ruleWeights.
+[[gnu::always_inline]] inline void vruleWeights(const VSteps& k, VF height_m, VF slope_deg, VF curvature_per_m,
+                                                VF sky_visibility, VF noise, VF noise2, VF* w) {
+  const VF h = height_m + k.noiseAmplitude_m * noise;
+  const VF rock = k.rock(slope_deg);
+  const VF snow_cover = k.snowLine(h) * (1.0f - k.snowSlope(slope_deg));
+  const VF ice = snow_cover * k.iceLine(h) * (1.0f - k.iceSlope(slope_deg));
+  const VF sand = (1.0f - k.shore(height_m)) * (1.0f - k.shoreSlope(slope_deg));
+  const VF scree = k.alpine(h) * vclamp01(k.screeSlope(slope_deg) + k.convex(-curvature_per_m));
+  const VF soil = vclamp01(0.7f * k.concave(curvature_per_m) + 0.6f * (1.0f - k.sheltered(sky_visibility)) +
+                           0.5f * k.patches(noise2));
+  const VF dry = vclamp01(k.dryLine(h) + 0.4f * noise2);
+
+  const VF open = (1.0f - rock) * (1.0f - snow_cover);
+  w[int(MaterialLayer::Rock)] = rock;
+  w[int(MaterialLayer::Snow)] = (1.0f - rock) * (snow_cover - ice);
+  w[int(MaterialLayer::Ice)] = (1.0f - rock) * ice;
+  w[int(MaterialLayer::Sand)] = open * sand;
+  const VF ground = open * (1.0f - sand);
+  w[int(MaterialLayer::Scree)] = ground * scree;
+  const VF soft = ground * (1.0f - scree);
+  w[int(MaterialLayer::Soil)] = soft * soil * 0.6f;
+  const VF vegetation = soft * (1.0f - soil * 0.6f);
+  w[int(MaterialLayer::DryGrass)] = vegetation * dry;
+  w[int(MaterialLayer::Grass)] = vegetation * (1.0f - dry);
+  VF sum = all(0.0f);
+  for (int l = 0; l < kMaterialLayers; ++l) sum += w[l] = vmax(w[l], all(0.0f));
+  const VI none = sum <= 1e-6f;
+  const VF inv = none ? all(0.0f) : 1.0f / vmax(sum, all(1e-30f));
+  for (int l = 0; l < kMaterialLayers; ++l) w[l] *= inv;
+  w[int(MaterialLayer::Rock)] = none ? all(1.0f) : w[int(MaterialLayer::Rock)];
+}
+
+// quantizeWeights (splat_texels.h). The remainders are ranked by integer keys that order like the floats
+// (−0 made +0 first); a NaN remainder takes no unit's rank from another layer and gets rank 0 itself, as the
+// reference's comparisons give.
+[[gnu::always_inline]] inline void vquantizeWeights(const VF* w, VU& texel0123, VU& texel4567) {
+  VI q[kMaterialLayers], key[kMaterialLayers], nan[kMaterialLayers];
+  VU total = VU{};
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const VF scaled = w[l] * 255.0f;
+    q[l] = __builtin_convertvector(scaled, VI);
+    const VF rest = scaled - __builtin_convertvector(q[l], VF);
+    total += __builtin_bit_cast(VU, q[l]);
+    nan[l] = rest != rest;
+    const VI bits = __builtin_bit_cast(VI, rest + 0.0f);
+    const VI ordered = bits ^ ((bits >> 31) & 0x7FFFFFFF);
+    key[l] = nan[l] ? VI{} + std::int32_t(0x80000000u) : ordered;
+  }
+  const VI missing = __builtin_bit_cast(VI, 255u - total);
+  // before[l] = #{m < l: key[m] ≥ key[l]} + #{m > l: key[m] > key[l]}: each pair compared once.
+  VI before[kMaterialLayers];
+  for (int l = 0; l < kMaterialLayers; ++l) before[l] = VI{} + l;
+  for (int a = 0; a < kMaterialLayers; ++a)
+    for (int b = a + 1; b < kMaterialLayers; ++b) {
+      const VI later_larger = key[b] > key[a];  // -1 or 0
+      before[a] -= later_larger;
+      before[b] += later_larger;
+    }
+  VU t0 = VU{}, t1 = VU{};
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const VI rank = nan[l] ? VI{} : before[l];
+    const VU unit = __builtin_bit_cast(VU, q[l] - (rank < missing));
+    (l < 4 ? t0 : t1) |= unit << (8 * (l % 4));
+  }
+  texel0123 = t0;
+  texel4567 = t1;
+}
+
+int quantizeRow(const float* const* weights, int width, std::uint32_t* out0123, std::uint32_t* out4567) {
+  int i = 0;
+  for (; i + kLanes <= width; i += kLanes) {
+    VF w[kMaterialLayers];
+    for (int l = 0; l < kMaterialLayers; ++l) w[l] = loadF(weights[l] + i);
+    VU t0, t1;
+    vquantizeWeights(w, t0, t1);
+    storeU(out0123 + i, t0);
+    storeU(out4567 + i, t1);
+  }
+  return i;
+}
+
+int splatRow(const RuleSteps& steps, const SplatRowInputs& in, int width, std::uint32_t* out0123,
+             std::uint32_t* out4567) {
+  const VSteps k(steps);
+  const VF step_z = all(in.step_z), spacing2 = all(in.spacing2);
+  int i = 0;
+  for (; i + kLanes <= width; i += kLanes) {
+    const VF hw = loadF(in.west + i), he = loadF(in.east + i), hn = loadF(in.north + i),
+             hs = loadF(in.south + i), hc = loadF(in.centre + i);
+    const VF dx = (he - hw) / loadF(in.step_x + i), dz = (hs - hn) / step_z;
+    VF w[kMaterialLayers];
+    vruleWeights(k, hc, vatanDeg(vsqrt(dx * dx + dz * dz)), (hw + he + hn + hs - 4.0f * hc) / spacing2,
+                 loadF(in.sky + i), loadF(in.noise + i), loadF(in.noise2 + i), w);
+    VU t0, t1;
+    vquantizeWeights(w, t0, t1);
+    storeU(out0123 + i, t0);
+    storeU(out4567 + i, t1);
+  }
+  return i;
+}
+
+// linearToSrgb8 lane by lane.
+[[gnu::always_inline]] inline VU vsrgb(const ColourRowInputs& in, VF linear) {
+  const VI positive = linear > 0.0f, saturated = linear >= 1.0f;
+  const VI bucket = __builtin_convertvector((positive & ~saturated) ? linear * float(kSrgbBuckets) : all(0.0f), VI);
+#if KRAJINA_VEC_BYTES == 32
+  const __m256i code = _mm256_i32gather_epi32(in.srgb_first, __builtin_bit_cast(__m256i, bucket), 4);
+  const VF step = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.srgb_steps, code, 4));
+  const VI c = __builtin_bit_cast(VI, code);
+#else
+  VI c;
+  VF step;
+  for (int l = 0; l < kLanes; ++l) {
+    c[l] = in.srgb_first[bucket[l]];
+    step[l] = in.srgb_steps[c[l]];
+  }
+#endif
+  const VI encoded = c - (linear >= step);
+  return __builtin_bit_cast(VU, positive ? (saturated ? VI{} + 255 : encoded) : VI{});
+}
+
+int colourRow(const ColourRowInputs& in, const std::uint32_t* layers0123, const std::uint32_t* layers4567,
+              int width, std::uint32_t* out) {
+  VF unit_r[kMaterialLayers], unit_g[kMaterialLayers], unit_b[kMaterialLayers];
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    unit_r[l] = all(in.unit[std::size_t(l)].x);
+    unit_g[l] = all(in.unit[std::size_t(l)].y);
+    unit_b[l] = all(in.unit[std::size_t(l)].z);
+  }
+  int i = 0;
+  for (; i + kLanes <= width; i += kLanes) {
+    const VU texels[2] = {loadU(layers0123 + i), loadU(layers4567 + i)};
+    VF r = all(0.0f), g = all(0.0f), b = all(0.0f);
+    for (int l = 0; l < kMaterialLayers; ++l) {
+      const VF weight = __builtin_convertvector(__builtin_bit_cast(VI, (texels[l / 4] >> (8 * (l % 4))) & 0xFFu), VF);
+      r = r + weight * unit_r[l];
+      g = g + weight * unit_g[l];
+      b = b + weight * unit_b[l];
+    }
+    storeU(out + i, vsrgb(in, r) | vsrgb(in, g) << 8 | vsrgb(in, b) << 16 | 0xFF000000u);
+  }
+  return i;
+}
+
+#if KRAJINA_VEC_BYTES == 32
+int noiseOctave(const NoiseOctaveRow& in, int width, float* out) {
+  const VF sz = all(in.sz), amplitude = all(in.amplitude);
+  int i = 0;
+  for (; i + kLanes <= width; i += kLanes) {
+    const VI cell = loadI(in.cell + i);
+    VF top, d_top, bottom, d_bottom;
+    if (in.narrow) {
+      const std::int32_t c0 = in.cell[i];
+      const __m256i lane = __builtin_bit_cast(__m256i, cell - c0);
+      const auto pick = [&](const float* row) {
+        return __builtin_bit_cast(VF, _mm256_permutevar8x32_ps(_mm256_loadu_ps(row + c0), lane));
+      };
+      top = pick(in.top_row), d_top = pick(in.d_top), bottom = pick(in.bottom_row), d_bottom = pick(in.d_bottom);
+    } else {
+      const __m256i c = __builtin_bit_cast(__m256i, cell);
+      top = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.top_row, c, 4));
+      d_top = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.d_top, c, 4));
+      bottom = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.bottom_row, c, 4));
+      d_bottom = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.d_bottom, c, 4));
+    }
+    const VF sx = loadF(in.sx + i);
+    const VF t = top + sx * d_top;
+    const VF b = bottom + sx * d_bottom;
+    storeF(out + i, loadF(out + i) + amplitude * (t + sz * (b - t)));
+  }
+  return i;
+}
+#endif

@@ -1,0 +1,105 @@
+// The splat and colour maps' vector kernels (splat_kernels.h): splat_kernel_body.inc built twice, for SSE2
+// (x86-64's baseline) and for AVX2 behind a run-time check, so that the binary runs on any x86-64. The AVX2
+// copy is built without FMA: a fused multiply-add rounds once where the scalar reference rounds twice.
+#include "materials/splat_kernels.h"
+
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <numbers>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define KRAJINA_SPLAT_X86 1
+#endif
+
+namespace krajina::materials {
+
+#if KRAJINA_SPLAT_X86
+namespace sse2 {
+#define KRAJINA_VEC_BYTES 16
+#include "materials/splat_kernel_body.inc"
+#undef KRAJINA_VEC_BYTES
+}  // namespace sse2
+
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2,no-fma")
+#endif
+namespace avx2 {
+#define KRAJINA_VEC_BYTES 32
+#include "materials/splat_kernel_body.inc"
+#undef KRAJINA_VEC_BYTES
+}  // namespace avx2
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+#endif
+
+bool splatKernelAvailable(SplatKernel kernel) {
+  switch (kernel) {
+    case SplatKernel::Scalar:
+      return true;
+#if KRAJINA_SPLAT_X86
+    case SplatKernel::Sse2:
+      return true;
+    case SplatKernel::Avx2:
+      return __builtin_cpu_supports("avx2");
+#else
+    default:
+      return false;
+#endif
+  }
+  return false;
+}
+
+SplatKernel bestSplatKernel() {
+  static const SplatKernel best = splatKernelAvailable(SplatKernel::Avx2)   ? SplatKernel::Avx2
+                                  : splatKernelAvailable(SplatKernel::Sse2) ? SplatKernel::Sse2
+                                                                            : SplatKernel::Scalar;
+  return best;
+}
+
+int splatRowKernel(SplatKernel kernel, const RuleSteps& steps, const SplatRowInputs& in, int width,
+                   std::uint32_t* out0123, std::uint32_t* out4567) {
+#if KRAJINA_SPLAT_X86
+  if (kernel == SplatKernel::Avx2) return avx2::splatRow(steps, in, width, out0123, out4567);
+  if (kernel == SplatKernel::Sse2) return sse2::splatRow(steps, in, width, out0123, out4567);
+#endif
+  (void)kernel, (void)steps, (void)in, (void)width, (void)out0123, (void)out4567;
+  return 0;
+}
+
+int quantizeRowKernel(SplatKernel kernel, const float* const* weights, int width, std::uint32_t* out0123,
+                      std::uint32_t* out4567) {
+#if KRAJINA_SPLAT_X86
+  if (kernel == SplatKernel::Avx2) return avx2::quantizeRow(weights, width, out0123, out4567);
+  if (kernel == SplatKernel::Sse2) return sse2::quantizeRow(weights, width, out0123, out4567);
+#endif
+  (void)kernel, (void)weights, (void)width, (void)out0123, (void)out4567;
+  return 0;
+}
+
+int colourRowKernel(SplatKernel kernel, const ColourRowInputs& in, const std::uint32_t* layers0123,
+                    const std::uint32_t* layers4567, int width, std::uint32_t* out) {
+#if KRAJINA_SPLAT_X86
+  if (kernel == SplatKernel::Avx2) return avx2::colourRow(in, layers0123, layers4567, width, out);
+  if (kernel == SplatKernel::Sse2) return sse2::colourRow(in, layers0123, layers4567, width, out);
+#endif
+  (void)kernel, (void)in, (void)layers0123, (void)layers4567, (void)width, (void)out;
+  return 0;
+}
+
+int noiseOctaveKernel(SplatKernel kernel, const NoiseOctaveRow& in, int width, float* out) {
+#if KRAJINA_SPLAT_X86
+  if (kernel == SplatKernel::Avx2) return avx2::noiseOctave(in, width, out);
+#endif
+  (void)kernel, (void)in, (void)width, (void)out;
+  return 0;
+}
+
+}  // namespace krajina::materials
