@@ -1,6 +1,7 @@
 // The material rules, the splat map and the colour map (materials.h).
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <numbers>
@@ -88,10 +89,20 @@ class NoiseRows {
     }
   }
 
+  // The lattice rows of each octave for the last rows asked (a thread's own, for one NoiseRows at a time):
+  // consecutive rows of the map mostly lie in the same lattice row, or the next.
+  struct Scratch {
+    std::uint64_t owner = 0;
+    std::array<std::int32_t, kNoiseOctaves> iz{};
+    std::array<std::vector<float>, kNoiseOctaves> rows;
+  };
+
   // out[i] = materialNoise(origin + i · spacing, z_m, scale, seed); `scratch` is the caller's (one per
   // thread).
-  void row(float z_m, std::span<float> out, std::vector<float>& scratch) const {
+  void row(float z_m, std::span<float> out, Scratch& scratch) const {
     std::fill(out.begin(), out.end(), 0.0f);
+    const bool known = scratch.owner == id_;
+    scratch.owner = id_;
     float amplitude = 0.5f;
     for (int o = 0; o < kNoiseOctaves; ++o) {
       const Octave& oct = octaves_[std::size_t(o)];
@@ -102,19 +113,27 @@ class NoiseRows {
       const float tz = z - fz, sz = tz * tz * (3.0f - 2.0f * tz);
       // The lattice rows and their differences, 8 cells over for the kernels' loads.
       const std::size_t stride = std::size_t(oct.cells) + 8;
-      scratch.assign(4 * stride, 0.0f);
-      float* top_row = scratch.data();
+      std::vector<float>& rows = scratch.rows[std::size_t(o)];
+      std::int32_t& cached = scratch.iz[std::size_t(o)];
+      const bool fresh = !known || rows.size() != 4 * stride;
+      if (fresh) rows.assign(4 * stride, 0.0f);
+      float* top_row = rows.data();
       float* bottom_row = top_row + stride;
       float* d_top = bottom_row + stride;
       float* d_bottom = d_top + stride;
-      for (std::int32_t c = 0; c < oct.cells; ++c) {
-        top_row[c] = latticeValue(oct.first + c, iz, seed);
-        bottom_row[c] = latticeValue(oct.first + c, iz + 1, seed);
+      const auto lattice = [&](float* values, float* differences, std::int32_t lattice_z) {
+        for (std::int32_t c = 0; c < oct.cells; ++c) values[c] = latticeValue(oct.first + c, lattice_z, seed);
+        for (std::int32_t c = 0; c + 1 < oct.cells; ++c) differences[c] = values[c + 1] - values[c];
+      };
+      if (!fresh && std::int64_t(iz) == std::int64_t(cached) + 1) {  // the last bottom row is this top row
+        std::copy(bottom_row, bottom_row + stride, top_row);
+        std::copy(d_bottom, d_bottom + stride, d_top);
+        lattice(bottom_row, d_bottom, iz + 1);
+      } else if (fresh || iz != cached) {
+        lattice(top_row, d_top, iz);
+        lattice(bottom_row, d_bottom, iz + 1);
       }
-      for (std::int32_t c = 0; c + 1 < oct.cells; ++c) {
-        d_top[c] = top_row[c + 1] - top_row[c];
-        d_bottom[c] = bottom_row[c + 1] - bottom_row[c];
-      }
+      cached = iz;
       const std::size_t done = std::size_t(materials::noiseOctaveKernel(
           kernel_,
           {top_row, d_top, bottom_row, d_bottom, oct.cell.data(), oct.sx.data(), sz, amplitude, oct.narrow},
@@ -147,6 +166,11 @@ class NoiseRows {
   std::array<Octave, kNoiseOctaves> octaves_;
   std::uint32_t seed_;
   SplatKernel kernel_;
+  std::uint64_t id_ = nextId();  // for Scratch: unique in the process
+  static std::uint64_t nextId() {
+    static std::atomic<std::uint64_t> next{1};
+    return next.fetch_add(1, std::memory_order_relaxed);
+  }
 };
 
 // surfaceAt without the noises.
@@ -282,7 +306,8 @@ void materials::splatRowReference(const RuleSteps& steps, const SplatRowInputs& 
 std::vector<float> materials::noiseRowWith(SplatKernel kernel, int width, double origin_x_m, float spacing_m,
                                            float z_m, float scale_m, std::uint32_t seed) {
   if (!splatKernelAvailable(kernel)) kernel = SplatKernel::Scalar;
-  std::vector<float> out(std::size_t(std::max(width, 0))), scratch;
+  std::vector<float> out(std::size_t(std::max(width, 0)));
+  NoiseRows::Scratch scratch;
   NoiseRows(width, origin_x_m, spacing_m, scale_m, seed, kernel).row(z_m, out, scratch);
   return out;
 }
@@ -300,8 +325,8 @@ SplatMap materials::computeSplatMapWith(SplatKernel kernel, const Heightfield& f
   SplatMap out;
   out.width = field.width();
   out.height = field.height();
-  out.layers0123.assign(field.sampleCount(), 0u);
-  out.layers4567.assign(field.sampleCount(), 0u);
+  out.layers0123.resize(field.sampleCount());  // every texel is written below
+  out.layers4567.resize(field.sampleCount());
   if (!sky_visibility.empty() && sky_visibility.size() != field.sampleCount()) sky_visibility = {};
   const int w = field.width();
   const NoiseRows noise(w, origin_m.x, field.spacing(), rules.noiseScale_m, rules.seed, kernel);
@@ -315,12 +340,13 @@ SplatMap materials::computeSplatMapWith(SplatKernel kernel, const Heightfield& f
   for (int i = 0; i < w; ++i) step_x[std::size_t(i)] = s * float((i > 0) + (i + 1 < w));
   const std::vector<float> open_sky(sky_visibility.empty() ? std::size_t(w) : 0, 1.0f);
   bake::parallelItems(h, bake::resolveThreads(threads, field.sampleCount()), [&](int j) {
-    thread_local std::vector<float> row_noise, row_noise2, scratch, row_ext;
+    thread_local std::vector<float> row_noise, row_noise2, row_ext;
+    thread_local NoiseRows::Scratch scratch, scratch2;
     row_noise.resize(std::size_t(w));
     row_noise2.resize(std::size_t(w));
     const float z = gridCoordinate(origin_m.y, j, s);
     noise.row(z, row_noise, scratch);
-    noise2.row(z, row_noise2, scratch);
+    noise2.row(z, row_noise2, scratch2);
     // surfaceShape for a whole row, its clamped neighbours made plain loads.
     const auto row = [&](int r) {
       return field.heights().data() + std::size_t(r) * std::size_t(w);

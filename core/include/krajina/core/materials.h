@@ -15,9 +15,11 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -92,9 +94,30 @@ SurfaceSample surfaceAt(const Heightfield& field, int i, int j, std::span<const 
 
 // Two RGBA8 texels per sample (layers 0–3, 4–7; R in the low byte), one texel per sample, row-major like the
 // field: each sample's eight bytes sum to exactly 255 (largest-remainder rounding of the weights).
+//
+// The texels' vectors leave new elements uninitialised (resize does not zero them): computeSplatMap writes
+// every texel from its threads, so the map's pages are first touched there, once, instead of being zeroed by
+// the caller first (a 4097² map's 134 MB).
+template <typename T>
+struct UninitialisedAllocator : std::allocator<T> {
+  using std::allocator<T>::allocator;
+  template <typename U>
+  struct rebind {
+    using other = UninitialisedAllocator<U>;
+  };
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    std::construct_at(p, std::forward<Args>(args)...);
+  }
+};
 struct SplatMap {
+  using Texels = std::vector<std::uint32_t, UninitialisedAllocator<std::uint32_t>>;
   int width = 0, height = 0;
-  std::vector<std::uint32_t> layers0123, layers4567;
+  Texels layers0123, layers4567;
   float weight(int i, int j, int layer) const;  // 0..1
 };
 // threads 0: std::thread::hardware_concurrency(). The noises as surfaceAt's, at origin_m: two windows of
