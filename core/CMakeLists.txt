@@ -66,6 +66,8 @@ if(KRAJINA_BUILD_BENCHMARKS)
   if(KRAJINA_CORE_BENCHES)
     add_executable(krajina_core_benchmarks ${KRAJINA_CORE_BENCHES})
     target_link_libraries(krajina_core_benchmarks PRIVATE krajina_core benchmark::benchmark_main)
+    # The materials' rows name their kernel (materials/splat_kernels.h), like the tests.
+    target_include_directories(krajina_core_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
     target_compile_definitions(krajina_core_benchmarks PRIVATE
       KRAJINA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
     krajina_warnings(krajina_core_benchmarks)

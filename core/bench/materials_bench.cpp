@@ -4,11 +4,13 @@
 #include <benchmark/benchmark.h>
 
 #include <cstring>
+#include <ctime>
 #include <vector>
 
 #include "bench_terrain.h"
 #include "krajina/core/material_layers.h"
 #include "krajina/core/materials.h"
+#include "materials/splat_kernels.h"  // private: the kernel named (core/src)
 
 namespace krajina {
 namespace {
@@ -27,39 +29,78 @@ void BM_ProceduralLayerSet(benchmark::State& state) {
 }
 BENCHMARK(BM_ProceduralLayerSet)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The process's CPU time (every thread's), ms.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+// The kernel of the second argument: 0 the best this CPU runs (materials.h's), 1 the scalar reference, 2
+// SSE2.
+materials::SplatKernel benchKernel(std::int64_t arg) {
+  return arg == 1   ? materials::SplatKernel::Scalar
+         : arg == 2 ? materials::SplatKernel::Sse2
+                    : materials::bestSplatKernel();
+}
+
+// The splat map by a kernel (benchKernel); cpu_ms: the process's CPU time per map, all threads (the CPU
+// column is the calling thread's only).
 void BM_SplatMap(benchmark::State& state) {
   const Heightfield& field = bench::terrain(int(state.range(0)));
   const MaterialRules rules = rulesForRelief(field.minHeight(), field.maxHeight());
+  const auto kernel = benchKernel(state.range(1));
+  double cpu = 0.0;
   for (auto _ : state) {
-    SplatMap splat = computeSplatMap(field, {}, rules);
+    const double t0 = processCpuMs();
+    SplatMap splat = materials::computeSplatMapWith(kernel, field, {}, rules, 0, {});
+    cpu += processCpuMs() - t0;
     benchmark::DoNotOptimize(splat.layers0123.data());
   }
   state.SetBytesProcessed(state.iterations() * std::int64_t(field.sampleCount() * 8));
+  state.counters["cpu_ms"] = cpu / double(state.iterations());
 }
-BENCHMARK(BM_SplatMap)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SplatMap)
+    ->ArgsProduct({{1025, 4097}, {0, 1, 2}})
+    ->ArgNames({"", "kernel"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_ColourMap(benchmark::State& state) {
   const Heightfield& field = bench::terrain(int(state.range(0)));
   const SplatMap splat = computeSplatMap(field, {}, rulesForRelief(field.minHeight(), field.maxHeight()));
   std::array<glm::vec3, kMaterialLayers> albedo{};
   for (int l = 0; l < kMaterialLayers; ++l) albedo[std::size_t(l)] = glm::vec3(0.1f * float(l + 1));
+  const auto kernel = benchKernel(state.range(1));
+  double cpu = 0.0;
   for (auto _ : state) {
-    auto colour = computeColourMap(splat, albedo);
+    const double t0 = processCpuMs();
+    auto colour = materials::computeColourMapWith(kernel, splat, albedo, 0);
+    cpu += processCpuMs() - t0;
     benchmark::DoNotOptimize(colour.data());
   }
   state.SetBytesProcessed(state.iterations() * std::int64_t(field.sampleCount() * 4));
+  state.counters["cpu_ms"] = cpu / double(state.iterations());
 }
-BENCHMARK(BM_ColourMap)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ColourMap)
+    ->ArgsProduct({{1025, 4097}, {0, 1, 2}})
+    ->ArgNames({"", "kernel"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The floor for both: a memcpy of the splat and colour maps' 12 bytes per sample.
 void BM_MemcpyOfSplatAndColourBytes(benchmark::State& state) {
   const std::size_t n = std::size_t(state.range(0)) * std::size_t(state.range(0)) * 12;
   std::vector<std::uint8_t> src(n, 1), dst(n);
+  double cpu = 0.0;
   for (auto _ : state) {
+    const double t0 = processCpuMs();
     std::memcpy(dst.data(), src.data(), n);
+    cpu += processCpuMs() - t0;
     benchmark::DoNotOptimize(dst.data());
   }
   state.SetBytesProcessed(state.iterations() * std::int64_t(n));
+  state.counters["cpu_ms"] = cpu / double(state.iterations());
 }
 BENCHMARK(BM_MemcpyOfSplatAndColourBytes)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond)->UseRealTime();
 

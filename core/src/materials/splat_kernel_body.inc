@@ -96,8 +96,9 @@ struct VSteps {
 };
 
 // ruleWeights.
-[[gnu::always_inline]] inline void vruleWeights(const VSteps& k, VF height_m, VF slope_deg, VF curvature_per_m,
-                                                VF sky_visibility, VF noise, VF noise2, VF* w) {
+[[gnu::always_inline]] inline void vruleWeights(const VSteps& k, VF height_m, VF slope_deg,
+                                                VF curvature_per_m, VF sky_visibility, VF noise, VF noise2,
+                                                VF* w) {
   const VF h = height_m + k.noiseAmplitude_m * noise;
   const VF rock = k.rock(slope_deg);
   const VF snow_cover = k.snowLine(h) * (1.0f - k.snowSlope(slope_deg));
@@ -200,7 +201,8 @@ int splatRow(const RuleSteps& steps, const SplatRowInputs& in, int width, std::u
 // linearToSrgb8 lane by lane.
 [[gnu::always_inline]] inline VU vsrgb(const ColourRowInputs& in, VF linear) {
   const VI positive = linear > 0.0f, saturated = linear >= 1.0f;
-  const VI bucket = __builtin_convertvector((positive & ~saturated) ? linear * float(kSrgbBuckets) : all(0.0f), VI);
+  const VI bucket =
+      __builtin_convertvector((positive & ~saturated) ? linear * float(kSrgbBuckets) : all(0.0f), VI);
 #if KRAJINA_VEC_BYTES == 32
   const __m256i code = _mm256_i32gather_epi32(in.srgb_first, __builtin_bit_cast(__m256i, bucket), 4);
   const VF step = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.srgb_steps, code, 4));
@@ -230,7 +232,8 @@ int colourRow(const ColourRowInputs& in, const std::uint32_t* layers0123, const 
     const VU texels[2] = {loadU(layers0123 + i), loadU(layers4567 + i)};
     VF r = all(0.0f), g = all(0.0f), b = all(0.0f);
     for (int l = 0; l < kMaterialLayers; ++l) {
-      const VF weight = __builtin_convertvector(__builtin_bit_cast(VI, (texels[l / 4] >> (8 * (l % 4))) & 0xFFu), VF);
+      const VF weight =
+          __builtin_convertvector(__builtin_bit_cast(VI, (texels[l / 4] >> (8 * (l % 4))) & 0xFFu), VF);
       r = r + weight * unit_r[l];
       g = g + weight * unit_g[l];
       b = b + weight * unit_b[l];
@@ -241,6 +244,11 @@ int colourRow(const ColourRowInputs& in, const std::uint32_t* layers0123, const 
 }
 
 #if KRAJINA_VEC_BYTES == 32
+// row[lane[k]] for each lane k, from the 8 floats at row.
+[[gnu::always_inline]] inline VF pickCells(const float* row, __m256i lane) {
+  return __builtin_bit_cast(VF, _mm256_permutevar8x32_ps(_mm256_loadu_ps(row), lane));
+}
+
 int noiseOctave(const NoiseOctaveRow& in, int width, float* out) {
   const VF sz = all(in.sz), amplitude = all(in.amplitude);
   int i = 0;
@@ -250,10 +258,8 @@ int noiseOctave(const NoiseOctaveRow& in, int width, float* out) {
     if (in.narrow) {
       const std::int32_t c0 = in.cell[i];
       const __m256i lane = __builtin_bit_cast(__m256i, cell - c0);
-      const auto pick = [&](const float* row) {
-        return __builtin_bit_cast(VF, _mm256_permutevar8x32_ps(_mm256_loadu_ps(row + c0), lane));
-      };
-      top = pick(in.top_row), d_top = pick(in.d_top), bottom = pick(in.bottom_row), d_bottom = pick(in.d_bottom);
+      top = pickCells(in.top_row + c0, lane), d_top = pickCells(in.d_top + c0, lane);
+      bottom = pickCells(in.bottom_row + c0, lane), d_bottom = pickCells(in.d_bottom + c0, lane);
     } else {
       const __m256i c = __builtin_bit_cast(__m256i, cell);
       top = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.top_row, c, 4));
