@@ -100,9 +100,9 @@ class NoiseRows {
   // out[i] = materialNoise(origin + i · spacing, z_m, scale, seed); `scratch` is the caller's (one per
   // thread).
   void row(float z_m, std::span<float> out, Scratch& scratch) const {
-    std::fill(out.begin(), out.end(), 0.0f);
     const bool known = scratch.owner == id_;
     scratch.owner = id_;
+    std::array<materials::NoiseOctaveRow, kNoiseOctaves> rows_of{};
     float amplitude = 0.5f;
     for (int o = 0; o < kNoiseOctaves; ++o) {
       const Octave& oct = octaves_[std::size_t(o)];
@@ -134,20 +134,25 @@ class NoiseRows {
         lattice(bottom_row, d_bottom, iz + 1);
       }
       cached = iz;
-      const std::size_t done = std::size_t(materials::noiseOctaveKernel(
-          kernel_,
-          {top_row, d_top, bottom_row, d_bottom, oct.cell.data(), oct.sx.data(), sz, amplitude, oct.narrow},
-          int(out.size()), out.data()));
-      for (std::size_t i = done; i < out.size(); ++i) {
-        const Column col = oct.columns[i];
-        const std::int32_t c = col.ix - oct.first;
-        const float top = top_row[c] + col.sx * (top_row[c + 1] - top_row[c]);
-        const float bottom = bottom_row[c] + col.sx * (bottom_row[c + 1] - bottom_row[c]);
-        out[i] += amplitude * (top + sz * (bottom - top));
-      }
+      rows_of[std::size_t(o)] = {top_row,       d_top, bottom_row, d_bottom,  oct.cell.data(),
+                                 oct.sx.data(), sz,    amplitude,  oct.narrow};
       amplitude *= 0.5f;
     }
-    for (float& v : out) v = std::clamp(v / 0.9375f, -1.0f, 1.0f);
+    // Per sample: the octaves summed in order from 0, then scaled and clamped.
+    const std::size_t done =
+        std::size_t(materials::noiseRowKernel(kernel_, rows_of.data(), int(out.size()), out.data()));
+    for (std::size_t i = done; i < out.size(); ++i) {
+      float sum = 0.0f;
+      for (int o = 0; o < kNoiseOctaves; ++o) {
+        const materials::NoiseOctaveRow& r = rows_of[std::size_t(o)];
+        const std::int32_t c = r.cell[i];
+        const float sx = r.sx[i];
+        const float top = r.top_row[c] + sx * (r.top_row[c + 1] - r.top_row[c]);
+        const float bottom = r.bottom_row[c] + sx * (r.bottom_row[c + 1] - r.bottom_row[c]);
+        sum += r.amplitude * (top + r.sz * (bottom - top));
+      }
+      out[i] = std::clamp(sum / 0.9375f, -1.0f, 1.0f);
+    }
   }
 
  private:

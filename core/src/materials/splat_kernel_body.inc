@@ -249,28 +249,34 @@ int colourRow(const ColourRowInputs& in, const std::uint32_t* layers0123, const 
   return __builtin_bit_cast(VF, _mm256_permutevar8x32_ps(_mm256_loadu_ps(row), lane));
 }
 
-int noiseOctave(const NoiseOctaveRow& in, int width, float* out) {
-  const VF sz = all(in.sz), amplitude = all(in.amplitude);
+int noiseRow(const NoiseOctaveRow* octaves, int width, float* out) {
   int i = 0;
   for (; i + kLanes <= width; i += kLanes) {
-    const VI cell = loadI(in.cell + i);
-    VF top, d_top, bottom, d_bottom;
-    if (in.narrow) {
-      const std::int32_t c0 = in.cell[i];
-      const __m256i lane = __builtin_bit_cast(__m256i, cell - c0);
-      top = pickCells(in.top_row + c0, lane), d_top = pickCells(in.d_top + c0, lane);
-      bottom = pickCells(in.bottom_row + c0, lane), d_bottom = pickCells(in.d_bottom + c0, lane);
-    } else {
-      const __m256i c = __builtin_bit_cast(__m256i, cell);
-      top = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.top_row, c, 4));
-      d_top = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.d_top, c, 4));
-      bottom = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.bottom_row, c, 4));
-      d_bottom = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.d_bottom, c, 4));
+    VF sum = all(0.0f);
+    for (int o = 0; o < 4; ++o) {
+      const NoiseOctaveRow& in = octaves[o];
+      const VI cell = loadI(in.cell + i);
+      VF top, d_top, bottom, d_bottom;
+      if (in.narrow) {
+        const std::int32_t c0 = in.cell[i];
+        const __m256i lane = __builtin_bit_cast(__m256i, cell - c0);
+        top = pickCells(in.top_row + c0, lane), d_top = pickCells(in.d_top + c0, lane);
+        bottom = pickCells(in.bottom_row + c0, lane), d_bottom = pickCells(in.d_bottom + c0, lane);
+      } else {
+        const __m256i c = __builtin_bit_cast(__m256i, cell);
+        top = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.top_row, c, 4));
+        d_top = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.d_top, c, 4));
+        bottom = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.bottom_row, c, 4));
+        d_bottom = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.d_bottom, c, 4));
+      }
+      const VF sx = loadF(in.sx + i);
+      const VF t = top + sx * d_top;
+      const VF b = bottom + sx * d_bottom;
+      sum += in.amplitude * (t + in.sz * (b - t));
     }
-    const VF sx = loadF(in.sx + i);
-    const VF t = top + sx * d_top;
-    const VF b = bottom + sx * d_bottom;
-    storeF(out + i, loadF(out + i) + amplitude * (t + sz * (b - t)));
+    // std::clamp(v, -1, 1): v < -1 ? -1 : 1 < v ? 1 : v.
+    const VF v = sum / 0.9375f;
+    storeF(out + i, v < -1.0f ? all(-1.0f) : 1.0f < v ? all(1.0f) : v);
   }
   return i;
 }

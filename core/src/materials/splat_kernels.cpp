@@ -94,11 +94,11 @@ int colourRowKernel(SplatKernel kernel, const ColourRowInputs& in, const std::ui
   return 0;
 }
 
-int noiseOctaveKernel(SplatKernel kernel, const NoiseOctaveRow& in, int width, float* out) {
+int noiseRowKernel(SplatKernel kernel, const NoiseOctaveRow* octaves, int width, float* out) {
 #if KRAJINA_SPLAT_X86
-  if (kernel == SplatKernel::Avx2) return avx2::noiseOctave(in, width, out);
+  if (kernel == SplatKernel::Avx2) return avx2::noiseRow(octaves, width, out);
 #endif
-  (void)kernel, (void)in, (void)width, (void)out;
+  (void)kernel, (void)octaves, (void)width, (void)out;
   return 0;
 }
 
