@@ -38,6 +38,14 @@ inline constexpr int kLanes = KRAJINA_VEC_BYTES / 4;
 [[gnu::always_inline]] inline VF vmin(VF a, VF b) {  // std::min(a, b)
   return b < a ? b : a;
 }
+// Truncation to int, INT_MIN outside int's range and for NaN (cvttps2dq; splat_texels.h's truncateToInt).
+[[gnu::always_inline]] inline VI vtruncate(VF x) {
+#if KRAJINA_VEC_BYTES == 32
+  return __builtin_bit_cast(VI, _mm256_cvttps_epi32(__builtin_bit_cast(__m256, x)));
+#else
+  return __builtin_bit_cast(VI, _mm_cvttps_epi32(__builtin_bit_cast(__m128, x)));
+#endif
+}
 [[gnu::always_inline]] inline VF vsqrt(VF x) {
 #if KRAJINA_VEC_BYTES == 32
   return __builtin_bit_cast(VF, _mm256_sqrt_ps(__builtin_bit_cast(__m256, x)));
@@ -137,7 +145,7 @@ struct VSteps {
   VU total = VU{};
   for (int l = 0; l < kMaterialLayers; ++l) {
     const VF scaled = w[l] * 255.0f;
-    q[l] = __builtin_convertvector(scaled, VI);
+    q[l] = vtruncate(scaled);
     const VF rest = scaled - __builtin_convertvector(q[l], VF);
     total += __builtin_bit_cast(VU, q[l]);
     nan[l] = rest != rest;
@@ -158,7 +166,7 @@ struct VSteps {
   VU t0 = VU{}, t1 = VU{};
   for (int l = 0; l < kMaterialLayers; ++l) {
     const VI rank = nan[l] ? VI{} : before[l];
-    const VU unit = __builtin_bit_cast(VU, q[l] - (rank < missing));
+    const VU unit = __builtin_bit_cast(VU, q[l]) - __builtin_bit_cast(VU, rank < missing);
     (l < 4 ? t0 : t1) |= unit << (8 * (l % 4));
   }
   texel0123 = t0;
@@ -201,8 +209,7 @@ int splatRow(const RuleSteps& steps, const SplatRowInputs& in, int width, std::u
 // linearToSrgb8 lane by lane.
 [[gnu::always_inline]] inline VU vsrgb(const ColourRowInputs& in, VF linear) {
   const VI positive = linear > 0.0f, saturated = linear >= 1.0f;
-  const VI bucket =
-      __builtin_convertvector((positive & ~saturated) ? linear * float(kSrgbBuckets) : all(0.0f), VI);
+  const VI bucket = vtruncate((positive & ~saturated) ? linear * float(kSrgbBuckets) : all(0.0f));
 #if KRAJINA_VEC_BYTES == 32
   const __m256i code = _mm256_i32gather_epi32(in.srgb_first, __builtin_bit_cast(__m256i, bucket), 4);
   const VF step = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.srgb_steps, code, 4));
