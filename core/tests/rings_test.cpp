@@ -238,7 +238,9 @@ TEST(RingsTest, TheThesisLayoutKeepsItsOwnStatedBound) {
 
 TEST(RingsTest, NoPoppingWhenTheCameraStepsAcrossASnapJump) {
   const Heightfield& f = gentle();
-  auto m = built(f, forError(2.0f));
+  LodConfig whole_map = forError(2.0f);
+  whole_map.ringRegionBounds = false;
+  auto m = built(f, whole_map);
   const RingLayout& layout = m->layout();
   const double snap_m = double(layout.snapStep_samples()) * double(f.spacing());
   const float bound = m->popBound_m(0.5f) + 1e-3f;
@@ -424,17 +426,125 @@ TEST(RingsTest, ErrorProfileBoundsTheLevelSurfaces) {
   }
 }
 
+// ---- Region bounds and per-view layouts ----
+
+// A 257² map, smooth in its west half and rough in its east half.
+const Heightfield& halfRough() {
+  static const Heightfield field = [] {
+    Heightfield f(257, 257, 10.0f);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (int j = 0; j < 257; ++j)
+      for (int i = 0; i < 257; ++i) {
+        const float smooth = 30.0f * std::sin(0.02f * float(i)) * std::cos(0.015f * float(j));
+        const float rough =
+            i > 128 ? 25.0f * std::sin(0.9f * float(i) + 0.7f * float(j)) + 8.0f * u(rng) : 0.0f;
+        f.at(i, j) = smooth + rough;
+      }
+    f.updateRange();
+    return f;
+  }();
+  return field;
+}
+
+TEST(RingsTest, RegionBoundsAreConservativeAndNested) {
+  Heightfield f(97, 81, 5.0f);  // not a multiple of the blocks: partial blocks on two sides
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i)
+      f.at(i, j) = 20.0f * std::sin(0.03f * float(i) + 0.02f * float(j)) +
+                   (i >= 48 ? 10.0f * std::sin(0.9f * float(i) + 0.7f * float(j)) + 2.0f * u(rng) : 0.0f);
+  f.updateRange();
+  const int max_level = 6;
+  const RingErrorProfile p = analyseRingErrors(f, max_level, 16);
+  const RingErrorProfile coarse = analyseRingErrors(f, max_level, 32);
+  ASSERT_EQ(p.blockSamples, 16);
+  ASSERT_EQ(p.blocksX, 7);
+  ASSERT_EQ(p.blocksZ, 6);
+  for (int k = 1; k <= max_level; ++k) {
+    const auto& err = p.blockError_m[std::size_t(k)];
+    const auto& morph = p.blockMorph_m[std::size_t(k)];
+    // Conservative against brute force, sample by sample.
+    const int h = 1 << (k - 1);
+    for (int z = 0; z < f.height(); ++z)
+      for (int x = 0; x < f.width(); ++x) {
+        const std::size_t b = std::size_t(z / 16) * 7 + std::size_t(x / 16);
+        const float e = std::abs(f.at(x, z) - levelSurface(f, k, x, z));
+        EXPECT_GE(err[b], e - 1e-3f) << "level " << k << " sample " << x << ", " << z;
+        if (x % h == 0 && z % h == 0) {
+          EXPECT_GE(morph[b], e - 1e-3f) << "level " << k << " morph " << x << ", " << z;
+        }
+        EXPECT_GE(f.at(x, z), p.blockMinH_m[b]);
+        EXPECT_LE(f.at(x, z), p.blockMaxH_m[b]);
+      }
+    // Nested: the whole map's bound is the largest block's, a block of 32 the largest of its four of 16.
+    EXPECT_EQ(*std::max_element(err.begin(), err.end()), p.levelError_m[std::size_t(k)]) << k;
+    EXPECT_EQ(*std::max_element(morph.begin(), morph.end()), p.morphDelta_m[std::size_t(k)]) << k;
+    for (int bz = 0; bz < coarse.blocksZ; ++bz)
+      for (int bx = 0; bx < coarse.blocksX; ++bx) {
+        float children = 0.0f, children_morph = 0.0f;
+        for (int cz = 2 * bz; cz < std::min(2 * bz + 2, p.blocksZ); ++cz)
+          for (int cx = 2 * bx; cx < std::min(2 * bx + 2, p.blocksX); ++cx) {
+            children = std::max(children, err[std::size_t(cz) * 7 + std::size_t(cx)]);
+            children_morph = std::max(children_morph, morph[std::size_t(cz) * 7 + std::size_t(cx)]);
+          }
+        const std::size_t b = std::size_t(bz) * std::size_t(coarse.blocksX) + std::size_t(bx);
+        EXPECT_EQ(coarse.blockError_m[std::size_t(k)][b], children) << k;
+        EXPECT_EQ(coarse.blockMorph_m[std::size_t(k)][b], children_morph) << k;
+      }
+    // Regions: while a level's cells fit in a block, the smooth west's bound is far below the rough east's
+    // (a coarser cell's bound goes to every block it covers).
+    if ((1 << k) <= p.blockSamples) {
+      EXPECT_LT(err[0], 0.25f * err[5]) << k;
+    }
+  }
+}
+
+TEST(RingsTest, RegionBoundsHoldTauOverRandomCamerasAndShrinkWhereSmooth) {
+  const Heightfield& f = halfRough();
+  LodConfig whole_map = forError(2.0f);
+  whole_map.ringRegionBounds = false;
+  auto fixed = built(f, whole_map);
+  auto m = built(f, forError(2.0f));
+  ASSERT_TRUE(m->regionBounds());
+  std::mt19937 rng(99);
+  std::uint64_t smooth_tris = 0, smooth_fixed = 0;
+  int smooth_views = 0;
+  for (int i = 0; i < 50; ++i) {
+    const Camera cam = randomCamera(rng, f);
+    const View view = View::fromCamera(cam, kWidth, kHeight, true);
+    const TriangleMesh mesh = drawn(*m, view);
+    const ScreenErrorReport r = measureScreenSpaceError(f, mesh, view, 1);
+    EXPECT_EQ(r.uncovered, 0u) << i;
+    EXPECT_LE(r.maxErrorPx, 2.0 + 1e-3) << "camera " << i;
+    EXPECT_LE(m->errorBoundPx(view), 2.0f * 1.0001f) << i;
+    EXPECT_TRUE(m->layout().popFree);
+    testing::expectWatertight(*m, f, cam, kWidth, kHeight, "camera " + std::to_string(i));
+    if (cam.position_m.x < 0.3 * f.extentX() && cam.yaw_deg > 200 && cam.yaw_deg < 340) {  // facing west
+      DrawList a, b;
+      m->select(view, 2.0f, a);
+      fixed->select(view, 2.0f, b);
+      smooth_tris += a.triangles, smooth_fixed += b.triangles, ++smooth_views;
+    }
+  }
+  EXPECT_GT(m->meshRebuilds(), 0u);
+  ASSERT_GT(smooth_views, 2);
+  // Over the smooth half, looking away from the rough one, far fewer triangles than the whole map's layout.
+  EXPECT_LT(smooth_tris * 3, smooth_fixed) << smooth_tris << " against " << smooth_fixed;
+}
+
 TEST(RingsTest, TheCpuTwinMatchesTheHeightUpdate) {
   const Heightfield& f = gentle();
   auto m = built(f, forError(2.0f));
   std::mt19937 rng(4);
   for (int i = 0; i < 3; ++i) {
     const View view = View::fromCamera(randomCamera(rng, f), kWidth, kHeight, false);
+    std::map<std::pair<float, float>, float> drawn_y;
+    for (const glm::vec3& p : drawn(*m, view).positions) drawn_y[{p.x, p.z}] = p.y;  // selects the layout
     std::vector<float> heights;
     m->updateHeights(view, heights);
     const glm::ivec2 o = ringOrigin(m->layout(), f.spacing(), view.position_m.x, view.position_m.z);
-    std::map<std::pair<float, float>, float> drawn_y;
-    for (const glm::vec3& p : drawn(*m, view).positions) drawn_y[{p.x, p.z}] = p.y;
     int compared = 0;
     const RingMesh& mesh = m->ringMesh();
     for (std::size_t v = 0; v < mesh.vertices(); ++v) {

@@ -11,7 +11,9 @@ class RingsDrawer final : public TerrainDrawer {
  public:
   RingsDrawer(const LodMethod& method, Program program)
       : TerrainDrawer(DrawKind::Rings, std::move(program), *method.staticMesh()),
-        footprints_(method.staticMesh()) {}
+        mesh_(method.staticMesh()),
+        revision_(mesh_->revision),
+        footprints_(mesh_) {}
 
   void addInputs(Pass& pass) const override { pass.storage(KRAJINA_SSBO_RING_LEVELS, levels_.id()); }
 
@@ -21,6 +23,11 @@ class RingsDrawer final : public TerrainDrawer {
   // Every level shares one centre, so a range's footprint is its rectangle in the mesh's local metres moved
   // there (and clamped into the terrain, as the vertex shader clamps; the morph moves heights only).
   void pack(const DrawList& list) override {
+    if (mesh_->revision != revision_) {  // the rings' per-view layout rebuilt the mesh (rings.h)
+      replaceMesh(*mesh_);
+      revision_ = mesh_->revision;
+      footprints_ = RangeFootprints(mesh_);
+    }
     const glm::vec2 centre = list.instances.empty() ? glm::vec2(0.0f) : list.instances.front().origin_m;
     for (const DrawRange& r : list.ranges) {
       add(r.firstIndex, r.indexCount, r.baseVertex,
@@ -35,6 +42,8 @@ class RingsDrawer final : public TerrainDrawer {
     if (!level_table_.empty())
       upload(levels_, levels_capacity_, level_table_.data(), level_table_.size() * sizeof(glm::vec4));
   }
+  const StaticMesh* mesh_;  // the method's; it outlives this drawer (Renderer::setLodMethod)
+  std::uint64_t revision_;
   RangeFootprints footprints_;
   std::vector<glm::vec4> level_table_;
   Buffer levels_;

@@ -52,6 +52,17 @@ TerrainDrawer::TerrainDrawer(DrawKind kind, Program program, const StaticMesh* m
   mesh_bytes_ = std::size_t(vbytes + ibytes + morph_bytes);
 }
 
+void TerrainDrawer::replaceMesh(const StaticMesh& m) {
+  const auto vbytes = GLsizeiptr(std::max<std::size_t>(m.positions.size(), 1) * sizeof(glm::vec3));
+  const auto ibytes = GLsizeiptr(std::max<std::size_t>(m.indices.size(), 1) * sizeof(std::uint32_t));
+  vertices_ = createBuffer(vbytes, m.positions.empty() ? nullptr : m.positions.data(), 0);
+  indices_ = createBuffer(ibytes, m.indices.empty() ? nullptr : m.indices.data(), 0);
+  glVertexArrayVertexBuffer(vao_.id(), 0, vertices_.id(), 0, sizeof(glm::vec3));
+  glVertexArrayElementBuffer(vao_.id(), indices_.id());
+  mesh_bytes_ = std::size_t(vbytes + ibytes) + m.morphDelta_m.size() * sizeof(float);
+  mesh_index_count_ = std::uint32_t(m.indices.size());
+}
+
 void TerrainDrawer::upload(Buffer& buffer, std::size_t& capacity, const void* data, std::size_t bytes) {
   if (bytes > capacity) {
     capacity = std::max(bytes, capacity * 2);

@@ -118,6 +118,9 @@ class TerrainDrawer {
   TerrainDrawer(DrawKind kind, Program program, const StaticMesh& mesh)
       : TerrainDrawer(kind, std::move(program), &mesh) {}
   GLuint vertexArray() const { return vao_.id(); }
+  // Uploads a replacement of the static mesh's positions and indices (a method that changes its mesh after
+  // build: StaticMesh::revision) and binds them; morph deltas are not replaced.
+  void replaceMesh(const StaticMesh& mesh);
   friend Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& method, bool holes);
 
   using Footprint = DrawFootprint;

@@ -11,6 +11,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "krajina/core/rings.h"
 
@@ -25,13 +29,41 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 // ---- [error profile] ----
 
-RingErrorProfile analyseRingErrors(const Heightfield& field, int max_level) {
+RingErrorProfile analyseRingErrors(const Heightfield& field, int max_level, int block_samples) {
   const auto t0 = std::chrono::steady_clock::now();
   RingErrorProfile p;
   p.levelError_m.assign(std::size_t(max_level) + 1, 0.0f);
   p.morphDelta_m.assign(std::size_t(max_level) + 1, 0.0f);
   const int cells_x = field.width() - 1, cells_z = field.height() - 1;
   const int last_x = cells_x, last_z = cells_z;
+  int bs = block_samples;
+  if (bs <= 0) {
+    bs = 64;
+    while ((std::max(field.width(), field.height()) + bs - 1) / bs > 64) bs *= 2;
+  }
+  p.blockSamples = bs;
+  p.blocksX = (field.width() + bs - 1) / bs;
+  p.blocksZ = (field.height() + bs - 1) / bs;
+  const std::size_t blocks = std::size_t(p.blocksX) * std::size_t(p.blocksZ);
+  p.blockError_m.assign(std::size_t(max_level) + 1, std::vector<float>(blocks, 0.0f));
+  p.blockMorph_m.assign(std::size_t(max_level) + 1, std::vector<float>(blocks, 0.0f));
+  p.blockMinH_m.assign(blocks, std::numeric_limits<float>::infinity());
+  p.blockMaxH_m.assign(blocks, -std::numeric_limits<float>::infinity());
+  for (int z = 0; z <= last_z; ++z)
+    for (int x = 0; x <= last_x; ++x) {
+      const std::size_t b = std::size_t(z / bs) * std::size_t(p.blocksX) + std::size_t(x / bs);
+      p.blockMinH_m[b] = std::min(p.blockMinH_m[b], field.at(x, z));
+      p.blockMaxH_m[b] = std::max(p.blockMaxH_m[b], field.at(x, z));
+    }
+  // A closed cell [x0, x0 + s]² (clamped to the terrain) raises every block it touches.
+  auto raise = [&](std::vector<float>& grid, int x0, int z0, int s, float value) {
+    const int bx1 = std::min(x0 + s, last_x) / bs, bz1 = std::min(z0 + s, last_z) / bs;
+    for (int bz = z0 / bs; bz <= bz1; ++bz)
+      for (int bx = x0 / bs; bx <= bx1; ++bx) {
+        float& g = grid[std::size_t(bz) * std::size_t(p.blocksX) + std::size_t(bx)];
+        g = std::max(g, value);
+      }
+  };
   // Signed bounds on (heightmap − level surface) per cell of the previous level; level 0 is exact (empty =
   // 0).
   std::vector<float> prev_hi, prev_lo, hi, lo;
@@ -61,6 +93,9 @@ RingErrorProfile analyseRingErrors(const Heightfield& field, int max_level) {
         e[1][1] = v[1][1] - 0.5f * (even ? v[0][0] + v[2][2] : v[0][2] + v[2][0]);
         eps = std::max({eps, std::abs(e[0][1]), std::abs(e[1][0]), std::abs(e[1][2]), std::abs(e[2][1]),
                         std::abs(e[1][1])});
+        raise(p.blockMorph_m[std::size_t(k)], ci * s, cj * s, s,
+              std::max({std::abs(e[0][1]), std::abs(e[1][0]), std::abs(e[1][2]), std::abs(e[2][1]),
+                        std::abs(e[1][1])}));
         float c_hi = -std::numeric_limits<float>::infinity(), c_lo = std::numeric_limits<float>::infinity();
         for (int b = 0; b < 2; ++b)
           for (int a = 0; a < 2; ++a) {
@@ -75,6 +110,7 @@ RingErrorProfile analyseRingErrors(const Heightfield& field, int max_level) {
         hi[std::size_t(cj) * nx + ci] = c_hi;
         lo[std::size_t(cj) * nx + ci] = c_lo;
         delta = std::max({delta, c_hi, -c_lo});
+        raise(p.blockError_m[std::size_t(k)], ci * s, cj * s, s, std::max(c_hi, -c_lo));
       }
     p.levelError_m[std::size_t(k)] = delta;
     p.morphDelta_m[std::size_t(k)] = eps;
@@ -93,24 +129,28 @@ float projectionScalePx(const View& view) {
 
 RingLayout ringLayoutForError(const RingErrorProfile& profile, const Heightfield& field, float error_px,
                               float projection_scale_px) {
-  const int extent = std::max(field.width(), field.height()) - 1;
-  const double spacing = field.spacing();
   // The Chebyshev distance (samples) from which an error of err_m metres shows ≤ τ pixels.
   auto distance = [&](double err_m) {
-    return err_m * projection_scale_px / (double(error_px) * spacing);
+    return err_m * projection_scale_px / (double(error_px) * field.spacing());
   };
+  RingViewReach reach;
+  const std::size_t n = profile.levelError_m.size();
+  reach.appear_samples.assign(n, 0.0);
+  reach.morph_samples.assign(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    reach.appear_samples[k] = k == 0 ? 0.0 : distance(profile.levelError_m[k]);
+    if (k + 1 < n) reach.morph_samples[k] = distance(profile.levelError_m[k] + profile.morphDelta_m[k + 1]);
+  }
+  return ringLayoutForReach(reach, field);
+}
+
+RingLayout ringLayoutForReach(const RingViewReach& reach, const Heightfield& field) {
+  const int extent = std::max(field.width(), field.height()) - 1;
   auto round_up = [](double v, int m) {
     return int(std::ceil(std::max(v, 0.0) / m - 1e-9)) * m;
   };
-  auto delta = [&](int k) {
-    return double(profile.levelError_m[std::size_t(k)]);
-  };
-  auto eps = [&](int k) {
-    return double(profile.morphDelta_m[std::size_t(k)]);
-  };
-
   RingLayout best;
-  const int max_levels = int(profile.levelError_m.size());
+  const int max_levels = int(reach.appear_samples.size());
   for (int levels = 1; levels <= max_levels; ++levels) {
     RingLayout layout;
     layout.popFree = true;
@@ -124,9 +164,9 @@ RingLayout ringLayoutForError(const RingErrorProfile& profile, const Heightfield
         // The band starts where no jump reaches back to the inner edge and the morphing surface's error
         // (δ_k + ε_{k+1}) is small enough; it is at least two coarser steps wide and ends where a jump can
         // reach the outer edge; level k+1 starts a_k − S/2 away, where its own δ must be small enough.
-        const double start = std::max(k == 0 ? 0.0 : prev + half, distance(delta(k) + eps(k + 1)));
-        const double a = std::max(
-            {distance(delta(k + 1)) + half, start + 2.0 * next_step + half, double(prev + next_step)});
+        const double start = std::max(k == 0 ? 0.0 : prev + half, reach.morph_samples[std::size_t(k)]);
+        const double a = std::max({reach.appear_samples[std::size_t(k) + 1] + half,
+                                   start + 2.0 * next_step + half, double(prev + next_step)});
         l.extent_samples = round_up(a, next_step);
         l.morphStart_samples = float(start);
         l.morphEnd_samples = float(l.extent_samples - half);
@@ -140,6 +180,151 @@ RingLayout ringLayoutForError(const RingErrorProfile& profile, const Heightfield
     if (best.levels.empty() || layout.triangles() < best.triangles()) best = std::move(layout);
   }
   return best;
+}
+
+// ---- [per view] ----
+
+namespace {
+
+// What the region bounds need of a view, once per view (ring_error.h's per-view section has the formula).
+struct ViewGeometry {
+  glm::dvec3 eye;
+  glm::dvec3 w_dir;  // clip w = w_dir · (p − eye) + w0
+  double w0 = 0.0;
+  double g_px = 0.0;     // G
+  double w_slope = 0.0;  // |VP₁₃|: how much the clip w of a point moves per metre it moves up
+  double cos_theta = 1.0;
+  double spacing = 1.0;
+};
+
+ViewGeometry viewGeometry(const View& view, double spacing) {
+  ViewGeometry g;
+  const glm::mat4& m = view.viewProjectionRelative;
+  g.eye = view.position_m;
+  g.w_dir = glm::dvec3(m[0][3], m[1][3], m[2][3]);
+  g.w0 = m[3][3];
+  g.g_px = 0.5 * double(view.viewportHeight_px) * (std::abs(double(m[1][1])) + std::abs(double(m[1][3])));
+  g.w_slope = std::abs(double(m[1][3]));
+  const double ty = std::tan(0.5 * double(view.fovY_rad));
+  const double tx = ty * double(view.viewportWidth_px) / double(std::max(view.viewportHeight_px, 1));
+  g.cos_theta = 1.0 / std::sqrt(1.0 + tx * tx + ty * ty);
+  g.spacing = spacing;
+  return g;
+}
+
+// One block's box in metres (world x, z over its samples, its height range) and where the camera is.
+struct BlockBox {
+  double x0, x1, z0, z1, y0, y1;
+  double cheb_min_m, cheb_max_m;  // Chebyshev distance from the camera to the nearest / farthest point
+};
+
+double minW(const ViewGeometry& g, double x0, double x1, double y0, double y1, double z0, double z1) {
+  const glm::dvec3 c(0.5 * (x0 + x1) - g.eye.x, 0.5 * (y0 + y1) - g.eye.y, 0.5 * (z0 + z1) - g.eye.z);
+  return glm::dot(g.w_dir, c) + g.w0 - std::abs(g.w_dir.x) * 0.5 * (x1 - x0) -
+         std::abs(g.w_dir.y) * 0.5 * (y1 - y0) - std::abs(g.w_dir.z) * 0.5 * (z1 - z0);
+}
+
+// A lower bound on the clip w of the visible points of the block at Chebyshev distance ≥ r_m from the
+// camera; +∞ when there are none.
+double zoneDepth(const ViewGeometry& g, const BlockBox& b, double r_m) {
+  if (r_m > b.cheb_max_m) return std::numeric_limits<double>::infinity();
+  double w = std::numeric_limits<double>::infinity();
+  const double cx = g.eye.x, cz = g.eye.z;
+  if (b.x1 >= cx + r_m) w = std::min(w, minW(g, std::max(b.x0, cx + r_m), b.x1, b.y0, b.y1, b.z0, b.z1));
+  if (b.x0 <= cx - r_m) w = std::min(w, minW(g, b.x0, std::min(b.x1, cx - r_m), b.y0, b.y1, b.z0, b.z1));
+  if (b.z1 >= cz + r_m) w = std::min(w, minW(g, b.x0, b.x1, b.y0, b.y1, std::max(b.z0, cz + r_m), b.z1));
+  if (b.z0 <= cz - r_m) w = std::min(w, minW(g, b.x0, b.x1, b.y0, b.y1, b.z0, std::min(b.z1, cz - r_m)));
+  return std::max(w, g.cos_theta * std::max(r_m, b.cheb_min_m));
+}
+
+// The error (px) an error of e metres shows at the block's points ≥ r_m from the camera.
+double zoneErrorPx(const ViewGeometry& g, const BlockBox& b, double e, double r_m) {
+  if (e <= 0.0) return 0.0;
+  const double w = zoneDepth(g, b, r_m);
+  if (std::isinf(w)) return 0.0;
+  const double denom = w - e * g.w_slope;
+  return denom <= 0.0 ? std::numeric_limits<double>::infinity() : e * g.g_px / denom;
+}
+
+// The smallest r (metres) from which an error of e metres shows ≤ τ over the block (bisection: the zone
+// shrinks as r grows, so its depth bound only rises).
+double zoneReach_m(const ViewGeometry& g, const BlockBox& b, double e, double tau) {
+  if (zoneErrorPx(g, b, e, 0.0) <= tau) return 0.0;
+  double lo = 0.0, hi = std::min(b.cheb_max_m, e * (g.g_px / tau + g.w_slope) / g.cos_theta) + 1e-6;
+  for (int it = 0; it < 14; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (zoneErrorPx(g, b, e, mid) <= tau ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+// The visible blocks' boxes.
+std::vector<std::pair<std::size_t, BlockBox>> visibleBlocks(const RingErrorProfile& p, const Heightfield& f,
+                                                            const View& view, const ViewGeometry& g) {
+  std::vector<std::pair<std::size_t, BlockBox>> out;
+  const double s = f.spacing();
+  const int bs = p.blockSamples;
+  for (int bz = 0; bz < p.blocksZ; ++bz)
+    for (int bx = 0; bx < p.blocksX; ++bx) {
+      const std::size_t i = std::size_t(bz) * std::size_t(p.blocksX) + std::size_t(bx);
+      BlockBox b;
+      b.x0 = double(bx * bs) * s, b.x1 = double(std::min(bx * bs + bs - 1, f.width() - 1)) * s;
+      b.z0 = double(bz * bs) * s, b.z1 = double(std::min(bz * bs + bs - 1, f.height() - 1)) * s;
+      b.y0 = p.blockMinH_m[i], b.y1 = p.blockMaxH_m[i];
+      const glm::vec3 lo(float(b.x0 - g.eye.x), float(b.y0 - g.eye.y), float(b.z0 - g.eye.z));
+      const glm::vec3 hi(float(b.x1 - g.eye.x), float(b.y1 - g.eye.y), float(b.z1 - g.eye.z));
+      if (!view.frustumRelative.intersectsBox(lo, hi)) continue;
+      const double dx_min = std::max({b.x0 - g.eye.x, 0.0, g.eye.x - b.x1});
+      const double dz_min = std::max({b.z0 - g.eye.z, 0.0, g.eye.z - b.z1});
+      b.cheb_min_m = std::max(dx_min, dz_min);
+      b.cheb_max_m = std::max({std::abs(b.x0 - g.eye.x), std::abs(b.x1 - g.eye.x), std::abs(b.z0 - g.eye.z),
+                               std::abs(b.z1 - g.eye.z)});
+      out.emplace_back(i, b);
+    }
+  return out;
+}
+
+}  // namespace
+
+RingViewReach ringViewReach(const RingErrorProfile& profile, const Heightfield& field, const View& view,
+                            float error_px) {
+  const ViewGeometry g = viewGeometry(view, field.spacing());
+  const std::size_t n = profile.levelError_m.size();
+  RingViewReach reach;
+  reach.appear_samples.assign(n, 0.0);
+  reach.morph_samples.assign(n, 0.0);
+  if (profile.blockSamples <= 0) return reach;
+  const double tau = error_px;
+  for (const auto& [i, b] : visibleBlocks(profile, field, view, g))
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k > 0)
+        reach.appear_samples[k] =
+            std::max(reach.appear_samples[k], zoneReach_m(g, b, profile.blockError_m[k][i], tau) / g.spacing);
+      if (k + 1 < n)
+        reach.morph_samples[k] = std::max(
+            reach.morph_samples[k],
+            zoneReach_m(g, b, profile.blockError_m[k][i] + profile.blockMorph_m[k + 1][i], tau) / g.spacing);
+    }
+  return reach;
+}
+
+float ringViewErrorBoundPx(const RingLayout& layout, const RingErrorProfile& profile,
+                           const Heightfield& field, const View& view) {
+  const ViewGeometry g = viewGeometry(view, field.spacing());
+  const double half = 0.5 * layout.snapStep_samples();
+  const std::size_t n = std::min(layout.levels.size(), profile.blockError_m.size());
+  double bound = 0.0;
+  for (const auto& [i, b] : visibleBlocks(profile, field, view, g))
+    for (std::size_t k = 0; k < n; ++k) {
+      const RingLevel& l = layout.levels[k];
+      if (k > 0)
+        bound = std::max(bound, zoneErrorPx(g, b, profile.blockError_m[k][i],
+                                            (layout.levels[k - 1].extent_samples - half) * g.spacing));
+      if (l.morphEnd_samples > l.morphStart_samples && k + 1 < profile.blockMorph_m.size())
+        bound = std::max(bound, zoneErrorPx(g, b, profile.blockError_m[k][i] + profile.blockMorph_m[k + 1][i],
+                                            double(l.morphStart_samples) * g.spacing));
+    }
+  return float(bound);
 }
 
 RingLayout ringLayoutForTriangles(const RingErrorProfile& profile, const Heightfield& field,

@@ -32,6 +32,8 @@ std::string_view ringDuplicateSearchName(RingDuplicateSearch search) {
       return "1+2";
     case RingDuplicateSearch::kNeighbourAndRecent:
       return "1+3";
+    case RingDuplicateSearch::kExact:
+      return "exact";
   }
   return "?";
 }
@@ -191,6 +193,11 @@ class QuarterBuilder {
   std::uint32_t vertex(glm::ivec2 p) {
     if (alternate_) return alternateVertex(p);
     using S = RingDuplicateSearch;
+    if (search_ == S::kExact) {
+      const auto [it, made] = first_of_.try_emplace(key(p), 0u);
+      if (made) it->second = add(p);
+      return it->second;
+    }
     if (search_ == S::kNeighbourBlock || search_ == S::kNeighbourAndThisBlock ||
         search_ == S::kNeighbourAndRecent)
       if (const std::uint32_t v = scanForward(neighbour_, 0, p); v != kNotFound) return v;

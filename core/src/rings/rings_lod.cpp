@@ -32,6 +32,12 @@ int floorDiv(int a, int b) {
 // map).
 constexpr std::uint64_t kMaxTriangles = 64u << 20;
 
+// Per-view layouts (region bounds): a new layout is made for the needed distances × (1 + kRingMargin), so
+// that the next views keep it a while, and kept until it no longer holds τ or has more than kRingShrink ×
+// the triangles the view needs.
+constexpr double kRingMargin = 0.15;
+constexpr double kRingShrink = 1.3;
+
 }  // namespace
 
 // ---- [height update] ----
@@ -92,7 +98,18 @@ Status RingsLod::build(const Heightfield& field, const LodConfig& config) {
   if (config.ringTriangles < 0)
     return Error{
         fmt::format("rings: triangle budget {} must be >= 0 (0: the thesis's layout)", config.ringTriangles)};
-  if (config.ringErrorPx > 0.0f) {
+  region_bounds_ = config.ringErrorPx > 0.0f && config.ringRegionBounds;
+  search_ = RingDuplicateSearch(config.ringDuplicateVariant);
+  mesh_rebuilds_ = 0;
+  if (region_bounds_) {
+    profile_ = analyseRingErrors(field, max_level);
+    // The coarsest layout until the first view asks for more.
+    RingViewReach none;
+    none.appear_samples.assign(profile_.levelError_m.size(), 0.0);
+    none.morph_samples.assign(profile_.levelError_m.size(), 0.0);
+    layout_ = ringLayoutForReach(none, field);
+    layout_error_px_ = config.ringErrorPx;
+  } else if (config.ringErrorPx > 0.0f) {
     profile_ = analyseRingErrors(field, max_level);
     layout_ = ringLayoutForError(profile_, field, config.ringErrorPx, config.ringProjectionScale_px);
     layout_error_px_ = config.ringErrorPx;
@@ -112,28 +129,50 @@ Status RingsLod::build(const Heightfield& field, const LodConfig& config) {
     layout_error_px_ = 0.0f;
     profile_ = analyseRingErrors(field, std::min(max_level, int(layout_.levels.size())));
   }
-  mesh_ = buildRingMesh(layout_, RingDuplicateSearch(config.ringDuplicateVariant), true);
-
-  const float s = field.spacing();
+  stats_ = {};
   static_mesh_ = {};
+  rebuildMesh();
+  stats_.buildMs = msSince(t0);
+  return Ok{};
+}
+
+void RingsLod::rebuildMesh() {
+  mesh_ = buildRingMesh(layout_, region_bounds_ ? RingDuplicateSearch::kExact : search_, true);
+  const float s = field_->spacing();
   static_mesh_.positions.resize(mesh_.local_samples.size());
   for (std::size_t v = 0; v < mesh_.local_samples.size(); ++v)
     static_mesh_.positions[v] = glm::vec3(float(mesh_.local_samples[v].x) * s, float(mesh_.level[v]),
                                           float(mesh_.local_samples[v].y) * s);
   static_mesh_.indices = mesh_.indices;
-
-  stats_ = {};
+  ++static_mesh_.revision;
   stats_.vertices = mesh_.vertices();
   stats_.triangles = mesh_.drawnTriangles;
   stats_.meshBytes = mesh_.bytes() + mesh_.sections.size() * sizeof(RingSection);
-  stats_.buildMs = msSince(t0);
-  return Ok{};
+  if (region_bounds_)  // the region bounds: 2 floats per block and level
+    stats_.meshBytes += profile_.blockError_m.size() * profile_.blockError_m.front().size() * 8;
 }
 
 void RingsLod::select(const View& view, float /*error_px: the layout was fixed at build*/, DrawList& out) {
   const auto t0 = std::chrono::steady_clock::now();
   out.clear();
   if (!field_) return;
+  if (region_bounds_) {
+    const RingViewReach reach = ringViewReach(profile_, *field_, view, layout_error_px_);
+    const RingLayout needed = ringLayoutForReach(reach, *field_);
+    if (ringViewErrorBoundPx(layout_, profile_, *field_, view) > layout_error_px_ ||
+        double(layout_.triangles()) > kRingShrink * double(needed.triangles())) {
+      RingViewReach wide = reach;
+      for (double& d : wide.appear_samples) d *= 1.0 + kRingMargin;
+      for (double& d : wide.morph_samples) d *= 1.0 + kRingMargin;
+      RingLayout next = ringLayoutForReach(wide, *field_);
+      if (next.triangles() > kMaxTriangles) next = needed;
+      if (next.triangles() <= kMaxTriangles) {
+        layout_ = std::move(next);
+        rebuildMesh();
+        ++mesh_rebuilds_;
+      }
+    }
+  }
   const float spacing = field_->spacing();
   const int snap = layout_.snapStep_samples();
   const glm::ivec2 o = ringOrigin(layout_, spacing, view.position_m.x, view.position_m.z);
@@ -225,7 +264,9 @@ void RingsLod::drawnTriangles(const View& view, const DrawList& list, TriangleMe
 }
 
 float RingsLod::errorBoundPx(const View& view) const {
-  return field_ ? ringErrorBoundPx(layout_, profile_, field_->spacing(), projectionScalePx(view)) : 0.0f;
+  if (!field_) return 0.0f;
+  if (region_bounds_) return ringViewErrorBoundPx(layout_, profile_, *field_, view);
+  return ringErrorBoundPx(layout_, profile_, field_->spacing(), projectionScalePx(view));
 }
 
 float RingsLod::popBound_m(float step_m) const {

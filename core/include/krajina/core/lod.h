@@ -60,6 +60,9 @@ struct LodConfig {
   float ringErrorPx = 0.0f;
   int ringTriangles = 262144;
   float ringProjectionScale_px = 935.3f;  // viewport height / (2·tan(fovY/2)) they assume: 1080 px at 60°
+  // With ringErrorPx > 0: the extents follow each view from per-region error bounds (rings.h), the mesh
+  // rebuilt when the view needs another layout; false: one layout from the whole map's bounds.
+  bool ringRegionBounds = true;
 
   // ROAM (roam.h)
   int roamSegments = 8;  // segments per side (the thesis's 8, 16, 32): the coarsest mesh, always split
@@ -147,6 +150,9 @@ struct StaticMesh {
   // Optional, one per position: the height offset δv a geomorphing vertex sheds as its draw's morph goes
   // 0 -> 1 (thesis eq. 6: v' = v − t·δv). Empty when the method does not geomorph this way.
   std::vector<float> morphDelta_m;
+  // Bumped by a method that replaces the mesh after build (the rings' per-view layouts): a drawer that
+  // uploaded another revision uploads it again.
+  std::uint64_t revision = 0;
   std::size_t bytes() const {
     return positions.size() * sizeof(glm::vec3) + indices.size() * sizeof(std::uint32_t) +
            morphDelta_m.size() * sizeof(float);

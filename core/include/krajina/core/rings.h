@@ -82,6 +82,9 @@ enum class RingDuplicateSearch : int {
   kRecent = 3,                  // search only the recently made vertices of this block (one row's worth)
   kNeighbourAndThisBlock = 12,  // 1 + 2
   kNeighbourAndRecent = 13,     // 1 + 3
+  // Not the thesis's, not selectable: every corner looks its position up in a hash map, so no position of
+  // the quarter is made twice, in time linear in the triangles (the per-view layouts rebuild with it).
+  kExact = 100,
 };
 inline constexpr std::array<RingDuplicateSearch, 6> kRingDuplicateSearches{
     RingDuplicateSearch::kNone,
@@ -130,11 +133,21 @@ struct RingErrorProfile {
   // morphDelta_m[k] = ε_k: the largest |H(v) − h1(v)| over level-(k−1) lattice points v, how far a
   // level-(k−1) vertex moves when it morphs to level k (ε_0 = 0).
   std::vector<float> morphDelta_m;
+  // The same two bounds per region: the map cut into square blocks of blockSamples² samples (a power of two,
+  // aligned to sample 0), blockError_m[k][b] ≥ |heightmap − level-k surface| at every sample of block b,
+  // blockMorph_m[k][b] ≥ |H(v) − h1(v)| over the level-(k−1) lattice points v of every level-k cell that
+  // meets block b (so a level-(k−1) triangle in b morphs by at most that). Max over the blocks = the whole
+  // map's value. blockMinH/MaxH: the block's height range. Block b = bz·blocksX + bx.
+  int blockSamples = 0, blocksX = 0, blocksZ = 0;
+  std::vector<std::vector<float>> blockError_m, blockMorph_m;
+  std::vector<float> blockMinH_m, blockMaxH_m;
   double ms = 0.0;
 };
 // Levels 0..max_level (max_level >= 0). Cost: 9 height reads per cell of every level, ~(3/4)·samples·9 in
 // all (1025²: ~10 ms, 16385²: ~5 s here); memory: the cell bounds of two levels, at most samples/4 × 8 B.
-RingErrorProfile analyseRingErrors(const Heightfield& field, int max_level);
+// block_samples: the region size (a power of two; 0 picks the smallest ≥ 64 with at most 64 × 64 blocks);
+// the region bounds add 8 B per block and level.
+RingErrorProfile analyseRingErrors(const Heightfield& field, int max_level, int block_samples = 0);
 
 // Screen-space error in pixels of a vertical error δ at distance d: δ·projectionScale_px / d, with
 // projectionScale_px = viewportHeight_px / (2·tan(fovY/2)).
@@ -156,6 +169,28 @@ RingLayout ringLayoutForError(const RingErrorProfile& profile, const Heightfield
 RingLayout ringLayoutForTriangles(const RingErrorProfile& profile, const Heightfield& field,
                                   std::uint64_t triangles, float projection_scale_px,
                                   float* error_px = nullptr);
+
+// ---- Per-view layouts from the region bounds (LodConfig::ringRegionBounds) ----
+// The screen error of a vertical error δ at a visible point of depth w (the clip w) is at most δ·G/w, G =
+// ½·viewport height·(|VP₁₁| + |VP₁₃|) (the projection's y row; 1.15·K at most for 60°); and a visible point
+// has w ≥ cos θ·(its Chebyshev distance), θ the angle of the view's corner rays. So the points of block b
+// at Chebyshev distance ≥ r from the camera show at most δ_b·G / max(w_min(b, r), cos θ·max(r, d_b)), with
+// w_min(b, r) the smallest w over the block's box (its height range) minus the square of half-side r. Blocks
+// outside the frustum show nothing.
+struct RingViewReach {
+  // appear_samples[k] (k ≥ 1): the smallest Chebyshev distance r from the camera such that every visible
+  // point at ≥ r drawn at level k shows ≤ τ; morph_samples[k]: the same for level k while it morphs to k+1
+  // (δ_k + ε_{k+1}). Index 0 of appear is 0.
+  std::vector<double> appear_samples, morph_samples;
+};
+RingViewReach ringViewReach(const RingErrorProfile& profile, const Heightfield& field, const View& view,
+                            float error_px);
+// Extents and bands from such distances (the rules of ringLayoutForError, with the per-view distances in
+// place of the whole map's).
+RingLayout ringLayoutForReach(const RingViewReach& reach, const Heightfield& field);
+// The largest error (pixels) `layout` can show for `view` by the region bounds.
+float ringViewErrorBoundPx(const RingLayout& layout, const RingErrorProfile& profile,
+                           const Heightfield& field, const View& view);
 
 // The largest screen-space error (pixels) the layout can show for `view`'s projection, by the same distances.
 float ringErrorBoundPx(const RingLayout& layout, const RingErrorProfile& profile, float spacing_m,
@@ -230,11 +265,16 @@ std::vector<RingTable2Row> measureRingTable2(const Heightfield& field, int repet
 std::string ringTable2Markdown(std::span<const RingTable2Row> rows);
 
 // ---- The LOD method ("rings") ----
-// build(): the error analysis, then the layout: from τ = LodConfig::ringErrorPx for ringProjectionScale_px
-// when that is > 0 (a guarantee, which on a rough map costs many triangles: the worst cell of the whole map
-// sets every distance), else the smallest τ that fits LodConfig::ringTriangles, or with ringTriangles = 0 the
-// thesis's layout. select() ignores its τ (a distance-only layout is fixed at build; errorBoundPx() states
-// what a view gets) and culls the sections against the frustum with the heightfield's min/max heights.
+// build(): the error analysis, then the layout: from τ = LodConfig::ringErrorPx when that is > 0 — with
+// ringRegionBounds (the default) per view: select() finds the distances the view's visible blocks need
+// (ringViewReach), keeps the layout while ringViewErrorBoundPx ≤ τ and it is at most kRingShrink × the
+// needed layout's triangles, else makes a layout for the distances × (1 + kRingMargin) and rebuilds the
+// mesh (a new topology: StaticMesh::revision; the surface can change at that frame); build() starts with
+// the coarsest layout. Without region bounds, one layout for ringProjectionScale_px from the whole map's
+// bounds (a guarantee, which on a rough map costs many triangles: the worst cell sets every distance). Else
+// the smallest τ that fits LodConfig::ringTriangles, or with ringTriangles = 0 the thesis's layout.
+// select() ignores its τ (the layout's τ is the build's; errorBoundPx() states what a view gets) and culls
+// the sections against the frustum with the heightfield's min/max heights.
 // Memory: see the top; build needs the error analysis's cell bounds for a moment (8 B per 4 samples).
 class RingsLod final : public LodMethod {
  public:
@@ -252,14 +292,22 @@ class RingsLod final : public LodMethod {
   // The τ the layout was made for (ringErrorPx, or the bound the triangle budget achieved, for
   // ringProjectionScale_px); 0 for the thesis's layout.
   float layoutErrorPx() const { return layout_error_px_; }
+  // The whole map's bound for the view's projection; with region bounds the current layout's for the view.
   float errorBoundPx(const View& view) const;
+  // With region bounds: how often select() has rebuilt the mesh for a new layout.
+  std::uint64_t meshRebuilds() const { return mesh_rebuilds_; }
+  bool regionBounds() const { return region_bounds_; }
   // The largest change of any drawn height when the camera moves `step_m` horizontally (the morph's slope).
   float popBound_m(float step_m) const;
   // The thesis's update for the camera of `view`: every vertex's drawn height (updateRingHeights).
   void updateHeights(const View& view, std::vector<float>& heights) const;
 
  private:
+  void rebuildMesh();
   const Heightfield* field_ = nullptr;
+  bool region_bounds_ = false;
+  RingDuplicateSearch search_ = RingDuplicateSearch::kRecent;
+  std::uint64_t mesh_rebuilds_ = 0;
   RingLayout layout_;
   float layout_error_px_ = 0.0f;
   RingErrorProfile profile_;
