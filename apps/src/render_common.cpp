@@ -117,9 +117,14 @@ std::string lodGuaranteeLine(const PreparedTerrain& terrain, const View& view) {
   }
   const auto* rings = dynamic_cast<const RingsLod*>(terrain.method.get());
   if (!rings) return "";
+  if (rings->regionBounds()) {  // the layout follows the view: make this view's
+    DrawList list;
+    terrain.method->select(view, terrain.error_px, list);
+  }
   const float bound = rings->errorBoundPx(view);
   if (terrain.ring_layout == "error")
-    return fmt::format("rings: layout for τ = {} px ({} triangles), error bound {:.3f} px", terrain.error_px,
+    return fmt::format("rings: {}layout for τ = {} px ({} triangles), error bound {:.3f} px",
+                       rings->regionBounds() ? "per-view " : "", terrain.error_px,
                        rings->ringMesh().drawnTriangles, bound);
   return fmt::format("rings: {} layout ({} triangles), not made for τ: error bound {:.3f} px",
                      terrain.ring_layout, rings->ringMesh().drawnTriangles, bound);

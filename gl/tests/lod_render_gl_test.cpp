@@ -2,6 +2,7 @@
 // magenta pixel may show inside the terrain's footprint (the reference's terrain pixels, shrunk by 2 px so
 // silhouettes that legitimately differ between levels of detail don't count). A crack or a hole would show.
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <tuple>
 
@@ -216,6 +217,60 @@ TEST(LodRenderGLTest, CdlodShaderMatchesItsCpuTwin) {
     EXPECT_LE(differ, std::size_t(20)) << "yaw " << yaw << ": " << differ << " pixels differ";
   }
   EXPECT_GE(morphing_views, 2);
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// The rings' per-view layouts (LodConfig::ringRegionBounds): one renderer, made before the first select
+// (so its drawer holds build()'s coarse mesh), follows views that each rebuild the mesh; its drawer must
+// upload every new revision, and its wireframe equals the CPU twin's drawn by a fresh renderer.
+TEST(LodRenderGLTest, RingsPerViewMeshesAreUploadedAndMatchTheCpuTwin) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  LodConfig config;
+  config.ringErrorPx = 2.0f;
+  config.ringProjectionScale_px =
+      float(kH) / (2.0f * std::tan(0.5f * float(60.0 * 3.14159265358979 / 180.0)));
+  auto rings = makeLodMethod("rings");
+  ASSERT_TRUE(rings.ok());
+  ASSERT_TRUE((*rings)->build(field, config).ok());
+  auto renderer = Renderer::create(field, **rings);
+  ASSERT_TRUE(renderer.ok());
+  RenderTarget target(kW, kH);
+  std::uint64_t revisions = 0, last = (*rings)->staticMesh()->revision;
+  for (const auto& [x, z, yaw, pitch, above] :
+       {std::tuple{2300.0, 3900.0, 10.0, -8.0, 40.0}, std::tuple{800.0, 1200.0, 200.0, -25.0, 300.0},
+        std::tuple{4000.0, 900.0, 95.0, -4.0, 15.0}}) {
+    Camera cam;
+    cam.position_m = {x, field.sampleBilinear(float(x), float(z)) + above, z};
+    cam.yaw_deg = yaw;
+    cam.pitch_deg = pitch;
+    const View view = View::fromCamera(cam, kW, kH);
+    DrawList list;
+    (*rings)->select(view, 2.0f, list);
+    revisions += (*rings)->staticMesh()->revision != last;
+    last = (*rings)->staticMesh()->revision;
+    FrameSettings fs;
+    fs.camera = cam;
+    fs.width_px = kW;
+    fs.height_px = kH;
+    fs.sunDirection = directionFromAngles(135, 40);
+    fs.drawSky = false;
+    fs.clearColor = {1.0f, 0.0f, 1.0f};
+    fs.fogDensity_per_m = 0.0;
+    fs.wireframe = true;
+    const std::vector<std::uint8_t> gpu = testing::renderRgb(**renderer, target, fs, list);
+    CpuTwin twin(**rings, view, list);
+    const std::vector<std::uint8_t> cpu = renderWireframe(field, twin.mesh, cam, twin.draws);
+    ASSERT_EQ(gpu.size(), cpu.size());
+    testing::saveForInspection("rings_gpu_" + std::to_string(int(yaw)), gpu, kW, kH);
+    testing::saveForInspection("rings_cpu_" + std::to_string(int(yaw)), cpu, kW, kH);
+    const std::size_t differ = pixelsDiffering(gpu, cpu);
+    // Measured: at most 50 of 57 600 pixels, in the far rows where many edges share a pixel; a drawer that
+    // keeps its first mesh differs on 2 336 – 11 869 (checked).
+    EXPECT_LE(differ, std::size_t(150)) << "yaw " << yaw << ": " << differ << " pixels differ";
+  }
+  EXPECT_GE(revisions, 2u);  // the views needed new meshes, and the drawer drew them
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
