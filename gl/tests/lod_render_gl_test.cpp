@@ -151,12 +151,8 @@ struct CpuTwin {
   DrawList draws;
 };
 
-// A wireframe of what `method` draws for `draws` (no sky, no fog, magenta background): the edges show where
-// the vertices went.
-std::vector<std::uint8_t> renderWireframe(const Heightfield& field, LodMethod& method, const Camera& cam,
-                                          const DrawList& draws) {
-  auto renderer = Renderer::create(field, method);
-  EXPECT_TRUE(renderer.ok());
+// Wireframe settings: no sky, no fog, magenta background.
+FrameSettings wireframeSettings(const Camera& cam) {
   FrameSettings fs;
   fs.camera = cam;
   fs.width_px = kW;
@@ -166,8 +162,17 @@ std::vector<std::uint8_t> renderWireframe(const Heightfield& field, LodMethod& m
   fs.clearColor = {1.0f, 0.0f, 1.0f};
   fs.fogDensity_per_m = 0.0;
   fs.wireframe = true;  // the shading comes from the height texture either way: compare the edges
+  return fs;
+}
+
+// A wireframe of what `method` draws for `draws`: the edges show where the vertices went.
+std::vector<std::uint8_t> renderWireframe(const Heightfield& field, LodMethod& method, const Camera& cam,
+                                          const DrawList& draws) {
+  auto renderer = Renderer::create(field, method);
+  EXPECT_TRUE(renderer.ok());
   RenderTarget target(kW, kH);
-  return renderer.ok() ? testing::renderRgb(**renderer, target, fs, draws) : std::vector<std::uint8_t>();
+  return renderer.ok() ? testing::renderRgb(**renderer, target, wireframeSettings(cam), draws)
+                       : std::vector<std::uint8_t>();
 }
 
 // The GPU's vertex shader and the CPU twin agree: CDLOD drawn by terrain_grid.vert and its drawnTriangles
@@ -250,16 +255,8 @@ TEST(LodRenderGLTest, RingsPerViewMeshesAreUploadedAndMatchTheCpuTwin) {
     (*rings)->select(view, 2.0f, list);
     revisions += (*rings)->staticMesh()->revision != last;
     last = (*rings)->staticMesh()->revision;
-    FrameSettings fs;
-    fs.camera = cam;
-    fs.width_px = kW;
-    fs.height_px = kH;
-    fs.sunDirection = directionFromAngles(135, 40);
-    fs.drawSky = false;
-    fs.clearColor = {1.0f, 0.0f, 1.0f};
-    fs.fogDensity_per_m = 0.0;
-    fs.wireframe = true;
-    const std::vector<std::uint8_t> gpu = testing::renderRgb(**renderer, target, fs, list);
+    const std::vector<std::uint8_t> gpu =
+        testing::renderRgb(**renderer, target, wireframeSettings(cam), list);
     CpuTwin twin(**rings, view, list);
     const std::vector<std::uint8_t> cpu = renderWireframe(field, twin.mesh, cam, twin.draws);
     ASSERT_EQ(gpu.size(), cpu.size());
