@@ -3,10 +3,14 @@
 # copies of the real DEM fixture core/tests/data/jacksboro_3s.tif (15 × 17 copies, 16.9× an 8 MiB cap; 3 × 3
 # copies, under it) and flies bench flight --path straight over each, printing the summary and the process's
 # peak RSS. Needs a krajina built with GDAL and /usr/bin/time.
-#   scripts/tiles_flight.sh [KRAJINA] [FRAMES]
+#   scripts/tiles_flight.sh [KRAJINA] [FRAMES] [MOSAICS] [BENCH ARGS…]
+# MOSAICS: "big small" (the default), "big" or "small"; BENCH ARGS go to bench flight after the script's
+# own (e.g. --tile-upload-mib 0 --csv f.csv).
 set -euo pipefail
 krajina=${1:-build/ci/krajina}
 frames=${2:-400}
+mosaics=${3:-big small}
+shift $(($# < 3 ? $# : 3))
 fixture="$(cd "$(dirname "$0")/../core/tests/data" && pwd)/jacksboro_3s.tif"
 work=$(mktemp -d "${TMPDIR:-/tmp}/krajina-tiles-flight.XXXXXX")
 trap 'rm -rf "$work"' EXIT
@@ -28,8 +32,8 @@ mosaic() {  # $1: file, $2: copies east-west, $3: copies north-south
 }
 mosaic "$work/big.vrt" 15 17
 mosaic "$work/small.vrt" 3 3
-for m in big small; do
+for m in $mosaics; do
   echo "== $m.vrt"
   LP_NUM_THREADS=${LP_NUM_THREADS:-2} /usr/bin/time -f "peak RSS %M KiB, %e s" "$krajina" bench flight "$work/$m.vrt" \
-    --tiles --tile-size 65 --window-tiles 16 --tile-cache-mib 8 --size 320x180 --frames "$frames" --speed 150
+    --tiles --tile-size 65 --window-tiles 16 --tile-cache-mib 8 --size 320x180 --frames "$frames" --speed 150 "$@"
 done

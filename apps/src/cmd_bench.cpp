@@ -118,13 +118,16 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   }
   gl::RenderTarget target(w, h);
   std::vector<bool> moved_at;
-  std::vector<double> move_ms_all;  // the render thread's part of each window move (uploads)
+  std::vector<double> move_ms_all;  // the render thread's part of each window move (its last upload slice)
+  std::vector<double> upload_ms;    // the render thread's update() in every frame that uploaded a slice
+  std::size_t upload_bytes = 0;
 
   std::string csv;
   if (!o.csv.empty()) {
     csv =
         "frame,select_ms,draw_ms,frame_ms,gpu_terrain_ms,gpu_sky_ms,triangles,vertices,mesh_bytes,"
-        "sun_azimuth_deg,sun_elevation_deg,window_moved,window_ms,tiles_resident,cache_bytes,cpu_ms\n";
+        "sun_azimuth_deg,sun_elevation_deg,window_moved,window_ms,tiles_resident,cache_bytes,cpu_ms,"
+        "upload_bytes\n";
   }
   std::vector<double> frame_ms, shadow_ms, cpu_ms;
   frame_ms.reserve(std::size_t(o.frames));
@@ -160,14 +163,19 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     shadow_ms.push_back(gpu.shadowUpdate_ms);
     moved_at.push_back(moved);
     if (moved) move_ms_all.push_back(move_ms);
+    const std::size_t uploaded = infinite ? infinite->lastUploadBytes() : 0;
+    if (uploaded > 0) {
+      upload_ms.push_back(move_ms);
+      upload_bytes = std::max(upload_bytes, uploaded);
+    }
     if (!o.csv.empty()) {
       const SunAngles sun = anglesFromDirection(fs.sunDirection);
       const TileCacheStats cs = infinite ? infinite->cache().stats() : TileCacheStats{};
-      csv +=
-          fmt::format("{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.6f},{:.6f},{},{:.4f},{},{},{:.4f}\n",
-                      f, select_ms, draw_ms, total_ms, gpu.terrain_ms, gpu.sky_ms, list.triangles,
-                      list.vertices, terrain.method->stats().meshBytes, sun.azimuth_deg, sun.elevation_deg,
-                      moved ? 1 : 0, move_ms, cs.residentTiles, cs.residentBytes, frame_cpu_ms);
+      csv += fmt::format(
+          "{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{},{},{:.6f},{:.6f},{},{:.4f},{},{},{:.4f},{}\n", f,
+          select_ms, draw_ms, total_ms, gpu.terrain_ms, gpu.sky_ms, list.triangles, list.vertices,
+          terrain.method->stats().meshBytes, sun.azimuth_deg, sun.elevation_deg, moved ? 1 : 0, move_ms,
+          cs.residentTiles, cs.residentBytes, frame_cpu_ms, uploaded);
     }
   }
   if ((*ctx)->debug().errorCount() != 0)
@@ -205,6 +213,14 @@ void runFlight(AppContext& app, const FlightOptions& o) {
           "the render thread median {:.2f} ms, max {:.2f} ms\n",
           moves, worst_moved, worst_moved / median, move_ms_all.empty() ? 0.0 : percentile(move_ms_all, 0.5),
           move_ms_all.empty() ? 0.0 : *std::max_element(move_ms_all.begin(), move_ms_all.end()));
+    if (infinite)
+      fmt::print(
+          "  window uploads: {} frames uploaded a slice (at most {:.1f} MiB, --tile-upload-mib {}); the "
+          "render thread's window update in those frames median {:.2f} ms, p99 {:.2f} ms, max {:.2f} ms\n",
+          upload_ms.size(), double(upload_bytes) / 1048576.0, o.infinite.upload_mib,
+          upload_ms.empty() ? 0.0 : percentile(upload_ms, 0.5),
+          upload_ms.empty() ? 0.0 : percentile(upload_ms, 0.99),
+          upload_ms.empty() ? 0.0 : *std::max_element(upload_ms.begin(), upload_ms.end()));
   }
   if (infinite) {
     const TileCacheStats cs = infinite->cache().stats();

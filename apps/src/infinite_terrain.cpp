@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 
 #include <fmt/format.h>
@@ -33,6 +34,11 @@ void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt) {
       ->check(positiveFinite());
   cmd.add_option("--tile-threads", opt.loader_threads, "--infinite/--tiles: tile loader threads (1..16)")
       ->default_val(1);
+  cmd.add_option("--tile-upload-mib", opt.upload_mib,
+                 "--infinite/--tiles: a window move's texture uploads per frame in MiB (the old window is "
+                 "drawn until the new one is uploaded); 0: all in one frame")
+      ->default_val(4)
+      ->check(CLI::Range(0.0, 4096.0));
 }
 
 namespace {
@@ -41,6 +47,8 @@ struct PreparedWindow {
   std::shared_ptr<LodMethod> method;
   SplatMap splat;
   std::vector<std::uint32_t> colour;
+  std::vector<std::vector<std::uint32_t>> colour_levels;  // its mip levels (the upload is rows only)
+  std::vector<std::uint8_t> holes;  // --nodata hole: the window's void mask (0 / 255), for the renderer
   bool has_maps = false;
 };
 
@@ -68,8 +76,6 @@ std::unique_ptr<GdalTileSource> openRasterTiles(AppContext& app, const TerrainOp
   if (terrain.format != "auto" && terrain.format != "gdal")
     throw UsageError(fmt::format("--tiles reads through GDAL; --format {} cannot stream", terrain.format));
   if (terrain.flip) throw UsageError("--tiles: --flip is not supported for a streamed raster");
-  if (terrain.nodata == "hole")
-    throw UsageError("--tiles: --nodata hole is not supported for a streamed raster (its voids are filled)");
   if (!terrain.raw_size.empty() || terrain.raw_bits)
     throw UsageError("--tiles: RAW heightmaps cannot stream (wrap them in a GDAL .vrt or GeoTIFF)");
   GdalTileOptions g;
@@ -78,6 +84,7 @@ std::unique_ptr<GdalTileSource> openRasterTiles(AppContext& app, const TerrainOp
   g.spacing_m = terrain.spacing_m;
   g.heightScale = terrain.height_scale.value_or(1.0f);
   g.voidHeight_m = terrain.nodata_height_m;
+  g.keepVoids = terrain.nodata == "hole";  // each window's mask, drawn as holes
   auto source = openGdalTileSource(terrain.path, g);
   if (!source) throw UsageError(source.error().message);
   if (!app.quiet)
@@ -116,6 +123,9 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     throw UsageError(fmt::format("--tile-threads {}: expected 1..16", o.loader_threads));
 
   std::unique_ptr<InfiniteTerrain> t(new InfiniteTerrain());
+  t->upload_budget_bytes_ = o.upload_mib > 0.0
+                                ? std::max<std::size_t>(1, std::size_t(o.upload_mib * 1048576.0))
+                                : std::numeric_limits<std::size_t>::max();
   std::shared_ptr<const TileSource> source;
   int window_tiles = o.window_tiles;
   if (o.tiles) {
@@ -174,6 +184,7 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     auto out = std::make_shared<PreparedWindow>();
     out->method = std::shared_ptr<LodMethod>(std::move(*made));
     if (Status s = out->method->build(*w.field, impl->config); !s) return s.error();
+    if (w.voids) out->holes = *w.voids;
     std::shared_ptr<const MaterialLayerSet> layers;
     {
       const std::lock_guard lock(impl->mutex);
@@ -182,6 +193,7 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     if (layers) {
       out->splat = computeSplatMap(*w.field, {}, impl->rules, 1, w.origin_m);
       out->colour = computeColourMap(out->splat, layers->meanAlbedo, 1);
+      out->colour_levels = colourMapLevels(out->colour, w.field->width(), w.field->height());
       out->has_maps = true;
     }
     return std::shared_ptr<void>(std::move(out));
@@ -201,8 +213,10 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
 void InfiniteTerrain::fillAt(glm::dvec2 world) {
   // A tile that fails to load is the raster's fault (a source unreadable midway), not krajina's.
   if (Status s = window_->fill(world); !s) throw UsageError(s.error().message);
-  prepared_.field = window_->current().field;
-  prepared_.method = std::static_pointer_cast<PreparedWindow>(window_->current().prepared)->method;
+  shown_ = window_->current();
+  prepared_.field = shown_.field;
+  prepared_.method = std::static_pointer_cast<PreparedWindow>(shown_.prepared)->method;
+  prepared_.holes = shown_.voids;
 }
 
 glm::dvec3 InfiniteTerrain::flightStart() const {
@@ -255,6 +269,7 @@ void InfiniteTerrain::adjustFrame(const ResolvedScene& scene, gl::FrameSettings&
 gl::RendererOptions InfiniteTerrain::rendererOptions(AppContext& app, const ResolvedScene& scene) const {
   gl::RendererOptions o = app::rendererOptions(app, scene, nullptr);
   o.ambientOcclusion = false;
+  o.materials.holes = prepared_.holes;     // --nodata hole: the first window's mask (the holes programs)
   o.materials.worldOrigin_m = origin_m();  // the materials are the world's: a window move shifts nothing
   MaterialRules rules = impl_->rules;
   if (o.materials.rules) rules.seed = o.materials.rules->seed;
@@ -270,18 +285,43 @@ void InfiniteTerrain::attach(gl::Renderer& renderer) {
   impl_->layers = renderer.materials().layers();
 }
 
-bool InfiniteTerrain::update(glm::dvec3 camera, gl::Renderer& renderer) {
-  if (!window_->update({camera.x, camera.z})) return false;
-  const WindowContents& w = window_->current();
+void InfiniteTerrain::stage(WindowContents w, gl::Renderer& renderer) {
   auto p = std::static_pointer_cast<PreparedWindow>(w.prepared);
   if (!p->has_maps) {  // prepared before attach(): made here, once
     p->splat = computeSplatMap(*w.field, {}, impl_->rules, 1, w.origin_m);
     p->colour = computeColourMap(p->splat, renderer.materials().layers()->meanAlbedo, 1);
+    p->colour_levels = colourMapLevels(p->colour, w.field->width(), w.field->height());
+    p->has_maps = true;
   }
-  if (Status s = renderer.replaceTerrain(*w.field, std::move(p->splat), std::move(p->colour), w.origin_m); !s)
-    throw InternalError("--infinite: " + s.error().message);
-  prepared_.field = w.field;
-  prepared_.method = p->method;
+  if (Status s = renderer.stageTerrain(*w.field, std::move(p->splat), std::move(p->colour), w.origin_m,
+                                       std::move(p->holes), std::move(p->colour_levels));
+      !s)
+    throw InternalError(fmt::format("{}: {}", world_extent_m_ ? "--tiles" : "--infinite", s.error().message));
+  staged_ = std::move(w);
+}
+
+bool InfiniteTerrain::update(glm::dvec3 camera, gl::Renderer& renderer) {
+  last_upload_bytes_ = 0;
+  if (window_->update({camera.x, camera.z})) {
+    if (staged_)
+      queued_ = window_->current();  // uploads after the one in progress (a newer one replaces it)
+    else
+      stage(window_->current(), renderer);
+  }
+  if (!staged_) return false;
+  const std::size_t before = renderer.stagedBytesLeft();
+  const bool done = renderer.uploadStaged(upload_budget_bytes_);
+  last_upload_bytes_ = before - renderer.stagedBytesLeft();
+  if (!done) return false;
+  shown_ = std::move(*staged_);
+  staged_.reset();
+  prepared_.field = shown_.field;
+  prepared_.method = std::static_pointer_cast<PreparedWindow>(shown_.prepared)->method;
+  prepared_.holes = shown_.voids;
+  if (queued_) {
+    stage(std::move(*queued_), renderer);
+    queued_.reset();
+  }
   return true;
 }
 

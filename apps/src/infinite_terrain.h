@@ -38,13 +38,15 @@ struct InfiniteOptions {
   int window_tiles = 16;         // --window-tiles
   double cache_mib = 128;        // --tile-cache-mib
   int loader_threads = 1;        // --tile-threads
+  double upload_mib = 4;         // --tile-upload-mib: a window move's uploads per frame; 0: all in one frame
 };
 void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt);
 
 class InfiniteTerrain {
  public:
   // --infinite: the world's tiles from the terrain options' seed, spacing and height range; --tiles: the
-  // heightmap's (its spacing, height scale and --nodata-height apply). The window filled around
+  // heightmap's (its spacing, height scale, --nodata-height and --nodata hole apply: with hole each window
+  // carries its void mask, drawn as holes by the renderer's KRAJINA_HOLES programs). The window filled around
   // `camera_world` (waits for its tiles; none: the world's origin, or the raster's centre). The method is
   // cdlod (--method naming another is a UsageError, the settings' method is not read); UsageError for bad
   // options, for a heightmap path with --infinite, for none with --tiles and for a raster that cannot be
@@ -56,7 +58,9 @@ class InfiniteTerrain {
 
   // The current window as a prepared terrain (field, CDLOD, τ): what a renderer is created from.
   const PreparedTerrain& prepared() const { return prepared_; }
-  glm::dvec2 origin_m() const { return window_->current().origin_m; }
+  // The drawn window's origin (a newer window may be uploading: it is drawn from the frame its last slice
+  // is uploaded in).
+  glm::dvec2 origin_m() const { return shown_.origin_m; }
   Camera toLocal(Camera world) const;
   // The terrain's height under a world position, from the resident window (clamped to it).
   float heightAt(glm::dvec2 world_xz) const;
@@ -76,10 +80,14 @@ class InfiniteTerrain {
   // After the renderer is made: its layer set colours the windows prepared from now on.
   void attach(gl::Renderer& renderer);
 
-  // Per frame, never waits for a load: requests tiles; when the next window is ready, hands it to the
-  // renderer and swaps the LOD method. Returns true when the window moved. Throws InternalError if the
-  // renderer refuses it.
+  // Per frame, never waits for a load: requests tiles; when the next window is ready, stages it in the
+  // renderer (Renderer::stageTerrain) and uploads at most --tile-upload-mib of it per call; the frame whose
+  // call uploads its last slice draws it: the LOD method is swapped and update returns true (the window
+  // moved). Until then the old window is drawn. A window made while another uploads waits for it (a newer
+  // one replaces it). Throws InternalError if the renderer refuses a window.
   bool update(glm::dvec3 camera_world, gl::Renderer& renderer);
+  // The bytes the last update() uploaded (Renderer::uploadStaged's), 0 when none.
+  std::size_t lastUploadBytes() const { return last_upload_bytes_; }
 
   // The straight flight's start (bench flight --path straight): the origin 20 % of the height range above
   // the highest possible peak (--infinite), or half a window in from the raster's west edge (at most its
@@ -95,11 +103,17 @@ class InfiniteTerrain {
  private:
   InfiniteTerrain() = default;
   void fillAt(glm::dvec2 world_xz);  // fills the window around a world position (waits)
+  void stage(WindowContents w, gl::Renderer& renderer);
   struct Impl;
   std::shared_ptr<Impl> impl_;
   std::unique_ptr<TileCache> cache_;
   std::unique_ptr<TileWindow> window_;
   PreparedTerrain prepared_;
+  WindowContents shown_;                  // the window drawn
+  std::optional<WindowContents> staged_;  // the window uploading (held: the renderer reads its field)
+  std::optional<WindowContents> queued_;  // a window made while staged_ uploads
+  std::size_t upload_budget_bytes_ = 0;   // per update(); SIZE_MAX for --tile-upload-mib 0
+  std::size_t last_upload_bytes_ = 0;
   float min_height_m_ = 0.0f, max_height_m_ = 0.0f;  // the world's (--infinite: 0 .. the height range)
   std::optional<glm::dvec2> world_extent_m_;
   double window_extent_m_ = 0.0;        // --tiles: the window's side in metres

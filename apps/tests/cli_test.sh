@@ -824,8 +824,8 @@ PY
     expect_exit 0 "render --nodata fill" -- "$krajina" render hole.vrt --nodata fill --size 320x180 -o fill.png
     expect_exit 0 "render (default)" -- "$krajina" render hole.vrt --size 320x180 -o default.png
     cmp -s fill.png default.png || fail "--nodata fill is not the default"
-    python3 - hole.png fill.png <<'PY' || fail "the hole does not show the sky"
-import struct, sys, zlib
+    cat > png_rgb.py <<'PY'
+import struct, zlib
 def rgb(path):  # an 8-bit RGB PNG, every filter
     d = open(path, "rb").read()
     pos, idat, w, h = 8, b"", 0, 0
@@ -851,6 +851,10 @@ def rgb(path):  # an 8-bit RGB PNG, every filter
         out.append(bytes(line))
         prev = line
     return w, h, out
+PY
+    python3 - hole.png fill.png <<'PY' || fail "the hole does not show the sky"
+import sys
+from png_rgb import rgb
 w, h, hole = rgb(sys.argv[1])
 _, _, fill = rgb(sys.argv[2])
 opened = sky = 0
@@ -869,8 +873,26 @@ PY
     expect_err_mentions "--nodata: bogus not in {fill,hole}"
     expect_exit 2 "--nodata hole --nodata-height" -- "$krajina" render hole.vrt --nodata hole --nodata-height 3 -o x.png
     expect_err_mentions "a void is either a hole or at that height"
-    expect_exit 2 "--nodata hole --tiles" -- "$krajina" render hole.vrt --tiles --nodata hole -o x.png
-    expect_err_mentions "--nodata hole is not supported for a streamed raster"
+    # Streamed (--tiles): each tile carries its void mask into the window's; the holes are the whole load's
+    # (drawn by the same method, shadows and AO off, as --tiles draws). The heights under and at the rim of
+    # a hole are filled per tile (from a 32-sample margin), not over the whole raster, so the rim may differ
+    # by a few pixels: at most 1 % of the pixels the hole opens.
+    expect_exit 0 "render --tiles --nodata hole" -- "$krajina" render hole.vrt --tiles --nodata hole --size 320x180 -o tiles_hole.png
+    expect_exit 0 "render --tiles" -- "$krajina" render hole.vrt --tiles --size 320x180 -o tiles_fill.png
+    expect_exit 0 "render whole --nodata hole, cdlod" -- "$krajina" render hole.vrt --nodata hole --method cdlod --shadows off --no-ao --size 320x180 -o whole_hole.png
+    python3 - tiles_hole.png tiles_fill.png whole_hole.png <<'PY' || fail "--tiles --nodata hole: not the whole load's holes"
+import sys
+from png_rgb import rgb
+w, h, tiles = rgb(sys.argv[1])
+_, _, fill = rgb(sys.argv[2])
+_, _, whole = rgb(sys.argv[3])
+def px(img, x, y): return img[y][3 * x:3 * x + 3]
+def far(a, b): return max(abs(a[k] - b[k]) for k in range(3)) > 24
+opened = sum(far(px(tiles, x, y), px(fill, x, y)) for y in range(h) for x in range(w))
+other = sum(far(px(tiles, x, y), px(whole, x, y)) for y in range(h) for x in range(w))
+print("--tiles --nodata hole: %d pixels opened, %d differ from the whole load" % (opened, other))
+assert opened > w * h // 50 and other <= opened // 100, (opened, other)
+PY
     ;;
   *) echo "unknown test $name"; exit 1 ;;
 esac

@@ -265,6 +265,39 @@ TEST(ColourMapTest, SrgbRoundTrips) {
   }
 }
 
+// The colour map's mip levels for a streamed window's upload (colourMapLevels): the sizes glTexStorage2D
+// gives (⌊size / 2^k⌋, at least 1) down to 1 × 1; a 2 × 2 block of black and white averages in linear light
+// (0.5 → sRGB 188, not 128); a uniform colour stays itself; alpha averages; a map of another size is none;
+// an odd side is scaled, not cut: the last texel of level 1 reads the source's last column.
+TEST(ColourMapTest, MipLevelsAverageInLinearLight) {
+  const int w = 384, h = 6;
+  std::vector<std::uint32_t> colour(std::size_t(w) * std::size_t(h), 0xFF336699u);
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i)
+      colour[std::size_t(j) * std::size_t(w) + std::size_t(i)] = (i + j) % 2 ? 0x00FFFFFFu : 0xFF000000u;
+  const auto levels = colourMapLevels(colour, w, h);
+  ASSERT_EQ(levels.size(), 8u);  // 192×3, 96×1, 48, 24, 12, 6, 3, 1
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    const int lw = std::max(1, w >> (l + 1)), lh = std::max(1, h >> (l + 1));
+    EXPECT_EQ(levels[l].size(), std::size_t(lw) * std::size_t(lh)) << l;
+  }
+  const std::uint32_t grey = levels[0][0];
+  EXPECT_EQ(grey & 0xFFu, linearToSrgb8(0.5f));
+  EXPECT_EQ(grey & 0xFFu, 188u);
+  EXPECT_EQ((grey >> 8) & 0xFFu, 188u);
+  EXPECT_EQ(grey >> 24, 128u);  // (255 + 0 + 0 + 255) / 4, rounded
+  EXPECT_EQ(levels[0][5], 0xFF336699u);
+  EXPECT_EQ(levels[0][std::size_t(192) * 2 + 100], 0xFF336699u);
+  EXPECT_TRUE(colourMapLevels(colour, w + 1, h).empty());
+
+  std::vector<std::uint32_t> odd(std::size_t(w) * std::size_t(h),
+                                 0xFF000000u);  // black, the last column white
+  for (int j = 0; j < h; ++j) odd[std::size_t(j) * std::size_t(w) + std::size_t(w - 1)] = 0xFFFFFFFFu;
+  const auto scaled = colourMapLevels(odd, w, h);
+  EXPECT_GT(scaled[0][191] & 0xFFu, 100u);  // x = 383.97: mostly the white last column
+  EXPECT_EQ(scaled[0][190] & 0xFFu, 0u);
+}
+
 TEST(MaterialModeTest, ParsesTheNames) {
   for (std::size_t k = 0; k < kMaterialModeNames.size(); ++k)
     EXPECT_EQ(parseMaterialMode(kMaterialModeNames[k]), MaterialMode(k));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <glm/matrix.hpp>
 
@@ -10,6 +11,7 @@
 #include "krajina/gl/context.h"
 #include "krajina/gl/pipeline.h"
 #include "krajina/gl/shaders.h"
+#include "staged_uploads.h"
 #include "terrain_drawer.h"
 #include "uniform_blocks.h"
 
@@ -82,8 +84,42 @@ Status Renderer::setLodMethod(const LodMethod& method) {
 
 Status Renderer::replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
                                 glm::dvec2 world_origin_m) {
-  if (Status s = lighting_->replaceField(field); !s) return s;
-  return materials_->replaceMaps(field, std::move(splat), std::move(colour), world_origin_m);
+  if (holes_) return Error{"renderer: a terrain with holes is replaced with its mask (stageTerrain)"};
+  if (Status s = stageTerrain(field, std::move(splat), std::move(colour), world_origin_m); !s) return s;
+  uploadStaged(std::numeric_limits<std::size_t>::max());
+  return Ok{};
+}
+
+Status Renderer::stageTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+                              glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes,
+                              std::vector<std::vector<std::uint32_t>> colour_levels) {
+  if (!uploads_) uploads_ = std::make_unique<StagedUploads>();
+  uploads_->clear();
+  staging_ = false;
+  Status s = lighting_->stageField(field, *uploads_);
+  if (s)
+    s = materials_->stageMaps(field, std::move(splat), std::move(colour), world_origin_m, std::move(holes),
+                              *uploads_, std::move(colour_levels));
+  if (!s) {
+    uploads_->clear();
+    return s;
+  }
+  staging_ = true;
+  return Ok{};
+}
+
+bool Renderer::uploadStaged(std::size_t budget_bytes) {
+  if (!staging_) return false;
+  uploads_->step(budget_bytes);
+  if (!uploads_->done()) return false;
+  lighting_->commitStagedField();
+  materials_->commitStagedMaps();
+  staging_ = false;
+  return true;
+}
+
+std::size_t Renderer::stagedBytesLeft() const {
+  return staging_ ? uploads_->remainingBytes() : 0;
 }
 
 void Renderer::run(const Pass& pass) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <thread>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "bindings.h"
 #include "krajina/core/sky_visibility.h"
 #include "krajina/core/sun.h"
+#include "staged_uploads.h"
 #include "timing.h"
 #include "uniform_blocks.h"
 
@@ -103,6 +105,7 @@ double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
       target = &sun_visibility_t_texture_;
     }
     uploadSamples(*target, map.transposed ? h : w, map.transposed ? w : h, map.sunVisibility.data());
+    sun_visibility_clear_ = false;
     shadows_transposed_ = map.transposed;
     shadows_shown_ = true;
     shown_transposed_ = map.transposed;
@@ -150,13 +153,33 @@ TerrainLighting::Update TerrainLighting::update(const TerrainLightingFrame& f) {
 }
 
 Status TerrainLighting::replaceField(const Heightfield& field) {
+  StagedUploads uploads;
+  if (Status s = stageField(field, uploads); !s) return s;
+  uploads.step(std::numeric_limits<std::size_t>::max());
+  commitStagedField();
+  return Ok{};
+}
+
+Status TerrainLighting::stageField(const Heightfield& field, StagedUploads& uploads) {
   if (field.width() != field_->width() || field.height() != field_->height())
     return Error{fmt::format("terrain lighting: a {}×{} field cannot replace a {}×{} one", field.width(),
                              field.height(), field_->width(), field_->height())};
   if (ambient_occlusion_baked_)
     return Error{"terrain lighting: the sky visibility is baked for this field; streamed terrain has no AO"};
+  if (!staged_height_texture_)
+    staged_height_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field.width(), field.height());
+  staged_field_ = &field;
+  uploads.add({staged_height_texture_.id(), field.width(), field.height(), GL_RED, GL_FLOAT, 4,
+               field.heights().data()});
+  return Ok{};
+}
+
+void TerrainLighting::commitStagedField() {
+  if (!staged_field_) return;
+  const Heightfield& field = *staged_field_;
+  staged_field_ = nullptr;
   field_ = &field;
-  uploadSamples(height_texture_, field.width(), field.height(), field.heights().data());
+  std::swap(height_texture_, staged_height_texture_);
   TerrainBlock t{};
   t.spacing_m = field.spacing();
   t.widthSamples = float(field.width());
@@ -170,9 +193,11 @@ Status TerrainLighting::replaceField(const Heightfield& field) {
   shown_sun_visibility_.clear();
   shown_raw_.clear();
   ++sun_visibility_version_;
-  const float one = 1.0f;
-  glClearTexImage(sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
-  return Ok{};
+  if (!sun_visibility_clear_) {  // a streamed terrain without shadows never pays for the clear
+    const float one = 1.0f;
+    glClearTexImage(sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
+    sun_visibility_clear_ = true;
+  }
 }
 
 std::span<const float> TerrainLighting::skyVisibilitySamples() const {
@@ -211,7 +236,8 @@ void TerrainLighting::addInputs(Pass& pass) const {
 }
 
 std::size_t TerrainLighting::gpuBytes() const {
-  const std::size_t maps = (sun_visibility_t_texture_ ? 4 : 3) * field_->bytes();
+  const std::size_t maps =
+      ((sun_visibility_t_texture_ ? 4 : 3) + (staged_height_texture_ ? 1 : 0)) * field_->bytes();
   return maps + sizeof(TerrainBlock) + sizeof(LightingBlock) + (shadow_map_ ? shadow_map_->gpuBytes() : 0);
 }
 

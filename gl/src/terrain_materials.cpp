@@ -12,6 +12,7 @@
 #include <glm/common.hpp>
 
 #include "krajina/core/light_map.h"
+#include "staged_uploads.h"
 #include "timing.h"
 #include "uniform_blocks.h"
 
@@ -124,28 +125,81 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
 
 Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
                                      std::vector<std::uint32_t> colour, glm::dvec2 world_origin_m) {
+  if (holes_) return Error{"terrain materials: a terrain with holes is replaced with its mask (stageMaps)"};
+  StagedUploads uploads;
+  if (Status s = stageMaps(field, std::move(splat), std::move(colour), world_origin_m, {}, uploads); !s)
+    return s;
+  uploads.step(std::numeric_limits<std::size_t>::max());
+  commitStagedMaps();
+  return Ok{};
+}
+
+Status TerrainMaterials::stageMaps(const Heightfield& field, SplatMap splat,
+                                   std::vector<std::uint32_t> colour, glm::dvec2 world_origin_m,
+                                   std::vector<std::uint8_t> holes, StagedUploads& uploads,
+                                   std::vector<std::vector<std::uint32_t>> colour_levels) {
   const int w = field.width(), h = field.height();
   if (w != field_->width() || h != field_->height() || colour.size() != field.sampleCount() ||
       splat.layers0123.size() * sizeof(splat.layers0123[0]) != field.sampleCount() * 4 ||
       splat.layers4567.size() * sizeof(splat.layers4567[0]) != field.sampleCount() * 4)
     return Error{"terrain materials: the replacing field or maps are not of the terrain's size"};
-  if (holes_) return Error{"terrain materials: a terrain with holes cannot be replaced (streams have none)"};
-  field_ = &field;
-  options_.worldOrigin_m = world_origin_m;  // the next update's Material block
+  if (holes_ && holes.size() != field.sampleCount())
+    return Error{fmt::format("terrain materials: the replacing hole mask has {} samples, the terrain {}",
+                             holes.size(), field.sampleCount())};
+  if (!holes_ && !holes.empty())
+    return Error{"terrain materials: a hole mask for a terrain created without holes"};
+  const int levels = mipLevels(w, h);
+  if (!colour_levels.empty()) {
+    bool sized = int(colour_levels.size()) == levels - 1;
+    for (int l = 1; sized && l < levels; ++l)
+      sized = colour_levels[std::size_t(l - 1)].size() ==
+              std::size_t(std::max(1, w >> l)) * std::size_t(std::max(1, h >> l));
+    if (!sized) return Error{"terrain materials: the colour map's mip levels are not of the terrain's sizes"};
+  }
+  Staged& st = staged_;
+  if (!st.splat0) {  // the second set, same sizes and formats as the first
+    st.splat0 = createTexture2D(GL_TEXTURE_2D, GL_RGBA8, w, h);
+    st.splat1 = createTexture2D(GL_TEXTURE_2D, GL_RGBA8, w, h);
+    st.colour_texture = createTexture2D(GL_TEXTURE_2D, GL_SRGB8_ALPHA8, w, h, levels);
+    if (holes_) st.holes_texture = createTexture2D(GL_TEXTURE_2D, GL_R8, w, h);
+    gpu_bytes_ += field.sampleCount() * (8 + 4 * 4 / 3 + (holes_ ? 1 : 0));
+  }
+  st.field = &field;
+  st.origin = world_origin_m;
+  st.splat = std::move(splat);
+  st.colour = std::move(colour);
+  st.colour_levels = std::move(colour_levels);
+  st.holes = std::move(holes);
+  uploads.add({st.splat0.id(), w, h, GL_RGBA, GL_UNSIGNED_BYTE, 4, st.splat.layers0123.data()});
+  uploads.add({st.splat1.id(), w, h, GL_RGBA, GL_UNSIGNED_BYTE, 4, st.splat.layers4567.data()});
+  uploads.add({st.colour_texture.id(), w, h, GL_RGBA, GL_UNSIGNED_BYTE, 4, st.colour.data(), 0,
+               st.colour_levels.empty()});
+  for (int l = 1; l < levels && !st.colour_levels.empty(); ++l)
+    uploads.add({st.colour_texture.id(), std::max(1, w >> l), std::max(1, h >> l), GL_RGBA, GL_UNSIGNED_BYTE,
+                 4, st.colour_levels[std::size_t(l - 1)].data(), l});
+  if (holes_) uploads.add({st.holes_texture.id(), w, h, GL_RED, GL_UNSIGNED_BYTE, 1, st.holes.data()});
+  return Ok{};
+}
+
+void TerrainMaterials::commitStagedMaps() {
+  Staged& st = staged_;
+  if (!st.field) return;
+  field_ = st.field;
+  st.field = nullptr;
+  options_.worldOrigin_m = st.origin;  // the next update's Material block
   slopes_.reset();
   streamed_ = true;
-  splat_ = std::move(splat);
-  colour_ = std::move(colour);
-  // Into the same textures (same size and format): no allocation per streamed window.
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureSubImage2D(splat0_.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, splat_.layers0123.data());
-  glTextureSubImage2D(splat1_.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, splat_.layers4567.data());
-  glTextureSubImage2D(colour_texture_.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, colour_.data());
-  glGenerateTextureMipmap(colour_texture_.id());
+  std::swap(splat_, st.splat);
+  std::swap(colour_, st.colour);
+  std::swap(splat0_, st.splat0);
+  std::swap(splat1_, st.splat1);
+  std::swap(colour_texture_, st.colour_texture);
+  if (holes_) std::swap(holes_, st.holes_texture);
+  st.holes.clear();
+  st.colour_levels.clear();
   sky_visibility_.clear();
   normals_.clear();
   have_light_ = false;
-  return Ok{};
 }
 
 void TerrainMaterials::ensureLayers() {

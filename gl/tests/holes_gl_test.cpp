@@ -31,6 +31,18 @@ std::shared_ptr<const std::vector<std::uint8_t>> blockHole(const Heightfield& f)
   return mask;
 }
 
+// Straight down onto the hills' centre from `height_m`, unshadowed, no sky: the clear colour shows in a hole.
+FrameSettings fromAbove(double height_m) {
+  FrameSettings fs;
+  fs.camera.position_m = {128 * 20.0, height_m, 128 * 20.0};
+  fs.camera.pitch_deg = -89.0;
+  fs.terrainShadows = TerrainShadows::Off;
+  fs.ambientOcclusion = false;
+  fs.drawSky = false;
+  fs.clearColor = kClear;
+  return fs;
+}
+
 TEST(HolesGLTest, TheBackgroundShowsThroughTheHoleOnlyWhereTheMaskSaysSo) {
   auto& ctx = testing::context();
   ctx.debug().reset();
@@ -123,13 +135,7 @@ TEST(HolesGLTest, TheSeaDoesNotCoverAHole) {
   ASSERT_TRUE(with) << with.error().message;
   auto without = Renderer::create(field, **made, o);
   ASSERT_TRUE(without) << without.error().message;
-  FrameSettings fs;
-  fs.camera.position_m = {128 * 20.0, 2600.0, 128 * 20.0};
-  fs.camera.pitch_deg = -89.0;
-  fs.terrainShadows = TerrainShadows::Off;
-  fs.ambientOcclusion = false;
-  fs.drawSky = false;
-  fs.clearColor = kClear;
+  FrameSettings fs = fromAbove(2600.0);
   fs.seaLevel_m = 0.0;
   RenderTarget target(fs.width_px, fs.height_px);
   DrawList list;
@@ -150,6 +156,85 @@ TEST(HolesGLTest, TheSeaDoesNotCoverAHole) {
   EXPECT_EQ(opened, 21 * 21);
   EXPECT_TRUE(std::find((*with)->lastPasses().begin(), (*with)->lastPasses().end(), "sea") !=
               (*with)->lastPasses().end());
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// A streamed window's mask (--tiles --nodata hole): Renderer::stageTerrain takes the next window's mask with
+// its field and maps, so after the upload the holes are the new mask's, as a renderer made with it draws
+// them; the old mask's block is terrain again. A renderer with holes refuses a window without a mask (and
+// replaceTerrain, which has none), one without holes a window with a mask.
+TEST(HolesGLTest, AStagedWindowBringsItsOwnMask) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  const Heightfield next = field;  // the "next window": the same heights, another mask
+  auto mask = std::make_shared<std::vector<std::uint8_t>>(field.sampleCount(), 0);
+  for (int j = 32; j < 96; ++j)
+    for (int i = 160; i < 224; ++i)
+      (*mask)[std::size_t(j) * std::size_t(field.width()) + std::size_t(i)] = 255;
+  auto made = makeLodMethod("cdlod");
+  ASSERT_TRUE(made);
+  ASSERT_TRUE((*made)->build(field, {}));
+  RendererOptions o;
+  o.ambientOcclusion = false;
+  o.materials.layerSize = 64;
+  RendererOptions first = o, second = o;
+  first.materials.holes = blockHole(field);
+  second.materials.holes = mask;
+  auto streamed = Renderer::create(field, **made, first);
+  ASSERT_TRUE(streamed) << streamed.error().message;
+  auto fresh = Renderer::create(next, **made, second);
+  ASSERT_TRUE(fresh) << fresh.error().message;
+  const FrameSettings fs = fromAbove(4000.0);
+  RenderTarget target(fs.width_px, fs.height_px);
+  DrawList list;
+  (*made)->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
+  const auto before = testing::renderRgb(**streamed, target, fs, list);
+  const auto maps = [&] {
+    return std::pair((*streamed)->materials().splatMap(), (*streamed)->materials().colourMap());
+  };
+
+  auto [splat0, colour0] = maps();
+  const Status no_mask = (*streamed)->stageTerrain(next, std::move(splat0), std::move(colour0), {});
+  ASSERT_FALSE(no_mask);
+  EXPECT_NE(no_mask.error().message.find("hole mask has 0 samples"), std::string::npos)
+      << no_mask.error().message;
+  auto [splat1, colour1] = maps();
+  const Status replaced = (*streamed)->replaceTerrain(next, std::move(splat1), std::move(colour1));
+  ASSERT_FALSE(replaced);
+  EXPECT_NE(replaced.error().message.find("stageTerrain"), std::string::npos) << replaced.error().message;
+  EXPECT_FALSE((*streamed)->staging());
+
+  auto [splat, colour] = maps();
+  ASSERT_TRUE((*streamed)->stageTerrain(next, std::move(splat), std::move(colour), {}, *mask));
+  int slices = 0;
+  while (!(*streamed)->uploadStaged(64 << 10)) ASSERT_LT(++slices, 1000);
+  const auto after = testing::renderRgb(**streamed, target, fs, list);
+  const auto reference = testing::renderRgb(**fresh, target, fs, list);
+  testing::saveForInspection("holes_staged", after, fs.width_px, fs.height_px);
+  int differing = 0, opened_before = 0, opened_after = 0;
+  for (std::size_t p = 0; p < after.size(); p += 3) {
+    opened_before += magenta(&before[p]);
+    opened_after += magenta(&after[p]);
+    for (int k = 0; k < 3; ++k) differing += std::abs(int(after[p + k]) - int(reference[p + k])) > 2;
+  }
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(opened_after, 320 * 180 / 20);
+  EXPECT_GT(opened_before, 320 * 180 / 20);
+  // The old block (the frame's centre) is terrain now.
+  const std::size_t centre =
+      (std::size_t(fs.height_px / 2) * std::size_t(fs.width_px) + std::size_t(fs.width_px / 2)) * 3;
+  EXPECT_TRUE(magenta(&before[centre]));
+  EXPECT_FALSE(magenta(&after[centre]));
+
+  // Without holes, a mask is refused.
+  auto plain = Renderer::create(field, **made, o);
+  ASSERT_TRUE(plain) << plain.error().message;
+  auto [splat2, colour2] = maps();
+  const Status unexpected = (*plain)->stageTerrain(next, std::move(splat2), std::move(colour2), {}, *mask);
+  ASSERT_FALSE(unexpected);
+  EXPECT_NE(unexpected.error().message.find("created without holes"), std::string::npos)
+      << unexpected.error().message;
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

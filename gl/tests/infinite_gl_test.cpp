@@ -74,9 +74,19 @@ double lowerHalfCovered(const std::vector<std::uint8_t>& rgb, int w, int h) {
   return double(covered) / double(total);
 }
 
-TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
-  auto& ctx = testing::context();
-  ctx.debug().reset();
+// The procedural world (seed 3, 65² tiles of 20 m: 1.28 km) in a 6 × 6-tile window (385², 7.7 km) filled
+// around an eye 300 m above the ground near the origin.
+struct StreamedWorld {
+  std::unique_ptr<TileCache> cache;
+  std::unique_ptr<TileWindow> window;
+  glm::dvec3 eye{0.0};
+  double tile = 0.0;
+  double ground(const WindowContents& w) const {
+    return double(w.field->sampleBilinear(float(eye.x - w.origin_m.x), float(eye.z - w.origin_m.y)));
+  }
+};
+
+void makeStreamedWorld(StreamedWorld& world) {
   ProceduralTerrainOptions po;
   po.seed = 3;
   po.layout.samples = 65;
@@ -88,22 +98,55 @@ TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
   co.threads = 2;
   auto cache = TileCache::create(std::shared_ptr<const TileSource>(std::move(*source)), co);
   ASSERT_TRUE(cache) << cache.error().message;
+  world.cache = std::move(*cache);
   TileWindowOptions wo;
   wo.tiles = 6;  // 385² samples, 7.7 km
   wo.prefetch = 1;
   auto window = TileWindow::create(
-      **cache, wo, [](const WindowContents& w) -> Result<std::shared_ptr<void>> { return buildCdlod(w); });
+      *world.cache, wo,
+      [](const WindowContents& w) -> Result<std::shared_ptr<void>> { return buildCdlod(w); });
   ASSERT_TRUE(window) << window.error().message;
-  TileWindow& win = **window;
-  const double tile = win.tileExtent_m();
-  glm::dvec3 eye{0.3 * tile, 0.0, 0.4 * tile};
-  ASSERT_TRUE(win.fill({eye.x, eye.z}));
+  world.window = std::move(*window);
+  world.tile = world.window->tileExtent_m();
+  world.eye = {0.3 * world.tile, 0.0, 0.4 * world.tile};
+  ASSERT_TRUE(world.window->fill({world.eye.x, world.eye.z}));
   // 300 m above the ground, 25° down: the lower half of the frame sees the ground within ~1 km, well inside
   // the window (the camera is at least 2.3 tiles, 2.9 km, from its edges).
-  const auto ground = [&](const WindowContents& w) {
-    return double(w.field->sampleBilinear(float(eye.x - w.origin_m.x), float(eye.z - w.origin_m.y)));
-  };
-  eye.y = ground(win.current()) + 300.0;
+  world.eye.y = world.ground(world.window->current()) + 300.0;
+}
+
+// Moves the eye 1.5 tiles east and returns the window moved one tile (prepared on its worker).
+WindowContents moveEast(StreamedWorld& world) {
+  world.eye.x += 1.5 * world.tile;
+  world.eye.y = std::max(world.eye.y, world.ground(world.window->current()) + 300.0);
+  EXPECT_FALSE(world.window->update({world.eye.x, world.eye.z}));
+  world.window->waitForPending();
+  EXPECT_TRUE(world.window->update({world.eye.x, world.eye.z})) << world.window->lastError().value_or("");
+  return world.window->current();
+}
+
+// The moved window's splat and colour maps, as the apps make them on the window's worker.
+std::pair<SplatMap, std::vector<std::uint32_t>> mapsFor(const WindowContents& w, const Renderer& renderer) {
+  SplatMap splat = computeSplatMap(*w.field, {}, *streamedOptions(w.origin_m).materials.rules, 0, w.origin_m);
+  std::vector<std::uint32_t> colour = computeColourMap(splat, renderer.materials().layers()->meanAlbedo);
+  return {std::move(splat), std::move(colour)};
+}
+
+// Channels of two frames that differ by more than 2.
+int channelsDiffering(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  int differing = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) differing += std::abs(int(a[k]) - int(b[k])) > 2;
+  return differing;
+}
+
+TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  StreamedWorld world;
+  ASSERT_NO_FATAL_FAILURE(makeStreamedWorld(world));
+  TileWindow& win = *world.window;
+  glm::dvec3& eye = world.eye;
+  const double tile = world.tile;
 
   const WindowContents first = win.current();
   auto renderer = Renderer::create(*first.field, *std::static_pointer_cast<LodMethod>(first.prepared),
@@ -115,22 +158,16 @@ TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
   testing::saveForInspection("infinite_start", before, fs.width_px, fs.height_px);
   EXPECT_GE(lowerHalfCovered(before, fs.width_px, fs.height_px), 0.999);
 
-  // 1.5 tiles east: the window moves one tile (prepared on its worker), the renderer takes it.
-  eye.x += 1.5 * tile;
-  eye.y = std::max(eye.y, ground(win.current()) + 300.0);  // the old window still holds the new position
-  // The old window seen from there: what the frame must stay after the move (same world camera).
+  // 1.5 tiles east: the window moves one tile (prepared on its worker), the renderer takes it. The old
+  // window seen from there (it still holds the new position): what the frame must stay after the move
+  // (same world camera).
+  const WindowContents moved = moveEast(world);
   fs = frameAt(first, eye);
   const auto old_window = testing::renderRgb(**renderer, target, fs, select(first, fs));
   testing::saveForInspection("infinite_before_move", old_window, fs.width_px, fs.height_px);
-  EXPECT_FALSE(win.update({eye.x, eye.z}));
-  win.waitForPending();
-  ASSERT_TRUE(win.update({eye.x, eye.z})) << win.lastError().value_or("");
-  const WindowContents moved = win.current();
   EXPECT_EQ(moved.first.x, first.first.x + 1);
   EXPECT_EQ(moved.origin_m.x, first.origin_m.x + tile);
-  SplatMap splat =
-      computeSplatMap(*moved.field, {}, *streamedOptions(moved.origin_m).materials.rules, 0, moved.origin_m);
-  std::vector<std::uint32_t> colour = computeColourMap(splat, (*renderer)->materials().layers()->meanAlbedo);
+  auto [splat, colour] = mapsFor(moved, **renderer);
   ASSERT_TRUE((*renderer)->replaceTerrain(*moved.field, std::move(splat), std::move(colour), moved.origin_m));
   fs = frameAt(moved, eye);
   const auto after = testing::renderRgb(**renderer, target, fs, select(moved, fs));
@@ -142,9 +179,7 @@ TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
                                 streamedOptions(moved.origin_m));
   ASSERT_TRUE(fresh) << fresh.error().message;
   const auto reference = testing::renderRgb(**fresh, target, fs, select(moved, fs));
-  int differing = 0;
-  for (std::size_t k = 0; k < after.size(); ++k) differing += std::abs(int(after[k]) - int(reference[k])) > 2;
-  EXPECT_EQ(differing, 0);
+  EXPECT_EQ(channelsDiffering(after, reference), 0);
   // The move does not change the lower half of the picture (the ground within ~1 km, inside both windows;
   // the horizon is the old window's edge): the materials are the world's, not the window's (a window-local
   // noise and texture coordinates would shift the pattern by a tile). What may differ is CDLOD's selection
@@ -168,6 +203,66 @@ TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
   int changed = 0;
   for (std::size_t k = 0; k < after.size(); ++k) changed += after[k] != before[k];
   EXPECT_GT(changed, int(after.size() / 4));
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// The move spread over frames (Renderer::stageTerrain / uploadStaged, what `--tile-upload-mib` budgets):
+// while the new window's slices upload into the second texture set, every frame is still the old window's,
+// bit for bit; no slice charges more than its budget (one row at most beyond it: a step always moves); the
+// frame whose slice is the last draws the new window, equal to a renderer made afresh for it (whose colour
+// map's mip levels glGenerateTextureMipmap made, where the stage uploads colourMapLevels' rows).
+TEST(InfiniteGLTest, AStagedWindowIsDrawnFromItsLastSliceOnAndTheOldOneUntilThen) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  StreamedWorld world;
+  ASSERT_NO_FATAL_FAILURE(makeStreamedWorld(world));
+  const WindowContents first = world.window->current();
+  auto renderer = Renderer::create(*first.field, *std::static_pointer_cast<LodMethod>(first.prepared),
+                                   streamedOptions(first.origin_m));
+  ASSERT_TRUE(renderer) << renderer.error().message;
+  const WindowContents moved = moveEast(world);
+  FrameSettings fs = frameAt(first, world.eye);
+  RenderTarget target(fs.width_px, fs.height_px);
+  const DrawList old_list = select(first, fs);
+  const auto old_window = testing::renderRgb(**renderer, target, fs, old_list);
+
+  auto [splat, colour] = mapsFor(moved, **renderer);
+  auto levels = colourMapLevels(colour, moved.field->width(), moved.field->height());
+  ASSERT_TRUE((*renderer)->stageTerrain(*moved.field, std::move(splat), std::move(colour), moved.origin_m, {},
+                                        std::move(levels)));
+  EXPECT_TRUE((*renderer)->staging());
+  const std::size_t total = (*renderer)->stagedBytesLeft();
+  const std::size_t samples = moved.field->sampleCount();
+  // Heights (4 bytes), two splat maps (4 + 4), the colour map (4) and its mip levels (about a third more).
+  EXPECT_GT(total, samples * 17);
+  EXPECT_LT(total, samples * 18);
+  const std::size_t budget = 256 << 10, row = std::size_t(moved.field->width()) * 4;
+  int slices = 0;
+  bool done = false;
+  while (!done) {
+    const std::size_t before = (*renderer)->stagedBytesLeft();
+    done = (*renderer)->uploadStaged(budget);
+    ++slices;
+    const std::size_t spent = before - (*renderer)->stagedBytesLeft();
+    EXPECT_GT(spent, 0u);
+    EXPECT_LE(spent, std::max(budget, row)) << "slice " << slices;
+    // The old window is drawn until the last slice (one frame early on, one half-way).
+    if (!done && (slices == 1 || slices == int(total / budget / 2))) {
+      EXPECT_EQ(testing::renderRgb(**renderer, target, fs, old_list), old_window) << "slice " << slices;
+    }
+    ASSERT_LT(slices, 1000);
+  }
+  EXPECT_FALSE((*renderer)->staging());
+  EXPECT_EQ((*renderer)->stagedBytesLeft(), 0u);
+  EXPECT_GE(slices, int(total / budget));
+  fs = frameAt(moved, world.eye);
+  const auto after = testing::renderRgb(**renderer, target, fs, select(moved, fs));
+  testing::saveForInspection("infinite_staged_moved", after, fs.width_px, fs.height_px);
+  auto fresh = Renderer::create(*moved.field, *std::static_pointer_cast<LodMethod>(moved.prepared),
+                                streamedOptions(moved.origin_m));
+  ASSERT_TRUE(fresh) << fresh.error().message;
+  EXPECT_EQ(channelsDiffering(after, testing::renderRgb(**fresh, target, fs, select(moved, fs))), 0);
+  std::fprintf(stderr, "staged window: %zu bytes in %d slices of at most %zu\n", total, slices, budget);
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

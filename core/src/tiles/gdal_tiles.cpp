@@ -265,6 +265,11 @@ Result<Tile> GdalTiles::load(const TileKey& key) const {
   std::vector<float> px;
   Status ok = read(handle->get(), c0, r0, w, h, px, errors, key);
   const bool voids = ok && std::any_of(px.begin(), px.end(), [](float v) { return !std::isfinite(v); });
+  std::vector<std::uint8_t> void_px;  // the voids before the fill (keepVoids)
+  if (voids && o_.keepVoids) {
+    void_px.resize(px.size());
+    for (std::size_t k = 0; k < px.size(); ++k) void_px[k] = std::isfinite(px[k]) ? 0 : 1;
+  }
   if (ok && voids && o_.voidHeight_m) {
     for (float& v : px)
       if (!std::isfinite(v)) v = *o_.voidHeight_m;
@@ -303,6 +308,14 @@ Result<Tile> GdalTiles::load(const TileKey& key) const {
     float* dst = t.heights.data() + std::size_t(j) * std::size_t(stride);
     for (std::int64_t i = 0; i < stride; ++i) dst[i] = src[clampCol(gi0 + i) - c0];
   }
+  if (o_.keepVoids) {  // as the heights: samples beyond the raster repeat its edge's
+    t.voids.assign(t.heights.size(), std::uint8_t(0));
+    for (std::int64_t j = 0; j < stride && !void_px.empty(); ++j) {
+      const std::uint8_t* src = void_px.data() + std::size_t(clampRow(gj0 + j) - r0) * std::size_t(w);
+      std::uint8_t* dst = t.voids.data() + std::size_t(j) * std::size_t(stride);
+      for (std::int64_t i = 0; i < stride; ++i) dst[i] = src[clampCol(gi0 + i) - c0];
+    }
+  }
   t.updateRange();
   return t;
 }
@@ -314,6 +327,7 @@ Result<std::unique_ptr<GdalTileSource>> openGdalTileSource(const std::string& pa
   TileLayout layout;
   layout.samples = o.samples;
   layout.border = o.border;
+  layout.voidMasks = o.keepVoids;
   if (Status v = validate(layout); !v) return pathError(path, v.error().message);
   if (o.voidMargin < 0 || o.voidMargin > 4096)
     return pathError(path, fmt::format("void margin {}: must be in [0, 4096] samples", o.voidMargin));

@@ -115,6 +115,25 @@ Result<WindowContents> TileWindow::make(const TileKey& first) const {
   }
   field->updateRange();
   WindowContents w;
+  if (cache_.layout().voidMasks) {
+    auto voids = std::make_shared<std::vector<std::uint8_t>>(field->sampleCount(), std::uint8_t(0));
+    for (int tz = 0; tz < n; ++tz) {
+      for (int tx = 0; tx < n; ++tx) {
+        const Tile& t = *tiles[std::size_t(tz) * std::size_t(n) + std::size_t(tx)];
+        if (t.voids.size() != t.heights.size())
+          return Error{fmt::format("tile window: {} has no void mask", describe(t.key))};
+        const int i0 = tx * (s - 1), count = std::min(s, width - i0);
+        for (int j = 0; j < s && tz * (s - 1) + j < height && count > 0; ++j) {
+          const std::uint8_t* src =
+              t.voids.data() + std::size_t(j + t.border) * std::size_t(t.stride()) + std::size_t(t.border);
+          std::uint8_t* dst =
+              voids->data() + std::size_t(tz * (s - 1) + j) * std::size_t(width) + std::size_t(i0);
+          for (int i = 0; i < count; ++i) dst[i] = src[i] ? 255 : 0;
+        }
+      }
+    }
+    w.voids = std::move(voids);
+  }
   const double extent = tileExtent_m();
   w.origin_m = {double(first.x) * extent, double(first.z) * extent};
   w.first = first;

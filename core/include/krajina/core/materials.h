@@ -108,6 +108,14 @@ std::vector<std::uint32_t> computeColourMap(const SplatMap& splat,
                                             const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
                                             int threads = 0);
 
+// The colour map's mip levels 1, 2, … down to 1 × 1 (level k: max(1, ⌊size / 2^k⌋) per side), each texel a
+// bilinear fetch of the level above at its centre scaled onto it (the mean of the 2 × 2 texels under it
+// where that side is even), in linear light (sRGB decoded and encoded again): what a blit-based
+// glGenerateMipmap (Mesa's) makes for an SRGB8_ALPHA8 texture, made off the render thread for a streamed
+// window (its upload is then rows only: Renderer::stageTerrain).
+std::vector<std::vector<std::uint32_t>> colourMapLevels(std::span<const std::uint32_t> colour, int width,
+                                                        int height);
+
 // Exact sRGB transfer of one linear channel (0..1) → 0..255, and back.
 std::uint8_t linearToSrgb8(float linear);
 float srgb8ToLinear(std::uint8_t srgb);

@@ -19,6 +19,7 @@
 #include <future>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <glm/vec2.hpp>
 
@@ -39,6 +40,9 @@ struct WindowContents {
   glm::dvec2 origin_m{0.0};        // world x, z of the field's sample (0, 0)
   TileKey first;                   // the window's north-west tile
   std::shared_ptr<void> prepared;  // what the prepare step made for this window (the caller's type)
+  // With TileLayout::voidMasks: one byte per field sample, row-major, 255 where the source had no data, 0
+  // elsewhere (the renderer's hole texels as they are: TerrainMaterialsOptions::holes); else null.
+  std::shared_ptr<const std::vector<std::uint8_t>> voids;
 };
 
 class TileWindow {

@@ -41,9 +41,12 @@ struct TileLayout {
   int border = 1;     // samples beyond each edge, copied from the neighbours
   float spacing_m = 10.0f;  // level 0's metres per sample
   int levels = 1;           // levels 0 .. levels − 1
+  bool voidMasks = false;   // every tile carries its void mask (Tile::voids; --nodata hole)
 
   int stride() const { return samples + 2 * border; }  // stored samples per row
-  std::size_t tileBytes() const { return std::size_t(stride()) * std::size_t(stride()) * sizeof(float); }
+  std::size_t tileBytes() const {
+    return std::size_t(stride()) * std::size_t(stride()) * (sizeof(float) + (voidMasks ? 1 : 0));
+  }
   double spacingAt(int level) const { return double(spacing_m) * double(std::int64_t(1) << level); }
   double tileExtent_m(int level) const { return double(samples - 1) * spacingAt(level); }
 };
@@ -57,6 +60,9 @@ struct Tile {
   int samples = 0, border = 0;
   std::vector<float> heights;  // stride² (stride = samples + 2·border), row-major, north-west border first
   float minHeight = 0.0f, maxHeight = 0.0f;  // over the samples inside the edges
+  // With TileLayout::voidMasks: stride², like heights, 1 where the source had no data (the height there is
+  // filled); empty otherwise.
+  std::vector<std::uint8_t> voids;
 
   int stride() const { return samples + 2 * border; }
   // Sample (i, j) of the tile, −border ≤ i, j < samples + border.
@@ -65,7 +71,7 @@ struct Tile {
   }
   // Row j's samples from column −border on (stride() of them).
   const float* row(int j) const { return heights.data() + std::size_t(j + border) * std::size_t(stride()); }
-  std::size_t bytes() const { return heights.size() * sizeof(float); }
+  std::size_t bytes() const { return heights.size() * sizeof(float) + voids.size(); }
   void updateRange();
 };
 

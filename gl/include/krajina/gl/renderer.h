@@ -102,6 +102,7 @@ struct RendererOptions {
 };
 
 class TerrainDrawer;
+class StagedUploads;
 
 class Renderer {
  public:
@@ -124,6 +125,22 @@ class Renderer {
   // the world x, z of the field's sample (0, 0), which anchors the materials (TerrainMaterialsOptions).
   Status replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
                         glm::dvec2 world_origin_m = {});
+  // replaceTerrain spread over frames, so that no frame pays for a whole window's upload: stageTerrain
+  // queues the field's heights, splat and colour maps (for a renderer created with holes, the new mask too:
+  // 0 or 255 per sample; and the colour map's mip levels, colourMapLevels, made off the render thread) for
+  // upload into a second set of textures, and each uploadStaged(budget) uploads at most `budget_bytes` of
+  // them (whole rows, at least one row; without colour_levels the colour map's glGenerateTextureMipmap is
+  // a step of its own, which a budget cannot split). The current terrain is drawn until the last slice,
+  // when uploadStaged makes the staged one current and returns true. A stageTerrain while another is staged
+  // replaces it (its uploads start again). `field` must outlive its use; the errors as replaceTerrain's and
+  // TerrainMaterials::stageMaps's, and the staged terrain is then dropped.
+  Status stageTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+                      glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes = {},
+                      std::vector<std::vector<std::uint32_t>> colour_levels = {});
+  bool uploadStaged(std::size_t budget_bytes);
+  bool staging() const { return staging_; }
+  // The staged terrain's uploads left, in uploadStaged's bytes (0 when none is staged).
+  std::size_t stagedBytesLeft() const;
 
   // Draws one frame and resolves it into the framebuffer bound when called (a RenderTarget headless, the
   // window in the viewer), settings.width_px × settings.height_px, which stays bound. wait_for_timings: block
@@ -148,6 +165,8 @@ class Renderer {
 
   std::unique_ptr<TerrainLighting> lighting_;
   std::unique_ptr<TerrainMaterials> materials_;
+  std::unique_ptr<StagedUploads> uploads_;  // stageTerrain's
+  bool staging_ = false;
   bool holes_ = false;  // RendererOptions::materials.holes: the drawers' KRAJINA_HOLES programs
   std::unique_ptr<Sky> sky_;
   std::unique_ptr<TerrainDrawer> drawer_;

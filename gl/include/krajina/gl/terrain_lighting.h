@@ -25,6 +25,8 @@
 
 namespace krajina::gl {
 
+class StagedUploads;
+
 // The shadows the terrain casts on itself. The order is the CLI's and the viewer's (exact, map, off) and
 // uniform_blocks.h's KRAJINA_SHADOWS_*.
 enum class TerrainShadows {
@@ -72,6 +74,11 @@ class TerrainLighting {
   // shadow map are remade on next use). Errors: another size, or a baked sky visibility (ambient occlusion is
   // baked for one field; streamed terrain is created without it).
   Status replaceField(const Heightfield& field);
+  // replaceField spread over frames (Renderer::stageTerrain): the same checks; the heights' upload into a
+  // second height texture (made on first use) is added to `uploads`, and the current field stays drawn until
+  // commitStagedField() makes the staged one current (after `uploads` is done). `field` as in replaceField.
+  Status stageField(const Heightfield& field, StagedUploads& uploads);
+  void commitStagedField();
 
   const Heightfield& field() const { return *field_; }
   // The baked sky visibility per sample, row-major like the field; empty without AO.
@@ -91,7 +98,10 @@ class TerrainLighting {
   const Heightfield* field_ = nullptr;
   Buffer terrain_ubo_, lighting_ubo_;
   Texture height_texture_;
-  Texture sun_visibility_texture_;  // R32F, one texel per sample: fraction of the sun's disc visible
+  Texture staged_height_texture_;  // stageField's target, swapped with height_texture_ at the commit
+  const Heightfield* staged_field_ = nullptr;
+  bool sun_visibility_clear_ = true;  // the sun visibility texture holds 1 everywhere (nothing uploaded)
+  Texture sun_visibility_texture_;    // R32F, one texel per sample: fraction of the sun's disc visible
   Texture sky_visibility_texture_;  // R32F, one texel per sample: fraction of the sky visible (1 without AO)
   // An east–west sun's map comes transposed (relight.h): uploaded as it is and sampled with swapped
   // coordinates; into this texture (height × width) when the field is not square, else into
