@@ -769,6 +769,24 @@ assert m and int(m.group(2)) > 0 and float(m.group(3)) <= float(m.group(4)), tex
 rows = list(csv.DictReader(open(sys.argv[2])))
 assert sum(int(r["window_moved"]) for r in rows) >= 2, [r["window_moved"] for r in rows]
 PY
+    # The same flight with a window move's uploads spread over frames (52 KiB each; a 129² window uploads
+    # about 283 KiB): each frame's slice within the budget (one 516-byte row beyond it at most), several
+    # slices per move, and the window still moves.
+    expect_exit 0 "bench flight --tiles --tile-upload-mib 0.05" -- "$krajina" bench flight mosaic.vrt --tiles \
+      --tile-size 33 --window-tiles 4 --tile-cache-mib 0.25 --size 64x36 --frames 40 --speed 900 --fps 20 \
+      --tile-upload-mib 0.05 --csv g.csv
+    grep -q "window uploads: .* frames uploaded a slice (at most .* MiB, --tile-upload-mib 0.05)" out \
+      || fail "no window uploads line: $(cat out)"
+    python3 - g.csv <<'PY' || fail "the uploads were not spread over frames"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+moves = sum(int(r["window_moved"]) for r in rows)
+slices = [int(r["upload_bytes"]) for r in rows if int(r["upload_bytes"]) > 0]
+assert moves >= 1 and len(slices) >= 4 * moves, (moves, slices)
+assert max(slices) <= int(0.05 * 1048576) + 129 * 4, max(slices)
+PY
+    expect_exit 2 "--tile-upload-mib -1" -- "$krajina" render mosaic.vrt --tiles --tile-upload-mib -1 -o x.png
+    expect_err_mentions "--tile-upload-mib"
     expect_exit 0 "view --tiles headless" -- env -u DISPLAY -u WAYLAND_DISPLAY "$krajina" view mosaic.vrt --tiles \
       --window 64x36
     [ -f krajina.png ] || fail "view --tiles headless wrote no krajina.png"
