@@ -157,6 +157,80 @@ TEST(GdalTilesTest, AVrtMosaicStreamsTheSameHeightsAsTheRasterLoadedWhole) {
   EXPECT_EQ((*cache)->stats().failed, 0u);
 }
 
+// --nodata hole under --tiles: with keepVoids every tile carries the voids it read (before the per-tile
+// fill), tiles without voids an all-clear mask, and the windows' masks (255 where void) equal the whole
+// load's voidMask under them, across tile seams (the 120 × 80 NoData block spans tiles 2..4 × 2..3 of 65),
+// for windows at several places; the tiles' bytes include the mask, and the cache's cap holds them.
+TEST(GdalTilesTest, EachTileCarriesItsVoidsIntoTheWindowsMask) {
+  TempDir dir;
+  const std::string vrt = (dir.path() / "hole.vrt").string();
+  {
+    std::ofstream out(vrt);
+    out << "<VRTDataset rasterXSize=\"403\" rasterYSize=\"344\"><VRTRasterBand dataType=\"Int16\" band=\"1\">"
+        << "<NoDataValue>-32768</NoDataValue>";
+    const int pieces[4][4] = {{0, 0, 403, 130}, {0, 130, 150, 80}, {270, 130, 133, 80}, {0, 210, 403, 134}};
+    for (const auto& p : pieces)
+      out << fmt::format(
+          "<SimpleSource><SourceFilename relativeToVRT=\"0\">{}</SourceFilename><SourceBand>1</SourceBand>"
+          "<SrcRect xOff=\"{}\" yOff=\"{}\" xSize=\"{}\" ySize=\"{}\"/><DstRect xOff=\"{}\" yOff=\"{}\" "
+          "xSize=\"{}\" ySize=\"{}\"/></SimpleSource>",
+          kJacksboro, p[0], p[1], p[2], p[3], p[0], p[1], p[2], p[3]);
+    out << "</VRTRasterBand></VRTDataset>";
+  }
+  LoadOptions lo;
+  lo.keepVoidMask = true;
+  auto whole = loadHeightmap(vrt, lo);
+  ASSERT_TRUE(whole) << whole.error().message;
+  ASSERT_EQ(whole->voidMask.size(), whole->field.sampleCount());
+  GdalTileOptions o;
+  o.samples = 65;
+  o.keepVoids = true;
+  auto made = openGdalTileSource(vrt, o);
+  ASSERT_TRUE(made) << made.error().message;
+  std::shared_ptr<GdalTileSource> source(std::move(*made));
+  EXPECT_TRUE(source->layout().voidMasks);
+  EXPECT_EQ(source->layout().tileBytes(), std::size_t(67 * 67 * 5));
+  auto plain_tile = source->load({0, 0, 0});
+  ASSERT_TRUE(plain_tile);
+  EXPECT_EQ(plain_tile->voids, std::vector<std::uint8_t>(67 * 67, 0));
+  EXPECT_EQ(plain_tile->bytes(), source->layout().tileBytes());
+
+  TileCacheOptions co;
+  co.capacityBytes = std::size_t(40) * source->layout().tileBytes();
+  auto cache = TileCache::create(source, co);
+  ASSERT_TRUE(cache);
+  TileWindowOptions wo;
+  wo.tiles = 4;
+  wo.prefetch = 1;
+  auto window = TileWindow::create(**cache, wo);
+  ASSERT_TRUE(window);
+  const double tile = (*window)->tileExtent_m();
+  std::size_t voids_seen = 0;
+  for (const glm::dvec2 at :
+       {glm::dvec2(0.0), glm::dvec2(3.2 * tile, 2.6 * tile), glm::dvec2(5.5 * tile, 4.5 * tile)}) {
+    ASSERT_TRUE((*window)->fill(at));
+    const WindowContents& w = (*window)->current();
+    ASSERT_TRUE(w.voids);
+    ASSERT_EQ(w.voids->size(), w.field->sampleCount());
+    const int i0 = int(w.first.x) * 64, j0 = int(w.first.z) * 64;
+    int differ = 0;
+    for (int j = 0; j < w.field->height(); ++j) {
+      for (int i = 0; i < w.field->width(); ++i) {
+        const int gi = std::min(i0 + i, whole->field.width() - 1),
+                  gj = std::min(j0 + j, whole->field.height() - 1);
+        const std::uint8_t v = (*w.voids)[std::size_t(j) * std::size_t(w.field->width()) + std::size_t(i)];
+        differ +=
+            v != (whole->voidMask[std::size_t(gj) * std::size_t(whole->field.width()) + std::size_t(gi)] ? 255
+                                                                                                         : 0);
+        voids_seen += v != 0;
+      }
+    }
+    EXPECT_EQ(differ, 0) << "window at tile (" << w.first.x << ", " << w.first.z << ")";
+  }
+  EXPECT_GT(voids_seen, 9600u);  // the block, in more than one window
+  EXPECT_LE((*cache)->stats().peakBytes, (*cache)->capacityBytes());
+}
+
 TEST(GdalTilesTest, BordersAndTilesBeyondTheRasterRepeatItsEdge) {
   TempDir dir;
   const std::string vrt = splitIntoMosaic(kJacksboro, dir.path(), {0, 200, 403}, {0, 100, 344});
