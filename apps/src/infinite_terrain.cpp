@@ -281,6 +281,7 @@ gl::RendererOptions InfiniteTerrain::rendererOptions(AppContext& app, const Reso
 }
 
 void InfiniteTerrain::attach(gl::Renderer& renderer) {
+  renderer.reserveStaging();  // the next window's textures, before the first move (not in its frame)
   const std::lock_guard lock(impl_->mutex);
   impl_->layers = renderer.materials().layers();
 }

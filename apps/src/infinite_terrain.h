@@ -77,7 +77,8 @@ class InfiniteTerrain {
   // edge the camera can have, (tiles/2 − 1) tile extents away (1.8e-4 per m for the default 16 × 1.28 km).
   // A raster the window holds whole (--tiles) has no window edge to hide: applyScene's fog stays.
   void adjustFrame(const ResolvedScene& scene, gl::FrameSettings& fs) const;
-  // After the renderer is made: its layer set colours the windows prepared from now on.
+  // After the renderer is made: its layer set colours the windows prepared from now on, and its second set
+  // of textures (the next window's: Renderer::reserveStaging) is made now, not at the first move.
   void attach(gl::Renderer& renderer);
 
   // Per frame, never waits for a load: requests tiles; when the next window is ready, stages it in the

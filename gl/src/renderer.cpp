@@ -118,6 +118,11 @@ bool Renderer::uploadStaged(std::size_t budget_bytes) {
   return true;
 }
 
+void Renderer::reserveStaging() {
+  lighting_->reserveStaging();
+  materials_->reserveStaging();
+}
+
 std::size_t Renderer::stagedBytesLeft() const {
   return staging_ ? uploads_->remainingBytes() : 0;
 }

@@ -166,12 +166,16 @@ Status TerrainLighting::stageField(const Heightfield& field, StagedUploads& uplo
                              field.height(), field_->width(), field_->height())};
   if (ambient_occlusion_baked_)
     return Error{"terrain lighting: the sky visibility is baked for this field; streamed terrain has no AO"};
-  if (!staged_height_texture_)
-    staged_height_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field.width(), field.height());
+  reserveStaging();
   staged_field_ = &field;
   uploads.add({staged_height_texture_.id(), field.width(), field.height(), GL_RED, GL_FLOAT, 4,
                field.heights().data()});
   return Ok{};
+}
+
+void TerrainLighting::reserveStaging() {
+  if (!staged_height_texture_)
+    staged_height_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field_->width(), field_->height());
 }
 
 void TerrainLighting::commitStagedField() {

@@ -156,14 +156,8 @@ Status TerrainMaterials::stageMaps(const Heightfield& field, SplatMap splat,
               std::size_t(std::max(1, w >> l)) * std::size_t(std::max(1, h >> l));
     if (!sized) return Error{"terrain materials: the colour map's mip levels are not of the terrain's sizes"};
   }
+  reserveStaging();
   Staged& st = staged_;
-  if (!st.splat0) {  // the second set, same sizes and formats as the first
-    st.splat0 = createTexture2D(GL_TEXTURE_2D, GL_RGBA8, w, h);
-    st.splat1 = createTexture2D(GL_TEXTURE_2D, GL_RGBA8, w, h);
-    st.colour_texture = createTexture2D(GL_TEXTURE_2D, GL_SRGB8_ALPHA8, w, h, levels);
-    if (holes_) st.holes_texture = createTexture2D(GL_TEXTURE_2D, GL_R8, w, h);
-    gpu_bytes_ += field.sampleCount() * (8 + 4 * 4 / 3 + (holes_ ? 1 : 0));
-  }
   st.field = &field;
   st.origin = world_origin_m;
   st.splat = std::move(splat);
@@ -179,6 +173,17 @@ Status TerrainMaterials::stageMaps(const Heightfield& field, SplatMap splat,
                  4, st.colour_levels[std::size_t(l - 1)].data(), l});
   if (holes_) uploads.add({st.holes_texture.id(), w, h, GL_RED, GL_UNSIGNED_BYTE, 1, st.holes.data()});
   return Ok{};
+}
+
+void TerrainMaterials::reserveStaging() {
+  Staged& st = staged_;
+  if (st.splat0) return;
+  const int w = field_->width(), h = field_->height();  // the second set, same sizes and formats as the first
+  st.splat0 = createTexture2D(GL_TEXTURE_2D, GL_RGBA8, w, h);
+  st.splat1 = createTexture2D(GL_TEXTURE_2D, GL_RGBA8, w, h);
+  st.colour_texture = createTexture2D(GL_TEXTURE_2D, GL_SRGB8_ALPHA8, w, h, mipLevels(w, h));
+  if (holes_) st.holes_texture = createTexture2D(GL_TEXTURE_2D, GL_R8, w, h);
+  gpu_bytes_ += field_->sampleCount() * (8 + 4 * 4 / 3 + (holes_ ? 1 : 0));
 }
 
 void TerrainMaterials::commitStagedMaps() {

@@ -138,6 +138,9 @@ class Renderer {
                       glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes = {},
                       std::vector<std::vector<std::uint32_t>> colour_levels = {});
   bool uploadStaged(std::size_t budget_bytes);
+  // Makes the second set of textures now, so the first stageTerrain does not pay for it (streamed terrain
+  // calls it once, after create).
+  void reserveStaging();
   bool staging() const { return staging_; }
   // The staged terrain's uploads left, in uploadStaged's bytes (0 when none is staged).
   std::size_t stagedBytesLeft() const;

@@ -79,6 +79,8 @@ class TerrainLighting {
   // commitStagedField() makes the staged one current (after `uploads` is done). `field` as in replaceField.
   Status stageField(const Heightfield& field, StagedUploads& uploads);
   void commitStagedField();
+  // Makes stageField's second height texture now (else on the first stageField).
+  void reserveStaging();
 
   const Heightfield& field() const { return *field_; }
   // The baked sky visibility per sample, row-major like the field; empty without AO.

@@ -131,6 +131,8 @@ class TerrainMaterials {
                    glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes, StagedUploads& uploads,
                    std::vector<std::vector<std::uint32_t>> colour_levels = {});
   void commitStagedMaps();
+  // Makes stageMaps' second set of textures now (else on the first stageMaps).
+  void reserveStaging();
   const std::shared_ptr<const MaterialLayerSet>& layers() const { return layers_; }
   // The hole mask's texture (TerrainMaterialsOptions::holes); 0 without holes.
   GLuint holesTexture() const { return holes_.id(); }
