@@ -39,7 +39,8 @@ struct GdalTileOptions {
   std::optional<float> voidHeight_m;  // voids take it (before heightScale); unset: filled per tile
   int voidMargin = 32;                // samples read around a tile with voids to fill them from
   // Every tile carries its void mask (TileLayout::voidMasks, Tile::voids: 1 where the raster had NoData or
-  // its mask says so, before the fill), for --nodata hole; the tiles' bytes grow by a fifth.
+  // its mask says so, before the fill), for --nodata hole; the tiles' bytes grow by a quarter (5 a sample,
+  // not 4).
   bool keepVoids = false;
 };
 
