@@ -349,17 +349,25 @@ TEST(RoamTest, ScreenSpaceErrorWithinTauWithAndWithoutGeomorph) {
 }
 
 // The queues and the rebuild reach the same mesh (the priorities are monotone, roam.h), frame after frame of
-// the flight, with culling.
+// the flight. With culling the rebuild culls per triangle and the queues' stream per bucket (roam.h), so
+// what the rebuild draws is a part of what the queues draw.
 TEST(RoamTest, QueuesAndRebuildDrawTheSameMeshAlongTheFlight) {
   const Heightfield& f = landscape();
   RoamLod queues, rebuild;
   ASSERT_TRUE(queues.build(f, config(LodConfig::RoamMode::Queues)).ok());
   ASSERT_TRUE(rebuild.build(f, config(LodConfig::RoamMode::Rebuild)).ok());
-  std::uint64_t changes = 0, checks = 0, split = 0;
+  std::uint64_t changes = 0, checks = 0, split = 0, culled = 0, drawnByQueues = 0;
   for (int frame = 0; frame < 120; ++frame) {
-    const View view = View::fromCamera(flightCamera(f, frame, 3000), 640, 360);
+    const Camera cam = flightCamera(f, frame, 3000);
+    const bool cull = frame % 2 == 1;
+    const View view = View::fromCamera(cam, 640, 360, cull);
     const auto a = triangleSet(drawn(queues, view, 2.0f)), b = triangleSet(drawn(rebuild, view, 2.0f));
-    ASSERT_EQ(a, b) << "frame " << frame;
+    if (cull) {
+      ASSERT_TRUE(std::includes(a.begin(), a.end(), b.begin(), b.end())) << "frame " << frame;
+      culled += a.size() - b.size(), drawnByQueues += a.size();
+    } else {
+      ASSERT_EQ(a, b) << "frame " << frame;
+    }
     if (frame > 0)
       changes += queues.lastChanges(), checks += queues.lastChecks(), split += queues.splitDiamonds();
   }
@@ -367,6 +375,10 @@ TEST(RoamTest, QueuesAndRebuildDrawTheSameMeshAlongTheFlight) {
   // Frame to frame the queues look at far fewer diamonds than they hold (each split diamond has up to four
   // children in the split queue).
   EXPECT_LT(checks, split / 4) << "changes " << changes;
+  std::printf(
+      "[ roam culling ] the queues' buckets draw %.1f %% more triangles than the rebuild's per-triangle "
+      "culling\n",
+      100.0 * double(culled) / double(std::max<std::uint64_t>(1, drawnByQueues - culled)));
 }
 
 TEST(RoamTest, AStillCameraCostsTheQueuesNothing) {
@@ -409,6 +421,30 @@ TEST(RoamTest, SplitsAndMergesAreReversible) {
   }
   EXPECT_GT(changes, 100u);
   EXPECT_EQ(triangleSet(drawn(m, start_view, 2.0f)), before);
+}
+
+// The queues' stream (roam.h) is patched where they split or merge: after every step of a random walk it
+// holds exactly the mesh that the split flags give when written from scratch (writeMesh), each triangle
+// once, wound the same way.
+TEST(RoamTest, ThePatchedStreamEqualsTheMeshWrittenFromScratch) {
+  const Heightfield& f = landscape();
+  RoamLod m;
+  ASSERT_TRUE(m.build(f, config(LodConfig::RoamMode::Queues, 4, 0.0f)).ok());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> step(0.0, 25.0);
+  Camera cam = flightCamera(f, 0, 8);
+  std::uint64_t changes = 0;
+  for (int k = 0; k < 80; ++k) {
+    cam.position_m += glm::dvec3(step(rng), 0.3 * step(rng), step(rng));
+    cam.yaw_deg += step(rng);
+    const auto patched = triangleSet(drawn(m, View::fromCamera(cam, 640, 360, /*cull=*/false), 2.0f));
+    if (k > 0) changes += m.lastChanges();
+    TriangleMesh whole;
+    m.writeMesh(whole);
+    const auto expected = triangleSet(whole);
+    ASSERT_EQ(patched, expected) << "step " << k;
+  }
+  EXPECT_GT(changes, 1000u);
 }
 
 // The drawn height at every heightmap sample under the mesh (NaN where none), by barycentric interpolation.

@@ -103,14 +103,21 @@ struct RoamLod::Impl {
   float radius[64] = {};
   float radiusOf(glm::ivec2 v) const { return radius[depthOf(v)]; }
   // Distance from the eye to the diamond's cylinder (roam.h), from its entry in the error map.
-  float distance_m(glm::ivec2 v, float r, const RoamErrorMap::Entry& e) const {
+  float lowOf(const RoamErrorMap::Entry& e) const {
+    return map.heightBase_m + float(e.low) * map.heightQuantum_m;
+  }
+  float highOf(const RoamErrorMap::Entry& e) const {
+    return map.heightBase_m + float(e.high) * map.heightQuantum_m;
+  }
+  float distance_m(glm::ivec2 v, float r, float low, float high) const {
     const float dx = float(double(v.x) * spacing - eye.x), dz = float(double(v.y) * spacing - eye.z);
     const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - r);
     const float y = float(eye.y);
-    const float low = map.heightBase_m + float(e.low) * map.heightQuantum_m,
-                high = map.heightBase_m + float(e.high) * map.heightQuantum_m;
     const float dy = std::max({0.0f, low - y, y - high});
     return std::sqrt(dxz * dxz + dy * dy);
+  }
+  float distance_m(glm::ivec2 v, float r, const RoamErrorMap::Entry& e) const {
+    return distance_m(v, r, lowOf(e), highOf(e));
   }
   float distance_m(glm::ivec2 v) const { return distance_m(v, radiusOf(v), map.entries[id(v)]); }
   // p > μτ, as K·e > μτ·d (the same expression in both modes, so they decide alike).
@@ -127,6 +134,11 @@ struct RoamLod::Impl {
   // The geomorph's t (roam.h) of a split diamond of the given bound and distance.
   float morphOf(float bound_m, float d) const {
     return std::clamp((priorityPx(bound_m, d) - splitAt) / (tau - splitAt), 0.0f, 1.0f);
+  }
+  // A split vertex's drawn height (roam.h): from its hypotenuse's mid-height to its own, exactly its own at
+  // t = 1.
+  static float morphedHeight(float mid, float height, float t) {
+    return t >= 1.0f ? height : mid + t * (height - mid);
   }
   Cull classify(glm::ivec2 v, float radius_m, const RoamErrorMap::Entry& e) const {
     const glm::vec3 c(float(double(v.x) * spacing - eye.x), 0.0f, float(double(v.y) * spacing - eye.z));
@@ -175,6 +187,7 @@ struct RoamLod::Impl {
       splitList.push_back(id(v));
       return;
     }
+    if (streamOn) streamSplit(v, d);
     schedule(v, true);
     for (int c = 0; c < d.children; ++c) check(d.child[c]);
   }
@@ -182,8 +195,9 @@ struct RoamLod::Impl {
     setSplitBit(id(v), false);
     --splitCount, ++changes;
     if (!queues) return;
-    schedule(v, false);
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
+    if (streamOn) streamMerge(v, d);
+    schedule(v, false);
     for (int a = 0; a < d.apexes; ++a)
       if (isDiamond(d.apex[a])) check(d.apex[a]);
   }
@@ -216,12 +230,16 @@ struct RoamLod::Impl {
   // ---- [queues] ----
 
   std::int64_t bucketOf(double travel_m) const { return std::int64_t(std::floor(travel_m / bucket_m)); }
-  // Puts v on the wheel at the travel after which its decision may change: |d − K·e/μτ|.
+  // Puts v on the wheel at the travel after which its decision may change: |d − K·e/μτ|; for a split
+  // diamond whose vertex has stopped morphing (p ≥ τ, the stream's band), the travel after which it may
+  // start again: d − K·e/τ, the earlier of the two.
   void schedule(glm::ivec2 v, bool is_split) {
     if (forced(v)) return;
     const float e = map.bound_m(v.x, v.y);
     if (e <= 0.0f) return;  // p = 0 at any distance
-    const float critical = pixelsPerMetre * e / splitAt, d = distance_m(v);
+    const float d = distance_m(v);
+    const bool settled = is_split && banding() && !inBand(v) && !morphing(v);
+    const float critical = pixelsPerMetre * e / (settled ? tau : splitAt);
     const double slack = std::max(0.0, double(is_split ? critical - d : d - critical));
     const std::int64_t now = bucketOf(odometer_m);
     const std::int64_t due = std::min(now + kWheelBuckets - 1, bucketOf(odometer_m + slack));
@@ -231,11 +249,16 @@ struct RoamLod::Impl {
   void check(glm::ivec2 v) {
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
     if (isSplit(v)) {
-      if (!mergeable(d)) return;  // looked at again when its last split child merges
-      if (wantSplit(v))
-        schedule(v, true);
-      else
+      // Not mergeable: looked at again when its last split child merges (and, with the stream's band,
+      // when its vertex may start to morph again).
+      const bool can_merge = mergeable(d);
+      if (!can_merge && !banding()) return;
+      if (!wantSplit(v) && can_merge) {
         merge(v, true);
+        return;
+      }
+      if (banding() && !inBand(v) && morphing(v)) addBand(streamVertex[id(v)]);
+      if (can_merge || !inBand(v)) schedule(v, true);
     } else {
       if (!hasTriangle(d)) return;  // looked at again when a parent splits
       if (wantSplit(v))
@@ -253,7 +276,8 @@ struct RoamLod::Impl {
       schedule(c, false);
       return;
     }
-    if (mergeable(roamDiamond(c.x, c.y, n))) schedule(c, true);
+    if (banding() && !inBand(c) && morphing(c)) addBand(streamVertex[id(c)]);
+    if (mergeable(roamDiamond(c.x, c.y, n)) || (banding() && !inBand(c))) schedule(c, true);
     enqueueAll(c, a, b0);
     enqueueAll(c, b1, a);
   }
@@ -287,6 +311,7 @@ struct RoamLod::Impl {
       cull = was_cull;
       odometer_m = 0.0;
       lastBucket = 0;
+      if (streamOn) streamBuild();
       for (auto& t : tri) enqueueAll(t[0], t[1], t[2]);
       queuesValid = true, queuesK = pixelsPerMetre, queuesSplitAt = splitAt;
       lastEye = eye;
@@ -305,6 +330,256 @@ struct RoamLod::Impl {
         if (map.entries[e.id].stamp == e.stamp) check(coords(e.id));
     }
     lastBucket = now;
+  }
+
+  // ---- [stream] the queues' mesh, kept from frame to frame ----
+  // The queues patch it where they split or merge (each split replaces a diamond's one or two triangles by
+  // their children, a merge puts them back) and move only the vertices that are morphing (the band: split
+  // diamonds with μτ < p < τ); every other vertex keeps its height, y = mid + t·(h − mid), t = 1. Its
+  // triangles are kept per bucket, a triangle of depth bucketDepth (the segments, at most 4096 a tree) and
+  // what lies under it, so that culling is per bucket: the frame's list is the visible buckets' indices.
+
+  // Triangle key → (bucket << 32 | its place in the bucket): open addressing, linear probing,
+  // backward-shift deletion.
+  struct TriangleTable {
+    static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
+    std::vector<std::uint64_t> keys, values;
+    std::size_t count = 0;
+    int shift = 60;
+    void reset(std::size_t expected) {
+      std::size_t capacity = 16;
+      while (capacity < 2 * expected) capacity *= 2;
+      keys.assign(capacity, kEmpty);
+      values.assign(capacity, 0);
+      count = 0;
+      shift = 64 - std::countr_zero(capacity);
+    }
+    std::size_t home(std::uint64_t key) const { return std::size_t((key * 0x9E3779B97F4A7C15ull) >> shift); }
+    std::size_t find(std::uint64_t key) const {
+      const std::size_t mask = keys.size() - 1;
+      std::size_t s = home(key);
+      while (keys[s] != key && keys[s] != kEmpty) s = (s + 1) & mask;
+      return s;
+    }
+    std::uint64_t* get(std::uint64_t key) {
+      const std::size_t s = find(key);
+      return keys[s] == key ? &values[s] : nullptr;
+    }
+    void put(std::uint64_t key, std::uint64_t value) {
+      if (2 * (count + 1) > keys.size()) {
+        std::vector<std::uint64_t> old_keys = std::move(keys), old_values = std::move(values);
+        reset(old_keys.size());
+        for (std::size_t k = 0; k < old_keys.size(); ++k)
+          if (old_keys[k] != kEmpty) put(old_keys[k], old_values[k]);
+      }
+      const std::size_t s = find(key);
+      if (keys[s] == kEmpty) keys[s] = key, ++count;
+      values[s] = value;
+    }
+    void erase(std::uint64_t key) {
+      const std::size_t mask = keys.size() - 1;
+      std::size_t hole = find(key);
+      if (keys[hole] != key) return;
+      --count;
+      for (std::size_t k = (hole + 1) & mask; keys[k] != kEmpty; k = (k + 1) & mask)
+        if (((k - home(keys[k])) & mask) >= ((k - hole) & mask)) {  // its home is not in (hole, k]
+          keys[hole] = keys[k], values[hole] = values[k];
+          hole = k;
+        }
+      keys[hole] = kEmpty;
+    }
+  };
+  struct Bucket {
+    glm::ivec2 centre;  // its triangle's diamond: culled with that diamond's cylinder
+    int depth;
+    std::vector<std::uint32_t> indices;
+    std::vector<std::uint64_t> keys;  // per triangle
+  };
+  // Per vertex slot: what its height follows (the CPU twin of a GPU geomorph's vertex attributes).
+  struct Morph {
+    glm::ivec2 v;
+    float mid, height;               // mean of its hypotenuse's ends' true heights; its own
+    float bound, radius, low, high;  // its diamond's bound and cylinder (0 for a corner)
+  };
+  bool streamOn = false;  // ROAM's queues (not the rebuild, not RUSTiC's clusters)
+  int bucketDepth = 0;
+  std::vector<Bucket> buckets;
+  TriangleTable triangles;
+  std::vector<glm::vec3> streamPositions;
+  std::vector<Morph> vertexMorphs;     // per vertex slot
+  std::vector<std::uint32_t> bandPos;  // per vertex slot: its place in band, or kNone
+  std::vector<std::uint32_t> band;     // vertex slots
+  std::vector<std::uint32_t> freeVertices;
+  std::vector<std::uint32_t> streamVertex;  // per sample: its slot while it is a vertex, else kNone
+
+  bool banding() const { return streamOn && morphFraction > 0.0f; }
+  bool inBand(glm::ivec2 v) const {
+    const std::uint32_t slot = streamVertex[id(v)];
+    return slot != kNone && bandPos[slot] != kNone;
+  }
+  // Whether a split diamond's vertex is short of its height (t < 1: p < τ).
+  bool morphing(glm::ivec2 v) const {
+    if (forced(v)) return false;
+    const RoamErrorMap::Entry& e = map.entries[id(v)];
+    return morphOf(float(e.error) * map.errorQuantum_m, distance_m(v, radiusOf(v), e)) < 1.0f;
+  }
+  void addBand(std::uint32_t slot) {
+    bandPos[slot] = std::uint32_t(band.size());
+    band.push_back(slot);
+  }
+  void removeBand(std::uint32_t slot) {
+    const std::uint32_t at = bandPos[slot], last = band.back();
+    band[at] = last, bandPos[last] = at;
+    band.pop_back();
+    bandPos[slot] = kNone;
+  }
+  std::uint64_t triangleKey(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) const {
+    const glm::ivec2 sum = b0 + b1, to_apex = 2 * a - sum;
+    const std::uint64_t side = to_apex.x > 0 || (to_apex.x == 0 && to_apex.y > 0);
+    return ((std::uint64_t(sum.y) * std::uint64_t(2 * size + 1) + std::uint64_t(sum.x)) << 1) | side;
+  }
+  void addTriangle(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t bucket) {
+    Bucket& b = buckets[bucket];
+    const std::uint64_t key = triangleKey(a, b0, b1);
+    triangles.put(key, (std::uint64_t(bucket) << 32) | b.keys.size());
+    b.keys.push_back(key);
+    b.indices.insert(b.indices.end(), {streamVertex[id(a)], streamVertex[id(b0)], streamVertex[id(b1)]});
+  }
+  // Returns the triangle's bucket; the bucket's last triangle takes its place.
+  std::uint32_t removeTriangle(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) {
+    const std::uint64_t key = triangleKey(a, b0, b1);
+    const std::uint64_t value = *triangles.get(key);
+    const auto bucket = std::uint32_t(value >> 32), at = std::uint32_t(value);
+    Bucket& b = buckets[bucket];
+    const auto last = std::uint32_t(b.keys.size() - 1);
+    if (at != last) {
+      b.keys[at] = b.keys[last];
+      std::copy_n(b.indices.begin() + 3 * std::ptrdiff_t(last), 3,
+                  b.indices.begin() + 3 * std::ptrdiff_t(at));
+      *triangles.get(b.keys[at]) = (std::uint64_t(bucket) << 32) | at;
+    }
+    b.keys.pop_back();
+    b.indices.resize(3 * std::size_t(last));
+    triangles.erase(key);
+    return bucket;
+  }
+  // The vertex of a split diamond (or a corner), at its drawn height (the rebuild's writer computes the
+  // same floats).
+  void addVertex(glm::ivec2 v) {
+    std::uint32_t slot;
+    if (!freeVertices.empty()) {
+      slot = freeVertices.back();
+      freeVertices.pop_back();
+    } else {
+      slot = std::uint32_t(vertexMorphs.size());
+      vertexMorphs.emplace_back(), streamPositions.emplace_back(), bandPos.push_back(kNone);
+    }
+    const float h = field->at(v.x, v.y);
+    Morph& mo = vertexMorphs[slot];
+    mo = {v, h, h, 0.0f, 0.0f, 0.0f, 0.0f};
+    float y = h;
+    if (isDiamond(v)) {
+      const RoamDiamond d = roamDiamond(v.x, v.y, n);
+      const RoamErrorMap::Entry& e = map.entries[id(v)];
+      mo.mid = 0.5f * (field->at(d.end[0].x, d.end[0].y) + field->at(d.end[1].x, d.end[1].y));
+      mo.bound = float(e.error) * map.errorQuantum_m, mo.radius = radiusOf(v);
+      mo.low = lowOf(e), mo.high = highOf(e);
+      float t = 1.0f;
+      if (morphFraction > 0.0f && !forced(v))
+        t = morphOf(mo.bound, distance_m(v, mo.radius, mo.low, mo.high));
+      y = morphedHeight(mo.mid, h, t);
+      if (t < 1.0f) addBand(slot);
+    }
+    streamPositions[slot] = {float(v.x) * spacing, y, float(v.y) * spacing};
+    streamVertex[id(v)] = slot;
+  }
+  void removeVertex(glm::ivec2 v) {
+    const std::uint32_t slot = streamVertex[id(v)];
+    if (bandPos[slot] != kNone) removeBand(slot);
+    // A free slot is drawn by no triangle; it holds the first corner's position (slot 0), so that the list
+    // has no stray point (it welds into that corner).
+    streamPositions[slot] = streamPositions[0];
+    freeVertices.push_back(slot);
+    streamVertex[id(v)] = kNone;
+  }
+  // The ends of d's hypotenuse in the order of the triangle with apex a (the walk's winding).
+  static void ordered(const RoamDiamond& d, glm::ivec2 a, glm::ivec2& b0, glm::ivec2& b1) {
+    b0 = d.end[0], b1 = d.end[1];
+    const glm::ivec2 u = b0 - a, w = b1 - a;
+    if (u.x * w.y - u.y * w.x > 0) std::swap(b0, b1);
+  }
+  void streamSplit(glm::ivec2 c, const RoamDiamond& d) {
+    addVertex(c);
+    for (int k = 0; k < d.apexes; ++k) {
+      const glm::ivec2 a = d.apex[k];
+      glm::ivec2 b0, b1;
+      ordered(d, a, b0, b1);
+      const std::uint32_t bucket = removeTriangle(a, b0, b1);
+      addTriangle(c, a, b0, bucket);
+      addTriangle(c, b1, a, bucket);
+    }
+  }
+  void streamMerge(glm::ivec2 c, const RoamDiamond& d) {
+    for (int k = 0; k < d.apexes; ++k) {
+      const glm::ivec2 a = d.apex[k];
+      glm::ivec2 b0, b1;
+      ordered(d, a, b0, b1);
+      const std::uint32_t bucket = removeTriangle(c, a, b0);
+      removeTriangle(c, b1, a);
+      addTriangle(a, b0, b1, bucket);
+    }
+    removeVertex(c);
+  }
+  void streamWalk(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, int depth, std::uint32_t bucket) {
+    const glm::ivec2 sum = b0 + b1;
+    if (depth == bucketDepth) {
+      bucket = std::uint32_t(buckets.size());
+      buckets.push_back({sum / 2, depth, {}, {}});
+    }
+    if (((sum.x | sum.y) & 1) || !isSplit(sum / 2)) {
+      addTriangle(a, b0, b1, bucket);
+      return;
+    }
+    const glm::ivec2 c = sum / 2;
+    if (streamVertex[id(c)] == kNone) addVertex(c);
+    streamWalk(c, a, b0, depth + 1, bucket);
+    streamWalk(c, b1, a, depth + 1, bucket);
+  }
+  // The stream of the split flags as they stand (after the queues adapt from scratch).
+  void streamBuild() {
+    for (const Morph& mo : vertexMorphs) streamVertex[id(mo.v)] = kNone;
+    vertexMorphs.clear(), streamPositions.clear(), bandPos.clear(), band.clear(), freeVertices.clear();
+    buckets.clear();
+    triangles.reset(std::size_t(splitCount) * 2 + 16);
+    for (const glm::ivec2 corner :
+         {glm::ivec2(0, 0), glm::ivec2(size, 0), glm::ivec2(0, size), glm::ivec2(size, size)})
+      addVertex(corner);
+    glm::ivec2 tri[2][3];
+    roots(tri);
+    for (auto& t : tri) streamWalk(t[0], t[1], t[2], 0, kNone);
+  }
+  // The band's vertices move to this frame's heights; a vertex that reaches its height leaves the band,
+  // and its diamond waits on the wheel for the travel after which it may morph again.
+  void updateBand() {
+    for (std::size_t k = 0; k < band.size();) {
+      const std::uint32_t slot = band[k];
+      const Morph& mo = vertexMorphs[slot];
+      const float t = morphOf(mo.bound, distance_m(mo.v, mo.radius, mo.low, mo.high));
+      streamPositions[slot].y = morphedHeight(mo.mid, mo.height, t);
+      if (t >= 1.0f) {
+        removeBand(slot);  // the last slot takes place k
+        schedule(mo.v, true);
+        continue;
+      }
+      ++k;
+    }
+  }
+  void emitStream(DrawList& out) const {
+    out.positions.assign(streamPositions.begin(), streamPositions.end());
+    for (const Bucket& b : buckets) {
+      if (cull && classify(b.centre, radius[b.depth], map.entries[id(b.centre)]) == Cull::Out) continue;
+      out.indices.insert(out.indices.end(), b.indices.begin(), b.indices.end());
+    }
   }
 
   // ---- [mesh] ----
@@ -419,8 +694,12 @@ struct RoamLod::Impl {
         float yc;
         if (ic != kNone)
           yc = w.positions()[ic].y;
-        else
-          yc = w.list ? 0.5f * (b0.y + b1.y) + t * (hc - 0.5f * (b0.hgt + b1.hgt)) : hc;
+        else if (w.list) {
+          const float mid = 0.5f * (b0.hgt + b1.hgt);  // the stream's Morph::mid: the same floats
+          yc = morphedHeight(mid, hc, t);
+        } else {
+          yc = hc;
+        }
         const Corner mid{c, yc, hc, &ic};
         write<kByPriority>(mid, a, b0, depth + 1, cls, w);
         write<kByPriority>(mid, b1, a, depth + 1, cls, w);
@@ -519,6 +798,9 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
     m.clusterShape = rusticClusterShape(cluster_depth);
   else
     m.vertexOf.assign(m.map.entries.size(), kNone);
+  m.streamOn = !clusters_ && m.mode == LodConfig::RoamMode::Queues;
+  if (m.streamOn) m.streamVertex.assign(m.map.entries.size(), kNone);
+  m.bucketDepth = std::min({m.forcedDepth, 2 * m.n - 1, 12});
   for (int depth = 0; depth < 2 * m.n && depth < 64; ++depth) {
     const int k = m.n - 1 - depth / 2;  // h = 2^k; even depths are squares
     m.radius[depth] = (depth % 2 == 0 ? kSquareRadius : kEdgeRadius) * float(1 << k) * m.spacing;
@@ -527,7 +809,7 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
   m.wheel.assign(kWheelBuckets, {});
   m.bucket_m = double(m.spacing) / 4.0;
   m.stats.buildMs = msSince(t0);
-  m.stats.meshBytes = m.map.bytes() + m.vertexOf.size() * sizeof(std::uint32_t) +
+  m.stats.meshBytes = m.map.bytes() + (m.vertexOf.size() + m.streamVertex.size()) * sizeof(std::uint32_t) +
                       m.splitBits.size() * sizeof(std::uint64_t) + m.clusterShape.bytes();
   return Ok{};
 }
@@ -569,13 +851,19 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
     out.triangles = out.clusters.size() * (m.clusterShape.indices.size() / 3);
     out.vertices = out.clusters.size() * m.clusterShape.positions.size();
   } else {
-    Impl::Writer w{&out, nullptr};
-    if (rebuild)
-      m.writeAll<true>(cls, w);
-    else
-      m.writeAll<false>(cls, w);
+    if (m.streamOn) {
+      m.updateBand();
+      m.emitStream(out);
+      out.vertices = m.vertexMorphs.size() - m.freeVertices.size();
+    } else {
+      Impl::Writer w{&out, nullptr};
+      if (rebuild)
+        m.writeAll<true>(cls, w);
+      else
+        m.writeAll<false>(cls, w);
+      out.vertices = out.positions.size();
+    }
     out.triangles = out.indices.size() / 3;
-    out.vertices = out.positions.size();
   }
   if (rebuild) m.splitCount = m.changes;
   m.emitMs = msSince(t1);

@@ -48,12 +48,19 @@
 // it left.
 //
 // ## Geomorph (no pops) and the τ guarantee
-// A diamond splits when p > μτ, μ = 1 − roamMorphFraction; its vertex is drawn at y = (y(e0) + y(e1))/2 +
-// t·δ(c), y the drawn heights of its hypotenuse's ends, t = clamp((p − μτ)/((1 − μ)τ), 0, 1): a new vertex
-// appears on its parents' surface and reaches its height when p reaches τ — a band of the error, which for a
-// moving camera is a band of distance (not of frames: the mesh is a function of the view). The drawn surface
-// is the hierarchical sum of t·δ hats, so its error at a point is at most e(first morphing diamond above it)
-// ≤ τ or e(its leaf's diamond) ≤ μτ: measured error ≤ τ (within the bounds' slack).
+// A diamond splits when p > μτ, μ = 1 − roamMorphFraction; its vertex is drawn at y = m + t·(h(c) − m),
+// m = (h(e0) + h(e1))/2 the mean of the *true* heights of its hypotenuse's ends, t = clamp((p − μτ)/((1 −
+// μ)τ), 0, 1) (exactly h(c) at t = 1): a band of the error, which for a moving camera is a band of distance
+// (not of frames: the mesh is a function of the view). Each vertex's height depends on its own diamond
+// only, so a vertex whose t stays 1 never moves (the queues' stream, below, touches only the band).
+// The τ bound: at a point q of a leaf triangle T (of diamond c_T, p(c_T) ≤ μτ), the fully morphed surface
+// errs ≤ e(c_T), and each corner v of T is off its height by (1 − t_v)|δ(v)|; T descends from v's split, so
+// e(v) ≥ |δ(v)| + e(c_T), and the error at q is ≤ max over v of t_v·e(c_T) + (1 − t_v)·e(v). q lies in
+// every one of these diamonds' cylinders, so in pixels that is ≤ t_v·μτ + (1 − t_v)·p(v) ≤ τ, as t_v < 1
+// only while p(v) < τ. (An earlier version morphed from the ends' *drawn* heights: the same bound, but a
+// morphing diamond moved every vertex below it.) A new vertex appears on the segment between its ends'
+// true heights; when an end is itself still morphing that is off the drawn edge by at most the mean of the
+// ends' offsets, a step far below the unmorphed pop (RoamTest.GeomorphTurnsPopsIntoSmallSteps measures it).
 //
 // ## The two ways to adapt (roamMode)
 //   rebuild: every frame from the segments, split-only, top-down (the thesis's and Turner's "ROAM
@@ -65,16 +72,27 @@
 //            |d(c) − K·e(c)/(μτ)|, so each queued diamond waits in a wheel of buckets keyed by the eye's
 //            travel and is looked at again only then: the cost per frame follows the diamonds that change
 //            (plus those near the threshold). A change of K or τ re-adapts from scratch.
+//            The mesh is a stream kept from frame to frame: a split replaces its diamond's one or two
+//            triangles by their four (two) children, a merge puts them back (a table of the mesh's
+//            triangles finds them), and each frame moves only the vertices in the band (split diamonds
+//            with μτ < p < τ); a vertex leaves the band when it reaches its height and waits on the wheel
+//            for the travel after which p may fall below τ again (d − K·e/τ). So a frame costs the
+//            changes, the checks and the band, plus the copy of the stream into the frame's list.
 // Frustum culling marks each triangle's volume IN, OUT or partial while the mesh is written (an IN triangle's
 // descendants are IN without a test; OUT subtrees are skipped); the rebuild skips OUT subtrees when
-// splitting. The triangle-target mode (roamTriangleTarget, the thesis's AdaptModel) scales τ each frame by
-// (triangles / target)^½, in steps of 2^(1/32), between 0.05 and 1000 px.
+// splitting. The queues' stream keeps its triangles per bucket (the triangles of the segments' depth, at
+// most depth 12, with what lies under them) and culls whole buckets: coarser, it draws more triangles than
+// the rebuild (about 2.7× on the test's flight with 4 segments). The triangle-target mode
+// (roamTriangleTarget, the thesis's AdaptModel) scales τ each frame by (triangles / target)^½, in steps of
+// 2^(1/32), between 0.05 and 1000 px.
 //
 // ## Memory per sample
 // error map 6 B + queue stamp 1 B + a byte the method does not use (one 8 B entry) + the split flags 1 bit (a
 // bitset, so that the queues' looks at parents and children stay in the cache) + the frame's vertex table
 // 4 B (grid sample → index in the frame's vertex list, so vertices are shared without a search: the thesis's
-// index passing) = 12.125 B; the frame's mesh is 12 B per drawn vertex + 12 B per triangle.
+// index passing) = 12.125 B; the queues add the stream's vertex table (4 B: sample → slot) = 16.125 B, and
+// per mesh vertex 44 B (position, its Morph, band place), per triangle 12 B of indices + 8 B of key + 16 B
+// or more of table; the frame's list is 12 B per drawn vertex + 12 B per triangle.
 #pragma once
 
 #include <cstdint>
