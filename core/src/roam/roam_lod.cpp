@@ -230,16 +230,12 @@ struct RoamLod::Impl {
   // ---- [queues] ----
 
   std::int64_t bucketOf(double travel_m) const { return std::int64_t(std::floor(travel_m / bucket_m)); }
-  // Puts v on the wheel at the travel after which its decision may change: |d − K·e/μτ|; for a split
-  // diamond whose vertex has stopped morphing (p ≥ τ, the stream's band), the travel after which it may
-  // start again: d − K·e/τ, the earlier of the two.
+  // Puts v on the wheel at the travel after which its decision may change: |d − K·e/μτ|.
   void schedule(glm::ivec2 v, bool is_split) {
     if (forced(v)) return;
     const float e = map.bound_m(v.x, v.y);
     if (e <= 0.0f) return;  // p = 0 at any distance
-    const float d = distance_m(v);
-    const bool settled = is_split && banding() && !inBand(v) && !morphing(v);
-    const float critical = pixelsPerMetre * e / (settled ? tau : splitAt);
+    const float critical = pixelsPerMetre * e / splitAt, d = distance_m(v);
     const double slack = std::max(0.0, double(is_split ? critical - d : d - critical));
     const std::int64_t now = bucketOf(odometer_m);
     const std::int64_t due = std::min(now + kWheelBuckets - 1, bucketOf(odometer_m + slack));
@@ -249,16 +245,11 @@ struct RoamLod::Impl {
   void check(glm::ivec2 v) {
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
     if (isSplit(v)) {
-      // Not mergeable: looked at again when its last split child merges (and, with the stream's band,
-      // when its vertex may start to morph again).
-      const bool can_merge = mergeable(d);
-      if (!can_merge && !banding()) return;
-      if (!wantSplit(v) && can_merge) {
+      if (!mergeable(d)) return;  // looked at again when its last split child merges
+      if (wantSplit(v))
+        schedule(v, true);
+      else
         merge(v, true);
-        return;
-      }
-      if (banding() && !inBand(v) && morphing(v)) addBand(streamVertex[id(v)]);
-      if (can_merge || !inBand(v)) schedule(v, true);
     } else {
       if (!hasTriangle(d)) return;  // looked at again when a parent splits
       if (wantSplit(v))
@@ -276,8 +267,7 @@ struct RoamLod::Impl {
       schedule(c, false);
       return;
     }
-    if (banding() && !inBand(c) && morphing(c)) addBand(streamVertex[id(c)]);
-    if (mergeable(roamDiamond(c.x, c.y, n)) || (banding() && !inBand(c))) schedule(c, true);
+    if (mergeable(roamDiamond(c.x, c.y, n))) schedule(c, true);
     enqueueAll(c, a, b0);
     enqueueAll(c, b1, a);
   }
@@ -411,18 +401,17 @@ struct RoamLod::Impl {
   std::vector<std::uint32_t> band;     // vertex slots
   std::vector<std::uint32_t> freeVertices;
   std::vector<std::uint32_t> streamVertex;  // per sample: its slot while it is a vertex, else kNone
+  // The vertices that have reached their height (t = 1), each waiting on a wheel like the queues' for the
+  // eye's travel after which p may fall below τ: d − K·e/τ. Entries name a slot and its generation (bumped
+  // when the slot is freed), so a stale entry is dropped; only the vertex's own Morph is read.
+  struct Wait {
+    std::uint32_t slot, generation;
+  };
+  std::vector<std::uint32_t> slotGeneration;  // per vertex slot
+  std::vector<std::vector<Wait>> bandWheel;
+  std::int64_t bandLastBucket = 0;
 
   bool banding() const { return streamOn && morphFraction > 0.0f; }
-  bool inBand(glm::ivec2 v) const {
-    const std::uint32_t slot = streamVertex[id(v)];
-    return slot != kNone && bandPos[slot] != kNone;
-  }
-  // Whether a split diamond's vertex is short of its height (t < 1: p < τ).
-  bool morphing(glm::ivec2 v) const {
-    if (forced(v)) return false;
-    const RoamErrorMap::Entry& e = map.entries[id(v)];
-    return morphOf(float(e.error) * map.errorQuantum_m, distance_m(v, radiusOf(v), e)) < 1.0f;
-  }
   void addBand(std::uint32_t slot) {
     bandPos[slot] = std::uint32_t(band.size());
     band.push_back(slot);
@@ -473,6 +462,7 @@ struct RoamLod::Impl {
     } else {
       slot = std::uint32_t(vertexMorphs.size());
       vertexMorphs.emplace_back(), streamPositions.emplace_back(), bandPos.push_back(kNone);
+      slotGeneration.push_back(0);
     }
     const float h = field->at(v.x, v.y);
     Morph& mo = vertexMorphs[slot];
@@ -485,10 +475,15 @@ struct RoamLod::Impl {
       mo.bound = float(e.error) * map.errorQuantum_m, mo.radius = radiusOf(v);
       mo.low = lowOf(e), mo.high = highOf(e);
       float t = 1.0f;
-      if (morphFraction > 0.0f && !forced(v))
-        t = morphOf(mo.bound, distance_m(v, mo.radius, mo.low, mo.high));
+      if (morphFraction > 0.0f && !forced(v)) {
+        const float dist = distance_m(v, mo.radius, mo.low, mo.high);
+        t = morphOf(mo.bound, dist);
+        if (t < 1.0f)
+          addBand(slot);
+        else
+          wait(slot, dist);
+      }
       y = morphedHeight(mo.mid, h, t);
-      if (t < 1.0f) addBand(slot);
     }
     streamPositions[slot] = {float(v.x) * spacing, y, float(v.y) * spacing};
     streamVertex[id(v)] = slot;
@@ -499,6 +494,7 @@ struct RoamLod::Impl {
     // A free slot is drawn by no triangle; it holds the first corner's position (slot 0), so that the list
     // has no stray point (it welds into that corner).
     streamPositions[slot] = streamPositions[0];
+    ++slotGeneration[slot];
     freeVertices.push_back(slot);
     streamVertex[id(v)] = kNone;
   }
@@ -549,6 +545,9 @@ struct RoamLod::Impl {
   void streamBuild() {
     for (const Morph& mo : vertexMorphs) streamVertex[id(mo.v)] = kNone;
     vertexMorphs.clear(), streamPositions.clear(), bandPos.clear(), band.clear(), freeVertices.clear();
+    slotGeneration.clear();
+    bandWheel.assign(kWheelBuckets, {});
+    bandLastBucket = 0;
     buckets.clear();
     triangles.reset(std::size_t(splitCount) * 2 + 16);
     for (const glm::ivec2 corner :
@@ -558,17 +557,41 @@ struct RoamLod::Impl {
     roots(tri);
     for (auto& t : tri) streamWalk(t[0], t[1], t[2], 0, kNone);
   }
-  // The band's vertices move to this frame's heights; a vertex that reaches its height leaves the band,
-  // and its diamond waits on the wheel for the travel after which it may morph again.
+  // A vertex at its height (at distance d) waits for the travel after which its t may fall below 1.
+  void wait(std::uint32_t slot, float d) {
+    const Morph& mo = vertexMorphs[slot];
+    const double slack = std::max(0.0, double(pixelsPerMetre * mo.bound / tau - d));
+    const std::int64_t now = bucketOf(odometer_m);
+    const std::int64_t due = std::min(now + kWheelBuckets - 1, bucketOf(odometer_m + slack));
+    bandWheel[std::size_t(due % kWheelBuckets)].push_back({slot, slotGeneration[slot]});
+  }
+  // The waiting vertices that are due join the band (or wait again); the band's vertices move to this
+  // frame's heights, and a vertex that reaches its height leaves the band and waits.
   void updateBand() {
+    const std::int64_t now = bucketOf(odometer_m);
+    std::vector<Wait> due;
+    for (std::int64_t b = std::max(bandLastBucket, now - kWheelBuckets + 1); b <= now; ++b) {
+      due.clear();
+      std::swap(due, bandWheel[std::size_t(b % kWheelBuckets)]);
+      for (const Wait& w : due) {
+        if (slotGeneration[w.slot] != w.generation || bandPos[w.slot] != kNone) continue;
+        const Morph& mo = vertexMorphs[w.slot];
+        const float d = distance_m(mo.v, mo.radius, mo.low, mo.high);
+        if (morphOf(mo.bound, d) < 1.0f)
+          addBand(w.slot);
+        else
+          wait(w.slot, d);
+      }
+    }
+    bandLastBucket = now;
     for (std::size_t k = 0; k < band.size();) {
       const std::uint32_t slot = band[k];
       const Morph& mo = vertexMorphs[slot];
-      const float t = morphOf(mo.bound, distance_m(mo.v, mo.radius, mo.low, mo.high));
+      const float d = distance_m(mo.v, mo.radius, mo.low, mo.high), t = morphOf(mo.bound, d);
       streamPositions[slot].y = morphedHeight(mo.mid, mo.height, t);
       if (t >= 1.0f) {
         removeBand(slot);  // the last slot takes place k
-        schedule(mo.v, true);
+        wait(slot, d);
         continue;
       }
       ++k;
