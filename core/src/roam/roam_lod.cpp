@@ -398,7 +398,13 @@ struct RoamLod::Impl {
   std::vector<glm::vec3> streamPositions;
   std::vector<Morph> vertexMorphs;     // per vertex slot
   std::vector<std::uint32_t> bandPos;  // per vertex slot: its place in band, or kNone
-  std::vector<std::uint32_t> band;     // vertex slots
+  // The band: its vertices' slots with a copy of their Morph, so that the frame's pass over it reads one
+  // array in order (a vertex's Morph in vertexMorphs is anywhere in several MB).
+  struct BandItem {
+    std::uint32_t slot;
+    Morph morph;
+  };
+  std::vector<BandItem> band;
   std::vector<std::uint32_t> freeVertices;
   std::vector<std::uint32_t> streamVertex;  // per sample: its slot while it is a vertex, else kNone
   // The vertices that have reached their height (t = 1), each waiting on a wheel like the queues' for the
@@ -406,19 +412,20 @@ struct RoamLod::Impl {
   // when the slot is freed), so a stale entry is dropped; only the vertex's own Morph is read.
   struct Wait {
     std::uint32_t slot, generation;
+    Morph morph;
   };
   std::vector<std::uint32_t> slotGeneration;  // per vertex slot
   std::vector<std::vector<Wait>> bandWheel;
   std::int64_t bandLastBucket = 0;
 
   bool banding() const { return streamOn && morphFraction > 0.0f; }
-  void addBand(std::uint32_t slot) {
+  void addBand(std::uint32_t slot, const Morph& morph) {
     bandPos[slot] = std::uint32_t(band.size());
-    band.push_back(slot);
+    band.push_back({slot, morph});
   }
   void removeBand(std::uint32_t slot) {
-    const std::uint32_t at = bandPos[slot], last = band.back();
-    band[at] = last, bandPos[last] = at;
+    const std::uint32_t at = bandPos[slot];
+    band[at] = band.back(), bandPos[band[at].slot] = at;
     band.pop_back();
     bandPos[slot] = kNone;
   }
@@ -479,9 +486,9 @@ struct RoamLod::Impl {
         const float dist = distance_m(v, mo.radius, mo.low, mo.high);
         t = morphOf(mo.bound, dist);
         if (t < 1.0f)
-          addBand(slot);
+          addBand(slot, mo);
         else
-          wait(slot, dist);
+          wait(slot, dist, mo);
       }
       y = morphedHeight(mo.mid, h, t);
     }
@@ -558,12 +565,11 @@ struct RoamLod::Impl {
     for (auto& t : tri) streamWalk(t[0], t[1], t[2], 0, kNone);
   }
   // A vertex at its height (at distance d) waits for the travel after which its t may fall below 1.
-  void wait(std::uint32_t slot, float d) {
-    const Morph& mo = vertexMorphs[slot];
+  void wait(std::uint32_t slot, float d, const Morph& mo) {
     const double slack = std::max(0.0, double(pixelsPerMetre * mo.bound / tau - d));
     const std::int64_t now = bucketOf(odometer_m);
     const std::int64_t due = std::min(now + kWheelBuckets - 1, bucketOf(odometer_m + slack));
-    bandWheel[std::size_t(due % kWheelBuckets)].push_back({slot, slotGeneration[slot]});
+    bandWheel[std::size_t(due % kWheelBuckets)].push_back({slot, slotGeneration[slot], mo});
   }
   // The waiting vertices that are due join the band (or wait again); the band's vertices move to this
   // frame's heights, and a vertex that reaches its height leaves the band and waits.
@@ -575,23 +581,23 @@ struct RoamLod::Impl {
       std::swap(due, bandWheel[std::size_t(b % kWheelBuckets)]);
       for (const Wait& w : due) {
         if (slotGeneration[w.slot] != w.generation || bandPos[w.slot] != kNone) continue;
-        const Morph& mo = vertexMorphs[w.slot];
+        const Morph& mo = w.morph;
         const float d = distance_m(mo.v, mo.radius, mo.low, mo.high);
         if (morphOf(mo.bound, d) < 1.0f)
-          addBand(w.slot);
+          addBand(w.slot, mo);
         else
-          wait(w.slot, d);
+          wait(w.slot, d, mo);
       }
     }
     bandLastBucket = now;
     for (std::size_t k = 0; k < band.size();) {
-      const std::uint32_t slot = band[k];
-      const Morph& mo = vertexMorphs[slot];
+      const std::uint32_t slot = band[k].slot;
+      const Morph& mo = band[k].morph;
       const float d = distance_m(mo.v, mo.radius, mo.low, mo.high), t = morphOf(mo.bound, d);
       streamPositions[slot].y = morphedHeight(mo.mid, mo.height, t);
       if (t >= 1.0f) {
-        removeBand(slot);  // the last slot takes place k
-        wait(slot, d);
+        wait(slot, d, mo);
+        removeBand(slot);  // the last item takes place k
         continue;
       }
       ++k;
