@@ -333,50 +333,52 @@ struct RoamLod::Impl {
   // backward-shift deletion.
   struct TriangleTable {
     static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
-    std::vector<std::uint64_t> keys, values;
+    struct Slot {
+      std::uint64_t key, value;  // side by side: a probe is one cache line
+    };
+    std::vector<Slot> slots;
     std::size_t count = 0;
     int shift = 60;
     void reset(std::size_t expected) {
       std::size_t capacity = 16;
       while (capacity < 2 * expected) capacity *= 2;
-      keys.assign(capacity, kEmpty);
-      values.assign(capacity, 0);
+      slots.assign(capacity, {kEmpty, 0});
       count = 0;
       shift = 64 - std::countr_zero(capacity);
     }
     std::size_t home(std::uint64_t key) const { return std::size_t((key * 0x9E3779B97F4A7C15ull) >> shift); }
     std::size_t find(std::uint64_t key) const {
-      const std::size_t mask = keys.size() - 1;
+      const std::size_t mask = slots.size() - 1;
       std::size_t s = home(key);
-      while (keys[s] != key && keys[s] != kEmpty) s = (s + 1) & mask;
+      while (slots[s].key != key && slots[s].key != kEmpty) s = (s + 1) & mask;
       return s;
     }
     std::uint64_t* get(std::uint64_t key) {
       const std::size_t s = find(key);
-      return keys[s] == key ? &values[s] : nullptr;
+      return slots[s].key == key ? &slots[s].value : nullptr;
     }
     void put(std::uint64_t key, std::uint64_t value) {
-      if (2 * (count + 1) > keys.size()) {
-        std::vector<std::uint64_t> old_keys = std::move(keys), old_values = std::move(values);
-        reset(old_keys.size());
-        for (std::size_t k = 0; k < old_keys.size(); ++k)
-          if (old_keys[k] != kEmpty) put(old_keys[k], old_values[k]);
+      if (2 * (count + 1) > slots.size()) {
+        std::vector<Slot> old = std::move(slots);
+        reset(old.size());
+        for (const Slot& o : old)
+          if (o.key != kEmpty) put(o.key, o.value);
       }
       const std::size_t s = find(key);
-      if (keys[s] == kEmpty) keys[s] = key, ++count;
-      values[s] = value;
+      if (slots[s].key == kEmpty) slots[s].key = key, ++count;
+      slots[s].value = value;
     }
     void erase(std::uint64_t key) {
-      const std::size_t mask = keys.size() - 1;
+      const std::size_t mask = slots.size() - 1;
       std::size_t hole = find(key);
-      if (keys[hole] != key) return;
+      if (slots[hole].key != key) return;
       --count;
-      for (std::size_t k = (hole + 1) & mask; keys[k] != kEmpty; k = (k + 1) & mask)
-        if (((k - home(keys[k])) & mask) >= ((k - hole) & mask)) {  // its home is not in (hole, k]
-          keys[hole] = keys[k], values[hole] = values[k];
+      for (std::size_t k = (hole + 1) & mask; slots[k].key != kEmpty; k = (k + 1) & mask)
+        if (((k - home(slots[k].key)) & mask) >= ((k - hole) & mask)) {  // its home is not in (hole, k]
+          slots[hole] = slots[k];
           hole = k;
         }
-      keys[hole] = kEmpty;
+      slots[hole].key = kEmpty;
     }
   };
   struct Bucket {
@@ -441,8 +443,22 @@ struct RoamLod::Impl {
     b.keys.push_back(key);
     b.indices.insert(b.indices.end(), {streamVertex[id(a)], streamVertex[id(b0)], streamVertex[id(b1)]});
   }
+  // Triangle (a, b0, b1) takes the place of the triangle `old` (one of its parent's or children's, in the
+  // same bucket), which leaves; returns the bucket.
+  std::uint32_t replaceTriangle(std::uint64_t old, glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) {
+    const std::uint64_t value = *triangles.get(old);
+    triangles.erase(old);
+    const auto bucket = std::uint32_t(value >> 32), at = std::uint32_t(value);
+    Bucket& b = buckets[bucket];
+    const std::uint64_t key = triangleKey(a, b0, b1);
+    b.keys[at] = key;
+    std::uint32_t* const tri = &b.indices[3 * std::size_t(at)];
+    tri[0] = streamVertex[id(a)], tri[1] = streamVertex[id(b0)], tri[2] = streamVertex[id(b1)];
+    triangles.put(key, value);
+    return bucket;
+  }
   // Returns the triangle's bucket; the bucket's last triangle takes its place.
-  std::uint32_t removeTriangle(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) {
+  void removeTriangle(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) {
     const std::uint64_t key = triangleKey(a, b0, b1);
     const std::uint64_t value = *triangles.get(key);
     const auto bucket = std::uint32_t(value >> 32), at = std::uint32_t(value);
@@ -457,7 +473,6 @@ struct RoamLod::Impl {
     b.keys.pop_back();
     b.indices.resize(3 * std::size_t(last));
     triangles.erase(key);
-    return bucket;
   }
   // The vertex of a split diamond (or a corner), at its drawn height (the rebuild's writer computes the
   // same floats).
@@ -517,8 +532,7 @@ struct RoamLod::Impl {
       const glm::ivec2 a = d.apex[k];
       glm::ivec2 b0, b1;
       ordered(d, a, b0, b1);
-      const std::uint32_t bucket = removeTriangle(a, b0, b1);
-      addTriangle(c, a, b0, bucket);
+      const std::uint32_t bucket = replaceTriangle(triangleKey(a, b0, b1), c, a, b0);
       addTriangle(c, b1, a, bucket);
     }
   }
@@ -527,9 +541,8 @@ struct RoamLod::Impl {
       const glm::ivec2 a = d.apex[k];
       glm::ivec2 b0, b1;
       ordered(d, a, b0, b1);
-      const std::uint32_t bucket = removeTriangle(c, a, b0);
+      replaceTriangle(triangleKey(c, a, b0), a, b0, b1);
       removeTriangle(c, b1, a);
-      addTriangle(a, b0, b1, bucket);
     }
     removeVertex(c);
   }
