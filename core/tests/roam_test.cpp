@@ -375,6 +375,8 @@ TEST(RoamTest, QueuesAndRebuildDrawTheSameMeshAlongTheFlight) {
   // Frame to frame the queues look at far fewer diamonds than they hold (each split diamond has up to four
   // children in the split queue).
   EXPECT_LT(checks, split / 4) << "changes " << changes;
+  // The buckets cull nearly as well as per triangle (roam.h).
+  EXPECT_LT(double(culled), 0.6 * double(drawnByQueues - culled));
   std::printf(
       "[ roam culling ] the queues' buckets draw %.1f %% more triangles than the rebuild's per-triangle "
       "culling\n",

@@ -386,6 +386,10 @@ struct RoamLod::Impl {
     int depth;
     std::vector<std::uint32_t> indices;
     std::vector<std::uint64_t> keys;  // per triangle
+    // A fine bucket (depth fineDepth, while its triangle exists): its coarse bucket and its place in that
+    // bucket's list; a coarse one: its fine buckets.
+    std::uint32_t parent, place;
+    std::vector<std::uint32_t> fine;
   };
   // Per vertex slot: what its height follows (the CPU twin of a GPU geomorph's vertex attributes).
   struct Morph {
@@ -394,7 +398,9 @@ struct RoamLod::Impl {
     float bound, radius, low, high;  // its diamond's bound and cylinder (0 for a corner)
   };
   bool streamOn = false;  // ROAM's queues (not the rebuild, not RUSTiC's clusters)
-  int bucketDepth = 0;
+  int bucketDepth = 0;    // the coarse buckets', always there
+  int fineDepth = -1;     // the fine buckets', made and dropped by splits and merges (-1: none)
+  std::vector<std::uint32_t> coarse, freeBuckets;
   std::vector<Bucket> buckets;
   TriangleTable triangles;
   std::vector<glm::vec3> streamPositions;
@@ -526,21 +532,68 @@ struct RoamLod::Impl {
     const glm::ivec2 u = b0 - a, w = b1 - a;
     if (u.x * w.y - u.y * w.x > 0) std::swap(b0, b1);
   }
+  std::uint32_t newBucket(glm::ivec2 centre, int depth, std::uint32_t parent) {
+    std::uint32_t b;
+    if (!freeBuckets.empty()) {
+      b = freeBuckets.back();
+      freeBuckets.pop_back();
+    } else {
+      b = std::uint32_t(buckets.size());
+      buckets.emplace_back();
+    }
+    Bucket& k = buckets[b];
+    k.centre = centre, k.depth = depth, k.parent = parent, k.place = 0;
+    k.indices.clear(), k.keys.clear(), k.fine.clear();
+    if (parent == kNone) {
+      coarse.push_back(b);
+    } else {
+      k.place = std::uint32_t(buckets[parent].fine.size());
+      buckets[parent].fine.push_back(b);
+    }
+    return b;
+  }
+  void dropBucket(std::uint32_t b) {  // an empty fine bucket
+    const Bucket& k = buckets[b];
+    std::vector<std::uint32_t>& list = buckets[k.parent].fine;
+    list[k.place] = list.back(), buckets[list[k.place]].place = k.place;
+    list.pop_back();
+    freeBuckets.push_back(b);
+  }
+  std::uint32_t bucketOfTriangle(std::uint64_t key) { return std::uint32_t(*triangles.get(key) >> 32); }
   void streamSplit(glm::ivec2 c, const RoamDiamond& d) {
     addVertex(c);
+    const bool fine = depthOf(c) + 1 == fineDepth;  // its children start fine buckets
     for (int k = 0; k < d.apexes; ++k) {
       const glm::ivec2 a = d.apex[k];
       glm::ivec2 b0, b1;
       ordered(d, a, b0, b1);
+      if (fine) {
+        const std::uint32_t parent = bucketOfTriangle(triangleKey(a, b0, b1));
+        removeTriangle(a, b0, b1);
+        addTriangle(c, a, b0, newBucket((a + b0) / 2, fineDepth, parent));
+        addTriangle(c, b1, a, newBucket((b1 + a) / 2, fineDepth, parent));
+        continue;
+      }
       const std::uint32_t bucket = replaceTriangle(triangleKey(a, b0, b1), c, a, b0);
       addTriangle(c, b1, a, bucket);
     }
   }
   void streamMerge(glm::ivec2 c, const RoamDiamond& d) {
+    const bool fine = depthOf(c) + 1 == fineDepth;  // its children's fine buckets go
     for (int k = 0; k < d.apexes; ++k) {
       const glm::ivec2 a = d.apex[k];
       glm::ivec2 b0, b1;
       ordered(d, a, b0, b1);
+      if (fine) {
+        const std::uint32_t f0 = bucketOfTriangle(triangleKey(c, a, b0)),
+                            f1 = bucketOfTriangle(triangleKey(c, b1, a)), parent = buckets[f0].parent;
+        removeTriangle(c, a, b0);
+        removeTriangle(c, b1, a);
+        dropBucket(f0);
+        dropBucket(f1);
+        addTriangle(a, b0, b1, parent);
+        continue;
+      }
       replaceTriangle(triangleKey(c, a, b0), a, b0, b1);
       removeTriangle(c, b1, a);
     }
@@ -548,10 +601,10 @@ struct RoamLod::Impl {
   }
   void streamWalk(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, int depth, std::uint32_t bucket) {
     const glm::ivec2 sum = b0 + b1;
-    if (depth == bucketDepth) {
-      bucket = std::uint32_t(buckets.size());
-      buckets.push_back({sum / 2, depth, {}, {}});
-    }
+    if (depth == bucketDepth)
+      bucket = newBucket(sum / 2, depth, kNone);
+    else if (depth == fineDepth)
+      bucket = newBucket(sum / 2, depth, bucket);
     if (((sum.x | sum.y) & 1) || !isSplit(sum / 2)) {
       addTriangle(a, b0, b1, bucket);
       return;
@@ -568,7 +621,7 @@ struct RoamLod::Impl {
     slotGeneration.clear();
     bandWheel.assign(kWheelBuckets, {});
     bandLastBucket = 0;
-    buckets.clear();
+    buckets.clear(), coarse.clear(), freeBuckets.clear();
     triangles.reset(std::size_t(splitCount) * 2 + 16);
     for (const glm::ivec2 corner :
          {glm::ivec2(0, 0), glm::ivec2(size, 0), glm::ivec2(0, size), glm::ivec2(size, size)})
@@ -618,9 +671,18 @@ struct RoamLod::Impl {
   }
   void emitStream(DrawList& out) const {
     out.positions.assign(streamPositions.begin(), streamPositions.end());
-    for (const Bucket& b : buckets) {
-      if (cull && classify(b.centre, radius[b.depth], map.entries[id(b.centre)]) == Cull::Out) continue;
+    for (const std::uint32_t k : coarse) {
+      const Bucket& b = buckets[k];
+      const Cull cls = cull ? classify(b.centre, radius[b.depth], map.entries[id(b.centre)]) : Cull::In;
+      if (cls == Cull::Out) continue;
       out.indices.insert(out.indices.end(), b.indices.begin(), b.indices.end());
+      for (const std::uint32_t f : b.fine) {
+        const Bucket& fb = buckets[f];
+        if (cls == Cull::Partial &&
+            classify(fb.centre, radius[fb.depth], map.entries[id(fb.centre)]) == Cull::Out)
+          continue;
+        out.indices.insert(out.indices.end(), fb.indices.begin(), fb.indices.end());
+      }
     }
   }
 
@@ -843,6 +905,8 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
   m.streamOn = !clusters_ && m.mode == LodConfig::RoamMode::Queues;
   if (m.streamOn) m.streamVertex.assign(m.map.entries.size(), kNone);
   m.bucketDepth = std::min({m.forcedDepth, 2 * m.n - 1, 12});
+  m.fineDepth = std::min(m.bucketDepth + 6, 2 * m.n - 1);
+  if (m.fineDepth <= m.bucketDepth) m.fineDepth = -1;
   for (int depth = 0; depth < 2 * m.n && depth < 64; ++depth) {
     const int k = m.n - 1 - depth / 2;  // h = 2^k; even depths are squares
     m.radius[depth] = (depth % 2 == 0 ? kSquareRadius : kEdgeRadius) * float(1 << k) * m.spacing;

@@ -75,16 +75,19 @@
 //            The mesh is a stream kept from frame to frame: a split replaces its diamond's one or two
 //            triangles by their four (two) children, a merge puts them back (a table of the mesh's
 //            triangles finds them), and each frame moves only the vertices in the band (split diamonds
-//            with μτ < p < τ); a vertex leaves the band when it reaches its height and waits on the wheel
-//            for the travel after which p may fall below τ again (d − K·e/τ). So a frame costs the
+//            with μτ < p < τ); a vertex leaves the band when it reaches its height and waits on a wheel of
+//            its own for the travel after which p may fall below τ again (d − K·e/τ). So a frame costs the
 //            changes, the checks and the band, plus the copy of the stream into the frame's list.
 // Frustum culling marks each triangle's volume IN, OUT or partial while the mesh is written (an IN triangle's
 // descendants are IN without a test; OUT subtrees are skipped); the rebuild skips OUT subtrees when
-// splitting. The queues' stream keeps its triangles per bucket (the triangles of the segments' depth, at
-// most depth 12, with what lies under them) and culls whole buckets: coarser, it draws more triangles than
-// the rebuild (about 2.7× on the test's flight with 4 segments). The triangle-target mode
-// (roamTriangleTarget, the thesis's AdaptModel) scales τ each frame by (triangles / target)^½, in steps of
-// 2^(1/32), between 0.05 and 1000 px.
+// splitting. The queues' stream keeps its triangles in buckets and culls whole buckets: a coarse bucket per
+// triangle of the segments' depth D (at most 12), always there, and a fine bucket per triangle of depth D + 6
+// (at most 2n − 1) while it exists (made when its parent splits, dropped when it merges), inside its coarse
+// bucket's; a bucket holds its triangle and what lies under it. The fine buckets of an OUT coarse bucket are
+// skipped, those of an IN one taken without a test. It draws ~1.2× the triangles of the rebuild's
+// per-triangle culling on the benchmark's flight (1.4× on the tests' flight with 4 segments). The
+// triangle-target mode (roamTriangleTarget, the thesis's AdaptModel) scales τ each frame by (triangles /
+// target)^½, in steps of 2^(1/32), between 0.05 and 1000 px.
 //
 // ## Memory per sample
 // error map 6 B + queue stamp 1 B + a byte the method does not use (one 8 B entry) + the split flags 1 bit (a
