@@ -480,14 +480,18 @@ struct RoamLod::Impl {
     b.indices.resize(3 * std::size_t(last));
     triangles.erase(key);
   }
+  // The last of a free list, taken off it (kNone when it is empty).
+  static std::uint32_t popFree(std::vector<std::uint32_t>& list) {
+    if (list.empty()) return kNone;
+    const std::uint32_t last = list.back();
+    list.pop_back();
+    return last;
+  }
   // The vertex of a split diamond (or a corner), at its drawn height (the rebuild's writer computes the
   // same floats).
   void addVertex(glm::ivec2 v) {
-    std::uint32_t slot;
-    if (!freeVertices.empty()) {
-      slot = freeVertices.back();
-      freeVertices.pop_back();
-    } else {
+    std::uint32_t slot = popFree(freeVertices);
+    if (slot == kNone) {
       slot = std::uint32_t(vertexMorphs.size());
       vertexMorphs.emplace_back(), streamPositions.emplace_back(), bandPos.push_back(kNone);
       slotGeneration.push_back(0);
@@ -533,11 +537,8 @@ struct RoamLod::Impl {
     if (u.x * w.y - u.y * w.x > 0) std::swap(b0, b1);
   }
   std::uint32_t newBucket(glm::ivec2 centre, int depth, std::uint32_t parent) {
-    std::uint32_t b;
-    if (!freeBuckets.empty()) {
-      b = freeBuckets.back();
-      freeBuckets.pop_back();
-    } else {
+    std::uint32_t b = popFree(freeBuckets);
+    if (b == kNone) {
       b = std::uint32_t(buckets.size());
       buckets.emplace_back();
     }
