@@ -5,6 +5,7 @@
 // split, merge; [rebuild] split-only from the segments; [queues] the split and merge queues on a wheel keyed
 // by the eye's travel; [mesh] culling, geomorph, shared vertices; [method] build, select, AdaptModel.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -442,39 +443,44 @@ struct RoamLod::Impl {
     const std::uint64_t side = to_apex.x > 0 || (to_apex.x == 0 && to_apex.y > 0);
     return ((std::uint64_t(sum.y) * std::uint64_t(2 * size + 1) + std::uint64_t(sum.x)) << 1) | side;
   }
-  void addTriangle(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t bucket) {
+  // A triangle's vertex slots, in the order it was added (apex, b0, b1): a split or merge reads its
+  // corners' slots there rather than in streamVertex (a look per corner in a table of several MB).
+  using Tri = std::array<std::uint32_t, 3>;
+  void addTriangle(std::uint64_t key, const Tri& t, std::uint32_t bucket) {
     Bucket& b = buckets[bucket];
-    const std::uint64_t key = triangleKey(a, b0, b1);
     triangles.put(key, (std::uint64_t(bucket) << 32) | b.keys.size());
     b.keys.push_back(key);
-    b.indices.insert(b.indices.end(), {streamVertex[id(a)], streamVertex[id(b0)], streamVertex[id(b1)]});
+    b.indices.insert(b.indices.end(), t.begin(), t.end());
   }
-  // Triangle (a, b0, b1) takes the place of the triangle `old` (one of its parent's or children's, in the
-  // same bucket), which leaves; returns the bucket.
-  std::uint32_t replaceTriangle(std::uint64_t old, glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) {
-    const std::uint64_t value = *triangles.get(old);
+  void addTriangle(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t bucket) {
+    addTriangle(triangleKey(a, b0, b1), {streamVertex[id(a)], streamVertex[id(b0)], streamVertex[id(b1)]},
+                bucket);
+  }
+  // `where`: a triangle's value in the table (bucket << 32 | place).
+  Tri slotsAt(std::uint64_t where) const {
+    const std::uint32_t* const t =
+        &buckets[std::uint32_t(where >> 32)].indices[3 * std::size_t(std::uint32_t(where))];
+    return {t[0], t[1], t[2]};
+  }
+  // Triangle `key` (slots t) takes the place of triangle `old` (at `where`), which leaves.
+  void replaceTriangle(std::uint64_t old, std::uint64_t where, std::uint64_t key, const Tri& t) {
     triangles.erase(old);
-    const auto bucket = std::uint32_t(value >> 32), at = std::uint32_t(value);
-    Bucket& b = buckets[bucket];
-    const std::uint64_t key = triangleKey(a, b0, b1);
+    Bucket& b = buckets[std::uint32_t(where >> 32)];
+    const auto at = std::uint32_t(where);
     b.keys[at] = key;
-    std::uint32_t* const tri = &b.indices[3 * std::size_t(at)];
-    tri[0] = streamVertex[id(a)], tri[1] = streamVertex[id(b0)], tri[2] = streamVertex[id(b1)];
-    triangles.put(key, value);
-    return bucket;
+    std::copy(t.begin(), t.end(), b.indices.begin() + 3 * std::ptrdiff_t(at));
+    triangles.put(key, where);
   }
-  // Returns the triangle's bucket; the bucket's last triangle takes its place.
-  void removeTriangle(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) {
-    const std::uint64_t key = triangleKey(a, b0, b1);
-    const std::uint64_t value = *triangles.get(key);
-    const auto bucket = std::uint32_t(value >> 32), at = std::uint32_t(value);
+  // The bucket's last triangle takes the place of triangle `key` (at `where`).
+  void removeTriangle(std::uint64_t key, std::uint64_t where) {
+    const auto bucket = std::uint32_t(where >> 32), at = std::uint32_t(where);
     Bucket& b = buckets[bucket];
     const auto last = std::uint32_t(b.keys.size() - 1);
     if (at != last) {
       b.keys[at] = b.keys[last];
       std::copy_n(b.indices.begin() + 3 * std::ptrdiff_t(last), 3,
                   b.indices.begin() + 3 * std::ptrdiff_t(at));
-      *triangles.get(b.keys[at]) = (std::uint64_t(bucket) << 32) | at;
+      *triangles.get(b.keys[at]) = where;
     }
     b.keys.pop_back();
     b.indices.resize(3 * std::size_t(last));
@@ -560,23 +566,26 @@ struct RoamLod::Impl {
     list.pop_back();
     freeBuckets.push_back(b);
   }
-  std::uint32_t bucketOfTriangle(std::uint64_t key) { return std::uint32_t(*triangles.get(key) >> 32); }
   void streamSplit(glm::ivec2 c, const RoamDiamond& d) {
     addVertex(c);
+    const std::uint32_t sc = streamVertex[id(c)];
     const bool fine = depthOf(c) + 1 == fineDepth;  // its children start fine buckets
     for (int k = 0; k < d.apexes; ++k) {
       const glm::ivec2 a = d.apex[k];
       glm::ivec2 b0, b1;
       ordered(d, a, b0, b1);
+      const std::uint64_t old = triangleKey(a, b0, b1), where = *triangles.get(old);
+      const Tri t = slotsAt(where);  // a, b0, b1
+      const std::uint64_t k0 = triangleKey(c, a, b0), k1 = triangleKey(c, b1, a);
       if (fine) {
-        const std::uint32_t parent = bucketOfTriangle(triangleKey(a, b0, b1));
-        removeTriangle(a, b0, b1);
-        addTriangle(c, a, b0, newBucket((a + b0) / 2, fineDepth, parent));
-        addTriangle(c, b1, a, newBucket((b1 + a) / 2, fineDepth, parent));
-        continue;
+        const auto parent = std::uint32_t(where >> 32);
+        removeTriangle(old, where);
+        addTriangle(k0, {sc, t[0], t[1]}, newBucket((a + b0) / 2, fineDepth, parent));
+        addTriangle(k1, {sc, t[2], t[0]}, newBucket((b1 + a) / 2, fineDepth, parent));
+      } else {
+        replaceTriangle(old, where, k0, {sc, t[0], t[1]});
+        addTriangle(k1, {sc, t[2], t[0]}, std::uint32_t(where >> 32));
       }
-      const std::uint32_t bucket = replaceTriangle(triangleKey(a, b0, b1), c, a, b0);
-      addTriangle(c, b1, a, bucket);
     }
   }
   void streamMerge(glm::ivec2 c, const RoamDiamond& d) {
@@ -585,18 +594,23 @@ struct RoamLod::Impl {
       const glm::ivec2 a = d.apex[k];
       glm::ivec2 b0, b1;
       ordered(d, a, b0, b1);
+      const std::uint64_t k0 = triangleKey(c, a, b0), k1 = triangleKey(c, b1, a),
+                          key = triangleKey(a, b0, b1);
+      const std::uint64_t w0 = *triangles.get(k0), w1 = *triangles.get(k1);
+      const Tri t0 = slotsAt(w0), t1 = slotsAt(w1);  // c, a, b0 and c, b1, a
+      const Tri parent_tri{t0[1], t0[2], t1[1]};
       if (fine) {
-        const std::uint32_t f0 = bucketOfTriangle(triangleKey(c, a, b0)),
-                            f1 = bucketOfTriangle(triangleKey(c, b1, a)), parent = buckets[f0].parent;
-        removeTriangle(c, a, b0);
-        removeTriangle(c, b1, a);
+        const auto f0 = std::uint32_t(w0 >> 32), f1 = std::uint32_t(w1 >> 32);
+        const std::uint32_t parent = buckets[f0].parent;
+        removeTriangle(k0, w0);
+        removeTriangle(k1, w1);  // alone in its own bucket: w1 still holds
         dropBucket(f0);
         dropBucket(f1);
-        addTriangle(a, b0, b1, parent);
-        continue;
+        addTriangle(key, parent_tri, parent);
+      } else {
+        replaceTriangle(k0, w0, key, parent_tri);
+        removeTriangle(k1, *triangles.get(k1));
       }
-      replaceTriangle(triangleKey(c, a, b0), a, b0, b1);
-      removeTriangle(c, b1, a);
     }
     removeVertex(c);
   }
