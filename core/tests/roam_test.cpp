@@ -425,9 +425,9 @@ TEST(RoamTest, SplitsAndMergesAreReversible) {
   EXPECT_EQ(triangleSet(drawn(m, start_view, 2.0f)), before);
 }
 
-// The queues' stream (roam.h) is patched where they split or merge: after every step of a random walk it
-// holds exactly the mesh that the split flags give when written from scratch (writeMesh), each triangle
-// once, wound the same way.
+// The queues' stream (roam.h) is patched where they split or merge (and written again after a jump): after
+// every step of a random walk it holds exactly the mesh that the split flags give when written from
+// scratch (writeMesh), each triangle once, wound the same way.
 TEST(RoamTest, ThePatchedStreamEqualsTheMeshWrittenFromScratch) {
   const Heightfield& f = landscape();
   RoamLod m;
@@ -439,6 +439,7 @@ TEST(RoamTest, ThePatchedStreamEqualsTheMeshWrittenFromScratch) {
   for (int k = 0; k < 80; ++k) {
     cam.position_m += glm::dvec3(step(rng), 0.3 * step(rng), step(rng));
     cam.yaw_deg += step(rng);
+    if (k % 20 == 19) cam = flightCamera(f, k / 20 + 2, 8);  // a jump: the stream is written again
     const auto patched = triangleSet(drawn(m, View::fromCamera(cam, 640, 360, /*cull=*/false), 2.0f));
     if (k > 0) changes += m.lastChanges();
     TriangleMesh whole;

@@ -188,7 +188,7 @@ struct RoamLod::Impl {
       splitList.push_back(id(v));
       return;
     }
-    if (streamOn) streamSplit(v, d);
+    if (patching()) streamSplit(v, d);
     schedule(v, true);
     for (int c = 0; c < d.children; ++c) check(d.child[c]);
   }
@@ -197,7 +197,7 @@ struct RoamLod::Impl {
     --splitCount, ++changes;
     if (!queues) return;
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
-    if (streamOn) streamMerge(v, d);
+    if (patching()) streamMerge(v, d);
     schedule(v, false);
     for (int a = 0; a < d.apexes; ++a)
       if (isDiamond(d.apex[a])) check(d.apex[a]);
@@ -321,6 +321,10 @@ struct RoamLod::Impl {
         if (map.entries[e.id].stamp == e.stamp) check(coords(e.id));
     }
     lastBucket = now;
+    if (streamDirty) {  // eight calm frames in a row: the stream comes back
+      calmFrames = changes <= streamBudget() / 4 ? calmFrames + 1 : 0;
+      if (calmFrames >= 8) streamBuild();
+    }
   }
 
   // ---- [stream] the queues' mesh, kept from frame to frame ----
@@ -399,8 +403,20 @@ struct RoamLod::Impl {
     float bound, radius, low, high;  // its diamond's bound and cylinder (0 for a corner)
   };
   bool streamOn = false;  // ROAM's queues (not the rebuild, not RUSTiC's clusters)
-  int bucketDepth = 0;    // the coarse buckets', always there
-  int fineDepth = -1;     // the fine buckets', made and dropped by splits and merges (-1: none)
+  // A frame with more changes than a sixteenth of the stream's triangles (a jump of the camera) stops
+  // patching: a patch costs ~20 scattered loads, a triangle of the mesh walk about one, and writing the
+  // stream again costs several walks. While frames jump, the mesh is walked from the split flags as before
+  // the stream (writeAll); after eight calm frames (a quarter of that budget) the stream is written again.
+  bool streamDirty = false;
+  int calmFrames = 0;
+  std::uint64_t streamBudget() const { return std::max<std::uint64_t>(256, triangles.count / 16); }
+  bool patching() {
+    if (!streamOn || streamDirty) return false;
+    if (changes > streamBudget()) streamDirty = true;
+    return !streamDirty;
+  }
+  int bucketDepth = 0;  // the coarse buckets', always there
+  int fineDepth = -1;   // the fine buckets', made and dropped by splits and merges (-1: none)
   std::vector<std::uint32_t> coarse, freeBuckets;
   std::vector<Bucket> buckets;
   TriangleTable triangles;
@@ -638,6 +654,7 @@ struct RoamLod::Impl {
     bandLastBucket = 0;
     buckets.clear(), coarse.clear(), freeBuckets.clear();
     triangles.reset(std::size_t(splitCount) * 2 + 16);
+    streamDirty = false, calmFrames = 0;
     for (const glm::ivec2 corner :
          {glm::ivec2(0, 0), glm::ivec2(size, 0), glm::ivec2(0, size), glm::ivec2(size, size)})
       addVertex(corner);
@@ -972,7 +989,7 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
     out.triangles = out.clusters.size() * (m.clusterShape.indices.size() / 3);
     out.vertices = out.clusters.size() * m.clusterShape.positions.size();
   } else {
-    if (m.streamOn) {
+    if (m.streamOn && !m.streamDirty) {
       m.updateBand();
       m.emitStream(out);
       out.vertices = m.vertexMorphs.size() - m.freeVertices.size();
