@@ -5,6 +5,7 @@
 // split, merge; [rebuild] split-only from the segments; [queues] the split and merge queues on a wheel keyed
 // by the eye's travel; [mesh] culling, geomorph, shared vertices; [method] build, select, AdaptModel.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -103,14 +104,21 @@ struct RoamLod::Impl {
   float radius[64] = {};
   float radiusOf(glm::ivec2 v) const { return radius[depthOf(v)]; }
   // Distance from the eye to the diamond's cylinder (roam.h), from its entry in the error map.
-  float distance_m(glm::ivec2 v, float r, const RoamErrorMap::Entry& e) const {
+  float lowOf(const RoamErrorMap::Entry& e) const {
+    return map.heightBase_m + float(e.low) * map.heightQuantum_m;
+  }
+  float highOf(const RoamErrorMap::Entry& e) const {
+    return map.heightBase_m + float(e.high) * map.heightQuantum_m;
+  }
+  float distance_m(glm::ivec2 v, float r, float low, float high) const {
     const float dx = float(double(v.x) * spacing - eye.x), dz = float(double(v.y) * spacing - eye.z);
     const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - r);
     const float y = float(eye.y);
-    const float low = map.heightBase_m + float(e.low) * map.heightQuantum_m,
-                high = map.heightBase_m + float(e.high) * map.heightQuantum_m;
     const float dy = std::max({0.0f, low - y, y - high});
     return std::sqrt(dxz * dxz + dy * dy);
+  }
+  float distance_m(glm::ivec2 v, float r, const RoamErrorMap::Entry& e) const {
+    return distance_m(v, r, lowOf(e), highOf(e));
   }
   float distance_m(glm::ivec2 v) const { return distance_m(v, radiusOf(v), map.entries[id(v)]); }
   // p > μτ, as K·e > μτ·d (the same expression in both modes, so they decide alike).
@@ -127,6 +135,11 @@ struct RoamLod::Impl {
   // The geomorph's t (roam.h) of a split diamond of the given bound and distance.
   float morphOf(float bound_m, float d) const {
     return std::clamp((priorityPx(bound_m, d) - splitAt) / (tau - splitAt), 0.0f, 1.0f);
+  }
+  // A split vertex's drawn height (roam.h): from its hypotenuse's mid-height to its own, exactly its own at
+  // t = 1.
+  static float morphedHeight(float mid, float height, float t) {
+    return t >= 1.0f ? height : mid + t * (height - mid);
   }
   Cull classify(glm::ivec2 v, float radius_m, const RoamErrorMap::Entry& e) const {
     const glm::vec3 c(float(double(v.x) * spacing - eye.x), 0.0f, float(double(v.y) * spacing - eye.z));
@@ -175,6 +188,7 @@ struct RoamLod::Impl {
       splitList.push_back(id(v));
       return;
     }
+    if (patching()) streamSplit(v, d);
     schedule(v, true);
     for (int c = 0; c < d.children; ++c) check(d.child[c]);
   }
@@ -182,8 +196,9 @@ struct RoamLod::Impl {
     setSplitBit(id(v), false);
     --splitCount, ++changes;
     if (!queues) return;
-    schedule(v, false);
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
+    if (patching()) streamMerge(v, d);
+    schedule(v, false);
     for (int a = 0; a < d.apexes; ++a)
       if (isDiamond(d.apex[a])) check(d.apex[a]);
   }
@@ -287,6 +302,7 @@ struct RoamLod::Impl {
       cull = was_cull;
       odometer_m = 0.0;
       lastBucket = 0;
+      if (streamOn) streamBuild();
       for (auto& t : tri) enqueueAll(t[0], t[1], t[2]);
       queuesValid = true, queuesK = pixelsPerMetre, queuesSplitAt = splitAt;
       lastEye = eye;
@@ -305,6 +321,401 @@ struct RoamLod::Impl {
         if (map.entries[e.id].stamp == e.stamp) check(coords(e.id));
     }
     lastBucket = now;
+    if (streamDirty) {  // eight calm frames in a row: the stream comes back
+      calmFrames = changes <= streamBudget() / 4 ? calmFrames + 1 : 0;
+      if (calmFrames >= 8) streamBuild();
+    }
+  }
+
+  // ---- [stream] the queues' mesh, kept from frame to frame ----
+  // The queues patch it where they split or merge (each split replaces a diamond's one or two triangles by
+  // their children, a merge puts them back) and move only the vertices that are morphing (the band: split
+  // diamonds with μτ < p < τ); every other vertex keeps its height, y = mid + t·(h − mid), t = 1. Its
+  // triangles are kept per bucket, a triangle of depth bucketDepth (the segments, at most 4096 a tree) and
+  // what lies under it, so that culling is per bucket: the frame's list is the visible buckets' indices.
+
+  // Triangle key → (bucket << 32 | its place in the bucket): open addressing, linear probing,
+  // backward-shift deletion.
+  struct TriangleTable {
+    static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
+    struct Slot {
+      std::uint64_t key, value;  // side by side: a probe is one cache line
+    };
+    std::vector<Slot> slots;
+    std::size_t count = 0;
+    int shift = 60;
+    void reset(std::size_t expected) {
+      std::size_t capacity = 16;
+      while (capacity < 2 * expected) capacity *= 2;
+      slots.assign(capacity, {kEmpty, 0});
+      count = 0;
+      shift = 64 - std::countr_zero(capacity);
+    }
+    std::size_t home(std::uint64_t key) const { return std::size_t((key * 0x9E3779B97F4A7C15ull) >> shift); }
+    std::size_t find(std::uint64_t key) const {
+      const std::size_t mask = slots.size() - 1;
+      std::size_t s = home(key);
+      while (slots[s].key != key && slots[s].key != kEmpty) s = (s + 1) & mask;
+      return s;
+    }
+    std::uint64_t* get(std::uint64_t key) {
+      const std::size_t s = find(key);
+      return slots[s].key == key ? &slots[s].value : nullptr;
+    }
+    void put(std::uint64_t key, std::uint64_t value) {
+      if (2 * (count + 1) > slots.size()) {
+        std::vector<Slot> old = std::move(slots);
+        reset(old.size());
+        for (const Slot& o : old)
+          if (o.key != kEmpty) put(o.key, o.value);
+      }
+      const std::size_t s = find(key);
+      if (slots[s].key == kEmpty) slots[s].key = key, ++count;
+      slots[s].value = value;
+    }
+    void erase(std::uint64_t key) {
+      const std::size_t mask = slots.size() - 1;
+      std::size_t hole = find(key);
+      if (slots[hole].key != key) return;
+      --count;
+      for (std::size_t k = (hole + 1) & mask; slots[k].key != kEmpty; k = (k + 1) & mask)
+        if (((k - home(slots[k].key)) & mask) >= ((k - hole) & mask)) {  // its home is not in (hole, k]
+          slots[hole] = slots[k];
+          hole = k;
+        }
+      slots[hole].key = kEmpty;
+    }
+  };
+  struct Bucket {
+    glm::ivec2 centre;  // its triangle's diamond: culled with that diamond's cylinder
+    int depth;
+    std::vector<std::uint32_t> indices;
+    std::vector<std::uint64_t> keys;  // per triangle
+    // A fine bucket (depth fineDepth, while its triangle exists): its coarse bucket and its place in that
+    // bucket's list; a coarse one: its fine buckets.
+    std::uint32_t parent, place;
+    std::vector<std::uint32_t> fine;
+  };
+  // Per vertex slot: what its height follows (the CPU twin of a GPU geomorph's vertex attributes).
+  struct Morph {
+    glm::ivec2 v;
+    float mid, height;               // mean of its hypotenuse's ends' true heights; its own
+    float bound, radius, low, high;  // its diamond's bound and cylinder (0 for a corner)
+  };
+  bool streamOn = false;  // ROAM's queues (not the rebuild, not RUSTiC's clusters)
+  // A frame with more changes than a sixteenth of the stream's triangles (a jump of the camera) stops
+  // patching: a patch costs ~20 scattered loads, a triangle of the mesh walk about one, and writing the
+  // stream again costs several walks. While frames jump, the mesh is walked from the split flags as before
+  // the stream (writeAll); after eight calm frames (a quarter of that budget) the stream is written again.
+  bool streamDirty = false;
+  int calmFrames = 0;
+  std::uint64_t streamBudget() const { return std::max<std::uint64_t>(256, triangles.count / 16); }
+  bool patching() {
+    if (!streamOn || streamDirty) return false;
+    if (changes > streamBudget()) streamDirty = true;
+    return !streamDirty;
+  }
+  int bucketDepth = 0;  // the coarse buckets', always there
+  int fineDepth = -1;   // the fine buckets', made and dropped by splits and merges (-1: none)
+  std::vector<std::uint32_t> coarse, freeBuckets;
+  std::vector<Bucket> buckets;
+  TriangleTable triangles;
+  std::vector<glm::vec3> streamPositions;
+  std::vector<Morph> vertexMorphs;     // per vertex slot
+  std::vector<std::uint32_t> bandPos;  // per vertex slot: its place in band, or kNone
+  // The band: its vertices' slots with a copy of their Morph, so that the frame's pass over it reads one
+  // array in order (a vertex's Morph in vertexMorphs is anywhere in several MB).
+  struct BandItem {
+    std::uint32_t slot;
+    Morph morph;
+  };
+  std::vector<BandItem> band;
+  std::vector<std::uint32_t> freeVertices;
+  std::vector<std::uint32_t> streamVertex;  // per sample: its slot while it is a vertex, else kNone
+  // The vertices that have reached their height (t = 1), each waiting on a wheel like the queues' for the
+  // eye's travel after which p may fall below τ: d − K·e/τ. Entries name a slot and its generation (bumped
+  // when the slot is freed), so a stale entry is dropped; only the vertex's own Morph is read.
+  struct Wait {
+    std::uint32_t slot, generation;
+    Morph morph;
+  };
+  std::vector<std::uint32_t> slotGeneration;  // per vertex slot
+  std::vector<std::vector<Wait>> bandWheel;
+  std::int64_t bandLastBucket = 0;
+
+  bool banding() const { return streamOn && morphFraction > 0.0f; }
+  void addBand(std::uint32_t slot, const Morph& morph) {
+    bandPos[slot] = std::uint32_t(band.size());
+    band.push_back({slot, morph});
+  }
+  void removeBand(std::uint32_t slot) {
+    const std::uint32_t at = bandPos[slot];
+    band[at] = band.back(), bandPos[band[at].slot] = at;
+    band.pop_back();
+    bandPos[slot] = kNone;
+  }
+  std::uint64_t triangleKey(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) const {
+    const glm::ivec2 sum = b0 + b1, to_apex = 2 * a - sum;
+    const std::uint64_t side = to_apex.x > 0 || (to_apex.x == 0 && to_apex.y > 0);
+    return ((std::uint64_t(sum.y) * std::uint64_t(2 * size + 1) + std::uint64_t(sum.x)) << 1) | side;
+  }
+  // A triangle's vertex slots, in the order it was added (apex, b0, b1): a split or merge reads its
+  // corners' slots there rather than in streamVertex (a look per corner in a table of several MB).
+  using Tri = std::array<std::uint32_t, 3>;
+  void addTriangle(std::uint64_t key, const Tri& t, std::uint32_t bucket) {
+    Bucket& b = buckets[bucket];
+    triangles.put(key, (std::uint64_t(bucket) << 32) | b.keys.size());
+    b.keys.push_back(key);
+    b.indices.insert(b.indices.end(), t.begin(), t.end());
+  }
+  void addTriangle(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t bucket) {
+    addTriangle(triangleKey(a, b0, b1), {streamVertex[id(a)], streamVertex[id(b0)], streamVertex[id(b1)]},
+                bucket);
+  }
+  // `where`: a triangle's value in the table (bucket << 32 | place).
+  Tri slotsAt(std::uint64_t where) const {
+    const std::uint32_t* const t =
+        &buckets[std::uint32_t(where >> 32)].indices[3 * std::size_t(std::uint32_t(where))];
+    return {t[0], t[1], t[2]};
+  }
+  // Triangle `key` (slots t) takes the place of triangle `old` (at `where`), which leaves.
+  void replaceTriangle(std::uint64_t old, std::uint64_t where, std::uint64_t key, const Tri& t) {
+    triangles.erase(old);
+    Bucket& b = buckets[std::uint32_t(where >> 32)];
+    const auto at = std::uint32_t(where);
+    b.keys[at] = key;
+    std::copy(t.begin(), t.end(), b.indices.begin() + 3 * std::ptrdiff_t(at));
+    triangles.put(key, where);
+  }
+  // The bucket's last triangle takes the place of triangle `key` (at `where`).
+  void removeTriangle(std::uint64_t key, std::uint64_t where) {
+    const auto bucket = std::uint32_t(where >> 32), at = std::uint32_t(where);
+    Bucket& b = buckets[bucket];
+    const auto last = std::uint32_t(b.keys.size() - 1);
+    if (at != last) {
+      b.keys[at] = b.keys[last];
+      std::copy_n(b.indices.begin() + 3 * std::ptrdiff_t(last), 3,
+                  b.indices.begin() + 3 * std::ptrdiff_t(at));
+      *triangles.get(b.keys[at]) = where;
+    }
+    b.keys.pop_back();
+    b.indices.resize(3 * std::size_t(last));
+    triangles.erase(key);
+  }
+  // The last of a free list, taken off it (kNone when it is empty).
+  static std::uint32_t popFree(std::vector<std::uint32_t>& list) {
+    if (list.empty()) return kNone;
+    const std::uint32_t last = list.back();
+    list.pop_back();
+    return last;
+  }
+  // The vertex of a split diamond (or a corner), at its drawn height (the rebuild's writer computes the
+  // same floats).
+  void addVertex(glm::ivec2 v) {
+    std::uint32_t slot = popFree(freeVertices);
+    if (slot == kNone) {
+      slot = std::uint32_t(vertexMorphs.size());
+      vertexMorphs.emplace_back(), streamPositions.emplace_back(), bandPos.push_back(kNone);
+      slotGeneration.push_back(0);
+    }
+    const float h = field->at(v.x, v.y);
+    Morph& mo = vertexMorphs[slot];
+    mo = {v, h, h, 0.0f, 0.0f, 0.0f, 0.0f};
+    float y = h;
+    if (isDiamond(v)) {
+      const RoamDiamond d = roamDiamond(v.x, v.y, n);
+      const RoamErrorMap::Entry& e = map.entries[id(v)];
+      mo.mid = 0.5f * (field->at(d.end[0].x, d.end[0].y) + field->at(d.end[1].x, d.end[1].y));
+      mo.bound = float(e.error) * map.errorQuantum_m, mo.radius = radiusOf(v);
+      mo.low = lowOf(e), mo.high = highOf(e);
+      float t = 1.0f;
+      if (morphFraction > 0.0f && !forced(v)) {
+        const float dist = distance_m(v, mo.radius, mo.low, mo.high);
+        t = morphOf(mo.bound, dist);
+        if (t < 1.0f)
+          addBand(slot, mo);
+        else
+          wait(slot, dist, mo);
+      }
+      y = morphedHeight(mo.mid, h, t);
+    }
+    streamPositions[slot] = {float(v.x) * spacing, y, float(v.y) * spacing};
+    streamVertex[id(v)] = slot;
+  }
+  void removeVertex(glm::ivec2 v) {
+    const std::uint32_t slot = streamVertex[id(v)];
+    if (bandPos[slot] != kNone) removeBand(slot);
+    // A free slot is drawn by no triangle; it holds the first corner's position (slot 0), so that the list
+    // has no stray point (it welds into that corner).
+    streamPositions[slot] = streamPositions[0];
+    ++slotGeneration[slot];
+    freeVertices.push_back(slot);
+    streamVertex[id(v)] = kNone;
+  }
+  // The ends of d's hypotenuse in the order of the triangle with apex a (the walk's winding).
+  static void ordered(const RoamDiamond& d, glm::ivec2 a, glm::ivec2& b0, glm::ivec2& b1) {
+    b0 = d.end[0], b1 = d.end[1];
+    const glm::ivec2 u = b0 - a, w = b1 - a;
+    if (u.x * w.y - u.y * w.x > 0) std::swap(b0, b1);
+  }
+  std::uint32_t newBucket(glm::ivec2 centre, int depth, std::uint32_t parent) {
+    std::uint32_t b = popFree(freeBuckets);
+    if (b == kNone) {
+      b = std::uint32_t(buckets.size());
+      buckets.emplace_back();
+    }
+    Bucket& k = buckets[b];
+    k.centre = centre, k.depth = depth, k.parent = parent, k.place = 0;
+    k.indices.clear(), k.keys.clear(), k.fine.clear();
+    if (parent == kNone) {
+      coarse.push_back(b);
+    } else {
+      k.place = std::uint32_t(buckets[parent].fine.size());
+      buckets[parent].fine.push_back(b);
+    }
+    return b;
+  }
+  void dropBucket(std::uint32_t b) {  // an empty fine bucket
+    const Bucket& k = buckets[b];
+    std::vector<std::uint32_t>& list = buckets[k.parent].fine;
+    list[k.place] = list.back(), buckets[list[k.place]].place = k.place;
+    list.pop_back();
+    freeBuckets.push_back(b);
+  }
+  void streamSplit(glm::ivec2 c, const RoamDiamond& d) {
+    addVertex(c);
+    const std::uint32_t sc = streamVertex[id(c)];
+    const bool fine = depthOf(c) + 1 == fineDepth;  // its children start fine buckets
+    for (int k = 0; k < d.apexes; ++k) {
+      const glm::ivec2 a = d.apex[k];
+      glm::ivec2 b0, b1;
+      ordered(d, a, b0, b1);
+      const std::uint64_t old = triangleKey(a, b0, b1), where = *triangles.get(old);
+      const Tri t = slotsAt(where);  // a, b0, b1
+      const std::uint64_t k0 = triangleKey(c, a, b0), k1 = triangleKey(c, b1, a);
+      if (fine) {
+        const auto parent = std::uint32_t(where >> 32);
+        removeTriangle(old, where);
+        addTriangle(k0, {sc, t[0], t[1]}, newBucket((a + b0) / 2, fineDepth, parent));
+        addTriangle(k1, {sc, t[2], t[0]}, newBucket((b1 + a) / 2, fineDepth, parent));
+      } else {
+        replaceTriangle(old, where, k0, {sc, t[0], t[1]});
+        addTriangle(k1, {sc, t[2], t[0]}, std::uint32_t(where >> 32));
+      }
+    }
+  }
+  void streamMerge(glm::ivec2 c, const RoamDiamond& d) {
+    const bool fine = depthOf(c) + 1 == fineDepth;  // its children's fine buckets go
+    for (int k = 0; k < d.apexes; ++k) {
+      const glm::ivec2 a = d.apex[k];
+      glm::ivec2 b0, b1;
+      ordered(d, a, b0, b1);
+      const std::uint64_t k0 = triangleKey(c, a, b0), k1 = triangleKey(c, b1, a),
+                          key = triangleKey(a, b0, b1);
+      const std::uint64_t w0 = *triangles.get(k0), w1 = *triangles.get(k1);
+      const Tri t0 = slotsAt(w0), t1 = slotsAt(w1);  // c, a, b0 and c, b1, a
+      const Tri parent_tri{t0[1], t0[2], t1[1]};
+      if (fine) {
+        const auto f0 = std::uint32_t(w0 >> 32), f1 = std::uint32_t(w1 >> 32);
+        const std::uint32_t parent = buckets[f0].parent;
+        removeTriangle(k0, w0);
+        removeTriangle(k1, w1);  // alone in its own bucket: w1 still holds
+        dropBucket(f0);
+        dropBucket(f1);
+        addTriangle(key, parent_tri, parent);
+      } else {
+        replaceTriangle(k0, w0, key, parent_tri);
+        removeTriangle(k1, *triangles.get(k1));
+      }
+    }
+    removeVertex(c);
+  }
+  void streamWalk(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, int depth, std::uint32_t bucket) {
+    const glm::ivec2 sum = b0 + b1;
+    if (depth == bucketDepth)
+      bucket = newBucket(sum / 2, depth, kNone);
+    else if (depth == fineDepth)
+      bucket = newBucket(sum / 2, depth, bucket);
+    if (((sum.x | sum.y) & 1) || !isSplit(sum / 2)) {
+      addTriangle(a, b0, b1, bucket);
+      return;
+    }
+    const glm::ivec2 c = sum / 2;
+    if (streamVertex[id(c)] == kNone) addVertex(c);
+    streamWalk(c, a, b0, depth + 1, bucket);
+    streamWalk(c, b1, a, depth + 1, bucket);
+  }
+  // The stream of the split flags as they stand (after the queues adapt from scratch).
+  void streamBuild() {
+    for (const Morph& mo : vertexMorphs) streamVertex[id(mo.v)] = kNone;
+    vertexMorphs.clear(), streamPositions.clear(), bandPos.clear(), band.clear(), freeVertices.clear();
+    slotGeneration.clear();
+    bandWheel.assign(kWheelBuckets, {});
+    bandLastBucket = 0;
+    buckets.clear(), coarse.clear(), freeBuckets.clear();
+    triangles.reset(std::size_t(splitCount) * 2 + 16);
+    streamDirty = false, calmFrames = 0;
+    for (const glm::ivec2 corner :
+         {glm::ivec2(0, 0), glm::ivec2(size, 0), glm::ivec2(0, size), glm::ivec2(size, size)})
+      addVertex(corner);
+    glm::ivec2 tri[2][3];
+    roots(tri);
+    for (auto& t : tri) streamWalk(t[0], t[1], t[2], 0, kNone);
+  }
+  // A vertex at its height (at distance d) waits for the travel after which its t may fall below 1.
+  void wait(std::uint32_t slot, float d, const Morph& mo) {
+    const double slack = std::max(0.0, double(pixelsPerMetre * mo.bound / tau - d));
+    const std::int64_t now = bucketOf(odometer_m);
+    const std::int64_t due = std::min(now + kWheelBuckets - 1, bucketOf(odometer_m + slack));
+    bandWheel[std::size_t(due % kWheelBuckets)].push_back({slot, slotGeneration[slot], mo});
+  }
+  // The waiting vertices that are due join the band (or wait again); the band's vertices move to this
+  // frame's heights, and a vertex that reaches its height leaves the band and waits.
+  void updateBand() {
+    const std::int64_t now = bucketOf(odometer_m);
+    std::vector<Wait> due;
+    for (std::int64_t b = std::max(bandLastBucket, now - kWheelBuckets + 1); b <= now; ++b) {
+      due.clear();
+      std::swap(due, bandWheel[std::size_t(b % kWheelBuckets)]);
+      for (const Wait& w : due) {
+        if (slotGeneration[w.slot] != w.generation || bandPos[w.slot] != kNone) continue;
+        const Morph& mo = w.morph;
+        const float d = distance_m(mo.v, mo.radius, mo.low, mo.high);
+        if (morphOf(mo.bound, d) < 1.0f)
+          addBand(w.slot, mo);
+        else
+          wait(w.slot, d, mo);
+      }
+    }
+    bandLastBucket = now;
+    for (std::size_t k = 0; k < band.size();) {
+      const std::uint32_t slot = band[k].slot;
+      const Morph& mo = band[k].morph;
+      const float d = distance_m(mo.v, mo.radius, mo.low, mo.high), t = morphOf(mo.bound, d);
+      streamPositions[slot].y = morphedHeight(mo.mid, mo.height, t);
+      if (t >= 1.0f) {
+        wait(slot, d, mo);
+        removeBand(slot);  // the last item takes place k
+        continue;
+      }
+      ++k;
+    }
+  }
+  void emitStream(DrawList& out) const {
+    out.positions.assign(streamPositions.begin(), streamPositions.end());
+    for (const std::uint32_t k : coarse) {
+      const Bucket& b = buckets[k];
+      const Cull cls = cull ? classify(b.centre, radius[b.depth], map.entries[id(b.centre)]) : Cull::In;
+      if (cls == Cull::Out) continue;
+      out.indices.insert(out.indices.end(), b.indices.begin(), b.indices.end());
+      for (const std::uint32_t f : b.fine) {
+        const Bucket& fb = buckets[f];
+        if (cls == Cull::Partial &&
+            classify(fb.centre, radius[fb.depth], map.entries[id(fb.centre)]) == Cull::Out)
+          continue;
+        out.indices.insert(out.indices.end(), fb.indices.begin(), fb.indices.end());
+      }
+    }
   }
 
   // ---- [mesh] ----
@@ -419,8 +830,12 @@ struct RoamLod::Impl {
         float yc;
         if (ic != kNone)
           yc = w.positions()[ic].y;
-        else
-          yc = w.list ? 0.5f * (b0.y + b1.y) + t * (hc - 0.5f * (b0.hgt + b1.hgt)) : hc;
+        else if (w.list) {
+          const float mid = 0.5f * (b0.hgt + b1.hgt);  // the stream's Morph::mid: the same floats
+          yc = morphedHeight(mid, hc, t);
+        } else {
+          yc = hc;
+        }
         const Corner mid{c, yc, hc, &ic};
         write<kByPriority>(mid, a, b0, depth + 1, cls, w);
         write<kByPriority>(mid, b1, a, depth + 1, cls, w);
@@ -519,6 +934,11 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
     m.clusterShape = rusticClusterShape(cluster_depth);
   else
     m.vertexOf.assign(m.map.entries.size(), kNone);
+  m.streamOn = !clusters_ && m.mode == LodConfig::RoamMode::Queues;
+  if (m.streamOn) m.streamVertex.assign(m.map.entries.size(), kNone);
+  m.bucketDepth = std::min({m.forcedDepth, 2 * m.n - 1, 12});
+  m.fineDepth = std::min(m.bucketDepth + 6, 2 * m.n - 1);
+  if (m.fineDepth <= m.bucketDepth) m.fineDepth = -1;
   for (int depth = 0; depth < 2 * m.n && depth < 64; ++depth) {
     const int k = m.n - 1 - depth / 2;  // h = 2^k; even depths are squares
     m.radius[depth] = (depth % 2 == 0 ? kSquareRadius : kEdgeRadius) * float(1 << k) * m.spacing;
@@ -527,7 +947,7 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
   m.wheel.assign(kWheelBuckets, {});
   m.bucket_m = double(m.spacing) / 4.0;
   m.stats.buildMs = msSince(t0);
-  m.stats.meshBytes = m.map.bytes() + m.vertexOf.size() * sizeof(std::uint32_t) +
+  m.stats.meshBytes = m.map.bytes() + (m.vertexOf.size() + m.streamVertex.size()) * sizeof(std::uint32_t) +
                       m.splitBits.size() * sizeof(std::uint64_t) + m.clusterShape.bytes();
   return Ok{};
 }
@@ -569,13 +989,19 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
     out.triangles = out.clusters.size() * (m.clusterShape.indices.size() / 3);
     out.vertices = out.clusters.size() * m.clusterShape.positions.size();
   } else {
-    Impl::Writer w{&out, nullptr};
-    if (rebuild)
-      m.writeAll<true>(cls, w);
-    else
-      m.writeAll<false>(cls, w);
+    if (m.streamOn && !m.streamDirty) {
+      m.updateBand();
+      m.emitStream(out);
+      out.vertices = m.vertexMorphs.size() - m.freeVertices.size();
+    } else {
+      Impl::Writer w{&out, nullptr};
+      if (rebuild)
+        m.writeAll<true>(cls, w);
+      else
+        m.writeAll<false>(cls, w);
+      out.vertices = out.positions.size();
+    }
     out.triangles = out.indices.size() / 3;
-    out.vertices = out.positions.size();
   }
   if (rebuild) m.splitCount = m.changes;
   m.emitMs = msSince(t1);
