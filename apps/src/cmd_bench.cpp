@@ -259,6 +259,7 @@ struct LodBenchOptions {
   std::string csv;
   int cdlod_grid = LodConfig{}.cdlodGridQuads;
   int clipmap_size = LodConfig{}.clipmapRingSize;
+  std::string ring_layout = "error";  // error: one layout from the whole map's bounds; region: per view
 };
 
 // `krajina bench lod`: per method and τ, along the flight path (CPU only, no GL): LOD update time, what is
@@ -293,6 +294,7 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
       config.cdlodGridQuads = o.cdlod_grid;
       config.clipmapRingSize = o.clipmap_size;
       config.ringErrorPx = tau;
+      config.ringRegionBounds = o.ring_layout == "region";
       config.clipmapErrorPx = tau;
       config.ringProjectionScale_px =
           projectionScalePx(View::fromCamera(flightCamera(*field, 0, o.frames), w, h));
@@ -542,6 +544,12 @@ void registerBench(CLI::App& root, AppContext& app) {
       ->add_option("--clipmap-size", lod->clipmap_size, "Clipmap ring size n (0: the smallest that holds τ)")
       ->default_val(LodConfig{}.clipmapRingSize)
       ->check(CLI::IsMember({0, 15, 31, 63, 127, 255, 511, 1023}));
+  lod_cmd
+      ->add_option("--ring-layout", lod->ring_layout,
+                   "Nested rings built for each τ: error (one layout from the whole map's bounds) or region "
+                   "(each view's layout from per-region bounds, rebuilt as the view needs)")
+      ->default_val("error")
+      ->check(CLI::IsMember({"error", "region"}));
   lod_cmd->callback([&app, lod] { runLodBench(app, *lod); });
 
   auto rings = std::make_shared<RingsBenchOptions>();

@@ -29,10 +29,12 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
       ->default_val(opt.config.ringDuplicateVariant)
       ->check(CLI::IsMember({0, 1, 2, 3, 12, 13}));
   cmd.add_option("--ring-layout", opt.ring_layout,
-                 "Nested rings layout: error (for --error), budget (the smallest error that fits "
-                 "the triangle budget), thesis (6 x 32 steps, 39 552 triangles)")
+                 "Nested rings layout: error (for --error from the whole map's bounds, the default), region "
+                 "(for --error, each view's from per-region bounds: fewer triangles, the mesh rebuilt when "
+                 "the view needs another layout), budget (the smallest error that fits the triangle budget), "
+                 "thesis (6 x 32 steps, 39 552 triangles)")
       ->default_val(opt.ring_layout)
-      ->check(CLI::IsMember({"error", "budget", "thesis"}));
+      ->check(CLI::IsMember({"error", "region", "budget", "thesis"}));
   cmd.add_option("--clipmap-size", opt.config.clipmapRingSize,
                  "Geometry clipmap ring size n = 2^k - 1 (15..1023); 0: the smallest that holds --error")
       ->default_val(opt.config.clipmapRingSize)
@@ -81,7 +83,9 @@ PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, c
     const View view =
         View::fromCamera(resolveCamera(app, camera, *p.field), viewport_width_px, viewport_height_px);
     p.config.ringProjectionScale_px = projectionScalePx(view);
-    p.config.ringErrorPx = p.ring_layout == "error" ? p.error_px : 0.0f;
+    const bool for_error = p.ring_layout == "error" || p.ring_layout == "region";
+    p.config.ringErrorPx = for_error ? p.error_px : 0.0f;
+    p.config.ringRegionBounds = p.ring_layout == "region";
     if (p.ring_layout == "thesis") p.config.ringTriangles = 0;
     p.config.clipmapErrorPx = p.error_px;
   }
@@ -122,7 +126,7 @@ std::string lodGuaranteeLine(const PreparedTerrain& terrain, const View& view) {
     terrain.method->select(view, terrain.error_px, list);
   }
   const float bound = rings->errorBoundPx(view);
-  if (terrain.ring_layout == "error")
+  if (terrain.ring_layout == "error" || terrain.ring_layout == "region")
     return fmt::format("rings: {}layout for τ = {} px ({} triangles), error bound {:.3f} px",
                        rings->regionBounds() ? "per-view " : "", terrain.error_px,
                        rings->ringMesh().drawnTriangles, bound);

@@ -30,8 +30,9 @@ struct MethodOptions {
   float error_px = 0;  // 0: settings (terrain.error_px)
   LodConfig config;    // per-method build parameters (--block-size, --cdlod-grid, --ring-variant, --roam-*,
                        // --rustic-cluster)
-  // The nested rings' layout (--ring-layout): "error" for τ (rings.h: ringLayoutForError), "budget" for
-  // LodConfig::ringTriangles, "thesis" the thesis's 6 × 32.
+  // The nested rings' layout (--ring-layout): "error" for τ from the whole map's bounds (rings.h:
+  // ringLayoutForError), "region" for τ per view from per-region bounds (LodConfig::ringRegionBounds),
+  // "budget" for LodConfig::ringTriangles, "thesis" the thesis's 6 × 32.
   std::string ring_layout = "error";
 };
 void addMethodOptions(CLI::App& cmd, MethodOptions& opt);

@@ -160,6 +160,23 @@ import json, sys
 lod = json.load(open(sys.argv[1]))["lod"]
 assert lod["ring_layout"] == "thesis" and lod["ring_triangles"] == 39552 and lod["error_bound_px"] > 0, lod
 PY
+    # region: the layout for τ per view, from per-region bounds; fewer triangles than the whole map's (error).
+    expect_exit 0 "rings error" -- "$krajina" mesh --terrain-size 257 --method rings --error 2 -o m.obj
+    grep -q "rings: layout for τ = 2 px (.* triangles), error bound [0-9.]* px" "$work/out" ||
+      fail "rings error layout line: $(cat "$work/out")"
+    whole=$(sed -n 's/.*rings: layout for τ = 2 px (\([0-9]*\) triangles).*/\1/p' "$work/out")
+    expect_exit 0 "rings region" -- "$krajina" mesh --terrain-size 257 --method rings --error 2 --ring-layout region -o m.obj
+    region=$(sed -n 's/.*rings: per-view layout for τ = 2 px (\([0-9]*\) triangles).*/\1/p' "$work/out")
+    [ -n "$region" ] && [ -n "$whole" ] && [ "$region" -le "$whole" ] ||
+      fail "region layout: '$region' triangles against the whole map's '$whole': $(cat "$work/out")"
+    expect_exit 0 "bench lod region" -- "$krajina" bench lod --terrain-size 257 --methods rings --errors 2 --frames 4 --error-every 2 --ring-layout region --csv lodr.csv
+    python3 - lodr.csv <<'PY' || fail "bench lod --ring-layout region: measured error above τ"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert rows and all(float(r["measured_error_max_px"]) <= float(r["error_px"]) for r in rows), rows
+PY
+    expect_exit 2 "bad bench lod ring layout" -- "$krajina" bench lod --terrain-size 65 --methods rings --frames 1 --ring-layout budget
+    expect_err_mentions "--ring-layout"
     expect_exit 2 "bad ring layout" -- "$krajina" mesh --terrain-size 65 --method rings --ring-layout wide -o m.obj
     expect_err_mentions "--ring-layout"
     expect_exit 0 "clipmap given size" -- "$krajina" mesh --terrain-size 257 --method clipmap --clipmap-size 15 -o m.obj

@@ -61,7 +61,9 @@ struct LodConfig {
   int ringTriangles = 262144;
   float ringProjectionScale_px = 935.3f;  // viewport height / (2·tan(fovY/2)) they assume: 1080 px at 60°
   // With ringErrorPx > 0: the extents follow each view from per-region error bounds (rings.h), the mesh
-  // rebuilt when the view needs another layout; false: one layout from the whole map's bounds.
+  // rebuilt when the view needs another layout (a frame that rebuilds pays for it: 59 ms median at τ = 2 on
+  // 1025² along the flight); false: one layout from the whole map's bounds, no rebuilds. The CLI's
+  // --ring-layout error is false, region true.
   bool ringRegionBounds = true;
 
   // ROAM (roam.h)
