@@ -103,6 +103,7 @@ TEST(ShadingVariantGLTest, EachVariantDrawsWhatTheGenericProgramDraws) {
 
 // A second frame with the same choices builds nothing new; a changed choice builds its program once.
 TEST(ShadingVariantGLTest, AVariantIsBuiltOnceAndKept) {
+  testing::context().debug().reset();  // first: the scene's renderer needs the context
   testing::ReferenceScene scene{testing::mesa()};
   ASSERT_TRUE(scene.ok());
   RenderTarget target{kW, kH};
@@ -120,6 +121,7 @@ TEST(ShadingVariantGLTest, AVariantIsBuiltOnceAndKept) {
   fs.materials = MaterialMode::Splat;
   testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_EQ(scene.renderer->terrainVariants(), second);
+  EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }
 
 }  // namespace
