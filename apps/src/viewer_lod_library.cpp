@@ -12,11 +12,12 @@ LodLibrary::LodLibrary(ResourceCache& cache, ResourceKey terrain, const Heightfi
 
 ResourceKey LodLibrary::key(std::string_view name) const {
   const LodConfig& c = config_;
-  return {terrain_.id,
-          fmt::format("{} lod={} tile={} block={} grid={} morph={} rings={}/{}/{}/{} clipmap={}/{}",
-                      terrain_.variant, name, c.tileQuads, c.blockSize, c.cdlodGridQuads,
-                      c.cdlodMorphFraction, c.ringDuplicateVariant, c.ringErrorPx, c.ringTriangles,
-                      c.ringProjectionScale_px, c.clipmapRingSize, c.clipmapErrorPx)};
+  return {
+      terrain_.id,
+      fmt::format("{} lod={} tile={} block={} grid={} morph={} rings={}/{}/{}/{}/{} clipmap={}/{}",
+                  terrain_.variant, name, c.tileQuads, c.blockSize, c.cdlodGridQuads, c.cdlodMorphFraction,
+                  c.ringDuplicateVariant, c.ringErrorPx, c.ringTriangles, c.ringProjectionScale_px,
+                  c.ringRegionBounds ? "region" : "map", c.clipmapRingSize, c.clipmapErrorPx)};
 }
 
 void LodLibrary::adopt(std::shared_ptr<LodMethod> method) {

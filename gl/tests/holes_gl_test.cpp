@@ -89,6 +89,14 @@ TEST(HolesGLTest, TheBackgroundShowsThroughTheHoleOnlyWhereTheMaskSaysSo) {
       method->select(View::fromCamera(fs.camera, fs.width_px, fs.height_px), 1.0f, list);
       const auto holes = testing::renderRgb(**with, target, fs, list);
       const auto filled = testing::renderRgb(**without, target, fs, list);
+      // The program variant with holes (terrain_shading.h) builds, and draws what the generic program does.
+      EXPECT_EQ((*with)->terrainVariantError(), "") << method_name;
+      EXPECT_GE((*with)->terrainVariants(), 1u) << method_name;
+      fs.genericTerrainProgram = true;
+      EXPECT_LE(testing::channelsOff(testing::renderRgb(**with, target, fs, list), holes),
+                int(holes.size()) / 1000)
+          << method_name << " pitch " << shot.pitch;
+      fs.genericTerrainProgram = false;
       testing::saveForInspection(std::string("holes_") + method_name + (shot.pitch < -45 ? "_above" : "_low"),
                                  holes, fs.width_px, fs.height_px);
       // The pixels the hole opens: the background in the frame with holes, terrain in the one without.
