@@ -86,9 +86,10 @@ TEST(SplatKernelTest, TheBuiltInTerrainGivesTheReferenceMapsBitForBit) {
 TEST(SplatKernelTest, StreamedWindowOriginsAndEveryRowWidthGiveTheReferenceMaps) {
   MaterialRules r;
   r.snowLine_m = 600.0f, r.treeLine_m = 300.0f, r.beachHeight_m = 40.0f;
-  // Widths around the vectors' 4 and 8 (the scalar tail), spacings that keep the noise's cells within 8
-  // samples (no gather) and that do not (100 m: the finest octave's cell is ~24 m).
-  for (const int w : {1, 2, 3, 5, 8, 9, 15, 17, 31, 67})
+  // Widths around the vectors' 4 and 8 (the scalar tail: 9 and 17 leave one sample after the vectors), from
+  // a field's smallest, 2; spacings that keep the noise's cells within 8 samples (no gather) and that do not
+  // (100 m: the finest octave's cell is ~24 m).
+  for (const int w : {2, 3, 5, 8, 9, 15, 17, 31, 67})
     for (const float spacing : {0.37f, 30.87f, 100.0f})
       for (const glm::dvec2 origin :
            {glm::dvec2(0.0), glm::dvec2(30870.0, -21609.0), glm::dvec2(-8.0e5, 7.9e5)}) {
