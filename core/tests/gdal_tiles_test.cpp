@@ -95,6 +95,30 @@ std::shared_ptr<GdalTileSource> open(const std::string& path, int samples) {
 }
 
 // The window's field equals the whole field's rectangle under it, bit for bit.
+// A cache of `capacity_tiles` tiles over `source` and a window of tiles² with one tile of prefetch (the
+// window reads the cache: it is declared after it).
+struct StreamedWindow {
+  std::unique_ptr<TileCache> cache;
+  std::unique_ptr<TileWindow> window;
+};
+StreamedWindow streamedWindow(const std::shared_ptr<GdalTileSource>& source, std::size_t capacity_tiles,
+                              int tiles) {
+  StreamedWindow w;
+  TileCacheOptions co;
+  co.capacityBytes = capacity_tiles * source->layout().tileBytes();
+  auto cache = TileCache::create(source, co);
+  EXPECT_TRUE(cache);
+  if (!cache) return w;
+  w.cache = std::move(*cache);
+  TileWindowOptions wo;
+  wo.tiles = tiles;
+  wo.prefetch = 1;
+  auto window = TileWindow::create(*w.cache, wo);
+  EXPECT_TRUE(window);
+  if (window) w.window = std::move(*window);
+  return w;
+}
+
 void expectWindowIsWhole(const WindowContents& w, const Heightfield& whole, int samples) {
   const int i0 = int(w.first.x) * (samples - 1), j0 = int(w.first.z) * (samples - 1);
   int differ = 0, compared = 0;
@@ -195,15 +219,10 @@ TEST(GdalTilesTest, EachTileCarriesItsVoidsIntoTheWindowsMask) {
   EXPECT_EQ(plain_tile->voids, std::vector<std::uint8_t>(67 * 67, 0));
   EXPECT_EQ(plain_tile->bytes(), source->layout().tileBytes());
 
-  TileCacheOptions co;
-  co.capacityBytes = std::size_t(40) * source->layout().tileBytes();
-  auto cache = TileCache::create(source, co);
-  ASSERT_TRUE(cache);
-  TileWindowOptions wo;
-  wo.tiles = 4;
-  wo.prefetch = 1;
-  auto window = TileWindow::create(**cache, wo);
-  ASSERT_TRUE(window);
+  StreamedWindow streamed = streamedWindow(source, 40, 4);
+  ASSERT_TRUE(streamed.window);
+  auto* window = &streamed.window;  // as the Result the other tests hold: (*window)->
+  auto* cache = &streamed.cache;
   const double tile = (*window)->tileExtent_m();
   std::size_t voids_seen = 0;
   for (const glm::dvec2 at :
@@ -256,15 +275,9 @@ TEST(GdalTilesTest, BordersAndTilesBeyondTheRasterRepeatItsEdge) {
     EXPECT_EQ(differ, 0) << describe(key);
   }
   // A window wider than the raster (4 × 4 tiles over 4 × 3) is cut at its last sample: the raster itself.
-  TileCacheOptions co;
-  co.capacityBytes = std::size_t(36) * source->layout().tileBytes();
-  auto cache = TileCache::create(source, co);
-  ASSERT_TRUE(cache);
-  TileWindowOptions wo;
-  wo.tiles = 4;
-  wo.prefetch = 1;
-  auto window = TileWindow::create(**cache, wo);
-  ASSERT_TRUE(window);
+  StreamedWindow streamed = streamedWindow(source, 36, 4);
+  ASSERT_TRUE(streamed.window);
+  auto* window = &streamed.window;  // as the Result the other tests hold: (*window)->
   ASSERT_TRUE((*window)->fill({0.0, 0.0}));
   const Heightfield& field = *(*window)->current().field;
   ASSERT_EQ(field.width(), 403);
