@@ -2,7 +2,9 @@
 
 #include <stb/stb_image_write.h>
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -130,7 +132,7 @@ std::shared_ptr<const Heightfield> checkedTerrain(std::shared_ptr<const Heightfi
 std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOptions& opt,
                                                std::string* format_out, std::size_t* voids_out,
                                                ResourceKey* key_out, std::optional<Georeference>* georef_out,
-                                               std::optional<double>* latitude_out,
+                                               std::optional<GeoSite>* site_out,
                                                std::shared_ptr<const std::vector<std::uint8_t>>* holes_out) {
   const Settings::Terrain& st = app.settings.terrain;
   const std::string path = !opt.path.empty() ? opt.path : st.source;
@@ -197,8 +199,6 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
       "fmt={} raw={}x{}:{}:{} flip={} spacing={} range={} scale={} nodata={}", opt.format, lo.raw.width,
       lo.raw.height, lo.raw.bits, lo.raw.bigEndian, lo.flipVertical, spacing.value_or(0.0f), range, scale,
       opt.nodata_height_m ? fmt::format("{}", *opt.nodata_height_m) : "fill");
-  std::string format;
-  std::size_t voids = 0;
   if (key_out) *key_out = {path, variant};
   const auto load = [&]() -> Result<LoadedHeightmap> {
     auto loaded = loadHeightmap(path, lo);
@@ -230,18 +230,40 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
     auto held = orUsageError(std::move(mask));
     if (!held->empty()) *holes_out = std::move(held);
   }
-  auto field = app.cache.acquire<Heightfield>({path, variant}, [&]() -> Result<Heightfield> {
+  // The field with what the file said about it, one entry: a second load while the first is held gets the
+  // same format, voids and site.
+  struct LoadedTerrain {
+    Heightfield field;
+    std::string format;
+    std::size_t voids = 0;
+    std::optional<Georeference> georeference;
+    std::optional<GeoSite> site;
+  };
+  auto entry = orUsageError(app.cache.acquire<LoadedTerrain>({path, variant}, [&]() -> Result<LoadedTerrain> {
     auto loaded = loaded_for_mask ? Result<LoadedHeightmap>(std::move(*loaded_for_mask)) : load();
     if (!loaded) return loaded.error();
-    format = loaded->format;
-    voids = loaded->voidCount;
-    if (georef_out) *georef_out = loaded->georeference;
-    if (latitude_out) *latitude_out = loaded->latitude_deg;
-    return std::move(loaded->field);
-  });
-  if (format_out) *format_out = format;
-  if (voids_out) *voids_out = voids;
-  return checkedTerrain(orUsageError(std::move(field)), path);
+    LoadedTerrain t{std::move(loaded->field), loaded->format, loaded->voidCount, loaded->georeference, {}};
+    if (loaded->latitude_deg && loaded->longitude_deg)
+      t.site = GeoSite{*loaded->latitude_deg, *loaded->longitude_deg};
+    return t;
+  }));
+  if (format_out) *format_out = entry->format;
+  if (voids_out) *voids_out = entry->voids;
+  if (georef_out) *georef_out = entry->georeference;
+  if (site_out) *site_out = entry->site;
+  std::shared_ptr<const Heightfield> field(entry, &entry->field);  // holds the entry
+  return checkedTerrain(std::move(field), path);
+}
+
+GeoSite siteCentre(const GeoSite& south_west, const Heightfield& field) {
+  constexpr double kEarthRadius_m = 6371008.8;  // the mean radius (IUGG)
+  constexpr double kDegPerRad = 57.29577951308232;
+  const double lat_deg =
+      std::clamp(south_west.latitude_deg + 0.5 * field.extentZ() / kEarthRadius_m * kDegPerRad, -90.0, 90.0);
+  const double cos_lat = std::max(std::cos(lat_deg / kDegPerRad), 1e-6);
+  double lon_deg = south_west.longitude_deg + 0.5 * field.extentX() / (kEarthRadius_m * cos_lat) * kDegPerRad;
+  lon_deg = std::remainder(lon_deg, 360.0);  // (−180, 180]
+  return {lat_deg, lon_deg};
 }
 
 void addCameraOptions(CLI::App& cmd, CameraOptions& opt) {

@@ -61,6 +61,12 @@ struct AppContext {
   void loadSettings();
 };
 
+// Where a georeferenced map lies (LoadedHeightmap's latitude and longitude): its south-west sample's centre.
+struct GeoSite {
+  double latitude_deg = 0.0;   // north positive
+  double longitude_deg = 0.0;  // east positive
+};
+
 void addTerrainOptions(CLI::App& cmd, TerrainOptions& opt, bool positional = true);
 void addMaxGibOption(CLI::App& cmd, TerrainOptions& opt);
 void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optional<double>& elevation_deg);
@@ -68,12 +74,19 @@ void addSunOptions(CLI::App& cmd, std::optional<double>& azimuth_deg, std::optio
 // key_out: the terrain's key in app.cache, for what is derived from it (bakes, LOD builds).
 // holes_out: with --nodata hole and a raster with voids, where they are (one byte per sample, nonzero in a
 // void; gl::TerrainMaterialsOptions::holes), also cached; else null. The field's voids are filled all the
-// same.
+// same. site_out: a georeferenced map's south-west sample (GDAL rasters with a CRS, .hgt tiles by name); else
+// unset.
 std::shared_ptr<const Heightfield> loadTerrain(
     AppContext& app, const TerrainOptions& opt, std::string* format_out = nullptr,
     std::size_t* voids_out = nullptr, ResourceKey* key_out = nullptr,
-    std::optional<Georeference>* georef_out = nullptr, std::optional<double>* latitude_out = nullptr,
+    std::optional<Georeference>* georef_out = nullptr, std::optional<GeoSite>* site_out = nullptr,
     std::shared_ptr<const std::vector<std::uint8_t>>* holes_out = nullptr);
+
+// The centre of a map whose south-west sample lies at `south_west`, from the field's extent on a sphere of
+// the Earth's mean radius (the real sun's observer: --sun-model spa at a georeferenced map's own site). A
+// geographic raster's field has one spacing, its N–S one, so the longitude can be off by a few hundredths of
+// a degree (jacksboro_3s.tif: 0.04°, a tenth of a minute of the sun's time).
+GeoSite siteCentre(const GeoSite& south_west, const Heightfield& field);
 
 struct CameraOptions {
   std::string position;  // "X,Y,Z"

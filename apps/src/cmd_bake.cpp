@@ -150,14 +150,16 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
              const std::string& format) {
   app.loadSettings();
   checkParams(p);
-  const SunState sun = resolveSun(app, p.sun).state;
+  ResolvedSun resolved = resolveSun(app, p.sun);
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec || !std::filesystem::is_directory(out_dir))
     throw UsageError(fmt::format("{}: cannot create the output directory ({})", out_dir, ec.message()));
   std::optional<Georeference> georef;
-  std::optional<double> latitude;
-  auto field = loadTerrain(app, terrain, nullptr, nullptr, nullptr, &georef, &latitude);
+  std::optional<GeoSite> site;
+  auto field = loadTerrain(app, terrain, nullptr, nullptr, nullptr, &georef, &site);
+  sunAtTerrainSite(app, p.sun, site, *field, resolved);
+  const SunState sun = resolved.state;
   // auto: GeoTIFF when the input says where it lies and GDAL can write it.
   const bool tif = format == "tif" || (format == "auto" && georef && geoTiffAvailable());
   if (tif && !geoTiffAvailable())
@@ -219,7 +221,7 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
     const Settings::Materials& m = app.settings.materials;
     MaterialRules rules = terrain.path.empty() && app.settings.terrain.source.empty()
                               ? rulesForRelief(field->minHeight(), field->maxHeight())
-                              : rulesForLatitude(latitude.value_or(app.settings.sun.latitude_deg));
+                              : rulesForLatitude(site ? site->latitude_deg : app.settings.sun.latitude_deg);
     if (m.snow_line_m) rules.snowLine_m = *m.snow_line_m;
     if (m.tree_line_m) rules.treeLine_m = *m.tree_line_m;
     rules.seed = std::uint32_t(m.seed);

@@ -72,7 +72,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   app.loadSettings();
   if (o.frames < 1 || o.frames > 1000000) throw UsageError("--frames: expected 1..1000000");
   const auto [w, h] = parseSize(o.size, "--size");
-  const ResolvedScene scene = resolveScene(app, o.scene);
+  ResolvedScene scene = resolveScene(app, o.scene);
   if (!o.csv.empty()) checkOutput(o.csv);
   if (!o.path.empty() && o.path != "auto" && o.path != "straight")
     throw UsageError(fmt::format("--path '{}': expected auto or straight", o.path));
@@ -93,6 +93,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   } else {
     terrain = prepareTerrain(app, o.terrain, o.method, w, h);
   }
+  sunAtTerrainSite(app, o.scene, terrain, scene);
   const glm::dvec3 stream_start = infinite ? infinite->flightStart() : glm::dvec3(0.0);
   // The world camera of frame f (the streamed terrain's window moves under it).
   const auto camera_at = [&](int f) {

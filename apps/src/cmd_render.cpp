@@ -37,7 +37,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
   if (json_path == o.output) json_path += ".json";
   checkOutput(o.output);
   checkOutput(json_path);
-  const ResolvedScene scene = resolveScene(app, o.scene);
+  ResolvedScene scene = resolveScene(app, o.scene);
   const auto t_total = std::chrono::steady_clock::now();
   auto t0 = std::chrono::steady_clock::now();
   auto ctx = gl::HeadlessContext::create();
@@ -61,6 +61,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
     fs.camera = world_camera = resolveCamera(app, o.camera, *terrain.field);
     warnIfBelowTerrain(fs.camera, *terrain.field);
   }
+  sunAtTerrainSite(app, o.scene, terrain, scene);
   fs.width_px = w;
   fs.height_px = h;
   fs.wireframe = o.wireframe;

@@ -219,12 +219,12 @@ MethodOptions viewerMethod(const AppContext& app, MethodOptions method) {
 
 // [Viewer] --------------------------------------------------------------------------------------------------
 
-void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedScene& scene);
+void runHeadlessFallback(AppContext& app, const ViewOptions& o, ResolvedScene scene);
 
 void runView(AppContext& app, const ViewOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   app.loadSettings();
-  const ResolvedScene scene = resolveScene(app, o.scene);  // bad options exit 2 before any window opens
+  ResolvedScene scene = resolveScene(app, o.scene);  // bad options exit 2 before any window opens
   if (!haveDisplay()) {
     runHeadlessFallback(app, o, scene);
     return;
@@ -234,6 +234,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   ViewerTerrain streamed = viewerTerrain(app, o, viewerMethod(app, o.method), w, h);
   PreparedTerrain& terrain = streamed.terrain;
   InfiniteTerrain* infinite = streamed.infinite.get();
+  sunAtTerrainSite(app, o.scene, terrain, scene);
   Window window(w, h, app.settings.window.vsync && o.frames == 0, app.settings.window.fullscreen);
   gl::DebugMessenger debug;
   debug.install();
@@ -409,13 +410,14 @@ void runView(AppContext& app, const ViewOptions& o) {
 
 // [Headless fallback] ---------------------------------------------------------------------------------------
 
-void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedScene& scene) {
+void runHeadlessFallback(AppContext& app, const ViewOptions& o, ResolvedScene scene) {
   int w = app.settings.window.width, h = app.settings.window.height;
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
   ViewerTerrain streamed = viewerTerrain(app, o, viewerMethod(app, o.method), w, h);
   const PreparedTerrain& terrain = streamed.terrain;
+  sunAtTerrainSite(app, o.scene, terrain, scene);
   auto renderer = viewerRenderer(app, scene, streamed);
   gl::FrameSettings fs;
   fs.camera = streamed.start;

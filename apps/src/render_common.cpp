@@ -69,7 +69,7 @@ PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, c
                                int viewport_width_px, int viewport_height_px, const CameraOptions& camera) {
   PreparedTerrain p;
   auto t0 = std::chrono::steady_clock::now();
-  p.field = loadTerrain(app, terrain, nullptr, nullptr, &p.key, nullptr, &p.latitude_deg, &p.holes);
+  p.field = loadTerrain(app, terrain, nullptr, nullptr, &p.key, nullptr, &p.site, &p.holes);
   p.load_ms = msSince(t0);
   const std::string name = method.method.empty() ? app.settings.terrain.method : method.method;
   p.error_px = method.error_px > 0 ? method.error_px : app.settings.terrain.error_px;

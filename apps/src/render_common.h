@@ -45,7 +45,9 @@ struct PreparedTerrain {
   float error_px = 1.0f;
   LodConfig config;
   double load_ms = 0, build_ms = 0;
-  std::optional<double> latitude_deg;  // the file's, when it is georeferenced (materials' snow and tree line)
+  // The file's south-west sample, when it is georeferenced: the materials' snow and tree line from its
+  // latitude, the real sun at the map's centre (sunAtTerrainSite).
+  std::optional<GeoSite> site;
   std::shared_ptr<const std::vector<std::uint8_t>> holes;  // --nodata hole: the raster's voids (loadTerrain)
 };
 // The rings' layout is made for a viewport of width × height pixels seen through `camera`'s field of view

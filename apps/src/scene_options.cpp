@@ -131,8 +131,8 @@ gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene,
   };
   if (terrain && terrain->key.id == "procedural")
     o.materials.rules = named(rulesForRelief(terrain->field->minHeight(), terrain->field->maxHeight()));
-  else if (terrain && terrain->latitude_deg)
-    o.materials.rules = named(rulesForLatitude(*terrain->latitude_deg));
+  else if (terrain && terrain->site)
+    o.materials.rules = named(rulesForLatitude(terrain->site->latitude_deg));
   if (terrain) {
     o.cache = &app.cache;
     o.terrain = terrain->key;
@@ -234,6 +234,31 @@ ResolvedSun resolveSun(const AppContext& app, const SunSourceOptions& opt) {
     throw UsageError(fmt::format("{}: [sun]: {}", app.config_path, message));
   }
   return {source, *state};
+}
+
+bool sunAtTerrainSite(const AppContext& app, const SunSourceOptions& opt,
+                      const std::optional<GeoSite>& south_west, const Heightfield& field, ResolvedSun& sun) {
+  if (!south_west || sun.source.model != SunModel::Spa || opt.latitude_deg || opt.longitude_deg ||
+      app.settings.sun.site_given)
+    return false;
+  const GeoSite centre = siteCentre(*south_west, field);
+  SunSource source = sun.source;
+  source.latitude_deg = centre.latitude_deg;
+  source.longitude_deg = centre.longitude_deg;
+  Result<SunState> state = evaluateSun(source);
+  // The date was accepted at the default site; a site in range cannot make SPA refuse it.
+  if (!state) throw UsageError(fmt::format("the real sun at the terrain's site: {}", state.error().message));
+  sun = {source, *state};
+  return true;
+}
+
+bool sunAtTerrainSite(const AppContext& app, const SceneOptions& opt, const PreparedTerrain& terrain,
+                      ResolvedScene& scene) {
+  ResolvedSun sun{scene.sun_source, scene.sun};
+  if (!terrain.field || !sunAtTerrainSite(app, opt.sun, terrain.site, *terrain.field, sun)) return false;
+  scene.sun_source = sun.source;
+  scene.sun = sun.state;
+  return true;
 }
 
 nlohmann::json sunJson(const SunSource& source, const SunState& state) {

@@ -128,6 +128,14 @@ void addLightingOptions(CLI::App& cmd, LightingOptions& opt);
 void addSunSourceOptions(CLI::App& cmd, SunSourceOptions& opt);
 gl::SkySettings resolveSky(const AppContext& app, const SkyOptions& opt);
 ResolvedSun resolveSun(const AppContext& app, const SunSourceOptions& opt);
+// The real sun over a georeferenced map: when the sun is SPA's and no site is named (neither --lat nor --lon,
+// nor the settings' [sun] latitude_deg or longitude_deg), its observer moves from the settings' default site
+// to the map's centre (siteCentre of the file's south-west sample) and the sun is evaluated there. Returns
+// whether it moved. The commands call it once the terrain is loaded.
+bool sunAtTerrainSite(const AppContext& app, const SunSourceOptions& opt,
+                      const std::optional<GeoSite>& south_west, const Heightfield& field, ResolvedSun& sun);
+bool sunAtTerrainSite(const AppContext& app, const SceneOptions& opt, const PreparedTerrain& terrain,
+                      ResolvedScene& scene);
 
 // The sun as the sidecars record it: {"model", "azimuth_deg", "elevation_deg"} and, for spa and thesis,
 // {"date", "latitude_deg", "longitude_deg"}.

@@ -472,6 +472,34 @@ assert got["date"] == "2026-06-21T06:30:00+05:45", got
 assert got["latitude_deg"] == 27.988 and got["longitude_deg"] == 86.925, got
 assert 0 < got["elevation_deg"] < 30 and 45 < got["azimuth_deg"] < 90, got  # after sunrise, north of east
 PY
+    # A georeferenced map takes the real sun at its own centre when no site is named (here Jacksboro,
+    # Tennessee, 36.4–36.7° N, 84.0–84.4° W; the settings' default site is Brno); --lat/--lon, or the
+    # settings' latitude_deg, still win; the built-in map keeps the settings' site.
+    if "$krajina" info "$data_dir/jacksboro_3s.tif" >/dev/null 2>&1; then
+      dusk=2026-06-21T20:00:00-04:00
+      expect_exit 0 "render a geotiff, spa sun" -- "$krajina" render "$data_dir/jacksboro_3s.tif" --size 64x36 \
+        --sun-model spa --date "$dusk" --shadows off --no-ao -o g.png
+      expect_exit 0 "sun at the map's centre" -- "$krajina" sun --time "$dusk" --lat 36.5893 --lon -84.2051 --json
+      cp "$work/out" site.json
+      expect_exit 0 "render a geotiff, spa sun at --lat/--lon" -- "$krajina" render "$data_dir/jacksboro_3s.tif" \
+        --size 64x36 --sun-model spa --date "$dusk" --lat 27.988 --lon 86.925 --shadows off --no-ao -o l.png
+      printf '[sun]\nlatitude_deg = 50.0\n' >site.toml
+      expect_exit 0 "render a geotiff, spa sun at the settings' site" -- "$krajina" --config site.toml render \
+        "$data_dir/jacksboro_3s.tif" --size 64x36 --sun-model spa --date "$dusk" --shadows off --no-ao -o t.png
+      expect_exit 0 "render the built-in map, spa sun" -- "$krajina" render "${small[@]}" --size 64x36 \
+        --sun-model spa --date "$dusk" -o b.png
+      python3 - g.json site.json l.json t.json b.json <<'PY' || fail "the real sun's site"
+import json, sys
+g, want, l, t, b = (json.load(open(p)) for p in sys.argv[1:])
+s = g["sun"]
+assert 36.4 < s["latitude_deg"] < 36.7 and -84.4 < s["longitude_deg"] < -84.0, s
+assert abs(s["elevation_deg"] - want["elevation_deg"]) < 0.01 and abs(s["azimuth_deg"] - want["azimuth_deg"]) < 0.01, (s, want)
+assert 5 < s["elevation_deg"] < 15, s  # an hour before sunset in Tennessee; in Brno the sun is 16° below
+assert l["sun"]["latitude_deg"] == 27.988 and l["sun"]["longitude_deg"] == 86.925, l["sun"]
+assert t["sun"]["latitude_deg"] == 50.0 and t["sun"]["longitude_deg"] == 16.6, t["sun"]
+assert b["sun"]["latitude_deg"] == 49.2 and b["sun"]["longitude_deg"] == 16.6, b["sun"]
+PY
+    fi
     # The manual sun records its angles only; the settings' model and place apply without options.
     expect_exit 0 "render, manual sun" -- "$krajina" render "${small[@]}" --size 64x36 --sun-azimuth 250 \
       --sun-elevation 10 -o m.png

@@ -324,6 +324,9 @@ class TableReader {
     out = v;
   }
 
+  // Whether the table names `key` (read or not).
+  bool has(std::string_view key) { return find(key) != nullptr; }
+
   // Warns about every key of this table that no read asked for.
   void finish() {
     if (!table_) return;
@@ -440,6 +443,7 @@ void readSun(TableReader& t, Settings::Sun& s) {
   t.readFloat("latitude_deg", s.latitude_deg, closed(-90.0, 90.0));
   t.readFloat("longitude_deg", s.longitude_deg, closed(-180.0, 180.0));
   t.readFloat("altitude_m", s.altitude_m, closed(-1000.0, 9000.0));
+  s.site_given = s.site_given || t.has("latitude_deg") || t.has("longitude_deg");
   // What the keys allow one by one a model may still refuse (SPA's years -2000..6000): the source's own
   // check, under its model and under SPA's (the viewer's day cycle may switch to the real sun), reported at
   // the key behind the field it names ("time..." is the date).

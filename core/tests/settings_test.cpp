@@ -140,6 +140,7 @@ density = 0.0002
   EXPECT_DOUBLE_EQ(s->sun.latitude_deg, 39.742476);
   EXPECT_DOUBLE_EQ(s->sun.longitude_deg, -105.1786);
   EXPECT_DOUBLE_EQ(s->sun.altitude_m, 1830.14);
+  EXPECT_TRUE(s->sun.site_given);
   EXPECT_EQ(s->lighting.shadows, "map");
   EXPECT_FALSE(s->lighting.ambient_occlusion);
   EXPECT_DOUBLE_EQ(s->fog.density.value_or(-1.0), 0.0002);
@@ -156,6 +157,21 @@ density = 0.0002
   EXPECT_EQ(sun->altitude_m, 1830.14);
   EXPECT_EQ(sun->azimuth_deg, 270.0);
   EXPECT_EQ(sun->elevation_deg, -5.5);
+}
+
+// Whether the file names the sun's site: if not, a georeferenced terrain's own site replaces the default.
+TEST(SettingsTest, TheSunsSiteIsGivenByEitherKey) {
+  std::vector<std::string> warnings;
+  for (const char* text : {"", "[sun]\nmodel = \"spa\"\naltitude_m = 300\n"}) {
+    const Result<Settings> s = parse(text, warnings);
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    EXPECT_FALSE(s->sun.site_given) << text;
+  }
+  for (const char* text : {"[sun]\nlatitude_deg = 49.2\n", "[sun]\nlongitude_deg = 16.6\n"}) {
+    const Result<Settings> s = parse(text, warnings);
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    EXPECT_TRUE(s->sun.site_given) << text;  // even at the default's own value
+  }
 }
 
 TEST(SettingsTest, DefaultSunIsTheDefaultSunSource) {

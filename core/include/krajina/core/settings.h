@@ -81,6 +81,9 @@ struct Settings {
     double latitude_deg = 49.2;                      // spa: north positive, -90..90
     double longitude_deg = 16.6;                     // spa: east positive, -180..180
     double altitude_m = 0.0;                         // spa: the observer above sea level, -1000..9000
+    // Whether the file named latitude_deg or longitude_deg: if not, a georeferenced terrain's own site
+    // replaces the defaults above (apps: sunAtTerrainSite).
+    bool site_given = false;
     bool operator==(const Sun&) const = default;
   } sun;
 
