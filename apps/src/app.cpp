@@ -300,16 +300,23 @@ std::optional<glm::dvec3> parseCameraPosition(const std::string& position) {
 }
 
 Camera resolveCamera(const AppContext& app, const CameraOptions& opt, const Heightfield& field) {
-  Camera cam = firstView(field).camera;
+  const FirstView first = firstView(field);
+  Camera cam = first.camera;
   const Settings::Camera& sc = app.settings.camera;
+  const bool settings_position = !app.config_path.empty() && sc.position;
   if (!app.config_path.empty()) {
     if (sc.position) cam.position_m = *sc.position;
     cam.fovY_deg = sc.fov_deg;
     if (sc.position) cam.yaw_deg = sc.yaw_deg, cam.pitch_deg = sc.pitch_deg;
   }
-  if (auto p = parseCameraPosition(opt.position)) cam.position_m = *p;
+  const std::optional<glm::dvec3> position = parseCameraPosition(opt.position);
+  if (position) cam.position_m = *position;
   if (opt.yaw_deg) cam.yaw_deg = *opt.yaw_deg;
   if (opt.pitch_deg) cam.pitch_deg = *opt.pitch_deg;
+  // A heading or pitch without a position turns the first view about what it looks at.
+  if (!position && !settings_position && (opt.yaw_deg || opt.pitch_deg) && std::isfinite(cam.yaw_deg) &&
+      std::isfinite(cam.pitch_deg))
+    cam.position_m = firstViewFacing(field, first, cam.yaw_deg, cam.pitch_deg).position_m;
   if (opt.fov_deg) cam.fovY_deg = *opt.fov_deg;
   if (!std::isfinite(cam.yaw_deg)) throw UsageError("--yaw: must be finite");
   return cam;

@@ -158,6 +158,23 @@ double fogDensityForExtent(const Heightfield& field) {
   return field.empty() || !(longer > 0.0) ? 0.0 : kFogOpticalDepthOverExtent / longer;
 }
 
+namespace {
+// Rule 3's lift: the camera clears the terrain below it by 2 % of its distance to the target.
+void clearTheGround(const Heightfield& field, double distance, Camera& c) {
+  const double floor = double(highestAround(field, c.position_m.x, c.position_m.z, 0.05 * distance));
+  c.position_m.y = std::max(c.position_m.y, floor + 0.02 * distance);
+}
+}  // namespace
+
+Camera firstViewFacing(const Heightfield& field, const FirstView& view, double yaw_deg, double pitch_deg) {
+  Camera c = view.camera;
+  c.yaw_deg = yaw_deg;
+  c.pitch_deg = pitch_deg;
+  c.position_m = view.target_m - view.distance_m * c.forward();
+  if (!field.empty()) clearTheGround(field, view.distance_m, c);
+  return c;
+}
+
 FirstView firstView(const Heightfield& field, double aspect) {
   FirstView best;
   if (field.empty() || !(std::max(field.extentX(), field.extentZ()) > 0.0)) return best;
@@ -172,6 +189,7 @@ FirstView firstView(const Heightfield& field, double aspect) {
   Camera base;
   const double half_h = std::atan(std::tan(glm::radians(base.fovY_deg) * 0.5) * aspect);
   const double distance = kMargin * 0.5 * area.side_m / std::tan(half_h);
+  best.distance_m = distance;
   // Cameras above the map first (one outside it sees the map's edge below it); outside only if none is.
   constexpr std::array<double, 3> kPitches = {-25.0, -35.0, -45.0};
   best.coverage = -1.0;
@@ -186,8 +204,7 @@ FirstView firstView(const Heightfield& field, double aspect) {
         const bool inside = c.position_m.x >= 0.0 && c.position_m.x <= field.extentX() &&
                             c.position_m.z >= 0.0 && c.position_m.z <= field.extentZ();
         if (inside != want_inside) continue;
-        const double floor = double(highestAround(field, c.position_m.x, c.position_m.z, 0.05 * distance));
-        c.position_m.y = std::max(c.position_m.y, floor + 0.02 * distance);
+        clearTheGround(field, distance, c);
         const Coverage cov = coverageOf(field, c, aspect, 24, 14);
         // Ranked by the lower half first (the map's edge in the foreground is the worst flaw), then the
         // whole.

@@ -76,6 +76,39 @@ TEST(FirstViewTest, CoversMoreOfTheFrameThanTheFormerDefaultOnALargeMap) {
   EXPECT_GT(chosen, terrainCoverage(f, defaultCamera(f), aspect));
 }
 
+// --yaw / --pitch without --camera: the first view turned about its target. Turned in place instead, a
+// camera on the mountain's east side looking west over a map edge behind it sees the ground beyond the map.
+TEST(FirstViewTest, ATurnedFirstViewStillLooksAtItsTarget) {
+  const Heightfield f = mountainAt(129, 100.0f, 0.85, 0.5, 3000.0f);  // near the east edge
+  const double aspect = 16.0 / 9.0;
+  const FirstView v = firstView(f, aspect);
+  ASSERT_GT(v.distance_m, 0.0);
+  for (const double yaw : {0.0, 90.0, 180.0, 270.0}) {
+    for (const double pitch : {-20.0, -40.0}) {
+      const Camera c = firstViewFacing(f, v, yaw, pitch);
+      EXPECT_EQ(c.yaw_deg, yaw);
+      EXPECT_EQ(c.pitch_deg, pitch);
+      EXPECT_EQ(c.fovY_deg, v.camera.fovY_deg);
+      // On the line through the target, at the first view's distance, unless lifted above the ground
+      // (then straight above that point).
+      const glm::dvec3 orbit = v.target_m - v.distance_m * c.forward();
+      EXPECT_NEAR(c.position_m.x, orbit.x, 1e-6);
+      EXPECT_NEAR(c.position_m.z, orbit.z, 1e-6);
+      EXPECT_GE(c.position_m.y, orbit.y);
+      if (c.position_m.x >= 0.0 && c.position_m.x <= f.extentX() && c.position_m.z >= 0.0 &&
+          c.position_m.z <= f.extentZ()) {
+        EXPECT_GT(c.position_m.y, f.sampleBilinear(float(c.position_m.x), float(c.position_m.z)));
+      }
+      // The mountain is in the frame from every side.
+      EXPECT_GE(terrainCoverage(f, c, aspect), 0.5) << yaw << " " << pitch;
+    }
+  }
+  Camera in_place = v.camera;  // what --yaw 90 did before: the first view's camera, turned where it stands
+  in_place.yaw_deg = std::fmod(v.camera.yaw_deg + 180.0, 360.0);
+  EXPECT_LT(terrainCoverage(f, in_place, aspect),
+            terrainCoverage(f, firstViewFacing(f, v, in_place.yaw_deg, v.camera.pitch_deg), aspect));
+}
+
 TEST(FirstViewTest, FogAndAerialRulesFollowTheExtent) {
   const Heightfield builtin(1025, 1025, 10.0f);  // the built-in map's 10.24 km
   EXPECT_NEAR(fogDensityForExtent(builtin), 7.8125e-5, 1e-9);

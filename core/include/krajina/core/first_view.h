@@ -37,10 +37,17 @@ struct FirstView {
   glm::dvec3 target_m{0.0};  // the point looked at: the centre of the area of most relief
   double relief_m = 0.0;     // that area's height span
   double coverage = 0.0;     // terrainCoverage of the chosen camera (0..1)
+  double distance_m = 0.0;   // the slant distance of rule 2
 };
 
 // The rule above; aspect = width / height of the frame it is chosen for.
 FirstView firstView(const Heightfield& field, double aspect = 16.0 / 9.0);
+
+// The first view turned to a heading and pitch the user chose (--yaw, --pitch without --camera): the camera
+// orbits the same target at the same distance, raised as rule 3 raises it, so it still looks at the area of
+// most relief (the first view's own camera, moved to look west, could stand at the map's west edge and see
+// nothing but the ground beyond it).
+Camera firstViewFacing(const Heightfield& field, const FirstView& view, double yaw_deg, double pitch_deg);
 
 // Fraction (0..1) of a cols × rows grid of rays through the frame (pixel centres) that hit the terrain inside
 // the map, marched on the CPU with steps of half the height above the terrain (at least half a sample; an
