@@ -252,17 +252,26 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     return terrain;
   };
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][0].id());
+  // The sea, timed with the terrain, first: the depth test then keeps the terrain only where it rises above
+  // the water (or, seen from below the surface, lies between), the same picture as the sea drawn after the
+  // terrain, but the sea floor under the water is not shaded only to be covered (its colour is not seen:
+  // sea.frag tints by the floor's depth alone).
+  const bool sea = s.seaLevel_m && std::isfinite(*s.seaLevel_m) && double(field.minHeight()) < *s.seaLevel_m;
+  if (sea) {
+    Pass water =
+        sea_->pass(hdr_.target(), frame_ubo_.id(), *lighting_, *sky_, field, float(*s.seaLevel_m),
+                   s.wireframe, materials_->holesTexture(), s.genericTerrainProgram ? nullptr : &shading);
+    water.clearColor = glm::vec4(s.clearColor, 1.0f);
+    water.clearDepth = 0.0f;  // reversed-Z: infinitely far
+    run(water);
+  }
   if (flat_pass) {  // the flat ground is often the nearest (under the camera): first, for early depth
-    run(terrain_pass(DrawSet::NearFlat, true));
+    run(terrain_pass(DrawSet::NearFlat, !sea));
     run(terrain_pass(DrawSet::NearSteep, false));
   } else {
-    run(terrain_pass(far_pass ? DrawSet::Near : DrawSet::All, true));
+    run(terrain_pass(far_pass ? DrawSet::Near : DrawSet::All, !sea));
   }
   if (far_pass) run(terrain_pass(DrawSet::Far, false));
-  // The sea, timed with the terrain: after it, so the depth test leaves it only where the terrain is below.
-  if (s.seaLevel_m && std::isfinite(*s.seaLevel_m) && double(field.minHeight()) < *s.seaLevel_m)
-    run(sea_->pass(hdr_.target(), frame_ubo_.id(), *lighting_, *sky_, field, float(*s.seaLevel_m),
-                   s.wireframe, materials_->holesTexture()));
   glEndQuery(GL_TIME_ELAPSED);
 
   glBeginQuery(GL_TIME_ELAPSED, queries_[slot][1].id());

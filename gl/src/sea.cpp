@@ -1,7 +1,10 @@
 #include "krajina/gl/sea.h"
 
+#include <vector>
+
 #include "bindings.h"
 #include "krajina/gl/shaders.h"
+#include "terrain_shading.h"
 
 namespace krajina::gl {
 
@@ -11,19 +14,31 @@ Result<SeaSurface> SeaSurface::create(bool holes) {
   auto program = buildProgram({"sea.vert", "sea.frag"}, std::span(hole_define).first(holes ? 1 : 0));
   if (!program) return program.error();
   s.program_ = std::move(*program);
+  s.holes_ = holes;
   s.empty_vao_ = createVertexArray();
   return s;
 }
 
+GLuint SeaSurface::program(const std::vector<std::string>& defines) const {
+  auto it = variants_.find(defines);
+  if (it == variants_.end()) {
+    std::vector<std::string_view> views(defines.begin(), defines.end());
+    if (holes_) views.emplace_back("KRAJINA_HOLES");
+    auto built = buildProgram({"sea.vert", "sea.frag"}, views);
+    it = variants_.emplace(defines, built ? std::move(*built) : Program()).first;
+  }
+  return it->second.id() != 0 ? it->second.id() : program_.id();
+}
+
 Pass SeaSurface::pass(const PassTarget& target, GLuint frame_ubo, const TerrainLighting& lighting,
                       const Sky& sky, const Heightfield& field, float sea_level_m, bool wireframe,
-                      GLuint holes_texture) const {
+                      GLuint holes_texture, const TerrainShading* shading) const {
   Pass p;
   p.name = "sea";
   p.target = target;
   p.state.cullBackFaces = false;  // seen from above and, diving, from below
   p.state.wireframe = wireframe;
-  p.program = program_.id();
+  p.program = shading ? program(shading->atmosphereDefines()) : program_.id();
   p.uniforms(KRAJINA_UBO_FRAME, frame_ubo);
   lighting.addHeightInputs(p);
   sky.addSurfaceInputs(p);

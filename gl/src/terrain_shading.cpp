@@ -35,4 +35,11 @@ std::vector<std::string> TerrainShading::defines() const {
   return d;
 }
 
+std::vector<std::string> TerrainShading::atmosphereDefines() const {
+  const TerrainShading s = normalized();
+  return {fmt::format("KRAJINA_FIX_SKY {}", int(s.sky)),
+          fmt::format("KRAJINA_FIX_AERIAL {}", s.aerialPerspective ? 1 : 0),
+          fmt::format("KRAJINA_FIX_FOG {}", s.fog ? 1 : 0)};
+}
+
 }  // namespace krajina::gl

@@ -37,6 +37,9 @@ struct TerrainShading {
   TerrainShading normalized() const;
   // The KRAJINA_FIX_* defines ("NAME VALUE") of normalized().
   std::vector<std::string> defines() const;
+  // The defines of the choices a pass that reads only the sky and the atmosphere sees (the sea: the sky
+  // model, aerial perspective, fog), so that the terrain's other choices do not split its programs.
+  std::vector<std::string> atmosphereDefines() const;
 };
 
 }  // namespace krajina::gl

@@ -91,6 +91,54 @@ TEST(SeaGLTest, PixelsBelowSeaLevelShowWaterAndTheRestIsUntouched) {
   EXPECT_EQ(untouched, dry_points);
 }
 
+// The sea draws with a program variant of the frame's sky model, aerial perspective and fog (sea.h), as the
+// terrain does: each variant's picture is the generic program's, and each choice changes the water.
+TEST(SeaGLTest, EachVariantDrawsWhatTheGenericProgramDraws) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  testing::ReferenceScene scene(coastalSlope());
+  ASSERT_TRUE(scene.ok());
+  FrameSettings base;
+  base.width_px = 160;
+  base.height_px = 90;
+  base.camera.position_m = {0.2 * scene.field.extentX(), 900.0, 1.05 * scene.field.extentZ()};
+  base.camera.pitch_deg = -20.0;
+  base.sunDirection = directionFromAngles(200, 25);
+  base.seaLevel_m = 0.0;
+  base.fogDensity_per_m = 0.0;
+  base.materials = MaterialMode::Texture;
+  std::vector<std::pair<std::string, FrameSettings>> cases{{"physical", base}};
+  auto with = [&](std::string name, auto change) {
+    FrameSettings fs = base;
+    change(fs);
+    cases.emplace_back(std::move(name), fs);
+  };
+  with("fog", [](FrameSettings& fs) { fs.fogDensity_per_m = 4e-4; });
+  with("no-aerial", [](FrameSettings& fs) { fs.sky.aerialPerspective = false; });
+  with("gradient-sky", [](FrameSettings& fs) { fs.sky.model = SkyModel::Gradient; });
+  with("thesis-sky", [](FrameSettings& fs) { fs.sky.model = SkyModel::Thesis2; });
+  RenderTarget target(base.width_px, base.height_px);
+  std::vector<std::uint8_t> first;
+  const std::size_t before = scene.renderer->seaVariants();
+  for (const auto& [name, fs] : cases) {
+    const auto variant = testing::renderRgb(*scene.renderer, target, fs, scene.select(fs));
+    FrameSettings generic = fs;
+    generic.genericTerrainProgram = true;
+    const auto reference = testing::renderRgb(*scene.renderer, target, generic, scene.select(generic));
+    testing::saveForInspection("sea-variant-" + name, variant, fs.width_px, fs.height_px);
+    EXPECT_LE(testing::channelsOff(variant, reference), int(variant.size() / 1000)) << name;
+    if (first.empty())
+      first = variant;
+    else  // the choice shows: more than 1 % of the channels differ from the first case's
+      EXPECT_GT(testing::channelsOff(variant, first), int(variant.size() / 100)) << name;
+  }
+  // One variant per case (the gradient and thesis skies have no aerial perspective to fix), built once.
+  EXPECT_EQ(scene.renderer->seaVariants() - before, cases.size());
+  testing::renderRgb(*scene.renderer, target, base, scene.select(base));
+  EXPECT_EQ(scene.renderer->seaVariants() - before, cases.size());
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
 TEST(SeaGLTest, NoPassWhenTheWholeMapIsAboveTheSeaLevel) {
   testing::context();
   testing::ReferenceScene scene(testing::hills());  // 100–700 m

@@ -166,6 +166,9 @@ class Renderer {
   // draws with the generic program).
   std::size_t terrainVariants() const;
   const std::string& terrainVariantError() const;
+  // The sea's program variants built so far (SeaSurface::pass), one per sky model, aerial perspective and
+  // fog.
+  std::size_t seaVariants() const { return sea_ ? sea_->variants() : 0; }
 
   std::size_t gpuBytes() const;
   Sky& sky() { return *sky_; }

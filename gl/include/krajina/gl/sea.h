@@ -4,6 +4,9 @@
 // the sun and the sky, then the atmosphere like every surface.
 #pragma once
 
+#include <map>
+#include <string>
+
 #include "krajina/core/heightfield.h"
 #include "krajina/core/result.h"
 #include "krajina/gl/objects.h"
@@ -12,6 +15,8 @@
 #include "krajina/gl/terrain_lighting.h"
 
 namespace krajina::gl {
+
+struct TerrainShading;  // gl/src/terrain_shading.h
 
 class SeaSurface {
  public:
@@ -22,12 +27,22 @@ class SeaSurface {
   // The pass into `target` (the HDR frame, depth from the terrain), reading the frame block, the terrain's
   // heights (for the depth tint) and the sky's surface inputs. Only worth running when the field has heights
   // below sea_level_m (Renderer checks). holes_texture: the hole mask (TerrainMaterials::holesTexture) for a
-  // sea made with holes.
+  // sea made with holes. shading: the frame's terrain shading, whose sky model, aerial perspective and fog
+  // the pass fixes in a program variant of its own (built on first use and kept, as the terrain's: a software
+  // rasteriser runs every branch of the generic program, all three sky models' among them); null: the
+  // generic program, which reads them from the uniform blocks.
   Pass pass(const PassTarget& target, GLuint frame_ubo, const TerrainLighting& lighting, const Sky& sky,
-            const Heightfield& field, float sea_level_m, bool wireframe, GLuint holes_texture = 0) const;
+            const Heightfield& field, float sea_level_m, bool wireframe, GLuint holes_texture = 0,
+            const TerrainShading* shading = nullptr) const;
+  std::size_t variants() const { return variants_.size(); }
 
  private:
+  // The program for these defines (plus the holes'), built on first use; the generic one if it fails.
+  GLuint program(const std::vector<std::string>& defines) const;
+
+  bool holes_ = false;
   Program program_;
+  mutable std::map<std::vector<std::string>, Program> variants_;  // a failed build keeps an empty Program
   VertexArray empty_vao_;
 };
 
