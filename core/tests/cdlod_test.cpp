@@ -1,6 +1,7 @@
 // CDLOD (Strugar 2009): the shared grid, the min/max quadtree, the level errors and ranges, the morph at the
 // level boundaries, and the contract every LOD method meets — watertight, within τ, no popping, culling.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -63,25 +64,37 @@ TEST(CdlodTest, StaticMeshIsTheSharedGridInFourQuadrantRanges) {
   const StaticMesh& mesh = *b.method.staticMesh();
   const int n = 8, half = 4;
   ASSERT_EQ(mesh.positions.size(), std::size_t((n + 1) * (n + 1)));
-  ASSERT_EQ(mesh.indices.size(), std::size_t(6 * n * n));
+  // The four fine quadrant runs, then the four coarse ones (a quarter of the indices each).
+  const std::size_t per_quadrant = std::size_t(6 * half * half), fine = 4 * per_quadrant;
+  ASSERT_EQ(mesh.indices.size(), fine + fine / 4);
   EXPECT_EQ(mesh.positions[std::size_t(2 * (n + 1) + 3)], glm::vec3(3.0f / n, 0.0f, 2.0f / n));
-  const std::size_t per_quadrant = std::size_t(6 * half * half);
   for (std::size_t k = 0; k < mesh.indices.size(); k += 3) {
     const glm::vec3 a = mesh.positions[mesh.indices[k]], p1 = mesh.positions[mesh.indices[k + 1]],
                     p2 = mesh.positions[mesh.indices[k + 2]];
     EXPECT_GT(glm::cross(p1 - a, p2 - a).y, 0.0f) << "triangle " << k / 3 << " faces down";
-    // Every vertex of a triangle in quadrant q lies in quadrant q (NW, NE, SW, SE).
-    const int quadrant = int(k / per_quadrant);
+    // Every vertex of a triangle in quadrant q lies in quadrant q (NW, NE, SW, SE); a coarse run's vertices
+    // are the even ones, its triangles two quads a side.
+    const bool coarse = k >= fine;
+    const int quadrant = coarse ? int((k - fine) / (per_quadrant / 4)) : int(k / per_quadrant);
     for (const glm::vec3& p : {a, p1, p2}) {
       const float i = p.x * n, j = p.z * n;
       const float i0 = float((quadrant & 1) * half), j0 = float((quadrant >> 1) * half);
       EXPECT_TRUE(i >= i0 && i <= i0 + half && j >= j0 && j <= j0 + half) << "triangle " << k / 3;
+      if (coarse) {
+        EXPECT_EQ(std::fmod(i, 2.0f), 0.0f) << "triangle " << k / 3;
+        EXPECT_EQ(std::fmod(j, 2.0f), 0.0f) << "triangle " << k / 3;
+      }
     }
+    const float side = coarse ? 2.0f / n : 1.0f / n;
+    EXPECT_FLOAT_EQ(glm::cross(p1 - a, p2 - a).y, side * side) << "triangle " << k / 3;
   }
   EXPECT_EQ(b.method.verticesFor(0xF), 81u);
   EXPECT_EQ(b.method.verticesFor(0x1), 25u);
   EXPECT_EQ(b.method.verticesFor(0x3), 45u);  // NW + NE share a column of 5
   EXPECT_EQ(b.method.verticesFor(0x9), 49u);  // NW + SE share the centre
+  EXPECT_EQ(b.method.verticesFor(0xF, 0xF), 25u);
+  EXPECT_EQ(b.method.verticesFor(0x1, 0x1), 9u);
+  EXPECT_EQ(b.method.verticesFor(0x3, 0x1), 9u + 25u - 3u);  // the shared column's even vertices
   EXPECT_EQ(b.method.stats().triangles, 128u);
 }
 
@@ -456,6 +469,67 @@ TEST(CdlodTest, WatertightOverManyCamerasWithAndWithoutCulling) {
   EXPECT_EQ(degenerate, 0u);
 }
 
+// The drawn triangles as a set: each one's three positions, rotated to start at the smallest.
+std::multiset<std::array<float, 9>> triangleSet(const TriangleMesh& mesh) {
+  std::multiset<std::array<float, 9>> set;
+  for (std::size_t k = 0; k < mesh.indices.size(); k += 3) {
+    std::array<glm::vec3, 3> p{mesh.positions[mesh.indices[k]], mesh.positions[mesh.indices[k + 1]],
+                               mesh.positions[mesh.indices[k + 2]]};
+    auto less = [](const glm::vec3& u, const glm::vec3& v) {
+      return std::tie(u.x, u.y, u.z) < std::tie(v.x, v.y, v.z);
+    };
+    std::rotate(p.begin(), std::min_element(p.begin(), p.end(), less), p.end());
+    set.insert({p[0].x, p[0].y, p[0].z, p[1].x, p[1].y, p[1].z, p[2].x, p[2].y, p[2].z});
+  }
+  return set;
+}
+
+// A quadrant is drawn with its coarse run only where every vertex of its closed square is fully morphed (k =
+// 1), so the coarse run draws exactly the triangles the fine run leaves uncollapsed: the same surface.
+TEST(CdlodTest, CoarseQuadrantsAreFullyMorphedAndDrawTheSameTriangles) {
+  const Heightfield& f = landscape();
+  const Heightfield odd = testing::oddSizedTerrain();
+  Built b(f, config()), b_odd(odd, config());
+  std::mt19937 rng(21);
+  std::uint64_t coarse_quadrants = 0, fine_quadrants = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const bool on_odd = trial % 5 == 4;  // the edge rule: nodes cut by the terrain's border
+    const Heightfield& field = on_odd ? odd : f;
+    CdlodLod& m = on_odd ? b_odd.method : b.method;
+    const Camera cam = randomCamera(field, rng);
+    const float error_px = std::array{1.0f, 2.0f, 4.0f}[std::size_t(trial % 3)];
+    const View view = View::fromCamera(cam, 480, 270, trial % 2 == 0);
+    DrawList list;
+    const TriangleMesh mesh = drawn(m, view, error_px, &list);
+    const int n = m.gridQuads(), half = n / 2;
+    for (const GridInstance& node : list.instances)
+      for (int q = 0; q < 4; ++q) {
+        if (!(node.quadrantMask >> q & 1)) continue;
+        if (!(node.coarseMask >> q & 1)) {
+          ++fine_quadrants;
+          continue;
+        }
+        ++coarse_quadrants;
+        const int i0 = (q & 1) * half, j0 = (q >> 1) * half;
+        for (int j = j0; j <= j0 + half; ++j)
+          for (int i = i0; i <= i0 + half; ++i) {
+            float k = 0.0f;
+            cdlodGridVertex(field, node, n, i, j, glm::vec3(view.position_m), &k);
+            ASSERT_EQ(k, 1.0f) << "trial " << trial << ": a coarse quadrant's vertex (" << i << ", " << j
+                               << ") of a level-" << node.level << " node is not fully morphed";
+          }
+      }
+    DrawList all_fine = list;
+    for (GridInstance& node : all_fine.instances) node.coarseMask = 0;
+    TriangleMesh fine_mesh;
+    m.drawnTriangles(view, all_fine, fine_mesh);
+    EXPECT_EQ(triangleSet(mesh), triangleSet(fine_mesh)) << "trial " << trial;
+  }
+  // Not vacuous: both kinds are drawn (about 1 in 6 quadrants is coarse on these cameras).
+  EXPECT_GT(coarse_quadrants, fine_quadrants / 10);
+  EXPECT_GT(fine_quadrants, 0u);
+}
+
 TEST(CdlodTest, ATerrainNotAMultipleOfTheNodeSizeIsCoveredExactly) {
   const Heightfield f = roughField(300, 201, 6);
   Built b(f, config(16));
@@ -624,8 +698,11 @@ TEST(CdlodTest, TrianglesAndVerticesCountWhatIsDrawn) {
   std::uint64_t triangles = 0, vertices = 0;
   for (const GridInstance& node : list.instances) {
     ASSERT_NE(node.quadrantMask, 0u);
-    triangles += std::uint64_t(std::popcount(node.quadrantMask)) * 2 * 8 * 8;
-    vertices += b.method.verticesFor(node.quadrantMask);
+    ASSERT_EQ(node.coarseMask & ~node.quadrantMask, 0u);
+    const int coarse = std::popcount(node.coarseMask);
+    triangles += std::uint64_t(std::popcount(node.quadrantMask) - coarse) * 2 * 8 * 8 +
+                 std::uint64_t(coarse) * 2 * 4 * 4;
+    vertices += b.method.verticesFor(node.quadrantMask, node.coarseMask);
     EXPECT_EQ(node.size_m, float(16 << node.level) * f.spacing());
     EXPECT_EQ(std::fmod(node.origin_m.x, node.size_m), 0.0f);
   }

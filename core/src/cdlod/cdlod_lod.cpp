@@ -103,38 +103,42 @@ Status CdlodLod::build(const Heightfield& field, const LodConfig& config) {
       for (int x = 0; x < tree_.nodesX(l - 1); ++x)
         level_error_m_[std::size_t(l)] = std::max(level_error_m_[std::size_t(l)], ranges_.error(l - 1, x, z));
 
-  // The shared grid, quadrant by quadrant (see the header for the layout).
+  // The shared grid, quadrant by quadrant, then each quadrant's coarse run (see the header for the layout).
   mesh_ = {};
   const auto side = std::uint32_t(n + 1);
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i) mesh_.positions.emplace_back(float(i) / float(n), 0.0f, float(j) / float(n));
   const int half = n / 2;
-  for (int quadrant = 0; quadrant < 4; ++quadrant) {
-    const int i0 = (quadrant & 1) * half, j0 = (quadrant >> 1) * half;
-    for (int j = j0; j < j0 + half; ++j)
-      for (int i = i0; i < i0 + half; ++i) {
-        const std::uint32_t a = std::uint32_t(j) * side + std::uint32_t(i), b = a + 1, c = a + side,
-                            d = c + 1;
-        mesh_.indices.insert(mesh_.indices.end(), {a, c, b, b, c, d});
-      }
-  }
-  for (std::uint32_t mask = 0; mask < 16; ++mask) {
-    std::uint32_t count = 0;
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) {
-        bool used = false;
-        for (int quadrant = 0; quadrant < 4; ++quadrant) {
-          const int i0 = (quadrant & 1) * half, j0 = (quadrant >> 1) * half;
-          used |= (mask >> quadrant & 1) && i >= i0 && i <= i0 + half && j >= j0 && j <= j0 + half;
+  for (const int stride : {1, 2})
+    for (int quadrant = 0; quadrant < 4; ++quadrant) {
+      const int i0 = (quadrant & 1) * half, j0 = (quadrant >> 1) * half;
+      for (int j = j0; j < j0 + half; j += stride)
+        for (int i = i0; i < i0 + half; i += stride) {
+          const std::uint32_t a = std::uint32_t(j) * side + std::uint32_t(i), b = a + std::uint32_t(stride),
+                              c = a + std::uint32_t(stride) * side, d = c + std::uint32_t(stride);
+          mesh_.indices.insert(mesh_.indices.end(), {a, c, b, b, c, d});
         }
-        count += used;
-      }
-    mask_vertices_[mask] = count;
-  }
+    }
+  for (std::uint32_t mask = 0; mask < 16; ++mask)
+    for (std::uint32_t coarse = 0; coarse < 16; ++coarse) {
+      if ((coarse & mask) != coarse) continue;
+      std::uint32_t count = 0;
+      for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+          bool used = false;
+          for (int quadrant = 0; quadrant < 4; ++quadrant) {
+            const int i0 = (quadrant & 1) * half, j0 = (quadrant >> 1) * half;
+            const bool in = (mask >> quadrant & 1) && i >= i0 && i <= i0 + half && j >= j0 && j <= j0 + half;
+            used |= in && (!(coarse >> quadrant & 1) || (i % 2 == 0 && j % 2 == 0));
+          }
+          count += used;
+        }
+      mask_vertices_[mask][coarse] = count;
+    }
 
   stats_ = {};
   stats_.vertices = mesh_.positions.size();
-  stats_.triangles = mesh_.indices.size() / 3;
+  stats_.triangles = std::size_t(2 * n * n);  // the fine grid (the coarse runs are alternatives)
   stats_.meshBytes = mesh_.bytes() + tree_.bytes() + ranges_.bytes();
   stats_.buildMs = msSince(t0);
   return Ok{};
@@ -234,12 +238,36 @@ bool CdlodLod::selectNode(const Frame& frame, int level, int x, int z, bool insi
     auto corner = [&](int cx, int cz) {  // cx, cz in {0, 1}: the corner's 2×2 block in r
       return std::max({r[cz][cx], r[cz][cx + 1], r[cz + 1][cx], r[cz + 1][cx + 1]});
     };
-    node.morphRange_m = glm::vec4(corner(0, 0), corner(1, 0), corner(0, 1), corner(1, 1));
+    const glm::vec4 r_c(corner(0, 0), corner(1, 0), corner(0, 1), corner(1, 1));
+    node.morphRange_m = r_c;
+    // Coarse quadrants: every target of the quadrant's closed square at k = 1, i.e. its box at least the
+    // largest morph end 0.99·R over the quadrant away (R is bilinear, so its largest value over the quadrant
+    // is at one of the quadrant's corners: a corner, an edge midpoint or the centre of the node).
+    const float r_mid_n = 0.5f * (r_c.x + r_c.y), r_mid_s = 0.5f * (r_c.z + r_c.w);
+    const float r_mid_w = 0.5f * (r_c.x + r_c.z), r_mid_e = 0.5f * (r_c.y + r_c.w);
+    const float r_centre = 0.5f * (r_mid_n + r_mid_s);
+    const float quadrant_r[4] = {
+        std::max({r_c.x, r_mid_n, r_mid_w, r_centre}), std::max({r_c.y, r_mid_n, r_mid_e, r_centre}),
+        std::max({r_c.z, r_mid_s, r_mid_w, r_centre}), std::max({r_c.w, r_mid_s, r_mid_e, r_centre})};
+    const float half = float(0.5 * size);
+    for (std::uint32_t quadrant = 0; quadrant < 4; ++quadrant) {
+      if (!(mask >> quadrant & 1)) continue;
+      const float qx = float(x0 - c.x) + half * float(quadrant & 1);
+      const float qz = float(z0 - c.z) + half * float(quadrant >> 1);
+      // The quadrant's square cut at the terrain's edge (where the edge rule folds its vertices).
+      const glm::vec3 q_lo(std::min(qx, hi.x), lo.y, std::min(qz, hi.z));
+      const glm::vec3 q_hi(std::min(qx + half, hi.x), hi.y, std::min(qz + half, hi.z));
+      const glm::vec3 q_gap = glm::max(glm::max(q_lo, -q_hi), glm::vec3(0.0f));
+      const float end = kMorphEndOfRange * quadrant_r[quadrant];
+      if (glm::dot(q_gap, q_gap) >= end * end) node.coarseMask |= 1u << quadrant;
+    }
   }
   node.quadrantMask = mask;
   out.instances.push_back(node);
-  out.triangles += std::uint64_t(std::popcount(mask)) * frame.trianglesPerQuadrant;
-  out.vertices += mask_vertices_[mask];
+  const int coarse = std::popcount(node.coarseMask);
+  out.triangles += std::uint64_t(std::popcount(mask) - coarse) * frame.trianglesPerQuadrant +
+                   std::uint64_t(coarse) * (frame.trianglesPerQuadrant / 4);
+  out.vertices += mask_vertices_[mask][node.coarseMask];
   return true;
 }
 
@@ -249,7 +277,7 @@ void CdlodLod::drawnTriangles(const View& view, const DrawList& list, TriangleMe
   if (!field_) return;
   const int n = grid_quads_;
   const glm::vec3 camera(view.position_m);
-  const std::uint32_t per_quadrant = std::uint32_t(mesh_.indices.size() / 4);
+  const auto per_quadrant = std::uint32_t(6 * (n / 2) * (n / 2));  // indices of a quadrant's fine run
   std::vector<std::uint32_t> slot(mesh_.positions.size());
   for (const GridInstance& node : list.instances) {
     std::fill(slot.begin(), slot.end(), UINT32_MAX);
@@ -264,7 +292,11 @@ void CdlodLod::drawnTriangles(const View& view, const DrawList& list, TriangleMe
     };
     for (std::uint32_t quadrant = 0; quadrant < 4; ++quadrant) {
       if (!(node.quadrantMask >> quadrant & 1)) continue;
-      for (std::uint32_t k = quadrant * per_quadrant; k < (quadrant + 1) * per_quadrant; k += 3) {
+      const bool coarse = node.coarseMask >> quadrant & 1;
+      const std::uint32_t first =
+          coarse ? 4 * per_quadrant + quadrant * (per_quadrant / 4) : quadrant * per_quadrant;
+      const std::uint32_t count = coarse ? per_quadrant / 4 : per_quadrant;
+      for (std::uint32_t k = first; k < first + count; k += 3) {
         const std::uint32_t a = vertex(mesh_.indices[k]), b = vertex(mesh_.indices[k + 1]),
                             c = vertex(mesh_.indices[k + 2]);
         const auto& p = out.positions;

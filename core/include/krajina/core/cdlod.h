@@ -239,8 +239,11 @@ class CdlodLod final : public LodMethod {
   int gridQuads() const { return grid_quads_; }
   // λ = K/τ for a view and τ.
   static float lambda(const View& view, float error_px);
-  // Distinct grid vertices referenced by the quadrants of `mask` (what DrawList::vertices counts).
-  std::uint32_t verticesFor(std::uint32_t mask) const { return mask_vertices_[mask & 0xF]; }
+  // Distinct grid vertices referenced by the quadrants of `mask`, those of `coarse` (a subset of `mask`) by
+  // their coarse runs (what DrawList::vertices counts).
+  std::uint32_t verticesFor(std::uint32_t mask, std::uint32_t coarse = 0) const {
+    return mask_vertices_[mask & 0xF][coarse & mask & 0xF];
+  }
 
  private:
   struct Frame;
@@ -252,7 +255,7 @@ class CdlodLod final : public LodMethod {
   CdlodQuadtree tree_;
   CdlodNodeRanges ranges_;
   std::vector<float> level_error_m_;
-  std::uint32_t mask_vertices_[16] = {};
+  std::uint32_t mask_vertices_[16][16] = {};  // [mask][coarse]
   StaticMesh mesh_;
   LodStats stats_;
 };
