@@ -58,28 +58,35 @@ TriangleMesh drawn(CdlodLod& m, const View& view, float error_px, DrawList* list
 
 // ---- The shared grid ----
 
-TEST(CdlodTest, StaticMeshIsTheSharedGridInFourQuadrantRanges) {
+TEST(CdlodTest, StaticMeshIsTheSharedGridInSubBlockRuns) {
   const Heightfield f = roughField(65, 65, 1);
   Built b(f, config(8));
   const StaticMesh& mesh = *b.method.staticMesh();
   const int n = 8, half = 4;
   ASSERT_EQ(mesh.positions.size(), std::size_t((n + 1) * (n + 1)));
-  // The four fine quadrant runs, then the four coarse ones (a quarter of the indices each).
-  const std::size_t per_quadrant = std::size_t(6 * half * half), fine = 4 * per_quadrant;
+  // 16 fine sub-block runs (4 per quadrant: the quadrants' runs follow each other), then the 16 coarse ones
+  // (a quarter of the indices each).
+  const std::size_t per_sub = std::size_t(6 * 2 * 2), fine = 16 * per_sub;
   ASSERT_EQ(mesh.indices.size(), fine + fine / 4);
   EXPECT_EQ(mesh.positions[std::size_t(2 * (n + 1) + 3)], glm::vec3(3.0f / n, 0.0f, 2.0f / n));
   for (std::size_t k = 0; k < mesh.indices.size(); k += 3) {
     const glm::vec3 a = mesh.positions[mesh.indices[k]], p1 = mesh.positions[mesh.indices[k + 1]],
                     p2 = mesh.positions[mesh.indices[k + 2]];
     EXPECT_GT(glm::cross(p1 - a, p2 - a).y, 0.0f) << "triangle " << k / 3 << " faces down";
-    // Every vertex of a triangle in quadrant q lies in quadrant q (NW, NE, SW, SE); a coarse run's vertices
-    // are the even ones, its triangles two quads a side.
+    // Every vertex of a triangle in sub-block s lies in it (quadrant s/4, its sub-quadrant s%4, both NW, NE,
+    // SW, SE); a coarse run's vertices are the even ones, its triangles two quads a side.
     const bool coarse = k >= fine;
-    const int quadrant = coarse ? int((k - fine) / (per_quadrant / 4)) : int(k / per_quadrant);
+    const int sub = coarse ? int((k - fine) / (per_sub / 4)) : int(k / per_sub);
+    const CdlodRun run = cdlodSubBlockRun(n, sub, coarse);
+    EXPECT_TRUE(k >= run.first && k < run.first + run.count);
+    const int quadrant = sub / 4, i0 = (quadrant & 1) * half + (sub & 1) * 2,
+              j0 = (quadrant >> 1) * half + (sub >> 1 & 1) * 2;
+    EXPECT_EQ(cdlodSubBlockI(n, sub), i0);
+    EXPECT_EQ(cdlodSubBlockJ(n, sub), j0);
     for (const glm::vec3& p : {a, p1, p2}) {
       const float i = p.x * n, j = p.z * n;
-      const float i0 = float((quadrant & 1) * half), j0 = float((quadrant >> 1) * half);
-      EXPECT_TRUE(i >= i0 && i <= i0 + half && j >= j0 && j <= j0 + half) << "triangle " << k / 3;
+      EXPECT_TRUE(i >= float(i0) && i <= float(i0 + 2) && j >= float(j0) && j <= float(j0 + 2))
+          << "triangle " << k / 3;
       if (coarse) {
         EXPECT_EQ(std::fmod(i, 2.0f), 0.0f) << "triangle " << k / 3;
         EXPECT_EQ(std::fmod(j, 2.0f), 0.0f) << "triangle " << k / 3;
@@ -92,9 +99,27 @@ TEST(CdlodTest, StaticMeshIsTheSharedGridInFourQuadrantRanges) {
   EXPECT_EQ(b.method.verticesFor(0x1), 25u);
   EXPECT_EQ(b.method.verticesFor(0x3), 45u);  // NW + NE share a column of 5
   EXPECT_EQ(b.method.verticesFor(0x9), 49u);  // NW + SE share the centre
-  EXPECT_EQ(b.method.verticesFor(0xF, 0xF), 25u);
-  EXPECT_EQ(b.method.verticesFor(0x1, 0x1), 9u);
-  EXPECT_EQ(b.method.verticesFor(0x3, 0x1), 9u + 25u - 3u);  // the shared column's even vertices
+  EXPECT_EQ(b.method.verticesFor(0xF, 0xFFFF), 25u);
+  EXPECT_EQ(b.method.verticesFor(0x1, 0x000F), 9u);
+  EXPECT_EQ(b.method.verticesFor(0x3, 0x000F), 9u + 25u - 3u);  // the shared column's even vertices
+  // The NW sub-block coarse: of its 4 vertices that no other sub-block of the quadrant uses, 1 is even.
+  EXPECT_EQ(b.method.verticesFor(0x1, 0x0001), 25u - 3u);
+  // Against a count of the distinct vertices the runs reference, for every quadrant mask and a sample of
+  // coarse masks.
+  std::mt19937 rng(4);
+  for (std::uint32_t mask = 1; mask < 16; ++mask)
+    for (int trial = 0; trial < 20; ++trial) {
+      std::uint32_t coarse = rng() & 0xFFFF;
+      for (int q = 0; q < 4; ++q)
+        if (!(mask >> q & 1)) coarse &= ~(0xFu << (4 * q));
+      std::set<std::uint32_t> used;
+      for (int sub = 0; sub < 16; ++sub) {
+        if (!(mask >> (sub / 4) & 1)) continue;
+        const CdlodRun run = cdlodSubBlockRun(n, sub, coarse >> sub & 1);
+        used.insert(mesh.indices.begin() + run.first, mesh.indices.begin() + run.first + run.count);
+      }
+      EXPECT_EQ(b.method.verticesFor(mask, coarse), used.size()) << "mask " << mask << " coarse " << coarse;
+    }
   EXPECT_EQ(b.method.stats().triangles, 128u);
 }
 
@@ -486,12 +511,12 @@ std::multiset<std::array<float, 9>> triangleSet(const TriangleMesh& mesh) {
 
 // A quadrant is drawn with its coarse run only where every vertex of its closed square is fully morphed (k =
 // 1), so the coarse run draws exactly the triangles the fine run leaves uncollapsed: the same surface.
-TEST(CdlodTest, CoarseQuadrantsAreFullyMorphedAndDrawTheSameTriangles) {
+TEST(CdlodTest, CoarseSubBlocksAreFullyMorphedAndDrawTheSameTriangles) {
   const Heightfield& f = landscape();
   const Heightfield odd = testing::oddSizedTerrain();
   Built b(f, config()), b_odd(odd, config());
   std::mt19937 rng(21);
-  std::uint64_t coarse_quadrants = 0, fine_quadrants = 0;
+  std::uint64_t coarse_sub_blocks = 0, fine_sub_blocks = 0;
   for (int trial = 0; trial < 50; ++trial) {
     const bool on_odd = trial % 5 == 4;  // the edge rule: nodes cut by the terrain's border
     const Heightfield& field = on_odd ? odd : f;
@@ -501,21 +526,21 @@ TEST(CdlodTest, CoarseQuadrantsAreFullyMorphedAndDrawTheSameTriangles) {
     const View view = View::fromCamera(cam, 480, 270, trial % 2 == 0);
     DrawList list;
     const TriangleMesh mesh = drawn(m, view, error_px, &list);
-    const int n = m.gridQuads(), half = n / 2;
+    const int n = m.gridQuads();
     for (const GridInstance& node : list.instances)
-      for (int q = 0; q < 4; ++q) {
-        if (!(node.quadrantMask >> q & 1)) continue;
-        if (!(node.coarseMask >> q & 1)) {
-          ++fine_quadrants;
+      for (int sub = 0; sub < 16; ++sub) {
+        if (!(node.quadrantMask >> (sub / 4) & 1)) continue;
+        if (!(node.coarseMask >> sub & 1)) {
+          ++fine_sub_blocks;
           continue;
         }
-        ++coarse_quadrants;
-        const int i0 = (q & 1) * half, j0 = (q >> 1) * half;
-        for (int j = j0; j <= j0 + half; ++j)
-          for (int i = i0; i <= i0 + half; ++i) {
+        ++coarse_sub_blocks;
+        const int i0 = cdlodSubBlockI(n, sub), j0 = cdlodSubBlockJ(n, sub);
+        for (int j = j0; j <= j0 + n / 4; ++j)
+          for (int i = i0; i <= i0 + n / 4; ++i) {
             float k = 0.0f;
             cdlodGridVertex(field, node, n, i, j, glm::vec3(view.position_m), &k);
-            ASSERT_EQ(k, 1.0f) << "trial " << trial << ": a coarse quadrant's vertex (" << i << ", " << j
+            ASSERT_EQ(k, 1.0f) << "trial " << trial << ": a coarse sub-block's vertex (" << i << ", " << j
                                << ") of a level-" << node.level << " node is not fully morphed";
           }
       }
@@ -525,9 +550,9 @@ TEST(CdlodTest, CoarseQuadrantsAreFullyMorphedAndDrawTheSameTriangles) {
     m.drawnTriangles(view, all_fine, fine_mesh);
     EXPECT_EQ(triangleSet(mesh), triangleSet(fine_mesh)) << "trial " << trial;
   }
-  // Not vacuous: both kinds are drawn (about 1 in 6 quadrants is coarse on these cameras).
-  EXPECT_GT(coarse_quadrants, fine_quadrants / 10);
-  EXPECT_GT(fine_quadrants, 0u);
+  // Not vacuous: both kinds are drawn.
+  EXPECT_GT(coarse_sub_blocks, fine_sub_blocks / 10);
+  EXPECT_GT(fine_sub_blocks, 0u);
 }
 
 TEST(CdlodTest, ATerrainNotAMultipleOfTheNodeSizeIsCoveredExactly) {
@@ -698,10 +723,13 @@ TEST(CdlodTest, TrianglesAndVerticesCountWhatIsDrawn) {
   std::uint64_t triangles = 0, vertices = 0;
   for (const GridInstance& node : list.instances) {
     ASSERT_NE(node.quadrantMask, 0u);
-    ASSERT_EQ(node.coarseMask & ~node.quadrantMask, 0u);
-    const int coarse = std::popcount(node.coarseMask);
-    triangles += std::uint64_t(std::popcount(node.quadrantMask) - coarse) * 2 * 8 * 8 +
-                 std::uint64_t(coarse) * 2 * 4 * 4;
+    for (int sub = 0; sub < 16; ++sub) {
+      if (!(node.quadrantMask >> (sub / 4) & 1)) {
+        ASSERT_FALSE(node.coarseMask >> sub & 1) << "a coarse sub-block in a quadrant not drawn";
+        continue;
+      }
+      triangles += node.coarseMask >> sub & 1 ? 2 * 2 * 2 : 2 * 4 * 4;
+    }
     vertices += b.method.verticesFor(node.quadrantMask, node.coarseMask);
     EXPECT_EQ(node.size_m, float(16 << node.level) * f.spacing());
     EXPECT_EQ(std::fmod(node.origin_m.x, node.size_m), 0.0f);

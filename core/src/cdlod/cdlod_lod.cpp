@@ -103,42 +103,30 @@ Status CdlodLod::build(const Heightfield& field, const LodConfig& config) {
       for (int x = 0; x < tree_.nodesX(l - 1); ++x)
         level_error_m_[std::size_t(l)] = std::max(level_error_m_[std::size_t(l)], ranges_.error(l - 1, x, z));
 
-  // The shared grid, quadrant by quadrant, then each quadrant's coarse run (see the header for the layout).
+  // The shared grid, sub-block by sub-block, then each sub-block's coarse run (see the header for the
+  // layout).
   mesh_ = {};
   const auto side = std::uint32_t(n + 1);
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i) mesh_.positions.emplace_back(float(i) / float(n), 0.0f, float(j) / float(n));
-  const int half = n / 2;
-  for (const int stride : {1, 2})
-    for (int quadrant = 0; quadrant < 4; ++quadrant) {
-      const int i0 = (quadrant & 1) * half, j0 = (quadrant >> 1) * half;
-      for (int j = j0; j < j0 + half; j += stride)
-        for (int i = i0; i < i0 + half; i += stride) {
+  const int m = n / 4;
+  for (const int stride : {1, 2}) {
+    if (stride == 2 && !cdlodHasCoarseRuns(n)) break;
+    for (int sub = 0; sub < 16; ++sub) {
+      const int i0 = cdlodSubBlockI(n, sub), j0 = cdlodSubBlockJ(n, sub);
+      for (int j = j0; j < j0 + m; j += stride)
+        for (int i = i0; i < i0 + m; i += stride) {
           const std::uint32_t a = std::uint32_t(j) * side + std::uint32_t(i), b = a + std::uint32_t(stride),
                               c = a + std::uint32_t(stride) * side, d = c + std::uint32_t(stride);
           mesh_.indices.insert(mesh_.indices.end(), {a, c, b, b, c, d});
         }
     }
-  for (std::uint32_t mask = 0; mask < 16; ++mask)
-    for (std::uint32_t coarse = 0; coarse < 16; ++coarse) {
-      if ((coarse & mask) != coarse) continue;
-      std::uint32_t count = 0;
-      for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) {
-          bool used = false;
-          for (int quadrant = 0; quadrant < 4; ++quadrant) {
-            const int i0 = (quadrant & 1) * half, j0 = (quadrant >> 1) * half;
-            const bool in = (mask >> quadrant & 1) && i >= i0 && i <= i0 + half && j >= j0 && j <= j0 + half;
-            used |= in && (!(coarse >> quadrant & 1) || (i % 2 == 0 && j % 2 == 0));
-          }
-          count += used;
-        }
-      mask_vertices_[mask][coarse] = count;
-    }
+  }
+  for (std::uint32_t mask = 0; mask < 16; ++mask) mask_vertices_[mask] = countVertices(mask, 0);
 
   stats_ = {};
   stats_.vertices = mesh_.positions.size();
-  stats_.triangles = std::size_t(2 * n * n);  // the fine grid (the coarse runs are alternatives)
+  stats_.triangles = std::size_t(2 * n * n);  // the fine grid (the coarse runs are alternatives to it)
   stats_.meshBytes = mesh_.bytes() + tree_.bytes() + ranges_.bytes();
   stats_.buildMs = msSince(t0);
   return Ok{};
@@ -240,35 +228,80 @@ bool CdlodLod::selectNode(const Frame& frame, int level, int x, int z, bool insi
     };
     const glm::vec4 r_c(corner(0, 0), corner(1, 0), corner(0, 1), corner(1, 1));
     node.morphRange_m = r_c;
-    // Coarse quadrants: every target of the quadrant's closed square at k = 1, i.e. its box at least the
-    // largest morph end 0.99·R over the quadrant away (R is bilinear, so its largest value over the quadrant
-    // is at one of the quadrant's corners: a corner, an edge midpoint or the centre of the node).
-    const float r_mid_n = 0.5f * (r_c.x + r_c.y), r_mid_s = 0.5f * (r_c.z + r_c.w);
-    const float r_mid_w = 0.5f * (r_c.x + r_c.z), r_mid_e = 0.5f * (r_c.y + r_c.w);
-    const float r_centre = 0.5f * (r_mid_n + r_mid_s);
-    const float quadrant_r[4] = {
-        std::max({r_c.x, r_mid_n, r_mid_w, r_centre}), std::max({r_c.y, r_mid_n, r_mid_e, r_centre}),
-        std::max({r_c.z, r_mid_s, r_mid_w, r_centre}), std::max({r_c.w, r_mid_s, r_mid_e, r_centre})};
-    const float half = float(0.5 * size);
-    for (std::uint32_t quadrant = 0; quadrant < 4; ++quadrant) {
-      if (!(mask >> quadrant & 1)) continue;
-      const float qx = float(x0 - c.x) + half * float(quadrant & 1);
-      const float qz = float(z0 - c.z) + half * float(quadrant >> 1);
-      // The quadrant's square cut at the terrain's edge (where the edge rule folds its vertices).
-      const glm::vec3 q_lo(std::min(qx, hi.x), lo.y, std::min(qz, hi.z));
-      const glm::vec3 q_hi(std::min(qx + half, hi.x), hi.y, std::min(qz + half, hi.z));
-      const glm::vec3 q_gap = glm::max(glm::max(q_lo, -q_hi), glm::vec3(0.0f));
-      const float end = kMorphEndOfRange * quadrant_r[quadrant];
-      if (glm::dot(q_gap, q_gap) >= end * end) node.coarseMask |= 1u << quadrant;
-    }
+    if (cdlodHasCoarseRuns(grid_quads_)) node.coarseMask = coarseSubBlocks(lo, hi, r_c, float(size), mask);
   }
   node.quadrantMask = mask;
   out.instances.push_back(node);
   const int coarse = std::popcount(node.coarseMask);
-  out.triangles += std::uint64_t(std::popcount(mask) - coarse) * frame.trianglesPerQuadrant +
-                   std::uint64_t(coarse) * (frame.trianglesPerQuadrant / 4);
-  out.vertices += mask_vertices_[mask][node.coarseMask];
+  const std::uint64_t per_sub_block = frame.trianglesPerQuadrant / 4;  // a coarse one: a quarter of it
+  out.triangles += std::uint64_t(4 * std::popcount(mask) - coarse) * per_sub_block +
+                   std::uint64_t(coarse) * (per_sub_block / 4);
+  out.vertices += node.coarseMask ? countVertices(mask, node.coarseMask) : mask_vertices_[mask];
   return true;
+}
+
+// Coarse sub-blocks: every target of the sub-block's closed square at k = 1, i.e. its box (the node's
+// heights) at least the largest morph end 0.99·R over the sub-block away. R is bilinear, so its largest value
+// over a sub-block is at one of the sub-block's corners. `lo`, `hi`: the node's box relative to the camera,
+// cut at the terrain's edge (where the edge rule folds the vertices beyond it).
+std::uint32_t CdlodLod::coarseSubBlocks(const glm::vec3& lo, const glm::vec3& hi, const glm::vec4& r_c,
+                                        float size, std::uint32_t mask) const {
+  // None can be coarse while the node's farthest point is nearer than its smallest morph end.
+  const glm::vec3 far = glm::max(-lo, hi);
+  const float r_min = kMorphEndOfRange * std::min({r_c.x, r_c.y, r_c.z, r_c.w});
+  if (glm::dot(far, far) < r_min * r_min) return 0;
+  // Where the terrain's edge cuts the node, in quarters of its side (the vertices beyond it take their R
+  // there: step 7 of the vertex formula).
+  const float step = 0.25f * size;
+  const float u_edge = (hi.x - lo.x) / step, v_edge = (hi.z - lo.z) / step;
+  auto range_at = [&](float u, float v) {  // u, v in quarters of the node's side
+    return mix(mix(r_c.x, r_c.y, 0.25f * u), mix(r_c.z, r_c.w, 0.25f * u), 0.25f * v);
+  };
+  std::uint32_t coarse = 0;
+  for (int sub = 0; sub < 16; ++sub) {
+    if (!(mask >> (sub >> 2) & 1)) continue;
+    const int u = cdlodSubBlockI(4, sub), v = cdlodSubBlockJ(4, sub);  // the sub-block's place, 0..3
+    const float u0 = std::min(float(u), u_edge), u1 = std::min(float(u + 1), u_edge);
+    const float v0 = std::min(float(v), v_edge), v1 = std::min(float(v + 1), v_edge);
+    const glm::vec3 s_lo(lo.x + step * u0, lo.y, lo.z + step * v0);
+    const glm::vec3 s_hi(lo.x + step * u1, hi.y, lo.z + step * v1);
+    const glm::vec3 gap = glm::max(glm::max(s_lo, -s_hi), glm::vec3(0.0f));
+    // R is bilinear: its largest value over the (cut) sub-block is at one of its corners.
+    const float end =
+        kMorphEndOfRange * std::max({range_at(u0, v0), range_at(u1, v0), range_at(u0, v1), range_at(u1, v1)});
+    if (glm::dot(gap, gap) >= end * end) coarse |= 1u << sub;
+  }
+  return coarse;
+}
+
+// Distinct grid vertices of the drawn sub-blocks (quadrants of `mask`), those of `coarse` by their coarse
+// runs (even vertices only): each sub-block's interior, each edge between sub-block corners (all its vertices
+// if a fine sub-block beside it is drawn, else its even ones), each corner once.
+std::uint32_t CdlodLod::countVertices(std::uint32_t mask, std::uint32_t coarse) const {
+  const int m = grid_quads_ / 4;
+  // state: 0 not drawn, 1 coarse, 2 fine; by sub-block place (u, v), 0..3.
+  int state[4][4];
+  for (int sub = 0; sub < 16; ++sub)
+    state[cdlodSubBlockJ(4, sub)][cdlodSubBlockI(4, sub)] = !(mask >> (sub >> 2) & 1) ? 0
+                                                            : (coarse >> sub & 1)     ? 1
+                                                                                      : 2;
+  auto at = [&](int u, int v) {
+    return u < 0 || v < 0 || u > 3 || v > 3 ? 0 : state[v][u];
+  };
+  auto inner = [&](int s) {
+    return s == 2 ? m - 1 : s == 1 ? m / 2 - 1 : 0;
+  };  // points inside a segment
+  std::uint32_t count = 0;
+  for (int v = 0; v < 4; ++v)
+    for (int u = 0; u < 4; ++u) count += std::uint32_t(inner(at(u, v)) * inner(at(u, v)));
+  for (int v = 0; v <= 4; ++v)
+    for (int u = 0; u < 4; ++u) count += std::uint32_t(inner(std::max(at(u, v - 1), at(u, v))));  // rows
+  for (int v = 0; v < 4; ++v)
+    for (int u = 0; u <= 4; ++u) count += std::uint32_t(inner(std::max(at(u - 1, v), at(u, v))));  // columns
+  for (int v = 0; v <= 4; ++v)
+    for (int u = 0; u <= 4; ++u)
+      count += std::max({at(u - 1, v - 1), at(u, v - 1), at(u - 1, v), at(u, v)}) > 0 ? 1u : 0u;
+  return count;
 }
 
 // ---- [drawn triangles] ----------------------------------------------------------------------------------
@@ -277,7 +310,6 @@ void CdlodLod::drawnTriangles(const View& view, const DrawList& list, TriangleMe
   if (!field_) return;
   const int n = grid_quads_;
   const glm::vec3 camera(view.position_m);
-  const auto per_quadrant = std::uint32_t(6 * (n / 2) * (n / 2));  // indices of a quadrant's fine run
   std::vector<std::uint32_t> slot(mesh_.positions.size());
   for (const GridInstance& node : list.instances) {
     std::fill(slot.begin(), slot.end(), UINT32_MAX);
@@ -290,12 +322,10 @@ void CdlodLod::drawnTriangles(const View& view, const DrawList& list, TriangleMe
       }
       return slot[v];
     };
-    for (std::uint32_t quadrant = 0; quadrant < 4; ++quadrant) {
-      if (!(node.quadrantMask >> quadrant & 1)) continue;
-      const bool coarse = node.coarseMask >> quadrant & 1;
-      const std::uint32_t first =
-          coarse ? 4 * per_quadrant + quadrant * (per_quadrant / 4) : quadrant * per_quadrant;
-      const std::uint32_t count = coarse ? per_quadrant / 4 : per_quadrant;
+    for (int sub = 0; sub < 16; ++sub) {
+      if (!(node.quadrantMask >> (sub >> 2) & 1)) continue;
+      const CdlodRun run = cdlodSubBlockRun(n, sub, node.coarseMask >> sub & 1);
+      const std::uint32_t first = run.first, count = run.count;
       for (std::uint32_t k = first; k < first + count; k += 3) {
         const std::uint32_t a = vertex(mesh_.indices[k]), b = vertex(mesh_.indices[k + 1]),
                             c = vertex(mesh_.indices[k + 2]);

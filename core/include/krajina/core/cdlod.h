@@ -211,6 +211,26 @@ class CdlodNodeRanges {
   std::vector<Level> levels_;
 };
 
+// The shared mesh's index runs (see "The shared grid"): sub-block s = 4·quadrant + sub-quadrant, both in
+// NW, NE, SW, SE order; its place in the grid, and its fine or coarse run of indices. Coarse runs exist for
+// N >= 8 (a sub-block of N/4 >= 2 quads a side).
+inline bool cdlodHasCoarseRuns(int grid_quads) {
+  return grid_quads >= 8;
+}
+inline int cdlodSubBlockI(int grid_quads, int sub) {
+  return (sub >> 2 & 1) * (grid_quads / 2) + (sub & 1) * (grid_quads / 4);
+}
+inline int cdlodSubBlockJ(int grid_quads, int sub) {
+  return (sub >> 3) * (grid_quads / 2) + (sub >> 1 & 1) * (grid_quads / 4);
+}
+struct CdlodRun {
+  std::uint32_t first = 0, count = 0;
+};
+inline CdlodRun cdlodSubBlockRun(int grid_quads, int sub, bool coarse) {
+  const auto m = std::uint32_t(grid_quads / 4), fine = 6 * m * m, s = std::uint32_t(sub);
+  return coarse ? CdlodRun{16 * fine + s * (fine / 4), fine / 4} : CdlodRun{s * fine, fine};
+}
+
 // morphK = clamp((distance − start)/(end − start), 0, 1), snapped to 1 from 0.995.
 float cdlodMorphK(float distance_m, float morph_start_m, float morph_end_m);
 
@@ -242,12 +262,15 @@ class CdlodLod final : public LodMethod {
   // Distinct grid vertices referenced by the quadrants of `mask`, those of `coarse` (a subset of `mask`) by
   // their coarse runs (what DrawList::vertices counts).
   std::uint32_t verticesFor(std::uint32_t mask, std::uint32_t coarse = 0) const {
-    return mask_vertices_[mask & 0xF][coarse & mask & 0xF];
+    return countVertices(mask & 0xF, coarse);
   }
 
  private:
   struct Frame;
   bool selectNode(const Frame& frame, int level, int x, int z, bool inside, DrawList& out) const;
+  std::uint32_t coarseSubBlocks(const glm::vec3& lo, const glm::vec3& hi, const glm::vec4& corner_ranges,
+                                float size, std::uint32_t mask) const;
+  std::uint32_t countVertices(std::uint32_t mask, std::uint32_t coarse) const;
 
   const Heightfield* field_ = nullptr;
   int grid_quads_ = 32;
@@ -255,7 +278,7 @@ class CdlodLod final : public LodMethod {
   CdlodQuadtree tree_;
   CdlodNodeRanges ranges_;
   std::vector<float> level_error_m_;
-  std::uint32_t mask_vertices_[16][16] = {};  // [mask][coarse]
+  std::uint32_t mask_vertices_[16] = {};  // countVertices(mask, 0)
   StaticMesh mesh_;
   LodStats stats_;
 };
