@@ -161,12 +161,12 @@ TEST(CdlodTest, QuadtreeMemoryIsFourBytesPerNode) {
   const std::size_t big = CdlodQuadtree::bytesFor(16385, 16385, 32);
   EXPECT_EQ(big, std::size_t(4 * 349525));
   EXPECT_LT(double(big) / (16385.0 * 16385.0), 0.006);
-  // The method's stated bytes include the tree, the per-node ranges (20 B per node and 4 B per level) and the
-  // shared grid.
+  // The method's stated bytes include the tree, the per-node ranges (20 B per node and 4 B per level), the
+  // shared grid and the vertex-count table (17^4 entries of 4 B).
   Built b(f, config(32));
   EXPECT_EQ(b.method.nodeRanges().bytes(), 20 * tree.nodeCount() + 4 * std::size_t(tree.levelCount()));
   EXPECT_EQ(b.method.stats().meshBytes,
-            b.method.staticMesh()->bytes() + tree.bytes() + b.method.nodeRanges().bytes());
+            b.method.staticMesh()->bytes() + tree.bytes() + b.method.nodeRanges().bytes() + 4 * 83521);
 }
 
 // ---- Level errors and ranges ----

@@ -122,12 +122,21 @@ Status CdlodLod::build(const Heightfield& field, const LodConfig& config) {
         }
     }
   }
+  // Distinct vertices per quadrant states (not drawn, or drawn with one of 16 coarse nibbles).
+  vertex_table_.assign(std::size_t(17 * 17 * 17 * 17), 0);
+  for (std::uint32_t key = 0; key < vertex_table_.size(); ++key) {
+    std::uint32_t mask = 0, coarse = 0;
+    for (std::uint32_t q = 0, rest = key; q < 4; ++q, rest /= 17)
+      if (rest % 17 > 0) mask |= 1u << q, coarse |= (rest % 17 - 1) << (4 * q);
+    vertex_table_[key] = countVertices(mask, coarse);
+  }
   for (std::uint32_t mask = 0; mask < 16; ++mask) mask_vertices_[mask] = countVertices(mask, 0);
 
   stats_ = {};
   stats_.vertices = mesh_.positions.size();
   stats_.triangles = std::size_t(2 * n * n);  // the fine grid (the coarse runs are alternatives to it)
-  stats_.meshBytes = mesh_.bytes() + tree_.bytes() + ranges_.bytes();
+  stats_.meshBytes =
+      mesh_.bytes() + tree_.bytes() + ranges_.bytes() + vertex_table_.size() * sizeof(std::uint32_t);
   stats_.buildMs = msSince(t0);
   return Ok{};
 }
@@ -236,7 +245,7 @@ bool CdlodLod::selectNode(const Frame& frame, int level, int x, int z, bool insi
   const std::uint64_t per_sub_block = frame.trianglesPerQuadrant / 4;  // a coarse one: a quarter of it
   out.triangles += std::uint64_t(4 * std::popcount(mask) - coarse) * per_sub_block +
                    std::uint64_t(coarse) * (per_sub_block / 4);
-  out.vertices += node.coarseMask ? countVertices(mask, node.coarseMask) : mask_vertices_[mask];
+  out.vertices += verticesFor(mask, node.coarseMask);
   return true;
 }
 
@@ -250,26 +259,43 @@ std::uint32_t CdlodLod::coarseSubBlocks(const glm::vec3& lo, const glm::vec3& hi
   const glm::vec3 far = glm::max(-lo, hi);
   const float r_min = kMorphEndOfRange * std::min({r_c.x, r_c.y, r_c.z, r_c.w});
   if (glm::dot(far, far) < r_min * r_min) return 0;
-  // Where the terrain's edge cuts the node, in quarters of its side (the vertices beyond it take their R
-  // there: step 7 of the vertex formula).
+  // The sub-blocks' corner lines, cut where the terrain's edge cuts the node (the vertices beyond it take
+  // their R there: step 7 of the vertex formula), in quarters of the node's side; the box's gap to the camera
+  // along each axis per column and row of sub-blocks (the distance is separable).
   const float step = 0.25f * size;
   const float u_edge = (hi.x - lo.x) / step, v_edge = (hi.z - lo.z) / step;
-  auto range_at = [&](float u, float v) {  // u, v in quarters of the node's side
-    return mix(mix(r_c.x, r_c.y, 0.25f * u), mix(r_c.z, r_c.w, 0.25f * u), 0.25f * v);
-  };
+  float u_line[5], v_line[5], gap_x[4], gap_z[4];
+  for (int k = 0; k < 5; ++k) u_line[k] = std::min(float(k), u_edge), v_line[k] = std::min(float(k), v_edge);
+  for (int k = 0; k < 4; ++k) {
+    const float x_lo = lo.x + step * u_line[k], x_hi = lo.x + step * u_line[k + 1];
+    const float z_lo = lo.z + step * v_line[k], z_hi = lo.z + step * v_line[k + 1];
+    gap_x[k] = std::max({x_lo, -x_hi, 0.0f}), gap_z[k] = std::max({z_lo, -z_hi, 0.0f});
+  }
+  const float gap_y = std::max({lo.y, -hi.y, 0.0f});
+  const float r_max = kMorphEndOfRange * std::max({r_c.x, r_c.y, r_c.z, r_c.w});
+  // R along the node's north and south edges at the corner lines (step 7 mixes along u first).
+  float r_north[5], r_south[5];
+  for (int k = 0; k < 5; ++k) {
+    const float wu = 0.25f * u_line[k];
+    r_north[k] = mix(r_c.x, r_c.y, wu), r_south[k] = mix(r_c.z, r_c.w, wu);
+  }
   std::uint32_t coarse = 0;
   for (int sub = 0; sub < 16; ++sub) {
     if (!(mask >> (sub >> 2) & 1)) continue;
     const int u = cdlodSubBlockI(4, sub), v = cdlodSubBlockJ(4, sub);  // the sub-block's place, 0..3
-    const float u0 = std::min(float(u), u_edge), u1 = std::min(float(u + 1), u_edge);
-    const float v0 = std::min(float(v), v_edge), v1 = std::min(float(v + 1), v_edge);
-    const glm::vec3 s_lo(lo.x + step * u0, lo.y, lo.z + step * v0);
-    const glm::vec3 s_hi(lo.x + step * u1, hi.y, lo.z + step * v1);
-    const glm::vec3 gap = glm::max(glm::max(s_lo, -s_hi), glm::vec3(0.0f));
-    // R is bilinear: its largest value over the (cut) sub-block is at one of its corners.
-    const float end =
-        kMorphEndOfRange * std::max({range_at(u0, v0), range_at(u1, v0), range_at(u0, v1), range_at(u1, v1)});
-    if (glm::dot(gap, gap) >= end * end) coarse |= 1u << sub;
+    const float gap_sq = gap_x[u] * gap_x[u] + gap_y * gap_y + gap_z[v] * gap_z[v];
+    if (gap_sq < r_min * r_min) continue;  // nearer than every morph end
+    float end = r_max;
+    if (gap_sq < r_max * r_max) {
+      // R is bilinear: its largest value over the (cut) sub-block is at one of its corners, mixed as the
+      // shader mixes.
+      auto range_at = [&](int cu, int cv) {
+        return mix(r_north[cu], r_south[cu], 0.25f * v_line[cv]);
+      };
+      end = kMorphEndOfRange *
+            std::max({range_at(u, v), range_at(u + 1, v), range_at(u, v + 1), range_at(u + 1, v + 1)});
+    }
+    if (gap_sq >= end * end) coarse |= 1u << sub;
   }
   return coarse;
 }

@@ -5,19 +5,39 @@
 // (N = LodConfig::cdlodGridQuads), displaced from the height texture in the vertex shader. A node whose
 // children are only partly within their finer range draws only the quadrants the children leave
 // (GridInstance::quadrantMask). Vertices morph continuously to the next coarser level over the last part of
-// each range, so nothing pops and no stitching is needed. Unlike Strugar's, the ranges are per node, from
+// each range, so nothing pops and no stitching is needed; a sixteenth of a node that is wholly past its morph
+// is drawn with the next level's grid (GridInstance::coarseMask), the same surface in a quarter of the
+// triangles. Unlike Strugar's, the ranges are per node, from
 // each node's own bound on its error (below): where the terrain is smooth, coarse levels come close.
 //
 // ## The shared grid (LodMethod::staticMesh)
 // positions[v] = (i/N, 0, j/N) for v = j·(N+1) + i, i, j = 0..N (i east, j south).
 // Quad (i, j) has corners a = (i,j), b = (i+1,j), c = (i,j+1), d = (i+1,j+1) and the triangles (a, c, b) and
 // (b, c, d): counter-clockwise seen from above, every diagonal from north-east (b) to south-west (c). The
-// same diagonal everywhere is what makes a fully morphed grid coincide with the next coarser one. The index
-// buffer is 4 contiguous quadrant ranges of 6·(N/2)² indices each:
-//   quadrant k (0 NW: i, j < N/2; 1 NE: i ≥ N/2, j < N/2; 2 SW: i < N/2, j ≥ N/2; 3 SE: i, j ≥ N/2)
-//   = indices [k·6·(N/2)², (k+1)·6·(N/2)²), quads in rows (j) then columns (i).
-// A full node (quadrantMask 0xF) is one draw of all 6·N² indices; a partial node draws the ranges of the bits
-// set in its mask (adjacent set bits in NW, NE, SW, SE order are contiguous and may be merged).
+// same diagonal everywhere is what makes a fully morphed grid coincide with the next coarser one.
+// The node is cut into 16 sub-blocks of m = N/4 quads a side: sub-block s = 4·quadrant + sub-quadrant (both
+// NW, NE, SW, SE: quadrant k covers i >= N/2 iff k is odd, j >= N/2 iff k >= 2; the sub-quadrant likewise
+// within it; cdlodSubBlockI/J). The index buffer is
+//   16 fine runs of 6·m² indices, run s = [s·6m², (s+1)·6m²), its quads in rows (j) then columns (i): so
+//   quadrant k's four runs are contiguous, [k·6·(N/2)², (k+1)·6·(N/2)²);
+//   then (N >= 8) 16 coarse runs of 6·(m/2)² indices, run s from 16·6m² + s·6(m/2)²: the same sub-block's
+//   quads two a side, on the even vertices only, triangulated the same way (a = (i, j), b = (i+2, j),
+//   c = (i, j+2), d = (i+2, j+2); (a, c, b), (b, c, d)) — the next level's grid over it (cdlodSubBlockRun).
+// A full node (quadrantMask 0xF, coarseMask 0) is one draw of the 6·N² fine indices; otherwise each drawn
+// sub-block (its quadrant's bit set) draws its coarse run if its bit in coarseMask is set, else its fine run
+// (runs that follow each other in the buffer are merged into one draw).
+//
+// Coarse sub-blocks: the selection sets bit s of coarseMask only where the sub-block's box (its square, cut
+// at the terrain's edge, with the node's height bounds) is at least 0.99·R_max from the camera, R_max the
+// largest R over the (cut) square, which is at one of its corners as R is bilinear. Then every vertex of the
+// sub-block's closed square has its target in the box, d >= 0.99·R(t) and k = 1 (with 0.5 % of the band to
+// spare for float rounding, the snap below), so every odd vertex sits bit-exactly on an even one and the fine
+// run's triangles are either collapsed (two equal corners: they cover nothing) or exactly the coarse run's —
+// the drawn surface, and so every bound below, is the same with or without coarse runs
+// (CdlodTest.CoarseSubBlocksAreFullyMorphedAndDrawTheSameTriangles compares the two). A fine sub-block beside
+// a coarse one shares the edge, whose vertices are in the coarse one's box, so they are at k = 1 on both
+// sides too: no T-junction. Across a node's edge the neighbour computes the same k there (the section below).
+// A coarse sub-block costs a quarter of the fine run's triangles and vertex-shader work.
 //
 // ## The vertex position — what the vertex shader computes (and cdlodGridVertex, the CPU twin)
 // Per instance (GridInstance): o = origin_m, s = size_m, C = morphRange_m (the morph range R at the node's
@@ -101,8 +121,9 @@
 // Min/max quadtree: 4 B per node (uint16 min and max, quantised conservatively over the terrain's height
 // range). The per-node ranges add 20 B per node (ε, a, b, â, b̂ as float). (4/3)·(samples/N²) nodes:
 // 16385² at N = 16 (the default): 1.4 M nodes, 5.6 MB + 28 MB = 0.021 + 0.104 B per sample; at N = 64:
-// 87 381 nodes, 0.35 MB + 1.75 MB = 0.0013 + 0.0065 B per sample. Plus the shared grid: 12 B·(N+1)² + 24 B·N²
-// (N = 16: 9.6 kB; N = 64: 149 kB).
+// 87 381 nodes, 0.35 MB + 1.75 MB = 0.0013 + 0.0065 B per sample. Plus the shared grid: 12 B·(N+1)² + 30 B·N²
+// with the coarse runs (N = 16: 11 kB; N = 64: 172 kB), and the table of distinct vertices per quadrant
+// states that DrawList::vertices is counted from (17^4 entries, 334 kB).
 #pragma once
 
 #include <cstddef>
@@ -262,7 +283,10 @@ class CdlodLod final : public LodMethod {
   // Distinct grid vertices referenced by the quadrants of `mask`, those of `coarse` (a subset of `mask`) by
   // their coarse runs (what DrawList::vertices counts).
   std::uint32_t verticesFor(std::uint32_t mask, std::uint32_t coarse = 0) const {
-    return countVertices(mask & 0xF, coarse);
+    if ((coarse & 0xFFFF) == 0) return mask_vertices_[mask & 0xF];
+    std::uint32_t key = 0;
+    for (int q = 3; q >= 0; --q) key = key * 17 + (mask >> q & 1 ? 1 + (coarse >> (4 * q) & 0xF) : 0);
+    return vertex_table_[key];
   }
 
  private:
@@ -278,7 +302,8 @@ class CdlodLod final : public LodMethod {
   CdlodQuadtree tree_;
   CdlodNodeRanges ranges_;
   std::vector<float> level_error_m_;
-  std::uint32_t mask_vertices_[16] = {};  // countVertices(mask, 0)
+  std::vector<std::uint32_t> vertex_table_;  // countVertices by quadrant states (verticesFor's key)
+  std::uint32_t mask_vertices_[16] = {};     // countVertices(mask, 0), the common case, kept in cache
   StaticMesh mesh_;
   LodStats stats_;
 };
