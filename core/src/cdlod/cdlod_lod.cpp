@@ -103,39 +103,40 @@ Status CdlodLod::build(const Heightfield& field, const LodConfig& config) {
       for (int x = 0; x < tree_.nodesX(l - 1); ++x)
         level_error_m_[std::size_t(l)] = std::max(level_error_m_[std::size_t(l)], ranges_.error(l - 1, x, z));
 
-  // The shared grid, quadrant by quadrant (see the header for the layout).
+  // The shared grid, sub-block by sub-block, then each sub-block's coarse run (see the header for the
+  // layout).
   mesh_ = {};
   const auto side = std::uint32_t(n + 1);
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i) mesh_.positions.emplace_back(float(i) / float(n), 0.0f, float(j) / float(n));
-  const int half = n / 2;
-  for (int quadrant = 0; quadrant < 4; ++quadrant) {
-    const int i0 = (quadrant & 1) * half, j0 = (quadrant >> 1) * half;
-    for (int j = j0; j < j0 + half; ++j)
-      for (int i = i0; i < i0 + half; ++i) {
-        const std::uint32_t a = std::uint32_t(j) * side + std::uint32_t(i), b = a + 1, c = a + side,
-                            d = c + 1;
-        mesh_.indices.insert(mesh_.indices.end(), {a, c, b, b, c, d});
-      }
-  }
-  for (std::uint32_t mask = 0; mask < 16; ++mask) {
-    std::uint32_t count = 0;
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) {
-        bool used = false;
-        for (int quadrant = 0; quadrant < 4; ++quadrant) {
-          const int i0 = (quadrant & 1) * half, j0 = (quadrant >> 1) * half;
-          used |= (mask >> quadrant & 1) && i >= i0 && i <= i0 + half && j >= j0 && j <= j0 + half;
+  const int m = n / 4;
+  for (const int stride : {1, 2}) {
+    if (stride == 2 && !cdlodHasCoarseRuns(n)) break;
+    for (int sub = 0; sub < 16; ++sub) {
+      const int i0 = cdlodSubBlockI(n, sub), j0 = cdlodSubBlockJ(n, sub);
+      for (int j = j0; j < j0 + m; j += stride)
+        for (int i = i0; i < i0 + m; i += stride) {
+          const std::uint32_t a = std::uint32_t(j) * side + std::uint32_t(i), b = a + std::uint32_t(stride),
+                              c = a + std::uint32_t(stride) * side, d = c + std::uint32_t(stride);
+          mesh_.indices.insert(mesh_.indices.end(), {a, c, b, b, c, d});
         }
-        count += used;
-      }
-    mask_vertices_[mask] = count;
+    }
   }
+  // Distinct vertices per quadrant states (not drawn, or drawn with one of 16 coarse nibbles).
+  vertex_table_.assign(std::size_t(17 * 17 * 17 * 17), 0);
+  for (std::uint32_t key = 0; key < vertex_table_.size(); ++key) {
+    std::uint32_t mask = 0, coarse = 0;
+    for (std::uint32_t q = 0, rest = key; q < 4; ++q, rest /= 17)
+      if (rest % 17 > 0) mask |= 1u << q, coarse |= (rest % 17 - 1) << (4 * q);
+    vertex_table_[key] = countVertices(mask, coarse);
+  }
+  for (std::uint32_t mask = 0; mask < 16; ++mask) mask_vertices_[mask] = countVertices(mask, 0);
 
   stats_ = {};
   stats_.vertices = mesh_.positions.size();
-  stats_.triangles = mesh_.indices.size() / 3;
-  stats_.meshBytes = mesh_.bytes() + tree_.bytes() + ranges_.bytes();
+  stats_.triangles = std::size_t(2 * n * n);  // the fine grid (the coarse runs are alternatives to it)
+  stats_.meshBytes =
+      mesh_.bytes() + tree_.bytes() + ranges_.bytes() + vertex_table_.size() * sizeof(std::uint32_t);
   stats_.buildMs = msSince(t0);
   return Ok{};
 }
@@ -234,13 +235,99 @@ bool CdlodLod::selectNode(const Frame& frame, int level, int x, int z, bool insi
     auto corner = [&](int cx, int cz) {  // cx, cz in {0, 1}: the corner's 2×2 block in r
       return std::max({r[cz][cx], r[cz][cx + 1], r[cz + 1][cx], r[cz + 1][cx + 1]});
     };
-    node.morphRange_m = glm::vec4(corner(0, 0), corner(1, 0), corner(0, 1), corner(1, 1));
+    const glm::vec4 r_c(corner(0, 0), corner(1, 0), corner(0, 1), corner(1, 1));
+    node.morphRange_m = r_c;
+    if (cdlodHasCoarseRuns(grid_quads_)) node.coarseMask = coarseSubBlocks(lo, hi, r_c, float(size), mask);
   }
   node.quadrantMask = mask;
   out.instances.push_back(node);
-  out.triangles += std::uint64_t(std::popcount(mask)) * frame.trianglesPerQuadrant;
-  out.vertices += mask_vertices_[mask];
+  const int coarse = std::popcount(node.coarseMask);
+  const std::uint64_t per_sub_block = frame.trianglesPerQuadrant / 4;  // a coarse one: a quarter of it
+  out.triangles += std::uint64_t(4 * std::popcount(mask) - coarse) * per_sub_block +
+                   std::uint64_t(coarse) * (per_sub_block / 4);
+  out.vertices += verticesFor(mask, node.coarseMask);
   return true;
+}
+
+// Coarse sub-blocks: every target of the sub-block's closed square at k = 1, i.e. its box (the node's
+// heights) at least the largest morph end 0.99·R over the sub-block away. R is bilinear, so its largest value
+// over a sub-block is at one of the sub-block's corners. `lo`, `hi`: the node's box relative to the camera,
+// cut at the terrain's edge (where the edge rule folds the vertices beyond it).
+std::uint32_t CdlodLod::coarseSubBlocks(const glm::vec3& lo, const glm::vec3& hi, const glm::vec4& r_c,
+                                        float size, std::uint32_t mask) const {
+  // None can be coarse while the node's farthest point is nearer than its smallest morph end.
+  const glm::vec3 far = glm::max(-lo, hi);
+  const float r_min = kMorphEndOfRange * std::min({r_c.x, r_c.y, r_c.z, r_c.w});
+  if (glm::dot(far, far) < r_min * r_min) return 0;
+  // The sub-blocks' corner lines, cut where the terrain's edge cuts the node (the vertices beyond it take
+  // their R there: step 7 of the vertex formula), in quarters of the node's side; the box's gap to the camera
+  // along each axis per column and row of sub-blocks (the distance is separable).
+  const float step = 0.25f * size;
+  const float u_edge = (hi.x - lo.x) / step, v_edge = (hi.z - lo.z) / step;
+  float u_line[5], v_line[5], gap_x[4], gap_z[4];
+  for (int k = 0; k < 5; ++k) u_line[k] = std::min(float(k), u_edge), v_line[k] = std::min(float(k), v_edge);
+  for (int k = 0; k < 4; ++k) {
+    const float x_lo = lo.x + step * u_line[k], x_hi = lo.x + step * u_line[k + 1];
+    const float z_lo = lo.z + step * v_line[k], z_hi = lo.z + step * v_line[k + 1];
+    gap_x[k] = std::max({x_lo, -x_hi, 0.0f}), gap_z[k] = std::max({z_lo, -z_hi, 0.0f});
+  }
+  const float gap_y = std::max({lo.y, -hi.y, 0.0f});
+  const float r_max = kMorphEndOfRange * std::max({r_c.x, r_c.y, r_c.z, r_c.w});
+  // R along the node's north and south edges at the corner lines (step 7 mixes along u first).
+  float r_north[5], r_south[5];
+  for (int k = 0; k < 5; ++k) {
+    const float wu = 0.25f * u_line[k];
+    r_north[k] = mix(r_c.x, r_c.y, wu), r_south[k] = mix(r_c.z, r_c.w, wu);
+  }
+  std::uint32_t coarse = 0;
+  for (int sub = 0; sub < 16; ++sub) {
+    if (!(mask >> (sub >> 2) & 1)) continue;
+    const int u = cdlodSubBlockI(4, sub), v = cdlodSubBlockJ(4, sub);  // the sub-block's place, 0..3
+    const float gap_sq = gap_x[u] * gap_x[u] + gap_y * gap_y + gap_z[v] * gap_z[v];
+    if (gap_sq < r_min * r_min) continue;  // nearer than every morph end
+    float end = r_max;
+    if (gap_sq < r_max * r_max) {
+      // R is bilinear: its largest value over the (cut) sub-block is at one of its corners, mixed as the
+      // shader mixes.
+      auto range_at = [&](int cu, int cv) {
+        return mix(r_north[cu], r_south[cu], 0.25f * v_line[cv]);
+      };
+      end = kMorphEndOfRange *
+            std::max({range_at(u, v), range_at(u + 1, v), range_at(u, v + 1), range_at(u + 1, v + 1)});
+    }
+    if (gap_sq >= end * end) coarse |= 1u << sub;
+  }
+  return coarse;
+}
+
+// Distinct grid vertices of the drawn sub-blocks (quadrants of `mask`), those of `coarse` by their coarse
+// runs (even vertices only): each sub-block's interior, each edge between sub-block corners (all its vertices
+// if a fine sub-block beside it is drawn, else its even ones), each corner once.
+std::uint32_t CdlodLod::countVertices(std::uint32_t mask, std::uint32_t coarse) const {
+  const int m = grid_quads_ / 4;
+  // state: 0 not drawn, 1 coarse, 2 fine; by sub-block place (u, v), 0..3.
+  int state[4][4];
+  for (int sub = 0; sub < 16; ++sub)
+    state[cdlodSubBlockJ(4, sub)][cdlodSubBlockI(4, sub)] = !(mask >> (sub >> 2) & 1) ? 0
+                                                            : (coarse >> sub & 1)     ? 1
+                                                                                      : 2;
+  auto at = [&](int u, int v) {
+    return u < 0 || v < 0 || u > 3 || v > 3 ? 0 : state[v][u];
+  };
+  auto inner = [&](int s) {
+    return s == 2 ? m - 1 : s == 1 ? m / 2 - 1 : 0;
+  };  // points inside a segment
+  std::uint32_t count = 0;
+  for (int v = 0; v < 4; ++v)
+    for (int u = 0; u < 4; ++u) count += std::uint32_t(inner(at(u, v)) * inner(at(u, v)));
+  for (int v = 0; v <= 4; ++v)
+    for (int u = 0; u < 4; ++u) count += std::uint32_t(inner(std::max(at(u, v - 1), at(u, v))));  // rows
+  for (int v = 0; v < 4; ++v)
+    for (int u = 0; u <= 4; ++u) count += std::uint32_t(inner(std::max(at(u - 1, v), at(u, v))));  // columns
+  for (int v = 0; v <= 4; ++v)
+    for (int u = 0; u <= 4; ++u)
+      count += std::max({at(u - 1, v - 1), at(u, v - 1), at(u - 1, v), at(u, v)}) > 0 ? 1u : 0u;
+  return count;
 }
 
 // ---- [drawn triangles] ----------------------------------------------------------------------------------
@@ -249,7 +336,6 @@ void CdlodLod::drawnTriangles(const View& view, const DrawList& list, TriangleMe
   if (!field_) return;
   const int n = grid_quads_;
   const glm::vec3 camera(view.position_m);
-  const std::uint32_t per_quadrant = std::uint32_t(mesh_.indices.size() / 4);
   std::vector<std::uint32_t> slot(mesh_.positions.size());
   for (const GridInstance& node : list.instances) {
     std::fill(slot.begin(), slot.end(), UINT32_MAX);
@@ -262,9 +348,11 @@ void CdlodLod::drawnTriangles(const View& view, const DrawList& list, TriangleMe
       }
       return slot[v];
     };
-    for (std::uint32_t quadrant = 0; quadrant < 4; ++quadrant) {
-      if (!(node.quadrantMask >> quadrant & 1)) continue;
-      for (std::uint32_t k = quadrant * per_quadrant; k < (quadrant + 1) * per_quadrant; k += 3) {
+    for (int sub = 0; sub < 16; ++sub) {
+      if (!(node.quadrantMask >> (sub >> 2) & 1)) continue;
+      const CdlodRun run = cdlodSubBlockRun(n, sub, node.coarseMask >> sub & 1);
+      const std::uint32_t first = run.first, count = run.count;
+      for (std::uint32_t k = first; k < first + count; k += 3) {
         const std::uint32_t a = vertex(mesh_.indices[k]), b = vertex(mesh_.indices[k + 1]),
                             c = vertex(mesh_.indices[k + 2]);
         const auto& p = out.positions;
