@@ -9,7 +9,12 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <fmt/format.h>
 
@@ -147,6 +152,32 @@ struct RoamLod::Impl {
                 high = map.heightBase_m + float(e.high) * map.heightQuantum_m;
     const glm::vec3 lo(c.x - radius_m, low - float(eye.y), c.z - radius_m),
         hi(c.x + radius_m, high - float(eye.y), c.z + radius_m);
+#if defined(__SSE2__)
+    // The scalar loop below, four planes a step: the same products and sums in the same order per plane,
+    // so the same classes bit for bit.
+    const __m128 lx = _mm_set1_ps(lo.x), ly = _mm_set1_ps(lo.y), lz = _mm_set1_ps(lo.z),
+                 hx = _mm_set1_ps(hi.x), hy = _mm_set1_ps(hi.y), hz = _mm_set1_ps(hi.z),
+                 zero = _mm_setzero_ps();
+    auto pick = [](__m128 mask, __m128 if_set, __m128 if_clear) {
+      return _mm_or_ps(_mm_and_ps(mask, if_set), _mm_andnot_ps(mask, if_clear));
+    };
+    __m128 out = zero, partial = zero;
+    for (int k = 0; k < 2; ++k) {
+      const PlaneBlock& b = planeBlocks[k];
+      const __m128 far = _mm_add_ps(
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(b.x, pick(b.mx, hx, lx)), _mm_mul_ps(b.y, pick(b.my, hy, ly))),
+                     _mm_mul_ps(b.z, pick(b.mz, hz, lz))),
+          b.w);
+      const __m128 near = _mm_add_ps(
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(b.x, pick(b.mx, lx, hx)), _mm_mul_ps(b.y, pick(b.my, ly, hy))),
+                     _mm_mul_ps(b.z, pick(b.mz, lz, hz))),
+          b.w);
+      out = _mm_or_ps(out, _mm_cmplt_ps(far, zero));
+      partial = _mm_or_ps(partial, _mm_cmplt_ps(near, zero));
+    }
+    if (_mm_movemask_ps(out)) return Cull::Out;
+    return _mm_movemask_ps(partial) ? Cull::Partial : Cull::In;
+#else
     bool partial = false;
     for (const glm::vec4& p : frustum.planes) {
       const glm::vec3 far(p.x >= 0 ? hi.x : lo.x, p.y >= 0 ? hi.y : lo.y, p.z >= 0 ? hi.z : lo.z);
@@ -155,16 +186,49 @@ struct RoamLod::Impl {
       if (p.x * near.x + p.y * near.y + p.z * near.z + p.w < 0.0f) partial = true;
     }
     return partial ? Cull::Partial : Cull::In;
+#endif
+  }
+#if defined(__SSE2__)
+  // The frustum's planes four at a time (classify): their components and the masks of p ≥ 0; the two
+  // lanes past the sixth plane hold 0·x + 1 > 0, which never culls.
+  struct PlaneBlock {
+    __m128 x, y, z, w, mx, my, mz;
+  };
+  PlaneBlock planeBlocks[2];
+#endif
+  void setFrustum(const Frustum& f) {
+    frustum = f;
+#if defined(__SSE2__)
+    alignas(16) float c[7][8] = {};
+    for (int k = 0; k < 8; ++k) {
+      const glm::vec4 p = k < 6 ? f.planes[std::size_t(k)] : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+      c[0][k] = p.x, c[1][k] = p.y, c[2][k] = p.z, c[3][k] = p.w;
+      for (int a = 0; a < 3; ++a) {
+        const std::uint32_t all = p[a] >= 0 ? 0xFFFFFFFFu : 0u;
+        std::memcpy(&c[4 + a][k], &all, sizeof all);
+      }
+    }
+    for (int k = 0; k < 2; ++k) {
+      PlaneBlock& b = planeBlocks[k];
+      b.x = _mm_load_ps(&c[0][4 * k]), b.y = _mm_load_ps(&c[1][4 * k]), b.z = _mm_load_ps(&c[2][4 * k]);
+      b.w = _mm_load_ps(&c[3][4 * k]), b.mx = _mm_load_ps(&c[4][4 * k]), b.my = _mm_load_ps(&c[5][4 * k]);
+      b.mz = _mm_load_ps(&c[6][4 * k]);
+    }
+#endif
   }
 
   // ---- [bintree] ----
 
-  bool splitBit(std::uint32_t k) const { return (splitBits[k >> 6] >> (k & 63)) & 1u; }
+  bool splitBit(std::uint32_t k) const {
+    return (splitBits[k >> 6] >> (k & 63)) & 1u;
+  }
   void setSplitBit(std::uint32_t k, bool on) {
     const std::uint64_t bit = std::uint64_t(1) << (k & 63);
     splitBits[k >> 6] = on ? splitBits[k >> 6] | bit : splitBits[k >> 6] & ~bit;
   }
-  bool isSplit(glm::ivec2 v) const { return splitBit(id(v)); }
+  bool isSplit(glm::ivec2 v) const {
+    return splitBit(id(v));
+  }
   bool hasTriangle(const RoamDiamond& d) const {
     for (int a = 0; a < d.apexes; ++a)
       if (!isDiamond(d.apex[a]) || isSplit(d.apex[a])) return true;
@@ -230,7 +294,9 @@ struct RoamLod::Impl {
 
   // ---- [queues] ----
 
-  std::int64_t bucketOf(double travel_m) const { return std::int64_t(std::floor(travel_m / bucket_m)); }
+  std::int64_t bucketOf(double travel_m) const {
+    return std::int64_t(std::floor(travel_m / bucket_m));
+  }
   // Puts v on the wheel at the travel after which its decision may change: |d − K·e/μτ|.
   void schedule(glm::ivec2 v, bool is_split) {
     if (forced(v)) return;
@@ -409,7 +475,9 @@ struct RoamLod::Impl {
   // the stream (writeAll); after eight calm frames (a quarter of that budget) the stream is written again.
   bool streamDirty = false;
   int calmFrames = 0;
-  std::uint64_t streamBudget() const { return std::max<std::uint64_t>(256, triangles.count / 16); }
+  std::uint64_t streamBudget() const {
+    return std::max<std::uint64_t>(256, triangles.count / 16);
+  }
   bool patching() {
     if (!streamOn || streamDirty) return false;
     if (changes > streamBudget()) streamDirty = true;
@@ -443,7 +511,9 @@ struct RoamLod::Impl {
   std::vector<std::vector<Wait>> bandWheel;
   std::int64_t bandLastBucket = 0;
 
-  bool banding() const { return streamOn && morphFraction > 0.0f; }
+  bool banding() const {
+    return streamOn && morphFraction > 0.0f;
+  }
   void addBand(std::uint32_t slot, const Morph& morph) {
     bandPos[slot] = std::uint32_t(band.size());
     band.push_back({slot, morph});
@@ -720,27 +790,54 @@ struct RoamLod::Impl {
 
   // ---- [mesh] ----
 
+  // The list being written: while it is written, its vectors are longer than what is used (`vertices`,
+  // `indices`) so that a vertex or a triangle is a plain store (push_back, out of line in the recursion,
+  // was a sixth of the walk's instructions); finish() cuts them to what was written.
   struct Writer {
     DrawList* list = nullptr;
     TriangleMesh* mesh = nullptr;  // instead of list: no morph, no culling
+    bool morphs = false;           // list, and a morph band
     std::size_t first = 0;         // this write's first vertex in positions
-    std::vector<glm::vec3>& positions() const { return list ? list->positions : mesh->positions; }
+    std::vector<glm::vec3>* positions = nullptr;
+    std::vector<std::uint32_t>* indexList = nullptr;
+    std::size_t vertices = 0, indices = 0;
+    void begin(float morph_fraction) {
+      positions = list ? &list->positions : &mesh->positions;
+      indexList = list ? &list->indices : &mesh->indices;
+      morphs = list && morph_fraction > 0.0f;
+      first = vertices = positions->size();
+      indices = indexList->size();
+      positions->resize(std::max<std::size_t>(positions->capacity(), vertices + 1024));
+      indexList->resize(std::max<std::size_t>(indexList->capacity(), indices + 3072));
+    }
+    [[gnu::always_inline]] std::uint32_t addVertex(const glm::vec3& p) {
+      if (vertices == positions->size()) positions->resize(2 * vertices);
+      (*positions)[vertices] = p;
+      return std::uint32_t(vertices++);
+    }
+    [[gnu::always_inline]] void addTriangle(std::uint32_t a, std::uint32_t b0, std::uint32_t b1) {
+      if (indices + 3 > indexList->size()) indexList->resize(2 * indices + 3);
+      std::uint32_t* const t = indexList->data() + indices;
+      t[0] = a, t[1] = b0, t[2] = b1;
+      indices += 3;
+    }
+    void finish() {
+      positions->resize(vertices);
+      indexList->resize(indices);
+    }
   };
   // v's index in this write's vertex list, or kNone. A sample's position is written only once per write,
   // and always as the same floats, so an index from vertexOf that holds v's x and z is v's.
-  std::uint32_t written(glm::ivec2 v, const Writer& w) const {
+  [[gnu::always_inline]] std::uint32_t written(glm::ivec2 v, const Writer& w) const {
     const std::uint32_t slot = vertexOf[id(v)];
-    const auto& positions = w.positions();
-    if (slot == kNone || slot < w.first || slot >= positions.size()) return kNone;
-    const glm::vec3& p = positions[slot];
+    if (slot == kNone || slot < w.first || slot >= w.vertices) return kNone;
+    const glm::vec3& p = (*w.positions)[slot];
     return p.x == float(v.x) * spacing && p.z == float(v.y) * spacing ? slot : kNone;
   }
   std::uint32_t vertex(glm::ivec2 v, float y, Writer& w) {
     const std::uint32_t known = written(v, w);
     if (known != kNone) return known;
-    auto& positions = w.positions();
-    const auto slot = std::uint32_t(positions.size());
-    positions.push_back({float(v.x) * spacing, y, float(v.y) * spacing});
+    const std::uint32_t slot = w.addVertex({float(v.x) * spacing, y, float(v.y) * spacing});
     vertexOf[id(v)] = slot;
     return slot;
   }
@@ -751,9 +848,11 @@ struct RoamLod::Impl {
   // on its own gives the conforming mesh the force splits would, with no split flags to set, clear or read;
   // else the split flags (the queues, and the tests' forceSplit/merge). t: the geomorph of a split c.
   enum class Visit { Culled, Leaf, Split };
+  // known: c's index in the writer's list when the rebuild found its other triangle had written it (else
+  // left as it was).
   template <bool kByPriority>
-  Visit visit(glm::ivec2 b0, glm::ivec2 b1, int depth, bool morphs, const Writer* w, Cull& cls, glm::ivec2& c,
-              float& t) {
+  [[gnu::always_inline]] Visit visit(glm::ivec2 b0, glm::ivec2 b1, int depth, bool morphs, const Writer* w,
+                                     Cull& cls, glm::ivec2& c, float& t, std::uint32_t& known) {
     const glm::ivec2 sum = b0 + b1;
     if ((sum.x | sum.y) & 1) return Visit::Leaf;
     c = sum / 2;
@@ -774,7 +873,7 @@ struct RoamLod::Impl {
       }
       // c's vertex is in this frame's list only if c is split (it is no corner of any triangle
       // otherwise): its other triangle decided it; the writer reuses that vertex, so t is not needed.
-      if (w && written(c, *w) != kNone) {
+      if (w && (known = written(c, *w)) != kNone) {
         ++changes;
         return Visit::Split;
       }
@@ -812,24 +911,27 @@ struct RoamLod::Impl {
     std::uint32_t* slot;
   };
   template <bool kByPriority>
-  void write(Corner a, Corner b0, Corner b1, int depth, Cull cls, Writer& w) {
+  void write(const Corner& a, const Corner& b0, const Corner& b1, int depth, Cull cls, Writer& w) {
     glm::ivec2 c{0};
     float t = 1.0f;
-    const bool morphs = w.list && morphFraction > 0.0f;
-    switch (visit<kByPriority>(b0.p, b1.p, depth, morphs, &w, cls, c, t)) {
+    std::uint32_t ic = kNone;
+    switch (visit<kByPriority>(b0.p, b1.p, depth, w.morphs, &w, cls, c, t, ic)) {
       case Visit::Culled:
         return;
       case Visit::Split: {
         // The children's diamonds are the next looks: start loading them (their entries, vertex slots and
-        // heights lie anywhere in tables of several MB; the traversal is bound by these misses).
+        // heights lie anywhere in tables of several MB; the traversal is bound by these misses), and their
+        // children's, which the first child's walk reaches before the second child is looked at.
         prefetchDiamond(a.p + b0.p);
         prefetchDiamond(b1.p + a.p);
-        // The diamond's other triangle may have written c already (its children's apex): reuse its height.
-        std::uint32_t ic = written(c, w);
+        prefetchDiamond(c + a.p), prefetchDiamond(b0.p + c), prefetchDiamond(b1.p + c);
+        // The diamond's other triangle may have written c already (its children's apex): reuse its height
+        // (the rebuild's visit found it; the flags' path looks here).
+        if (!kByPriority) ic = written(c, w);
         const float hc = field->at(c.x, c.y);
         float yc;
         if (ic != kNone)
-          yc = w.positions()[ic].y;
+          yc = (*w.positions)[ic].y;
         else if (w.list) {
           const float mid = 0.5f * (b0.hgt + b1.hgt);  // the stream's Morph::mid: the same floats
           yc = morphedHeight(mid, hc, t);
@@ -846,8 +948,7 @@ struct RoamLod::Impl {
     }
     for (const Corner* v : {&a, &b0, &b1})
       if (*v->slot == kNone) *v->slot = vertex(v->p, v->y, w);
-    auto& indices = w.list ? w.list->indices : w.mesh->indices;
-    indices.insert(indices.end(), {*a.slot, *b0.slot, *b1.slot});
+    w.addTriangle(*a.slot, *b0.slot, *b1.slot);
   }
   // RUSTiC: every leaf triangle (a; b0, b1) of depth `depth` as a cluster.
   template <bool kByPriority>
@@ -855,7 +956,8 @@ struct RoamLod::Impl {
                      std::vector<ClusterInstance>& out) {
     glm::ivec2 c{0};
     float t = 1.0f;
-    switch (visit<kByPriority>(b0, b1, int(depth), false, nullptr, cls, c, t)) {
+    std::uint32_t known = kNone;
+    switch (visit<kByPriority>(b0, b1, int(depth), false, nullptr, cls, c, t, known)) {
       case Visit::Culled:
         return;
       case Visit::Split:
@@ -874,7 +976,7 @@ struct RoamLod::Impl {
   }
   template <bool kByPriority>
   void writeAll(Cull cls, Writer& w) {
-    w.first = w.positions().size();
+    w.begin(morphFraction);
     glm::ivec2 tri[2][3];
     roots(tri);
     for (auto& t : tri) {
@@ -886,6 +988,7 @@ struct RoamLod::Impl {
       }
       write<kByPriority>(corner[0], corner[1], corner[2], 0, cls, w);
     }
+    w.finish();
   }
 };
 
@@ -958,7 +1061,7 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
   if (!m.field) return;
   const auto t0 = std::chrono::steady_clock::now();
   m.eye = view.position_m;
-  m.frustum = view.frustumRelative;
+  m.setFrustum(view.frustumRelative);
   m.cull = view.cull;
   m.pixelsPerMetre = cdlodPixelsPerMetre(view);
   if (m.target > 0) {
