@@ -807,16 +807,16 @@ struct RoamLod::Impl {
       morphs = list && morph_fraction > 0.0f;
       first = vertices = positions->size();
       indices = indexList->size();
-      positions->resize(std::max<std::size_t>(positions->capacity(), vertices + 1024));
-      indexList->resize(std::max<std::size_t>(indexList->capacity(), indices + 3072));
     }
+    // The vectors grow a chunk at a time (zeroed by resize, then written while still in the cache).
+    static constexpr std::size_t kChunk = 4096;
     [[gnu::always_inline]] std::uint32_t addVertex(const glm::vec3& p) {
-      if (vertices == positions->size()) positions->resize(2 * vertices);
+      if (vertices == positions->size()) positions->resize(vertices + kChunk);
       (*positions)[vertices] = p;
       return std::uint32_t(vertices++);
     }
     [[gnu::always_inline]] void addTriangle(std::uint32_t a, std::uint32_t b0, std::uint32_t b1) {
-      if (indices + 3 > indexList->size()) indexList->resize(2 * indices + 3);
+      if (indices + 3 > indexList->size()) indexList->resize(indices + 3 * kChunk);
       std::uint32_t* const t = indexList->data() + indices;
       t[0] = a, t[1] = b0, t[2] = b1;
       indices += 3;
