@@ -88,6 +88,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   if (o.infinite.streams()) {
     InfiniteOptions io = o.infinite;
     io.start_at_flight = true;
+    io.ambient_occlusion = scene.ambient_occlusion;  // the tiles' bakes
     infinite = InfiniteTerrain::create(app, o.terrain, o.method, io, std::nullopt);
     terrain = infinite->prepared();
   } else {

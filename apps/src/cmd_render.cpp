@@ -51,8 +51,9 @@ void runRender(AppContext& app, const RenderOptions& o) {
   gl::FrameSettings fs;
   Camera world_camera;
   if (o.infinite.streams()) {
-    infinite =
-        InfiniteTerrain::create(app, o.terrain, o.method, o.infinite, InfiniteTerrain::startXZ(o.camera));
+    InfiniteOptions io = o.infinite;
+    io.ambient_occlusion = scene.ambient_occlusion;  // the tiles' bakes
+    infinite = InfiniteTerrain::create(app, o.terrain, o.method, io, InfiniteTerrain::startXZ(o.camera));
     terrain = infinite->prepared();
     world_camera = infinite->startCamera(app, o.camera);
     fs.camera = infinite->toLocal(world_camera);

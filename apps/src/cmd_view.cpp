@@ -70,12 +70,13 @@ struct ViewerTerrain {
   PreparedTerrain terrain;
   Camera start;  // in the terrain's (window's) coordinates
 };
-ViewerTerrain viewerTerrain(AppContext& app, const ViewOptions& o, const MethodOptions& method, int w,
-                            int h) {
+ViewerTerrain viewerTerrain(AppContext& app, const ViewOptions& o, const ResolvedScene& scene,
+                            const MethodOptions& method, int w, int h) {
   ViewerTerrain v;
   if (o.infinite.streams()) {
-    v.infinite =
-        InfiniteTerrain::create(app, o.terrain, o.method, o.infinite, InfiniteTerrain::startXZ(o.camera));
+    InfiniteOptions io = o.infinite;
+    io.ambient_occlusion = scene.ambient_occlusion;  // the tiles' bakes
+    v.infinite = InfiniteTerrain::create(app, o.terrain, o.method, io, InfiniteTerrain::startXZ(o.camera));
     v.terrain = v.infinite->prepared();
     v.start = v.infinite->toLocal(v.infinite->startCamera(app, o.camera));
   } else {
@@ -231,7 +232,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   }
   int w = app.settings.window.width, h = app.settings.window.height;
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
-  ViewerTerrain streamed = viewerTerrain(app, o, viewerMethod(app, o.method), w, h);
+  ViewerTerrain streamed = viewerTerrain(app, o, scene, viewerMethod(app, o.method), w, h);
   PreparedTerrain& terrain = streamed.terrain;
   InfiniteTerrain* infinite = streamed.infinite.get();
   Window window(w, h, app.settings.window.vsync && o.frames == 0, app.settings.window.fullscreen);
@@ -252,8 +253,8 @@ void runView(AppContext& app, const ViewOptions& o) {
   ViewerState initial;
   initial.camera = config.home;
   initial.speed_mps = std::max(app.settings.camera.speed_mps, 0.02 * terrain.field->extentX() / 10.0);
-  initial.shadows = infinite ? ViewerShadows::Off : ViewerShadows(int(scene.terrain_shadows));
-  initial.ambient_occlusion = !infinite && scene.ambient_occlusion;
+  initial.shadows = ViewerShadows(int(scene.terrain_shadows));
+  initial.ambient_occlusion = scene.ambient_occlusion;
   initial.materials = scene.materials;
   initial.light_map = scene.lighting == gl::TerrainLightingModel::LightMap;
   initial.sun = scene.sun_source;
@@ -414,7 +415,7 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedSc
   if (!o.size.empty()) std::tie(w, h) = parseSize(o.size, "--window");
   auto ctx = gl::HeadlessContext::create();
   if (!ctx) throw InternalError(ctx.error().message);
-  ViewerTerrain streamed = viewerTerrain(app, o, viewerMethod(app, o.method), w, h);
+  ViewerTerrain streamed = viewerTerrain(app, o, scene, viewerMethod(app, o.method), w, h);
   const PreparedTerrain& terrain = streamed.terrain;
   auto renderer = viewerRenderer(app, scene, streamed);
   gl::FrameSettings fs;

@@ -12,17 +12,21 @@
 #include "krajina/core/gdal_tiles.h"
 #include "krajina/core/materials.h"
 #include "krajina/core/procedural_tiles.h"
+#include "krajina/core/shadow_height.h"
+#include "krajina/core/sun.h"
+#include "krajina/core/tile_bakes.h"
 
 namespace krajina::app {
 
 void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt) {
   cmd.add_flag("--infinite", opt.enabled,
-               "Endless procedural terrain streamed in tiles around the camera (LOD method cdlod; no "
-               "terrain shadows or ambient occlusion)");
-  cmd.add_flag("--tiles", opt.tiles,
-               "Stream the heightmap (any GDAL raster: a mosaic .vrt, a tiled GeoTIFF/COG, or a directory of "
-               ".hgt tiles) in tiles around the camera instead of loading it whole, for rasters larger than "
-               "memory (LOD method cdlod; no terrain shadows or ambient occlusion)");
+               "Endless procedural terrain streamed in tiles around the camera (LOD method cdlod; ambient "
+               "occlusion baked per tile, shadows over the resident window)");
+  cmd.add_flag(
+      "--tiles", opt.tiles,
+      "Stream the heightmap (any GDAL raster: a mosaic .vrt, a tiled GeoTIFF/COG, or a directory of "
+      ".hgt tiles) in tiles around the camera instead of loading it whole, for rasters larger than "
+      "memory (LOD method cdlod; ambient occlusion baked per tile, shadows over the resident window)");
   cmd.add_option("--tile-size", opt.tile_samples,
                  "--infinite/--tiles: samples per tile side, 2^n+1 (17..1025)")
       ->default_val(129);
@@ -50,6 +54,9 @@ struct PreparedWindow {
   std::vector<std::vector<std::uint32_t>> colour_levels;  // its mip levels (the upload is rows only)
   std::vector<std::uint8_t> holes;  // --nodata hole: the window's void mask (0 / 255), for the renderer
   bool has_maps = false;
+  // Exact shadows: the window's sun visibility swept for `sun` (the last frame's when it was prepared).
+  std::shared_ptr<const std::vector<float>> sun_visibility;
+  glm::vec3 sun{0.0f};
 };
 
 }  // namespace
@@ -59,6 +66,7 @@ struct InfiniteTerrain::Impl {
   MaterialRules rules;
   std::mutex mutex;
   std::shared_ptr<const MaterialLayerSet> layers;  // set by attach()
+  std::optional<glm::vec3> exact_sun;              // the last frame's sun when it drew exact shadows
 };
 
 InfiniteTerrain::~InfiniteTerrain() {
@@ -84,7 +92,8 @@ std::unique_ptr<GdalTileSource> openRasterTiles(AppContext& app, const TerrainOp
   g.spacing_m = terrain.spacing_m;
   g.heightScale = terrain.height_scale.value_or(1.0f);
   g.voidHeight_m = terrain.nodata_height_m;
-  g.keepVoids = terrain.nodata == "hole";  // each window's mask, drawn as holes
+  g.keepVoids = terrain.nodata == "hole";                    // each window's mask, drawn as holes
+  if (o.ambient_occlusion) g.border = kSkyVisibilityBorder;  // read for the bake, cut to 1 after it
   auto source = openGdalTileSource(terrain.path, g);
   if (!source) throw UsageError(source.error().message);
   if (!app.quiet)
@@ -143,19 +152,25 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     if (t->raster_fits_) window_tiles = int(std::max<std::int64_t>(2, std::max(cov->x1, cov->z1)));
     t->window_extent_m_ = double(window_tiles) * raster->layout().tileExtent_m(0);
     if (!camera) camera = 0.5 * *t->world_extent_m_;  // the raster's centre
-    source = std::move(raster);
+    source = std::shared_ptr<const TileSource>(std::move(raster));
   } else {
     const Settings::Terrain& st = app.settings.terrain;
     ProceduralTerrainOptions p;
     p.seed = terrain.seed ? std::uint64_t(*terrain.seed) : st.seed;
     p.heightRange_m = terrain.height_range_m.value_or(st.height_range_m);
     p.layout.samples = o.tile_samples;
-    p.layout.border = 1;
+    p.layout.border = o.ambient_occlusion ? kSkyVisibilityBorder : 1;
     p.layout.spacing_m = terrain.spacing_m ? *terrain.spacing_m : st.spacing_m.value_or(10.0f);
     auto made = makeProceduralTileSource(p);
     if (!made) throw UsageError("--infinite: " + made.error().message);
     t->max_height_m_ = p.heightRange_m;
     source = std::shared_ptr<const TileSource>(std::move(*made));
+  }
+  if (o.ambient_occlusion) {  // each tile's sky visibility, baked by the loaders over its border
+    auto baked = withSkyVisibility(std::move(source), {kSkyVisibilityBorder, 1, 16});
+    if (!baked) throw InternalError(baked.error().message);
+    source = std::move(*baked);
+    t->ambient_occlusion_ = true;
   }
   if (o.start_at_flight) camera = glm::dvec2(t->flightStart().x, t->flightStart().z);
   if (!camera) camera = glm::dvec2(0.0);
@@ -186,9 +201,23 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     if (Status s = out->method->build(*w.field, impl->config); !s) return s.error();
     if (w.voids) out->holes = *w.voids;
     std::shared_ptr<const MaterialLayerSet> layers;
+    std::optional<glm::vec3> sun;
     {
       const std::lock_guard lock(impl->mutex);
       layers = impl->layers;
+      sun = impl->exact_sun;
+    }
+    if (sun) {  // the exact sweep over the window, for the last frame's sun (the relighter's parameters)
+      const SunAngles angles = anglesFromDirection(*sun);
+      SunShadowParams sp;
+      sp.sunAzimuth_deg = angles.azimuth_deg;
+      sp.sunElevation_deg = angles.elevation_deg;
+      sp.threads = 1;
+      auto visibility = std::make_shared<std::vector<float>>(w.field->sampleCount());
+      if (computeSunShadows(*w.field, sp, {{}, *visibility})) {
+        out->sun_visibility = std::move(visibility);
+        out->sun = *sun;
+      }
     }
     if (layers) {
       out->splat = computeSplatMap(*w.field, {}, impl->rules, 1, w.origin_m);
@@ -256,8 +285,7 @@ Camera InfiniteTerrain::startCamera(const AppContext& app, const CameraOptions& 
 }
 
 void InfiniteTerrain::adjustFrame(const ResolvedScene& scene, gl::FrameSettings& fs) const {
-  fs.terrainShadows = gl::TerrainShadows::Off;
-  fs.ambientOcclusion = false;
+  fs.ambientOcclusion = fs.ambientOcclusion && ambient_occlusion_;
   if (raster_fits_) return;  // no window edge to hide: the map's own fog and aerial perspective
   fs.aerialDistanceScale = 1.0;
   const double edge_m =
@@ -268,7 +296,8 @@ void InfiniteTerrain::adjustFrame(const ResolvedScene& scene, gl::FrameSettings&
 
 gl::RendererOptions InfiniteTerrain::rendererOptions(AppContext& app, const ResolvedScene& scene) const {
   gl::RendererOptions o = app::rendererOptions(app, scene, nullptr);
-  o.ambientOcclusion = false;
+  o.ambientOcclusion = ambient_occlusion_ && shown_.skyVisibility;
+  o.skyVisibility = o.ambientOcclusion ? shown_.skyVisibility : nullptr;
   o.materials.holes = prepared_.holes;     // --nodata hole: the first window's mask (the holes programs)
   o.materials.worldOrigin_m = origin_m();  // the materials are the world's: a window move shifts nothing
   MaterialRules rules = impl_->rules;
@@ -295,7 +324,8 @@ void InfiniteTerrain::stage(WindowContents w, gl::Renderer& renderer) {
     p->has_maps = true;
   }
   if (Status s = renderer.stageTerrain(*w.field, std::move(p->splat), std::move(p->colour), w.origin_m,
-                                       std::move(p->holes), std::move(p->colour_levels));
+                                       std::move(p->holes), std::move(p->colour_levels),
+                                       {w.skyVisibility, p->sun_visibility, p->sun});
       !s)
     throw InternalError(fmt::format("{}: {}", world_extent_m_ ? "--tiles" : "--infinite", s.error().message));
   staged_ = std::move(w);
@@ -303,6 +333,11 @@ void InfiniteTerrain::stage(WindowContents w, gl::Renderer& renderer) {
 
 bool InfiniteTerrain::update(glm::dvec3 camera, gl::Renderer& renderer) {
   last_upload_bytes_ = 0;
+  if (const auto& frame = renderer.lighting().lastFrame()) {  // the sun the next window is swept for
+    const std::lock_guard lock(impl_->mutex);
+    impl_->exact_sun =
+        frame->shadows == gl::TerrainShadows::Exact ? std::optional(frame->sunDirection) : std::nullopt;
+  }
   if (window_->update({camera.x, camera.z})) {
     if (staged_)
       queued_ = window_->current();  // uploads after the one in progress (a newer one replaces it)

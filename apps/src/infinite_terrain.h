@@ -10,9 +10,11 @@
 // (i·spacing, j·spacing)), so --camera means the same with and without --tiles, and the window stays over the
 // raster. Only CDLOD streams: its drawer reads the heights from the texture, so a new window is a new texture
 // and quadtree. The other methods draw a static mesh of the whole map (or, for the rings, bake for minutes)
-// and refuse --infinite. Terrain shadows and ambient occlusion are not baked per tile: under --infinite the
-// terrain is lit per pixel by the sun and the sky without them. There is no hydraulic erosion (tiles are
-// eroded alone or not at all; procedural_tiles.h).
+// and refuse --infinite. Ambient occlusion is baked per tile by the loaders, over the tile and a border of
+// kSkyVisibilityBorder samples (core/tile_bakes.h), and assembled into each window; exact shadows are swept
+// over the whole window on its worker for the sun of the last frame (casters beyond the window's edge are
+// missed), the GPU shadow map renders the window. There is no hydraulic erosion (tiles are eroded alone or
+// not at all; procedural_tiles.h).
 #pragma once
 
 #include <memory>
@@ -39,7 +41,12 @@ struct InfiniteOptions {
   double cache_mib = 128;        // --tile-cache-mib
   int loader_threads = 1;        // --tile-threads
   double upload_mib = 4;         // --tile-upload-mib: a window move's uploads per frame; 0: all in one frame
+  // Not a flag: the scene's ambient occlusion (--no-ao, [lighting]); on, each tile's sky visibility is baked
+  // by the loaders with a border of kSkyVisibilityBorder samples (core/tile_bakes.h).
+  bool ambient_occlusion = true;
 };
+// The neighbours' samples each tile's sky visibility bake sees beyond the tile's edges (core/tile_bakes.h).
+inline constexpr int kSkyVisibilityBorder = 64;
 void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt);
 
 class InfiniteTerrain {
@@ -64,7 +71,8 @@ class InfiniteTerrain {
   Camera toLocal(Camera world) const;
   // The terrain's height under a world position, from the resident window (clamped to it).
   float heightAt(glm::dvec2 world_xz) const;
-  // The renderer's options for the streamed terrain: no AO, materials' rules fixed by the height range.
+  // The renderer's options for the streamed terrain: the window's AO from its tiles (InfiniteOptions::
+  // ambient_occlusion), materials' rules fixed by the height range.
   gl::RendererOptions rendererOptions(AppContext& app, const ResolvedScene& scene) const;
   // Where `--camera` puts the start (x, z), if it does.
   static std::optional<glm::dvec2> startXZ(const CameraOptions& camera);
@@ -72,7 +80,8 @@ class InfiniteTerrain {
   // above the ground at the origin looking east, 15° down, and under --tiles the first view
   // (core/first_view.h) of the window around the raster's centre.
   Camera startCamera(const AppContext& app, const CameraOptions& camera) const;
-  // The frame's settings the streamed terrain fixes after applyScene: no terrain shadows or AO; without
+  // The frame's settings the streamed terrain fixes after applyScene (its shadows and AO are the scene's;
+  // AO only where the tiles were baked: InfiniteOptions::ambient_occlusion); without
   // --fog (or the settings' density) the fog hides the window's edge: 20 % of the light left at the nearest
   // edge the camera can have, (tiles/2 − 1) tile extents away (1.8e-4 per m for the default 16 × 1.28 km).
   // A raster the window holds whole (--tiles) has no window edge to hide: applyScene's fog stays.
@@ -120,6 +129,7 @@ class InfiniteTerrain {
   double window_extent_m_ = 0.0;        // --tiles: the window's side in metres
   std::optional<double> latitude_deg_;  // --tiles: a georeferenced raster's (the materials' lines)
   bool raster_fits_ = false;            // --tiles: the window holds the whole raster
+  bool ambient_occlusion_ = false;      // the tiles carry their sky visibility
 };
 
 }  // namespace krajina::app

@@ -710,9 +710,15 @@ i = j["infinite"]
 assert j["method"] == "cdlod" and j["triangles"] > 0, j
 assert 0 < i["cache_peak_bytes"] <= i["cache_cap_bytes"] and i["tiles_resident"] == 36, i  # 4² + a ring of 20
 assert i["window_origin_m"] == [-1280.0, -1280.0], i  # the camera's tile is the window's third
-assert j["lighting"]["shadows"] == "off" and j["lighting"]["ambient_occlusion"] is False, j["lighting"]
+assert j["lighting"]["shadows"] == "exact" and j["lighting"]["ambient_occlusion"] is True, j["lighting"]
 assert j["terrain"]["width"] == 257, j["terrain"]
 PY
+    expect_exit 0 "render --infinite --shadows map --no-ao" -- "$krajina" render "${inf[@]}" --size 160x90 \
+      --shadows map --no-ao -o inf_map.png
+    python3 -c "import json; l=json.load(open('inf_map.json'))['lighting']; assert l['shadows']=='map' and l['ambient_occlusion'] is False, l" \
+      || fail "--infinite --shadows map --no-ao not honoured"
+    cmp -s inf.png inf_map.png && fail "--infinite: the frame with AO and exact shadows equals the one without"
+    expect_exit 2 "--infinite bad --shadows" -- "$krajina" render "${inf[@]}" --shadows soft -o x.png
     expect_exit 0 "render --infinite far away" -- "$krajina" render "${inf[@]}" --size 64x36 -o far.png \
       --camera 1e6,900,-2e6
     python3 -c "import json; o=json.load(open('far.json'))['infinite']['window_origin_m']; assert o==[998400.0,-2001280.0], o" \
@@ -762,10 +768,28 @@ PY
 <GeoTransform>-8.4413749999999993e+01, 8.3333333333331593e-04, 0, 3.6732916666666668e+01, 0, -8.3333333333333968e-04</GeoTransform>'
     { echo "$vrt_head"; echo '<VRTRasterBand dataType="Int16" band="1">'; source_xml 0 200; source_xml 200 203
       echo '</VRTRasterBand></VRTDataset>'; } > mosaic.vrt
-    expect_exit 0 "render --tiles" -- "$krajina" render mosaic.vrt --tiles --size 320x180 -o tiles.png
+    expect_exit 0 "render --tiles" -- "$krajina" render mosaic.vrt --tiles --shadows off --no-ao --size 320x180 \
+      -o tiles.png
     expect_exit 0 "render whole" -- "$krajina" render "$src" --method cdlod --shadows off --no-ao --size 320x180 \
       -o whole.png
     cmp -s tiles.png whole.png || fail "the streamed mosaic does not render as the raster loaded whole"
+    # With the defaults (exact shadows, AO baked per tile with a 64-sample border) against the whole load's
+    # own bake and sweep: at most 0.5 % of the channels differ by more than 2, none by more than 8; and the
+    # frame differs from the one without shadows and AO (they are drawn).
+    expect_exit 0 "render --tiles lit" -- "$krajina" render mosaic.vrt --tiles --size 320x180 -o tiles_lit.png
+    expect_exit 0 "render whole lit" -- "$krajina" render "$src" --method cdlod --size 320x180 -o whole_lit.png
+    python3 - tiles_lit.png whole_lit.png tiles.png <<'PY' || fail "--tiles with AO and shadows: not the whole load's frame"
+import sys
+from png_rgb import rgb
+_, _, a = rgb(sys.argv[1])
+_, _, b = rgb(sys.argv[2])
+_, _, unlit = rgb(sys.argv[3])
+d = [abs(x - y) for ra, rb in zip(a, b) for x, y in zip(ra, rb)]
+over = sum(v > 2 for v in d)
+print("--tiles lit against the whole load: %d of %d channels differ by more than 2, max %d" % (over, len(d), max(d)))
+assert over <= len(d) // 200 and max(d) <= 8, (over, max(d))
+assert sum(abs(x - y) > 2 for ra, rb in zip(a, unlit) for x, y in zip(ra, rb)) > len(d) // 50
+PY"
     python3 - tiles.json <<'PY' || fail "render --tiles sidecar"
 import json, sys
 j = json.load(open(sys.argv[1]))
@@ -912,8 +936,8 @@ PY
     # (drawn by the same method, shadows and AO off, as --tiles draws). The heights under and at the rim of
     # a hole are filled per tile (from a 32-sample margin), not over the whole raster, so the rim may differ
     # by a few pixels: at most 1 % of the pixels the hole opens.
-    expect_exit 0 "render --tiles --nodata hole" -- "$krajina" render hole.vrt --tiles --nodata hole --size 320x180 -o tiles_hole.png
-    expect_exit 0 "render --tiles" -- "$krajina" render hole.vrt --tiles --size 320x180 -o tiles_fill.png
+    expect_exit 0 "render --tiles --nodata hole" -- "$krajina" render hole.vrt --tiles --nodata hole --shadows off --no-ao --size 320x180 -o tiles_hole.png
+    expect_exit 0 "render --tiles" -- "$krajina" render hole.vrt --tiles --shadows off --no-ao --size 320x180 -o tiles_fill.png
     expect_exit 0 "render whole --nodata hole, cdlod" -- "$krajina" render hole.vrt --nodata hole --method cdlod --shadows off --no-ao --size 320x180 -o whole_hole.png
     python3 - tiles_hole.png tiles_fill.png whole_hole.png <<'PY' || fail "--tiles --nodata hole: not the whole load's holes"
 import sys

@@ -8,10 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "krajina/core/gdal_tiles.h"
 
 #include "krajina/core/procedural_tiles.h"
+#include "krajina/core/shadow_height.h"
+#include "krajina/core/tile_bakes.h"
 #include "krajina/core/tile_window.h"
 
 namespace krajina {
@@ -38,6 +41,54 @@ void BM_ProceduralTile(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(0));  // samples
 }
 BENCHMARK(BM_ProceduralTile)->Arg(65)->Arg(129)->Arg(257)->Unit(benchmark::kMillisecond);
+
+// A loader's load with ambient occlusion (core/tile_bakes.h): the tile synthesised with a border of 64
+// samples and its sky visibility baked over the (samples + 128)² patch (one thread, 16 directions), against
+// BM_ProceduralTile's load with a border of 1. Args: samples, border.
+void BM_ProceduralTileWithSkyVisibility(benchmark::State& state) {
+  const int samples = int(state.range(0)), border = int(state.range(1));
+  ProceduralTerrainOptions o;
+  o.layout.samples = samples;
+  o.layout.border = border;
+  auto inner = makeProceduralTileSource(o);
+  if (!inner) return state.SkipWithError(inner.error().message.c_str());
+  auto baked = withSkyVisibility(std::shared_ptr<const TileSource>(std::move(*inner)), {border, 1, 16});
+  if (!baked) return state.SkipWithError(baked.error().message.c_str());
+  std::int64_t x = 0;
+  for (auto _ : state) {
+    Result<Tile> t = (*baked)->load({x++, 0, 0});
+    if (!t) return state.SkipWithError(t.error().message.c_str());
+    benchmark::DoNotOptimize(t->skyVisibility.data());
+  }
+  state.SetItemsProcessed(state.iterations() * samples * samples);
+}
+BENCHMARK(BM_ProceduralTileWithSkyVisibility)
+    ->Args({65, 64})
+    ->Args({129, 64})
+    ->Args({129, 32})
+    ->Unit(benchmark::kMillisecond);
+
+// The exact sweep over a 16 × 16-tile window (2049²) on one thread: what the window's worker adds to its
+// prepare step with exact shadows, for the sun of the last frame (azimuth 135°, elevation 30°).
+void BM_WindowSunSweep(benchmark::State& state) {
+  TileCacheOptions co;
+  co.capacityBytes = std::size_t(256) << 20;
+  auto cache = TileCache::create(source(129), co);
+  if (!cache) return state.SkipWithError(cache.error().message.c_str());
+  auto window = TileWindow::create(**cache, {16, 0, 0});
+  if (!window) return state.SkipWithError(window.error().message.c_str());
+  if (Status s = (*window)->fill({0.0, 0.0}); !s) return state.SkipWithError(s.error().message.c_str());
+  const Heightfield& field = *(*window)->current().field;
+  std::vector<float> visibility(field.sampleCount());
+  SunShadowParams p;
+  p.threads = 1;
+  for (auto _ : state) {
+    if (Status s = computeSunShadows(field, p, {{}, visibility}); !s)
+      return state.SkipWithError(s.error().message.c_str());
+    benchmark::DoNotOptimize(visibility.data());
+  }
+}
+BENCHMARK(BM_WindowSunSweep)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 void BM_WindowAssembly(benchmark::State& state) {
   TileCacheOptions co;

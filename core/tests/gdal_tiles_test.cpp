@@ -11,17 +11,22 @@
 #include <gdal/gdal_utils.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "krajina/core/gdal_tiles.h"
 #include "krajina/core/heightmap_io.h"
+#include "krajina/core/sky_visibility.h"
+#include "krajina/core/tile_bakes.h"
 #include "krajina/core/tile_cache.h"
 #include "krajina/core/tile_window.h"
 #include "test_support.h"
@@ -434,6 +439,68 @@ TEST(GdalTilesTest, ADirectoryOfHgtTilesIsOneMosaic) {
     }
   }
   EXPECT_EQ(differ, 0) << "of " << checked;
+}
+
+// Ambient occlusion per tile (core/tile_bakes.h) on a mosaic of small tiles: a 250 × 230 crop of the DEM
+// as a VRT of 9 pieces, tiles of 65 (4 × 4 hold it; the window is cut at its last sample), each tile's sky
+// visibility baked over its tile and a border, against the bake of the same raster loaded whole. With a
+// border wider than the raster (256) every horizon is inside each tile's patch, and the window's sky
+// visibility is the whole bake's within the 16-bit storage's rounding (the world's edge is the patch's: cut
+// at the raster's last sample, not its edge repeated). With --tiles' border (64 samples, 5.9 km here) the
+// far horizons beyond it are missed: max 0.00067, mean 1.9e-5 measured, held to 0.002 and 1e-4. Without a
+// border (each tile alone) max 0.029, mean 0.0009: the test's check that it can fail.
+TEST(GdalTilesTest, SkyVisibilityBakedPerTileWithABorderIsTheWholeBakes) {
+  TempDir dir;
+  const std::string whole_tif = (dir.path() / "whole.tif").string();
+  crop(kJacksboro, whole_tif, 70, 50, 250, 230);
+  const std::string vrt = splitIntoMosaic(whole_tif, dir.path(), {0, 77, 160, 250}, {0, 100, 130, 230});
+  auto whole = loadHeightmap(whole_tif);
+  ASSERT_TRUE(whole) << whole.error().message;
+  std::vector<float> whole_sky(whole->field.sampleCount());
+  computeSkyVisibility(whole->field, {16, 0}, whole_sky);
+
+  const auto window_sky = [&](int border) {
+    GdalTileOptions o;
+    o.samples = 65;
+    o.border = border;
+    auto raster = openGdalTileSource(vrt, o);
+    EXPECT_TRUE(raster);
+    auto baked = withSkyVisibility(std::shared_ptr<const TileSource>(std::move(*raster)), {border, 1, 16});
+    EXPECT_TRUE(baked) << baked.error().message;
+    TileCacheOptions co;
+    co.capacityBytes = std::size_t(36) * (*baked)->layout().tileBytes();
+    auto cache = TileCache::create(*baked, co);
+    EXPECT_TRUE(cache);
+    TileWindowOptions wo;
+    wo.tiles = 4;
+    wo.prefetch = 1;
+    auto window = TileWindow::create(**cache, wo);
+    EXPECT_TRUE(window);
+    EXPECT_TRUE((*window)->fill({0.0, 0.0}));
+    const WindowContents w = (*window)->current();
+    EXPECT_EQ(w.field->width(), 250);
+    EXPECT_EQ(w.field->height(), 230);
+    EXPECT_TRUE(w.skyVisibility);
+    double max = 0.0, mean = 0.0;
+    for (std::size_t k = 0; k < whole_sky.size(); ++k) {
+      const double e = std::abs(double((*w.skyVisibility)[k]) - double(whole_sky[k]));
+      max = std::max(max, e);
+      mean += e;
+    }
+    return std::pair(max, mean / double(whole_sky.size()));
+  };
+  const auto [wide_max, wide_mean] = window_sky(256);
+  EXPECT_LE(wide_max, 1.0 / 65535.0) << wide_mean;
+  const auto [max, mean] = window_sky(64);
+  RecordProperty("border_64_max", std::to_string(max));
+  RecordProperty("border_64_mean", std::to_string(mean));
+  EXPECT_LT(max, 0.002);
+  EXPECT_LT(mean, 1e-4);
+  const auto [alone_max, alone_mean] = window_sky(1);
+  std::fprintf(stderr, "border 256: max %.6f; 64: max %.5f mean %.6f; 1: max %.5f mean %.6f\n", wide_max, max,
+               mean, alone_max, alone_mean);
+  EXPECT_GT(alone_max, 0.01);
+  EXPECT_GT(alone_mean, 10.0 * mean);
 }
 
 TEST(GdalTilesTest, BadInputIsOneClearError) {

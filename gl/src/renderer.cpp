@@ -52,7 +52,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   auto drawer = createTerrainDrawer(method, r->holes_);
   if (!drawer) return drawer.error();
   r->drawer_ = std::move(*drawer);
-  auto lighting = TerrainLighting::create(field, options.ambientOcclusion, options.cache, options.terrain);
+  auto lighting = TerrainLighting::create(field, options.ambientOcclusion, options.cache, options.terrain,
+                                          options.ambientOcclusion ? options.skyVisibility : nullptr);
   if (!lighting) return lighting.error();
   r->lighting_ = std::move(*lighting);
   auto materials = TerrainMaterials::create(field, r->lighting_->skyVisibilitySamples(), options.materials);
@@ -92,11 +93,12 @@ Status Renderer::replaceTerrain(const Heightfield& field, SplatMap splat, std::v
 
 Status Renderer::stageTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
                               glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes,
-                              std::vector<std::vector<std::uint32_t>> colour_levels) {
+                              std::vector<std::vector<std::uint32_t>> colour_levels,
+                              const StagedLighting& lit) {
   if (!uploads_) uploads_ = std::make_unique<StagedUploads>();
   uploads_->clear();
   staging_ = false;
-  Status s = lighting_->stageField(field, *uploads_);
+  Status s = lighting_->stageField(field, *uploads_, lit);
   if (s)
     s = materials_->stageMaps(field, std::move(splat), std::move(colour), world_origin_m, std::move(holes),
                               *uploads_, std::move(colour_levels));

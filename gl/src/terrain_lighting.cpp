@@ -30,9 +30,11 @@ void uploadSamples(const Texture& t, int w, int h, const float* values) {
 
 }  // namespace
 
-Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(const Heightfield& field,
-                                                                 bool ambient_occlusion, ResourceCache* cache,
-                                                                 const ResourceKey& terrain) {
+Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(
+    const Heightfield& field, bool ambient_occlusion, ResourceCache* cache, const ResourceKey& terrain,
+    std::shared_ptr<const std::vector<float>> given_sky_visibility) {
+  if (given_sky_visibility && !ambient_occlusion)
+    return Error{"terrain lighting: a sky visibility is given without ambient occlusion"};
   std::unique_ptr<TerrainLighting> l(new TerrainLighting());
   l->field_ = &field;
   const int w = field.width(), h = field.height();
@@ -50,7 +52,9 @@ Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(const Heightfie
       ++l->sky_visibility_bakes_;
       return sky_visibility;
     };
-    if (cache && !terrain.id.empty()) {
+    if (given_sky_visibility) {
+      l->sky_visibility_ = std::move(given_sky_visibility);
+    } else if (cache && !terrain.id.empty()) {
       auto held = cache->acquire<std::vector<float>>(
           {terrain.id, fmt::format("{} sky-visibility directions={}", terrain.variant, directions)}, bake);
       if (!held) return held.error();
@@ -80,13 +84,17 @@ Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(const Heightfie
 
 double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!relighter_) {  // on the first frame with exact shadows: its worker and maps cost nothing before
-    SunShadowParams relight;
-    relight.threads =
+  const bool relight = !shadows_requested_ || sun != shadow_sun_;
+  // Made on the first frame that needs a sweep: its worker and maps cost nothing before (nor while a
+  // streamed window's own map, stageField's, is for this sun).
+  if (!relighter_ && !relight) return msSince(t0);
+  if (!relighter_) {
+    SunShadowParams params;
+    params.threads =
         int(std::max(2u, std::thread::hardware_concurrency()) - 1);  // leave the render thread a core
-    relighter_ = std::make_unique<SunRelighter>(*field_, relight);
+    relighter_ = std::make_unique<SunRelighter>(*field_, params);
   }
-  if (!shadows_requested_ || sun != shadow_sun_) {
+  if (relight) {
     const SunAngles angles = anglesFromDirection(sun);
     relighter_->request(angles.azimuth_deg, angles.elevation_deg);
     shadow_sun_ = sun;
@@ -109,6 +117,7 @@ double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
     shadows_transposed_ = map.transposed;
     shadows_shown_ = true;
     shown_transposed_ = map.transposed;
+    given_sun_visibility_.reset();
     (map.transposed ? shown_raw_ : shown_sun_visibility_)
         .assign(map.sunVisibility.begin(), map.sunVisibility.end());
     ++sun_visibility_version_;
@@ -117,6 +126,7 @@ double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
 }
 
 TerrainLighting::Update TerrainLighting::update(const TerrainLightingFrame& f) {
+  last_frame_ = f;
   Update result;
   LightingBlock u{};
   u.lightViewProj = glm::mat4(1.0f);
@@ -163,22 +173,40 @@ Status TerrainLighting::replaceField(const Heightfield& field) {
   return Ok{};
 }
 
-Status TerrainLighting::stageField(const Heightfield& field, StagedUploads& uploads) {
+Status TerrainLighting::stageField(const Heightfield& field, StagedUploads& uploads,
+                                   const StagedLighting& lit) {
   if (field.width() != field_->width() || field.height() != field_->height())
     return Error{fmt::format("terrain lighting: a {}×{} field cannot replace a {}×{} one", field.width(),
                              field.height(), field_->width(), field_->height())};
-  if (ambient_occlusion_baked_)
-    return Error{"terrain lighting: the sky visibility is baked for this field; streamed terrain has no AO"};
+  if (ambient_occlusion_baked_ && !lit.skyVisibility)
+    return Error{"terrain lighting: the sky visibility is baked for this field; a new field needs its own"};
+  for (const auto* v : {lit.skyVisibility.get(), lit.sunVisibility.get()})
+    if (v && v->size() != field.sampleCount())
+      return Error{fmt::format("terrain lighting: {} visibility values for a field of {} samples", v->size(),
+                               field.sampleCount())};
   reserveStaging();
   staged_field_ = &field;
+  staged_lit_ = ambient_occlusion_baked_ ? lit : StagedLighting{nullptr, lit.sunVisibility, lit.sun};
   uploads.add({staged_height_texture_.id(), field.width(), field.height(), GL_RED, GL_FLOAT, 4,
                field.heights().data()});
+  if (staged_lit_.skyVisibility)
+    uploads.add({staged_sky_visibility_texture_.id(), field.width(), field.height(), GL_RED, GL_FLOAT, 4,
+                 staged_lit_.skyVisibility->data()});
+  if (staged_lit_.sunVisibility) {
+    if (!staged_sun_visibility_texture_)
+      staged_sun_visibility_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field.width(), field.height());
+    uploads.add({staged_sun_visibility_texture_.id(), field.width(), field.height(), GL_RED, GL_FLOAT, 4,
+                 staged_lit_.sunVisibility->data()});
+  }
   return Ok{};
 }
 
 void TerrainLighting::reserveStaging() {
   if (!staged_height_texture_)
     staged_height_texture_ = createTexture2D(GL_TEXTURE_2D, GL_R32F, field_->width(), field_->height());
+  if (ambient_occlusion_baked_ && !staged_sky_visibility_texture_)
+    staged_sky_visibility_texture_ =
+        createTexture2D(GL_TEXTURE_2D, GL_R32F, field_->width(), field_->height());
 }
 
 void TerrainLighting::commitStagedField() {
@@ -187,6 +215,12 @@ void TerrainLighting::commitStagedField() {
   staged_field_ = nullptr;
   field_ = &field;
   std::swap(height_texture_, staged_height_texture_);
+  StagedLighting lit = std::move(staged_lit_);
+  staged_lit_ = {};
+  if (lit.skyVisibility) {
+    std::swap(sky_visibility_texture_, staged_sky_visibility_texture_);
+    sky_visibility_ = std::move(lit.skyVisibility);
+  }
   TerrainBlock t{};
   t.spacing_m = field.spacing();
   t.widthSamples = float(field.width());
@@ -199,7 +233,17 @@ void TerrainLighting::commitStagedField() {
   shadows_requested_ = shadows_shown_ = false;
   shown_sun_visibility_.clear();
   shown_raw_.clear();
+  given_sun_visibility_.reset();
   ++sun_visibility_version_;
+  if (lit.sunVisibility) {  // the worker's sweep for lit.sun: shown as the relighter's map would be
+    std::swap(sun_visibility_texture_, staged_sun_visibility_texture_);
+    sun_visibility_clear_ = false;
+    shadows_transposed_ = shown_transposed_ = false;
+    shadows_requested_ = shadows_shown_ = true;
+    shadow_sun_ = lit.sun;
+    given_sun_visibility_ = std::move(lit.sunVisibility);  // held, not copied on the render thread
+    return;
+  }
   if (!sun_visibility_clear_) {  // a streamed terrain without shadows never pays for the clear
     const float one = 1.0f;
     glClearTexImage(sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
@@ -213,6 +257,7 @@ std::span<const float> TerrainLighting::skyVisibilitySamples() const {
 }
 
 std::span<const float> TerrainLighting::sunVisibilitySamples() {
+  if (given_sun_visibility_) return *given_sun_visibility_;
   if (shown_transposed_ && untransposed_version_ != sun_visibility_version_) {
     // Stored width rows of height values (an east–west sun's sweep runs along columns): back to the field's.
     const int w = field_->width(), h = field_->height();
@@ -244,7 +289,9 @@ void TerrainLighting::addInputs(Pass& pass) const {
 
 std::size_t TerrainLighting::gpuBytes() const {
   const std::size_t maps =
-      ((sun_visibility_t_texture_ ? 4 : 3) + (staged_height_texture_ ? 1 : 0)) * field_->bytes();
+      ((sun_visibility_t_texture_ ? 4 : 3) + (staged_height_texture_ ? 1 : 0) +
+       (staged_sky_visibility_texture_ ? 1 : 0) + (staged_sun_visibility_texture_ ? 1 : 0)) *
+      field_->bytes();
   return maps + sizeof(TerrainBlock) + sizeof(LightingBlock) + (shadow_map_ ? shadow_map_->gpuBytes() : 0);
 }
 

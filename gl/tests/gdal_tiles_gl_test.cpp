@@ -8,11 +8,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gl_test_support.h"
@@ -21,6 +24,7 @@
 #include "krajina/core/heightmap_io.h"
 #include "krajina/core/materials.h"
 #include "krajina/core/sun.h"
+#include "krajina/core/tile_bakes.h"
 #include "krajina/core/tile_window.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
@@ -123,6 +127,94 @@ TEST(GdalTilesGLTest, AStreamedMosaicRendersAsTheRasterLoadedWhole) {
   int varied = 0;
   for (std::size_t k = 3; k < a.size(); k += 3) varied += a[k] != a[k - 3];
   EXPECT_GT(varied, int(a.size() / 3 / 4));
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+  fs::remove_all(dir);
+}
+
+// With ambient occlusion and exact shadows on, as `--tiles` draws by default: the tiles' sky visibility,
+// baked per tile over a 64-sample border (core/tile_bakes.h), against the whole raster's own bake, and the
+// sweep over the window (the whole raster: it fits) against the whole load's. Tolerance: at most 0.5 % of
+// the channels differ by more than 2, none by more than 8 (the AO differs by at most 0.009 where a far
+// horizon lies beyond the border). The same frame without AO, or without shadows, differs from the whole
+// load's by far more (the check that both are drawn).
+TEST(GdalTilesGLTest, WithAoAndShadowsTheMosaicRendersAsTheRasterLoadedWhole) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const fs::path dir = fs::temp_directory_path() / ("krajina_gdal_tiles_gl_ao_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string vrt = writeMosaic(dir);
+  auto whole = loadHeightmap(kFixture);
+  ASSERT_TRUE(whole) << whole.error().message;
+  GdalTileOptions g;
+  g.border = 64;
+  auto source = openGdalTileSource(vrt, g);
+  ASSERT_TRUE(source) << source.error().message;
+  auto baked = withSkyVisibility(std::shared_ptr<const TileSource>(std::move(*source)), {64, 1, 16});
+  ASSERT_TRUE(baked) << baked.error().message;
+  TileCacheOptions co;
+  co.capacityBytes = std::size_t(64) << 20;
+  auto cache = TileCache::create(*baked, co);
+  ASSERT_TRUE(cache) << cache.error().message;
+  TileWindowOptions wo;
+  wo.tiles = 4;
+  wo.prefetch = 1;
+  auto window = TileWindow::create(**cache, wo, [](const WindowContents& w) -> Result<std::shared_ptr<void>> {
+    return std::shared_ptr<void>(cdlod(*w.field));
+  });
+  ASSERT_TRUE(window) << window.error().message;
+  ASSERT_TRUE((*window)->fill({18000.0, 16000.0}));
+  const WindowContents& streamed = (*window)->current();
+  ASSERT_EQ(streamed.field->width(), 403);
+  ASSERT_TRUE(streamed.skyVisibility);
+
+  RendererOptions o;
+  o.materials.rules = rulesForRelief(whole->field.minHeight(), whole->field.maxHeight());
+  o.materials.layerSize = 64;
+  FrameSettings fs;
+  fs.camera = firstView(whole->field).camera;
+  fs.sunDirection = directionFromAngles(225, 18);  // low from the south-west: long shadows
+  fs.terrainShadows = TerrainShadows::Exact;
+  fs.ambientOcclusion = true;
+  RenderTarget target(fs.width_px, fs.height_px);
+  const auto frame = [&](const Heightfield& field, const std::shared_ptr<LodMethod>& method,
+                         std::shared_ptr<const std::vector<float>> sky, const FrameSettings& f) {
+    RendererOptions ro = o;
+    ro.skyVisibility = std::move(sky);
+    auto renderer = Renderer::create(field, *method, ro);
+    EXPECT_TRUE(renderer) << renderer.error().message;
+    EXPECT_EQ((*renderer)->lighting().skyVisibilityBakes(), ro.skyVisibility ? 0 : 1);
+    DrawList list;
+    method->select(View::fromCamera(f.camera, f.width_px, f.height_px), 1.0f, list);
+    return testing::renderRgb(**renderer, target, f, list);
+  };
+  const auto method = std::static_pointer_cast<LodMethod>(streamed.prepared);
+  const auto a = frame(*streamed.field, method, streamed.skyVisibility, fs);
+  const auto whole_method = cdlod(whole->field);
+  const auto b = frame(whole->field, whole_method, nullptr, fs);
+  testing::saveForInspection("gdal_tiles_lit_streamed", a, fs.width_px, fs.height_px);
+  testing::saveForInspection("gdal_tiles_lit_whole", b, fs.width_px, fs.height_px);
+  const auto compare = [](const std::vector<std::uint8_t>& x, const std::vector<std::uint8_t>& y) {
+    int over2 = 0, worst = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const int d = std::abs(int(x[k]) - int(y[k]));
+      over2 += d > 2;
+      worst = std::max(worst, d);
+    }
+    return std::pair(over2, worst);
+  };
+  const auto [over2, worst] = compare(a, b);
+  std::fprintf(stderr, "tiles with AO and shadows against the whole load: %d channels > 2, max %d\n", over2,
+               worst);
+  EXPECT_LE(over2, int(a.size() / 200));
+  EXPECT_LE(worst, 8);
+  FrameSettings no_ao = fs;
+  no_ao.ambientOcclusion = false;
+  EXPECT_GT(compare(frame(*streamed.field, method, streamed.skyVisibility, no_ao), b).first,
+            int(a.size() / 50));
+  FrameSettings no_shadows = fs;
+  no_shadows.terrainShadows = TerrainShadows::Off;
+  EXPECT_GT(compare(frame(*streamed.field, method, streamed.skyVisibility, no_shadows), b).first,
+            int(a.size() / 50));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
   fs::remove_all(dir);
 }

@@ -12,7 +12,9 @@
 #include "gl_test_support.h"
 #include "krajina/core/materials.h"
 #include "krajina/core/procedural_tiles.h"
+#include "krajina/core/shadow_height.h"
 #include "krajina/core/sun.h"
+#include "krajina/core/tile_bakes.h"
 #include "krajina/core/tile_window.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
@@ -86,17 +88,26 @@ struct StreamedWorld {
   }
 };
 
-void makeStreamedWorld(StreamedWorld& world) {
+// sky_visibility: the tiles carry their sky visibility (core/tile_bakes.h, a 64-sample border), each window
+// its assembly (WindowContents::skyVisibility).
+void makeStreamedWorld(StreamedWorld& world, bool sky_visibility = false) {
   ProceduralTerrainOptions po;
   po.seed = 3;
   po.layout.samples = 65;
   po.layout.spacing_m = 20.0f;  // 1.28 km tiles
-  auto source = makeProceduralTileSource(po);
-  ASSERT_TRUE(source) << source.error().message;
+  po.layout.border = sky_visibility ? 64 : 1;
+  auto made = makeProceduralTileSource(po);
+  ASSERT_TRUE(made) << made.error().message;
+  std::shared_ptr<const TileSource> source(std::move(*made));
+  if (sky_visibility) {
+    auto baked = withSkyVisibility(source, {64, 1, 16});
+    ASSERT_TRUE(baked) << baked.error().message;
+    source = *baked;
+  }
   TileCacheOptions co;
   co.capacityBytes = 64u << 20;
   co.threads = 2;
-  auto cache = TileCache::create(std::shared_ptr<const TileSource>(std::move(*source)), co);
+  auto cache = TileCache::create(source, co);
   ASSERT_TRUE(cache) << cache.error().message;
   world.cache = std::move(*cache);
   TileWindowOptions wo;
@@ -266,6 +277,79 @@ TEST(InfiniteGLTest, AStagedWindowIsDrawnFromItsLastSliceOnAndTheOldOneUntilThen
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
+// Streamed AO and exact shadows (the apps' --infinite / --tiles path): a renderer made for the first window
+// with its tiles' sky visibility (RendererOptions::skyVisibility), and the moved window staged with its own
+// sky visibility and its sun visibility swept as the window's worker sweeps it (StagedLighting), draws the
+// moved window as a renderer made afresh for it (which sweeps on its relighter): the same frame within 2
+// per channel. The frames with AO and shadows differ from those without (the check that they are drawn).
+TEST(InfiniteGLTest, AStagedWindowBringsItsSkyAndSunVisibility) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  StreamedWorld world;
+  ASSERT_NO_FATAL_FAILURE(makeStreamedWorld(world, true));
+  const WindowContents first = world.window->current();
+  ASSERT_TRUE(first.skyVisibility);
+  const auto lit_options = [](const WindowContents& w) {
+    RendererOptions o = streamedOptions(w.origin_m);
+    o.ambientOcclusion = true;
+    o.skyVisibility = w.skyVisibility;
+    return o;
+  };
+  auto renderer = Renderer::create(*first.field, *std::static_pointer_cast<LodMethod>(first.prepared),
+                                   lit_options(first));
+  ASSERT_TRUE(renderer) << renderer.error().message;
+  EXPECT_EQ((*renderer)->lighting().skyVisibilityBakes(), 0);  // the tiles', not baked again
+  FrameSettings fs = frameAt(first, world.eye);
+  fs.sunDirection = directionFromAngles(250, 12);  // low, from the west-south-west: long shadows
+  fs.terrainShadows = TerrainShadows::Exact;
+  fs.ambientOcclusion = true;
+  RenderTarget target(fs.width_px, fs.height_px);
+  (void)testing::renderRgb(**renderer, target, fs, select(first, fs));
+  ASSERT_TRUE((*renderer)->lighting().lastFrame());
+
+  const WindowContents moved = moveEast(world);
+  ASSERT_TRUE(moved.skyVisibility);
+  const SunAngles angles = anglesFromDirection(fs.sunDirection);
+  SunShadowParams sp;
+  sp.sunAzimuth_deg = angles.azimuth_deg;
+  sp.sunElevation_deg = angles.elevation_deg;
+  auto sun_visibility = std::make_shared<std::vector<float>>(moved.field->sampleCount());
+  ASSERT_TRUE(computeSunShadows(*moved.field, sp, {{}, *sun_visibility}));
+  auto [splat, colour] = mapsFor(moved, **renderer);
+  // Without the window's sky visibility a renderer with AO refuses it.
+  {
+    auto [s2, c2] = mapsFor(moved, **renderer);
+    auto refused = (*renderer)->stageTerrain(*moved.field, std::move(s2), std::move(c2), moved.origin_m);
+    ASSERT_FALSE(refused);
+    EXPECT_NE(refused.error().message.find("needs its own"), std::string::npos) << refused.error().message;
+  }
+  ASSERT_TRUE((*renderer)->stageTerrain(*moved.field, std::move(splat), std::move(colour), moved.origin_m, {},
+                                        {}, {moved.skyVisibility, sun_visibility, fs.sunDirection}));
+  while (!(*renderer)->uploadStaged(256 << 10)) {
+  }
+  fs = frameAt(moved, world.eye);
+  fs.sunDirection = directionFromAngles(250, 12);
+  fs.terrainShadows = TerrainShadows::Exact;
+  fs.ambientOcclusion = true;
+  const DrawList list = select(moved, fs);
+  const auto after = testing::renderRgb(**renderer, target, fs, list);
+  testing::saveForInspection("infinite_staged_lit", after, fs.width_px, fs.height_px);
+  auto fresh = Renderer::create(*moved.field, *std::static_pointer_cast<LodMethod>(moved.prepared),
+                                lit_options(moved));
+  ASSERT_TRUE(fresh) << fresh.error().message;
+  const auto expected = testing::renderRgb(**fresh, target, fs, list);
+  EXPECT_EQ(channelsDiffering(after, expected), 0);
+  FrameSettings unlit = fs;
+  unlit.terrainShadows = TerrainShadows::Off;
+  EXPECT_GT(channelsDiffering(testing::renderRgb(**fresh, target, unlit, list), expected),
+            int(after.size() / 50));
+  unlit = fs;
+  unlit.ambientOcclusion = false;
+  EXPECT_GT(channelsDiffering(testing::renderRgb(**fresh, target, unlit, list), expected),
+            int(after.size() / 100));
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
 TEST(InfiniteGLTest, ReplacingTheTerrainRefusesAnotherSizeAndBakedAO) {
   auto& ctx = testing::context();
   ctx.debug().reset();
@@ -278,7 +362,7 @@ TEST(InfiniteGLTest, ReplacingTheTerrainRefusesAnotherSizeAndBakedAO) {
   Heightfield same = scene.field;
   st = scene.renderer->replaceTerrain(same, {}, {});
   ASSERT_FALSE(st);
-  EXPECT_NE(st.error().message.find("no AO"), std::string::npos) << st.error().message;
+  EXPECT_NE(st.error().message.find("needs its own"), std::string::npos) << st.error().message;
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "krajina/core/tile_bakes.h"
 #include "tiles/background_priority.h"
 
 namespace krajina {
@@ -133,6 +134,23 @@ Result<WindowContents> TileWindow::make(const TileKey& first) const {
       }
     }
     w.voids = std::move(voids);
+  }
+  if (cache_.layout().skyVisibility) {
+    auto sky = std::make_shared<std::vector<float>>(field->sampleCount(), 1.0f);
+    for (int tz = 0; tz < n; ++tz) {
+      for (int tx = 0; tx < n; ++tx) {
+        const Tile& t = *tiles[std::size_t(tz) * std::size_t(n) + std::size_t(tx)];
+        if (t.skyVisibility.size() != std::size_t(s) * std::size_t(s))
+          return Error{fmt::format("tile window: {} has no sky visibility", describe(t.key))};
+        const int i0 = tx * (s - 1), count = std::min(s, width - i0);
+        for (int j = 0; j < s && tz * (s - 1) + j < height && count > 0; ++j) {
+          const std::uint16_t* src = t.skyVisibility.data() + std::size_t(j) * std::size_t(s);
+          float* dst = sky->data() + std::size_t(tz * (s - 1) + j) * std::size_t(width) + std::size_t(i0);
+          for (int i = 0; i < count; ++i) dst[i] = skyVisibilityValue(src[i]);
+        }
+      }
+    }
+    w.skyVisibility = std::move(sky);
   }
   const double extent = tileExtent_m();
   w.origin_m = {double(first.x) * extent, double(first.z) * extent};

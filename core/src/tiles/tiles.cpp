@@ -15,8 +15,8 @@ std::string describe(const TileKey& key) {
 Status validate(const TileLayout& l) {
   if (l.samples < 17 || l.samples > 4097 || !std::has_single_bit(unsigned(l.samples - 1)))
     return Error{fmt::format("tiles: {} samples per side: must be 2^n + 1 in [17, 4097]", l.samples)};
-  if (l.border < 0 || l.border > 16)
-    return Error{fmt::format("tiles: border {}: must be in [0, 16] samples", l.border)};
+  if (l.border < 0 || l.border > 256)
+    return Error{fmt::format("tiles: border {}: must be in [0, 256] samples", l.border)};
   if (!std::isfinite(l.spacing_m) || l.spacing_m <= 0.0f || l.spacing_m > 100000.0f)
     return Error{fmt::format("tiles: spacing {} m: must be a finite number in (0, 100000]", l.spacing_m)};
   if (l.levels < 1 || l.levels > 16)

@@ -43,6 +43,9 @@ struct WindowContents {
   // With TileLayout::voidMasks: one byte per field sample, row-major, 255 where the source had no data, 0
   // elsewhere (the renderer's hole texels as they are: TerrainMaterialsOptions::holes); else null.
   std::shared_ptr<const std::vector<std::uint8_t>> voids;
+  // With TileLayout::skyVisibility: the tiles' sky visibility (core/tile_bakes.h) per field sample,
+  // row-major, in [0, 1] (the renderer's texels as they are); else null.
+  std::shared_ptr<const std::vector<float>> skyVisibility;
 };
 
 class TileWindow {

@@ -38,20 +38,23 @@ std::string describe(const TileKey& key);  // "tile (x, z) level L"
 
 struct TileLayout {
   int samples = 129;  // per side, both shared edges included; 2^n + 1 (so a tile suits every LOD method)
-  int border = 1;     // samples beyond each edge, copied from the neighbours
+  int border = 1;     // samples beyond each edge, copied from the neighbours (at most 256)
   float spacing_m = 10.0f;  // level 0's metres per sample
   int levels = 1;           // levels 0 .. levels − 1
   bool voidMasks = false;   // every tile carries its void mask (Tile::voids; --nodata hole)
+  // Every tile carries its sky visibility (Tile::skyVisibility, 2 bytes a sample; core/tile_bakes.h).
+  bool skyVisibility = false;
 
   int stride() const { return samples + 2 * border; }  // stored samples per row
   std::size_t tileBytes() const {
-    return std::size_t(stride()) * std::size_t(stride()) * (sizeof(float) + (voidMasks ? 1 : 0));
+    return std::size_t(stride()) * std::size_t(stride()) * (sizeof(float) + (voidMasks ? 1 : 0)) +
+           (skyVisibility ? std::size_t(samples) * std::size_t(samples) * sizeof(std::uint16_t) : 0);
   }
   double spacingAt(int level) const { return double(spacing_m) * double(std::int64_t(1) << level); }
   double tileExtent_m(int level) const { return double(samples - 1) * spacingAt(level); }
 };
 
-// Errors: samples not 2^n + 1 in [17, 4097], border outside [0, 16], spacing not finite in (0, 100 km],
+// Errors: samples not 2^n + 1 in [17, 4097], border outside [0, 256], spacing not finite in (0, 100 km],
 // levels outside [1, 16].
 Status validate(const TileLayout& layout);
 
@@ -63,6 +66,9 @@ struct Tile {
   // With TileLayout::voidMasks: stride², like heights, 1 where the source had no data (the height there is
   // filled); empty otherwise.
   std::vector<std::uint8_t> voids;
+  // With TileLayout::skyVisibility: samples², row-major, the samples inside the edges only (no border),
+  // the fraction of the sky visible as value / 65535 (core/tile_bakes.h); empty otherwise.
+  std::vector<std::uint16_t> skyVisibility;
 
   int stride() const { return samples + 2 * border; }
   // Sample (i, j) of the tile, −border ≤ i, j < samples + border.
@@ -71,7 +77,9 @@ struct Tile {
   }
   // Row j's samples from column −border on (stride() of them).
   const float* row(int j) const { return heights.data() + std::size_t(j + border) * std::size_t(stride()); }
-  std::size_t bytes() const { return heights.size() * sizeof(float) + voids.size(); }
+  std::size_t bytes() const {
+    return heights.size() * sizeof(float) + voids.size() + skyVisibility.size() * sizeof(std::uint16_t);
+  }
   void updateRange();
 };
 

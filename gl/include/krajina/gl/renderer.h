@@ -104,6 +104,10 @@ struct RendererOptions {
   // visibility bake); without them nothing is shared.
   ResourceCache* cache = nullptr;
   ResourceKey terrain;
+  // Streamed terrain with ambientOcclusion: the first window's sky visibility from its tiles' bakes
+  // (core/tile_bakes.h), used as it is instead of a bake; each staged window brings its own
+  // (stageTerrain's lit).
+  std::shared_ptr<const std::vector<float>> skyVisibility;
 };
 
 class TerrainDrawer;
@@ -138,10 +142,12 @@ class Renderer {
   // a step of its own, which a budget cannot split). The current terrain is drawn until the last slice,
   // when uploadStaged makes the staged one current and returns true. A stageTerrain while another is staged
   // replaces it (its uploads start again). `field` must outlive its use; the errors as replaceTerrain's and
-  // TerrainMaterials::stageMaps's, and the staged terrain is then dropped.
+  // TerrainMaterials::stageMaps's, and the staged terrain is then dropped. lit: the window's sky (required
+  // for a renderer with AO) and sun visibility, uploaded with the rest (TerrainLighting::stageField).
   Status stageTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
                       glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes = {},
-                      std::vector<std::vector<std::uint32_t>> colour_levels = {});
+                      std::vector<std::vector<std::uint32_t>> colour_levels = {},
+                      const StagedLighting& lit = {});
   bool uploadStaged(std::size_t budget_bytes);
   // Makes the second set of textures now, so the first stageTerrain does not pay for it (streamed terrain
   // calls it once, after create).

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -45,15 +46,28 @@ struct TerrainLightingFrame {
   bool ambientOcclusion = true;  // only where the sky visibility was baked (create's ambient_occlusion)
 };
 
+// What a streamed terrain's window brings for its lighting, made off the render thread
+// (apps/src/infinite_terrain.cpp): its sky visibility from the tiles' bakes (core/tile_bakes.h) and, for
+// exact shadows, its sun visibility swept for `sun` on the window's worker. Each is field.sampleCount()
+// values, row-major like the heights, kept alive by the caller until the staged field is committed.
+struct StagedLighting {
+  std::shared_ptr<const std::vector<float>> skyVisibility;  // required when the lighting has AO
+  std::shared_ptr<const std::vector<float>> sunVisibility;  // optional (none: the sweep is remade on use)
+  glm::vec3 sun{0.0f};                                      // the unit sun direction it was swept for
+};
+
 class TerrainLighting {
  public:
   // Uploads the heights and, with ambient_occlusion, bakes the sky visibility (16 horizon sweeps up to 2049²
   // samples, 8 beyond; 103–123 ms at 1025² on 2 cores). `field` must outlive this object. With a cache, the
   // bake is the cache's resource {terrain.id, terrain.variant + " sky-visibility …"}: another renderer of the
   // same terrain while this one lives (or a held copy) reuses it.
-  static Result<std::unique_ptr<TerrainLighting>> create(const Heightfield& field, bool ambient_occlusion,
-                                                         ResourceCache* cache = nullptr,
-                                                         const ResourceKey& terrain = {});
+  // given_sky_visibility (a streamed window's, StagedLighting): the sky visibility as it is, not baked
+  // (ambient_occlusion must be true; its size the field's, else an Error).
+  static Result<std::unique_ptr<TerrainLighting>> create(
+      const Heightfield& field, bool ambient_occlusion, ResourceCache* cache = nullptr,
+      const ResourceKey& terrain = {},
+      std::shared_ptr<const std::vector<float>> given_sky_visibility = nullptr);
 
   // Brings the sun's shadows up to date for this frame (a new sweep request and the newest map's upload, or
   // the shadow map's depth pass when the sun moved) and fills the LightingBlock.
@@ -76,16 +90,23 @@ class TerrainLighting {
 
   // Streamed terrain (core/tile_window.h): a field of the same size replaces this one (it must outlive this
   // object in turn); its heights are uploaded, and the sun's shadows start again from it (the sweep and the
-  // shadow map are remade on next use). Errors: another size, or a baked sky visibility (ambient occlusion is
-  // baked for one field; streamed terrain is created without it).
+  // shadow map are remade on next use). Errors: another size, or a lighting with ambient occlusion (its
+  // sky visibility comes with each field: stageField's StagedLighting).
   Status replaceField(const Heightfield& field);
-  // replaceField spread over frames (Renderer::stageTerrain): the same checks; the heights' upload into a
-  // second height texture (made on first use) is added to `uploads`, and the current field stays drawn until
-  // commitStagedField() makes the staged one current (after `uploads` is done). `field` as in replaceField.
-  Status stageField(const Heightfield& field, StagedUploads& uploads);
+  // replaceField spread over frames (Renderer::stageTerrain): the same checks but for AO; the heights'
+  // upload into a second height texture (made on first use), and the lit's sky and sun visibility into
+  // second textures of theirs, are added to `uploads`, and the current field stays drawn until
+  // commitStagedField() makes the staged one current (after `uploads` is done). With a sun visibility the
+  // commit shows it as the exact sweep's map for lit.sun (no sweep waited for; a later sun relights as
+  // usual). Errors also: AO without lit.skyVisibility, a visibility of another size. `field` and lit's
+  // vectors as in replaceField.
+  Status stageField(const Heightfield& field, StagedUploads& uploads, const StagedLighting& lit = {});
   void commitStagedField();
-  // Makes stageField's second height texture now (else on the first stageField).
+  // Makes stageField's second height (and sky visibility) texture now (else on the first stageField).
   void reserveStaging();
+  // The last update()'s frame (the sun and the shadow mode a streamed window's worker sweeps for); none
+  // before the first.
+  const std::optional<TerrainLightingFrame>& lastFrame() const { return last_frame_; }
 
   const Heightfield& field() const { return *field_; }
   // The baked sky visibility per sample, row-major like the field; empty without AO.
@@ -107,6 +128,9 @@ class TerrainLighting {
   Texture height_texture_;
   Texture staged_height_texture_;  // stageField's target, swapped with height_texture_ at the commit
   const Heightfield* staged_field_ = nullptr;
+  Texture staged_sky_visibility_texture_, staged_sun_visibility_texture_;  // likewise (streamed AO, sweep)
+  StagedLighting staged_lit_;
+  std::optional<TerrainLightingFrame> last_frame_;
   bool sun_visibility_clear_ = true;  // the sun visibility texture holds 1 everywhere (nothing uploaded)
   Texture sun_visibility_texture_;    // R32F, one texel per sample: fraction of the sun's disc visible
   Texture sky_visibility_texture_;  // R32F, one texel per sample: fraction of the sky visible (1 without AO)
@@ -127,6 +151,7 @@ class TerrainLighting {
   std::vector<float> shown_sun_visibility_;
   std::vector<float> shown_raw_;  // as it came, when transposed (reordered on demand)
   bool shown_transposed_ = false;
+  std::shared_ptr<const std::vector<float>> given_sun_visibility_;  // shown: a staged window's (stageField)
   std::uint64_t sun_visibility_version_ = 0, untransposed_version_ = 0;
   std::unique_ptr<SunShadowMap> shadow_map_;  // made on first use
 };
