@@ -27,6 +27,38 @@ expect_err_mentions() {
 png_size() { python3 -c "import struct,sys; d=open(sys.argv[1],'rb').read(24); print(*struct.unpack('>II', d[16:24]))" "$1"; }
 small=(--terrain-size 129)
 
+# png_rgb.py in the test's directory: rgb(path) reads an 8-bit RGB PNG (every filter) as rows of bytes.
+write_png_rgb_py() {
+  cat > png_rgb.py <<'PY'
+import struct, zlib
+def rgb(path):  # an 8-bit RGB PNG, every filter
+  d = open(path, "rb").read()
+  pos, idat, w, h = 8, b"", 0, 0
+  while pos < len(d):
+      n, kind = struct.unpack(">I4s", d[pos:pos + 8])
+      body = d[pos + 8:pos + 8 + n]
+      if kind == b"IHDR":
+          w, h, depth, colour = struct.unpack(">IIBB", body[:10])
+          assert depth == 8 and colour == 2, (depth, colour)
+      elif kind == b"IDAT":
+          idat += body
+      pos += 12 + n
+  raw, out, stride = zlib.decompress(idat), [], 3 * w
+  prev = bytearray(stride)
+  for y in range(h):
+      f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+      for x in range(stride):
+          a = line[x - 3] if x >= 3 else 0
+          b, c = prev[x], prev[x - 3] if x >= 3 else 0
+          p = a + b - c
+          pr = a if abs(p - a) <= abs(p - b) and abs(p - a) <= abs(p - c) else (b if abs(p - b) <= abs(p - c) else c)
+          line[x] = (line[x] + [0, a, b, (a + b) // 2, pr][f]) & 255
+      out.append(bytes(line))
+      prev = line
+  return w, h, out
+PY
+}
+
 case "$name" in
   render_default)
     expect_exit 0 "render" -- "$krajina" render "${small[@]}" --size 320x180 -o out.png
@@ -778,6 +810,7 @@ PY
     # frame differs from the one without shadows and AO (they are drawn).
     expect_exit 0 "render --tiles lit" -- "$krajina" render mosaic.vrt --tiles --size 320x180 -o tiles_lit.png
     expect_exit 0 "render whole lit" -- "$krajina" render "$src" --method cdlod --size 320x180 -o whole_lit.png
+    write_png_rgb_py
     python3 - tiles_lit.png whole_lit.png tiles.png <<'PY' || fail "--tiles with AO and shadows: not the whole load's frame"
 import sys
 from png_rgb import rgb
@@ -788,8 +821,10 @@ d = [abs(x - y) for ra, rb in zip(a, b) for x, y in zip(ra, rb)]
 over = sum(v > 2 for v in d)
 print("--tiles lit against the whole load: %d of %d channels differ by more than 2, max %d" % (over, len(d), max(d)))
 assert over <= len(d) // 200 and max(d) <= 8, (over, max(d))
-assert sum(abs(x - y) > 2 for ra, rb in zip(a, unlit) for x, y in zip(ra, rb)) > len(d) // 50
-PY"
+lit = sum(x != y for ra, rb in zip(a, unlit) for x, y in zip(ra, rb))
+print("--tiles: %d channels differ from the frame without shadows and AO" % lit)
+assert lit > len(d) // 50, lit  # the default sun is high: 5.8 % measured
+PY
     python3 - tiles.json <<'PY' || fail "render --tiles sidecar"
 import json, sys
 j = json.load(open(sys.argv[1]))
@@ -883,34 +918,7 @@ PY
     expect_exit 0 "render --nodata fill" -- "$krajina" render hole.vrt --nodata fill --size 320x180 -o fill.png
     expect_exit 0 "render (default)" -- "$krajina" render hole.vrt --size 320x180 -o default.png
     cmp -s fill.png default.png || fail "--nodata fill is not the default"
-    cat > png_rgb.py <<'PY'
-import struct, zlib
-def rgb(path):  # an 8-bit RGB PNG, every filter
-    d = open(path, "rb").read()
-    pos, idat, w, h = 8, b"", 0, 0
-    while pos < len(d):
-        n, kind = struct.unpack(">I4s", d[pos:pos + 8])
-        body = d[pos + 8:pos + 8 + n]
-        if kind == b"IHDR":
-            w, h, depth, colour = struct.unpack(">IIBB", body[:10])
-            assert depth == 8 and colour == 2, (depth, colour)
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + n
-    raw, out, stride = zlib.decompress(idat), [], 3 * w
-    prev = bytearray(stride)
-    for y in range(h):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for x in range(stride):
-            a = line[x - 3] if x >= 3 else 0
-            b, c = prev[x], prev[x - 3] if x >= 3 else 0
-            p = a + b - c
-            pr = a if abs(p - a) <= abs(p - b) and abs(p - a) <= abs(p - c) else (b if abs(p - b) <= abs(p - c) else c)
-            line[x] = (line[x] + [0, a, b, (a + b) // 2, pr][f]) & 255
-        out.append(bytes(line))
-        prev = line
-    return w, h, out
-PY
+    write_png_rgb_py
     python3 - hole.png fill.png <<'PY' || fail "the hole does not show the sky"
 import sys
 from png_rgb import rgb

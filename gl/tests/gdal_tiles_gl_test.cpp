@@ -209,8 +209,12 @@ TEST(GdalTilesGLTest, WithAoAndShadowsTheMosaicRendersAsTheRasterLoadedWhole) {
   EXPECT_LE(worst, 8);
   FrameSettings no_ao = fs;
   no_ao.ambientOcclusion = false;
-  EXPECT_GT(compare(frame(*streamed.field, method, streamed.skyVisibility, no_ao), b).first,
-            int(a.size() / 50));
+  const auto unoccluded = frame(*streamed.field, method, streamed.skyVisibility, no_ao);
+  int changed = 0;  // AO darkens the ambient part only: a few levels in the valleys of this gentle relief
+  for (std::size_t k = 0; k < a.size(); ++k) changed += unoccluded[k] != b[k];
+  std::fprintf(stderr, "without AO: %d channels differ from the whole load's, %d by more than 2\n", changed,
+               compare(unoccluded, b).first);
+  EXPECT_GT(changed, int(a.size() / 10));
   FrameSettings no_shadows = fs;
   no_shadows.terrainShadows = TerrainShadows::Off;
   EXPECT_GT(compare(frame(*streamed.field, method, streamed.skyVisibility, no_shadows), b).first,

@@ -345,8 +345,11 @@ TEST(InfiniteGLTest, AStagedWindowBringsItsSkyAndSunVisibility) {
             int(after.size() / 50));
   unlit = fs;
   unlit.ambientOcclusion = false;
-  EXPECT_GT(channelsDiffering(testing::renderRgb(**fresh, target, unlit, list), expected),
-            int(after.size() / 100));
+  const auto no_ao = testing::renderRgb(**fresh, target, unlit, list);
+  int changed = 0;  // AO darkens the ambient part only: a level or two in this sunlit view
+  for (std::size_t k = 0; k < no_ao.size(); ++k) changed += no_ao[k] != expected[k];
+  std::fprintf(stderr, "AO changes %d of %zu channels\n", changed, no_ao.size());
+  EXPECT_GT(changed, int(after.size() / 20));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
