@@ -281,7 +281,8 @@ TEST(InfiniteGLTest, AStagedWindowIsDrawnFromItsLastSliceOnAndTheOldOneUntilThen
 // with its tiles' sky visibility (RendererOptions::skyVisibility), and the moved window staged with its own
 // sky visibility and its sun visibility swept as the window's worker sweeps it (StagedLighting), draws the
 // moved window as a renderer made afresh for it (which sweeps on its relighter): the same frame within 2
-// per channel. The frames with AO and shadows differ from those without (the check that they are drawn).
+// per channel, and at most 0.1 % of the channels differing at all. The frames with AO and shadows differ from
+// those without (the check that they are drawn).
 TEST(InfiniteGLTest, AStagedWindowBringsItsSkyAndSunVisibility) {
   auto& ctx = testing::context();
   ctx.debug().reset();
@@ -339,6 +340,12 @@ TEST(InfiniteGLTest, AStagedWindowBringsItsSkyAndSunVisibility) {
   ASSERT_TRUE(fresh) << fresh.error().message;
   const auto expected = testing::renderRgb(**fresh, target, fs, list);
   EXPECT_EQ(channelsDiffering(after, expected), 0);
+  int unequal = 0;
+  for (std::size_t k = 0; k < after.size(); ++k) unequal += after[k] != expected[k];
+  std::fprintf(stderr, "staged against fresh: %d channels differ\n", unequal);
+  // Measured: none (the worker's sweep and the relighter's agree); a window drawn with the old window's sky
+  // visibility differs in 6154 channels, by a level or two (the check that the AO's texture is the new one).
+  EXPECT_LE(unequal, int(after.size() / 1000));
   FrameSettings unlit = fs;
   unlit.terrainShadows = TerrainShadows::Off;
   EXPECT_GT(channelsDiffering(testing::renderRgb(**fresh, target, unlit, list), expected),
