@@ -5,7 +5,9 @@
 # peak RSS. Needs a krajina built with GDAL and /usr/bin/time.
 #   scripts/tiles_flight.sh [KRAJINA] [FRAMES] [MOSAICS] [BENCH ARGS…]
 # MOSAICS: "big small" (the default), "big" or "small"; BENCH ARGS go to bench flight after the script's
-# own (e.g. --tile-upload-mib 0 --csv f.csv).
+# own (e.g. --tile-upload-mib 0 --csv f.csv). TILE_CACHE_MIB (default 8) sets the cap: with AO (the default)
+# each tile also holds its sky visibility, and the window of 324 tiles of 65² needs 8.2 MiB (9 suffices; 8
+# with --no-ao).
 set -euo pipefail
 krajina=${1:-build/ci/krajina}
 frames=${2:-400}
@@ -35,5 +37,5 @@ mosaic "$work/small.vrt" 3 3
 for m in $mosaics; do
   echo "== $m.vrt"
   LP_NUM_THREADS=${LP_NUM_THREADS:-2} /usr/bin/time -f "peak RSS %M KiB, %e s" "$krajina" bench flight "$work/$m.vrt" \
-    --tiles --tile-size 65 --window-tiles 16 --tile-cache-mib 8 --size 320x180 --frames "$frames" --speed 150 "$@"
+    --tiles --tile-size 65 --window-tiles 16 --tile-cache-mib "${TILE_CACHE_MIB:-8}" --size 320x180 --frames "$frames" --speed 150 "$@"
 done

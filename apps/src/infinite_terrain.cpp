@@ -231,7 +231,13 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
   wo.tiles = window_tiles;
   wo.prefetch = 1;
   auto window = TileWindow::create(*t->cache_, wo, std::move(prepare));
-  if (!window) throw UsageError("--window-tiles: " + window.error().message);
+  if (!window)
+    throw UsageError(
+        "--window-tiles: " + window.error().message +
+        (t->ambient_occlusion_
+             ? " (each tile holds its sky visibility too, 2 bytes a sample: a larger --tile-cache-mib or "
+               "--no-ao)"
+             : ""));
   t->window_ = std::move(*window);
   const auto t0 = std::chrono::steady_clock::now();
   t->fillAt(*camera);

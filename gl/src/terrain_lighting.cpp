@@ -82,6 +82,10 @@ Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(
   return l;
 }
 
+TerrainLighting::~TerrainLighting() {
+  if (retiring_.joinable()) retiring_.join();
+}
+
 double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
   const auto t0 = std::chrono::steady_clock::now();
   const bool relight = !shadows_requested_ || sun != shadow_sun_;
@@ -228,7 +232,10 @@ void TerrainLighting::commitStagedField() {
   t.minHeight_m = field.minHeight();
   t.maxHeight_m = field.maxHeight();
   glNamedBufferSubData(terrain_ubo_.id(), 0, sizeof(t), &t);
-  relighter_.reset();
+  if (retiring_.joinable()) retiring_.join();
+  if (relighter_ && !relighter_->busy())  // idle: it no longer reads the old field, which may go now
+    retiring_ = std::thread([r = std::move(relighter_)]() mutable { r.reset(); });
+  relighter_.reset();  // busy: waits for its computation here, while the old field still lives
   shadow_map_.reset();
   shadows_requested_ = shadows_shown_ = false;
   shown_sun_visibility_.clear();

@@ -75,6 +75,11 @@ Status SunRelighter::waitIdle() {
   return status_;
 }
 
+bool SunRelighter::busy() const {
+  const std::lock_guard lock(mutex_);
+  return busy_ || pending_.has_value();
+}
+
 Status SunRelighter::status() const {
   const std::lock_guard lock(mutex_);
   return status_;

@@ -84,6 +84,10 @@ class SunRelighter {
   // The newest finished computation's Status: Ok, or the Error of a request with bad parameters.
   Status status() const;
 
+  // True while a request waits or a computation runs (the worker reads the field); false when idle, so the
+  // relighter can be destroyed without touching the field (a streamed terrain retires it off the frame).
+  bool busy() const;
+
  private:
   struct Request {
     double azimuth_deg = 0.0, elevation_deg = 0.0;

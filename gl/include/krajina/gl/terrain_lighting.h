@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <thread>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -81,6 +82,7 @@ class TerrainLighting {
     bool ambientOcclusion = false;
   };
   Update update(const TerrainLightingFrame& frame);
+  ~TerrainLighting();  // joins the thread retiring a streamed field's relighter, if any
 
   // What a surface lit like the terrain reads: the height, sun and sky visibility textures, the shadow map,
   // the Terrain and Lighting blocks.
@@ -143,6 +145,9 @@ class TerrainLighting {
   std::shared_ptr<const std::vector<float>> sky_visibility_;  // held: the cache keeps only a weak reference
   // The exact sweep runs on the relighter's worker thread, made on the first frame with exact shadows.
   std::unique_ptr<SunRelighter> relighter_;
+  // A replaced field's idle relighter is destroyed here, off the frame (its maps are tens of MB: freeing
+  // them and joining its worker took 12 ms of a 2049² window's commit); joined at the next commit.
+  std::thread retiring_;
   bool shadows_transposed_ = false;
   glm::vec3 shadow_sun_{0.0f};  // the sun direction last requested
   bool shadows_requested_ = false, shadows_shown_ = false;
