@@ -27,6 +27,38 @@ expect_err_mentions() {
 png_size() { python3 -c "import struct,sys; d=open(sys.argv[1],'rb').read(24); print(*struct.unpack('>II', d[16:24]))" "$1"; }
 small=(--terrain-size 129)
 
+# png_rgb.py in the test's directory: rgb(path) reads an 8-bit RGB PNG (every filter) as rows of bytes.
+write_png_rgb_py() {
+  cat > png_rgb.py <<'PY'
+import struct, zlib
+def rgb(path):  # an 8-bit RGB PNG, every filter
+  d = open(path, "rb").read()
+  pos, idat, w, h = 8, b"", 0, 0
+  while pos < len(d):
+      n, kind = struct.unpack(">I4s", d[pos:pos + 8])
+      body = d[pos + 8:pos + 8 + n]
+      if kind == b"IHDR":
+          w, h, depth, colour = struct.unpack(">IIBB", body[:10])
+          assert depth == 8 and colour == 2, (depth, colour)
+      elif kind == b"IDAT":
+          idat += body
+      pos += 12 + n
+  raw, out, stride = zlib.decompress(idat), [], 3 * w
+  prev = bytearray(stride)
+  for y in range(h):
+      f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+      for x in range(stride):
+          a = line[x - 3] if x >= 3 else 0
+          b, c = prev[x], prev[x - 3] if x >= 3 else 0
+          p = a + b - c
+          pr = a if abs(p - a) <= abs(p - b) and abs(p - a) <= abs(p - c) else (b if abs(p - b) <= abs(p - c) else c)
+          line[x] = (line[x] + [0, a, b, (a + b) // 2, pr][f]) & 255
+      out.append(bytes(line))
+      prev = line
+  return w, h, out
+PY
+}
+
 case "$name" in
   render_default)
     expect_exit 0 "render" -- "$krajina" render "${small[@]}" --size 320x180 -o out.png
@@ -738,9 +770,15 @@ i = j["infinite"]
 assert j["method"] == "cdlod" and j["triangles"] > 0, j
 assert 0 < i["cache_peak_bytes"] <= i["cache_cap_bytes"] and i["tiles_resident"] == 36, i  # 4² + a ring of 20
 assert i["window_origin_m"] == [-1280.0, -1280.0], i  # the camera's tile is the window's third
-assert j["lighting"]["shadows"] == "off" and j["lighting"]["ambient_occlusion"] is False, j["lighting"]
+assert j["lighting"]["shadows"] == "exact" and j["lighting"]["ambient_occlusion"] is True, j["lighting"]
 assert j["terrain"]["width"] == 257, j["terrain"]
 PY
+    expect_exit 0 "render --infinite --shadows map --no-ao" -- "$krajina" render "${inf[@]}" --size 160x90 \
+      --shadows map --no-ao -o inf_map.png
+    python3 -c "import json; l=json.load(open('inf_map.json'))['lighting']; assert l['shadows']=='map' and l['ambient_occlusion'] is False, l" \
+      || fail "--infinite --shadows map --no-ao not honoured"
+    cmp -s inf.png inf_map.png && fail "--infinite: the frame with AO and exact shadows equals the one without"
+    expect_exit 2 "--infinite bad --shadows" -- "$krajina" render "${inf[@]}" --shadows soft -o x.png
     expect_exit 0 "render --infinite far away" -- "$krajina" render "${inf[@]}" --size 64x36 -o far.png \
       --camera 1e6,900,-2e6
     python3 -c "import json; o=json.load(open('far.json'))['infinite']['window_origin_m']; assert o==[998400.0,-2001280.0], o" \
@@ -790,10 +828,31 @@ PY
 <GeoTransform>-8.4413749999999993e+01, 8.3333333333331593e-04, 0, 3.6732916666666668e+01, 0, -8.3333333333333968e-04</GeoTransform>'
     { echo "$vrt_head"; echo '<VRTRasterBand dataType="Int16" band="1">'; source_xml 0 200; source_xml 200 203
       echo '</VRTRasterBand></VRTDataset>'; } > mosaic.vrt
-    expect_exit 0 "render --tiles" -- "$krajina" render mosaic.vrt --tiles --size 320x180 -o tiles.png
+    expect_exit 0 "render --tiles" -- "$krajina" render mosaic.vrt --tiles --shadows off --no-ao --size 320x180 \
+      -o tiles.png
     expect_exit 0 "render whole" -- "$krajina" render "$src" --method cdlod --shadows off --no-ao --size 320x180 \
       -o whole.png
     cmp -s tiles.png whole.png || fail "the streamed mosaic does not render as the raster loaded whole"
+    # With the defaults (exact shadows, AO baked per tile with a 64-sample border) against the whole load's
+    # own bake and sweep: at most 0.5 % of the channels differ by more than 2, none by more than 8; and the
+    # frame differs from the one without shadows and AO (they are drawn).
+    expect_exit 0 "render --tiles lit" -- "$krajina" render mosaic.vrt --tiles --size 320x180 -o tiles_lit.png
+    expect_exit 0 "render whole lit" -- "$krajina" render "$src" --method cdlod --size 320x180 -o whole_lit.png
+    write_png_rgb_py
+    python3 - tiles_lit.png whole_lit.png tiles.png <<'PY' || fail "--tiles with AO and shadows: not the whole load's frame"
+import sys
+from png_rgb import rgb
+_, _, a = rgb(sys.argv[1])
+_, _, b = rgb(sys.argv[2])
+_, _, unlit = rgb(sys.argv[3])
+d = [abs(x - y) for ra, rb in zip(a, b) for x, y in zip(ra, rb)]
+over = sum(v > 2 for v in d)
+print("--tiles lit against the whole load: %d of %d channels differ by more than 2, max %d" % (over, len(d), max(d)))
+assert over <= len(d) // 200 and max(d) <= 8, (over, max(d))
+lit = sum(x != y for ra, rb in zip(a, unlit) for x, y in zip(ra, rb))
+print("--tiles: %d channels differ from the frame without shadows and AO" % lit)
+assert lit > len(d) // 50, lit  # the default sun is high: 5.8 % measured
+PY
     python3 - tiles.json <<'PY' || fail "render --tiles sidecar"
 import json, sys
 j = json.load(open(sys.argv[1]))
@@ -887,34 +946,7 @@ PY
     expect_exit 0 "render --nodata fill" -- "$krajina" render hole.vrt --nodata fill --size 320x180 -o fill.png
     expect_exit 0 "render (default)" -- "$krajina" render hole.vrt --size 320x180 -o default.png
     cmp -s fill.png default.png || fail "--nodata fill is not the default"
-    cat > png_rgb.py <<'PY'
-import struct, zlib
-def rgb(path):  # an 8-bit RGB PNG, every filter
-    d = open(path, "rb").read()
-    pos, idat, w, h = 8, b"", 0, 0
-    while pos < len(d):
-        n, kind = struct.unpack(">I4s", d[pos:pos + 8])
-        body = d[pos + 8:pos + 8 + n]
-        if kind == b"IHDR":
-            w, h, depth, colour = struct.unpack(">IIBB", body[:10])
-            assert depth == 8 and colour == 2, (depth, colour)
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + n
-    raw, out, stride = zlib.decompress(idat), [], 3 * w
-    prev = bytearray(stride)
-    for y in range(h):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for x in range(stride):
-            a = line[x - 3] if x >= 3 else 0
-            b, c = prev[x], prev[x - 3] if x >= 3 else 0
-            p = a + b - c
-            pr = a if abs(p - a) <= abs(p - b) and abs(p - a) <= abs(p - c) else (b if abs(p - b) <= abs(p - c) else c)
-            line[x] = (line[x] + [0, a, b, (a + b) // 2, pr][f]) & 255
-        out.append(bytes(line))
-        prev = line
-    return w, h, out
-PY
+    write_png_rgb_py
     python3 - hole.png fill.png <<'PY' || fail "the hole does not show the sky"
 import sys
 from png_rgb import rgb
@@ -940,8 +972,8 @@ PY
     # (drawn by the same method, shadows and AO off, as --tiles draws). The heights under and at the rim of
     # a hole are filled per tile (from a 32-sample margin), not over the whole raster, so the rim may differ
     # by a few pixels: at most 1 % of the pixels the hole opens.
-    expect_exit 0 "render --tiles --nodata hole" -- "$krajina" render hole.vrt --tiles --nodata hole --size 320x180 -o tiles_hole.png
-    expect_exit 0 "render --tiles" -- "$krajina" render hole.vrt --tiles --size 320x180 -o tiles_fill.png
+    expect_exit 0 "render --tiles --nodata hole" -- "$krajina" render hole.vrt --tiles --nodata hole --shadows off --no-ao --size 320x180 -o tiles_hole.png
+    expect_exit 0 "render --tiles" -- "$krajina" render hole.vrt --tiles --shadows off --no-ao --size 320x180 -o tiles_fill.png
     expect_exit 0 "render whole --nodata hole, cdlod" -- "$krajina" render hole.vrt --nodata hole --method cdlod --shadows off --no-ao --size 320x180 -o whole_hole.png
     python3 - tiles_hole.png tiles_fill.png whole_hole.png <<'PY' || fail "--tiles --nodata hole: not the whole load's holes"
 import sys
