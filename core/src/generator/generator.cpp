@@ -133,30 +133,38 @@ namespace generator {
 // kCoarseStep), so two regions agree bit for bit where they overlap.
 void synthesiseRegion(std::uint64_t seed, float spacing_m, std::int64_t i0, std::int64_t j0, int w, int h,
                       std::span<float> out, int threads) {
+  synthesiseRegionStepped(seed, spacing_m, 1, i0, j0, w, h, out, threads);
+}
+
+void synthesiseRegionStepped(std::uint64_t seed, float spacing_m, int step, std::int64_t i0, std::int64_t j0,
+                             int w, int h, std::span<float> out, int threads) {
   const Layers layers(seed);
-  // Coarse node c sits on global sample c·kCoarseStep; one node before and two after the region feed the
-  // cubic.
-  const std::int64_t c0x = floorDiv(i0, kCoarseStep) - 1, c0z = floorDiv(j0, kCoarseStep) - 1;
-  const int coarse_w = int(floorDiv(i0 + w - 1, kCoarseStep) + 3 - c0x);
-  const int coarse_h = int(floorDiv(j0 + h - 1, kCoarseStep) + 3 - c0z);
+  const std::int64_t s = step;
+  // Coarse node c sits on global sample c·kCoarseStep of the finest grid; one node before and two after the
+  // region feed the cubic. With step ≥ kCoarseStep every sample sits on a node (its cubic weights are 0, 1,
+  // 0, 0, exactly): the nodes are evaluated at the samples alone.
+  const std::int64_t node_step = s >= kCoarseStep ? s : kCoarseStep;
+  const std::int64_t c0x = floorDiv(i0 * s, node_step) - 1, c0z = floorDiv(j0 * s, node_step) - 1;
+  const int coarse_w = int(floorDiv((i0 + w - 1) * s, node_step) + 3 - c0x);
+  const int coarse_h = int(floorDiv((j0 + h - 1) * s, node_step) + 3 - c0z);
   std::vector<Coarse> coarse(std::size_t(coarse_w) * std::size_t(coarse_h));
   parallelFor(coarse_h, threads, [&](int row) {
     for (int col = 0; col < coarse_w; ++col) {
       coarse[std::size_t(row) * std::size_t(coarse_w) + std::size_t(col)] = coarseAt(
-          layers, float((c0x + col) * kCoarseStep) * spacing_m, float((c0z + row) * kCoarseStep) * spacing_m);
+          layers, float((c0x + col) * node_step) * spacing_m, float((c0z + row) * node_step) * spacing_m);
     }
   });
 
   parallelFor(h, threads, [&](int row) {
-    const std::int64_t j = j0 + row;
-    const std::int64_t cj = floorDiv(j, kCoarseStep);
+    const std::int64_t j = (j0 + row) * s;  // in the finest grid
+    const std::int64_t cj = floorDiv(j, node_step);
     float wz[4];
-    catmullRomWeights(float(j - cj * kCoarseStep) / float(kCoarseStep), wz);
+    catmullRomWeights(float(j - cj * node_step) / float(node_step), wz);
     for (int col = 0; col < w; ++col) {
-      const std::int64_t i = i0 + col;
-      const std::int64_t ci = floorDiv(i, kCoarseStep);
+      const std::int64_t i = (i0 + col) * s;
+      const std::int64_t ci = floorDiv(i, node_step);
       float wx[4];
-      catmullRomWeights(float(i - ci * kCoarseStep) / float(kCoarseStep), wx);
+      catmullRomWeights(float(i - ci * node_step) / float(node_step), wx);
       Coarse c{0.0f, 0.0f, 0.0f, 0.0f};
       for (int b = 0; b < 4; ++b) {
         for (int a = 0; a < 4; ++a) {

@@ -175,15 +175,19 @@ class GdalTiles final : public GdalTileSource {
                        layout_.spacing_m);
   }
   std::optional<TileRange> coverage(int level) const override {
-    if (level != 0) return std::nullopt;
+    if (level < 0 || level >= layout_.levels) return std::nullopt;
     const std::int64_t step = layout_.samples - 1;
+    const std::int64_t w = widthAt(level), h = heightAt(level);
     return TileRange{0,
                      0,
-                     std::max<std::int64_t>(1, (info_.width - 1 + step - 1) / step),
-                     std::max<std::int64_t>(1, (info_.height - 1 + step - 1) / step),
-                     info_.width,
-                     info_.height};
+                     std::max<std::int64_t>(1, (w - 1 + step - 1) / step),
+                     std::max<std::int64_t>(1, (h - 1 + step - 1) / step),
+                     w,
+                     h};
   }
+  // Level L's samples per row and column: the raster's pixels 0, 2^L, 2·2^L, … that it holds.
+  int widthAt(int level) const { return (info_.width - 1) / (1 << level) + 1; }
+  int heightAt(int level) const { return (info_.height - 1) / (1 << level) + 1; }
 
   Result<Tile> load(const TileKey& key) const override;
 
@@ -209,11 +213,86 @@ class GdalTiles final : public GdalTileSource {
     pool_.push_back(std::move(ds));
   }
 
-  // Pixels [c0, c0 + w) × [r0, r0 + h) in metres (before heightScale), NaN = void.
-  Status read(GDALDatasetH ds, int c0, int r0, int w, int h, std::vector<float>& out,
+  // Level `level`'s samples [c0, c0 + w) × [r0, r0 + h) in metres (before heightScale), NaN = void. Level 0:
+  // the raster's pixels. A coarser level L (r = 2^L): with an overview of factor r (its size the raster's
+  // over r, rounded either way), that overview read bilinearly at the level's sample places (an overview
+  // pixel averages a block of about r × r pixels, so its centre lies about (r − 1)/2 pixels east and south
+  // of the block's first); without one, every r-th pixel of the raster (read whole: r² times the pixels,
+  // the decimation's cost), which is level 0's sample there exactly.
+  Status read(GDALDatasetH ds, int level, int c0, int r0, int w, int h, std::vector<float>& out,
               const ScopedGdalErrors& errors, const TileKey& key) const {
-    out.assign(std::size_t(w) * std::size_t(h), 0.0f);
     GDALRasterBandH band = GDALGetRasterBand(ds, 1);
+    if (level == 0) return readBand(band, c0, r0, w, h, out, errors, key);
+    const int r = 1 << level;
+    if (GDALRasterBandH ov = overviewOfFactor(band, r)) {
+      // Overview pixel k (centres at integers) averages the raster's pixels around (k + ½)·W/ow − ½: level
+      // sample g, the raster's pixel g·r, sits at overview position (g·r + ½)·ow/W − ½.
+      const int ow = GDALGetRasterBandXSize(ov), oh = GDALGetRasterBandYSize(ov);
+      const double sx = double(ow) / double(info_.width), sy = double(oh) / double(info_.height);
+      const auto posX = [&](int g) {
+        return (double(g) * r + 0.5) * sx - 0.5;
+      };
+      const auto posY = [&](int g) {
+        return (double(g) * r + 0.5) * sy - 0.5;
+      };
+      const int a0 = std::clamp(int(std::floor(posX(c0))), 0, ow - 1);
+      const int a1 = std::clamp(int(std::floor(posX(c0 + w - 1))) + 1, 0, ow - 1);
+      const int b0 = std::clamp(int(std::floor(posY(r0))), 0, oh - 1);
+      const int b1 = std::clamp(int(std::floor(posY(r0 + h - 1))) + 1, 0, oh - 1);
+      std::vector<float> px;
+      if (Status s = readBand(ov, a0, b0, a1 - a0 + 1, b1 - b0 + 1, px, errors, key); !s) return s;
+      const int pw = a1 - a0 + 1;
+      const auto at = [&](int i, int j) {
+        return px[std::size_t(std::clamp(j, b0, b1) - b0) * std::size_t(pw) +
+                  std::size_t(std::clamp(i, a0, a1) - a0)];
+      };
+      out.assign(std::size_t(w) * std::size_t(h), 0.0f);
+      for (int j = 0; j < h; ++j) {
+        const double y = posY(r0 + j);
+        const int yl = int(std::floor(y));
+        const float fy = float(y - double(yl));
+        for (int i = 0; i < w; ++i) {
+          const double x = posX(c0 + i);
+          const int xl = int(std::floor(x));
+          const float fx = float(x - double(xl));
+          const float top = at(xl, yl) * (1.0f - fx) + at(xl + 1, yl) * fx;
+          const float bottom = at(xl, yl + 1) * (1.0f - fx) + at(xl + 1, yl + 1) * fx;
+          out[std::size_t(j) * std::size_t(w) + std::size_t(i)] = top * (1.0f - fy) + bottom * fy;
+        }
+      }
+      return Ok{};
+    }
+    const int C0 = c0 * r, R0 = r0 * r;
+    const int C1 = std::min(info_.width - 1, (c0 + w - 1) * r),
+              R1 = std::min(info_.height - 1, (r0 + h - 1) * r);
+    std::vector<float> px;
+    if (Status s = readBand(band, C0, R0, C1 - C0 + 1, R1 - R0 + 1, px, errors, key); !s) return s;
+    const int pw = C1 - C0 + 1;
+    out.assign(std::size_t(w) * std::size_t(h), 0.0f);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i)
+        out[std::size_t(j) * std::size_t(w) + std::size_t(i)] =
+            px[std::size_t(std::min(j * r, R1 - R0)) * std::size_t(pw) +
+               std::size_t(std::min(i * r, C1 - C0))];
+    return Ok{};
+  }
+  // An overview of the band whose size is the band's over `factor` (rounded down or up), if any.
+  static GDALRasterBandH overviewOfFactor(GDALRasterBandH band, int factor) {
+    const int w = GDALGetRasterBandXSize(band), h = GDALGetRasterBandYSize(band);
+    for (int k = 0; k < GDALGetOverviewCount(band); ++k) {
+      GDALRasterBandH ov = GDALGetOverview(band, k);
+      if (ov == nullptr) continue;
+      const int ow = GDALGetRasterBandXSize(ov), oh = GDALGetRasterBandYSize(ov);
+      if ((ow == w / factor || ow == (w + factor - 1) / factor) &&
+          (oh == h / factor || oh == (h + factor - 1) / factor))
+        return ov;
+    }
+    return nullptr;
+  }
+  // The band's pixels [c0, c0 + w) × [r0, r0 + h) in metres, NaN = void.
+  Status readBand(GDALRasterBandH band, int c0, int r0, int w, int h, std::vector<float>& out,
+                  const ScopedGdalErrors& errors, const TileKey& key) const {
+    out.assign(std::size_t(w) * std::size_t(h), 0.0f);
     if (GDALRasterIO(band, GF_Read, c0, r0, w, h, out.data(), w, h, GDT_Float32, 0, 0) != CE_None) {
       return pathError(path_, fmt::format("{}: reading pixels ({}, {}) .. ({}, {}) failed: {}", describe(key),
                                           c0, r0, c0 + w - 1, r0 + h - 1, errors.message()));
@@ -241,14 +320,15 @@ class GdalTiles final : public GdalTileSource {
 };
 
 Result<Tile> GdalTiles::load(const TileKey& key) const {
-  if (key.level != 0)
+  if (key.level < 0 || key.level >= layout_.levels)
     return Error{
-        fmt::format("{}: {}: the source has level 0 only (no overview levels yet)", name(), describe(key))};
+        fmt::format("{}: {}: the source has levels 0..{}", name(), describe(key), layout_.levels - 1)};
   const std::int64_t step = layout_.samples - 1, stride = layout_.stride();
   const std::int64_t gi0 = key.x * step - layout_.border, gj0 = key.z * step - layout_.border;
   if (std::abs(key.x) > kMaxGlobalIndex / step || std::abs(key.z) > kMaxGlobalIndex / step)
     return Error{fmt::format("{}: {}: too far beyond the raster", name(), describe(key))};
-  const int W = info_.width, H = info_.height;
+  // In the level's samples (level 0: the raster's pixels).
+  const int W = widthAt(key.level), H = heightAt(key.level);
   const auto clampCol = [W](std::int64_t i) {
     return int(std::clamp<std::int64_t>(i, 0, W - 1));
   };
@@ -263,7 +343,7 @@ Result<Tile> GdalTiles::load(const TileKey& key) const {
   auto handle = acquire(errors);
   if (!handle) return handle.error();
   std::vector<float> px;
-  Status ok = read(handle->get(), c0, r0, w, h, px, errors, key);
+  Status ok = read(handle->get(), key.level, c0, r0, w, h, px, errors, key);
   const bool voids = ok && std::any_of(px.begin(), px.end(), [](float v) { return !std::isfinite(v); });
   std::vector<std::uint8_t> void_px;  // the voids before the fill (keepVoids)
   if (voids && o_.keepVoids) {
@@ -278,7 +358,7 @@ Result<Tile> GdalTiles::load(const TileKey& key) const {
     const int e0 = std::max(0, c0 - o_.voidMargin), e1 = std::min(W - 1, c1 + o_.voidMargin);
     const int f0 = std::max(0, r0 - o_.voidMargin), f1 = std::min(H - 1, r1 + o_.voidMargin);
     std::vector<float> wide;
-    ok = read(handle->get(), e0, f0, e1 - e0 + 1, f1 - f0 + 1, wide, errors, key);
+    ok = read(handle->get(), key.level, e0, f0, e1 - e0 + 1, f1 - f0 + 1, wide, errors, key);
     if (ok) {
       if (!fillVoids(wide, e1 - e0 + 1, f1 - f0 + 1)) std::fill(wide.begin(), wide.end(), 0.0f);  // all void
       for (int j = 0; j < h; ++j)
@@ -328,6 +408,7 @@ Result<std::unique_ptr<GdalTileSource>> openGdalTileSource(const std::string& pa
   layout.samples = o.samples;
   layout.border = o.border;
   layout.voidMasks = o.keepVoids;
+  layout.levels = o.levels;
   if (Status v = validate(layout); !v) return pathError(path, v.error().message);
   if (o.voidMargin < 0 || o.voidMargin > 4096)
     return pathError(path, fmt::format("void margin {}: must be in [0, 4096] samples", o.voidMargin));

@@ -30,11 +30,12 @@ class ProceduralTileSource final : public TileSource {
     if (key.level < 0 || key.level >= l.levels)
       return Error{fmt::format("{}: {}: the source has levels 0..{}", name(), describe(key), l.levels - 1)};
     const std::int64_t step = l.samples - 1;
-    const std::int64_t limit = (kMaxGlobalIndex - l.samples - l.border) / step;
+    // In the finest grid's indices (a coarser level's sample i is its sample i·2^level).
+    const std::int64_t limit = ((kMaxGlobalIndex >> key.level) - l.samples - l.border) / step;
     if (std::llabs(key.x) > limit || std::llabs(key.z) > limit) {
       return Error{fmt::format("{}: {}: beyond the procedural world (tiles −{}..{} on each axis, ±{:.0f} km)",
                                name(), describe(key), limit, limit,
-                               double(limit) * l.tileExtent_m(0) / 1000.0)};
+                               double(limit) * l.tileExtent_m(key.level) / 1000.0)};
     }
     Tile tile;
     tile.key = key;
@@ -42,9 +43,10 @@ class ProceduralTileSource final : public TileSource {
     tile.border = l.border;
     const int stride = l.stride();
     tile.heights.resize(std::size_t(stride) * std::size_t(stride));
-    const float spacing = float(l.spacingAt(key.level));
-    generator::synthesiseRegion(o_.seed, spacing, key.x * step - l.border, key.z * step - l.border, stride,
-                                stride, tile.heights, o_.threads);
+    // A coarser level is the finest grid seen every 2^level samples: its samples are the finest level's
+    // at the same places, bit for bit (synthesiseRegionStepped).
+    generator::synthesiseRegionStepped(o_.seed, l.spacing_m, 1 << key.level, key.x * step - l.border,
+                                       key.z * step - l.border, stride, stride, tile.heights, o_.threads);
     const float scale = o_.heightRange_m / (kProceduralRawHigh - kProceduralRawLow);
     for (float& h : tile.heights) h = (h - kProceduralRawLow) * scale;
     tile.updateRange();

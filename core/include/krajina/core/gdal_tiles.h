@@ -42,6 +42,10 @@ struct GdalTileOptions {
   // its mask says so, before the fill), for --nodata hole; the tiles' bytes grow by a quarter (5 a sample,
   // not 4).
   bool keepVoids = false;
+  // TileLayout::levels: level L holds every 2^L-th pixel of the raster (its sample g is pixel g·2^L), read
+  // from an overview of factor 2^L when the raster has one (bilinearly at the sample's place), else from the
+  // raster's own pixels, r² of them per sample read (GdalTiles' read()). Its coverage is the raster's.
+  int levels = 1;
 };
 
 struct GdalMosaicInfo {
