@@ -129,7 +129,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
         "sun_azimuth_deg,sun_elevation_deg,window_moved,window_ms,tiles_resident,cache_bytes,cpu_ms,"
         "upload_bytes\n";
   }
-  std::vector<double> frame_ms, shadow_ms, cpu_ms;
+  std::vector<double> frame_ms, shadow_ms, cpu_ms, far_triangles;
   frame_ms.reserve(std::size_t(o.frames));
   const auto [azimuth0, elevation0] = anglesFromDirection(fs.sunDirection);
   fs.waitForShadows = o.sun_step_deg == 0.0;
@@ -147,6 +147,10 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     if (moved) terrain = infinite->prepared();
     fs.camera = infinite ? infinite->toLocal(world) : world;
     terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);
+    if (infinite) {
+      infinite->prepareFrame(world, w, h);
+      if (const FarFieldStream* far = infinite->farField()) far_triangles.push_back(double(far->triangles()));
+    }
     const double select_ms = msSince(t0);
     const auto t1 = std::chrono::steady_clock::now();
     target.bind();
@@ -230,6 +234,16 @@ void runFlight(AppContext& app, const FlightOptions& o) {
         "cap\n",
         cs.loaded, cs.evicted, cs.residentTiles, double(cs.residentBytes) / 1048576.0,
         double(cs.peakBytes) / 1048576.0, double(infinite->cache().capacityBytes()) / 1048576.0);
+    if (const FarFieldStream* far = infinite->farField()) {
+      const TileCacheStats fc = far->cache().stats();
+      fmt::print(
+          "  far field: {} moves, triangles median {:.0f}, max {:.0f} (beside the fine window's); its cache "
+          "{} loaded, {} evicted, peak {:.1f} MiB of its {:.1f} MiB cap\n",
+          far->window().shifts(), percentile(far_triangles, 0.5),
+          far_triangles.empty() ? 0.0 : *std::max_element(far_triangles.begin(), far_triangles.end()),
+          fc.loaded, fc.evicted, double(fc.peakBytes) / 1048576.0,
+          double(far->cache().capacityBytes()) / 1048576.0);
+    }
   }
   fmt::print("  terrain shadows on the render thread ({}): median {:.2f} ms, max {:.2f} ms per frame\n",
              fmt::format("{}, {}",

@@ -72,12 +72,14 @@ void runRender(AppContext& app, const RenderOptions& o) {
       *terrain.field, *terrain.method,
       infinite ? infinite->rendererOptions(app, scene) : rendererOptions(app, scene, &terrain));
   if (!renderer) throw InternalError(renderer.error().message);
+  if (infinite) infinite->attachFarField(**renderer);
   const double upload_ms = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
   DrawList list;
   const View view = View::fromCamera(fs.camera, w, h, !o.no_cull);
   terrain.method->select(view, terrain.error_px, list);
+  if (infinite) infinite->prepareFrame(world_camera, w, h);
   const double select_ms = msSince(t0);
 
   gl::RenderTarget target(w, h);
@@ -154,6 +156,17 @@ void runRender(AppContext& app, const RenderOptions& o) {
         {"cache_bytes", cs.residentBytes},
         {"cache_peak_bytes", cs.peakBytes},
         {"cache_cap_bytes", infinite->cache().capacityBytes()}};
+    if (const FarFieldStream* far = infinite->farField()) {
+      const TileCacheStats fc = far->cache().stats();
+      j[o.infinite.tiles ? "tiles" : "infinite"]["far_field"] = {
+          {"level", far->level()},
+          {"window_origin_m", {far->origin_m().x, far->origin_m().y}},
+          {"triangles", far->triangles()},
+          {"tiles_resident", fc.residentTiles},
+          {"cache_bytes", fc.residentBytes},
+          {"cache_peak_bytes", fc.peakBytes},
+          {"cache_cap_bytes", far->cache().capacityBytes()}};
+    }
   }
   j["triangles"] = list.triangles;
   j["vertices"] = list.vertices;

@@ -322,8 +322,14 @@ void runView(AppContext& app, const ViewOptions& o) {
       target = std::make_unique<gl::RenderTarget>(dw, dh);
     const ViewerState& state = controller.state();
     const auto t_select = std::chrono::steady_clock::now();
-    if (!state.freeze_lod)
+    if (!state.freeze_lod) {
       terrain.method->select(View::fromCamera(state.camera, dw, dh), terrain.error_px, list);
+      if (infinite) {  // the far field's draws, for the camera in the world
+        Camera world_camera = state.camera;
+        world_camera.position_m += glm::dvec3(infinite->origin_m().x, 0.0, infinite->origin_m().y);
+        infinite->prepareFrame(world_camera, dw, dh);
+      }
+    }
     const double select_ms = msSince(t_select);
     target->bind();
     const gl::GpuTimings gpu =
@@ -425,6 +431,12 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o, const ResolvedSc
   if (streamed.infinite) streamed.infinite->adjustFrame(scene, fs);
   DrawList list;
   terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);
+  if (streamed.infinite) {
+    Camera world_camera = fs.camera;
+    world_camera.position_m +=
+        glm::dvec3(streamed.infinite->origin_m().x, 0.0, streamed.infinite->origin_m().y);
+    streamed.infinite->prepareFrame(world_camera, w, h);
+  }
   gl::RenderTarget target(w, h);
   target.bind();
   renderer->render(fs, list, true);

@@ -9,9 +9,11 @@
 
 #include <fmt/format.h>
 
+#include "krajina/core/far_field.h"
 #include "krajina/core/gdal_tiles.h"
 #include "krajina/core/materials.h"
 #include "krajina/core/procedural_tiles.h"
+#include "prepared_window.h"
 
 namespace krajina::app {
 
@@ -39,24 +41,22 @@ void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt) {
                  "drawn until the new one is uploaded); 0: all in one frame")
       ->default_val(4)
       ->check(CLI::Range(0.0, 4096.0));
+  cmd.add_option(
+         "--far-field", opt.far_field,
+         "--infinite/--tiles: the far field, a coarser window drawn beyond the fine one, at this level "
+         "(2^level times the spacing; 0: none)")
+      ->default_val(3)
+      ->check(CLI::Range(0, 4));
+  cmd.add_option("--far-field-tiles", opt.far_field_tiles,
+                 "--infinite/--tiles: the far field's window, tiles per side")
+      ->default_val(8)
+      ->check(CLI::Range(2, 32));
 }
-
-namespace {
-
-struct PreparedWindow {
-  std::shared_ptr<LodMethod> method;
-  SplatMap splat;
-  std::vector<std::uint32_t> colour;
-  std::vector<std::vector<std::uint32_t>> colour_levels;  // its mip levels (the upload is rows only)
-  std::vector<std::uint8_t> holes;  // --nodata hole: the window's void mask (0 / 255), for the renderer
-  bool has_maps = false;
-};
-
-}  // namespace
 
 struct InfiniteTerrain::Impl {
   LodConfig config;
   MaterialRules rules;
+  gl::TerrainMaterialsOptions materials;  // rendererOptions()'s, for the far field
   std::mutex mutex;
   std::shared_ptr<const MaterialLayerSet> layers;  // set by attach()
 };
@@ -85,6 +85,7 @@ std::unique_ptr<GdalTileSource> openRasterTiles(AppContext& app, const TerrainOp
   g.heightScale = terrain.height_scale.value_or(1.0f);
   g.voidHeight_m = terrain.nodata_height_m;
   g.keepVoids = terrain.nodata == "hole";  // each window's mask, drawn as holes
+  g.levels = o.far_field + 1;              // the far field's level (without voids: none under hole)
   auto source = openGdalTileSource(terrain.path, g);
   if (!source) throw UsageError(source.error().message);
   if (!app.quiet)
@@ -152,6 +153,7 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     p.layout.samples = o.tile_samples;
     p.layout.border = 1;
     p.layout.spacing_m = terrain.spacing_m ? *terrain.spacing_m : st.spacing_m.value_or(10.0f);
+    p.layout.levels = o.far_field + 1;
     auto made = makeProceduralTileSource(p);
     if (!made) throw UsageError("--infinite: " + made.error().message);
     t->max_height_m_ = p.heightRange_m;
@@ -163,6 +165,7 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
   TileCacheOptions co;
   co.capacityBytes = std::size_t(o.cache_mib * 1048576.0);
   co.threads = o.loader_threads;
+  const std::shared_ptr<const TileSource> far_source = source;
   auto cache = TileCache::create(std::move(source), co);
   if (!cache) throw UsageError("--tile-cache-mib: " + cache.error().message);
   t->cache_ = std::move(*cache);
@@ -201,11 +204,16 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
   TileWindowOptions wo;
   wo.tiles = window_tiles;
   wo.prefetch = 1;
-  auto window = TileWindow::create(*t->cache_, wo, std::move(prepare));
+  const TileWindow::Prepare far_prepare = prepare;
+  auto window = TileWindow::create(*t->cache_, wo, prepare);
   if (!window) throw UsageError("--window-tiles: " + window.error().message);
   t->window_ = std::move(*window);
   const auto t0 = std::chrono::steady_clock::now();
   t->fillAt(*camera);
+  // The far field, where there is an edge to draw beyond (a raster the window holds has none) and no holes.
+  if (o.far_field > 0 && !t->raster_fits_ && terrain.nodata != "hole")
+    t->far_ = FarFieldStream::create(far_source, o.far_field, o.far_field_tiles, window_tiles, far_prepare,
+                                     *camera);
   t->prepared_.load_ms = msSince(t0);
   return t;
 }
@@ -261,9 +269,10 @@ void InfiniteTerrain::adjustFrame(const ResolvedScene& scene, gl::FrameSettings&
   if (raster_fits_) return;  // no window edge to hide: the map's own fog and aerial perspective
   fs.aerialDistanceScale = 1.0;
   const double edge_m =
-      std::max(1.0, double(window_->samplesPerSide() / (cache_->layout().samples - 1)) / 2.0 - 1.0) *
-      window_->tileExtent_m();
-  if (!scene.fog_density_per_m) fs.fogDensity_per_m = std::log(5.0) / edge_m;
+      far_ ? far_->edge_m()
+           : std::max(1.0, double(window_->samplesPerSide() / (cache_->layout().samples - 1)) / 2.0 - 1.0) *
+                 window_->tileExtent_m();
+  if (!scene.fog_density_per_m) fs.fogDensity_per_m = farFieldFogDensity(edge_m);
 }
 
 gl::RendererOptions InfiniteTerrain::rendererOptions(AppContext& app, const ResolvedScene& scene) const {
@@ -277,13 +286,26 @@ gl::RendererOptions InfiniteTerrain::rendererOptions(AppContext& app, const Reso
   if (app.settings.materials.tree_line_m) rules.treeLine_m = *app.settings.materials.tree_line_m;
   impl_->rules = rules;  // the windows to come are coloured by the same rules
   o.materials.rules = rules;
+  impl_->materials = o.materials;
   return o;
 }
 
 void InfiniteTerrain::attach(gl::Renderer& renderer) {
   renderer.reserveStaging();  // the next window's textures, before the first move (not in its frame)
-  const std::lock_guard lock(impl_->mutex);
-  impl_->layers = renderer.materials().layers();
+  {
+    const std::lock_guard lock(impl_->mutex);
+    impl_->layers = renderer.materials().layers();
+  }
+  attachFarField(renderer);
+}
+
+void InfiniteTerrain::attachFarField(gl::Renderer& renderer) {
+  if (far_) far_->attach(renderer, impl_->materials);
+}
+
+void InfiniteTerrain::prepareFrame(const Camera& world_camera, int width_px, int height_px) {
+  if (far_)
+    far_->prepareFrame(world_camera, origin_m(), *prepared_.field, width_px, height_px, prepared_.error_px);
 }
 
 void InfiniteTerrain::stage(WindowContents w, gl::Renderer& renderer) {
@@ -309,10 +331,12 @@ bool InfiniteTerrain::update(glm::dvec3 camera, gl::Renderer& renderer) {
     else
       stage(window_->current(), renderer);
   }
+  // The far field uploads in the frames the fine window leaves free: one budget a frame.
+  if (far_) last_upload_bytes_ += far_->update({camera.x, camera.z}, upload_budget_bytes_, !staged_);
   if (!staged_) return false;
   const std::size_t before = renderer.stagedBytesLeft();
   const bool done = renderer.uploadStaged(upload_budget_bytes_);
-  last_upload_bytes_ = before - renderer.stagedBytesLeft();
+  last_upload_bytes_ += before - renderer.stagedBytesLeft();
   if (!done) return false;
   shown_ = std::move(*staged_);
   staged_.reset();
@@ -331,7 +355,8 @@ std::string InfiniteTerrain::describe() const {
   return fmt::format("{}; tiles {}² samples ({:.2f} km), window {}×{} tiles, cache cap {:.0f} MiB",
                      cache_->source().name(), l.samples, l.tileExtent_m(0) / 1000.0,
                      window_->samplesPerSide() / (l.samples - 1), window_->samplesPerSide() / (l.samples - 1),
-                     double(cache_->capacityBytes()) / 1048576.0);
+                     double(cache_->capacityBytes()) / 1048576.0) +
+         (far_ ? "; " + far_->describe() : std::string("; no far field"));
 }
 
 }  // namespace krajina::app

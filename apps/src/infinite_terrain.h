@@ -22,6 +22,7 @@
 #include <glm/vec3.hpp>
 
 #include "app.h"
+#include "far_field_stream.h"
 #include "krajina/core/tile_window.h"
 #include "krajina/gl/renderer.h"
 #include "render_common.h"
@@ -39,6 +40,8 @@ struct InfiniteOptions {
   double cache_mib = 128;        // --tile-cache-mib
   int loader_threads = 1;        // --tile-threads
   double upload_mib = 4;         // --tile-upload-mib: a window move's uploads per frame; 0: all in one frame
+  int far_field = 3;             // --far-field: the coarse window's level (0: none; far_field_stream.h)
+  int far_field_tiles = 8;       // --far-field-tiles: its tiles per side
 };
 void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt);
 
@@ -73,13 +76,21 @@ class InfiniteTerrain {
   // (core/first_view.h) of the window around the raster's centre.
   Camera startCamera(const AppContext& app, const CameraOptions& camera) const;
   // The frame's settings the streamed terrain fixes after applyScene: no terrain shadows or AO; without
-  // --fog (or the settings' density) the fog hides the window's edge: 20 % of the light left at the nearest
-  // edge the camera can have, (tiles/2 − 1) tile extents away (1.8e-4 per m for the default 16 × 1.28 km).
+  // --fog (or the settings' density) the fog hides the drawn terrain's edge: 20 % of the light left at the
+  // nearest edge the camera can have, (tiles/2 − 1) tile extents away — the far field's coarse window's
+  // with one (5.2e-5 per m for the default 8 × 10.24 km at level 3), else the fine window's (1.8e-4 per m
+  // for the default 16 × 1.28 km).
   // A raster the window holds whole (--tiles) has no window edge to hide: applyScene's fog stays.
   void adjustFrame(const ResolvedScene& scene, gl::FrameSettings& fs) const;
   // After the renderer is made: its layer set colours the windows prepared from now on, and its second set
   // of textures (the next window's: Renderer::reserveStaging) is made now, not at the first move.
   void attach(gl::Renderer& renderer);
+  // The far field's part of attach() alone (a single render needs no second set of textures for the fine
+  // window): its textures from the current coarse window, attached to the renderer. Nothing without one.
+  void attachFarField(gl::Renderer& renderer);
+  // Before each frame's render, after update(): the far field's draws for the world camera (nothing without
+  // a far field).
+  void prepareFrame(const Camera& world_camera, int width_px, int height_px);
 
   // Per frame, never waits for a load: requests tiles; when the next window is ready, stages it in the
   // renderer (Renderer::stageTerrain) and uploads at most --tile-upload-mib of it per call; the frame whose
@@ -98,6 +109,9 @@ class InfiniteTerrain {
   std::optional<glm::dvec2> worldExtent_m() const { return world_extent_m_; }
 
   const TileCache& cache() const { return *cache_; }
+  // The far field (--far-field), if drawn: none with --far-field 0, for a raster the window holds whole, and
+  // with --nodata hole (its coarse tiles carry no void masks).
+  const FarFieldStream* farField() const { return far_.get(); }
   const TileWindow& window() const { return *window_; }
   std::string describe() const;
 
@@ -109,6 +123,7 @@ class InfiniteTerrain {
   std::shared_ptr<Impl> impl_;
   std::unique_ptr<TileCache> cache_;
   std::unique_ptr<TileWindow> window_;
+  std::unique_ptr<FarFieldStream> far_;  // after window_: destroyed first
   PreparedTerrain prepared_;
   WindowContents shown_;                  // the window drawn
   std::optional<WindowContents> staged_;  // the window uploading (held: the renderer reads its field)

@@ -12,7 +12,22 @@ out vec3 v_world;
 flat out float v_level;
 out vec3 v_vertex_colour;
 
+#ifdef KRAJINA_FAR_FIELD_HOLE
+// The far field (gl/far_field.h, core/far_field.h): inside the fine window's footprint (x0, z0, x1, z1 in
+// this field's metres) the coarse surface is lowered below the fine one, by base + perMetre·distance at full
+// depth, ramping from 0 at the footprint's edge over `ramp` metres: the fine terrain wins the depth test
+// where it is drawn, and a ray past its edge meets the coarse surface.
+layout(location = 0) uniform vec4 u_far_field_hole;
+layout(location = 1) uniform vec3 u_far_field_drop;  // base (m), per metre of distance, ramp (m)
+#endif
+
 void emitTerrainVertex(vec3 world, float level) {
+#ifdef KRAJINA_FAR_FIELD_HOLE
+  vec4 hole = u_far_field_hole;
+  float inside = min(min(world.x - hole.x, hole.z - world.x), min(world.z - hole.y, hole.w - world.z));
+  float depth = clamp(inside / u_far_field_drop.z, 0.0, 1.0);
+  world.y -= depth * (u_far_field_drop.x + u_far_field_drop.y * length(world - frame.cameraPos.xyz));
+#endif
   v_world = world;
   v_level = level;
   v_vertex_colour = vec3(0.0);

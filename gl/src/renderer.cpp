@@ -9,6 +9,7 @@
 
 #include "bindings.h"
 #include "krajina/gl/context.h"
+#include "krajina/gl/far_field.h"
 #include "krajina/gl/pipeline.h"
 #include "krajina/gl/shaders.h"
 #include "staged_uploads.h"
@@ -24,7 +25,8 @@ double aerialScale(const FrameSettings& s) {
 
 // The sky and the aerial volume's per-frame view: deep enough for the farthest corner of the terrain, in
 // whole kilometres so small moves keep it.
-SkyFrame skyFrame(const FrameSettings& s, const Heightfield& field, const glm::mat4& inv_view_proj) {
+SkyFrame skyFrame(const FrameSettings& s, const Heightfield& field, const glm::mat4& inv_view_proj,
+                  const FarFieldTerrain* far_field) {
   SkyFrame f;
   f.sunDirection = s.sunDirection;
   f.sunColor = s.sunColor;
@@ -36,6 +38,8 @@ SkyFrame skyFrame(const FrameSettings& s, const Heightfield& field, const glm::m
   for (double cx : {0.0, extent_x})
     for (double cz : {0.0, extent_z})
       farthest = std::max(farthest, std::hypot(cx - s.camera.position_m.x, cz - s.camera.position_m.z));
+  if (far_field != nullptr && far_field->draws() > 0)
+    farthest = std::max(farthest, far_field->farthestCorner_m(glm::vec3(s.camera.position_m)));
   // In the atmosphere's own (scaled) distances: the volume covers the farthest corner after the scale.
   f.aerialDepth_m = std::max(2000.0, std::ceil(farthest * aerialScale(s) / 1000.0) * 1000.0);
   return f;
@@ -176,7 +180,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   FrameBlock u{};
   u.viewProjRel = s.camera.viewProjectionRelative(aspect);
   u.invViewProjRel = glm::inverse(u.viewProjRel);
-  sky_->update(s.sky, skyFrame(s, field, u.invViewProjRel));
+  sky_->update(s.sky, skyFrame(s, field, u.invViewProjRel, far_field_));
   u.cameraPos = glm::vec4(glm::vec3(s.camera.position_m), 1.0f);
   u.viewport = glm::vec4(float(w), float(h), 1.0f / float(w), 1.0f / float(h));
   u.exposure = float(sky_->exposure());
@@ -259,6 +263,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     run(terrain_pass(far_pass ? DrawSet::Near : DrawSet::All, true));
   }
   if (far_pass) run(terrain_pass(DrawSet::Far, false));
+  if (far_field_ && far_field_->draws() > 0)
+    run(far_field_->pass(hdr_.target(), u, shading, light, s.lighting, s.wireframe, *sky_));
   // The sea, timed with the terrain: after it, so the depth test leaves it only where the terrain is below.
   if (s.seaLevel_m && std::isfinite(*s.seaLevel_m) && double(field.minHeight()) < *s.seaLevel_m)
     run(sea_->pass(hdr_.target(), frame_ubo_.id(), *lighting_, *sky_, field, float(*s.seaLevel_m),
@@ -329,7 +335,7 @@ const std::string& Renderer::terrainVariantError() const {
 
 std::size_t Renderer::gpuBytes() const {
   return drawer_->gpuBytes() + lighting_->gpuBytes() + materials_->gpuBytes() + sky_->gpuBytes() +
-         hdr_.gpuBytes() + sizeof(FrameBlock);
+         hdr_.gpuBytes() + sizeof(FrameBlock) + (far_field_ ? far_field_->gpuBytes() : 0);
 }
 
 }  // namespace krajina::gl

@@ -32,6 +32,7 @@ std::vector<std::string> TerrainShading::defines() const {
       fmt::format("KRAJINA_FIX_FOG {}", s.fog ? 1 : 0),
   };
   if (s.topOnly) d.emplace_back("KRAJINA_SPLAT_TOP_ONLY");
+  if (s.farFieldHole) d.emplace_back("KRAJINA_FAR_FIELD_HOLE");
   return d;
 }
 

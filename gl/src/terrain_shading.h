@@ -28,6 +28,9 @@ struct TerrainShading {
   bool aerialPerspective = true;  // the Frame block's: physical sky and asked for
   bool fog = true;                // the fog density is positive
   bool topOnly = false;           // splat without the side plane (the "terrain top plane" pass)
+  // The far field's pass (gl/far_field.h): the vertex shader lowers the surface inside the fine window's
+  // footprint (KRAJINA_FAR_FIELD_HOLE).
+  bool farFieldHole = false;
 
   auto operator<=>(const TerrainShading&) const = default;
 

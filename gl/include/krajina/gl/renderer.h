@@ -108,6 +108,7 @@ struct RendererOptions {
 
 class TerrainDrawer;
 class StagedUploads;
+class FarFieldTerrain;
 
 class Renderer {
  public:
@@ -147,6 +148,10 @@ class Renderer {
   // calls it once, after create).
   void reserveStaging();
   bool staging() const { return staging_; }
+  // A streamed terrain's far field (gl/far_field.h): drawn after the terrain, before the sea, in its own
+  // pass ("terrain beyond the window") whenever it has draws; the sky's aerial volume reaches its farthest
+  // corner. Null: none. It must outlive its use (until another is set).
+  void setFarField(FarFieldTerrain* far_field) { far_field_ = far_field; }
   // The staged terrain's uploads left, in uploadStaged's bytes (0 when none is staged).
   std::size_t stagedBytesLeft() const;
 
@@ -183,6 +188,7 @@ class Renderer {
   bool holes_ = false;  // RendererOptions::materials.holes: the drawers' KRAJINA_HOLES programs
   std::unique_ptr<Sky> sky_;
   std::unique_ptr<TerrainDrawer> drawer_;
+  FarFieldTerrain* far_field_ = nullptr;
   std::optional<SeaSurface> sea_;
   HdrFrame hdr_;
   Program resolve_program_;
