@@ -34,8 +34,8 @@ std::unique_ptr<FarFieldStream> FarFieldStream::create(std::shared_ptr<const Til
   wo.tiles = tiles;
   wo.prefetch = 1;
   wo.level = level;
-  TileCacheOptions co;  // the window and its prefetch ring, no more
-  co.capacityBytes = std::size_t((tiles + 2) * (tiles + 2)) * source->layout().tileBytes();
+  TileCacheOptions co;  // the window and its prefetch ring, and a tile for the loader to load into
+  co.capacityBytes = std::size_t((tiles + 2) * (tiles + 2) + 2) * source->layout().tileBytes();
   auto cache = TileCache::create(std::move(source), co);
   if (!cache) throw UsageError("--far-field: " + cache.error().message);
   f->cache_ = std::move(*cache);

@@ -727,6 +727,24 @@ import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 assert len(rows) == 40 and sum(int(r["window_moved"]) for r in rows) >= 2, [r["window_moved"] for r in rows]
 PY
+    # The far field (--far-field LEVEL, default 3): its pass, its own cache within its cap, its fog; off with 0.
+    python3 - inf.json <<'PY' || fail "render --infinite far field"
+import json, sys
+j = json.load(open(sys.argv[1]))
+f = j["infinite"]["far_field"]
+assert "terrain beyond the window" in j["passes"], j["passes"]
+assert f["level"] == 3 and f["triangles"] > 0 and 0 < f["cache_peak_bytes"] <= f["cache_cap_bytes"], f
+assert f["tiles_resident"] == 100, f  # 8² + a ring of 36
+assert abs(j["lighting"]["fog_density_per_m"] - 1.6094379124341003 / (3 * 64 * 8 * 10)) < 1e-12, j["lighting"]
+PY
+    expect_exit 0 "render --infinite --far-field 0" -- "$krajina" render "${inf[@]}" --size 64x36 --far-field 0 \
+      -o nofar.png
+    python3 -c "import json; j=json.load(open('nofar.json')); assert 'far_field' not in j['infinite'] and 'terrain beyond the window' not in j['passes'], j" \
+      || fail "--far-field 0 still drew a far field"
+    expect_exit 2 "--far-field 5" -- "$krajina" render "${inf[@]}" --far-field 5 -o x.png
+    expect_err_mentions "--far-field"
+    expect_exit 2 "--far-field too narrow" -- "$krajina" render "${inf[@]}" --far-field 1 --far-field-tiles 2 -o x.png
+    expect_err_mentions "must exceed the fine window"
     expect_exit 2 "--infinite with geomipmap" -- "$krajina" render "${inf[@]}" --method geomipmap -o x.png
     expect_err_mentions "method 'geomipmap' cannot stream tiles"
     expect_exit 2 "--infinite bad tile size" -- "$krajina" render --infinite --tile-size 100 -o x.png
