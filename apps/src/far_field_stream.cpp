@@ -3,21 +3,41 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "app.h"
 #include "krajina/core/far_field.h"
-#include "prepared_window.h"
 
 namespace krajina::app {
+namespace {
+
+// What the far field's prepare step makes on its worker.
+struct FarWindow {
+  std::shared_ptr<LodMethod> method;
+  SplatMap splat;
+  std::vector<std::uint32_t> colour;
+  std::vector<std::vector<std::uint32_t>> colour_levels;
+  bool has_maps = false;
+};
+
+}  // namespace
+
+struct FarFieldStream::Shared {
+  LodConfig config;
+  std::mutex mutex;
+  std::optional<MaterialRules> rules;              // set by attach()
+  std::shared_ptr<const MaterialLayerSet> layers;  // set by attach()
+};
 
 FarFieldStream::~FarFieldStream() {
   window_.reset();  // its worker first: it reads the cache
 }
 
 std::unique_ptr<FarFieldStream> FarFieldStream::create(std::shared_ptr<const TileSource> source, int level,
-                                                       int tiles, int fine_tiles, TileWindow::Prepare prepare,
+                                                       int tiles, int fine_tiles, const LodConfig& config,
                                                        glm::dvec2 camera) {
   const int r = 1 << level;
   if (fine_tiles + 2 * r > tiles * r)
@@ -30,6 +50,30 @@ std::unique_ptr<FarFieldStream> FarFieldStream::create(std::shared_ptr<const Til
         fmt::format("--far-field {}: the tile source has levels 0..{}", level, source->layout().levels - 1));
   std::unique_ptr<FarFieldStream> f(new FarFieldStream());
   f->level_ = level;
+  f->shared_ = std::make_shared<Shared>();
+  f->shared_->config = config;
+  const std::shared_ptr<Shared> shared = f->shared_;
+  TileWindow::Prepare prepare = [shared](const WindowContents& w) -> Result<std::shared_ptr<void>> {
+    auto made = makeLodMethod("cdlod");
+    if (!made) return made.error();
+    auto out = std::make_shared<FarWindow>();
+    out->method = std::shared_ptr<LodMethod>(std::move(*made));
+    if (Status s = out->method->build(*w.field, shared->config); !s) return s.error();
+    std::optional<MaterialRules> rules;
+    std::shared_ptr<const MaterialLayerSet> layers;
+    {
+      const std::lock_guard lock(shared->mutex);
+      rules = shared->rules;
+      layers = shared->layers;
+    }
+    if (rules && layers) {
+      out->splat = computeSplatMap(*w.field, {}, *rules, 1, w.origin_m);
+      out->colour = computeColourMap(out->splat, layers->meanAlbedo, 1);
+      out->colour_levels = colourMapLevels(out->colour, w.field->width(), w.field->height());
+      out->has_maps = true;
+    }
+    return std::shared_ptr<void>(std::move(out));
+  };
   TileWindowOptions wo;
   wo.tiles = tiles;
   wo.prefetch = 1;
@@ -48,12 +92,16 @@ std::unique_ptr<FarFieldStream> FarFieldStream::create(std::shared_ptr<const Til
 }
 
 void FarFieldStream::attach(gl::Renderer& renderer, gl::TerrainMaterialsOptions materials) {
-  auto prepared = std::static_pointer_cast<PreparedWindow>(shown_.prepared);
+  auto prepared = std::static_pointer_cast<FarWindow>(shown_.prepared);
   materials.holes = nullptr;
   materials.worldOrigin_m = shown_.origin_m;
   materials.layers = renderer.materials().layers();
-  layers_ = materials.layers;
-  if (materials.rules) rules_ = *materials.rules;
+  {
+    const std::lock_guard lock(shared_->mutex);
+    shared_->layers = materials.layers;
+    shared_->rules =
+        materials.rules.value_or(rulesForRelief(shown_.field->minHeight(), shown_.field->maxHeight()));
+  }
   auto made = gl::FarFieldTerrain::create(*shown_.field, *prepared->method, materials);
   if (!made) throw InternalError("--far-field: " + made.error().message);
   gpu_ = std::move(*made);
@@ -62,10 +110,10 @@ void FarFieldStream::attach(gl::Renderer& renderer, gl::TerrainMaterialsOptions 
 }
 
 void FarFieldStream::stage(WindowContents w) {
-  auto p = std::static_pointer_cast<PreparedWindow>(w.prepared);
+  auto p = std::static_pointer_cast<FarWindow>(w.prepared);
   if (!p->has_maps) {  // prepared before attach(): made here, once
-    p->splat = computeSplatMap(*w.field, {}, rules_, 1, w.origin_m);
-    p->colour = computeColourMap(p->splat, layers_->meanAlbedo, 1);
+    p->splat = computeSplatMap(*w.field, {}, *shared_->rules, 1, w.origin_m);
+    p->colour = computeColourMap(p->splat, shared_->layers->meanAlbedo, 1);
     p->colour_levels = colourMapLevels(p->colour, w.field->width(), w.field->height());
     p->has_maps = true;
   }
@@ -105,7 +153,7 @@ void FarFieldStream::prepareFrame(const Camera& world_camera, glm::dvec2 fine_or
   Camera local = world_camera;
   local.position_m.x -= shown_.origin_m.x;
   local.position_m.z -= shown_.origin_m.y;
-  auto prepared = std::static_pointer_cast<PreparedWindow>(shown_.prepared);
+  auto prepared = std::static_pointer_cast<FarWindow>(shown_.prepared);
   prepared->method->select(View::fromCamera(local, w, h), float(error_px), list_);
   const glm::vec2 offset = glm::vec2(fine_origin - shown_.origin_m);
   const FarFieldHole hole{offset, offset + glm::vec2(fine.extentX(), fine.extentZ())};

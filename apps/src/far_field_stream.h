@@ -22,13 +22,16 @@ class FarFieldStream {
   // Fills the coarse window around camera_world_xz (waits for its tiles). Throws UsageError when the
   // source has no such level, a tile fails, or the coarse window would not hold the fine one with a coarse
   // tile to spare on every side (fine_tiles + 2·2^level > tiles·2^level).
+  // Its windows' prepare step (on its worker): their CDLOD quadtree (config) and, once attach() gave the
+  // materials, their splat and colour maps; nothing else (no bakes: the far field is lit without them).
   static std::unique_ptr<FarFieldStream> create(std::shared_ptr<const TileSource> source, int level,
-                                                int tiles, int fine_tiles, TileWindow::Prepare prepare,
+                                                int tiles, int fine_tiles, const LodConfig& config,
                                                 glm::dvec2 camera_world_xz);
   ~FarFieldStream();
 
   // After the renderer is made: the far field's textures from the current coarse window (materials: the
-  // renderer's options, anchored at the coarse window's origin), attached to the renderer.
+  // renderer's options, anchored at the coarse window's origin; their rules colour the windows to come),
+  // attached to the renderer.
   void attach(gl::Renderer& renderer, gl::TerrainMaterialsOptions materials);
   // Per frame, never waits: the coarse window's requests and moves; with may_upload, at most budget_bytes
   // of a staged coarse window. Returns the bytes uploaded.
@@ -54,8 +57,8 @@ class FarFieldStream {
   std::unique_ptr<TileCache> cache_;
   std::unique_ptr<TileWindow> window_;
   std::unique_ptr<gl::FarFieldTerrain> gpu_;
-  std::shared_ptr<const MaterialLayerSet> layers_;  // the renderer's (for a window prepared before attach)
-  MaterialRules rules_;
+  struct Shared;  // what the worker's prepare step reads: the CDLOD config, the materials once attached
+  std::shared_ptr<Shared> shared_;
   WindowContents shown_;
   std::optional<WindowContents> staged_, queued_;
   DrawList list_;

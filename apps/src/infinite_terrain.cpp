@@ -13,7 +13,6 @@
 #include "krajina/core/gdal_tiles.h"
 #include "krajina/core/materials.h"
 #include "krajina/core/procedural_tiles.h"
-#include "prepared_window.h"
 
 namespace krajina::app {
 
@@ -52,6 +51,19 @@ void addInfiniteOptions(CLI::App& cmd, InfiniteOptions& opt) {
       ->default_val(8)
       ->check(CLI::Range(2, 32));
 }
+
+namespace {
+
+struct PreparedWindow {
+  std::shared_ptr<LodMethod> method;
+  SplatMap splat;
+  std::vector<std::uint32_t> colour;
+  std::vector<std::vector<std::uint32_t>> colour_levels;  // its mip levels (the upload is rows only)
+  std::vector<std::uint8_t> holes;  // --nodata hole: the window's void mask (0 / 255), for the renderer
+  bool has_maps = false;
+};
+
+}  // namespace
 
 struct InfiniteTerrain::Impl {
   LodConfig config;
@@ -204,15 +216,14 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
   TileWindowOptions wo;
   wo.tiles = window_tiles;
   wo.prefetch = 1;
-  const TileWindow::Prepare far_prepare = prepare;
-  auto window = TileWindow::create(*t->cache_, wo, prepare);
+  auto window = TileWindow::create(*t->cache_, wo, std::move(prepare));
   if (!window) throw UsageError("--window-tiles: " + window.error().message);
   t->window_ = std::move(*window);
   const auto t0 = std::chrono::steady_clock::now();
   t->fillAt(*camera);
   // The far field, where there is an edge to draw beyond (a raster the window holds has none) and no holes.
   if (o.far_field > 0 && !t->raster_fits_ && terrain.nodata != "hole")
-    t->far_ = FarFieldStream::create(far_source, o.far_field, o.far_field_tiles, window_tiles, far_prepare,
+    t->far_ = FarFieldStream::create(far_source, o.far_field, o.far_field_tiles, window_tiles, method.config,
                                      *camera);
   t->prepared_.load_ms = msSince(t0);
   return t;
