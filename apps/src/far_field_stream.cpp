@@ -10,6 +10,7 @@
 
 #include "app.h"
 #include "krajina/core/far_field.h"
+#include "window_maps.h"
 
 namespace krajina::app {
 namespace {
@@ -67,10 +68,7 @@ std::unique_ptr<FarFieldStream> FarFieldStream::create(std::shared_ptr<const Til
       layers = shared->layers;
     }
     if (rules && layers) {
-      out->splat = computeSplatMap(*w.field, {}, *rules, 1, w.origin_m);
-      out->colour = computeColourMap(out->splat, layers->meanAlbedo, 1);
-      out->colour_levels = colourMapLevels(out->colour, w.field->width(), w.field->height());
-      out->has_maps = true;
+      makeWindowMaps(*out, *w.field, *rules, *layers, w.origin_m);
     }
     return std::shared_ptr<void>(std::move(out));
   };
@@ -112,10 +110,7 @@ void FarFieldStream::attach(gl::Renderer& renderer, gl::TerrainMaterialsOptions 
 void FarFieldStream::stage(WindowContents w) {
   auto p = std::static_pointer_cast<FarWindow>(w.prepared);
   if (!p->has_maps) {  // prepared before attach(): made here, once
-    p->splat = computeSplatMap(*w.field, {}, *shared_->rules, 1, w.origin_m);
-    p->colour = computeColourMap(p->splat, shared_->layers->meanAlbedo, 1);
-    p->colour_levels = colourMapLevels(p->colour, w.field->width(), w.field->height());
-    p->has_maps = true;
+    makeWindowMaps(*p, *w.field, *shared_->rules, *shared_->layers, w.origin_m);
   }
   if (Status s = gpu_->stage(*w.field, std::move(p->splat), std::move(p->colour), w.origin_m,
                              std::move(p->colour_levels));

@@ -13,6 +13,7 @@
 #include "krajina/core/gdal_tiles.h"
 #include "krajina/core/materials.h"
 #include "krajina/core/procedural_tiles.h"
+#include "window_maps.h"
 
 namespace krajina::app {
 
@@ -206,10 +207,7 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
       layers = impl->layers;
     }
     if (layers) {
-      out->splat = computeSplatMap(*w.field, {}, impl->rules, 1, w.origin_m);
-      out->colour = computeColourMap(out->splat, layers->meanAlbedo, 1);
-      out->colour_levels = colourMapLevels(out->colour, w.field->width(), w.field->height());
-      out->has_maps = true;
+      makeWindowMaps(*out, *w.field, impl->rules, *layers, w.origin_m);
     }
     return std::shared_ptr<void>(std::move(out));
   };
@@ -322,10 +320,7 @@ void InfiniteTerrain::prepareFrame(const Camera& world_camera, int width_px, int
 void InfiniteTerrain::stage(WindowContents w, gl::Renderer& renderer) {
   auto p = std::static_pointer_cast<PreparedWindow>(w.prepared);
   if (!p->has_maps) {  // prepared before attach(): made here, once
-    p->splat = computeSplatMap(*w.field, {}, impl_->rules, 1, w.origin_m);
-    p->colour = computeColourMap(p->splat, renderer.materials().layers()->meanAlbedo, 1);
-    p->colour_levels = colourMapLevels(p->colour, w.field->width(), w.field->height());
-    p->has_maps = true;
+    makeWindowMaps(*p, *w.field, impl_->rules, *renderer.materials().layers(), w.origin_m);
   }
   if (Status s = renderer.stageTerrain(*w.field, std::move(p->splat), std::move(p->colour), w.origin_m,
                                        std::move(p->holes), std::move(p->colour_levels));
