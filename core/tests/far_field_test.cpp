@@ -273,7 +273,7 @@ TEST(FarFieldTest, AGdalCoarseLevelReadsTheRastersOverviewsAtTheSamplesPlaces) {
   // A copy of the fixture with AVERAGE overviews of 2, 4, 8, and a linear ramp with the same overviews: over
   // the ramp the overview read bilinearly at the sample's place is the ramp's height there (a half-pixel
   // placement error would show as a step of (r − 1)/2 pixels of slope); over the DEM each coarse sample lies
-  // within the heights of the 2r × 2r pixels around its place (the overviews average blocks of r × r).
+  // within the heights of the pixels within r of its place (the overviews average blocks of r × r).
   testing::TempDir dir;
   const std::string dem = dir.file("dem.tif"), ramp = dir.file("ramp.tif");
   fs::copy_file(kJacksboro, dem);
