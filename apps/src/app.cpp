@@ -256,12 +256,16 @@ std::shared_ptr<const Heightfield> loadTerrain(AppContext& app, const TerrainOpt
 }
 
 GeoSite siteCentre(const GeoSite& south_west, const Heightfield& field) {
+  return siteCentre(south_west, field.extentX(), field.extentZ());
+}
+
+GeoSite siteCentre(const GeoSite& south_west, double extent_x_m, double extent_z_m) {
   constexpr double kEarthRadius_m = 6371008.8;  // the mean radius (IUGG)
   constexpr double kDegPerRad = 57.29577951308232;
   const double lat_deg =
-      std::clamp(south_west.latitude_deg + 0.5 * field.extentZ() / kEarthRadius_m * kDegPerRad, -90.0, 90.0);
+      std::clamp(south_west.latitude_deg + 0.5 * extent_z_m / kEarthRadius_m * kDegPerRad, -90.0, 90.0);
   const double cos_lat = std::max(std::cos(lat_deg / kDegPerRad), 1e-6);
-  double lon_deg = south_west.longitude_deg + 0.5 * field.extentX() / (kEarthRadius_m * cos_lat) * kDegPerRad;
+  double lon_deg = south_west.longitude_deg + 0.5 * extent_x_m / (kEarthRadius_m * cos_lat) * kDegPerRad;
   lon_deg = std::remainder(lon_deg, 360.0);  // (−180, 180]
   return {lat_deg, lon_deg};
 }

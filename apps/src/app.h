@@ -87,6 +87,9 @@ std::shared_ptr<const Heightfield> loadTerrain(
 // geographic raster's field has one spacing, its N–S one, so the longitude can be off by a few hundredths of
 // a degree (jacksboro_3s.tif: 0.04°, a tenth of a minute of the sun's time).
 GeoSite siteCentre(const GeoSite& south_west, const Heightfield& field);
+// The same from the map's extent in metres (east–west, north–south): a streamed raster's (--tiles), which no
+// one field holds.
+GeoSite siteCentre(const GeoSite& south_west, double extent_x_m, double extent_z_m);
 
 struct CameraOptions {
   std::string position;  // "X,Y,Z"

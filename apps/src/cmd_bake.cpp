@@ -158,7 +158,7 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
   std::optional<Georeference> georef;
   std::optional<GeoSite> site;
   auto field = loadTerrain(app, terrain, nullptr, nullptr, nullptr, &georef, &site);
-  sunAtTerrainSite(app, p.sun, site, *field, resolved);
+  sunAtTerrainSite(app, p.sun, site ? std::optional(siteCentre(*site, *field)) : std::nullopt, resolved);
   const SunState sun = resolved.state;
   // auto: GeoTIFF when the input says where it lies and GDAL can write it.
   const bool tif = format == "tif" || (format == "auto" && georef && geoTiffAvailable());

@@ -237,6 +237,14 @@ void runView(AppContext& app, const ViewOptions& o) {
   InfiniteTerrain* infinite = streamed.infinite.get();
   sunAtTerrainSite(app, o.scene, terrain, scene);
   Window window(w, h, app.settings.window.vsync && o.frames == 0, app.settings.window.fullscreen);
+  // The stream's GL objects (the far field's textures and drawer) go while the window's context is current:
+  // `streamed` was made before the window, so without this it would outlive the context (also when an
+  // exception unwinds). Declared before the renderer, so the renderer, which points at the far field, goes
+  // first.
+  struct StreamBeforeContext {
+    ViewerTerrain& s;
+    ~StreamBeforeContext() { s.infinite.reset(); }
+  } stream_before_context{streamed};
   gl::DebugMessenger debug;
   debug.install();
   const gl::ContextInfo info = gl::queryContextInfo();

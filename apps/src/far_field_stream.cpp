@@ -10,7 +10,7 @@
 
 #include "app.h"
 #include "krajina/core/far_field.h"
-#include "window_maps.h"
+#include "window_maps.h"  // kMaxWindowSamples
 
 namespace krajina::app {
 namespace {
@@ -46,6 +46,11 @@ std::unique_ptr<FarFieldStream> FarFieldStream::create(std::shared_ptr<const Til
         "--far-field {}: its window of {} tiles at level {} spans {} fine tiles, which must exceed the fine "
         "window's {} by a coarse tile ({} fine tiles) on each side; raise --far-field-tiles or the level",
         level, tiles, level, tiles * r, fine_tiles, r));
+  if (const std::int64_t side = std::int64_t(tiles) * (source->layout().samples - 1) + 1;
+      side > kMaxWindowSamples)
+    throw UsageError(
+        fmt::format("--far-field-tiles {} of {}² samples: a far window of {}² samples; at most {}²", tiles,
+                    source->layout().samples, side, kMaxWindowSamples));
   if (level >= source->layout().levels)
     throw UsageError(
         fmt::format("--far-field {}: the tile source has levels 0..{}", level, source->layout().levels - 1));

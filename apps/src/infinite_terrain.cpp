@@ -88,10 +88,10 @@ InfiniteTerrain::~InfiniteTerrain() {
 
 namespace {
 
-// --tiles: the heightmap as a GDAL tile source; the terrain options that a streamed raster cannot honour
-// are refused.
+// --tiles: the heightmap as a GDAL tile source with tiles read `border` samples beyond their edges; the
+// terrain options that a streamed raster cannot honour are refused.
 std::unique_ptr<GdalTileSource> openRasterTiles(AppContext& app, const TerrainOptions& terrain,
-                                                const InfiniteOptions& o) {
+                                                const InfiniteOptions& o, int border, bool warn = true) {
   if (terrain.path.empty())
     throw UsageError("--tiles: streams a heightmap file or a directory of .hgt tiles: give its path");
   if (terrain.format != "auto" && terrain.format != "gdal")
@@ -101,16 +101,15 @@ std::unique_ptr<GdalTileSource> openRasterTiles(AppContext& app, const TerrainOp
     throw UsageError("--tiles: RAW heightmaps cannot stream (wrap them in a GDAL .vrt or GeoTIFF)");
   GdalTileOptions g;
   g.samples = o.tile_samples;
-  g.border = 1;
+  g.border = border;
   g.spacing_m = terrain.spacing_m;
   g.heightScale = terrain.height_scale.value_or(1.0f);
   g.voidHeight_m = terrain.nodata_height_m;
-  g.keepVoids = terrain.nodata == "hole";                    // each window's mask, drawn as holes
-  if (o.ambient_occlusion) g.border = kSkyVisibilityBorder;  // read for the bake, cut to 1 after it
-  g.levels = o.far_field + 1;  // the far field's level (without voids: none under hole)
+  g.keepVoids = terrain.nodata == "hole";  // each window's mask, drawn as holes
+  g.levels = o.far_field + 1;              // the far field's level (without voids: none under hole)
   auto source = openGdalTileSource(terrain.path, g);
   if (!source) throw UsageError(source.error().message);
-  if (!app.quiet)
+  if (!app.quiet && warn)
     for (const std::string& warning : (*source)->info().warnings)
       fmt::print(stderr, "warning: {}\n", warning);
   return std::move(*source);
@@ -142,6 +141,15 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     throw UsageError(fmt::format("--tile-size {}: expected 2^n+1 in 17..1025", o.tile_samples));
   if (o.window_tiles < 2 || o.window_tiles > 32)
     throw UsageError(fmt::format("--window-tiles {}: expected 2..32", o.window_tiles));
+  if (std::int64_t(o.window_tiles) * (o.tile_samples - 1) + 1 > kMaxWindowSamples)
+    throw UsageError(fmt::format("--window-tiles {} of --tile-size {}: a window of {}² samples; at most {}²",
+                                 o.window_tiles, o.tile_samples,
+                                 std::int64_t(o.window_tiles) * (o.tile_samples - 1) + 1, kMaxWindowSamples));
+  if (const std::int64_t far_side = std::int64_t(o.far_field_tiles) * (o.tile_samples - 1) + 1;
+      o.far_field > 0 && far_side > kMaxWindowSamples)
+    throw UsageError(
+        fmt::format("--far-field-tiles {} of {}² samples: a far window of {}² samples; at most {}²",
+                    o.far_field_tiles, o.tile_samples, far_side, kMaxWindowSamples));
   if (o.loader_threads < 1 || o.loader_threads > 16)
     throw UsageError(fmt::format("--tile-threads {}: expected 1..16", o.loader_threads));
 
@@ -149,16 +157,25 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
   t->upload_budget_bytes_ = o.upload_mib > 0.0
                                 ? std::max<std::size_t>(1, std::size_t(o.upload_mib * 1048576.0))
                                 : std::numeric_limits<std::size_t>::max();
-  std::shared_ptr<const TileSource> source;
+  // With AO the fine tiles are read with the bake's border (kSkyVisibilityBorder, cut to 1 after it); the far
+  // field draws no AO, so its coarse tiles come from a source of its own with a border of 1 (a coarse tile
+  // read with 64 more coarse samples a side would cost a level-3 GDAL read 4^3 times those, and the
+  // procedural synthesis ~4× its samples).
+  const int border = o.ambient_occlusion ? kSkyVisibilityBorder : 1;
+  const bool own_far_source = o.far_field > 0 && border != 1;
+  std::shared_ptr<const TileSource> source, far_source;
   int window_tiles = o.window_tiles;
   if (o.tiles) {
-    std::unique_ptr<GdalTileSource> raster = openRasterTiles(app, terrain, o);
+    std::unique_ptr<GdalTileSource> raster = openRasterTiles(app, terrain, o, border);
     const GdalMosaicInfo& info = raster->info();
     t->min_height_m_ = info.minHeight_m;
     t->latitude_deg_ = info.latitude_deg;
     t->max_height_m_ = info.maxHeight_m;
     const double spacing = raster->layout().spacing_m;
     t->world_extent_m_ = glm::dvec2(double(info.width - 1) * spacing, double(info.height - 1) * spacing);
+    if (info.latitude_deg && info.longitude_deg)  // the whole raster's centre: the real sun's site
+      t->prepared_.centre =
+          siteCentre({*info.latitude_deg, *info.longitude_deg}, t->world_extent_m_->x, t->world_extent_m_->y);
     const auto cov = raster->coverage(0);
     t->raster_fits_ = cov && cov->x1 <= o.window_tiles && cov->z1 <= o.window_tiles;
     // A raster the window holds: the smallest window that does (cut at the raster's last sample, it is the
@@ -167,24 +184,29 @@ std::unique_ptr<InfiniteTerrain> InfiniteTerrain::create(AppContext& app, const 
     t->window_extent_m_ = double(window_tiles) * raster->layout().tileExtent_m(0);
     if (!camera) camera = 0.5 * *t->world_extent_m_;  // the raster's centre
     source = std::shared_ptr<const TileSource>(std::move(raster));
+    if (own_far_source) far_source = openRasterTiles(app, terrain, o, 1, false);
   } else {
     const Settings::Terrain& st = app.settings.terrain;
     ProceduralTerrainOptions p;
     p.seed = terrain.seed ? std::uint64_t(*terrain.seed) : st.seed;
     p.heightRange_m = terrain.height_range_m.value_or(st.height_range_m);
     p.layout.samples = o.tile_samples;
-    p.layout.border = o.ambient_occlusion ? kSkyVisibilityBorder : 1;
+    p.layout.border = border;
     p.layout.spacing_m = terrain.spacing_m ? *terrain.spacing_m : st.spacing_m.value_or(10.0f);
     p.layout.levels = o.far_field + 1;
     auto made = makeProceduralTileSource(p);
     if (!made) throw UsageError("--infinite: " + made.error().message);
     t->max_height_m_ = p.heightRange_m;
     source = std::shared_ptr<const TileSource>(std::move(*made));
+    if (own_far_source) {
+      p.layout.border = 1;
+      auto far = makeProceduralTileSource(p);
+      if (!far) throw UsageError("--infinite: " + far.error().message);
+      far_source = std::shared_ptr<const TileSource>(std::move(*far));
+    }
   }
-  // The far field draws no AO: its coarse tiles come from the source before the bakes (still read with the
-  // bakes' border, which its windows cut off).
-  const std::shared_ptr<const TileSource> far_source = source;
-  if (o.ambient_occlusion) {  // each tile's sky visibility, baked by the loaders over its border
+  if (!far_source) far_source = source;  // before the bakes: the far field draws no AO
+  if (o.ambient_occlusion) {             // each tile's sky visibility, baked by the loaders over its border
     auto baked = withSkyVisibility(std::move(source), {kSkyVisibilityBorder, 1, 16});
     if (!baked) throw InternalError(baked.error().message);
     source = std::move(*baked);

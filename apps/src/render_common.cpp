@@ -70,6 +70,7 @@ PreparedTerrain prepareTerrain(AppContext& app, const TerrainOptions& terrain, c
   PreparedTerrain p;
   auto t0 = std::chrono::steady_clock::now();
   p.field = loadTerrain(app, terrain, nullptr, nullptr, &p.key, nullptr, &p.site, &p.holes);
+  if (p.site) p.centre = siteCentre(*p.site, *p.field);
   p.load_ms = msSince(t0);
   const std::string name = method.method.empty() ? app.settings.terrain.method : method.method;
   p.error_px = method.error_px > 0 ? method.error_px : app.settings.terrain.error_px;

@@ -48,6 +48,7 @@ struct PreparedTerrain {
   // The file's south-west sample, when it is georeferenced: the materials' snow and tree line from its
   // latitude, the real sun at the map's centre (sunAtTerrainSite).
   std::optional<GeoSite> site;
+  std::optional<GeoSite> centre;  // the whole map's centre (siteCentre), where the real sun is seen from
   std::shared_ptr<const std::vector<std::uint8_t>> holes;  // --nodata hole: the raster's voids (loadTerrain)
 };
 // The rings' layout is made for a viewport of width × height pixels seen through `camera`'s field of view

@@ -237,14 +237,13 @@ ResolvedSun resolveSun(const AppContext& app, const SunSourceOptions& opt) {
 }
 
 bool sunAtTerrainSite(const AppContext& app, const SunSourceOptions& opt,
-                      const std::optional<GeoSite>& south_west, const Heightfield& field, ResolvedSun& sun) {
-  if (!south_west || sun.source.model != SunModel::Spa || opt.latitude_deg || opt.longitude_deg ||
+                      const std::optional<GeoSite>& centre, ResolvedSun& sun) {
+  if (!centre || sun.source.model != SunModel::Spa || opt.latitude_deg || opt.longitude_deg ||
       app.settings.sun.site_given)
     return false;
-  const GeoSite centre = siteCentre(*south_west, field);
   SunSource source = sun.source;
-  source.latitude_deg = centre.latitude_deg;
-  source.longitude_deg = centre.longitude_deg;
+  source.latitude_deg = centre->latitude_deg;
+  source.longitude_deg = centre->longitude_deg;
   Result<SunState> state = evaluateSun(source);
   // The date was accepted at the default site; a site in range cannot make SPA refuse it.
   if (!state) throw UsageError(fmt::format("the real sun at the terrain's site: {}", state.error().message));
@@ -255,7 +254,7 @@ bool sunAtTerrainSite(const AppContext& app, const SunSourceOptions& opt,
 bool sunAtTerrainSite(const AppContext& app, const SceneOptions& opt, const PreparedTerrain& terrain,
                       ResolvedScene& scene) {
   ResolvedSun sun{scene.sun_source, scene.sun};
-  if (!terrain.field || !sunAtTerrainSite(app, opt.sun, terrain.site, *terrain.field, sun)) return false;
+  if (!sunAtTerrainSite(app, opt.sun, terrain.centre, sun)) return false;
   scene.sun_source = sun.source;
   scene.sun = sun.state;
   return true;

@@ -130,10 +130,10 @@ gl::SkySettings resolveSky(const AppContext& app, const SkyOptions& opt);
 ResolvedSun resolveSun(const AppContext& app, const SunSourceOptions& opt);
 // The real sun over a georeferenced map: when the sun is SPA's and no site is named (neither --lat nor --lon,
 // nor the settings' [sun] latitude_deg or longitude_deg), its observer moves from the settings' default site
-// to the map's centre (siteCentre of the file's south-west sample) and the sun is evaluated there. Returns
+// to the map's centre (PreparedTerrain::centre, siteCentre) and the sun is evaluated there. Returns
 // whether it moved. The commands call it once the terrain is loaded.
 bool sunAtTerrainSite(const AppContext& app, const SunSourceOptions& opt,
-                      const std::optional<GeoSite>& south_west, const Heightfield& field, ResolvedSun& sun);
+                      const std::optional<GeoSite>& centre, ResolvedSun& sun);
 bool sunAtTerrainSite(const AppContext& app, const SceneOptions& opt, const PreparedTerrain& terrain,
                       ResolvedScene& scene);
 

@@ -11,6 +11,10 @@
 
 namespace krajina::app {
 
+// The most samples a side a streamed window (the fine one or the far field's) may have: 8193² is 256 MiB of
+// heights and about 1.6 GiB of GPU textures with the second set (25 B a sample); larger asks are refused.
+inline constexpr int kMaxWindowSamples = 8193;
+
 // Fills out.splat, out.colour, out.colour_levels and sets out.has_maps.
 template <class Prepared>
 void makeWindowMaps(Prepared& out, const Heightfield& field, const MaterialRules& rules,

@@ -811,6 +811,12 @@ PY
     expect_err_mentions "--far-field"
     expect_exit 2 "--far-field too narrow" -- "$krajina" render "${inf[@]}" --far-field 1 --far-field-tiles 2 -o x.png
     expect_err_mentions "must exceed the fine window"
+    # Windows too large to hold are refused before anything is loaded (kMaxWindowSamples: 8193² samples).
+    expect_exit 2 "--window-tiles too large" -- "$krajina" render --infinite --window-tiles 32 --tile-size 513 -o x.png
+    expect_err_mentions "a window of 16385² samples; at most 8193²"
+    expect_exit 2 "--far-field-tiles too large" -- "$krajina" render --infinite --tile-size 513 --far-field-tiles 32 \
+      -o x.png
+    expect_err_mentions "a far window of 16385² samples; at most 8193²"
     expect_exit 2 "--infinite with geomipmap" -- "$krajina" render "${inf[@]}" --method geomipmap -o x.png
     expect_err_mentions "method 'geomipmap' cannot stream tiles"
     expect_exit 2 "--infinite bad tile size" -- "$krajina" render --infinite --tile-size 100 -o x.png
@@ -851,6 +857,17 @@ PY
     expect_exit 0 "render whole" -- "$krajina" render "$src" --method cdlod --shadows off --no-ao --size 320x180 \
       -o whole.png
     cmp -s tiles.png whole.png || fail "the streamed mosaic does not render as the raster loaded whole"
+    # The real sun at the streamed raster's own centre, as for the raster loaded whole (scene_sun_spa).
+    expect_exit 0 "render --tiles, spa sun" -- "$krajina" render mosaic.vrt --tiles --shadows off --no-ao \
+      --size 64x36 --sun-model spa --date 2026-06-21T20:00:00-04:00 -o tiles_sun.png
+    expect_exit 0 "render whole, spa sun" -- "$krajina" render "$src" --method cdlod --shadows off --no-ao \
+      --size 64x36 --sun-model spa --date 2026-06-21T20:00:00-04:00 -o whole_sun.png
+    python3 - tiles_sun.json whole_sun.json <<'PY' || fail "--tiles: the real sun's site"
+import json, sys
+t, w = (json.load(open(p))["sun"] for p in sys.argv[1:])
+assert 36.4 < t["latitude_deg"] < 36.7 and -84.4 < t["longitude_deg"] < -84.0, t
+assert abs(t["latitude_deg"] - w["latitude_deg"]) < 1e-6 and abs(t["longitude_deg"] - w["longitude_deg"]) < 1e-6, (t, w)
+PY
     # With the defaults (exact shadows, AO baked per tile with a 64-sample border) against the whole load's
     # own bake and sweep: at most 0.5 % of the channels differ by more than 2, none by more than 8; and the
     # frame differs from the one without shadows and AO (they are drawn).

@@ -25,6 +25,7 @@ GLuint SeaSurface::program(const std::vector<std::string>& defines) const {
     std::vector<std::string_view> views(defines.begin(), defines.end());
     if (holes_) views.emplace_back("KRAJINA_HOLES");
     auto built = buildProgram({"sea.vert", "sea.frag"}, views);
+    if (!built) variant_error_ = built.error().message;
     it = variants_.emplace(defines, built ? std::move(*built) : Program()).first;
   }
   return it->second.id() != 0 ? it->second.id() : program_.id();

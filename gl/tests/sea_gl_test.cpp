@@ -136,6 +136,7 @@ TEST(SeaGLTest, EachVariantDrawsWhatTheGenericProgramDraws) {
   EXPECT_EQ(scene.renderer->seaVariants() - before, cases.size());
   testing::renderRgb(*scene.renderer, target, base, scene.select(base));
   EXPECT_EQ(scene.renderer->seaVariants() - before, cases.size());
+  EXPECT_EQ(scene.renderer->seaVariantError(), "");  // built, not fallen back to the generic program
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

@@ -265,15 +265,16 @@ class GdalTiles final : public GdalTileSource {
     const int C0 = c0 * r, R0 = r0 * r;
     const int C1 = std::min(info_.width - 1, (c0 + w - 1) * r),
               R1 = std::min(info_.height - 1, (r0 + h - 1) * r);
+    // One pixel row per coarse row: r times fewer pixels read than the whole block, and a buffer of one row
+    // (the whole block at level 4 of a 1025² tile would be 16 401² floats, 1 GiB).
     std::vector<float> px;
-    if (Status s = readBand(band, C0, R0, C1 - C0 + 1, R1 - R0 + 1, px, errors, key); !s) return s;
     const int pw = C1 - C0 + 1;
     out.assign(std::size_t(w) * std::size_t(h), 0.0f);
-    for (int j = 0; j < h; ++j)
+    for (int j = 0; j < h; ++j) {
+      if (Status s = readBand(band, C0, R0 + std::min(j * r, R1 - R0), pw, 1, px, errors, key); !s) return s;
       for (int i = 0; i < w; ++i)
-        out[std::size_t(j) * std::size_t(w) + std::size_t(i)] =
-            px[std::size_t(std::min(j * r, R1 - R0)) * std::size_t(pw) +
-               std::size_t(std::min(i * r, C1 - C0))];
+        out[std::size_t(j) * std::size_t(w) + std::size_t(i)] = px[std::size_t(std::min(i * r, C1 - C0))];
+    }
     return Ok{};
   }
   // An overview of the band whose size is the band's over `factor` (rounded down or up), if any.

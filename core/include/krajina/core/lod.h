@@ -102,9 +102,9 @@ struct GridInstance {
   glm::vec4 morphRange_m{0.0f};      // CDLOD: the morph range R at the NW, NE, SW, SE corners (cdlod.h)
   float morphStartFraction = 0.0f;   // CDLOD: σ, the morph band is [σ·R, 0.99·R]
   std::uint32_t quadrantMask = 0xF;  // bit k: draw quadrant k (0 NW, 1 NE, 2 SW, 3 SE); partial nodes
-  // CDLOD: bit k (a subset of quadrantMask): quadrant k is wholly fully morphed, so it is drawn with the
-  // mesh's coarse run of that quadrant (the next level's grid: the same surface, a quarter of the triangles;
-  // cdlod.h).
+  // CDLOD: bit s of the 16 sub-blocks (s = 4·quadrant + sub-quadrant, within quadrantMask's quadrants): that
+  // sub-block is wholly fully morphed, so it is drawn with the mesh's coarse run of it (the next level's
+  // grid: the same surface, a quarter of the triangles; cdlod.h, "Coarse sub-blocks").
   std::uint32_t coarseMask = 0;
   std::uint32_t variant = 0;  // method-specific (e.g. which edge-stitching index buffer)
 };

@@ -154,7 +154,7 @@ class Renderer {
   // calls it once, after create).
   void reserveStaging();
   bool staging() const { return staging_; }
-  // A streamed terrain's far field (gl/far_field.h): drawn after the terrain, before the sea, in its own
+  // A streamed terrain's far field (gl/far_field.h): drawn after the sea and the terrain, in its own
   // pass ("terrain beyond the window") whenever it has draws; the sky's aerial volume reaches its farthest
   // corner. Null: none. It must outlive its use (until another is set).
   void setFarField(FarFieldTerrain* far_field) { far_field_ = far_field; }
@@ -180,6 +180,7 @@ class Renderer {
   // The sea's program variants built so far (SeaSurface::pass), one per sky model, aerial perspective and
   // fog.
   std::size_t seaVariants() const { return sea_ ? sea_->variants() : 0; }
+  std::string seaVariantError() const { return sea_ ? sea_->variantError() : std::string(); }
 
   std::size_t gpuBytes() const;
   Sky& sky() { return *sky_; }

@@ -35,6 +35,9 @@ class SeaSurface {
             const Heightfield& field, float sea_level_m, bool wireframe, GLuint holes_texture = 0,
             const TerrainShading* shading = nullptr) const;
   std::size_t variants() const { return variants_.size(); }
+  // The last failed variant build's error (empty: every variant built; a failed one draws with the generic
+  // program).
+  const std::string& variantError() const { return variant_error_; }
 
  private:
   // The program for these defines (plus the holes'), built on first use; the generic one if it fails.
@@ -43,6 +46,7 @@ class SeaSurface {
   bool holes_ = false;
   Program program_;
   mutable std::map<std::vector<std::string>, Program> variants_;  // a failed build keeps an empty Program
+  mutable std::string variant_error_;
   VertexArray empty_vao_;
 };
 
