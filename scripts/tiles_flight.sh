@@ -7,7 +7,8 @@
 # MOSAICS: "big small" (the default), "big" or "small"; BENCH ARGS go to bench flight after the script's
 # own (e.g. --tile-upload-mib 0 --csv f.csv). TILE_CACHE_MIB (default 8) sets the cap: with AO (the default)
 # each tile also holds its sky visibility, and the window of 324 tiles of 65² needs 8.2 MiB (9 suffices; 8
-# with --no-ao).
+# with --no-ao). BIG_EW (default 15) sets the big mosaic's copies east–west (17: 289 copies, 152.8 MiB of
+# heights, 17.0× a 9 MiB cap).
 set -euo pipefail
 krajina=${1:-build/ci/krajina}
 frames=${2:-400}
@@ -32,7 +33,7 @@ mosaic() {  # $1: file, $2: copies east-west, $3: copies north-south
     printf '</VRTRasterBand></VRTDataset>\n'
   } > "$1"
 }
-mosaic "$work/big.vrt" 15 17
+mosaic "$work/big.vrt" "${BIG_EW:-15}" 17
 mosaic "$work/small.vrt" 3 3
 for m in $mosaics; do
   echo "== $m.vrt"
