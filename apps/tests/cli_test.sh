@@ -896,9 +896,12 @@ assert j["method"] == "cdlod" and (j["terrain"]["width"], j["terrain"]["height"]
 assert t["tiles_resident"] == 16 and t["window_origin_m"] == [0.0, 0.0], t  # 4 × 4 tiles of 129 hold it
 assert "mosaic.vrt" in t["source"], t
 PY
-    # Tiles of 33 samples (13 × 11 of them, 0.68 MiB) under a 0.25 MiB cap; paced so the window's worker keeps up.
+    # Tiles of 33 samples (13 × 11 of them, 0.68 MiB) under a 0.25 MiB cap; paced so the window's worker keeps up;
+    # without the per-tile AO bakes (as the --infinite flight above: the loaders fell behind in the sanitizer
+    # build).
     expect_exit 0 "bench flight --tiles" -- "$krajina" bench flight mosaic.vrt --tiles --tile-size 33 \
-      --window-tiles 4 --tile-cache-mib 0.25 --size 64x36 --frames 40 --speed 900 --fps 20 --csv f.csv
+      --window-tiles 4 --tile-cache-mib 0.25 --size 64x36 --frames 40 --speed 900 --fps 20 --no-ao --shadows off \
+      --csv f.csv
     grep -q "tiles: GDAL raster" out || fail "no tiles line: $(cat out)"
     python3 - out f.csv <<'PY' || fail "the flight over the mosaic"
 import csv, re, sys
@@ -913,7 +916,7 @@ PY
     # slices per move, and the window still moves.
     expect_exit 0 "bench flight --tiles --tile-upload-mib 0.05" -- "$krajina" bench flight mosaic.vrt --tiles \
       --tile-size 33 --window-tiles 4 --tile-cache-mib 0.25 --size 64x36 --frames 40 --speed 900 --fps 20 \
-      --tile-upload-mib 0.05 --csv g.csv
+      --no-ao --shadows off --tile-upload-mib 0.05 --csv g.csv
     grep -q "window uploads: .* frames uploaded a slice (at most .* MiB, --tile-upload-mib 0.05)" out \
       || fail "no window uploads line: $(cat out)"
     python3 - g.csv <<'PY' || fail "the uploads were not spread over frames"
