@@ -292,7 +292,8 @@ TEST(GdalTilesTest, BordersAndTilesBeyondTheRasterRepeatItsEdge) {
 
   auto level1 = source->load({0, 0, 1});
   ASSERT_FALSE(level1);
-  EXPECT_TRUE(contains(level1.error().message, "levels 0..0")) << level1.error().message;  // GdalTileOptions::levels
+  EXPECT_TRUE(contains(level1.error().message, "levels 0..0"))
+      << level1.error().message;  // GdalTileOptions::levels
 }
 
 // A Cloud-Optimized GeoTIFF (512² internal tiles, overviews) streams the same heights as the fixture.

@@ -6,9 +6,9 @@
 
 #include "bindings.h"
 #include "krajina/gl/sky.h"
-#include "staged_uploads.h"
 #include "terrain_drawer.h"
 #include "terrain_shading.h"
+#include "terrain_staging.h"
 #include "uniform_blocks.h"
 
 namespace krajina::gl {
@@ -42,38 +42,25 @@ Result<std::unique_ptr<FarFieldTerrain>> FarFieldTerrain::create(const Heightfie
 Status FarFieldTerrain::stage(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
                               glm::dvec2 world_origin_m,
                               std::vector<std::vector<std::uint32_t>> colour_levels) {
-  if (!uploads_) uploads_ = std::make_unique<StagedUploads>();
-  uploads_->clear();
-  staging_ = false;
-  Status s = lighting_->stageField(field, *uploads_);
-  if (s)
-    s = materials_->stageMaps(field, std::move(splat), std::move(colour), world_origin_m, {}, *uploads_,
-                              std::move(colour_levels));
-  if (!s) {
-    uploads_->clear();
-    return s;
-  }
-  staging_ = true;
-  return Ok{};
+  if (!staged_) staged_ = std::make_unique<TerrainStaging>();
+  return staged_->stage(*lighting_, *materials_, field, std::move(splat), std::move(colour), world_origin_m,
+                        {}, std::move(colour_levels), {});
 }
 
 bool FarFieldTerrain::uploadStaged(std::size_t budget_bytes) {
-  if (!staging_) return false;
-  uploads_->step(budget_bytes);
-  if (!uploads_->done()) return false;
-  lighting_->commitStagedField();
-  materials_->commitStagedMaps();
-  staging_ = false;
-  return true;
+  return staged_ && staged_->upload(*lighting_, *materials_, budget_bytes);
 }
 
 void FarFieldTerrain::reserveStaging() {
-  lighting_->reserveStaging();
-  materials_->reserveStaging();
+  TerrainStaging::reserve(*lighting_, *materials_);
+}
+
+bool FarFieldTerrain::staging() const {
+  return staged_ && staged_->staging();
 }
 
 std::size_t FarFieldTerrain::stagedBytesLeft() const {
-  return staging_ ? uploads_->remainingBytes() : 0;
+  return staged_ ? staged_->bytesLeft() : 0;
 }
 
 void FarFieldTerrain::setFrame(const DrawList& list, glm::vec2 offset_m, const FarFieldHole& hole,

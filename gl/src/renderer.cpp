@@ -12,8 +12,8 @@
 #include "krajina/gl/far_field.h"
 #include "krajina/gl/pipeline.h"
 #include "krajina/gl/shaders.h"
-#include "staged_uploads.h"
 #include "terrain_drawer.h"
+#include "terrain_staging.h"
 #include "uniform_blocks.h"
 
 namespace krajina::gl {
@@ -99,38 +99,25 @@ Status Renderer::stageTerrain(const Heightfield& field, SplatMap splat, std::vec
                               glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes,
                               std::vector<std::vector<std::uint32_t>> colour_levels,
                               const StagedLighting& lit) {
-  if (!uploads_) uploads_ = std::make_unique<StagedUploads>();
-  uploads_->clear();
-  staging_ = false;
-  Status s = lighting_->stageField(field, *uploads_, lit);
-  if (s)
-    s = materials_->stageMaps(field, std::move(splat), std::move(colour), world_origin_m, std::move(holes),
-                              *uploads_, std::move(colour_levels));
-  if (!s) {
-    uploads_->clear();
-    return s;
-  }
-  staging_ = true;
-  return Ok{};
+  if (!staged_) staged_ = std::make_unique<TerrainStaging>();
+  return staged_->stage(*lighting_, *materials_, field, std::move(splat), std::move(colour), world_origin_m,
+                        std::move(holes), std::move(colour_levels), lit);
 }
 
 bool Renderer::uploadStaged(std::size_t budget_bytes) {
-  if (!staging_) return false;
-  uploads_->step(budget_bytes);
-  if (!uploads_->done()) return false;
-  lighting_->commitStagedField();
-  materials_->commitStagedMaps();
-  staging_ = false;
-  return true;
+  return staged_ && staged_->upload(*lighting_, *materials_, budget_bytes);
 }
 
 void Renderer::reserveStaging() {
-  lighting_->reserveStaging();
-  materials_->reserveStaging();
+  TerrainStaging::reserve(*lighting_, *materials_);
+}
+
+bool Renderer::staging() const {
+  return staged_ && staged_->staging();
 }
 
 std::size_t Renderer::stagedBytesLeft() const {
-  return staging_ ? uploads_->remainingBytes() : 0;
+  return staged_ ? staged_->bytesLeft() : 0;
 }
 
 void Renderer::run(const Pass& pass) {

@@ -28,7 +28,7 @@
 namespace krajina::gl {
 
 class Sky;
-class StagedUploads;
+class TerrainStaging;
 class TerrainDrawer;
 struct FrameBlock;
 struct TerrainShading;
@@ -47,7 +47,7 @@ class FarFieldTerrain {
                glm::dvec2 world_origin_m, std::vector<std::vector<std::uint32_t>> colour_levels);
   bool uploadStaged(std::size_t budget_bytes);
   void reserveStaging();
-  bool staging() const { return staging_; }
+  bool staging() const;
   std::size_t stagedBytesLeft() const;
 
   // This frame's draws: the coarse window's CDLOD selection (already cut by cullInsideHole), in the coarse
@@ -75,8 +75,7 @@ class FarFieldTerrain {
   std::unique_ptr<TerrainLighting> lighting_;
   std::unique_ptr<TerrainMaterials> materials_;
   std::unique_ptr<TerrainDrawer> drawer_;
-  std::unique_ptr<StagedUploads> uploads_;
-  bool staging_ = false;
+  std::unique_ptr<TerrainStaging> staged_;  // stage()'s next field
   Buffer frame_ubo_;
   std::size_t draws_ = 0;
   glm::vec2 offset_m_{0.0f};

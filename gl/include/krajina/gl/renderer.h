@@ -111,7 +111,7 @@ struct RendererOptions {
 };
 
 class TerrainDrawer;
-class StagedUploads;
+class TerrainStaging;
 class FarFieldTerrain;
 
 class Renderer {
@@ -153,7 +153,7 @@ class Renderer {
   // Makes the second set of textures now, so the first stageTerrain does not pay for it (streamed terrain
   // calls it once, after create).
   void reserveStaging();
-  bool staging() const { return staging_; }
+  bool staging() const;
   // A streamed terrain's far field (gl/far_field.h): drawn after the sea and the terrain, in its own
   // pass ("terrain beyond the window") whenever it has draws; the sky's aerial volume reaches its farthest
   // corner. Null: none. It must outlive its use (until another is set).
@@ -193,8 +193,7 @@ class Renderer {
 
   std::unique_ptr<TerrainLighting> lighting_;
   std::unique_ptr<TerrainMaterials> materials_;
-  std::unique_ptr<StagedUploads> uploads_;  // stageTerrain's
-  bool staging_ = false;
+  std::unique_ptr<TerrainStaging> staged_;  // stage()'s next field
   bool holes_ = false;  // RendererOptions::materials.holes: the drawers' KRAJINA_HOLES programs
   std::unique_ptr<Sky> sky_;
   std::unique_ptr<TerrainDrawer> drawer_;
