@@ -17,7 +17,7 @@ namespace {
 
 // What the far field's prepare step makes on its worker.
 struct FarWindow {
-  std::shared_ptr<LodMethod> method;
+  std::shared_ptr<CdlodLod> method;
   SplatMap splat;
   std::vector<std::uint32_t> colour;
   std::vector<std::vector<std::uint32_t>> colour_levels;
@@ -60,10 +60,8 @@ std::unique_ptr<FarFieldStream> FarFieldStream::create(std::shared_ptr<const Til
   f->shared_->config = config;
   const std::shared_ptr<Shared> shared = f->shared_;
   TileWindow::Prepare prepare = [shared](const WindowContents& w) -> Result<std::shared_ptr<void>> {
-    auto made = makeLodMethod("cdlod");
-    if (!made) return made.error();
     auto out = std::make_shared<FarWindow>();
-    out->method = std::shared_ptr<LodMethod>(std::move(*made));
+    out->method = std::make_shared<CdlodLod>();
     if (Status s = out->method->build(*w.field, shared->config); !s) return s.error();
     std::optional<MaterialRules> rules;
     std::shared_ptr<const MaterialLayerSet> layers;
@@ -158,7 +156,7 @@ void FarFieldStream::prepareFrame(const Camera& world_camera, glm::dvec2 fine_or
   const glm::vec2 offset = glm::vec2(fine_origin - shown_.origin_m);
   const FarFieldHole hole{offset, offset + glm::vec2(fine.extentX(), fine.extentZ())};
   const float spacing = shown_.field->spacing();
-  cullInsideHole(list_, hole, 2.0f * spacing);
+  cullInsideHole(list_, hole, 2.0f * spacing, *prepared->method);
   const FarFieldDrop drop = farFieldDrop(spacing, error_px, world_camera.fovY_deg, h);
   glm::vec3 eye(world_camera.position_m);
   eye.x = float(world_camera.position_m.x - fine_origin.x);

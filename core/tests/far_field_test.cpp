@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -166,23 +167,50 @@ TEST(FarFieldTest, CullingInsideTheHoleLeavesEveryPointOutsideItCovered) {
   const auto source = procedural(33);
   Windows w = windows(source, 8, 3, 4, {500.0, 700.0});
   const Heightfield& field = *w.coarse->current().field;
-  auto method = makeLodMethod("cdlod");
-  ASSERT_TRUE(method);
-  ASSERT_TRUE((*method)->build(field, {}));
+  CdlodLod method;
+  ASSERT_TRUE(method.build(field, {}));
   const FarFieldHole hole = footprint(*w.fine, *w.coarse);
+  // What the drawer draws of a list: per drawn sub-block its fine run or its coarse one (cdlodSubBlockRun).
+  const auto drawn = [&](const DrawList& l) {
+    std::uint64_t triangles = 0, vertices = 0;
+    bool coarse_seen = false;
+    for (const GridInstance& g : l.instances) {
+      for (int sub = 0; sub < 16; ++sub) {
+        const bool coarse = g.coarseMask >> sub & 1;
+        if (!(g.quadrantMask >> (sub / 4) & 1)) {
+          EXPECT_FALSE(coarse) << "a coarse sub-block in a quadrant not drawn";
+          continue;
+        }
+        coarse_seen |= coarse;
+        triangles += cdlodSubBlockRun(method.gridQuads(), sub, coarse).count / 3;
+      }
+      vertices += method.verticesFor(g.quadrantMask, g.coarseMask);
+    }
+    return std::tuple(triangles, vertices, coarse_seen);
+  };
   Camera cam;
   const glm::vec2 mid = 0.5f * (hole.lo + hole.hi);
   cam.position_m = {mid.x, 900.0, mid.y};
   cam.pitch_deg = -60.0;
-  for (double yaw : {0.0, 90.0, 200.0}) {
+  bool coarse_seen = false;
+  for (double yaw : {0.0, 90.0, 200.0, 300.0}) {
     cam.yaw_deg = yaw;
+    cam.pitch_deg = yaw < 250.0 ? -60.0 : -15.0;  // the last view reaches the coarse sub-blocks' distances
     DrawList list;
-    (*method)->select(View::fromCamera(cam, 320, 180, false), 1.0, list);
+    method.select(View::fromCamera(cam, 320, 180, false), yaw < 250.0 ? 1.0f : 4.0f, list);
     const DrawList before = list;
     const float margin = 2.0f * field.spacing();
-    const std::size_t dropped = cullInsideHole(list, hole, margin);
+    const std::size_t dropped = cullInsideHole(list, hole, margin, method);
     EXPECT_GT(dropped, 0u) << "yaw " << yaw;
     EXPECT_LT(list.triangles, before.triangles);
+    // The counts are the drawn ones, coarse sub-blocks included, before and after the cut.
+    const auto [t0, v0, coarse0] = drawn(before);
+    EXPECT_EQ(before.triangles, t0);
+    EXPECT_EQ(before.vertices, v0);
+    coarse_seen |= coarse0;
+    const auto [t1, v1, coarse1] = drawn(list);
+    EXPECT_EQ(list.triangles, t1) << "yaw " << yaw;
+    EXPECT_EQ(list.vertices, v1) << "yaw " << yaw;
     const auto covered = [](const DrawList& l, glm::vec2 p) {
       for (const GridInstance& g : l.instances) {
         const float half = 0.5f * g.size_m;
@@ -211,6 +239,7 @@ TEST(FarFieldTest, CullingInsideTheHoleLeavesEveryPointOutsideItCovered) {
       }
     }
   }
+  EXPECT_TRUE(coarse_seen) << "no view had coarse sub-blocks: the counts' test lacks its case";
 }
 
 TEST(FarFieldTest, TheDropAndTheFogFollowTheirRules) {

@@ -30,9 +30,7 @@ bool magenta(const std::uint8_t* p) {
 }
 
 std::shared_ptr<void> buildCdlod(const WindowContents& w) {
-  auto made = makeLodMethod("cdlod");
-  EXPECT_TRUE(made);
-  std::shared_ptr<LodMethod> method(std::move(*made));
+  auto method = std::make_shared<CdlodLod>();
   EXPECT_TRUE(method->build(*w.field, {}));
   return method;
 }
@@ -49,7 +47,7 @@ struct Window {
   std::unique_ptr<TileCache> cache;
   std::unique_ptr<TileWindow> window;
   const WindowContents& current() const { return window->current(); }
-  LodMethod& method() const { return *std::static_pointer_cast<LodMethod>(current().prepared); }
+  CdlodLod& method() const { return *std::static_pointer_cast<CdlodLod>(current().prepared); }
 };
 
 Window makeWindow(const std::shared_ptr<const TileSource>& source, int tiles, int level, glm::dvec2 at) {
@@ -160,7 +158,7 @@ TEST(FarFieldGLTest, TerrainBeyondTheFineWindowWithoutAHoleAtItsEdge) {
     const glm::vec2 offset(f.origin_m - c.origin_m);
     const FarFieldHole hole{offset, offset + glm::vec2(f.field->extentX(), f.field->extentZ())};
     const std::uint64_t far_triangles = far_list.triangles;
-    EXPECT_GT(cullInsideHole(far_list, hole, 2.0f * c.field->spacing()), 0u) << v.name;
+    EXPECT_GT(cullInsideHole(far_list, hole, 2.0f * c.field->spacing(), coarse.method()), 0u) << v.name;
     EXPECT_LT(far_list.triangles, far_triangles);
     (*far)->setFrame(far_list, offset, hole,
                      farFieldDrop(c.field->spacing(), 1.0, world.fovY_deg, fs.height_px),

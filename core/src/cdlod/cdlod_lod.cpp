@@ -149,7 +149,6 @@ struct CdlodLod::Frame {
   double extentX = 0.0, extentZ = 0.0;
   float lambda = 1.0f;
   int top = 0;
-  std::uint32_t trianglesPerQuadrant = 0;
   std::array<double, kMaxLevels> nodeSize_m{};
 };
 
@@ -163,7 +162,6 @@ void CdlodLod::select(const View& view, float error_px, DrawList& out) {
   frame.extentX = field_->extentX(), frame.extentZ = field_->extentZ();
   frame.lambda = lambda(view, error_px);
   frame.top = tree_.levelCount() - 1;
-  frame.trianglesPerQuadrant = std::uint32_t(grid_quads_ * grid_quads_ / 2);
   for (int l = 0; l <= frame.top; ++l)
     frame.nodeSize_m[std::size_t(l)] = double(tree_.nodeQuads(l)) * field_->spacing();
   selectNode(frame, frame.top, 0, 0, !view.cull, out);
@@ -241,12 +239,26 @@ bool CdlodLod::selectNode(const Frame& frame, int level, int x, int z, bool insi
   }
   node.quadrantMask = mask;
   out.instances.push_back(node);
-  const int coarse = std::popcount(node.coarseMask);
-  const std::uint64_t per_sub_block = frame.trianglesPerQuadrant / 4;  // a coarse one: a quarter of it
-  out.triangles += std::uint64_t(4 * std::popcount(mask) - coarse) * per_sub_block +
-                   std::uint64_t(coarse) * (per_sub_block / 4);
+  out.triangles += instanceTriangles(node);
   out.vertices += verticesFor(mask, node.coarseMask);
   return true;
+}
+
+std::uint64_t CdlodLod::instanceTriangles(const GridInstance& node) const {
+  const int coarse = std::popcount(node.coarseMask);
+  // A sub-block is a sixteenth of the node's 2·N² triangles; a coarse one a quarter of that.
+  const std::uint64_t per_sub_block = std::uint64_t(grid_quads_) * std::uint64_t(grid_quads_) / 8;
+  return std::uint64_t(4 * std::popcount(node.quadrantMask & 0xFu) - coarse) * per_sub_block +
+         std::uint64_t(coarse) * (per_sub_block / 4);
+}
+
+void CdlodLod::recount(DrawList& list) const {
+  list.triangles = 0;
+  list.vertices = 0;
+  for (const GridInstance& node : list.instances) {
+    list.triangles += instanceTriangles(node);
+    list.vertices += verticesFor(node.quadrantMask, node.coarseMask);
+  }
 }
 
 // Coarse sub-blocks: every target of the sub-block's closed square at k = 1, i.e. its box (the node's

@@ -7,30 +7,28 @@
 
 namespace krajina {
 
-std::size_t cullInsideHole(DrawList& list, const FarFieldHole& hole, float margin_m) {
+std::size_t cullInsideHole(DrawList& list, const FarFieldHole& hole, float margin_m, const CdlodLod& method) {
   const FarFieldHole inner{hole.lo + margin_m, hole.hi - margin_m};
   if (inner.lo.x >= inner.hi.x || inner.lo.y >= inner.hi.y || list.instances.empty()) return 0;
-  std::size_t quadrants = 0, dropped = 0;
+  std::size_t dropped = 0;
   std::vector<GridInstance> kept;
   kept.reserve(list.instances.size());
   for (GridInstance g : list.instances) {
-    quadrants += std::size_t(std::popcount(g.quadrantMask & 0xFu));
     const float half = 0.5f * g.size_m;
     for (std::uint32_t q = 0; q < 4; ++q) {
       if (!(g.quadrantMask & (1u << q))) continue;
       const glm::vec2 lo = g.origin_m + glm::vec2(float(q & 1u) * half, float(q >> 1) * half);
       if (inner.contains(lo, lo + half)) {
         g.quadrantMask &= ~(1u << q);
+        g.coarseMask &= ~(0xFu << (4 * q));  // the quadrant's four sub-blocks
         ++dropped;
       }
     }
     if (g.quadrantMask & 0xFu) kept.push_back(g);
   }
   if (dropped == 0) return 0;
-  const double keep = double(quadrants - dropped) / double(quadrants);
-  list.triangles = std::uint64_t(std::llround(double(list.triangles) * keep));
-  list.vertices = std::uint64_t(std::llround(double(list.vertices) * keep));
   list.instances = std::move(kept);
+  method.recount(list);
   return dropped;
 }
 

@@ -288,6 +288,9 @@ class CdlodLod final : public LodMethod {
     for (int q = 3; q >= 0; --q) key = key * 17 + (mask >> q & 1 ? 1 + (coarse >> (4 * q) & 0xF) : 0);
     return vertex_table_[key];
   }
+  // DrawList::triangles and ::vertices counted again from list.instances, as select counts them: for a caller
+  // that dropped instances or quadrants (far_field.h's cullInsideHole).
+  void recount(DrawList& list) const;
 
  private:
   struct Frame;
@@ -295,6 +298,7 @@ class CdlodLod final : public LodMethod {
   std::uint32_t coarseSubBlocks(const glm::vec3& lo, const glm::vec3& hi, const glm::vec4& corner_ranges,
                                 float size, std::uint32_t mask) const;
   std::uint32_t countVertices(std::uint32_t mask, std::uint32_t coarse) const;
+  std::uint64_t instanceTriangles(const GridInstance& node) const;  // what select counts for the node
 
   const Heightfield* field_ = nullptr;
   int grid_quads_ = 32;

@@ -30,6 +30,7 @@
 
 #include <glm/vec2.hpp>
 
+#include "krajina/core/cdlod.h"
 #include "krajina/core/heightfield.h"
 #include "krajina/core/lod.h"
 
@@ -43,11 +44,10 @@ struct FarFieldHole {
   }
 };
 
-// Drops the GridInstances (DrawKind::GridInstances: CDLOD) and the quadrants of partial ones that lie wholly
-// inside `hole` shrunk by margin_m on every side; list.triangles and list.vertices shrink in proportion to
-// the quadrants dropped (every quadrant of a CDLOD grid holds the same triangles). Returns the quadrants
-// dropped.
-std::size_t cullInsideHole(DrawList& list, const FarFieldHole& hole, float margin_m);
+// Drops the GridInstances of `method`'s selection and the quadrants of partial ones that lie wholly inside
+// `hole` shrunk by margin_m on every side (with their coarse sub-blocks); list.triangles and list.vertices
+// are counted again by the method (CdlodLod::recount). Returns the quadrants dropped.
+std::size_t cullInsideHole(DrawList& list, const FarFieldHole& hole, float margin_m, const CdlodLod& method);
 
 // The drop below the fine surface at distance d from the eye: base_m + perMetre·d (see above).
 struct FarFieldDrop {
