@@ -377,7 +377,9 @@ void runView(AppContext& app, const ViewOptions& o) {
     last = now;
     panel.recordFrame(frame_s);
     if (frame > 0) render_scale.update(frame_s * 1000.0);  // the first frame's time includes the start
-    if (infinite) {
+    // A frozen selection is in the shown windows' coordinates: the windows stay while it is frozen (a moved
+    // one would draw the old selection over the new field).
+    if (infinite && !controller.state().freeze_lod) {
       // The camera in the world; when the window moved, everything in its coordinates moves with it.
       const glm::dvec2 origin = infinite->origin_m();
       Camera world_camera = controller.state().camera;
