@@ -357,6 +357,21 @@ TEST(InfiniteGLTest, AStagedWindowBringsItsSkyAndSunVisibility) {
   for (std::size_t k = 0; k < no_ao.size(); ++k) changed += no_ao[k] != expected[k];
   std::fprintf(stderr, "AO changes %d of %zu channels\n", changed, no_ao.size());
   EXPECT_GT(changed, int(after.size() / 20));
+
+  // The frame above would be the same had the renderer ignored the staged map and swept the sun itself. So
+  // the same window staged again with a map that sees the sun everywhere: its first frame must show that
+  // map (the frame without shadows), not a sweep of its own.
+  auto [splat2, colour2] = mapsFor(moved, **renderer);
+  auto all_lit = std::make_shared<std::vector<float>>(moved.field->sampleCount(), 1.0f);
+  ASSERT_TRUE((*renderer)->stageTerrain(*moved.field, std::move(splat2), std::move(colour2), moved.origin_m,
+                                        {}, {}, {moved.skyVisibility, all_lit, fs.sunDirection}));
+  while (!(*renderer)->uploadStaged(256 << 10)) {
+  }
+  const auto staged_lit = testing::renderRgb(**renderer, target, fs, list);
+  unlit = fs;
+  unlit.terrainShadows = TerrainShadows::Off;
+  EXPECT_EQ(channelsDiffering(staged_lit, testing::renderRgb(**fresh, target, unlit, list)), 0);
+  EXPECT_GT(channelsDiffering(staged_lit, expected), int(after.size() / 50));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
