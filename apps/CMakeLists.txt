@@ -30,9 +30,16 @@ if(KRAJINA_BUILD_TESTS)
                         bench_flight bench_lod bench_roam bench_rings bench_bake bake settings_file view_headless_fallback sun sky_panorama
                         bench_sky help scene_sun_spa scene_options scene_bad_input splat_map lod_error_within_tau lab_quick
                         lab_bad_input infinite tiles nodata)
+  # A sanitizer build (the asan-ubsan preset) runs the programs several times slower: its CLI tests get
+  # three times the time (CliTest.infinite took 5.6 min there at load 7).
+  set(KRAJINA_CLI_TIMEOUT 300)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    set(KRAJINA_CLI_TIMEOUT 900)
+  endif()
   foreach(t IN LISTS KRAJINA_CLI_TESTS)
     add_test(NAME CliTest.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:krajina> ${t})
-    set_tests_properties(CliTest.${t} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "LP_NUM_THREADS=2")
+    set_tests_properties(CliTest.${t} PROPERTIES TIMEOUT ${KRAJINA_CLI_TIMEOUT} RUN_SERIAL TRUE
+                                                 ENVIRONMENT "LP_NUM_THREADS=2")
   endforeach()
   add_test(NAME ViewerXvfbTest.frames30 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/viewer_test.sh $<TARGET_FILE:krajina>)
   set_tests_properties(ViewerXvfbTest.frames30 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "LP_NUM_THREADS=2")

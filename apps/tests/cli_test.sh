@@ -783,9 +783,13 @@ PY
       --camera 1e6,900,-2e6
     python3 -c "import json; o=json.load(open('far.json'))['infinite']['window_origin_m']; assert o==[998400.0,-2001280.0], o" \
       || fail "the window is not around the far camera"
-    # Paced at 20 fps (as a display would), so the window's worker has the time between the frames.
+    # Paced at 20 fps (as a display would), so the window's worker has the time between the frames. A
+    # sanitizer build's loaders run ~10× slower (measured: the window never moved at 20 fps, twice at 2 fps):
+    # its test preset sets KRAJINA_TEST_SLOWDOWN, and the pace is slowed by that factor.
+    fps=$((20 / ${KRAJINA_TEST_SLOWDOWN:-1}))
+    [ "$fps" -ge 1 ] || fps=1
     expect_exit 0 "bench flight --infinite" -- "$krajina" bench flight "${inf[@]}" --size 64x36 --frames 40 \
-      --speed 40 --fps 20 --csv f.csv
+      --speed 40 --fps "$fps" --csv f.csv
     grep -q "frames above 2× the median" out || fail "no hitch line: $(cat out)"
     grep -q "peak .* MiB of the 128.0 MiB cap" out || fail "no cache line: $(cat out)"
     python3 - f.csv <<'PY' || fail "the window never moved along the flight"
