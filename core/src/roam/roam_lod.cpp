@@ -64,10 +64,42 @@ struct RoamLod::Impl {
   // lies in this frame's list and holds this sample's x and z (Impl::written), so it is never reset.
   std::vector<std::uint32_t> vertexOf;
   std::vector<std::uint32_t> splitList;  // rebuild: what to clear next frame
+  // The rebuild's walk reads, per diamond, its bounds, its height and its vertex in the frame's list: one
+  // 16 B record with all three, per sample in the error map's order (three tables of several MB were three
+  // cache misses a visit). The order is linear, so a hypotenuse's midpoint has the mean of its ends' indices.
+  // `stamp`: the write that last gave the sample its vertex (so `vertex` is valid only where stamp is this
+  // write's; the stamps are cleared when the counter wraps).
+  struct WalkRecord {
+    std::uint16_t error, low, high, stamp;
+    float height;
+    std::uint32_t vertex;
+  };
+  std::vector<WalkRecord, RoamErrorMap::NoInit<WalkRecord>> walkRecords;
+  std::uint16_t walkStamp = 0;
+  void buildWalkRecords() {
+    walkRecords.resize(map.entries.size());
+    for (std::size_t k = 0; k < walkRecords.size(); ++k) {
+      const RoamErrorMap::Entry& e = map.entries[k];
+      walkRecords[k] = {e.error, e.low, e.high, 0, field->heights()[k], kNone};
+    }
+    walkStamp = 0;
+  }
   std::uint64_t splitCount = 0;
 
   // The frame.
   glm::dvec3 eye{0.0};
+  glm::vec3 eyeF{0.0f};      // eye in float: the priorities' distances
+  float eyeMargin_m = 0.0f;  // what rounding can take off those distances (setEye)
+  // x·spacing (|x| ≤ size) and the eye's x each round to within 2^-24 of their size, their difference to
+  // within 2^-24 of its own: each axis errs ≤ 2^-23·(size·spacing + |eye|), the horizontal distance ≤ √2 of
+  // that, and 2^-21·(size·spacing + max |eye x, z|) covers it with room. (The height difference, the squares
+  // and the roots round as they did with a double eye, to within a few 2^-24 of the distance.)
+  void setEye(const glm::dvec3& e) {
+    eye = e;
+    eyeF = glm::vec3(e);
+    const double far = double(size) * double(spacing) + std::max(std::abs(e.x), std::abs(e.z));
+    eyeMargin_m = float(std::ldexp(far, -21));
+  }
   Frustum frustum;
   bool cull = false;
   float pixelsPerMetre = 1.0f;  // K
@@ -115,11 +147,13 @@ struct RoamLod::Impl {
   float highOf(const RoamErrorMap::Entry& e) const {
     return map.heightBase_m + float(e.high) * map.heightQuantum_m;
   }
-  float distance_m(glm::ivec2 v, float r, float low, float high) const {
-    const float dx = float(double(v.x) * spacing - eye.x), dz = float(double(v.y) * spacing - eye.z);
-    const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - r);
-    const float y = float(eye.y);
-    const float dy = std::max({0.0f, low - y, y - high});
+  // In float against the frame's float eye (eyeF), the disc widened by the frame's rounding margin
+  // (setEye): the float differences err by less than the margin, so the distance is never more than the
+  // exact one and p never less: the τ guarantee holds.
+  [[gnu::always_inline]] float distance_m(glm::ivec2 v, float r, float low, float high) const {
+    const float dx = float(v.x) * spacing - eyeF.x, dz = float(v.y) * spacing - eyeF.z;
+    const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - (r + eyeMargin_m));
+    const float dy = std::max({0.0f, low - eyeF.y, eyeF.y - high});
     return std::sqrt(dxz * dxz + dy * dy);
   }
   float distance_m(glm::ivec2 v, float r, const RoamErrorMap::Entry& e) const {
@@ -147,9 +181,12 @@ struct RoamLod::Impl {
     return t >= 1.0f ? height : mid + t * (height - mid);
   }
   Cull classify(glm::ivec2 v, float radius_m, const RoamErrorMap::Entry& e) const {
+    return classify(v, radius_m, e.low, e.high);
+  }
+  Cull classify(glm::ivec2 v, float radius_m, std::uint16_t low_q, std::uint16_t high_q) const {
     const glm::vec3 c(float(double(v.x) * spacing - eye.x), 0.0f, float(double(v.y) * spacing - eye.z));
-    const float low = map.heightBase_m + float(e.low) * map.heightQuantum_m,
-                high = map.heightBase_m + float(e.high) * map.heightQuantum_m;
+    const float low = map.heightBase_m + float(low_q) * map.heightQuantum_m,
+                high = map.heightBase_m + float(high_q) * map.heightQuantum_m;
     const glm::vec3 lo(c.x - radius_m, low - float(eye.y), c.z - radius_m),
         hi(c.x + radius_m, high - float(eye.y), c.z + radius_m);
 #if defined(__SSE2__)
@@ -950,6 +987,95 @@ struct RoamLod::Impl {
       if (*v->slot == kNone) *v->slot = vertex(v->p, v->y, w);
     w.addTriangle(*a.slot, *b0.slot, *b1.slot);
   }
+  // The rebuild's walk (ROAM, a list): write<true>'s decisions and floats, from the walk records
+  // (WalkRecord: one look a visit, a sample's vertex found by its stamp). A corner carries its record's
+  // index.
+  struct WalkCorner {
+    glm::ivec2 p;
+    std::uint32_t record;
+    float y, hgt;
+    std::uint32_t* slot;
+  };
+  [[gnu::always_inline]] void prefetchWalk(std::uint32_t i0, std::uint32_t i1) const {
+#if defined(__GNUC__)
+    // (For a half cell, whose ends' sum is odd, the mean is a record in the table all the same.)
+    __builtin_prefetch(&walkRecords[(i0 + i1) >> 1]);
+#else
+    (void)i0, (void)i1;
+#endif
+  }
+  [[gnu::always_inline]] std::uint32_t walkVertex(const WalkCorner& v, Writer& w) {
+    WalkRecord& r = walkRecords[v.record];
+    if (r.stamp == walkStamp) return r.vertex;
+    r.stamp = walkStamp;
+    return r.vertex = w.addVertex({float(v.p.x) * spacing, v.y, float(v.p.y) * spacing});
+  }
+  void rebuildWrite(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1, int depth, Cull cls,
+                    Writer& w) {
+    const glm::ivec2 sum = b0.p + b1.p;
+    if (!((sum.x | sum.y) & 1)) {
+      const glm::ivec2 c(sum.x >> 1, sum.y >> 1);
+      const std::uint32_t k = (b0.record + b1.record) >> 1;
+      const WalkRecord& r = walkRecords[k];
+      const float rad = radius[depth];
+      bool split = true;
+      float t = 1.0f;
+      std::uint32_t ic = kNone;
+      if (cls == Cull::Partial) {
+        cls = classify(c, rad, r.low, r.high);
+        if (cls == Cull::Out) return;
+      }
+      if (depth >= forcedDepth) {
+        if (r.stamp == walkStamp) {  // its other triangle split it and wrote its vertex
+          ic = r.vertex;
+          ++changes;
+        } else {
+          ++checks;
+          const float bound = float(r.error) * map.errorQuantum_m,
+                      d = distance_m(c, rad, map.heightBase_m + float(r.low) * map.heightQuantum_m,
+                                     map.heightBase_m + float(r.high) * map.heightQuantum_m);
+          split = splitsAt(bound, d);
+          if (split) {
+            ++changes;
+            if (w.morphs) t = morphOf(bound, d);
+          }
+        }
+      }
+      if (split) {
+        prefetchWalk(a.record, b0.record);
+        prefetchWalk(b1.record, a.record);
+        prefetchWalk(k, a.record), prefetchWalk(b0.record, k), prefetchWalk(b1.record, k);
+        const float hc = r.height;
+        const float yc = ic != kNone ? (*w.positions)[ic].y : morphedHeight(0.5f * (b0.hgt + b1.hgt), hc, t);
+        const WalkCorner mid{c, k, yc, hc, &ic};
+        rebuildWrite(mid, a, b0, depth + 1, cls, w);
+        rebuildWrite(mid, b1, a, depth + 1, cls, w);
+        return;
+      }
+    }
+    for (const WalkCorner* v : {&a, &b0, &b1})
+      if (*v->slot == kNone) *v->slot = walkVertex(*v, w);
+    w.addTriangle(*a.slot, *b0.slot, *b1.slot);
+  }
+  void rebuildAll(Cull cls, Writer& w) {
+    if (++walkStamp == 0) {  // the counter wrapped: no stamp may look like this write's
+      for (WalkRecord& r : walkRecords) r.stamp = 0;
+      walkStamp = 1;
+    }
+    w.begin(morphFraction);
+    glm::ivec2 tri[2][3];
+    roots(tri);
+    for (auto& t : tri) {
+      std::uint32_t slot[3] = {kNone, kNone, kNone};
+      WalkCorner corner[3];
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t i = id(t[k]);
+        corner[k] = {t[k], i, walkRecords[i].height, walkRecords[i].height, &slot[k]};
+      }
+      rebuildWrite(corner[0], corner[1], corner[2], 0, cls, w);
+    }
+    w.finish();
+  }
   // RUSTiC: every leaf triangle (a; b0, b1) of depth `depth` as a cluster.
   template <bool kByPriority>
   void writeClusters(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t depth, Cull cls,
@@ -1037,6 +1163,7 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
     m.clusterShape = rusticClusterShape(cluster_depth);
   else
     m.vertexOf.assign(m.map.entries.size(), kNone);
+  if (!clusters_ && m.mode == LodConfig::RoamMode::Rebuild) m.buildWalkRecords();
   m.streamOn = !clusters_ && m.mode == LodConfig::RoamMode::Queues;
   if (m.streamOn) m.streamVertex.assign(m.map.entries.size(), kNone);
   m.bucketDepth = std::min({m.forcedDepth, 2 * m.n - 1, 12});
@@ -1051,6 +1178,7 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
   m.bucket_m = double(m.spacing) / 4.0;
   m.stats.buildMs = msSince(t0);
   m.stats.meshBytes = m.map.bytes() + (m.vertexOf.size() + m.streamVertex.size()) * sizeof(std::uint32_t) +
+                      m.walkRecords.size() * sizeof(Impl::WalkRecord) +
                       m.splitBits.size() * sizeof(std::uint64_t) + m.clusterShape.bytes();
   return Ok{};
 }
@@ -1060,7 +1188,7 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
   out.clear();
   if (!m.field) return;
   const auto t0 = std::chrono::steady_clock::now();
-  m.eye = view.position_m;
+  m.setEye(view.position_m);
   m.setFrustum(view.frustumRelative);
   m.cull = view.cull;
   m.pixelsPerMetre = cdlodPixelsPerMetre(view);
@@ -1099,7 +1227,7 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
     } else {
       Impl::Writer w{&out, nullptr};
       if (rebuild)
-        m.writeAll<true>(cls, w);
+        m.rebuildAll(cls, w);
       else
         m.writeAll<false>(cls, w);
       out.vertices = out.positions.size();
