@@ -76,7 +76,9 @@ struct RoamLod::Impl {
   };
   std::vector<WalkRecord, RoamErrorMap::NoInit<WalkRecord>> walkRecords;
   std::uint16_t walkStamp = 0;
+  int finestDepth = 0;  // 2n − 1, the finest diamonds'
   void buildWalkRecords() {
+    finestDepth = 2 * n - 1;
     walkRecords.resize(map.entries.size());
     for (std::size_t k = 0; k < walkRecords.size(); ++k) {
       const RoamErrorMap::Entry& e = map.entries[k];
@@ -172,7 +174,7 @@ struct RoamLod::Impl {
     return d > 0.0f ? e / d : (e > 0.0f ? std::numeric_limits<float>::infinity() : 0.0f);
   }
   // The geomorph's t (roam.h) of a split diamond of the given bound and distance.
-  float morphOf(float bound_m, float d) const {
+  [[gnu::always_inline]] float morphOf(float bound_m, float d) const {
     return std::clamp((priorityPx(bound_m, d) - splitAt) / (tau - splitAt), 0.0f, 1.0f);
   }
   // A split vertex's drawn height (roam.h): from its hypotenuse's mid-height to its own, exactly its own at
@@ -1010,8 +1012,12 @@ struct RoamLod::Impl {
     r.stamp = walkStamp;
     return r.vertex = w.addVertex({float(v.p.x) * spacing, v.y, float(v.p.y) * spacing});
   }
+  // reach: a lower bound on the computed distance of every diamond this triangle holds (its parent's
+  // distance less the rounding margin; 0 if unknown): a diamond with K·e ≤ μτ·reach cannot split, and is
+  // told so without its own distance (the same decision: roam.h's discs nest with 0.02·h to spare, the
+  // intervals nest, and the float distances err by less than the margin).
   void rebuildWrite(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1, int depth, Cull cls,
-                    Writer& w) {
+                    float reach, Writer& w) {
     const glm::ivec2 sum = b0.p + b1.p;
     if (!((sum.x | sum.y) & 1)) {
       const glm::ivec2 c(sum.x >> 1, sum.y >> 1);
@@ -1029,15 +1035,20 @@ struct RoamLod::Impl {
         if (r.stamp == walkStamp) {  // its other triangle split it and wrote its vertex
           ic = r.vertex;
           ++changes;
+          reach = 0.0f;
         } else {
           ++checks;
-          const float bound = float(r.error) * map.errorQuantum_m,
-                      d = distance_m(c, rad, map.heightBase_m + float(r.low) * map.heightQuantum_m,
-                                     map.heightBase_m + float(r.high) * map.heightQuantum_m);
-          split = splitsAt(bound, d);
+          const float bound = float(r.error) * map.errorQuantum_m;
+          split = splitsAt(bound, reach);
           if (split) {
-            ++changes;
-            if (w.morphs) t = morphOf(bound, d);
+            const float d = distance_m(c, rad, map.heightBase_m + float(r.low) * map.heightQuantum_m,
+                                       map.heightBase_m + float(r.high) * map.heightQuantum_m);
+            split = splitsAt(bound, d);
+            if (split) {
+              ++changes;
+              if (w.morphs) t = morphOf(bound, d);
+              reach = std::max(0.0f, d * (1.0f - 0x1p-20f) - eyeMargin_m);
+            }
           }
         }
       }
@@ -1048,11 +1059,20 @@ struct RoamLod::Impl {
         const float hc = r.height;
         const float yc = ic != kNone ? (*w.positions)[ic].y : morphedHeight(0.5f * (b0.hgt + b1.hgt), hc, t);
         const WalkCorner mid{c, k, yc, hc, &ic};
-        rebuildWrite(mid, a, b0, depth + 1, cls, w);
-        rebuildWrite(mid, b1, a, depth + 1, cls, w);
+        if (depth == finestDepth) {  // the children are half cells, leaves without a look
+          walkLeaf(mid, a, b0, w);
+          walkLeaf(mid, b1, a, w);
+          return;
+        }
+        rebuildWrite(mid, a, b0, depth + 1, cls, reach, w);
+        rebuildWrite(mid, b1, a, depth + 1, cls, reach, w);
         return;
       }
     }
+    walkLeaf(a, b0, b1, w);
+  }
+  [[gnu::always_inline]] void walkLeaf(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1,
+                                       Writer& w) {
     for (const WalkCorner* v : {&a, &b0, &b1})
       if (*v->slot == kNone) *v->slot = walkVertex(*v, w);
     w.addTriangle(*a.slot, *b0.slot, *b1.slot);
@@ -1072,7 +1092,7 @@ struct RoamLod::Impl {
         const std::uint32_t i = id(t[k]);
         corner[k] = {t[k], i, walkRecords[i].height, walkRecords[i].height, &slot[k]};
       }
-      rebuildWrite(corner[0], corner[1], corner[2], 0, cls, w);
+      rebuildWrite(corner[0], corner[1], corner[2], 0, cls, 0.0f, w);
     }
     w.finish();
   }
