@@ -1,5 +1,6 @@
 // ROAM (roam.h): the error map, the split-only rebuild and the frame-coherent queues along the automatic
-// flight (views.h: flightCamera, 1000 frames for two laps), 1280×720, 60°. Issue 13's targets: the error map
+// flight (views.h: flightCamera, 1000 frames for two laps; RoamViewerSpeed: the same path at the viewer's
+// flying speed), 1280×720, 60°. Issue 13's targets: the error map
 // of 1025² ≤ 5 ms; the rebuild ≥ 20 000 triangles per ms; the queues ≤ 0.2 ms per frame at τ = 2 px on 1025²
 // and ≤ 0.5 ms on 4097².
 //
@@ -59,8 +60,9 @@ void BM_RusticBuild(benchmark::State& state) {
 BENCHMARK(BM_RusticBuild)->Args({1025, 6})->Unit(benchmark::kMillisecond);
 
 // One flight frame after another, each select() timed; mode 0 = queues, 1 = rebuild; arg 2: τ in px; arg 3:
-// 0 for ROAM, else RUSTiC with clusters of that depth (rustic.h).
-void BM_RoamFlight(benchmark::State& state) {
+// 0 for ROAM, else RUSTiC with clusters of that depth (rustic.h). path_frames: the frames of the whole path
+// (two laps of 3.77 map widths: at 1025², 10.24 km wide, 1000 frames are 38.6 m a frame).
+void roamFlight(benchmark::State& state, int path_frames) {
   const Heightfield& f = bench::terrain(int(state.range(0)));
   LodConfig c;
   c.roamMode = state.range(1) == 0 ? LodConfig::RoamMode::Queues : LodConfig::RoamMode::Rebuild;
@@ -75,10 +77,10 @@ void BM_RoamFlight(benchmark::State& state) {
   double triangles = 0.0, changes = 0.0, checks = 0.0, select_ms = 0.0;
   int frame = 0;
   DrawList list;
-  m.select(View::fromCamera(flightCamera(f, 0, kFlightFrames), 1280, 720), tau, list);  // the first frame
+  m.select(View::fromCamera(flightCamera(f, 0, path_frames), 1280, 720), tau, list);  // the first frame
   for (auto _ : state) {
     ++frame;
-    const View view = View::fromCamera(flightCamera(f, frame % kFlightFrames, kFlightFrames), 1280, 720);
+    const View view = View::fromCamera(flightCamera(f, frame % path_frames, path_frames), 1280, 720);
     const auto t0 = std::chrono::steady_clock::now();
     m.select(view, tau, list);
     const double ms =
@@ -97,7 +99,26 @@ void BM_RoamFlight(benchmark::State& state) {
   state.counters["checks"] = checks / frames;
   state.counters["triangles_per_ms"] = select_ms > 0.0 ? triangles / select_ms : 0.0;
   state.counters["bytes_per_sample"] = double(m.stats().meshBytes) / double(f.sampleCount());
+  state.counters["m_per_frame"] = 2.0 * 2.0 * 3.14159265358979 * 0.3 * f.extentX() / double(path_frames);
 }
+void BM_RoamFlight(benchmark::State& state) {
+  roamFlight(state, kFlightFrames);
+}
+// The same path at the viewer's flying speed (settings' camera.speed_mps, 50 m/s) at 60 frames a second:
+// 0.83 m a frame, so 46 320 frames for the path at 1025² (the first 1000 of them run, 830 m). The viewer
+// has no automatic flight of its own; `krajina bench flight`'s (300 frames by default) is 129 m a frame.
+void BM_RoamViewerSpeed(benchmark::State& state) {
+  const Heightfield& f = bench::terrain(int(state.range(0)));
+  const double path_m = 2.0 * 2.0 * 3.14159265358979 * 0.3 * f.extentX();
+  roamFlight(state, int(path_m / (50.0 / 60.0)));
+}
+BENCHMARK(BM_RoamViewerSpeed)
+    ->ArgNames({"size", "rebuild", "tau", "clusters"})
+    ->Args({1025, 0, 2, 0})
+    ->Args({1025, 1, 2, 0})
+    ->Args({4097, 0, 2, 0})
+    ->Iterations(kFlightFrames)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RoamFlight)
     ->ArgNames({"size", "rebuild", "tau", "clusters"})
     ->Args({1025, 0, 2, 0})

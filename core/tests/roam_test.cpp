@@ -397,6 +397,33 @@ TEST(RoamTest, AStillCameraCostsTheQueuesNothing) {
   EXPECT_EQ(first.positions, second.positions);
 }
 
+// The rebuild finds a sample's vertex in this frame's list by a 16-bit stamp of the write (roam_lod.cpp,
+// WalkRecord): after 2^16 writes the counter wraps, and the frames around it and after it must draw what
+// the first ones drew (a stamp left from before the wrap, or a sample never written, must not pass for
+// this write's).
+TEST(RoamTest, TheRebuildsVertexStampsSurviveTheirCounterWrapping) {
+  const Heightfield f = roughField(33, 11);
+  RoamLod m;
+  ASSERT_TRUE(m.build(f, config(LodConfig::RoamMode::Rebuild, 1)).ok());
+  const View view = View::fromCamera(defaultCamera(f), 320, 180, /*cull=*/false);
+  const float taus[2] = {64.0f, 256.0f};
+  DrawList first[2], list;
+  for (int k = 0; k < 2; ++k) {
+    m.select(view, taus[k], first[k]);
+    // Some diamonds stay unsplit at both thresholds: their samples are never written, so their stamps
+    // stay as they were built.
+    ASSERT_GT(first[k].triangles, 32u);
+    ASSERT_LT(first[k].triangles, 2u * 32u * 32u * 3u / 4u);
+  }
+  ASSERT_NE(first[0].indices, first[1].indices);
+  for (int frame = 2; frame < 70000; ++frame) {
+    m.select(view, taus[frame % 2], list);
+    if (list.indices != first[frame % 2].indices || list.positions != first[frame % 2].positions)
+      FAIL() << "frame " << frame << " drew another mesh (" << list.triangles << " triangles, not "
+             << first[frame % 2].triangles << ")";
+  }
+}
+
 // A random walk that comes back to where it started gives back the mesh it started with.
 TEST(RoamTest, SplitsAndMergesAreReversible) {
   const Heightfield& f = landscape();
