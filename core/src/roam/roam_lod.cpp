@@ -886,12 +886,12 @@ struct RoamLod::Impl {
   // wants to (p > μτ or a segment): {p > μτ} is closed under parents (roam.h), so deciding every triangle
   // on its own gives the conforming mesh the force splits would, with no split flags to set, clear or read;
   // else the split flags (the queues, and the tests' forceSplit/merge). t: the geomorph of a split c.
+  // (ROAM's rebuild has its own walk, rebuildWrite, with the same decisions; this one's kByPriority is
+  // RUSTiC's.)
   enum class Visit { Culled, Leaf, Split };
-  // known: c's index in the writer's list when the rebuild found its other triangle had written it (else
-  // left as it was).
   template <bool kByPriority>
-  [[gnu::always_inline]] Visit visit(glm::ivec2 b0, glm::ivec2 b1, int depth, bool morphs, const Writer* w,
-                                     Cull& cls, glm::ivec2& c, float& t, std::uint32_t& known) {
+  [[gnu::always_inline]] Visit visit(glm::ivec2 b0, glm::ivec2 b1, int depth, bool morphs, Cull& cls,
+                                     glm::ivec2& c, float& t) {
     const glm::ivec2 sum = b0 + b1;
     if ((sum.x | sum.y) & 1) return Visit::Leaf;
     c = sum / 2;
@@ -908,12 +908,6 @@ struct RoamLod::Impl {
     if (kByPriority) {
       if (is_forced) {
         t = 1.0f;
-        return Visit::Split;
-      }
-      // c's vertex is in this frame's list only if c is split (it is no corner of any triangle
-      // otherwise): its other triangle decided it; the writer reuses that vertex, so t is not needed.
-      if (w && (known = written(c, *w)) != kNone) {
-        ++changes;
         return Visit::Split;
       }
       ++checks;
@@ -949,12 +943,11 @@ struct RoamLod::Impl {
     float y, hgt;
     std::uint32_t* slot;
   };
-  template <bool kByPriority>
+  // The mesh of the split flags.
   void write(const Corner& a, const Corner& b0, const Corner& b1, int depth, Cull cls, Writer& w) {
     glm::ivec2 c{0};
     float t = 1.0f;
-    std::uint32_t ic = kNone;
-    switch (visit<kByPriority>(b0.p, b1.p, depth, w.morphs, &w, cls, c, t, ic)) {
+    switch (visit<false>(b0.p, b1.p, depth, w.morphs, cls, c, t)) {
       case Visit::Culled:
         return;
       case Visit::Split: {
@@ -964,9 +957,8 @@ struct RoamLod::Impl {
         prefetchDiamond(a.p + b0.p);
         prefetchDiamond(b1.p + a.p);
         prefetchDiamond(c + a.p), prefetchDiamond(b0.p + c), prefetchDiamond(b1.p + c);
-        // The diamond's other triangle may have written c already (its children's apex): reuse its height
-        // (the rebuild's visit found it; the flags' path looks here).
-        if (!kByPriority) ic = written(c, w);
+        // The diamond's other triangle may have written c already (its children's apex): reuse its height.
+        const std::uint32_t ic = written(c, w);
         const float hc = field->at(c.x, c.y);
         float yc;
         if (ic != kNone)
@@ -977,9 +969,10 @@ struct RoamLod::Impl {
         } else {
           yc = hc;
         }
-        const Corner mid{c, yc, hc, &ic};
-        write<kByPriority>(mid, a, b0, depth + 1, cls, w);
-        write<kByPriority>(mid, b1, a, depth + 1, cls, w);
+        std::uint32_t slot = ic;
+        const Corner mid{c, yc, hc, &slot};
+        write(mid, a, b0, depth + 1, cls, w);
+        write(mid, b1, a, depth + 1, cls, w);
         return;
       }
       case Visit::Leaf:
@@ -989,7 +982,7 @@ struct RoamLod::Impl {
       if (*v->slot == kNone) *v->slot = vertex(v->p, v->y, w);
     w.addTriangle(*a.slot, *b0.slot, *b1.slot);
   }
-  // The rebuild's walk (ROAM, a list): write<true>'s decisions and floats, from the walk records
+  // The rebuild's walk (ROAM, a list): visit<true>'s decisions, the stream's floats, from the walk records
   // (WalkRecord: one look a visit, a sample's vertex found by its stamp). A corner carries its record's
   // index.
   struct WalkCorner {
@@ -1102,8 +1095,7 @@ struct RoamLod::Impl {
                      std::vector<ClusterInstance>& out) {
     glm::ivec2 c{0};
     float t = 1.0f;
-    std::uint32_t known = kNone;
-    switch (visit<kByPriority>(b0, b1, int(depth), false, nullptr, cls, c, t, known)) {
+    switch (visit<kByPriority>(b0, b1, int(depth), false, cls, c, t)) {
       case Visit::Culled:
         return;
       case Visit::Split:
@@ -1120,7 +1112,6 @@ struct RoamLod::Impl {
     roots(tri);
     for (auto& t : tri) writeClusters<kByPriority>(t[0], t[1], t[2], 0, cls, out);
   }
-  template <bool kByPriority>
   void writeAll(Cull cls, Writer& w) {
     w.begin(morphFraction);
     glm::ivec2 tri[2][3];
@@ -1132,7 +1123,7 @@ struct RoamLod::Impl {
         const float h = field->at(t[k].x, t[k].y);
         corner[k] = {t[k], h, h, &slot[k]};
       }
-      write<kByPriority>(corner[0], corner[1], corner[2], 0, cls, w);
+      write(corner[0], corner[1], corner[2], 0, cls, w);
     }
     w.finish();
   }
@@ -1249,7 +1240,7 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
       if (rebuild)
         m.rebuildAll(cls, w);
       else
-        m.writeAll<false>(cls, w);
+        m.writeAll(cls, w);
       out.vertices = out.positions.size();
     }
     out.triangles = out.indices.size() / 3;
@@ -1318,7 +1309,7 @@ void RoamLod::writeMesh(TriangleMesh& out) const {
     return;
   }
   Impl::Writer w{nullptr, &out};
-  m.writeAll<false>(Cull::In, w);
+  m.writeAll(Cull::In, w);
 }
 const StaticMesh* RoamLod::staticMesh() const {
   return clusters_ ? &impl_->clusterShape : nullptr;
