@@ -1113,6 +1113,7 @@ struct RoamLod::Impl {
     for (auto& t : tri) writeClusters<kByPriority>(t[0], t[1], t[2], 0, cls, out);
   }
   void writeAll(Cull cls, Writer& w) {
+    if (vertexOf.empty()) vertexOf.assign(map.entries.size(), kNone);
     w.begin(morphFraction);
     glm::ivec2 tri[2][3];
     roots(tri);
@@ -1170,11 +1171,14 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
   // RUSTiC swaps whole clusters: no geomorph (rustic.h), so it splits at τ.
   m.morphFraction = clusters_ ? 0.0f : config.roamMorphFraction;
   m.clusterDepth = cluster_depth;
+  // The rebuild's walk keeps its vertices in its records; its vertexOf is made only if the flags' writer
+  // runs (writeMesh, for tests).
   if (clusters_)
     m.clusterShape = rusticClusterShape(cluster_depth);
+  else if (m.mode == LodConfig::RoamMode::Rebuild)
+    m.buildWalkRecords();
   else
     m.vertexOf.assign(m.map.entries.size(), kNone);
-  if (!clusters_ && m.mode == LodConfig::RoamMode::Rebuild) m.buildWalkRecords();
   m.streamOn = !clusters_ && m.mode == LodConfig::RoamMode::Queues;
   if (m.streamOn) m.streamVertex.assign(m.map.entries.size(), kNone);
   m.bucketDepth = std::min({m.forcedDepth, 2 * m.n - 1, 12});

@@ -45,7 +45,9 @@
 // (1+√2)·h (edge) samples around c, between its interval's bounds. The radii make every child's disc lie
 // inside each parent's, the intervals nest too, so p(parent) ≥ p(child) for both parents: {p > τ} is closed
 // under parents. So the rebuild and the queues reach the same mesh, and a walk that comes back gives the mesh
-// it left.
+// it left. d is computed in float against the eye rounded to float, with the disc widened by a margin
+// (2^-21 of the map's width plus the eye's distance from the origin) that covers the rounding of those
+// differences, so d is never more than the exact distance and p never less.
 //
 // ## Geomorph (no pops) and the τ guarantee
 // A diamond splits when p > μτ, μ = 1 − roamMorphFraction; its vertex is drawn at y = m + t·(h(c) − m),
@@ -65,7 +67,8 @@
 // ## The two ways to adapt (roamMode)
 //   rebuild: every frame from the segments, split-only, top-down (the thesis's and Turner's "ROAM
 //   Simplistic"), decided as the mesh is written: {p > μτ} is closed under parents, so splitting each
-//   triangle that wants it gives the mesh the force splits would, in one walk with no split flags;
+//   triangle that wants it gives the mesh the force splits would, in one walk with no split flags (and a
+//   diamond with K·e ≤ μτ·d(parent) is told it stays whole without its own distance: d(c) ≥ d(parent));
 //   queues:  Duchaineau's split queue (unsplit diamonds with a triangle in the mesh) and merge
 //   queue (split
 //            diamonds with no split child), frame to frame. p crosses μτ only after the eye has moved
@@ -93,7 +96,10 @@
 // error map 6 B + queue stamp 1 B + a byte the method does not use (one 8 B entry) + the split flags 1 bit (a
 // bitset, so that the queues' looks at parents and children stay in the cache) + the frame's vertex table
 // 4 B (grid sample → index in the frame's vertex list, so vertices are shared without a search: the thesis's
-// index passing) = 12.125 B; the queues add the stream's vertex table (4 B: sample → slot) = 16.125 B, and
+// index passing) = 12.125 B (RUSTiC without the vertex table: 8.125 B); the rebuild reads, instead of the
+// vertex table, a record per sample with the bounds, the height and the frame's vertex (16 B: one cache
+// line a look where three tables took three) = 24.125 B; the queues add the stream's vertex table (4 B:
+// sample → slot) = 16.125 B, and
 // per mesh vertex 44 B (position, its Morph, band place), per triangle 12 B of indices + 8 B of key + 16 B
 // or more of table; the frame's list is 12 B per drawn vertex + 12 B per triangle.
 #pragma once
