@@ -64,10 +64,44 @@ struct RoamLod::Impl {
   // lies in this frame's list and holds this sample's x and z (Impl::written), so it is never reset.
   std::vector<std::uint32_t> vertexOf;
   std::vector<std::uint32_t> splitList;  // rebuild: what to clear next frame
+  // The rebuild's walk reads, per diamond, its bounds, its height and its vertex in the frame's list: one
+  // 16 B record with all three, per sample in the error map's order (three tables of several MB were three
+  // cache misses a visit). The order is linear, so a hypotenuse's midpoint has the mean of its ends' indices.
+  // `stamp`: the write that last gave the sample its vertex (so `vertex` is valid only where stamp is this
+  // write's; the stamps are cleared when the counter wraps).
+  struct WalkRecord {
+    std::uint16_t error, low, high, stamp;
+    float height;
+    std::uint32_t vertex;
+  };
+  std::vector<WalkRecord, RoamErrorMap::NoInit<WalkRecord>> walkRecords;
+  std::uint16_t walkStamp = 0;
+  int finestDepth = 0;  // 2n − 1, the finest diamonds'
+  void buildWalkRecords() {
+    finestDepth = 2 * n - 1;
+    walkRecords.resize(map.entries.size());
+    for (std::size_t k = 0; k < walkRecords.size(); ++k) {
+      const RoamErrorMap::Entry& e = map.entries[k];
+      walkRecords[k] = {e.error, e.low, e.high, 0, field->heights()[k], kNone};
+    }
+    walkStamp = 0;
+  }
   std::uint64_t splitCount = 0;
 
   // The frame.
   glm::dvec3 eye{0.0};
+  glm::vec3 eyeF{0.0f};      // eye in float: the priorities' distances
+  float eyeMargin_m = 0.0f;  // what rounding can take off those distances (setEye)
+  // x·spacing (|x| ≤ size) and the eye's x each round to within 2^-24 of their size, their difference to
+  // within 2^-24 of its own: each axis errs ≤ 2^-23·(size·spacing + |eye|), the horizontal distance ≤ √2 of
+  // that, and 2^-21·(size·spacing + max |eye x, z|) covers it with room. (The height difference, the squares
+  // and the roots round as they did with a double eye, to within a few 2^-24 of the distance.)
+  void setEye(const glm::dvec3& e) {
+    eye = e;
+    eyeF = glm::vec3(e);
+    const double far = double(size) * double(spacing) + std::max(std::abs(e.x), std::abs(e.z));
+    eyeMargin_m = float(std::ldexp(far, -21));
+  }
   Frustum frustum;
   bool cull = false;
   float pixelsPerMetre = 1.0f;  // K
@@ -115,11 +149,13 @@ struct RoamLod::Impl {
   float highOf(const RoamErrorMap::Entry& e) const {
     return map.heightBase_m + float(e.high) * map.heightQuantum_m;
   }
-  float distance_m(glm::ivec2 v, float r, float low, float high) const {
-    const float dx = float(double(v.x) * spacing - eye.x), dz = float(double(v.y) * spacing - eye.z);
-    const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - r);
-    const float y = float(eye.y);
-    const float dy = std::max({0.0f, low - y, y - high});
+  // In float against the frame's float eye (eyeF), the disc widened by the frame's rounding margin
+  // (setEye): the float differences err by less than the margin, so the distance is never more than the
+  // exact one and p never less: the τ guarantee holds.
+  [[gnu::always_inline]] float distance_m(glm::ivec2 v, float r, float low, float high) const {
+    const float dx = float(v.x) * spacing - eyeF.x, dz = float(v.y) * spacing - eyeF.z;
+    const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - (r + eyeMargin_m));
+    const float dy = std::max({0.0f, low - eyeF.y, eyeF.y - high});
     return std::sqrt(dxz * dxz + dy * dy);
   }
   float distance_m(glm::ivec2 v, float r, const RoamErrorMap::Entry& e) const {
@@ -138,7 +174,7 @@ struct RoamLod::Impl {
     return d > 0.0f ? e / d : (e > 0.0f ? std::numeric_limits<float>::infinity() : 0.0f);
   }
   // The geomorph's t (roam.h) of a split diamond of the given bound and distance.
-  float morphOf(float bound_m, float d) const {
+  [[gnu::always_inline]] float morphOf(float bound_m, float d) const {
     return std::clamp((priorityPx(bound_m, d) - splitAt) / (tau - splitAt), 0.0f, 1.0f);
   }
   // A split vertex's drawn height (roam.h): from its hypotenuse's mid-height to its own, exactly its own at
@@ -147,9 +183,12 @@ struct RoamLod::Impl {
     return t >= 1.0f ? height : mid + t * (height - mid);
   }
   Cull classify(glm::ivec2 v, float radius_m, const RoamErrorMap::Entry& e) const {
+    return classify(v, radius_m, e.low, e.high);
+  }
+  Cull classify(glm::ivec2 v, float radius_m, std::uint16_t low_q, std::uint16_t high_q) const {
     const glm::vec3 c(float(double(v.x) * spacing - eye.x), 0.0f, float(double(v.y) * spacing - eye.z));
-    const float low = map.heightBase_m + float(e.low) * map.heightQuantum_m,
-                high = map.heightBase_m + float(e.high) * map.heightQuantum_m;
+    const float low = map.heightBase_m + float(low_q) * map.heightQuantum_m,
+                high = map.heightBase_m + float(high_q) * map.heightQuantum_m;
     const glm::vec3 lo(c.x - radius_m, low - float(eye.y), c.z - radius_m),
         hi(c.x + radius_m, high - float(eye.y), c.z + radius_m);
 #if defined(__SSE2__)
@@ -847,12 +886,12 @@ struct RoamLod::Impl {
   // wants to (p > μτ or a segment): {p > μτ} is closed under parents (roam.h), so deciding every triangle
   // on its own gives the conforming mesh the force splits would, with no split flags to set, clear or read;
   // else the split flags (the queues, and the tests' forceSplit/merge). t: the geomorph of a split c.
+  // (ROAM's rebuild has its own walk, rebuildWrite, with the same decisions; this one's kByPriority is
+  // RUSTiC's.)
   enum class Visit { Culled, Leaf, Split };
-  // known: c's index in the writer's list when the rebuild found its other triangle had written it (else
-  // left as it was).
   template <bool kByPriority>
-  [[gnu::always_inline]] Visit visit(glm::ivec2 b0, glm::ivec2 b1, int depth, bool morphs, const Writer* w,
-                                     Cull& cls, glm::ivec2& c, float& t, std::uint32_t& known) {
+  [[gnu::always_inline]] Visit visit(glm::ivec2 b0, glm::ivec2 b1, int depth, bool morphs, Cull& cls,
+                                     glm::ivec2& c, float& t) {
     const glm::ivec2 sum = b0 + b1;
     if ((sum.x | sum.y) & 1) return Visit::Leaf;
     c = sum / 2;
@@ -869,12 +908,6 @@ struct RoamLod::Impl {
     if (kByPriority) {
       if (is_forced) {
         t = 1.0f;
-        return Visit::Split;
-      }
-      // c's vertex is in this frame's list only if c is split (it is no corner of any triangle
-      // otherwise): its other triangle decided it; the writer reuses that vertex, so t is not needed.
-      if (w && (known = written(c, *w)) != kNone) {
-        ++changes;
         return Visit::Split;
       }
       ++checks;
@@ -910,12 +943,11 @@ struct RoamLod::Impl {
     float y, hgt;
     std::uint32_t* slot;
   };
-  template <bool kByPriority>
+  // The mesh of the split flags.
   void write(const Corner& a, const Corner& b0, const Corner& b1, int depth, Cull cls, Writer& w) {
     glm::ivec2 c{0};
     float t = 1.0f;
-    std::uint32_t ic = kNone;
-    switch (visit<kByPriority>(b0.p, b1.p, depth, w.morphs, &w, cls, c, t, ic)) {
+    switch (visit<false>(b0.p, b1.p, depth, w.morphs, cls, c, t)) {
       case Visit::Culled:
         return;
       case Visit::Split: {
@@ -925,9 +957,8 @@ struct RoamLod::Impl {
         prefetchDiamond(a.p + b0.p);
         prefetchDiamond(b1.p + a.p);
         prefetchDiamond(c + a.p), prefetchDiamond(b0.p + c), prefetchDiamond(b1.p + c);
-        // The diamond's other triangle may have written c already (its children's apex): reuse its height
-        // (the rebuild's visit found it; the flags' path looks here).
-        if (!kByPriority) ic = written(c, w);
+        // The diamond's other triangle may have written c already (its children's apex): reuse its height.
+        const std::uint32_t ic = written(c, w);
         const float hc = field->at(c.x, c.y);
         float yc;
         if (ic != kNone)
@@ -938,9 +969,10 @@ struct RoamLod::Impl {
         } else {
           yc = hc;
         }
-        const Corner mid{c, yc, hc, &ic};
-        write<kByPriority>(mid, a, b0, depth + 1, cls, w);
-        write<kByPriority>(mid, b1, a, depth + 1, cls, w);
+        std::uint32_t slot = ic;
+        const Corner mid{c, yc, hc, &slot};
+        write(mid, a, b0, depth + 1, cls, w);
+        write(mid, b1, a, depth + 1, cls, w);
         return;
       }
       case Visit::Leaf:
@@ -950,14 +982,120 @@ struct RoamLod::Impl {
       if (*v->slot == kNone) *v->slot = vertex(v->p, v->y, w);
     w.addTriangle(*a.slot, *b0.slot, *b1.slot);
   }
+  // The rebuild's walk (ROAM, a list): visit<true>'s decisions, the stream's floats, from the walk records
+  // (WalkRecord: one look a visit, a sample's vertex found by its stamp). A corner carries its record's
+  // index.
+  struct WalkCorner {
+    glm::ivec2 p;
+    std::uint32_t record;
+    float y, hgt;
+    std::uint32_t* slot;
+  };
+  [[gnu::always_inline]] void prefetchWalk(std::uint32_t i0, std::uint32_t i1) const {
+#if defined(__GNUC__)
+    // (For a half cell, whose ends' sum is odd, the mean is a record in the table all the same.)
+    __builtin_prefetch(&walkRecords[(i0 + i1) >> 1]);
+#else
+    (void)i0, (void)i1;
+#endif
+  }
+  [[gnu::always_inline]] std::uint32_t walkVertex(const WalkCorner& v, Writer& w) {
+    WalkRecord& r = walkRecords[v.record];
+    if (r.stamp == walkStamp) return r.vertex;
+    r.stamp = walkStamp;
+    return r.vertex = w.addVertex({float(v.p.x) * spacing, v.y, float(v.p.y) * spacing});
+  }
+  // reach: a lower bound on the computed distance of every diamond this triangle holds (its parent's
+  // distance less the rounding margin; 0 if unknown): a diamond with K·e ≤ μτ·reach cannot split, and is
+  // told so without its own distance (the same decision: roam.h's discs nest with 0.02·h to spare, the
+  // intervals nest, and the float distances err by less than the margin).
+  void rebuildWrite(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1, int depth, Cull cls,
+                    float reach, Writer& w) {
+    const glm::ivec2 sum = b0.p + b1.p;
+    if (!((sum.x | sum.y) & 1)) {
+      const glm::ivec2 c(sum.x >> 1, sum.y >> 1);
+      const std::uint32_t k = (b0.record + b1.record) >> 1;
+      const WalkRecord& r = walkRecords[k];
+      const float rad = radius[depth];
+      bool split = true;
+      float t = 1.0f;
+      std::uint32_t ic = kNone;
+      if (cls == Cull::Partial) {
+        cls = classify(c, rad, r.low, r.high);
+        if (cls == Cull::Out) return;
+      }
+      if (depth >= forcedDepth) {
+        if (r.stamp == walkStamp) {  // its other triangle split it and wrote its vertex
+          ic = r.vertex;
+          ++changes;
+          reach = 0.0f;
+        } else {
+          ++checks;
+          const float bound = float(r.error) * map.errorQuantum_m;
+          split = splitsAt(bound, reach);
+          if (split) {
+            const float d = distance_m(c, rad, map.heightBase_m + float(r.low) * map.heightQuantum_m,
+                                       map.heightBase_m + float(r.high) * map.heightQuantum_m);
+            split = splitsAt(bound, d);
+            if (split) {
+              ++changes;
+              if (w.morphs) t = morphOf(bound, d);
+              reach = std::max(0.0f, d * (1.0f - 0x1p-20f) - eyeMargin_m);
+            }
+          }
+        }
+      }
+      if (split) {
+        prefetchWalk(a.record, b0.record);
+        prefetchWalk(b1.record, a.record);
+        prefetchWalk(k, a.record), prefetchWalk(b0.record, k), prefetchWalk(b1.record, k);
+        const float hc = r.height;
+        const float yc = ic != kNone ? (*w.positions)[ic].y : morphedHeight(0.5f * (b0.hgt + b1.hgt), hc, t);
+        const WalkCorner mid{c, k, yc, hc, &ic};
+        if (depth == finestDepth) {  // the children are half cells, leaves without a look
+          walkLeaf(mid, a, b0, w);
+          walkLeaf(mid, b1, a, w);
+          return;
+        }
+        rebuildWrite(mid, a, b0, depth + 1, cls, reach, w);
+        rebuildWrite(mid, b1, a, depth + 1, cls, reach, w);
+        return;
+      }
+    }
+    walkLeaf(a, b0, b1, w);
+  }
+  [[gnu::always_inline]] void walkLeaf(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1,
+                                       Writer& w) {
+    for (const WalkCorner* v : {&a, &b0, &b1})
+      if (*v->slot == kNone) *v->slot = walkVertex(*v, w);
+    w.addTriangle(*a.slot, *b0.slot, *b1.slot);
+  }
+  void rebuildAll(Cull cls, Writer& w) {
+    if (++walkStamp == 0) {  // the counter wrapped: no stamp may look like this write's
+      for (WalkRecord& r : walkRecords) r.stamp = 0;
+      walkStamp = 1;
+    }
+    w.begin(morphFraction);
+    glm::ivec2 tri[2][3];
+    roots(tri);
+    for (auto& t : tri) {
+      std::uint32_t slot[3] = {kNone, kNone, kNone};
+      WalkCorner corner[3];
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t i = id(t[k]);
+        corner[k] = {t[k], i, walkRecords[i].height, walkRecords[i].height, &slot[k]};
+      }
+      rebuildWrite(corner[0], corner[1], corner[2], 0, cls, 0.0f, w);
+    }
+    w.finish();
+  }
   // RUSTiC: every leaf triangle (a; b0, b1) of depth `depth` as a cluster.
   template <bool kByPriority>
   void writeClusters(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t depth, Cull cls,
                      std::vector<ClusterInstance>& out) {
     glm::ivec2 c{0};
     float t = 1.0f;
-    std::uint32_t known = kNone;
-    switch (visit<kByPriority>(b0, b1, int(depth), false, nullptr, cls, c, t, known)) {
+    switch (visit<kByPriority>(b0, b1, int(depth), false, cls, c, t)) {
       case Visit::Culled:
         return;
       case Visit::Split:
@@ -974,8 +1112,8 @@ struct RoamLod::Impl {
     roots(tri);
     for (auto& t : tri) writeClusters<kByPriority>(t[0], t[1], t[2], 0, cls, out);
   }
-  template <bool kByPriority>
   void writeAll(Cull cls, Writer& w) {
+    if (vertexOf.empty()) vertexOf.assign(map.entries.size(), kNone);
     w.begin(morphFraction);
     glm::ivec2 tri[2][3];
     roots(tri);
@@ -986,7 +1124,7 @@ struct RoamLod::Impl {
         const float h = field->at(t[k].x, t[k].y);
         corner[k] = {t[k], h, h, &slot[k]};
       }
-      write<kByPriority>(corner[0], corner[1], corner[2], 0, cls, w);
+      write(corner[0], corner[1], corner[2], 0, cls, w);
     }
     w.finish();
   }
@@ -1033,8 +1171,12 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
   // RUSTiC swaps whole clusters: no geomorph (rustic.h), so it splits at τ.
   m.morphFraction = clusters_ ? 0.0f : config.roamMorphFraction;
   m.clusterDepth = cluster_depth;
+  // The rebuild's walk keeps its vertices in its records; its vertexOf is made only if the flags' writer
+  // runs (writeMesh, for tests).
   if (clusters_)
     m.clusterShape = rusticClusterShape(cluster_depth);
+  else if (m.mode == LodConfig::RoamMode::Rebuild)
+    m.buildWalkRecords();
   else
     m.vertexOf.assign(m.map.entries.size(), kNone);
   m.streamOn = !clusters_ && m.mode == LodConfig::RoamMode::Queues;
@@ -1051,6 +1193,7 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
   m.bucket_m = double(m.spacing) / 4.0;
   m.stats.buildMs = msSince(t0);
   m.stats.meshBytes = m.map.bytes() + (m.vertexOf.size() + m.streamVertex.size()) * sizeof(std::uint32_t) +
+                      m.walkRecords.size() * sizeof(Impl::WalkRecord) +
                       m.splitBits.size() * sizeof(std::uint64_t) + m.clusterShape.bytes();
   return Ok{};
 }
@@ -1060,7 +1203,7 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
   out.clear();
   if (!m.field) return;
   const auto t0 = std::chrono::steady_clock::now();
-  m.eye = view.position_m;
+  m.setEye(view.position_m);
   m.setFrustum(view.frustumRelative);
   m.cull = view.cull;
   m.pixelsPerMetre = cdlodPixelsPerMetre(view);
@@ -1099,9 +1242,9 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
     } else {
       Impl::Writer w{&out, nullptr};
       if (rebuild)
-        m.writeAll<true>(cls, w);
+        m.rebuildAll(cls, w);
       else
-        m.writeAll<false>(cls, w);
+        m.writeAll(cls, w);
       out.vertices = out.positions.size();
     }
     out.triangles = out.indices.size() / 3;
@@ -1170,7 +1313,7 @@ void RoamLod::writeMesh(TriangleMesh& out) const {
     return;
   }
   Impl::Writer w{nullptr, &out};
-  m.writeAll<false>(Cull::In, w);
+  m.writeAll(Cull::In, w);
 }
 const StaticMesh* RoamLod::staticMesh() const {
   return clusters_ ? &impl_->clusterShape : nullptr;
