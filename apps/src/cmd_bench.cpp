@@ -38,6 +38,7 @@ struct FlightOptions {
   std::string path;       // "auto" (the thesis's camera), "straight"; empty: auto, straight with --infinite
   double speed_m = 20.0;  // straight: metres per frame
   double fps = 0.0;       // > 0: each frame is padded to 1/fps s (after it is timed), as a display's would be
+  bool pass_times = false;  // time every pass apart (gl::FrameSettings::timePasses)
   InfiniteOptions infinite;
 };
 
@@ -135,6 +136,10 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   frame_ms.reserve(std::size_t(o.frames));
   const auto [azimuth0, elevation0] = anglesFromDirection(fs.sunDirection);
   fs.waitForShadows = o.sun_step_deg == 0.0;
+  fs.timePasses = o.pass_times;
+  // --pass-times: each step's wall and CPU ms per frame, by name, in the order they first ran.
+  std::vector<std::string> step_names;
+  std::vector<std::vector<double>> step_wall, step_cpu;
   DrawList list;
   // One warm-up frame (shader compilation on first use is not part of the flight).
   for (int f = -1; f < o.frames; ++f) {
@@ -164,6 +169,18 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     if (o.fps > 0.0 && total_ms < 1000.0 / o.fps)
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(1000.0 / o.fps - total_ms));
     if (f < 0) continue;
+    for (const gl::PassTime& step : renderer->lastPassTimes()) {
+      auto at = std::find(step_names.begin(), step_names.end(), step.name);
+      if (at == step_names.end()) {
+        step_names.emplace_back(step.name);
+        step_wall.emplace_back();
+        step_cpu.emplace_back();
+        at = step_names.end() - 1;
+      }
+      const auto k = std::size_t(at - step_names.begin());
+      step_wall[k].push_back(step.wall_ms);
+      step_cpu[k].push_back(step.cpu_ms);
+    }
     frame_ms.push_back(total_ms);
     cpu_ms.push_back(frame_cpu_ms);
     shadow_ms.push_back(gpu.shadowUpdate_ms);
@@ -197,6 +214,12 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   // CPU time of every thread (the software rasteriser's included): the work a frame takes, which the
   // machine's other load leaves nearly alone, unlike the wall time.
   fmt::print("  process CPU ms per frame (all threads) median {:.2f}\n", percentile(cpu_ms, 0.5));
+  if (o.pass_times) {
+    fmt::print("  pass times (each waited for; wall / process CPU ms, medians over the frames it ran in):\n");
+    for (std::size_t k = 0; k < step_names.size(); ++k)
+      fmt::print("    {:<22} {:>4} frames  wall {:8.2f}  CPU {:8.2f}\n", step_names[k], step_wall[k].size(),
+                 percentile(step_wall[k], 0.5), percentile(step_cpu[k], 0.5));
+  }
   if (straight) {
     int hitches = 0, moved_hitches = 0, moves = 0;
     double worst_moved = 0.0;
@@ -526,6 +549,9 @@ void registerBench(CLI::App& root, AppContext& app) {
                    "background threads get the idle time); 0 = as fast as possible")
       ->default_val(0.0)
       ->check(finiteRange(0, 1000));
+  flight->add_flag("--pass-times", opt->pass_times,
+                   "Time every pass apart (waiting for the GPU after each): median wall and process CPU ms "
+                   "per pass; the waits make the frame itself slower");
   addInfiniteOptions(*flight, opt->infinite);
   flight->callback([&app, opt] { runFlight(app, *opt); });
 

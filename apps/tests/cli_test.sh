@@ -284,6 +284,10 @@ PY
     grep -q "fps mean" "$work/out" || fail "no summary: $(cat "$work/out")"
     [ "$(wc -l <f.csv)" = 6 ] || fail "expected a header and 5 rows in f.csv"
     head -1 f.csv | grep -q "gpu_terrain_ms" || fail "csv header"
+    expect_exit 0 "bench flight --pass-times" -- "$krajina" bench flight "${small[@]}" --frames 3 --size 160x90 --pass-times
+    for step in prepare terrain sky resolve; do
+      grep -Eq "^ +$step +3 frames +wall +[0-9.]+ +CPU +[0-9.]+$" "$work/out" || fail "no $step row: $(cat "$work/out")"
+    done
     ;;
   bench_lod)
     expect_exit 0 "bench lod" -- "$krajina" bench lod "${small[@]}" --frames 4 --errors 1,2 --size 160x90 --csv l.csv

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 
 #include <glm/matrix.hpp>
@@ -120,9 +121,30 @@ std::size_t Renderer::stagedBytesLeft() const {
   return staged_ ? staged_->bytesLeft() : 0;
 }
 
+namespace {
+
+double processCpuMs() {
+  return double(std::clock()) * 1000.0 / double(CLOCKS_PER_SEC);
+}
+
+}  // namespace
+
+void Renderer::timeStep(std::string_view name) {
+  if (!time_passes_) return;
+  glFinish();
+  const auto now = std::chrono::steady_clock::now();
+  const double cpu = processCpuMs();
+  if (!name.empty())
+    last_pass_times_.push_back(
+        {name, std::chrono::duration<double, std::milli>(now - step_wall0_).count(), cpu - step_cpu0_});
+  step_wall0_ = now;
+  step_cpu0_ = cpu;
+}
+
 void Renderer::run(const Pass& pass) {
   runPass(pass);
   last_passes_.push_back(pass.name);
+  timeStep(pass.name);
 }
 
 void Renderer::collectTimings(int k, bool wait) {
@@ -145,6 +167,9 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
             h = std::max(1, int(std::lround(s.height_px * scale)));
   hdr_.ensureSize(w, h);
   last_passes_.clear();
+  last_pass_times_.clear();
+  time_passes_ = s.timePasses;
+  timeStep({});  // the start
   const Heightfield& field = lighting_->field();
 
   // What the passes read: the terrain's light (and the shadow map's pass), the sky's LUTs, the frame block.
@@ -199,6 +224,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   const int slot = frame_index_ % kQueryRing;
   for (int k = 1; k < kQueryRing; ++k) collectTimings((slot + k) % kQueryRing, false);
   collectTimings(slot, true);  // before its queries are reused
+  timeStep("prepare");
 
   // The terrain: the near draws first (those flat by the slope bounds first, with splat's program without the
   // side plane), then the far field's; only the depth test orders them. The first pass clears.

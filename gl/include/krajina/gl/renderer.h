@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -78,6 +79,11 @@ struct FrameSettings {
   // The sea surface's level in metres (the same vertical datum as the heights); unset: no sea. Drawn only
   // where the terrain lies below it (nothing to draw, no pass, when the whole map is above).
   std::optional<double> seaLevel_m;
+  // Profiling (`krajina bench flight --pass-times`): the renderer waits for the GPU before the frame and
+  // after its preparation and every pass, and records each one's wall and process CPU time
+  // (Renderer::lastPassTimes). The waits cost a software rasteriser its overlap of CPU work and drawing, so
+  // the frame is slower than without; the split is what it is for.
+  bool timePasses = false;
 };
 
 struct GpuTimings {
@@ -88,6 +94,14 @@ struct GpuTimings {
   // CPU: recomputing and uploading the sun-visibility map, or issuing the shadow map's depth pass (0 when
   // unchanged).
   double shadowUpdate_ms = 0.0;
+};
+
+// One step of a frame timed with FrameSettings::timePasses: wall and process CPU milliseconds (all threads: a
+// software rasteriser's are the GPU's work) from the GPU's idle before it to its idle after it.
+struct PassTime {
+  std::string_view name;  // a pass's name (Renderer::lastPasses), or "prepare" for the work before the passes
+  double wall_ms = 0.0;
+  double cpu_ms = 0.0;
 };
 
 struct RendererOptions {
@@ -172,6 +186,10 @@ class Renderer {
   std::vector<float> readLinearRgb() const { return hdr_.readLinearRgb(); }
   // The names of the last frame's passes, in the order they ran.
   const std::vector<std::string_view>& lastPasses() const { return last_passes_; }
+  // With FrameSettings::timePasses, the last frame's steps in order: "prepare" (the lighting's, the
+  // materials' and the sky's updates — the shadow map's pass and the sky's LUTs among them — and the
+  // drawer's), then each pass; empty without it.
+  const std::vector<PassTime>& lastPassTimes() const { return last_pass_times_; }
   // The terrain program variants built so far, one per shading the frames asked for (FrameSettings::
   // genericTerrainProgram), and the last failed build's error (empty: every variant built; a failed one
   // draws with the generic program).
@@ -204,6 +222,11 @@ class Renderer {
   Buffer frame_ubo_;
   VertexArray empty_vao_;
   std::vector<std::string_view> last_passes_;
+  std::vector<PassTime> last_pass_times_;
+  bool time_passes_ = false;                          // this frame's FrameSettings::timePasses
+  std::chrono::steady_clock::time_point step_wall0_;  // the last timeStep's
+  double step_cpu0_ = 0.0;
+  void timeStep(std::string_view name);
   // GPU timer queries, a ring of frames: terrain, sky + sun, resolve.
   static constexpr int kQueryRing = 4, kTimed = 3;
   std::array<std::array<Query, kTimed>, kQueryRing> queries_;
