@@ -215,10 +215,13 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   // machine's other load leaves nearly alone, unlike the wall time.
   fmt::print("  process CPU ms per frame (all threads) median {:.2f}\n", percentile(cpu_ms, 0.5));
   if (o.pass_times) {
-    fmt::print("  pass times (each waited for; wall / process CPU ms, medians over the frames it ran in):\n");
+    fmt::print(
+        "  pass times (each waited for; wall / process CPU ms, the median and the minimum over the frames it "
+        "ran in):\n");
     for (std::size_t k = 0; k < step_names.size(); ++k)
-      fmt::print("    {:<22} {:>4} frames  wall {:8.2f}  CPU {:8.2f}\n", step_names[k], step_wall[k].size(),
-                 percentile(step_wall[k], 0.5), percentile(step_cpu[k], 0.5));
+      fmt::print("    {:<22} {:>4} frames  wall {:8.2f}  CPU {:8.2f}  min wall {:8.2f}  CPU {:8.2f}\n",
+                 step_names[k], step_wall[k].size(), percentile(step_wall[k], 0.5),
+                 percentile(step_cpu[k], 0.5), percentile(step_wall[k], 0.0), percentile(step_cpu[k], 0.0));
   }
   if (straight) {
     int hitches = 0, moved_hitches = 0, moves = 0;

@@ -286,7 +286,7 @@ PY
     head -1 f.csv | grep -q "gpu_terrain_ms" || fail "csv header"
     expect_exit 0 "bench flight --pass-times" -- "$krajina" bench flight "${small[@]}" --frames 3 --size 160x90 --pass-times
     for step in prepare terrain sky resolve; do
-      grep -Eq "^ +$step +3 frames +wall +[0-9.]+ +CPU +[0-9.]+$" "$work/out" || fail "no $step row: $(cat "$work/out")"
+      grep -Eq "^ +$step +3 frames +wall +[0-9.]+ +CPU +[0-9.]+ +min wall +[0-9.]+ +CPU +[0-9.]+$" "$work/out" || fail "no $step row: $(cat "$work/out")"
     done
     ;;
   bench_lod)
