@@ -1,6 +1,8 @@
 // What lies between the camera and a surface point: the height fog (any sky) and the physical sky's aerial
 // perspective. Every surface pass applies it the same way (terrain today; water, vegetation and clouds later),
-// so all of them fade into exactly the sky behind them. Needs the Frame, Sky and Atmosphere blocks, the sky
+// so all of them fade into exactly the sky behind them: per pixel (applyAtmosphere; the sea), or per vertex
+// (atmosphereBetween in the vertex shader, interpolated; the terrain, whose triangles are a few pixels).
+// A vertex shader that includes it defines KRAJINA_ATMOSPHERE_VERTEX_STAGE first. Needs the Frame, Sky and Atmosphere blocks, the sky
 // view and irradiance (sky_common.glsl) and the aerial-perspective volume.
 #include "sky_common.glsl"
 
@@ -29,25 +31,40 @@ float heightFogOpticalDepth(vec3 world, float dist) {
   return a * dist * exp(min(at_camera, 80.0)) * oneMinusExpOverX(x);
 }
 
-// The radiance that reaches the camera from a surface point of radiance `surface` (display units) at `world`.
-vec3 applyAtmosphere(vec3 surface, vec3 world) {
+// What lies between the camera and a surface point at `world`, seen at `screen_uv` (its position in the
+// frame, 0..1; the aerial volume's froxel column), as the affine map it applies to the point's radiance:
+// seen = surface · a + rgb. Both the aerial perspective (surface·T + π·L_in, faded in over the first slice)
+// and the fog (a mix towards the sky's colour) are affine in the surface's radiance, so their composition is
+// one scalar transmittance and one in-scattered radiance.
+vec4 atmosphereBetween(vec3 world, vec2 screen_uv) {
   vec3 ray = world - frame.cameraPos.xyz;
   float dist = length(ray);
   vec3 dir = ray / max(dist, 1e-4);
-  vec3 seen = surface;
+  float transmittance = 1.0;
+  vec3 inscattered = vec3(0.0);
   if (KRAJINA_AERIAL_ON) {
-    // seen = surface·T + π·L_in; the first slice fades in from the viewer.
     float slices = float(textureSize(u_aerial, 0).z);
     float w = dist * 0.001 / frame.aerialDepth_km;
-    vec4 ap = textureLod(u_aerial, vec3(gl_FragCoord.xy * frame.viewport.zw, w - 0.5 / slices), 0.0);
-    seen = mix(seen, seen * ap.a + kPi * ap.rgb, clamp(w * slices, 0.0, 1.0));
+    vec4 ap = textureLod(u_aerial, vec3(screen_uv, w - 0.5 / slices), 0.0);
+    float fade = clamp(w * slices, 0.0, 1.0);  // the first slice fades in from the viewer
+    transmittance = mix(1.0, ap.a, fade);
+    inscattered = fade * kPi * ap.rgb;
   }
-  if (!KRAJINA_FOG_ON) return seen;
+  if (!KRAJINA_FOG_ON) return vec4(inscattered, transmittance);
   float fog = 1.0 - exp(-max(heightFogOpticalDepth(world, dist), 0.0));
   // The fog takes the colour of the sky towards the point, held at the horizon's for rays below it: the
   // physical sky view below the horizon is another quantity (the light scattered above the ground, Hillaire's
   // LUT), so where the terrain crossed the camera's altitude the fog's colour jumped and drew a hard line.
   vec3 towards = vec3(dir.x, max(dir.y, 0.0), dir.z);
   towards = dot(towards, towards) > 1e-8 ? normalize(towards) : vec3(1.0, 0.0, 0.0);  // straight down
-  return mix(seen, skyColor(towards), fog);
+  return vec4(mix(inscattered, skyColor(towards), fog), transmittance * (1.0 - fog));
 }
+
+#ifndef KRAJINA_ATMOSPHERE_VERTEX_STAGE
+// The radiance that reaches the camera from a surface point of radiance `surface` (display units) at `world`,
+// drawn at this fragment.
+vec3 applyAtmosphere(vec3 surface, vec3 world) {
+  vec4 between = atmosphereBetween(world, gl_FragCoord.xy * frame.viewport.zw);
+  return surface * between.a + between.rgb;
+}
+#endif

@@ -2,8 +2,8 @@
 // The terrain's surface: its colour and normal from the materials (material.glsl), lit per pixel by the sun
 // (its visibility from the CPU sweep or the GPU shadow map) and the sky (times the baked sky visibility), or
 // by the baked light map (--lighting lightmap, the thesis's method), then seen through the atmosphere
-// (atmosphere_apply.glsl). Writes linear radiance into the HDR frame. Every terrain drawer's vertex shader
-// feeds it through terrain_vertex.glsl.
+// (atmosphere_apply.glsl, evaluated per vertex). Writes linear radiance into the HDR frame. Every terrain
+// drawer's vertex shader feeds it through terrain_vertex.glsl.
 #include "frame.glsl"
 #include "atmosphere_apply.glsl"
 #include "height.glsl"
@@ -20,6 +20,7 @@ layout(binding = KRAJINA_TEX_SKY_VISIBILITY) uniform sampler2D u_sky_visibility;
 layout(binding = KRAJINA_TEX_SHADOW_MAP) uniform sampler2DShadow u_shadow_map;
 
 in vec3 v_world;
+in vec4 v_atmosphere;  // terrain_vertex.glsl: the atmosphere between the camera and here, surface · a + rgb
 out vec4 out_color;
 
 #ifdef KRAJINA_HOLES
@@ -101,5 +102,5 @@ void main() {
     vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y) * sky_visible;
     lit = surface.albedo * (sky.sunColor.rgb * n_dot_l + sky_light);
   }
-  out_color = vec4(applyAtmosphere(lit, v_world), 1.0);
+  out_color = vec4(lit * v_atmosphere.a + v_atmosphere.rgb, 1.0);
 }

@@ -1,8 +1,10 @@
 // What every terrain drawer's vertex shader hands terrain.frag (and terrain_overlay.frag): the world
-// position, the draw's LOD level and, for --materials vertex, the colour map read at the vertex (the thesis's
-// vertex colours, interpolated over the triangle).
+// position, the draw's LOD level, the atmosphere between the camera and the vertex and, for --materials
+// vertex, the colour map read at the vertex (the thesis's vertex colours, interpolated over the triangle).
 #include "frame.glsl"
 #include "shading_variant.glsl"
+#define KRAJINA_ATMOSPHERE_VERTEX_STAGE
+#include "atmosphere_apply.glsl"
 
 layout(binding = KRAJINA_TEX_COLOUR_MAP) uniform sampler2D u_vertex_colour_map;
 
@@ -11,6 +13,12 @@ invariant gl_Position;
 out vec3 v_world;
 flat out float v_level;
 out vec3 v_vertex_colour;
+// The fog and the aerial perspective between the camera and the vertex (atmosphereBetween): terrain.frag
+// applies surface · a + rgb. Per vertex, not per pixel: on a software rasteriser the fragment shader runs
+// for every lane of the 2×4-pixel blocks a triangle touches, several per pixel for triangles of a few pixels,
+// so this is the cheaper place by far; the fog and the aerial volume are smooth over a triangle of the LOD
+// meshes (a few pixels at τ), and the interpolated map differs from the per-pixel one by its curvature alone.
+out vec4 v_atmosphere;
 
 #ifdef KRAJINA_FAR_FIELD_HOLE
 // The far field (gl/far_field.h, core/far_field.h): inside the fine window's footprint (x0, z0, x1, z1 in
@@ -36,4 +44,8 @@ void emitTerrainVertex(vec3 world, float level) {
     v_vertex_colour = textureLod(u_vertex_colour_map, uv, 0.0).rgb;
   }
   gl_Position = frame.viewProjRel * vec4(world - frame.cameraPos.xyz, 1.0);
+  // The vertex's place in the frame (the aerial volume's froxel column); one behind the camera reads the
+  // volume's edge, where only triangles crossing the camera's plane, metres from it, interpolate it.
+  vec2 screen_uv = clamp(gl_Position.xy / max(gl_Position.w, 1e-6) * 0.5 + 0.5, 0.0, 1.0);
+  v_atmosphere = atmosphereBetween(world, screen_uv);
 }
