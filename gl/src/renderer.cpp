@@ -71,6 +71,10 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   auto resolve = buildProgram({"sky.vert", "resolve.frag"});
   if (!resolve) return resolve.error();
   r->resolve_program_ = std::move(*resolve);
+  constexpr std::string_view kSameSize[] = {"KRAJINA_RESOLVE_SAME_SIZE"};
+  auto resolve_same = buildProgram({"sky.vert", "resolve.frag"}, kSameSize);
+  if (!resolve_same) return resolve_same.error();
+  r->resolve_same_size_program_ = std::move(*resolve_same);
   auto sea = SeaSurface::create(r->holes_);
   if (!sea) return sea.error();
   r->sea_ = std::move(*sea);
@@ -328,7 +332,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   resolve.name = "resolve";
   resolve.target = output;
   resolve.state = PipelineState::fullScreen();
-  resolve.program = resolve_program_.id();
+  resolve.program =
+      w == output.width && h == output.height ? resolve_same_size_program_.id() : resolve_program_.id();
   resolve.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id()).read(KRAJINA_TEX_HDR_COLOR, hdr_.color());
   resolve.draw = [this, &output] {
     glUniform2f(0, float(output.width), float(output.height));

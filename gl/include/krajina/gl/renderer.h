@@ -218,7 +218,8 @@ class Renderer {
   FarFieldTerrain* far_field_ = nullptr;
   std::optional<SeaSurface> sea_;
   HdrFrame hdr_;
-  Program resolve_program_;
+  Program resolve_program_;            // upscales a frame rendered at renderScale < 1
+  Program resolve_same_size_program_;  // a frame at the output's size: its texels, unfiltered
   Buffer frame_ubo_;
   VertexArray empty_vao_;
   std::vector<std::string_view> last_passes_;
