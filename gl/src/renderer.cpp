@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 
 #include <glm/matrix.hpp>
@@ -70,6 +71,10 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   auto resolve = buildProgram({"sky.vert", "resolve.frag"});
   if (!resolve) return resolve.error();
   r->resolve_program_ = std::move(*resolve);
+  constexpr std::string_view kSameSize[] = {"KRAJINA_RESOLVE_SAME_SIZE"};
+  auto resolve_same = buildProgram({"sky.vert", "resolve.frag"}, kSameSize);
+  if (!resolve_same) return resolve_same.error();
+  r->resolve_same_size_program_ = std::move(*resolve_same);
   auto sea = SeaSurface::create(r->holes_);
   if (!sea) return sea.error();
   r->sea_ = std::move(*sea);
@@ -120,9 +125,30 @@ std::size_t Renderer::stagedBytesLeft() const {
   return staged_ ? staged_->bytesLeft() : 0;
 }
 
+namespace {
+
+double processCpuMs() {
+  return double(std::clock()) * 1000.0 / double(CLOCKS_PER_SEC);
+}
+
+}  // namespace
+
+void Renderer::timeStep(std::string_view name) {
+  if (!time_passes_) return;
+  glFinish();
+  const auto now = std::chrono::steady_clock::now();
+  const double cpu = processCpuMs();
+  if (!name.empty())
+    last_pass_times_.push_back(
+        {name, std::chrono::duration<double, std::milli>(now - step_wall0_).count(), cpu - step_cpu0_});
+  step_wall0_ = now;
+  step_cpu0_ = cpu;
+}
+
 void Renderer::run(const Pass& pass) {
   runPass(pass);
   last_passes_.push_back(pass.name);
+  timeStep(pass.name);
 }
 
 void Renderer::collectTimings(int k, bool wait) {
@@ -145,6 +171,9 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
             h = std::max(1, int(std::lround(s.height_px * scale)));
   hdr_.ensureSize(w, h);
   last_passes_.clear();
+  last_pass_times_.clear();
+  time_passes_ = s.timePasses;
+  timeStep({});  // the start
   const Heightfield& field = lighting_->field();
 
   // What the passes read: the terrain's light (and the shadow map's pass), the sky's LUTs, the frame block.
@@ -199,6 +228,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   const int slot = frame_index_ % kQueryRing;
   for (int k = 1; k < kQueryRing; ++k) collectTimings((slot + k) % kQueryRing, false);
   collectTimings(slot, true);  // before its queries are reused
+  timeStep("prepare");
 
   // The terrain: the near draws first (those flat by the slope bounds first, with splat's program without the
   // side plane), then the far field's; only the depth test orders them. The first pass clears.
@@ -302,7 +332,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   resolve.name = "resolve";
   resolve.target = output;
   resolve.state = PipelineState::fullScreen();
-  resolve.program = resolve_program_.id();
+  resolve.program =
+      w == output.width && h == output.height ? resolve_same_size_program_.id() : resolve_program_.id();
   resolve.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id()).read(KRAJINA_TEX_HDR_COLOR, hdr_.color());
   resolve.draw = [this, &output] {
     glUniform2f(0, float(output.width), float(output.height));
