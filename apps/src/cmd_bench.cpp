@@ -555,7 +555,7 @@ void registerBench(CLI::App& root, AppContext& app) {
   lod_cmd->add_option("--csv", lod->csv, "Write one row per method and error to this CSV file");
   lod_cmd->add_option("--cdlod-grid", lod->cdlod_grid, "CDLOD node grid in quads per side")
       ->default_val(LodConfig{}.cdlodGridQuads)
-      ->check(CLI::IsMember({16, 32, 64, 128}));
+      ->check(CLI::IsMember({8, 16, 32, 64, 128}));
   lod_cmd
       ->add_option("--clipmap-size", lod->clipmap_size, "Clipmap ring size n (0: the smallest that holds τ)")
       ->default_val(LodConfig{}.clipmapRingSize)

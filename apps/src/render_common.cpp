@@ -23,7 +23,7 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
       ->check(CLI::IsMember({17, 33, 65, 129}));
   cmd.add_option("--cdlod-grid", opt.config.cdlodGridQuads, "CDLOD node grid in quads per side")
       ->default_val(opt.config.cdlodGridQuads)
-      ->check(CLI::IsMember({16, 32, 64, 128}));
+      ->check(CLI::IsMember({8, 16, 32, 64, 128}));
   cmd.add_option("--ring-variant", opt.config.ringDuplicateVariant,
                  "Nested rings duplicate-vertex search: 0 none, 1, 2, 3, 12 (1+2), 13 (1+3)")
       ->default_val(opt.config.ringDuplicateVariant)

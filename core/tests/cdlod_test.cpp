@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 #include <set>
@@ -276,17 +277,19 @@ TEST(CdlodTest, NodeRangesMeetTheErrorNestingFoldAndSmoothnessBounds) {
               ASSERT_LE(r.range(l, mx, mz, lambda), kappa * range * 1.0001f);
               ASSERT_GE(keep * 1.0001f, r.range(l, mx, mz, lambda));
             }
-          // Nesting: σ·R of the parent level's nodes around covers this one's R̂ plus its box's diagonal.
+          // Nesting: σ·R of the parent level's nodes that share a stretch of edge with this one (its parent,
+          // and the parent's neighbours across this node's outer west or east and north or south side)
+          // covers this one's R̂ plus its box's diagonal.
           const double side = double(tree.nodeQuads(l)) * f.spacing();
           const double dh = double(tree.maxHeight(l, x, z)) - tree.minHeight(l, x, z);
           const auto diagonal = float(std::sqrt(2.0 * side * side + dh * dh));
           ASSERT_LE(diagonal, r.nodeDiagonal(l) * 1.0001f);
-          const int px = x / 2, pz = z / 2;
-          for (int mz = std::max(pz - 1, 0); mz <= std::min(pz + 1, tree.nodesZ(l + 1) - 1); ++mz)
-            for (int mx = std::max(px - 1, 0); mx <= std::min(px + 1, tree.nodesX(l + 1) - 1); ++mx)
-              ASSERT_GE(r.morphStartFraction(l + 1) * r.range(l + 1, mx, mz, lambda) * 1.0001f,
-                        keep + diagonal)
-                  << "level " << l << " node " << x << "," << z;
+          const int px = x / 2, pz = z / 2, sx = x % 2 == 0 ? -1 : 1, sz = z % 2 == 0 ? -1 : 1;
+          for (const auto& [mx, mz] : {std::pair{px, pz}, std::pair{px + sx, pz}, std::pair{px, pz + sz}}) {
+            if (mx < 0 || mz < 0 || mx >= tree.nodesX(l + 1) || mz >= tree.nodesZ(l + 1)) continue;
+            ASSERT_GE(r.morphStartFraction(l + 1) * r.range(l + 1, mx, mz, lambda) * 1.0001f, keep + diagonal)
+                << "level " << l << " node " << x << "," << z;
+          }
         }
     }
   }
@@ -404,66 +407,80 @@ TEST(CdlodTest, AFullyMorphedNodeIsTheCoarserGrid) {
 // For every pair of drawn quadrants of different instances that share a stretch of edge: their levels differ
 // by at most one, and where they differ the finer side's vertices on the stretch are fully morphed (k = 1)
 // and the coarser side's are not morphing (k = 0).
+// Every pair of drawn quadrants of different levels that share a stretch of edge: the levels one apart, the
+// finer side's vertices there fully morphed and the coarser side's not morphing (the nesting bound, cdlod.h);
+// and the pairs that meet at a single point two or more levels apart, which that bound allows.
+struct LevelBoundaries {
+  int edges = 0, pointContacts = 0;
+};
+LevelBoundaries checkLevelBoundaries(const Heightfield& f, const DrawList& list, const View& view, int n) {
+  const int half = n / 2;
+  struct Quad {
+    const GridInstance* node;
+    int i0, j0;  // grid indices of the quadrant's north-west corner
+    float x0, z0, x1, z1;
+  };
+  std::vector<Quad> quads;
+  for (const GridInstance& node : list.instances)
+    for (int q = 0; q < 4; ++q)
+      if (node.quadrantMask >> q & 1) {
+        const float hs = 0.5f * node.size_m;
+        const float x0 = node.origin_m.x + float(q & 1) * hs, z0 = node.origin_m.y + float(q >> 1) * hs;
+        quads.push_back({&node, (q & 1) * half, (q >> 1) * half, x0, z0, x0 + hs, z0 + hs});
+      }
+  const glm::vec3 camera(view.position_m);
+  // The morph factors of a quadrant's vertices on its side `side` (0 west, 1 east, 2 north, 3 south) within
+  // [lo, hi] along it.
+  auto edge_ks = [&](const Quad& q, int side, float lo, float hi) {
+    std::vector<float> ks;
+    for (int t = 0; t <= half; ++t) {
+      const int i = side < 2 ? q.i0 + (side == 1 ? half : 0) : q.i0 + t;
+      const int j = side < 2 ? q.j0 + t : q.j0 + (side == 3 ? half : 0);
+      const float qs = q.node->size_m / float(n);
+      const float along = side < 2 ? q.node->origin_m.y + float(j) * qs : q.node->origin_m.x + float(i) * qs;
+      if (along < lo || along > hi) continue;
+      float k = 0.0f;
+      cdlodGridVertex(f, *q.node, n, i, j, camera, &k);
+      ks.push_back(k);
+    }
+    return ks;
+  };
+  LevelBoundaries seen;
+  for (const Quad& a : quads)
+    for (const Quad& c : quads) {
+      if (a.node == c.node || a.node->level >= c.node->level) continue;  // a is the finer one
+      if ((a.x1 == c.x0 || a.x0 == c.x1) && (a.z1 == c.z0 || a.z0 == c.z1) &&
+          c.node->level >= a.node->level + 2)
+        ++seen.pointContacts;
+      int side_a = -1, side_c = -1;
+      float lo = 0, hi = 0;
+      if (a.x1 == c.x0 || a.x0 == c.x1) {
+        side_a = a.x1 == c.x0 ? 1 : 0, side_c = 1 - side_a;
+        lo = std::max(a.z0, c.z0), hi = std::min(a.z1, c.z1);
+      } else if (a.z1 == c.z0 || a.z0 == c.z1) {
+        side_a = a.z1 == c.z0 ? 3 : 2, side_c = 5 - side_a;
+        lo = std::max(a.x0, c.x0), hi = std::min(a.x1, c.x1);
+      }
+      if (side_a < 0 || hi <= lo) continue;
+      ++seen.edges;
+      EXPECT_EQ(c.node->level, a.node->level + 1) << "levels more than one apart";
+      for (float k : edge_ks(a, side_a, lo, hi)) EXPECT_EQ(k, 1.0f) << "finer vertex not fully morphed";
+      for (float k : edge_ks(c, side_c, lo, hi)) EXPECT_EQ(k, 0.0f) << "coarser vertex already morphing";
+    }
+  return seen;
+}
+
 TEST(CdlodTest, NodesAtALevelBoundaryMeetWithFullyMorphedVertices) {
   const Heightfield& f = landscape();
   Built b(f, config());
-  const int n = 16, half = 8;
   std::mt19937 rng(5);
   int boundaries = 0;
-  for (int trial = 0; trial < 12; ++trial) {
+  for (int trial = 0; trial < 50; ++trial) {
     const Camera cam = randomCamera(f, rng);
     const View view = View::fromCamera(cam, 640, 360, trial % 2 == 0);
     DrawList list;
     b.method.select(view, 1.0f + float(trial % 3), list);
-    struct Quad {
-      const GridInstance* node;
-      int i0, j0;  // grid indices of the quadrant's north-west corner
-      float x0, z0, x1, z1;
-    };
-    std::vector<Quad> quads;
-    for (const GridInstance& node : list.instances)
-      for (int q = 0; q < 4; ++q)
-        if (node.quadrantMask >> q & 1) {
-          const float hs = 0.5f * node.size_m;
-          const float x0 = node.origin_m.x + float(q & 1) * hs, z0 = node.origin_m.y + float(q >> 1) * hs;
-          quads.push_back({&node, (q & 1) * half, (q >> 1) * half, x0, z0, x0 + hs, z0 + hs});
-        }
-    const glm::vec3 camera(view.position_m);
-    // The morph factors of a quadrant's vertices on its side `side` (0 west, 1 east, 2 north, 3 south) within
-    // [lo, hi] along it.
-    auto edge_ks = [&](const Quad& q, int side, float lo, float hi) {
-      std::vector<float> ks;
-      for (int t = 0; t <= half; ++t) {
-        const int i = side < 2 ? q.i0 + (side == 1 ? half : 0) : q.i0 + t;
-        const int j = side < 2 ? q.j0 + t : q.j0 + (side == 3 ? half : 0);
-        const float qs = q.node->size_m / float(n);
-        const float along =
-            side < 2 ? q.node->origin_m.y + float(j) * qs : q.node->origin_m.x + float(i) * qs;
-        if (along < lo || along > hi) continue;
-        float k = 0.0f;
-        cdlodGridVertex(f, *q.node, n, i, j, camera, &k);
-        ks.push_back(k);
-      }
-      return ks;
-    };
-    for (const Quad& a : quads)
-      for (const Quad& c : quads) {
-        if (a.node == c.node || a.node->level >= c.node->level) continue;  // a is the finer one
-        int side_a = -1, side_c = -1;
-        float lo = 0, hi = 0;
-        if (a.x1 == c.x0 || a.x0 == c.x1) {
-          side_a = a.x1 == c.x0 ? 1 : 0, side_c = 1 - side_a;
-          lo = std::max(a.z0, c.z0), hi = std::min(a.z1, c.z1);
-        } else if (a.z1 == c.z0 || a.z0 == c.z1) {
-          side_a = a.z1 == c.z0 ? 3 : 2, side_c = 5 - side_a;
-          lo = std::max(a.x0, c.x0), hi = std::min(a.x1, c.x1);
-        }
-        if (side_a < 0 || hi <= lo) continue;
-        ++boundaries;
-        EXPECT_EQ(c.node->level, a.node->level + 1) << "levels more than one apart";
-        for (float k : edge_ks(a, side_a, lo, hi)) EXPECT_EQ(k, 1.0f) << "finer vertex not fully morphed";
-        for (float k : edge_ks(c, side_c, lo, hi)) EXPECT_EQ(k, 0.0f) << "coarser vertex already morphing";
-      }
+    boundaries += checkLevelBoundaries(f, list, view, 16).edges;
   }
   EXPECT_GT(boundaries, 50);  // the test saw level boundaries
 }
@@ -472,10 +489,11 @@ TEST(CdlodTest, NodesAtALevelBoundaryMeetWithFullyMorphedVertices) {
 
 TEST(CdlodTest, WatertightOverManyCamerasWithAndWithoutCulling) {
   const Heightfield& f = landscape();
-  Built b(f, config());
+  Built b16(f, config()), b8(f, config(8));  // the default node grid, and the smallest the CLI takes
   std::mt19937 rng(1);
   std::uint64_t degenerate = 0;
-  for (int trial = 0; trial < 50; ++trial) {
+  for (int trial = 0; trial < 100; ++trial) {
+    Built& b = trial % 2 == 0 ? b16 : b8;
     const Camera cam = randomCamera(f, rng);
     const float error_px = trial % 3 == 0 ? 1.0f : 3.0f;
     for (bool cull : {true, false}) {

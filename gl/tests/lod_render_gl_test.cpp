@@ -183,45 +183,49 @@ TEST(LodRenderGLTest, CdlodShaderMatchesItsCpuTwin) {
   auto& ctx = testing::context();
   ctx.debug().reset();
   const Heightfield field = testing::hills();
-  LodConfig config;
-  config.cdlodGridQuads = 16;
-  auto cdlod = makeLodMethod("cdlod");
-  ASSERT_TRUE(cdlod.ok());
-  ASSERT_TRUE((*cdlod)->build(field, config).ok());
-  int morphing_views = 0;
-  for (const auto& [yaw, pitch, above, tau] :
-       {std::tuple{10.0, -8.0, 40.0, 1.0f}, std::tuple{200.0, -25.0, 300.0, 2.0f},
-        std::tuple{95.0, -4.0, 15.0, 4.0f}}) {
-    Camera cam;
-    cam.position_m = {2300.0, 0.0, 3900.0};
-    cam.position_m.y = field.sampleBilinear(2300.0f, 3900.0f) + above;
-    cam.yaw_deg = yaw;
-    cam.pitch_deg = pitch;
-    const View view = View::fromCamera(cam, kW, kH);
-    DrawList list;
-    (*cdlod)->select(view, tau, list);
-    // Some vertex of this view is mid-morph (else the morph would not be tested).
-    bool morphing = false;
-    for (const GridInstance& node : list.instances)
-      for (int j = 0; j <= 16 && !morphing; ++j)
-        for (int i = 0; i <= 16 && !morphing; ++i) {
-          float k = 0.0f;
-          cdlodGridVertex(field, node, 16, i, j, glm::vec3(view.position_m), &k);
-          morphing = k > 0.05f && k < 0.95f && (i & 1);
-        }
-    morphing_views += morphing;
-    CpuTwin twin(**cdlod, view, list);
-    const std::vector<std::uint8_t> gpu = renderWireframe(field, **cdlod, cam, list);
-    const std::vector<std::uint8_t> cpu = renderWireframe(field, twin.mesh, cam, twin.draws);
-    ASSERT_EQ(gpu.size(), cpu.size());
-    testing::saveForInspection("cdlod_gpu_" + std::to_string(int(yaw)), gpu, kW, kH);
-    testing::saveForInspection("cdlod_cpu_" + std::to_string(int(yaw)), cpu, kW, kH);
-    const std::size_t differ = pixelsDiffering(gpu, cpu);
-    // Measured: 0 pixels on each view; the corners taken in reverse order in the shader: 320 on the first.
-    // A few pixels are allowed for positions equal up to rounding that rasterise differently.
-    EXPECT_LE(differ, std::size_t(20)) << "yaw " << yaw << ": " << differ << " pixels differ";
+  for (const int grid : {16, 8}) {  // the default node grid, and the smallest the CLI takes
+    LodConfig config;
+    config.cdlodGridQuads = grid;
+    auto cdlod = makeLodMethod("cdlod");
+    ASSERT_TRUE(cdlod.ok());
+    ASSERT_TRUE((*cdlod)->build(field, config).ok());
+    int morphing_views = 0;
+    for (const auto& [yaw, pitch, above, tau] :
+         {std::tuple{10.0, -8.0, 40.0, 1.0f}, std::tuple{200.0, -25.0, 300.0, 2.0f},
+          std::tuple{95.0, -4.0, 15.0, 4.0f}}) {
+      Camera cam;
+      cam.position_m = {2300.0, 0.0, 3900.0};
+      cam.position_m.y = field.sampleBilinear(2300.0f, 3900.0f) + above;
+      cam.yaw_deg = yaw;
+      cam.pitch_deg = pitch;
+      const View view = View::fromCamera(cam, kW, kH);
+      DrawList list;
+      (*cdlod)->select(view, tau, list);
+      // Some vertex of this view is mid-morph (else the morph would not be tested).
+      bool morphing = false;
+      for (const GridInstance& node : list.instances)
+        for (int j = 0; j <= grid && !morphing; ++j)
+          for (int i = 0; i <= grid && !morphing; ++i) {
+            float k = 0.0f;
+            cdlodGridVertex(field, node, grid, i, j, glm::vec3(view.position_m), &k);
+            morphing = k > 0.05f && k < 0.95f && (i & 1);
+          }
+      morphing_views += morphing;
+      CpuTwin twin(**cdlod, view, list);
+      const std::vector<std::uint8_t> gpu = renderWireframe(field, **cdlod, cam, list);
+      const std::vector<std::uint8_t> cpu = renderWireframe(field, twin.mesh, cam, twin.draws);
+      ASSERT_EQ(gpu.size(), cpu.size());
+      const std::string tag = std::to_string(grid) + "_" + std::to_string(int(yaw));
+      testing::saveForInspection("cdlod_gpu_" + tag, gpu, kW, kH);
+      testing::saveForInspection("cdlod_cpu_" + tag, cpu, kW, kH);
+      const std::size_t differ = pixelsDiffering(gpu, cpu);
+      // Measured: 0 pixels on each view; the corners taken in reverse order in the shader: 320 on the first.
+      // A few pixels are allowed for positions equal up to rounding that rasterise differently.
+      EXPECT_LE(differ, std::size_t(20))
+          << "grid " << grid << " yaw " << yaw << ": " << differ << " pixels differ";
+    }
+    EXPECT_GE(morphing_views, 2) << "grid " << grid;
   }
-  EXPECT_GE(morphing_views, 2);
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

@@ -145,12 +145,14 @@ void CdlodNodeRanges::build(const Heightfield& field, const CdlodQuadtree& tree,
           }
         a[k] = e / kMorphEndOfRange;
         b[k] = kBandPerTargetStep * std::hypot(2.0f * quad_m, rise) / band;
-        if (l > 0) {  // nesting: over the children of the node and of its 8 neighbours
+        if (l > 0) {  // nesting: over the level-(L−1) nodes that share a stretch of edge with this one
           const Level& child = levels_[std::size_t(l - 1)];
           const double child_side = double(tree.nodeQuads(l - 1)) * field.spacing();
           float a_hat = 0.0f, b_reach = 0.0f;
-          for (int cz = std::max(2 * z - 2, 0); cz <= std::min(2 * z + 3, child.nz - 1); ++cz)
-            for (int cx = std::max(2 * x - 2, 0); cx <= std::min(2 * x + 3, child.nx - 1); ++cx) {
+          for (int cz = std::max(2 * z - 1, 0); cz <= std::min(2 * z + 2, child.nz - 1); ++cz)
+            for (int cx = std::max(2 * x - 1, 0); cx <= std::min(2 * x + 2, child.nx - 1); ++cx) {
+              const bool inside_x = cx >> 1 == x, inside_z = cz >> 1 == z;
+              if (!inside_x && !inside_z) continue;  // touches the node at a corner only (cdlod.h)
               const Node& c = child.nodes[std::size_t(cz) * std::size_t(child.nx) + std::size_t(cx)];
               // The child's own box diagonal (its height range, not the level's largest).
               const double dh = double(tree.maxHeight(l - 1, cx, cz)) - tree.minHeight(l - 1, cx, cz);

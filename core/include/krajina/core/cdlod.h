@@ -102,12 +102,21 @@
 //   (error)     a ≥ ε(n)/0.99: where n's targets are fully morphed (d ≥ 0.99·R(t) ≥ 0.99·R(n)) the
 //               level-(L+1) grid is within τ; and where a parent draws a quadrant c unmorphed, the camera is
 //               beyond R̂(c) ≥ ε(c)·λ/0.99, which bounds that level-L grid;
-//   (nesting)   σ_{L+1}·a(X) ≥ â(y) and σ_{L+1}·b(X) ≥ b̂(y) + 1.01·D(y) for every level-L child y of X
-//               or of its 8 neighbours (D(y) = the 3-D diagonal of y's box): where a selected level-L
-//               node y touches the coarser X, every point of X there is within R̂(y) + D(y) of the
-//               camera, short of X's morph start σ·R(t) — so X is not morphing there, and no level-L node
-//               touches a level-(L+2) one; the finer side is fully morphed there, because the same-level node
-//               it borders was not kept (d > R̂ ≥ the corner R's of that edge);
+//   (nesting)   σ_{L+1}·a(X) ≥ â(y) and σ_{L+1}·b(X) ≥ b̂(y) + 1.01·D(y) for every level-L node y that
+//               shares a stretch of edge with X — X's 4 children and the 8 children of its 4 edge
+//               neighbours that lie along its sides (D(y) = the 3-D diagonal of y's box): where a selected
+//               level-L node y shares an edge with the coarser X, every point of X there is within
+//               R̂(y) + D(y) of the camera, short of X's morph start σ·R(t) ≥ σ·R(X) — so X is not morphing
+//               there; and no level-L node shares an edge with a level-(L+2) one Z, since the level-(L+1)
+//               quadrant X of Z next to y would have been kept (d ≤ R̂(y) + D(y) ≤ σ·R(X) < R̂(X)); the finer
+//               side is fully morphed there, because the same-level node it borders was not kept
+//               (d > R̂ ≥ the corner R's of that edge). Nodes that touch only at a point need no bound: two
+//               node footprints of levels L and L' ≥ L that meet at a single point meet at a corner of both
+//               (the level-L' grid of node corners contains the level-L one), and node corners are even at
+//               every level: both draw that vertex at the sample, unmoved, whatever their levels and k — no
+//               edge is shared, so there is nothing to crack (CdlodTest.NodesAtALevelBoundaryMeetWith-
+//               FullyMorphedVertices checks every shared edge, and counts the point contacts across two or
+//               more levels that this allows);
 //   (folds)     w_L·b ≥ 2.1·hypot(2·q_L, g(n)), g(n) = the largest height step between neighbouring
 //               level-(L+1) vertices over n: targets two quads apart differ in k by < 0.5;
 //   (smooth)    a(n) ≥ a(m)/κ_L and b(n) ≥ b(m)/κ_L for the 8 neighbours m, κ_L = 1 + w_L·N/4: R changes by
