@@ -269,8 +269,9 @@ TEST(CdlodTest, NodeRangesMeetTheErrorNestingFoldAndSmoothnessBounds) {
           const float error_px = r.error(l, x, z) * cdlodPixelsPerMetre(view) / (0.99f * range);
           ASSERT_LE(error_px, tau * 1.0001f);
           error_tight += error_px > 0.9f * tau;
-          // Folds: the band is at least 2.1 target steps (2 quads apart, at most D_L / (N/2) in height).
-          ASSERT_GE(band * range, 2.1f * 2.0f * std::ldexp(f.spacing(), l) * 0.999f);
+          // Folds: the band is at least 1.1/(0.995 − σ/2) target steps (2 quads apart, more with the height).
+          ASSERT_GE(band * range,
+                    1.1f / (0.995f - 0.5f * sigma) * 2.0f * std::ldexp(f.spacing(), l) * 0.999f);
           // Smooth: no neighbour's R is more than κ times this one's; R̂ covers them all.
           for (int mz = std::max(z - 1, 0); mz <= std::min(z + 1, nz - 1); ++mz)
             for (int mx = std::max(x - 1, 0); mx <= std::min(x + 1, nx - 1); ++mx) {
@@ -408,10 +409,10 @@ TEST(CdlodTest, AFullyMorphedNodeIsTheCoarserGrid) {
 // by at most one, and where they differ the finer side's vertices on the stretch are fully morphed (k = 1)
 // and the coarser side's are not morphing (k = 0).
 // Every pair of drawn quadrants of different levels that share a stretch of edge: the levels one apart, the
-// finer side's vertices there fully morphed and the coarser side's not morphing (the nesting bound, cdlod.h);
-// and the pairs that meet at a single point two or more levels apart, which that bound allows.
+// finer side's vertices there fully morphed and the coarser side's not morphing (the nesting bound, cdlod.h).
+// Pairs that meet at a single point are not checked: that bound allows them to be any levels apart.
 struct LevelBoundaries {
-  int edges = 0, pointContacts = 0;
+  int edges = 0;
 };
 LevelBoundaries checkLevelBoundaries(const Heightfield& f, const DrawList& list, const View& view, int n) {
   const int half = n / 2;
@@ -449,9 +450,6 @@ LevelBoundaries checkLevelBoundaries(const Heightfield& f, const DrawList& list,
   for (const Quad& a : quads)
     for (const Quad& c : quads) {
       if (a.node == c.node || a.node->level >= c.node->level) continue;  // a is the finer one
-      if ((a.x1 == c.x0 || a.x0 == c.x1) && (a.z1 == c.z0 || a.z0 == c.z1) &&
-          c.node->level >= a.node->level + 2)
-        ++seen.pointContacts;
       int side_a = -1, side_c = -1;
       float lo = 0, hi = 0;
       if (a.x1 == c.x0 || a.x0 == c.x1) {
@@ -510,6 +508,55 @@ TEST(CdlodTest, WatertightOverManyCamerasWithAndWithoutCulling) {
     }
   }
   EXPECT_EQ(degenerate, 0u);
+}
+
+// The fold bound (cdlod.h, "(folds)"): for every target t0 of a drawn node and the target t1 two quads east
+// or south of it, d(t1) − d(t0) < (σ + 0.995·w)·R(t1) − σ·R(t0), so t0 cannot sit at k = 0 while t1 sits at
+// k = 1 (the one way a 2×2 block's triangle becomes a sliver). Checked on the real distances and ranges of
+// the selections, not only where a sliver happens to form.
+TEST(CdlodTest, NoTargetPairCanSliverAcrossTheMorphBand) {
+  const Heightfield& f = landscape();
+  std::mt19937 rng(9);
+  int pairs = 0, in_band = 0;
+  for (const int n : {16, 8}) {
+    Built b(f, config(n));
+    for (int trial = 0; trial < 30; ++trial) {
+      const Camera cam = randomCamera(f, rng);
+      const View view = View::fromCamera(cam, 480, 270, false);
+      DrawList list;
+      b.method.select(view, 1.0f + float(trial % 4), list);
+      const glm::vec3 camera(view.position_m);
+      for (const GridInstance& node : list.instances) {
+        if (node.morphRange_m.x > 1e29f) continue;  // the top level never morphs
+        const float q = node.size_m / float(n), sigma = node.morphStartFraction, w = 0.99f - sigma;
+        auto target = [&](int i, int j, float& range) {
+          const glm::vec2 t = node.origin_m + glm::vec2(float(i), float(j)) * q;
+          const glm::vec4& c = node.morphRange_m;
+          const float u = float(i) / float(n), v = float(j) / float(n);
+          range = (c.x * (1 - u) + c.y * u) * (1 - v) + (c.z * (1 - u) + c.w * u) * v;
+          return glm::length(glm::vec3(t.x, f.sampleBilinear(t.x, t.y), t.y) - camera);
+        };
+        for (int j = 0; j + 2 <= n; j += 2)
+          for (int i = 0; i + 2 <= n; i += 2) {
+            if (node.origin_m.x + float(i + 2) * q > f.extentX() ||
+                node.origin_m.y + float(j + 2) * q > f.extentZ())
+              continue;  // beyond the terrain's edge the targets fold onto it
+            float r0 = 0, r1 = 0;
+            const float d0 = target(i, j, r0);
+            for (const auto& [di, dj] : {std::pair{2, 0}, std::pair{0, 2}}) {
+              const float d1 = target(i + di, j + dj, r1);
+              ++pairs;
+              in_band += d0 > sigma * r0 && d0 < 0.99f * r0;
+              ASSERT_LT(d1 - d0, (sigma + 0.995f * w) * r1 - sigma * r0)
+                  << "grid " << n << " trial " << trial << " level " << node.level << " target " << i << ","
+                  << j;
+            }
+          }
+      }
+    }
+  }
+  EXPECT_GT(pairs, 10000);
+  EXPECT_GT(in_band, 1000);  // many pairs lie where the bound matters
 }
 
 // The drawn triangles as a set: each one's three positions, rotated to start at the smallest.

@@ -13,9 +13,10 @@
 namespace krajina {
 namespace {
 
-constexpr float kMorphEndOfRange = 0.99f;   // morph end / R: float slack so boundary vertices reach k = 1
-constexpr float kDiagonalMargin = 1.01f;    // on D_L in the nesting bound
-constexpr float kBandPerTargetStep = 2.1f;  // band width >= 2.1 × the 3-D step between neighbouring targets
+constexpr float kMorphEndOfRange = 0.99f;  // morph end / R: float slack so boundary vertices reach k = 1
+constexpr float kDiagonalMargin = 1.01f;   // on D_L in the nesting bound
+constexpr float kMorphSnap = 0.995f;       // k snaps to 1 from here (cdlod_lod.cpp uses the same)
+constexpr float kFoldMargin = 1.1f;        // on the fold bound (cdlod.h, "(folds)")
 
 // The samples of node (x, z) at level L along one axis: [index·Q, min((index+1)·Q, samples − 1)].
 struct Span {
@@ -144,7 +145,7 @@ void CdlodNodeRanges::build(const Heightfield& field, const CdlodQuadtree& tree,
             if (j < sz.hi) rise = std::max(rise, std::abs(field.at(i, next(j, sz.hi)) - here));
           }
         a[k] = e / kMorphEndOfRange;
-        b[k] = kBandPerTargetStep * std::hypot(2.0f * quad_m, rise) / band;
+        b[k] = kFoldMargin / (kMorphSnap - 0.5f * sigma) * std::hypot(2.0f * quad_m, rise) / band;
         if (l > 0) {  // nesting: over the level-(L−1) nodes that share a stretch of edge with this one
           const Level& child = levels_[std::size_t(l - 1)];
           const double child_side = double(tree.nodeQuads(l - 1)) * field.spacing();

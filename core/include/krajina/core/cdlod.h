@@ -115,14 +115,25 @@
 //               (the level-L' grid of node corners contains the level-L one), and node corners are even at
 //               every level: both draw that vertex at the sample, unmoved, whatever their levels and k — no
 //               edge is shared, so there is nothing to crack (CdlodTest.NodesAtALevelBoundaryMeetWith-
-//               FullyMorphedVertices checks every shared edge, and counts the point contacts across two or
-//               more levels that this allows);
-//   (folds)     w_L·b ≥ 2.1·hypot(2·q_L, g(n)), g(n) = the largest height step between neighbouring
-//               level-(L+1) vertices over n: targets two quads apart differ in k by < 0.5;
-//   (smooth)    a(n) ≥ a(m)/κ_L and b(n) ≥ b(m)/κ_L for the 8 neighbours m, κ_L = 1 + w_L·N/4: R changes by
-//               at most w_L·R(n)/2 between targets two quads apart, so the NW target of a 2×2 block cannot
-//               sit at k = 0 while its east and south ones sit at k = 1 (that triangle would be a zero-area
-//               sliver and a T-junction).
+//               FullyMorphedVertices checks every shared edge over 50 views; point contacts two or more
+//               levels apart did not occur in them, nor over 60 views of a plain with one rough block);
+//   (smooth)    a(n) ≥ a(m)/κ_L and b(n) ≥ b(m)/κ_L for the 8 neighbours m, κ_L = 1 + w_L·N/4: every
+//               corner R of n is in [R(n), κ_L·R(n)], so R changes by at most w_L·R(n)/2 between targets two
+//               quads apart;
+//   (folds)     w_L·b ≥ 1.1·s/(0.995 − σ_L/2), s = hypot(2·q_L, g(n)), g(n) = the largest height step
+//               between neighbouring level-(L+1) vertices over n (s bounds |d(t) − d(t')| for targets t, t'
+//               two quads apart). Why: take a 2×2 block of quads with NW target t0, t1 two quads east of it
+//               and t2 two quads south; the vertices sliding to t0 share k0, vertex (2,1) slides north onto
+//               t1 with k1, vertex (1,2) west onto t2 with k2. Of the block's 8 triangles 7 keep their
+//               orientation (or collapse onto coinciding vertices) for every k0, k1, k2 in [0, 1]; the 8th,
+//               (1,1)–(1,2)–(2,1), has doubled area (1 + k0)² − (k0 − k1)(k0 − k2) in quads², zero only at
+//               k0 = 0 with k1 = k2 = 1 (a sliver, and a T-junction). k1 = 1 needs d(t1) ≥ (σ +
+//               0.995·w)·R(t1) (the snap) and k0 = 0 needs d(t0) ≤ σ·R(t0), so together they need s ≥ d(t1) −
+//               d(t0) ≥ (σ + 0.995·w)·R(t1) − σ·(R(t1) + w·R(n)/2) ≥ w·R(n)·(0.995 − σ/2) (R(t1) ≥ R(n);
+//               smooth, above), which R ≥ b and this bound rule out with 10 % to spare. (Before #14's fourth
+//               CDLOD pass the bound was w·b ≥ 2.1·s: |Δk| < 0.5 from the distance plus 0.5 from R.)
+//               CdlodTest.NoTargetPairCanSliverAcrossTheMorphBand checks d(t1) − d(t0) < (σ + 0.995·w)·R(t1)
+//               − σ·R(t0) on the selections' own targets; it fails with the bound cut to a third.
 // The top level never morphs. The morph tolerance: while it morphs, a vertex lies between its level-L and
 // level-(L+1) places, and the mesh's error there is neither level's exactly; cdlod_test.cpp allows 25 % of τ.
 //
