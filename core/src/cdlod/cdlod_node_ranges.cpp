@@ -13,9 +13,10 @@
 namespace krajina {
 namespace {
 
-constexpr float kMorphEndOfRange = 0.99f;   // morph end / R: float slack so boundary vertices reach k = 1
-constexpr float kDiagonalMargin = 1.01f;    // on D_L in the nesting bound
-constexpr float kBandPerTargetStep = 2.1f;  // band width >= 2.1 × the 3-D step between neighbouring targets
+constexpr float kMorphEndOfRange = 0.99f;  // morph end / R: float slack so boundary vertices reach k = 1
+constexpr float kDiagonalMargin = 1.01f;   // on D_L in the nesting bound
+constexpr float kMorphSnap = 0.995f;       // k snaps to 1 from here (cdlod_lod.cpp uses the same)
+constexpr float kFoldMargin = 1.1f;        // on the fold bound (cdlod.h, "(folds)")
 
 // The samples of node (x, z) at level L along one axis: [index·Q, min((index+1)·Q, samples − 1)].
 struct Span {
@@ -144,13 +145,15 @@ void CdlodNodeRanges::build(const Heightfield& field, const CdlodQuadtree& tree,
             if (j < sz.hi) rise = std::max(rise, std::abs(field.at(i, next(j, sz.hi)) - here));
           }
         a[k] = e / kMorphEndOfRange;
-        b[k] = kBandPerTargetStep * std::hypot(2.0f * quad_m, rise) / band;
-        if (l > 0) {  // nesting: over the children of the node and of its 8 neighbours
+        b[k] = kFoldMargin / (kMorphSnap - 0.5f * sigma) * std::hypot(2.0f * quad_m, rise) / band;
+        if (l > 0) {  // nesting: over the level-(L−1) nodes that share a stretch of edge with this one
           const Level& child = levels_[std::size_t(l - 1)];
           const double child_side = double(tree.nodeQuads(l - 1)) * field.spacing();
           float a_hat = 0.0f, b_reach = 0.0f;
-          for (int cz = std::max(2 * z - 2, 0); cz <= std::min(2 * z + 3, child.nz - 1); ++cz)
-            for (int cx = std::max(2 * x - 2, 0); cx <= std::min(2 * x + 3, child.nx - 1); ++cx) {
+          for (int cz = std::max(2 * z - 1, 0); cz <= std::min(2 * z + 2, child.nz - 1); ++cz)
+            for (int cx = std::max(2 * x - 1, 0); cx <= std::min(2 * x + 2, child.nx - 1); ++cx) {
+              const bool inside_x = cx >> 1 == x, inside_z = cz >> 1 == z;
+              if (!inside_x && !inside_z) continue;  // touches the node at a corner only (cdlod.h)
               const Node& c = child.nodes[std::size_t(cz) * std::size_t(child.nx) + std::size_t(cx)];
               // The child's own box diagonal (its height range, not the level's largest).
               const double dh = double(tree.maxHeight(l - 1, cx, cz)) - tree.minHeight(l - 1, cx, cz);
