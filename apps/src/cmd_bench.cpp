@@ -20,6 +20,7 @@
 #include "krajina/gl/context.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
+#include "krajina/gl/splat_cache.h"
 #include "render_common.h"
 #include "scene_options.h"
 
@@ -39,6 +40,8 @@ struct FlightOptions {
   double speed_m = 20.0;  // straight: metres per frame
   double fps = 0.0;       // > 0: each frame is padded to 1/fps s (after it is timed), as a display's would be
   InfiniteOptions infinite;
+  std::size_t splat_cache_budget = kSplatCacheBudgetTexels;
+  CameraOptions camera;  // --path still: the view (render's first view, --camera, --yaw, --pitch, --fov)  // texels a frame; 0: every level filled at once
 };
 
 // The straight path: east at a constant height and heading, 12° down. Over a finite map from 5 % to 95 % of
@@ -74,8 +77,13 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   const auto [w, h] = parseSize(o.size, "--size");
   ResolvedScene scene = resolveScene(app, o.scene);
   if (!o.csv.empty()) checkOutput(o.csv);
-  if (!o.path.empty() && o.path != "auto" && o.path != "straight")
-    throw UsageError(fmt::format("--path '{}': expected auto or straight", o.path));
+  if (!o.path.empty() && o.path != "auto" && o.path != "straight" && o.path != "still")
+    throw UsageError(fmt::format("--path '{}': expected auto, straight or still", o.path));
+  if (o.infinite.streams() && o.path == "still")
+    throw UsageError("--path still: a streamed terrain (--infinite, --tiles) flies --path straight");
+  const bool still = o.path == "still";
+  if (!still && (!o.camera.position.empty() || o.camera.yaw_deg || o.camera.pitch_deg || o.camera.fov_deg))
+    throw UsageError("--camera, --yaw, --pitch, --fov: the view of --path still");
   if (o.infinite.streams() && o.path == "auto")
     throw UsageError(
         "--path auto: the automatic camera circles a finite map; a streamed terrain (--infinite, --tiles) "
@@ -97,7 +105,9 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   sunAtTerrainSite(app, o.scene, terrain, scene);
   const glm::dvec3 stream_start = infinite ? infinite->flightStart() : glm::dvec3(0.0);
   // The world camera of frame f (the streamed terrain's window moves under it).
+  const Camera still_camera = still ? resolveCamera(app, o.camera, *terrain.field) : Camera{};
   const auto camera_at = [&](int f) {
+    if (still) return still_camera;
     return straight ? straightCamera(o, *terrain.field, f, infinite ? &stream_start : nullptr)
                     : flightCamera(*terrain.field, f, o.frames);
   };
@@ -118,6 +128,10 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   } else {
     renderer = makeSceneRenderer(app, scene, terrain, w, h, fs);
   }
+  fs.splatCache = scene.splatCacheFor(true);
+  fs.splatCacheBudget_texels = o.splat_cache_budget;
+  std::vector<double> cache_texels;  // filled per frame
+  std::size_t cache_start_texels = 0;  // by the warm-up frame
   gl::RenderTarget target(w, h);
   std::vector<bool> moved_at;
   std::vector<double> move_ms_all;  // the render thread's part of each window move (its last upload slice)
@@ -163,7 +177,13 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     const double frame_cpu_ms = processCpuMs() - cpu0;
     if (o.fps > 0.0 && total_ms < 1000.0 / o.fps)
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(1000.0 / o.fps - total_ms));
-    if (f < 0) continue;
+    const gl::SplatCache* cache = renderer->splatCache();
+    const std::size_t cache_filled = cache && fs.splatCache ? cache->stats().lastTexels : 0;
+    if (f < 0) {
+      cache_start_texels = cache_filled;
+      continue;
+    }
+    cache_texels.push_back(double(cache_filled));
     frame_ms.push_back(total_ms);
     cpu_ms.push_back(frame_cpu_ms);
     shadow_ms.push_back(gpu.shadowUpdate_ms);
@@ -255,6 +275,17 @@ void runFlight(AppContext& app, const FlightOptions& o) {
                          : fs.terrainShadows == gl::TerrainShadows::Map ? "GPU shadow map"
                                                                         : "CPU sweep relit off the thread"),
              percentile(shadow_ms, 0.5), *std::max_element(shadow_ms.begin(), shadow_ms.end()));
+  if (fs.materials == MaterialMode::Splat)
+    fmt::print("  splat cache: {}\n", fs.splatCache && renderer->splatCache()
+                                           ? fmt::format("on, {:.1f} MiB, texels filled per frame median {:.0f}, max "
+                                                         "{:.0f} (budget {}), {} at the warm-up frame; {}",
+                                                         double(renderer->splatCache()->gpuBytes()) / 1048576.0,
+                                                         percentile(cache_texels, 0.5),
+                                                         *std::max_element(cache_texels.begin(), cache_texels.end()),
+                                                         fs.splatCacheBudget_texels, cache_start_texels,
+                                                         splatCacheJson(*renderer, fs).dump())
+                                           : std::string(fs.splatCache ? "failed: " + renderer->splatCacheError()
+                                                                       : "off"));
   fmt::print("  sun: {}\n", sunJson(scene.sun_source, scene.sun).dump());
   fmt::print("  triangles last frame {}, mesh {:.1f} MB\n", list.triangles,
              double(terrain.method->stats().meshBytes) / 1e6);
@@ -516,7 +547,9 @@ void registerBench(CLI::App& root, AppContext& app) {
   flight->add_option(
       "--path", opt->path,
       "auto: the thesis's automatic camera (default); straight: a long straight line east (the "
-      "default with --infinite and --tiles)");
+      "default with --infinite and --tiles); still: every frame from one view (render's first view, or "
+      "--camera, --yaw, --pitch, --fov)");
+  addCameraOptions(*flight, opt->camera);
   flight->add_option("--speed", opt->speed_m, "--path straight with --infinite/--tiles: metres per frame")
       ->default_val(20.0)
       ->check(finiteRange(0.01, 10000));
@@ -526,6 +559,11 @@ void registerBench(CLI::App& root, AppContext& app) {
                    "background threads get the idle time); 0 = as fast as possible")
       ->default_val(0.0)
       ->check(finiteRange(0, 1000));
+  flight
+      ->add_option("--splat-cache-budget", opt->splat_cache_budget,
+                   "With the splat cache: texels it fills a frame at most, 0: every level it needs at once")
+      ->default_val(kSplatCacheBudgetTexels)
+      ->check(CLI::Range(std::size_t(0), std::size_t(1) << 26));
   addInfiniteOptions(*flight, opt->infinite);
   flight->callback([&app, opt] { runFlight(app, *opt); });
 

@@ -67,6 +67,7 @@ void runRender(AppContext& app, const RenderOptions& o) {
   fs.height_px = h;
   fs.wireframe = o.wireframe;
   applyScene(scene, *terrain.field, fs);
+  fs.splatCache = scene.splatCacheFor(false);  // one frame: the cache's whole fill costs more than it saves
   if (infinite) infinite->adjustFrame(scene, fs);
 
   t0 = std::chrono::steady_clock::now();
@@ -133,7 +134,9 @@ void runRender(AppContext& app, const RenderOptions& o) {
                         ? nlohmann::json(scene.material_options.userSplat->source)
                         : nlohmann::json(nullptr)},
       {"lighting", std::string(gl::kLightingModelNames[std::size_t(fs.lighting)])},
+
       {"fog_density_per_m", fs.fogDensity_per_m}};
+  j["splat_cache"] = splatCacheJson(**renderer, fs);
   j["sea_level_m"] = fs.seaLevel_m ? nlohmann::json(*fs.seaLevel_m) : nlohmann::json(nullptr);
   j["passes"] = std::vector<std::string>((*renderer)->lastPasses().begin(), (*renderer)->lastPasses().end());
   j["method"] = std::string(terrain.method->name());

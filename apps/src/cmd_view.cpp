@@ -190,6 +190,8 @@ gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, c
   fs.waitForShadows = false;  // relight off the render thread: a moving sun never stalls a frame
   fs.ambientOcclusion = state.ambient_occlusion;
   fs.materials = state.materials;
+  fs.splatCache = state.splat_cache;
+  fs.splatCacheBudget_texels = kSplatCacheBudgetTexels;
   fs.lighting = state.light_map ? gl::TerrainLightingModel::LightMap : gl::TerrainLightingModel::PerPixel;
   return fs;
 }
@@ -265,6 +267,7 @@ void runView(AppContext& app, const ViewOptions& o) {
   initial.shadows = ViewerShadows(int(scene.terrain_shadows));
   initial.ambient_occlusion = scene.ambient_occlusion;
   initial.materials = scene.materials;
+  initial.splat_cache = scene.splatCacheFor(true);
   initial.light_map = scene.lighting == gl::TerrainLightingModel::LightMap;
   initial.sun = scene.sun_source;
   // The manual angles start where the resolved sun is, so that switching to manual in the panel keeps it.

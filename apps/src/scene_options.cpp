@@ -11,6 +11,7 @@
 
 #include "krajina/core/first_view.h"
 #include "krajina/core/splat_files.h"
+#include "krajina/gl/splat_cache.h"
 
 namespace krajina::app {
 namespace {
@@ -61,6 +62,11 @@ void addLightingOptions(CLI::App& cmd, LightingOptions& opt) {
                  "Terrain colouring: vertex, texture (colour map), detail (colour map x detail texture), "
                  "splat (texture splatting) (default: settings [materials] mode, splat)")
       ->check(oneOf(kMaterialModeNames));
+  cmd.add_option("--splat-cache", opt.splat_cache,
+                 "splat: read the layers' blend from a texture-space cache around the camera (gl/splat_cache.h) "
+                 "instead of per pixel: on, off, auto (on for view and bench flight, off for render) "
+                 "(default: settings [materials] splat_cache, auto)")
+      ->check(oneOf(Settings::Materials::kSplatCacheNames));
 }
 
 void addSunSourceOptions(CLI::App& cmd, SunSourceOptions& opt) {
@@ -288,6 +294,8 @@ std::string fromSettingsFile(const AppContext& app, const std::string& path) {
 void resolveMaterials(const AppContext& app, const LightingOptions& opt, ResolvedScene& scene) {
   const Settings::Materials& m = app.settings.materials;
   scene.materials = parseMaterialMode(opt.materials.value_or(m.mode)).value_or(MaterialMode::Splat);
+  const std::string cache = opt.splat_cache.value_or(m.splat_cache);
+  scene.splat_cache = cache == "auto" ? std::nullopt : std::optional<bool>(cache == "on");
   scene.lighting = opt.model.value_or(app.settings.lighting.model) == "lightmap"
                        ? gl::TerrainLightingModel::LightMap
                        : gl::TerrainLightingModel::PerPixel;
@@ -353,6 +361,16 @@ ResolvedScene resolveScene(const AppContext& app, const SceneOptions& opt) {
   scene.sun = sun.state;
   resolveMaterials(app, opt.lighting, scene);
   return scene;
+}
+
+nlohmann::json splatCacheJson(const gl::Renderer& renderer, const gl::FrameSettings& fs) {
+  const gl::SplatCache* c = renderer.splatCache();
+  const bool used = fs.materials == MaterialMode::Splat && fs.splatCache && c != nullptr;
+  return {{"used", used},
+          {"bytes", c ? c->gpuBytes() : 0},
+          {"texels_filled", c ? c->stats().totalTexels : 0},
+          {"valid_levels", used ? c->stats().validLevels : 0},
+          {"first_level", used ? c->stats().firstLevel : 0}};
 }
 
 double fogDensity(const ResolvedScene& scene, const Heightfield& field) {

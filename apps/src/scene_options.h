@@ -7,6 +7,7 @@
 //   --shadows exact|map|off --no-ao                        [lighting] shadows ambient_occlusion (off only)
 //   --lighting per-pixel|lightmap                          [lighting] model
 //   --materials vertex|texture|detail|splat                [materials] mode (and the rest of [materials])
+//   --splat-cache on|off|auto                              [materials] splat_cache
 //   --fog D                                                [fog] density
 //   --sea-level M, --no-sea                                (command line only) the sea surface, gl/sea.h
 //   --sun-model manual|thesis|spa --date ISO-8601          [sun] model date
@@ -38,6 +39,10 @@
 
 namespace krajina::app {
 
+// The splat cache's fill budget per frame in the viewer and bench flight (texels; render fills whole):
+// a quarter of a 1024² level, about a third of a 1280×720 frame's pixels (README, Materials: measured).
+inline constexpr std::size_t kSplatCacheBudgetTexels = 256 * 1024;
+
 // [sky] overrides.
 struct SkyOptions {
   std::optional<std::string> model, tier, sun_shape;
@@ -52,6 +57,7 @@ struct LightingOptions {
   bool no_ao = false;
   std::optional<std::string> model;      // --lighting: per-pixel, lightmap; unset: settings
   std::optional<std::string> materials;  // --materials: vertex, texture, detail, splat; unset: settings
+  std::optional<std::string> splat_cache;  // --splat-cache: on, off, auto; unset: settings
 };
 
 // [sun] overrides.
@@ -84,6 +90,9 @@ struct ResolvedScene {
   MaterialMode materials = MaterialMode::Splat;
   gl::TerrainLightingModel lighting = gl::TerrainLightingModel::PerPixel;
   gl::TerrainMaterialsOptions material_options;  // the rules' lines, the layer set, the splat distances
+  std::optional<bool> splat_cache;               // unset: auto, the command's default (splatCacheFor)
+  // The splat cache for a command whose default is `command_default` (view, bench flight: on; render: off).
+  bool splatCacheFor(bool command_default) const { return splat_cache.value_or(command_default); }
   std::optional<double> fog_density_per_m;       // unset: by the terrain's extent (fogDensity)
   SunSource sun_source;
   SunState sun;
@@ -140,6 +149,10 @@ bool sunAtTerrainSite(const AppContext& app, const SceneOptions& opt, const Prep
 // The sun as the sidecars record it: {"model", "azimuth_deg", "elevation_deg"} and, for spa and thesis,
 // {"date", "latitude_deg", "longitude_deg"}.
 nlohmann::json sunJson(const SunSource& source, const SunState& state);
+
+// What the last frame did with the splat cache: {"used", "bytes", "texels_filled" (since the renderer was
+// made), "valid_levels", "first_level"} (gl/splat_cache.h).
+nlohmann::json splatCacheJson(const gl::Renderer& renderer, const gl::FrameSettings& fs);
 
 // The renderer's construction options from the settings (the skydome's detail and rings); ambient_occlusion
 // false skips the sky-visibility bake (bench sky).

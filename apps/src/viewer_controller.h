@@ -60,6 +60,7 @@ struct ViewerState {
   bool ambient_occlusion = true;
   MaterialMode materials = MaterialMode::Splat;  // the terrain's colouring (the panel's combo)
   bool light_map = false;                        // lit by the baked light map instead of per pixel
+  bool splat_cache = true;                       // splat read from the splat cache (gl/splat_cache.h)
   // The day cycle's sun: manual angles, or the thesis circle / SPA at the scene's time of day (the scene
   // clock runs the day; the panel sets its speed).
   SunSource sun;

@@ -146,6 +146,7 @@ ViewerPanelRequests ViewerPanel::draw(ViewerState& state, const ViewerPanelEdits
                    "vertex colours\0colour texture\0colour + detail texture\0splatting\0"))
     state.materials = MaterialMode(materials);
   ImGui::Checkbox("light map (the thesis's)", &state.light_map);
+  if (state.materials == MaterialMode::Splat) ImGui::Checkbox("splat cache", &state.splat_cache);
   sunSection(state.sun, stats, requests);
   skySection(edits.sky, edits.fog_density_per_m, stats.resolved_tier);
   ImGui::End();

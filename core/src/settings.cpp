@@ -475,6 +475,7 @@ void readMaterials(TableReader& t, Settings::Materials& m) {
   t.readFloat("splat_near_m", m.splat_near_m, atLeast(0.0));
   t.readFloat("splat_far_m", m.splat_far_m, atLeast(0.0));
   if (m.splat_far_m <= m.splat_near_m) t.failKey("splat_far_m", "expected more than splat_near_m");
+  t.readChoice("splat_cache", m.splat_cache, Settings::Materials::kSplatCacheNames);
   t.readStringTable("layers", m.layers, kMaterialLayerNames);
   t.readString("splat_map", m.splat_map, false);
   t.readString("splat_map_2", m.splat_map_2, false);

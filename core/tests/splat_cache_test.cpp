@@ -95,6 +95,11 @@ TEST(SplatCacheTest, TheActiveLevelsFollowTheCamerasHeight) {
   EXPECT_EQ(l->firstLevel(200.0, k), 5);  // 0.32 m: 0.25 m texels
   EXPECT_EQ(l->firstLevel(-5.0, k), 0);
   EXPECT_EQ(l->firstLevel(std::nan(""), k), 0);
+  // Looking no steeper than 30° down from 200 m: the nearest ground's footprint is 4× the one below.
+  EXPECT_EQ(l->firstLevel(200.0, k, 0.5235987755982988), 7);
+  // Looking up: as if at 10° down, not infinitely coarse.
+  EXPECT_EQ(l->firstLevel(1.8, k, -0.3), l->firstLevel(1.8, k, 0.17453292519943295));
+  EXPECT_EQ(l->firstLevel(200.0, k, 3.0), 5);  // past straight down: straight down
   // Level 8's half window, 512 · 2 m, reaches 1 km; no more than slots levels.
   EXPECT_EQ(l->lastLevel(0, 1000.0), 8);
   EXPECT_EQ(l->lastLevel(5, 1000.0), 8);

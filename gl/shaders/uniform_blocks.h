@@ -9,6 +9,7 @@
 //   TerrainBlock     once per heightfield, TerrainLighting: the height texture's size, spacing and range
 //   LightingBlock    per frame, TerrainLighting: how the terrain is shadowed and shaded
 //   MaterialBlock    per frame, TerrainMaterials: how the terrain is coloured (core/materials.h)
+//   SplatCacheBlock  per frame, SplatCache: the splat cache's active levels (gl/splat_cache.h)
 //   SkyBlock         per frame, Sky: the sun, the sky model and its colours
 //   AtmosphereBlock  once, Sky: the physical atmosphere (core/atmosphere.h) in kilometres
 #ifndef KRAJINA_UNIFORM_BLOCKS_H
@@ -28,6 +29,8 @@
 // Terrain lighting (MaterialBlock::lighting; gl::TerrainLightingModel has the same order).
 #define KRAJINA_LIGHTING_PER_PIXEL 0
 #define KRAJINA_LIGHTING_LIGHTMAP 1
+// The splat cache's active levels at most (SplatCacheBlock; core/splat_cache.h's slots).
+#define KRAJINA_SPLAT_CACHE_MAX_LEVELS 16
 // Sky models (SkyBlock::model; core/sky.h SkyModel has the same order).
 #define KRAJINA_SKY_GRADIENT 0
 #define KRAJINA_SKY_PHYSICAL 4
@@ -111,6 +114,22 @@ KRAJINA_BLOCK(MaterialBlock, KRAJINA_UBO_MATERIAL) {
 }
 KRAJINA_BLOCK_END(material)
 
+KRAJINA_BLOCK(SplatCacheBlock, KRAJINA_UBO_SPLAT_CACHE) {
+  // Active level k (texels t·2^k, t = 1 / invFinestTexel): xy: its texture coordinate's integer base (the
+  // toroidal coordinate is local metres · z − xy), z: 1 / (n · texel) (repeats per metre), w: its layer in
+  // the arrays, −1 while it is not valid.
+  vec4 level[KRAJINA_SPLAT_CACHE_MAX_LEVELS];
+  // xy, zw: the lower and upper corner (local metres) of the window a bilinear read is exact in.
+  vec4 window[KRAJINA_SPLAT_CACHE_MAX_LEVELS];
+  float invFinestTexel;  // 1 / the texel of active level 0, per metre
+  int levels;            // active levels
+  float blendTexels;     // a level fades into the next over this many texels inside its window's edge
+  float texels;          // n, texels per level side
+  float invReach0;       // 1 / the half window of active level 0 that surely holds a point, per metre
+  float pad0, pad1, pad2;
+}
+KRAJINA_BLOCK_END(splatCache)
+
 KRAJINA_BLOCK(SkyBlock, KRAJINA_UBO_SKY) {
   vec4 sunDirection;  // xyz: unit, towards the sun; w: cos of the drawn sun disc's angular radius
   vec4 sunColor;      // rgb: direct sunlight on the terrain; w: brightness of the drawn sun per unit sunColor
@@ -150,6 +169,7 @@ static_assert(sizeof(FrameBlock) == 2 * 64 + 2 * 16 + 8 * 4);
 static_assert(sizeof(TerrainBlock) == 8 * 4);
 static_assert(sizeof(LightingBlock) == 64 + 12 * 4);
 static_assert(sizeof(MaterialBlock) == 7 * 16 + 8 * 4);
+static_assert(sizeof(SplatCacheBlock) == 2 * KRAJINA_SPLAT_CACHE_MAX_LEVELS * 16 + 8 * 4);
 static_assert(sizeof(SkyBlock) == 8 * 16 + 8 * 4);
 static_assert(sizeof(AtmosphereBlock) == 6 * 16);
 }  // namespace krajina::gl

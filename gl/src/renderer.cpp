@@ -12,6 +12,7 @@
 #include "krajina/gl/far_field.h"
 #include "krajina/gl/pipeline.h"
 #include "krajina/gl/shaders.h"
+#include "krajina/gl/splat_cache.h"  // Renderer::updateSplatCache is defined there
 #include "terrain_drawer.h"
 #include "terrain_staging.h"
 #include "uniform_blocks.h"
@@ -63,6 +64,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(const Heightfield& field, con
   auto materials = TerrainMaterials::create(field, r->lighting_->skyVisibilitySamples(), options.materials);
   if (!materials) return materials.error();
   r->materials_ = std::move(*materials);
+  r->splat_cache_params_ = options.splatCache;
   auto sky =
       Sky::create(options.atmosphere, options.skyDetail, options.skyRings, queryContextInfo().renderer);
   if (!sky) return sky.error();
@@ -105,7 +107,9 @@ Status Renderer::stageTerrain(const Heightfield& field, SplatMap splat, std::vec
 }
 
 bool Renderer::uploadStaged(std::size_t budget_bytes) {
-  return staged_ && staged_->upload(*lighting_, *materials_, budget_bytes);
+  const bool committed = staged_ && staged_->upload(*lighting_, *materials_, budget_bytes);
+  if (committed && splat_cache_) splat_cache_->invalidate();  // another field under the cache
+  return committed;
 }
 
 void Renderer::reserveStaging() {
@@ -164,6 +168,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     look.sunVisibilityVersion = lighting_->sunVisibilityVersion();
   }
   materials_->update(look);
+  const bool cache = s.materials == MaterialMode::Splat && s.splatCache && updateSplatCache(s, h);
 
   const float aspect = float(s.width_px) / float(std::max(1, s.height_px));
   FrameBlock u{};
@@ -190,7 +195,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   split.minHeight_m = field.minHeight();
   split.maxHeight_m = field.maxHeight();
   split.spacing_m = field.spacing();
-  if (s.splitFarField && s.splitFlatField) {
+  if (s.splitFarField && s.splitFlatField && !cache) {  // the cache's program reads no plane
     split.slopes = materials_->slopeBounds();
     split.flatNormalY = materials_->flatNormalY();
   }
@@ -230,6 +235,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     TerrainShading pass_shading = shading;
     if (set == DrawSet::Far) pass_shading.materials = MaterialMode::Texture;  // the far field's block
     pass_shading.topOnly = set == DrawSet::NearFlat;
+    pass_shading.splatCache = cache && set != DrawSet::Far;
     terrain.program = s.genericTerrainProgram ? drawer_->program() : drawer_->program(pass_shading);
     terrain.uniforms(KRAJINA_UBO_FRAME, frame_ubo_.id());
     lighting_->addInputs(terrain);
@@ -237,6 +243,7 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
       materials_->addFarFieldInputs(terrain);
     else
       materials_->addInputs(terrain);
+    if (pass_shading.splatCache) splat_cache_->addInputs(terrain);
     sky_->addSurfaceInputs(terrain);
     drawer_->addInputs(terrain);
     terrain.draw = [this, set] {
@@ -333,7 +340,8 @@ const std::string& Renderer::terrainVariantError() const {
 
 std::size_t Renderer::gpuBytes() const {
   return drawer_->gpuBytes() + lighting_->gpuBytes() + materials_->gpuBytes() + sky_->gpuBytes() +
-         hdr_.gpuBytes() + sizeof(FrameBlock) + (far_field_ ? far_field_->gpuBytes() : 0);
+         hdr_.gpuBytes() + sizeof(FrameBlock) + (far_field_ ? far_field_->gpuBytes() : 0) +
+         (splat_cache_ ? splat_cache_->gpuBytes() : 0);
 }
 
 }  // namespace krajina::gl

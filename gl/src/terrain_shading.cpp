@@ -14,7 +14,8 @@ TerrainShading TerrainShading::normalized() const {
     s.ambientOcclusion = false;
   }
   if (s.shadowMode != KRAJINA_SHADOWS_SWEEP) s.sunTransposed = false;
-  if (s.materials != MaterialMode::Splat) s.topOnly = false;
+  if (s.materials != MaterialMode::Splat) s.topOnly = s.splatCache = false;
+  if (s.splatCache) s.topOnly = false;  // the cache's program reads no plane
   if (s.sky != SkyModel::Physical) s.aerialPerspective = false;
   return s;
 }
@@ -32,6 +33,7 @@ std::vector<std::string> TerrainShading::defines() const {
       fmt::format("KRAJINA_FIX_FOG {}", s.fog ? 1 : 0),
   };
   if (s.topOnly) d.emplace_back("KRAJINA_SPLAT_TOP_ONLY");
+  if (s.splatCache) d.emplace_back("KRAJINA_SPLAT_CACHE");
   if (s.farFieldHole) d.emplace_back("KRAJINA_FAR_FIELD_HOLE");
   return d;
 }

@@ -28,6 +28,7 @@ struct TerrainShading {
   bool aerialPerspective = true;  // the Frame block's: physical sky and asked for
   bool fog = true;                // the fog density is positive
   bool topOnly = false;           // splat without the side plane (the "terrain top plane" pass)
+  bool splatCache = false;        // splat read from the splat cache (gl/splat_cache.h): no layer reads
   // The far field's pass (gl/far_field.h): the vertex shader lowers the surface inside the fine window's
   // footprint (KRAJINA_FAR_FIELD_HOLE).
   bool farFieldHole = false;

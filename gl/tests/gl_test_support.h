@@ -68,8 +68,10 @@ struct ReferenceScene {
   std::unique_ptr<LodMethod> method;
   std::unique_ptr<Renderer> renderer;
 
-  // With the reference method, or another by its name (makeLodMethod).
-  explicit ReferenceScene(Heightfield f, std::string_view method_name = "reference") : field(std::move(f)) {
+  // With the reference method, or another by its name (makeLodMethod), and the renderer's options.
+  explicit ReferenceScene(Heightfield f, std::string_view method_name = "reference",
+                          const RendererOptions& options = {})
+      : field(std::move(f)) {
     auto made = makeLodMethod(method_name);
     if (!made) {
       ADD_FAILURE() << made.error().message;
@@ -80,7 +82,7 @@ struct ReferenceScene {
       return;
     }
     method = std::move(*made);
-    auto r = Renderer::create(field, *method);
+    auto r = Renderer::create(field, *method, options);
     if (!r) {
       ADD_FAILURE() << r.error().message;
       return;

@@ -109,6 +109,10 @@ struct Settings {
     int layer_size = 512;         // texels per side of each procedural layer: a power of two, 16..4096
     float splat_near_m = 250.0f;  // splat: the layers alone up to here (metres from the camera) ...
     float splat_far_m = 1000.0f;  // ... blended into the colour map, which alone remains from here
+    // splat: read from the splat cache (gl/splat_cache.h): on, off, or auto (the command's default: on for
+    // view and bench flight, off for render).
+    std::string splat_cache = "auto";
+    static constexpr std::array<std::string_view, 3> kSplatCacheNames{"auto", "on", "off"};
     // [materials.layers]: a user's texture per layer name (rock, scree, grass, dry_grass, soil, sand, snow,
     // ice): a directory found by PBR naming or the albedo file; unnamed layers stay procedural.
     std::array<std::string, 8> layers;

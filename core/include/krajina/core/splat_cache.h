@@ -68,9 +68,12 @@ class SplatCacheLayout {
   double texel_m(int level) const;
   // Level `level`'s window's lower corner (world texels) for the camera's ground position (local metres).
   glm::ivec2 origin(int level, glm::dvec2 ground_m) const;
-  // The active levels for a camera `height_m` above the ground under it whose pixels subtend
-  // `pixel_angle_rad`, reaching `reach_m` around it (first <= last <= first + slots − 1).
-  int firstLevel(double height_m, double pixel_angle_rad) const;
+  // The finest active level for a camera `height_m` above the ground under it whose pixels subtend
+  // `pixel_angle_rad` and whose steepest view ray points `steepest_down_rad` below the horizon: the nearest
+  // visible ground (flat at the height under the camera) is seen at that angle, with a footprint of
+  // height · angle / sin²(steepest) along its longer axis (at least 10°; at most 90°: straight down).
+  int firstLevel(double height_m, double pixel_angle_rad, double steepest_down_rad = 1.5707963267948966) const;
+  // The first level from `first` whose half window reaches `reach_m`, at most first + slots − 1.
   int lastLevel(int first, double reach_m) const;
 
  private:

@@ -27,6 +27,7 @@
 #include "krajina/core/heightfield.h"
 #include "krajina/core/lod.h"
 #include "krajina/core/result.h"
+#include "krajina/core/splat_cache.h"
 #include "krajina/gl/hdr_frame.h"
 #include "krajina/gl/objects.h"
 #include "krajina/gl/sea.h"
@@ -72,6 +73,10 @@ struct FrameSettings {
   // blocks, instead of the variant built for this frame's choices (gl/src/terrain_shading.h); the same
   // picture, slower on a software rasteriser (tests compare the two).
   bool genericTerrainProgram = false;
+  // With splat: the near terrain reads the splat cache (gl/splat_cache.h) instead of evaluating the layers
+  // per pixel, filling at most splatCacheBudget_texels of it this frame (0: every level it needs, now).
+  bool splatCache = false;
+  std::size_t splatCacheBudget_texels = 0;
   bool colorByLevel = false;   // the debug overlay: the terrain tinted by each draw's LOD level
   bool drawSky = true;         // false: the clear colour shows where no terrain is (tests)
   glm::vec3 clearColor{0.0f};  // linear radiance where nothing is drawn; resolved like everything else
@@ -100,6 +105,8 @@ struct RendererOptions {
   bool ambientOcclusion = true;
   // The materials' rules, layer set and splat distances (core/materials.h, gl/terrain_materials.h).
   TerrainMaterialsOptions materials;
+  // The splat cache's layout (core/splat_cache.h), made on the first frame with FrameSettings::splatCache.
+  SplatCacheParams splatCache;
   // Optional: the resource cache and the terrain's key in it, for what is derived from the terrain (the sky
   // visibility bake); without them nothing is shared.
   ResourceCache* cache = nullptr;
@@ -113,6 +120,7 @@ struct RendererOptions {
 class TerrainDrawer;
 class TerrainStaging;
 class FarFieldTerrain;
+class SplatCache;
 
 class Renderer {
  public:
@@ -186,6 +194,9 @@ class Renderer {
   Sky& sky() { return *sky_; }
   const TerrainLighting& lighting() const { return *lighting_; }
   const TerrainMaterials& materials() const { return *materials_; }
+  // Null until a frame asked for the splat cache (or when it could not be made: splatCacheError()).
+  const SplatCache* splatCache() const { return splat_cache_.get(); }
+  const std::string& splatCacheError() const { return splat_cache_error_; }
 
  private:
   Renderer() = default;
@@ -193,6 +204,10 @@ class Renderer {
 
   std::unique_ptr<TerrainLighting> lighting_;
   std::unique_ptr<TerrainMaterials> materials_;
+  SplatCacheParams splat_cache_params_;
+  std::unique_ptr<SplatCache> splat_cache_;
+  std::string splat_cache_error_;
+  bool updateSplatCache(const FrameSettings& s, int frame_height_px);
   std::unique_ptr<TerrainStaging> staged_;  // stage()'s next field
   bool holes_ = false;  // RendererOptions::materials.holes: the drawers' KRAJINA_HOLES programs
   std::unique_ptr<Sky> sky_;

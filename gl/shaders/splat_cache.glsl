@@ -1,0 +1,52 @@
+// The terrain's pixels reading the splat cache (gl/splat_cache.h, core/splat_cache.h): the splat's result kept
+// in a texture clipmap around the camera, levels of texels t·2^k, each toroidally addressed (GL_REPEAT) in
+// one layer of two texture arrays (albedo, sRGB; the layers' normal tilt, biased by 0.5).
+//
+// The level, fractional: from the pixel's footprint on the ground, the larger of its two screen axes (the
+// direct splat's isotropic mip choice: the same blur at grazing angles, and no aliasing along the view),
+// and at least the level whose window reaches the point (from its Chebyshev distance to the camera, so the
+// outer half of each window blends into the next coarser level and no edge shows). The two levels around it
+// are blended (4 bilinear fetches; the levels are the mips). Where a level is not valid or does not hold the
+// point (it lags the camera: its exact window, a texel of margin, a ramp of blendTexels), its share passes to
+// the next coarser one, and that one's to the colour map times the macro variation, the splat's look where
+// its layers average out (also beyond the coarsest level). No loop: a software rasteriser pays for every
+// iteration in every pixel.
+layout(binding = KRAJINA_TEX_SPLAT_CACHE_ALBEDO) uniform sampler2DArray u_splat_cache_albedo;
+layout(binding = KRAJINA_TEX_SPLAT_CACHE_TILT) uniform sampler2DArray u_splat_cache_tilt;
+
+// How much of active level k holds xz: 0 outside its valid window (or when it is not valid), 1 from
+// blendTexels inside its edge.
+float splatCacheCoverage(int k, vec2 xz) {
+  vec4 lv = splatCache.level[k];
+  vec4 win = splatCache.window[k];
+  vec2 d = min(xz - win.xy, win.zw - xz);
+  float ramp = splatCache.blendTexels / (splatCache.texels * lv.z);
+  return k >= splatCache.levels || lv.w < 0.0 ? 0.0 : clamp(min(d.x, d.y) / ramp, 0.0, 1.0);
+}
+
+SplatTexel splatCacheFetch(int k, vec2 xz) {
+  vec4 lv = splatCache.level[k];
+  vec3 uv = vec3(xz * lv.z - lv.xy, max(lv.w, 0.0));
+  SplatTexel t;
+  t.albedo = texture(u_splat_cache_albedo, uv).rgb;
+  t.tilt = texture(u_splat_cache_tilt, uv).rgb * 2.0 - 1.0;
+  return t;
+}
+
+SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour) {
+  float footprint = max(length(fp.dx.xz), length(fp.dy.xz));
+  vec2 away = abs(xz - frame.cameraPos.xz);
+  float reach = max(away.x, away.y) * splatCache.invReach0;
+  float lambda = max(log2(max(footprint * splatCache.invFinestTexel, 2.0 * reach)), 0.0);
+  int a = min(int(lambda), KRAJINA_SPLAT_CACHE_MAX_LEVELS - 2);
+  float f = clamp(lambda - float(a), 0.0, 1.0);
+  float c1 = splatCacheCoverage(a, xz), c2 = splatCacheCoverage(a + 1, xz);
+  float w1 = (1.0 - f) * c1;
+  float w2 = (1.0 - w1) * c2;
+  SplatTexel s1 = splatCacheFetch(a, xz), s2 = splatCacheFetch(a + 1, xz);
+  float macro = texture(u_detail, macroUv(xz)).r;
+  SplatTexel out_s;
+  out_s.albedo = s1.albedo * w1 + s2.albedo * w2 + colour * (0.8 + 0.4 * macro) * (1.0 - w1 - w2);
+  out_s.tilt = s1.tilt * w1 + s2.tilt * w2;
+  return out_s;
+}

@@ -1,0 +1,252 @@
+// The splat cache (gl/splat_cache.h): the terrain read from the cache looks like the splat computed per
+// pixel, keeps the near ground's texture detail, does not shimmer in the distance, and a toroidal update
+// after a move leaves the texels a fill from scratch at the new place makes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "gl_test_support.h"
+#include "krajina/core/sun.h"
+#include "krajina/gl/splat_cache.h"
+#include "krajina/gl/shaders.h"
+#include "uniform_blocks.h"
+
+namespace krajina::gl {
+namespace {
+
+constexpr int kW = 320, kH = 180;
+
+float luminance(const std::vector<std::uint8_t>& rgb, int x, int y) {
+  const std::size_t k = (std::size_t(y) * kW + std::size_t(x)) * 3;
+  return 0.2126f * rgb[k] + 0.7152f * rgb[k + 1] + 0.0722f * rgb[k + 2];
+}
+
+// materials_gl_test.cpp's measure of the near ground's detail: the variance of the 4-neighbour Laplacian of
+// the luminance over rows [y0, y1).
+double laplacianVariance(const std::vector<std::uint8_t>& rgb, int y0, int y1) {
+  std::vector<double> v;
+  for (int y = std::max(1, y0); y < std::min(kH - 1, y1); ++y)
+    for (int x = 1; x < kW - 1; ++x)
+      v.push_back(luminance(rgb, x - 1, y) + luminance(rgb, x + 1, y) + luminance(rgb, x, y - 1) +
+                  luminance(rgb, x, y + 1) - 4.0 * luminance(rgb, x, y));
+  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+  double var = 0.0;
+  for (double x : v) var += (x - mean) * (x - mean);
+  return var / double(v.size());
+}
+
+// The absolute differences of two pictures' channels over rows [y0, y1): mean and a percentile.
+struct Difference {
+  double mean = 0.0, p95 = 0.0;
+};
+Difference difference(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b, int y0 = 0,
+                      int y1 = kH) {
+  std::vector<int> d;
+  for (std::size_t k = std::size_t(y0) * kW * 3; k < std::size_t(y1) * kW * 3; ++k)
+    d.push_back(std::abs(int(a[k]) - int(b[k])));
+  std::sort(d.begin(), d.end());
+  return {std::accumulate(d.begin(), d.end(), 0.0) / double(d.size()), double(d[d.size() * 95 / 100])};
+}
+
+// A cache small enough for 320×180 tests: 512² texels of 1/128 m and up, ten levels (the coarsest, 4 m
+// texels, reaches 1 km).
+RendererOptions cacheOptions() {
+  RendererOptions o;
+  o.splatCache = {512, 10, 1.0 / 128.0, 8};
+  return o;
+}
+
+FrameSettings groundFrame(const Heightfield& field) {
+  FrameSettings fs;
+  const double x = 2600.0, z = 4200.0;
+  fs.camera.position_m = {x, double(field.sampleBilinear(float(x), float(z))) + 1.8, z};
+  fs.camera.yaw_deg = 0.0;
+  fs.camera.pitch_deg = -8.0;
+  fs.width_px = kW;
+  fs.height_px = kH;
+  fs.sunDirection = directionFromAngles(150, 35);
+  fs.fogDensity_per_m = 0.0;
+  fs.materials = MaterialMode::Splat;
+  return fs;
+}
+
+class SplatCacheGLTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    testing::context().debug().reset();
+    ASSERT_TRUE(scene.ok());
+  }
+  void TearDown() override { EXPECT_EQ(testing::context().debug().errorCount(), 0u); }
+  std::vector<std::uint8_t> render(const FrameSettings& fs) {
+    return testing::renderRgb(*scene.renderer, target, fs, scene.select(fs));
+  }
+  // The same frame drawn directly and from the cache (filled whole for it).
+  std::pair<std::vector<std::uint8_t>, std::vector<std::uint8_t>> both(FrameSettings fs,
+                                                                       const std::string& name) {
+    fs.splatCache = false;
+    auto direct = render(fs);
+    fs.splatCache = true;
+    auto cached = render(fs);
+    EXPECT_TRUE(scene.renderer->splatCache() != nullptr) << scene.renderer->splatCacheError();
+    testing::saveForInspection("splatcache-" + name + "-direct", direct, kW, kH);
+    testing::saveForInspection("splatcache-" + name + "-cached", cached, kW, kH);
+    return {std::move(direct), std::move(cached)};
+  }
+  HeadlessContext& context = testing::context();
+  testing::ReferenceScene scene{testing::hills(), "reference", cacheOptions()};
+  RenderTarget target{kW, kH};
+};
+
+TEST_F(SplatCacheGLTest, TheCachedSplatLooksLikeTheDirectOne) {
+  for (const auto& [name, dy, pitch] :
+       {std::tuple<std::string, double, double>{"eye", 0.0, -8.0}, {"above", 120.0, -14.0},
+        {"high", 300.0, -20.0}}) {
+    SCOPED_TRACE(name);
+    FrameSettings fs = groundFrame(scene.field);
+    fs.camera.position_m.y += dy;
+    fs.camera.pitch_deg = pitch;
+    const auto [direct, cached] = both(fs, name);
+    const Difference d = difference(direct, cached);
+    RecordProperty("mean_abs_difference_" + name, std::to_string(d.mean));
+    RecordProperty("p95_abs_difference_" + name, std::to_string(d.p95));
+    // Measured: mean 1.3, p95 5 at eye height; 0.3 and 1 from above.
+    EXPECT_LT(d.mean, 2.5) << "p95 " << d.p95;
+    EXPECT_LE(d.p95, 8.0) << "mean " << d.mean;
+    EXPECT_GT(scene.renderer->splatCache()->stats().validLevels, 0);
+  }
+}
+
+// materials_gl_test.cpp's SplattingPutsDetailOnTheNearGround with the cache: the near ground at eye height
+// keeps the layers' detail (over 10× the colour map's high-frequency energy), and most of the direct splat's.
+TEST_F(SplatCacheGLTest, TheNearGroundKeepsItsDetail) {
+  FrameSettings fs = groundFrame(scene.field);
+  fs.materials = MaterialMode::Texture;
+  const auto plain = render(fs);
+  fs.materials = MaterialMode::Splat;
+  const auto [direct, cached] = both(fs, "ground");
+  const double e_plain = laplacianVariance(plain, 2 * kH / 3, kH);
+  const double e_direct = laplacianVariance(direct, 2 * kH / 3, kH);
+  const double e_cached = laplacianVariance(cached, 2 * kH / 3, kH);
+  RecordProperty("laplacian_variance_texture", std::to_string(e_plain));
+  RecordProperty("laplacian_variance_direct", std::to_string(e_direct));
+  RecordProperty("laplacian_variance_cached", std::to_string(e_cached));
+  EXPECT_GT(e_cached, 10.0 * e_plain) << e_cached << " vs " << e_plain;
+  // Neither blurred nor sharpened beside the direct splat (measured: 693 against 680).
+  EXPECT_GT(e_cached, 0.7 * e_direct) << e_cached << " vs " << e_direct;
+  EXPECT_LT(e_cached, 1.5 * e_direct) << e_cached << " vs " << e_direct;
+}
+
+// materials_gl_test.cpp's shimmer measure with the cache: the camera moves half a metre (the cache's fine
+// windows move with it and refill), the distant rows change by a small fraction of their contrast, as the
+// direct splat's do.
+TEST_F(SplatCacheGLTest, DistantTerrainDoesNotShimmerWhenTheCameraMovesHalfAMetre) {
+  FrameSettings fs = groundFrame(scene.field);
+  fs.camera.position_m.y += 120.0;
+  fs.camera.pitch_deg = -14.0;
+  const auto changeOverContrast = [&](bool cache) {
+    fs.splatCache = cache;
+    FrameSettings a = fs, b = fs;
+    b.camera.position_m.x += 0.5;
+    const auto ra = render(a);
+    const auto rb = render(b);
+    testing::saveForInspection(std::string("splatcache-shimmer-") + (cache ? "cached" : "direct"), ra, kW, kH);
+    double change = 0.0, contrast = 0.0;
+    for (int y = 45; y < 80; ++y)
+      for (int x = 1; x < kW - 1; ++x) {
+        change += std::abs(luminance(ra, x, y) - luminance(rb, x, y));
+        contrast += 0.5 * std::abs(luminance(ra, x + 1, y) - luminance(ra, x - 1, y));
+      }
+    return change / std::max(contrast, 1.0);
+  };
+  const double direct = changeOverContrast(false);
+  const double cached = changeOverContrast(true);
+  RecordProperty("distant_change_over_contrast_direct", std::to_string(direct));
+  RecordProperty("distant_change_over_contrast_cached", std::to_string(cached));
+  EXPECT_LT(cached, 0.35) << "direct: " << direct;
+  EXPECT_LT(cached, 1.25 * direct + 0.02) << "direct: " << direct;
+}
+
+// A toroidal update after a move leaves every valid level's texels as a cache filled from scratch at the
+// new place has them (another renderer, its first frame there): identical, or within one unit.
+TEST_F(SplatCacheGLTest, AToroidalUpdateEqualsAFillFromScratch) {
+  FrameSettings fs = groundFrame(scene.field);
+  fs.camera.position_m.y += 20.0;
+  fs.splatCache = true;
+  (void)render(fs);
+  // 3.3 m east and 1.7 m south: every level's window moves by a strip or stays (< n texels of the finest).
+  fs.camera.position_m += glm::dvec3(3.3, 0.0, 1.7);
+  (void)render(fs);
+  const SplatCache& moved = *scene.renderer->splatCache();
+  const std::size_t moved_texels = moved.stats().lastTexels;
+  testing::ReferenceScene fresh{testing::hills(), "reference", cacheOptions()};
+  ASSERT_TRUE(fresh.ok());
+  (void)testing::renderRgb(*fresh.renderer, target, fs, fresh.select(fs));
+  const SplatCache& scratch = *fresh.renderer->splatCache();
+  const int n = moved.layout().texels();
+  // The move refilled strips only: less than a third of what the fill from scratch computed.
+  EXPECT_GT(moved_texels, 0u);
+  EXPECT_LT(moved_texels * 3, scratch.stats().lastTexels);
+  int compared = 0;
+  for (int s = 0; s < moved.layout().slots(); ++s) {
+    const auto& a = moved.schedule().slot(s);
+    const auto& b = scratch.schedule().slot(s);
+    ASSERT_EQ(a.level, b.level);
+    ASSERT_EQ(a.valid, b.valid);
+    if (!a.valid) continue;
+    ASSERT_EQ(a.origin, b.origin);
+    for (bool tilt : {false, true}) {
+      const auto ta = moved.readSlot(s, tilt), tb = scratch.readSlot(s, tilt);
+      int worst = 0;
+      for (std::size_t k = 0; k < ta.size(); ++k)
+        for (int c = 0; c < 4; ++c) {
+          const int bits = tilt ? (c < 3 ? 10 : 2) : 8, shift = tilt ? 10 * c : 8 * c;
+          const int mask = (1 << bits) - 1;
+          worst = std::max(worst, std::abs(int((ta[k] >> shift) & std::uint32_t(mask)) -
+                                           int((tb[k] >> shift) & std::uint32_t(mask))));
+        }
+      EXPECT_LE(worst, 1) << "slot " << s << (tilt ? " tilt" : " albedo") << " of " << n << "²";
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 2 * 8);
+}
+
+// The SplatCache block's C++ layout is the program's (std140), by introspection of the cache's variant.
+TEST(SplatCacheBlockGLTest, TheBlockMatchesItsCppStruct) {
+  testing::context().debug().reset();
+  const std::array<std::string_view, 2> defines{"KRAJINA_FIX_MATERIALS 3", "KRAJINA_SPLAT_CACHE"};
+  auto program = buildProgram({"terrain_static.vert", "terrain.frag"}, defines);
+  ASSERT_TRUE(program.ok()) << program.error().message;
+  const GLuint p = program->id();
+  const GLuint block = glGetProgramResourceIndex(p, GL_UNIFORM_BLOCK, "SplatCacheBlock");
+  ASSERT_NE(block, GL_INVALID_INDEX);
+  const GLenum props[2] = {GL_BUFFER_BINDING, GL_BUFFER_DATA_SIZE};
+  GLint got[2] = {-1, -1};
+  glGetProgramResourceiv(p, GL_UNIFORM_BLOCK, block, 2, props, 2, nullptr, got);
+  EXPECT_EQ(got[0], KRAJINA_UBO_SPLAT_CACHE);
+  EXPECT_EQ(std::size_t(got[1]), sizeof(SplatCacheBlock));
+  for (const auto& [name, offset] :
+       {std::pair<const char*, std::size_t>{"SplatCacheBlock.level[0]", offsetof(SplatCacheBlock, level)},
+        {"SplatCacheBlock.window[0]", offsetof(SplatCacheBlock, window)},
+        {"SplatCacheBlock.invFinestTexel", offsetof(SplatCacheBlock, invFinestTexel)},
+        {"SplatCacheBlock.levels", offsetof(SplatCacheBlock, levels)},
+        {"SplatCacheBlock.blendTexels", offsetof(SplatCacheBlock, blendTexels)},
+        {"SplatCacheBlock.texels", offsetof(SplatCacheBlock, texels)}}) {
+    const GLuint u = glGetProgramResourceIndex(p, GL_UNIFORM, name);
+    ASSERT_NE(u, GL_INVALID_INDEX) << name;
+    const GLenum offset_prop = GL_OFFSET;
+    GLint at = -1;
+    glGetProgramResourceiv(p, GL_UNIFORM, u, 1, &offset_prop, 1, nullptr, &at);
+    EXPECT_EQ(std::size_t(at), offset) << name;
+  }
+  EXPECT_EQ(testing::context().debug().errorCount(), 0u);
+}
+
+}  // namespace
+}  // namespace krajina::gl
