@@ -41,7 +41,8 @@ struct FlightOptions {
   double fps = 0.0;       // > 0: each frame is padded to 1/fps s (after it is timed), as a display's would be
   InfiniteOptions infinite;
   std::size_t splat_cache_budget = kSplatCacheBudgetTexels;
-  CameraOptions camera;  // --path still: the view (render's first view, --camera, --yaw, --pitch, --fov)  // texels a frame; 0: every level filled at once
+  CameraOptions camera;  // --path still: the view (render's first view, --camera, --yaw, --pitch, --fov)  //
+                         // texels a frame; 0: every level filled at once
 };
 
 // The straight path: east at a constant height and heading, 12° down. Over a finite map from 5 % to 95 % of
@@ -130,7 +131,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
   }
   fs.splatCache = scene.splatCacheFor(true);
   fs.splatCacheBudget_texels = o.splat_cache_budget;
-  std::vector<double> cache_texels;  // filled per frame
+  std::vector<double> cache_texels;    // filled per frame
   std::size_t cache_start_texels = 0;  // by the warm-up frame
   gl::RenderTarget target(w, h);
   std::vector<bool> moved_at;
@@ -276,16 +277,16 @@ void runFlight(AppContext& app, const FlightOptions& o) {
                                                                         : "CPU sweep relit off the thread"),
              percentile(shadow_ms, 0.5), *std::max_element(shadow_ms.begin(), shadow_ms.end()));
   if (fs.materials == MaterialMode::Splat)
-    fmt::print("  splat cache: {}\n", fs.splatCache && renderer->splatCache()
-                                           ? fmt::format("on, {:.1f} MiB, texels filled per frame median {:.0f}, max "
-                                                         "{:.0f} (budget {}), {} at the warm-up frame; {}",
-                                                         double(renderer->splatCache()->gpuBytes()) / 1048576.0,
-                                                         percentile(cache_texels, 0.5),
-                                                         *std::max_element(cache_texels.begin(), cache_texels.end()),
-                                                         fs.splatCacheBudget_texels, cache_start_texels,
-                                                         splatCacheJson(*renderer, fs).dump())
-                                           : std::string(fs.splatCache ? "failed: " + renderer->splatCacheError()
-                                                                       : "off"));
+    fmt::print("  splat cache: {}\n",
+               fs.splatCache && renderer->splatCache()
+                   ? fmt::format("on, {:.1f} MiB, texels filled per frame median {:.0f}, max "
+                                 "{:.0f} (budget {}), {} at the warm-up frame; {}",
+                                 double(renderer->splatCache()->gpuBytes()) / 1048576.0,
+                                 percentile(cache_texels, 0.5),
+                                 *std::max_element(cache_texels.begin(), cache_texels.end()),
+                                 fs.splatCacheBudget_texels, cache_start_texels,
+                                 splatCacheJson(*renderer, fs).dump())
+                   : std::string(fs.splatCache ? "failed: " + renderer->splatCacheError() : "off"));
   fmt::print("  sun: {}\n", sunJson(scene.sun_source, scene.sun).dump());
   fmt::print("  triangles last frame {}, mesh {:.1f} MB\n", list.triangles,
              double(terrain.method->stats().meshBytes) / 1e6);

@@ -62,10 +62,11 @@ void addLightingOptions(CLI::App& cmd, LightingOptions& opt) {
                  "Terrain colouring: vertex, texture (colour map), detail (colour map x detail texture), "
                  "splat (texture splatting) (default: settings [materials] mode, splat)")
       ->check(oneOf(kMaterialModeNames));
-  cmd.add_option("--splat-cache", opt.splat_cache,
-                 "splat: read the layers' blend from a texture-space cache around the camera (gl/splat_cache.h) "
-                 "instead of per pixel: on, off, auto (on for view and bench flight, off for render) "
-                 "(default: settings [materials] splat_cache, auto)")
+  cmd.add_option(
+         "--splat-cache", opt.splat_cache,
+         "splat: read the layers' blend from a texture-space cache around the camera (gl/splat_cache.h) "
+         "instead of per pixel: on, off, auto (on for view and bench flight, off for render) "
+         "(default: settings [materials] splat_cache, auto)")
       ->check(oneOf(Settings::Materials::kSplatCacheNames));
 }
 

@@ -55,8 +55,8 @@ struct SkyOptions {
 struct LightingOptions {
   std::optional<std::string> shadows;  // exact (CPU sweep), map (GPU depth pass), off; unset: settings
   bool no_ao = false;
-  std::optional<std::string> model;      // --lighting: per-pixel, lightmap; unset: settings
-  std::optional<std::string> materials;  // --materials: vertex, texture, detail, splat; unset: settings
+  std::optional<std::string> model;        // --lighting: per-pixel, lightmap; unset: settings
+  std::optional<std::string> materials;    // --materials: vertex, texture, detail, splat; unset: settings
   std::optional<std::string> splat_cache;  // --splat-cache: on, off, auto; unset: settings
 };
 
@@ -93,7 +93,7 @@ struct ResolvedScene {
   std::optional<bool> splat_cache;               // unset: auto, the command's default (splatCacheFor)
   // The splat cache for a command whose default is `command_default` (view, bench flight: on; render: off).
   bool splatCacheFor(bool command_default) const { return splat_cache.value_or(command_default); }
-  std::optional<double> fog_density_per_m;       // unset: by the terrain's extent (fogDensity)
+  std::optional<double> fog_density_per_m;  // unset: by the terrain's extent (fogDensity)
   SunSource sun_source;
   SunState sun;
   std::optional<double> sea_level_m = 0.0;  // unset: no sea (--no-sea)

@@ -52,9 +52,9 @@ glm::ivec2 SplatCacheLayout::origin(int level, glm::dvec2 ground_m) const {
 }
 
 int SplatCacheLayout::firstLevel(double height_m, double pixel_angle_rad, double steepest_down_rad) const {
-  const double steepest = std::isfinite(steepest_down_rad) ? std::clamp(steepest_down_rad, 0.17453292519943295,
-                                                                        1.5707963267948966)
-                                                            : 1.5707963267948966;
+  const double steepest = std::isfinite(steepest_down_rad)
+                              ? std::clamp(steepest_down_rad, 0.17453292519943295, 1.5707963267948966)
+                              : 1.5707963267948966;
   const double footprint = height_m * pixel_angle_rad / (std::sin(steepest) * std::sin(steepest));
   if (!std::isfinite(footprint) || footprint <= p_.finestTexel_m) return 0;
   return std::min(kMaxLevel, int(std::floor(std::log2(footprint / p_.finestTexel_m))));

@@ -60,8 +60,8 @@ int SplatCache::update(const SplatCacheFrame& f, const Heightfield& field, const
   const glm::dvec2 ground(f.camera_m.x, f.camera_m.z);
   const double below = double(field.sampleBilinear(float(ground.x), float(ground.y)));
   // The level the shader reads at the nearest ground's footprint, the bias included.
-  const int first = l.firstLevel(f.camera_m.y - below, f.pixelAngle_rad * std::exp2(double(lod_bias_)),
-                                 f.steepestDown_rad);
+  const int first =
+      l.firstLevel(f.camera_m.y - below, f.pixelAngle_rad * std::exp2(double(lod_bias_)), f.steepestDown_rad);
   const int last = first + l.slots() - 1;
   fills_.clear();
   stats_.lastTexels = schedule_.plan(ground, first, last, f.budget_texels, fills_);
@@ -176,7 +176,8 @@ bool Renderer::updateSplatCache(const FrameSettings& s, int frame_height_px) {
   if (!splat_cache_) return false;
   SplatCacheFrame f;
   f.camera_m = s.camera.position_m;
-  f.pixelAngle_rad = 2.0 * std::tan(s.camera.fovY_deg * std::numbers::pi / 180.0 * 0.5) / double(frame_height_px);
+  f.pixelAngle_rad =
+      2.0 * std::tan(s.camera.fovY_deg * std::numbers::pi / 180.0 * 0.5) / double(frame_height_px);
   f.budget_texels = s.splatCacheBudget_texels;
   f.steepestDown_rad = (s.camera.fovY_deg * 0.5 - s.camera.pitch_deg) * std::numbers::pi / 180.0;
   if (splat_cache_->update(f, lighting_->field(), *lighting_, *materials_) > 0)

@@ -5,16 +5,16 @@
 
 #include <algorithm>
 #include <array>
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <numeric>
 #include <string>
 #include <vector>
 
 #include "gl_test_support.h"
 #include "krajina/core/sun.h"
-#include "krajina/gl/splat_cache.h"
 #include "krajina/gl/shaders.h"
+#include "krajina/gl/splat_cache.h"
 #include "uniform_blocks.h"
 
 namespace krajina::gl {
@@ -104,9 +104,9 @@ class SplatCacheGLTest : public ::testing::Test {
 };
 
 TEST_F(SplatCacheGLTest, TheCachedSplatLooksLikeTheDirectOne) {
-  for (const auto& [name, dy, pitch] :
-       {std::tuple<std::string, double, double>{"eye", 0.0, -8.0}, {"above", 120.0, -14.0},
-        {"high", 300.0, -20.0}}) {
+  for (const auto& [name, dy, pitch] : {std::tuple<std::string, double, double>{"eye", 0.0, -8.0},
+                                        {"above", 120.0, -14.0},
+                                        {"high", 300.0, -20.0}}) {
     SCOPED_TRACE(name);
     FrameSettings fs = groundFrame(scene.field);
     fs.camera.position_m.y += dy;
@@ -120,6 +120,30 @@ TEST_F(SplatCacheGLTest, TheCachedSplatLooksLikeTheDirectOne) {
     EXPECT_LE(d.p95, 8.0) << "mean " << d.mean;
     EXPECT_GT(scene.renderer->splatCache()->stats().validLevels, 0);
   }
+}
+
+// A steep flank (the mesa's 48°, past the biplanar threshold: the side plane is read): the cache, whose
+// texels are laid out in x and z, still matches the direct splat there.
+TEST(SplatCacheSteepGLTest, TheCachedSplatLooksLikeTheDirectOneOnASteepFlank) {
+  testing::context().debug().reset();
+  testing::ReferenceScene scene{testing::mesa(), "reference", cacheOptions()};
+  ASSERT_TRUE(scene.ok());
+  RenderTarget target{kW, kH};
+  FrameSettings fs = groundFrame(scene.field);
+  fs.camera.position_m = {640.0, 190.0, 930.0};
+  fs.camera.pitch_deg = -25.0;
+  fs.splatCache = false;
+  const auto direct = testing::renderRgb(*scene.renderer, target, fs, scene.select(fs));
+  fs.splatCache = true;
+  const auto cached = testing::renderRgb(*scene.renderer, target, fs, scene.select(fs));
+  testing::saveForInspection("splatcache-steep-direct", direct, kW, kH);
+  testing::saveForInspection("splatcache-steep-cached", cached, kW, kH);
+  const Difference d = difference(direct, cached);
+  RecordProperty("mean_abs_difference_steep", std::to_string(d.mean));
+  RecordProperty("p95_abs_difference_steep", std::to_string(d.p95));
+  EXPECT_LT(d.mean, 2.5) << "p95 " << d.p95;
+  EXPECT_LE(d.p95, 8.0) << "mean " << d.mean;
+  EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }
 
 // materials_gl_test.cpp's SplattingPutsDetailOnTheNearGround with the cache: the near ground at eye height
@@ -137,7 +161,7 @@ TEST_F(SplatCacheGLTest, TheNearGroundKeepsItsDetail) {
   RecordProperty("laplacian_variance_direct", std::to_string(e_direct));
   RecordProperty("laplacian_variance_cached", std::to_string(e_cached));
   EXPECT_GT(e_cached, 10.0 * e_plain) << e_cached << " vs " << e_plain;
-  // Neither blurred nor sharpened beside the direct splat (measured: 693 against 680).
+  // Neither blurred nor sharpened beside the direct splat (measured: 608–693 against 680).
   EXPECT_GT(e_cached, 0.7 * e_direct) << e_cached << " vs " << e_direct;
   EXPECT_LT(e_cached, 1.5 * e_direct) << e_cached << " vs " << e_direct;
 }
@@ -155,7 +179,8 @@ TEST_F(SplatCacheGLTest, DistantTerrainDoesNotShimmerWhenTheCameraMovesHalfAMetr
     b.camera.position_m.x += 0.5;
     const auto ra = render(a);
     const auto rb = render(b);
-    testing::saveForInspection(std::string("splatcache-shimmer-") + (cache ? "cached" : "direct"), ra, kW, kH);
+    testing::saveForInspection(std::string("splatcache-shimmer-") + (cache ? "cached" : "direct"), ra, kW,
+                               kH);
     double change = 0.0, contrast = 0.0;
     for (int y = 45; y < 80; ++y)
       for (int x = 1; x < kW - 1; ++x) {

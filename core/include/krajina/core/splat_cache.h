@@ -72,7 +72,8 @@ class SplatCacheLayout {
   // `pixel_angle_rad` and whose steepest view ray points `steepest_down_rad` below the horizon: the nearest
   // visible ground (flat at the height under the camera) is seen at that angle, with a footprint of
   // height · angle / sin²(steepest) along its longer axis (at least 10°; at most 90°: straight down).
-  int firstLevel(double height_m, double pixel_angle_rad, double steepest_down_rad = 1.5707963267948966) const;
+  int firstLevel(double height_m, double pixel_angle_rad,
+                 double steepest_down_rad = 1.5707963267948966) const;
   // The first level from `first` whose half window reaches `reach_m`, at most first + slots − 1.
   int lastLevel(int first, double reach_m) const;
 

@@ -34,8 +34,8 @@ class TerrainLighting;
 class TerrainMaterials;
 
 struct SplatCacheFrame {
-  glm::dvec3 camera_m{0.0};    // the field's local metres
-  double pixelAngle_rad = 0.0;  // one pixel of the frame, vertically
+  glm::dvec3 camera_m{0.0};                      // the field's local metres
+  double pixelAngle_rad = 0.0;                   // one pixel of the frame, vertically
   double steepestDown_rad = 1.5707963267948966;  // the frame's steepest view ray below the horizon
   std::size_t budget_texels = 0;  // at most this many texels filled this frame; 0: every level filled now
 };
@@ -46,7 +46,7 @@ struct SplatCacheStats {
   int lastFills = 0;            // scissored draws of the last update
   int firstLevel = 0;           // the last update's finest active level
   int validLevels = 0;          // active levels valid after the last update
-  double lastCpu_ms = 0.0;      // the last update's CPU time (issuing the fill; its rasterisation is the GPU's)
+  double lastCpu_ms = 0.0;  // the last update's CPU time (issuing the fill; its rasterisation is the GPU's)
 };
 
 class SplatCache {
