@@ -559,6 +559,15 @@ import json; j = json.load(open('o.json'))
 assert j['lighting']['shadows'] == 'map' and j['lighting']['fog_density_per_m'] == 0, j['lighting']
 assert j['lighting']['materials'] == 'detail' and j['lighting']['lighting'] == 'per-pixel', j['lighting']
 assert j['sun']['model'] == 'manual' and j['sun']['azimuth_deg'] == 90, j['sun']" || fail "options over settings"
+    # The splat cache: off for render by default, on when asked; its JSON says so.
+    expect_exit 0 "render with the splat cache" -- "$krajina" render "${small[@]}" --size 64x36 -o c.png --splat-cache on
+    python3 -c "
+import json; c = json.load(open('c.json'))['splat_cache']; d = json.load(open('o.json'))['splat_cache']
+assert c['used'] and c['bytes'] > 0 and c['texels_filled'] > 0 and c['valid_levels'] > 0, c
+assert not d['used'], d" || fail "render's splat cache JSON"
+    expect_exit 2 "bench flight --camera without --path still" -- "$krajina" bench flight "${small[@]}" --frames 1 \
+      --size 32x32 --camera 1,2,3
+    expect_err_mentions "--path still"
     ;;
   scene_options)
     # Every scene option on every command that takes them; each entry of a list is one command line's worth,
@@ -569,7 +578,7 @@ assert j['sun']['model'] == 'manual' and j['sun']['azimuth_deg'] == 90, j['sun']
       "view ${small[*]} --window 64x36 --frames 1")
     scene_opts=("--sky gradient" "--sky-tier pixel" "--sun-shape disc" "--sun-size 2" "--exposure 2"
       "--fixed-exposure" "--no-aerial" "--shadows map" "--no-ao" "--fog 0.001" "--materials vertex"
-      "--materials texture" "--materials detail" "--lighting lightmap")
+      "--materials texture" "--materials detail" "--lighting lightmap" "--splat-cache on" "--splat-cache off")
     sun_opts=("--sun-model thesis" "--sun-model spa" "--date 2026-06-21T18:00:00+02:00" "--lat 27.988"
       "--lon 86.925" "--site-altitude 5000" "--sun-azimuth 200" "--sun-elevation 20")
     for command in "${scene_commands[@]}"; do
@@ -600,14 +609,14 @@ assert s['model'] == 'thesis' and abs(s['azimuth_deg'] - 270) < 1e-6 and abs(s['
       "view ${small[*]} --window 32x32 --frames 1")
     bad=("--date garbage|--date" "--lat 100|--lat" "--lon -200|--lon" "--site-altitude 1e6|--site-altitude"
       "--sun-model foo|--sun-model" "--shadows foo|--shadows" "--fog -1|--fog"
-      "--materials plastic|--materials" "--lighting flat|--lighting"
+      "--materials plastic|--materials" "--lighting flat|--lighting" "--splat-cache maybe|--splat-cache"
       "--sun-model thesis --lat 10|--lat" "--sun-model spa --sun-azimuth 10|--sun-azimuth"
       "--sun-azimuth 10 --date 2026-06-21T10:00:00Z|--sun-model"
       "--sun-model spa --date 7000-01-01T00:00:00Z|--date")
     for command in "${commands[@]}" "bake --terrain-size 33 --out-dir maps"; do
       for case in "${bad[@]}"; do
         opt=${case%|*} named=${case#*|}
-        case "$command:$opt" in bake*--shadows* | bake*--fog* | bake*--materials* | bake*--lighting*) continue ;; esac  # bake takes the sun part only
+        case "$command:$opt" in bake*--shadows* | bake*--fog* | bake*--materials* | bake*--lighting* | bake*--splat-cache*) continue ;; esac  # bake takes the sun part only
         # shellcheck disable=SC2086
         expect_exit 2 "$command $opt" -- "$krajina" $command $opt
         expect_err_mentions "$named"

@@ -384,6 +384,7 @@ seed = 9
 layer_size = 256
 splat_near_m = 100
 splat_far_m = 900
+splat_cache = "off"
 splat_map = "paint/w0123.png"
 splat_map_2 = "paint/w4567.png"
 [materials.layers]
@@ -401,6 +402,7 @@ dry_grass = "g/Grass_Color.png"
   EXPECT_EQ(s->materials.layer_size, 256);
   EXPECT_EQ(s->materials.splat_near_m, 100.0f);
   EXPECT_EQ(s->materials.splat_far_m, 900.0f);
+  EXPECT_EQ(s->materials.splat_cache, "off");
   EXPECT_EQ(s->materials.layers[int(MaterialLayer::Rock)], "textures/Rock023");
   EXPECT_EQ(s->materials.layers[int(MaterialLayer::DryGrass)], "g/Grass_Color.png");
   EXPECT_EQ(s->materials.layers[int(MaterialLayer::Snow)], "");
@@ -411,6 +413,7 @@ dry_grass = "g/Grass_Color.png"
   auto d = parse("", warnings);
   ASSERT_TRUE(d.ok());
   EXPECT_EQ(d->materials.mode, "splat");
+  EXPECT_EQ(d->materials.splat_cache, "auto");
   EXPECT_EQ(d->lighting.model, "per-pixel");
   EXPECT_FALSE(d->materials.snow_line_m);
 }
@@ -423,6 +426,8 @@ TEST(SettingsMaterialsTest, BadValuesNameTheKey) {
       parseError("[materials]\nlayer_size = 100\n").find("materials.layer_size: expected a power of two"),
       std::string::npos);
   EXPECT_NE(parseError("[materials]\nlayer_size = 8192\n").find("materials.layer_size"), std::string::npos);
+  EXPECT_NE(parseError("[materials]\nsplat_cache = \"yes\"\n").find("materials.splat_cache: expected one of"),
+            std::string::npos);
   EXPECT_NE(parseError("[materials]\nsplat_near_m = 500\nsplat_far_m = 400\n")
                 .find("materials.splat_far_m: expected more than splat_near_m"),
             std::string::npos);
