@@ -3,6 +3,7 @@
 // on llvmpipe, the CPU rasteriser).
 #include <algorithm>
 #include <numeric>
+#include <optional>
 #include <thread>
 
 #include <glm/matrix.hpp>
@@ -40,7 +41,8 @@ struct FlightOptions {
   double speed_m = 20.0;  // straight: metres per frame
   double fps = 0.0;       // > 0: each frame is padded to 1/fps s (after it is timed), as a display's would be
   InfiniteOptions infinite;
-  std::size_t splat_cache_budget = kSplatCacheBudgetTexels;
+  std::optional<std::size_t>
+      splat_cache_budget;  // texels a frame; 0: every level at once; unset: by the size
   CameraOptions camera;  // --path still: the view (render's first view, --camera, --yaw, --pitch, --fov)  //
                          // texels a frame; 0: every level filled at once
 };
@@ -130,7 +132,7 @@ void runFlight(AppContext& app, const FlightOptions& o) {
     renderer = makeSceneRenderer(app, scene, terrain, w, h, fs);
   }
   fs.splatCache = scene.splatCacheFor(true);
-  fs.splatCacheBudget_texels = o.splat_cache_budget;
+  fs.splatCacheBudget_texels = o.splat_cache_budget.value_or(splatCacheBudgetTexels(w, h));
   std::vector<double> cache_texels;    // filled per frame
   std::size_t cache_start_texels = 0;  // by the warm-up frame
   gl::RenderTarget target(w, h);
@@ -562,8 +564,8 @@ void registerBench(CLI::App& root, AppContext& app) {
       ->check(finiteRange(0, 1000));
   flight
       ->add_option("--splat-cache-budget", opt->splat_cache_budget,
-                   "With the splat cache: texels it fills a frame at most, 0: every level it needs at once")
-      ->default_val(kSplatCacheBudgetTexels)
+                   "With the splat cache: texels it fills a frame at most, 0: every level it needs at once "
+                   "(default: a quarter of the frame's pixels)")
       ->check(CLI::Range(std::size_t(0), std::size_t(1) << 26));
   addInfiniteOptions(*flight, opt->infinite);
   flight->callback([&app, opt] { runFlight(app, *opt); });

@@ -191,7 +191,8 @@ gl::FrameSettings frameSettings(const ViewerState& state, const SunState& sun, c
   fs.ambientOcclusion = state.ambient_occlusion;
   fs.materials = state.materials;
   fs.splatCache = state.splat_cache;
-  fs.splatCacheBudget_texels = kSplatCacheBudgetTexels;
+  fs.splatCacheBudget_texels =
+      splatCacheBudgetTexels(int(width_px * render_scale), int(height_px * render_scale));
   fs.lighting = state.light_map ? gl::TerrainLightingModel::LightMap : gl::TerrainLightingModel::PerPixel;
   return fs;
 }

@@ -39,9 +39,12 @@
 
 namespace krajina::app {
 
-// The splat cache's fill budget per frame in the viewer and bench flight (texels; render fills whole):
-// a quarter of a 1024² level, about a third of a 1280×720 frame's pixels (README, Materials: measured).
-inline constexpr std::size_t kSplatCacheBudgetTexels = 256 * 1024;
+// The splat cache's fill budget per frame in the viewer and bench flight (texels; render fills whole): a
+// quarter of the frame's pixels (230400 at 1280×720), so a small frame does not pay a large frame's fill.
+inline std::size_t splatCacheBudgetTexels(int width_px, int height_px) {
+  return std::max<std::size_t>(1024,
+                               std::size_t(std::max(width_px, 1)) * std::size_t(std::max(height_px, 1)) / 4);
+}
 
 // [sky] overrides.
 struct SkyOptions {

@@ -837,7 +837,7 @@ PY
     expect_exit 2 "--infinite --path auto" -- "$krajina" bench flight "${inf[@]}" --path auto --frames 2
     expect_err_mentions "flies --path straight"
     expect_exit 2 "bad --path" -- "$krajina" bench flight --path sideways --frames 2
-    expect_err_mentions "expected auto or straight"
+    expect_err_mentions "expected auto, straight or still"
     # The straight path over a finite map too.
     expect_exit 0 "bench flight --path straight" -- "$krajina" bench flight "${small[@]}" --path straight \
       --size 64x36 --frames 5
