@@ -445,6 +445,7 @@ void runHeadlessFallback(AppContext& app, const ViewOptions& o, ResolvedScene sc
   fs.width_px = w;
   fs.height_px = h;
   applyScene(scene, *terrain.field, fs);
+  fs.splatCache = scene.splatCacheFor(false);  // one frame, as render: auto is off, --splat-cache on honoured
   if (streamed.infinite) streamed.infinite->adjustFrame(scene, fs);
   DrawList list;
   terrain.method->select(View::fromCamera(fs.camera, w, h), terrain.error_px, list);

@@ -51,13 +51,29 @@ glm::ivec2 SplatCacheLayout::origin(int level, glm::dvec2 ground_m) const {
   return {axis(ground_m.x), axis(ground_m.y)};
 }
 
-int SplatCacheLayout::firstLevel(double height_m, double pixel_angle_rad, double steepest_down_rad) const {
+namespace {
+// log2 of the nearest ground's footprint over the finest texel, in [0, kMaxLevel] (firstLevel's argument).
+double footprintLevel(const SplatCacheParams& p, double height_m, double pixel_angle_rad,
+                      double steepest_down_rad) {
   const double steepest = std::isfinite(steepest_down_rad)
                               ? std::clamp(steepest_down_rad, 0.17453292519943295, 1.5707963267948966)
                               : 1.5707963267948966;
   const double footprint = height_m * pixel_angle_rad / (std::sin(steepest) * std::sin(steepest));
-  if (!std::isfinite(footprint) || footprint <= p_.finestTexel_m) return 0;
-  return std::min(kMaxLevel, int(std::floor(std::log2(footprint / p_.finestTexel_m))));
+  if (!std::isfinite(footprint) || footprint <= p.finestTexel_m) return 0.0;
+  return std::min(double(kMaxLevel), std::log2(footprint / p.finestTexel_m));
+}
+}  // namespace
+
+int SplatCacheLayout::firstLevel(double height_m, double pixel_angle_rad, double steepest_down_rad) const {
+  return int(std::floor(footprintLevel(p_, height_m, pixel_angle_rad, steepest_down_rad)));
+}
+
+int SplatCacheLayout::firstLevel(double height_m, double pixel_angle_rad, double steepest_down_rad,
+                                 int previous, double margin) const {
+  const double f = footprintLevel(p_, height_m, pixel_angle_rad, steepest_down_rad);
+  const int level = int(std::floor(f));
+  if (previous < 0 || level == previous || !std::isfinite(margin)) return level;
+  return f >= double(previous) - margin && f < double(previous + 1) + margin ? previous : level;
 }
 
 int SplatCacheLayout::lastLevel(int first, double reach_m) const {

@@ -100,6 +100,24 @@ TEST(SplatCacheTest, TheActiveLevelsFollowTheCamerasHeight) {
   // Looking up: as if at 10° down, not infinitely coarse.
   EXPECT_EQ(l->firstLevel(1.8, k, -0.3), l->firstLevel(1.8, k, 0.17453292519943295));
   EXPECT_EQ(l->firstLevel(200.0, k, 3.0), 5);  // past straight down: straight down
+  // With hysteresis: a camera hovering across level 5's lower boundary (a 0.25 m footprint, at 156 m) keeps
+  // level 5 within the margin, where the plain level flips; a larger descent or climb moves it.
+  const double down = 1.5707963267948966;
+  const double at_5 = 0.25 / k;
+  int kept = 5, flips = 0, plain_flips = 0;
+  for (int i = 0; i < 40; ++i) {
+    const double h = at_5 * (i % 2 == 0 ? 0.9 : 1.1);  // levels 4.85 and 5.14
+    const int next = l->firstLevel(h, k, down, kept, 0.3);
+    flips += next != kept;
+    kept = next;
+    plain_flips += l->firstLevel(h, k, down) != l->firstLevel(at_5 * (i % 2 == 0 ? 1.1 : 0.9), k, down);
+  }
+  EXPECT_EQ(flips, 0);
+  EXPECT_EQ(kept, 5);
+  EXPECT_EQ(plain_flips, 40);
+  EXPECT_EQ(l->firstLevel(at_5 * 0.7, k, down, 5, 0.3), 4);  // level 4.49: past the margin
+  EXPECT_EQ(l->firstLevel(at_5 * 2.6, k, down, 5, 0.3), 6);  // level 6.38
+  EXPECT_EQ(l->firstLevel(200.0, k, down, -1, 0.3), l->firstLevel(200.0, k));
   // Level 8's half window, 512 · 2 m, reaches 1 km; no more than slots levels.
   EXPECT_EQ(l->lastLevel(0, 1000.0), 8);
   EXPECT_EQ(l->lastLevel(5, 1000.0), 8);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "krajina/gl/renderer.h"
 #include "krajina/gl/shaders.h"
 #include "krajina/gl/terrain_lighting.h"
@@ -31,6 +33,11 @@ Result<std::unique_ptr<SplatCache>> SplatCache::create(const SplatCacheParams& p
   if (!program) return program.error();
   std::unique_ptr<SplatCache> c(new SplatCache(*layout));
   c->blend_texels_ = std::max(1.0f, blend_texels);
+  // The half window that surely holds a point (update's invReach0) must leave room for the blend ramp.
+  if (0.5 * layout->texels() - layout->params().snap - 1.0 - c->blend_texels_ < 2.0 * c->blend_texels_)
+    return Error{
+        fmt::format("splat cache: {} texels a side leave no room for a {}-texel snap and a {}-texel blend",
+                    layout->texels(), layout->params().snap, c->blend_texels_)};
   c->lod_bias_ = std::isfinite(lod_bias) ? std::clamp(lod_bias, -4.0f, 4.0f) : 0.0f;
   c->program_ = std::move(*program);
   const int n = layout->texels(), slots = layout->slots();
@@ -60,8 +67,11 @@ int SplatCache::update(const SplatCacheFrame& f, const Heightfield& field, const
   const glm::dvec2 ground(f.camera_m.x, f.camera_m.z);
   const double below = double(field.sampleBilinear(float(ground.x), float(ground.y)));
   // The level the shader reads at the nearest ground's footprint, the bias included.
-  const int first =
-      l.firstLevel(f.camera_m.y - below, f.pixelAngle_rad * std::exp2(double(lod_bias_)), f.steepestDown_rad);
+  // With hysteresis (a third of a level): a camera hovering at a level's boundary would otherwise swap a
+  // slot's level back and forth, refilling a whole level each time.
+  const int first = l.firstLevel(f.camera_m.y - below, f.pixelAngle_rad * std::exp2(double(lod_bias_)),
+                                 f.steepestDown_rad, first_level_, 0.3);
+  first_level_ = first;
   const int last = first + l.slots() - 1;
   fills_.clear();
   stats_.lastTexels = schedule_.plan(ground, first, last, f.budget_texels, fills_);

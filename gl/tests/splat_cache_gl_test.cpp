@@ -262,6 +262,7 @@ TEST(SplatCacheBlockGLTest, TheBlockMatchesItsCppStruct) {
         {"SplatCacheBlock.invFinestTexel", offsetof(SplatCacheBlock, invFinestTexel)},
         {"SplatCacheBlock.levels", offsetof(SplatCacheBlock, levels)},
         {"SplatCacheBlock.blendTexels", offsetof(SplatCacheBlock, blendTexels)},
+        {"SplatCacheBlock.invReach0", offsetof(SplatCacheBlock, invReach0)},
         {"SplatCacheBlock.texels", offsetof(SplatCacheBlock, texels)}}) {
     const GLuint u = glGetProgramResourceIndex(p, GL_UNIFORM, name);
     ASSERT_NE(u, GL_INVALID_INDEX) << name;
@@ -270,6 +271,18 @@ TEST(SplatCacheBlockGLTest, TheBlockMatchesItsCppStruct) {
     glGetProgramResourceiv(p, GL_UNIFORM, u, 1, &offset_prop, 1, nullptr, &at);
     EXPECT_EQ(std::size_t(at), offset) << name;
   }
+  EXPECT_EQ(testing::context().debug().errorCount(), 0u);
+}
+
+TEST(SplatCacheBlockGLTest, ALayoutWithNoRoomForItsBlendIsRefused) {
+  // 32 texels a side, windows snapped to 8: the half window that surely holds a point (16 − 8 − 1) is
+  // narrower than the 8-texel blend ramp, so no point would ever be read from the cache.
+  testing::context().debug().reset();
+  auto refused = SplatCache::create({32, 4, 1.0 / 128.0, 8}, 8.0f, -0.5f);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("no room"), std::string::npos) << refused.error().message;
+  auto made = SplatCache::create({256, 4, 1.0 / 128.0, 8}, 8.0f, -0.5f);
+  EXPECT_TRUE(made) << made.error().message;
   EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }
 

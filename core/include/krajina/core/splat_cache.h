@@ -17,8 +17,9 @@
 // Slots: the GPU holds `slots` levels (a texture array's layers); level ℓ lives in slot ℓ mod slots, so the
 //   active range [first, last] can slide with the camera's height and only the level it brings in is refilled.
 //   first: the finest level whose texel is at most the nearest ground's pixel footprint (height above the
-//   ground × the pixel's angle): a finer one would only be minified; last: the first level whose half window
-//   reaches `reach_m` (the splat's far distance), at most first + slots − 1.
+//   ground × the pixel's angle): a finer one would only be minified; last: at most first + slots − 1
+//   (lastLevel: the first level whose half window reaches `reach_m`; gl::SplatCache keeps every slot
+//   active, last = first + slots − 1).
 // Schedule: per frame, coarse levels first, at most `budget` texels (0: no limit): a level whose move fits what
 //   is left of the budget moves (its stale rectangles are filled), one that does not lags where it is and
 //   stays valid for the window it holds; a level whose move can never fit (larger than the whole budget), or
@@ -74,6 +75,11 @@ class SplatCacheLayout {
   // height · angle / sin²(steepest) along its longer axis (at least 10°; at most 90°: straight down).
   int firstLevel(double height_m, double pixel_angle_rad,
                  double steepest_down_rad = 1.5707963267948966) const;
+  // The same with hysteresis: `previous` (−1: none) stays while the footprint's fractional level lies within
+  // `margin` levels of [previous, previous + 1), so a camera hovering at a level's boundary does not swap a
+  // slot's level back and forth (each swap refills a whole level, n² texels).
+  int firstLevel(double height_m, double pixel_angle_rad, double steepest_down_rad, int previous,
+                 double margin) const;
   // The first level from `first` whose half window reaches `reach_m`, at most first + slots − 1.
   int lastLevel(int first, double reach_m) const;
 

@@ -195,8 +195,8 @@ class Renderer {
   // The names of the last frame's passes, in the order they ran.
   const std::vector<std::string_view>& lastPasses() const { return last_passes_; }
   // With FrameSettings::timePasses, the last frame's steps in order: "prepare" (the lighting's, the
-  // materials' and the sky's updates — the shadow map's pass and the sky's LUTs among them — and the
-  // drawer's), then each pass; empty without it.
+  // materials' and the sky's updates — the shadow map's pass, the splat cache's fill and the sky's LUTs
+  // among them — and the drawer's), then each other pass; empty without it.
   const std::vector<PassTime>& lastPassTimes() const { return last_pass_times_; }
   // The terrain program variants built so far, one per shading the frames asked for (FrameSettings::
   // genericTerrainProgram), and the last failed build's error (empty: every variant built; a failed one

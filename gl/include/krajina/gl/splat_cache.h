@@ -79,6 +79,7 @@ class SplatCache {
   SplatCacheSchedule schedule_;
   float blend_texels_ = 8.0f;
   float lod_bias_ = -0.5f;
+  int first_level_ = -1;  // the last update's finest level (−1: none yet), kept by the hysteresis
   Texture albedo_, tilt_;
   Framebuffer fbo_;
   Program program_;
