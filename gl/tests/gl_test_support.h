@@ -113,6 +113,41 @@ inline int channelsOff(const std::vector<std::uint8_t>& a, const std::vector<std
   return differ;
 }
 
+// Image measures of an RGB picture `w` pixels wide (the materials' and the splat cache's tests).
+inline float luminance(const std::vector<std::uint8_t>& rgb, int w, int x, int y) {
+  const std::size_t k = (std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3;
+  return 0.2126f * rgb[k] + 0.7152f * rgb[k + 1] + 0.0722f * rgb[k + 2];
+}
+
+// Variance of the 4-neighbour Laplacian of the luminance over rows [y0, y1) of a w × h picture: the image's
+// high-frequency energy.
+inline double laplacianVariance(const std::vector<std::uint8_t>& rgb, int w, int h, int y0, int y1) {
+  std::vector<double> v;
+  for (int y = std::max(1, y0); y < std::min(h - 1, y1); ++y)
+    for (int x = 1; x < w - 1; ++x)
+      v.push_back(luminance(rgb, w, x - 1, y) + luminance(rgb, w, x + 1, y) + luminance(rgb, w, x, y - 1) +
+                  luminance(rgb, w, x, y + 1) - 4.0 * luminance(rgb, w, x, y));
+  double mean = 0.0;
+  for (double x : v) mean += x;
+  mean /= double(v.size());
+  double var = 0.0;
+  for (double x : v) var += (x - mean) * (x - mean);
+  return var / double(v.size());
+}
+
+// Shimmer: the luminance change from picture a to b over rows [y0, y1), relative to a's own horizontal
+// contrast there.
+inline double changeOverContrast(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
+                                 int w, int y0, int y1) {
+  double change = 0.0, contrast = 0.0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = 1; x < w - 1; ++x) {
+      change += std::abs(luminance(a, w, x, y) - luminance(b, w, x, y));
+      contrast += 0.5 * std::abs(luminance(a, w, x + 1, y) - luminance(a, w, x - 1, y));
+    }
+  return change / std::max(contrast, 1.0);
+}
+
 // With KRAJINA_TEST_OUTPUT_DIR set, writes a test's render there as <name>.png, to look at.
 inline void saveForInspection(const std::string& name, const std::vector<std::uint8_t>& rgb, int w, int h) {
   const char* dir = std::getenv("KRAJINA_TEST_OUTPUT_DIR");

@@ -22,23 +22,8 @@ namespace {
 
 constexpr int kW = 320, kH = 180;
 
-float luminance(const std::vector<std::uint8_t>& rgb, int x, int y) {
-  const std::size_t k = (std::size_t(y) * kW + std::size_t(x)) * 3;
-  return 0.2126f * rgb[k] + 0.7152f * rgb[k + 1] + 0.0722f * rgb[k + 2];
-}
-
-// materials_gl_test.cpp's measure of the near ground's detail: the variance of the 4-neighbour Laplacian of
-// the luminance over rows [y0, y1).
 double laplacianVariance(const std::vector<std::uint8_t>& rgb, int y0, int y1) {
-  std::vector<double> v;
-  for (int y = std::max(1, y0); y < std::min(kH - 1, y1); ++y)
-    for (int x = 1; x < kW - 1; ++x)
-      v.push_back(luminance(rgb, x - 1, y) + luminance(rgb, x + 1, y) + luminance(rgb, x, y - 1) +
-                  luminance(rgb, x, y + 1) - 4.0 * luminance(rgb, x, y));
-  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
-  double var = 0.0;
-  for (double x : v) var += (x - mean) * (x - mean);
-  return var / double(v.size());
+  return testing::laplacianVariance(rgb, kW, kH, y0, y1);
 }
 
 // The absolute differences of two pictures' channels over rows [y0, y1): mean and a percentile.
@@ -181,13 +166,7 @@ TEST_F(SplatCacheGLTest, DistantTerrainDoesNotShimmerWhenTheCameraMovesHalfAMetr
     const auto rb = render(b);
     testing::saveForInspection(std::string("splatcache-shimmer-") + (cache ? "cached" : "direct"), ra, kW,
                                kH);
-    double change = 0.0, contrast = 0.0;
-    for (int y = 45; y < 80; ++y)
-      for (int x = 1; x < kW - 1; ++x) {
-        change += std::abs(luminance(ra, x, y) - luminance(rb, x, y));
-        contrast += 0.5 * std::abs(luminance(ra, x + 1, y) - luminance(ra, x - 1, y));
-      }
-    return change / std::max(contrast, 1.0);
+    return testing::changeOverContrast(ra, rb, kW, 45, 80);
   };
   const double direct = changeOverContrast(false);
   const double cached = changeOverContrast(true);
