@@ -5,6 +5,7 @@
 // derivatives (so the layers' mips match the texel size); the macro variation is baked in.
 #include "frame.glsl"
 #include "height.glsl"
+#include "surface.glsl"
 #include "splat.glsl"
 
 // xy: the world texel of address (0, 0) for this piece (world texel = address + xy), z: the level's texel in
@@ -19,11 +20,11 @@ void main() {
   float t = u_fill.z;
   vec2 xz = (g + 0.5) * t;
   vec2 sample_pos = xz / terrain.spacing_m;
-  // The terrain's normal from central differences of the bilinear heights (terrain.frag's terrainNormal).
+  // The terrain's normal, as terrain.frag's (surface.glsl: central differences of the bilinear heights).
   float s = terrain.spacing_m;
-  float dhx = heightAtSample(sample_pos + vec2(1, 0)) - heightAtSample(sample_pos - vec2(1, 0));
-  float dhz = heightAtSample(sample_pos + vec2(0, 1)) - heightAtSample(sample_pos - vec2(0, 1));
-  vec3 n = normalize(vec3(-dhx, 2.0 * s, -dhz));
+  vec2 d = terrainSurfaceAtSample(sample_pos).xy;
+  float dhx = d.x, dhz = d.y;
+  vec3 n = terrainNormalFromDifferences(d);
   vec3 world = vec3(xz.x, heightAtSample(sample_pos), xz.y);
   // The texel's footprint on the surface: t along x and z, with the slope's rise.
   Footprint fp = Footprint(vec3(t, t * dhx / (2.0 * s), 0.0), vec3(0.0, t * dhz / (2.0 * s), t));

@@ -8,14 +8,13 @@
 #include "atmosphere_apply.glsl"
 #include "height.glsl"
 #include "material.glsl"
+#include "surface.glsl"
 
 // Fraction of the sun's disc visible from the surface (core/shadow_height.h), one texel per sample.
 layout(binding = KRAJINA_TEX_SUN_VISIBILITY) uniform sampler2D u_sun_visibility;
 // The same for an east–west sun, transposed (core/relight.h); for a square field TerrainLighting binds
 // u_sun_visibility's texture here too.
 layout(binding = KRAJINA_TEX_SUN_VISIBILITY_T) uniform sampler2D u_sun_visibility_t;
-// Fraction of the sky visible from the surface (core/sky_visibility.h, baked once), 1 without AO.
-layout(binding = KRAJINA_TEX_SKY_VISIBILITY) uniform sampler2D u_sky_visibility;
 // The sun's depth map (gl/shadow_map.h), compared in hardware; read when lighting.shadowMode is the map.
 layout(binding = KRAJINA_TEX_SHADOW_MAP) uniform sampler2DShadow u_shadow_map;
 
@@ -29,14 +28,6 @@ out vec4 out_color;
 // depth test.
 layout(binding = KRAJINA_TEX_HOLES) uniform sampler2D u_holes;
 #endif
-
-// Per-pixel normal from central differences of the bilinearly filtered heightmap.
-vec3 terrainNormal(vec2 sample_pos) {
-  float s = terrain.spacing_m;
-  float dx = heightAtSample(sample_pos + vec2(1, 0)) - heightAtSample(sample_pos - vec2(1, 0));
-  float dz = heightAtSample(sample_pos + vec2(0, 1)) - heightAtSample(sample_pos - vec2(0, 1));
-  return normalize(vec3(-dx, 2.0 * s, -dz));
-}
 
 // The shadow caster's surface at xz: its grid triangulated along the (i+1, j)–(i, j+1) diagonal.
 float casterHeight(vec2 xz) {
@@ -74,15 +65,19 @@ void main() {
 #ifdef KRAJINA_HOLES
   if (textureLod(u_holes, map_uv, 0.0).r > 0.5) discard;
 #endif
+  // The heightmap's normal (central differences of the bilinear heights) and the baked sky visibility (1
+  // without AO), one fetch (surface.glsl).
+  vec4 surface_sample = terrainSurfaceAtSample(sample_pos);
   vec3 lit;
   if (KRAJINA_LIGHTING_MODEL == KRAJINA_LIGHTING_LIGHTMAP) {
     // The thesis's way: the colour times the baked Phong terms; the normal is only needed for splatting.
-    vec3 n = KRAJINA_MATERIALS_MODE == KRAJINA_MATERIALS_SPLAT ? terrainNormal(sample_pos) : vec3(0.0, 1.0, 0.0);
+    vec3 n = KRAJINA_MATERIALS_MODE == KRAJINA_MATERIALS_SPLAT ? terrainNormalFromDifferences(surface_sample.xy)
+                                                               : vec3(0.0, 1.0, 0.0);
     Surface surface = terrainSurface(v_world, n, map_uv);
     vec2 baked = textureLod(u_light_map, map_uv, 0.0).rg;
     lit = surface.albedo * (sky.sunColor.rgb * baked.r + skyAmbient() * baked.g);
   } else {
-    vec3 n_terrain = terrainNormal(sample_pos);
+    vec3 n_terrain = terrainNormalFromDifferences(surface_sample.xy);
     Surface surface = terrainSurface(v_world, n_terrain, map_uv);
     vec3 n = surface.normal;
     // Sun as a directional light; the sky as a hemisphere light from above (the thesis's "second diffuse
@@ -98,7 +93,7 @@ void main() {
     else  // transposed; a square field's is u_sun_visibility itself, bound to both units
       sun_visible = textureLod(u_sun_visibility_t, map_uv.yx, 0.0).r;
     float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
-    float sky_visible = KRAJINA_AMBIENT_OCCLUSION != 0 ? textureLod(u_sky_visibility, map_uv, 0.0).r : 1.0;
+    float sky_visible = KRAJINA_AMBIENT_OCCLUSION != 0 ? surface_sample.z : 1.0;
     vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y) * sky_visible;
     lit = surface.albedo * (sky.sunColor.rgb * n_dot_l + sky_light);
   }

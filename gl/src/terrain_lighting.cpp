@@ -11,6 +11,7 @@
 #include "bindings.h"
 #include "krajina/core/sky_visibility.h"
 #include "krajina/core/sun.h"
+#include "krajina/gl/shaders.h"
 #include "staged_uploads.h"
 #include "timing.h"
 #include "uniform_blocks.h"
@@ -79,7 +80,21 @@ Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(
   t.maxHeight_m = field.maxHeight();
   l->terrain_ubo_ = createBuffer(sizeof(t), &t, GL_DYNAMIC_STORAGE_BIT);
   l->lighting_ubo_ = createBuffer(sizeof(LightingBlock), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  auto program = buildProgram({"terrain_surface.comp"});
+  if (!program) return program.error();
+  l->surface_program_ = std::move(*program);
+  l->surface_texture_ = createTexture2D(GL_TEXTURE_2D, GL_RGBA16F, w, h);
+  l->composeSurface();
   return l;
+}
+
+void TerrainLighting::composeSurface() {
+  glUseProgram(surface_program_.id());
+  glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
+  glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id());
+  glBindImageTexture(KRAJINA_IMAGE_OUT, surface_texture_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+  glDispatchCompute(GLuint((field_->width() + 7) / 8), GLuint((field_->height() + 7) / 8), 1);
+  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
 }
 
 TerrainLighting::~TerrainLighting() {
@@ -232,6 +247,7 @@ void TerrainLighting::commitStagedField() {
   t.minHeight_m = field.minHeight();
   t.maxHeight_m = field.maxHeight();
   glNamedBufferSubData(terrain_ubo_.id(), 0, sizeof(t), &t);
+  composeSurface();
   if (retiring_.joinable()) retiring_.join();
   if (relighter_ && !relighter_->busy())  // idle: it no longer reads the old field, which may go now
     retiring_ = std::thread([r = std::move(relighter_)]() mutable { r.reset(); });
@@ -279,7 +295,9 @@ std::span<const float> TerrainLighting::sunVisibilitySamples() {
 }
 
 void TerrainLighting::addHeightInputs(Pass& pass) const {
-  pass.read(KRAJINA_TEX_HEIGHT, height_texture_.id()).uniforms(KRAJINA_UBO_TERRAIN, terrain_ubo_.id());
+  pass.read(KRAJINA_TEX_HEIGHT, height_texture_.id())
+      .read(KRAJINA_TEX_SURFACE, surface_texture_.id())
+      .uniforms(KRAJINA_UBO_TERRAIN, terrain_ubo_.id());
 }
 
 void TerrainLighting::addInputs(Pass& pass) const {
@@ -297,7 +315,8 @@ void TerrainLighting::addInputs(Pass& pass) const {
 std::size_t TerrainLighting::gpuBytes() const {
   const std::size_t maps =
       ((sun_visibility_t_texture_ ? 4 : 3) + (staged_height_texture_ ? 1 : 0) +
-       (staged_sky_visibility_texture_ ? 1 : 0) + (staged_sun_visibility_texture_ ? 1 : 0)) *
+       (staged_sky_visibility_texture_ ? 1 : 0) + (staged_sun_visibility_texture_ ? 1 : 0) +
+       2 /* the surface texture's 8 bytes */) *
       field_->bytes();
   return maps + sizeof(TerrainBlock) + sizeof(LightingBlock) + (shadow_map_ ? shadow_map_->gpuBytes() : 0);
 }

@@ -5,7 +5,10 @@
 // method keeps all of it: nothing here depends on the method.
 //
 // Memory: three R32F textures of the field (height, sun visibility, sky visibility: 12 bytes per sample), a
-// fourth for a transposed sun visibility on a non-square field, the shadow map when used (gl/shadow_map.h).
+// fourth for a transposed sun visibility on a non-square field, the surface texture (RGBA16F, 8 bytes per
+// sample: the heights' central differences and the sky visibility, surface.glsl, composed on the GPU from
+// the height and sky visibility textures whenever they change), the shadow map when used
+// (gl/shadow_map.h).
 #pragma once
 
 #include <cstdint>
@@ -84,10 +87,11 @@ class TerrainLighting {
   Update update(const TerrainLightingFrame& frame);
   ~TerrainLighting();  // joins the thread retiring a streamed field's relighter, if any
 
-  // What a surface lit like the terrain reads: the height, sun and sky visibility textures, the shadow map,
-  // the Terrain and Lighting blocks.
+  // What a surface lit like the terrain reads: the height, surface, sun and sky visibility textures, the
+  // shadow map, the Terrain and Lighting blocks.
   void addInputs(Pass& pass) const;
-  // What reads only the heights: the height texture and the Terrain block (shadow caster, vertex shaders).
+  // What reads only the heights: the height and surface textures and the Terrain block (shadow caster,
+  // vertex shaders, the splat cache's fill).
   void addHeightInputs(Pass& pass) const;
 
   // Streamed terrain (core/tile_window.h): a field of the same size replaces this one (it must outlive this
@@ -120,14 +124,20 @@ class TerrainLighting {
   // 1 when this object baked the sky visibility, 0 without AO or when the cache had it; tests.
   int skyVisibilityBakes() const { return sky_visibility_bakes_; }
   std::size_t gpuBytes() const;
+  // The surface texture (surface.glsl), for tests that read it back.
+  GLuint surfaceTexture() const { return surface_texture_.id(); }
 
  private:
   TerrainLighting() = default;
   double updateSweep(const glm::vec3& sun, bool wait);
+  // Writes the surface texture from the height and sky visibility textures (terrain_surface.comp).
+  void composeSurface();
 
   const Heightfield* field_ = nullptr;
   Buffer terrain_ubo_, lighting_ubo_;
   Texture height_texture_;
+  Texture surface_texture_;  // RGBA16F, one texel per sample (surface.glsl); composeSurface() writes it
+  Program surface_program_;
   Texture staged_height_texture_;  // stageField's target, swapped with height_texture_ at the commit
   const Heightfield* staged_field_ = nullptr;
   Texture staged_sky_visibility_texture_, staged_sun_visibility_texture_;  // likewise (streamed AO, sweep)

@@ -1,0 +1,81 @@
+// The terrain's surface texture (gl/terrain_lighting.h, surface.glsl): the heights' central differences and
+// the sky visibility that terrain.frag reads in one fetch, composed on the GPU from the height and sky
+// visibility textures — and composed again when a streamed field replaces the heights.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "gl_test_support.h"
+#include "krajina/gl/terrain_lighting.h"
+
+namespace krajina::gl {
+namespace {
+
+std::vector<float> readSurface(const TerrainLighting& lighting, const Heightfield& field) {
+  std::vector<float> texels(field.sampleCount() * 4);
+  glGetTextureImage(lighting.surfaceTexture(), 0, GL_RGBA, GL_FLOAT, GLsizei(texels.size() * sizeof(float)),
+                    texels.data());
+  return texels;
+}
+
+// Every texel against the CPU's differences (clamped at the border) and sky visibility (1 without AO), to
+// the half float's rounding.
+void expectSurfaceOf(const TerrainLighting& lighting, const Heightfield& field, std::span<const float> sky) {
+  const std::vector<float> texels = readSurface(lighting, field);
+  const int w = field.width(), h = field.height();
+  int bad = 0;
+  for (int j = 0; j < h && bad < 5; ++j)
+    for (int i = 0; i < w && bad < 5; ++i) {
+      const float dx = field.at(std::min(i + 1, w - 1), j) - field.at(std::max(i - 1, 0), j);
+      const float dz = field.at(i, std::min(j + 1, h - 1)) - field.at(i, std::max(j - 1, 0));
+      const float s = sky.empty() ? 1.0f : sky[std::size_t(j) * std::size_t(w) + std::size_t(i)];
+      const float* t = &texels[(std::size_t(j) * std::size_t(w) + std::size_t(i)) * 4];
+      // Half floats: 11 significant bits.
+      const auto close = [](float got, float want) {
+        return std::abs(got - want) <= std::max(std::abs(want) * 0x1p-10f, 1e-4f);
+      };
+      if (!close(t[0], dx) || !close(t[1], dz) || !close(t[2], s)) {
+        ADD_FAILURE() << "texel (" << i << ", " << j << "): " << t[0] << ", " << t[1] << ", " << t[2]
+                      << " against " << dx << ", " << dz << ", " << s;
+        ++bad;
+      }
+    }
+}
+
+TEST(TerrainSurfaceGLTest, HoldsTheHeightsCentralDifferencesAndTheSkyVisibility) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  auto lighting = TerrainLighting::create(field, /*ambient_occlusion=*/true);
+  ASSERT_TRUE(lighting) << lighting.error().message;
+  const auto sky = (*lighting)->skyVisibilitySamples();
+  ASSERT_EQ(sky.size(), field.sampleCount());
+  // The bake is not uniform (else the sky channel would not tell a read of the wrong texture).
+  const auto [low, high] = std::minmax_element(sky.begin(), sky.end());
+  EXPECT_GT(*high - *low, 0.02f);
+  expectSurfaceOf(**lighting, field, sky);
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+TEST(TerrainSurfaceGLTest, FollowsAFieldThatReplacesTheHeights) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield first = testing::hills();
+  auto lighting = TerrainLighting::create(first, /*ambient_occlusion=*/false);
+  ASSERT_TRUE(lighting) << lighting.error().message;
+  expectSurfaceOf(**lighting, first, {});
+  // Another terrain of the same size, sloping the other way: a surface left from the first fails.
+  Heightfield second(first.width(), first.height(), first.spacing());
+  for (int j = 0; j < second.height(); ++j)
+    for (int i = 0; i < second.width(); ++i)
+      second.at(i, j) = 900.0f - 2.5f * float(i) + 0.01f * float(j * j);
+  second.updateRange();
+  ASSERT_TRUE((*lighting)->replaceField(second));
+  expectSurfaceOf(**lighting, second, {});
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+}  // namespace
+}  // namespace krajina::gl
