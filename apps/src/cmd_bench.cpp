@@ -622,9 +622,12 @@ void registerBench(CLI::App& root, AppContext& app) {
   lod_cmd->add_option("--error-every", lod->error_every, "Measure the error every N frames")->default_val(20);
   lod_cmd->add_option("--error-stride", lod->error_stride, "... at every K-th sample")->default_val(4);
   lod_cmd->add_option("--csv", lod->csv, "Write one row per method and error to this CSV file");
-  lod_cmd->add_option("--cdlod-grid", lod->cdlod_grid, "CDLOD node grid in quads per side")
+  lod_cmd
+      ->add_option("--cdlod-grid", lod->cdlod_grid,
+                   "CDLOD node grid in quads per side; 0: auto, by the map's size (8 up to 4097², then the "
+                   "longer side / 512)")
       ->default_val(LodConfig{}.cdlodGridQuads)
-      ->check(CLI::IsMember({8, 16, 32, 64, 128}));
+      ->check(CLI::IsMember({0, 8, 16, 32, 64, 128}));
   lod_cmd
       ->add_option("--clipmap-size", lod->clipmap_size, "Clipmap ring size n (0: the smallest that holds τ)")
       ->default_val(LodConfig{}.clipmapRingSize)

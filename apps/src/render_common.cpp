@@ -21,9 +21,11 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
                  "Geo-MipMapping block side in vertices: 17, 33, 65 or 129")
       ->default_val(opt.config.blockSize)
       ->check(CLI::IsMember({17, 33, 65, 129}));
-  cmd.add_option("--cdlod-grid", opt.config.cdlodGridQuads, "CDLOD node grid in quads per side")
+  cmd.add_option("--cdlod-grid", opt.config.cdlodGridQuads,
+                 "CDLOD node grid in quads per side; 0: auto, by the map's size (8 up to 4097², then the "
+                 "longer side / 512)")
       ->default_val(opt.config.cdlodGridQuads)
-      ->check(CLI::IsMember({8, 16, 32, 64, 128}));
+      ->check(CLI::IsMember({0, 8, 16, 32, 64, 128}));
   cmd.add_option("--ring-variant", opt.config.ringDuplicateVariant,
                  "Nested rings duplicate-vertex search: 0 none, 1, 2, 3, 12 (1+2), 13 (1+3)")
       ->default_val(opt.config.ringDuplicateVariant)

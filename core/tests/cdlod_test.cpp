@@ -828,5 +828,26 @@ TEST(CdlodTest, RegisteredAndRejectsBadSettings) {
   EXPECT_EQ(list.instances[0].quadrantMask, 0xFu);
 }
 
+TEST(CdlodTest, TheAutomaticGridFollowsTheMapsSize) {
+  // 8 quads up to 4097², then the longer side / 512 (rounded up to a power of two).
+  EXPECT_EQ(cdlodAutoGridQuads(65, 65), 8);
+  EXPECT_EQ(cdlodAutoGridQuads(1025, 1025), 8);
+  EXPECT_EQ(cdlodAutoGridQuads(4097, 4097), 8);
+  EXPECT_EQ(cdlodAutoGridQuads(4098, 100), 16);
+  EXPECT_EQ(cdlodAutoGridQuads(8193, 8193), 16);
+  EXPECT_EQ(cdlodAutoGridQuads(300, 16385), 32);
+  EXPECT_EQ(cdlodAutoGridQuads(65537, 65537), 128);
+  // The default config asks for it; an explicit grid is kept.
+  ASSERT_EQ(LodConfig{}.cdlodGridQuads, 0);
+  const Heightfield f = roughField(257, 129, 3);
+  CdlodLod automatic, explicit16;
+  ASSERT_TRUE(automatic.build(f, LodConfig{}).ok());
+  EXPECT_EQ(automatic.gridQuads(), 8);
+  LodConfig c;
+  c.cdlodGridQuads = 16;
+  ASSERT_TRUE(explicit16.build(f, c).ok());
+  EXPECT_EQ(explicit16.gridQuads(), 16);
+}
+
 }  // namespace
 }  // namespace krajina

@@ -81,11 +81,18 @@ glm::vec3 cdlodGridVertex(const Heightfield& field, const GridInstance& node, in
 
 // ---- [build] --------------------------------------------------------------------------------------------
 
+int cdlodAutoGridQuads(int width_samples, int height_samples) {
+  const int side = std::max(width_samples, height_samples) - 1;
+  return int(std::clamp(std::bit_ceil(unsigned(std::max(side, 1) + 511) / 512u), 8u, 256u));
+}
+
 Status CdlodLod::build(const Heightfield& field, const LodConfig& config) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int n = config.cdlodGridQuads;
+  const int n =
+      config.cdlodGridQuads == 0 ? cdlodAutoGridQuads(field.width(), field.height()) : config.cdlodGridQuads;
   if (n < 4 || n > 256 || !std::has_single_bit(unsigned(n)))
-    return Error{fmt::format("cdlod: cdlodGridQuads = {} is not a power of two in [4, 256]", n)};
+    return Error{fmt::format("cdlod: cdlodGridQuads = {} is neither 0 (auto) nor a power of two in [4, 256]",
+                             config.cdlodGridQuads)};
   if (!(config.cdlodMorphFraction >= 0.05f && config.cdlodMorphFraction <= 0.95f))
     return Error{
         fmt::format("cdlod: cdlodMorphFraction = {} is outside [0.05, 0.95]", config.cdlodMorphFraction)};

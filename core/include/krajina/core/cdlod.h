@@ -280,11 +280,18 @@ float cdlodMorphK(float distance_m, float morph_start_m, float morph_end_m);
 glm::vec3 cdlodGridVertex(const Heightfield& field, const GridInstance& node, int grid_quads, int i, int j,
                           const glm::vec3& camera_m, float* morph_k = nullptr);
 
+// LodConfig::cdlodGridQuads = 0: the grid for a map of this size, the power of two nearest above its longer
+// side / 512 and at least 8 (8 quads up to 4097², 16 at 8193², 32 at 16385²), so that the finest level
+// has at most ~512² nodes: the selection's cost stays that of a 4097² map at 8 quads (< 1 ms), and small
+// maps get the smallest nodes, which draw the fewest triangles and the fastest frames (README, "LOD").
+int cdlodAutoGridQuads(int width_samples, int height_samples);
+
 // The method ("cdlod"). Public so tests and tools can reach its quadtree and ranges.
 class CdlodLod final : public LodMethod {
  public:
   std::string_view name() const override { return "cdlod"; }
-  // Errors: cdlodGridQuads not a power of two in [4, 256], cdlodMorphFraction outside [0.05, 0.95].
+  // Errors: cdlodGridQuads neither 0 (cdlodAutoGridQuads) nor a power of two in [4, 256],
+  // cdlodMorphFraction outside [0.05, 0.95].
   Status build(const Heightfield& field, const LodConfig& config) override;
   void select(const View& view, float error_px, DrawList& out) override;
   const StaticMesh* staticMesh() const override { return &mesh_; }
