@@ -185,7 +185,8 @@ struct RoamLod::Impl {
   Cull classify(glm::ivec2 v, float radius_m, const RoamErrorMap::Entry& e) const {
     return classify(v, radius_m, e.low, e.high);
   }
-  Cull classify(glm::ivec2 v, float radius_m, std::uint16_t low_q, std::uint16_t high_q) const {
+  [[gnu::always_inline]] Cull classify(glm::ivec2 v, float radius_m, std::uint16_t low_q,
+                                       std::uint16_t high_q) const {
     const glm::vec3 c(float(double(v.x) * spacing - eye.x), 0.0f, float(double(v.y) * spacing - eye.z));
     const float low = map.heightBase_m + float(low_q) * map.heightQuantum_m,
                 high = map.heightBase_m + float(high_q) * map.heightQuantum_m;
@@ -1008,9 +1009,13 @@ struct RoamLod::Impl {
   // reach: a lower bound on the computed distance of every diamond this triangle holds (its parent's
   // distance less the rounding margin; 0 if unknown): a diamond with K·e ≤ μτ·reach cannot split, and is
   // told so without its own distance (the same decision: roam.h's discs nest with 0.02·h to spare, the
-  // intervals nest, and the float distances err by less than the margin).
+  // intervals nest, and the float distances err by less than the margin). ceil: an upper bound on the
+  // same distances (ceilingBelow: its parent's distance plus its parent's cylinder's width and height and
+  // the rounding; ∞ if unknown): a diamond with K·e > μτ·ceil splits, and with K·e ≥ τ·ceil (rounded up) its
+  // t is 1 (p ≥ τ), so it is told both without its own distance (the same decision and the same t: each
+  // product rounds monotonically), and its children keep this reach and ceil.
   void rebuildWrite(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1, int depth, Cull cls,
-                    float reach, Writer& w) {
+                    float reach, float ceil, Writer& w) {
     const glm::ivec2 sum = b0.p + b1.p;
     if (!((sum.x | sum.y) & 1)) {
       const glm::ivec2 c(sum.x >> 1, sum.y >> 1);
@@ -1029,18 +1034,26 @@ struct RoamLod::Impl {
           ic = r.vertex;
           ++changes;
           reach = 0.0f;
+          ceil = kFar;
         } else {
           ++checks;
-          const float bound = float(r.error) * map.errorQuantum_m;
-          split = splitsAt(bound, reach);
-          if (split) {
-            const float d = distance_m(c, rad, map.heightBase_m + float(r.low) * map.heightQuantum_m,
-                                       map.heightBase_m + float(r.high) * map.heightQuantum_m);
-            split = splitsAt(bound, d);
+          const float bound = float(r.error) * map.errorQuantum_m, e = pixelsPerMetre * bound;
+          if (e > splitAt * ceil && (!w.morphs || e >= tau * ceil * (1.0f + 0x1p-22f))) {
+            ++changes;  // p > μτ (and p ≥ τ: t = 1) at every distance up to ceil
+          } else {
+            split = e > splitAt * reach;
             if (split) {
-              ++changes;
-              if (w.morphs) t = morphOf(bound, d);
-              reach = std::max(0.0f, d * (1.0f - 0x1p-20f) - eyeMargin_m);
+              const float low = map.heightBase_m + float(r.low) * map.heightQuantum_m,
+                          high = map.heightBase_m + float(r.high) * map.heightQuantum_m;
+              const float d = distance_m(c, rad, low, high);
+              split = e > splitAt * d;  // splitsAt(bound, d)
+              if (split) {
+                ++changes;
+                // morphOf(bound, d), without its division where p ≥ τ (e ≥ τ·d, τ·d rounded up): t = 1
+                if (w.morphs && e < tau * d * (1.0f + 0x1p-22f)) t = morphOf(bound, d);
+                reach = std::max(0.0f, d * (1.0f - 0x1p-20f) - eyeMargin_m);
+                ceil = ceilingBelow(d, rad, low, high);
+              }
             }
           }
         }
@@ -1057,12 +1070,21 @@ struct RoamLod::Impl {
           walkLeaf(mid, b1, a, w);
           return;
         }
-        rebuildWrite(mid, a, b0, depth + 1, cls, reach, w);
-        rebuildWrite(mid, b1, a, depth + 1, cls, reach, w);
+        rebuildWrite(mid, a, b0, depth + 1, cls, reach, ceil, w);
+        rebuildWrite(mid, b1, a, depth + 1, cls, reach, ceil, w);
         return;
       }
     }
     walkLeaf(a, b0, b1, w);
+  }
+  static constexpr float kFar = std::numeric_limits<float>::infinity();
+  // An upper bound on the computed distance (distance_m) of every diamond below a diamond of computed
+  // distance d, disc radius rad and interval [low, high]: their cylinders lie in its cylinder, so their
+  // exact distances are at most its exact distance plus its width 2·rad and height; its exact distance is
+  // at most d plus what rounding took off (< 2 margins, the eye's height's rounding and a few 2^-24 of d:
+  // 8 margins and 2^-20 of d cover it), and each computed distance is at most its exact one (setEye).
+  float ceilingBelow(float d, float rad, float low, float high) const {
+    return (d * (1.0f + 0x1p-20f) + 8.0f * eyeMargin_m + 2.0f * rad + (high - low)) * (1.0f + 0x1p-20f);
   }
   [[gnu::always_inline]] void walkLeaf(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1,
                                        Writer& w) {
@@ -1085,7 +1107,7 @@ struct RoamLod::Impl {
         const std::uint32_t i = id(t[k]);
         corner[k] = {t[k], i, walkRecords[i].height, walkRecords[i].height, &slot[k]};
       }
-      rebuildWrite(corner[0], corner[1], corner[2], 0, cls, 0.0f, w);
+      rebuildWrite(corner[0], corner[1], corner[2], 0, cls, 0.0f, kFar, w);
     }
     w.finish();
   }
