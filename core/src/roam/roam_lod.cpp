@@ -9,11 +9,16 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <new>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__linux__)
+#include <sys/mman.h>
 #endif
 
 #include <fmt/format.h>
@@ -41,6 +46,39 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 int trailingZeros(int v, int if_zero) {
   return v == 0 ? if_zero : std::countr_zero(unsigned(v));
 }
+
+// A table of several MB that a walk reads at random (the rebuild's records): in 2 MB pages where the system
+// gives them on request (Linux's transparent huge pages in madvise mode), so that its ~4 000 pages of 4 KB
+// do not overflow the TLB and nearly every look at a record costs a page walk besides its cache miss.
+// Smaller tables, and other systems, are allocated as usual. Default-initialising, like NoInit.
+template <class T>
+struct HugePages : RoamErrorMap::NoInit<T> {
+  template <class U>
+  struct rebind {
+    using other = HugePages<U>;
+  };
+  static constexpr std::size_t kPage = std::size_t(2) << 20;
+  HugePages() = default;
+  template <class U>
+  HugePages(const HugePages<U>&) {}
+  static std::size_t rounded(std::size_t count) { return (count * sizeof(T) + kPage - 1) / kPage * kPage; }
+  T* allocate(std::size_t count) {
+    if (count * sizeof(T) < kPage || count > std::size_t(-1) / sizeof(T) / 2)
+      return std::allocator<T>{}.allocate(count);
+    void* p = std::aligned_alloc(kPage, rounded(count));
+    if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p, rounded(count), MADV_HUGEPAGE);  // advice only: without it, 4 KB pages
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t count) {
+    if (count * sizeof(T) < kPage || count > std::size_t(-1) / sizeof(T) / 2)
+      std::allocator<T>{}.deallocate(p, count);
+    else
+      std::free(p);
+  }
+};
 
 }  // namespace
 
@@ -74,7 +112,7 @@ struct RoamLod::Impl {
     float height;
     std::uint32_t vertex;
   };
-  std::vector<WalkRecord, RoamErrorMap::NoInit<WalkRecord>> walkRecords;
+  std::vector<WalkRecord, HugePages<WalkRecord>> walkRecords;
   std::uint16_t walkStamp = 0;
   int finestDepth = 0;  // 2n − 1, the finest diamonds'
   void buildWalkRecords() {
