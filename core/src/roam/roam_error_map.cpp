@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstring>
 #include <memory>
+#include <new>
 #include <utility>
 
 #if defined(__SSE2__)
@@ -101,18 +102,26 @@ struct Quant {
   std::uint16_t high(float h) const { return std::uint16_t(int((h - base) * inv + 0.05f) + 1); }
 };
 
+// While the map is built, each entry holds its diamond's bound in float (the quantum is fixed only by the
+// largest, the root's, at the end) beside its quantised interval: one 8 B record per sample, so that a level
+// reads a child's bound and interval in one look, and the map is quantised in place at the end (a table of
+// float bounds beside the entries was 4 MB more to write and read again at 1025²).
+struct Build {
+  float bound;
+  std::uint16_t low, high;
+};
+static_assert(sizeof(Build) == sizeof(Entry) && offsetof(Build, low) == 4 && offsetof(Build, high) == 6);
+
 // The passes below work on whole rows of one level (h = 2^k; H = 1 is the finest level, spelled out so that
 // the compiler sees unit strides and vectorises; H = 0: h at run time). Rows are pointers into the grid
-// (heights, bounds, entries) at the row's start. A child or apex outside the map is replaced by one inside
-// (or by the centre), which leaves a max or a hull unchanged, so the loops have no branches.
+// (heights, records) at the row's start. A child or apex outside the map is replaced by one inside (or by
+// the centre), which leaves a max or a hull unchanged, so the loops have no branches.
 struct Rows {
   const float* hgt;
-  float* bound;
-  Entry* entry;
+  Build* rec;
   std::size_t stride;
   const float* h(int j) const { return hgt + std::size_t(j) * stride; }
-  float* b(int j) const { return bound + std::size_t(j) * stride; }
-  Entry* e(int j) const { return entry + std::size_t(j) * stride; }
+  Build* r(int j) const { return rec + std::size_t(j) * stride; }
 };
 
 // The finest edges (k = 0): no children; the interval is the hull of the diamond's own corners.
@@ -121,14 +130,12 @@ void finestEdgesX(const Rows& g, int j, int size, Quant q) {
   const float* row = g.h(j);
   const float* up = j > 0 ? g.h(j - 1) : row;
   const float* down = j < size ? g.h(j + 1) : row;
-  float* bound = g.b(j);
-  Entry* entry = g.e(j);
+  Build* out = g.r(j);
   for (int i = 1; i < size; i += 2) {
     const float c = row[i], l = row[i - 1], r = row[i + 1], u = up[i], d = down[i];
-    bound[i] = std::abs(c - 0.5f * (l + r));
     const float mn = std::min(std::min(std::min(l, r), std::min(u, d)), c);
     const float mx = std::max(std::max(std::max(l, r), std::max(u, d)), c);
-    entry[i].low = q.low(mn), entry[i].high = q.high(mx);
+    out[i] = {std::abs(c - 0.5f * (l + r)), q.low(mn), q.high(mx)};
   }
 }
 // z-edges of row j (j odd): hypotenuse (i, j ∓ 1), apexes (i ∓ 1, j), i even.
@@ -136,26 +143,31 @@ void finestEdgeZ(const Rows& g, int i, int j, int size, Quant q) {
   const float* row = g.h(j);
   const float c = row[i], u = g.h(j - 1)[i], d = g.h(j + 1)[i];
   const float l = i > 0 ? row[i - 1] : c, r = i < size ? row[i + 1] : c;
-  g.b(j)[i] = std::abs(c - 0.5f * (u + d));
   const float mn = std::min(std::min(std::min(l, r), std::min(u, d)), c);
   const float mx = std::max(std::max(std::max(l, r), std::max(u, d)), c);
-  g.e(j)[i].low = q.low(mn), g.e(j)[i].high = q.high(mx);
+  g.r(j)[i] = {std::abs(c - 0.5f * (u + d)), q.low(mn), q.high(mx)};
 }
 void finestEdgesZ(const Rows& g, int j, int size, Quant q) {
   const float* row = g.h(j);
   const float* up = g.h(j - 1);
   const float* down = g.h(j + 1);
-  float* bound = g.b(j);
-  Entry* entry = g.e(j);
+  Build* out = g.r(j);
   finestEdgeZ(g, 0, j, size, q);
   for (int i = 2; i < size; i += 2) {
     const float c = row[i], l = row[i - 1], r = row[i + 1], u = up[i], d = down[i];
-    bound[i] = std::abs(c - 0.5f * (u + d));
     const float mn = std::min(std::min(std::min(l, r), std::min(u, d)), c);
     const float mx = std::max(std::max(std::max(l, r), std::max(u, d)), c);
-    entry[i].low = q.low(mn), entry[i].high = q.high(mx);
+    out[i] = {std::abs(c - 0.5f * (u + d)), q.low(mn), q.high(mx)};
   }
   finestEdgeZ(g, size, j, size, q);
+}
+
+// A diamond of level k ≥ 1 from its four children (l, r, u, d: a missing child is one of the others) and
+// its own δ: the bound |δ| + the children's largest, the hull of their intervals.
+inline Build parentOf(float delta, const Build& l, const Build& r, const Build& u, const Build& d) {
+  return {std::abs(delta) + std::max(std::max(l.bound, r.bound), std::max(u.bound, d.bound)),
+          std::min(std::min(l.low, r.low), std::min(u.low, d.low)),
+          std::max(std::max(l.high, r.high), std::max(u.high, d.high))};
 }
 
 // Edges of level k ≥ 1: children are the squares of level k − 1 at the legs' midpoints.
@@ -165,33 +177,21 @@ void edgesX(const Rows& g, int j, int size, int h_runtime) {
   const int h = H > 0 ? H : h_runtime, h2 = h / 2;
   const float* row = g.h(j);
   const int ju = j > 0 ? j - h2 : j + h2, jd = j < size ? j + h2 : j - h2;
-  const float *bu = g.b(ju), *bd = g.b(jd);
-  const Entry *eu = g.e(ju), *ed = g.e(jd);
-  float* bound = g.b(j);
-  Entry* entry = g.e(j);
-  for (int i = h; i < size; i += 2 * h) {
-    const float e = std::max(std::max(bu[i - h2], bu[i + h2]), std::max(bd[i - h2], bd[i + h2]));
-    bound[i] = std::abs(row[i] - 0.5f * (row[i - h] + row[i + h])) + e;
-    entry[i].low =
-        std::min(std::min(eu[i - h2].low, eu[i + h2].low), std::min(ed[i - h2].low, ed[i + h2].low));
-    entry[i].high =
-        std::max(std::max(eu[i - h2].high, eu[i + h2].high), std::max(ed[i - h2].high, ed[i + h2].high));
-  }
+  const Build *ru = g.r(ju), *rd = g.r(jd);
+  Build* out = g.r(j);
+  for (int i = h; i < size; i += 2 * h)
+    out[i] =
+        parentOf(row[i] - 0.5f * (row[i - h] + row[i + h]), ru[i - h2], ru[i + h2], rd[i - h2], rd[i + h2]);
 }
 // z-edges of row j (an odd multiple of h): i even multiples of h, children (i ± h/2, j ± h/2) inside the map.
 template <int H>
 void edgesZ(const Rows& g, int j, int size, int h_runtime) {
   const int h = H > 0 ? H : h_runtime, h2 = h / 2;
   const float *row = g.h(j), *up = g.h(j - h), *down = g.h(j + h);
-  const float *bu = g.b(j - h2), *bd = g.b(j + h2);
-  const Entry *eu = g.e(j - h2), *ed = g.e(j + h2);
-  float* bound = g.b(j);
-  Entry* entry = g.e(j);
+  const Build *ru = g.r(j - h2), *rd = g.r(j + h2);
+  Build* out = g.r(j);
   auto one = [&](int i, int il, int ir) {
-    const float e = std::max(std::max(bu[il], bu[ir]), std::max(bd[il], bd[ir]));
-    bound[i] = std::abs(row[i] - 0.5f * (up[i] + down[i])) + e;
-    entry[i].low = std::min(std::min(eu[il].low, eu[ir].low), std::min(ed[il].low, ed[ir].low));
-    entry[i].high = std::max(std::max(eu[il].high, eu[ir].high), std::max(ed[il].high, ed[ir].high));
+    out[i] = parentOf(row[i] - 0.5f * (up[i] + down[i]), ru[il], ru[ir], rd[il], rd[ir]);
   };
   one(0, h2, h2);
   for (int i = 2 * h; i < size; i += 2 * h) one(i, i - h2, i + h2);
@@ -204,19 +204,13 @@ template <int H>
 void squares(const Rows& g, int j, int k, int size, int h_runtime) {
   const int h = H > 0 ? H : h_runtime;
   const float *row = g.h(j), *up = g.h(j - h), *down = g.h(j + h);
-  const float *bu = g.b(j - h), *bd = g.b(j + h), *b = g.b(j);
-  const Entry *eu = g.e(j - h), *ed = g.e(j + h);
-  Entry* entry = g.e(j);
-  float* bound = g.b(j);
+  const Build *ru = g.r(j - h), *rd = g.r(j + h);
+  Build* out = g.r(j);
   const int jpar = (j >> (k + 1)) & 1;
   for (int i = h, m = 0; i < size; i += 2 * h, ++m) {
     const bool main = ((m + jpar) & 1) == 0;  // i >> (k + 1) == m
     const float ends = main ? up[i - h] + down[i + h] : up[i + h] + down[i - h];
-    const float e = std::max(std::max(b[i - h], b[i + h]), std::max(bu[i], bd[i]));
-    const Entry &l = entry[i - h], &r = entry[i + h], &u = eu[i], &d = ed[i];
-    bound[i] = std::abs(row[i] - 0.5f * ends) + e;
-    entry[i].low = std::min(std::min(l.low, r.low), std::min(u.low, d.low));
-    entry[i].high = std::max(std::max(l.high, r.high), std::max(u.high, d.high));
+    out[i] = parentOf(row[i] - 0.5f * ends, out[i - h], out[i + h], ru[i], rd[i]);
   }
 }
 
@@ -246,17 +240,16 @@ Result<RoamErrorMap> buildErrorMap(const Heightfield& field) {
   // value.
   const Quant quant{map.heightBase_m, float(1.0 / hq)};
 
-  // Bounds in float until the largest fixes the error quantum. Every diamond's bound and interval is written
-  // by the passes below; the four corners are not diamonds: zero.
+  // Bounds in float until the largest fixes the error quantum (Build, in the entries' storage). Every
+  // diamond's bound and interval is written by the passes below; the four corners are not diamonds: zero.
   const std::size_t count = field.sampleCount();
-  const std::unique_ptr<float[]> bound(new float[count]);
   Entry* entry = map.entries.data();
+  for (std::size_t s = 0; s < count; ++s) ::new (static_cast<void*>(entry + s)) Build;  // no code
+  Build* const rec = std::launder(reinterpret_cast<Build*>(entry));
   for (const std::size_t corner :
-       {std::size_t(0), std::size_t(size), count - 1 - std::size_t(size), count - 1}) {
-    bound[corner] = 0.0f;
-    entry[corner] = Entry{0, 0, 0, 0, 0};
-  }
-  const Rows g{heights.data(), bound.get(), entry, std::size_t(w)};
+       {std::size_t(0), std::size_t(size), count - 1 - std::size_t(size), count - 1})
+    rec[corner] = Build{0.0f, 0, 0};
+  const Rows g{heights.data(), rec, std::size_t(w)};
 
   // All levels in one sweep down the map, each diamond after its children, so that what a level reads is
   // still in the cache from the level below. Level k's step at row j (an odd multiple of h): the x-edges of
@@ -301,38 +294,41 @@ Result<RoamErrorMap> buildErrorMap(const Heightfield& field) {
 
   // The largest bound is the root's: every diamond descends from the root (the map's centre) and a
   // parent's bound, |δ| + max over its children, is at least each child's, in float too.
-  const float max_bound = bound[map.index(size / 2, size / 2)];
+  const float max_bound = rec[map.index(size / 2, size / 2)].bound;
   const double eq = std::max(1e-6, double(max_bound) / 65000.0);
   const float inv_eq = float(1.0 / eq);
   map.errorQuantum_m = float(eq);
-  // Each entry as one 64-bit word: the error in its low 16 bits, the interval kept, the state bytes (the
-  // top 16 bits) zeroed.
-  static_assert(sizeof(Entry) == 8 && offsetof(Entry, error) == 0 && offsetof(Entry, split) == 6);
-  const float* b = bound.get();
+  // Each record as one 64-bit word, the float bound in its low 32 bits, the interval above, into an entry:
+  // the error in its low 16 bits, the interval shifted down beside it, the state bytes (the top 16 bits)
+  // zeroed.
+  static_assert(sizeof(Entry) == 8 && offsetof(Entry, error) == 0 && offsetof(Entry, low) == 2 &&
+                offsetof(Entry, split) == 6);
   std::size_t s = 0;
 #if defined(__SSE2__)
   if constexpr (kSimd) {
     const __m128 scale = _mm_set1_ps(inv_eq), margin = _mm_set1_ps(0.05f), zero = _mm_setzero_ps();
     const __m128i one = _mm_set1_epi32(1), keep = _mm_set1_epi64x(0x0000FFFFFFFF0000);
     for (; s + 4 <= count; s += 4) {
-      const __m128 v = _mm_loadu_ps(b + s);
+      __m128i* words = reinterpret_cast<__m128i*>(static_cast<void*>(entry + s));
+      const __m128i w0 = _mm_loadu_si128(words), w1 = _mm_loadu_si128(words + 1);
+      const __m128 v = _mm_shuffle_ps(_mm_castsi128_ps(w0), _mm_castsi128_ps(w1), _MM_SHUFFLE(2, 0, 2, 0));
       const __m128i q =
           _mm_and_si128(_mm_castps_si128(_mm_cmpgt_ps(v, zero)),
                         _mm_add_epi32(_mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, scale), margin)), one));
-      __m128i* words = reinterpret_cast<__m128i*>(static_cast<void*>(entry + s));
-      const __m128i w0 = _mm_loadu_si128(words), w1 = _mm_loadu_si128(words + 1);
-      _mm_storeu_si128(words,
-                       _mm_or_si128(_mm_and_si128(w0, keep), _mm_unpacklo_epi32(q, _mm_setzero_si128())));
-      _mm_storeu_si128(words + 1,
-                       _mm_or_si128(_mm_and_si128(w1, keep), _mm_unpackhi_epi32(q, _mm_setzero_si128())));
+      _mm_storeu_si128(words, _mm_or_si128(_mm_and_si128(_mm_srli_epi64(w0, 16), keep),
+                                           _mm_unpacklo_epi32(q, _mm_setzero_si128())));
+      _mm_storeu_si128(words + 1, _mm_or_si128(_mm_and_si128(_mm_srli_epi64(w1, 16), keep),
+                                               _mm_unpackhi_epi32(q, _mm_setzero_si128())));
     }
   }
 #endif
   for (; s < count; ++s) {
-    const std::uint64_t q = b[s] > 0.0f ? std::uint64_t(int(b[s] * inv_eq + 0.05f) + 1) : 0u;
     std::uint64_t word;
+    float b;
     std::memcpy(&word, &entry[s], sizeof word);
-    word = (word & std::uint64_t(0x0000FFFFFFFF0000)) | q;
+    std::memcpy(&b, &entry[s], sizeof b);
+    const std::uint64_t q = b > 0.0f ? std::uint64_t(int(b * inv_eq + 0.05f) + 1) : 0u;
+    word = ((word >> 16) & std::uint64_t(0x0000FFFFFFFF0000)) | q;
     std::memcpy(&entry[s], &word, sizeof word);
   }
   return map;
