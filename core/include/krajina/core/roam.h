@@ -34,9 +34,11 @@
 // children's intervals; at the finest level its corners). Computed in one sweep down the rows, O(samples):
 // each level works on whole rows (unit strides at the finest level, which is 3/4 of the diamonds, so the
 // compiler vectorises them; SSE2 for the height range and the quantisation, with a scalar twin), a coarser
-// level's rows as soon as the rows below them are done, so that they are still in the cache; stored as three
-// 16-bit quanta per sample (bound rounded up, interval rounded out): 6 B per sample, with the method's 2 B
-// of state per diamond beside them, 8 B.
+// level's rows as soon as the rows below them are done, so that they are still in the cache; while it is
+// built each entry holds its bound in float beside its interval (the bound's quantum waits for the largest
+// bound, the root's), quantised in place at the end; stored as three 16-bit quanta per sample (bound
+// rounded up, interval rounded out): 6 B per sample, with the method's 2 B of state per diamond beside
+// them, 8 B.
 //
 // ## Priority: the same τ projection as the other methods
 // p(c) = K·e(c)/d(c), K = cdlodPixelsPerMetre(view) (viewport height / (2·tan(fovY/2)) with the off-axis
@@ -68,7 +70,9 @@
 //   rebuild: every frame from the segments, split-only, top-down (the thesis's and Turner's "ROAM
 //   Simplistic"), decided as the mesh is written: {p > μτ} is closed under parents, so splitting each
 //   triangle that wants it gives the mesh the force splits would, in one walk with no split flags (and a
-//   diamond with K·e ≤ μτ·d(parent) is told it stays whole without its own distance: d(c) ≥ d(parent));
+//   diamond with K·e ≤ μτ·d(parent) is told it stays whole without its own distance: d(c) ≥ d(parent);
+//   and one with K·e > μτ·D, D = d(parent) + the parent's cylinder's width and height + the rounding, an
+//   upper bound on d(c), is told it splits, with t = 1 where K·e ≥ τ·D, without its own distance either);
 //   queues:  Duchaineau's split queue (unsplit diamonds with a triangle in the mesh) and merge
 //   queue (split
 //            diamonds with no split child), frame to frame. p crosses μτ only after the eye has moved
@@ -98,7 +102,8 @@
 // 4 B (grid sample → index in the frame's vertex list, so vertices are shared without a search: the thesis's
 // index passing) = 12.125 B (RUSTiC without the vertex table: 8.125 B); the rebuild reads, instead of the
 // vertex table, a record per sample with the bounds, the height and the frame's vertex (16 B: one cache
-// line a look where three tables took three) = 24.125 B; the queues add the stream's vertex table (4 B:
+// line a look where three tables took three; in 2 MB pages where the system gives them, the table rounded
+// up to whole pages) = 24.125 B; the queues add the stream's vertex table (4 B:
 // sample → slot) = 16.125 B, and
 // per mesh vertex 44 B (position, its Morph, band place), per triangle 12 B of indices + 8 B of key + 16 B
 // or more of table; the frame's list is 12 B per drawn vertex + 12 B per triangle.
