@@ -7,12 +7,13 @@
 #include <glm/vec3.hpp>
 
 #include "bindings.h"
+#include "krajina/gl/context.h"
 #include "krajina/gl/shaders.h"
 
 namespace krajina::gl {
 
 TerrainDrawer::TerrainDrawer(DrawKind kind, Program program, const StaticMesh* mesh)
-    : kind_(kind), program_(std::move(program)) {
+    : kind_(kind), program_(std::move(program)), flush_chunks_(queryContextInfo().software ? 4 : 1) {
   const StaticMesh none;
   const StaticMesh& m = mesh ? *mesh : none;
   const auto vbytes = GLsizeiptr(m.positions.size() * sizeof(glm::vec3));
@@ -133,9 +134,14 @@ void TerrainDrawer::draw(DrawSet set) const {
   if (count <= 0) return;
   glBindVertexArray(vao_.id());
   glBindBuffer(GL_DRAW_INDIRECT_BUFFER, command_buffer_.id());
-  glMultiDrawElementsIndirect(GL_TRIANGLES, GL_UNSIGNED_INT,
-                              reinterpret_cast<const void*>(std::size_t(first) * sizeof(DrawCommand)), count,
-                              0);
+  // Nearest first (prepare's order): each chunk's flush hands the rasteriser the nearest pixels first.
+  const GLsizei chunk = (count + GLsizei(flush_chunks_) - 1) / GLsizei(flush_chunks_);
+  for (GLsizei at = first; at < end; at += chunk) {
+    glMultiDrawElementsIndirect(GL_TRIANGLES, GL_UNSIGNED_INT,
+                                reinterpret_cast<const void*>(std::size_t(at) * sizeof(DrawCommand)),
+                                std::min(chunk, end - at), 0);
+    if (at + chunk < end) glFlush();
+  }
   glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
   glBindVertexArray(0);
 }

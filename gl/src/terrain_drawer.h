@@ -213,6 +213,11 @@ class TerrainDrawer {
   Buffer command_buffer_, record_buffer_;
   std::size_t command_capacity_ = 0, record_capacity_ = 0;
   GLsizei draw_count_ = 0, near_count_ = 0, steep_count_ = 0;
+  // draw() issues a set in this many chunks with a glFlush between them on a software rasteriser (1 on a
+  // GPU): llvmpipe bins a whole submission before its rasteriser threads start on it, so a flush after the
+  // nearest draws lets them shade those pixels while the render thread still runs the vertex shader and
+  // bins the rest (1280×720 CDLOD flight: 66 → 57–59 ms wall, the same CPU).
+  int flush_chunks_ = 1;
 };
 
 // The registry: each kind's vertex shader and factory.
