@@ -6,7 +6,9 @@
 //
 // Terrains: bench::terrain (the built-in 1025² landscape; 4097² resampled from it bilinearly).
 // Counters: median_ms / max_ms per frame of the part named, triangles (drawn, mean), changes and checks per
-// frame (queues), triangles_per_ms (rebuild: drawn triangles / the whole select), bytes_per_sample.
+// frame (queues), triangles_per_ms (rebuild: drawn triangles / the whole select), bytes_per_sample; the
+// queues' stream: stream_frames (the part of frames that drew it, not the fallback), places_per_triangle
+// (page places drawn per triangle drawn), runs (draws) and written_kb (pages written) per frame.
 //   build/<dir>/core/krajina_core_benchmarks --benchmark_filter=Roam
 #include <algorithm>
 #include <chrono>
@@ -75,6 +77,8 @@ void roamFlight(benchmark::State& state, int path_frames) {
   }
   std::vector<double> adapt, emit, total;
   double triangles = 0.0, changes = 0.0, checks = 0.0, select_ms = 0.0;
+  // The queues' stream (MeshStream): page places drawn, runs (draws) and bytes of pages written per frame.
+  double places = 0.0, stream_triangles = 0.0, runs = 0.0, written_bytes = 0.0, stream_frames = 0.0;
   int frame = 0;
   DrawList list;
   m.select(View::fromCamera(flightCamera(f, 0, path_frames), 1280, 720), tau, list);  // the first frame
@@ -88,6 +92,14 @@ void roamFlight(benchmark::State& state, int path_frames) {
     total.push_back(ms), adapt.push_back(m.lastAdaptMs()), emit.push_back(m.lastEmitMs());
     triangles += double(list.triangles), changes += double(m.lastChanges()), checks += double(m.lastChecks());
     select_ms += ms;
+    if (list.stream.generation != 0) {
+      const MeshStream& s = list.stream;
+      for (const DrawRange& r : list.ranges) places += double(r.indexCount / 3);
+      runs += double(list.ranges.size()), stream_triangles += double(list.triangles);
+      written_bytes += double(s.vertexPages.size() * MeshStream::kVertexPage * sizeof(StreamVertex) +
+                              s.indexPages.size() * MeshStream::kTrianglePage * 3 * sizeof(std::uint32_t));
+      stream_frames += 1.0;
+    }
   }
   const double frames = double(std::max<std::size_t>(1, total.size()));
   state.counters["adapt_median_ms"] = median(adapt);
@@ -99,6 +111,12 @@ void roamFlight(benchmark::State& state, int path_frames) {
   state.counters["checks"] = checks / frames;
   state.counters["triangles_per_ms"] = select_ms > 0.0 ? triangles / select_ms : 0.0;
   state.counters["bytes_per_sample"] = double(m.stats().meshBytes) / double(f.sampleCount());
+  if (stream_frames > 0.0) {
+    state.counters["stream_frames"] = stream_frames / frames;  // the rest: the fallback (after jumps)
+    state.counters["places_per_triangle"] = places / std::max(1.0, stream_triangles);
+    state.counters["runs"] = runs / stream_frames;
+    state.counters["written_kb"] = written_bytes / stream_frames / 1024.0;
+  }
   state.counters["m_per_frame"] = 2.0 * 2.0 * 3.14159265358979 * 0.3 * f.extentX() / double(path_frames);
 }
 void BM_RoamFlight(benchmark::State& state) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <set>
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "krajina/core/lod_checks.h"
+#include "krajina/core/mesh_stream.h"
 #include "krajina/core/roam.h"
 #include "krajina/core/views.h"
 #include "lod_test_support.h"
@@ -391,10 +393,50 @@ TEST(RoamTest, AStillCameraCostsTheQueuesNothing) {
   DrawList first, second;
   m.select(view, 2.0f, first);
   EXPECT_GT(m.lastChanges(), 0u);
+  const TriangleMesh first_mesh = [&] {
+    TriangleMesh mesh;
+    m.drawnTriangles(view, first, mesh);
+    return mesh;
+  }();
   m.select(view, 2.0f, second);
   EXPECT_EQ(m.lastChanges(), 0u);
-  EXPECT_EQ(first.indices, second.indices);
-  EXPECT_EQ(first.positions, second.positions);
+  // The same stream, nothing written, the same pages drawn.
+  ASSERT_NE(second.stream.generation, 0u);
+  EXPECT_EQ(first.stream.generation, second.stream.generation);
+  EXPECT_TRUE(second.stream.vertexPages.empty() && second.stream.indexPages.empty());
+  TriangleMesh second_mesh;
+  m.drawnTriangles(view, second, second_mesh);
+  EXPECT_EQ(first_mesh.indices, second_mesh.indices);
+  EXPECT_EQ(first_mesh.positions, second_mesh.positions);
+}
+
+// The stream's geomorph runs on the GPU from per-vertex attributes (roam.h); its CPU twin
+// (roamStreamHeight) gives, frame after frame of a slow flight along which the stream is only patched, the
+// heights that the CPU morph gives (the rebuild's writer, which the band of earlier versions computed the
+// same way): the same floats, bit for bit, with many vertices partly morphed.
+TEST(RoamTest, TheStreamsGeomorphTwinGivesTheCpuMorphsHeights) {
+  const Heightfield& f = landscape();
+  RoamLod queues, rebuild;
+  ASSERT_TRUE(queues.build(f, config(LodConfig::RoamMode::Queues)).ok());
+  ASSERT_TRUE(rebuild.build(f, config(LodConfig::RoamMode::Rebuild)).ok());
+  std::uint64_t generation = 0, morphing = 0, vertices = 0;
+  for (int frame = 0; frame < 100; ++frame) {
+    const View view = View::fromCamera(flightCamera(f, frame, 8000), 640, 360, /*cull=*/false);
+    DrawList list;
+    queues.select(view, 2.0f, list);
+    ASSERT_NE(list.stream.generation, 0u) << "frame " << frame;
+    if (frame == 0) generation = list.stream.generation;
+    ASSERT_EQ(list.stream.generation, generation) << "frame " << frame << ": the stream was written again";
+    TriangleMesh twin;
+    queues.drawnTriangles(view, list, twin);
+    ASSERT_EQ(triangleSet(twin), triangleSet(drawn(rebuild, view, 2.0f))) << "frame " << frame;
+    for (const StreamVertex& v : list.stream.vertices) {
+      const float y = roamStreamHeight(v, list.stream.morph);
+      morphing += y != v.a.y && y != v.a.w;
+    }
+    vertices += list.vertices;
+  }
+  EXPECT_GT(morphing, vertices / 50) << "too few vertices in the band for the test to mean anything";
 }
 
 // The rebuild finds a sample's vertex in this frame's list by a 16-bit stamp of the write (roam_lod.cpp,
@@ -475,6 +517,73 @@ TEST(RoamTest, ThePatchedStreamEqualsTheMeshWrittenFromScratch) {
     ASSERT_EQ(patched, expected) << "step " << k;
   }
   EXPECT_GT(changes, 1000u);
+}
+
+// The GL drawer's mirrors of the stream (StreamMirrors, three regions written in turn, each patched with
+// the pages changed since it was last written), modelled in plain memory: along a random walk with jumps (the
+// fallback's frames use a region for something else), a frame passed over, and a new buffer, the region a
+// frame writes holds the stream byte for byte, and the triangles drawn from it are the stream's.
+TEST(RoamTest, PatchedMirrorsHoldTheWholeStreamEveryFrame) {
+  const Heightfield& f = landscape();
+  RoamLod m;
+  ASSERT_TRUE(m.build(f, config(LodConfig::RoamMode::Queues)).ok());
+  constexpr int kRegions = 3;
+  StreamMirrors mirrors(kRegions);
+  std::vector<StreamVertex> vertices[kRegions];
+  std::vector<std::uint32_t> indices[kRegions];
+  std::mt19937 rng(21);
+  std::normal_distribution<double> step(0.0, 6.0);
+  Camera cam = flightCamera(f, 0, 8);
+  std::size_t patched = 0, whole = 0, fallback = 0, patch_bytes = 0, stream_bytes = 0;
+  for (int k = 0; k < 160; ++k) {
+    cam.position_m += glm::dvec3(step(rng), 0.3 * step(rng), step(rng));
+    cam.yaw_deg += step(rng);
+    if (k % 40 == 39) cam = flightCamera(f, k / 40 + 2, 8);  // a jump: the fallback, then a new stream
+    const View view = View::fromCamera(cam, 640, 360, k % 3 == 0);
+    DrawList list;
+    m.select(view, 2.0f, list);
+    if (k == 70) continue;  // a frame the drawer never sees
+    const int region = k % kRegions;
+    if (list.stream.generation == 0) {
+      mirrors.invalidate(region);
+      ++fallback;
+      continue;
+    }
+    const MeshStream& s = list.stream;
+    if (k == 100 || vertices[region].size() < s.vertices.size() ||
+        indices[region].size() < s.indices.size()) {
+      // A new buffer: all regions lose what they held (the drawer grows it).
+      for (int r = 0; r < kRegions; ++r) {
+        vertices[r].assign(s.vertices.size() + 4096, StreamVertex{glm::vec4(-1.0f), glm::vec4(-1.0f)});
+        indices[r].assign(s.indices.size() + 4096, 0xDEADu);
+      }
+      mirrors.invalidateAll();
+    }
+    const StreamMirrors::Written w =
+        mirrors.update(s, region, {vertices[region].data(), indices[region].data()});
+    (w.whole ? whole : patched) += 1;
+    if (!w.whole) patch_bytes += w.bytes, stream_bytes += s.vertices.size_bytes() + s.indices.size_bytes();
+    ASSERT_EQ(0, std::memcmp(vertices[region].data(), s.vertices.data(), s.vertices.size_bytes()))
+        << "step " << k;
+    ASSERT_EQ(0, std::memcmp(indices[region].data(), s.indices.data(), s.indices.size_bytes()))
+        << "step " << k;
+    // What the GPU draws from the region: the stream's triangles.
+    DrawList from_mirror = list;
+    from_mirror.stream.vertices = std::span(vertices[region].data(), s.vertices.size());
+    from_mirror.stream.indices = std::span(indices[region].data(), s.indices.size());
+    TriangleMesh a, b;
+    m.drawnTriangles(view, list, a);
+    m.drawnTriangles(view, from_mirror, b);
+    ASSERT_EQ(a.indices, b.indices) << "step " << k;
+    ASSERT_EQ(a.positions, b.positions) << "step " << k;
+  }
+  EXPECT_GT(fallback, 0u);
+  EXPECT_GT(whole, 4u);
+  EXPECT_GT(patched, 100u);
+  // The patches are a small part of what a whole copy would write.
+  EXPECT_LT(double(patch_bytes), 0.2 * double(stream_bytes));
+  std::printf("[ roam stream ] patches write %.1f %% of the stream per frame (%zu patched, %zu whole)\n",
+              100.0 * double(patch_bytes) / double(std::max<std::size_t>(1, stream_bytes)), patched, whole);
 }
 
 // The drawn height at every heightmap sample under the mesh (NaN where none), by barycentric interpolation.

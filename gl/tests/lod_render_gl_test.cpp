@@ -391,5 +391,52 @@ TEST(LodRenderGLTest, RoamStreamsAHolelessMeshEveryFrame) {
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
+// The queues' stream is mirrored on the GPU and patched frame to frame (drawer_dynamic.cpp): along a slow
+// walk, one renderer that patches draws exactly the image of one that uploads the whole stream every frame
+// (its lists' frame numbers do not follow each other, so its drawer cannot patch), with the geomorph done by
+// terrain_dynamic.vert in both. (Both see every frame: the sky's state follows the frames a renderer saw.)
+TEST(LodRenderGLTest, RoamsPatchedStreamDrawsWhatAWholeUploadDraws) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  auto roam = makeLodMethod("roam");
+  ASSERT_TRUE((*roam)->build(field, {}).ok());
+  auto patched = Renderer::create(field, **roam);
+  auto whole = Renderer::create(field, **roam);
+  ASSERT_TRUE(patched.ok() && whole.ok());
+  RenderTarget target(kW, kH);
+  std::uint64_t generation = 0;
+  std::size_t pages = 0;
+  int changed = 0;
+  std::vector<std::uint8_t> previous;
+  for (int frame = 0; frame < 10; ++frame) {
+    Camera cam;
+    cam.position_m = {2560.0 - 6.0 * frame, 0.0, 4600.0 - 12.0 * frame};
+    cam.position_m.y = field.sampleBilinear(float(cam.position_m.x), float(cam.position_m.z)) + 40.0;
+    cam.yaw_deg = 10.0 + 0.5 * frame;
+    cam.pitch_deg = -8.0;
+    DrawList list;
+    (*roam)->select(View::fromCamera(cam, kW, kH), 1.0f, list);
+    ASSERT_NE(list.stream.generation, 0u) << "frame " << frame;
+    if (frame == 0) generation = list.stream.generation;
+    ASSERT_EQ(list.stream.generation, generation) << "frame " << frame << ": the stream was written again";
+    pages += list.stream.vertexPages.size() + list.stream.indexPages.size();
+    const FrameSettings fs = magentaFrame(cam);
+    const auto img = testing::renderRgb(**patched, target, fs, list);
+    // The same list with frame numbers the drawer cannot follow: it uploads the whole stream.
+    DrawList whole_list = list;
+    whole_list.stream.frame += frame % 2 ? 1000 : 2000;
+    const auto ref = testing::renderRgb(**whole, target, fs, whole_list);
+    ASSERT_EQ(img.size(), ref.size());
+    EXPECT_TRUE(img == ref) << "frame " << frame << ": " << pixelsDiffering(img, ref) << " pixels differ";
+    if (frame == 9) testing::saveForInspection("roam_patched", img, kW, kH);
+    changed += !previous.empty() && img != previous;
+    previous = img;
+  }
+  EXPECT_GT(pages, 10u) << "nothing was patched";
+  EXPECT_GE(changed, 5);
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
 }  // namespace
 }  // namespace krajina::gl

@@ -434,10 +434,12 @@ struct RoamLod::Impl {
 
   // ---- [stream] the queues' mesh, kept from frame to frame ----
   // The queues patch it where they split or merge (each split replaces a diamond's one or two triangles by
-  // their children, a merge puts them back) and move only the vertices that are morphing (the band: split
-  // diamonds with μτ < p < τ); every other vertex keeps its height, y = mid + t·(h − mid), t = 1. Its
-  // triangles are kept per bucket, a triangle of depth bucketDepth (the segments, at most 4096 a tree) and
-  // what lies under it, so that culling is per bucket: the frame's list is the visible buckets' indices.
+  // their children, a merge puts them back). Its vertices carry their geomorph's attributes and are morphed
+  // by the vertex shader (and its CPU twin, roamStreamHeight), so a vertex is written once, when its
+  // diamond splits. Its triangles are kept per bucket, a triangle of depth bucketDepth (the segments, at
+  // most 4096 a tree) and what lies under it, in pages that the bucket owns, so that culling is per bucket:
+  // the frame's list is the visible buckets' pages, and a split or merge writes a few pages (MeshStream),
+  // which is what a drawer copies.
 
   // Triangle key → (bucket << 32 | its place in the bucket): open addressing, linear probing,
   // backward-shift deletion.
@@ -494,19 +496,16 @@ struct RoamLod::Impl {
   struct Bucket {
     glm::ivec2 centre;  // its triangle's diamond: culled with that diamond's cylinder
     int depth;
-    std::vector<std::uint32_t> indices;
-    std::vector<std::uint64_t> keys;  // per triangle
+    // Its triangles, packed from the start of its pages (MeshStream::kTrianglePage each): triangle k at
+    // place k % P of page pages[k / P].
+    std::vector<std::uint32_t> pages;
+    std::uint32_t count;
     // A fine bucket (depth fineDepth, while its triangle exists): its coarse bucket and its place in that
     // bucket's list; a coarse one: its fine buckets.
     std::uint32_t parent, place;
     std::vector<std::uint32_t> fine;
   };
-  // Per vertex slot: what its height follows (the CPU twin of a GPU geomorph's vertex attributes).
-  struct Morph {
-    glm::ivec2 v;
-    float mid, height;               // mean of its hypotenuse's ends' true heights; its own
-    float bound, radius, low, high;  // its diamond's bound and cylinder (0 for a corner)
-  };
+  static constexpr std::uint32_t kPage = MeshStream::kTrianglePage;
   bool streamOn = false;  // ROAM's queues (not the rebuild, not RUSTiC's clusters)
   // A frame with more changes than a sixteenth of the stream's triangles (a jump of the camera) stops
   // patching: a patch costs ~20 scattered loads, a triangle of the mesh walk about one, and writing the
@@ -527,42 +526,30 @@ struct RoamLod::Impl {
   std::vector<std::uint32_t> coarse, freeBuckets;
   std::vector<Bucket> buckets;
   TriangleTable triangles;
-  std::vector<glm::vec3> streamPositions;
-  std::vector<Morph> vertexMorphs;     // per vertex slot
-  std::vector<std::uint32_t> bandPos;  // per vertex slot: its place in band, or kNone
-  // The band: its vertices' slots with a copy of their Morph, so that the frame's pass over it reads one
-  // array in order (a vertex's Morph in vertexMorphs is anywhere in several MB).
-  struct BandItem {
-    std::uint32_t slot;
-    Morph morph;
-  };
-  std::vector<BandItem> band;
-  std::vector<std::uint32_t> freeVertices;
+  // The triangle pages (3·kPage indices and kPage keys each; unused places hold (0, 0, 0) and no key).
+  std::vector<std::uint32_t> pageIndices, freePages;
+  std::vector<std::uint64_t> pageKeys;
+  // Per vertex slot: its geomorph's attributes (MeshStream: the vertex shader's input) and its sample.
+  std::vector<StreamVertex> streamVerts;
+  std::vector<std::uint32_t> slotSample, freeVertices;
   std::vector<std::uint32_t> streamVertex;  // per sample: its slot while it is a vertex, else kNone
-  // The vertices that have reached their height (t = 1), each waiting on a wheel like the queues' for the
-  // eye's travel after which p may fall below τ: d − K·e/τ. Entries name a slot and its generation (bumped
-  // when the slot is freed), so a stale entry is dropped; only the vertex's own Morph is read.
-  struct Wait {
-    std::uint32_t slot, generation;
-    Morph morph;
-  };
-  std::vector<std::uint32_t> slotGeneration;  // per vertex slot
-  std::vector<std::vector<Wait>> bandWheel;
-  std::int64_t bandLastBucket = 0;
+  // The stream's generation (MeshStream) and this frame's number in it; the pages written since the last
+  // select (marked so that a page is listed once).
+  std::uint64_t streamGeneration = 0, streamFrame = 0;
+  std::vector<std::uint8_t> vertexPageMark, indexPageMark;
+  std::vector<std::uint32_t> vertexPagesWritten, indexPagesWritten;
+  static void markPage(std::vector<std::uint8_t>& marks, std::vector<std::uint32_t>& list, std::size_t page) {
+    if (page >= marks.size()) marks.resize(page + 1, 0);
+    if (marks[page]) return;
+    marks[page] = 1;
+    list.push_back(std::uint32_t(page));
+  }
+  void startFrameMarks() {
+    for (const std::uint32_t p : vertexPagesWritten) vertexPageMark[p] = 0;
+    for (const std::uint32_t p : indexPagesWritten) indexPageMark[p] = 0;
+    vertexPagesWritten.clear(), indexPagesWritten.clear();
+  }
 
-  bool banding() const {
-    return streamOn && morphFraction > 0.0f;
-  }
-  void addBand(std::uint32_t slot, const Morph& morph) {
-    bandPos[slot] = std::uint32_t(band.size());
-    band.push_back({slot, morph});
-  }
-  void removeBand(std::uint32_t slot) {
-    const std::uint32_t at = bandPos[slot];
-    band[at] = band.back(), bandPos[band[at].slot] = at;
-    band.pop_back();
-    bandPos[slot] = kNone;
-  }
   std::uint64_t triangleKey(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) const {
     const glm::ivec2 sum = b0 + b1, to_apex = 2 * a - sum;
     const std::uint64_t side = to_apex.x > 0 || (to_apex.x == 0 && to_apex.y > 0);
@@ -571,44 +558,64 @@ struct RoamLod::Impl {
   // A triangle's vertex slots, in the order it was added (apex, b0, b1): a split or merge reads its
   // corners' slots there rather than in streamVertex (a look per corner in a table of several MB).
   using Tri = std::array<std::uint32_t, 3>;
+  // The place of a bucket's k-th triangle in the pages (triangles, not indices).
+  std::size_t placeOf(const Bucket& b, std::uint32_t k) const {
+    return std::size_t(b.pages[k / kPage]) * kPage + k % kPage;
+  }
+  // `where`: a triangle's value in the table (bucket << 32 | its number in the bucket).
+  std::size_t placeOf(std::uint64_t where) const {
+    return placeOf(buckets[std::uint32_t(where >> 32)], std::uint32_t(where));
+  }
+  void writeTriangle(std::size_t place, std::uint64_t key, const Tri& t) {
+    pageKeys[place] = key;
+    std::copy(t.begin(), t.end(), pageIndices.begin() + 3 * std::ptrdiff_t(place));
+    markPage(indexPageMark, indexPagesWritten, place / kPage);
+  }
   void addTriangle(std::uint64_t key, const Tri& t, std::uint32_t bucket) {
     Bucket& b = buckets[bucket];
-    triangles.put(key, (std::uint64_t(bucket) << 32) | b.keys.size());
-    b.keys.push_back(key);
-    b.indices.insert(b.indices.end(), t.begin(), t.end());
+    if (b.count % kPage == 0) {  // a new page, all degenerate
+      std::uint32_t page = popFree(freePages);
+      if (page == kNone) {
+        page = std::uint32_t(pageKeys.size() / kPage);
+        pageKeys.resize(pageKeys.size() + kPage), pageIndices.resize(pageIndices.size() + 3 * kPage, 0);
+      }
+      b.pages.push_back(page);
+    }
+    triangles.put(key, (std::uint64_t(bucket) << 32) | b.count);
+    writeTriangle(placeOf(b, b.count++), key, t);
   }
   void addTriangle(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1, std::uint32_t bucket) {
     addTriangle(triangleKey(a, b0, b1), {streamVertex[id(a)], streamVertex[id(b0)], streamVertex[id(b1)]},
                 bucket);
   }
-  // `where`: a triangle's value in the table (bucket << 32 | place).
   Tri slotsAt(std::uint64_t where) const {
-    const std::uint32_t* const t =
-        &buckets[std::uint32_t(where >> 32)].indices[3 * std::size_t(std::uint32_t(where))];
+    const std::uint32_t* const t = &pageIndices[3 * placeOf(where)];
     return {t[0], t[1], t[2]};
   }
   // Triangle `key` (slots t) takes the place of triangle `old` (at `where`), which leaves.
   void replaceTriangle(std::uint64_t old, std::uint64_t where, std::uint64_t key, const Tri& t) {
     triangles.erase(old);
-    Bucket& b = buckets[std::uint32_t(where >> 32)];
-    const auto at = std::uint32_t(where);
-    b.keys[at] = key;
-    std::copy(t.begin(), t.end(), b.indices.begin() + 3 * std::ptrdiff_t(at));
+    writeTriangle(placeOf(where), key, t);
     triangles.put(key, where);
   }
-  // The bucket's last triangle takes the place of triangle `key` (at `where`).
+  // The bucket's last triangle takes the place of triangle `key` (at `where`); its place becomes degenerate,
+  // and a page left empty is freed.
   void removeTriangle(std::uint64_t key, std::uint64_t where) {
     const auto bucket = std::uint32_t(where >> 32), at = std::uint32_t(where);
     Bucket& b = buckets[bucket];
-    const auto last = std::uint32_t(b.keys.size() - 1);
+    const std::uint32_t last = b.count - 1;
+    const std::size_t last_place = placeOf(b, last);
     if (at != last) {
-      b.keys[at] = b.keys[last];
-      std::copy_n(b.indices.begin() + 3 * std::ptrdiff_t(last), 3,
-                  b.indices.begin() + 3 * std::ptrdiff_t(at));
-      *triangles.get(b.keys[at]) = where;
+      const std::uint32_t* const t = &pageIndices[3 * last_place];
+      const std::uint64_t moved = pageKeys[last_place];
+      writeTriangle(placeOf(b, at), moved, {t[0], t[1], t[2]});
+      *triangles.get(moved) = where;
     }
-    b.keys.pop_back();
-    b.indices.resize(3 * std::size_t(last));
+    writeTriangle(last_place, 0, {0, 0, 0});
+    if (--b.count % kPage == 0) {
+      freePages.push_back(b.pages.back());
+      b.pages.pop_back();
+    }
     triangles.erase(key);
   }
   // The last of a free list, taken off it (kNone when it is empty).
@@ -618,47 +625,32 @@ struct RoamLod::Impl {
     list.pop_back();
     return last;
   }
-  // The vertex of a split diamond (or a corner), at its drawn height (the rebuild's writer computes the
-  // same floats).
-  void addVertex(glm::ivec2 v) {
+  // The vertex of a split diamond (d, its geometry) or a corner: its geomorph's attributes, from which the
+  // vertex shader computes the height the rebuild's writer computes on the CPU (roamStreamHeight).
+  void addVertex(glm::ivec2 v, const RoamDiamond* d) {
     std::uint32_t slot = popFree(freeVertices);
     if (slot == kNone) {
-      slot = std::uint32_t(vertexMorphs.size());
-      vertexMorphs.emplace_back(), streamPositions.emplace_back(), bandPos.push_back(kNone);
-      slotGeneration.push_back(0);
+      slot = std::uint32_t(streamVerts.size());
+      streamVerts.emplace_back(), slotSample.push_back(0);
     }
     const float h = field->at(v.x, v.y);
-    Morph& mo = vertexMorphs[slot];
-    mo = {v, h, h, 0.0f, 0.0f, 0.0f, 0.0f};
-    float y = h;
-    if (isDiamond(v)) {
-      const RoamDiamond d = roamDiamond(v.x, v.y, n);
+    StreamVertex& sv = streamVerts[slot];
+    sv.a = {float(v.x) * spacing, h, float(v.y) * spacing, h};
+    sv.b = glm::vec4(0.0f);
+    if (d) {
       const RoamErrorMap::Entry& e = map.entries[id(v)];
-      mo.mid = 0.5f * (field->at(d.end[0].x, d.end[0].y) + field->at(d.end[1].x, d.end[1].y));
-      mo.bound = float(e.error) * map.errorQuantum_m, mo.radius = radiusOf(v);
-      mo.low = lowOf(e), mo.high = highOf(e);
-      float t = 1.0f;
-      if (morphFraction > 0.0f && !forced(v)) {
-        const float dist = distance_m(v, mo.radius, mo.low, mo.high);
-        t = morphOf(mo.bound, dist);
-        if (t < 1.0f)
-          addBand(slot, mo);
-        else
-          wait(slot, dist, mo);
-      }
-      y = morphedHeight(mo.mid, h, t);
+      sv.b = {float(e.error) * map.errorQuantum_m, radiusOf(v), lowOf(e), highOf(e)};
+      // Forced diamonds (and every diamond without a geomorph) are drawn at their height: mid = height.
+      if (morphFraction > 0.0f && !forced(v))
+        sv.a.w = 0.5f * (field->at(d->end[0].x, d->end[0].y) + field->at(d->end[1].x, d->end[1].y));
     }
-    streamPositions[slot] = {float(v.x) * spacing, y, float(v.y) * spacing};
+    slotSample[slot] = id(v);
     streamVertex[id(v)] = slot;
+    markPage(vertexPageMark, vertexPagesWritten, slot / MeshStream::kVertexPage);
   }
+  // A free slot is used by no triangle; it keeps its attributes until it is given again.
   void removeVertex(glm::ivec2 v) {
-    const std::uint32_t slot = streamVertex[id(v)];
-    if (bandPos[slot] != kNone) removeBand(slot);
-    // A free slot is drawn by no triangle; it holds the first corner's position (slot 0), so that the list
-    // has no stray point (it welds into that corner).
-    streamPositions[slot] = streamPositions[0];
-    ++slotGeneration[slot];
-    freeVertices.push_back(slot);
+    freeVertices.push_back(streamVertex[id(v)]);
     streamVertex[id(v)] = kNone;
   }
   // The ends of d's hypotenuse in the order of the triangle with apex a (the walk's winding).
@@ -674,8 +666,8 @@ struct RoamLod::Impl {
       buckets.emplace_back();
     }
     Bucket& k = buckets[b];
-    k.centre = centre, k.depth = depth, k.parent = parent, k.place = 0;
-    k.indices.clear(), k.keys.clear(), k.fine.clear();
+    k.centre = centre, k.depth = depth, k.parent = parent, k.place = 0, k.count = 0;
+    k.pages.clear(), k.fine.clear();
     if (parent == kNone) {
       coarse.push_back(b);
     } else {
@@ -684,7 +676,7 @@ struct RoamLod::Impl {
     }
     return b;
   }
-  void dropBucket(std::uint32_t b) {  // an empty fine bucket
+  void dropBucket(std::uint32_t b) {  // an empty fine bucket (its pages are free)
     const Bucket& k = buckets[b];
     std::vector<std::uint32_t>& list = buckets[k.parent].fine;
     list[k.place] = list.back(), buckets[list[k.place]].place = k.place;
@@ -692,7 +684,7 @@ struct RoamLod::Impl {
     freeBuckets.push_back(b);
   }
   void streamSplit(glm::ivec2 c, const RoamDiamond& d) {
-    addVertex(c);
+    addVertex(c, &d);
     const std::uint32_t sc = streamVertex[id(c)];
     const bool fine = depthOf(c) + 1 == fineDepth;  // its children start fine buckets
     for (int k = 0; k < d.apexes; ++k) {
@@ -750,81 +742,63 @@ struct RoamLod::Impl {
       return;
     }
     const glm::ivec2 c = sum / 2;
-    if (streamVertex[id(c)] == kNone) addVertex(c);
+    if (streamVertex[id(c)] == kNone) {
+      const RoamDiamond d = roamDiamond(c.x, c.y, n);
+      addVertex(c, &d);
+    }
     streamWalk(c, a, b0, depth + 1, bucket);
     streamWalk(c, b1, a, depth + 1, bucket);
   }
-  // The stream of the split flags as they stand (after the queues adapt from scratch).
+  // The stream of the split flags as they stand (after the queues adapt from scratch): a new generation.
   void streamBuild() {
-    for (const Morph& mo : vertexMorphs) streamVertex[id(mo.v)] = kNone;
-    vertexMorphs.clear(), streamPositions.clear(), bandPos.clear(), band.clear(), freeVertices.clear();
-    slotGeneration.clear();
-    bandWheel.assign(kWheelBuckets, {});
-    bandLastBucket = 0;
+    for (std::size_t s = 0; s < streamVerts.size(); ++s) streamVertex[slotSample[s]] = kNone;
+    streamVerts.clear(), slotSample.clear(), freeVertices.clear();
     buckets.clear(), coarse.clear(), freeBuckets.clear();
+    pageIndices.clear(), pageKeys.clear(), freePages.clear();
     triangles.reset(std::size_t(splitCount) * 2 + 16);
     streamDirty = false, calmFrames = 0;
+    ++streamGeneration, streamFrame = 0;
     for (const glm::ivec2 corner :
          {glm::ivec2(0, 0), glm::ivec2(size, 0), glm::ivec2(0, size), glm::ivec2(size, size)})
-      addVertex(corner);
+      addVertex(corner, nullptr);
     glm::ivec2 tri[2][3];
     roots(tri);
     for (auto& t : tri) streamWalk(t[0], t[1], t[2], 0, kNone);
   }
-  // A vertex at its height (at distance d) waits for the travel after which its t may fall below 1.
-  void wait(std::uint32_t slot, float d, const Morph& mo) {
-    const double slack = std::max(0.0, double(pixelsPerMetre * mo.bound / tau - d));
-    const std::int64_t now = bucketOf(odometer_m);
-    const std::int64_t due = std::min(now + kWheelBuckets - 1, bucketOf(odometer_m + slack));
-    bandWheel[std::size_t(due % kWheelBuckets)].push_back({slot, slotGeneration[slot], mo});
-  }
-  // The waiting vertices that are due join the band (or wait again); the band's vertices move to this
-  // frame's heights, and a vertex that reaches its height leaves the band and waits.
-  void updateBand() {
-    const std::int64_t now = bucketOf(odometer_m);
-    std::vector<Wait> due;
-    for (std::int64_t b = std::max(bandLastBucket, now - kWheelBuckets + 1); b <= now; ++b) {
-      due.clear();
-      std::swap(due, bandWheel[std::size_t(b % kWheelBuckets)]);
-      for (const Wait& w : due) {
-        if (slotGeneration[w.slot] != w.generation || bandPos[w.slot] != kNone) continue;
-        const Morph& mo = w.morph;
-        const float d = distance_m(mo.v, mo.radius, mo.low, mo.high);
-        if (morphOf(mo.bound, d) < 1.0f)
-          addBand(w.slot, mo);
+  // The frame's list: the stream (spans into it), its pages written this frame, the geomorph's uniforms,
+  // and the visible buckets' pages as runs (adjacent pages in one).
+  void emitStream(DrawList& out) {
+    MeshStream& s = out.stream;
+    s.generation = streamGeneration, s.frame = ++streamFrame;
+    s.vertices = streamVerts, s.indices = pageIndices;
+    if (streamFrame > 1) s.vertexPages = vertexPagesWritten, s.indexPages = indexPagesWritten;
+    s.morph = {eyeF, pixelsPerMetre, tau, morphFraction > 0.0f ? splitAt : tau, eyeMargin_m};
+    std::uint64_t drawn = 0;
+    auto take = [&](const Bucket& b) {
+      drawn += b.count;
+      for (const std::uint32_t p : b.pages) {
+        const std::uint32_t first = p * 3 * kPage;
+        if (!out.ranges.empty() && out.ranges.back().firstIndex + out.ranges.back().indexCount == first)
+          out.ranges.back().indexCount += 3 * kPage;
         else
-          wait(w.slot, d, mo);
+          out.ranges.push_back({first, 3 * kPage, 0, 0, 0.0f});
       }
-    }
-    bandLastBucket = now;
-    for (std::size_t k = 0; k < band.size();) {
-      const std::uint32_t slot = band[k].slot;
-      const Morph& mo = band[k].morph;
-      const float d = distance_m(mo.v, mo.radius, mo.low, mo.high), t = morphOf(mo.bound, d);
-      streamPositions[slot].y = morphedHeight(mo.mid, mo.height, t);
-      if (t >= 1.0f) {
-        wait(slot, d, mo);
-        removeBand(slot);  // the last item takes place k
-        continue;
-      }
-      ++k;
-    }
-  }
-  void emitStream(DrawList& out) const {
-    out.positions.assign(streamPositions.begin(), streamPositions.end());
+    };
     for (const std::uint32_t k : coarse) {
       const Bucket& b = buckets[k];
       const Cull cls = cull ? classify(b.centre, radius[b.depth], map.entries[id(b.centre)]) : Cull::In;
       if (cls == Cull::Out) continue;
-      out.indices.insert(out.indices.end(), b.indices.begin(), b.indices.end());
+      take(b);
       for (const std::uint32_t f : b.fine) {
         const Bucket& fb = buckets[f];
         if (cls == Cull::Partial &&
             classify(fb.centre, radius[fb.depth], map.entries[id(fb.centre)]) == Cull::Out)
           continue;
-        out.indices.insert(out.indices.end(), fb.indices.begin(), fb.indices.end());
+        take(fb);
       }
     }
+    out.triangles = drawn;
+    out.vertices = streamVerts.size() - freeVertices.size();
   }
 
   // ---- [mesh] ----
@@ -1132,6 +1106,18 @@ struct RoamLod::Impl {
 
 // ---- [method] ----
 
+float roamStreamHeight(const StreamVertex& v, const StreamMorph& u) {
+  // Impl::distance_m, priorityPx, morphOf and morphedHeight, the same floats in the same order.
+  const float dx = v.a.x - u.eye.x, dz = v.a.z - u.eye.z;
+  const float dxz = std::max(0.0f, std::sqrt(dx * dx + dz * dz) - (v.b.y + u.margin_m));
+  const float dy = std::max({0.0f, v.b.z - u.eye.y, u.eye.y - v.b.w});
+  const float d = std::sqrt(dxz * dxz + dy * dy);
+  const float e = u.pixelsPerMetre * v.b.x;
+  const float p = d > 0.0f ? e / d : (e > 0.0f ? std::numeric_limits<float>::infinity() : 0.0f);
+  const float t = u.tau > u.splitAt ? std::clamp((p - u.splitAt) / (u.tau - u.splitAt), 0.0f, 1.0f) : 1.0f;
+  return t >= 1.0f ? v.a.y : v.a.w + t * (v.a.y - v.a.w);
+}
+
 RoamLod::RoamLod(bool clusters) : impl_(std::make_unique<Impl>()), clusters_(clusters) {}
 RoamLod::~RoamLod() = default;
 
@@ -1222,6 +1208,7 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
     m.queuesValid = false;
     m.clearSplits();  // what the tests' forceSplit left (nothing, usually)
   } else {
+    if (m.streamOn) m.startFrameMarks();
     m.adaptQueues();
   }
   m.adaptMs = msSince(t0);
@@ -1236,9 +1223,7 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
     out.vertices = out.clusters.size() * m.clusterShape.positions.size();
   } else {
     if (m.streamOn && !m.streamDirty) {
-      m.updateBand();
       m.emitStream(out);
-      out.vertices = m.vertexMorphs.size() - m.freeVertices.size();
     } else {
       Impl::Writer w{&out, nullptr};
       if (rebuild)
@@ -1246,8 +1231,8 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
       else
         m.writeAll(cls, w);
       out.vertices = out.positions.size();
+      out.triangles = out.indices.size() / 3;
     }
-    out.triangles = out.indices.size() / 3;
   }
   if (rebuild) m.splitCount = m.changes;
   m.emitMs = msSince(t1);
@@ -1322,6 +1307,27 @@ std::uint32_t RoamLod::drawParameter() const {
   return clusters_ ? 1u << (impl_->clusterDepth / 2) : 0u;
 }
 void RoamLod::drawnTriangles(const View& view, const DrawList& list, TriangleMesh& out) const {
+  if (!clusters_ && list.stream.generation != 0) {
+    // The stream's visible pages, each vertex morphed once (roamStreamHeight: terrain_dynamic.vert's
+    // twin); the pages' degenerate padding draws nothing and is left out.
+    const MeshStream& s = list.stream;
+    std::vector<std::uint32_t> remap(s.vertices.size(), kNone);
+    for (const DrawRange& r : list.ranges)
+      for (std::uint32_t k = r.firstIndex; k < r.firstIndex + r.indexCount; k += 3) {
+        const std::uint32_t* const t = &s.indices[k];
+        if (t[0] == t[1] && t[1] == t[2]) continue;
+        for (int c = 0; c < 3; ++c) {
+          std::uint32_t& v = remap[t[c]];
+          if (v == kNone) {
+            const StreamVertex& sv = s.vertices[t[c]];
+            v = std::uint32_t(out.positions.size());
+            out.positions.push_back({sv.a.x, roamStreamHeight(sv, s.morph), sv.a.z});
+          }
+          out.indices.push_back(v);
+        }
+      }
+    return;
+  }
   if (!clusters_) return LodMethod::drawnTriangles(view, list, out);
   if (impl_->field)
     expandClusters(*impl_->field, impl_->clusterShape, int(drawParameter()), list.clusters, out);

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -118,6 +119,38 @@ struct ClusterInstance {
   std::uint32_t depth = 0;  // the bintree triangle's depth (0: a half of the map)
 };
 
+// DrawKind::DynamicMesh's stream (ROAM's queues, roam.h): a mesh the method keeps from frame to frame and a
+// drawer mirrors on the GPU, patched where it changed. Each vertex slot holds the attributes of its geomorph,
+// which the vertex shader (terrain_dynamic.vert) and its CPU twin (roamStreamHeight, roam.h) evaluate with
+// the frame's StreamMorph; the attributes change only when the slot is given to another vertex.
+struct StreamVertex {
+  glm::vec4 a{
+      0.0f};  // world x, its sample's height, world z, the height it morphs from (mid; = height: none)
+  glm::vec4 b{0.0f};  // its diamond's error bound, its cylinder's radius, low and high (metres; 0: a corner)
+};
+struct StreamMorph {                 // the frame's geomorph uniforms (roam.h)
+  glm::vec3 eye{0.0f};               // the eye rounded to float
+  float pixelsPerMetre = 1.0f;       // K
+  float tau = 1.0f, splitAt = 1.0f;  // τ, μτ (= τ: no geomorph)
+  float margin_m = 0.0f;             // the disc's widening for the distances' rounding
+};
+// Triangles live in pages of kTrianglePage owned by the method's buckets, packed from each page's start;
+// the rest of a page holds degenerate triangles (0, 0, 0), which draw nothing. The spans point into the
+// method's state and are valid until its next select().
+struct MeshStream {
+  static constexpr std::uint32_t kVertexPage = 64;    // vertex slots per page (2 KB)
+  static constexpr std::uint32_t kTrianglePage = 32;  // triangles per page (384 B of indices)
+  // 0: no stream this frame (list.positions and list.indices instead). Another value than the last frame's:
+  // the stream was written whole (a drawer uploads all of it).
+  std::uint64_t generation = 0;
+  std::uint64_t frame = 0;  // select()s since the generation began, 1 for the one that began it
+  std::span<const StreamVertex> vertices;  // every slot (a free slot is used by no triangle)
+  std::span<const std::uint32_t> indices;  // every page, 3·kTrianglePage indices each
+  // The pages written by this select() (none for the one that began the generation: all of it is new).
+  std::span<const std::uint32_t> vertexPages, indexPages;
+  StreamMorph morph;
+};
+
 // Plain data, rebuilt each frame by select().
 struct DrawList {
   std::vector<DrawRange> ranges;        // into LodMethod::staticMesh()->indices, triangles
@@ -127,6 +160,9 @@ struct DrawList {
   std::vector<glm::vec3> positions;
   std::vector<std::uint32_t> indices;
   std::vector<ClusterInstance> clusters;  // DrawKind::Clusters
+  // DrawKind::DynamicMesh when stream.generation ≠ 0 (then positions and indices are empty): list.ranges
+  // are runs of whole pages of stream.indices to draw (baseVertex 0).
+  MeshStream stream;
   std::uint64_t triangles = 0;
   std::uint64_t vertices = 0;  // vertices the GPU processes (shared within a range or an instance)
   void clear() {
@@ -135,6 +171,7 @@ struct DrawList {
     positions.clear();
     indices.clear();
     clusters.clear();
+    stream = MeshStream();
     triangles = vertices = 0;
   }
 };
@@ -183,7 +220,11 @@ struct LodStats {
 //                   into DrawRange::level; drawParameter() = the block side in quads);
 //  Rings          — list.ranges over staticMesh() in camera-snapped local metres, list.instances a per-level
 //                   table (not draws), heights from the texture with the ring morph of rings.h;
-//  DynamicMesh    — list.positions and list.indices, a new mesh every frame (ROAM), streamed as they are;
+//  DynamicMesh    — ROAM: list.stream (the queues' mesh kept from frame to frame: per-vertex geomorph
+//                   attributes morphed in the vertex shader, list.ranges its pages to draw; the drawer keeps
+//                   a mirror and copies only the pages that changed), or, when stream.generation = 0 (the
+//                   rebuild, the queues after a jump), list.positions and list.indices, morphed on the
+//                   CPU and streamed as they are;
 //  Clipmap        — list.ranges over staticMesh()'s local grid, list.instances a per-level table (not draws),
 //                   heights from the per-level toroidal texture array (clipmap.h).
 //  Clusters       — list.clusters, each the whole staticMesh() (a cluster shape) mapped onto a bintree

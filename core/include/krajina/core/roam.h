@@ -54,7 +54,12 @@
 // m = (h(e0) + h(e1))/2 the mean of the *true* heights of its hypotenuse's ends, t = clamp((p − μτ)/((1 −
 // μ)τ), 0, 1) (exactly h(c) at t = 1): a band of the error, which for a moving camera is a band of distance
 // (not of frames: the mesh is a function of the view). Each vertex's height depends on its own diamond
-// only, so a vertex whose t stays 1 never moves (the queues' stream, below, touches only the band).
+// only, so t is a function of the vertex's own attributes and the frame's eye, K, τ and μτ: the queues'
+// stream (below) hands the GPU per vertex its diamond's bound, cylinder (radius, low, high), m and h(c)
+// (StreamVertex, 32 B), and terrain_dynamic.vert computes t and y with the operations of the CPU's
+// distance_m, priorityPx, morphOf and morphedHeight in their order (`precise`: nothing fused); the CPU twin,
+// roamStreamHeight, is those functions' floats bit for bit (RoamTest.TheStreamsGeomorphTwinGivesTheCpuMorphs
+// Heights), so `krajina mesh` and the tests see what the CPU morph (the rebuild, the fallback) gives.
 // The τ bound: at a point q of a leaf triangle T (of diamond c_T, p(c_T) ≤ μτ), the fully morphed surface
 // errs ≤ e(c_T), and each corner v of T is off its height by (1 − t_v)|δ(v)|; T descends from v's split, so
 // e(v) ≥ |δ(v)| + e(c_T), and the error at q is ≤ max over v of t_v·e(c_T) + (1 − t_v)·e(v). q lies in
@@ -63,6 +68,9 @@
 // morphing diamond moved every vertex below it.) A new vertex appears on the segment between its ends'
 // true heights; when an end is itself still morphing that is off the drawn edge by at most the mean of the
 // ends' offsets, a step far below the unmorphed pop (RoamTest.GeomorphTurnsPopsIntoSmallSteps measures it).
+// On the GPU, GLSL lets the square roots and the division round differently from the CPU's (a few ulps): t
+// then differs by a few 2^-24, the drawn height by that part of |δ(v)|, and the bound holds up to that
+// (1e-6 of τ); the CPU's twin, on which the tests measure the error, holds it outright.
 //
 // ## The two ways to adapt (roamMode)
 //   rebuild: every frame from the segments, split-only, top-down (the thesis's and Turner's "ROAM
@@ -77,10 +85,18 @@
 //            (plus those near the threshold). A change of K or τ re-adapts from scratch.
 //            The mesh is a stream kept from frame to frame: a split replaces its diamond's one or two
 //            triangles by their four (two) children, a merge puts them back (a table of the mesh's
-//            triangles finds them), and each frame moves only the vertices in the band (split diamonds
-//            with μτ < p < τ); a vertex leaves the band when it reaches its height and waits on a wheel of
-//            its own for the travel after which p may fall below τ again (d − K·e/τ). So a frame costs the
-//            changes, the checks and the band, plus the copy of the stream into the frame's list.
+//            triangles finds them); its vertices are written once, when their diamond splits, and morphed
+//            by the vertex shader. Its triangles lie in pages of 32 owned by the buckets (below), packed
+//            from each page's start (a removed triangle's place takes its bucket's last one; the rest of
+//            a page is degenerate), so the frame's list is the visible buckets' pages as runs, and the
+//            pages and vertex slots written this frame (MeshStream, lod.h), which the drawer copies into
+//            the region of its ring that it writes (StreamMirrors, mesh_stream.h: the union of the pages
+//            changed since that region was last written, from the stream's current contents). So a frame
+//            costs the changes and the checks, and the visible buckets' culling and runs. A jump (more
+//            changes in a frame than a sixteenth of the stream's triangles) stops patching: until eight
+//            calm frames write the stream again (a new generation, which the drawer uploads whole), the
+//            frame's mesh is written from the split flags with the CPU morph, as the rebuild's is (the
+//            fallback).
 // Frustum culling marks each triangle's volume IN, OUT or partial while the mesh is written (an IN triangle's
 // descendants are IN without a test; OUT subtrees are skipped); the rebuild skips OUT subtrees when
 // splitting. The queues' stream keeps its triangles in buckets and culls whole buckets: a coarse bucket per
@@ -100,8 +116,12 @@
 // vertex table, a record per sample with the bounds, the height and the frame's vertex (16 B: one cache
 // line a look where three tables took three) = 24.125 B; the queues add the stream's vertex table (4 B:
 // sample → slot) = 16.125 B, and
-// per mesh vertex 44 B (position, its Morph, band place), per triangle 12 B of indices + 8 B of key + 16 B
-// or more of table; the frame's list is 12 B per drawn vertex + 12 B per triangle.
+// per mesh vertex 36 B (its StreamVertex and its sample; 44 B with a CPU position and a band place before),
+// per triangle 12 B of indices + 8 B of key in its page (a page's unused places too: 1.2–1.5× the
+// triangles on the benchmark's flight) + 16 B or more of table; the frame's list is 16 B per run of pages
+// and 4 B per page written (it was 12 B per vertex + 12 B per drawn triangle, copied each frame); the drawer
+// keeps three mirrors of the stream on the GPU (32 B per vertex slot + 12 B per page place, each). The
+// rebuild's and the fallback's lists stay 12 B per drawn vertex + 12 B per triangle.
 #pragma once
 
 #include <cstdint>
@@ -179,6 +199,10 @@ struct RoamErrorMap {
 Result<RoamErrorMap> buildRoamErrorMap(const Heightfield& field);
 // The same map without SSE2 (the portable path that other targets compile; tests compare the two).
 Result<RoamErrorMap> buildRoamErrorMapScalar(const Heightfield& field);
+
+// The drawn height of a vertex of the queues' stream (MeshStream, lod.h) with the frame's uniforms: its
+// geomorph (above), the CPU twin of terrain_dynamic.vert; the same floats as the rebuild's CPU morph.
+float roamStreamHeight(const StreamVertex& v, const StreamMorph& u);
 
 // The method ("roam"; with clusters, "rustic": rustic.h). Public so that tests and benchmarks reach its
 // diamonds and its timings.
