@@ -228,12 +228,12 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
     split.slopes = materials_->slopeBounds();
     split.flatNormalY = materials_->flatNormalY();
   }
-  drawer_->prepare(list, glm::vec3(s.camera.position_m), split);
-
   const int slot = frame_index_ % kQueryRing;
   for (int k = 1; k < kQueryRing; ++k) collectTimings((slot + k) % kQueryRing, false);
   collectTimings(slot, true);  // before its queries are reused
   timeStep("prepare");
+  drawer_->prepare(list, glm::vec3(s.camera.position_m), split);
+  timeStep("terrain drawer");  // the list's packing and upload (drawer_*.cpp)
 
   // The terrain: the near draws first (those flat by the slope bounds first, with splat's program without the
   // side plane), then the far field's; only the depth test orders them. The first pass clears.

@@ -529,6 +529,13 @@ struct RoamLod::Impl {
   // The triangle pages (3·kPage indices and kPage keys each; unused places hold (0, 0, 0) and no key).
   std::vector<std::uint32_t> pageIndices, freePages;
   std::vector<std::uint64_t> pageKeys;
+  // Bitsets over the pages: free (all degenerate), and drawn this frame (emitStream).
+  std::vector<std::uint64_t> pageFreeBits, pageDrawnBits;
+  static void setBit(std::vector<std::uint64_t>& bits, std::size_t k, bool on) {
+    if (k / 64 >= bits.size()) bits.resize(k / 64 + 1, 0);
+    const std::uint64_t bit = std::uint64_t(1) << (k & 63);
+    bits[k / 64] = on ? bits[k / 64] | bit : bits[k / 64] & ~bit;
+  }
   // Per vertex slot: its geomorph's attributes (MeshStream: the vertex shader's input) and its sample.
   std::vector<StreamVertex> streamVerts;
   std::vector<std::uint32_t> slotSample, freeVertices;
@@ -575,6 +582,7 @@ struct RoamLod::Impl {
     Bucket& b = buckets[bucket];
     if (b.count % kPage == 0) {  // a new page, all degenerate
       std::uint32_t page = popFree(freePages);
+      if (page != kNone) setBit(pageFreeBits, page, false);
       if (page == kNone) {
         page = std::uint32_t(pageKeys.size() / kPage);
         pageKeys.resize(pageKeys.size() + kPage), pageIndices.resize(pageIndices.size() + 3 * kPage, 0);
@@ -614,6 +622,7 @@ struct RoamLod::Impl {
     writeTriangle(last_place, 0, {0, 0, 0});
     if (--b.count % kPage == 0) {
       freePages.push_back(b.pages.back());
+      setBit(pageFreeBits, b.pages.back(), true);
       b.pages.pop_back();
     }
     triangles.erase(key);
@@ -754,7 +763,7 @@ struct RoamLod::Impl {
     for (std::size_t s = 0; s < streamVerts.size(); ++s) streamVertex[slotSample[s]] = kNone;
     streamVerts.clear(), slotSample.clear(), freeVertices.clear();
     buckets.clear(), coarse.clear(), freeBuckets.clear();
-    pageIndices.clear(), pageKeys.clear(), freePages.clear();
+    pageIndices.clear(), pageKeys.clear(), freePages.clear(), pageFreeBits.clear();
     triangles.reset(std::size_t(splitCount) * 2 + 16);
     streamDirty = false, calmFrames = 0;
     ++streamGeneration, streamFrame = 0;
@@ -766,7 +775,9 @@ struct RoamLod::Impl {
     for (auto& t : tri) streamWalk(t[0], t[1], t[2], 0, kNone);
   }
   // The frame's list: the stream (spans into it), its pages written this frame, the geomorph's uniforms,
-  // and the visible buckets' pages as runs (adjacent pages in one).
+  // and the visible buckets' pages as runs in the pages' order: a run is a longest stretch of pages each
+  // visible or free (a free page is all degenerate), from a visible page to a visible page. Fewer draws
+  // than one run per bucket: the buckets' pages interleave once splits and merges have reused free pages.
   void emitStream(DrawList& out) {
     MeshStream& s = out.stream;
     s.generation = streamGeneration, s.frame = ++streamFrame;
@@ -774,15 +785,12 @@ struct RoamLod::Impl {
     if (streamFrame > 1) s.vertexPages = vertexPagesWritten, s.indexPages = indexPagesWritten;
     s.morph = {eyeF, pixelsPerMetre, tau, morphFraction > 0.0f ? splitAt : tau, eyeMargin_m};
     std::uint64_t drawn = 0;
+    const std::size_t pages = pageKeys.size() / kPage, words = (pages + 63) / 64;
+    pageDrawnBits.assign(words, 0);
+    pageFreeBits.resize(words, 0);
     auto take = [&](const Bucket& b) {
       drawn += b.count;
-      for (const std::uint32_t p : b.pages) {
-        const std::uint32_t first = p * 3 * kPage;
-        if (!out.ranges.empty() && out.ranges.back().firstIndex + out.ranges.back().indexCount == first)
-          out.ranges.back().indexCount += 3 * kPage;
-        else
-          out.ranges.push_back({first, 3 * kPage, 0, 0, 0.0f});
-      }
+      for (const std::uint32_t p : b.pages) pageDrawnBits[p / 64] |= std::uint64_t(1) << (p & 63);
     };
     for (const std::uint32_t k : coarse) {
       const Bucket& b = buckets[k];
@@ -797,6 +805,28 @@ struct RoamLod::Impl {
         take(fb);
       }
     }
+    // Runs: from each drawn page, on over drawn or free pages; a run ends at its last drawn page.
+    std::size_t run_start = kNone, run_end = 0;  // pages [run_start, run_end)
+    auto close = [&] {
+      if (run_start == kNone) return;
+      out.ranges.push_back({std::uint32_t(run_start * 3 * kPage),
+                            std::uint32_t((run_end - run_start) * 3 * kPage), 0, 0, 0.0f});
+      run_start = kNone;
+    };
+    for (std::size_t w = 0; w < words; ++w) {
+      const std::uint64_t drawn_w = pageDrawnBits[w], free_w = pageFreeBits[w];
+      if (run_start == kNone && drawn_w == 0) continue;
+      for (std::size_t bit = 0; bit < 64; ++bit) {
+        const std::size_t p = w * 64 + bit;
+        if ((drawn_w >> bit) & 1) {
+          if (run_start == kNone) run_start = p;
+          run_end = p + 1;
+        } else if (!((free_w >> bit) & 1) && run_start != kNone) {
+          close();
+        }
+      }
+    }
+    close();
     out.triangles = drawn;
     out.vertices = streamVerts.size() - freeVertices.size();
   }
