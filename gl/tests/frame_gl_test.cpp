@@ -200,18 +200,19 @@ TEST(RendererGLTest, TheFrameIsAListOfPassesThatLeaveNothingBound) {
       scene.renderer->lastPasses(),
       (std::vector<std::string_view>{"terrain top plane", "terrain", "terrain far field", "sky", "resolve"}));
   // Timed passes (FrameSettings::timePasses, `bench flight --pass-times`): one step per pass, in the frame's
-  // order, after the preparation; each one's times non-negative, the same picture as without, and nothing
-  // recorded when it is off.
+  // order, after the preparation and the terrain drawer's packing; each one's times non-negative, the same
+  // picture as without, and nothing recorded when it is off.
   const auto untimed = testing::renderRgb(*scene.renderer, target, fs, list);
   EXPECT_TRUE(scene.renderer->lastPassTimes().empty());
   fs.timePasses = true;
   EXPECT_EQ(testing::renderRgb(*scene.renderer, target, fs, list), untimed);
   const auto& steps = scene.renderer->lastPassTimes();
-  ASSERT_EQ(steps.size(), scene.renderer->lastPasses().size() + 1);
-  EXPECT_EQ(steps.front().name, "prepare");
+  ASSERT_EQ(steps.size(), scene.renderer->lastPasses().size() + 2);
+  EXPECT_EQ(steps[0].name, "prepare");
+  EXPECT_EQ(steps[1].name, "terrain drawer");
   for (std::size_t k = 0; k < steps.size(); ++k) {
-    if (k > 0) {
-      EXPECT_EQ(steps[k].name, scene.renderer->lastPasses()[k - 1]);
+    if (k > 1) {
+      EXPECT_EQ(steps[k].name, scene.renderer->lastPasses()[k - 2]);
     }
     EXPECT_GE(steps[k].wall_ms, 0.0) << steps[k].name;
     EXPECT_GE(steps[k].cpu_ms, 0.0) << steps[k].name;

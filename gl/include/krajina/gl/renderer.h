@@ -104,7 +104,8 @@ struct GpuTimings {
 // One step of a frame timed with FrameSettings::timePasses: wall and process CPU milliseconds (all threads: a
 // software rasteriser's are the GPU's work) from the GPU's idle before it to its idle after it.
 struct PassTime {
-  std::string_view name;  // a pass's name (Renderer::lastPasses), or "prepare" for the work before the passes
+  // A pass's name (Renderer::lastPasses), or "prepare" and "terrain drawer" for the work before the passes.
+  std::string_view name;
   double wall_ms = 0.0;
   double cpu_ms = 0.0;
 };
@@ -196,7 +197,8 @@ class Renderer {
   const std::vector<std::string_view>& lastPasses() const { return last_passes_; }
   // With FrameSettings::timePasses, the last frame's steps in order: "prepare" (the lighting's, the
   // materials' and the sky's updates — the shadow map's pass, the splat cache's fill and the sky's LUTs
-  // among them — and the drawer's), then each other pass; empty without it.
+  // among them), "terrain drawer" (the terrain drawer's packing and upload of the frame's list), then each
+  // pass; empty without it.
   const std::vector<PassTime>& lastPassTimes() const { return last_pass_times_; }
   // The terrain program variants built so far, one per shading the frames asked for (FrameSettings::
   // genericTerrainProgram), and the last failed build's error (empty: every variant built; a failed one
