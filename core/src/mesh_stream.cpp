@@ -40,17 +40,22 @@ StreamMirrors::Written StreamMirrors::update(const MeshStream& s, int region, Ta
   generation_ = s.generation, frame_ = s.frame;
   Region& r = regions_[std::size_t(region)];
   Written w;
-  if (!r.valid) {
+  // Pages marked more than the stream holds (a fast camera: ~1000 changes a frame scatter over the
+  // vertex pages) cost more to copy one by one than it whole.
+  constexpr std::size_t kV = MeshStream::kVertexPage, kI = 3 * std::size_t(MeshStream::kTrianglePage);
+  const std::size_t marked = r.vertexPages.size() * kV * sizeof(StreamVertex) +
+                             r.indexPages.size() * kI * sizeof(std::uint32_t),
+                    whole = s.vertices.size_bytes() + s.indices.size_bytes();
+  if (!r.valid || marked >= whole) {
     std::memcpy(target.vertices, s.vertices.data(), s.vertices.size_bytes());
     std::memcpy(target.indices, s.indices.data(), s.indices.size_bytes());
-    w = {true, s.vertices.size_bytes() + s.indices.size_bytes()};
+    w = {true, whole};
     invalidate(region);
     r.valid = true;
     return w;
   }
   // Pages only ever grow within a generation (freed slots and pages are reused), so every page marked
   // lies in the stream; the last vertex page may be partly used.
-  constexpr std::size_t kV = MeshStream::kVertexPage, kI = 3 * std::size_t(MeshStream::kTrianglePage);
   for (const std::uint32_t p : r.vertexPages) {
     const std::size_t first = std::size_t(p) * kV;
     const std::size_t count = std::min(kV, s.vertices.size() - std::min(first, s.vertices.size()));

@@ -3,7 +3,8 @@
 // up to date when it is written again with the union of the pages changed since it was last written. The
 // union is of page numbers and the copy reads the pages' current contents, so no old delta is ever kept.
 // A region that holds another generation of the stream (or something else: invalidate) gets all of it, and
-// so do all of them when a frame's changes were not seen (a list passed over): frame numbers say so.
+// so do all of them when a frame's changes were not seen (a list passed over): frame numbers say so; and so
+// does one whose marked pages hold as many bytes as the whole stream (a fast camera).
 //
 // The GL drawer (gl/src/drawer_dynamic.cpp) writes into its mapped regions through this; tests write into
 // plain memory, the CPU model of that drawer.
