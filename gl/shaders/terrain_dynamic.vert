@@ -25,7 +25,7 @@ void main() {
   precise float dy = max(max(0.0, vertex_b.z - eye.y), eye.y - vertex_b.w);
   precise float d = sqrt(dxz * dxz + dy * dy);
   precise float e = draw_a.w * vertex_b.x;
-  precise float p = d > 0.0 ? e / d : (e > 0.0 ? 1.0 / 0.0 : 0.0);
+  precise float p = d > 0.0 ? e / d : (e > 0.0 ? uintBitsToFloat(0x7F800000u) : 0.0);  // +inf
   precise float t = tau > split_at ? clamp((p - split_at) / (tau - split_at), 0.0, 1.0) : 1.0;
   precise float y = t >= 1.0 ? vertex_a.y : vertex_a.w + t * (vertex_a.y - vertex_a.w);
   emitTerrainVertex(vec3(vertex_a.x, y, vertex_a.z), 0.0);
