@@ -117,7 +117,7 @@
 // line a look where three tables took three) = 24.125 B; the queues add the stream's vertex table (4 B:
 // sample → slot) = 16.125 B, and
 // per mesh vertex 36 B (its StreamVertex and its sample; 44 B with a CPU position and a band place before),
-// per triangle 12 B of indices + 8 B of key in its page (a page's unused places too: 1.2–1.5× the
+// per triangle 12 B of indices + 8 B of key in its page (a page's unused places too: 1.4–1.6× the
 // triangles on the benchmark's flight) + 16 B or more of table; the frame's list is 20 B per run of pages
 // and 4 B per page written (it was 12 B per vertex + 12 B per drawn triangle, copied each frame); the drawer
 // keeps three mirrors of the stream on the GPU (32 B per vertex slot + 12 B per page place, each). The
