@@ -134,7 +134,8 @@ void TerrainDrawer::draw(DrawSet set) const {
   if (count <= 0) return;
   glBindVertexArray(vao_.id());
   glBindBuffer(GL_DRAW_INDIRECT_BUFFER, command_buffer_.id());
-  // Nearest first (prepare's order): each chunk's flush hands the rasteriser the nearest pixels first.
+  // In the draws' order: nearest first for the kinds whose pack sorts (the rasteriser gets the nearest
+  // pixels first); ROAM's stream runs are in storage order, which only overlaps the stages.
   const GLsizei chunk = (count + GLsizei(flush_chunks_) - 1) / GLsizei(flush_chunks_);
   for (GLsizei at = first; at < end; at += chunk) {
     glMultiDrawElementsIndirect(GL_TRIANGLES, GL_UNSIGNED_INT,

@@ -94,7 +94,13 @@ void TerrainLighting::composeSurface() {
   glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id());
   glBindImageTexture(KRAJINA_IMAGE_OUT, surface_texture_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
   glDispatchCompute(GLuint((field_->width() + 7) / 8), GLuint((field_->height() + 7) / 8), 1);
-  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
+  // Sampled by the terrain's passes; read back by tests (glGetTextureImage).
+  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
+  // Leave nothing bound (the frame's passes bind what they read; RendererGLTest checks nothing is left).
+  glBindTextureUnit(KRAJINA_TEX_HEIGHT, 0);
+  glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, 0);
+  glBindImageTexture(KRAJINA_IMAGE_OUT, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+  glUseProgram(0);
 }
 
 TerrainLighting::~TerrainLighting() {
@@ -305,7 +311,6 @@ void TerrainLighting::addInputs(Pass& pass) const {
   pass.read(KRAJINA_TEX_SUN_VISIBILITY, sun_visibility_texture_.id())
       .read(KRAJINA_TEX_SUN_VISIBILITY_T,
             sun_visibility_t_texture_ ? sun_visibility_t_texture_.id() : sun_visibility_texture_.id())
-      .read(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id())
       .uniforms(KRAJINA_UBO_LIGHTING, lighting_ubo_.id());
   // The shadow sampler must always have a depth texture with comparison bound (a sampler2DShadow over no
   // texture is undefined), so the map is bound whenever it exists, used or not.

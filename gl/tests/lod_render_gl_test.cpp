@@ -11,6 +11,7 @@
 #include "gl_test_support.h"
 #include "krajina/core/cdlod.h"
 #include "krajina/core/lod.h"
+#include "krajina/core/roam.h"
 #include "krajina/core/sun.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
@@ -354,6 +355,46 @@ TEST(LodRenderGLTest, RusticShaderMatchesItsCpuTwin) {
   ASSERT_EQ(gpu.size(), cpu.size());
   testing::saveForInspection("rustic_gpu", gpu, kW, kH);
   testing::saveForInspection("rustic_cpu", cpu, kW, kH);
+  EXPECT_LE(pixelsDiffering(gpu, cpu), std::size_t(20));
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// ROAM's queues: the stream's geomorph runs in terrain_dynamic.vert; its CPU twin (roamStreamHeight, through
+// drawnTriangles) is what `krajina mesh` writes and the τ tests measure. A camera low over the hills, after a
+// few frames of a slow walk, so that many split vertices are inside their morph band.
+TEST(LodRenderGLTest, RoamShaderMatchesItsCpuTwin) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const Heightfield field = testing::hills();
+  auto roam = makeLodMethod("roam");
+  ASSERT_TRUE(roam.ok());
+  ASSERT_TRUE((*roam)->build(field, {}).ok());
+  Camera cam;
+  DrawList list;
+  for (int frame = 0; frame < 4; ++frame) {
+    cam.position_m = {2300.0 + 3.0 * frame, 0.0, 3900.0 - 5.0 * frame};
+    cam.position_m.y = field.sampleBilinear(float(cam.position_m.x), float(cam.position_m.z)) + 60.0;
+    cam.yaw_deg = 10.0;
+    cam.pitch_deg = -12.0;
+    (*roam)->select(View::fromCamera(cam, kW, kH), 2.0f, list);
+  }
+  ASSERT_NE(list.stream.generation, 0u) << "the stream path is not the one drawn";
+  const View view = View::fromCamera(cam, kW, kH);
+  CpuTwin twin(**roam, view, list);
+  // Vertices inside the band: their twin height lies strictly between the mean of their hypotenuse's ends
+  // (a.w) and their own (a.y), so an inverted or missing morph in the shader moves them.
+  std::size_t morphing = 0;
+  for (const StreamVertex& v : list.stream.vertices) {
+    if (v.a.w == v.a.y) continue;
+    const float y = roamStreamHeight(v, list.stream.morph);
+    morphing += y != v.a.y && y != v.a.w;
+  }
+  ASSERT_GT(morphing, 50u);
+  const std::vector<std::uint8_t> gpu = renderWireframe(field, **roam, cam, list);
+  const std::vector<std::uint8_t> cpu = renderWireframe(field, twin.mesh, cam, twin.draws);
+  ASSERT_EQ(gpu.size(), cpu.size());
+  testing::saveForInspection("roam_gpu", gpu, kW, kH);
+  testing::saveForInspection("roam_cpu", cpu, kW, kH);
   EXPECT_LE(pixelsDiffering(gpu, cpu), std::size_t(20));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }

@@ -32,8 +32,8 @@ class SunShadowMap {
                                                       int caster_max = 1025);
 
   // Renders the depth pass when the sun moved (returns true), otherwise does nothing. `inputs` holds what
-  // the caster reads: the height texture and the Terrain block (TerrainLighting::addHeightInputs); the pass's
-  // target, state, program and draw are this class's.
+  // the caster reads: the height (and surface) texture and the Terrain block
+  // (TerrainLighting::addHeightInputs); the pass's target, state, program and draw are this class's.
   bool update(const glm::vec3& sun_direction, Pass inputs);
 
   const glm::mat4& lightViewProj() const { return light_view_proj_; }  // world metres → light clip

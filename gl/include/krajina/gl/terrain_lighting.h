@@ -87,8 +87,9 @@ class TerrainLighting {
   Update update(const TerrainLightingFrame& frame);
   ~TerrainLighting();  // joins the thread retiring a streamed field's relighter, if any
 
-  // What a surface lit like the terrain reads: the height, surface, sun and sky visibility textures, the
-  // shadow map, the Terrain and Lighting blocks.
+  // What a surface lit like the terrain reads: the height, surface (with the sky visibility) and sun
+  // visibility textures, the shadow map, the Terrain and Lighting blocks. (The sky visibility texture itself
+  // is only the surface's compose input.)
   void addInputs(Pass& pass) const;
   // What reads only the heights: the height and surface textures and the Terrain block (shadow caster,
   // vertex shaders, the splat cache's fill).
