@@ -331,6 +331,19 @@ TEST(LodRenderGLTest, ClipmapTexturesFollowTheCameraAndMatchTheCpuTwin) {
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
+// The pixels in which the wireframe the GPU draws from `list` differs from its CPU twin's (drawnTriangles);
+// both images saved as <name>_gpu and <name>_cpu.
+std::size_t gpuAgainstTwin(const Heightfield& field, LodMethod& method, const Camera& cam,
+                           const DrawList& list, const std::string& name) {
+  CpuTwin twin(method, View::fromCamera(cam, kW, kH), list);
+  const std::vector<std::uint8_t> gpu = renderWireframe(field, method, cam, list);
+  const std::vector<std::uint8_t> cpu = renderWireframe(field, twin.mesh, cam, twin.draws);
+  EXPECT_EQ(gpu.size(), cpu.size());
+  testing::saveForInspection(name + "_gpu", gpu, kW, kH);
+  testing::saveForInspection(name + "_cpu", cpu, kW, kH);
+  return gpu.size() == cpu.size() ? pixelsDiffering(gpu, cpu) : gpu.size();
+}
+
 // RUSTiC's clusters placed by terrain_clusters.vert and by its CPU twin (expandClusters) give the same
 // wireframe: the lattice, the corners and the heights agree.
 TEST(LodRenderGLTest, RusticShaderMatchesItsCpuTwin) {
@@ -349,13 +362,7 @@ TEST(LodRenderGLTest, RusticShaderMatchesItsCpuTwin) {
   DrawList list;
   (*rustic)->select(view, 2.0f, list);
   ASSERT_GT(list.clusters.size(), 20u);
-  CpuTwin twin(**rustic, view, list);
-  const std::vector<std::uint8_t> gpu = renderWireframe(field, **rustic, cam, list);
-  const std::vector<std::uint8_t> cpu = renderWireframe(field, twin.mesh, cam, twin.draws);
-  ASSERT_EQ(gpu.size(), cpu.size());
-  testing::saveForInspection("rustic_gpu", gpu, kW, kH);
-  testing::saveForInspection("rustic_cpu", cpu, kW, kH);
-  EXPECT_LE(pixelsDiffering(gpu, cpu), std::size_t(20));
+  EXPECT_LE(gpuAgainstTwin(field, **rustic, cam, list, "rustic"), std::size_t(20));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
@@ -379,8 +386,6 @@ TEST(LodRenderGLTest, RoamShaderMatchesItsCpuTwin) {
     (*roam)->select(View::fromCamera(cam, kW, kH), 2.0f, list);
   }
   ASSERT_NE(list.stream.generation, 0u) << "the stream path is not the one drawn";
-  const View view = View::fromCamera(cam, kW, kH);
-  CpuTwin twin(**roam, view, list);
   // Vertices inside the band: their twin height lies strictly between the mean of their hypotenuse's ends
   // (a.w) and their own (a.y), so an inverted or missing morph in the shader moves them.
   std::size_t morphing = 0;
@@ -390,12 +395,7 @@ TEST(LodRenderGLTest, RoamShaderMatchesItsCpuTwin) {
     morphing += y != v.a.y && y != v.a.w;
   }
   ASSERT_GT(morphing, 50u);
-  const std::vector<std::uint8_t> gpu = renderWireframe(field, **roam, cam, list);
-  const std::vector<std::uint8_t> cpu = renderWireframe(field, twin.mesh, cam, twin.draws);
-  ASSERT_EQ(gpu.size(), cpu.size());
-  testing::saveForInspection("roam_gpu", gpu, kW, kH);
-  testing::saveForInspection("roam_cpu", cpu, kW, kH);
-  EXPECT_LE(pixelsDiffering(gpu, cpu), std::size_t(20));
+  EXPECT_LE(gpuAgainstTwin(field, **roam, cam, list, "roam"), std::size_t(20));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
