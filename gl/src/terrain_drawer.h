@@ -216,7 +216,7 @@ class TerrainDrawer {
   // draw() issues a set in this many chunks with a glFlush between them on a software rasteriser (1 on a
   // GPU): llvmpipe bins a whole submission before its rasteriser threads start on it, so a flush after the
   // nearest draws lets them shade those pixels while the render thread still runs the vertex shader and
-  // bins the rest (1280×720 CDLOD flight: 66 → 57–59 ms wall, the same CPU).
+  // bins the rest (1280×720 CDLOD flight, the same CPU; wall 66 → 57–59 ms in one idle run, README).
   int flush_chunks_ = 1;
 };
 
