@@ -135,6 +135,14 @@ inline double laplacianVariance(const std::vector<std::uint8_t>& rgb, int w, int
   return var / double(v.size());
 }
 
+// laplacianVariance of the bottom third of a w × h picture (the ground within a few metres in the tests'
+// ground-level frames), recorded in the test's XML as laplacian_variance_<name>.
+inline double nearGroundEnergy(const std::vector<std::uint8_t>& rgb, int w, int h, const std::string& name) {
+  const double e = laplacianVariance(rgb, w, h, 2 * h / 3, h);
+  ::testing::Test::RecordProperty("laplacian_variance_" + name, std::to_string(e));
+  return e;
+}
+
 // Shimmer: the luminance change from picture a to b over rows [y0, y1), relative to a's own horizontal
 // contrast there.
 inline double changeOverContrast(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,

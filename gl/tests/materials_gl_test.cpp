@@ -20,9 +20,6 @@ constexpr int kW = 320, kH = 180;
 float luminance(const std::vector<std::uint8_t>& rgb, int x, int y) {
   return testing::luminance(rgb, kW, x, y);
 }
-double laplacianVariance(const std::vector<std::uint8_t>& rgb, int y0, int y1) {
-  return testing::laplacianVariance(rgb, kW, kH, y0, y1);
-}
 
 double meanLuminance(const std::vector<std::uint8_t>& rgb, int y0, int y1) {
   double sum = 0.0;
@@ -98,12 +95,9 @@ TEST_F(MaterialsGLTest, SplattingPutsDetailOnTheNearGround) {
   testing::saveForInspection("materials-ground-splat", splat, kW, kH);
   testing::saveForInspection("materials-ground-detail", detail, kW, kH);
   // The bottom third is ground within a few metres.
-  const double e_plain = laplacianVariance(plain, 2 * kH / 3, kH);
-  const double e_splat = laplacianVariance(splat, 2 * kH / 3, kH);
-  const double e_detail = laplacianVariance(detail, 2 * kH / 3, kH);
-  RecordProperty("laplacian_variance_texture", std::to_string(e_plain));
-  RecordProperty("laplacian_variance_splat", std::to_string(e_splat));
-  RecordProperty("laplacian_variance_detail", std::to_string(e_detail));
+  const double e_plain = testing::nearGroundEnergy(plain, kW, kH, "texture");
+  const double e_splat = testing::nearGroundEnergy(splat, kW, kH, "splat");
+  const double e_detail = testing::nearGroundEnergy(detail, kW, kH, "detail");
   EXPECT_GT(e_splat, 10.0 * e_plain) << e_splat << " vs " << e_plain;
   EXPECT_GT(e_detail, 3.0 * e_plain) << e_detail << " vs " << e_plain;
 }

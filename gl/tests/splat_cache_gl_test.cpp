@@ -22,10 +22,6 @@ namespace {
 
 constexpr int kW = 320, kH = 180;
 
-double laplacianVariance(const std::vector<std::uint8_t>& rgb, int y0, int y1) {
-  return testing::laplacianVariance(rgb, kW, kH, y0, y1);
-}
-
 // The absolute differences of two pictures' channels over rows [y0, y1): mean and a percentile.
 struct Difference {
   double mean = 0.0, p95 = 0.0;
@@ -139,12 +135,9 @@ TEST_F(SplatCacheGLTest, TheNearGroundKeepsItsDetail) {
   const auto plain = render(fs);
   fs.materials = MaterialMode::Splat;
   const auto [direct, cached] = both(fs, "ground");
-  const double e_plain = laplacianVariance(plain, 2 * kH / 3, kH);
-  const double e_direct = laplacianVariance(direct, 2 * kH / 3, kH);
-  const double e_cached = laplacianVariance(cached, 2 * kH / 3, kH);
-  RecordProperty("laplacian_variance_texture", std::to_string(e_plain));
-  RecordProperty("laplacian_variance_direct", std::to_string(e_direct));
-  RecordProperty("laplacian_variance_cached", std::to_string(e_cached));
+  const double e_plain = testing::nearGroundEnergy(plain, kW, kH, "texture");
+  const double e_direct = testing::nearGroundEnergy(direct, kW, kH, "direct");
+  const double e_cached = testing::nearGroundEnergy(cached, kW, kH, "cached");
   EXPECT_GT(e_cached, 10.0 * e_plain) << e_cached << " vs " << e_plain;
   // Neither blurred nor sharpened beside the direct splat (measured: 608–693 against 680).
   EXPECT_GT(e_cached, 0.7 * e_direct) << e_cached << " vs " << e_direct;
