@@ -142,7 +142,27 @@ std::size_t SplatCacheSchedule::plan(glm::dvec2 ground_m, int first, int last, s
   if (limited) budget = std::max(budget, std::size_t(n));
   std::size_t left = budget, planned = 0;
   std::vector<TexelRect> stale;
+  // The camera's last move, in metres along its longer axis (0 on the first plan).
+  const glm::dvec2 moved = last_ground_ ? glm::abs(ground_m - *last_ground_) : glm::dvec2(0.0);
+  last_ground_ = ground_m;
+  const double speed_m = std::max(moved.x, moved.y);
+  // Whether the refill in `sl` (of `level`, rows [0, rowsFilled) done, at its origin) would end more than n/4
+  // texels off the camera's window `desired`, at the rows this frame leaves and the camera's last move.
+  const auto outrun = [&](int level, const Slot& sl, glm::ivec2 desired) {
+    if (!limited) return false;
+    const std::size_t rows_per_frame = left / std::size_t(n);
+    if (rows_per_frame == 0) return false;  // nothing is filled this frame anyway
+    const std::size_t frames = (std::size_t(n - sl.rowsFilled) + rows_per_frame - 1) / rows_per_frame;
+    const glm::ivec2 off = glm::abs(desired - sl.origin);
+    const double drift = double(std::max(off.x, off.y)) + speed_m / layout_.texel_m(level) * double(frames);
+    return drift > 0.25 * double(n);
+  };
   const auto fillRows = [&](Slot& sl, int level, int s) {
+    const glm::ivec2 desired = layout_.origin(level, ground_m);
+    if (outrun(level, sl, desired)) {
+      sl = Slot{level, false, desired, 0};     // restarted where the camera is ...
+      if (outrun(level, sl, desired)) return;  // ... and not filled while the camera outruns even that
+    }
     const int rows_left = n - sl.rowsFilled;
     const int rows =
         limited ? int(std::min<std::size_t>(std::size_t(rows_left), left / std::size_t(n))) : rows_left;

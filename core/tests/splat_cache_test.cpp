@@ -250,5 +250,47 @@ TEST(SplatCacheTest, AnUnlimitedPlanFillsEveryLevelAtOnceAndAStillCameraCostsNot
   EXPECT_EQ(fills[1].level, 1);
 }
 
+TEST(SplatCacheTest, ALevelTheCameraOutrunsIsNotFilledUntilItSlowsDown) {
+  // 64 texels a side, levels of 0.5, 1, 2, 4 and 8 m; a budget of 44 rows a frame. At 40 m a frame the
+  // three coarse levels move 20, 10 and 5 texels a frame (at most 44 rows together) and stay valid; the two
+  // finest (80 and 40 texels a frame) cannot keep up: each must be refilled whole, in more frames than the
+  // camera takes to leave it, so they are left invalid and get nothing.
+  const auto layout = SplatCacheLayout::make({64, 5, 0.5, 4});
+  ASSERT_TRUE(layout.ok());
+  const std::size_t budget = 64 * 44;
+  SplatCacheSchedule schedule(*layout);
+  std::vector<SplatCacheSchedule::Fill> fills;
+  glm::dvec2 c(1000.0, 500.0);
+  for (int frame = 0; frame < 20; ++frame) {  // still: everything fills
+    fills.clear();
+    schedule.plan(c, 0, 4, budget, fills);
+  }
+  for (int level = 0; level <= 4; ++level) EXPECT_TRUE(schedule.slot(level).valid) << level;
+  for (int frame = 0; frame < 60; ++frame) {
+    c.x += 40.0;
+    fills.clear();
+    const std::size_t planned = schedule.plan(c, 0, 4, budget, fills);
+    if (frame < 10) continue;
+    // Only the coarse levels' moves (20 + 12 + 8 columns at most): the rest of the budget is not spent.
+    EXPECT_LE(planned, std::size_t(64 * 40)) << "frame " << frame;
+    for (const auto& f : fills) EXPECT_GE(f.level, 2) << "frame " << frame;
+    for (int level = 2; level <= 4; ++level) {
+      const auto& sl = schedule.slot(level);
+      EXPECT_TRUE(sl.valid) << "frame " << frame << " level " << level;
+      EXPECT_EQ(sl.origin, layout->origin(level, c)) << "frame " << frame << " level " << level;
+    }
+    for (int level = 0; level <= 1; ++level) EXPECT_FALSE(schedule.slot(level).valid) << level;
+  }
+  // Stopped: the finest levels come back within a few frames, at the camera's window.
+  for (int frame = 0; frame < 10; ++frame) {
+    fills.clear();
+    schedule.plan(c, 0, 4, budget, fills);
+  }
+  for (int level = 0; level <= 4; ++level) {
+    EXPECT_TRUE(schedule.slot(level).valid) << level;
+    EXPECT_EQ(schedule.slot(level).origin, layout->origin(level, c)) << level;
+  }
+}
+
 }  // namespace
 }  // namespace krajina

@@ -28,10 +28,17 @@ SplatTexel splatCacheFetch(int k, vec2 xz) {
   vec4 lv = splatCache.level[k];
   vec3 uv = vec3(xz * lv.z - lv.xy, max(lv.w, 0.0));
   SplatTexel t;
-  t.albedo = texture(u_splat_cache_albedo, uv).rgb;
-  t.tilt = texture(u_splat_cache_tilt, uv).rgb * 2.0 - 1.0;
+  // The levels have one mip each: an explicit level 0 (these reads may sit in non-uniform control flow).
+  t.albedo = textureLod(u_splat_cache_albedo, uv, 0.0).rgb;
+  t.tilt = textureLod(u_splat_cache_tilt, uv, 0.0).rgb * 2.0 - 1.0;
   return t;
 }
+
+// The blend between two levels runs over the middle of the fractional level only (as GPUs' "brilinear"
+// filtering does): outside it a pixel reads one level, and each level's reads sit in a loop run while a
+// pixel of the block needs them (a software rasteriser runs both sides of a branch but leaves a loop that
+// none of its pixels enters), so most blocks read two textures instead of four.
+const float kSplatCacheBlendFrom = 0.3, kSplatCacheBlendTo = 0.7;
 
 SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour) {
   float footprint = max(length(fp.dx.xz), length(fp.dy.xz));
@@ -40,13 +47,23 @@ SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour) {
   float lambda = max(log2(max(footprint * splatCache.invFinestTexel, 2.0 * reach)), 0.0);
   int a = min(int(lambda), KRAJINA_SPLAT_CACHE_MAX_LEVELS - 2);
   float f = clamp(lambda - float(a), 0.0, 1.0);
+  f = smoothstep(kSplatCacheBlendFrom, kSplatCacheBlendTo, f);
   float c1 = splatCacheCoverage(a, xz), c2 = splatCacheCoverage(a + 1, xz);
   float w1 = (1.0 - f) * c1;
   float w2 = (1.0 - w1) * c2;
-  SplatTexel s1 = splatCacheFetch(a, xz), s2 = splatCacheFetch(a + 1, xz);
-  float macro = texture(u_detail, macroUv(xz)).r;
+  vec2 macro_uv = macroUv(xz);
+  float macro =
+      textureGrad(u_detail, macro_uv, fp.dx.xz * material.macroTileInv, fp.dy.xz * material.macroTileInv).r;
   SplatTexel out_s;
-  out_s.albedo = s1.albedo * w1 + s2.albedo * w2 + colour * (0.8 + 0.4 * macro) * (1.0 - w1 - w2);
-  out_s.tilt = s1.tilt * w1 + s2.tilt * w2;
+  out_s.albedo = colour * (0.8 + 0.4 * macro) * (1.0 - w1 - w2);
+  out_s.tilt = vec3(0.0);
+  // Levels a and a + 1 from the first with a weight to the last (bounds that vary per pixel: a loop the
+  // compiler keeps).
+  for (int k = w1 > 0.0 ? 0 : 1; k < (w2 > 0.0 ? 2 : 1); ++k) {
+    float w = k == 0 ? w1 : w2;
+    SplatTexel t = splatCacheFetch(a + k, xz);
+    out_s.albedo += t.albedo * w;
+    out_s.tilt += t.tilt * w;
+  }
   return out_s;
 }

@@ -24,13 +24,19 @@
 //   is left of the budget moves (its stale rectangles are filled), one that does not lags where it is and
 //   stays valid for the window it holds; a level whose move can never fit (larger than the whole budget), or
 //   that was just assigned to its slot, is refilled whole, in rows, over as many frames as it takes, and is
-//   not valid (not read) until its last row is filled.
+//   not valid (not read) until its last row is filled. A refill the camera would outrun is not spent on: from
+//   the camera's last move (texels of that level a frame) and the rows this frame's budget leaves, a refill
+//   that would end more than n/4 texels off the camera's window is restarted at the camera's window, and is
+//   not filled at all while even a fresh one would (a level that cannot keep up with the camera is left
+//   invalid, and the pixels read the coarser levels instead, rather than filling texels nobody reads).
 // clang-format on
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
+#include <glm/common.hpp>
 #include <glm/vec2.hpp>
 
 #include "krajina/core/result.h"
@@ -123,6 +129,7 @@ class SplatCacheSchedule {
  private:
   SplatCacheLayout layout_;
   std::vector<Slot> slots_;
+  std::optional<glm::dvec2> last_ground_;  // the camera's ground position at the last plan
 };
 
 }  // namespace krajina
