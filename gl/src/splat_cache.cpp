@@ -72,7 +72,14 @@ int SplatCache::update(const SplatCacheFrame& f, const Heightfield& field, const
   const int first = l.firstLevel(f.camera_m.y - below, f.pixelAngle_rad * std::exp2(double(lod_bias_)),
                                  f.steepestDown_rad, first_level_, 0.3);
   first_level_ = first;
-  const int last = first + l.slots() - 1;
+  // The coarsest level a pixel reads: the first whose reliable half window (the shader's invReach0 below)
+  // holds every point the splat shows (out to the far field, farFieldFrom_m), and one more for the grazing
+  // pixels there whose footprint asks for it; beyond it the colour map times the macro variation, which is
+  // what so coarse a level holds. Coarser levels are not filled (on bench flight's path 4 of the 9).
+  const double reliable = 0.5 * n - l.params().snap - 1.0 - blend_texels_;
+  const double reach_m = double(materials.farFieldFrom_m()) * 0.5 * n / reliable;
+  const int last = std::isfinite(reach_m) ? std::min(first + l.slots() - 1, l.lastLevel(first, reach_m) + 1)
+                                          : first + l.slots() - 1;
   fills_.clear();
   stats_.lastTexels = schedule_.plan(ground, first, last, f.budget_texels, fills_);
   stats_.totalTexels += stats_.lastTexels;
@@ -131,7 +138,7 @@ int SplatCache::update(const SplatCacheFrame& f, const Heightfield& field, const
   u.blendTexels = blend_texels_;
   // Level 0's half window that surely holds a point: the camera lies within `snap` texels of its centre,
   // and a level fades out over blendTexels inside a texel of margin.
-  u.invReach0 = float(1.0 / ((0.5 * n - l.params().snap - 1.0 - blend_texels_) * l.texel_m(first)));
+  u.invReach0 = float(1.0 / (reliable * l.texel_m(first)));
   u.texels = float(n);
   stats_.validLevels = 0;
   for (int k = 0; k < l.slots(); ++k) {

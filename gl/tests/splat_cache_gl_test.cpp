@@ -211,7 +211,9 @@ TEST_F(SplatCacheGLTest, AToroidalUpdateEqualsAFillFromScratch) {
       ++compared;
     }
   }
-  EXPECT_GE(compared, 2 * 8);
+  // Every active level out to the splat's reach (7 here, from the finest the ground's footprint needs).
+  EXPECT_EQ(compared, 2 * moved.stats().validLevels);
+  EXPECT_GE(moved.stats().validLevels, 6);
 }
 
 // The SplatCache block's C++ layout is the program's (std140), by introspection of the cache's variant.

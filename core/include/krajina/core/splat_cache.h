@@ -18,8 +18,8 @@
 //   active range [first, last] can slide with the camera's height and only the level it brings in is refilled.
 //   first: the finest level whose texel is at most the nearest ground's pixel footprint (height above the
 //   ground × the pixel's angle): a finer one would only be minified; last: at most first + slots − 1
-//   (lastLevel: the first level whose half window reaches `reach_m`; gl::SplatCache keeps every slot
-//   active, last = first + slots − 1).
+//   (lastLevel: the first level whose half window reaches `reach_m`; gl::SplatCache asks it for the splat's
+//   reach, its far field, and adds one level for grazing footprints there).
 // Schedule: per frame, coarse levels first, at most `budget` texels (0: no limit): a level whose move fits what
 //   is left of the budget moves (its stale rectangles are filled), one that does not lags where it is and
 //   stays valid for the window it holds; a level whose move can never fit (larger than the whole budget), or
