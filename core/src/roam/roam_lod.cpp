@@ -225,9 +225,12 @@ struct RoamLod::Impl {
   }
   [[gnu::always_inline]] Cull classify(glm::ivec2 v, float radius_m, std::uint16_t low_q,
                                        std::uint16_t high_q) const {
+    return classify(v, radius_m, map.heightBase_m + float(low_q) * map.heightQuantum_m,
+                    map.heightBase_m + float(high_q) * map.heightQuantum_m);
+  }
+  // The same with the interval in metres (lowOf, highOf).
+  [[gnu::always_inline]] Cull classify(glm::ivec2 v, float radius_m, float low, float high) const {
     const glm::vec3 c(float(double(v.x) * spacing - eye.x), 0.0f, float(double(v.y) * spacing - eye.z));
-    const float low = map.heightBase_m + float(low_q) * map.heightQuantum_m,
-                high = map.heightBase_m + float(high_q) * map.heightQuantum_m;
     const glm::vec3 lo(c.x - radius_m, low - float(eye.y), c.z - radius_m),
         hi(c.x + radius_m, high - float(eye.y), c.z + radius_m);
 #if defined(__SSE2__)
@@ -273,10 +276,23 @@ struct RoamLod::Impl {
     __m128 x, y, z, w, mx, my, mz;
   };
   PlaneBlock planeBlocks[2];
+  // Each plane's components and masks in all four lanes (outsideFine: four volumes a step).
+  struct PlaneLanes {
+    __m128 x, y, z, w, mx, my, mz;
+  };
+  PlaneLanes planeLanes[6];
 #endif
   void setFrustum(const Frustum& f) {
     frustum = f;
 #if defined(__SSE2__)
+    for (int k = 0; k < 6; ++k) {
+      const glm::vec4 p = f.planes[std::size_t(k)];
+      auto mask = [](float c) {
+        return _mm_castsi128_ps(_mm_set1_epi32(c >= 0 ? -1 : 0));
+      };
+      planeLanes[k] = {_mm_set1_ps(p.x), _mm_set1_ps(p.y), _mm_set1_ps(p.z), _mm_set1_ps(p.w),
+                       mask(p.x),        mask(p.y),        mask(p.z)};
+    }
     alignas(16) float c[7][8] = {};
     for (int k = 0; k < 8; ++k) {
       const glm::vec4 p = k < 6 ? f.planes[std::size_t(k)] : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
@@ -540,10 +556,65 @@ struct RoamLod::Impl {
     std::vector<std::uint32_t> pages;
     std::uint32_t count;
     // A fine bucket (depth fineDepth, while its triangle exists): its coarse bucket and its place in that
-    // bucket's list; a coarse one: its fine buckets.
+    // bucket's list; a coarse one: its fine buckets (at most 64: six levels).
     std::uint32_t parent, place;
     std::vector<std::uint32_t> fine;
+    float low, high;  // its diamond's interval in metres (classify's)
+    // A coarse bucket: its fine buckets' volumes in the order of `fine` (their centres' x·spacing and
+    // z·spacing, the classify's doubles, and their intervals), so that culling them reads one short
+    // array each instead of an error map entry per bucket and tests four at a time (outsideFine). Sized to
+    // a multiple of four; the lanes past fine.size() are not looked at.
+    std::vector<double> fineX, fineZ;
+    std::vector<float> fineLow, fineHigh;
   };
+  // A coarse bucket's fine buckets (Bucket::fineX…) of disc radius radius_m that are outside the frustum:
+  // bit k for its k-th fine bucket where classify(…) == Cull::Out, from the same floats in the same order
+  // (so the same answers bit for bit), four buckets a step; the bits past its fine.size() are 0.
+  std::uint64_t outsideFine(const Bucket& b, float radius_m) const {
+    const std::size_t count = b.fine.size();
+    std::uint64_t out_bits = 0;
+    const float eye_y = float(eye.y);
+#if defined(__SSE2__)
+    const __m128d ex = _mm_set1_pd(eye.x), ez = _mm_set1_pd(eye.z);
+    const __m128 r = _mm_set1_ps(radius_m), ey = _mm_set1_ps(eye_y), zero = _mm_setzero_ps();
+    auto pick = [](__m128 mask, __m128 if_set, __m128 if_clear) {
+      return _mm_or_ps(_mm_and_ps(mask, if_set), _mm_andnot_ps(mask, if_clear));
+    };
+    for (std::size_t k = 0; k < count; k += 4) {
+      // classify's c.x = float(x·spacing − eye.x) (and z), lo and hi.
+      const __m128 cx = _mm_movelh_ps(_mm_cvtpd_ps(_mm_sub_pd(_mm_loadu_pd(&b.fineX[k]), ex)),
+                                      _mm_cvtpd_ps(_mm_sub_pd(_mm_loadu_pd(&b.fineX[k + 2]), ex)));
+      const __m128 cz = _mm_movelh_ps(_mm_cvtpd_ps(_mm_sub_pd(_mm_loadu_pd(&b.fineZ[k]), ez)),
+                                      _mm_cvtpd_ps(_mm_sub_pd(_mm_loadu_pd(&b.fineZ[k + 2]), ez)));
+      const __m128 lx = _mm_sub_ps(cx, r), hx = _mm_add_ps(cx, r), lz = _mm_sub_ps(cz, r),
+                   hz = _mm_add_ps(cz, r), ly = _mm_sub_ps(_mm_loadu_ps(&b.fineLow[k]), ey),
+                   hy = _mm_sub_ps(_mm_loadu_ps(&b.fineHigh[k]), ey);
+      __m128 out = zero;
+      for (const PlaneLanes& p : planeLanes) {
+        const __m128 far = _mm_add_ps(
+            _mm_add_ps(_mm_add_ps(_mm_mul_ps(p.x, pick(p.mx, hx, lx)), _mm_mul_ps(p.y, pick(p.my, hy, ly))),
+                       _mm_mul_ps(p.z, pick(p.mz, hz, lz))),
+            p.w);
+        out = _mm_or_ps(out, _mm_cmplt_ps(far, zero));
+      }
+      out_bits |= std::uint64_t(_mm_movemask_ps(out)) << k;
+    }
+#else
+    for (std::size_t k = 0; k < count; ++k) {
+      const glm::vec3 c(float(b.fineX[k] - eye.x), 0.0f, float(b.fineZ[k] - eye.z));
+      const glm::vec3 lo(c.x - radius_m, b.fineLow[k] - eye_y, c.z - radius_m),
+          hi(c.x + radius_m, b.fineHigh[k] - eye_y, c.z + radius_m);
+      for (const glm::vec4& p : frustum.planes) {
+        const glm::vec3 far(p.x >= 0 ? hi.x : lo.x, p.y >= 0 ? hi.y : lo.y, p.z >= 0 ? hi.z : lo.z);
+        if (p.x * far.x + p.y * far.y + p.z * far.z + p.w < 0.0f) {
+          out_bits |= std::uint64_t(1) << k;
+          break;
+        }
+      }
+    }
+#endif
+    return count >= 64 ? out_bits : out_bits & ((std::uint64_t(1) << count) - 1);
+  }
   static constexpr std::uint32_t kPage = MeshStream::kTrianglePage;
   bool streamOn = false;  // ROAM's queues (not the rebuild, not RUSTiC's clusters)
   // A frame with more changes than a sixteenth of the stream's triangles (a jump of the camera) stops
@@ -716,19 +787,36 @@ struct RoamLod::Impl {
     Bucket& k = buckets[b];
     k.centre = centre, k.depth = depth, k.parent = parent, k.place = 0, k.count = 0;
     k.pages.clear(), k.fine.clear();
+    k.fineX.clear(), k.fineZ.clear(), k.fineLow.clear(), k.fineHigh.clear();
+    const RoamErrorMap::Entry& e = map.entries[id(centre)];
+    k.low = lowOf(e), k.high = highOf(e);
     if (parent == kNone) {
       coarse.push_back(b);
     } else {
-      k.place = std::uint32_t(buckets[parent].fine.size());
-      buckets[parent].fine.push_back(b);
+      Bucket& p = buckets[parent];
+      k.place = std::uint32_t(p.fine.size());
+      p.fine.push_back(b);
+      if (p.fineX.size() < p.fine.size()) {
+        const std::size_t lanes = (p.fine.size() + 3) / 4 * 4;
+        p.fineX.resize(lanes, 0.0), p.fineZ.resize(lanes, 0.0);
+        p.fineLow.resize(lanes, 0.0f), p.fineHigh.resize(lanes, 0.0f);
+      }
+      setFineVolume(p, k.place, k);
     }
     return b;
   }
+  void setFineVolume(Bucket& coarse_bucket, std::uint32_t place, const Bucket& fine_bucket) const {
+    coarse_bucket.fineX[place] = double(fine_bucket.centre.x) * spacing;
+    coarse_bucket.fineZ[place] = double(fine_bucket.centre.y) * spacing;
+    coarse_bucket.fineLow[place] = fine_bucket.low, coarse_bucket.fineHigh[place] = fine_bucket.high;
+  }
   void dropBucket(std::uint32_t b) {  // an empty fine bucket (its pages are free)
     const Bucket& k = buckets[b];
-    std::vector<std::uint32_t>& list = buckets[k.parent].fine;
+    Bucket& p = buckets[k.parent];
+    std::vector<std::uint32_t>& list = p.fine;
     list[k.place] = list.back(), buckets[list[k.place]].place = k.place;
     list.pop_back();
+    if (k.place < list.size()) setFineVolume(p, k.place, buckets[list[k.place]]);
     freeBuckets.push_back(b);
   }
   void streamSplit(glm::ivec2 c, const RoamDiamond& d) {
@@ -833,39 +921,38 @@ struct RoamLod::Impl {
     };
     for (const std::uint32_t k : coarse) {
       const Bucket& b = buckets[k];
-      const Cull cls = cull ? classify(b.centre, radius[b.depth], map.entries[id(b.centre)]) : Cull::In;
+      const Cull cls = cull ? classify(b.centre, radius[b.depth], b.low, b.high) : Cull::In;
       if (cls == Cull::Out) continue;
       take(b);
-      for (const std::uint32_t f : b.fine) {
-        const Bucket& fb = buckets[f];
-        if (cls == Cull::Partial &&
-            classify(fb.centre, radius[fb.depth], map.entries[id(fb.centre)]) == Cull::Out)
-          continue;
-        take(fb);
-      }
+      // Its fine buckets (all inside its volume: an IN bucket's are IN) that are not outside.
+      const std::uint64_t outside =
+          cls == Cull::Partial && !b.fine.empty() ? outsideFine(b, radius[fineDepth]) : 0;
+      for (std::size_t f = 0; f < b.fine.size(); ++f)
+        if (!((outside >> f) & 1)) take(buckets[b.fine[f]]);
     }
-    // Runs: from each drawn page, on over drawn or free pages; a run ends at its last drawn page.
-    std::size_t run_start = kNone, run_end = 0;  // pages [run_start, run_end)
-    auto close = [&] {
-      if (run_start == kNone) return;
-      out.ranges.push_back({std::uint32_t(run_start * 3 * kPage),
-                            std::uint32_t((run_end - run_start) * 3 * kPage), 0, 0, 0.0f});
-      run_start = kNone;
+    // Runs: from each drawn page on over drawn or free pages, up to the last drawn page before a page that
+    // is neither (a blocker) or the end: found a word of 64 pages at a time.
+    auto next = [&](std::size_t from, bool blockers) {  // the first drawn page (or blocker) ≥ from
+      for (std::size_t w = from / 64; w < words; ++w) {
+        std::uint64_t bits = blockers ? ~(pageDrawnBits[w] | pageFreeBits[w]) : pageDrawnBits[w];
+        if (w == from / 64) bits &= ~std::uint64_t(0) << (from % 64);
+        if (bits) return std::min(pages, w * 64 + std::size_t(std::countr_zero(bits)));
+      }
+      return pages;
     };
-    for (std::size_t w = 0; w < words; ++w) {
-      const std::uint64_t drawn_w = pageDrawnBits[w], free_w = pageFreeBits[w];
-      if (run_start == kNone && drawn_w == 0) continue;
-      for (std::size_t bit = 0; bit < 64; ++bit) {
-        const std::size_t p = w * 64 + bit;
-        if ((drawn_w >> bit) & 1) {
-          if (run_start == kNone) run_start = p;
-          run_end = p + 1;
-        } else if (!((free_w >> bit) & 1) && run_start != kNone) {
-          close();
-        }
+    auto lastDrawnBefore = [&](std::size_t end) {  // the last drawn page < end (there is one)
+      for (std::size_t w = (end - 1) / 64;; --w) {
+        std::uint64_t bits = pageDrawnBits[w];
+        if (w == (end - 1) / 64 && end % 64 != 0) bits &= (std::uint64_t(1) << (end % 64)) - 1;
+        if (bits) return w * 64 + 63 - std::size_t(std::countl_zero(bits));
       }
+    };
+    for (std::size_t first = next(0, false); first < pages;) {
+      const std::size_t blocker = next(first + 1, true), last = lastDrawnBefore(blocker);
+      out.ranges.push_back(
+          {std::uint32_t(first * 3 * kPage), std::uint32_t((last + 1 - first) * 3 * kPage), 0, 0, 0.0f});
+      first = blocker < pages ? next(blocker + 1, false) : pages;
     }
-    close();
     out.triangles = drawn;
     out.vertices = streamVerts.size() - freeVertices.size();
   }
