@@ -333,8 +333,9 @@ struct RoamLod::Impl {
       if (isSplit(d.child[c])) return false;
     return true;
   }
-  // The force split: parents first, recursively (thesis Fig. 2.2–2.3).
-  void forceSplit(glm::ivec2 v, bool queues) {
+  // The force split: parents first, recursively (thesis Fig. 2.2–2.3). known_d: v's distance_m where the
+  // caller has it (else < 0).
+  void forceSplit(glm::ivec2 v, bool queues, float known_d = -1.0f) {
     if (isSplit(v)) return;
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
     for (int a = 0; a < d.apexes; ++a)
@@ -347,16 +348,16 @@ struct RoamLod::Impl {
       return;
     }
     if (patching()) streamSplit(v, d);
-    schedule(v, true);
+    schedule(v, true, known_d);
     for (int c = 0; c < d.children; ++c) check(d.child[c]);
   }
-  void merge(glm::ivec2 v, bool queues) {
+  void merge(glm::ivec2 v, bool queues, float known_d = -1.0f) {
     setSplitBit(id(v), false);
     --splitCount, ++changes;
     if (!queues) return;
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
     if (patching()) streamMerge(v, d);
-    schedule(v, false);
+    schedule(v, false, known_d);
     for (int a = 0; a < d.apexes; ++a)
       if (isDiamond(d.apex[a])) check(d.apex[a]);
   }
@@ -391,33 +392,54 @@ struct RoamLod::Impl {
   std::int64_t bucketOf(double travel_m) const {
     return std::int64_t(std::floor(travel_m / bucket_m));
   }
-  // Puts v on the wheel at the travel after which its decision may change: |d − K·e/μτ|.
-  void schedule(glm::ivec2 v, bool is_split) {
+  // Puts v on the wheel at the travel after which its decision may change: |d − K·e/μτ| (known_d: its
+  // distance_m where the caller has it, else < 0). The entry waits in `pending` until the frame's
+  // adaptation ends (placePending): a push into one of the wheel's 4096 lists is two cache misses (its
+  // end and its storage), which a loop of nothing but pushes overlaps; and nothing put on the wheel this
+  // frame is due before the next frame (it is due at the travel it was computed at or later, and the eye
+  // does not move within a frame), so the frame's own looks at the wheel are the same.
+  void schedule(glm::ivec2 v, bool is_split, float known_d = -1.0f) {
     if (forced(v)) return;
-    const float e = map.bound_m(v.x, v.y);
-    if (e <= 0.0f) return;  // p = 0 at any distance
-    const float critical = pixelsPerMetre * e / splitAt, d = distance_m(v);
+    const std::uint32_t k = id(v);
+    RoamErrorMap::Entry& entry = map.entries[k];
+    const float e = float(entry.error) * map.errorQuantum_m;  // map.bound_m
+    if (e <= 0.0f) return;                                    // p = 0 at any distance
+    const float critical = pixelsPerMetre * e / splitAt,
+                d = known_d >= 0.0f ? known_d : distance_m(v, radiusOf(v), entry);
     const double slack = std::max(0.0, double(is_split ? critical - d : d - critical));
     const std::int64_t now = bucketOf(odometer_m);
     const std::int64_t due = std::min(now + kWheelBuckets - 1, bucketOf(odometer_m + slack));
-    const std::uint32_t k = id(v);
-    wheel[std::size_t(due % kWheelBuckets)].push_back({k, ++map.entries[k].stamp});
+    pending.push_back({std::uint32_t(due % kWheelBuckets), {k, ++entry.stamp}});
+  }
+  struct Pending {
+    std::uint32_t bucket;
+    Entry entry;
+  };
+  std::vector<Pending> pending;
+  void placePending() {
+    for (const Pending& p : pending) wheel[p.bucket].push_back(p.entry);
+    pending.clear();
   }
   void check(glm::ivec2 v) {
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
-    if (isSplit(v)) {
-      if (!mergeable(d)) return;  // looked at again when its last split child merges
-      if (wantSplit(v))
-        schedule(v, true);
-      else
-        merge(v, true);
-    } else {
-      if (!hasTriangle(d)) return;  // looked at again when a parent splits
-      if (wantSplit(v))
-        forceSplit(v, true);
-      else
-        schedule(v, false);
+    const bool split = isSplit(v);
+    // A split diamond with a split child is looked at again when its last split child merges, an unsplit
+    // one without a triangle when a parent splits.
+    if (split ? !mergeable(d) : !hasTriangle(d)) return;
+    ++checks;  // wantSplit's, with its distance kept for the schedule
+    bool want = forced(v);
+    float dist = -1.0f;
+    if (!want) {
+      const RoamErrorMap::Entry& e = map.entries[id(v)];
+      dist = distance_m(v, radius[d.depth], e);
+      want = splitsAt(float(e.error) * map.errorQuantum_m, dist);
     }
+    if (want == split)
+      schedule(v, split, dist);
+    else if (split)
+      merge(v, true, dist);
+    else
+      forceSplit(v, true, dist);
   }
   // Every diamond in a queue gets its entry (after a rebuild).
   void enqueueAll(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) {
@@ -464,6 +486,7 @@ struct RoamLod::Impl {
       lastBucket = 0;
       if (streamOn) streamBuild();
       for (auto& t : tri) enqueueAll(t[0], t[1], t[2]);
+      placePending();
       queuesValid = true, queuesK = pixelsPerMetre, queuesSplitAt = splitAt;
       lastEye = eye;
       return;
@@ -477,9 +500,21 @@ struct RoamLod::Impl {
     for (std::int64_t b = from; b <= now; ++b) {
       due.clear();
       std::swap(due, wheel[std::size_t(b % kWheelBuckets)]);
-      for (const Entry& e : due)
+      // The entries' diamonds lie anywhere in the map's tables: start loading those a few entries on.
+      constexpr std::size_t kAhead = 8;
+      for (std::size_t q = 0; q < due.size(); ++q) {
+#if defined(__GNUC__)
+        if (q + kAhead < due.size()) {
+          const std::uint32_t ahead = due[q + kAhead].id;
+          __builtin_prefetch(&map.entries[ahead]);
+          __builtin_prefetch(&splitBits[ahead >> 6]);
+        }
+#endif
+        const Entry& e = due[q];
         if (map.entries[e.id].stamp == e.stamp) check(coords(e.id));
+      }
     }
+    placePending();
     lastBucket = now;
     if (streamDirty) {  // eight calm frames in a row: the stream comes back
       calmFrames = changes <= streamBudget() / 4 ? calmFrames + 1 : 0;
