@@ -1005,12 +1005,14 @@ struct RoamLod::Impl {
     std::vector<glm::vec3>* positions = nullptr;
     std::vector<std::uint32_t>* indexList = nullptr;
     std::size_t vertices = 0, indices = 0;
-    void begin(float morph_fraction) {
+    // overwrite: the vectors' elements are written from the start, as they stand (the rebuild's list, which
+    // select() does not empty: what the last frame left is written over rather than zeroed again).
+    void begin(float morph_fraction, bool overwrite = false) {
       positions = list ? &list->positions : &mesh->positions;
       indexList = list ? &list->indices : &mesh->indices;
       morphs = list && morph_fraction > 0.0f;
-      first = vertices = positions->size();
-      indices = indexList->size();
+      first = vertices = overwrite ? 0 : positions->size();
+      indices = overwrite ? 0 : indexList->size();
     }
     // The vectors grow a chunk at a time (zeroed by resize, then written while still in the cache).
     static constexpr std::size_t kChunk = 4096;
@@ -1178,8 +1180,11 @@ struct RoamLod::Impl {
   // the rounding; ∞ if unknown): a diamond with K·e > μτ·ceil splits, and with K·e ≥ τ·ceil (rounded up) its
   // t is 1 (p ≥ τ), so it is told both without its own distance (the same decision and the same t: each
   // product rounds monotonically), and its children keep this reach and ceil.
-  void rebuildWrite(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1, int depth, Cull cls,
-                    float reach, float ceil, Writer& w) {
+  // kPartial: the triangle's parent was partly inside the frustum (culling on), so it is classified; else
+  // it is inside (an IN triangle's descendants are IN). kMorphs: w.morphs.
+  template <bool kPartial, bool kMorphs>
+  void rebuildWrite(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1, int depth, float reach,
+                    float ceil, Writer& w) {
     const glm::ivec2 sum = b0.p + b1.p;
     if (!((sum.x | sum.y) & 1)) {
       const glm::ivec2 c(sum.x >> 1, sum.y >> 1);
@@ -1189,7 +1194,8 @@ struct RoamLod::Impl {
       bool split = true;
       float t = 1.0f;
       std::uint32_t ic = kNone;
-      if (cls == Cull::Partial) {
+      Cull cls = Cull::In;
+      if (kPartial) {
         cls = classify(c, rad, r.low, r.high);
         if (cls == Cull::Out) return;
       }
@@ -1202,7 +1208,7 @@ struct RoamLod::Impl {
         } else {
           ++checks;
           const float bound = float(r.error) * map.errorQuantum_m, e = pixelsPerMetre * bound;
-          if (e > splitAt * ceil && (!w.morphs || e >= tau * ceil * (1.0f + 0x1p-22f))) {
+          if (e > splitAt * ceil && (!kMorphs || e >= tau * ceil * (1.0f + 0x1p-22f))) {
             ++changes;  // p > μτ (and p ≥ τ: t = 1) at every distance up to ceil
           } else {
             split = e > splitAt * reach;
@@ -1214,7 +1220,7 @@ struct RoamLod::Impl {
               if (split) {
                 ++changes;
                 // morphOf(bound, d), without its division where p ≥ τ (e ≥ τ·d, τ·d rounded up): t = 1
-                if (w.morphs && e < tau * d * (1.0f + 0x1p-22f)) t = morphOf(bound, d);
+                if (kMorphs && e < tau * d * (1.0f + 0x1p-22f)) t = morphOf(bound, d);
                 reach = std::max(0.0f, d * (1.0f - 0x1p-20f) - eyeMargin_m);
                 ceil = ceilingBelow(d, rad, low, high);
               }
@@ -1223,7 +1229,6 @@ struct RoamLod::Impl {
         }
       }
       if (split) {
-        prefetchWalk(a.record, b0.record);
         prefetchWalk(b1.record, a.record);
         prefetchWalk(k, a.record), prefetchWalk(b0.record, k), prefetchWalk(b1.record, k);
         const float hc = r.height;
@@ -1234,8 +1239,13 @@ struct RoamLod::Impl {
           walkLeaf(mid, b1, a, w);
           return;
         }
-        rebuildWrite(mid, a, b0, depth + 1, cls, reach, ceil, w);
-        rebuildWrite(mid, b1, a, depth + 1, cls, reach, ceil, w);
+        if (kPartial && cls == Cull::Partial) {
+          rebuildWrite<true, kMorphs>(mid, a, b0, depth + 1, reach, ceil, w);
+          rebuildWrite<true, kMorphs>(mid, b1, a, depth + 1, reach, ceil, w);
+        } else {
+          rebuildWrite<false, kMorphs>(mid, a, b0, depth + 1, reach, ceil, w);
+          rebuildWrite<false, kMorphs>(mid, b1, a, depth + 1, reach, ceil, w);
+        }
         return;
       }
     }
@@ -1261,7 +1271,7 @@ struct RoamLod::Impl {
       for (WalkRecord& r : walkRecords) r.stamp = 0;
       walkStamp = 1;
     }
-    w.begin(morphFraction);
+    w.begin(morphFraction, /*overwrite=*/true);
     glm::ivec2 tri[2][3];
     roots(tri);
     for (auto& t : tri) {
@@ -1271,7 +1281,15 @@ struct RoamLod::Impl {
         const std::uint32_t i = id(t[k]);
         corner[k] = {t[k], i, walkRecords[i].height, walkRecords[i].height, &slot[k]};
       }
-      rebuildWrite(corner[0], corner[1], corner[2], 0, cls, 0.0f, kFar, w);
+      const bool partial = cls == Cull::Partial;
+      if (partial && w.morphs)
+        rebuildWrite<true, true>(corner[0], corner[1], corner[2], 0, 0.0f, kFar, w);
+      else if (partial)
+        rebuildWrite<true, false>(corner[0], corner[1], corner[2], 0, 0.0f, kFar, w);
+      else if (w.morphs)
+        rebuildWrite<false, true>(corner[0], corner[1], corner[2], 0, 0.0f, kFar, w);
+      else
+        rebuildWrite<false, false>(corner[0], corner[1], corner[2], 0, 0.0f, kFar, w);
     }
     w.finish();
   }
@@ -1398,7 +1416,17 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
 
 void RoamLod::select(const View& view, float error_px, DrawList& out) {
   Impl& m = *impl_;
-  out.clear();
+  const bool rebuild = m.mode == LodConfig::RoamMode::Rebuild;
+  {
+    // ROAM's rebuild writes its mesh over the list's vectors as they stand (Writer::begin): kept, not
+    // emptied, so that their elements need not be zeroed again as they grow back (2 % of the frame).
+    std::vector<glm::vec3> positions;
+    std::vector<std::uint32_t> indices;
+    const bool keep = rebuild && !clusters_ && m.field;
+    if (keep) positions.swap(out.positions), indices.swap(out.indices);
+    out.clear();
+    if (keep) positions.swap(out.positions), indices.swap(out.indices);
+  }
   if (!m.field) return;
   const auto t0 = std::chrono::steady_clock::now();
   m.setEye(view.position_m);
@@ -1415,7 +1443,6 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
   m.changes = m.checks = 0;
   // The rebuild decides each triangle as the mesh is written (Impl::visit): its adaptation and its mesh
   // are one pass, timed as the mesh.
-  const bool rebuild = m.mode == LodConfig::RoamMode::Rebuild;
   if (rebuild) {
     m.queuesValid = false;
     m.clearSplits();  // what the tests' forceSplit left (nothing, usually)
