@@ -123,10 +123,11 @@
 // sample → slot) = 16.125 B, and
 // per mesh vertex 36 B (its StreamVertex and its sample; 44 B with a CPU position and a band place before),
 // per triangle 12 B of indices + 8 B of key in its page (a page's unused places too: 1.4–1.6× the
-// triangles on the benchmark's flight) + 16 B or more of table; the frame's list is 20 B per run of pages
-// and 4 B per page written (it was 12 B per vertex + 12 B per drawn triangle, copied each frame); the drawer
-// keeps three mirrors of the stream on the GPU (32 B per vertex slot + 12 B per page place, each). The
-// rebuild's and the fallback's lists stay 12 B per drawn vertex + 12 B per triangle.
+// triangles on the benchmark's flight) + 16 B or more of table, per fine bucket 32 B (its volume in its
+// coarse bucket, culled four at a time, and its interval); the frame's list is 20 B per run of pages and 4 B
+// per page written (it was 12 B per vertex + 12 B per drawn triangle, copied each frame); the drawer keeps
+// three mirrors of the stream on the GPU (32 B per vertex slot + 12 B per page place, each). The rebuild's
+// and the fallback's lists stay 12 B per drawn vertex + 12 B per triangle.
 #pragma once
 
 #include <cstdint>
