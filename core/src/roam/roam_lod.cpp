@@ -225,9 +225,12 @@ struct RoamLod::Impl {
   }
   [[gnu::always_inline]] Cull classify(glm::ivec2 v, float radius_m, std::uint16_t low_q,
                                        std::uint16_t high_q) const {
+    return classify(v, radius_m, map.heightBase_m + float(low_q) * map.heightQuantum_m,
+                    map.heightBase_m + float(high_q) * map.heightQuantum_m);
+  }
+  // The same with the interval in metres (lowOf, highOf).
+  [[gnu::always_inline]] Cull classify(glm::ivec2 v, float radius_m, float low, float high) const {
     const glm::vec3 c(float(double(v.x) * spacing - eye.x), 0.0f, float(double(v.y) * spacing - eye.z));
-    const float low = map.heightBase_m + float(low_q) * map.heightQuantum_m,
-                high = map.heightBase_m + float(high_q) * map.heightQuantum_m;
     const glm::vec3 lo(c.x - radius_m, low - float(eye.y), c.z - radius_m),
         hi(c.x + radius_m, high - float(eye.y), c.z + radius_m);
 #if defined(__SSE2__)
@@ -273,10 +276,23 @@ struct RoamLod::Impl {
     __m128 x, y, z, w, mx, my, mz;
   };
   PlaneBlock planeBlocks[2];
+  // Each plane's components and masks in all four lanes (outsideFine: four volumes a step).
+  struct PlaneLanes {
+    __m128 x, y, z, w, mx, my, mz;
+  };
+  PlaneLanes planeLanes[6];
 #endif
   void setFrustum(const Frustum& f) {
     frustum = f;
 #if defined(__SSE2__)
+    for (int k = 0; k < 6; ++k) {
+      const glm::vec4 p = f.planes[std::size_t(k)];
+      auto mask = [](float c) {
+        return _mm_castsi128_ps(_mm_set1_epi32(c >= 0 ? -1 : 0));
+      };
+      planeLanes[k] = {_mm_set1_ps(p.x), _mm_set1_ps(p.y), _mm_set1_ps(p.z), _mm_set1_ps(p.w),
+                       mask(p.x),        mask(p.y),        mask(p.z)};
+    }
     alignas(16) float c[7][8] = {};
     for (int k = 0; k < 8; ++k) {
       const glm::vec4 p = k < 6 ? f.planes[std::size_t(k)] : glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
@@ -317,8 +333,9 @@ struct RoamLod::Impl {
       if (isSplit(d.child[c])) return false;
     return true;
   }
-  // The force split: parents first, recursively (thesis Fig. 2.2–2.3).
-  void forceSplit(glm::ivec2 v, bool queues) {
+  // The force split: parents first, recursively (thesis Fig. 2.2–2.3). known_d: v's distance_m where the
+  // caller has it (else < 0).
+  void forceSplit(glm::ivec2 v, bool queues, float known_d = -1.0f) {
     if (isSplit(v)) return;
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
     for (int a = 0; a < d.apexes; ++a)
@@ -331,16 +348,16 @@ struct RoamLod::Impl {
       return;
     }
     if (patching()) streamSplit(v, d);
-    schedule(v, true);
+    schedule(v, true, known_d);
     for (int c = 0; c < d.children; ++c) check(d.child[c]);
   }
-  void merge(glm::ivec2 v, bool queues) {
+  void merge(glm::ivec2 v, bool queues, float known_d = -1.0f) {
     setSplitBit(id(v), false);
     --splitCount, ++changes;
     if (!queues) return;
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
     if (patching()) streamMerge(v, d);
-    schedule(v, false);
+    schedule(v, false, known_d);
     for (int a = 0; a < d.apexes; ++a)
       if (isDiamond(d.apex[a])) check(d.apex[a]);
   }
@@ -375,33 +392,54 @@ struct RoamLod::Impl {
   std::int64_t bucketOf(double travel_m) const {
     return std::int64_t(std::floor(travel_m / bucket_m));
   }
-  // Puts v on the wheel at the travel after which its decision may change: |d − K·e/μτ|.
-  void schedule(glm::ivec2 v, bool is_split) {
+  // Puts v on the wheel at the travel after which its decision may change: |d − K·e/μτ| (known_d: its
+  // distance_m where the caller has it, else < 0). The entry waits in `pending` until the frame's
+  // adaptation ends (placePending): a push into one of the wheel's 4096 lists is two cache misses (its
+  // end and its storage), which a loop of nothing but pushes overlaps; and nothing put on the wheel this
+  // frame is due before the next frame (it is due at the travel it was computed at or later, and the eye
+  // does not move within a frame), so the frame's own looks at the wheel are the same.
+  void schedule(glm::ivec2 v, bool is_split, float known_d = -1.0f) {
     if (forced(v)) return;
-    const float e = map.bound_m(v.x, v.y);
-    if (e <= 0.0f) return;  // p = 0 at any distance
-    const float critical = pixelsPerMetre * e / splitAt, d = distance_m(v);
+    const std::uint32_t k = id(v);
+    RoamErrorMap::Entry& entry = map.entries[k];
+    const float e = float(entry.error) * map.errorQuantum_m;  // map.bound_m
+    if (e <= 0.0f) return;                                    // p = 0 at any distance
+    const float critical = pixelsPerMetre * e / splitAt,
+                d = known_d >= 0.0f ? known_d : distance_m(v, radiusOf(v), entry);
     const double slack = std::max(0.0, double(is_split ? critical - d : d - critical));
     const std::int64_t now = bucketOf(odometer_m);
     const std::int64_t due = std::min(now + kWheelBuckets - 1, bucketOf(odometer_m + slack));
-    const std::uint32_t k = id(v);
-    wheel[std::size_t(due % kWheelBuckets)].push_back({k, ++map.entries[k].stamp});
+    pending.push_back({std::uint32_t(due % kWheelBuckets), {k, ++entry.stamp}});
+  }
+  struct Pending {
+    std::uint32_t bucket;
+    Entry entry;
+  };
+  std::vector<Pending> pending;
+  void placePending() {
+    for (const Pending& p : pending) wheel[p.bucket].push_back(p.entry);
+    pending.clear();
   }
   void check(glm::ivec2 v) {
     const RoamDiamond d = roamDiamond(v.x, v.y, n);
-    if (isSplit(v)) {
-      if (!mergeable(d)) return;  // looked at again when its last split child merges
-      if (wantSplit(v))
-        schedule(v, true);
-      else
-        merge(v, true);
-    } else {
-      if (!hasTriangle(d)) return;  // looked at again when a parent splits
-      if (wantSplit(v))
-        forceSplit(v, true);
-      else
-        schedule(v, false);
+    const bool split = isSplit(v);
+    // A split diamond with a split child is looked at again when its last split child merges, an unsplit
+    // one without a triangle when a parent splits.
+    if (split ? !mergeable(d) : !hasTriangle(d)) return;
+    ++checks;  // wantSplit's, with its distance kept for the schedule
+    bool want = forced(v);
+    float dist = -1.0f;
+    if (!want) {
+      const RoamErrorMap::Entry& e = map.entries[id(v)];
+      dist = distance_m(v, radius[d.depth], e);
+      want = splitsAt(float(e.error) * map.errorQuantum_m, dist);
     }
+    if (want == split)
+      schedule(v, split, dist);
+    else if (split)
+      merge(v, true, dist);
+    else
+      forceSplit(v, true, dist);
   }
   // Every diamond in a queue gets its entry (after a rebuild).
   void enqueueAll(glm::ivec2 a, glm::ivec2 b0, glm::ivec2 b1) {
@@ -448,6 +486,7 @@ struct RoamLod::Impl {
       lastBucket = 0;
       if (streamOn) streamBuild();
       for (auto& t : tri) enqueueAll(t[0], t[1], t[2]);
+      placePending();
       queuesValid = true, queuesK = pixelsPerMetre, queuesSplitAt = splitAt;
       lastEye = eye;
       return;
@@ -461,9 +500,21 @@ struct RoamLod::Impl {
     for (std::int64_t b = from; b <= now; ++b) {
       due.clear();
       std::swap(due, wheel[std::size_t(b % kWheelBuckets)]);
-      for (const Entry& e : due)
+      // The entries' diamonds lie anywhere in the map's tables: start loading those a few entries on.
+      constexpr std::size_t kAhead = 8;
+      for (std::size_t q = 0; q < due.size(); ++q) {
+#if defined(__GNUC__)
+        if (q + kAhead < due.size()) {
+          const std::uint32_t ahead = due[q + kAhead].id;
+          __builtin_prefetch(&map.entries[ahead]);
+          __builtin_prefetch(&splitBits[ahead >> 6]);
+        }
+#endif
+        const Entry& e = due[q];
         if (map.entries[e.id].stamp == e.stamp) check(coords(e.id));
+      }
     }
+    placePending();
     lastBucket = now;
     if (streamDirty) {  // eight calm frames in a row: the stream comes back
       calmFrames = changes <= streamBudget() / 4 ? calmFrames + 1 : 0;
@@ -540,10 +591,65 @@ struct RoamLod::Impl {
     std::vector<std::uint32_t> pages;
     std::uint32_t count;
     // A fine bucket (depth fineDepth, while its triangle exists): its coarse bucket and its place in that
-    // bucket's list; a coarse one: its fine buckets.
+    // bucket's list; a coarse one: its fine buckets (at most 64: six levels).
     std::uint32_t parent, place;
     std::vector<std::uint32_t> fine;
+    float low, high;  // its diamond's interval in metres (classify's)
+    // A coarse bucket: its fine buckets' volumes in the order of `fine` (their centres' x·spacing and
+    // z·spacing, the classify's doubles, and their intervals), so that culling them reads one short
+    // array each instead of an error map entry per bucket and tests four at a time (outsideFine). Sized to
+    // a multiple of four; the lanes past fine.size() are not looked at.
+    std::vector<double> fineX, fineZ;
+    std::vector<float> fineLow, fineHigh;
   };
+  // A coarse bucket's fine buckets (Bucket::fineX…) of disc radius radius_m that are outside the frustum:
+  // bit k for its k-th fine bucket where classify(…) == Cull::Out, from the same floats in the same order
+  // (so the same answers bit for bit), four buckets a step; the bits past its fine.size() are 0.
+  std::uint64_t outsideFine(const Bucket& b, float radius_m) const {
+    const std::size_t count = b.fine.size();
+    std::uint64_t out_bits = 0;
+    const float eye_y = float(eye.y);
+#if defined(__SSE2__)
+    const __m128d ex = _mm_set1_pd(eye.x), ez = _mm_set1_pd(eye.z);
+    const __m128 r = _mm_set1_ps(radius_m), ey = _mm_set1_ps(eye_y), zero = _mm_setzero_ps();
+    auto pick = [](__m128 mask, __m128 if_set, __m128 if_clear) {
+      return _mm_or_ps(_mm_and_ps(mask, if_set), _mm_andnot_ps(mask, if_clear));
+    };
+    for (std::size_t k = 0; k < count; k += 4) {
+      // classify's c.x = float(x·spacing − eye.x) (and z), lo and hi.
+      const __m128 cx = _mm_movelh_ps(_mm_cvtpd_ps(_mm_sub_pd(_mm_loadu_pd(&b.fineX[k]), ex)),
+                                      _mm_cvtpd_ps(_mm_sub_pd(_mm_loadu_pd(&b.fineX[k + 2]), ex)));
+      const __m128 cz = _mm_movelh_ps(_mm_cvtpd_ps(_mm_sub_pd(_mm_loadu_pd(&b.fineZ[k]), ez)),
+                                      _mm_cvtpd_ps(_mm_sub_pd(_mm_loadu_pd(&b.fineZ[k + 2]), ez)));
+      const __m128 lx = _mm_sub_ps(cx, r), hx = _mm_add_ps(cx, r), lz = _mm_sub_ps(cz, r),
+                   hz = _mm_add_ps(cz, r), ly = _mm_sub_ps(_mm_loadu_ps(&b.fineLow[k]), ey),
+                   hy = _mm_sub_ps(_mm_loadu_ps(&b.fineHigh[k]), ey);
+      __m128 out = zero;
+      for (const PlaneLanes& p : planeLanes) {
+        const __m128 far = _mm_add_ps(
+            _mm_add_ps(_mm_add_ps(_mm_mul_ps(p.x, pick(p.mx, hx, lx)), _mm_mul_ps(p.y, pick(p.my, hy, ly))),
+                       _mm_mul_ps(p.z, pick(p.mz, hz, lz))),
+            p.w);
+        out = _mm_or_ps(out, _mm_cmplt_ps(far, zero));
+      }
+      out_bits |= std::uint64_t(_mm_movemask_ps(out)) << k;
+    }
+#else
+    for (std::size_t k = 0; k < count; ++k) {
+      const glm::vec3 c(float(b.fineX[k] - eye.x), 0.0f, float(b.fineZ[k] - eye.z));
+      const glm::vec3 lo(c.x - radius_m, b.fineLow[k] - eye_y, c.z - radius_m),
+          hi(c.x + radius_m, b.fineHigh[k] - eye_y, c.z + radius_m);
+      for (const glm::vec4& p : frustum.planes) {
+        const glm::vec3 far(p.x >= 0 ? hi.x : lo.x, p.y >= 0 ? hi.y : lo.y, p.z >= 0 ? hi.z : lo.z);
+        if (p.x * far.x + p.y * far.y + p.z * far.z + p.w < 0.0f) {
+          out_bits |= std::uint64_t(1) << k;
+          break;
+        }
+      }
+    }
+#endif
+    return count >= 64 ? out_bits : out_bits & ((std::uint64_t(1) << count) - 1);
+  }
   static constexpr std::uint32_t kPage = MeshStream::kTrianglePage;
   bool streamOn = false;  // ROAM's queues (not the rebuild, not RUSTiC's clusters)
   // A frame with more changes than a sixteenth of the stream's triangles (a jump of the camera) stops
@@ -716,19 +822,36 @@ struct RoamLod::Impl {
     Bucket& k = buckets[b];
     k.centre = centre, k.depth = depth, k.parent = parent, k.place = 0, k.count = 0;
     k.pages.clear(), k.fine.clear();
+    k.fineX.clear(), k.fineZ.clear(), k.fineLow.clear(), k.fineHigh.clear();
+    const RoamErrorMap::Entry& e = map.entries[id(centre)];
+    k.low = lowOf(e), k.high = highOf(e);
     if (parent == kNone) {
       coarse.push_back(b);
     } else {
-      k.place = std::uint32_t(buckets[parent].fine.size());
-      buckets[parent].fine.push_back(b);
+      Bucket& p = buckets[parent];
+      k.place = std::uint32_t(p.fine.size());
+      p.fine.push_back(b);
+      if (p.fineX.size() < p.fine.size()) {
+        const std::size_t lanes = (p.fine.size() + 3) / 4 * 4;
+        p.fineX.resize(lanes, 0.0), p.fineZ.resize(lanes, 0.0);
+        p.fineLow.resize(lanes, 0.0f), p.fineHigh.resize(lanes, 0.0f);
+      }
+      setFineVolume(p, k.place, k);
     }
     return b;
   }
+  void setFineVolume(Bucket& coarse_bucket, std::uint32_t place, const Bucket& fine_bucket) const {
+    coarse_bucket.fineX[place] = double(fine_bucket.centre.x) * spacing;
+    coarse_bucket.fineZ[place] = double(fine_bucket.centre.y) * spacing;
+    coarse_bucket.fineLow[place] = fine_bucket.low, coarse_bucket.fineHigh[place] = fine_bucket.high;
+  }
   void dropBucket(std::uint32_t b) {  // an empty fine bucket (its pages are free)
     const Bucket& k = buckets[b];
-    std::vector<std::uint32_t>& list = buckets[k.parent].fine;
+    Bucket& p = buckets[k.parent];
+    std::vector<std::uint32_t>& list = p.fine;
     list[k.place] = list.back(), buckets[list[k.place]].place = k.place;
     list.pop_back();
+    if (k.place < list.size()) setFineVolume(p, k.place, buckets[list[k.place]]);
     freeBuckets.push_back(b);
   }
   void streamSplit(glm::ivec2 c, const RoamDiamond& d) {
@@ -833,39 +956,38 @@ struct RoamLod::Impl {
     };
     for (const std::uint32_t k : coarse) {
       const Bucket& b = buckets[k];
-      const Cull cls = cull ? classify(b.centre, radius[b.depth], map.entries[id(b.centre)]) : Cull::In;
+      const Cull cls = cull ? classify(b.centre, radius[b.depth], b.low, b.high) : Cull::In;
       if (cls == Cull::Out) continue;
       take(b);
-      for (const std::uint32_t f : b.fine) {
-        const Bucket& fb = buckets[f];
-        if (cls == Cull::Partial &&
-            classify(fb.centre, radius[fb.depth], map.entries[id(fb.centre)]) == Cull::Out)
-          continue;
-        take(fb);
-      }
+      // Its fine buckets (all inside its volume: an IN bucket's are IN) that are not outside.
+      const std::uint64_t outside =
+          cls == Cull::Partial && !b.fine.empty() ? outsideFine(b, radius[fineDepth]) : 0;
+      for (std::size_t f = 0; f < b.fine.size(); ++f)
+        if (!((outside >> f) & 1)) take(buckets[b.fine[f]]);
     }
-    // Runs: from each drawn page, on over drawn or free pages; a run ends at its last drawn page.
-    std::size_t run_start = kNone, run_end = 0;  // pages [run_start, run_end)
-    auto close = [&] {
-      if (run_start == kNone) return;
-      out.ranges.push_back({std::uint32_t(run_start * 3 * kPage),
-                            std::uint32_t((run_end - run_start) * 3 * kPage), 0, 0, 0.0f});
-      run_start = kNone;
+    // Runs: from each drawn page on over drawn or free pages, up to the last drawn page before a page that
+    // is neither (a blocker) or the end: found a word of 64 pages at a time.
+    auto next = [&](std::size_t from, bool blockers) {  // the first drawn page (or blocker) ≥ from
+      for (std::size_t w = from / 64; w < words; ++w) {
+        std::uint64_t bits = blockers ? ~(pageDrawnBits[w] | pageFreeBits[w]) : pageDrawnBits[w];
+        if (w == from / 64) bits &= ~std::uint64_t(0) << (from % 64);
+        if (bits) return std::min(pages, w * 64 + std::size_t(std::countr_zero(bits)));
+      }
+      return pages;
     };
-    for (std::size_t w = 0; w < words; ++w) {
-      const std::uint64_t drawn_w = pageDrawnBits[w], free_w = pageFreeBits[w];
-      if (run_start == kNone && drawn_w == 0) continue;
-      for (std::size_t bit = 0; bit < 64; ++bit) {
-        const std::size_t p = w * 64 + bit;
-        if ((drawn_w >> bit) & 1) {
-          if (run_start == kNone) run_start = p;
-          run_end = p + 1;
-        } else if (!((free_w >> bit) & 1) && run_start != kNone) {
-          close();
-        }
+    auto lastDrawnBefore = [&](std::size_t end) {  // the last drawn page < end (there is one)
+      for (std::size_t w = (end - 1) / 64;; --w) {
+        std::uint64_t bits = pageDrawnBits[w];
+        if (w == (end - 1) / 64 && end % 64 != 0) bits &= (std::uint64_t(1) << (end % 64)) - 1;
+        if (bits) return w * 64 + 63 - std::size_t(std::countl_zero(bits));
       }
+    };
+    for (std::size_t first = next(0, false); first < pages;) {
+      const std::size_t blocker = next(first + 1, true), last = lastDrawnBefore(blocker);
+      out.ranges.push_back(
+          {std::uint32_t(first * 3 * kPage), std::uint32_t((last + 1 - first) * 3 * kPage), 0, 0, 0.0f});
+      first = blocker < pages ? next(blocker + 1, false) : pages;
     }
-    close();
     out.triangles = drawn;
     out.vertices = streamVerts.size() - freeVertices.size();
   }
@@ -883,12 +1005,14 @@ struct RoamLod::Impl {
     std::vector<glm::vec3>* positions = nullptr;
     std::vector<std::uint32_t>* indexList = nullptr;
     std::size_t vertices = 0, indices = 0;
-    void begin(float morph_fraction) {
+    // overwrite: the vectors' elements are written from the start, as they stand (the rebuild's list, which
+    // select() does not empty: what the last frame left is written over rather than zeroed again).
+    void begin(float morph_fraction, bool overwrite = false) {
       positions = list ? &list->positions : &mesh->positions;
       indexList = list ? &list->indices : &mesh->indices;
       morphs = list && morph_fraction > 0.0f;
-      first = vertices = positions->size();
-      indices = indexList->size();
+      first = vertices = overwrite ? 0 : positions->size();
+      indices = overwrite ? 0 : indexList->size();
     }
     // The vectors grow a chunk at a time (zeroed by resize, then written while still in the cache).
     static constexpr std::size_t kChunk = 4096;
@@ -1056,8 +1180,11 @@ struct RoamLod::Impl {
   // the rounding; ∞ if unknown): a diamond with K·e > μτ·ceil splits, and with K·e ≥ τ·ceil (rounded up) its
   // t is 1 (p ≥ τ), so it is told both without its own distance (the same decision and the same t: each
   // product rounds monotonically), and its children keep this reach and ceil.
-  void rebuildWrite(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1, int depth, Cull cls,
-                    float reach, float ceil, Writer& w) {
+  // kPartial: the triangle's parent was partly inside the frustum (culling on), so it is classified; else
+  // it is inside (an IN triangle's descendants are IN). kMorphs: w.morphs.
+  template <bool kPartial, bool kMorphs>
+  void rebuildWrite(const WalkCorner& a, const WalkCorner& b0, const WalkCorner& b1, int depth, float reach,
+                    float ceil, Writer& w) {
     const glm::ivec2 sum = b0.p + b1.p;
     if (!((sum.x | sum.y) & 1)) {
       const glm::ivec2 c(sum.x >> 1, sum.y >> 1);
@@ -1067,7 +1194,8 @@ struct RoamLod::Impl {
       bool split = true;
       float t = 1.0f;
       std::uint32_t ic = kNone;
-      if (cls == Cull::Partial) {
+      Cull cls = Cull::In;
+      if (kPartial) {
         cls = classify(c, rad, r.low, r.high);
         if (cls == Cull::Out) return;
       }
@@ -1080,7 +1208,7 @@ struct RoamLod::Impl {
         } else {
           ++checks;
           const float bound = float(r.error) * map.errorQuantum_m, e = pixelsPerMetre * bound;
-          if (e > splitAt * ceil && (!w.morphs || e >= tau * ceil * (1.0f + 0x1p-22f))) {
+          if (e > splitAt * ceil && (!kMorphs || e >= tau * ceil * (1.0f + 0x1p-22f))) {
             ++changes;  // p > μτ (and p ≥ τ: t = 1) at every distance up to ceil
           } else {
             split = e > splitAt * reach;
@@ -1092,7 +1220,7 @@ struct RoamLod::Impl {
               if (split) {
                 ++changes;
                 // morphOf(bound, d), without its division where p ≥ τ (e ≥ τ·d, τ·d rounded up): t = 1
-                if (w.morphs && e < tau * d * (1.0f + 0x1p-22f)) t = morphOf(bound, d);
+                if (kMorphs && e < tau * d * (1.0f + 0x1p-22f)) t = morphOf(bound, d);
                 reach = std::max(0.0f, d * (1.0f - 0x1p-20f) - eyeMargin_m);
                 ceil = ceilingBelow(d, rad, low, high);
               }
@@ -1101,7 +1229,6 @@ struct RoamLod::Impl {
         }
       }
       if (split) {
-        prefetchWalk(a.record, b0.record);
         prefetchWalk(b1.record, a.record);
         prefetchWalk(k, a.record), prefetchWalk(b0.record, k), prefetchWalk(b1.record, k);
         const float hc = r.height;
@@ -1112,8 +1239,13 @@ struct RoamLod::Impl {
           walkLeaf(mid, b1, a, w);
           return;
         }
-        rebuildWrite(mid, a, b0, depth + 1, cls, reach, ceil, w);
-        rebuildWrite(mid, b1, a, depth + 1, cls, reach, ceil, w);
+        if (kPartial && cls == Cull::Partial) {
+          rebuildWrite<true, kMorphs>(mid, a, b0, depth + 1, reach, ceil, w);
+          rebuildWrite<true, kMorphs>(mid, b1, a, depth + 1, reach, ceil, w);
+        } else {
+          rebuildWrite<false, kMorphs>(mid, a, b0, depth + 1, reach, ceil, w);
+          rebuildWrite<false, kMorphs>(mid, b1, a, depth + 1, reach, ceil, w);
+        }
         return;
       }
     }
@@ -1139,7 +1271,7 @@ struct RoamLod::Impl {
       for (WalkRecord& r : walkRecords) r.stamp = 0;
       walkStamp = 1;
     }
-    w.begin(morphFraction);
+    w.begin(morphFraction, /*overwrite=*/true);
     glm::ivec2 tri[2][3];
     roots(tri);
     for (auto& t : tri) {
@@ -1149,7 +1281,15 @@ struct RoamLod::Impl {
         const std::uint32_t i = id(t[k]);
         corner[k] = {t[k], i, walkRecords[i].height, walkRecords[i].height, &slot[k]};
       }
-      rebuildWrite(corner[0], corner[1], corner[2], 0, cls, 0.0f, kFar, w);
+      const bool partial = cls == Cull::Partial;
+      if (partial && w.morphs)
+        rebuildWrite<true, true>(corner[0], corner[1], corner[2], 0, 0.0f, kFar, w);
+      else if (partial)
+        rebuildWrite<true, false>(corner[0], corner[1], corner[2], 0, 0.0f, kFar, w);
+      else if (w.morphs)
+        rebuildWrite<false, true>(corner[0], corner[1], corner[2], 0, 0.0f, kFar, w);
+      else
+        rebuildWrite<false, false>(corner[0], corner[1], corner[2], 0, 0.0f, kFar, w);
     }
     w.finish();
   }
@@ -1276,7 +1416,17 @@ Status RoamLod::build(const Heightfield& field, const LodConfig& config) {
 
 void RoamLod::select(const View& view, float error_px, DrawList& out) {
   Impl& m = *impl_;
-  out.clear();
+  const bool rebuild = m.mode == LodConfig::RoamMode::Rebuild;
+  {
+    // ROAM's rebuild writes its mesh over the list's vectors as they stand (Writer::begin): kept, not
+    // emptied, so that their elements need not be zeroed again as they grow back (2 % of the frame).
+    std::vector<glm::vec3> positions;
+    std::vector<std::uint32_t> indices;
+    const bool keep = rebuild && !clusters_ && m.field;
+    if (keep) positions.swap(out.positions), indices.swap(out.indices);
+    out.clear();
+    if (keep) positions.swap(out.positions), indices.swap(out.indices);
+  }
   if (!m.field) return;
   const auto t0 = std::chrono::steady_clock::now();
   m.setEye(view.position_m);
@@ -1293,7 +1443,6 @@ void RoamLod::select(const View& view, float error_px, DrawList& out) {
   m.changes = m.checks = 0;
   // The rebuild decides each triangle as the mesh is written (Impl::visit): its adaptation and its mesh
   // are one pass, timed as the mesh.
-  const bool rebuild = m.mode == LodConfig::RoamMode::Rebuild;
   if (rebuild) {
     m.queuesValid = false;
     m.clearSplits();  // what the tests' forceSplit left (nothing, usually)
