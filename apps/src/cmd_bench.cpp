@@ -625,7 +625,7 @@ void registerBench(CLI::App& root, AppContext& app) {
   lod_cmd
       ->add_option("--cdlod-grid", lod->cdlod_grid,
                    "CDLOD node grid in quads per side; 0: auto, by the map's size (8 up to 4097², then the "
-                   "longer side / 512)")
+                   "longer side / 256)")
       ->default_val(LodConfig{}.cdlodGridQuads)
       ->check(CLI::IsMember({0, 8, 16, 32, 64, 128}));
   lod_cmd

@@ -23,7 +23,7 @@ void addMethodOptions(CLI::App& cmd, MethodOptions& opt) {
       ->check(CLI::IsMember({17, 33, 65, 129}));
   cmd.add_option("--cdlod-grid", opt.config.cdlodGridQuads,
                  "CDLOD node grid in quads per side; 0: auto, by the map's size (8 up to 4097², then the "
-                 "longer side / 512)")
+                 "longer side / 256)")
       ->default_val(opt.config.cdlodGridQuads)
       ->check(CLI::IsMember({0, 8, 16, 32, 64, 128}));
   cmd.add_option("--ring-variant", opt.config.ringDuplicateVariant,

@@ -242,67 +242,83 @@ TEST(CdlodTest, NodeErrorsAreConservativeNestedAndTightAgainstBruteForce) {
 }
 
 // The bounds of cdlod.h's "Per-node error bounds and ranges", node by node, for several τ.
-TEST(CdlodTest, NodeRangesMeetTheErrorNestingFoldAndSmoothnessBounds) {
-  const Heightfield& f = landscape();
-  Built b(f, config());
-  const CdlodQuadtree& tree = b.method.quadtree();
-  const CdlodNodeRanges& r = b.method.nodeRanges();
-  const int n = tree.leafQuads();
-  ASSERT_GE(tree.levelCount(), 4);
-  const View view = View::fromCamera(Camera{}, 1280, 720);
-  // On the view axis the contract's δ·H/(2·d·tan(fov/2)); the corners of a 16:9 view at 60° add ~1.78.
-  EXPECT_NEAR(cdlodPixelsPerMetre(view) / (360.0f / std::tan(0.5f * view.fovY_rad)), 1.784f, 0.01f);
-  int error_tight = 0, nodes = 0;
-  for (float tau : {0.05f, 1.0f, 2.0f, 4.0f}) {
-    const float lambda = CdlodLod::lambda(view, tau);
-    EXPECT_FLOAT_EQ(lambda, cdlodPixelsPerMetre(view) / tau);
-    for (int l = 0; l + 1 < tree.levelCount(); ++l) {
-      const float sigma = r.morphStartFraction(l), band = 0.99f - sigma;
-      EXPECT_FLOAT_EQ(sigma, l == 0 ? 0.7f : 0.85f);
-      const float kappa = 1.0f + 0.25f * band * float(n);
-      const int nx = tree.nodesX(l), nz = tree.nodesZ(l);
-      for (int z = 0; z < nz; ++z)
-        for (int x = 0; x < nx; ++x) {
-          ++nodes;
-          const float range = r.range(l, x, z, lambda), keep = r.keepRange(l, x, z, lambda);
-          // Error: where the node is fully morphed (beyond 0.99·R) its next level is within τ.
-          const float error_px = r.error(l, x, z) * cdlodPixelsPerMetre(view) / (0.99f * range);
-          ASSERT_LE(error_px, tau * 1.0001f);
-          error_tight += error_px > 0.9f * tau;
-          // Folds: the band is at least 1.1/(0.995 − σ/2) target steps (2 quads apart, more with the height).
-          ASSERT_GE(band * range,
-                    1.1f / (0.995f - 0.5f * sigma) * 2.0f * std::ldexp(f.spacing(), l) * 0.999f);
-          // Smooth: no neighbour's R is more than κ times this one's; R̂ covers them all.
-          for (int mz = std::max(z - 1, 0); mz <= std::min(z + 1, nz - 1); ++mz)
-            for (int mx = std::max(x - 1, 0); mx <= std::min(x + 1, nx - 1); ++mx) {
-              ASSERT_LE(r.range(l, mx, mz, lambda), kappa * range * 1.0001f);
-              ASSERT_GE(keep * 1.0001f, r.range(l, mx, mz, lambda));
+TEST(CdlodTest, NodeRangesMeetTheErrorNestingBandFoldAndSmoothnessBounds) {
+  const Heightfield odd = testing::oddSizedTerrain();  // nodes cut by the terrain's edge
+  for (const Heightfield* field : {&landscape(), &odd}) {
+    const Heightfield& f = *field;
+    Built b(f, config());
+    const CdlodQuadtree& tree = b.method.quadtree();
+    const CdlodNodeRanges& r = b.method.nodeRanges();
+    const int n = tree.leafQuads();
+    ASSERT_GE(tree.levelCount(), 4);
+    const View view = View::fromCamera(Camera{}, 1280, 720);
+    // On the view axis the contract's δ·H/(2·d·tan(fov/2)); the corners of a 16:9 view at 60° add ~1.78.
+    EXPECT_NEAR(cdlodPixelsPerMetre(view) / (360.0f / std::tan(0.5f * view.fovY_rad)), 1.784f, 0.01f);
+    int error_tight = 0, nodes = 0, cut_nodes = 0;
+    for (float tau : {0.05f, 1.0f, 2.0f, 4.0f}) {
+      const float lambda = CdlodLod::lambda(view, tau);
+      EXPECT_FLOAT_EQ(lambda, cdlodPixelsPerMetre(view) / tau);
+      for (int l = 0; l + 1 < tree.levelCount(); ++l) {
+        const float sigma = r.morphStartFraction(l), band = 0.99f - sigma;
+        EXPECT_FLOAT_EQ(sigma, l == 0 ? 0.7f : 0.85f);
+        const float kappa = 1.0f + 0.25f * band * float(n);
+        const int nx = tree.nodesX(l), nz = tree.nodesZ(l);
+        for (int z = 0; z < nz; ++z)
+          for (int x = 0; x < nx; ++x) {
+            ++nodes;
+            const float range = r.range(l, x, z, lambda), keep = r.keepRange(l, x, z, lambda);
+            // Error: where the node is fully morphed (beyond 0.99·R) its next level is within τ.
+            const float error_px = r.error(l, x, z) * cdlodPixelsPerMetre(view) / (0.99f * range);
+            ASSERT_LE(error_px, tau * 1.0001f);
+            error_tight += error_px > 0.9f * tau;
+            // Band: the morph band spans at least one quad of the level.
+            ASSERT_GE(band * range, std::ldexp(f.spacing(), l) * 0.999f);
+            // Folds and smoothness, only where the terrain's edge cuts the node: the band is at least
+            // 1.1/(0.995 − σ/2) target steps (2 quads apart, more with the height), and no neighbour's R is
+            // more than κ times this one's. R̂ covers every neighbour's R.
+            const bool cut =
+                (x + 1) * tree.nodeQuads(l) > f.width() - 1 || (z + 1) * tree.nodeQuads(l) > f.height() - 1;
+            cut_nodes += cut;
+            if (cut) {
+              ASSERT_GE(band * range,
+                        1.1f / (0.995f - 0.5f * sigma) * 2.0f * std::ldexp(f.spacing(), l) * 0.999f);
             }
-          // Nesting: σ·R of the parent level's nodes that share a stretch of edge with this one (its parent,
-          // and the parent's neighbours across this node's outer west or east and north or south side)
-          // covers this one's R̂ plus its box's diagonal.
-          const double side = double(tree.nodeQuads(l)) * f.spacing();
-          const double dh = double(tree.maxHeight(l, x, z)) - tree.minHeight(l, x, z);
-          const auto diagonal = float(std::sqrt(2.0 * side * side + dh * dh));
-          ASSERT_LE(diagonal, r.nodeDiagonal(l) * 1.0001f);
-          const int px = x / 2, pz = z / 2, sx = x % 2 == 0 ? -1 : 1, sz = z % 2 == 0 ? -1 : 1;
-          for (const auto& [mx, mz] : {std::pair{px, pz}, std::pair{px + sx, pz}, std::pair{px, pz + sz}}) {
-            if (mx < 0 || mz < 0 || mx >= tree.nodesX(l + 1) || mz >= tree.nodesZ(l + 1)) continue;
-            ASSERT_GE(r.morphStartFraction(l + 1) * r.range(l + 1, mx, mz, lambda) * 1.0001f, keep + diagonal)
-                << "level " << l << " node " << x << "," << z;
+            for (int mz = std::max(z - 1, 0); mz <= std::min(z + 1, nz - 1); ++mz)
+              for (int mx = std::max(x - 1, 0); mx <= std::min(x + 1, nx - 1); ++mx) {
+                if (cut) {
+                  ASSERT_LE(r.range(l, mx, mz, lambda), kappa * range * 1.0001f);
+                }
+                ASSERT_GE(keep * 1.0001f, r.range(l, mx, mz, lambda));
+              }
+            // Nesting: σ·R of the parent level's nodes that share a stretch of edge with this one (its
+            // parent, and the parent's neighbours across this node's outer west or east and north or south
+            // side) covers this one's R̂ plus its box's diagonal.
+            const double side = double(tree.nodeQuads(l)) * f.spacing();
+            const double dh = double(tree.maxHeight(l, x, z)) - tree.minHeight(l, x, z);
+            const auto diagonal = float(std::sqrt(2.0 * side * side + dh * dh));
+            ASSERT_LE(diagonal, r.nodeDiagonal(l) * 1.0001f);
+            const int px = x / 2, pz = z / 2, sx = x % 2 == 0 ? -1 : 1, sz = z % 2 == 0 ? -1 : 1;
+            for (const auto& [mx, mz] : {std::pair{px, pz}, std::pair{px + sx, pz}, std::pair{px, pz + sz}}) {
+              if (mx < 0 || mz < 0 || mx >= tree.nodesX(l + 1) || mz >= tree.nodesZ(l + 1)) continue;
+              ASSERT_GE(r.morphStartFraction(l + 1) * r.range(l + 1, mx, mz, lambda) * 1.0001f,
+                        keep + diagonal)
+                  << "level " << l << " node " << x << "," << z;
+            }
           }
-        }
+      }
     }
+    // At a small τ the error bound sets the ranges (at 1..4 px on this gentle map the crack bound does).
+    EXPECT_GT(error_tight, 0) << "no node's range is set by its error: R is larger than it needs to be";
+    EXPECT_EQ(cut_nodes > 0, field == &odd);
+    if (field == &odd) continue;
+    // Smooth terrain needs shorter ranges than rough terrain (the point of per-node bounds).
+    float lo = INFINITY, hi = 0.0f;
+    for (int z = 0; z < tree.nodesZ(0); ++z)
+      for (int x = 0; x < tree.nodesX(0); ++x)
+        lo = std::min(lo, r.range(0, x, z, 100.0f)), hi = std::max(hi, r.range(0, x, z, 100.0f));
+    EXPECT_GT(hi, 1.5f * lo);
+    EXPECT_GT(nodes, 100);
   }
-  // At a small τ the error bound sets the ranges (at 1..4 px on this gentle map the crack bound does).
-  EXPECT_GT(error_tight, 0) << "no node's range is set by its error: R is larger than it needs to be";
-  // Smooth terrain needs shorter ranges than rough terrain (the point of per-node bounds).
-  float lo = INFINITY, hi = 0.0f;
-  for (int z = 0; z < tree.nodesZ(0); ++z)
-    for (int x = 0; x < tree.nodesX(0); ++x)
-      lo = std::min(lo, r.range(0, x, z, 100.0f)), hi = std::max(hi, r.range(0, x, z, 100.0f));
-  EXPECT_GT(hi, 1.5f * lo);
-  EXPECT_GT(nodes, 100);
 }
 
 TEST(CdlodTest, MorphFactorAtTheBoundariesOfItsBand) {
@@ -337,18 +353,33 @@ TEST(CdlodTest, MorphFactorAtTheBoundariesOfItsBand) {
   band(2.0f, 4.0f);
   EXPECT_EQ(cdlodGridVertex(flat, node, 16, 5, 0, camera, &k), glm::vec3(4.0f, 0.0f, 0.0f));  // slid onto it
   EXPECT_EQ(k, 1.0f);
-  // Even vertices never move; an odd one shares k with the other vertices sliding onto the same target.
+  // Even vertices never move; an odd one on an even line shares k with the other such vertex sliding onto
+  // the same target; the block's centre leads them by a quarter of what is left times the k of the block's
+  // east and south edge midpoints.
   EXPECT_EQ(cdlodGridVertex(flat, node, 16, 4, 2, camera, &k), glm::vec3(4.0f, 0.0f, 2.0f));
-  float k_odd_odd = -1.0f, k_odd_even = -1.0f;
+  band(5.0f, 9.0f);
+  float k_odd_odd = -1.0f, k_odd_even = -1.0f, k_even_odd = -1.0f, k_mid_east = -1.0f, k_south = -1.0f;
   cdlodGridVertex(flat, node, 16, 7, 3, camera, &k_odd_odd);
-  cdlodGridVertex(flat, node, 16, 7, 2, camera, &k_odd_even);
-  EXPECT_EQ(k_odd_odd, k_odd_even);
+  cdlodGridVertex(flat, node, 16, 7, 2, camera, &k_odd_even);  // target (6, 2), as the centre's
+  cdlodGridVertex(flat, node, 16, 6, 3, camera, &k_even_odd);
+  cdlodGridVertex(flat, node, 16, 8, 3, camera, &k_mid_east);  // target (8, 2)
+  cdlodGridVertex(flat, node, 16, 7, 4, camera, &k_south);     // target (6, 4)
+  EXPECT_EQ(k_odd_even, k_even_odd);
+  EXPECT_GT(k_odd_even, 0.05f);
+  EXPECT_LT(k_south, 0.995f);
+  EXPECT_EQ(k_odd_odd, cdlodCentreK(k_odd_even, k_mid_east, k_south));
+  EXPECT_GT(k_odd_odd, k_odd_even);
+  EXPECT_EQ(cdlodCentreK(0.0f, 0.0f, 1.0f), 0.0f);  // unmorphed stays the level's grid
+  EXPECT_EQ(cdlodCentreK(0.3f, 1.0f, 0.0f), 0.3f);
+  EXPECT_EQ(cdlodCentreK(1.0f, 0.2f, 0.7f), 1.0f);  // fully morphed stays the next level's
+  EXPECT_EQ(cdlodCentreK(0.0f, 1.0f, 1.0f), 0.25f);
+  band(2.0f, 4.0f);
 
   // The band is the target's: bilinear between the corners' R (NW, NE, SW, SE) at the target's grid place.
   node.morphRange_m = glm::vec4(10.0f, 20.0f, 30.0f, 40.0f);
   node.morphStartFraction = 0.3f;
-  const float d = std::hypot(4.0f, 8.0f);  // vertex (5, 9): target (4, 8), u = 0.25, v = 0.5 → R = 22.5
-  cdlodGridVertex(flat, node, 16, 5, 9, camera, &k);
+  const float d = std::hypot(4.0f, 8.0f);  // vertex (5, 8): target (4, 8), u = 0.25, v = 0.5 → R = 22.5
+  cdlodGridVertex(flat, node, 16, 5, 8, camera, &k);
   EXPECT_GT(k, 0.1f);
   EXPECT_NEAR(k, (d - 0.3f * 22.5f) / ((0.99f - 0.3f) * 22.5f), 1e-5f);
   // Two nodes that share an edge and its two corners give its vertices the same k, whatever their others.
@@ -510,15 +541,28 @@ TEST(CdlodTest, WatertightOverManyCamerasWithAndWithoutCulling) {
   EXPECT_EQ(degenerate, 0u);
 }
 
-// The fold bound (cdlod.h, "(folds)"): for every target t0 of a drawn node and the target t1 two quads east
-// or south of it, d(t1) − d(t0) < (σ + 0.995·w)·R(t1) − σ·R(t0), so t0 cannot sit at k = 0 while t1 sits at
-// k = 1 (the one way a 2×2 block's triangle becomes a sliver). Checked on the real distances and ranges of
-// the selections, not only where a sliver happens to form.
-TEST(CdlodTest, NoTargetPairCanSliverAcrossTheMorphBand) {
-  const Heightfield& f = landscape();
+// Folds (cdlod.h, "(folds)"): in every 2×2 block of quads of every drawn node inside the terrain, whatever
+// k its targets have, no triangle turns over and the one that became a sliver without the centre's lead —
+// (1,1)–(1,2)–(2,1), at k = 0 for the block's NW target and k = 1 for its east and south midpoints — keeps a
+// doubled area of at least 0.92 quads² (0.926 is its least over all k). Checked on the selections' own
+// vertices (cdlodGridVertex), and the blocks that would have been slivers are counted: the ranges no longer
+// keep the morph band wide enough to rule them out.
+TEST(CdlodTest, NoBlockTriangleTurnsOverOrBecomesASliver) {
+  // A plain with rough patches: smooth nodes (short ranges) next to rough ones (long ranges) make the morph
+  // ranges change fast across a node.
+  Heightfield patches(257, 257, 2.0f);
+  std::mt19937 noise_rng(7);
+  std::uniform_real_distribution<float> noise(-3.0f, 3.0f);
+  for (int j = 0; j < patches.height(); ++j)
+    for (int i = 0; i < patches.width(); ++i)
+      patches.at(i, j) = (i / 32 + j / 32) % 3 == 0 ? noise(noise_rng) : 0.0f;
+  patches.updateRange();
+  const Heightfield& rough = patches;
   std::mt19937 rng(9);
-  int pairs = 0, in_band = 0;
-  for (const int n : {16, 8}) {
+  std::uint64_t blocks = 0, would_sliver = 0;
+  for (const auto& [field, n] : {std::pair{&landscape(), 16}, std::pair{&landscape(), 8},
+                                 std::pair{&rough, 16}, std::pair{&rough, 8}}) {
+    const Heightfield& f = *field;
     Built b(f, config(n));
     for (int trial = 0; trial < 30; ++trial) {
       const Camera cam = randomCamera(f, rng);
@@ -527,36 +571,43 @@ TEST(CdlodTest, NoTargetPairCanSliverAcrossTheMorphBand) {
       b.method.select(view, 1.0f + float(trial % 4), list);
       const glm::vec3 camera(view.position_m);
       for (const GridInstance& node : list.instances) {
-        if (node.morphRange_m.x > 1e29f) continue;  // the top level never morphs
-        const float q = node.size_m / float(n), sigma = node.morphStartFraction, w = 0.99f - sigma;
-        auto target = [&](int i, int j, float& range) {
-          const glm::vec2 t = node.origin_m + glm::vec2(float(i), float(j)) * q;
-          const glm::vec4& c = node.morphRange_m;
-          const float u = float(i) / float(n), v = float(j) / float(n);
-          range = (c.x * (1 - u) + c.y * u) * (1 - v) + (c.z * (1 - u) + c.w * u) * v;
-          return glm::length(glm::vec3(t.x, f.sampleBilinear(t.x, t.y), t.y) - camera);
-        };
+        const float q = node.size_m / float(n);
         for (int j = 0; j + 2 <= n; j += 2)
           for (int i = 0; i + 2 <= n; i += 2) {
             if (node.origin_m.x + float(i + 2) * q > f.extentX() ||
                 node.origin_m.y + float(j + 2) * q > f.extentZ())
-              continue;  // beyond the terrain's edge the targets fold onto it
-            float r0 = 0, r1 = 0;
-            const float d0 = target(i, j, r0);
-            for (const auto& [di, dj] : {std::pair{2, 0}, std::pair{0, 2}}) {
-              const float d1 = target(i + di, j + dj, r1);
-              ++pairs;
-              in_band += d0 > sigma * r0 && d0 < 0.99f * r0;
-              ASSERT_LT(d1 - d0, (sigma + 0.995f * w) * r1 - sigma * r0)
-                  << "grid " << n << " trial " << trial << " level " << node.level << " target " << i << ","
-                  << j;
-            }
+              continue;  // beyond the terrain's edge the vertices fold onto it
+            glm::vec2 v[3][3];
+            float k[3][3];
+            for (int b_j = 0; b_j < 3; ++b_j)
+              for (int b_i = 0; b_i < 3; ++b_i) {
+                const glm::vec3 p = cdlodGridVertex(f, node, n, i + b_i, j + b_j, camera, &k[b_j][b_i]);
+                v[b_j][b_i] = glm::vec2(p.x, p.z) / q;
+              }
+            ++blocks;
+            would_sliver += k[1][2] > 0.9f && k[2][1] > 0.9f && k[0][1] < 0.05f;
+            auto area2 = [](glm::vec2 p0, glm::vec2 p1, glm::vec2 p2) {  // doubled, > 0 when not turned
+              return (p2.x - p0.x) * (p1.y - p0.y) - (p2.y - p0.y) * (p1.x - p0.x);
+            };
+            for (int qj = 0; qj < 2; ++qj)
+              for (int qi = 0; qi < 2; ++qi) {
+                const glm::vec2 a = v[qj][qi], bb = v[qj][qi + 1], c = v[qj + 1][qi], d = v[qj + 1][qi + 1];
+                for (const auto& [p0, p1, p2] : {std::array{a, c, bb}, std::array{bb, c, d}}) {
+                  if (p0 == p1 || p1 == p2 || p2 == p0) continue;  // collapsed: covers nothing
+                  ASSERT_GE(area2(p0, p1, p2), -1e-4f)
+                      << "grid " << n << " trial " << trial << " level " << node.level << " block " << i
+                      << "," << j << " quad " << qi << "," << qj << " turned over";
+                }
+              }
+            ASSERT_GE(area2(v[1][1], v[2][1], v[1][2]), 0.92f)
+                << "grid " << n << " trial " << trial << " level " << node.level << " block " << i << "," << j
+                << ": k " << k[0][1] << " " << k[1][2] << " " << k[2][1];
           }
       }
     }
   }
-  EXPECT_GT(pairs, 10000);
-  EXPECT_GT(in_band, 1000);  // many pairs lie where the bound matters
+  EXPECT_GT(blocks, 10000u);
+  EXPECT_GT(would_sliver, 0u);  // the case the lead is for occurs
 }
 
 // The drawn triangles as a set: each one's three positions, rotated to start at the smallest.
@@ -743,7 +794,8 @@ TEST(CdlodTest, NoPoppingWhenTheCameraTakesASmallStep) {
         for (int x = 0; x < m.quadtree().nodesX(l); ++x)
           band = std::min(band, double(0.99f - m.nodeRanges().morphStartFraction(l)) *
                                     m.nodeRanges().range(l, x, z, lambda));
-      const double dk = step_m / band + (1.0 - 0.995);  // + the snap
+      // A block centre's k moves by up to 1.5 times as much (cdlodCentreK: k0 + (1 − k0)/4·k_east·k_south).
+      const double dk = 1.5 * (step_m / band + (1.0 - 0.995));  // + the snap
       const double vertex_move = std::sqrt(2.0) * quad * dk;
       bound = std::max(bound, 2.0 * std::sqrt(2.0) * slope * vertex_move);
       pop = std::max(pop, double(m.levelErrors()[L + 1]));
@@ -829,14 +881,15 @@ TEST(CdlodTest, RegisteredAndRejectsBadSettings) {
 }
 
 TEST(CdlodTest, TheAutomaticGridFollowsTheMapsSize) {
-  // 8 quads up to 4097², then the longer side / 512 (rounded up to a power of two).
+  // 8 quads up to 4097², then the longer side / 256 (rounded up to a power of two).
   EXPECT_EQ(cdlodAutoGridQuads(65, 65), 8);
   EXPECT_EQ(cdlodAutoGridQuads(1025, 1025), 8);
   EXPECT_EQ(cdlodAutoGridQuads(4097, 4097), 8);
-  EXPECT_EQ(cdlodAutoGridQuads(4098, 100), 16);
-  EXPECT_EQ(cdlodAutoGridQuads(8193, 8193), 16);
-  EXPECT_EQ(cdlodAutoGridQuads(300, 16385), 32);
-  EXPECT_EQ(cdlodAutoGridQuads(65537, 65537), 128);
+  EXPECT_EQ(cdlodAutoGridQuads(4098, 100), 32);
+  EXPECT_EQ(cdlodAutoGridQuads(8193, 8193), 32);
+  EXPECT_EQ(cdlodAutoGridQuads(300, 16385), 64);
+  EXPECT_EQ(cdlodAutoGridQuads(65537, 65537), 256);
+  EXPECT_EQ(cdlodAutoGridQuads(131073, 131073), 256);
   // The default config asks for it; an explicit grid is kept.
   ASSERT_EQ(LodConfig{}.cdlodGridQuads, 0);
   const Heightfield f = roughField(257, 129, 3);

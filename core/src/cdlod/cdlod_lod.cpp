@@ -26,6 +26,7 @@ constexpr float kMorphEndOfRange = 0.99f;  // morph end / R (cdlod_node_ranges.c
 constexpr float kMorphSnap = 0.995f;       // k at or above it is 1: collapses complete exactly, no slivers
 constexpr float kNoMorphRange_m = 1e30f;  // the top level: k = 0 at any distance (finite: mix(·, ·, 0) exact)
 constexpr int kMaxLevels = 32;
+constexpr float kCentreLead = 0.25f;  // a block centre's lead (cdlodCentreK; the shader uses the same)
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -61,29 +62,43 @@ glm::vec3 cdlodGridVertex(const Heightfield& field, const GridInstance& node, in
                           const glm::vec3& camera_m, float* morph_k) {
   const float n = float(grid_quads), q = node.size_m / n;
   const float ex = field.extentX(), ez = field.extentZ();
+  // Steps 3–8 for grid vertex (gi, gj): k of the even vertex it slides onto.
+  auto morph = [&](int gi, int gj) {
+    const float fi = float(gi), fj = float(gj), odd_i = float(gi & 1), odd_j = float(gj & 1);
+    const float px = node.origin_m.x + fi * q, pz = node.origin_m.y + fj * q;
+    // The even vertex this one slides onto; a vertex on or beyond the terrain's edge stays on the edge.
+    const float tx = px >= ex ? ex : node.origin_m.x + (fi - odd_i) * q;
+    const float tz = pz >= ez ? ez : node.origin_m.y + (fj - odd_j) * q;
+    const float d = glm::length(glm::vec3(tx, field.sampleBilinear(tx, tz), tz) - camera_m);
+    // The target's place in the node: its grid index over N, or where the terrain's edge cuts the node.
+    const float u = px >= ex ? (ex - node.origin_m.x) / node.size_m : (fi - odd_i) / n;
+    const float v = pz >= ez ? (ez - node.origin_m.y) / node.size_m : (fj - odd_j) / n;
+    const glm::vec4& c = node.morphRange_m;
+    const float range = mix(mix(c.x, c.y, u), mix(c.z, c.w, u), v);
+    return cdlodMorphK(d, node.morphStartFraction * range, kMorphEndOfRange * range);
+  };
   const float fi = float(i), fj = float(j), odd_i = float(i & 1), odd_j = float(j & 1);
   const float px = node.origin_m.x + fi * q, pz = node.origin_m.y + fj * q;
-  // The even vertex this one slides onto; a vertex on or beyond the terrain's edge stays on the edge.
-  const float tx = px >= ex ? ex : node.origin_m.x + (fi - odd_i) * q;
-  const float tz = pz >= ez ? ez : node.origin_m.y + (fj - odd_j) * q;
-  const float d = glm::length(glm::vec3(tx, field.sampleBilinear(tx, tz), tz) - camera_m);
-  // The target's place in the node: its grid index over N, or where the terrain's edge cuts the node.
-  const float u = px >= ex ? (ex - node.origin_m.x) / node.size_m : (fi - odd_i) / n;
-  const float v = pz >= ez ? (ez - node.origin_m.y) / node.size_m : (fj - odd_j) / n;
-  const glm::vec4& c = node.morphRange_m;
-  const float range = mix(mix(c.x, c.y, u), mix(c.z, c.w, u), v);
-  const float k = cdlodMorphK(d, node.morphStartFraction * range, kMorphEndOfRange * range);
+  float k = morph(i, j);
+  // Step 8b: a block's centre (odd i and j, inside the terrain) leads its corner's vertices by a quarter of
+  // what is left, as far as the block's east and south edge midpoints have morphed.
+  if ((i & j & 1) && px < ex && pz < ez) k = cdlodCentreK(k, morph(i + 1, j), morph(i, j + 1));
   if (morph_k) *morph_k = k;
   const float x = px >= ex ? ex : node.origin_m.x + (fi - odd_i * k) * q;
   const float z = pz >= ez ? ez : node.origin_m.y + (fj - odd_j * k) * q;
   return {x, field.sampleBilinear(x, z), z};
 }
 
+float cdlodCentreK(float k0, float k_east, float k_south) {
+  return k0 + (1.0f - k0) * kCentreLead * (k_east * k_south);
+}
+
 // ---- [build] --------------------------------------------------------------------------------------------
 
 int cdlodAutoGridQuads(int width_samples, int height_samples) {
   const int side = std::max(width_samples, height_samples) - 1;
-  return int(std::clamp(std::bit_ceil(unsigned(std::max(side, 1) + 511) / 512u), 8u, 256u));
+  if (side <= 4096) return 8;
+  return int(std::clamp(std::bit_ceil((unsigned(side) + 255u) / 256u), 8u, 256u));
 }
 
 Status CdlodLod::build(const Heightfield& field, const LodConfig& config) {

@@ -16,7 +16,7 @@ namespace {
 constexpr float kMorphEndOfRange = 0.99f;  // morph end / R: float slack so boundary vertices reach k = 1
 constexpr float kDiagonalMargin = 1.01f;   // on D_L in the nesting bound
 constexpr float kMorphSnap = 0.995f;       // k snaps to 1 from here (cdlod_lod.cpp uses the same)
-constexpr float kFoldMargin = 1.1f;        // on the fold bound (cdlod.h, "(folds)")
+constexpr float kFoldMargin = 1.1f;        // on the fold bound (cdlod.h, "(folds)"), for nodes the edge cuts
 
 // The samples of node (x, z) at level L along one axis: [index·Q, min((index+1)·Q, samples − 1)].
 struct Span {
@@ -26,22 +26,24 @@ Span nodeSpan(int index, int quads, int samples) {
   return {index * quads, std::min((index + 1) * quads, samples - 1)};
 }
 
-// Max-product chamfer over an nx × nz grid: v(n) >= v(m)/kappa for the 8 neighbours m, the smallest such
-// values at or above the input (two raster passes are exact for the chessboard neighbourhood).
-void spreadToNeighbours(std::vector<float>& v, int nx, int nz, float kappa) {
+// v(n) >= v(m)/kappa for the nodes n the terrain's edge cuts (`cut`) and their 8 neighbours m, the smallest
+// such values at or above the input. The cut nodes are the last column and row of the level (an L), so two
+// raster passes are exact.
+void pullFromNeighbours(std::vector<float>& v, const std::vector<bool>& cut, int nx, int nz, float kappa) {
   const float inv = 1.0f / kappa;
   auto at = [&](int x, int z) -> float& {
     return v[std::size_t(z) * std::size_t(nx) + std::size_t(x)];
   };
-  auto pull = [&](int x, int z, int dx, int dz) {
-    const int mx = x + dx, mz = z + dz;
-    if (mx < 0 || mz < 0 || mx >= nx || mz >= nz) return;
-    at(x, z) = std::max(at(x, z), at(mx, mz) * inv);
+  auto pull = [&](int x, int z) {
+    if (!cut[std::size_t(z) * std::size_t(nx) + std::size_t(x)]) return;
+    for (int mz = std::max(z - 1, 0); mz <= std::min(z + 1, nz - 1); ++mz)
+      for (int mx = std::max(x - 1, 0); mx <= std::min(x + 1, nx - 1); ++mx)
+        at(x, z) = std::max(at(x, z), at(mx, mz) * inv);
   };
   for (int z = 0; z < nz; ++z)
-    for (int x = 0; x < nx; ++x) pull(x, z, -1, 0), pull(x, z, -1, -1), pull(x, z, 0, -1), pull(x, z, 1, -1);
+    for (int x = 0; x < nx; ++x) pull(x, z);
   for (int z = nz - 1; z >= 0; --z)
-    for (int x = nx - 1; x >= 0; --x) pull(x, z, 1, 0), pull(x, z, 1, 1), pull(x, z, 0, 1), pull(x, z, -1, 1);
+    for (int x = nx - 1; x >= 0; --x) pull(x, z);
 }
 
 }  // namespace
@@ -119,7 +121,8 @@ void CdlodNodeRanges::build(const Heightfield& field, const CdlodQuadtree& tree,
     const int q = tree.nodeQuads(l), step = 2 << l;
     const float sigma = morphStartFraction(l), band = kMorphEndOfRange - sigma;
     const float quad_m = std::ldexp(field.spacing(), l);
-    std::vector<float> a(level.nodes.size()), b(level.nodes.size());
+    std::vector<float> a(level.nodes.size()), b(level.nodes.size(), 0.0f);
+    std::vector<bool> cut(level.nodes.size(), false);  // the node reaches beyond the terrain's edge
     for (int z = 0; z < level.nz; ++z)
       for (int x = 0; x < level.nx; ++x) {
         const std::size_t k = std::size_t(z) * std::size_t(level.nx) + std::size_t(x);
@@ -131,21 +134,28 @@ void CdlodNodeRanges::build(const Heightfield& field, const CdlodQuadtree& tree,
               e = std::max(e, child.nodes[std::size_t(cz) * std::size_t(child.nx) + std::size_t(cx)].error_m);
         }
         level.nodes[k].error_m = e;
-        // g(n): the largest height step between neighbouring level-(L+1) vertices over the node (a vertex
-        // every `step` samples from the node's corner, and on its last sample).
-        const Span sx = nodeSpan(x, q, w), sz = nodeSpan(z, q, h);
-        auto next = [step](int v, int hi) {
-          return v == hi ? hi + 1 : std::min(v + step, hi);
-        };
-        float rise = 0.0f;
-        for (int j = sz.lo; j <= sz.hi; j = next(j, sz.hi))
-          for (int i = sx.lo; i <= sx.hi; i = next(i, sx.hi)) {
-            const float here = field.at(i, j);
-            if (i < sx.hi) rise = std::max(rise, std::abs(field.at(next(i, sx.hi), j) - here));
-            if (j < sz.hi) rise = std::max(rise, std::abs(field.at(i, next(j, sz.hi)) - here));
-          }
         a[k] = e / kMorphEndOfRange;
-        b[k] = kFoldMargin / (kMorphSnap - 0.5f * sigma) * std::hypot(2.0f * quad_m, rise) / band;
+        // Folds (cdlod.h, "(folds)"): only where the terrain's edge cuts the node; a block centre's lead
+        // keeps every other block open.
+        cut[k] = (x + 1) * q > w - 1 || (z + 1) * q > h - 1;
+        b[k] = quad_m / band;  // (band) the morph band spans at least one quad of the level
+        if (cut[k]) {
+          // g(n): the largest height step between neighbouring level-(L+1) vertices over the node (a vertex
+          // every `step` samples from the node's corner, and on its last sample).
+          const Span sx = nodeSpan(x, q, w), sz = nodeSpan(z, q, h);
+          auto next = [step](int v, int hi) {
+            return v == hi ? hi + 1 : std::min(v + step, hi);
+          };
+          float rise = 0.0f;
+          for (int j = sz.lo; j <= sz.hi; j = next(j, sz.hi))
+            for (int i = sx.lo; i <= sx.hi; i = next(i, sx.hi)) {
+              const float here = field.at(i, j);
+              if (i < sx.hi) rise = std::max(rise, std::abs(field.at(next(i, sx.hi), j) - here));
+              if (j < sz.hi) rise = std::max(rise, std::abs(field.at(i, next(j, sz.hi)) - here));
+            }
+          b[k] = std::max(b[k],
+                          kFoldMargin / (kMorphSnap - 0.5f * sigma) * std::hypot(2.0f * quad_m, rise) / band);
+        }
         if (l > 0) {  // nesting: over the level-(L−1) nodes that share a stretch of edge with this one
           const Level& child = levels_[std::size_t(l - 1)];
           const double child_side = double(tree.nodeQuads(l - 1)) * field.spacing();
@@ -166,8 +176,8 @@ void CdlodNodeRanges::build(const Heightfield& field, const CdlodQuadtree& tree,
         }
       }
     const float kappa = 1.0f + 0.25f * band * float(n);
-    spreadToNeighbours(a, level.nx, level.nz, kappa);
-    spreadToNeighbours(b, level.nx, level.nz, kappa);
+    pullFromNeighbours(a, cut, level.nx, level.nz, kappa);
+    pullFromNeighbours(b, cut, level.nx, level.nz, kappa);
     for (int z = 0; z < level.nz; ++z)
       for (int x = 0; x < level.nx; ++x) {
         Node& node = level.nodes[std::size_t(z) * std::size_t(level.nx) + std::size_t(x)];

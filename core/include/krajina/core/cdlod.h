@@ -56,14 +56,19 @@
 //      R = mix(mix(C.NW, C.NE, u), mix(C.SW, C.SE, u), v)   (mix(a, b, w) = a(1−w) + bw)
 //      m0 = σ·R, m1 = 0.99·R                    the target's morph band
 //   8. k  = clamp((d − m0) / (m1 − m0), 0, 1);  k = k ≥ 0.995 ? 1 : k   (cdlodMorphK)
+//  8b. a block centre (i and j odd, p < E): k = k + (1 − k)·(k_e·k_s)/4, k_e and k_s the k of steps 3–8 for
+//      vertices (i + 1, j) and (i, j + 1), the block's east and south edge midpoints (cdlodCentreK; "Folds")
 //   9. xz = p ≥ E ? E : o + (ij − f·k)·q        odd vertices slide onto their even neighbour (to −x / −z)
 //  10. world = (xz.x, H(xz), xz.y)
 // Differences from Strugar's shader, and why:
-//  - k comes from the target's distance, not the vertex's own: the (up to three) vertices that collapse onto
-//    one target then share k, so each 2×2 block of quads shrinks uniformly and no triangle collapses onto a
-//    line or folds before its morph completes (with the vertex's own k, a vertex at k = 1 beside one at
-//    k = 0.996 makes zero-area slivers and T-junctions). Across a node edge the targets of edge vertices lie
-//    on the edge, so both sides still agree.
+//  - k comes from the target's distance, not the vertex's own: the vertices that collapse onto one target
+//    then (but for the block's centre, step 8b) share k, so each 2×2 block of quads shrinks uniformly and no
+//    triangle collapses onto a line or folds before its morph completes (with the vertex's own k, a vertex at
+//    k = 1 beside one at k = 0.996 makes zero-area slivers and T-junctions). Across a node edge the targets
+//    of edge vertices lie on the edge, so both sides still agree.
+//  - The block centre leads (step 8b): without it one triangle of a 2×2 block is a sliver when its targets'
+//    k differ by the whole band ("Folds", below); the centre is inside one block of one node, so no other
+//    block or node needs to agree on its k.
 //  - The morph range is per node, not per level (the nodes' own error bounds, below), and interpolated
 //    bilinearly from the corners: each corner's R is the largest of the (up to four) same-level nodes
 //    meeting there, so along a shared edge both nodes compute the same R from the same two corners
@@ -117,23 +122,36 @@
 //               edge is shared, so there is nothing to crack (CdlodTest.NodesAtALevelBoundaryMeetWith-
 //               FullyMorphedVertices checks every shared edge over 50 views; point contacts two or more
 //               levels apart did not occur in them, nor over 60 views of a plain with one rough block);
-//   (smooth)    a(n) ≥ a(m)/κ_L and b(n) ≥ b(m)/κ_L for the 8 neighbours m, κ_L = 1 + w_L·N/4: every
-//               corner R of n is in [R(n), κ_L·R(n)], so R changes by at most w_L·R(n)/2 between targets two
-//               quads apart;
-//   (folds)     w_L·b ≥ 1.1·s/(0.995 − σ_L/2), s = hypot(2·q_L, g(n)), g(n) = the largest height step
-//               between neighbouring level-(L+1) vertices over n (s bounds |d(t) − d(t')| for targets t, t'
-//               two quads apart). Why: take a 2×2 block of quads with NW target t0, t1 two quads east of it
-//               and t2 two quads south; the vertices sliding to t0 share k0, vertex (2,1) slides north onto
-//               t1 with k1, vertex (1,2) west onto t2 with k2. Of the block's 8 triangles 7 keep their
-//               orientation (or collapse onto coinciding vertices) for every k0, k1, k2 in [0, 1]; the 8th,
-//               (1,1)–(1,2)–(2,1), has doubled area (1 + k0)² − (k0 − k1)(k0 − k2) in quads², zero only at
-//               k0 = 0 with k1 = k2 = 1 (a sliver, and a T-junction). k1 = 1 needs d(t1) ≥ (σ +
-//               0.995·w)·R(t1) (the snap) and k0 = 0 needs d(t0) ≤ σ·R(t0), so together they need s ≥ d(t1) −
-//               d(t0) ≥ (σ + 0.995·w)·R(t1) − σ·(R(t1) + w·R(n)/2) ≥ w·R(n)·(0.995 − σ/2) (R(t1) ≥ R(n);
-//               smooth, above), which R ≥ b and this bound rule out with 10 % to spare. (Before #14's fourth
-//               CDLOD pass the bound was w·b ≥ 2.1·s: |Δk| < 0.5 from the distance plus 0.5 from R.)
-//               CdlodTest.NoTargetPairCanSliverAcrossTheMorphBand checks d(t1) − d(t0) < (σ + 0.995·w)·R(t1)
-//               − σ·R(t0) on the selections' own targets; it fails with the bound cut to a third.
+//   (band)      w_L·b ≥ q_L: the morph band spans at least one quad of the level, so a camera move of m
+//               metres changes a target's k by at most m/q_L and slides a vertex by at most √2·m (a block
+//               centre 1.5·√2·m) — ε alone can make R, and the band, as short as one likes where the terrain
+//               is smooth (CdlodTest.NoPoppingWhenTheCameraTakesASmallStep bounds the slide by it);
+//   (smooth)    only for the nodes the terrain's edge cuts (the last column and row of a level when the
+//               terrain's size is not a multiple of the node size): a(n) ≥ a(m)/κ_L and b(n) ≥ b(m)/κ_L for
+//               the 8 neighbours m, κ_L = 1 + w_L·N/4: every corner R of n is in [R(n), κ_L·R(n)], so R
+//               changes by at most w_L·R(n)/2 between targets two quads apart;
+//   (folds)     only for those nodes too: w_L·b ≥ 1.1·s/(0.995 − σ_L/2), s = hypot(2·q_L, g(n)), g(n) = the
+//               largest height step between neighbouring level-(L+1) vertices over n (s bounds
+//               |d(t) − d(t')| for targets t, t' two quads apart), so that targets two quads apart are never
+//               at k = 0 and k = 1 (with R ≥ b and the smoothness above, with 10 % to spare).
+// Folds: take a 2×2 block of quads with NW target t0, t1 two quads east of it and t2 two quads south; the
+// vertices sliding onto t0 share k0 — (1,0) west, (0,1) north, and the centre (1,1) diagonally with k_c —,
+// vertex (2,1) slides north onto t1 with k1, vertex (1,2) west onto t2 with k2. Of the block's 8 triangles
+// 7 keep their orientation (or collapse onto coinciding vertices) for every k0, k1, k2 in [0, 1] as long as
+// k0 ≤ k_c < (1 + k0)/2 (the one of them that constrains k_c, (1,0)–(0,1)–(1,1), has doubled area
+// (1 − k0)(1 + k0 − 2·k_c) in quads²); the 8th, (1,1)–(1,2)–(2,1), has doubled area
+// (1 + k_c)² − (k_c − k1)(k_c − k2). With k_c = k0 (Strugar's) that is zero at k0 = 0 with k1 = k2 = 1: a
+// sliver, and a T-junction, wherever a band is crossed within two quads — which, with per-node ranges, a
+// rough node beside a smooth one does (CdlodTest.NoBlockTriangleTurnsOverOrBecomesASliver finds such blocks
+// on a plain with rough patches). Before #14's fifth CDLOD pass the ranges ruled it out everywhere by the
+// (smooth) and (folds) terms above, at 1.5–1.7× the triangles on the rough 4097² map. Step 8b's
+// k_c = k0 + (1 − k0)·k1·k2/4 instead keeps the 8th triangle's doubled area ≥ 0.926 quads² for every k0,
+// k1, k2 (≥ 1 at k0 = 0, k1 = k2 = 1), and k_c − k0 = (1 − k0)·k1·k2/4 < (1 − k0)/2; k_c = 0 where the
+// block is unmorphed (k0 = 0 and k1·k2 = 0: the level's own grid), k_c = 1 where it is fully morphed
+// (k0 = 1). A centre lies inside one block of one node, never on a node's edge, so the nesting argument
+// above is unchanged. Where the terrain's edge cuts a node, vertices beyond it fold onto the edge and the
+// blocks there are not square, so those nodes keep the (smooth) and (folds) terms (and the centres on or
+// beyond the edge do not lead: they collapse with their neighbours there).
 // The top level never morphs. The morph tolerance: while it morphs, a vertex lies between its level-L and
 // level-(L+1) places, and the mesh's error there is neither level's exactly; cdlod_test.cpp allows 25 % of τ.
 //
@@ -275,15 +293,20 @@ inline CdlodRun cdlodSubBlockRun(int grid_quads, int sub, bool coarse) {
 // morphK = clamp((distance − start)/(end − start), 0, 1), snapped to 1 from 0.995.
 float cdlodMorphK(float distance_m, float morph_start_m, float morph_end_m);
 
+// Step 8b: the k of a block centre (odd i and j) from its own k0 (that of its NW corner's vertices) and the k
+// of the block's east and south edge midpoints, vertices (i + 1, j) and (i, j + 1):
+// k0 + (1 − k0)·c·k_east·k_south, c = 1/4 (see "Folds").
+float cdlodCentreK(float k0, float k_east, float k_south);
+
 // The CPU twin of the vertex shader: world position of grid vertex (i, j), 0 ≤ i, j ≤ grid_quads, of `node`,
 // seen from `camera_m` (steps 1–10 above). `morph_k`, when given, receives k.
 glm::vec3 cdlodGridVertex(const Heightfield& field, const GridInstance& node, int grid_quads, int i, int j,
                           const glm::vec3& camera_m, float* morph_k = nullptr);
 
-// LodConfig::cdlodGridQuads = 0: the grid for a map of this size, the power of two nearest above its longer
-// side / 512 and at least 8 (8 quads up to 4097², 16 at 8193², 32 at 16385²), so that the finest level
-// has at most ~512² nodes: the selection's cost stays that of a 4097² map at 8 quads (< 1 ms), and small
-// maps get the smallest nodes, which draw the fewest triangles and the fastest frames (README, "LOD").
+// LodConfig::cdlodGridQuads = 0: the grid for a map of this size: 8 quads up to 4097² samples (the fewest
+// triangles: within 1.5× Geo-MipMapping's on the rough 4097² map, selection < 1 ms there), above that the
+// power of two at or above the longer side / 256 (32 at 8193², 64 at 16385²), so that the finest level has at
+// most 256² nodes and the selection on 16385² stays within 0.1 ms per frame (README, "LOD").
 int cdlodAutoGridQuads(int width_samples, int height_samples);
 
 // The method ("cdlod"). Public so tests and tools can reach its quadtree and ranges.

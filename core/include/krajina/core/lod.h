@@ -48,10 +48,10 @@ struct LodConfig {
   int blockSize = 33;  // vertices per block side, 2^n + 1: 17, 33, 65 or 129
 
   // CDLOD
-  // Quads per side of the shared node grid: 4..256, a power of two, or 0 for cdlodAutoGridQuads (the map's
-  // size / 512, at least 8). Smaller nodes adapt better: on the rough 4097² map 8 quads draw 0.75× the
-  // triangles of 16 and 16 2.3–2.5× fewer than 64 at the same τ (README, 4097² table); larger nodes select
-  // faster on large maps (64 quads ~10× faster than 16 on 16385²: 0.09 against 0.97 ms at τ = 1).
+  // Quads per side of the shared node grid: 4..256, a power of two, or 0 for cdlodAutoGridQuads (8 up to
+  // 4097², then the map's size / 256). Smaller nodes adapt better: on the rough 4097² map 8 quads draw 0.75×
+  // the triangles of 16 and 16 2.3–2.5× fewer than 64 at the same τ (README, 4097² table); larger nodes
+  // select faster on large maps (64 quads ~10× faster than 16 on 16385²: 0.09 against 0.97 ms at τ = 1).
   int cdlodGridQuads = 0;
   float cdlodMorphFraction = 0.3f;  // part of each LOD range over which vertices morph to the coarser level
 
