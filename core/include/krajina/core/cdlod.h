@@ -158,9 +158,10 @@
 // ## Memory
 // Min/max quadtree: 4 B per node (uint16 min and max, quantised conservatively over the terrain's height
 // range). The per-node ranges add 20 B per node (ε, a, b, â, b̂ as float). (4/3)·(samples/N²) nodes:
-// 16385² at N = 16 (the default): 1.4 M nodes, 5.6 MB + 28 MB = 0.021 + 0.104 B per sample; at N = 64:
-// 87 381 nodes, 0.35 MB + 1.75 MB = 0.0013 + 0.0065 B per sample. Plus the shared grid: 12 B·(N+1)² + 30 B·N²
-// with the coarse runs (N = 16: 11 kB; N = 64: 172 kB), and the table of distinct vertices per quadrant
+// 16385² at N = 16: 1.4 M nodes, 5.6 MB + 28 MB = 0.021 + 0.104 B per sample; at N = 64 (the automatic grid
+// there): 87 381 nodes, 0.35 MB + 1.75 MB = 0.0013 + 0.0065 B per sample; 4097² at N = 8 (the automatic
+// grid): 349 525 nodes, 1.4 MB + 7.0 MB = 0.083 + 0.42 B per sample. Plus the shared grid: 12 B·(N+1)² + 30
+// B·N² with the coarse runs (N = 16: 11 kB; N = 64: 172 kB), and the table of distinct vertices per quadrant
 // states that DrawList::vertices is counted from (17^4 entries, 334 kB).
 #pragma once
 
