@@ -547,17 +547,20 @@ TEST(CdlodTest, WatertightOverManyCamerasWithAndWithoutCulling) {
 // doubled area of at least 0.92 quads² (0.926 is its least over all k). Checked on the selections' own
 // vertices (cdlodGridVertex), and the blocks that would have been slivers are counted: the ranges no longer
 // keep the morph band wide enough to rule them out.
-TEST(CdlodTest, NoBlockTriangleTurnsOverOrBecomesASliver) {
-  // A plain with rough patches: smooth nodes (short ranges) next to rough ones (long ranges) make the morph
-  // ranges change fast across a node.
-  Heightfield patches(257, 257, 2.0f);
-  std::mt19937 noise_rng(7);
+// A plain with rough patches (±3 m noise in every third 64 m square, 2 m spacing): smooth nodes (short
+// ranges) next to rough ones (long ranges) make the morph ranges change fast across a node.
+Heightfield plainWithRoughPatches() {
+  Heightfield f(257, 257, 2.0f);
+  std::mt19937 rng(7);
   std::uniform_real_distribution<float> noise(-3.0f, 3.0f);
-  for (int j = 0; j < patches.height(); ++j)
-    for (int i = 0; i < patches.width(); ++i)
-      patches.at(i, j) = (i / 32 + j / 32) % 3 == 0 ? noise(noise_rng) : 0.0f;
-  patches.updateRange();
-  const Heightfield& rough = patches;
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i) f.at(i, j) = (i / 32 + j / 32) % 3 == 0 ? noise(rng) : 0.0f;
+  f.updateRange();
+  return f;
+}
+
+TEST(CdlodTest, NoBlockTriangleTurnsOverOrBecomesASliver) {
+  const Heightfield rough = plainWithRoughPatches();
   std::mt19937 rng(9);
   std::uint64_t blocks = 0, would_sliver = 0;
   for (const auto& [field, n] : {std::pair{&landscape(), 16}, std::pair{&landscape(), 8},
@@ -608,6 +611,29 @@ TEST(CdlodTest, NoBlockTriangleTurnsOverOrBecomesASliver) {
   }
   EXPECT_GT(blocks, 10000u);
   EXPECT_GT(would_sliver, 0u);  // the case the lead is for occurs
+}
+
+// Where the block centres' lead matters (NoBlockTriangleTurnsOverOrBecomesASliver): the mesh is watertight
+// and within τ (with the morph tolerance) over 50 cameras on the plain with rough patches.
+TEST(CdlodTest, OnAPlainWithRoughPatchesWatertightAndWithinTau) {
+  const Heightfield f = plainWithRoughPatches();
+  Built b8(f, config(8)), b16(f, config(16));
+  std::mt19937 rng(13);
+  double worst_ratio = 0.0;
+  for (int trial = 0; trial < 50; ++trial) {
+    Built& b = trial % 2 == 0 ? b8 : b16;
+    const float tau = 1.0f + float(trial % 4);
+    const View view = View::fromCamera(randomCamera(f, rng), 480, 270, trial % 3 != 0);
+    const TriangleMesh mesh = drawn(b.method, view, tau);
+    const WatertightReport r = checkWatertight(mesh, f, /*cull_outline_ok=*/trial % 3 != 0);
+    EXPECT_TRUE(r.watertight()) << "trial " << trial << ": open " << r.openEdges << ", non-manifold "
+                                << r.nonManifoldEdges << ", T " << r.tJunctions;
+    EXPECT_EQ(r.degenerate, 0u) << "trial " << trial;
+    const ScreenErrorReport e = measureScreenSpaceError(f, mesh, view, 2);
+    worst_ratio = std::max(worst_ratio, e.maxErrorPx / tau);
+  }
+  EXPECT_LE(worst_ratio, 1.25);  // the morph tolerance (ScreenSpaceErrorWithinTau)
+  EXPECT_GT(worst_ratio, 0.1);   // not vacuous: the mesh is not the full grid
 }
 
 // The drawn triangles as a set: each one's three positions, rotated to start at the smallest.

@@ -143,17 +143,18 @@
 // (1 + k_c)² − (k_c − k1)(k_c − k2). With k_c = k0 (Strugar's) that is zero at k0 = 0 with k1 = k2 = 1: a
 // sliver, and a T-junction, wherever a band is crossed within two quads — which, with per-node ranges, a
 // rough node beside a smooth one does (CdlodTest.NoBlockTriangleTurnsOverOrBecomesASliver finds such blocks
-// on a plain with rough patches). Before #14's fifth CDLOD pass the ranges ruled it out everywhere by the
-// (smooth) and (folds) terms above, at 1.5–1.7× the triangles on the rough 4097² map. Step 8b's
-// k_c = k0 + (1 − k0)·k1·k2/4 instead keeps the 8th triangle's doubled area ≥ 0.926 quads² for every k0,
-// k1, k2 (≥ 1 at k0 = 0, k1 = k2 = 1), and k_c − k0 = (1 − k0)·k1·k2/4 < (1 − k0)/2; k_c = 0 where the
-// block is unmorphed (k0 = 0 and k1·k2 = 0: the level's own grid), k_c = 1 where it is fully morphed
-// (k0 = 1). A centre lies inside one block of one node, never on a node's edge, so the nesting argument
-// above is unchanged. Where the terrain's edge cuts a node, vertices beyond it fold onto the edge and the
-// blocks there are not square, so those nodes keep the (smooth) and (folds) terms (and the centres on or
-// beyond the edge do not lead: they collapse with their neighbours there).
-// The top level never morphs. The morph tolerance: while it morphs, a vertex lies between its level-L and
-// level-(L+1) places, and the mesh's error there is neither level's exactly; cdlod_test.cpp allows 25 % of τ.
+// on a plain with rough patches; without the lead, CdlodTest.OnAPlainWithRoughPatchesWatertightAndWithinTau
+// finds T-junctions in 17 of its 50 views). Before #14's fifth CDLOD pass the ranges ruled it out everywhere
+// by the (smooth) and (folds) terms above, at 1.5–1.7× the triangles on the rough 4097² map. Step 8b's k_c =
+// k0 + (1 − k0)·k1·k2/4 instead keeps the 8th triangle's doubled area ≥ 0.926 quads² for every k0, k1, k2 (≥
+// 1 at k0 = 0, k1 = k2 = 1), and k_c − k0 = (1 − k0)·k1·k2/4 < (1 − k0)/2; k_c = 0 where the block is
+// unmorphed (k0 = 0 and k1·k2 = 0: the level's own grid), k_c = 1 where it is fully morphed (k0 = 1). A
+// centre lies inside one block of one node, never on a node's edge, so the nesting argument above is
+// unchanged. Where the terrain's edge cuts a node, vertices beyond it fold onto the edge and the blocks there
+// are not square, so those nodes keep the (smooth) and (folds) terms (and the centres on or beyond the edge
+// do not lead: they collapse with their neighbours there). The top level never morphs. The morph tolerance:
+// while it morphs, a vertex lies between its level-L and level-(L+1) places, and the mesh's error there is
+// neither level's exactly; cdlod_test.cpp allows 25 % of τ.
 //
 // ## Memory
 // Min/max quadtree: 4 B per node (uint16 min and max, quantised conservatively over the terrain's height
