@@ -740,7 +740,7 @@ TEST(CdlodTest, ScreenSpaceErrorWithinTau) {
     }
     EXPECT_GT(samples, 1000u);
     // Morph tolerance: a morphing vertex lies between two levels' places, where neither level's δ bounds the
-    // mesh exactly (cdlod.h): 25 % of τ. Measured on these cameras: 0.16, 1.04 and 2.25 px for τ = 1, 2, 4
+    // mesh exactly (cdlod.h): 25 % of τ. Measured on these cameras: 0.38, 1.04 and 1.70 px for τ = 1, 2, 4
     // (δ is the worst over the whole terrain, so most places have far less).
     EXPECT_LE(worst, 1.25 * tau) << "tau " << tau;
   }
