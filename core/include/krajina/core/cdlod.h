@@ -140,8 +140,8 @@
 // 7 keep their orientation (or collapse onto coinciding vertices) for every k0, k1, k2 in [0, 1] as long as
 // k0 ≤ k_c < (1 + k0)/2 (the one of them that constrains k_c, (1,0)–(0,1)–(1,1), has doubled area
 // (1 − k0)(1 + k0 − 2·k_c) in quads²); the 8th, (1,1)–(1,2)–(2,1), has doubled area
-// (1 + k_c)² − (k_c − k1)(k_c − k2). With k_c = k0 (Strugar's) that is zero at k0 = 0 with k1 = k2 = 1: a
-// sliver, and a T-junction, wherever a band is crossed within two quads — which, with per-node ranges, a
+// (1 + k_c)² − (k_c − k1)(k_c − k2). With k_c = k0 (before step 8b) that is zero at k0 = 0 with k1 = k2 = 1:
+// a sliver, and a T-junction, wherever a band is crossed within two quads — which, with per-node ranges, a
 // rough node beside a smooth one does (CdlodTest.NoBlockTriangleTurnsOverOrBecomesASliver finds such blocks
 // on a plain with rough patches; without the lead, CdlodTest.OnAPlainWithRoughPatchesWatertightAndWithinTau
 // finds T-junctions in 17 of its 50 views). Before #14's fifth CDLOD pass the ranges ruled it out everywhere
