@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <glm/common.hpp>
 
 namespace krajina {
 namespace {
@@ -146,22 +147,25 @@ std::size_t SplatCacheSchedule::plan(glm::dvec2 ground_m, int first, int last, s
   const glm::dvec2 moved = last_ground_ ? glm::abs(ground_m - *last_ground_) : glm::dvec2(0.0);
   last_ground_ = ground_m;
   const double speed_m = std::max(moved.x, moved.y);
-  // Whether the refill in `sl` (of `level`, rows [0, rowsFilled) done, at its origin) would end more than n/4
-  // texels off the camera's window `desired`, at the rows this frame leaves and the camera's last move.
-  const auto outrun = [&](int level, const Slot& sl, glm::ivec2 desired) {
-    if (!limited) return false;
-    const std::size_t rows_per_frame = left / std::size_t(n);
-    if (rows_per_frame == 0) return false;  // nothing is filled this frame anyway
-    const std::size_t frames = (std::size_t(n - sl.rowsFilled) + rows_per_frame - 1) / rows_per_frame;
-    const glm::ivec2 off = glm::abs(desired - sl.origin);
-    const double drift = double(std::max(off.x, off.y)) + speed_m / layout_.texel_m(level) * double(frames);
-    return drift > 0.25 * double(n);
+  // How far off the camera's window `desired` a refill of `level` with `rows_filled` rows done at `origin`
+  // would end: its offset now plus the camera's last move over the frames the budget's rows take.
+  const std::size_t budget_rows = budget / std::size_t(n);
+  const auto drift = [&](int level, glm::ivec2 origin, int rows_filled, glm::ivec2 desired) {
+    const std::size_t frames = (std::size_t(n - rows_filled) + budget_rows - 1) / budget_rows;
+    const glm::ivec2 off = glm::abs(desired - origin);
+    return double(std::max(off.x, off.y)) + speed_m / layout_.texel_m(level) * double(frames);
   };
+  // A refill starts only where it would end within n/4 of the camera and goes on while it would end within
+  // n/2 (the hysteresis covers the snap's rounding, at most n/4: a refill that started is not restarted
+  // forever by it).
   const auto fillRows = [&](Slot& sl, int level, int s) {
-    const glm::ivec2 desired = layout_.origin(level, ground_m);
-    if (outrun(level, sl, desired)) {
-      sl = Slot{level, false, desired, 0};     // restarted where the camera is ...
-      if (outrun(level, sl, desired)) return;  // ... and not filled while the camera outruns even that
+    if (limited) {
+      const glm::ivec2 desired = layout_.origin(level, ground_m);
+      const bool started = sl.rowsFilled > 0;
+      if (!started || drift(level, sl.origin, sl.rowsFilled, desired) > 0.5 * double(n)) {
+        if (drift(level, desired, 0, desired) > 0.25 * double(n)) return;  // outrun: nothing this frame
+        sl = Slot{level, false, desired, 0};  // a fresh refill where the camera is
+      }
     }
     const int rows_left = n - sl.rowsFilled;
     const int rows =

@@ -292,5 +292,31 @@ TEST(SplatCacheTest, ALevelTheCameraOutrunsIsNotFilledUntilItSlowsDown) {
   }
 }
 
+TEST(SplatCacheTest, ALevelTheCameraDoesNotOutrunFillsAndStaysValidAtSpeed) {
+  // The same cache at 3.9 m a frame, from nothing: the finest level's refill (two frames of the budget's 44
+  // rows) ends 15.6 texels off the camera, within n/4 = 16, so it is started and, though the coarser levels
+  // take part of each frame's rows and the windows move in snapped steps, finished; then every level moves
+  // with the camera (at most 16 rows a frame together) and stays valid.
+  const auto layout = SplatCacheLayout::make({64, 5, 0.5, 4});
+  ASSERT_TRUE(layout.ok());
+  SplatCacheSchedule schedule(*layout);
+  std::vector<SplatCacheSchedule::Fill> fills;
+  glm::dvec2 c(1000.0, 500.0);
+  int all_valid_from = -1;
+  for (int frame = 0; frame < 60; ++frame) {
+    c += glm::dvec2(3.9, 0.7);
+    fills.clear();
+    schedule.plan(c, 0, 4, 64 * 44, fills);
+    bool all = true;
+    for (int level = 0; level <= 4; ++level) all = all && schedule.slot(level).valid;
+    if (all && all_valid_from < 0) all_valid_from = frame;
+    if (all_valid_from >= 0) {
+      EXPECT_TRUE(all) << "frame " << frame;
+    }
+  }
+  EXPECT_GE(all_valid_from, 0);
+  EXPECT_LE(all_valid_from, 12);  // 5 × 64 rows at 44 a frame, plus the moves
+}
+
 }  // namespace
 }  // namespace krajina

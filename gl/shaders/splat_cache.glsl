@@ -6,11 +6,11 @@
 // direct splat's isotropic mip choice: the same blur at grazing angles, and no aliasing along the view),
 // and at least the level whose window reaches the point (from its Chebyshev distance to the camera, so the
 // outer half of each window blends into the next coarser level and no edge shows). The two levels around it
-// are blended (4 bilinear fetches; the levels are the mips). Where a level is not valid or does not hold the
-// point (it lags the camera: its exact window, a texel of margin, a ramp of blendTexels), its share passes to
+// are blended over the middle of the fraction (below; 2 or 4 bilinear fetches; the levels are the mips).
+// Where a level is not valid or does not hold the point (it lags the camera: its exact window, a texel of
+// margin, a ramp of blendTexels; or it lies beyond the levels filled, core/splat_cache.h), its share passes to
 // the next coarser one, and that one's to the colour map times the macro variation, the splat's look where
-// its layers average out (also beyond the coarsest level). No loop: a software rasteriser pays for every
-// iteration in every pixel.
+// its layers average out (also beyond the coarsest level).
 layout(binding = KRAJINA_TEX_SPLAT_CACHE_ALBEDO) uniform sampler2DArray u_splat_cache_albedo;
 layout(binding = KRAJINA_TEX_SPLAT_CACHE_TILT) uniform sampler2DArray u_splat_cache_tilt;
 
@@ -37,7 +37,9 @@ SplatTexel splatCacheFetch(int k, vec2 xz) {
 // The blend between two levels runs over the middle of the fractional level only (as GPUs' "brilinear"
 // filtering does): outside it a pixel reads one level, and each level's reads sit in a loop run while a
 // pixel of the block needs them (a software rasteriser runs both sides of a branch but leaves a loop that
-// none of its pixels enters), so most blocks read two textures instead of four.
+// none of its pixels enters), so most blocks read two textures instead of four. Measured with the cache's
+// schedule change or alone, three loaded rounds of `bench flight --pass-times`: the near pass's CPU 0.79–0.93×
+// of the full blend's.
 const float kSplatCacheBlendFrom = 0.3, kSplatCacheBlendTo = 0.7;
 
 SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour) {

@@ -72,10 +72,11 @@ int SplatCache::update(const SplatCacheFrame& f, const Heightfield& field, const
   const int first = l.firstLevel(f.camera_m.y - below, f.pixelAngle_rad * std::exp2(double(lod_bias_)),
                                  f.steepestDown_rad, first_level_, 0.3);
   first_level_ = first;
-  // The coarsest level a pixel reads: the first whose reliable half window (the shader's invReach0 below)
-  // holds every point the splat shows (out to the far field, farFieldFrom_m), and one more for the grazing
-  // pixels there whose footprint asks for it; beyond it the colour map times the macro variation, which is
-  // what so coarse a level holds. Coarser levels are not filled (on bench flight's path 4 of the 9).
+  // The coarsest level filled: the first whose reliable half window (the shader's invReach0 below) holds
+  // every point the splat shows (out to the far field, farFieldFrom_m), and one more, its blend partner in
+  // the shader. Pixels whose footprint asks for a coarser level (grazing ones far out) read the colour map
+  // times the macro variation there, which is what so coarse a level holds on average. Coarser levels are not
+  // filled (on bench flight's path 4 of the 9).
   const double reliable = 0.5 * n - l.params().snap - 1.0 - blend_texels_;
   const double reach_m = double(materials.farFieldFrom_m()) * 0.5 * n / reliable;
   const int last = std::isfinite(reach_m) ? std::min(first + l.slots() - 1, l.lastLevel(first, reach_m) + 1)

@@ -211,7 +211,7 @@ TEST_F(SplatCacheGLTest, AToroidalUpdateEqualsAFillFromScratch) {
       ++compared;
     }
   }
-  // Every active level out to the splat's reach (7 here, from the finest the ground's footprint needs).
+  // Every level filled, from the finest the ground's footprint needs out to the splat's reach and one more.
   EXPECT_EQ(compared, 2 * moved.stats().validLevels);
   EXPECT_GE(moved.stats().validLevels, 6);
 }

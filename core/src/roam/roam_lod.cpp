@@ -475,6 +475,7 @@ struct RoamLod::Impl {
       }
       clearSplits();
       for (auto& bucket : wheel) bucket.clear();
+      pending.clear();
       const bool was_cull = cull;
       cull = false;  // the queues adapt the whole map; culling happens as the mesh is written
       glm::ivec2 tri[2][3];

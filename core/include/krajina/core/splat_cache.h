@@ -24,11 +24,11 @@
 //   is left of the budget moves (its stale rectangles are filled), one that does not lags where it is and
 //   stays valid for the window it holds; a level whose move can never fit (larger than the whole budget), or
 //   that was just assigned to its slot, is refilled whole, in rows, over as many frames as it takes, and is
-//   not valid (not read) until its last row is filled. A refill the camera would outrun is not spent on: from
-//   the camera's last move (texels of that level a frame) and the rows this frame's budget leaves, a refill
-//   that would end more than n/4 texels off the camera's window is restarted at the camera's window, and is
-//   not filled at all while even a fresh one would (a level that cannot keep up with the camera is left
-//   invalid, and the pixels read the coarser levels instead, rather than filling texels nobody reads).
+//   not valid (not read) until its last row is filled. A refill the camera would outrun is not spent on: at
+//   the camera's last move (texels of that level a frame) and the budget's rows a frame, a refill that would
+//   end more than n/4 texels off the camera's window is not started this frame (a level that cannot keep up
+//   with the camera stays invalid and the pixels read the coarser levels, rather than filling texels nobody
+//   reads); one started goes on while it would end within n/2, else it starts again where the camera is.
 // clang-format on
 #pragma once
 
@@ -36,7 +36,6 @@
 #include <optional>
 #include <vector>
 
-#include <glm/common.hpp>
 #include <glm/vec2.hpp>
 
 #include "krajina/core/result.h"
