@@ -334,6 +334,7 @@ struct LodBenchOptions {
   std::string csv;
   int cdlod_grid = LodConfig{}.cdlodGridQuads;
   int clipmap_size = LodConfig{}.clipmapRingSize;
+  int rustic_cluster = LodConfig{}.rusticClusterDepth;
   std::string ring_layout = "error";  // error: one layout from the whole map's bounds; region: per view
 };
 
@@ -368,6 +369,7 @@ void runLodBench(AppContext& app, const LodBenchOptions& o) {
       LodConfig config;
       config.cdlodGridQuads = o.cdlod_grid;
       config.clipmapRingSize = o.clipmap_size;
+      config.rusticClusterDepth = o.rustic_cluster;
       config.ringErrorPx = tau;
       config.ringRegionBounds = o.ring_layout == "region";
       config.clipmapErrorPx = tau;
@@ -632,6 +634,11 @@ void registerBench(CLI::App& root, AppContext& app) {
       ->add_option("--clipmap-size", lod->clipmap_size, "Clipmap ring size n (0: the smallest that holds τ)")
       ->default_val(LodConfig{}.clipmapRingSize)
       ->check(CLI::IsMember({0, 15, 31, 63, 127, 255, 511, 1023}));
+  lod_cmd
+      ->add_option("--rustic-cluster", lod->rustic_cluster,
+                   "RUSTiC cluster depth in bintree levels (2^depth triangles a cluster)")
+      ->default_val(LodConfig{}.rusticClusterDepth)
+      ->check(CLI::IsMember({2, 4, 6, 8, 10}));
   lod_cmd
       ->add_option("--ring-layout", lod->ring_layout,
                    "Nested rings built for each τ: error (one layout from the whole map's bounds) or region "

@@ -218,6 +218,18 @@ PY
     expect_err_mentions "--clipmap-size"
     expect_exit 2 "bad bench lod grid" -- "$krajina" bench lod --terrain-size 65 --methods cdlod --frames 1 --cdlod-grid 24
     expect_err_mentions "--cdlod-grid"
+    # bench lod takes RUSTiC's cluster depth: larger clusters, more triangles for the same τ.
+    for c in 4 6; do
+      expect_exit 0 "bench lod rustic $c" -- "$krajina" bench lod --terrain-size 257 --methods rustic --errors 2 --frames 4 --error-every 2 --rustic-cluster "$c" --csv "lodc$c.csv"
+    done
+    python3 - lodc4.csv lodc6.csv <<'PY' || fail "bench lod --rustic-cluster: the cluster depth changes nothing"
+import csv, sys
+a, b = (list(csv.DictReader(open(f)))[0] for f in sys.argv[1:3])
+assert int(b["triangles_median"]) > int(a["triangles_median"]), (a, b)
+assert float(b["measured_error_max_px"]) <= 2.0, b
+PY
+    expect_exit 2 "bad bench lod rustic cluster" -- "$krajina" bench lod --terrain-size 65 --methods rustic --frames 1 --rustic-cluster 5
+    expect_err_mentions "--rustic-cluster"
     ;;
   bad_input_exit_codes)
     expect_exit 2 "missing file" -- "$krajina" info does-not-exist.png
