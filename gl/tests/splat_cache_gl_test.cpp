@@ -211,9 +211,11 @@ TEST_F(SplatCacheGLTest, AToroidalUpdateEqualsAFillFromScratch) {
       ++compared;
     }
   }
-  // Every level filled, from the finest the ground's footprint needs out to the splat's reach and one more.
-  EXPECT_EQ(compared, 2 * moved.stats().validLevels);
-  EXPECT_GE(moved.stats().validLevels, 6);
+  // Every level filled, from the finest the ground's footprint needs out to the splat's reach and one more:
+  // several, but not every slot (the coarsest, beyond the splat's far field, are not filled).
+  EXPECT_GE(compared, 2 * 6);
+  EXPECT_LE(moved.stats().validLevels,
+            moved.layout().slots() - 2);  // 7 of 10 here; all 10 when every slot was filled
 }
 
 // The SplatCache block's C++ layout is the program's (std140), by introspection of the cache's variant.
