@@ -112,7 +112,6 @@ Pass FarFieldTerrain::pass(const PassTarget& target, const FrameBlock& frame, co
   cheap.materials = MaterialMode::Texture;
   cheap.lighting = TerrainLightingModel::PerPixel;
   cheap.shadowMode = lit.shadowMode;
-  cheap.sunTransposed = lit.sunTransposed;
   cheap.ambientOcclusion = lit.ambientOcclusion;
   cheap.topOnly = false;
   cheap.farFieldHole = true;

@@ -243,7 +243,6 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   shading.materials = s.materials;
   shading.lighting = s.lighting;
   shading.shadowMode = shadows.shadowMode;
-  shading.sunTransposed = shadows.sunTransposed;
   shading.ambientOcclusion = shadows.ambientOcclusion;
   shading.sky = s.sky.model;
   shading.aerialPerspective = sky_->aerialPerspective();

@@ -83,22 +83,36 @@ Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(
   auto program = buildProgram({"terrain_surface.comp"});
   if (!program) return program.error();
   l->surface_program_ = std::move(*program);
+  auto sun_program = buildProgram({"terrain_surface_sun.comp"});
+  if (!sun_program) return sun_program.error();
+  l->surface_sun_program_ = std::move(*sun_program);
   l->surface_texture_ = createTexture2D(GL_TEXTURE_2D, GL_RGBA16F, w, h);
-  l->composeSurface();
+  l->composeSurface(/*sun_only=*/false);
   return l;
 }
 
-void TerrainLighting::composeSurface() {
-  glUseProgram(surface_program_.id());
-  glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
-  glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id());
-  glBindImageTexture(KRAJINA_IMAGE_OUT, surface_texture_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+void TerrainLighting::composeSurface(bool sun_only) {
+  glUseProgram(sun_only ? surface_sun_program_.id() : surface_program_.id());
+  // The sun visibility shown: an east–west sun's map is stored transposed, in its own texture on a
+  // non-square field (updateSweep).
+  const bool transposed = shadows_transposed_ && !sun_visibility_clear_;
+  const bool own_texture = transposed && field_->width() != field_->height();
+  glUniform1i(0, transposed ? 1 : 0);
+  if (!sun_only) {
+    glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
+    glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id());
+  }
+  glBindTextureUnit(KRAJINA_TEX_SUN_VISIBILITY,
+                    own_texture ? sun_visibility_t_texture_.id() : sun_visibility_texture_.id());
+  glBindImageTexture(KRAJINA_IMAGE_OUT, surface_texture_.id(), 0, GL_FALSE, 0,
+                     sun_only ? GL_READ_WRITE : GL_WRITE_ONLY, GL_RGBA16F);
   glDispatchCompute(GLuint((field_->width() + 7) / 8), GLuint((field_->height() + 7) / 8), 1);
   // Sampled by the terrain's passes; read back by tests (glGetTextureImage).
   glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
   // Leave nothing bound (the frame's passes bind what they read; RendererGLTest checks nothing is left).
   glBindTextureUnit(KRAJINA_TEX_HEIGHT, 0);
   glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, 0);
+  glBindTextureUnit(KRAJINA_TEX_SUN_VISIBILITY, 0);
   glBindImageTexture(KRAJINA_IMAGE_OUT, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
   glUseProgram(0);
 }
@@ -146,6 +160,7 @@ double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
     (map.transposed ? shown_raw_ : shown_sun_visibility_)
         .assign(map.sunVisibility.begin(), map.sunVisibility.end());
     ++sun_visibility_version_;
+    composeSurface(/*sun_only=*/true);  // the terrain reads the sun visibility from the surface texture
   }
   return msSince(t0);
 }
@@ -159,7 +174,6 @@ TerrainLighting::Update TerrainLighting::update(const TerrainLightingFrame& f) {
   u.ambientOcclusion = f.ambientOcclusion && ambient_occlusion_baked_ ? 1 : 0;
   if (f.shadows == TerrainShadows::Exact) {
     result.cpu_ms = updateSweep(f.sunDirection, f.waitForShadows);
-    u.sunVisibilityTransposed = shadows_transposed_ ? 1 : 0;
   } else if (f.shadows == TerrainShadows::Map) {
     if (!shadow_map_) {
       auto made = SunShadowMap::create(*field_);
@@ -185,7 +199,6 @@ TerrainLighting::Update TerrainLighting::update(const TerrainLightingFrame& f) {
   // Off keeps the CPU map: switching back shows it at once and relights from there without waiting.
   glNamedBufferSubData(lighting_ubo_.id(), 0, sizeof(u), &u);
   result.shadowMode = u.shadowMode;
-  result.sunTransposed = u.sunVisibilityTransposed != 0;
   result.ambientOcclusion = u.ambientOcclusion != 0;
   return result;
 }
@@ -253,7 +266,6 @@ void TerrainLighting::commitStagedField() {
   t.minHeight_m = field.minHeight();
   t.maxHeight_m = field.maxHeight();
   glNamedBufferSubData(terrain_ubo_.id(), 0, sizeof(t), &t);
-  composeSurface();
   if (retiring_.joinable()) retiring_.join();
   if (relighter_ && !relighter_->busy())  // idle: it no longer reads the old field, which may go now
     retiring_ = std::thread([r = std::move(relighter_)]() mutable { r.reset(); });
@@ -271,13 +283,12 @@ void TerrainLighting::commitStagedField() {
     shadows_requested_ = shadows_shown_ = true;
     shadow_sun_ = lit.sun;
     given_sun_visibility_ = std::move(lit.sunVisibility);  // held, not copied on the render thread
-    return;
-  }
-  if (!sun_visibility_clear_) {  // a streamed terrain without shadows never pays for the clear
+  } else if (!sun_visibility_clear_) {  // a streamed terrain without shadows never pays for the clear
     const float one = 1.0f;
     glClearTexImage(sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
     sun_visibility_clear_ = true;
   }
+  composeSurface(/*sun_only=*/false);  // the new heights, and the sky and sun visibility that came with them
 }
 
 std::span<const float> TerrainLighting::skyVisibilitySamples() const {
@@ -307,11 +318,8 @@ void TerrainLighting::addHeightInputs(Pass& pass) const {
 }
 
 void TerrainLighting::addInputs(Pass& pass) const {
-  addHeightInputs(pass);
-  pass.read(KRAJINA_TEX_SUN_VISIBILITY, sun_visibility_texture_.id())
-      .read(KRAJINA_TEX_SUN_VISIBILITY_T,
-            sun_visibility_t_texture_ ? sun_visibility_t_texture_.id() : sun_visibility_texture_.id())
-      .uniforms(KRAJINA_UBO_LIGHTING, lighting_ubo_.id());
+  addHeightInputs(pass);  // the surface texture holds the sun visibility (composeSurface)
+  pass.uniforms(KRAJINA_UBO_LIGHTING, lighting_ubo_.id());
   // The shadow sampler must always have a depth texture with comparison bound (a sampler2DShadow over no
   // texture is undefined), so the map is bound whenever it exists, used or not.
   if (shadow_map_) pass.read(KRAJINA_TEX_SHADOW_MAP, shadow_map_->texture());

@@ -74,7 +74,7 @@ TEST(UniformBlockGLTest, EveryBlockMatchesItsCppStructByIntrospection) {
   expectBlock(
       p, "LightingBlock", KRAJINA_UBO_LIGHTING, sizeof(LightingBlock),
       {KRAJINA_MEMBER(LightingBlock, lightViewProj), KRAJINA_MEMBER(LightingBlock, shadowMode),
-       KRAJINA_MEMBER(LightingBlock, sunVisibilityTransposed),
+       KRAJINA_MEMBER(LightingBlock, pad4),
        KRAJINA_MEMBER(LightingBlock, ambientOcclusion), KRAJINA_MEMBER(LightingBlock, pad0),
        KRAJINA_MEMBER(LightingBlock, shadowDepthBias), KRAJINA_MEMBER(LightingBlock, shadowNormalOffset_m),
        KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad1),

@@ -1,13 +1,16 @@
-// The terrain's surface texture (gl/terrain_lighting.h, surface.glsl): the heights' central differences and
-// the sky visibility that terrain.frag reads in one fetch, composed on the GPU from the height and sky
-// visibility textures — and composed again when a streamed field replaces the heights.
+// The terrain's surface texture (gl/terrain_lighting.h, surface.glsl): the heights' central differences, the
+// sky visibility and the sun visibility that terrain.frag reads in one fetch, composed on the GPU from the
+// height, sky and sun visibility textures — and composed again when a streamed field replaces the heights or
+// a new sun's sweep arrives.
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "gl_test_support.h"
+#include "krajina/core/sun.h"
 #include "krajina/gl/terrain_lighting.h"
 
 namespace krajina::gl {
@@ -74,6 +77,52 @@ TEST(TerrainSurfaceGLTest, FollowsAFieldThatReplacesTheHeights) {
   second.updateRange();
   ASSERT_TRUE((*lighting)->replaceField(second));
   expectSurfaceOf(**lighting, second, {});
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// The alpha channel is the sweep's sun visibility as the CPU holds it, untransposed, for a north–south sun
+// and for an east–west one (whose map the relighter delivers transposed), on a square and an oblong field;
+// 1 everywhere before any sweep.
+TEST(TerrainSurfaceGLTest, HoldsTheSunVisibilityOfTheShownSweep) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  for (const auto& [w, h] : {std::pair(129, 129), std::pair(161, 97)}) {
+    SCOPED_TRACE(::testing::Message() << w << "x" << h);
+    Heightfield field(w, h, 10.0f);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i)
+        field.at(i, j) = 120.0f * std::sin(0.11f * float(i)) * std::cos(0.07f * float(j)) + 0.4f * float(i);
+    field.updateRange();
+    auto lighting = TerrainLighting::create(field, /*ambient_occlusion=*/false);
+    ASSERT_TRUE(lighting) << lighting.error().message;
+    auto alpha = [&] {
+      const std::vector<float> texels = readSurface(**lighting, field);
+      std::vector<float> a(field.sampleCount());
+      for (std::size_t k = 0; k < a.size(); ++k) a[k] = texels[4 * k + 3];
+      return a;
+    };
+    for (float a : alpha()) ASSERT_EQ(a, 1.0f);
+    for (const auto& [azimuth, elevation] : {std::pair(180.0, 12.0), std::pair(95.0, 10.0)}) {
+      SCOPED_TRACE(::testing::Message() << "sun azimuth " << azimuth);
+      TerrainLightingFrame f;
+      f.sunDirection = directionFromAngles(azimuth, elevation);
+      f.ambientOcclusion = false;
+      (void)(*lighting)->update(f);
+      const auto want = (*lighting)->sunVisibilitySamples();
+      ASSERT_EQ(want.size(), field.sampleCount());
+      const auto [low, high] = std::minmax_element(want.begin(), want.end());
+      ASSERT_LT(*low, 0.1f) << "the sun must be low enough to shadow part of the field";
+      ASSERT_GT(*high, 0.9f);
+      const std::vector<float> got = alpha();
+      int bad = 0;
+      for (std::size_t k = 0; k < got.size() && bad < 5; ++k)
+        if (std::abs(got[k] - want[k]) > 0x1p-10f) {
+          ADD_FAILURE() << "sample " << k % std::size_t(w) << ", " << k / std::size_t(w) << ": " << got[k]
+                        << " against " << want[k];
+          ++bad;
+        }
+    }
+  }
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 

@@ -6,8 +6,9 @@
 //
 // Memory: three R32F textures of the field (height, sun visibility, sky visibility: 12 bytes per sample), a
 // fourth for a transposed sun visibility on a non-square field, the surface texture (RGBA16F, 8 bytes per
-// sample: the heights' central differences and the sky visibility, surface.glsl, composed on the GPU from
-// the height and sky visibility textures whenever they change), the shadow map when used
+// sample: the heights' central differences, the sky visibility and the sun visibility, surface.glsl,
+// composed on the GPU from the height, sky and sun visibility textures whenever they change: the terrain
+// reads them in one fetch), the shadow map when used
 // (gl/shadow_map.h).
 #pragma once
 
@@ -79,17 +80,16 @@ class TerrainLighting {
     double cpu_ms = 0.0;             // spent on the shadows on this thread
     bool shadowMapRendered = false;  // the "sun shadow map" pass ran
     // What the Lighting block now says (the shading's program variant must agree): KRAJINA_SHADOWS_*, the
-    // sweep's map transposed, the sky visibility read.
+    // sky visibility read.
     int shadowMode = 0;
-    bool sunTransposed = false;
     bool ambientOcclusion = false;
   };
   Update update(const TerrainLightingFrame& frame);
   ~TerrainLighting();  // joins the thread retiring a streamed field's relighter, if any
 
-  // What a surface lit like the terrain reads: the height, surface (with the sky visibility) and sun
-  // visibility textures, the shadow map, the Terrain and Lighting blocks. (The sky visibility texture itself
-  // is only the surface's compose input.)
+  // What a surface lit like the terrain reads: the height and surface (with the sky and sun visibility)
+  // textures, the shadow map, the Terrain and Lighting blocks. (The sky and sun visibility textures
+  // themselves are only the surface's compose inputs.)
   void addInputs(Pass& pass) const;
   // What reads only the heights: the height and surface textures and the Terrain block (shadow caster,
   // vertex shaders, the splat cache's fill).
@@ -131,14 +131,15 @@ class TerrainLighting {
  private:
   TerrainLighting() = default;
   double updateSweep(const glm::vec3& sun, bool wait);
-  // Writes the surface texture from the height and sky visibility textures (terrain_surface.comp).
-  void composeSurface();
+  // Writes the surface texture from the height, sky and sun visibility textures (terrain_surface.comp), or
+  // with sun_only only its sun channel (terrain_surface_sun.comp: a new sun's sweep).
+  void composeSurface(bool sun_only);
 
   const Heightfield* field_ = nullptr;
   Buffer terrain_ubo_, lighting_ubo_;
   Texture height_texture_;
   Texture surface_texture_;  // RGBA16F, one texel per sample (surface.glsl); composeSurface() writes it
-  Program surface_program_;
+  Program surface_program_, surface_sun_program_;
   Texture staged_height_texture_;  // stageField's target, swapped with height_texture_ at the commit
   const Heightfield* staged_field_ = nullptr;
   Texture staged_sky_visibility_texture_, staged_sun_visibility_texture_;  // likewise (streamed AO, sweep)
