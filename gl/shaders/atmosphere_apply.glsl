@@ -31,6 +31,28 @@ float heightFogOpticalDepth(vec3 world, float dist) {
   return a * dist * exp(min(at_camera, 80.0)) * oneMinusExpOverX(x);
 }
 
+// The direction whose sky colour the fog takes for a ray `dir`: the ray itself above the horizon; below
+// it, the direction on the horizon at the ray's own angle to the sun, on the ray's side of the sun. The
+// physical sky view below the horizon is another quantity (the light scattered above the ground,
+// Hillaire's LUT), so where the terrain crossed the camera's altitude the fog's colour jumped and drew a
+// hard line; and the horizon straight under the ray lies much nearer the sun than the ray does, so looking
+// down towards a low sun the fog took the sun's forward-scattering glow and drew a bright column.
+vec3 fogSkyDirection(vec3 dir) {
+  if (dir.y >= 0.0) return dir;
+  vec3 sun = sky.sunDirection.xyz;
+  float sun_across = length(sun.xz);  // the sun's horizontal part: the largest cosine a horizon direction has
+  vec2 flat_dir = dir.xz;
+  if (sun_across < 1e-3) {  // the sun at the zenith or the nadir: every horizon direction is alike
+    vec2 d = dot(flat_dir, flat_dir) > 1e-8 ? normalize(flat_dir) : vec2(1.0, 0.0);  // straight down
+    return vec3(d.x, 0.0, d.y);
+  }
+  vec2 s = sun.xz / sun_across, across = vec2(-s.y, s.x);
+  float c = clamp(dot(dir, sun) / sun_across, -1.0, 1.0);  // the horizon direction's cosine to s
+  float side = dot(flat_dir, across) < 0.0 ? -1.0 : 1.0;
+  vec2 h = c * s + side * sqrt(max(1.0 - c * c, 0.0)) * across;
+  return vec3(h.x, 0.0, h.y);
+}
+
 // What lies between the camera and a surface point at `world`, seen at `screen_uv` (its position in the
 // frame, 0..1; the aerial volume's froxel column), as the affine map it applies to the point's radiance:
 // seen = surface · a + rgb. Both the aerial perspective (surface·T + π·L_in, faded in over the first slice)
@@ -52,12 +74,7 @@ vec4 atmosphereBetween(vec3 world, vec2 screen_uv) {
   }
   if (!KRAJINA_FOG_ON) return vec4(inscattered, transmittance);
   float fog = 1.0 - exp(-max(heightFogOpticalDepth(world, dist), 0.0));
-  // The fog takes the colour of the sky towards the point, held at the horizon's for rays below it: the
-  // physical sky view below the horizon is another quantity (the light scattered above the ground, Hillaire's
-  // LUT), so where the terrain crossed the camera's altitude the fog's colour jumped and drew a hard line.
-  vec3 towards = vec3(dir.x, max(dir.y, 0.0), dir.z);
-  towards = dot(towards, towards) > 1e-8 ? normalize(towards) : vec3(1.0, 0.0, 0.0);  // straight down
-  return vec4(mix(inscattered, skyColor(towards), fog), transmittance * (1.0 - fog));
+  return vec4(mix(inscattered, skyColor(fogSkyDirection(dir)), fog), transmittance * (1.0 - fog));
 }
 
 #ifndef KRAJINA_ATMOSPHERE_VERTEX_STAGE

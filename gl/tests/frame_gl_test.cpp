@@ -71,15 +71,14 @@ TEST(UniformBlockGLTest, EveryBlockMatchesItsCppStructByIntrospection) {
                KRAJINA_MEMBER(TerrainBlock, heightSamples), KRAJINA_MEMBER(TerrainBlock, minHeight_m),
                KRAJINA_MEMBER(TerrainBlock, maxHeight_m), KRAJINA_MEMBER(TerrainBlock, pad0),
                KRAJINA_MEMBER(TerrainBlock, pad1), KRAJINA_MEMBER(TerrainBlock, pad2)});
-  expectBlock(
-      p, "LightingBlock", KRAJINA_UBO_LIGHTING, sizeof(LightingBlock),
-      {KRAJINA_MEMBER(LightingBlock, lightViewProj), KRAJINA_MEMBER(LightingBlock, shadowMode),
-       KRAJINA_MEMBER(LightingBlock, pad4),
-       KRAJINA_MEMBER(LightingBlock, ambientOcclusion), KRAJINA_MEMBER(LightingBlock, pad0),
-       KRAJINA_MEMBER(LightingBlock, shadowDepthBias), KRAJINA_MEMBER(LightingBlock, shadowNormalOffset_m),
-       KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad1),
-       KRAJINA_MEMBER(LightingBlock, casterStepX_m), KRAJINA_MEMBER(LightingBlock, casterStepZ_m),
-       KRAJINA_MEMBER(LightingBlock, pad2), KRAJINA_MEMBER(LightingBlock, pad3)});
+  expectBlock(p, "LightingBlock", KRAJINA_UBO_LIGHTING, sizeof(LightingBlock),
+              {KRAJINA_MEMBER(LightingBlock, lightViewProj), KRAJINA_MEMBER(LightingBlock, shadowMode),
+               KRAJINA_MEMBER(LightingBlock, pad4), KRAJINA_MEMBER(LightingBlock, ambientOcclusion),
+               KRAJINA_MEMBER(LightingBlock, pad0), KRAJINA_MEMBER(LightingBlock, shadowDepthBias),
+               KRAJINA_MEMBER(LightingBlock, shadowNormalOffset_m),
+               KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad1),
+               KRAJINA_MEMBER(LightingBlock, casterStepX_m), KRAJINA_MEMBER(LightingBlock, casterStepZ_m),
+               KRAJINA_MEMBER(LightingBlock, pad2), KRAJINA_MEMBER(LightingBlock, pad3)});
   expectBlock(p, "MaterialBlock", KRAJINA_UBO_MATERIAL, sizeof(MaterialBlock),
               {KRAJINA_MEMBER(MaterialBlock, layerTileInv), KRAJINA_MEMBER(MaterialBlock, layerUvOrigin),
                KRAJINA_MEMBER(MaterialBlock, detailUvOrigin), KRAJINA_MEMBER(MaterialBlock, mode),
@@ -425,6 +424,61 @@ TEST(AtmosphereGLTest, HeightFogIsContinuousAcrossTheCameraAltitudePlane) {
   }
   EXPECT_GT(rows_checked, 500);
   EXPECT_LT(worst_ratio, 3.0) << "a row-aligned step in the fog";
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// Looking down through the fog towards a low sun (flat ground, the sun 8° up straight ahead, the camera 45°
+// down): the fog's in-scattered light is the sky's at the ray's own angle to the sun, some 50° here, so it
+// brightens gently towards the sun across each row (1.22× the median at most). Fails on the code before (a
+// column 8× the row's median down the middle of the picture): the fog took the sky's colour at the horizon
+// under the ray, 5° from the sun, inside the sun's forward-scattering glow.
+TEST(AtmosphereGLTest, HeightFogSeenFromAboveHasNoColumnOfSunGlow) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const int n = 257;
+  Heightfield flat(n, n, 20.0f);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) flat.at(i, j) = 100.0f;
+  flat.updateRange();
+  testing::ReferenceScene scene(std::move(flat));
+  ASSERT_TRUE(scene.ok());
+  FrameSettings fs;
+  fs.width_px = 320;
+  fs.height_px = 180;
+  fs.camera.position_m = {1000.0, 900.0, 2560.0};
+  fs.camera.yaw_deg = 90.0;
+  fs.camera.pitch_deg = -45.0;
+  fs.sunDirection = directionFromAngles(90, 8);
+  fs.sky.model = SkyModel::Physical;
+  fs.sky.aerialPerspective = false;  // the fog alone
+  fs.terrainShadows = TerrainShadows::Off;
+  fs.ambientOcclusion = false;
+  fs.drawSky = false;
+  const DrawList list = scene.select(fs);
+  RenderTarget target(fs.width_px, fs.height_px);
+  fs.fogDensity_per_m = 4e-4;
+  (void)testing::renderRgb(*scene.renderer, target, fs, list);
+  const std::vector<float> fogged = scene.renderer->readLinearRgb();
+  fs.fogDensity_per_m = 0.0;
+  (void)testing::renderRgb(*scene.renderer, target, fs, list);
+  const std::vector<float> clear = scene.renderer->readLinearRgb();
+  testing::saveLinearForInspection("fog_towards_sun", fogged, fs.width_px, fs.height_px);
+  // The fog's added red (the glow's colour) across rows in the lower half, all on the ground.
+  double worst = 0.0;
+  for (int y = fs.height_px / 2; y < fs.height_px; y += 10) {
+    std::vector<double> row;
+    for (int x = 0; x < fs.width_px; ++x) {
+      const std::size_t k = (std::size_t(y) * std::size_t(fs.width_px) + std::size_t(x)) * 3;
+      ASSERT_GT(clear[k] + clear[k + 1] + clear[k + 2], 0.0f) << "not ground at " << x << ", " << y;
+      row.push_back(double(fogged[k]) - double(clear[k]));
+    }
+    std::vector<double> sorted = row;
+    std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    ASSERT_GT(median, 0.0);
+    worst = std::max(worst, *std::max_element(row.begin(), row.end()) / median);
+  }
+  EXPECT_LT(worst, 1.5) << "a column of the sun's glow in the fog";
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
