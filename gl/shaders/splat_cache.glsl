@@ -14,19 +14,20 @@
 layout(binding = KRAJINA_TEX_SPLAT_CACHE_ALBEDO) uniform sampler2DArray u_splat_cache_albedo;
 layout(binding = KRAJINA_TEX_SPLAT_CACHE_TILT) uniform sampler2DArray u_splat_cache_tilt;
 
-// How much of active level k holds xz: 0 outside its valid window (or when it is not valid), 1 from
-// blendTexels inside its edge.
-float splatCacheCoverage(int k, vec2 xz) {
-  vec4 lv = splatCache.level[k];
-  vec4 win = splatCache.window[k];
-  vec2 d = min(xz - win.xy, win.zw - xz);
-  float ramp = splatCache.blendTexels / (splatCache.texels * lv.z);
+// How much of active level k (its block entry lv) holds xz: 0 outside its valid window (or when it is not
+// valid), 1 from blendTexels inside its edge. The window a bilinear read is exact in: a texel inside the n ×
+// n texels from lv.xy.
+float splatCacheCoverage(int k, vec4 lv, vec2 xz) {
+  float texel = 1.0 / (splatCache.texels * lv.z);
+  vec2 d = min(xz - (lv.xy + texel), (lv.xy + (splatCache.texels - 1.0) * texel) - xz);
+  float ramp = splatCache.blendTexels * texel;
   return k >= splatCache.levels || lv.w < 0.0 ? 0.0 : clamp(min(d.x, d.y) / ramp, 0.0, 1.0);
 }
 
-SplatTexel splatCacheFetch(int k, vec2 xz) {
-  vec4 lv = splatCache.level[k];
-  vec3 uv = vec3(xz * lv.z - lv.xy, max(lv.w, 0.0));
+SplatTexel splatCacheFetch(vec4 lv, vec2 xz) {
+  // The toroidal coordinate in windows, less the whole windows to the window's corner (lv.xy · z = its
+  // texel origin / n, exact in float), which keeps it small; GL_REPEAT makes any whole base read the same.
+  vec3 uv = vec3(xz * lv.z - floor(lv.xy * lv.z), max(lv.w, 0.0));
   SplatTexel t;
   // The levels have one mip each: an explicit level 0 (these reads may sit in non-uniform control flow).
   t.albedo = textureLod(u_splat_cache_albedo, uv, 0.0).rgb;
@@ -50,12 +51,14 @@ SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour) {
   int a = min(int(lambda), KRAJINA_SPLAT_CACHE_MAX_LEVELS - 2);
   float f = clamp(lambda - float(a), 0.0, 1.0);
   f = smoothstep(kSplatCacheBlendFrom, kSplatCacheBlendTo, f);
-  float c1 = splatCacheCoverage(a, xz), c2 = splatCacheCoverage(a + 1, xz);
+  vec4 lv1 = splatCache.level[a], lv2 = splatCache.level[a + 1];
+  float c1 = splatCacheCoverage(a, lv1, xz), c2 = splatCacheCoverage(a + 1, lv2, xz);
   float w1 = (1.0 - f) * c1;
   float w2 = (1.0 - w1) * c2;
   vec2 macro_uv = macroUv(xz);
-  float macro =
-      textureGrad(u_detail, macro_uv, fp.dx.xz * material.macroTileInv, fp.dy.xz * material.macroTileInv).r;
+  // The macro variation by the implicit derivatives (this runs in uniform control flow): those of macro_uv
+  // are the footprint's times the tile scale, the gradients an explicit textureGrad would pass.
+  float macro = texture(u_detail, macro_uv).r;
   SplatTexel out_s;
   out_s.albedo = colour * (0.8 + 0.4 * macro) * (1.0 - w1 - w2);
   out_s.tilt = vec3(0.0);
@@ -63,7 +66,7 @@ SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour) {
   // compiler keeps).
   for (int k = w1 > 0.0 ? 0 : 1; k < (w2 > 0.0 ? 2 : 1); ++k) {
     float w = k == 0 ? w1 : w2;
-    SplatTexel t = splatCacheFetch(a + k, xz);
+    SplatTexel t = splatCacheFetch(k == 0 ? lv1 : lv2, xz);
     out_s.albedo += t.albedo * w;
     out_s.tilt += t.tilt * w;
   }

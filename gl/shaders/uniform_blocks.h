@@ -115,12 +115,11 @@ KRAJINA_BLOCK(MaterialBlock, KRAJINA_UBO_MATERIAL) {
 KRAJINA_BLOCK_END(material)
 
 KRAJINA_BLOCK(SplatCacheBlock, KRAJINA_UBO_SPLAT_CACHE) {
-  // Active level k (texels t·2^k, t = 1 / invFinestTexel): xy: its texture coordinate's integer base (the
-  // toroidal coordinate is local metres · z − xy), z: 1 / (n · texel) (repeats per metre), w: its layer in
-  // the arrays, −1 while it is not valid.
+  // Active level k (texels t·2^k, t = 1 / invFinestTexel), one vec4 so that a pixel reads one per level
+  // (an index that varies per pixel: a gather on a software rasteriser): xy: its window's lower corner in
+  // local metres (the window holds n × n texels from there; a bilinear read is exact a texel inside), z: 1 /
+  // (n · texel) (repeats per metre), w: its layer in the arrays, −1 while it is not valid.
   vec4 level[KRAJINA_SPLAT_CACHE_MAX_LEVELS];
-  // xy, zw: the lower and upper corner (local metres) of the window a bilinear read is exact in.
-  vec4 window[KRAJINA_SPLAT_CACHE_MAX_LEVELS];
   float invFinestTexel;  // 1 / the texel of active level 0, per metre
   int levels;            // active levels
   float blendTexels;     // a level fades into the next over this many texels inside its window's edge
@@ -169,7 +168,7 @@ static_assert(sizeof(FrameBlock) == 2 * 64 + 2 * 16 + 8 * 4);
 static_assert(sizeof(TerrainBlock) == 8 * 4);
 static_assert(sizeof(LightingBlock) == 64 + 12 * 4);
 static_assert(sizeof(MaterialBlock) == 7 * 16 + 8 * 4);
-static_assert(sizeof(SplatCacheBlock) == 2 * KRAJINA_SPLAT_CACHE_MAX_LEVELS * 16 + 8 * 4);
+static_assert(sizeof(SplatCacheBlock) == KRAJINA_SPLAT_CACHE_MAX_LEVELS * 16 + 8 * 4);
 static_assert(sizeof(SkyBlock) == 8 * 16 + 8 * 4);
 static_assert(sizeof(AtmosphereBlock) == 6 * 16);
 }  // namespace krajina::gl

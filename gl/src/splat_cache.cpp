@@ -15,13 +15,6 @@
 #include "uniform_blocks.h"
 
 namespace krajina::gl {
-namespace {
-
-int floorDiv(int a, int b) {
-  return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-
-}  // namespace
 
 Result<std::unique_ptr<SplatCache>> SplatCache::create(const SplatCacheParams& params, float blend_texels,
                                                        float lod_bias) {
@@ -149,11 +142,8 @@ int SplatCache::update(const SplatCacheFrame& f, const Heightfield& field, const
     const bool valid = sl.level == level && sl.valid;
     stats_.validLevels += valid;
     const double t = l.texel_m(level);
-    u.level[k] = glm::vec4(float(floorDiv(sl.origin.x, n)), float(floorDiv(sl.origin.y, n)),
-                           float(1.0 / (double(n) * t)), valid ? float(s) : -1.0f);
-    // Inset by a texel: a bilinear read there has both its texels in the window.
-    u.window[k] = glm::vec4(float((sl.origin.x + 1) * t), float((sl.origin.y + 1) * t),
-                            float((sl.origin.x + n - 1) * t), float((sl.origin.y + n - 1) * t));
+    u.level[k] = glm::vec4(float(sl.origin.x * t), float(sl.origin.y * t), float(1.0 / (double(n) * t)),
+                           valid ? float(s) : -1.0f);
   }
   glNamedBufferSubData(ubo_.id(), 0, sizeof(u), &u);
   stats_.lastCpu_ms = msSince(t0);

@@ -234,7 +234,6 @@ TEST(SplatCacheBlockGLTest, TheBlockMatchesItsCppStruct) {
   EXPECT_EQ(std::size_t(got[1]), sizeof(SplatCacheBlock));
   for (const auto& [name, offset] :
        {std::pair<const char*, std::size_t>{"SplatCacheBlock.level[0]", offsetof(SplatCacheBlock, level)},
-        {"SplatCacheBlock.window[0]", offsetof(SplatCacheBlock, window)},
         {"SplatCacheBlock.invFinestTexel", offsetof(SplatCacheBlock, invFinestTexel)},
         {"SplatCacheBlock.levels", offsetof(SplatCacheBlock, levels)},
         {"SplatCacheBlock.blendTexels", offsetof(SplatCacheBlock, blendTexels)},
