@@ -37,11 +37,12 @@ void main() {
   vec2 extent = (vec2(terrain.widthSamples, terrain.heightSamples) - 1.0) * terrain.spacing_m;
   vec2 beyond = step(extent, p);
   float k = morphK(ij, o, q, extent, sigma);
-  // 8b. a block's centre leads its NW corner's vertices by a quarter of what is left, as far as the block's
-  // east and south edge midpoints have morphed (cdlodCentreK)
+  // 8b. a block's centre leads its NW corner's vertices by a share of what is left (core's kCdlodCentreLead,
+  // a quarter, defined when the drawer builds this program), as far as the block's east and south edge
+  // midpoints have morphed (cdlodCentreK)
   if (f.x * f.y > 0.5 && beyond.x + beyond.y < 0.5)
-    k += (1.0 - k) * 0.25 * (morphK(ij + vec2(1.0, 0.0), o, q, extent, sigma) *
-                             morphK(ij + vec2(0.0, 1.0), o, q, extent, sigma));
+    k += (1.0 - k) * KRAJINA_CDLOD_CENTRE_LEAD *
+         (morphK(ij + vec2(1.0, 0.0), o, q, extent, sigma) * morphK(ij + vec2(0.0, 1.0), o, q, extent, sigma));
   vec2 xz = mix(o + (ij - f * k) * q, extent, beyond);       // 9.
   vec3 world = vec3(xz.x, heightAtWorld(xz), xz.y);          // 10.
   emitTerrainVertex(world, draw_a.w);

@@ -7,6 +7,7 @@
 #include <glm/vec3.hpp>
 
 #include "bindings.h"
+#include "krajina/core/cdlod.h"
 #include "krajina/gl/context.h"
 #include "krajina/gl/shaders.h"
 
@@ -152,7 +153,7 @@ GLuint TerrainDrawer::program(const TerrainShading& shading) {
   auto it = variants_.find(key);
   if (it == variants_.end()) {
     std::vector<std::string> defines = key.defines();
-    if (holes_) defines.emplace_back("KRAJINA_HOLES");
+    defines.insert(defines.end(), base_defines_.begin(), base_defines_.end());
     const std::vector<std::string_view> views(defines.begin(), defines.end());
     auto built = buildProgram({vertex_shader_, "terrain.frag"}, views);
     if (!built) variant_error_ = built.error().message;
@@ -175,6 +176,13 @@ const RangeFootprints::Rect& RangeFootprints::of(GLuint first, GLuint count, GLi
   return rects_.emplace(key, r).first->second;
 }
 
+std::vector<std::string> drawerDefines(DrawKind kind) {
+  // CDLOD's block-centre lead (core/cdlod.h step 8b): the CPU twin's constant, so the two cannot disagree.
+  if (kind == DrawKind::GridInstances)
+    return {fmt::format("KRAJINA_CDLOD_CENTRE_LEAD {:.9g}", kCdlodCentreLead)};
+  return {};
+}
+
 std::span<const TerrainDrawerEntry> terrainDrawers() {
   static constexpr std::array<TerrainDrawerEntry, 7> kDrawers{{
       {DrawKind::StaticRanges, "terrain_static.vert", createStaticRangesDrawer},
@@ -194,17 +202,19 @@ Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& meth
     return Error{"renderer: the LOD method has no mesh to draw"};
   for (const TerrainDrawerEntry& e : terrainDrawers()) {
     if (e.kind != method.drawKind()) continue;
-    const std::string_view hole_define[] = {"KRAJINA_HOLES"};
-    auto program =
-        buildProgram({e.vertexShader, "terrain.frag"}, std::span(hole_define).first(holes ? 1 : 0));
+    std::vector<std::string> defines = drawerDefines(e.kind);
+    const std::vector<std::string_view> kind_views(defines.begin(), defines.end());
+    if (holes) defines.emplace_back("KRAJINA_HOLES");
+    const std::vector<std::string_view> views(defines.begin(), defines.end());
+    auto program = buildProgram({e.vertexShader, "terrain.frag"}, views);
     if (!program) return program.error();
-    auto overlay = buildProgram({e.vertexShader, "terrain_overlay.frag"});
+    auto overlay = buildProgram({e.vertexShader, "terrain_overlay.frag"}, kind_views);
     if (!overlay) return overlay.error();
     std::unique_ptr<TerrainDrawer> drawer = e.create(method, std::move(*program));
     if (!drawer) return Error{fmt::format("renderer: '{}' cannot be drawn as its draw kind", method.name())};
     drawer->overlay_program_ = std::move(*overlay);
     drawer->vertex_shader_ = e.vertexShader;
-    drawer->holes_ = holes;
+    drawer->base_defines_ = std::move(defines);
     return drawer;
   }
   return Error{fmt::format("renderer: no terrain drawer for the draw kind of '{}'", method.name())};

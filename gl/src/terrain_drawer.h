@@ -193,8 +193,10 @@ class TerrainDrawer {
   float split_m_ = std::numeric_limits<float>::infinity();
   const SlopeBounds* slopes_ = nullptr;
   float flat_normal_y_ = 2.0f;
-  std::string_view vertex_shader_;              // the registry's, for the variants
-  bool holes_ = false;                          // the programs are terrain.frag's KRAJINA_HOLES variant
+  std::string_view vertex_shader_;  // the registry's, for the variants
+  // Every program's defines beside the shading's: KRAJINA_HOLES (terrain.frag's variant for a terrain with
+  // holes) and the draw kind's own (its vertex shader's constants shared with core, drawerDefines).
+  std::vector<std::string> base_defines_;
   std::map<TerrainShading, Program> variants_;  // a failed build keeps an empty Program
   std::string variant_error_;
 
@@ -227,6 +229,9 @@ struct TerrainDrawerEntry {
   std::unique_ptr<TerrainDrawer> (*create)(const LodMethod& method, Program program);
 };
 std::span<const TerrainDrawerEntry> terrainDrawers();
+// The defines a draw kind's vertex shader needs ("NAME VALUE"): constants it shares with its CPU twin in
+// core.
+std::vector<std::string> drawerDefines(DrawKind kind);
 
 // The drawer for the method's DrawKind, its program built from the entry's vertex shader and terrain.frag.
 // holes: a terrain with holes (TerrainMaterialsOptions::holes): terrain.frag's KRAJINA_HOLES variant, which

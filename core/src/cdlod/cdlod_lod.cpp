@@ -26,7 +26,6 @@ constexpr float kMorphEndOfRange = 0.99f;  // morph end / R (cdlod_node_ranges.c
 constexpr float kMorphSnap = 0.995f;       // k at or above it is 1: collapses complete exactly, no slivers
 constexpr float kNoMorphRange_m = 1e30f;  // the top level: k = 0 at any distance (finite: mix(·, ·, 0) exact)
 constexpr int kMaxLevels = 32;
-constexpr float kCentreLead = 0.25f;  // a block centre's lead (cdlodCentreK; the shader uses the same)
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -90,7 +89,7 @@ glm::vec3 cdlodGridVertex(const Heightfield& field, const GridInstance& node, in
 }
 
 float cdlodCentreK(float k0, float k_east, float k_south) {
-  return k0 + (1.0f - k0) * kCentreLead * (k_east * k_south);
+  return k0 + (1.0f - k0) * kCdlodCentreLead * (k_east * k_south);
 }
 
 // ---- [build] --------------------------------------------------------------------------------------------

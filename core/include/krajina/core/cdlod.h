@@ -297,7 +297,9 @@ float cdlodMorphK(float distance_m, float morph_start_m, float morph_end_m);
 
 // Step 8b: the k of a block centre (odd i and j) from its own k0 (that of its NW corner's vertices) and the k
 // of the block's east and south edge midpoints, vertices (i + 1, j) and (i, j + 1):
-// k0 + (1 − k0)·c·k_east·k_south, c = 1/4 (see "Folds").
+// k0 + (1 − k0)·c·k_east·k_south, c = kCdlodCentreLead (see "Folds"; the vertex shader is built with the
+// same value, gl/src/terrain_drawer.cpp).
+inline constexpr float kCdlodCentreLead = 0.25f;
 float cdlodCentreK(float k0, float k_east, float k_south);
 
 // The CPU twin of the vertex shader: world position of grid vertex (i, j), 0 ≤ i, j ≤ grid_quads, of `node`,
