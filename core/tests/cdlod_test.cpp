@@ -546,11 +546,12 @@ TEST(CdlodTest, WatertightOverManyCamerasWithAndWithoutCulling) {
 // (1,1)–(1,2)–(2,1), at k = 0 for the block's NW target and k = 1 for its east and south midpoints — keeps a
 // doubled area of at least 0.92 quads² (0.926 is its least over all k). Checked on the selections' own
 // vertices (cdlodGridVertex), and the blocks that would have been slivers are counted: the ranges no longer
-// keep the morph band wide enough to rule them out.
+// keep the morph band wide enough to rule them out. Blocks across the terrain's edge (an oblong map whose
+// edges cut through nodes), whose outer vertices fold onto the edge, are held to no turned-over triangle.
 // A plain with rough patches (±3 m noise in every third 64 m square, 2 m spacing): smooth nodes (short
 // ranges) next to rough ones (long ranges) make the morph ranges change fast across a node.
-Heightfield plainWithRoughPatches() {
-  Heightfield f(257, 257, 2.0f);
+Heightfield plainWithRoughPatches(int width = 257, int height = 257) {
+  Heightfield f(width, height, 2.0f);
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> noise(-3.0f, 3.0f);
   for (int j = 0; j < f.height(); ++j)
@@ -561,10 +562,12 @@ Heightfield plainWithRoughPatches() {
 
 TEST(CdlodTest, NoBlockTriangleTurnsOverOrBecomesASliver) {
   const Heightfield rough = plainWithRoughPatches();
+  const Heightfield oblong = plainWithRoughPatches(203, 150);  // its edges cut through nodes and blocks
   std::mt19937 rng(9);
-  std::uint64_t blocks = 0, would_sliver = 0;
-  for (const auto& [field, n] : {std::pair{&landscape(), 16}, std::pair{&landscape(), 8},
-                                 std::pair{&rough, 16}, std::pair{&rough, 8}}) {
+  std::uint64_t blocks = 0, would_sliver = 0, edge_blocks = 0;
+  for (const auto& [field, n] :
+       {std::pair{&landscape(), 16}, std::pair{&landscape(), 8}, std::pair{&rough, 16}, std::pair{&rough, 8},
+        std::pair{&oblong, 16}, std::pair{&oblong, 8}}) {
     const Heightfield& f = *field;
     Built b(f, config(n));
     for (int trial = 0; trial < 30; ++trial) {
@@ -577,9 +580,14 @@ TEST(CdlodTest, NoBlockTriangleTurnsOverOrBecomesASliver) {
         const float q = node.size_m / float(n);
         for (int j = 0; j + 2 <= n; j += 2)
           for (int i = 0; i + 2 <= n; i += 2) {
-            if (node.origin_m.x + float(i + 2) * q > f.extentX() ||
-                node.origin_m.y + float(j + 2) * q > f.extentZ())
-              continue;  // beyond the terrain's edge the vertices fold onto it
+            // Beyond the terrain's edge the vertices fold onto it (step 9): such a block's triangles collapse
+            // but must not turn over either; the sliver bound is for whole blocks.
+            const bool edge = node.origin_m.x + float(i + 2) * q > f.extentX() ||
+                              node.origin_m.y + float(j + 2) * q > f.extentZ();
+            if (node.origin_m.x + float(i) * q >= f.extentX() ||
+                node.origin_m.y + float(j) * q >= f.extentZ())
+              continue;  // wholly beyond: every vertex on the edge, nothing drawn
+            edge_blocks += edge;
             glm::vec2 v[3][3];
             float k[3][3];
             for (int b_j = 0; b_j < 3; ++b_j)
@@ -602,6 +610,7 @@ TEST(CdlodTest, NoBlockTriangleTurnsOverOrBecomesASliver) {
                       << "," << j << " quad " << qi << "," << qj << " turned over";
                 }
               }
+            if (edge) continue;
             ASSERT_GE(area2(v[1][1], v[2][1], v[1][2]), 0.92f)
                 << "grid " << n << " trial " << trial << " level " << node.level << " block " << i << "," << j
                 << ": k " << k[0][1] << " " << k[1][2] << " " << k[2][1];
@@ -611,6 +620,7 @@ TEST(CdlodTest, NoBlockTriangleTurnsOverOrBecomesASliver) {
   }
   EXPECT_GT(blocks, 10000u);
   EXPECT_GT(would_sliver, 0u);  // the case the lead is for occurs
+  EXPECT_GT(edge_blocks, 0u);   // blocks across the terrain's edge were checked
 }
 
 // Where the block centres' lead matters (NoBlockTriangleTurnsOverOrBecomesASliver): the mesh is watertight
