@@ -1,6 +1,6 @@
 // The terrain's surface texture (terrain_surface.comp, gl/terrain_lighting.h), RGBA16F, one texel per sample
 // like the height texture: r, g = H(i+1, j) − H(i−1, j), H(i, j+1) − H(i, j−1); b = the sky visibility;
-// a = the exact sweep's sun visibility (1 where none is shown).
+// a = the exact sweep's sun visibility (gl/terrain_lighting.h: composed once the sun stands still).
 // Bilinear filtering commutes with a shift by whole texels, so its r, g at a point equal the difference of
 // the bilinear heights one sample either side (what the normal took four height fetches for), up to the
 // half float's rounding (2^-11 of the difference) and within half a sample of the border.

@@ -12,6 +12,12 @@
 
 // The sun's depth map (gl/shadow_map.h), compared in hardware; read when lighting.shadowMode is the map.
 layout(binding = KRAJINA_TEX_SHADOW_MAP) uniform sampler2DShadow u_shadow_map;
+// The sweep's sun visibility (core/shadow_height.h: the fraction of the sun's disc visible), one texel per
+// sample, read here while the surface texture's a does not hold it yet (a new sun, gl/terrain_lighting.h);
+// an east–west sun's transposed (core/relight.h; for a square field TerrainLighting binds
+// u_sun_visibility's texture to both units).
+layout(binding = KRAJINA_TEX_SUN_VISIBILITY) uniform sampler2D u_sun_visibility;
+layout(binding = KRAJINA_TEX_SUN_VISIBILITY_T) uniform sampler2D u_sun_visibility_t;
 
 in vec3 v_world;
 in vec4 v_atmosphere;  // terrain_vertex.glsl: the atmosphere between the camera and here, surface · a + rgb
@@ -61,8 +67,8 @@ void main() {
   if (textureLod(u_holes, map_uv, 0.0).r > 0.5) discard;
 #endif
   // The heightmap's normal (central differences of the bilinear heights), the baked sky visibility (1
-  // without AO) and the exact sweep's sun visibility (the fraction of the sun's disc visible from the
-  // surface, core/shadow_height.h), one fetch (surface.glsl).
+  // without AO) and, once composed for the sun shown, the exact sweep's sun visibility: one fetch
+  // (surface.glsl).
   vec4 surface_sample = terrainSurfaceAtSample(sample_pos);
   vec3 lit;
   if (KRAJINA_LIGHTING_MODEL == KRAJINA_LIGHTING_LIGHTMAP) {
@@ -84,8 +90,12 @@ void main() {
       sun_visible = 1.0;
     else if (KRAJINA_SHADOW_MODE == KRAJINA_SHADOWS_MAP)
       sun_visible = shadowMapVisibility(v_world, n_terrain);
-    else
+    else if (KRAJINA_SUN_IN_SURFACE != 0)
       sun_visible = surface_sample.w;
+    else if (KRAJINA_SUN_TRANSPOSED == 0)
+      sun_visible = textureLod(u_sun_visibility, map_uv, 0.0).r;
+    else
+      sun_visible = textureLod(u_sun_visibility_t, map_uv.yx, 0.0).r;
     float n_dot_l = max(dot(n, l), 0.0) * sun_visible;
     float sky_visible = KRAJINA_AMBIENT_OCCLUSION != 0 ? surface_sample.z : 1.0;
     vec3 sky_light = skyAmbient() * (0.55 + 0.45 * n.y) * sky_visible;

@@ -81,12 +81,12 @@ KRAJINA_BLOCK(TerrainBlock, KRAJINA_UBO_TERRAIN) {
 KRAJINA_BLOCK_END(terrain)
 
 KRAJINA_BLOCK(LightingBlock, KRAJINA_UBO_LIGHTING) {
-  mat4 lightViewProj;  // world metres -> the sun's shadow map (gl/shadow_map.h)
-  int shadowMode;      // KRAJINA_SHADOWS_*
-  int pad4;
-  int ambientOcclusion;  // 1: the sky light is multiplied by the baked sky visibility
-  int pad0;
-  float shadowDepthBias;       // shadow map: in its 0..1 depth units
+  mat4 lightViewProj;           // world metres -> the sun's shadow map (gl/shadow_map.h)
+  int shadowMode;               // KRAJINA_SHADOWS_*
+  int sunVisibilityTransposed;  // 1: the sweep's map is stored transposed (an east-west sun, core/relight.h)
+  int ambientOcclusion;         // 1: the sky light is multiplied by the baked sky visibility
+  int sunInSurface;       // 1: the surface texture's a holds the sweep's map shown (gl/terrain_lighting.h)
+  float shadowDepthBias;  // shadow map: in its 0..1 depth units
   float shadowNormalOffset_m;  // shadow map: the receiver moved off the surface along its normal
   float shadowTexel;           // shadow map: 1 / its size
   float pad1;

@@ -112,6 +112,8 @@ Pass FarFieldTerrain::pass(const PassTarget& target, const FrameBlock& frame, co
   cheap.materials = MaterialMode::Texture;
   cheap.lighting = TerrainLightingModel::PerPixel;
   cheap.shadowMode = lit.shadowMode;
+  cheap.sunTransposed = lit.sunTransposed;
+  cheap.sunInSurface = lit.sunInSurface;
   cheap.ambientOcclusion = lit.ambientOcclusion;
   cheap.topOnly = false;
   cheap.farFieldHole = true;

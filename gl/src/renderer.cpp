@@ -243,6 +243,8 @@ GpuTimings Renderer::render(const FrameSettings& s, const DrawList& list, bool w
   shading.materials = s.materials;
   shading.lighting = s.lighting;
   shading.shadowMode = shadows.shadowMode;
+  shading.sunTransposed = shadows.sunTransposed;
+  shading.sunInSurface = shadows.sunInSurface;
   shading.ambientOcclusion = shadows.ambientOcclusion;
   shading.sky = s.sky.model;
   shading.aerialPerspective = sky_->aerialPerspective();

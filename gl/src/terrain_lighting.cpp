@@ -87,26 +87,56 @@ Result<std::unique_ptr<TerrainLighting>> TerrainLighting::create(
   if (!sun_program) return sun_program.error();
   l->surface_sun_program_ = std::move(*sun_program);
   l->surface_texture_ = createTexture2D(GL_TEXTURE_2D, GL_RGBA16F, w, h);
-  l->composeSurface(/*sun_only=*/false);
+  l->composeSurface();
   return l;
 }
 
-void TerrainLighting::composeSurface(bool sun_only) {
-  glUseProgram(sun_only ? surface_sun_program_.id() : surface_program_.id());
+void TerrainLighting::composeSurface() {
+  glUseProgram(surface_program_.id());
+  bindSunVisibility();
+  glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
+  glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id());
+  glBindImageTexture(KRAJINA_IMAGE_OUT, surface_texture_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+  glDispatchCompute(GLuint((field_->width() + 7) / 8), GLuint((field_->height() + 7) / 8), 1);
+  finishCompose();
+  surface_sun_version_ = sun_visibility_version_;
+  sun_compose_row_ = 0;
+}
+
+void TerrainLighting::stepSunCompose() {
+  if (surface_sun_version_ == sun_visibility_version_) return;
+  // Not while the sun moves: each new map would restart it, and the frame reads the map's own texture.
+  if (sun_moved_ || (relighter_ && relighter_->busy())) {
+    sun_compose_row_ = 0;
+    return;
+  }
+  const int w = field_->width(), h = field_->height();
+  const int rows =
+      std::min(h - sun_compose_row_, std::max(8, int(kSunComposeTexels / std::size_t(w)) / 8 * 8));
+  glUseProgram(surface_sun_program_.id());
+  bindSunVisibility();
+  glUniform1i(1, sun_compose_row_);
+  glBindImageTexture(KRAJINA_IMAGE_OUT, surface_texture_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA16F);
+  glDispatchCompute(GLuint((w + 7) / 8), GLuint((rows + 7) / 8), 1);
+  finishCompose();
+  sun_compose_row_ += rows;
+  if (sun_compose_row_ >= h) {
+    surface_sun_version_ = sun_visibility_version_;
+    sun_compose_row_ = 0;
+  }
+}
+
+void TerrainLighting::bindSunVisibility() {
   // The sun visibility shown: an east–west sun's map is stored transposed, in its own texture on a
   // non-square field (updateSweep).
   const bool transposed = shadows_transposed_ && !sun_visibility_clear_;
   const bool own_texture = transposed && field_->width() != field_->height();
   glUniform1i(0, transposed ? 1 : 0);
-  if (!sun_only) {
-    glBindTextureUnit(KRAJINA_TEX_HEIGHT, height_texture_.id());
-    glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, sky_visibility_texture_.id());
-  }
   glBindTextureUnit(KRAJINA_TEX_SUN_VISIBILITY,
                     own_texture ? sun_visibility_t_texture_.id() : sun_visibility_texture_.id());
-  glBindImageTexture(KRAJINA_IMAGE_OUT, surface_texture_.id(), 0, GL_FALSE, 0,
-                     sun_only ? GL_READ_WRITE : GL_WRITE_ONLY, GL_RGBA16F);
-  glDispatchCompute(GLuint((field_->width() + 7) / 8), GLuint((field_->height() + 7) / 8), 1);
+}
+
+void TerrainLighting::finishCompose() {
   // Sampled by the terrain's passes; read back by tests (glGetTextureImage).
   glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
   // Leave nothing bound (the frame's passes bind what they read; RendererGLTest checks nothing is left).
@@ -124,6 +154,7 @@ TerrainLighting::~TerrainLighting() {
 double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
   const auto t0 = std::chrono::steady_clock::now();
   const bool relight = !shadows_requested_ || sun != shadow_sun_;
+  sun_moved_ = relight;
   // Made on the first frame that needs a sweep: its worker and maps cost nothing before (nor while a
   // streamed window's own map, stageField's, is for this sun).
   if (!relighter_ && !relight) return msSince(t0);
@@ -159,8 +190,7 @@ double TerrainLighting::updateSweep(const glm::vec3& sun, bool wait) {
     given_sun_visibility_.reset();
     (map.transposed ? shown_raw_ : shown_sun_visibility_)
         .assign(map.sunVisibility.begin(), map.sunVisibility.end());
-    ++sun_visibility_version_;
-    composeSurface(/*sun_only=*/true);  // the terrain reads the sun visibility from the surface texture
+    ++sun_visibility_version_;  // read from its own texture until stepSunCompose has put it in the surface's
   }
   return msSince(t0);
 }
@@ -173,7 +203,12 @@ TerrainLighting::Update TerrainLighting::update(const TerrainLightingFrame& f) {
   u.shadowMode = int(f.shadows);
   u.ambientOcclusion = f.ambientOcclusion && ambient_occlusion_baked_ ? 1 : 0;
   if (f.shadows == TerrainShadows::Exact) {
-    result.cpu_ms = updateSweep(f.sunDirection, f.waitForShadows);
+    const auto t0 = std::chrono::steady_clock::now();
+    (void)updateSweep(f.sunDirection, f.waitForShadows);
+    stepSunCompose();
+    result.cpu_ms = msSince(t0);
+    u.sunVisibilityTransposed = shadows_transposed_ ? 1 : 0;
+    u.sunInSurface = surface_sun_version_ == sun_visibility_version_ ? 1 : 0;
   } else if (f.shadows == TerrainShadows::Map) {
     if (!shadow_map_) {
       auto made = SunShadowMap::create(*field_);
@@ -199,6 +234,8 @@ TerrainLighting::Update TerrainLighting::update(const TerrainLightingFrame& f) {
   // Off keeps the CPU map: switching back shows it at once and relights from there without waiting.
   glNamedBufferSubData(lighting_ubo_.id(), 0, sizeof(u), &u);
   result.shadowMode = u.shadowMode;
+  result.sunTransposed = u.sunVisibilityTransposed != 0;
+  result.sunInSurface = u.sunInSurface != 0;
   result.ambientOcclusion = u.ambientOcclusion != 0;
   return result;
 }
@@ -288,7 +325,7 @@ void TerrainLighting::commitStagedField() {
     glClearTexImage(sun_visibility_texture_.id(), 0, GL_RED, GL_FLOAT, &one);
     sun_visibility_clear_ = true;
   }
-  composeSurface(/*sun_only=*/false);  // the new heights, and the sky and sun visibility that came with them
+  composeSurface();  // the new heights, and the sky and sun visibility that came with them
 }
 
 std::span<const float> TerrainLighting::skyVisibilitySamples() const {
@@ -318,8 +355,11 @@ void TerrainLighting::addHeightInputs(Pass& pass) const {
 }
 
 void TerrainLighting::addInputs(Pass& pass) const {
-  addHeightInputs(pass);  // the surface texture holds the sun visibility (composeSurface)
-  pass.uniforms(KRAJINA_UBO_LIGHTING, lighting_ubo_.id());
+  addHeightInputs(pass);
+  pass.read(KRAJINA_TEX_SUN_VISIBILITY, sun_visibility_texture_.id())
+      .read(KRAJINA_TEX_SUN_VISIBILITY_T,
+            sun_visibility_t_texture_ ? sun_visibility_t_texture_.id() : sun_visibility_texture_.id())
+      .uniforms(KRAJINA_UBO_LIGHTING, lighting_ubo_.id());
   // The shadow sampler must always have a depth texture with comparison bound (a sampler2DShadow over no
   // texture is undefined), so the map is bound whenever it exists, used or not.
   if (shadow_map_) pass.read(KRAJINA_TEX_SHADOW_MAP, shadow_map_->texture());

@@ -13,6 +13,8 @@ TerrainShading TerrainShading::normalized() const {
     s.shadowMode = KRAJINA_SHADOWS_OFF;
     s.ambientOcclusion = false;
   }
+  if (s.shadowMode != KRAJINA_SHADOWS_SWEEP) s.sunTransposed = s.sunInSurface = false;
+  if (s.sunInSurface) s.sunTransposed = false;
   if (s.materials != MaterialMode::Splat) s.topOnly = s.splatCache = false;
   if (s.splatCache) s.topOnly = false;  // the cache's program reads no plane
   if (s.sky != SkyModel::Physical) s.aerialPerspective = false;
@@ -25,6 +27,8 @@ std::vector<std::string> TerrainShading::defines() const {
       fmt::format("KRAJINA_FIX_MATERIALS {}", int(s.materials)),
       fmt::format("KRAJINA_FIX_LIGHTING {}", int(s.lighting)),
       fmt::format("KRAJINA_FIX_SHADOWS {}", s.shadowMode),
+      fmt::format("KRAJINA_FIX_SUN_TRANSPOSED {}", s.sunTransposed ? 1 : 0),
+      fmt::format("KRAJINA_FIX_SUN_IN_SURFACE {}", s.sunInSurface ? 1 : 0),
       fmt::format("KRAJINA_FIX_AMBIENT_OCCLUSION {}", s.ambientOcclusion ? 1 : 0),
       fmt::format("KRAJINA_FIX_SKY {}", int(s.sky)),
       fmt::format("KRAJINA_FIX_AERIAL {}", s.aerialPerspective ? 1 : 0),

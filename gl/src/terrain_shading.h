@@ -21,7 +21,9 @@ namespace krajina::gl {
 struct TerrainShading {
   MaterialMode materials = MaterialMode::Splat;
   TerrainLightingModel lighting = TerrainLightingModel::PerPixel;
-  int shadowMode = 0;  // KRAJINA_SHADOWS_* as the Lighting block says this frame
+  int shadowMode = 0;          // KRAJINA_SHADOWS_* as the Lighting block says this frame
+  bool sunTransposed = false;  // the sweep's map is transposed (an east–west sun on a non-square field)
+  bool sunInSurface = false;   // the sweep's map is read from the surface texture (its a channel)
   bool ambientOcclusion = true;
   SkyModel sky = SkyModel::Physical;
   bool aerialPerspective = true;  // the Frame block's: physical sky and asked for
@@ -35,8 +37,8 @@ struct TerrainShading {
   auto operator<=>(const TerrainShading&) const = default;
 
   // The same shading with the choices the shader does not read under the others set to fixed values, so
-  // they do not split one program into several (the light map ignores the shadow and AO choices; only splat
-  // has a side plane).
+  // they do not split one program into several (the light map ignores the shadow and AO choices; only the
+  // sweep reads its transposition, and not from the surface texture; only splat has a side plane).
   TerrainShading normalized() const;
   // The KRAJINA_FIX_* defines ("NAME VALUE") of normalized().
   std::vector<std::string> defines() const;

@@ -73,8 +73,8 @@ TEST(UniformBlockGLTest, EveryBlockMatchesItsCppStructByIntrospection) {
                KRAJINA_MEMBER(TerrainBlock, pad1), KRAJINA_MEMBER(TerrainBlock, pad2)});
   expectBlock(p, "LightingBlock", KRAJINA_UBO_LIGHTING, sizeof(LightingBlock),
               {KRAJINA_MEMBER(LightingBlock, lightViewProj), KRAJINA_MEMBER(LightingBlock, shadowMode),
-               KRAJINA_MEMBER(LightingBlock, pad4), KRAJINA_MEMBER(LightingBlock, ambientOcclusion),
-               KRAJINA_MEMBER(LightingBlock, pad0), KRAJINA_MEMBER(LightingBlock, shadowDepthBias),
+               KRAJINA_MEMBER(LightingBlock, sunVisibilityTransposed), KRAJINA_MEMBER(LightingBlock, ambientOcclusion),
+               KRAJINA_MEMBER(LightingBlock, sunInSurface), KRAJINA_MEMBER(LightingBlock, shadowDepthBias),
                KRAJINA_MEMBER(LightingBlock, shadowNormalOffset_m),
                KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad1),
                KRAJINA_MEMBER(LightingBlock, casterStepX_m), KRAJINA_MEMBER(LightingBlock, casterStepZ_m),

@@ -101,7 +101,9 @@ TEST(ShadingVariantGLTest, EachVariantDrawsWhatTheGenericProgramDraws) {
   EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }
 
-// A second frame with the same choices builds nothing new; a changed choice builds its program once.
+// Another frame with the same choices builds nothing new; a changed choice builds its program once. (The
+// first frame reads the new sun's map from its own texture and the second from the surface texture, where it
+// is composed once the sun stands still (gl/terrain_lighting.h): two programs; from then on, the same.)
 TEST(ShadingVariantGLTest, AVariantIsBuiltOnceAndKept) {
   testing::context().debug().reset();  // first: the scene's renderer needs the context
   testing::ReferenceScene scene{testing::mesa()};
@@ -109,6 +111,7 @@ TEST(ShadingVariantGLTest, AVariantIsBuiltOnceAndKept) {
   RenderTarget target{kW, kH};
   FrameSettings fs = baseFrame();
   const DrawList list = scene.select(fs);
+  testing::renderRgb(*scene.renderer, target, fs, list);
   testing::renderRgb(*scene.renderer, target, fs, list);
   const std::size_t first = scene.renderer->terrainVariants();
   EXPECT_GE(first, 1u);

@@ -82,7 +82,9 @@ TEST(TerrainSurfaceGLTest, FollowsAFieldThatReplacesTheHeights) {
 
 // The alpha channel is the sweep's sun visibility as the CPU holds it, untransposed, for a north–south sun
 // and for an east–west one (whose map the relighter delivers transposed), on a square and an oblong field;
-// 1 everywhere before any sweep.
+// 1 everywhere before any sweep. It is composed only while the sun stands still: the frame that asks for a
+// new sun reads the map's own texture (sunInSurface false), and a later frame with the same sun finds it in
+// the surface texture.
 TEST(TerrainSurfaceGLTest, HoldsTheSunVisibilityOfTheShownSweep) {
   auto& ctx = testing::context();
   ctx.debug().reset();
@@ -107,7 +109,10 @@ TEST(TerrainSurfaceGLTest, HoldsTheSunVisibilityOfTheShownSweep) {
       TerrainLightingFrame f;
       f.sunDirection = directionFromAngles(azimuth, elevation);
       f.ambientOcclusion = false;
-      (void)(*lighting)->update(f);
+      EXPECT_FALSE((*lighting)->update(f).sunInSurface) << "composed in the frame that moved the sun";
+      int frames = 1;
+      while (!(*lighting)->update(f).sunInSurface && frames < 16) ++frames;
+      ASSERT_LT(frames, 16) << "the sun channel was not composed";
       const auto want = (*lighting)->sunVisibilitySamples();
       ASSERT_EQ(want.size(), field.sampleCount());
       const auto [low, high] = std::minmax_element(want.begin(), want.end());

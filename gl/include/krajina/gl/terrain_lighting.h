@@ -7,8 +7,11 @@
 // Memory: three R32F textures of the field (height, sun visibility, sky visibility: 12 bytes per sample), a
 // fourth for a transposed sun visibility on a non-square field, the surface texture (RGBA16F, 8 bytes per
 // sample: the heights' central differences, the sky visibility and the sun visibility, surface.glsl,
-// composed on the GPU from the height, sky and sun visibility textures whenever they change: the terrain
-// reads them in one fetch), the shadow map when used
+// composed on the GPU from the height, sky and sun visibility textures: the terrain reads them in one
+// fetch), the shadow map when used. A new sun's sweep is read from its own texture first; once the sun stands
+// still (no sweep asked for that frame, none running) it is composed into the surface texture's a, at most
+// kSunComposeTexels a frame (on a software rasteriser 16.8 M texels of a 4097² map take ~0.25 s: a moving
+// sun, the viewer's day, never pays for it), and from the frame it is whole the terrain reads it there.
 // (gl/shadow_map.h).
 #pragma once
 
@@ -80,16 +83,18 @@ class TerrainLighting {
     double cpu_ms = 0.0;             // spent on the shadows on this thread
     bool shadowMapRendered = false;  // the "sun shadow map" pass ran
     // What the Lighting block now says (the shading's program variant must agree): KRAJINA_SHADOWS_*, the
-    // sky visibility read.
+    // sweep's map transposed, read from the surface texture, the sky visibility read.
     int shadowMode = 0;
+    bool sunTransposed = false;
+    bool sunInSurface = false;
     bool ambientOcclusion = false;
   };
   Update update(const TerrainLightingFrame& frame);
   ~TerrainLighting();  // joins the thread retiring a streamed field's relighter, if any
 
-  // What a surface lit like the terrain reads: the height and surface (with the sky and sun visibility)
-  // textures, the shadow map, the Terrain and Lighting blocks. (The sky and sun visibility textures
-  // themselves are only the surface's compose inputs.)
+  // What a surface lit like the terrain reads: the height, surface (with the sky visibility and, once
+  // composed, the sun's) and sun visibility textures, the shadow map, the Terrain and Lighting blocks. (The
+  // sky visibility texture itself is only the surface's compose input.)
   void addInputs(Pass& pass) const;
   // What reads only the heights: the height and surface textures and the Terrain block (shadow caster,
   // vertex shaders, the splat cache's fill).
@@ -131,16 +136,25 @@ class TerrainLighting {
  private:
   TerrainLighting() = default;
   double updateSweep(const glm::vec3& sun, bool wait);
-  // Writes the surface texture from the height, sky and sun visibility textures (terrain_surface.comp), or
-  // with sun_only only its sun channel (terrain_surface_sun.comp: a new sun's sweep).
-  void composeSurface(bool sun_only);
+  // Writes the surface texture from the height, sky and sun visibility textures (terrain_surface.comp).
+  void composeSurface();
+  // The next band of rows of the surface texture's sun channel (terrain_surface_sun.comp), when the sun
+  // shown is not composed yet and stands still; Update::sunInSurface once it is whole.
+  void stepSunCompose();
+  void bindSunVisibility();  // the shown map and its transposition, for both composes
+  void finishCompose();
+  // The sun channel's compose a frame at most (a band of whole rows, at least 8).
+  static constexpr std::size_t kSunComposeTexels = std::size_t(1) << 19;
 
   const Heightfield* field_ = nullptr;
   Buffer terrain_ubo_, lighting_ubo_;
   Texture height_texture_;
   Texture surface_texture_;  // RGBA16F, one texel per sample (surface.glsl); composeSurface() writes it
   Program surface_program_, surface_sun_program_;
-  Texture staged_height_texture_;  // stageField's target, swapped with height_texture_ at the commit
+  std::uint64_t surface_sun_version_ = 0;  // the sun_visibility_version_ whose map the surface's a holds
+  int sun_compose_row_ = 0;                // the next row of that compose
+  bool sun_moved_ = false;                 // this frame asked the sweep for a new sun
+  Texture staged_height_texture_;          // stageField's target, swapped with height_texture_ at the commit
   const Heightfield* staged_field_ = nullptr;
   Texture staged_sky_visibility_texture_, staged_sun_visibility_texture_;  // likewise (streamed AO, sweep)
   StagedLighting staged_lit_;
