@@ -1,7 +1,7 @@
 // Private: the body of one vector kernel set (splat_kernels.cpp includes it once per width, inside its own
 // namespace and, for AVX2, its own target). KRAJINA_VEC_BYTES is 16 (SSE2) or 32 (AVX2). Every function
-// repeats rule_steps.h's and rules.cpp's float operations in their order, on GCC vectors: `a < b ? b : a` is
-// std::max(a, b) lane by lane, NaN and signed zeros included.
+// repeats rule_steps.h's and rules.cpp's float operations in their order, on GCC vectors (vmax and vmin are
+// std::max and std::min lane by lane, NaN and signed zeros included).
 
 using VF = float __attribute__((vector_size(KRAJINA_VEC_BYTES)));
 using VI = std::int32_t __attribute__((vector_size(KRAJINA_VEC_BYTES)));
@@ -32,11 +32,22 @@ inline constexpr int kLanes = KRAJINA_VEC_BYTES / 4;
 [[gnu::always_inline]] inline VF all(float x) {
   return VF{} + x;
 }
-[[gnu::always_inline]] inline VF vmax(VF a, VF b) {  // std::max(a, b)
-  return a < b ? b : a;
+// std::max(a, b) = a < b ? b : a and std::min(a, b) = b < a ? b : a, NaN and signed zeros included, are
+// maxps(b, a) = b > a ? b : a and minps(b, a) = b < a ? b : a: one instruction each (GCC makes a comparison
+// and a blend of the conditional).
+[[gnu::always_inline]] inline VF vmax(VF a, VF b) {
+#if KRAJINA_VEC_BYTES == 32
+  return __builtin_bit_cast(VF, _mm256_max_ps(__builtin_bit_cast(__m256, b), __builtin_bit_cast(__m256, a)));
+#else
+  return __builtin_bit_cast(VF, _mm_max_ps(__builtin_bit_cast(__m128, b), __builtin_bit_cast(__m128, a)));
+#endif
 }
-[[gnu::always_inline]] inline VF vmin(VF a, VF b) {  // std::min(a, b)
-  return b < a ? b : a;
+[[gnu::always_inline]] inline VF vmin(VF a, VF b) {
+#if KRAJINA_VEC_BYTES == 32
+  return __builtin_bit_cast(VF, _mm256_min_ps(__builtin_bit_cast(__m256, b), __builtin_bit_cast(__m256, a)));
+#else
+  return __builtin_bit_cast(VF, _mm_min_ps(__builtin_bit_cast(__m128, b), __builtin_bit_cast(__m128, a)));
+#endif
 }
 // Truncation to int, INT_MIN outside int's range and for NaN (cvttps2dq; splat_texels.h's truncateToInt).
 [[gnu::always_inline]] inline VI vtruncate(VF x) {
@@ -69,8 +80,8 @@ struct VStep {
 // atanDeg.
 [[gnu::always_inline]] inline VF vatanDeg(VF t) {
   const VI big = t > 2.414213562f, mid = t > 0.414213562f;
-  const VF reciprocal = -1.0f / vmax(t, all(1e-30f)), moved = (t - 1.0f) / (t + 1.0f);
-  const VF x = big ? reciprocal : mid ? moved : t;
+  // One division for the three cases: −1 / t (t > 2.41 is its max with 1e-30), (t − 1) / (t + 1), t / 1 = t.
+  const VF x = (big ? all(-1.0f) : mid ? t - 1.0f : t) / (big ? t : mid ? t + 1.0f : all(1.0f));
   const VF y0 = big ? all(90.0f) : mid ? all(45.0f) : all(0.0f);
   const VF z = x * x;
   const VF p =
@@ -137,10 +148,19 @@ struct VSteps {
   w[int(MaterialLayer::Rock)] = none ? all(1.0f) : w[int(MaterialLayer::Rock)];
 }
 
-// quantizeWeights (splat_texels.h). The remainders are ranked by integer keys that order like the floats
-// (−0 made +0 first); a NaN remainder takes no unit's rank from another layer and gets rank 0 itself, as the
-// reference's comparisons give.
-[[gnu::always_inline]] inline void vquantizeWeights(const VF* w, VU& texel0123, VU& texel4567) {
+// Whether any lane of a comparison's mask is set.
+[[gnu::always_inline]] inline bool anyLane(VI mask) {
+#if KRAJINA_VEC_BYTES == 32
+  return _mm256_movemask_ps(__builtin_bit_cast(__m256, mask)) != 0;
+#else
+  return _mm_movemask_ps(__builtin_bit_cast(__m128, mask)) != 0;
+#endif
+}
+
+// quantizeWeights for any weights (NaN, negative, not summing to one). The remainders are ranked by integer
+// keys that order like the floats (−0 made +0 first); a NaN remainder takes no unit's rank from another layer
+// and gets rank 0 itself, as the reference's comparisons give.
+[[gnu::noinline]] inline void vquantizeAnyWeights(const VF* w, VU& texel0123, VU& texel4567) {
   VI q[kMaterialLayers], key[kMaterialLayers], nan[kMaterialLayers];
   VU total = VU{};
   for (int l = 0; l < kMaterialLayers; ++l) {
@@ -171,6 +191,65 @@ struct VSteps {
   }
   texel0123 = t0;
   texel4567 = t1;
+}
+
+// Bits 0, 4, 8, 12 to bits 0, 8, 16, 24 (the others dropped).
+[[gnu::always_inline]] inline VU spreadNibbles(VU x) {
+  x &= 0x1111u;
+  x = (x | x << 8) & 0x00FF00FFu;
+  return (x | x << 4) & 0x0F0F0F0Fu;
+}
+
+// quantizeWeights (splat_texels.h). Where every lane's floors lie in 0..255 and sum to at most 255 (weights
+// that sum to one; anything else goes to vquantizeAnyWeights), the remainders are finite, so one float
+// comparison per pair of layers ranks them as the reference's two do; the ranks are counted in the nibbles
+// of one integer (nibble l: the layers before l, 0..7 at every step, so no nibble carries into the next),
+// compared with the missing units (at most 8) nibble by nibble, and the units moved into the texels' bytes,
+// where a floor plus its unit stays within its byte (a floor of 255 leaves none missing).
+[[gnu::always_inline]] inline void vquantizeWeights(const VF* w, VU& texel0123, VU& texel4567) {
+  VF rest[kMaterialLayers];
+  VU total = VU{}, floors = VU{}, t0 = VU{}, t1 = VU{};
+  for (int l = 0; l < kMaterialLayers; ++l) {
+    const VF scaled = w[l] * 255.0f;
+    const VI q = vtruncate(scaled);
+    rest[l] = scaled - __builtin_convertvector(q, VF);
+    const VU uq = __builtin_bit_cast(VU, q);
+    total += uq;
+    floors |= uq;
+    (l < 4 ? t0 : t1) |= uq << (8 * (l % 4));
+  }
+  const VI missing = __builtin_bit_cast(VI, 255u - total);
+  if (anyLane(__builtin_bit_cast(VI, floors > 255u) | (missing < 0))) {
+    vquantizeAnyWeights(w, texel0123, texel4567);
+    return;
+  }
+  // Nibble l starts at l (the layers before it) and moves as quantizeWeights's `before`: for a < b, a later
+  // larger remainder puts one more before a and one fewer before b.
+  // The pairs' steps as vectors in memory: GCC would otherwise make each constant anew in every iteration
+  // (mov, vmovd, vpbroadcastd).
+  struct PairSteps {
+    VU step[kMaterialLayers * (kMaterialLayers - 1) / 2];
+    constexpr PairSteps() : step{} {
+      int k = 0;
+      for (int a = 0; a < kMaterialLayers; ++a)
+        for (int b = a + 1; b < kMaterialLayers; ++b) step[k++] = VU{} + ((1u << (4 * a)) - (1u << (4 * b)));
+    }
+  };
+  static constexpr PairSteps kPairSteps;
+  const VU* pair_steps = kPairSteps.step;
+  asm("" : "+r"(pair_steps));  // their values unknown to the optimiser: loaded, not made
+  VU before = VU{} + 0x76543210u;
+#pragma GCC unroll 8
+  for (int a = 0; a < kMaterialLayers; ++a)
+#pragma GCC unroll 8
+    for (int b = a + 1; b < kMaterialLayers; ++b)
+      before += __builtin_bit_cast(VU, rest[b] > rest[a]) & pair_steps[a * (15 - a) / 2 + b - a - 1];
+  // Bit 3 of nibble l: before[l] ≥ missing (8 + before − missing, 0..15, borrows from no other nibble).
+  const VU missing_per_nibble = __builtin_bit_cast(VU, missing < 8 ? missing : VI{} + 8) * 0x11111111u;
+  const VU at_least = ((before | 0x88888888u) - missing_per_nibble) & 0x88888888u;
+  const VU units = (~at_least & 0x88888888u) >> 3;  // bit 4l: layer l gets a unit
+  texel0123 = t0 + spreadNibbles(units);
+  texel4567 = t1 + spreadNibbles(units >> 16);
 }
 
 int quantizeRow(const float* const* weights, int width, std::uint32_t* out0123, std::uint32_t* out4567) {
