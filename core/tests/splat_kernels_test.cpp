@@ -1,6 +1,6 @@
 // The splat and colour maps' vector kernels (materials/splat_kernels.h) against the scalar reference, bit for
-// bit: whole maps (built-in terrain, streamed-window origins, NaN, flat, steep, border samples, the noise
-// with and without gathers) and crafted rows of extreme inputs.
+// bit: whole maps (built-in terrain, streamed-window origins, NaN, flat, steep, border samples, the noise's
+// lattice rows kept between map rows) and crafted rows of extreme inputs.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -83,12 +83,37 @@ TEST(SplatKernelTest, TheBuiltInTerrainGivesTheReferenceMapsBitForBit) {
   expectSameMaps(f, sky, rulesForRelief(f.minHeight(), f.maxHeight()), {}, "built-in 257 with sky");
 }
 
+// The maps' row-wise reference (lattice rows interpolated along x once per lattice row and kept between map
+// rows, on two threads) is the per-sample definition at every sample: quantizeWeights(materialWeights(
+// surfaceAt)), bit for bit, at spacings whose octaves change lattice row every few rows, every row, or more.
+TEST(SplatKernelTest, TheRowWiseReferenceIsThePerSampleDefinitionBitForBit) {
+  MaterialRules r;
+  r.snowLine_m = 600.0f, r.treeLine_m = 300.0f, r.beachHeight_m = 40.0f, r.noiseScale_m = 150.0f;
+  for (const float spacing : {2.5f, 11.0f, 60.0f})
+    for (const glm::dvec2 origin : {glm::dvec2(0.0), glm::dvec2(-3300.0, 4180.5)}) {
+      const Heightfield f = roughField(37, 71, spacing, 900.0f, std::uint32_t(spacing * 10.0f));
+      for (SplatKernel k : {SplatKernel::Scalar, materials::bestSplatKernel()}) {
+        const SplatMap map = materials::computeSplatMapWith(k, f, {}, r, 2, origin);
+        for (int j = 0; j < f.height(); ++j)
+          for (int i = 0; i < f.width(); ++i) {
+            const auto [a, b] =
+                materials::quantizeWeights(materialWeights(surfaceAt(f, i, j, {}, r, origin), r));
+            const std::size_t at = std::size_t(j) * std::size_t(f.width()) + std::size_t(i);
+            ASSERT_EQ(map.layers0123[at], a)
+                << "kernel " << int(k) << " spacing " << spacing << " " << i << "," << j;
+            ASSERT_EQ(map.layers4567[at], b)
+                << "kernel " << int(k) << " spacing " << spacing << " " << i << "," << j;
+          }
+      }
+    }
+}
+
 TEST(SplatKernelTest, StreamedWindowOriginsAndEveryRowWidthGiveTheReferenceMaps) {
   MaterialRules r;
   r.snowLine_m = 600.0f, r.treeLine_m = 300.0f, r.beachHeight_m = 40.0f;
   // Widths around the vectors' 4 and 8 (the scalar tail: 9 and 17 leave one sample after the vectors), from
-  // a field's smallest, 2; spacings that keep the noise's cells within 8 samples (no gather) and that do not
-  // (100 m: the finest octave's cell is ~24 m).
+  // a field's smallest, 2; spacings from many samples per noise cell to several cells per sample (100 m: the
+  // finest octave's cell is ~24 m).
   for (const int w : {2, 3, 5, 8, 9, 15, 17, 31, 67})
     for (const float spacing : {0.37f, 30.87f, 100.0f})
       for (const glm::dvec2 origin :
@@ -280,7 +305,8 @@ TEST(SplatKernelTest, TheColourKernelsEncodeAnyTexelsAsTheReference) {
   }
 }
 
-// The row-wise noise (lattice rows per cell, gathers or permutes) is materialNoise's at every sample.
+// The row-wise noise (lattice rows hashed per cell and interpolated along x per row) is materialNoise's at
+// every sample.
 TEST(SplatKernelTest, TheNoiseRowsAreMaterialNoiseBitForBit) {
   for (const float spacing : {0.5f, 7.0f, 30.87f, 100.0f})
     for (const double origin : {0.0, -12345.678, 8.0e5})

@@ -56,8 +56,10 @@ float gridCoordinate(double origin_m, int i, float spacing_m) {
 }
 
 // materialNoise along the rows of a grid (x = origin + i · spacing), bit for bit: each column's lattice
-// cell and weight per octave computed once for the grid, each row's lattice values hashed once per cell
-// (not four times per sample), the same operations in the same order after that.
+// cell and weight per octave computed once for the grid, each lattice row hashed once per cell and
+// interpolated along x once per sample (top = v[c] + sx · (v[c + 1] − v[c]), the same for every map row in
+// that lattice row), so that a map row does only the interpolation in z and the sum of the octaves, the
+// same operations in the same order as materialNoise.
 class NoiseRows {
  public:
   NoiseRows(int width, double origin_x_m, float spacing_m, float scale_m, std::uint32_t seed,
@@ -67,34 +69,28 @@ class NoiseRows {
     for (int o = 0; o < kNoiseOctaves; ++o) {
       Octave& oct = octaves_[std::size_t(o)];
       oct.frequency = frequency;
-      oct.columns.resize(std::size_t(width));
+      oct.cell.resize(std::size_t(width));
+      oct.sx.resize(std::size_t(width));
       for (int i = 0; i < width; ++i) {
         const float x = gridCoordinate(origin_x_m, i, spacing_m) * frequency;
         const float fx = std::floor(x), tx = x - fx;
-        oct.columns[std::size_t(i)] = {std::int32_t(fx), tx * tx * (3.0f - 2.0f * tx)};
+        oct.cell[std::size_t(i)] = std::int32_t(fx);
+        oct.sx[std::size_t(i)] = tx * tx * (3.0f - 2.0f * tx);
       }
-      oct.first = width > 0 ? oct.columns.front().ix : 0;
-      oct.cells = width > 0 ? oct.columns.back().ix - oct.first + 2 : 0;
-      // The kernels' columns: the cell relative to the first and the weight, apart; and whether every 8
-      // aligned samples lie in 8 consecutive cells.
-      oct.cell.resize(std::size_t(width));
-      oct.sx.resize(std::size_t(width));
-      oct.narrow = true;
-      for (int i = 0; i < width; ++i) {
-        oct.cell[std::size_t(i)] = oct.columns[std::size_t(i)].ix - oct.first;
-        oct.sx[std::size_t(i)] = oct.columns[std::size_t(i)].sx;
-        if (i % 8 == 7 && oct.cell[std::size_t(i)] - oct.cell[std::size_t(i - 7)] > 7) oct.narrow = false;
-      }
+      oct.first = width > 0 ? oct.cell.front() : 0;
+      oct.cells = width > 0 ? oct.cell.back() - oct.first + 2 : 0;
+      for (std::int32_t& c : oct.cell) c -= oct.first;
       frequency *= 2.03f;
     }
   }
 
-  // The lattice rows of each octave for the last rows asked (a thread's own, for one NoiseRows at a time):
-  // consecutive rows of the map mostly lie in the same lattice row, or the next.
+  // Each octave's two lattice rows interpolated along x, for the last row asked (a thread's own, for one
+  // NoiseRows at a time): consecutive rows of the map mostly lie in the same lattice row, or the next.
   struct Scratch {
     std::uint64_t owner = 0;
     std::array<std::int32_t, kNoiseOctaves> iz{};
-    std::array<std::vector<float>, kNoiseOctaves> rows;
+    std::array<std::vector<float>, kNoiseOctaves> top, bottom;
+    std::vector<float> lattice;  // one lattice row and its differences
   };
 
   // out[i] = materialNoise(origin + i · spacing, z_m, scale, seed); `scratch` is the caller's (one per
@@ -102,53 +98,38 @@ class NoiseRows {
   void row(float z_m, std::span<float> out, Scratch& scratch) const {
     const bool known = scratch.owner == id_;
     scratch.owner = id_;
+    const std::size_t width = out.size();
     std::array<materials::NoiseOctaveRow, kNoiseOctaves> rows_of{};
     float amplitude = 0.5f;
     for (int o = 0; o < kNoiseOctaves; ++o) {
       const Octave& oct = octaves_[std::size_t(o)];
-      const std::uint32_t seed = octaveSeed(seed_, o);
       const float z = z_m * oct.frequency;
       const float fz = std::floor(z);
       const auto iz = std::int32_t(fz);
       const float tz = z - fz, sz = tz * tz * (3.0f - 2.0f * tz);
-      // The lattice rows and their differences, 8 cells over for the kernels' loads.
-      const std::size_t stride = std::size_t(oct.cells) + 8;
-      std::vector<float>& rows = scratch.rows[std::size_t(o)];
+      std::vector<float>& top = scratch.top[std::size_t(o)];
+      std::vector<float>& bottom = scratch.bottom[std::size_t(o)];
       std::int32_t& cached = scratch.iz[std::size_t(o)];
-      const bool fresh = !known || rows.size() != 4 * stride;
-      if (fresh) rows.assign(4 * stride, 0.0f);
-      float* top_row = rows.data();
-      float* bottom_row = top_row + stride;
-      float* d_top = bottom_row + stride;
-      float* d_bottom = d_top + stride;
-      const auto lattice = [&](float* values, float* differences, std::int32_t lattice_z) {
-        for (std::int32_t c = 0; c < oct.cells; ++c) values[c] = latticeValue(oct.first + c, lattice_z, seed);
-        for (std::int32_t c = 0; c + 1 < oct.cells; ++c) differences[c] = values[c + 1] - values[c];
-      };
+      const bool fresh = !known || top.size() != width;
+      if (fresh) top.resize(width), bottom.resize(width);
       if (!fresh && std::int64_t(iz) == std::int64_t(cached) + 1) {  // the last bottom row is this top row
-        std::copy(bottom_row, bottom_row + stride, top_row);
-        std::copy(d_bottom, d_bottom + stride, d_top);
-        lattice(bottom_row, d_bottom, iz + 1);
+        top.swap(bottom);
+        alongX(oct, octaveSeed(seed_, o), iz + 1, bottom, scratch.lattice);
       } else if (fresh || iz != cached) {
-        lattice(top_row, d_top, iz);
-        lattice(bottom_row, d_bottom, iz + 1);
+        alongX(oct, octaveSeed(seed_, o), iz, top, scratch.lattice);
+        alongX(oct, octaveSeed(seed_, o), iz + 1, bottom, scratch.lattice);
       }
       cached = iz;
-      rows_of[std::size_t(o)] = {top_row,       d_top, bottom_row, d_bottom,  oct.cell.data(),
-                                 oct.sx.data(), sz,    amplitude,  oct.narrow};
+      rows_of[std::size_t(o)] = {top.data(), bottom.data(), sz, amplitude};
       amplitude *= 0.5f;
     }
     // Per sample: the octaves summed in order from 0, then scaled and clamped.
     const std::size_t done =
-        std::size_t(materials::noiseRowKernel(kernel_, rows_of.data(), int(out.size()), out.data()));
-    for (std::size_t i = done; i < out.size(); ++i) {
+        std::size_t(materials::noiseRowKernel(kernel_, rows_of.data(), int(width), out.data()));
+    for (std::size_t i = done; i < width; ++i) {
       float sum = 0.0f;
-      for (int o = 0; o < kNoiseOctaves; ++o) {
-        const materials::NoiseOctaveRow& r = rows_of[std::size_t(o)];
-        const std::int32_t c = r.cell[i];
-        const float sx = r.sx[i];
-        const float top = r.top_row[c] + sx * (r.top_row[c + 1] - r.top_row[c]);
-        const float bottom = r.bottom_row[c] + sx * (r.bottom_row[c + 1] - r.bottom_row[c]);
+      for (const materials::NoiseOctaveRow& r : rows_of) {
+        const float top = r.top[i], bottom = r.bottom[i];
         sum += r.amplitude * (top + r.sz * (bottom - top));
       }
       out[i] = std::clamp(sum / 0.9375f, -1.0f, 1.0f);
@@ -156,18 +137,29 @@ class NoiseRows {
   }
 
  private:
-  struct Column {
-    std::int32_t ix;
-    float sx;
-  };
   struct Octave {
     float frequency = 0.0f;
-    std::vector<Column> columns;
-    std::vector<std::int32_t> cell;
+    std::vector<std::int32_t> cell;  // relative to `first`
     std::vector<float> sx;
     std::int32_t first = 0, cells = 0;
-    bool narrow = true;
   };
+
+  // valueNoise's lerp along x of lattice row lattice_z at every column: v[c] + sx · (v[c + 1] − v[c]).
+  static void alongX(const Octave& oct, std::uint32_t seed, std::int32_t lattice_z, std::vector<float>& out,
+                     std::vector<float>& lattice) {
+    const std::size_t cells = std::size_t(oct.cells);
+    lattice.resize(2 * cells);
+    float* values = lattice.data();
+    float* differences = values + cells;
+    for (std::size_t c = 0; c < cells; ++c)
+      values[c] = latticeValue(oct.first + std::int32_t(c), lattice_z, seed);
+    for (std::size_t c = 0; c + 1 < cells; ++c) differences[c] = values[c + 1] - values[c];
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const auto c = std::size_t(oct.cell[i]);
+      out[i] = values[c] + oct.sx[i] * differences[c];
+    }
+  }
+
   std::array<Octave, kNoiseOctaves> octaves_;
   std::uint32_t seed_;
   SplatKernel kernel_;

@@ -18,11 +18,6 @@ inline constexpr int kLanes = KRAJINA_VEC_BYTES / 4;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-[[gnu::always_inline]] inline VI loadI(const std::int32_t* p) {
-  VI v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
 [[gnu::always_inline]] inline void storeU(std::uint32_t* p, VU v) {
   std::memcpy(p, &v, sizeof v);
 }
@@ -160,11 +155,12 @@ struct VSteps {
 // quantizeWeights for any weights (NaN, negative, not summing to one). The remainders are ranked by integer
 // keys that order like the floats (−0 made +0 first); a NaN remainder takes no unit's rank from another layer
 // and gets rank 0 itself, as the reference's comparisons give.
-[[gnu::noinline]] inline void vquantizeAnyWeights(const VF* w, VU& texel0123, VU& texel4567) {
+[[gnu::noinline]] inline void vquantizeAnyWeights(const float* const* weights, int i, VU& texel0123,
+                                                  VU& texel4567) {
   VI q[kMaterialLayers], key[kMaterialLayers], nan[kMaterialLayers];
   VU total = VU{};
   for (int l = 0; l < kMaterialLayers; ++l) {
-    const VF scaled = w[l] * 255.0f;
+    const VF scaled = loadF(weights[l] + i) * 255.0f;
     q[l] = vtruncate(scaled);
     const VF rest = scaled - __builtin_convertvector(q[l], VF);
     total += __builtin_bit_cast(VU, q[l]);
@@ -206,11 +202,12 @@ struct VSteps {
 // of one integer (nibble l: the layers before l, 0..7 at every step, so no nibble carries into the next),
 // compared with the missing units (at most 8) nibble by nibble, and the units moved into the texels' bytes,
 // where a floor plus its unit stays within its byte (a floor of 255 leaves none missing).
-[[gnu::always_inline]] inline void vquantizeWeights(const VF* w, VU& texel0123, VU& texel4567) {
+[[gnu::always_inline]] inline void vquantizeWeights(const float* const* weights, int i, VU& texel0123,
+                                                    VU& texel4567) {
   VF rest[kMaterialLayers];
   VU total = VU{}, floors = VU{}, t0 = VU{}, t1 = VU{};
   for (int l = 0; l < kMaterialLayers; ++l) {
-    const VF scaled = w[l] * 255.0f;
+    const VF scaled = loadF(weights[l] + i) * 255.0f;
     const VI q = vtruncate(scaled);
     rest[l] = scaled - __builtin_convertvector(q, VF);
     const VU uq = __builtin_bit_cast(VU, q);
@@ -220,7 +217,7 @@ struct VSteps {
   }
   const VI missing = __builtin_bit_cast(VI, 255u - total);
   if (anyLane(__builtin_bit_cast(VI, floors > 255u) | (missing < 0))) {
-    vquantizeAnyWeights(w, texel0123, texel4567);
+    vquantizeAnyWeights(weights, i, texel0123, texel4567);
     return;
   }
   // Nibble l starts at l (the layers before it) and moves as quantizeWeights's `before`: for a < b, a later
@@ -238,12 +235,16 @@ struct VSteps {
   static constexpr PairSteps kPairSteps;
   const VU* pair_steps = kPairSteps.step;
   asm("" : "+r"(pair_steps));  // their values unknown to the optimiser: loaded, not made
-  VU before = VU{} + 0x76543210u;
+  // Four sums, not one chain of 28 additions (integers: the order does not change the total).
+  VU sums[4] = {VU{} + 0x76543210u, VU{}, VU{}, VU{}};
 #pragma GCC unroll 8
   for (int a = 0; a < kMaterialLayers; ++a)
 #pragma GCC unroll 8
-    for (int b = a + 1; b < kMaterialLayers; ++b)
-      before += __builtin_bit_cast(VU, rest[b] > rest[a]) & pair_steps[a * (15 - a) / 2 + b - a - 1];
+    for (int b = a + 1; b < kMaterialLayers; ++b) {
+      const int pair = a * (15 - a) / 2 + b - a - 1;
+      sums[pair % 4] += __builtin_bit_cast(VU, rest[b] > rest[a]) & pair_steps[pair];
+    }
+  const VU before = (sums[0] + sums[1]) + (sums[2] + sums[3]);
   // Bit 3 of nibble l: before[l] ≥ missing (8 + before − missing, 0..15, borrows from no other nibble).
   const VU missing_per_nibble = __builtin_bit_cast(VU, missing < 8 ? missing : VI{} + 8) * 0x11111111u;
   const VU at_least = ((before | 0x88888888u) - missing_per_nibble) & 0x88888888u;
@@ -255,34 +256,46 @@ struct VSteps {
 int quantizeRow(const float* const* weights, int width, std::uint32_t* out0123, std::uint32_t* out4567) {
   int i = 0;
   for (; i + kLanes <= width; i += kLanes) {
-    VF w[kMaterialLayers];
-    for (int l = 0; l < kMaterialLayers; ++l) w[l] = loadF(weights[l] + i);
     VU t0, t1;
-    vquantizeWeights(w, t0, t1);
+    vquantizeWeights(weights, i, t0, t1);
     storeU(out0123 + i, t0);
     storeU(out4567 + i, t1);
   }
   return i;
 }
 
+// One pass of the per-sample chain (slope, rules, rounding) is some 200 cycles of dependent operations for
+// every 8 samples, more than the out-of-order window overlaps, so the row goes in chunks, each through three
+// passes with shorter chains: the slopes and curvatures, the weights, the rounding (L1-resident scratch).
 int splatRow(const RuleSteps& steps, const SplatRowInputs& in, int width, std::uint32_t* out0123,
              std::uint32_t* out4567) {
+  constexpr int kChunk = 256;
   const VSteps k(steps);
   const VF step_z = all(in.step_z), spacing2 = all(in.spacing2);
-  int i = 0;
-  for (; i + kLanes <= width; i += kLanes) {
-    const VF hw = loadF(in.west + i), he = loadF(in.east + i), hn = loadF(in.north + i),
-             hs = loadF(in.south + i), hc = loadF(in.centre + i);
-    const VF dx = (he - hw) / loadF(in.step_x + i), dz = (hs - hn) / step_z;
-    VF w[kMaterialLayers];
-    vruleWeights(k, hc, vatanDeg(vsqrt(dx * dx + dz * dz)), (hw + he + hn + hs - 4.0f * hc) / spacing2,
-                 loadF(in.sky + i), loadF(in.noise + i), loadF(in.noise2 + i), w);
-    VU t0, t1;
-    vquantizeWeights(w, t0, t1);
-    storeU(out0123 + i, t0);
-    storeU(out4567 + i, t1);
+  alignas(KRAJINA_VEC_BYTES) float slope[kChunk], curvature[kChunk], weights[kMaterialLayers][kChunk];
+  const float* const rows[kMaterialLayers] = {weights[0], weights[1], weights[2], weights[3],
+                                              weights[4], weights[5], weights[6], weights[7]};
+  const int vectors = width / kLanes * kLanes;
+  for (int from = 0; from < vectors; from += kChunk) {
+    const int n = std::min(kChunk, vectors - from);
+    for (int c = 0; c < n; c += kLanes) {
+      const int i = from + c;
+      const VF hw = loadF(in.west + i), he = loadF(in.east + i), hn = loadF(in.north + i),
+               hs = loadF(in.south + i), hc = loadF(in.centre + i);
+      const VF dx = (he - hw) / loadF(in.step_x + i), dz = (hs - hn) / step_z;
+      storeF(slope + c, vatanDeg(vsqrt(dx * dx + dz * dz)));
+      storeF(curvature + c, (hw + he + hn + hs - 4.0f * hc) / spacing2);
+    }
+    for (int c = 0; c < n; c += kLanes) {
+      const int i = from + c;
+      VF w[kMaterialLayers];
+      vruleWeights(k, loadF(in.centre + i), loadF(slope + c), loadF(curvature + c), loadF(in.sky + i),
+                   loadF(in.noise + i), loadF(in.noise2 + i), w);
+      for (int l = 0; l < kMaterialLayers; ++l) storeF(weights[l] + c, w[l]);
+    }
+    quantizeRow(rows, n, out0123 + from, out4567 + from);
   }
-  return i;
+  return vectors;
 }
 
 // linearToSrgb8 lane by lane.
@@ -329,35 +342,13 @@ int colourRow(const ColourRowInputs& in, const std::uint32_t* layers0123, const 
   return i;
 }
 
-#if KRAJINA_VEC_BYTES == 32
-// row[lane[k]] for each lane k, from the 8 floats at row.
-[[gnu::always_inline]] inline VF pickCells(const float* row, __m256i lane) {
-  return __builtin_bit_cast(VF, _mm256_permutevar8x32_ps(_mm256_loadu_ps(row), lane));
-}
-
 int noiseRow(const NoiseOctaveRow* octaves, int width, float* out) {
   int i = 0;
   for (; i + kLanes <= width; i += kLanes) {
     VF sum = all(0.0f);
     for (int o = 0; o < 4; ++o) {
       const NoiseOctaveRow& in = octaves[o];
-      const VI cell = loadI(in.cell + i);
-      VF top, d_top, bottom, d_bottom;
-      if (in.narrow) {
-        const std::int32_t c0 = in.cell[i];
-        const __m256i lane = __builtin_bit_cast(__m256i, cell - c0);
-        top = pickCells(in.top_row + c0, lane), d_top = pickCells(in.d_top + c0, lane);
-        bottom = pickCells(in.bottom_row + c0, lane), d_bottom = pickCells(in.d_bottom + c0, lane);
-      } else {
-        const __m256i c = __builtin_bit_cast(__m256i, cell);
-        top = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.top_row, c, 4));
-        d_top = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.d_top, c, 4));
-        bottom = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.bottom_row, c, 4));
-        d_bottom = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.d_bottom, c, 4));
-      }
-      const VF sx = loadF(in.sx + i);
-      const VF t = top + sx * d_top;
-      const VF b = bottom + sx * d_bottom;
+      const VF t = loadF(in.top + i), b = loadF(in.bottom + i);
       sum += in.amplitude * (t + in.sz * (b - t));
     }
     // std::clamp(v, -1, 1): v < -1 ? -1 : 1 < v ? 1 : v.
@@ -366,4 +357,3 @@ int noiseRow(const NoiseOctaveRow* octaves, int width, float* out) {
   }
   return i;
 }
-#endif

@@ -3,6 +3,7 @@
 // copy is built without FMA: a fused multiply-add rounds once where the scalar reference rounds twice.
 #include "materials/splat_kernels.h"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -97,6 +98,7 @@ int colourRowKernel(SplatKernel kernel, const ColourRowInputs& in, const std::ui
 int noiseRowKernel(SplatKernel kernel, const NoiseOctaveRow* octaves, int width, float* out) {
 #if KRAJINA_SPLAT_X86
   if (kernel == SplatKernel::Avx2) return avx2::noiseRow(octaves, width, out);
+  if (kernel == SplatKernel::Sse2) return sse2::noiseRow(octaves, width, out);
 #endif
   (void)kernel, (void)octaves, (void)width, (void)out;
   return 0;

@@ -63,17 +63,13 @@ int colourRowKernel(SplatKernel kernel, const ColourRowInputs& in, const std::ui
 void colourRowReference(const ColourRowInputs& in, const std::uint32_t* layers0123,
                         const std::uint32_t* layers4567, int from, int width, std::uint32_t* out);
 
-// The rules' value noise along a row, its octaves o = 0..3 each: v_o = lerp(top, bottom, sz) with top =
-// top_row[c] + sx · d_top[c] (d_top[c] = top_row[c + 1] − top_row[c]), c = cell[i], sx = sx[i]; out[i] =
-// clamp((((0 + a_0 v_0) + a_1 v_1) + a_2 v_2) + a_3 v_3) / 0.9375, −1, 1), materialNoise's sum. The rows hold
-// 8 more cells than the cells used. Returns how many samples it did (0 for Scalar and Sse2). `narrow`: every
-// 8 aligned samples lie in at most 8 consecutive cells (no gather needed).
+// The rules' value noise along a row, its octaves o = 0..3 each: v_o = lerp(top, bottom, sz) with top[i] and
+// bottom[i] the octave's two lattice rows interpolated along x at sample i; out[i] = clamp((((0 + a_0 v_0) +
+// a_1 v_1) + a_2 v_2) + a_3 v_3) / 0.9375, −1, 1), materialNoise's sum. Returns how many samples it did (0
+// for Scalar).
 struct NoiseOctaveRow {
-  const float *top_row, *d_top, *bottom_row, *d_bottom;
-  const std::int32_t* cell;
-  const float* sx;
+  const float *top, *bottom;
   float sz, amplitude;
-  bool narrow;
 };
 int noiseRowKernel(SplatKernel kernel, const NoiseOctaveRow* octaves, int width, float* out);
 // materialNoise(origin_x_m + i · spacing_m, z_m, scale_m, seed) for i in [0, width), by the splat map's
