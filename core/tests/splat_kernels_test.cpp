@@ -277,6 +277,9 @@ TEST(SplatKernelTest, TheColourKernelsEncodeAnyTexelsAsTheReference) {
     thresholds.push_back(std::bit_cast<float>(hi));
     thresholds.push_back(std::bit_cast<float>(lo));
   }
+  // The kernels' table encodes the values below 1/8192 as 0 without looking: code 1 starts above.
+  EXPECT_EQ(linearToSrgb8(std::nextafter(1.0f / float(materials::kSrgbBuckets), 0.0f)), 0);
+  EXPECT_GT(thresholds[0], 1.0f / float(materials::kSrgbBuckets));
   const int w = 203;
   std::vector<std::uint32_t> a(static_cast<std::size_t>(w)), b(static_cast<std::size_t>(w));
   std::vector<std::uint32_t> ref(static_cast<std::size_t>(w)), out(static_cast<std::size_t>(w));

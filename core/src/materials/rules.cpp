@@ -199,7 +199,7 @@ struct SrgbTable {
   static constexpr int kBuckets = materials::kSrgbBuckets;
   std::array<float, 256> steps{};  // steps[255]: above 1, never reached
   std::array<std::uint8_t, kBuckets + 1> first{};
-  std::array<std::int32_t, kBuckets + 1> first32{};  // the same, for the vector kernels' gathers
+  std::array<std::int32_t, kBuckets + 1> packed{};  // the vector kernels' (ColourRowInputs::srgb_buckets)
   SrgbTable() {
     for (int k = 1; k <= 255; ++k) {
       std::uint32_t lo = 0, hi = std::bit_cast<std::uint32_t>(1.0f);  // exact(lo) < k <= exact(hi)
@@ -212,7 +212,9 @@ struct SrgbTable {
     steps[255] = 2.0f;
     for (int b = 0; b <= kBuckets; ++b) {
       first[std::size_t(b)] = exactLinearToSrgb8(float(b) / float(kBuckets));
-      first32[std::size_t(b)] = first[std::size_t(b)];
+      const std::uint32_t base = std::bit_cast<std::uint32_t>(float(b) / float(kBuckets));
+      const std::uint32_t past = std::bit_cast<std::uint32_t>(steps[first[std::size_t(b)]]) - base;
+      packed[std::size_t(b)] = std::int32_t(first[std::size_t(b)] | std::min(past, 0xFFFFFFu) << 8);
     }
   }
   std::uint8_t operator()(float linear) const {
@@ -403,8 +405,7 @@ materials::ColourRowInputs materials::colourRowInputs(
   ColourRowInputs in{};
   // Per byte of weight (1/255).
   for (int l = 0; l < kMaterialLayers; ++l) in.unit[std::size_t(l)] = albedo_linear[std::size_t(l)] / 255.0f;
-  in.srgb_first = srgb.first32.data();
-  in.srgb_steps = srgb.steps.data();
+  in.srgb_buckets = srgb.packed.data();
   return in;
 }
 

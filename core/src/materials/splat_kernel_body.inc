@@ -298,23 +298,22 @@ int splatRow(const RuleSteps& steps, const SplatRowInputs& in, int width, std::u
   return vectors;
 }
 
-// linearToSrgb8 lane by lane.
+// linearToSrgb8 lane by lane, with one table entry per lane (ColourRowInputs::srgb_buckets): the bucket's
+// first code, plus one where the value's bit pattern reaches the next code's least value.
 [[gnu::always_inline]] inline VU vsrgb(const ColourRowInputs& in, VF linear) {
-  const VI positive = linear > 0.0f, saturated = linear >= 1.0f;
+  const VI positive = linear >= 1.0f / float(kSrgbBuckets), saturated = linear >= 1.0f;
   const VI bucket = vtruncate((positive & ~saturated) ? linear * float(kSrgbBuckets) : all(0.0f));
 #if KRAJINA_VEC_BYTES == 32
-  const __m256i code = _mm256_i32gather_epi32(in.srgb_first, __builtin_bit_cast(__m256i, bucket), 4);
-  const VF step = __builtin_bit_cast(VF, _mm256_i32gather_ps(in.srgb_steps, code, 4));
-  const VI c = __builtin_bit_cast(VI, code);
+  const VI entry =
+      __builtin_bit_cast(VI, _mm256_i32gather_epi32(in.srgb_buckets, __builtin_bit_cast(__m256i, bucket), 4));
 #else
-  VI c;
-  VF step;
-  for (int l = 0; l < kLanes; ++l) {
-    c[l] = in.srgb_first[bucket[l]];
-    step[l] = in.srgb_steps[c[l]];
-  }
+  VI entry;
+  for (int l = 0; l < kLanes; ++l) entry[l] = in.srgb_buckets[bucket[l]];
 #endif
-  const VI encoded = c - (linear >= step);
+  // bucket / kSrgbBuckets exactly (a power of two), and the next code's least value's bit pattern.
+  const VI base = __builtin_bit_cast(VI, __builtin_convertvector(bucket, VF) * (1.0f / float(kSrgbBuckets)));
+  const VI next = base + __builtin_bit_cast(VI, __builtin_bit_cast(VU, entry) >> 8);
+  const VI encoded = (entry & 0xFF) - (__builtin_bit_cast(VI, linear) >= next);
   return __builtin_bit_cast(VU, positive ? (saturated ? VI{} + 255 : encoded) : VI{});
 }
 

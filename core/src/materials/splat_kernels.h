@@ -49,11 +49,14 @@ int quantizeRowKernel(SplatKernel kernel, const float* const* weights, int width
                       std::uint32_t* out4567);
 
 // One row of the colour map: per layer the linear albedo per unit of weight (1/255), and linearToSrgb8's
-// table (rules.cpp).
+// table (rules.cpp) for one gather per channel: per bucket b ≥ 1 of kSrgbBuckets (linear values in
+// [b, b + 1) / kSrgbBuckets) its first code c in the low byte and, above, how many float bit patterns past
+// b / kSrgbBuckets's the next code's least linear value lies (steps[c] of the scalar table; a bucket holds
+// at most 2^23 floats, so it fits, clamped to 2^24 − 1 where that value lies beyond the bucket). Linear
+// values below 1 / kSrgbBuckets (bucket 0) encode to 0: code 1 starts at ~1.5e-4.
 struct ColourRowInputs {
   std::array<glm::vec3, kMaterialLayers> unit;
-  const std::int32_t* srgb_first;  // kSrgbBuckets + 1 codes
-  const float* srgb_steps;         // 256 thresholds
+  const std::int32_t* srgb_buckets;  // kSrgbBuckets + 1 entries
 };
 inline constexpr int kSrgbBuckets = 8192;
 // The inputs for these albedos (the table is the process's).
