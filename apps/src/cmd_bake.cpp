@@ -237,7 +237,7 @@ void runBake(AppContext& app, const TerrainOptions& terrain, const BakeParams& p
     }
     SplatMap splat = computeSplatMap(*field, sky, rules, p.threads);
     if (sources.userSplat) splat = applyUserSplatMap(*sources.userSplat, splat);
-    const std::vector<std::uint32_t> colour = computeColourMap(splat, albedo, p.threads);
+    const MapTexels colour = computeColourMap(splat, albedo, p.threads);
     for (std::size_t k = 0; k < n; ++k)
       for (int c = 0; c < 3; ++c) rgb[3 * k + std::size_t(c)] = std::uint8_t(colour[k] >> (8 * c));
     report("colour map (materials)", msSince(t0), n * 3);

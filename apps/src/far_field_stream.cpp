@@ -19,7 +19,7 @@ namespace {
 struct FarWindow {
   std::shared_ptr<CdlodLod> method;
   SplatMap splat;
-  std::vector<std::uint32_t> colour;
+  MapTexels colour;
   std::vector<std::vector<std::uint32_t>> colour_levels;
   bool has_maps = false;
 };

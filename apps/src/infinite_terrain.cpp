@@ -62,7 +62,7 @@ namespace {
 struct PreparedWindow {
   std::shared_ptr<LodMethod> method;
   SplatMap splat;
-  std::vector<std::uint32_t> colour;
+  MapTexels colour;
   std::vector<std::vector<std::uint32_t>> colour_levels;  // its mip levels (the upload is rows only)
   std::vector<std::uint8_t> holes;  // --nodata hole: the window's void mask (0 / 255), for the renderer
   bool has_maps = false;

@@ -39,7 +39,7 @@ Result<std::unique_ptr<FarFieldTerrain>> FarFieldTerrain::create(const Heightfie
   return f;
 }
 
-Status FarFieldTerrain::stage(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+Status FarFieldTerrain::stage(const Heightfield& field, SplatMap splat, MapTexels colour,
                               glm::dvec2 world_origin_m,
                               std::vector<std::vector<std::uint32_t>> colour_levels) {
   if (!staged_) staged_ = std::make_unique<TerrainStaging>();

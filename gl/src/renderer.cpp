@@ -94,7 +94,7 @@ Status Renderer::setLodMethod(const LodMethod& method) {
   return Ok{};
 }
 
-Status Renderer::replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+Status Renderer::replaceTerrain(const Heightfield& field, SplatMap splat, MapTexels colour,
                                 glm::dvec2 world_origin_m) {
   if (holes_) return Error{"renderer: a terrain with holes is replaced with its mask (stageTerrain)"};
   if (Status s = stageTerrain(field, std::move(splat), std::move(colour), world_origin_m); !s) return s;
@@ -102,7 +102,7 @@ Status Renderer::replaceTerrain(const Heightfield& field, SplatMap splat, std::v
   return Ok{};
 }
 
-Status Renderer::stageTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+Status Renderer::stageTerrain(const Heightfield& field, SplatMap splat, MapTexels colour,
                               glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes,
                               std::vector<std::vector<std::uint32_t>> colour_levels,
                               const StagedLighting& lit) {

@@ -123,8 +123,8 @@ Result<std::unique_ptr<TerrainMaterials>> TerrainMaterials::create(const Heightf
   return m;
 }
 
-Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
-                                     std::vector<std::uint32_t> colour, glm::dvec2 world_origin_m) {
+Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat, MapTexels colour,
+                                     glm::dvec2 world_origin_m) {
   if (holes_) return Error{"terrain materials: a terrain with holes is replaced with its mask (stageMaps)"};
   StagedUploads uploads;
   if (Status s = stageMaps(field, std::move(splat), std::move(colour), world_origin_m, {}, uploads); !s)
@@ -134,9 +134,9 @@ Status TerrainMaterials::replaceMaps(const Heightfield& field, SplatMap splat,
   return Ok{};
 }
 
-Status TerrainMaterials::stageMaps(const Heightfield& field, SplatMap splat,
-                                   std::vector<std::uint32_t> colour, glm::dvec2 world_origin_m,
-                                   std::vector<std::uint8_t> holes, StagedUploads& uploads,
+Status TerrainMaterials::stageMaps(const Heightfield& field, SplatMap splat, MapTexels colour,
+                                   glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes,
+                                   StagedUploads& uploads,
                                    std::vector<std::vector<std::uint32_t>> colour_levels) {
   const int w = field.width(), h = field.height();
   if (w != field_->width() || h != field_->height() || colour.size() != field.sampleCount() ||

@@ -22,9 +22,8 @@ class TerrainStaging {
  public:
   // Drops a staging in progress and stages this field; on an error nothing stays staged.
   Status stage(TerrainLighting& lighting, TerrainMaterials& materials, const Heightfield& field,
-               SplatMap splat, std::vector<std::uint32_t> colour, glm::dvec2 world_origin_m,
-               std::vector<std::uint8_t> holes, std::vector<std::vector<std::uint32_t>> colour_levels,
-               const StagedLighting& lit) {
+               SplatMap splat, MapTexels colour, glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes,
+               std::vector<std::vector<std::uint32_t>> colour_levels, const StagedLighting& lit) {
     uploads_.clear();
     staging_ = false;
     Status s = lighting.stageField(field, uploads_, lit);

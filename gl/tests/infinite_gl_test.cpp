@@ -137,9 +137,9 @@ WindowContents moveEast(StreamedWorld& world) {
 }
 
 // The moved window's splat and colour maps, as the apps make them on the window's worker.
-std::pair<SplatMap, std::vector<std::uint32_t>> mapsFor(const WindowContents& w, const Renderer& renderer) {
+std::pair<SplatMap, MapTexels> mapsFor(const WindowContents& w, const Renderer& renderer) {
   SplatMap splat = computeSplatMap(*w.field, {}, *streamedOptions(w.origin_m).materials.rules, 0, w.origin_m);
-  std::vector<std::uint32_t> colour = computeColourMap(splat, renderer.materials().layers()->meanAlbedo);
+  MapTexels colour = computeColourMap(splat, renderer.materials().layers()->meanAlbedo);
   return {std::move(splat), std::move(colour)};
 }
 

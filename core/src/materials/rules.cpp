@@ -393,9 +393,8 @@ void materials::colourRowReference(const ColourRowInputs& in, const std::uint32_
   }
 }
 
-std::vector<std::uint32_t> computeColourMap(const SplatMap& splat,
-                                            const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
-                                            int threads) {
+MapTexels computeColourMap(const SplatMap& splat, const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
+                           int threads) {
   return materials::computeColourMapWith(materials::bestSplatKernel(), splat, albedo_linear, threads);
 }
 
@@ -409,11 +408,11 @@ materials::ColourRowInputs materials::colourRowInputs(
   return in;
 }
 
-std::vector<std::uint32_t> materials::computeColourMapWith(
-    SplatKernel kernel, const SplatMap& splat, const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
-    int threads) {
+MapTexels materials::computeColourMapWith(SplatKernel kernel, const SplatMap& splat,
+                                          const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
+                                          int threads) {
   if (!splatKernelAvailable(kernel)) kernel = SplatKernel::Scalar;
-  std::vector<std::uint32_t> out(splat.layers0123.size());
+  MapTexels out(splat.layers0123.size());  // every texel is written below, its pages first touched there
   const ColourRowInputs in = colourRowInputs(albedo_linear);
   bake::parallelItems(splat.height, bake::resolveThreads(threads, out.size()), [&](int j) {
     const std::size_t row = std::size_t(j) * std::size_t(splat.width);

@@ -84,8 +84,7 @@ std::vector<float> noiseRowWith(SplatKernel kernel, int width, double origin_x_m
 SplatMap computeSplatMapWith(SplatKernel kernel, const Heightfield& field,
                              std::span<const float> sky_visibility, const MaterialRules& rules, int threads,
                              glm::dvec2 origin_m);
-std::vector<std::uint32_t> computeColourMapWith(SplatKernel kernel, const SplatMap& splat,
-                                                const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
-                                                int threads);
+MapTexels computeColourMapWith(SplatKernel kernel, const SplatMap& splat,
+                               const std::array<glm::vec3, kMaterialLayers>& albedo_linear, int threads);
 
 }  // namespace krajina::materials

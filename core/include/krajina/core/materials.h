@@ -95,9 +95,10 @@ SurfaceSample surfaceAt(const Heightfield& field, int i, int j, std::span<const 
 // Two RGBA8 texels per sample (layers 0–3, 4–7; R in the low byte), one texel per sample, row-major like the
 // field: each sample's eight bytes sum to exactly 255 (largest-remainder rounding of the weights).
 //
-// The texels' vectors leave new elements uninitialised (resize does not zero them): computeSplatMap writes
-// every texel from its threads, so the map's pages are first touched there, once, instead of being zeroed by
-// the caller first (a 4097² map's 134 MB).
+// The texels' vectors leave new elements uninitialised (resize does not zero them): computeSplatMap and
+// computeColourMap write every texel from their threads, so the maps' pages are first touched there, once,
+// on every thread, instead of being zeroed by the caller first (a 4097² splat map's 134 MB, its colour map's
+// 67 MB: fresh pages cost this VM ~0.6 ms of CPU per MB, three times a memcpy of them).
 template <typename T>
 struct UninitialisedAllocator : std::allocator<T> {
   using std::allocator<T>::allocator;
@@ -114,8 +115,10 @@ struct UninitialisedAllocator : std::allocator<T> {
     std::construct_at(p, std::forward<Args>(args)...);
   }
 };
+// One texel per sample, new elements uninitialised (the splat maps' and the colour map's).
+using MapTexels = std::vector<std::uint32_t, UninitialisedAllocator<std::uint32_t>>;
 struct SplatMap {
-  using Texels = std::vector<std::uint32_t, UninitialisedAllocator<std::uint32_t>>;
+  using Texels = MapTexels;
   int width = 0, height = 0;
   Texels layers0123, layers4567;
   float weight(int i, int j, int layer) const;  // 0..1
@@ -127,9 +130,8 @@ SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_vi
 
 // One RGBA8 texel per sample, sRGB (A = 255): Σ weight · layer_albedo (linear) of the splat map's weights,
 // encoded with the exact sRGB transfer.
-std::vector<std::uint32_t> computeColourMap(const SplatMap& splat,
-                                            const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
-                                            int threads = 0);
+MapTexels computeColourMap(const SplatMap& splat, const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
+                           int threads = 0);
 
 // The colour map's mip levels 1, 2, … down to 1 × 1 (level k: max(1, ⌊size / 2^k⌋) per side), each texel a
 // bilinear fetch of the level above at its centre scaled onto it (the mean of the 2 × 2 texels under it

@@ -43,8 +43,8 @@ class FarFieldTerrain {
   ~FarFieldTerrain();
 
   // As Renderer::stageTerrain / uploadStaged / reserveStaging / stagedBytesLeft, for the coarse window.
-  Status stage(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
-               glm::dvec2 world_origin_m, std::vector<std::vector<std::uint32_t>> colour_levels);
+  Status stage(const Heightfield& field, SplatMap splat, MapTexels colour, glm::dvec2 world_origin_m,
+               std::vector<std::vector<std::uint32_t>> colour_levels);
   bool uploadStaged(std::size_t budget_bytes);
   void reserveStaging();
   bool staging() const;

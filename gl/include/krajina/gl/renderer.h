@@ -156,7 +156,7 @@ class Renderer {
   // the LOD method is the caller's (a method whose drawer reads the heights from the texture: CDLOD). The
   // renderer must have been created without ambient occlusion. `field` must outlive its use. world_origin_m:
   // the world x, z of the field's sample (0, 0), which anchors the materials (TerrainMaterialsOptions).
-  Status replaceTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
+  Status replaceTerrain(const Heightfield& field, SplatMap splat, MapTexels colour,
                         glm::dvec2 world_origin_m = {});
   // replaceTerrain spread over frames, so that no frame pays for a whole window's upload: stageTerrain
   // queues the field's heights, splat and colour maps (for a renderer created with holes, the new mask too:
@@ -168,8 +168,8 @@ class Renderer {
   // replaces it (its uploads start again). `field` must outlive its use; the errors as replaceTerrain's and
   // TerrainMaterials::stageMaps's, and the staged terrain is then dropped. lit: the window's sky (required
   // for a renderer with AO) and sun visibility, uploaded with the rest (TerrainLighting::stageField).
-  Status stageTerrain(const Heightfield& field, SplatMap splat, std::vector<std::uint32_t> colour,
-                      glm::dvec2 world_origin_m, std::vector<std::uint8_t> holes = {},
+  Status stageTerrain(const Heightfield& field, SplatMap splat, MapTexels colour, glm::dvec2 world_origin_m,
+                      std::vector<std::uint8_t> holes = {},
                       std::vector<std::vector<std::uint32_t>> colour_levels = {},
                       const StagedLighting& lit = {});
   bool uploadStaged(std::size_t budget_bytes);
