@@ -7,6 +7,7 @@
 #include <ctime>
 #include <vector>
 
+#include "bake/parallel_items.h"  // private: the maps' threads (core/src)
 #include "bench_terrain.h"
 #include "krajina/core/material_layers.h"
 #include "krajina/core/materials.h"
@@ -103,6 +104,34 @@ void BM_MemcpyOfSplatAndColourBytes(benchmark::State& state) {
   state.counters["cpu_ms"] = cpu / double(state.iterations());
 }
 BENCHMARK(BM_MemcpyOfSplatAndColourBytes)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// What fresh output costs before any arithmetic: the maps' three texels per sample allocated anew and
+// written (memset) row by row on the maps' threads, as the builders first touch their pages (the memcpy
+// above reuses pages that are already mapped).
+void BM_FirstTouchOfSplatAndColourBytes(benchmark::State& state) {
+  const int size = int(state.range(0));
+  const std::size_t row = std::size_t(size);
+  double cpu = 0.0;
+  for (auto _ : state) {
+    const double t0 = processCpuMs();
+    {
+      MapTexels a(row * row), b(row * row), c(row * row);
+      bake::parallelItems(size, bake::resolveThreads(0, row * row), [&](int j) {
+        for (MapTexels* t : {&a, &b, &c}) std::memset(t->data() + std::size_t(j) * row, 1, row * 4);
+      });
+      benchmark::DoNotOptimize(a.data()), benchmark::DoNotOptimize(b.data()),
+          benchmark::DoNotOptimize(c.data());
+    }
+    cpu += processCpuMs() - t0;  // with the pages' release
+  }
+  state.SetBytesProcessed(state.iterations() * std::int64_t(row * row * 12));
+  state.counters["cpu_ms"] = cpu / double(state.iterations());
+}
+BENCHMARK(BM_FirstTouchOfSplatAndColourBytes)
+    ->Arg(1025)
+    ->Arg(4097)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace krajina
