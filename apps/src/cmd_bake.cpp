@@ -378,6 +378,13 @@ std::vector<Row> bakeRows(const Heightfield& field, const BakeParams& p, int rep
   albedo.fill(glm::vec3(0.2f));
   rows.push_back(measure("colour map (materials)", n * 4, 0, repetitions,
                          [&] { (void)computeColourMap(splat, albedo, p.threads); }));
+  // The same into the last build's memory (after the warm-up build, no fresh pages, as the memcpy's).
+  SplatMap reused;
+  rows.push_back(measure("splat map (reused memory)", n * 8, 0, repetitions,
+                         [&] { computeSplatMapInto(reused, field, sky, rules, p.threads); }));
+  MapTexels reused_colour;
+  rows.push_back(measure("colour map (reused memory)", n * 4, 0, repetitions,
+                         [&] { computeColourMapInto(reused_colour, splat, albedo, p.threads); }));
   // Table 3's ROAM row: the error map of every bintree triangle (roam.h), on maps of 2^n + 1 samples a side.
   if (buildRoamErrorMap(field).ok())
     rows.push_back(measure("ROAM error map", n * sizeof(RoamErrorMap::Entry), thesis(10282), repetitions,

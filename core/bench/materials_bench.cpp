@@ -89,6 +89,42 @@ BENCHMARK(BM_ColourMap)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The best kernels into the last iteration's memory (computeSplatMapInto, computeColourMapInto): the maps'
+// arithmetic without fresh pages, as the memcpy row below reuses its own.
+void BM_SplatMapReused(benchmark::State& state) {
+  const Heightfield& field = bench::terrain(int(state.range(0)));
+  const MaterialRules rules = rulesForRelief(field.minHeight(), field.maxHeight());
+  SplatMap splat = computeSplatMap(field, {}, rules);
+  double cpu = 0.0;
+  for (auto _ : state) {
+    const double t0 = processCpuMs();
+    computeSplatMapInto(splat, field, {}, rules);
+    cpu += processCpuMs() - t0;
+    benchmark::DoNotOptimize(splat.layers0123.data());
+  }
+  state.SetBytesProcessed(state.iterations() * std::int64_t(field.sampleCount() * 8));
+  state.counters["cpu_ms"] = cpu / double(state.iterations());
+}
+BENCHMARK(BM_SplatMapReused)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ColourMapReused(benchmark::State& state) {
+  const Heightfield& field = bench::terrain(int(state.range(0)));
+  const SplatMap splat = computeSplatMap(field, {}, rulesForRelief(field.minHeight(), field.maxHeight()));
+  std::array<glm::vec3, kMaterialLayers> albedo{};
+  for (int l = 0; l < kMaterialLayers; ++l) albedo[std::size_t(l)] = glm::vec3(0.1f * float(l + 1));
+  MapTexels colour = computeColourMap(splat, albedo);
+  double cpu = 0.0;
+  for (auto _ : state) {
+    const double t0 = processCpuMs();
+    computeColourMapInto(colour, splat, albedo);
+    cpu += processCpuMs() - t0;
+    benchmark::DoNotOptimize(colour.data());
+  }
+  state.SetBytesProcessed(state.iterations() * std::int64_t(field.sampleCount() * 4));
+  state.counters["cpu_ms"] = cpu / double(state.iterations());
+}
+BENCHMARK(BM_ColourMapReused)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The floor for both: a memcpy of the splat and colour maps' 12 bytes per sample.
 void BM_MemcpyOfSplatAndColourBytes(benchmark::State& state) {
   const std::size_t n = std::size_t(state.range(0)) * std::size_t(state.range(0)) * 12;

@@ -153,6 +153,35 @@ TEST(SplatMapTest, EverySampleSumsToExactly255AndFollowsTheRules) {
   EXPECT_EQ(one.layers4567, splat.layers4567);
 }
 
+// The Into forms write every texel of memory they reuse: over a map of another size and over one of the
+// same size holding other texels, the maps equal fresh ones.
+TEST(SplatMapTest, BuildsIntoReusedMemoryEqualFreshOnes) {
+  MaterialRules r;
+  Heightfield f(53, 29, 40.0f), small(7, 5, 40.0f);
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i) f.at(i, j) = 300.0f + 37.0f * float((i * 7 + j * 13) % 11);
+  f.updateRange();
+  small.updateRange();
+  std::array<glm::vec3, kMaterialLayers> albedo{};
+  for (int l = 0; l < kMaterialLayers; ++l) albedo[std::size_t(l)] = glm::vec3(0.1f * float(l + 1));
+  const SplatMap fresh = computeSplatMap(f, {}, r, 2);
+  const MapTexels fresh_colour = computeColourMap(fresh, albedo, 2);
+  SplatMap reused = computeSplatMap(small, {}, r, 2);
+  MapTexels reused_colour = computeColourMap(reused, albedo, 2);
+  for (int round = 0; round < 2; ++round) {
+    computeSplatMapInto(reused, f, {}, r, 2);
+    computeColourMapInto(reused_colour, reused, albedo, 2);
+    EXPECT_EQ(reused.width, f.width());
+    EXPECT_EQ(reused.height, f.height());
+    EXPECT_EQ(reused.layers0123, fresh.layers0123) << round;
+    EXPECT_EQ(reused.layers4567, fresh.layers4567) << round;
+    EXPECT_EQ(reused_colour, fresh_colour) << round;
+    std::fill(reused.layers0123.begin(), reused.layers0123.end(), 0xDEADBEEFu);  // other texels, same size
+    std::fill(reused.layers4567.begin(), reused.layers4567.end(), 0xDEADBEEFu);
+    std::fill(reused_colour.begin(), reused_colour.end(), 0xDEADBEEFu);
+  }
+}
+
 // On a plain at the snow line the noise alone decides snow or not: the map's row-wise noise (computed per
 // lattice cell, not per sample) must be the rules' noise at every sample.
 TEST(SplatMapTest, TheNoiseThatMovesTheLinesIsTheRulesNoiseAtEverySample) {

@@ -317,11 +317,24 @@ SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_vi
                                         origin_m);
 }
 
+void computeSplatMapInto(SplatMap& out, const Heightfield& field, std::span<const float> sky_visibility,
+                         const MaterialRules& rules, int threads, glm::dvec2 origin_m) {
+  materials::computeSplatMapInto(materials::bestSplatKernel(), out, field, sky_visibility, rules, threads,
+                                 origin_m);
+}
+
 SplatMap materials::computeSplatMapWith(SplatKernel kernel, const Heightfield& field,
                                         std::span<const float> sky_visibility, const MaterialRules& rules,
                                         int threads, glm::dvec2 origin_m) {
-  if (!splatKernelAvailable(kernel)) kernel = SplatKernel::Scalar;
   SplatMap out;
+  computeSplatMapInto(kernel, out, field, sky_visibility, rules, threads, origin_m);
+  return out;
+}
+
+void materials::computeSplatMapInto(SplatKernel kernel, SplatMap& out, const Heightfield& field,
+                                    std::span<const float> sky_visibility, const MaterialRules& rules,
+                                    int threads, glm::dvec2 origin_m) {
+  if (!splatKernelAvailable(kernel)) kernel = SplatKernel::Scalar;
   out.width = field.width();
   out.height = field.height();
   out.layers0123.resize(field.sampleCount());  // every texel is written below
@@ -368,7 +381,6 @@ SplatMap materials::computeSplatMapWith(SplatKernel kernel, const Heightfield& f
     materials::splatRowReference(steps, in, materials::splatRowKernel(kernel, steps, in, w, out0, out1), w,
                                  out0, out1);
   });
-  return out;
 }
 
 std::uint8_t linearToSrgb8(float linear) {
@@ -408,11 +420,24 @@ materials::ColourRowInputs materials::colourRowInputs(
   return in;
 }
 
+void computeColourMapInto(MapTexels& out, const SplatMap& splat,
+                          const std::array<glm::vec3, kMaterialLayers>& albedo_linear, int threads) {
+  materials::computeColourMapInto(materials::bestSplatKernel(), out, splat, albedo_linear, threads);
+}
+
 MapTexels materials::computeColourMapWith(SplatKernel kernel, const SplatMap& splat,
                                           const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
                                           int threads) {
+  MapTexels out;
+  computeColourMapInto(kernel, out, splat, albedo_linear, threads);
+  return out;
+}
+
+void materials::computeColourMapInto(SplatKernel kernel, MapTexels& out, const SplatMap& splat,
+                                     const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
+                                     int threads) {
   if (!splatKernelAvailable(kernel)) kernel = SplatKernel::Scalar;
-  MapTexels out(splat.layers0123.size());  // every texel is written below, its pages first touched there
+  out.resize(splat.layers0123.size());  // every texel is written below, new pages first touched there
   const ColourRowInputs in = colourRowInputs(albedo_linear);
   bake::parallelItems(splat.height, bake::resolveThreads(threads, out.size()), [&](int j) {
     const std::size_t row = std::size_t(j) * std::size_t(splat.width);
@@ -421,7 +446,6 @@ MapTexels materials::computeColourMapWith(SplatKernel kernel, const SplatMap& sp
     colourRowReference(in, splat.layers0123.data() + row, splat.layers4567.data() + row, done, splat.width,
                        out.data() + row);
   });
-  return out;
 }
 
 }  // namespace krajina

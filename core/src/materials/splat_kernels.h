@@ -80,11 +80,16 @@ int noiseRowKernel(SplatKernel kernel, const NoiseOctaveRow* octaves, int width,
 std::vector<float> noiseRowWith(SplatKernel kernel, int width, double origin_x_m, float spacing_m, float z_m,
                                 float scale_m, std::uint32_t seed);
 
-// computeSplatMap and computeColourMap (materials.h) with the kernel named.
+// computeSplatMap and computeColourMap (materials.h), and their Into forms, with the kernel named.
 SplatMap computeSplatMapWith(SplatKernel kernel, const Heightfield& field,
                              std::span<const float> sky_visibility, const MaterialRules& rules, int threads,
                              glm::dvec2 origin_m);
+void computeSplatMapInto(SplatKernel kernel, SplatMap& out, const Heightfield& field,
+                         std::span<const float> sky_visibility, const MaterialRules& rules, int threads,
+                         glm::dvec2 origin_m);
 MapTexels computeColourMapWith(SplatKernel kernel, const SplatMap& splat,
                                const std::array<glm::vec3, kMaterialLayers>& albedo_linear, int threads);
+void computeColourMapInto(SplatKernel kernel, MapTexels& out, const SplatMap& splat,
+                          const std::array<glm::vec3, kMaterialLayers>& albedo_linear, int threads);
 
 }  // namespace krajina::materials

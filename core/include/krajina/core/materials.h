@@ -133,6 +133,14 @@ SplatMap computeSplatMap(const Heightfield& field, std::span<const float> sky_vi
 MapTexels computeColourMap(const SplatMap& splat, const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
                            int threads = 0);
 
+// computeSplatMap and computeColourMap into `out`, reusing its texels' memory where it is large enough: a
+// build after one of the same size touches no fresh pages (at 4097² those cost this VM about as much as the
+// arithmetic; BM_FirstTouchOfSplatAndColourBytes). Every texel is written.
+void computeSplatMapInto(SplatMap& out, const Heightfield& field, std::span<const float> sky_visibility,
+                         const MaterialRules& rules, int threads = 0, glm::dvec2 origin_m = {});
+void computeColourMapInto(MapTexels& out, const SplatMap& splat,
+                          const std::array<glm::vec3, kMaterialLayers>& albedo_linear, int threads = 0);
+
 // The colour map's mip levels 1, 2, … down to 1 × 1 (level k: max(1, ⌊size / 2^k⌋) per side), each texel a
 // bilinear fetch of the level above at its centre scaled onto it (the mean of the 2 × 2 texels under it
 // where that side is even), in linear light (sRGB decoded and encoded again): what a blit-based
