@@ -38,10 +38,11 @@ double processCpuMs() {
 }
 
 // The kernel of the second argument: 0 the best this CPU runs (materials.h's), 1 the scalar reference, 2
-// SSE2.
+// SSE2, 3 AVX2 (where the best is AVX-512).
 materials::SplatKernel benchKernel(std::int64_t arg) {
   return arg == 1   ? materials::SplatKernel::Scalar
          : arg == 2 ? materials::SplatKernel::Sse2
+         : arg == 3 ? materials::SplatKernel::Avx2
                     : materials::bestSplatKernel();
 }
 
@@ -62,7 +63,7 @@ void BM_SplatMap(benchmark::State& state) {
   state.counters["cpu_ms"] = cpu / double(state.iterations());
 }
 BENCHMARK(BM_SplatMap)
-    ->ArgsProduct({{1025, 4097}, {0, 1, 2}})
+    ->ArgsProduct({{1025, 4097}, {0, 1, 2, 3}})
     ->ArgNames({"", "kernel"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
@@ -84,7 +85,7 @@ void BM_ColourMap(benchmark::State& state) {
   state.counters["cpu_ms"] = cpu / double(state.iterations());
 }
 BENCHMARK(BM_ColourMap)
-    ->ArgsProduct({{1025, 4097}, {0, 1, 2}})
+    ->ArgsProduct({{1025, 4097}, {0, 1, 2, 3}})
     ->ArgNames({"", "kernel"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

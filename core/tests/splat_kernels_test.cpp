@@ -22,9 +22,14 @@ using materials::SplatKernel;
 
 std::vector<SplatKernel> vectorKernels() {
   std::vector<SplatKernel> out;
-  for (SplatKernel k : {SplatKernel::Sse2, SplatKernel::Avx2})
+  for (SplatKernel k : {SplatKernel::Sse2, SplatKernel::Avx2, SplatKernel::Avx512})
     if (materials::splatKernelAvailable(k)) out.push_back(k);
   return out;
+}
+
+// Samples a step.
+int lanes(SplatKernel k) {
+  return k == SplatKernel::Avx512 ? 16 : k == SplatKernel::Avx2 ? 8 : 4;
 }
 
 // The number of samples where two maps differ (in either texel or the colour).
@@ -66,6 +71,9 @@ TEST(SplatKernelTest, TheBestKernelIsOneThisMachineRuns) {
 #if defined(__x86_64__)
   EXPECT_TRUE(materials::splatKernelAvailable(SplatKernel::Sse2));
   EXPECT_EQ(materials::splatKernelAvailable(SplatKernel::Avx2), bool(__builtin_cpu_supports("avx2")));
+  EXPECT_EQ(materials::splatKernelAvailable(SplatKernel::Avx512),
+            __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"));
 #endif
 }
 
@@ -195,7 +203,7 @@ TEST(SplatKernelTest, CraftedRowsOfExtremeInputsGiveTheReferenceTexels) {
     for (SplatKernel k : vectorKernels()) {
       std::vector<std::uint32_t> out0(std::size_t(w), 0xDEADBEEFu), out1(std::size_t(w), 0xDEADBEEFu);
       const int done = materials::splatRowKernel(k, steps, in, w, out0.data(), out1.data());
-      EXPECT_EQ(done, w / (k == SplatKernel::Avx2 ? 8 : 4) * (k == SplatKernel::Avx2 ? 8 : 4));
+      EXPECT_EQ(done, w / lanes(k) * lanes(k));
       for (int i = 0; i < done; ++i) {
         ASSERT_EQ(out0[std::size_t(i)], ref0[std::size_t(i)]) << "round " << round << " sample " << i;
         ASSERT_EQ(out1[std::size_t(i)], ref1[std::size_t(i)]) << "round " << round << " sample " << i;
@@ -242,7 +250,7 @@ TEST(SplatKernelTest, TheQuantisationKernelsBreakTiesAndTreatNanAsTheReference) 
   for (SplatKernel k : vectorKernels()) {
     std::vector<std::uint32_t> out0(static_cast<std::size_t>(w)), out1(static_cast<std::size_t>(w));
     const int done = materials::quantizeRowKernel(k, rows.data(), w, out0.data(), out1.data());
-    EXPECT_GT(done, w - 8);
+    EXPECT_GT(done, w - lanes(k));
     for (int i = 0; i < done; ++i) {
       float x[kMaterialLayers];
       for (int l = 0; l < kMaterialLayers; ++l) x[l] = rows[std::size_t(l)][i];
@@ -300,7 +308,7 @@ TEST(SplatKernelTest, TheColourKernelsEncodeAnyTexelsAsTheReference) {
     materials::colourRowReference(in, a.data(), b.data(), 0, w, ref.data());
     for (SplatKernel k : vectorKernels()) {
       const int done = materials::colourRowKernel(k, in, a.data(), b.data(), w, out.data());
-      EXPECT_GT(done, w - 8);
+      EXPECT_GT(done, w - lanes(k));
       for (int i = 0; i < done; ++i)
         ASSERT_EQ(out[std::size_t(i)], ref[std::size_t(i)])
             << "kernel " << int(k) << " round " << round << " i " << i;
@@ -315,7 +323,8 @@ TEST(SplatKernelTest, TheNoiseRowsAreMaterialNoiseBitForBit) {
     for (const double origin : {0.0, -12345.678, 8.0e5})
       for (const int w : {3, 16, 77}) {
         const float z = float(origin * 0.5) + 17.25f;
-        for (SplatKernel k : {SplatKernel::Scalar, SplatKernel::Sse2, SplatKernel::Avx2}) {
+        for (SplatKernel k :
+             {SplatKernel::Scalar, SplatKernel::Sse2, SplatKernel::Avx2, SplatKernel::Avx512}) {
           const auto row = materials::noiseRowWith(k, w, origin, spacing, z, 200.0f, 77u);
           for (int i = 0; i < w; ++i) {
             const float x = float(origin + double(i) * double(spacing));

@@ -1,5 +1,6 @@
 // Private: the body of one vector kernel set (splat_kernels.cpp includes it once per width, inside its own
-// namespace and, for AVX2, its own target). KRAJINA_VEC_BYTES is 16 (SSE2) or 32 (AVX2). Every function
+// namespace and, for AVX2 and AVX-512, its own target). KRAJINA_VEC_BYTES is 16 (SSE2), 32 (AVX2) or 64
+// (AVX-512). Every function
 // repeats rule_steps.h's and rules.cpp's float operations in their order, on GCC vectors (vmax and vmin are
 // std::max and std::min lane by lane, NaN and signed zeros included).
 
@@ -31,14 +32,18 @@ inline constexpr int kLanes = KRAJINA_VEC_BYTES / 4;
 // maxps(b, a) = b > a ? b : a and minps(b, a) = b < a ? b : a: one instruction each (GCC makes a comparison
 // and a blend of the conditional).
 [[gnu::always_inline]] inline VF vmax(VF a, VF b) {
-#if KRAJINA_VEC_BYTES == 32
+#if KRAJINA_VEC_BYTES == 64
+  return __builtin_bit_cast(VF, _mm512_max_ps(__builtin_bit_cast(__m512, b), __builtin_bit_cast(__m512, a)));
+#elif KRAJINA_VEC_BYTES == 32
   return __builtin_bit_cast(VF, _mm256_max_ps(__builtin_bit_cast(__m256, b), __builtin_bit_cast(__m256, a)));
 #else
   return __builtin_bit_cast(VF, _mm_max_ps(__builtin_bit_cast(__m128, b), __builtin_bit_cast(__m128, a)));
 #endif
 }
 [[gnu::always_inline]] inline VF vmin(VF a, VF b) {
-#if KRAJINA_VEC_BYTES == 32
+#if KRAJINA_VEC_BYTES == 64
+  return __builtin_bit_cast(VF, _mm512_min_ps(__builtin_bit_cast(__m512, b), __builtin_bit_cast(__m512, a)));
+#elif KRAJINA_VEC_BYTES == 32
   return __builtin_bit_cast(VF, _mm256_min_ps(__builtin_bit_cast(__m256, b), __builtin_bit_cast(__m256, a)));
 #else
   return __builtin_bit_cast(VF, _mm_min_ps(__builtin_bit_cast(__m128, b), __builtin_bit_cast(__m128, a)));
@@ -46,14 +51,18 @@ inline constexpr int kLanes = KRAJINA_VEC_BYTES / 4;
 }
 // Truncation to int, INT_MIN outside int's range and for NaN (cvttps2dq; splat_texels.h's truncateToInt).
 [[gnu::always_inline]] inline VI vtruncate(VF x) {
-#if KRAJINA_VEC_BYTES == 32
+#if KRAJINA_VEC_BYTES == 64
+  return __builtin_bit_cast(VI, _mm512_cvttps_epi32(__builtin_bit_cast(__m512, x)));
+#elif KRAJINA_VEC_BYTES == 32
   return __builtin_bit_cast(VI, _mm256_cvttps_epi32(__builtin_bit_cast(__m256, x)));
 #else
   return __builtin_bit_cast(VI, _mm_cvttps_epi32(__builtin_bit_cast(__m128, x)));
 #endif
 }
 [[gnu::always_inline]] inline VF vsqrt(VF x) {
-#if KRAJINA_VEC_BYTES == 32
+#if KRAJINA_VEC_BYTES == 64
+  return __builtin_bit_cast(VF, _mm512_sqrt_ps(__builtin_bit_cast(__m512, x)));
+#elif KRAJINA_VEC_BYTES == 32
   return __builtin_bit_cast(VF, _mm256_sqrt_ps(__builtin_bit_cast(__m256, x)));
 #else
   return __builtin_bit_cast(VF, _mm_sqrt_ps(__builtin_bit_cast(__m128, x)));
@@ -145,7 +154,9 @@ struct VSteps {
 
 // Whether any lane of a comparison's mask is set.
 [[gnu::always_inline]] inline bool anyLane(VI mask) {
-#if KRAJINA_VEC_BYTES == 32
+#if KRAJINA_VEC_BYTES == 64
+  return _mm512_movepi32_mask(__builtin_bit_cast(__m512i, mask)) != 0;
+#elif KRAJINA_VEC_BYTES == 32
   return _mm256_movemask_ps(__builtin_bit_cast(__m256, mask)) != 0;
 #else
   return _mm_movemask_ps(__builtin_bit_cast(__m128, mask)) != 0;
@@ -303,7 +314,10 @@ int splatRow(const RuleSteps& steps, const SplatRowInputs& in, int width, std::u
 [[gnu::always_inline]] inline VU vsrgb(const ColourRowInputs& in, VF linear) {
   const VI positive = linear >= 1.0f / float(kSrgbBuckets), saturated = linear >= 1.0f;
   const VI bucket = vtruncate((positive & ~saturated) ? linear * float(kSrgbBuckets) : all(0.0f));
-#if KRAJINA_VEC_BYTES == 32
+#if KRAJINA_VEC_BYTES == 64
+  const VI entry =
+      __builtin_bit_cast(VI, _mm512_i32gather_epi32(__builtin_bit_cast(__m512i, bucket), in.srgb_buckets, 4));
+#elif KRAJINA_VEC_BYTES == 32
   const VI entry =
       __builtin_bit_cast(VI, _mm256_i32gather_epi32(in.srgb_buckets, __builtin_bit_cast(__m256i, bucket), 4));
 #else
