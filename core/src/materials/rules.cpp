@@ -145,8 +145,8 @@ class NoiseRows {
   };
 
   // valueNoise's lerp along x of lattice row lattice_z at every column: v[c] + sx · (v[c + 1] − v[c]).
-  static void alongX(const Octave& oct, std::uint32_t seed, std::int32_t lattice_z, std::vector<float>& out,
-                     std::vector<float>& lattice) {
+  void alongX(const Octave& oct, std::uint32_t seed, std::int32_t lattice_z, std::vector<float>& out,
+              std::vector<float>& lattice) const {
     const std::size_t cells = std::size_t(oct.cells);
     lattice.resize(2 * cells);
     float* values = lattice.data();
@@ -154,7 +154,9 @@ class NoiseRows {
     for (std::size_t c = 0; c < cells; ++c)
       values[c] = latticeValue(oct.first + std::int32_t(c), lattice_z, seed);
     for (std::size_t c = 0; c + 1 < cells; ++c) differences[c] = values[c + 1] - values[c];
-    for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto done = std::size_t(materials::alongXKernel(kernel_, values, differences, oct.cell.data(),
+                                                          oct.sx.data(), int(out.size()), out.data()));
+    for (std::size_t i = done; i < out.size(); ++i) {
       const auto c = std::size_t(oct.cell[i]);
       out[i] = values[c] + oct.sx[i] * differences[c];
     }

@@ -19,6 +19,11 @@ inline constexpr int kLanes = KRAJINA_VEC_BYTES / 4;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
+[[gnu::always_inline]] inline VI loadI(const std::int32_t* p) {
+  VI v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
 [[gnu::always_inline]] inline void storeU(std::uint32_t* p, VU v) {
   std::memcpy(p, &v, sizeof v);
 }
@@ -370,3 +375,24 @@ int noiseRow(const NoiseOctaveRow* octaves, int width, float* out) {
   }
   return i;
 }
+
+#if KRAJINA_VEC_BYTES >= 32
+// alongXKernel (splat_kernels.h): values[c] + sx · differences[c], the two looked up by gathers.
+int alongX(const float* values, const float* differences, const std::int32_t* cell, const float* sx,
+           int width, float* out) {
+  int i = 0;
+  for (; i + kLanes <= width; i += kLanes) {
+#if KRAJINA_VEC_BYTES == 64
+    const __m512i c = __builtin_bit_cast(__m512i, loadI(cell + i));
+    const VF v = __builtin_bit_cast(VF, _mm512_i32gather_ps(c, values, 4));
+    const VF d = __builtin_bit_cast(VF, _mm512_i32gather_ps(c, differences, 4));
+#else
+    const __m256i c = __builtin_bit_cast(__m256i, loadI(cell + i));
+    const VF v = __builtin_bit_cast(VF, _mm256_i32gather_ps(values, c, 4));
+    const VF d = __builtin_bit_cast(VF, _mm256_i32gather_ps(differences, c, 4));
+#endif
+    storeF(out + i, v + loadF(sx + i) * d);
+  }
+  return i;
+}
+#endif

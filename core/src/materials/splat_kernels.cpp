@@ -133,6 +133,16 @@ int colourRowKernel(SplatKernel kernel, const ColourRowInputs& in, const std::ui
   return 0;
 }
 
+int alongXKernel(SplatKernel kernel, const float* values, const float* differences, const std::int32_t* cell,
+                 const float* sx, int width, float* out) {
+#if KRAJINA_SPLAT_X86
+  if (kernel == SplatKernel::Avx512) return avx512::alongX(values, differences, cell, sx, width, out);
+  if (kernel == SplatKernel::Avx2) return avx2::alongX(values, differences, cell, sx, width, out);
+#endif
+  (void)kernel, (void)values, (void)differences, (void)cell, (void)sx, (void)width, (void)out;
+  return 0;
+}
+
 int noiseRowKernel(SplatKernel kernel, const NoiseOctaveRow* octaves, int width, float* out) {
 #if KRAJINA_SPLAT_X86
   if (kernel == SplatKernel::Avx512) return avx512::noiseRow(octaves, width, out);

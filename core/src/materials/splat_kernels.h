@@ -76,6 +76,10 @@ struct NoiseOctaveRow {
   float sz, amplitude;
 };
 int noiseRowKernel(SplatKernel kernel, const NoiseOctaveRow* octaves, int width, float* out);
+// One lattice row interpolated along x at every column: out[i] = values[c] + sx[i] · differences[c] with c =
+// cell[i]. Returns how many samples it did (0 for Scalar and Sse2: it gathers).
+int alongXKernel(SplatKernel kernel, const float* values, const float* differences, const std::int32_t* cell,
+                 const float* sx, int width, float* out);
 // materialNoise(origin_x_m + i · spacing_m, z_m, scale_m, seed) for i in [0, width), by the splat map's
 // row-wise noise with the kernel named.
 std::vector<float> noiseRowWith(SplatKernel kernel, int width, double origin_x_m, float spacing_m, float z_m,
