@@ -7,6 +7,7 @@
 #include <ctime>
 #include <vector>
 
+#include "bake/parallel_items.h"  // private: the maps' threads (core/src)
 #include "bench_terrain.h"
 #include "krajina/core/material_layers.h"
 #include "krajina/core/materials.h"
@@ -37,10 +38,11 @@ double processCpuMs() {
 }
 
 // The kernel of the second argument: 0 the best this CPU runs (materials.h's), 1 the scalar reference, 2
-// SSE2.
+// SSE2, 3 AVX2 (where the best is AVX-512).
 materials::SplatKernel benchKernel(std::int64_t arg) {
   return arg == 1   ? materials::SplatKernel::Scalar
          : arg == 2 ? materials::SplatKernel::Sse2
+         : arg == 3 ? materials::SplatKernel::Avx2
                     : materials::bestSplatKernel();
 }
 
@@ -61,7 +63,7 @@ void BM_SplatMap(benchmark::State& state) {
   state.counters["cpu_ms"] = cpu / double(state.iterations());
 }
 BENCHMARK(BM_SplatMap)
-    ->ArgsProduct({{1025, 4097}, {0, 1, 2}})
+    ->ArgsProduct({{1025, 4097}, {0, 1, 2, 3}})
     ->ArgNames({"", "kernel"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
@@ -83,10 +85,46 @@ void BM_ColourMap(benchmark::State& state) {
   state.counters["cpu_ms"] = cpu / double(state.iterations());
 }
 BENCHMARK(BM_ColourMap)
-    ->ArgsProduct({{1025, 4097}, {0, 1, 2}})
+    ->ArgsProduct({{1025, 4097}, {0, 1, 2, 3}})
     ->ArgNames({"", "kernel"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The best kernels into the last iteration's memory (computeSplatMapInto, computeColourMapInto): the maps'
+// arithmetic without fresh pages, as the memcpy row below reuses its own.
+void BM_SplatMapReused(benchmark::State& state) {
+  const Heightfield& field = bench::terrain(int(state.range(0)));
+  const MaterialRules rules = rulesForRelief(field.minHeight(), field.maxHeight());
+  SplatMap splat = computeSplatMap(field, {}, rules);
+  double cpu = 0.0;
+  for (auto _ : state) {
+    const double t0 = processCpuMs();
+    computeSplatMapInto(splat, field, {}, rules);
+    cpu += processCpuMs() - t0;
+    benchmark::DoNotOptimize(splat.layers0123.data());
+  }
+  state.SetBytesProcessed(state.iterations() * std::int64_t(field.sampleCount() * 8));
+  state.counters["cpu_ms"] = cpu / double(state.iterations());
+}
+BENCHMARK(BM_SplatMapReused)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ColourMapReused(benchmark::State& state) {
+  const Heightfield& field = bench::terrain(int(state.range(0)));
+  const SplatMap splat = computeSplatMap(field, {}, rulesForRelief(field.minHeight(), field.maxHeight()));
+  std::array<glm::vec3, kMaterialLayers> albedo{};
+  for (int l = 0; l < kMaterialLayers; ++l) albedo[std::size_t(l)] = glm::vec3(0.1f * float(l + 1));
+  MapTexels colour = computeColourMap(splat, albedo);
+  double cpu = 0.0;
+  for (auto _ : state) {
+    const double t0 = processCpuMs();
+    computeColourMapInto(colour, splat, albedo);
+    cpu += processCpuMs() - t0;
+    benchmark::DoNotOptimize(colour.data());
+  }
+  state.SetBytesProcessed(state.iterations() * std::int64_t(field.sampleCount() * 4));
+  state.counters["cpu_ms"] = cpu / double(state.iterations());
+}
+BENCHMARK(BM_ColourMapReused)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The floor for both: a memcpy of the splat and colour maps' 12 bytes per sample.
 void BM_MemcpyOfSplatAndColourBytes(benchmark::State& state) {
@@ -103,6 +141,34 @@ void BM_MemcpyOfSplatAndColourBytes(benchmark::State& state) {
   state.counters["cpu_ms"] = cpu / double(state.iterations());
 }
 BENCHMARK(BM_MemcpyOfSplatAndColourBytes)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// What fresh output costs before any arithmetic: the maps' three texels per sample allocated anew and
+// written (memset) row by row on the maps' threads, as the builders first touch their pages (the memcpy
+// above reuses pages that are already mapped).
+void BM_FirstTouchOfSplatAndColourBytes(benchmark::State& state) {
+  const int size = int(state.range(0));
+  const std::size_t row = std::size_t(size);
+  double cpu = 0.0;
+  for (auto _ : state) {
+    const double t0 = processCpuMs();
+    {
+      MapTexels a(row * row), b(row * row), c(row * row);
+      bake::parallelItems(size, bake::resolveThreads(0, row * row), [&](int j) {
+        for (MapTexels* t : {&a, &b, &c}) std::memset(t->data() + std::size_t(j) * row, 1, row * 4);
+      });
+      benchmark::DoNotOptimize(a.data()), benchmark::DoNotOptimize(b.data()),
+          benchmark::DoNotOptimize(c.data());
+    }
+    cpu += processCpuMs() - t0;  // with the pages' release
+  }
+  state.SetBytesProcessed(state.iterations() * std::int64_t(row * row * 12));
+  state.counters["cpu_ms"] = cpu / double(state.iterations());
+}
+BENCHMARK(BM_FirstTouchOfSplatAndColourBytes)
+    ->Arg(1025)
+    ->Arg(4097)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace krajina

@@ -1,6 +1,6 @@
 // The splat and colour maps' vector kernels (materials/splat_kernels.h) against the scalar reference, bit for
-// bit: whole maps (built-in terrain, streamed-window origins, NaN, flat, steep, border samples, the noise
-// with and without gathers) and crafted rows of extreme inputs.
+// bit: whole maps (built-in terrain, streamed-window origins, NaN, flat, steep, border samples, the noise's
+// lattice rows kept between map rows) and crafted rows of extreme inputs.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -22,9 +22,14 @@ using materials::SplatKernel;
 
 std::vector<SplatKernel> vectorKernels() {
   std::vector<SplatKernel> out;
-  for (SplatKernel k : {SplatKernel::Sse2, SplatKernel::Avx2})
+  for (SplatKernel k : {SplatKernel::Sse2, SplatKernel::Avx2, SplatKernel::Avx512})
     if (materials::splatKernelAvailable(k)) out.push_back(k);
   return out;
+}
+
+// Samples a step.
+int lanes(SplatKernel k) {
+  return k == SplatKernel::Avx512 ? 16 : k == SplatKernel::Avx2 ? 8 : 4;
 }
 
 // The number of samples where two maps differ (in either texel or the colour).
@@ -66,6 +71,9 @@ TEST(SplatKernelTest, TheBestKernelIsOneThisMachineRuns) {
 #if defined(__x86_64__)
   EXPECT_TRUE(materials::splatKernelAvailable(SplatKernel::Sse2));
   EXPECT_EQ(materials::splatKernelAvailable(SplatKernel::Avx2), bool(__builtin_cpu_supports("avx2")));
+  EXPECT_EQ(materials::splatKernelAvailable(SplatKernel::Avx512),
+            __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"));
 #endif
 }
 
@@ -83,12 +91,37 @@ TEST(SplatKernelTest, TheBuiltInTerrainGivesTheReferenceMapsBitForBit) {
   expectSameMaps(f, sky, rulesForRelief(f.minHeight(), f.maxHeight()), {}, "built-in 257 with sky");
 }
 
+// The maps' row-wise reference (lattice rows interpolated along x once per lattice row and kept between map
+// rows, on two threads) is the per-sample definition at every sample: quantizeWeights(materialWeights(
+// surfaceAt)), bit for bit, at spacings whose octaves change lattice row every few rows, every row, or more.
+TEST(SplatKernelTest, TheRowWiseReferenceIsThePerSampleDefinitionBitForBit) {
+  MaterialRules r;
+  r.snowLine_m = 600.0f, r.treeLine_m = 300.0f, r.beachHeight_m = 40.0f, r.noiseScale_m = 150.0f;
+  for (const float spacing : {2.5f, 11.0f, 60.0f})
+    for (const glm::dvec2 origin : {glm::dvec2(0.0), glm::dvec2(-3300.0, 4180.5)}) {
+      const Heightfield f = roughField(37, 71, spacing, 900.0f, std::uint32_t(spacing * 10.0f));
+      for (SplatKernel k : {SplatKernel::Scalar, materials::bestSplatKernel()}) {
+        const SplatMap map = materials::computeSplatMapWith(k, f, {}, r, 2, origin);
+        for (int j = 0; j < f.height(); ++j)
+          for (int i = 0; i < f.width(); ++i) {
+            const auto [a, b] =
+                materials::quantizeWeights(materialWeights(surfaceAt(f, i, j, {}, r, origin), r));
+            const std::size_t at = std::size_t(j) * std::size_t(f.width()) + std::size_t(i);
+            ASSERT_EQ(map.layers0123[at], a)
+                << "kernel " << int(k) << " spacing " << spacing << " " << i << "," << j;
+            ASSERT_EQ(map.layers4567[at], b)
+                << "kernel " << int(k) << " spacing " << spacing << " " << i << "," << j;
+          }
+      }
+    }
+}
+
 TEST(SplatKernelTest, StreamedWindowOriginsAndEveryRowWidthGiveTheReferenceMaps) {
   MaterialRules r;
   r.snowLine_m = 600.0f, r.treeLine_m = 300.0f, r.beachHeight_m = 40.0f;
   // Widths around the vectors' 4 and 8 (the scalar tail: 9 and 17 leave one sample after the vectors), from
-  // a field's smallest, 2; spacings that keep the noise's cells within 8 samples (no gather) and that do not
-  // (100 m: the finest octave's cell is ~24 m).
+  // a field's smallest, 2; spacings from many samples per noise cell to several cells per sample (100 m: the
+  // finest octave's cell is ~24 m).
   for (const int w : {2, 3, 5, 8, 9, 15, 17, 31, 67})
     for (const float spacing : {0.37f, 30.87f, 100.0f})
       for (const glm::dvec2 origin :
@@ -170,7 +203,7 @@ TEST(SplatKernelTest, CraftedRowsOfExtremeInputsGiveTheReferenceTexels) {
     for (SplatKernel k : vectorKernels()) {
       std::vector<std::uint32_t> out0(std::size_t(w), 0xDEADBEEFu), out1(std::size_t(w), 0xDEADBEEFu);
       const int done = materials::splatRowKernel(k, steps, in, w, out0.data(), out1.data());
-      EXPECT_EQ(done, w / (k == SplatKernel::Avx2 ? 8 : 4) * (k == SplatKernel::Avx2 ? 8 : 4));
+      EXPECT_EQ(done, w / lanes(k) * lanes(k));
       for (int i = 0; i < done; ++i) {
         ASSERT_EQ(out0[std::size_t(i)], ref0[std::size_t(i)]) << "round " << round << " sample " << i;
         ASSERT_EQ(out1[std::size_t(i)], ref1[std::size_t(i)]) << "round " << round << " sample " << i;
@@ -217,7 +250,7 @@ TEST(SplatKernelTest, TheQuantisationKernelsBreakTiesAndTreatNanAsTheReference) 
   for (SplatKernel k : vectorKernels()) {
     std::vector<std::uint32_t> out0(static_cast<std::size_t>(w)), out1(static_cast<std::size_t>(w));
     const int done = materials::quantizeRowKernel(k, rows.data(), w, out0.data(), out1.data());
-    EXPECT_GT(done, w - 8);
+    EXPECT_GT(done, w - lanes(k));
     for (int i = 0; i < done; ++i) {
       float x[kMaterialLayers];
       for (int l = 0; l < kMaterialLayers; ++l) x[l] = rows[std::size_t(l)][i];
@@ -252,6 +285,9 @@ TEST(SplatKernelTest, TheColourKernelsEncodeAnyTexelsAsTheReference) {
     thresholds.push_back(std::bit_cast<float>(hi));
     thresholds.push_back(std::bit_cast<float>(lo));
   }
+  // The kernels' table encodes the values below 1/8192 as 0 without looking: code 1 starts above.
+  EXPECT_EQ(linearToSrgb8(std::nextafter(1.0f / float(materials::kSrgbBuckets), 0.0f)), 0);
+  EXPECT_GT(thresholds[0], 1.0f / float(materials::kSrgbBuckets));
   const int w = 203;
   std::vector<std::uint32_t> a(static_cast<std::size_t>(w)), b(static_cast<std::size_t>(w));
   std::vector<std::uint32_t> ref(static_cast<std::size_t>(w)), out(static_cast<std::size_t>(w));
@@ -272,7 +308,7 @@ TEST(SplatKernelTest, TheColourKernelsEncodeAnyTexelsAsTheReference) {
     materials::colourRowReference(in, a.data(), b.data(), 0, w, ref.data());
     for (SplatKernel k : vectorKernels()) {
       const int done = materials::colourRowKernel(k, in, a.data(), b.data(), w, out.data());
-      EXPECT_GT(done, w - 8);
+      EXPECT_GT(done, w - lanes(k));
       for (int i = 0; i < done; ++i)
         ASSERT_EQ(out[std::size_t(i)], ref[std::size_t(i)])
             << "kernel " << int(k) << " round " << round << " i " << i;
@@ -280,13 +316,15 @@ TEST(SplatKernelTest, TheColourKernelsEncodeAnyTexelsAsTheReference) {
   }
 }
 
-// The row-wise noise (lattice rows per cell, gathers or permutes) is materialNoise's at every sample.
+// The row-wise noise (lattice rows hashed per cell and interpolated along x per row) is materialNoise's at
+// every sample.
 TEST(SplatKernelTest, TheNoiseRowsAreMaterialNoiseBitForBit) {
   for (const float spacing : {0.5f, 7.0f, 30.87f, 100.0f})
     for (const double origin : {0.0, -12345.678, 8.0e5})
       for (const int w : {3, 16, 77}) {
         const float z = float(origin * 0.5) + 17.25f;
-        for (SplatKernel k : {SplatKernel::Scalar, SplatKernel::Sse2, SplatKernel::Avx2}) {
+        for (SplatKernel k :
+             {SplatKernel::Scalar, SplatKernel::Sse2, SplatKernel::Avx2, SplatKernel::Avx512}) {
           const auto row = materials::noiseRowWith(k, w, origin, spacing, z, 200.0f, 77u);
           for (int i = 0; i < w; ++i) {
             const float x = float(origin + double(i) * double(spacing));

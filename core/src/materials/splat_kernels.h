@@ -26,6 +26,7 @@ enum class SplatKernel {
   Scalar,  // the reference
   Sse2,    // 4 samples a step (x86-64's baseline)
   Avx2,    // 8 samples a step, chosen at run time where the CPU has AVX2
+  Avx512,  // 16 samples a step, where it has AVX-512 F, DQ, BW and VL (on Zen 4: 1.45× AVX2's row kernel)
 };
 // Whether this CPU (and build) runs the kernel; the best one that it runs.
 bool splatKernelAvailable(SplatKernel kernel);
@@ -49,11 +50,14 @@ int quantizeRowKernel(SplatKernel kernel, const float* const* weights, int width
                       std::uint32_t* out4567);
 
 // One row of the colour map: per layer the linear albedo per unit of weight (1/255), and linearToSrgb8's
-// table (rules.cpp).
+// table (rules.cpp) for one gather per channel: per bucket b ≥ 1 of kSrgbBuckets (linear values in
+// [b, b + 1) / kSrgbBuckets) its first code c in the low byte and, above, how many float bit patterns past
+// b / kSrgbBuckets's the next code's least linear value lies (steps[c] of the scalar table; a bucket holds
+// at most 2^23 floats, so it fits, clamped to 2^24 − 1 where that value lies beyond the bucket). Linear
+// values below 1 / kSrgbBuckets (bucket 0) encode to 0: code 1 starts at ~1.5e-4.
 struct ColourRowInputs {
   std::array<glm::vec3, kMaterialLayers> unit;
-  const std::int32_t* srgb_first;  // kSrgbBuckets + 1 codes
-  const float* srgb_steps;         // 256 thresholds
+  const std::int32_t* srgb_buckets;  // kSrgbBuckets + 1 entries
 };
 inline constexpr int kSrgbBuckets = 8192;
 // The inputs for these albedos (the table is the process's).
@@ -63,30 +67,34 @@ int colourRowKernel(SplatKernel kernel, const ColourRowInputs& in, const std::ui
 void colourRowReference(const ColourRowInputs& in, const std::uint32_t* layers0123,
                         const std::uint32_t* layers4567, int from, int width, std::uint32_t* out);
 
-// The rules' value noise along a row, its octaves o = 0..3 each: v_o = lerp(top, bottom, sz) with top =
-// top_row[c] + sx · d_top[c] (d_top[c] = top_row[c + 1] − top_row[c]), c = cell[i], sx = sx[i]; out[i] =
-// clamp((((0 + a_0 v_0) + a_1 v_1) + a_2 v_2) + a_3 v_3) / 0.9375, −1, 1), materialNoise's sum. The rows hold
-// 8 more cells than the cells used. Returns how many samples it did (0 for Scalar and Sse2). `narrow`: every
-// 8 aligned samples lie in at most 8 consecutive cells (no gather needed).
+// The rules' value noise along a row, its octaves o = 0..3 each: v_o = lerp(top, bottom, sz) with top[i] and
+// bottom[i] the octave's two lattice rows interpolated along x at sample i; out[i] = clamp((((0 + a_0 v_0) +
+// a_1 v_1) + a_2 v_2) + a_3 v_3) / 0.9375, −1, 1), materialNoise's sum. Returns how many samples it did (0
+// for Scalar).
 struct NoiseOctaveRow {
-  const float *top_row, *d_top, *bottom_row, *d_bottom;
-  const std::int32_t* cell;
-  const float* sx;
+  const float *top, *bottom;
   float sz, amplitude;
-  bool narrow;
 };
 int noiseRowKernel(SplatKernel kernel, const NoiseOctaveRow* octaves, int width, float* out);
+// One lattice row interpolated along x at every column: out[i] = values[c] + sx[i] · differences[c] with c =
+// cell[i]. Returns how many samples it did (0 for Scalar and Sse2: it gathers).
+int alongXKernel(SplatKernel kernel, const float* values, const float* differences, const std::int32_t* cell,
+                 const float* sx, int width, float* out);
 // materialNoise(origin_x_m + i · spacing_m, z_m, scale_m, seed) for i in [0, width), by the splat map's
 // row-wise noise with the kernel named.
 std::vector<float> noiseRowWith(SplatKernel kernel, int width, double origin_x_m, float spacing_m, float z_m,
                                 float scale_m, std::uint32_t seed);
 
-// computeSplatMap and computeColourMap (materials.h) with the kernel named.
+// computeSplatMap and computeColourMap (materials.h), and their Into forms, with the kernel named.
 SplatMap computeSplatMapWith(SplatKernel kernel, const Heightfield& field,
                              std::span<const float> sky_visibility, const MaterialRules& rules, int threads,
                              glm::dvec2 origin_m);
-std::vector<std::uint32_t> computeColourMapWith(SplatKernel kernel, const SplatMap& splat,
-                                                const std::array<glm::vec3, kMaterialLayers>& albedo_linear,
-                                                int threads);
+void computeSplatMapInto(SplatKernel kernel, SplatMap& out, const Heightfield& field,
+                         std::span<const float> sky_visibility, const MaterialRules& rules, int threads,
+                         glm::dvec2 origin_m);
+MapTexels computeColourMapWith(SplatKernel kernel, const SplatMap& splat,
+                               const std::array<glm::vec3, kMaterialLayers>& albedo_linear, int threads);
+void computeColourMapInto(SplatKernel kernel, MapTexels& out, const SplatMap& splat,
+                          const std::array<glm::vec3, kMaterialLayers>& albedo_linear, int threads);
 
 }  // namespace krajina::materials
