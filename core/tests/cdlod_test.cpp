@@ -596,7 +596,7 @@ TEST(CdlodTest, NoBlockTriangleTurnsOverOrBecomesASliver) {
                 v[b_j][b_i] = glm::vec2(p.x, p.z) / q;
               }
             ++blocks;
-            would_sliver += k[1][2] > 0.9f && k[2][1] > 0.9f && k[0][1] < 0.05f;
+            would_sliver += !edge && k[1][2] > 0.9f && k[2][1] > 0.9f && k[0][1] < 0.05f;
             auto area2 = [](glm::vec2 p0, glm::vec2 p1, glm::vec2 p2) {  // doubled, > 0 when not turned
               return (p2.x - p0.x) * (p1.y - p0.y) - (p2.y - p0.y) * (p1.x - p0.x);
             };

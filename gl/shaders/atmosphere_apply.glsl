@@ -38,7 +38,7 @@ float heightFogOpticalDepth(vec3 world, float dist) {
 // hard line; and the horizon straight under the ray lies much nearer the sun than the ray does, so looking
 // down towards a low sun the fog took the sun's forward-scattering glow and drew a bright column.
 vec3 fogSkyDirection(vec3 dir) {
-  if (dir.y >= 0.0) return dir;
+  if (dir.y >= 0.0) return dot(dir, dir) > 1e-8 ? dir : vec3(1.0, 0.0, 0.0);  // at the camera: any direction
   vec3 sun = sky.sunDirection.xyz;
   float sun_across = length(sun.xz);  // the sun's horizontal part: the largest cosine a horizon direction has
   vec2 flat_dir = dir.xz;

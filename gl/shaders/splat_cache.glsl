@@ -16,7 +16,8 @@ layout(binding = KRAJINA_TEX_SPLAT_CACHE_TILT) uniform sampler2DArray u_splat_ca
 
 // How much of active level k (its block entry lv) holds xz: 0 outside its valid window (or when it is not
 // valid), 1 from blendTexels inside its edge. The window a bilinear read is exact in: a texel inside the n ×
-// n texels from lv.xy.
+// n texels from lv.xy (the texel 1 / (n · z): exact for power-of-two sizes, within an ulp otherwise, far
+// inside that texel's inset).
 float splatCacheCoverage(int k, vec4 lv, vec2 xz) {
   float texel = 1.0 / (splatCache.texels * lv.z);
   vec2 d = min(xz - (lv.xy + texel), (lv.xy + (splatCache.texels - 1.0) * texel) - xz);
@@ -26,7 +27,8 @@ float splatCacheCoverage(int k, vec4 lv, vec2 xz) {
 
 SplatTexel splatCacheFetch(vec4 lv, vec2 xz) {
   // The toroidal coordinate in windows, less the whole windows to the window's corner (lv.xy · z = its
-  // texel origin / n, exact in float), which keeps it small; GL_REPEAT makes any whole base read the same.
+  // texel origin / n: exact in float for the power-of-two texels and n of the default layout, within an ulp
+  // otherwise), which keeps it small; GL_REPEAT makes any whole base read the same.
   vec3 uv = vec3(xz * lv.z - floor(lv.xy * lv.z), max(lv.w, 0.0));
   SplatTexel t;
   // The levels have one mip each: an explicit level 0 (these reads may sit in non-uniform control flow).

@@ -2,8 +2,8 @@
 // The terrain's surface texture (gl/terrain_lighting.h, surface.glsl): per sample, the central differences
 // of the heights along x and z (clamped at the border, as the height texture's sampler clamps), the sky
 // visibility and the sun visibility (the exact sweep's): what terrain.frag reads for its normal, its ambient
-// light and its sun's shadow, one fetch instead of six. Written whenever the height, the sky visibility or
-// the sun visibility texture changes.
+// light and its sun's shadow, one fetch instead of six. Written whole when the terrain is made and when a
+// streamed field replaces the heights; a new sun's map goes into a alone, in bands (terrain_surface_sun.comp).
 #include "height.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;

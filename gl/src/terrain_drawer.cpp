@@ -202,8 +202,9 @@ Result<std::unique_ptr<TerrainDrawer>> createTerrainDrawer(const LodMethod& meth
     return Error{"renderer: the LOD method has no mesh to draw"};
   for (const TerrainDrawerEntry& e : terrainDrawers()) {
     if (e.kind != method.drawKind()) continue;
-    std::vector<std::string> defines = drawerDefines(e.kind);
-    const std::vector<std::string_view> kind_views(defines.begin(), defines.end());
+    const std::vector<std::string> kind_defines = drawerDefines(e.kind);
+    const std::vector<std::string_view> kind_views(kind_defines.begin(), kind_defines.end());
+    std::vector<std::string> defines = kind_defines;
     if (holes) defines.emplace_back("KRAJINA_HOLES");
     const std::vector<std::string_view> views(defines.begin(), defines.end());
     auto program = buildProgram({e.vertexShader, "terrain.frag"}, views);

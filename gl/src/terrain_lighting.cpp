@@ -99,7 +99,7 @@ void TerrainLighting::composeSurface() {
   glBindImageTexture(KRAJINA_IMAGE_OUT, surface_texture_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
   glDispatchCompute(GLuint((field_->width() + 7) / 8), GLuint((field_->height() + 7) / 8), 1);
   finishCompose();
-  surface_sun_version_ = sun_visibility_version_;
+  surface_sun_version_ = sun_compose_version_ = sun_visibility_version_;
   sun_compose_row_ = 0;
 }
 
@@ -109,6 +109,12 @@ void TerrainLighting::stepSunCompose() {
   if (sun_moved_ || (relighter_ && relighter_->busy())) {
     sun_compose_row_ = 0;
     return;
+  }
+  // A map that arrived since the bands before (polled while the sun stood still: the relighter finished a map
+  // asked for earlier) starts the compose again, so no band of an older map is claimed for it.
+  if (sun_compose_version_ != sun_visibility_version_) {
+    sun_compose_version_ = sun_visibility_version_;
+    sun_compose_row_ = 0;
   }
   const int w = field_->width(), h = field_->height();
   const int rows =
@@ -121,7 +127,7 @@ void TerrainLighting::stepSunCompose() {
   finishCompose();
   sun_compose_row_ += rows;
   if (sun_compose_row_ >= h) {
-    surface_sun_version_ = sun_visibility_version_;
+    surface_sun_version_ = sun_compose_version_;
     sun_compose_row_ = 0;
   }
 }
@@ -137,8 +143,10 @@ void TerrainLighting::bindSunVisibility() {
 }
 
 void TerrainLighting::finishCompose() {
-  // Sampled by the terrain's passes; read back by tests (glGetTextureImage).
-  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
+  // Sampled by the terrain's passes, read back by tests (glGetTextureImage), and loaded and stored again by
+  // the next band of the sun channel (imageLoad after imageStore).
+  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT |
+                  GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
   // Leave nothing bound (the frame's passes bind what they read; RendererGLTest checks nothing is left).
   glBindTextureUnit(KRAJINA_TEX_HEIGHT, 0);
   glBindTextureUnit(KRAJINA_TEX_SKY_VISIBILITY, 0);

@@ -71,14 +71,15 @@ TEST(UniformBlockGLTest, EveryBlockMatchesItsCppStructByIntrospection) {
                KRAJINA_MEMBER(TerrainBlock, heightSamples), KRAJINA_MEMBER(TerrainBlock, minHeight_m),
                KRAJINA_MEMBER(TerrainBlock, maxHeight_m), KRAJINA_MEMBER(TerrainBlock, pad0),
                KRAJINA_MEMBER(TerrainBlock, pad1), KRAJINA_MEMBER(TerrainBlock, pad2)});
-  expectBlock(p, "LightingBlock", KRAJINA_UBO_LIGHTING, sizeof(LightingBlock),
-              {KRAJINA_MEMBER(LightingBlock, lightViewProj), KRAJINA_MEMBER(LightingBlock, shadowMode),
-               KRAJINA_MEMBER(LightingBlock, sunVisibilityTransposed), KRAJINA_MEMBER(LightingBlock, ambientOcclusion),
-               KRAJINA_MEMBER(LightingBlock, sunInSurface), KRAJINA_MEMBER(LightingBlock, shadowDepthBias),
-               KRAJINA_MEMBER(LightingBlock, shadowNormalOffset_m),
-               KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad1),
-               KRAJINA_MEMBER(LightingBlock, casterStepX_m), KRAJINA_MEMBER(LightingBlock, casterStepZ_m),
-               KRAJINA_MEMBER(LightingBlock, pad2), KRAJINA_MEMBER(LightingBlock, pad3)});
+  expectBlock(
+      p, "LightingBlock", KRAJINA_UBO_LIGHTING, sizeof(LightingBlock),
+      {KRAJINA_MEMBER(LightingBlock, lightViewProj), KRAJINA_MEMBER(LightingBlock, shadowMode),
+       KRAJINA_MEMBER(LightingBlock, sunVisibilityTransposed),
+       KRAJINA_MEMBER(LightingBlock, ambientOcclusion), KRAJINA_MEMBER(LightingBlock, sunInSurface),
+       KRAJINA_MEMBER(LightingBlock, shadowDepthBias), KRAJINA_MEMBER(LightingBlock, shadowNormalOffset_m),
+       KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad1),
+       KRAJINA_MEMBER(LightingBlock, casterStepX_m), KRAJINA_MEMBER(LightingBlock, casterStepZ_m),
+       KRAJINA_MEMBER(LightingBlock, pad2), KRAJINA_MEMBER(LightingBlock, pad3)});
   expectBlock(p, "MaterialBlock", KRAJINA_UBO_MATERIAL, sizeof(MaterialBlock),
               {KRAJINA_MEMBER(MaterialBlock, layerTileInv), KRAJINA_MEMBER(MaterialBlock, layerUvOrigin),
                KRAJINA_MEMBER(MaterialBlock, detailUvOrigin), KRAJINA_MEMBER(MaterialBlock, mode),
@@ -431,7 +432,7 @@ TEST(AtmosphereGLTest, HeightFogIsContinuousAcrossTheCameraAltitudePlane) {
 // down): the fog's in-scattered light is the sky's at the ray's own angle to the sun, some 50° here, so it
 // brightens gently towards the sun across each row (1.22× the median at most). Fails on the code before (a
 // column 8× the row's median down the middle of the picture): the fog took the sky's colour at the horizon
-// under the ray, 5° from the sun, inside the sun's forward-scattering glow.
+// under the ray, 8° from the sun (its elevation), inside the sun's forward-scattering glow.
 TEST(AtmosphereGLTest, HeightFogSeenFromAboveHasNoColumnOfSunGlow) {
   auto& ctx = testing::context();
   ctx.debug().reset();

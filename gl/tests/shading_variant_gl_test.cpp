@@ -72,6 +72,9 @@ std::vector<Case> cases() {
   return out;
 }
 
+// A case that brings a new sun (the first; east-sun) draws its variant in the sun's first frame, which reads
+// the sweep's map from its own texture, and the generic program in the next, which reads it from the surface
+// texture's channel (gl/terrain_lighting.h): the two paths are held equal there too.
 TEST(ShadingVariantGLTest, EachVariantDrawsWhatTheGenericProgramDraws) {
   testing::context().debug().reset();
   testing::ReferenceScene scene{testing::mesa(), "cdlod"};

@@ -131,5 +131,44 @@ TEST(TerrainSurfaceGLTest, HoldsTheSunVisibilityOfTheShownSweep) {
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
+// On a field that takes several frames' bands (2049 × 600: 248 rows a frame of the 512 k texel budget, three
+// bands), the sun channel is claimed only when its last band is in, and a new sun between the bands starts it
+// again: every row then holds the new sun's map, the rows of the first band included.
+TEST(TerrainSurfaceGLTest, TheSunChannelIsClaimedOnlyWhenEveryBandHoldsTheShownMap) {
+  auto& ctx = testing::context();
+  ctx.debug().reset();
+  const int w = 2049, h = 600;
+  Heightfield field(w, h, 10.0f);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      field.at(i, j) = 150.0f * std::sin(0.05f * float(i)) * std::cos(0.04f * float(j)) + 0.2f * float(j);
+  field.updateRange();
+  auto lighting = TerrainLighting::create(field, /*ambient_occlusion=*/false);
+  ASSERT_TRUE(lighting) << lighting.error().message;
+  TerrainLightingFrame f;
+  f.ambientOcclusion = false;
+  auto frame = [&](double azimuth) {
+    f.sunDirection = directionFromAngles(azimuth, 10.0);
+    return (*lighting)->update(f).sunInSurface;
+  };
+  EXPECT_FALSE(frame(200.0));  // the first sun's map: read from its own texture
+  EXPECT_FALSE(frame(200.0));  // its first band
+  EXPECT_FALSE(frame(160.0));  // a new sun: its map, the compose started again
+  EXPECT_FALSE(frame(160.0));  // bands 1 and 2 of three
+  EXPECT_FALSE(frame(160.0));
+  EXPECT_TRUE(frame(160.0)) << "three bands should hold 600 rows";
+  const auto want = (*lighting)->sunVisibilitySamples();
+  ASSERT_EQ(want.size(), field.sampleCount());
+  const std::vector<float> texels = readSurface(**lighting, field);
+  int bad = 0;
+  for (std::size_t k = 0; k < want.size() && bad < 5; ++k)
+    if (std::abs(texels[4 * k + 3] - want[k]) > 0x1p-10f) {
+      ADD_FAILURE() << "sample " << k % std::size_t(w) << ", " << k / std::size_t(w) << ": "
+                    << texels[4 * k + 3] << " against " << want[k];
+      ++bad;
+    }
+  EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
 }  // namespace
 }  // namespace krajina::gl

@@ -152,6 +152,7 @@ class TerrainLighting {
   Texture surface_texture_;  // RGBA16F, one texel per sample (surface.glsl); composeSurface() writes it
   Program surface_program_, surface_sun_program_;
   std::uint64_t surface_sun_version_ = 0;  // the sun_visibility_version_ whose map the surface's a holds
+  std::uint64_t sun_compose_version_ = 0;  // the version the bands composed so far belong to
   int sun_compose_row_ = 0;                // the next row of that compose
   bool sun_moved_ = false;                 // this frame asked the sweep for a new sun
   Texture staged_height_texture_;          // stageField's target, swapped with height_texture_ at the commit
