@@ -4,6 +4,7 @@
 // a new sun's sweep arrives.
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -80,6 +81,32 @@ TEST(TerrainSurfaceGLTest, FollowsAFieldThatReplacesTheHeights) {
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
+// Rolling hills on a slope, w × h samples 10 m apart: a low sun shadows part of it.
+Heightfield wavyField(int w, int h, float fx, float fz, float tilt_x, float tilt_z) {
+  Heightfield field(w, h, 10.0f);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      field.at(i, j) =
+          130.0f * std::sin(fx * float(i)) * std::cos(fz * float(j)) + tilt_x * float(i) + tilt_z * float(j);
+  field.updateRange();
+  return field;
+}
+
+// The surface texture's a against the sun visibility the CPU holds (untransposed), to the half float's
+// rounding.
+void expectSunChannel(const TerrainLighting& lighting, const Heightfield& field,
+                      std::span<const float> want) {
+  ASSERT_EQ(want.size(), field.sampleCount());
+  const std::vector<float> texels = readSurface(lighting, field);
+  int bad = 0;
+  for (std::size_t k = 0; k < want.size() && bad < 5; ++k)
+    if (std::abs(texels[4 * k + 3] - want[k]) > 0x1p-10f) {
+      ADD_FAILURE() << "sample " << k % std::size_t(field.width()) << ", " << k / std::size_t(field.width())
+                    << ": " << texels[4 * k + 3] << " against " << want[k];
+      ++bad;
+    }
+}
+
 // The alpha channel is the sweep's sun visibility as the CPU holds it, untransposed, for a north–south sun
 // and for an east–west one (whose map the relighter delivers transposed), on a square and an oblong field;
 // 1 everywhere before any sweep. It is composed only while the sun stands still: the frame that asks for a
@@ -90,20 +117,10 @@ TEST(TerrainSurfaceGLTest, HoldsTheSunVisibilityOfTheShownSweep) {
   ctx.debug().reset();
   for (const auto& [w, h] : {std::pair(129, 129), std::pair(161, 97)}) {
     SCOPED_TRACE(::testing::Message() << w << "x" << h);
-    Heightfield field(w, h, 10.0f);
-    for (int j = 0; j < h; ++j)
-      for (int i = 0; i < w; ++i)
-        field.at(i, j) = 120.0f * std::sin(0.11f * float(i)) * std::cos(0.07f * float(j)) + 0.4f * float(i);
-    field.updateRange();
+    const Heightfield field = wavyField(w, h, 0.11f, 0.07f, 0.4f, 0.0f);
     auto lighting = TerrainLighting::create(field, /*ambient_occlusion=*/false);
     ASSERT_TRUE(lighting) << lighting.error().message;
-    auto alpha = [&] {
-      const std::vector<float> texels = readSurface(**lighting, field);
-      std::vector<float> a(field.sampleCount());
-      for (std::size_t k = 0; k < a.size(); ++k) a[k] = texels[4 * k + 3];
-      return a;
-    };
-    for (float a : alpha()) ASSERT_EQ(a, 1.0f);
+    expectSunChannel(**lighting, field, std::vector<float>(field.sampleCount(), 1.0f));
     for (const auto& [azimuth, elevation] : {std::pair(180.0, 12.0), std::pair(95.0, 10.0)}) {
       SCOPED_TRACE(::testing::Message() << "sun azimuth " << azimuth);
       TerrainLightingFrame f;
@@ -118,14 +135,7 @@ TEST(TerrainSurfaceGLTest, HoldsTheSunVisibilityOfTheShownSweep) {
       const auto [low, high] = std::minmax_element(want.begin(), want.end());
       ASSERT_LT(*low, 0.1f) << "the sun must be low enough to shadow part of the field";
       ASSERT_GT(*high, 0.9f);
-      const std::vector<float> got = alpha();
-      int bad = 0;
-      for (std::size_t k = 0; k < got.size() && bad < 5; ++k)
-        if (std::abs(got[k] - want[k]) > 0x1p-10f) {
-          ADD_FAILURE() << "sample " << k % std::size_t(w) << ", " << k / std::size_t(w) << ": " << got[k]
-                        << " against " << want[k];
-          ++bad;
-        }
+      expectSunChannel(**lighting, field, want);
     }
   }
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
@@ -137,12 +147,7 @@ TEST(TerrainSurfaceGLTest, HoldsTheSunVisibilityOfTheShownSweep) {
 TEST(TerrainSurfaceGLTest, TheSunChannelIsClaimedOnlyWhenEveryBandHoldsTheShownMap) {
   auto& ctx = testing::context();
   ctx.debug().reset();
-  const int w = 2049, h = 600;
-  Heightfield field(w, h, 10.0f);
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i)
-      field.at(i, j) = 150.0f * std::sin(0.05f * float(i)) * std::cos(0.04f * float(j)) + 0.2f * float(j);
-  field.updateRange();
+  const Heightfield field = wavyField(2049, 600, 0.05f, 0.04f, 0.0f, 0.2f);
   auto lighting = TerrainLighting::create(field, /*ambient_occlusion=*/false);
   ASSERT_TRUE(lighting) << lighting.error().message;
   TerrainLightingFrame f;
@@ -157,16 +162,7 @@ TEST(TerrainSurfaceGLTest, TheSunChannelIsClaimedOnlyWhenEveryBandHoldsTheShownM
   EXPECT_FALSE(frame(160.0));  // bands 1 and 2 of three
   EXPECT_FALSE(frame(160.0));
   EXPECT_TRUE(frame(160.0)) << "three bands should hold 600 rows";
-  const auto want = (*lighting)->sunVisibilitySamples();
-  ASSERT_EQ(want.size(), field.sampleCount());
-  const std::vector<float> texels = readSurface(**lighting, field);
-  int bad = 0;
-  for (std::size_t k = 0; k < want.size() && bad < 5; ++k)
-    if (std::abs(texels[4 * k + 3] - want[k]) > 0x1p-10f) {
-      ADD_FAILURE() << "sample " << k % std::size_t(w) << ", " << k / std::size_t(w) << ": "
-                    << texels[4 * k + 3] << " against " << want[k];
-      ++bad;
-    }
+  expectSunChannel(**lighting, field, (*lighting)->sunVisibilitySamples());
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
