@@ -360,6 +360,42 @@ TEST(RendererGLTest, TheSkyVisibilityBakeIsTheCachesResourcePerTerrain) {
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
 }
 
+// The height fog alone over a field (the physical sky, no aerial perspective, shadows or AO, no sky drawn),
+// 320×180 from `camera` looking east at `pitch`: the linear frame with the fog (4·10⁻⁴ per metre) and
+// without. Empty frames when the scene cannot be made.
+struct FogAlone {
+  FrameSettings fs;
+  std::vector<float> fogged, clear;
+};
+FogAlone renderFogAlone(Heightfield field, glm::dvec3 camera, double pitch_deg, glm::vec3 sun) {
+  FogAlone r;
+  testing::ReferenceScene scene(std::move(field));
+  EXPECT_TRUE(scene.ok());
+  if (!scene.ok()) return r;
+  FrameSettings& fs = r.fs;
+  fs.width_px = 320;
+  fs.height_px = 180;
+  fs.camera.position_m = camera;
+  fs.camera.yaw_deg = 90.0;
+  fs.camera.pitch_deg = pitch_deg;
+  fs.sunDirection = sun;
+  fs.sky.model = SkyModel::Physical;
+  fs.sky.aerialPerspective = false;  // the fog alone
+  fs.terrainShadows = TerrainShadows::Off;
+  fs.ambientOcclusion = false;
+  fs.drawSky = false;
+  const DrawList list = scene.select(fs);
+  RenderTarget target(fs.width_px, fs.height_px);
+  fs.fogDensity_per_m = 4e-4;
+  (void)testing::renderRgb(*scene.renderer, target, fs, list);
+  r.fogged = scene.renderer->readLinearRgb();
+  fs.fogDensity_per_m = 0.0;
+  (void)testing::renderRgb(*scene.renderer, target, fs, list);
+  r.clear = scene.renderer->readLinearRgb();
+  fs.fogDensity_per_m = 4e-4;
+  return r;
+}
+
 // A ramp rising eastwards that passes through the camera's altitude ahead of it: in the fogged-minus-unfogged
 // linear image, each column's fog changes smoothly from row to row, with no step at the row where the terrain
 // crosses the camera's altitude plane. Fails on the code before issue 11 (a step 10× its neighbours'): the
@@ -373,28 +409,13 @@ TEST(AtmosphereGLTest, HeightFogIsContinuousAcrossTheCameraAltitudePlane) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) ramp.at(i, j) = 100.0f + 0.05f * float(i) * 20.0f;
   ramp.updateRange();
-  testing::ReferenceScene scene(std::move(ramp));
-  ASSERT_TRUE(scene.ok());
-  FrameSettings fs;
-  fs.width_px = 320;
-  fs.height_px = 180;
-  fs.camera.position_m = {500.0, 200.0, 2560.0};  // the ramp is at 200 m at x = 2000, 1500 m ahead
-  fs.camera.yaw_deg = 90.0;
-  fs.camera.pitch_deg = -2.0;
-  fs.sunDirection = directionFromAngles(200, 40);
-  fs.sky.model = SkyModel::Physical;  // its sky view differs above and below the horizon
-  fs.sky.aerialPerspective = false;   // the fog alone
-  fs.terrainShadows = TerrainShadows::Off;
-  fs.ambientOcclusion = false;
-  fs.drawSky = false;
-  const DrawList list = scene.select(fs);
-  RenderTarget target(fs.width_px, fs.height_px);
-  fs.fogDensity_per_m = 4e-4;
-  (void)testing::renderRgb(*scene.renderer, target, fs, list);
-  const std::vector<float> fogged = scene.renderer->readLinearRgb();
-  fs.fogDensity_per_m = 0.0;
-  (void)testing::renderRgb(*scene.renderer, target, fs, list);
-  const std::vector<float> clear = scene.renderer->readLinearRgb();
+  // The ramp is at 200 m at x = 2000, 1500 m ahead; the physical sky's view differs above and below the
+  // horizon.
+  const FogAlone r =
+      renderFogAlone(std::move(ramp), {500.0, 200.0, 2560.0}, -2.0, directionFromAngles(200, 40));
+  ASSERT_FALSE(r.fogged.empty());
+  const FrameSettings& fs = r.fs;
+  const std::vector<float>&fogged = r.fogged, &clear = r.clear;
   testing::saveLinearForInspection("fog_ramp", fogged, fs.width_px, fs.height_px);
 
   // The green channel's fog difference per row, down the middle columns (the ramp is uniform across them).
@@ -441,28 +462,11 @@ TEST(AtmosphereGLTest, HeightFogSeenFromAboveHasNoColumnOfSunGlow) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) flat.at(i, j) = 100.0f;
   flat.updateRange();
-  testing::ReferenceScene scene(std::move(flat));
-  ASSERT_TRUE(scene.ok());
-  FrameSettings fs;
-  fs.width_px = 320;
-  fs.height_px = 180;
-  fs.camera.position_m = {1000.0, 900.0, 2560.0};
-  fs.camera.yaw_deg = 90.0;
-  fs.camera.pitch_deg = -45.0;
-  fs.sunDirection = directionFromAngles(90, 8);
-  fs.sky.model = SkyModel::Physical;
-  fs.sky.aerialPerspective = false;  // the fog alone
-  fs.terrainShadows = TerrainShadows::Off;
-  fs.ambientOcclusion = false;
-  fs.drawSky = false;
-  const DrawList list = scene.select(fs);
-  RenderTarget target(fs.width_px, fs.height_px);
-  fs.fogDensity_per_m = 4e-4;
-  (void)testing::renderRgb(*scene.renderer, target, fs, list);
-  const std::vector<float> fogged = scene.renderer->readLinearRgb();
-  fs.fogDensity_per_m = 0.0;
-  (void)testing::renderRgb(*scene.renderer, target, fs, list);
-  const std::vector<float> clear = scene.renderer->readLinearRgb();
+  const FogAlone r =
+      renderFogAlone(std::move(flat), {1000.0, 900.0, 2560.0}, -45.0, directionFromAngles(90, 8));
+  ASSERT_FALSE(r.fogged.empty());
+  const FrameSettings& fs = r.fs;
+  const std::vector<float>&fogged = r.fogged, &clear = r.clear;
   testing::saveLinearForInspection("fog_towards_sun", fogged, fs.width_px, fs.height_px);
   // The fog's added red (the glow's colour) across rows in the lower half, all on the ground.
   double worst = 0.0;
