@@ -12,7 +12,7 @@
 // metres.
 layout(location = 0) uniform vec4 u_fill;
 
-layout(location = 0) out vec4 out_albedo;  // linear; the sRGB attachment encodes it
+layout(location = 0) out vec4 out_albedo;  // sqrt(linear albedo) (gl/splat_cache.h)
 layout(location = 1) out vec4 out_tilt;    // tilt · 0.5 + 0.5
 
 void main() {
@@ -31,6 +31,6 @@ void main() {
   vec2 map_uv = (sample_pos + 0.5) / vec2(terrain.widthSamples, terrain.heightSamples);
   float variation = texture(u_detail, macroUv(xz)).r;
   SplatTexel st = splatTexel(world, fp, n, map_uv, variation);
-  out_albedo = vec4(st.albedo, 1.0);
+  out_albedo = vec4(sqrt(max(st.albedo, vec3(0.0))), 1.0);
   out_tilt = vec4(st.tilt * 0.5 + 0.5, 1.0);
 }

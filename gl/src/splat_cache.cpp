@@ -36,8 +36,8 @@ Result<std::unique_ptr<SplatCache>> SplatCache::create(const SplatCacheParams& p
   const int n = layout->texels(), slots = layout->slots();
   c->albedo_ = createTexture(GL_TEXTURE_2D_ARRAY);
   c->tilt_ = createTexture(GL_TEXTURE_2D_ARRAY);
-  glTextureStorage3D(c->albedo_.id(), 1, GL_SRGB8_ALPHA8, n, n, slots);
-  glTextureStorage3D(c->tilt_.id(), 1, GL_RGB10_A2, n, n, slots);
+  glTextureStorage3D(c->albedo_.id(), 1, GL_RGBA8, n, n, slots);
+  glTextureStorage3D(c->tilt_.id(), 1, GL_RGBA8, n, n, slots);
   for (GLuint t : {c->albedo_.id(), c->tilt_.id()}) {
     glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -102,9 +102,7 @@ int SplatCache::update(const SplatCacheFrame& f, const Heightfield& field, const
     lighting.addHeightInputs(fill);
     materials.addInputs(fill);
     fill.draw = [this] {
-      // The fill's own state, set and reset here: the sRGB attachment encodes the linear albedo, and each
-      // toroidal piece is a scissored full-screen triangle.
-      glEnable(GL_FRAMEBUFFER_SRGB);
+      // The fill's own state, set and reset here: each toroidal piece is a scissored full-screen triangle.
       glEnable(GL_SCISSOR_TEST);
       glBindVertexArray(vao_.id());
       for (std::size_t p = 0; p < pieces_.size(); ++p) {
@@ -117,7 +115,6 @@ int SplatCache::update(const SplatCacheFrame& f, const Heightfield& field, const
       }
       glBindVertexArray(0);
       glDisable(GL_SCISSOR_TEST);
-      glDisable(GL_FRAMEBUFFER_SRGB);
     };
     runOffscreenPass(fill);
     stats_.lastFills += int(pieces_.size());
@@ -165,8 +162,7 @@ std::vector<std::uint32_t> SplatCache::readSlot(int slot, bool tilt) const {
   const int n = layout().texels();
   std::vector<std::uint32_t> texels(std::size_t(n) * std::size_t(n));
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glGetTextureSubImage(tilt ? tilt_.id() : albedo_.id(), 0, 0, 0, slot, n, n, 1, GL_RGBA,
-                       tilt ? GL_UNSIGNED_INT_2_10_10_10_REV : GL_UNSIGNED_BYTE,
+  glGetTextureSubImage(tilt ? tilt_.id() : albedo_.id(), 0, 0, 0, slot, n, n, 1, GL_RGBA, GL_UNSIGNED_BYTE,
                        GLsizei(texels.size() * sizeof(std::uint32_t)), texels.data());
   return texels;
 }

@@ -202,10 +202,8 @@ TEST_F(SplatCacheGLTest, AToroidalUpdateEqualsAFillFromScratch) {
       int worst = 0;
       for (std::size_t k = 0; k < ta.size(); ++k)
         for (int c = 0; c < 4; ++c) {
-          const int bits = tilt ? (c < 3 ? 10 : 2) : 8, shift = tilt ? 10 * c : 8 * c;
-          const int mask = (1 << bits) - 1;
-          worst = std::max(worst, std::abs(int((ta[k] >> shift) & std::uint32_t(mask)) -
-                                           int((tb[k] >> shift) & std::uint32_t(mask))));
+          const int shift = 8 * c;
+          worst = std::max(worst, std::abs(int((ta[k] >> shift) & 0xFFu) - int((tb[k] >> shift) & 0xFFu)));
         }
       EXPECT_LE(worst, 1) << "slot " << s << (tilt ? " tilt" : " albedo") << " of " << n << "²";
       ++compared;

@@ -2,9 +2,12 @@
 // a texture clipmap around the camera, so the terrain's pixels read 4 bilinear texels (splat_cache.glsl)
 // instead of evaluating up to 12 layer reads each (splat.glsl). --splat-cache on|off.
 //
-//   albedo   GL_TEXTURE_2D_ARRAY, SRGB8_ALPHA8, n × n × slots, GL_REPEAT (toroidal), bilinear, no mips (the
-//            levels are the mips): the splat's albedo with the macro variation in it
-//   tilt     the same in RGB10_A2: the layers' normal tilt (view independent), tilt · 0.5 + 0.5
+//   albedo   GL_TEXTURE_2D_ARRAY, RGBA8, n × n × slots, GL_REPEAT (toroidal), bilinear, no mips (the levels
+//            are the mips): the square root of the splat's linear albedo, the macro variation in it (a
+//            gamma-2 encoding, as fine as sRGB's in the darks; squared where read)
+//   tilt     the same format: the layers' normal tilt (view independent), tilt · 0.5 + 0.5
+//            Both are plain 8-bit unorm formats, which llvmpipe filters in its fast 8-bit path (sRGB and
+//            RGB10_A2 take its float path): the near pass 0.89–0.98× and the fill 0.87–0.94× by CPU.
 //   fill     its own pass per slot with texels to fill ("splat cache fill"): splat_cache_fill.frag into the
 //            slot's layers through a scissor per toroidal piece, reading what the terrain's splat reads
 //            (TerrainMaterials' inputs, the heights)
@@ -70,8 +73,8 @@ class SplatCache {
   const SplatCacheStats& stats() const { return stats_; }
   const SplatCacheSchedule& schedule() const { return schedule_; }
   const SplatCacheLayout& layout() const { return schedule_.layout(); }
-  // Tests: slot s's texels by address, row-major, packed as GL reads them (albedo: RGBA8 bytes in sRGB;
-  // tilt: GL_UNSIGNED_INT_2_10_10_10_REV).
+  // Tests: slot s's texels by address, row-major, RGBA8 bytes as GL reads them (albedo: the square root of
+  // the linear albedo; tilt: tilt · 0.5 + 0.5).
   std::vector<std::uint32_t> readSlot(int slot, bool tilt) const;
 
  private:
