@@ -2,9 +2,9 @@
 // cache's fill (splat_cache_fill.frag), so the cached splat is the same function as the direct one.
 //
 // Per point: the two layers of largest weight in the splat map (bilinear), each read
-// with an anti-tiling scheme (two copies at random offsets, switched by the macro variation; Quilez,
-// "Texture repetition", technique 3: the copies switch in the half of the variation's range where they
-// blend), projected from above and, on slopes steeper than biplanarBelow, also on
+// with an anti-tiling scheme (two copies at random offsets, switched by a smooth noise over the layer's
+// repeats: Quilez, "Texture repetition", technique 3; the copies blended by their heights across the switch),
+// projected from above and, on slopes steeper than biplanarBelow, also on
 // the dominant side plane (Quilez's biplanar mapping: the two best of the three projections), blended by
 // their heights (Mishkinis, "Advanced Terrain Texture Splatting", 2013), the layer normals added to the
 // terrain's (UDN blend); a macro variation darkens and lightens by tens of metres.
@@ -32,23 +32,64 @@ vec2 randomOffset(float cell, int layer) {
   return vec2(float(h & 0xFFFFu), float(h >> 16)) * (1.0 / 65536.0);
 }
 
+// The switch between the anti-tiling copies, 0..1: value noise over the ground (x, z in the field's local
+// metres, anchored to the world by material.switchOrigin), a lattice cell per 8 m repeating every 64 cells
+// (512 m), smoothly interpolated; one per point, for every layer and plane (randomOffset decorrelates the
+// layers). Computed, not read from the macro
+// variation's 8-bit texture as before: llvmpipe filters that in 8 bits, so its value moved in steps of
+// 1/255, which the eight switches across its range turned into pixel-stepped seams across the stones.
+float latticeUnit(vec2 cell) {
+  ivec2 c = ivec2(cell) & 63;
+  uint h = uint(c.x) * 0x8DA6B343u ^ uint(c.y) * 0xD8163841u;
+  h ^= h >> 15;
+  h *= 0x85EBCA6Bu;
+  h ^= h >> 13;
+  h *= 0xC2B2AE35u;
+  h ^= h >> 16;
+  return float(h >> 8) * (1.0 / 16777215.0);
+}
+
+float copySwitch(vec2 xz) {
+  vec2 g = xz * 0.125 + material.switchOrigin.xy;
+  vec2 i = floor(g), f = g - i;
+  vec2 s = f * f * (3.0 - 2.0 * f);
+  float a = latticeUnit(i), b = latticeUnit(i + vec2(1.0, 0.0));
+  float c = latticeUnit(i + vec2(0.0, 1.0)), d = latticeUnit(i + vec2(1.0, 1.0));
+  return mix(mix(a, b, s.x), mix(c, d, s.x), s.y);
+}
+
 // One layer on one plane (uv in the field's local metres, with its screen derivatives; uv_origin: the plane's
-// texture coordinate at the field's origin): albedo + height, and the tangent-space normal's xy.
-void sampleLayer(int l, vec2 plane_m, vec2 plane_dx, vec2 plane_dy, vec2 uv_origin, float variation,
+// texture coordinate at the field's origin; switch_k: copySwitch · 8, the copies' cell and blend):
+// albedo + height, and the tangent-space normal's xy.
+void sampleLayer(int l, vec2 plane_m, vec2 plane_dx, vec2 plane_dy, vec2 uv_origin, float switch_k,
                  out vec4 albedo_height, out vec2 tangent) {
   float k_tile = layerTileInv(l);
   vec2 uv = plane_m * k_tile + uv_origin;
   vec2 dx = plane_dx * k_tile, dy = plane_dy * k_tile;  // one footprint for both copies
-  float k = variation * 8.0;
-  float cell = floor(k), f = fract(k);
+  float cell = floor(switch_k), f = switch_k - cell;
   vec2 oa = randomOffset(cell, l), ob = randomOffset(cell + 1.0, l);
   // Both copies are read everywhere: a software rasteriser runs both sides of a per-pixel branch, so one
   // copy outside the switch band and two inside it would cost it three reads (and a loop over the copies
   // gains nothing: the switch band is not coherent over a block of pixels).
   float t = smoothstep(0.25, 0.75, f);
-  albedo_height = mix(textureGrad(u_layer_albedo, vec3(uv + oa, l), dx, dy),
-                      textureGrad(u_layer_albedo, vec3(uv + ob, l), dx, dy), t);
-  tangent = textureGrad(u_layer_normal, vec3(uv + (t < 0.5 ? oa : ob), l), dx, dy).rg * 2.0 - 1.0;
+  vec4 a = textureGrad(u_layer_albedo, vec3(uv + oa, l), dx, dy);
+  vec4 b = textureGrad(u_layer_albedo, vec3(uv + ob, l), dx, dy);
+  // Across the band the copies are blended by their heights, as the layers are (splatTexel): the higher
+  // texel shows, so a stone of one copy lies over the other's instead of both showing through each other
+  // (a ghost), and the switch follows the texture's own edges instead of the band's contour. The heights are
+  // lifted by (1 + depth) times their share, so at the band's ends one copy alone shows (no seam there).
+  float lift = 1.0 + material.heightBlendDepth;
+  float ha = a.a + (1.0 - t) * lift, hb = b.a + t * lift;
+  float top = max(ha, hb) - material.heightBlendDepth;
+  float wa = max(ha - top, 0.0), wb = max(hb - top, 0.0);
+  float tb = wb / max(wa + wb, 1e-4);
+  albedo_height = mix(a, b, tb);
+  // Both copies' normals, blended alike (the one of the larger share alone would switch the shading along
+  // a pixel-stepped line across the stones).
+  tangent = mix(textureGrad(u_layer_normal, vec3(uv + oa, l), dx, dy).rg,
+                textureGrad(u_layer_normal, vec3(uv + ob, l), dx, dy).rg, tb) *
+                2.0 -
+            1.0;
 }
 
 // The world position's screen derivatives, taken once in uniform control flow.
@@ -59,7 +100,7 @@ struct Footprint {
 // One layer, top-projected or biplanar; returns albedo + height and sets `tilt` to its normal's tilt.
 // The planes are a loop, not a branch: a software rasteriser runs a loop only as long as one of its pixels
 // still needs it, so a block of pixels none of which is steep reads the top plane alone.
-vec4 layerSample(int l, vec3 world, Footprint fp, vec3 n, float variation, out vec3 tilt) {
+vec4 layerSample(int l, vec3 world, Footprint fp, vec3 n, float switch_k, out vec3 tilt) {
   vec2 origin = layerUvOrigin(l);
   // The side plane faces the normal's larger horizontal component.
   bool x_side = abs(n.x) > abs(n.z);
@@ -85,7 +126,7 @@ vec4 layerSample(int l, vec3 world, Footprint fp, vec3 n, float variation, out v
     vec4 c;
     vec2 t;
     vec2 plane_origin = top ? origin : vec2(x_side ? origin.y : origin.x, 0.0);
-    sampleLayer(l, plane, pdx, pdy, plane_origin, variation, c, t);
+    sampleLayer(l, plane, pdx, pdy, plane_origin, switch_k, c, t);
     vec3 plane_tilt = top ? vec3(t.x, 0.0, t.y) : x_side ? vec3(0.0, t.y, t.x) : vec3(t.x, t.y, 0.0);
     float wp = top ? w.x : w.y;
     sum += c * wp;
@@ -134,9 +175,10 @@ SplatTexel splatTexel(vec3 world, Footprint fp, vec3 n, vec2 map_uv, float varia
   vec3 tilt_a = vec3(0.0), tilt_b = vec3(0.0);
   vec4 ca = vec4(0.0), cb = vec4(0.0);
   int layers = wb > 0.02 ? 2 : 1;
+  float switch_k = copySwitch(world.xz) * 8.0;
   for (int k = 0; k < layers; ++k) {
     vec3 tilt;
-    vec4 c = layerSample(k == 0 ? a : b, world, fp, n, variation, tilt);
+    vec4 c = layerSample(k == 0 ? a : b, world, fp, n, switch_k, tilt);
     if (k == 0) {
       ca = c;
       tilt_a = tilt;

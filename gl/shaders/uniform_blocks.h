@@ -103,6 +103,9 @@ KRAJINA_BLOCK(MaterialBlock, KRAJINA_UBO_MATERIAL) {
   // shader adds it to local metres · repeats per metre, so a window move does not shift the pattern.
   vec4 layerUvOrigin[4];   // layer 2k: xy, layer 2k + 1: zw
   vec4 detailUvOrigin;     // xy: the detail texture's, zw: the macro variation's
+  // splat: the anti-tiling switch's lattice (splat.glsl's copySwitch: a cell per kSplatSwitchCell_m, repeating
+  // every kSplatSwitchPeriod cells) at the field's sample (0, 0), in cells, 0..period; zw unused.
+  vec4 switchOrigin;
   int mode;                // KRAJINA_MATERIALS_*
   int lighting;            // KRAJINA_LIGHTING_*
   float splatNear_m;       // splat: the layers alone up to here, then blended into the colour map ...
@@ -167,7 +170,7 @@ KRAJINA_BLOCK_END(atmo)
 static_assert(sizeof(FrameBlock) == 2 * 64 + 2 * 16 + 8 * 4);
 static_assert(sizeof(TerrainBlock) == 8 * 4);
 static_assert(sizeof(LightingBlock) == 64 + 12 * 4);
-static_assert(sizeof(MaterialBlock) == 7 * 16 + 8 * 4);
+static_assert(sizeof(MaterialBlock) == 8 * 16 + 8 * 4);
 static_assert(sizeof(SplatCacheBlock) == KRAJINA_SPLAT_CACHE_MAX_LEVELS * 16 + 8 * 4);
 static_assert(sizeof(SkyBlock) == 8 * 16 + 8 * 4);
 static_assert(sizeof(AtmosphereBlock) == 6 * 16);

@@ -80,13 +80,14 @@ TEST(UniformBlockGLTest, EveryBlockMatchesItsCppStructByIntrospection) {
        KRAJINA_MEMBER(LightingBlock, shadowTexel), KRAJINA_MEMBER(LightingBlock, pad1),
        KRAJINA_MEMBER(LightingBlock, casterStepX_m), KRAJINA_MEMBER(LightingBlock, casterStepZ_m),
        KRAJINA_MEMBER(LightingBlock, pad2), KRAJINA_MEMBER(LightingBlock, pad3)});
-  expectBlock(p, "MaterialBlock", KRAJINA_UBO_MATERIAL, sizeof(MaterialBlock),
-              {KRAJINA_MEMBER(MaterialBlock, layerTileInv), KRAJINA_MEMBER(MaterialBlock, layerUvOrigin),
-               KRAJINA_MEMBER(MaterialBlock, detailUvOrigin), KRAJINA_MEMBER(MaterialBlock, mode),
-               KRAJINA_MEMBER(MaterialBlock, lighting), KRAJINA_MEMBER(MaterialBlock, splatNear_m),
-               KRAJINA_MEMBER(MaterialBlock, splatFar_m), KRAJINA_MEMBER(MaterialBlock, detailTileInv),
-               KRAJINA_MEMBER(MaterialBlock, macroTileInv), KRAJINA_MEMBER(MaterialBlock, heightBlendDepth),
-               KRAJINA_MEMBER(MaterialBlock, biplanarBelow)});
+  expectBlock(
+      p, "MaterialBlock", KRAJINA_UBO_MATERIAL, sizeof(MaterialBlock),
+      {KRAJINA_MEMBER(MaterialBlock, layerTileInv), KRAJINA_MEMBER(MaterialBlock, layerUvOrigin),
+       KRAJINA_MEMBER(MaterialBlock, detailUvOrigin), KRAJINA_MEMBER(MaterialBlock, switchOrigin),
+       KRAJINA_MEMBER(MaterialBlock, mode), KRAJINA_MEMBER(MaterialBlock, lighting),
+       KRAJINA_MEMBER(MaterialBlock, splatNear_m), KRAJINA_MEMBER(MaterialBlock, splatFar_m),
+       KRAJINA_MEMBER(MaterialBlock, detailTileInv), KRAJINA_MEMBER(MaterialBlock, macroTileInv),
+       KRAJINA_MEMBER(MaterialBlock, heightBlendDepth), KRAJINA_MEMBER(MaterialBlock, biplanarBelow)});
   expectBlock(p, "SkyBlock", KRAJINA_UBO_SKY, sizeof(SkyBlock),
               {KRAJINA_MEMBER(SkyBlock, sunDirection), KRAJINA_MEMBER(SkyBlock, sunColor),
                KRAJINA_MEMBER(SkyBlock, zenith), KRAJINA_MEMBER(SkyBlock, horizon),

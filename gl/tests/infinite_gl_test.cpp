@@ -126,10 +126,11 @@ void makeStreamedWorld(StreamedWorld& world, bool sky_visibility = false) {
   world.eye.y = world.ground(world.window->current()) + 300.0;
 }
 
-// Moves the eye 1.5 tiles east and returns the window moved one tile (prepared on its worker).
-WindowContents moveEast(StreamedWorld& world) {
+// Moves the eye 1.5 tiles east (at least `above_m` over the ground there) and returns the window moved one
+// tile (prepared on its worker).
+WindowContents moveEast(StreamedWorld& world, double above_m = 300.0) {
   world.eye.x += 1.5 * world.tile;
-  world.eye.y = std::max(world.eye.y, world.ground(world.window->current()) + 300.0);
+  world.eye.y = std::max(world.eye.y, world.ground(world.window->current()) + above_m);
   EXPECT_FALSE(world.window->update({world.eye.x, world.eye.z}));
   world.window->waitForPending();
   EXPECT_TRUE(world.window->update({world.eye.x, world.eye.z})) << world.window->lastError().value_or("");
@@ -141,6 +142,26 @@ std::pair<SplatMap, MapTexels> mapsFor(const WindowContents& w, const Renderer& 
   SplatMap splat = computeSplatMap(*w.field, {}, *streamedOptions(w.origin_m).materials.rules, 0, w.origin_m);
   MapTexels colour = computeColourMap(splat, renderer.materials().layers()->meanAlbedo);
   return {std::move(splat), std::move(colour)};
+}
+
+// The lower half of frame `after` is `before`'s: fewer than 1 in 500 channels moved by more than 16, and the
+// mean change is under half a unit.
+void expectLowerHalfKept(const std::vector<std::uint8_t>& after, const std::vector<std::uint8_t>& before,
+                         const FrameSettings& fs, const char* what) {
+  int jumped = 0;
+  double sum = 0.0;
+  const std::size_t lower = std::size_t(fs.height_px / 2) * std::size_t(fs.width_px) * 3;
+  for (std::size_t k = lower; k < after.size(); ++k) {
+    const int d = std::abs(int(after[k]) - int(before[k]));
+    jumped += d > 16;
+    sum += d;
+  }
+  const std::size_t channels = after.size() - lower;
+  const double mean = sum / double(channels);
+  std::fprintf(stderr, "%s, lower half: %d of %zu channels differ by > 16, mean %.3f\n", what, jumped,
+               channels, mean);
+  EXPECT_LT(jumped, int(channels / 500)) << what;
+  EXPECT_LT(mean, 0.5) << what;
 }
 
 // Channels of two frames that differ by more than 2.
@@ -195,26 +216,42 @@ TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
   // the horizon is the old window's edge): the materials are the world's, not the window's (a window-local
   // noise and texture coordinates would shift the pattern by a tile). What may differ is CDLOD's selection
   // over the new window's quadtree (other nodes, other morphs) and the window's own height range.
-  int jumped = 0;
-  double sum = 0.0;
-  const std::size_t lower = std::size_t(fs.height_px / 2) * std::size_t(fs.width_px) * 3;
-  for (std::size_t k = lower; k < after.size(); ++k) {
-    const int d = std::abs(int(after[k]) - int(old_window[k]));
-    jumped += d > 16;
-    sum += d;
-  }
-  const std::size_t channels = after.size() - lower;
-  const double mean = sum / double(channels);
-  std::fprintf(stderr,
-               "window move, same world camera, lower half: %d of %zu channels differ by > 16, mean %.3f\n",
-               jumped, channels, mean);
-  EXPECT_LT(jumped, int(channels / 500));
-  EXPECT_LT(mean, 0.5);
+  expectLowerHalfKept(after, old_window, fs, "window move, same world camera");
   // And the frames differ from before the move (the terrain under the camera changed).
   int changed = 0;
   for (std::size_t k = 0; k < after.size(); ++k) changed += after[k] != before[k];
   EXPECT_GT(changed, int(after.size() / 4));
   EXPECT_EQ(ctx.debug().errorCount(), 0u);
+}
+
+// The same at eye height: 12 m above the ground, 35° down, the lower half is the splat's near ground, where
+// the layers' texture coordinates and the switch between their anti-tiling copies (splat.glsl's copySwitch)
+// show; both are the world's, so the window's move leaves the ground's texture where it was.
+TEST(InfiniteGLTest, TheNearGroundsTextureStaysPutWhenTheWindowMoves) {
+  testing::context().debug().reset();
+  StreamedWorld world;
+  ASSERT_NO_FATAL_FAILURE(makeStreamedWorld(world));
+  const WindowContents first = world.window->current();
+  world.eye.y = world.ground(first) + 12.0;
+  auto renderer = Renderer::create(*first.field, *std::static_pointer_cast<LodMethod>(first.prepared),
+                                   streamedOptions(first.origin_m));
+  ASSERT_TRUE(renderer) << renderer.error().message;
+  const WindowContents moved = moveEast(world, 0.0);
+  world.eye.y = world.ground(moved) + 12.0;
+  FrameSettings fs = frameAt(first, world.eye);
+  fs.camera.pitch_deg = -35.0;
+  RenderTarget target(fs.width_px, fs.height_px);
+  const auto old_window = testing::renderRgb(**renderer, target, fs, select(first, fs));
+  auto [splat, colour] = mapsFor(moved, **renderer);
+  ASSERT_TRUE((*renderer)->replaceTerrain(*moved.field, std::move(splat), std::move(colour), moved.origin_m));
+  const double pitch = fs.camera.pitch_deg;
+  fs = frameAt(moved, world.eye);
+  fs.camera.pitch_deg = pitch;
+  const auto after = testing::renderRgb(**renderer, target, fs, select(moved, fs));
+  testing::saveForInspection("infinite_near_before_move", old_window, fs.width_px, fs.height_px);
+  testing::saveForInspection("infinite_near_moved", after, fs.width_px, fs.height_px);
+  expectLowerHalfKept(after, old_window, fs, "window move at eye height");
+  EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }
 
 // The move spread over frames (Renderer::stageTerrain / uploadStaged, what `--tile-upload-mib` budgets):

@@ -16,7 +16,7 @@
 //                when the sun or its visibility map changes; made on first use of `lightmap`
 //
 // Texture fetches per terrain pixel beyond the lighting's (state in the README): vertex 0, texture 1,
-// detail 2, splat 2 (splat map) + 1 (colour map) + 1 (macro) + 3 per layer and plane within splatFar_m: one
+// detail 2, splat 2 (splat map) + 1 (colour map) + 1 (macro) + 4 per layer and plane within splatFar_m: one
 // layer, or two where the second weighs over 2 %, each on the top plane, and on the side plane too where the
 // slope is steeper than biplanarBelow; 1 beyond splatFar_m (the far-field pass). A software rasteriser
 // (llvmpipe) runs the reads of every branch, taken or not, but a loop only while one pixel of its block still
