@@ -1,8 +1,9 @@
 // The built-in procedural layer set and the detail texture (material_layers.h).
 //
 // Every image is periodic: its noise lattices wrap at whole periods of the texture, so a tile meets its
-// neighbour without a seam. Heights come first (each surface's relief: ridged rock, pebbles, blades, ripples,
-// cracks); albedo follows the height and its own noise; normals are the height's wrapped central differences.
+// neighbour without a seam. Heights come first (each surface's relief: ridged rock, stones over gravel,
+// blades, ripples, cracks); albedo follows the height and its own noise; normals are the height's wrapped
+// central differences.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -49,15 +50,18 @@ float fbm(float u, float v, int period, int octaves, std::uint32_t seed, float g
 }
 
 // Periodic cellular noise: distances to the nearest and second-nearest feature point (one per cell), in
-// cells, and the nearest cell's hash.
+// cells, the nearest cell's hash, and the sample's offset from that cell's feature point (cells).
 struct Cells {
   float f1, f2;
   std::uint32_t id;
+  float dx = 0.0f, dz = 0.0f;
 };
 Cells cellular(float u, float v, int period, std::uint32_t seed) {
   const float x = u * float(period), z = v * float(period);
   const int ix = int(std::floor(x)), iz = int(std::floor(z));
-  Cells c{9.0f, 9.0f, 0};
+  // The squared distances compared, two square roots at the end (std::hypot per cell cost more than the
+  // rest of the search).
+  Cells c{81.0f, 81.0f, 0};
   for (int dz = -1; dz <= 1; ++dz)
     for (int dx = -1; dx <= 1; ++dx) {
       const int cx = ix + dx, cz = iz + dz;
@@ -65,15 +69,19 @@ Cells cellular(float u, float v, int period, std::uint32_t seed) {
                                                      std::uint32_t(((cz % period) + period) % period), seed);
       const float px = float(cx) + 0.1f + 0.8f * unit(h),
                   pz = float(cz) + 0.1f + 0.8f * unit(h * 0x9e3779b9u);
-      const float d = std::hypot(px - x, pz - z);
-      if (d < c.f1) {
+      const float ox = x - px, oz = z - pz, d2 = ox * ox + oz * oz;
+      if (d2 < c.f1) {
         c.f2 = c.f1;
-        c.f1 = d;
+        c.f1 = d2;
         c.id = h;
-      } else if (d < c.f2) {
-        c.f2 = d;
+        c.dx = ox;
+        c.dz = oz;
+      } else if (d2 < c.f2) {
+        c.f2 = d2;
       }
     }
+  c.f1 = std::sqrt(c.f1);
+  c.f2 = std::sqrt(c.f2);
   return c;
 }
 
@@ -108,13 +116,32 @@ LayerRecipe recipe(MaterialLayer layer, std::uint32_t seed) {
                                       {0.30f, 0.25f, 0.19f}, 0.6f * tint)};
               }};
     case MaterialLayer::Scree:
+      // Angular fragments packed edge to edge over gravel. Each stone is a cell of a warped Voronoi diagram
+      // (so no two have the same outline), raised by its distance to the cell's edge (F2 − F1: straight
+      // edges and narrow joints, not round pebbles), its top tilted by the cell's own random slope (facets
+      // that take the light each its own way) and its colour a grey of its own; the gravel, a finer cell
+      // size, shows in the joints.
       return {4.0f, 4.0f, [s](float u, float v) {
-                const Cells c = cellular(u, v, 14, s);
-                const float pebble = std::clamp(1.0f - c.f1 * 1.4f, 0.0f, 1.0f);
-                const float h = 0.8f * std::sqrt(pebble) + 0.2f * fbm(u, v, 32, 3, s + 3);
-                const float shade = 0.55f + 0.45f * unit(c.id);
-                return Surface{h, mix({0.05f, 0.05f, 0.045f}, glm::vec3{0.34f, 0.32f, 0.29f} * shade,
-                                      0.35f + 0.65f * pebble)};
+                const float wu = u + 0.035f * (fbm(u, v, 6, 2, s + 21) - 0.5f);
+                const float wv = v + 0.035f * (fbm(u, v, 6, 2, s + 23) - 0.5f);
+                const Cells stone = cellular(wu, wv, 11, s);
+                const float body = std::clamp((stone.f2 - stone.f1 - 0.05f) * 3.0f, 0.0f, 1.0f);
+                const float rise = body * body * (3.0f - 2.0f * body);
+                const float slant = (unit(stone.id * 0x85ebca6bu) - 0.5f) * stone.dx +
+                                    (unit(stone.id * 0xc2b2ae35u) - 0.5f) * stone.dz;
+                const float grain = fbm(u, v, 48, 2, s + 3);
+                const Cells grit = cellular(u, v, 43, s + 31);
+                const float gravel = std::clamp((grit.f2 - grit.f1) * 3.0f, 0.0f, 1.0f);
+                const float h =
+                    rise * (0.55f + 0.8f * slant + 0.1f * grain) + (1.0f - rise) * (0.3f + 0.06f * gravel);
+                const float shade = 0.6f + 0.4f * unit(stone.id);
+                const glm::vec3 grey =
+                    mix({0.30f, 0.30f, 0.29f}, {0.36f, 0.31f, 0.25f}, unit(stone.id * 0x27d4eb2fu));
+                const glm::vec3 rock = grey * shade * (0.85f + 0.3f * grain);
+                const glm::vec3 chips =
+                    mix({0.06f, 0.055f, 0.05f},
+                        glm::vec3{0.24f, 0.22f, 0.20f} * (0.6f + 0.4f * unit(grit.id)), gravel);
+                return Surface{h, mix(chips, rock, rise)};
               }};
     case MaterialLayer::Grass:
     case MaterialLayer::DryGrass: {
