@@ -2,8 +2,9 @@
 // cache's fill (splat_cache_fill.frag), so the cached splat is the same function as the direct one.
 //
 // Per point: the two layers of largest weight in the splat map (bilinear), each read
-// with an anti-tiling scheme (two copies at random offsets, switched by a smooth noise over the layer's
-// repeats: Quilez, "Texture repetition", technique 3; the copies blended by their heights across the switch),
+// with an anti-tiling scheme (two copies at random offsets, switched by a smooth noise over the ground, the
+// same for every layer: Quilez, "Texture repetition", technique 3; the copies blended by their heights across
+// the switch),
 // projected from above and, on slopes steeper than biplanarBelow, also on
 // the dominant side plane (Quilez's biplanar mapping: the two best of the three projections), blended by
 // their heights (Mishkinis, "Advanced Terrain Texture Splatting", 2013), the layer normals added to the
@@ -33,13 +34,13 @@ vec2 randomOffset(float cell, int layer) {
 }
 
 // The switch between the anti-tiling copies, 0..1: value noise over the ground (x, z in the field's local
-// metres, anchored to the world by material.switchOrigin), a lattice cell per 8 m repeating every 64 cells
-// (512 m), smoothly interpolated; one per point, for every layer and plane (randomOffset decorrelates the
-// layers). Computed, not read from the macro
+// metres, anchored to the world by material.switchOrigin), a lattice cell per KRAJINA_SPLAT_SWITCH_CELL_M
+// repeating every KRAJINA_SPLAT_SWITCH_PERIOD cells (uniform_blocks.h), smoothly interpolated; one per point,
+// for every layer and plane (randomOffset decorrelates the layers). Computed, not read from the macro
 // variation's 8-bit texture as before: llvmpipe filters that in 8 bits, so its value moved in steps of
 // 1/255, which the eight switches across its range turned into pixel-stepped seams across the stones.
 float latticeUnit(vec2 cell) {
-  ivec2 c = ivec2(cell) & 63;
+  ivec2 c = ivec2(cell) & (KRAJINA_SPLAT_SWITCH_PERIOD - 1);
   uint h = uint(c.x) * 0x8DA6B343u ^ uint(c.y) * 0xD8163841u;
   h ^= h >> 15;
   h *= 0x85EBCA6Bu;
@@ -50,7 +51,7 @@ float latticeUnit(vec2 cell) {
 }
 
 float copySwitch(vec2 xz) {
-  vec2 g = xz * 0.125 + material.switchOrigin.xy;
+  vec2 g = xz * (1.0 / KRAJINA_SPLAT_SWITCH_CELL_M) + material.switchOrigin.xy;
   vec2 i = floor(g), f = g - i;
   vec2 s = f * f * (3.0 - 2.0 * f);
   float a = latticeUnit(i), b = latticeUnit(i + vec2(1.0, 0.0));
@@ -68,9 +69,9 @@ void sampleLayer(int l, vec2 plane_m, vec2 plane_dx, vec2 plane_dy, vec2 uv_orig
   vec2 dx = plane_dx * k_tile, dy = plane_dy * k_tile;  // one footprint for both copies
   float cell = floor(switch_k), f = switch_k - cell;
   vec2 oa = randomOffset(cell, l), ob = randomOffset(cell + 1.0, l);
-  // Both copies are read everywhere: a software rasteriser runs both sides of a per-pixel branch, so one
-  // copy outside the switch band and two inside it would cost it three reads (and a loop over the copies
-  // gains nothing: the switch band is not coherent over a block of pixels).
+  // Both copies are read everywhere (albedo + height and normal: four reads): a software rasteriser runs both
+  // sides of a per-pixel branch, so one copy outside the switch band and two inside it would cost it six
+  // (and a loop over the copies gains nothing: the switch band is not coherent over a block of pixels).
   float t = smoothstep(0.25, 0.75, f);
   vec4 a = textureGrad(u_layer_albedo, vec3(uv + oa, l), dx, dy);
   vec4 b = textureGrad(u_layer_albedo, vec3(uv + ob, l), dx, dy);

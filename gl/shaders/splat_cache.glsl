@@ -1,6 +1,7 @@
 // The terrain's pixels reading the splat cache (gl/splat_cache.h, core/splat_cache.h): the splat's result kept
 // in a texture clipmap around the camera, levels of texels t·2^k, each toroidally addressed (GL_REPEAT) in
-// one layer of two RGBA8 texture arrays (the albedo's square root; the layers' normal tilt, biased by 0.5).
+// one layer of two RGBA8 texture arrays (the albedo's square root; the layers' normal tilt, 127 for none:
+// gl/splat_cache.h).
 //
 // The level, fractional: from the pixel's footprint on the ground, the larger of its two screen axes (the
 // direct splat's isotropic mip choice: the same blur at grazing angles, and no aliasing along the view),
@@ -34,7 +35,7 @@ SplatTexel splatCacheFetch(vec4 lv, vec2 xz) {
   // The levels have one mip each: an explicit level 0 (these reads may sit in non-uniform control flow).
   vec3 root = textureLod(u_splat_cache_albedo, uv, 0.0).rgb;
   t.albedo = root * root;
-  t.tilt = textureLod(u_splat_cache_tilt, uv, 0.0).rgb * 2.0 - 1.0;
+  t.tilt = (textureLod(u_splat_cache_tilt, uv, 0.0).rgb * 255.0 - 127.0) * (1.0 / 127.0);
   return t;
 }
 

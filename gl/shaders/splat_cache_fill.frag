@@ -13,7 +13,7 @@
 layout(location = 0) uniform vec4 u_fill;
 
 layout(location = 0) out vec4 out_albedo;  // sqrt(linear albedo) (gl/splat_cache.h)
-layout(location = 1) out vec4 out_tilt;    // tilt · 0.5 + 0.5
+layout(location = 1) out vec4 out_tilt;    // (tilt · 127 + 127) / 255: no tilt is the byte 127
 
 void main() {
   vec2 g = floor(gl_FragCoord.xy) + u_fill.xy;
@@ -32,5 +32,5 @@ void main() {
   float variation = texture(u_detail, macroUv(xz)).r;
   SplatTexel st = splatTexel(world, fp, n, map_uv, variation);
   out_albedo = vec4(sqrt(max(st.albedo, vec3(0.0))), 1.0);
-  out_tilt = vec4(st.tilt * 0.5 + 0.5, 1.0);
+  out_tilt = vec4((st.tilt * 127.0 + 127.0) * (1.0 / 255.0), 1.0);
 }

@@ -309,7 +309,8 @@ double TerrainMaterials::update(const TerrainMaterialsFrame& f) {
   u.macroTileInv = 1.0f / 97.0f;
   u.detailUvOrigin = glm::vec4(uv_origin(u.detailTileInv), uv_origin(u.macroTileInv));
   {
-    const glm::dvec2 cells = options_.worldOrigin_m / 8.0, period(64.0);  // splat.glsl's copySwitch
+    const glm::dvec2 cells = options_.worldOrigin_m / KRAJINA_SPLAT_SWITCH_CELL_M,
+                     period(KRAJINA_SPLAT_SWITCH_PERIOD);  // splat.glsl's copySwitch
     u.switchOrigin = glm::vec4(glm::vec2(cells - period * glm::floor(cells / period)), 0.0f, 0.0f);
   }
   u.heightBlendDepth = 0.2f;

@@ -368,7 +368,8 @@ struct FogAlone {
   FrameSettings fs;
   std::vector<float> fogged, clear;
 };
-FogAlone renderFogAlone(Heightfield field, glm::dvec3 camera, double pitch_deg, glm::vec3 sun) {
+FogAlone renderFogAlone(Heightfield field, glm::dvec3 camera, double pitch_deg, glm::vec3 sun,
+                        MaterialMode materials = MaterialMode::Splat) {
   FogAlone r;
   testing::ReferenceScene scene(std::move(field));
   EXPECT_TRUE(scene.ok());
@@ -380,6 +381,7 @@ FogAlone renderFogAlone(Heightfield field, glm::dvec3 camera, double pitch_deg, 
   fs.camera.yaw_deg = 90.0;
   fs.camera.pitch_deg = pitch_deg;
   fs.sunDirection = sun;
+  fs.materials = materials;
   fs.sky.model = SkyModel::Physical;
   fs.sky.aerialPerspective = false;  // the fog alone
   fs.terrainShadows = TerrainShadows::Off;
@@ -411,9 +413,11 @@ TEST(AtmosphereGLTest, HeightFogIsContinuousAcrossTheCameraAltitudePlane) {
     for (int i = 0; i < n; ++i) ramp.at(i, j) = 100.0f + 0.05f * float(i) * 20.0f;
   ramp.updateRange();
   // The ramp is at 200 m at x = 2000, 1500 m ahead; the physical sky's view differs above and below the
-  // horizon.
-  const FogAlone r =
-      renderFogAlone(std::move(ramp), {500.0, 200.0, 2560.0}, -2.0, directionFromAngles(200, 40));
+  // horizon. The fogged-minus-unfogged image holds the surface's colour (the fog dims it), so the ramp is
+  // drawn with the colour map alone: the splat's texture detail (stone edges, its anti-tiling copies' switch)
+  // would be row-to-row changes of its own.
+  const FogAlone r = renderFogAlone(std::move(ramp), {500.0, 200.0, 2560.0}, -2.0,
+                                    directionFromAngles(200, 40), MaterialMode::Texture);
   ASSERT_FALSE(r.fogged.empty());
   const FrameSettings& fs = r.fs;
   const std::vector<float>&fogged = r.fogged, &clear = r.clear;

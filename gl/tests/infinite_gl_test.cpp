@@ -18,6 +18,7 @@
 #include "krajina/core/tile_window.h"
 #include "krajina/gl/render_target.h"
 #include "krajina/gl/renderer.h"
+#include "krajina/gl/splat_cache.h"
 
 namespace krajina::gl {
 namespace {
@@ -226,31 +227,46 @@ TEST(InfiniteGLTest, TheWindowCoversTheViewAndMovesWithoutAnEdge) {
 
 // The same at eye height: 12 m above the ground, 35° down, the lower half is the splat's near ground, where
 // the layers' texture coordinates and the switch between their anti-tiling copies (splat.glsl's copySwitch)
-// show; both are the world's, so the window's move leaves the ground's texture where it was.
+// show; both are the world's, so the window's move leaves the ground's texture where it was. Drawn directly
+// and through the splat cache (a small layout, filled whole in each frame; the move invalidates it).
 TEST(InfiniteGLTest, TheNearGroundsTextureStaysPutWhenTheWindowMoves) {
   testing::context().debug().reset();
-  StreamedWorld world;
-  ASSERT_NO_FATAL_FAILURE(makeStreamedWorld(world));
-  const WindowContents first = world.window->current();
-  world.eye.y = world.ground(first) + 12.0;
-  auto renderer = Renderer::create(*first.field, *std::static_pointer_cast<LodMethod>(first.prepared),
-                                   streamedOptions(first.origin_m));
-  ASSERT_TRUE(renderer) << renderer.error().message;
-  const WindowContents moved = moveEast(world, 0.0);
-  world.eye.y = world.ground(moved) + 12.0;
-  FrameSettings fs = frameAt(first, world.eye);
-  fs.camera.pitch_deg = -35.0;
-  RenderTarget target(fs.width_px, fs.height_px);
-  const auto old_window = testing::renderRgb(**renderer, target, fs, select(first, fs));
-  auto [splat, colour] = mapsFor(moved, **renderer);
-  ASSERT_TRUE((*renderer)->replaceTerrain(*moved.field, std::move(splat), std::move(colour), moved.origin_m));
-  const double pitch = fs.camera.pitch_deg;
-  fs = frameAt(moved, world.eye);
-  fs.camera.pitch_deg = pitch;
-  const auto after = testing::renderRgb(**renderer, target, fs, select(moved, fs));
-  testing::saveForInspection("infinite_near_before_move", old_window, fs.width_px, fs.height_px);
-  testing::saveForInspection("infinite_near_moved", after, fs.width_px, fs.height_px);
-  expectLowerHalfKept(after, old_window, fs, "window move at eye height");
+  for (const bool cache : {false, true}) {
+    SCOPED_TRACE(cache ? "splat cache" : "direct splat");
+    StreamedWorld world;
+    ASSERT_NO_FATAL_FAILURE(makeStreamedWorld(world));
+    const WindowContents first = world.window->current();
+    world.eye.y = world.ground(first) + 12.0;
+    RendererOptions options = streamedOptions(first.origin_m);
+    options.splatCache = {256, 8, 1.0 / 128.0, 8};
+    auto renderer =
+        Renderer::create(*first.field, *std::static_pointer_cast<LodMethod>(first.prepared), options);
+    ASSERT_TRUE(renderer) << renderer.error().message;
+    const WindowContents moved = moveEast(world, 0.0);
+    world.eye.y = world.ground(moved) + 12.0;
+    const auto frame = [&](const WindowContents& w) {
+      FrameSettings fs = frameAt(w, world.eye);
+      fs.camera.pitch_deg = -35.0;
+      fs.splatCache = cache;
+      return fs;
+    };
+    FrameSettings fs = frame(first);
+    RenderTarget target(fs.width_px, fs.height_px);
+    const auto old_window = testing::renderRgb(**renderer, target, fs, select(first, fs));
+    auto [splat, colour] = mapsFor(moved, **renderer);
+    ASSERT_TRUE(
+        (*renderer)->replaceTerrain(*moved.field, std::move(splat), std::move(colour), moved.origin_m));
+    fs = frame(moved);
+    const auto after = testing::renderRgb(**renderer, target, fs, select(moved, fs));
+    if (cache) {
+      ASSERT_NE((*renderer)->splatCache(), nullptr);
+      EXPECT_GT((*renderer)->splatCache()->stats().validLevels, 0);
+    }
+    testing::saveForInspection(cache ? "infinite_near_cached_moved" : "infinite_near_moved", after,
+                               fs.width_px, fs.height_px);
+    expectLowerHalfKept(after, old_window, fs,
+                        cache ? "window move at eye height, cached" : "window move at eye height");
+  }
   EXPECT_EQ(testing::context().debug().errorCount(), 0u);
 }
 

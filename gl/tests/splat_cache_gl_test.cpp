@@ -96,7 +96,7 @@ TEST_F(SplatCacheGLTest, TheCachedSplatLooksLikeTheDirectOne) {
     const Difference d = difference(direct, cached);
     RecordProperty("mean_abs_difference_" + name, std::to_string(d.mean));
     RecordProperty("p95_abs_difference_" + name, std::to_string(d.p95));
-    // Measured: mean 1.3, p95 5 at eye height; 0.3 and 1 from above.
+    // Measured: mean 1.4, p95 5 at eye height; 0.5 and 2 from above (after the cache in RGBA8).
     EXPECT_LT(d.mean, 2.5) << "p95 " << d.p95;
     EXPECT_LE(d.p95, 8.0) << "mean " << d.mean;
     EXPECT_GT(scene.renderer->splatCache()->stats().validLevels, 0);

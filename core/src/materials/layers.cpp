@@ -132,8 +132,10 @@ LayerRecipe recipe(MaterialLayer layer, std::uint32_t seed) {
                 const float grain = fbm(u, v, 48, 2, s + 3);
                 const Cells grit = cellular(u, v, 43, s + 31);
                 const float gravel = std::clamp((grit.f2 - grit.f1) * 3.0f, 0.0f, 1.0f);
+                // The stones stand on the gravel (0.30–0.36), their tilted tops within 0.46–0.96: never
+                // below it, never clipped at 1.
                 const float h =
-                    rise * (0.55f + 0.8f * slant + 0.1f * grain) + (1.0f - rise) * (0.3f + 0.06f * gravel);
+                    0.3f + (1.0f - rise) * 0.06f * gravel + rise * (0.3f + 0.4f * slant + 0.1f * grain);
                 const float shade = 0.6f + 0.4f * unit(stone.id);
                 const glm::vec3 grey =
                     mix({0.30f, 0.30f, 0.29f}, {0.36f, 0.31f, 0.25f}, unit(stone.id * 0x27d4eb2fu));

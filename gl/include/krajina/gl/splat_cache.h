@@ -4,8 +4,11 @@
 //
 //   albedo   GL_TEXTURE_2D_ARRAY, RGBA8, n × n × slots, GL_REPEAT (toroidal), bilinear, no mips (the levels
 //            are the mips): the square root of the splat's linear albedo, the macro variation in it (a
-//            gamma-2 encoding, as fine as sRGB's in the darks; squared where read)
-//   tilt     the same format: the layers' normal tilt (view independent), tilt · 0.5 + 0.5
+//            gamma-2 encoding, squared where read: its step is within 1.45× of sRGB's down to a linear 0.003,
+//            finer below 0.0015; filtered in that encoding, so a bilinear read between contrasting texels
+//            is a little darker than sRGB's linear filtering)
+//   tilt     the same format: the layers' normal tilt (view independent), (tilt · 127 + 127) / 255, so that
+//            no tilt is a whole byte (127)
 //            Both are plain 8-bit unorm formats, which llvmpipe filters in its fast 8-bit path (sRGB and
 //            RGB10_A2 take its float path): the near pass 0.89–0.98× and the fill 0.87–0.94× by CPU.
 //   fill     its own pass per slot with texels to fill ("splat cache fill"): splat_cache_fill.frag into the
@@ -74,7 +77,7 @@ class SplatCache {
   const SplatCacheSchedule& schedule() const { return schedule_; }
   const SplatCacheLayout& layout() const { return schedule_.layout(); }
   // Tests: slot s's texels by address, row-major, RGBA8 bytes as GL reads them (albedo: the square root of
-  // the linear albedo; tilt: tilt · 0.5 + 0.5).
+  // the linear albedo; tilt: tilt · 127 + 127).
   std::vector<std::uint32_t> readSlot(int slot, bool tilt) const;
 
  private:
