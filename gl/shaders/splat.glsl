@@ -1,14 +1,13 @@
 // Texture splatting (gl/terrain_materials.h), shared by the terrain's pixels (material.glsl) and the splat
 // cache's fill (splat_cache_fill.frag), so the cached splat is the same function as the direct one.
 //
-// Per point: the two layers of largest weight in the splat map (bilinear), each read
-// with an anti-tiling scheme (two copies at random offsets, switched by a smooth noise over the ground, the
-// same for every layer: Quilez, "Texture repetition", technique 3; the copies blended by their heights across
-// the switch),
-// projected from above and, on slopes steeper than biplanarBelow, also on
-// the dominant side plane (Quilez's biplanar mapping: the two best of the three projections), blended by
-// their heights (Mishkinis, "Advanced Terrain Texture Splatting", 2013), the layer normals added to the
-// terrain's (UDN blend); a macro variation darkens and lightens by tens of metres.
+// Per point: the two layers of largest weight in the splat map (bilinear), each read with an anti-tiling
+// scheme (two copies at random offsets, switched by a smooth noise over the ground, the same for every layer:
+// Quilez, "Texture repetition", technique 3; the copies blended by their heights across the switch),
+// projected from above and, on slopes steeper than biplanarBelow, also on the dominant side plane (Quilez's
+// biplanar mapping: the two best of the three projections), blended by their heights (Mishkinis, "Advanced
+// Terrain Texture Splatting", 2013), the layer normals added to the terrain's (UDN blend); a macro variation
+// darkens and lightens by tens of metres.
 #include "frame.glsl"
 #include "shading_variant.glsl"
 

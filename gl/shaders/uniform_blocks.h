@@ -31,9 +31,10 @@
 #define KRAJINA_LIGHTING_LIGHTMAP 1
 // The splat cache's active levels at most (SplatCacheBlock; core/splat_cache.h's slots).
 #define KRAJINA_SPLAT_CACHE_MAX_LEVELS 16
-// splat.glsl's copySwitch (the anti-tiling copies' switch): a lattice cell per this many metres, repeating every
-// KRAJINA_SPLAT_SWITCH_PERIOD cells (a power of two). 7.7 m: the period (492.8 m) is no whole number of any
-// built-in layer's repeat (3–12 m), so the layers' textures and their copies' choice do not repeat together.
+// splat.glsl's copySwitch (the anti-tiling copies' switch): a lattice cell per this many metres, repeating
+// every KRAJINA_SPLAT_SWITCH_PERIOD cells (a power of two). 7.7 m: the period (492.8 m) is no whole number of
+// any built-in layer's repeat (3–12 m), so the layers' textures and their copies' choice do not repeat
+// together.
 #define KRAJINA_SPLAT_SWITCH_CELL_M 7.7
 #define KRAJINA_SPLAT_SWITCH_PERIOD 64
 // Sky models (SkyBlock::model; core/sky.h SkyModel has the same order).
@@ -106,8 +107,8 @@ KRAJINA_BLOCK(MaterialBlock, KRAJINA_UBO_MATERIAL) {
   // World-anchored texture coordinates (a streamed window's field has its own origin, tile_window.h): the
   // texture coordinate of the field's sample (0, 0), fract(origin_m · repeats per metre), for x and z; the
   // shader adds it to local metres · repeats per metre, so a window move does not shift the pattern.
-  vec4 layerUvOrigin[4];   // layer 2k: xy, layer 2k + 1: zw
-  vec4 detailUvOrigin;     // xy: the detail texture's, zw: the macro variation's
+  vec4 layerUvOrigin[4];  // layer 2k: xy, layer 2k + 1: zw
+  vec4 detailUvOrigin;    // xy: the detail texture's, zw: the macro variation's
   // splat: the anti-tiling switch's lattice (splat.glsl's copySwitch: a cell per KRAJINA_SPLAT_SWITCH_CELL_M,
   // repeating every KRAJINA_SPLAT_SWITCH_PERIOD cells) at the field's sample (0, 0), in cells, 0..period; zw
   // unused.
