@@ -24,11 +24,15 @@ vec2 layerUvOrigin(int l) {
   return (l & 1) == 0 ? o.xy : o.zw;
 }
 
-vec2 randomOffset(float cell, int layer) {
-  uint h = uint(int(cell) * 1103 + layer * 7919) * 0x9E3779B9u;
+// The hashes' shared bit mixing (the first rounds of MurmurHash3's finaliser).
+uint mixBits(uint h) {
   h ^= h >> 15;
   h *= 0x85EBCA6Bu;
-  h ^= h >> 13;
+  return h ^ (h >> 13);
+}
+
+vec2 randomOffset(float cell, int layer) {
+  uint h = mixBits(uint(int(cell) * 1103 + layer * 7919) * 0x9E3779B9u);
   return vec2(float(h & 0xFFFFu), float(h >> 16)) * (1.0 / 65536.0);
 }
 
@@ -40,10 +44,7 @@ vec2 randomOffset(float cell, int layer) {
 // 1/255, which the eight switches across its range turned into pixel-stepped seams across the stones.
 float latticeUnit(vec2 cell) {
   ivec2 c = ivec2(cell) & (KRAJINA_SPLAT_SWITCH_PERIOD - 1);
-  uint h = uint(c.x) * 0x8DA6B343u ^ uint(c.y) * 0xD8163841u;
-  h ^= h >> 15;
-  h *= 0x85EBCA6Bu;
-  h ^= h >> 13;
+  uint h = mixBits(uint(c.x) * 0x8DA6B343u ^ uint(c.y) * 0xD8163841u);
   h *= 0xC2B2AE35u;
   h ^= h >> 16;
   return float(h >> 8) * (1.0 / 16777215.0);
@@ -142,6 +143,13 @@ struct SplatTexel {
   vec3 albedo;
   vec3 tilt;
 };
+
+// The splat cache's 8-bit texels (gl/splat_cache.h), written by its fill and read by the terrain's pixels:
+// the albedo's square root (gamma 2), and (tilt · 127 + 127) / 255, so that no tilt is a whole byte.
+vec3 encodeCacheAlbedo(vec3 albedo) { return sqrt(max(albedo, vec3(0.0))); }
+vec3 decodeCacheAlbedo(vec3 stored) { return stored * stored; }
+vec3 encodeCacheTilt(vec3 tilt) { return (tilt * 127.0 + 127.0) * (1.0 / 255.0); }
+vec3 decodeCacheTilt(vec3 stored) { return (stored * 255.0 - 127.0) * (1.0 / 127.0); }
 
 SplatTexel splatTexel(vec3 world, Footprint fp, vec3 n, vec2 map_uv, float variation) {
   vec4 w0 = texture(u_splat0, map_uv), w1 = texture(u_splat1, map_uv);

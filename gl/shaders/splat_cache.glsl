@@ -33,9 +33,8 @@ SplatTexel splatCacheFetch(vec4 lv, vec2 xz) {
   vec3 uv = vec3(xz * lv.z - floor(lv.xy * lv.z), max(lv.w, 0.0));
   SplatTexel t;
   // The levels have one mip each: an explicit level 0 (these reads may sit in non-uniform control flow).
-  vec3 root = textureLod(u_splat_cache_albedo, uv, 0.0).rgb;
-  t.albedo = root * root;
-  t.tilt = (textureLod(u_splat_cache_tilt, uv, 0.0).rgb * 255.0 - 127.0) * (1.0 / 127.0);
+  t.albedo = decodeCacheAlbedo(textureLod(u_splat_cache_albedo, uv, 0.0).rgb);
+  t.tilt = decodeCacheTilt(textureLod(u_splat_cache_tilt, uv, 0.0).rgb);
   return t;
 }
 

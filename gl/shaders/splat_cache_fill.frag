@@ -12,8 +12,8 @@
 // metres.
 layout(location = 0) uniform vec4 u_fill;
 
-layout(location = 0) out vec4 out_albedo;  // sqrt(linear albedo) (gl/splat_cache.h)
-layout(location = 1) out vec4 out_tilt;    // (tilt · 127 + 127) / 255: no tilt is the byte 127
+layout(location = 0) out vec4 out_albedo;  // encodeCacheAlbedo (splat.glsl)
+layout(location = 1) out vec4 out_tilt;    // encodeCacheTilt (splat.glsl)
 
 void main() {
   vec2 g = floor(gl_FragCoord.xy) + u_fill.xy;
@@ -31,6 +31,6 @@ void main() {
   vec2 map_uv = (sample_pos + 0.5) / vec2(terrain.widthSamples, terrain.heightSamples);
   float variation = texture(u_detail, macroUv(xz)).r;
   SplatTexel st = splatTexel(world, fp, n, map_uv, variation);
-  out_albedo = vec4(sqrt(max(st.albedo, vec3(0.0))), 1.0);
-  out_tilt = vec4((st.tilt * 127.0 + 127.0) * (1.0 / 255.0), 1.0);
+  out_albedo = vec4(encodeCacheAlbedo(st.albedo), 1.0);
+  out_tilt = vec4(encodeCacheTilt(st.tilt), 1.0);
 }
