@@ -38,7 +38,7 @@ Surface terrainSurface(vec3 world, vec3 n, vec2 map_uv) {
   // The splat read back from the cache (the program variant of splat with the cache: no layer reads).
   if (KRAJINA_MATERIALS_MODE == KRAJINA_MATERIALS_SPLAT) {
     float far_c = smoothstep(material.splatNear_m, material.splatFar_m, length(world - frame.cameraPos.xyz));
-    SplatTexel cached = cachedSplat(world.xz, fp, colour);
+    SplatTexel cached = cachedSplat(world.xz, fp, colour, far_c < 1.0);
     s.albedo = mix(cached.albedo, colour, far_c);
     s.normal = normalize(mix(normalize(n + cached.tilt), n, far_c));
     return s;

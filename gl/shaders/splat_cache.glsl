@@ -8,10 +8,13 @@
 // and at least the level whose window reaches the point (from its Chebyshev distance to the camera, so the
 // outer half of each window blends into the next coarser level and no edge shows). The two levels around it
 // are blended over the middle of the fraction (below; 2 or 4 bilinear fetches; the levels are the mips).
-// Where a level is not valid or does not hold the point (it lags the camera: its exact window, a texel of
-// margin, a ramp of blendTexels; or it lies beyond the levels filled, core/splat_cache.h), its share passes to
-// the next coarser one, and that one's to the colour map times the macro variation, the splat's look where
-// its layers average out (also beyond the coarsest level).
+// Where a level does not hold the point (it lags the camera: its exact window, a texel of margin, a ramp of
+// blendTexels), its share passes to the next level; where it is not valid (the camera outran it, and it is
+// being refilled), its entry is the next valid coarser level's (gl/splat_cache.cpp), read in its place;
+// what no level holds (beyond the levels filled, or before the first fill) is the colour map times the macro
+// variation: the layers' mean colours, which differ from the splat's where height blending picks one layer
+// of two (before the stand-ins, a camera outrunning the fine levels saw an olive band under it, with an edge
+// where the cache took over).
 layout(binding = KRAJINA_TEX_SPLAT_CACHE_ALBEDO) uniform sampler2DArray u_splat_cache_albedo;
 layout(binding = KRAJINA_TEX_SPLAT_CACHE_TILT) uniform sampler2DArray u_splat_cache_tilt;
 
@@ -46,7 +49,9 @@ SplatTexel splatCacheFetch(vec4 lv, vec2 xz) {
 // of the full blend's.
 const float kSplatCacheBlendFrom = 0.3, kSplatCacheBlendTo = 0.7;
 
-SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour) {
+// The cached splat at xz (colour: the colour map's there); nothing is read where `wanted` is false (the pixel
+// shows the colour map alone).
+SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour, bool wanted) {
   float footprint = max(length(fp.dx.xz), length(fp.dy.xz));
   vec2 away = abs(xz - frame.cameraPos.xz);
   float reach = max(away.x, away.y) * splatCache.invReach0;
@@ -55,16 +60,23 @@ SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour) {
   float f = clamp(lambda - float(a), 0.0, 1.0);
   f = smoothstep(kSplatCacheBlendFrom, kSplatCacheBlendTo, f);
   vec4 lv1 = splatCache.level[a], lv2 = splatCache.level[a + 1];
+  // An entry with the next one's layer stands in for a level that is not valid (the camera outran it): it
+  // holds the next valid coarser level (gl/splat_cache.cpp), whose share is then the whole.
+  if (lv1.w == lv2.w) f = 1.0;
   float c1 = splatCacheCoverage(a, lv1, xz), c2 = splatCacheCoverage(a + 1, lv2, xz);
-  float w1 = (1.0 - f) * c1;
-  float w2 = (1.0 - w1) * c2;
-  vec2 macro_uv = macroUv(xz);
-  // The macro variation by the implicit derivatives (this runs in uniform control flow): those of macro_uv
-  // are the footprint's times the tile scale, the gradients an explicit textureGrad would pass.
-  float macro = texture(u_detail, macro_uv).r;
+  float w1 = wanted ? (1.0 - f) * c1 : 0.0;
+  float w2 = wanted ? (1.0 - w1) * c2 : 0.0;
+  float rest = wanted ? 1.0 - w1 - w2 : 0.0;
   SplatTexel out_s;
-  out_s.albedo = colour * (0.8 + 0.4 * macro) * (1.0 - w1 - w2);
+  out_s.albedo = vec3(0.0);
   out_s.tilt = vec3(0.0);
+  // Where no level holds the point (beyond the levels filled, or before they are), the colour map times the
+  // macro variation. Its read sits in a loop run while a pixel of the block needs it, so with explicit
+  // gradients: those of macro_uv, taken here in uniform control flow.
+  vec2 macro_uv = macroUv(xz);
+  vec2 macro_dx = dFdx(macro_uv), macro_dy = dFdy(macro_uv);
+  for (int k = 0; k < (rest > 0.0 ? 1 : 0); ++k)
+    out_s.albedo = colour * (0.8 + 0.4 * textureGrad(u_detail, macro_uv, macro_dx, macro_dy).r) * rest;
   // Levels a and a + 1 from the first with a weight to the last (bounds that vary per pixel: a loop the
   // compiler keeps).
   for (int k = w1 > 0.0 ? 0 : 1; k < (w2 > 0.0 ? 2 : 1); ++k) {

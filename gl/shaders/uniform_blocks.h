@@ -128,7 +128,8 @@ KRAJINA_BLOCK(SplatCacheBlock, KRAJINA_UBO_SPLAT_CACHE) {
   // Active level k (texels t·2^k, t = 1 / invFinestTexel), one vec4 so that a pixel reads one per level
   // (an index that varies per pixel: a gather on a software rasteriser): xy: its window's lower corner in
   // local metres (the window holds n × n texels from there; a bilinear read is exact a texel inside), z: 1 /
-  // (n · texel) (repeats per metre), w: its layer in the arrays, −1 while it is not valid.
+  // (n · texel) (repeats per metre), w: its layer in the arrays. A level that is not valid holds the next
+  // valid coarser level's entry (its stand-in: splat_cache.glsl), −1 where none is.
   vec4 level[KRAJINA_SPLAT_CACHE_MAX_LEVELS];
   float invFinestTexel;  // 1 / the texel of active level 0, per metre
   int levels;            // active levels

@@ -132,15 +132,23 @@ int SplatCache::update(const SplatCacheFrame& f, const Heightfield& field, const
   u.invReach0 = float(1.0 / (reliable * l.texel_m(first)));
   u.texels = float(n);
   stats_.validLevels = 0;
-  for (int k = 0; k < l.slots(); ++k) {
+  // Coarse to fine: an active level that is not valid (the camera outran it, or it is being refilled) gets
+  // the entry of the next valid coarser one, whose layer the shader then reads in its place
+  // (splat_cache.glsl: an entry with its successor's layer), rather than the colour map; −1 where none is
+  // valid, and past the active levels.
+  for (glm::vec4& entry : u.level) entry = glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+  for (int k = l.slots() - 1; k >= 0; --k) {
     const int level = first + k;
     const int s = schedule_.slotOf(level);
     const SplatCacheSchedule::Slot& sl = schedule_.slot(s);
     const bool valid = sl.level == level && sl.valid;
     stats_.validLevels += valid;
     const double t = l.texel_m(level);
-    u.level[k] = glm::vec4(float(sl.origin.x * t), float(sl.origin.y * t), float(1.0 / (double(n) * t)),
-                           valid ? float(s) : -1.0f);
+    if (valid)
+      u.level[k] =
+          glm::vec4(float(sl.origin.x * t), float(sl.origin.y * t), float(1.0 / (double(n) * t)), float(s));
+    else if (k + 1 < l.slots())
+      u.level[k] = u.level[k + 1];
   }
   glNamedBufferSubData(ubo_.id(), 0, sizeof(u), &u);
   stats_.lastCpu_ms = msSince(t0);

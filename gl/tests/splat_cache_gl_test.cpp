@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include <glm/common.hpp>
+#include <glm/vec3.hpp>
+
 #include "gl_test_support.h"
 #include "krajina/core/sun.h"
 #include "krajina/gl/shaders.h"
@@ -142,6 +145,45 @@ TEST_F(SplatCacheGLTest, TheNearGroundKeepsItsDetail) {
   // Neither blurred nor sharpened beside the direct splat (measured: 608–693 against 680).
   EXPECT_GT(e_cached, 0.7 * e_direct) << e_cached << " vs " << e_direct;
   EXPECT_LT(e_cached, 1.5 * e_direct) << e_cached << " vs " << e_direct;
+}
+
+// The mean of each channel over rows [y0, y1).
+glm::dvec3 meanColour(const std::vector<std::uint8_t>& rgb, int y0, int y1) {
+  glm::dvec3 sum(0.0);
+  for (std::size_t k = std::size_t(y0) * kW * 3; k < std::size_t(y1) * kW * 3; k += 3)
+    sum += glm::dvec3(rgb[k], rgb[k + 1], rgb[k + 2]);
+  return sum / double(std::size_t(y1 - y0) * kW);
+}
+
+// A camera that outruns the fine levels (a move of 12 m at eye height with a budget that only the coarse
+// levels' strips fit: the finest levels are refilled whole, over frames, and are not valid meanwhile): the
+// near ground reads the next valid coarser level, blurred but the splat's colour, instead of the colour map
+// times the macro variation, whose colour differs where height blending picks one layer of two (an olive
+// band with an edge where the cache took over, before).
+TEST_F(SplatCacheGLTest, TheNearGroundReadsACoarserLevelWhileTheFineOnesRefill) {
+  FrameSettings fs = groundFrame(scene.field);
+  fs.splatCache = true;
+  (void)render(fs);  // every level filled
+  fs.camera.position_m.z -= 12.0;
+  fs.camera.position_m.y =
+      double(scene.field.sampleBilinear(float(fs.camera.position_m.x), float(fs.camera.position_m.z))) + 1.8;
+  fs.splatCacheBudget_texels = 30000;
+  const auto outrun = render(fs);
+  const SplatCache& cache = *scene.renderer->splatCache();
+  const SplatCacheStats stats = cache.stats();
+  fs.splatCacheBudget_texels = 0;
+  fs.splatCache = false;
+  const auto direct = render(fs);
+  testing::saveForInspection("splatcache-outrun-cached", outrun, kW, kH);
+  testing::saveForInspection("splatcache-outrun-direct", direct, kW, kH);
+  // The move left the finest levels invalid (4 of 10 here), the one the nearest ground needs among them.
+  EXPECT_FALSE(cache.schedule().slot(cache.schedule().slotOf(stats.firstLevel)).valid);
+  EXPECT_LE(stats.validLevels, cache.layout().slots() - 3) << stats.validLevels;
+  // The near ground (the bottom third) in the direct splat's colour. Measured: each channel's mean within 4.5
+  // of the direct's (the colour map times the macro variation before: 15.5 off in red).
+  const glm::dvec3 off = glm::abs(meanColour(outrun, 2 * kH / 3, kH) - meanColour(direct, 2 * kH / 3, kH));
+  RecordProperty("near_ground_mean_colour_off", std::to_string(std::max({off.x, off.y, off.z})));
+  EXPECT_LT(std::max({off.x, off.y, off.z}), 7.0) << off.x << " " << off.y << " " << off.z;
 }
 
 // materials_gl_test.cpp's shimmer measure with the cache: the camera moves half a metre (the cache's fine

@@ -18,7 +18,8 @@
 // Per frame (update): the active levels from the camera's height above the ground under it and the frame's
 // pixel angle (SplatCacheLayout::firstLevel, then every slot), the schedule's fills for this frame within the
 // budget (coarse levels first), then the SplatCache block (uniform_blocks.h) that says which levels are valid
-// where. The cache is in the field's local metres: a new field (a streamed window's move) invalidates it.
+// where (a level that is not valid gets the next valid coarser one's entry, so its pixels read that one). The
+// cache is in the field's local metres: a new field (a streamed window's move) invalidates it.
 // Memory: slots · n² · 8 bytes (72 MiB at the default n = 1024, 9 slots).
 #pragma once
 
