@@ -22,19 +22,31 @@ float unit(std::uint32_t h) {
   return float(h >> 8) * (1.0f / 16777215.0f);
 }  // 0..1
 
+// a mod period (0..period − 1) for any a.
+int wrapCell(int a, int period) {
+  const int m = a % period;
+  return m < 0 ? m + period : m;
+}
+// The next cell of a wrapped one.
+int nextCell(int a, int period) {
+  return a + 1 == period ? 0 : a + 1;
+}
+
 // Periodic value noise, 0..1: `period` lattice cells across the unit square.
 float periodicValue(float u, float v, int period, std::uint32_t seed) {
   const float x = u * float(period), z = v * float(period);
   const float fx = std::floor(x), fz = std::floor(z);
-  const int ix = int(fx), iz = int(fz);
   const float tx = x - fx, tz = z - fz;
   const float sx = tx * tx * (3.0f - 2.0f * tx), sz = tz * tz * (3.0f - 2.0f * tz);
+  // The lattice's corners wrapped once (a division per corner per call cost more than the rest of it).
+  const int ix = wrapCell(int(fx), period), iz = wrapCell(int(fz), period);
+  const int jx = nextCell(ix, period), jz = nextCell(iz, period);
   const auto at = [&](int a, int b) {
-    return unit(materials::hashLattice(std::uint32_t(((a % period) + period) % period),
-                                       std::uint32_t(((b % period) + period) % period), seed));
+    return unit(materials::hashLattice(std::uint32_t(a), std::uint32_t(b), seed));
   };
-  const float top = at(ix, iz) + sx * (at(ix + 1, iz) - at(ix, iz));
-  const float bottom = at(ix, iz + 1) + sx * (at(ix + 1, iz + 1) - at(ix, iz + 1));
+  const float a00 = at(ix, iz), a10 = at(jx, iz), a01 = at(ix, jz), a11 = at(jx, jz);
+  const float top = a00 + sx * (a10 - a00);
+  const float bottom = a01 + sx * (a11 - a01);
   return top + sz * (bottom - top);
 }
 
@@ -62,11 +74,15 @@ Cells cellular(float u, float v, int period, std::uint32_t seed) {
   // The squared distances compared, two square roots at the end (std::hypot per cell cost more than the
   // rest of the search).
   Cells c{81.0f, 81.0f, 0};
+  // The 3 × 3 cells' wrapped lattice coordinates, each wrapped once.
+  const int wx0 = wrapCell(ix - 1, period), wz0 = wrapCell(iz - 1, period);
+  const int wx[3] = {wx0, nextCell(wx0, period), nextCell(nextCell(wx0, period), period)};
+  const int wz[3] = {wz0, nextCell(wz0, period), nextCell(nextCell(wz0, period), period)};
   for (int dz = -1; dz <= 1; ++dz)
     for (int dx = -1; dx <= 1; ++dx) {
       const int cx = ix + dx, cz = iz + dz;
-      const std::uint32_t h = materials::hashLattice(std::uint32_t(((cx % period) + period) % period),
-                                                     std::uint32_t(((cz % period) + period) % period), seed);
+      const std::uint32_t h =
+          materials::hashLattice(std::uint32_t(wx[dx + 1]), std::uint32_t(wz[dz + 1]), seed);
       const float px = float(cx) + 0.1f + 0.8f * unit(h),
                   pz = float(cz) + 0.1f + 0.8f * unit(h * 0x9e3779b9u);
       const float ox = x - px, oz = z - pz, d2 = ox * ox + oz * oz;
@@ -116,34 +132,53 @@ LayerRecipe recipe(MaterialLayer layer, std::uint32_t seed) {
                                       {0.30f, 0.25f, 0.19f}, 0.6f * tint)};
               }};
     case MaterialLayer::Scree:
-      // Angular fragments packed edge to edge over gravel. Each stone is a cell of a warped Voronoi diagram
-      // (so no two have the same outline), raised by its distance to the cell's edge (F2 − F1: straight
-      // edges and narrow joints, not round pebbles), its top tilted by the cell's own random slope (facets
-      // that take the light each its own way) and its colour a grey of its own; the gravel, a finer cell
-      // size, shows in the joints.
+      // Talus: angular fragments of three sizes lying over one another on gravel. Each size is a warped
+      // Voronoi diagram (no two outlines alike) whose cells are stones raised by their distance to the
+      // cell's edge (F2 − F1: straight edges, not round pebbles), each shrunk within its cell by a gap of its
+      // own (sizes that vary, some cells empty); the larger sizes lie higher, so where a stone stands the
+      // surface is the highest of the three (a big stone over the smaller ones, which fill its gaps). Each
+      // stone's top is tilted by its own random slope (facets that take the light each its own way), its
+      // colour a grey of its own; the low parts between them are darker (less sky reaches them).
       return {4.0f, 4.0f, [s](float u, float v) {
-                const float wu = u + 0.035f * (fbm(u, v, 6, 2, s + 21) - 0.5f);
-                const float wv = v + 0.035f * (fbm(u, v, 6, 2, s + 23) - 0.5f);
-                const Cells stone = cellular(wu, wv, 11, s);
-                const float body = std::clamp((stone.f2 - stone.f1 - 0.05f) * 3.0f, 0.0f, 1.0f);
-                const float rise = body * body * (3.0f - 2.0f * body);
-                const float slant = (unit(stone.id * 0x85ebca6bu) - 0.5f) * stone.dx +
-                                    (unit(stone.id * 0xc2b2ae35u) - 0.5f) * stone.dz;
+                const float wu = u + 0.03f * (fbm(u, v, 6, 2, s + 21) - 0.5f);
+                const float wv = v + 0.03f * (fbm(u, v, 6, 2, s + 23) - 0.5f);
                 const float grain = fbm(u, v, 48, 2, s + 3);
-                const Cells grit = cellular(u, v, 43, s + 31);
+                const Cells grit = cellular(u, v, 47, s + 31);
                 const float gravel = std::clamp((grit.f2 - grit.f1) * 3.0f, 0.0f, 1.0f);
-                // The stones stand on the gravel (0.30–0.36), their tilted tops within 0.46–0.96: never
-                // below it, never clipped at 1.
-                const float h =
-                    0.3f + (1.0f - rise) * 0.06f * gravel + rise * (0.3f + 0.4f * slant + 0.1f * grain);
-                const float shade = 0.6f + 0.4f * unit(stone.id);
+                // The gravel bed: 0.20–0.26.
+                float h = 0.2f + 0.06f * gravel;
+                std::uint32_t top_id = 0;
+                float top_rise = 0.0f;
+                struct Size {
+                  int period;
+                  float base, lift, max_gap;
+                  std::uint32_t seed;
+                };
+                for (const Size& z : {Size{5, 0.36f, 0.52f, 0.3f, s}, Size{11, 0.28f, 0.36f, 0.35f, s + 41},
+                                      Size{23, 0.22f, 0.2f, 0.35f, s + 57}}) {
+                  const Cells c = cellular(wu, wv, z.period, z.seed);
+                  const float gap = 0.04f + z.max_gap * unit(c.id * 0x165667b1u);
+                  const float body = std::clamp((c.f2 - c.f1 - gap) * 5.0f, 0.0f, 1.0f);
+                  const float rise = body * body * (3.0f - 2.0f * body);
+                  const float slant =
+                      (unit(c.id * 0x85ebca6bu) - 0.5f) * c.dx + (unit(c.id * 0xc2b2ae35u) - 0.5f) * c.dz;
+                  const float stone =
+                      z.base + rise * (z.lift * (0.8f + 0.35f * slant) + 0.12f * (grain - 0.5f));
+                  if (rise > 0.0f && stone > h) {
+                    h = stone;
+                    top_id = c.id;
+                    top_rise = rise;
+                  }
+                }
+                const float shade = 0.6f + 0.4f * unit(top_id);
                 const glm::vec3 grey =
-                    mix({0.30f, 0.30f, 0.29f}, {0.36f, 0.31f, 0.25f}, unit(stone.id * 0x27d4eb2fu));
+                    mix({0.30f, 0.30f, 0.29f}, {0.36f, 0.31f, 0.25f}, unit(top_id * 0x27d4eb2fu));
                 const glm::vec3 rock = grey * shade * (0.85f + 0.3f * grain);
                 const glm::vec3 chips =
-                    mix({0.06f, 0.055f, 0.05f},
+                    mix({0.09f, 0.085f, 0.075f},
                         glm::vec3{0.24f, 0.22f, 0.20f} * (0.6f + 0.4f * unit(grit.id)), gravel);
-                return Surface{h, mix(chips, rock, rise)};
+                const float cavity = 0.55f + 0.45f * std::clamp((h - 0.2f) / 0.5f, 0.0f, 1.0f);
+                return Surface{std::min(h, 1.0f), mix(chips, rock, top_rise) * cavity};
               }};
     case MaterialLayer::Grass:
     case MaterialLayer::DryGrass: {
