@@ -11,10 +11,10 @@
 // Where a level does not hold the point (it lags the camera: its exact window, a texel of margin, a ramp of
 // blendTexels), its share passes to the next level; where it is not valid (the camera outran it, and it is
 // being refilled), its entry is the next valid coarser level's (gl/splat_cache.cpp), read in its place;
-// what no level holds (beyond the levels filled, or before the first fill) is the colour map times the macro
-// variation: the layers' mean colours, which differ from the splat's where height blending picks one layer
-// of two (before the stand-ins, a camera outrunning the fine levels saw an olive band under it, with an edge
-// where the cache took over).
+// what no level holds (beyond the levels filled, or before the first fill) is the colour map: the layers'
+// mean colours, which differ from the splat's where height blending picks one layer of two (before the
+// stand-ins, a camera outrunning the fine levels saw an olive band under it, with an edge where the cache
+// took over).
 layout(binding = KRAJINA_TEX_SPLAT_CACHE_ALBEDO) uniform sampler2DArray u_splat_cache_albedo;
 layout(binding = KRAJINA_TEX_SPLAT_CACHE_TILT) uniform sampler2DArray u_splat_cache_tilt;
 
@@ -43,8 +43,9 @@ SplatTexel splatCacheFetch(vec4 lv, vec2 xz) {
 
 // The blend between two levels runs over the middle of the fractional level only (as GPUs' "brilinear"
 // filtering does): outside it a pixel reads one level, and each level's reads sit in a loop run while a
-// pixel of the block needs them (a software rasteriser runs both sides of a branch but leaves a loop that
-// none of its pixels enters), so most blocks read two textures instead of four. Measured with the cache's
+// pixel of the block needs them (a software rasteriser runs both sides of a branch but leaves a loop once
+// none of its pixels needs another pass; the body runs at least once: llvmpipe ran a loop that no pixel
+// entered as dear as one they all did), so most blocks read two textures instead of four. Measured with the cache's
 // schedule change or alone, three loaded rounds of `bench flight --pass-times`: the near pass's CPU 0.79–0.93×
 // of the full blend's.
 const float kSplatCacheBlendFrom = 0.3, kSplatCacheBlendTo = 0.7;
@@ -68,15 +69,12 @@ SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour, bool wanted) {
   float w2 = wanted ? (1.0 - w1) * c2 : 0.0;
   float rest = wanted ? 1.0 - w1 - w2 : 0.0;
   SplatTexel out_s;
-  out_s.albedo = vec3(0.0);
+  // Where no level holds the point (beyond the levels filled, or before they are), the colour map, as the
+  // far field shows it. Without the macro variation: its read cost the near pass 13–19 % (three rounds of
+  // bench flight), and a software rasteriser runs a loop's body at least once, so no loop would have spared
+  // it where every pixel of a block is cached.
+  out_s.albedo = colour * rest;
   out_s.tilt = vec3(0.0);
-  // Where no level holds the point (beyond the levels filled, or before they are), the colour map times the
-  // macro variation. Its read sits in a loop run while a pixel of the block needs it, so with explicit
-  // gradients: those of macro_uv, taken here in uniform control flow.
-  vec2 macro_uv = macroUv(xz);
-  vec2 macro_dx = dFdx(macro_uv), macro_dy = dFdy(macro_uv);
-  for (int k = 0; k < (rest > 0.0 ? 1 : 0); ++k)
-    out_s.albedo = colour * (0.8 + 0.4 * textureGrad(u_detail, macro_uv, macro_dx, macro_dy).r) * rest;
   // Levels a and a + 1 from the first with a weight to the last (bounds that vary per pixel: a loop the
   // compiler keeps).
   for (int k = w1 > 0.0 ? 0 : 1; k < (w2 > 0.0 ? 2 : 1); ++k) {
