@@ -45,9 +45,9 @@ SplatTexel splatCacheFetch(vec4 lv, vec2 xz) {
 // filtering does): outside it a pixel reads one level, and each level's reads sit in a loop run while a
 // pixel of the block needs them (a software rasteriser runs both sides of a branch but leaves a loop once
 // none of its pixels needs another pass; the body runs at least once: llvmpipe ran a loop that no pixel
-// entered as dear as one they all did), so most blocks read two textures instead of four. Measured with the cache's
-// schedule change or alone, three loaded rounds of `bench flight --pass-times`: the near pass's CPU 0.79–0.93×
-// of the full blend's.
+// entered as dear as one they all did), so most blocks read two textures instead of four. Measured with the
+// cache's schedule change or alone, three loaded rounds of `bench flight --pass-times`: the near pass's CPU
+// 0.79–0.93× of the full blend's.
 const float kSplatCacheBlendFrom = 0.3, kSplatCacheBlendTo = 0.7;
 
 // The cached splat at xz (colour: the colour map's there); nothing is read where `wanted` is false (the pixel
@@ -70,9 +70,9 @@ SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour, bool wanted) {
   float rest = wanted ? 1.0 - w1 - w2 : 0.0;
   SplatTexel out_s;
   // Where no level holds the point (beyond the levels filled, or before they are), the colour map, as the
-  // far field shows it. Without the macro variation: its read cost the near pass 13–19 % (three rounds of
-  // bench flight), and a software rasteriser runs a loop's body at least once, so no loop would have spared
-  // it where every pixel of a block is cached.
+  // far field shows it. Without the macro variation: its read cost the near pass a tenth to a fifth (`bench
+  // flight --pass-times`, the near pass over the far field: 0.81–0.89 without it, 0.92–1.06 with it), and a
+  // software rasteriser runs a loop's body at least once, so no loop could spare it where a block is cached.
   out_s.albedo = colour * rest;
   out_s.tilt = vec3(0.0);
   // Levels a and a + 1 from the first with a weight to the last (bounds that vary per pixel: a loop the
