@@ -18,11 +18,13 @@
 // Texture fetches per terrain pixel beyond the lighting's (state in the README): vertex 0, texture 1,
 // detail 2, splat 2 (splat map) + 1 (colour map) + 1 (macro) + 4 per layer and plane within splatFar_m: one
 // layer, or two where the second weighs over 2 %, each on the top plane, and on the side plane too where the
-// slope is steeper than biplanarBelow; 1 beyond splatFar_m (the far-field pass). A software rasteriser
+// slope is steeper than biplanarBelow; 1 beyond splatFar_m (the far-field pass); splat through the splat
+// cache (splat_cache.glsl) 1 (colour map) + 2 per cache level read, one level or two. A software rasteriser
 // (llvmpipe) runs the reads of every branch, taken or not, but a loop only while one pixel of its block still
-// needs it: each pass draws with a program built for its mode, lighting, shadows and sky
-// (gl/src/terrain_shading.h), so it reads only its own; the second layer and the side plane are loops, and
-// the draws that a slope bound keeps off the side plane use a program without it.
+// needs it (its body at least once, even where no pixel enters it): each pass draws with a program built for
+// its mode, lighting, shadows and sky (gl/src/terrain_shading.h), so it reads only its own; the second layer
+// and the side plane are loops, and the draws that a slope bound keeps off the side plane use a program
+// without it.
 #pragma once
 
 #include <array>
