@@ -67,9 +67,9 @@ int SplatCache::update(const SplatCacheFrame& f, const Heightfield& field, const
   first_level_ = first;
   // The coarsest level filled: the first whose reliable half window (the shader's invReach0 below) holds
   // every point the splat shows (out to the far field, farFieldFrom_m), and one more, its blend partner in
-  // the shader. Pixels whose footprint asks for a coarser level (grazing ones far out) read the colour map
-  // times the macro variation there, which is what so coarse a level holds on average. Coarser levels are not
-  // filled (on bench flight's path 4 of the 9).
+  // the shader. Pixels whose footprint asks for a coarser level (grazing ones far out, where the splat has
+  // nearly faded into the colour map) read the colour map there. Coarser levels are not filled (on bench
+  // flight's path 4 of the 9).
   const double reliable = 0.5 * n - l.params().snap - 1.0 - blend_texels_;
   const double reach_m = double(materials.farFieldFrom_m()) * 0.5 * n / reliable;
   const int last = std::isfinite(reach_m) ? std::min(first + l.slots() - 1, l.lastLevel(first, reach_m) + 1)
