@@ -70,9 +70,9 @@ SplatTexel cachedSplat(vec2 xz, Footprint fp, vec3 colour, bool wanted) {
   float rest = wanted ? 1.0 - w1 - w2 : 0.0;
   SplatTexel out_s;
   // Where no level holds the point (beyond the levels filled, or before they are), the colour map, as the
-  // far field shows it. Without the macro variation: its read cost the near pass a tenth to a fifth (`bench
-  // flight --pass-times`, the near pass over the far field: 0.81–0.89 without it, 0.92–1.06 with it), and a
-  // software rasteriser runs a loop's body at least once, so no loop could spare it where a block is cached.
+  // far field shows it. Without the macro variation's read (`bench flight --pass-times`, five pairs of runs:
+  // the near pass over the far field 0.81–0.89 without it, 0.92–1.06 with it); a software rasteriser runs a
+  // loop's body at least once, so no loop could spare that read where a block is cached.
   out_s.albedo = colour * rest;
   out_s.tilt = vec3(0.0);
   // Levels a and a + 1 from the first with a weight to the last (bounds that vary per pixel: a loop the
