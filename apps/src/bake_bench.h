@@ -16,7 +16,8 @@ struct BakeTiming {
   double thesis_ms = 0;  // 0: the thesis did not measure it (or not at this size)
 };
 // Each bake with the default parameters, all threads, timed `repetitions` times (the slow ones fewer)
-// alternately with a memcpy of the bytes it writes; medians. The thesis's E5200 times on 1025² only.
+// alternately with a memcpy of the bytes it writes (into fresh memory for the maps built into fresh memory:
+// the splat and colour maps); medians. The thesis's E5200 times on 1025² only.
 std::vector<BakeTiming> measureBakeTimings(const Heightfield& field, int repetitions, const SunState& sun);
 
 // The same landscape at another resolution: bilinear resampling of `base` (generating 4097² with erosion

@@ -4,7 +4,8 @@
 // (shadow-height.pfm), or (--format tif, the default for georeferenced input) as GeoTIFFs carrying the
 // input's geotransform and CRS.
 // `krajina bench bake`: per map, the median time at 1025² and 4097² (or one given size / heightmap), a memcpy
-// of the bytes the map writes in the same run (the floor), their ratio, and the thesis's time on its E5200.
+// of the bytes the map writes in the same run (the floor; into fresh memory for the maps built into fresh
+// memory), their ratio, and the thesis's time on its E5200.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include <fmt/format.h>
@@ -298,19 +300,32 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+// How a row's memcpy writes: into a kept buffer (the bakes that write into memory they were given), or into
+// memory allocated anew each run and released after it, first touched by the memcpy (the builds that
+// allocate their output: like for like).
+enum class CopyInto { KeptMemory, FreshMemory };
+
 // Runs `bake` and a memcpy of `bytes` alternately, so both see the same machine state; one warm-up each.
 Row measure(const std::string& map, std::size_t bytes, double thesis_ms, int repetitions,
-            const std::function<void()>& bake) {
-  std::vector<char> src(bytes, 1), dst(bytes, 2);
+            const std::function<void()>& bake, CopyInto into = CopyInto::KeptMemory) {
+  std::vector<char> src(bytes, 1), kept(into == CopyInto::KeptMemory ? bytes : 0, 2);
   std::vector<double> bake_ms, copy_ms;
   for (int r = -1; r < repetitions; ++r) {
     auto t0 = std::chrono::steady_clock::now();
     bake();
     const double b = msSince(t0);
     t0 = std::chrono::steady_clock::now();
-    std::memcpy(dst.data(), src.data(), bytes);
+    char check = 0;
+    if (into == CopyInto::KeptMemory) {
+      std::memcpy(kept.data(), src.data(), bytes);
+      check = kept[bytes / 2];
+    } else {
+      const std::unique_ptr<char[]> fresh(new char[bytes]);  // uninitialised: the memcpy touches it first
+      std::memcpy(fresh.get(), src.data(), bytes);
+      check = fresh[bytes / 2];
+    }
     const double c = msSince(t0);
-    if (dst[bytes / 2] != 1) throw InternalError("memcpy check");
+    if (check != 1) throw InternalError("memcpy check");
     if (r < 0) continue;
     bake_ms.push_back(b);
     copy_ms.push_back(c);
@@ -372,13 +387,17 @@ std::vector<Row> bakeRows(const Heightfield& field, const BakeParams& p, int rep
   // The materials (issue 12): the rules into the splat map (8 B per sample), its colour map (4 B).
   const MaterialRules rules = rulesForRelief(field.minHeight(), field.maxHeight());
   SplatMap splat;
-  rows.push_back(measure("splat map (materials)", n * 8, 0, repetitions,
-                         [&] { splat = computeSplatMap(field, sky, rules, p.threads); }));
+  // Built into fresh memory, as a renderer and `krajina bake` build them: against a memcpy into fresh memory.
+  rows.push_back(measure(
+      "splat map (materials)", n * 8, 0, repetitions,
+      [&] { splat = computeSplatMap(field, sky, rules, p.threads); }, CopyInto::FreshMemory));
   std::array<glm::vec3, kMaterialLayers> albedo{};
   albedo.fill(glm::vec3(0.2f));
-  rows.push_back(measure("colour map (materials)", n * 4, 0, repetitions,
-                         [&] { (void)computeColourMap(splat, albedo, p.threads); }));
-  // The same into the last build's memory (after the warm-up build, no fresh pages, as the memcpy's).
+  rows.push_back(measure(
+      "colour map (materials)", n * 4, 0, repetitions,
+      [&] { (void)computeColourMap(splat, albedo, p.threads); }, CopyInto::FreshMemory));
+  // The same into the last build's memory (after the warm-up build, no fresh pages), against a memcpy into
+  // kept memory.
   SplatMap reused;
   rows.push_back(measure("splat map (reused memory)", n * 8, 0, repetitions,
                          [&] { computeSplatMapInto(reused, field, sky, rules, p.threads); }));

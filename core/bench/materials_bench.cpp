@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <ctime>
+#include <memory>
 #include <vector>
 
 #include "bake/parallel_items.h"  // private: the maps' threads (core/src)
@@ -141,6 +142,31 @@ void BM_MemcpyOfSplatAndColourBytes(benchmark::State& state) {
   state.counters["cpu_ms"] = cpu / double(state.iterations());
 }
 BENCHMARK(BM_MemcpyOfSplatAndColourBytes)->Arg(1025)->Arg(4097)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same memcpy into memory allocated anew each time, as a fresh map is (the fresh builds' like for like:
+// BM_SplatMap and BM_ColourMap allocate their output; the reused builds compare with the memcpy above). The
+// destination is left uninitialised, so the memcpy is the first touch of its pages; timed with their release.
+void BM_MemcpyOfSplatAndColourBytesIntoFreshMemory(benchmark::State& state) {
+  const std::size_t n = std::size_t(state.range(0)) * std::size_t(state.range(0)) * 12;
+  const std::vector<std::uint8_t> src(n, 1);
+  double cpu = 0.0;
+  for (auto _ : state) {
+    const double t0 = processCpuMs();
+    {
+      const std::unique_ptr<std::uint8_t[]> dst(new std::uint8_t[n]);
+      std::memcpy(dst.get(), src.data(), n);
+      benchmark::DoNotOptimize(dst.get());
+    }
+    cpu += processCpuMs() - t0;
+  }
+  state.SetBytesProcessed(state.iterations() * std::int64_t(n));
+  state.counters["cpu_ms"] = cpu / double(state.iterations());
+}
+BENCHMARK(BM_MemcpyOfSplatAndColourBytesIntoFreshMemory)
+    ->Arg(1025)
+    ->Arg(4097)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // What fresh output costs before any arithmetic: the maps' three texels per sample allocated anew and
 // written (memset) row by row on the maps' threads, as the builders first touch their pages (the memcpy

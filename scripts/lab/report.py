@@ -157,7 +157,8 @@ def sec_table3(d, out):
         body.append([r["map"], fmt(float(r["bytes"]) / 1e6), fmt(r["median_ms"]), fmt(r["memcpy_ms"]),
                      fmt(r["ratio_to_memcpy"]),
                      " / ".join(x or "–" for x in (r["thesis_m1_ms"], r["thesis_m2_ms"], r["thesis_e5200_ms"])), speed])
-    out.append("Medians, all cores, each bake alternating with a memcpy of the bytes it writes (the floor). "
+    out.append("Medians, all cores, each bake alternating with a memcpy of the bytes it writes (the floor; into fresh "
+               "memory for the splat and colour maps, which are built into fresh memory). "
                f"Anchor: Mapbox Martini's 1025² RTIN error map takes ~{MARTINI_ERROR_MAP_MS} ms in JavaScript.")
     out.append(table(["map", "MB out", "median ms", "memcpy ms", "× memcpy", "thesis ms (1 / 2 / 3)",
                       "machine 3 / krajina"], body))
