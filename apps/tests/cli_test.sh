@@ -362,7 +362,9 @@ PY
     # The issue's table: every map, its median, the same run's memcpy of the same bytes, their ratio.
     expect_exit 0 "bench bake" -- "$krajina" bench bake --size 65 --repetitions 3 --threads 1
     for row in "normal map" "light map" "shadow height (exact, az 200)" "shadow height (exact, az 110)" \
-        "relight: soft shadow + light" "shadow height (march" "sky visibility" "ROAM error map"; do
+        "relight: soft shadow + light" "shadow height (march" "sky visibility" "ROAM error map" \
+        "splat map (materials)" "colour map (materials)" "splat map (reused memory)" \
+        "colour map (reused memory)"; do
       grep -qF "$row" "$work/out" || fail "bench bake has no '$row' row: $(cat "$work/out")"
     done
     grep -q "memcpy ms.*ratio" "$work/out" || fail "bench bake has no memcpy and ratio columns"
